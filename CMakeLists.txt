@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.20)
+project(design VERSION 0.1.0 DESCRIPTION
+  "Design toolkit for actively controlled drivelines on magnetic bearings" LANGUAGES CXX)
+
+# Release by default: every study and test is numerical and a debug build is ~20x slower.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(DESIGN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DESIGN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(DESIGN_BUILD_EXAMPLES "Build the API examples" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(DesignHelpers)
+include(GNUInstallDirs)
+
+# --- Dependencies: Debian packages only, nothing is downloaded. -----------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)        # dense/sparse linear algebra
+find_package(nlohmann_json 3.10 REQUIRED)           # results.json, journals
+find_package(tomlplusplus 3 REQUIRED)               # study files, with source positions
+find_package(CLI11 2 REQUIRED)                      # the `design` command line
+find_package(Threads REQUIRED)                      # the explicit executor
+
+design_version_info()   # DESIGN_GIT_REVISION
+
+add_subdirectory(solvers)
+add_subdirectory(libdesign)
+add_subdirectory(studies)
+
+if(DESIGN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(DESIGN_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+if(DESIGN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+# --- Installation and the exported package: find_package(design) ---------------
+include(CMakePackageConfigHelpers)
+install(EXPORT designTargets NAMESPACE design:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/design)
+configure_package_config_file(cmake/designConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/designConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/design)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/designConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/designConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/designConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/design)

@@ -1,0 +1,61 @@
+# Helpers shared by every directory of the project.
+
+# Warnings on for our own targets only (never for third-party headers).
+function(design_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused -Woverloaded-virtual
+    -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+endfunction()
+
+# design_library(<area> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] INCLUDE_DIR dir)
+# Builds the static library design_<area>, aliased design::<area>, exported with the package.
+function(design_library area)
+  cmake_parse_arguments(ARG "" "INCLUDE_DIR" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target design_${area})
+  add_library(${target} STATIC ${ARG_SOURCES})
+  add_library(design::${area} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${area})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${ARG_INCLUDE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  design_warnings(${target})
+  install(TARGETS ${target} EXPORT designTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${ARG_INCLUDE_DIR}/design DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+# design_test(<name> SOURCES ... DEPS ... [LABELS ...])
+# One GoogleTest executable; every TEST becomes a CTest test carrying the labels
+# (default label "unit"; long validations use "long" and are excluded from CI).
+function(design_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  add_executable(test_${name} ${ARG_SOURCES})
+  target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  design_warnings(test_${name})
+  gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS "${ARG_LABELS}"
+    ENVIRONMENT "DESIGN_SOURCE_DIR=${PROJECT_SOURCE_DIR};DESIGN_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+# design_bench(<name> SOURCES ... DEPS ...)
+function(design_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(bench_${name} ${ARG_SOURCES})
+  target_link_libraries(bench_${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  design_warnings(bench_${name})
+endfunction()
+
+# The git revision is baked into results.json so every result names the code that made it.
+function(design_version_info)
+  execute_process(COMMAND git rev-parse --short=12 HEAD
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE rev
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0 OR rev STREQUAL "")
+    set(rev "unknown")
+  endif()
+  set(DESIGN_GIT_REVISION ${rev} PARENT_SCOPE)
+endfunction()

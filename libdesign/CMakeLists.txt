@@ -1,0 +1,18 @@
+# The library: one static library per area, design::design links them all.
+set(DESIGN_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# Areas in dependency order. An area exists once its src/<area>/CMakeLists.txt does.
+set(DESIGN_AREAS core material section model coupling control analysis robust optimize study)
+set(design_present_areas "")
+foreach(area IN LISTS DESIGN_AREAS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
+    add_subdirectory(src/${area})
+    list(APPEND design_present_areas design_${area})
+  endif()
+endforeach()
+
+add_library(design INTERFACE)
+add_library(design::design ALIAS design)
+set_target_properties(design PROPERTIES EXPORT_NAME design)
+target_link_libraries(design INTERFACE ${design_present_areas} ${DESIGN_SOLVER_TARGETS})
+install(TARGETS design EXPORT designTargets)

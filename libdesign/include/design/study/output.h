@@ -1,0 +1,98 @@
+#pragma once
+// What a study writes: an output folder with results.json, CSV tables and plot specifications
+// that a small renderer turns into PNG files.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace design::study {
+
+/// A numeric table written as CSV. Column names carry their unit (`speed_rad_s`).
+struct CsvTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  /// Written as leading `# ` comment lines (what the table is, how it was made).
+  std::string comment;
+
+  /// Writes the table with round-trip precision (%.17g); throws std::runtime_error on I/O failure.
+  void Write(const std::string& path) const;
+  /// Index of a column by name; throws std::out_of_range when absent.
+  std::size_t Column(const std::string& name) const;
+};
+
+/// One plot for the renderer (studies/plot/render_plots.py). Fields mirror the script's schema.
+struct PlotSpec {
+  std::string file;               ///< PNG name inside the output folder
+  std::string title;
+  std::string kind{"line"};       ///< "line" | "scatter" | "heatmap"
+  std::string csv;                ///< source CSV name inside the output folder
+  std::string x;                  ///< column for the x axis
+  std::vector<std::string> y;     ///< columns for y (line/scatter), or {y, value} for heatmap
+  std::string xlabel, ylabel;
+  double x_scale{1.0};            ///< multiply x by this before plotting (SI → display unit)
+  std::vector<double> y_scales;   ///< per y column (default 1)
+  std::vector<std::string> labels;  ///< legend labels for y columns
+  std::string clabel;             ///< colour-bar label (heatmap)
+  /// Markers drawn on top: each {"x": .., "y": .., "label": ..} in display units.
+  nlohmann::json markers = nlohmann::json::array();
+  /// Vertical / horizontal reference lines {"value": .., "label": ..} in display units.
+  nlohmann::json vlines = nlohmann::json::array();
+  nlohmann::json hlines = nlohmann::json::array();
+  bool logy{false};
+
+  nlohmann::json ToJson() const;
+};
+
+/// The output folder of one study run.
+class OutputDirectory {
+ public:
+  /// Creates the folder (and parents) if needed; throws std::runtime_error if it cannot.
+  explicit OutputDirectory(std::string path);
+
+  const std::string& path() const { return path_; }
+  /// Full path of a file inside the folder.
+  std::string File(const std::string& name) const;
+  bool Exists(const std::string& name) const;
+
+  /// Writes `table` as `name` and records it for results.json.
+  void WriteTable(const std::string& name, const CsvTable& table);
+  /// Records a plot to render.
+  void AddPlot(const PlotSpec& plot);
+  /// Writes a JSON file (pretty-printed); throws std::runtime_error on failure.
+  void WriteJson(const std::string& name, const nlohmann::json& value) const;
+
+  const std::vector<std::string>& tables() const { return tables_; }
+  const std::vector<PlotSpec>& plots() const { return plots_; }
+
+ private:
+  std::string path_;
+  std::vector<std::string> tables_;
+  std::vector<PlotSpec> plots_;
+};
+
+/// How plots are rendered.
+struct PlotOptions {
+  /// Interpreter that sees Debian's python3-matplotlib (the first python3 on PATH may not).
+  std::string python{"/usr/bin/python3"};
+  /// The renderer; empty: look beside the program, then in the source tree.
+  std::string script;
+  bool enabled{true};
+};
+
+/// Result of rendering: whether plots were made, or why they were skipped.
+struct PlotReport {
+  bool rendered{false};
+  std::vector<std::string> files;
+  std::string message;
+};
+
+/// Writes plots.json and runs the renderer on it. Never throws for a missing renderer: the study
+/// still succeeds and the report says plots were skipped and why.
+PlotReport RenderPlots(const OutputDirectory& out, const PlotOptions& options);
+
+/// The renderer script that would be used (empty when none is found).
+std::string FindPlotScript(const PlotOptions& options);
+
+}  // namespace design::study

@@ -1,0 +1,61 @@
+#pragma once
+// Everything a study kind's Run() is given: where to write, how many threads, whether to
+// resume, which shard of its grids to compute, where to report progress, when to stop.
+
+#include <atomic>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "design/parallel/executor.h"
+#include "design/study/output.h"
+#include "design/study/progress.h"
+
+namespace design::study {
+
+/// How a study is run (from the command line).
+struct RunOptions {
+  /// Output folder.
+  std::string output_dir{"out"};
+  /// Threads for grid evaluations.
+  parallel::Parallelism parallelism{};
+  /// Continue the journals already in output_dir instead of refusing to touch them.
+  bool resume{false};
+  /// This run computes grid points with index % shard_count == shard_index.
+  int shard_index{0};
+  int shard_count{1};
+  /// Compute nothing: every grid point must already be in the journals (used by `merge`).
+  bool no_compute{false};
+  PlotOptions plots{};
+
+  bool IsValid(std::string* error) const;
+};
+
+/// Per-run state handed to PreparedStudy::Run.
+class RunContext {
+ public:
+  RunContext(RunOptions options, std::string study_hash, ProgressSink* progress,
+             const std::atomic<bool>* cancel);
+
+  const RunOptions& options() const { return options_; }
+  OutputDirectory& output() { return output_; }
+  const OutputDirectory& output() const { return output_; }
+  ProgressSink& progress() { return *progress_; }
+  /// Set (by a signal handler, a GUI, a test) to ask long work to stop at the next point.
+  const std::atomic<bool>* cancel() const { return cancel_; }
+  bool cancelled() const { return cancel_ && cancel_->load(); }
+  /// Hash of the study's inputs; journals written under another hash are refused on resume.
+  const std::string& study_hash() const { return study_hash_; }
+  /// The study's headline results, written under "results" in results.json.
+  nlohmann::json& results() { return results_; }
+
+ private:
+  RunOptions options_;
+  std::string study_hash_;
+  OutputDirectory output_;
+  ProgressSink* progress_;
+  const std::atomic<bool>* cancel_;
+  nlohmann::json results_ = nlohmann::json::object();
+};
+
+}  // namespace design::study

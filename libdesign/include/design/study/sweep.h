@@ -1,0 +1,117 @@
+#pragma once
+// The sweep engine: a grid over named parameters, evaluated point by point on N threads with one
+// workspace per thread, every finished point appended to a journal on disk at once.
+//
+// Guarantees:
+//  - results are identical for any thread count: a point's outputs depend only on the point
+//    (the workspace is scratch), and the final table is ordered by grid index;
+//  - an interrupted run (Ctrl-C, kill -9) loses at most the points in flight; `--resume`
+//    recomputes nothing already in the journal (a torn last line is discarded);
+//  - `--shard i/N` computes the points with index % N == i; `design merge` joins the shard
+//    journals and finishes the study exactly as an unsharded run would.
+//
+// Journal format (`journal-<name>.jsonl`): a header line
+//   {"design_journal":1,"sweep":..,"study_hash":..,"grid_size":..,"columns":[..]}
+// then one line per point {"i":index,"v":[outputs]} in completion order; doubles round-trip.
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "design/study/input.h"
+#include "design/study/output.h"
+#include "design/study/run_context.h"
+#include "design/study/study_kind.h"
+
+namespace design::study {
+
+/// One axis of a grid: a named parameter (name carries the SI unit) and its values in SI.
+struct GridAxis {
+  std::string name;
+  std::vector<double> values;
+};
+
+/// A full-factorial grid; the last axis varies fastest.
+class Grid {
+ public:
+  Grid() = default;
+  explicit Grid(std::vector<GridAxis> axes);
+  std::size_t size() const;
+  const std::vector<GridAxis>& axes() const { return axes_; }
+  /// Axis values of point `index` (one per axis).
+  std::vector<double> Point(std::size_t index) const;
+
+ private:
+  std::vector<GridAxis> axes_;
+};
+
+/// Reads a grid axis from a study file: `key = [v0, v1, ...]` or
+/// `key = { from = a, to = b, count = n }` (n ≥ 1 evenly spaced values, ends included).
+/// Values are range-checked in `unit`; the axis is named `si_name`.
+GridAxis ReadAxis(const Table& table, std::string_view key, const Unit& unit, const Range& range,
+                  const std::string& si_name);
+
+/// What a sweep computes.
+struct SweepSpec {
+  /// Journal name: `journal-<name>.jsonl`, and the progress label.
+  std::string name;
+  Grid grid;
+  /// Names (with units) of the outputs a point returns, in order.
+  std::vector<std::string> output_columns;
+};
+
+/// Outcome of a sweep.
+struct SweepResult {
+  /// Every grid point is in the journal; `table` is then the whole grid.
+  bool complete{false};
+  bool cancelled{false};
+  std::size_t computed{0};   ///< points computed by this run
+  std::size_t recovered{0};  ///< points read back from the journal
+  /// Axis columns then output columns, one row per grid point in index order (complete only).
+  CsvTable table;
+};
+
+/// Type-erased point function: outputs of grid point `index` with axis values `point`, using
+/// the thread's workspace.
+using PointFunction =
+    std::function<std::vector<double>(const std::vector<double>& point, std::size_t index,
+                                      void* workspace)>;
+
+/// A workspace behind a type-erased owner.
+using ErasedWorkspace = std::unique_ptr<void, void (*)(void*)>;
+
+/// Type-erased engine; prefer the typed Sweep<Workspace> below.
+SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
+                     const std::function<ErasedWorkspace()>& make_workspace,
+                     const PointFunction& point_function);
+
+/// Runs `spec` with one `Workspace` per thread made by `make_workspace()`;
+/// `fn(point, index, workspace)` returns the point's outputs.
+template <typename Workspace, typename MakeWorkspace, typename Fn>
+SweepResult Sweep(RunContext& context, const SweepSpec& spec, MakeWorkspace make_workspace,
+                  Fn fn) {
+  return RunSweep(
+      context, spec,
+      [make_workspace]() {
+        return ErasedWorkspace(new Workspace(make_workspace()),
+                               [](void* p) { delete static_cast<Workspace*>(p); });
+      },
+      [fn](const std::vector<double>& point, std::size_t index, void* ws) {
+        return fn(point, index, *static_cast<Workspace*>(ws));
+      });
+}
+
+/// The status a study returns when a sweep did not complete: a shard's part done, or
+/// interrupted with the points so far saved (names the journal and how to finish).
+StudyStatus IncompleteStatus(const RunContext& context, const SweepSpec& spec,
+                             const SweepResult& result);
+
+/// Joins shard journals `journal_files` (all written for `study_hash`) into one journal at
+/// `merged_path`. Throws InputError when a journal belongs to another study or sweep.
+/// Returns the number of distinct points merged.
+std::size_t MergeJournals(const std::vector<std::string>& journal_files,
+                          const std::string& study_hash, const std::string& merged_path);
+
+}  // namespace design::study

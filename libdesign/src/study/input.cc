@@ -1,0 +1,554 @@
+#include "design/study/input.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+namespace design::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string FormatNumber(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+SourceLocation LocationOf(const toml::source_region& region, const std::string& fallback_file) {
+  SourceLocation loc;
+  loc.file = region.path ? *region.path : fallback_file;
+  loc.line = static_cast<int>(region.begin.line);
+  loc.column = static_cast<int>(region.begin.column);
+  return loc;
+}
+
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string TypeName(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date/time";
+  }
+}
+
+std::string Render(const toml::node& n) {
+  std::ostringstream os;
+  if (auto s = n.as_string()) {
+    os << '"' << s->get() << '"';
+  } else if (auto d = n.as_floating_point()) {
+    os << FormatNumber(d->get());
+  } else if (auto i = n.as_integer()) {
+    os << i->get();
+  } else if (auto b = n.as_boolean()) {
+    os << (b->get() ? "true" : "false");
+  } else {
+    os << TypeName(n);
+  }
+  return os.str();
+}
+
+// Deep merge: `top` over `base`. Tables merge key by key, everything else is replaced.
+void MergeInto(toml::table& base, const toml::table& top) {
+  for (auto&& [key, node] : top) {
+    if (node.is_table()) {
+      if (auto* existing = base.get(key); existing && existing->is_table()) {
+        MergeInto(*existing->as_table(), *node.as_table());
+        continue;
+      }
+    }
+    base.insert_or_assign(key, node);
+  }
+}
+
+}  // namespace
+
+namespace internal {
+
+struct InputState {
+  toml::table doc;
+  std::string main_file;
+  std::vector<std::string> files;
+  // Keys each table was asked for (present or not): the allowed keys, for unknown-key checks.
+  std::map<const toml::table*, std::set<std::string, std::less<>>> asked;
+  nlohmann::json si = nlohmann::json::object();
+
+  toml::table LoadRecursive(const fs::path& path, std::vector<std::string>& stack,
+                            const SourceLocation& included_from);
+  toml::table FromText(std::string_view text, const std::string& path,
+                       std::vector<std::string>& stack);
+};
+
+toml::table InputState::FromText(std::string_view text, const std::string& path,
+                                 std::vector<std::string>& stack) {
+  toml::table own;
+  try {
+    own = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw StudyFileError(LocationOf(e.source(), path), "",
+                         "not valid TOML: " + std::string(e.description()));
+  }
+  files.push_back(path);
+  toml::table merged;
+  if (auto* inc = own.get("include")) {
+    std::vector<std::pair<std::string, SourceLocation>> includes;
+    auto add = [&](const toml::node& n) {
+      if (!n.is_string()) {
+        throw StudyFileError(LocationOf(n.source(), path), "include",
+                             "must be a file name or an array of file names, not " + TypeName(n));
+      }
+      includes.emplace_back(n.as_string()->get(), LocationOf(n.source(), path));
+    };
+    if (auto* arr = inc->as_array()) {
+      for (auto& n : *arr) add(n);
+    } else {
+      add(*inc);
+    }
+    const fs::path dir = fs::path(path).parent_path();
+    for (const auto& [name, where] : includes) {
+      toml::table sub = LoadRecursive(dir / name, stack, where);
+      MergeInto(merged, sub);
+    }
+    own.erase("include");
+  }
+  MergeInto(merged, own);
+  return merged;
+}
+
+toml::table InputState::LoadRecursive(const fs::path& path, std::vector<std::string>& stack,
+                                      const SourceLocation& included_from) {
+  const std::string name = path.lexically_normal().string();
+  std::error_code ec;
+  const std::string canonical = fs::weakly_canonical(path, ec).string();
+  if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
+    throw StudyFileError(included_from, "include", "includes itself (cycle through " + name + ")");
+  }
+  std::FILE* f = std::fopen(name.c_str(), "rb");
+  if (!f) {
+    throw StudyFileError(included_from, included_from.line ? "include" : "",
+                         "cannot read study file " + name);
+  }
+  std::string text;
+  char buf[65536];
+  std::size_t got;
+  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, got);
+  std::fclose(f);
+  stack.push_back(canonical);
+  toml::table result = FromText(text, name, stack);
+  stack.pop_back();
+  return result;
+}
+
+}  // namespace internal
+
+// ---------------------------------------------------------------- Range / location / error
+
+bool Range::Contains(double x) const {
+  if (!std::isfinite(x)) return false;
+  if (min_open ? !(x > min) : !(x >= min)) return false;
+  if (max_open ? !(x < max) : !(x <= max)) return false;
+  return true;
+}
+
+std::string Range::ToString() const {
+  const bool has_min = min > -1e299;
+  const bool has_max = max < 1e299;
+  if (has_min && !has_max) return std::string(min_open ? "> " : ">= ") + FormatNumber(min);
+  if (!has_min && has_max) return std::string(max_open ? "< " : "<= ") + FormatNumber(max);
+  if (!has_min && !has_max) return "any finite number";
+  return std::string(min_open ? "(" : "[") + FormatNumber(min) + ", " + FormatNumber(max) +
+         (max_open ? ")" : "]");
+}
+
+std::string SourceLocation::ToString() const {
+  if (line <= 0) return file;
+  return file + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+StudyFileError::StudyFileError(SourceLocation where, std::string key_path, std::string message)
+    : InputError(where.ToString() + ": error: " + (key_path.empty() ? "" : key_path + ": ") +
+                 message),
+      where_(std::move(where)),
+      key_path_(std::move(key_path)),
+      message_(std::move(message)) {}
+
+// ---------------------------------------------------------------- Table
+
+namespace {
+const toml::table& AsTable(const void* p) { return *static_cast<const toml::table*>(p); }
+
+bool EndsWithUnit(std::string_view key, std::string_view suffix) {
+  return key.size() > suffix.size() + 1 && key.substr(key.size() - suffix.size()) == suffix &&
+         key[key.size() - suffix.size() - 1] == '_';
+}
+}  // namespace
+
+Table::Table(internal::InputState* state, const void* node, std::string path,
+             SourceLocation where)
+    : state_(state), node_(node), path_(std::move(path)), where_(std::move(where)) {}
+
+bool Table::IsTable(std::string_view key) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  return n && n->is_table();
+}
+
+const void* Table::Find(std::string_view key) const {
+  const auto& t = AsTable(node_);
+  state_->asked[&t].insert(std::string(key));
+  return t.get(key);
+}
+
+std::string Table::KeyPath(std::string_view key) const {
+  if (path_.empty()) return std::string(key);
+  return path_ + "." + std::string(key);
+}
+
+SourceLocation Table::Location(std::string_view key) const {
+  const auto& t = AsTable(node_);
+  if (!key.empty()) {
+    for (auto&& [k, v] : t) {
+      if (k.str() == key) return LocationOf(k.source(), state_->main_file);
+    }
+  }
+  const SourceLocation own = LocationOf(t.source(), state_->main_file);
+  return own.line > 0 ? own : where_;
+}
+
+void Table::Fail(std::string_view key, const std::string& message) const {
+  throw StudyFileError(Location(key), KeyPath(key), message);
+}
+
+void Table::RecordSI(std::string_view key, nlohmann::json value) const {
+  state_->si[KeyPath(key)] = std::move(value);
+}
+
+bool Table::Has(std::string_view key) const { return Find(key) != nullptr; }
+
+namespace {
+// Reads a number node or fails with a message naming the key, what was there and the range.
+double ReadNumber(const Table& table, std::string_view key, const toml::node& n,
+                  const Range& range, const char* unit_description) {
+  double x;
+  if (auto i = n.as_integer()) {
+    x = static_cast<double>(i->get());
+  } else if (auto d = n.as_floating_point()) {
+    x = d->get();
+  } else {
+    table.Fail(key, "expected a number, found " + TypeName(n) + " " + Render(n));
+  }
+  if (!range.Contains(x)) {
+    table.Fail(key, "value " + Render(n) + " is out of range: allowed " + range.ToString() +
+                        (unit_description ? std::string(" (") + unit_description + ")" : ""));
+  }
+  return x;
+}
+}  // namespace
+
+double Table::Number(std::string_view key, const Range& range) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  if (!n) Fail(key, "required key is missing (a number, allowed " + range.ToString() + ")");
+  const double x = ReadNumber(*this, key, *n, range, nullptr);
+  RecordSI(key, x);
+  return x;
+}
+
+double Table::Number(std::string_view key, const Range& range, double default_value) const {
+  if (!Has(key)) {
+    RecordSI(key, default_value);
+    return default_value;
+  }
+  return Number(key, range);
+}
+
+double Table::Quantity(std::string_view key, const Unit& unit, const Range& range) const {
+  DESIGN_DEMAND(EndsWithUnit(key, unit.suffix));
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  if (!n) {
+    Fail(key, std::string("required key is missing (a number in ") + unit.description +
+                  ", allowed " + range.ToString() + ")");
+  }
+  const double si = unit.scale * ReadNumber(*this, key, *n, range, unit.description);
+  std::string si_key(key.substr(0, key.size() - std::string_view(unit.suffix).size()));
+  RecordSI(si_key + unit.si_suffix, si);
+  return si;
+}
+
+double Table::Quantity(std::string_view key, const Unit& unit, const Range& range,
+                       double default_in_unit) const {
+  if (!Has(key)) {
+    std::string si_key(key.substr(0, key.size() - std::string_view(unit.suffix).size()));
+    RecordSI(si_key + unit.si_suffix, unit.scale * default_in_unit);
+    return unit.scale * default_in_unit;
+  }
+  return Quantity(key, unit, range);
+}
+
+std::vector<double> Table::Numbers(std::string_view key, const Range& range,
+                                   std::size_t min_count, std::size_t max_count) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  if (!n) Fail(key, "required key is missing (an array of numbers)");
+  const auto* arr = n->as_array();
+  if (!arr) Fail(key, "expected an array of numbers, found " + TypeName(*n));
+  if (arr->size() < min_count || arr->size() > max_count) {
+    Fail(key, "has " + std::to_string(arr->size()) + " entries: allowed " +
+                  std::to_string(min_count) + " to " + std::to_string(max_count));
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const auto& e = *arr->get(i);
+    if (!e.is_number()) {
+      Fail(key, "entry " + std::to_string(i) + " is " + TypeName(e) + ", expected a number");
+    }
+    const double x = e.is_integer() ? static_cast<double>(e.as_integer()->get())
+                                    : e.as_floating_point()->get();
+    if (!range.Contains(x)) {
+      Fail(key, "entry " + std::to_string(i) + " = " + Render(e) +
+                    " is out of range: allowed " + range.ToString());
+    }
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::vector<double> Table::Quantities(std::string_view key, const Unit& unit, const Range& range,
+                                      std::size_t min_count, std::size_t max_count) const {
+  DESIGN_DEMAND(EndsWithUnit(key, unit.suffix));
+  std::vector<double> v = Numbers(key, range, min_count, max_count);
+  for (double& x : v) x *= unit.scale;
+  state_->si.erase(KeyPath(key));
+  std::string si_key(key.substr(0, key.size() - std::string_view(unit.suffix).size()));
+  RecordSI(si_key + unit.si_suffix, v);
+  return v;
+}
+
+long long Table::Integer(std::string_view key, long long min, long long max) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  const std::string allowed = "an integer in [" + std::to_string(min) + ", " +
+                              std::to_string(max) + "]";
+  if (!n) Fail(key, "required key is missing (" + allowed + ")");
+  if (!n->is_integer()) Fail(key, "expected " + allowed + ", found " + TypeName(*n) + " " + Render(*n));
+  const long long v = n->as_integer()->get();
+  if (v < min || v > max) Fail(key, "value " + std::to_string(v) + " is out of range: allowed " + allowed);
+  RecordSI(key, v);
+  return v;
+}
+
+long long Table::Integer(std::string_view key, long long min, long long max,
+                         long long default_value) const {
+  if (!Has(key)) {
+    RecordSI(key, default_value);
+    return default_value;
+  }
+  return Integer(key, min, max);
+}
+
+bool Table::Boolean(std::string_view key, bool default_value) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  bool v = default_value;
+  if (n) {
+    if (!n->is_boolean()) Fail(key, "expected true or false, found " + TypeName(*n) + " " + Render(*n));
+    v = n->as_boolean()->get();
+  }
+  RecordSI(key, v);
+  return v;
+}
+
+std::string Table::String(std::string_view key) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  if (!n) Fail(key, "required key is missing (a string)");
+  if (!n->is_string()) Fail(key, "expected a string, found " + TypeName(*n) + " " + Render(*n));
+  std::string v = n->as_string()->get();
+  RecordSI(key, v);
+  return v;
+}
+
+std::string Table::String(std::string_view key, const std::string& default_value) const {
+  if (!Has(key)) {
+    RecordSI(key, default_value);
+    return default_value;
+  }
+  return String(key);
+}
+
+namespace {
+std::string JoinQuoted(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", \"" : "\"") + v[i] + "\"";
+  return s;
+}
+}  // namespace
+
+std::string Table::Choice(std::string_view key, const std::vector<std::string>& allowed) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  if (!n) Fail(key, "required key is missing (one of " + JoinQuoted(allowed) + ")");
+  if (!n->is_string()) Fail(key, "expected one of " + JoinQuoted(allowed) + ", found " + TypeName(*n));
+  const std::string v = n->as_string()->get();
+  if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+    Fail(key, "\"" + v + "\" is not allowed: one of " + JoinQuoted(allowed));
+  }
+  RecordSI(key, v);
+  return v;
+}
+
+std::string Table::Choice(std::string_view key, const std::vector<std::string>& allowed,
+                          const std::string& default_value) const {
+  if (!Has(key)) {
+    RecordSI(key, default_value);
+    return default_value;
+  }
+  return Choice(key, allowed);
+}
+
+Table Table::Subtable(std::string_view key) const {
+  auto t = OptionalSubtable(key);
+  if (!t) Fail(key, "required table [" + KeyPath(key) + "] is missing");
+  return *t;
+}
+
+std::optional<Table> Table::OptionalSubtable(std::string_view key) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  if (!n) return std::nullopt;
+  if (!n->is_table()) Fail(key, "expected a table, found " + TypeName(*n));
+  return Table(state_, n->as_table(), KeyPath(key), Location(key));
+}
+
+std::vector<Table> Table::TableArray(std::string_view key, std::size_t min_count,
+                                     std::size_t max_count) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  std::vector<Table> out;
+  if (!n) {
+    if (min_count > 0) Fail(key, "required array of tables [[" + KeyPath(key) + "]] is missing");
+    return out;
+  }
+  const auto* arr = n->as_array();
+  if (!arr || !arr->is_array_of_tables()) {
+    Fail(key, "expected an array of tables ([[" + KeyPath(key) + "]]), found " + TypeName(*n));
+  }
+  if (arr->size() < min_count || arr->size() > max_count) {
+    Fail(key, "has " + std::to_string(arr->size()) + " entries: allowed " +
+                  std::to_string(min_count) + " to " + std::to_string(max_count));
+  }
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const auto& elem = *arr->get(i)->as_table();
+    SourceLocation where = LocationOf(elem.source(), state_->main_file);
+    if (where.line <= 0) where = Location(key);
+    out.push_back(Table(state_, &elem, KeyPath(key) + "[" + std::to_string(i) + "]", where));
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- StudyInput
+
+StudyInput::StudyInput(std::unique_ptr<internal::InputState> state) : state_(std::move(state)) {}
+StudyInput::StudyInput(StudyInput&&) noexcept = default;
+StudyInput& StudyInput::operator=(StudyInput&&) noexcept = default;
+StudyInput::~StudyInput() = default;
+
+StudyInput StudyInput::Load(const std::string& path) {
+  auto state = std::make_unique<internal::InputState>();
+  state->main_file = path;
+  std::vector<std::string> stack;
+  state->doc = state->LoadRecursive(path, stack, SourceLocation{path, 0, 0});
+  return StudyInput(std::move(state));
+}
+
+StudyInput StudyInput::Parse(std::string_view text, const std::string& virtual_path) {
+  auto state = std::make_unique<internal::InputState>();
+  state->main_file = virtual_path;
+  std::vector<std::string> stack{fs::weakly_canonical(virtual_path).string()};
+  state->doc = state->FromText(text, virtual_path, stack);
+  return StudyInput(std::move(state));
+}
+
+Table StudyInput::Root() const {
+  return Table(state_.get(), &state_->doc, "", SourceLocation{state_->main_file, 0, 0});
+}
+
+namespace {
+void CheckTable(const toml::table& t, const std::string& path, const internal::InputState& st) {
+  const auto it = st.asked.find(&t);
+  for (auto&& [k, v] : t) {
+    const std::string key(k.str());
+    const std::string key_path = path.empty() ? key : path + "." + key;
+    const bool known = it != st.asked.end() && it->second.count(key) > 0;
+    if (!known) {
+      std::string message = "unknown key";
+      if (it != st.asked.end()) {
+        std::string best;
+        std::size_t best_d = 1000;
+        for (const auto& cand : it->second) {
+          const std::size_t d = EditDistance(key, cand);
+          if (d < best_d) best_d = d, best = cand;
+        }
+        if (!best.empty() && best_d <= std::max<std::size_t>(3, key.size() / 3)) {
+          message += " (did you mean \"" + best + "\"?)";
+        }
+        std::string all;
+        for (const auto& cand : it->second) all += (all.empty() ? "" : ", ") + cand;
+        message += "; known keys here: " + all;
+      } else {
+        message += ": this table is not used by the study kind";
+      }
+      throw StudyFileError(LocationOf(k.source(), st.main_file), key_path, message);
+    }
+    if (auto* sub = v.as_table()) {
+      CheckTable(*sub, key_path, st);
+    } else if (auto* arr = v.as_array(); arr && arr->is_array_of_tables()) {
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        CheckTable(*arr->get(i)->as_table(), key_path + "[" + std::to_string(i) + "]", st);
+      }
+    }
+  }
+}
+}  // namespace
+
+void StudyInput::CheckAllKnown() const { CheckTable(state_->doc, "", *state_); }
+
+nlohmann::json StudyInput::AsGiven() const {
+  std::ostringstream os;
+  os << toml::json_formatter{state_->doc};
+  return nlohmann::json::parse(os.str());
+}
+
+nlohmann::json StudyInput::AsSI() const { return state_->si; }
+
+std::vector<std::string> StudyInput::Files() const { return state_->files; }
+
+std::string StudyInput::Hash() const {
+  const std::string text = AsGiven().dump();
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace design::study

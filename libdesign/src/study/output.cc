@@ -1,0 +1,169 @@
+#include "design/study/output.h"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace design::study {
+
+namespace fs = std::filesystem;
+
+void CsvTable::Write(const std::string& path) const {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + path);
+  std::size_t start = 0;
+  while (!comment.empty() && start <= comment.size()) {
+    const std::size_t end = comment.find('\n', start);
+    const std::string line = comment.substr(start, end == std::string::npos ? end : end - start);
+    std::fprintf(f, "# %s\n", line.c_str());
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    std::fprintf(f, "%s%s", c ? "," : "", columns[c].c_str());
+  }
+  std::fputc('\n', f);
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) std::fprintf(f, "%s%.17g", c ? "," : "", row[c]);
+    std::fputc('\n', f);
+  }
+  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+std::size_t CsvTable::Column(const std::string& name) const {
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (columns[c] == name) return c;
+  }
+  throw std::out_of_range("no column " + name);
+}
+
+nlohmann::json PlotSpec::ToJson() const {
+  nlohmann::json j;
+  j["file"] = file;
+  j["title"] = title;
+  j["kind"] = kind;
+  j["csv"] = csv;
+  j["x"] = x;
+  j["y"] = y;
+  j["xlabel"] = xlabel;
+  j["ylabel"] = ylabel;
+  j["x_scale"] = x_scale;
+  j["y_scales"] = y_scales;
+  j["labels"] = labels;
+  j["clabel"] = clabel;
+  j["markers"] = markers;
+  j["vlines"] = vlines;
+  j["hlines"] = hlines;
+  j["logy"] = logy;
+  return j;
+}
+
+OutputDirectory::OutputDirectory(std::string path) : path_(std::move(path)) {
+  std::error_code ec;
+  fs::create_directories(path_, ec);
+  if (ec || !fs::is_directory(path_)) {
+    throw std::runtime_error("cannot create output folder " + path_ + ": " + ec.message());
+  }
+}
+
+std::string OutputDirectory::File(const std::string& name) const {
+  return (fs::path(path_) / name).string();
+}
+
+bool OutputDirectory::Exists(const std::string& name) const { return fs::exists(File(name)); }
+
+void OutputDirectory::WriteTable(const std::string& name, const CsvTable& table) {
+  table.Write(File(name));
+  tables_.push_back(name);
+}
+
+void OutputDirectory::AddPlot(const PlotSpec& plot) { plots_.push_back(plot); }
+
+void OutputDirectory::WriteJson(const std::string& name, const nlohmann::json& value) const {
+  // Write-then-rename so an interrupted write never leaves a torn results file.
+  const std::string final_path = File(name);
+  const std::string tmp = final_path + ".tmp";
+  {
+    std::ofstream os(tmp);
+    os << value.dump(2) << '\n';
+    if (!os) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, final_path);
+}
+
+std::string FindPlotScript(const PlotOptions& options) {
+  std::vector<std::string> candidates;
+  if (!options.script.empty()) candidates.push_back(options.script);
+  if (const char* env = std::getenv("DESIGN_PLOT_SCRIPT")) candidates.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back((exe.parent_path() / "render_plots.py").string());
+    candidates.push_back((exe.parent_path() / "../share/design/render_plots.py").string());
+  }
+#ifdef DESIGN_SOURCE_DIR
+  candidates.push_back(std::string(DESIGN_SOURCE_DIR) + "/studies/plot/render_plots.py");
+#endif
+  for (const auto& c : candidates) {
+    if (fs::exists(c)) return fs::path(c).lexically_normal().string();
+  }
+  return {};
+}
+
+namespace {
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+}  // namespace
+
+PlotReport RenderPlots(const OutputDirectory& out, const PlotOptions& options) {
+  PlotReport report;
+  if (out.plots().empty()) {
+    report.message = "no plots for this study";
+    return report;
+  }
+  nlohmann::json specs = nlohmann::json::array();
+  for (const auto& p : out.plots()) specs.push_back(p.ToJson());
+  out.WriteJson("plots.json", specs);
+  if (!options.enabled) {
+    report.message = "plots skipped: disabled (--no-plots); plots.json holds the specifications";
+    return report;
+  }
+  const std::string script = FindPlotScript(options);
+  if (script.empty()) {
+    report.message = "plots skipped: renderer render_plots.py not found";
+    return report;
+  }
+  if (!fs::exists(options.python)) {
+    report.message = "plots skipped: " + options.python + " not found (apt-get install python3-matplotlib)";
+    return report;
+  }
+  const std::string probe = ShellQuote(options.python) + " -c 'import matplotlib' >/dev/null 2>&1";
+  if (std::system(probe.c_str()) != 0) {
+    report.message = "plots skipped: " + options.python +
+                     " has no matplotlib (apt-get install python3-matplotlib)";
+    return report;
+  }
+  const std::string log = out.File("plots.log");
+  const std::string cmd = ShellQuote(options.python) + " " + ShellQuote(script) + " " +
+                          ShellQuote(out.File("plots.json")) + " >" + ShellQuote(log) + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    report.message = "plots failed: see " + log;
+    return report;
+  }
+  for (const auto& p : out.plots()) {
+    if (fs::exists(out.File(p.file))) report.files.push_back(p.file);
+  }
+  report.rendered = true;
+  report.message = std::to_string(report.files.size()) + " plot(s) rendered";
+  return report;
+}
+
+}  // namespace design::study

@@ -1,0 +1,289 @@
+#include "design/study/sweep.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+#include "design/core/error.h"
+#include "design/parallel/executor.h"
+
+namespace design::study {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------- Grid
+
+Grid::Grid(std::vector<GridAxis> axes) : axes_(std::move(axes)) {
+  for (const auto& a : axes_) DESIGN_DEMAND(!a.values.empty());
+}
+
+std::size_t Grid::size() const {
+  if (axes_.empty()) return 0;
+  std::size_t n = 1;
+  for (const auto& a : axes_) n *= a.values.size();
+  return n;
+}
+
+std::vector<double> Grid::Point(std::size_t index) const {
+  std::vector<double> p(axes_.size());
+  for (std::size_t k = axes_.size(); k-- > 0;) {
+    const std::size_t m = axes_[k].values.size();
+    p[k] = axes_[k].values[index % m];
+    index /= m;
+  }
+  return p;
+}
+
+GridAxis ReadAxis(const Table& table, std::string_view key, const Unit& unit, const Range& range,
+                  const std::string& si_name) {
+  GridAxis axis;
+  axis.name = si_name;
+  if (table.IsTable(key)) {
+    const auto sub = table.OptionalSubtable(key);
+    const double from = sub->Number("from", range);
+    const double to = sub->Number("to", range);
+    const auto count = sub->Integer("count", 1, 1000000);
+    if (count == 1 && from != to) sub->Fail("count", "count = 1 needs from == to");
+    for (long long i = 0; i < count; ++i) {
+      const double t = count == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(count - 1);
+      axis.values.push_back(unit.scale * (from + (to - from) * t));
+    }
+    return axis;
+  }
+  // An array: reuse the range-checked reader (it also rejects a missing key).
+  axis.values = table.Numbers(key, range, 1);
+  for (double& v : axis.values) v *= unit.scale;
+  return axis;
+}
+
+// ---------------------------------------------------------------- journal
+
+namespace {
+
+struct JournalHeader {
+  std::string sweep;
+  std::string study_hash;
+  std::size_t grid_size{0};
+  std::vector<std::string> columns;
+};
+
+nlohmann::json HeaderJson(const JournalHeader& h) {
+  return {{"design_journal", 1}, {"sweep", h.sweep},           {"study_hash", h.study_hash},
+          {"grid_size", h.grid_size}, {"columns", h.columns}};
+}
+
+struct JournalContents {
+  bool exists{false};
+  JournalHeader header;
+  std::map<std::size_t, std::vector<double>> rows;
+  std::uintmax_t good_bytes{0};  // length of the intact prefix (a torn last line is dropped)
+};
+
+JournalContents ReadJournal(const std::string& path) {
+  JournalContents c;
+  std::ifstream is(path, std::ios::binary);
+  if (!is) return c;
+  c.exists = true;
+  std::string line;
+  std::uintmax_t offset = 0;
+  bool first = true;
+  while (std::getline(is, line)) {
+    const bool complete_line = !is.eof();  // getline hit '\n'
+    if (!complete_line) break;             // torn tail from a killed writer
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception&) {
+      break;  // a torn or garbled line: everything before it is intact
+    }
+    if (first) {
+      if (!j.contains("design_journal")) {
+        throw InputError(path + ": not a design journal");
+      }
+      c.header.sweep = j.at("sweep").get<std::string>();
+      c.header.study_hash = j.at("study_hash").get<std::string>();
+      c.header.grid_size = j.at("grid_size").get<std::size_t>();
+      c.header.columns = j.at("columns").get<std::vector<std::string>>();
+      first = false;
+    } else {
+      const std::size_t i = j.at("i").get<std::size_t>();
+      c.rows.emplace(i, j.at("v").get<std::vector<double>>());
+    }
+    offset += line.size() + 1;
+    c.good_bytes = offset;
+  }
+  if (first) c.exists = false;  // empty or only a torn header: start afresh
+  return c;
+}
+
+void CheckHeader(const JournalContents& c, const JournalHeader& expected, const std::string& path) {
+  if (c.header.study_hash != expected.study_hash) {
+    throw InputError(path + " was written by a different study (inputs hash " +
+                     c.header.study_hash + ", this study " + expected.study_hash +
+                     "): use a fresh --out folder");
+  }
+  if (c.header.sweep != expected.sweep || c.header.grid_size != expected.grid_size ||
+      c.header.columns != expected.columns) {
+    throw InputError(path + " belongs to another sweep or grid: use a fresh --out folder");
+  }
+}
+
+std::string LineOf(std::size_t index, const std::vector<double>& v) {
+  nlohmann::json j{{"i", index}, {"v", v}};
+  return j.dump() + "\n";
+}
+
+}  // namespace
+
+SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
+                     const std::function<ErasedWorkspace()>& make_workspace,
+                     const PointFunction& point_function) {
+  const RunOptions& opt = context.options();
+  const std::string path = context.output().File("journal-" + spec.name + ".jsonl");
+  const std::size_t n = spec.grid.size();
+  JournalHeader header{spec.name, context.study_hash(), n, spec.output_columns};
+
+  JournalContents journal = ReadJournal(path);
+  if (journal.exists) {
+    if (!opt.resume) {
+      throw InputError(path + " exists: run with --resume to continue it, or choose another --out");
+    }
+    CheckHeader(journal, header, path);
+    fs::resize_file(path, journal.good_bytes);  // drop a torn last line before appending
+  } else {
+    journal.rows.clear();
+  }
+
+  SweepResult result;
+  // Points this run is responsible for and still has to compute.
+  std::vector<std::size_t> todo;
+  std::size_t mine = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (static_cast<int>(i % static_cast<std::size_t>(opt.shard_count)) != opt.shard_index) {
+      continue;
+    }
+    ++mine;
+    if (!journal.rows.count(i)) todo.push_back(i);
+  }
+  result.recovered = journal.rows.size();
+
+  if (!todo.empty() && opt.no_compute) {
+    throw InputError("sweep " + spec.name + ": " + std::to_string(todo.size()) + " of " +
+                     std::to_string(n) + " points are missing from the merged journals " +
+                     "(is a shard missing?)");
+  }
+
+  std::FILE* f = nullptr;
+  if (!todo.empty()) {
+    f = std::fopen(path.c_str(), journal.exists ? "ab" : "wb");
+    if (!f) throw std::runtime_error("cannot write " + path);
+    if (!journal.exists) {
+      const std::string h = HeaderJson(header).dump() + "\n";
+      std::fwrite(h.data(), 1, h.size(), f);
+      std::fflush(f);
+    }
+  }
+
+  std::mutex mutex;  // guards the journal file, the in-memory rows and progress
+  std::size_t done_mine = mine - todo.size();
+  context.progress().Start(spec.name, mine, done_mine);
+  const parallel::ParallelForSummary summary = parallel::ParallelFor<ErasedWorkspace>(
+      opt.parallelism, todo.size(), make_workspace,
+      [&](std::size_t k, ErasedWorkspace& ws) {
+        const std::size_t index = todo[k];
+        std::vector<double> out = point_function(spec.grid.Point(index), index, ws.get());
+        DESIGN_DEMAND(out.size() == spec.output_columns.size());
+        const std::string line = LineOf(index, out);
+        std::lock_guard<std::mutex> lock(mutex);
+        // Written and flushed to the kernel before the point counts as done: a kill -9 after
+        // this loses nothing.
+        std::fwrite(line.data(), 1, line.size(), f);
+        std::fflush(f);
+        journal.rows.emplace(index, std::move(out));
+        context.progress().Update(++done_mine);
+      },
+      context.cancel());
+  context.progress().Finish();
+  if (f) {
+    ::fsync(fileno(f));
+    std::fclose(f);
+  }
+  result.computed = summary.completed;
+  result.cancelled = summary.cancelled;
+  result.complete = journal.rows.size() >= n;
+  for (std::size_t i = 0; result.complete && i < n; ++i) {
+    if (!journal.rows.count(i)) result.complete = false;
+  }
+  if (!result.complete) return result;
+
+  for (const auto& a : spec.grid.axes()) result.table.columns.push_back(a.name);
+  for (const auto& c : spec.output_columns) result.table.columns.push_back(c);
+  result.table.rows.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<double> row = spec.grid.Point(i);
+    const auto& out = journal.rows.at(i);
+    row.insert(row.end(), out.begin(), out.end());
+    result.table.rows.push_back(std::move(row));
+  }
+  return result;
+}
+
+std::size_t MergeJournals(const std::vector<std::string>& journal_files,
+                          const std::string& study_hash, const std::string& merged_path) {
+  DESIGN_THROW_UNLESS(!journal_files.empty(), "merge: no journals given");
+  JournalHeader header;
+  std::map<std::size_t, std::vector<double>> rows;
+  for (std::size_t k = 0; k < journal_files.size(); ++k) {
+    const JournalContents c = ReadJournal(journal_files[k]);
+    if (!c.exists) throw InputError("merge: " + journal_files[k] + " is not a journal");
+    if (k == 0) {
+      header = c.header;
+      if (header.study_hash != study_hash) {
+        throw InputError("merge: " + journal_files[k] + " was written by a different study");
+      }
+    } else {
+      CheckHeader(c, header, journal_files[k]);
+    }
+    for (const auto& [i, v] : c.rows) {
+      auto [it, inserted] = rows.emplace(i, v);
+      if (!inserted && it->second != v) {
+        throw InputError("merge: point " + std::to_string(i) + " differs between shards");
+      }
+    }
+  }
+  std::ofstream os(merged_path, std::ios::binary | std::ios::trunc);
+  os << HeaderJson(header).dump() << '\n';
+  for (const auto& [i, v] : rows) os << LineOf(i, v);
+  if (!os) throw std::runtime_error("cannot write " + merged_path);
+  return rows.size();
+}
+
+}  // namespace design::study
+
+namespace design::study {
+
+StudyStatus IncompleteStatus(const RunContext& context, const SweepSpec& spec,
+                             const SweepResult& result) {
+  StudyStatus s;
+  s.code = StudyStatus::Code::kPartial;
+  const RunOptions& o = context.options();
+  const std::string where = context.output().File("journal-" + spec.name + ".jsonl");
+  if (result.cancelled) {
+    s.message = "interrupted: " + std::to_string(result.recovered + result.computed) + " of " +
+                std::to_string(spec.grid.size()) + " points of sweep '" + spec.name +
+                "' are saved in " + where + "; run again with --resume to finish";
+  } else {
+    s.message = "shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) +
+                " of sweep '" + spec.name + "' done (" + where +
+                "); join the shards with `design merge`";
+  }
+  return s;
+}
+
+}  // namespace design::study

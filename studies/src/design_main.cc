@@ -1,0 +1,148 @@
+// The `design` command: run, validate, list and merge studies.
+//
+//   design run STUDY.toml [--out DIR] [--threads N] [--resume] [--shard i/N] [--no-plots]
+//   design validate STUDY.toml
+//   design list
+//   design merge STUDY.toml SHARD_DIR... --out DIR
+//
+// Exit codes: 0 done, 1 bad input (the message names file, line, key and what is allowed),
+// 2 command-line error, 3 interrupted or partial (journals are kept; finish with --resume or
+// merge), 4 internal or I/O failure.
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "design/core/version.h"
+#include "design/study/runner.h"
+#include "terminal_progress.h"
+
+namespace {
+
+// The one piece of process state: a signal handler can only talk through a static flag.
+std::atomic<bool> g_interrupted{false};
+
+void OnInterrupt(int) {
+  g_interrupted.store(true);
+  // A second Ctrl-C ends the program at once; the journals are consistent at every line.
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+bool ParseShard(const std::string& text, int* index, int* count) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  try {
+    std::size_t a = 0, b = 0;
+    *index = std::stoi(text.substr(0, slash), &a);
+    *count = std::stoi(text.substr(slash + 1), &b);
+    return a == slash && b == text.size() - slash - 1 && *count >= 1 && *index >= 0 &&
+           *index < *count;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using design::study::RunOptions;
+  CLI::App app{"design: robust design of actively controlled drivelines on magnetic bearings"};
+  app.set_version_flag("--version", "design " + design::Version() + " (git " +
+                                        design::GitRevision() + ")");
+  app.require_subcommand(1);
+
+  std::string study_file, out_dir = "out", shard = "0/1";
+  int threads = 1;
+  bool resume = false, no_plots = false;
+  std::vector<std::string> shard_dirs;
+
+  auto* run = app.add_subcommand("run", "validate a study file, then run it");
+  run->add_option("study", study_file, "study file (TOML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out,-o", out_dir, "output folder (results.json, CSV, PNG, journals)");
+  run->add_option("--threads,-j", threads, "worker threads for grid evaluations")
+      ->check(CLI::Range(1, 1024));
+  run->add_flag("--resume", resume, "continue the journals in the output folder");
+  run->add_option("--shard", shard, "compute slice i of N (0-based), e.g. 2/8; join with merge");
+  run->add_flag("--no-plots", no_plots, "do not render PNG plots");
+
+  auto* validate = app.add_subcommand("validate", "check a study file without computing");
+  validate->add_option("study", study_file, "study file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+
+  app.add_subcommand("list", "list the study kinds and what each needs");
+
+  auto* merge = app.add_subcommand("merge", "join the output folders of --shard runs");
+  merge->add_option("study", study_file, "the study file the shards ran")
+      ->required()
+      ->check(CLI::ExistingFile);
+  merge->add_option("shards", shard_dirs, "shard output folders")->required();
+  merge->add_option("--out,-o", out_dir, "output folder of the joined study")->required();
+  merge->add_flag("--no-plots", no_plots, "do not render PNG plots");
+
+  CLI11_PARSE(app, argc, argv);
+
+  const design::study::StudyRegistry registry = design::study::BuiltinStudies();
+  design::cli::TerminalProgress progress(stderr);
+  try {
+    if (app.got_subcommand("list")) {
+      for (const auto* kind : registry.kinds()) {
+        std::cout << kind->name() << "\n  " << kind->summary() << "\n";
+        std::string needs = kind->needs();
+        std::string line;
+        for (char c : needs + "\n") {
+          if (c == '\n') {
+            std::cout << "    " << line << "\n";
+            line.clear();
+          } else {
+            line += c;
+          }
+        }
+      }
+      return 0;
+    }
+    if (app.got_subcommand("validate")) {
+      const auto v = design::study::ValidateStudyFile(registry, study_file);
+      std::cout << study_file << ": valid " << v.kind << " study";
+      if (!v.title.empty()) std::cout << " (" << v.title << ")";
+      std::cout << ", inputs hash " << v.input.Hash() << "\n";
+      return 0;
+    }
+    RunOptions options;
+    options.output_dir = out_dir;
+    options.parallelism.num_threads = threads;
+    options.resume = resume;
+    options.plots.enabled = !no_plots;
+    if (!ParseShard(shard, &options.shard_index, &options.shard_count)) {
+      std::cerr << "design: --shard " << shard << ": expected i/N with 0 <= i < N\n";
+      return 2;
+    }
+    std::signal(SIGINT, OnInterrupt);
+    std::signal(SIGTERM, OnInterrupt);
+    design::study::RunReport report;
+    if (app.got_subcommand("merge")) {
+      report = design::study::MergeShards(registry, study_file, shard_dirs, options, progress);
+    } else {
+      report = design::study::RunStudyFile(registry, study_file, options, progress,
+                                           &g_interrupted);
+    }
+    if (report.status.code != design::study::StudyStatus::Code::kComplete) {
+      std::cerr << "design: " << report.status.message << "\n";
+      return 3;
+    }
+    std::cerr << "design: " << report.status.message << "; results in " << report.results_json
+              << " (" << report.wall_time_s << " s)\n";
+    return 0;
+  } catch (const design::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "design: failed: " << e.what() << "\n";
+    return 4;
+  }
+}

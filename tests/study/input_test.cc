@@ -1,0 +1,176 @@
+// The study-file edge: every rejection names file, line, key, the bad value and what is
+// allowed; units convert to SI by their named factors; includes merge with correct locations.
+
+#include "design/study/input.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace design::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Expects `fn` to throw a StudyFileError whose message contains every fragment.
+template <typename Fn>
+void ExpectRejected(Fn fn, const std::vector<std::string>& fragments) {
+  try {
+    fn();
+    ADD_FAILURE() << "expected a StudyFileError";
+  } catch (const StudyFileError& e) {
+    for (const auto& f : fragments) {
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos)
+          << "message: " << e.what() << "\nmissing: " << f;
+    }
+  }
+}
+
+TEST(StudyInput, ConvertsUnitsToSI) {
+  const auto in = StudyInput::Parse(
+      "speed_rpm = 4815\nangle_deg = 8\ngap_um = 500\nwall_mm = 1.651\n"
+      "temperature_deviation_degF = 100\nsens_percent_per_degF = -0.0625\n",
+      "units.toml");
+  const Table t = in.Root();
+  constexpr double kTight = 1e-15;
+  EXPECT_NEAR(t.Quantity("speed_rpm", unit::kRpm, Range::NonNegative()),
+              4815 * 2 * M_PI / 60, kTight * 1e3);
+  EXPECT_NEAR(t.Quantity("angle_deg", unit::kDegree, Range::Any()), 8 * M_PI / 180, kTight);
+  EXPECT_NEAR(t.Quantity("gap_um", unit::kMicrometre, Range::Positive()), 500e-6, kTight);
+  EXPECT_NEAR(t.Quantity("wall_mm", unit::kMillimetre, Range::Positive()), 1.651e-3, kTight);
+  // A deviation converts by 5/9 with no offset (100 °F of deviation is 55.6 K, not 310.9 K).
+  EXPECT_NEAR(t.Quantity("temperature_deviation_degF", unit::kDegFDeviation, Range::Any()),
+              100.0 * 5.0 / 9.0, kTight * 100);
+  // −0.0625 %/°F is −0.1125 %/K.
+  EXPECT_NEAR(t.Quantity("sens_percent_per_degF", unit::kPercentPerDegF, Range::Any()),
+              -0.0625e-2 * 1.8, kTight);
+  in.CheckAllKnown();
+  const auto si = in.AsSI();
+  EXPECT_NEAR(si.at("speed_rad_s").get<double>(), 504.2256, 1e-4);
+  EXPECT_NEAR(si.at("temperature_deviation_K").get<double>(), 55.5556, 1e-4);
+}
+
+TEST(StudyInput, RejectsOutOfRangeWithLocationAndAllowedRange) {
+  const auto in = StudyInput::Parse("[amb]\n\nbias_current_A = -2.5\n", "amb.toml");
+  ExpectRejected(
+      [&] {
+        in.Root().Subtable("amb").Quantity("bias_current_A", unit::kAmpere, Range::Positive());
+      },
+      {"amb.toml:3:1", "amb.bias_current_A", "-2.5", "out of range", "> 0", "amperes"});
+}
+
+TEST(StudyInput, RejectsWrongType) {
+  const auto in = StudyInput::Parse("speed_rpm = \"fast\"\n", "t.toml");
+  ExpectRejected([&] { in.Root().Quantity("speed_rpm", unit::kRpm, Range::NonNegative()); },
+                 {"t.toml:1:1", "speed_rpm", "expected a number", "a string", "\"fast\""});
+}
+
+TEST(StudyInput, RejectsMissingRequiredKey) {
+  const auto in = StudyInput::Parse("[ply]\ndensity_kg_m3 = 1650\n", "ply.toml");
+  ExpectRejected(
+      [&] {
+        in.Root().Subtable("ply").Quantity("longitudinal_modulus_GPa", unit::kGigapascal,
+                                           Range::Positive());
+      },
+      {"ply.toml:1", "ply.longitudinal_modulus_GPa", "required key is missing", "gigapascals"});
+}
+
+TEST(StudyInput, RejectsUnknownKeyAndSuggestsTheNearest) {
+  const auto in = StudyInput::Parse("[amb]\nbias_curent_A = 2.5\n", "typo.toml");
+  const Table amb = in.Root().Subtable("amb");
+  amb.Quantity("bias_current_A", unit::kAmpere, Range::Positive(), 2.5);
+  ExpectRejected([&] { in.CheckAllKnown(); },
+                 {"typo.toml:2:1", "amb.bias_curent_A", "unknown key",
+                  "did you mean \"bias_current_A\""});
+}
+
+TEST(StudyInput, RejectsUnusedTable) {
+  const auto in = StudyInput::Parse("kind = \"x\"\n[stray]\na = 1\n", "stray.toml");
+  in.Root().String("kind");
+  ExpectRejected([&] { in.CheckAllKnown(); }, {"stray.toml:2", "stray", "unknown key"});
+}
+
+TEST(StudyInput, RejectsInvalidTomlWithLine) {
+  ExpectRejected([] { StudyInput::Parse("a = 1\nb = = 2\n", "bad.toml"); },
+                 {"bad.toml:2", "not valid TOML"});
+}
+
+TEST(StudyInput, RejectsBadChoiceListingTheAllowed) {
+  const auto in = StudyInput::Parse("element = \"bernoulli\"\n", "c.toml");
+  ExpectRejected(
+      [&] { in.Root().Choice("element", {"euler_bernoulli", "rayleigh", "timoshenko"}); },
+      {"c.toml:1:1", "element", "\"bernoulli\" is not allowed",
+       "\"euler_bernoulli\", \"rayleigh\", \"timoshenko\""});
+}
+
+TEST(StudyInput, RejectsArraysOfWrongLengthOrContent) {
+  const auto in = StudyInput::Parse("positions_m = [1.33, \"x\"]\nangles_deg = []\n", "a.toml");
+  ExpectRejected([&] { in.Root().Quantities("positions_m", unit::kMetre, Range::Any()); },
+                 {"a.toml:1:1", "positions_m", "entry 1", "expected a number"});
+  ExpectRejected([&] { in.Root().Quantities("angles_deg", unit::kDegree, Range::Any(), 1, 8); },
+                 {"a.toml:2:1", "angles_deg", "has 0 entries", "1 to 8"});
+}
+
+TEST(StudyInput, RejectsIntegerOutOfRange) {
+  const auto in = StudyInput::Parse("modes = 0\n", "i.toml");
+  ExpectRejected([&] { in.Root().Integer("modes", 1, 200); },
+                 {"i.toml:1:1", "modes", "out of range", "[1, 200]"});
+}
+
+class IncludeFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("design_input_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_ / "shared");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  fs::path dir_;
+};
+
+TEST_F(IncludeFiles, IncludedValuesAreOverriddenAndKeepTheirFileInErrors) {
+  Write("shared/driveline.toml",
+        "[shaft]\nlength_m = 3.335\nouter_diameter_m = 0.1143\n\nwall_mm = -1\n");
+  const std::string study =
+      Write("study.toml", "include = [\"shared/driveline.toml\"]\n[shaft]\nlength_m = 6.667\n");
+  const auto in = StudyInput::Load(study);
+  const Table shaft = in.Root().Subtable("shaft");
+  EXPECT_DOUBLE_EQ(shaft.Quantity("length_m", unit::kMetre, Range::Positive()), 6.667);
+  EXPECT_DOUBLE_EQ(shaft.Quantity("outer_diameter_m", unit::kMetre, Range::Positive()), 0.1143);
+  // The bad value lives in the included file: the error must point there, not at the study.
+  ExpectRejected([&] { shaft.Quantity("wall_mm", unit::kMillimetre, Range::Positive()); },
+                 {"driveline.toml:5:1", "shaft.wall_mm", "-1", "> 0"});
+  EXPECT_EQ(in.Files().size(), 2u);
+}
+
+TEST_F(IncludeFiles, RejectsIncludeCycle) {
+  Write("a.toml", "include = \"b.toml\"\nx = 1\n");
+  Write("b.toml", "include = \"a.toml\"\ny = 2\n");
+  ExpectRejected([&] { StudyInput::Load((dir_ / "a.toml").string()); },
+                 {"b.toml:1", "include", "cycle"});
+}
+
+TEST_F(IncludeFiles, RejectsMissingInclude) {
+  const std::string study = Write("s.toml", "x = 1\ninclude = \"nowhere.toml\"\n");
+  ExpectRejected([&] { StudyInput::Load(study); },
+                 {"s.toml:2", "include", "cannot read study file", "nowhere.toml"});
+}
+
+TEST(StudyInput, HashIsStableAndSensitive) {
+  const auto a = StudyInput::Parse("x = 1\ny = 2\n", "a.toml");
+  const auto b = StudyInput::Parse("y = 2\nx = 1\n", "b.toml");
+  const auto c = StudyInput::Parse("x = 1\ny = 3\n", "c.toml");
+  EXPECT_EQ(a.Hash(), b.Hash());
+  EXPECT_NE(a.Hash(), c.Hash());
+}
+
+}  // namespace
+}  // namespace design::study

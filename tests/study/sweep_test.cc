@@ -1,0 +1,208 @@
+// The sweep engine and the study runner: identical results for any thread count, resume after
+// an interrupt or a kill -9 gives the same files as an uninterrupted run, shards + merge equal
+// the whole, and journals of another study are refused.
+
+#include "design/study/sweep.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "design/study/runner.h"
+#include "study/toy_study.h"
+
+namespace design::study {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ToyHooks;
+using testing::ToyRegistry;
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream is(p, std::ios::binary);
+  std::stringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+class SweepRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("design_sweep_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    study_ = (dir_ / "toy.toml").string();
+    std::ofstream(study_) << "kind = \"toy\"\n[grid]\nx_deg = { from = -90, to = 90, count = 23 }\n"
+                             "y_deg = [0, 10, 20, 30, 45, 60, 90]\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  RunReport Run(const std::string& out, int threads, bool resume = false, ToyHooks hooks = {},
+                const std::atomic<bool>* cancel = nullptr, int shard = 0, int shards = 1) {
+    RunOptions o;
+    o.output_dir = (dir_ / out).string();
+    o.parallelism.num_threads = threads;
+    o.resume = resume;
+    o.shard_index = shard;
+    o.shard_count = shards;
+    o.plots.enabled = false;
+    SilentProgress quiet;
+    return RunStudyFile(ToyRegistry(hooks), study_, o, quiet, cancel);
+  }
+  std::string Csv(const std::string& out) { return ReadFile(dir_ / out / "toy.csv"); }
+
+  fs::path dir_;
+  std::string study_;
+};
+
+constexpr std::size_t kPoints = 23 * 7;
+
+TEST_F(SweepRun, IdenticalForAnyThreadCount) {
+  Run("t1", 1);
+  Run("t2", 2);
+  Run("t5", 5);
+  const std::string one = Csv("t1");
+  ASSERT_FALSE(one.empty());
+  EXPECT_EQ(one, Csv("t2"));
+  EXPECT_EQ(one, Csv("t5"));
+  // One row per grid point plus the header.
+  EXPECT_EQ(static_cast<std::size_t>(std::count(one.begin(), one.end(), '\n')), kPoints + 1);
+}
+
+TEST_F(SweepRun, ValuesMatchTheFormulaAtEveryPoint) {
+  Run("v", 2);
+  std::istringstream is(Csv("v"));
+  std::string line;
+  std::getline(is, line);
+  EXPECT_EQ(line, "x_rad,y_rad,f,g");
+  std::size_t n = 0;
+  while (std::getline(is, line)) {
+    double x, y, f, g;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &x, &y, &f, &g), 4);
+    EXPECT_EQ(f, std::sin(x) * std::cos(y) + x * y / 7.0);  // round-trip exact
+    EXPECT_EQ(g, std::exp(-x * x) / (1.0 + y * y));
+    ++n;
+  }
+  EXPECT_EQ(n, kPoints);
+}
+
+TEST_F(SweepRun, ResumeAfterInterruptRecomputesNothingAndMatches) {
+  Run("whole", 2);
+  std::atomic<bool> cancel{false};
+  std::atomic<std::size_t> computed{0};
+  ToyHooks hooks{40, &computed, &cancel, 0};
+  const RunReport partial = Run("resumed", 2, false, hooks, &cancel);
+  EXPECT_EQ(partial.status.code, StudyStatus::Code::kPartial);
+  EXPECT_NE(partial.status.message.find("--resume"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "resumed" / "results.json"));
+
+  // Count the points recomputed on resume: exactly the ones not yet in the journal.
+  std::atomic<bool> never{false};
+  std::atomic<std::size_t> recomputed{0};
+  ToyHooks count{1000000, &recomputed, &never, 0};
+  const RunReport rest = Run("resumed", 2, true, count);
+  EXPECT_EQ(rest.status.code, StudyStatus::Code::kComplete);
+  EXPECT_EQ(recomputed.load() + computed.load(), kPoints);
+  EXPECT_EQ(Csv("resumed"), Csv("whole"));
+}
+
+TEST_F(SweepRun, ResumeAfterKillNineMatches) {
+  Run("whole", 1);
+  const fs::path out = dir_ / "killed";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ToyHooks slow;
+    slow.sleep_us = 3000;  // ~0.25 s for the grid on 2 threads: we kill it half way
+    Run("killed", 2, false, slow);
+    _exit(0);
+  }
+  // Wait until the journal has some points, then kill without warning.
+  const fs::path journal = out / "journal-toy.jsonl";
+  for (int i = 0; i < 2000; ++i) {
+    if (fs::exists(journal) && fs::file_size(journal) > 2000) break;
+    usleep(1000);
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the child finished before it was killed";
+  // Simulate the worst case too: a torn last line.
+  std::ofstream(journal, std::ios::app) << "{\"i\":17,\"v\":[0.12";
+  const RunReport rest = Run("killed", 2, true);
+  EXPECT_EQ(rest.status.code, StudyStatus::Code::kComplete);
+  EXPECT_EQ(Csv("killed"), Csv("whole"));
+}
+
+TEST_F(SweepRun, ShardsMergeToTheWhole) {
+  Run("whole", 2);
+  for (int s = 0; s < 3; ++s) {
+    const RunReport r = Run("shard" + std::to_string(s), 1, false, {}, nullptr, s, 3);
+    EXPECT_EQ(r.status.code, StudyStatus::Code::kPartial);
+  }
+  RunOptions o;
+  o.output_dir = (dir_ / "merged").string();
+  o.plots.enabled = false;
+  SilentProgress quiet;
+  const RunReport merged =
+      MergeShards(ToyRegistry(), study_,
+                  {(dir_ / "shard0").string(), (dir_ / "shard1").string(),
+                   (dir_ / "shard2").string()},
+                  o, quiet);
+  EXPECT_EQ(merged.status.code, StudyStatus::Code::kComplete);
+  EXPECT_EQ(Csv("merged"), Csv("whole"));
+}
+
+TEST_F(SweepRun, MergeWithAMissingShardIsRefused) {
+  Run("shard0", 1, false, {}, nullptr, 0, 2);
+  RunOptions o;
+  o.output_dir = (dir_ / "merged").string();
+  o.plots.enabled = false;
+  SilentProgress quiet;
+  try {
+    MergeShards(ToyRegistry(), study_, {(dir_ / "shard0").string()}, o, quiet);
+    ADD_FAILURE() << "merge of half the shards must fail";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SweepRun, RefusesToOverwriteOrResumeAnotherStudy) {
+  Run("out", 1);
+  EXPECT_THROW(Run("out", 1), InputError);  // journal exists, no --resume
+  std::ofstream(study_) << "kind = \"toy\"\n[grid]\nx_deg = [1, 2]\ny_deg = [3]\n";
+  try {
+    Run("out", 1, true);
+    ADD_FAILURE() << "resuming another study's journal must fail";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("different study"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SweepRun, ResultsJsonEchoesInputsAndProvenance) {
+  Run("r", 1);
+  const auto j = nlohmann::json::parse(ReadFile(dir_ / "r" / "results.json"));
+  EXPECT_EQ(j.at("study").at("kind"), "toy");
+  EXPECT_EQ(j.at("inputs").at("as_given").at("grid").at("y_deg").size(), 7u);
+  EXPECT_TRUE(j.at("program").contains("git_revision"));
+  EXPECT_TRUE(j.at("run").contains("wall_time_s"));
+  EXPECT_EQ(j.at("results").at("points"), kPoints);
+}
+
+TEST(Grid, RowMajorWithLastAxisFastest) {
+  const Grid g({{"a", {1, 2}}, {"b", {10, 20, 30}}});
+  ASSERT_EQ(g.size(), 6u);
+  EXPECT_EQ(g.Point(0), (std::vector<double>{1, 10}));
+  EXPECT_EQ(g.Point(2), (std::vector<double>{1, 30}));
+  EXPECT_EQ(g.Point(3), (std::vector<double>{2, 10}));
+}
+
+}  // namespace
+}  // namespace design::study

@@ -1,0 +1,79 @@
+#pragma once
+// A small study kind used to test the machinery (input, sweeps, journals, resume, shards)
+// independently of any physics: f(x, y) = sin(x)·cos(y) + x·y/7 over a grid.
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "design/study/study_kind.h"
+#include "design/study/sweep.h"
+
+namespace design::study::testing {
+
+/// Per-thread scratch, to check that workspaces do not leak into results.
+struct ToyWorkspace {
+  std::vector<double> scratch = std::vector<double>(16, 0.0);
+};
+
+struct ToyHooks {
+  /// Set the cancel flag after this many computed points (0: never).
+  std::size_t cancel_after{0};
+  std::atomic<std::size_t>* computed{nullptr};
+  std::atomic<bool>* cancel{nullptr};
+  int sleep_us{0};
+};
+
+class ToyStudy final : public PreparedStudy {
+ public:
+  ToyStudy(Grid grid, ToyHooks hooks) : grid_(std::move(grid)), hooks_(hooks) {}
+  StudyStatus Run(RunContext& context) const override {
+    SweepSpec spec{"toy", grid_, {"f", "g"}};
+    const SweepResult r = Sweep<ToyWorkspace>(
+        context, spec, [] { return ToyWorkspace{}; },
+        [this](const std::vector<double>& p, std::size_t index, ToyWorkspace& ws) {
+          if (hooks_.sleep_us) std::this_thread::sleep_for(std::chrono::microseconds(hooks_.sleep_us));
+          ws.scratch[index % ws.scratch.size()] += 1.0;  // history must not matter
+          if (hooks_.computed && hooks_.cancel) {
+            if (++*hooks_.computed >= hooks_.cancel_after) hooks_.cancel->store(true);
+          }
+          const double x = p[0], y = p[1];
+          return std::vector<double>{std::sin(x) * std::cos(y) + x * y / 7.0,
+                                     std::exp(-x * x) / (1.0 + y * y)};
+        });
+    if (!r.complete) return IncompleteStatus(context, spec, r);
+    context.output().WriteTable("toy.csv", r.table);
+    context.results()["points"] = r.table.rows.size();
+    return {StudyStatus::Code::kComplete, "toy done"};
+  }
+
+ private:
+  Grid grid_;
+  ToyHooks hooks_;
+};
+
+class ToyKind final : public StudyKind {
+ public:
+  explicit ToyKind(ToyHooks hooks = {}) : hooks_(hooks) {}
+  std::string name() const override { return "toy"; }
+  std::string summary() const override { return "test study"; }
+  std::string needs() const override { return "[grid] x_deg, y_deg"; }
+  std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
+    const Table g = root.Subtable("grid");
+    Grid grid({ReadAxis(g, "x_deg", unit::kDegree, Range::Closed(-360, 360), "x_rad"),
+               ReadAxis(g, "y_deg", unit::kDegree, Range::Closed(-360, 360), "y_rad")});
+    return std::make_unique<ToyStudy>(std::move(grid), hooks_);
+  }
+
+ private:
+  ToyHooks hooks_;
+};
+
+inline StudyRegistry ToyRegistry(ToyHooks hooks = {}) {
+  StudyRegistry r;
+  r.Add(std::make_unique<ToyKind>(hooks));
+  return r;
+}
+
+}  // namespace design::study::testing

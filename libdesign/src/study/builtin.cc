@@ -1,9 +1,11 @@
+#include "design/study/kinds.h"
 #include "design/study/study_kind.h"
 
 namespace design::study {
 
 StudyRegistry BuiltinStudies() {
   StudyRegistry registry;
+  registry.Add(MakeLaminateStudyKind());
   return registry;
 }
 

@@ -308,6 +308,38 @@ double Table::Quantity(std::string_view key, const Unit& unit, const Range& rang
   return Quantity(key, unit, range);
 }
 
+namespace {
+double ToKelvin(std::string_view key, double x) {
+  if (EndsWithUnit(key, "degF")) return (x - 32.0) * 5.0 / 9.0 + 273.15;
+  if (EndsWithUnit(key, "degC")) return x + 273.15;
+  return x;
+}
+std::string KelvinKey(std::string_view key) {
+  const std::size_t cut = key.rfind('_');
+  return std::string(key.substr(0, cut)) + "_K";
+}
+}  // namespace
+
+double Table::AbsoluteTemperature(std::string_view key, const Range& range) const {
+  DESIGN_DEMAND(EndsWithUnit(key, "degF") || EndsWithUnit(key, "degC") || EndsWithUnit(key, "K"));
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  if (!n) Fail(key, "required key is missing (an absolute temperature, allowed " + range.ToString() + ")");
+  const double k = ToKelvin(key, ReadNumber(*this, key, *n, range, "absolute temperature"));
+  if (!(k > 0)) Fail(key, "is below absolute zero");
+  RecordSI(KelvinKey(key), k);
+  return k;
+}
+
+double Table::AbsoluteTemperature(std::string_view key, const Range& range,
+                                  double default_in_unit) const {
+  if (!Has(key)) {
+    const double k = ToKelvin(key, default_in_unit);
+    RecordSI(KelvinKey(key), k);
+    return k;
+  }
+  return AbsoluteTemperature(key, range);
+}
+
 std::vector<double> Table::Numbers(std::string_view key, const Range& range,
                                    std::size_t min_count, std::size_t max_count) const {
   const auto* n = static_cast<const toml::node*>(Find(key));

@@ -112,6 +112,11 @@ class Table {
   double Quantity(std::string_view key, const Unit& unit, const Range& range) const;
   double Quantity(std::string_view key, const Unit& unit, const Range& range,
                   double default_in_unit) const;
+  /// An absolute temperature: the key ends in `_degF`, `_degC` or `_K`; range in that unit;
+  /// returns kelvin (with the offset — unlike a deviation, see unit::kDegFDeviation).
+  double AbsoluteTemperature(std::string_view key, const Range& range) const;
+  double AbsoluteTemperature(std::string_view key, const Range& range,
+                             double default_in_unit) const;
   /// An array of dimensional numbers, each in range, count in [min_count, max_count]; SI.
   std::vector<double> Quantities(std::string_view key, const Unit& unit, const Range& range,
                                  std::size_t min_count = 1,

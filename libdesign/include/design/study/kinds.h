@@ -1,0 +1,14 @@
+#pragma once
+// Factories of the study kinds shipped with the toolkit (collected by BuiltinStudies()).
+
+#include <memory>
+
+#include "design/study/study_kind.h"
+
+namespace design::study {
+
+/// `kind = "laminate"`: CLT engineering constants, loss factors, equivalent damping,
+/// temperature law and torsional buckling of a composite tube wall, with a ply-angle sweep.
+std::unique_ptr<StudyKind> MakeLaminateStudyKind();
+
+}  // namespace design::study

@@ -1,0 +1,19 @@
+#!/bin/sh
+# Installs everything the toolkit needs from Debian's packages (Debian 12 "bookworm").
+# Run as root, or as a user with sudo. Nothing else is downloaded, at install or build time.
+set -eu
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends \
+  g++ cmake ninja-build pkg-config git \
+  libeigen3-dev \
+  libnlopt-dev libnlopt-cxx-dev \
+  coinor-libipopt-dev \
+  libsuitesparse-dev \
+  nlohmann-json3-dev libtomlplusplus-dev libcli11-dev \
+  libgtest-dev libgmock-dev libbenchmark-dev \
+  python3-matplotlib python3-numpy \
+  >/dev/null
+echo "install-deps: done"

@@ -1,0 +1,3 @@
+design_library(analysis INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
+  SOURCES modes.cc campbell.cc unbalance.cc modal_reduction.cc
+  PUBLIC_DEPS design::model design::core Eigen3::Eigen)

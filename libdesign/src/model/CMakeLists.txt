@@ -1,0 +1,3 @@
+design_library(model INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
+  SOURCES rotor_model.cc
+  PUBLIC_DEPS design::core Eigen3::Eigen)

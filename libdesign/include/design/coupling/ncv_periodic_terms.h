@@ -1,0 +1,142 @@
+#pragma once
+// Linearised periodic NCV coupling terms (thesis Eq. 2.55, 2.58, 2.62 and Appendix B) from the
+// exact chain kinematics by forward-mode automatic differentiation, as Fourier series.
+//
+// With φ_L = θ + f(θ, q), θ = Ω0 t, the load inertia and load torque contribute exactly
+//   d/dt(∂T_J/∂q̇) − ∂T_J/∂q = J_L φ̈_L ∇_q φ_L,     Q_T = −T_L(φ̇_L) ∇_q φ_L
+// (derivation in docs/ncv-conventions.md). Linearised about the static equilibrium q̄ with
+// g = ∇_q f(θ, q̄), H = ∇²_q f(θ, q̄) and subscripts θ for ∂/∂θ, the equations of motion gain
+//   M_Δ q̈ + (C_Δ + C_T) q̇ + (K_Δ + K_Γ) δq = F_Δ + F_Γ,   δq = q − q̄,
+//   M_Δ = J_L g gᵀ,  C_Δ = 2 J_L Ω0 g g_θᵀ,  K_Δ = J_L Ω0² (f_θθ H + g g_θθᵀ),
+//   F_Δ = −J_L Ω0² f_θθ g,
+//   K_Γ = T̄(θ) H + T'Ω0 g g_θᵀ,  C_T = T' g gᵀ,  F_Γ = −T̄(θ) g,
+// where the load torque is T_L(Ω_L) ≈ T0 + T'(Ω_L − Ω0) and T̄(θ) = T0 + T'Ω0 f_θ is its value
+// on the nominal (periodic) load speed Ω0(1 + f_θ). With T' = 0 these are the thesis's
+// K_Γ = T_L H, F_Γ = −T_L g. The intermediate shafts' own rigid rotation is taken at Ω0
+// (J_L ≫ shaft polar inertia, Eq. 2.17): their polar inertia stays in the shaft model.
+//
+// All terms are in the coupling coordinates q_c (ncv_kinematics.h); ToModelCoordinates maps
+// them to model coordinates through q_c = S q (FE) or q_c = S Φ η (modal).
+
+#include <Eigen/Dense>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "design/coupling/fourier.h"
+#include "design/coupling/ncv_kinematics.h"
+
+namespace design::coupling {
+
+/// f, g = ∇_q f and H = ∇²_q f at one input angle, from nested forward-mode AD.
+struct KinematicDerivatives {
+  double deviation{0.0};     ///< f = φ_L − θ, rad
+  Eigen::VectorXd gradient;  ///< g = ∂f/∂q_c (size 5N + 1), rad per coordinate unit
+  Eigen::MatrixXd hessian;   ///< H = ∂²f/∂q_c² (symmetric)
+};
+
+/// Exact f, g, H at input angle θ (rad) and coupling coordinates q_c (size 5N + 1).
+KinematicDerivatives ComputeKinematicDerivatives(const NcvChain& chain, double input_angle_rad,
+                                                 const Eigen::VectorXd& coordinates);
+
+/// The operating point at which the coupling terms are linearised.
+struct NcvOperatingPoint {
+  /// Ω0: input shaft speed, rad/s (≥ 0; 0 gives the frozen terms, functions of θ0).
+  double shaft_speed_rad_s{0.0};
+  /// J_L: load (tail-rotor) polar inertia seen on the output shaft, kg·m² (≥ 0).
+  double load_inertia_kg_m2{0.0};
+  /// T0: resistive load torque at Ω_L = Ω0, N·m (resists the rotation when positive).
+  double load_torque_N_m{0.0};
+  /// T' = dT_L/dΩ_L at Ω0, N·m·s/rad (a tail rotor's ≈ 2 T0/Ω0; a viscous part adds to it).
+  double load_torque_speed_slope_N_m_s{0.0};
+  /// q̄: static equilibrium in coupling coordinates (static slopes, static windup, e.g. from
+  /// StaticWindup); empty means zero.
+  Eigen::VectorXd equilibrium;
+
+  /// True if usable; otherwise names the bad field in *error.
+  bool IsValid(std::string* error) const;
+};
+
+/// Controls of the sampling and of the harmonic count.
+struct NcvFourierOptions {
+  /// Relative size below which a harmonic counts as the tail: a series keeps harmonic k while
+  /// some entry exceeds relative_tolerance × its largest coefficient. Dimensionless.
+  double relative_tolerance{1e-12};
+  /// First sample count M over one period θ ∈ [0, π) (power of two ≥ 8); doubled until the
+  /// harmonics from M/4 to M/2 are all tail.
+  int min_samples{16};
+  /// Largest sample count tried before giving up (status kTailAboveTolerance).
+  int max_samples{4096};
+
+  /// True if usable; otherwise names the bad field in *error.
+  bool IsValid(std::string* error) const;
+};
+
+/// Outcome of ComputeNcvPeriodicTerms.
+enum class NcvTermsStatus {
+  kConverged,           ///< the harmonic tail is below the tolerance and aliasing was checked
+  kTailAboveTolerance,  ///< max_samples reached with a tail above tolerance (terms still filled)
+};
+
+/// The linearised periodic NCV terms as Fourier series in 2θ (fourier.h: period π in θ,
+/// T = π/Ω0 in time, base frequency 2Ω0; harmonic k has cos(2kθ) and sin(2kθ) parts).
+/// Matrices are n × n and forcings n × 1 in the coordinates they were computed in
+/// (coupling coordinates, or model coordinates after ToModelCoordinates).
+struct NcvPeriodicTerms {
+  NcvTermsStatus status{NcvTermsStatus::kConverged};  ///< see NcvTermsStatus
+  std::string message;                                ///< human-readable summary
+
+  int num_samples{0};          ///< samples M per period used for the terms
+  int kinematic_harmonics{0};  ///< harmonics K kept for f, g, H (products carry up to 2K)
+  double tail{0.0};            ///< largest relative coefficient of f, g, H above harmonic K
+  double aliasing_error{0.0};  ///< largest relative change of f, g, H coefficients M/2 → M
+
+  PeriodicMatrix deviation;  ///< f(θ) = φ_L − θ (1 × 1), rad
+  PeriodicMatrix gradient;   ///< g(θ) (n × 1)
+  PeriodicMatrix hessian;    ///< H(θ) (n × n)
+
+  PeriodicMatrix inertia_mass;       ///< M_Δ = J_L g gᵀ, kg·m² per coordinate²
+  PeriodicMatrix inertia_damping;    ///< C_Δ = 2 J_L Ω0 g g_θᵀ
+  PeriodicMatrix inertia_stiffness;  ///< K_Δ = J_L Ω0² (f_θθ H + g g_θθᵀ)
+  PeriodicMatrix inertia_forcing;    ///< F_Δ = −J_L Ω0² f_θθ g (right-hand side)
+  PeriodicMatrix torque_damping;     ///< C_T = T' g gᵀ
+  PeriodicMatrix torque_stiffness;   ///< K_Γ = T̄(θ) H + T'Ω0 g g_θᵀ
+  PeriodicMatrix torque_forcing;     ///< F_Γ = −T̄(θ) g (right-hand side)
+
+  /// M_Δ (the only mass term).
+  const PeriodicMatrix& Mass() const { return inertia_mass; }
+  /// C_Δ + C_T.
+  PeriodicMatrix Damping() const { return inertia_damping + torque_damping; }
+  /// K_Δ + K_Γ.
+  PeriodicMatrix Stiffness() const { return inertia_stiffness + torque_stiffness; }
+  /// F_Δ + F_Γ.
+  PeriodicMatrix Forcing() const { return inertia_forcing + torque_forcing; }
+};
+
+/// Computes the linearised periodic NCV terms of `chain` at `operating_point`.
+/// Samples f, g, H (AD) at θ_j = jπ/M, doubles M until the harmonics in [M/4, M/2] are below
+/// the tolerance, checks aliasing against 2M and uses the 2M samples; θ-derivatives are taken
+/// in Fourier space, products are formed sample by sample and transformed back (so their
+/// harmonic content, up to 2K, is exact). Throws InputError on invalid input.
+NcvPeriodicTerms ComputeNcvPeriodicTerms(const NcvChain& chain,
+                                         const NcvOperatingPoint& operating_point,
+                                         const NcvFourierOptions& options = {});
+
+/// The same terms in model coordinates q with q_c = S q (`coupling_from_model` = S,
+/// (5N + 1) × n_model; for a modal model pass S Φ): matrices Sᵀ A S, forcings Sᵀ F,
+/// g → Sᵀ g, H → Sᵀ H S. S is linear, so this is exact.
+NcvPeriodicTerms ToModelCoordinates(const NcvPeriodicTerms& terms,
+                                    const Eigen::MatrixXd& coupling_from_model);
+
+/// Static windup of every shaft under the load torque (Eq. 2.14): the twists τ_s that make
+/// each shaft's elastic torque k_s τ_s equal the mean torque it carries, T0 ⟨∂φ_L/∂τ_s⟩
+/// (quasi-static, mean over one period at the given windups, solved by fixed-point iteration).
+/// At zero misalignment this is T0/k_s; for the input and output shafts it is T0/k_s exactly.
+/// `torsional_stiffness_N_m_rad` has one entry per shaft (N + 1); +infinity marks a shaft
+/// without a twist coordinate (its τ stays 0). Returns q̄ in coupling coordinates with the
+/// slopes taken from `static_slopes` (size 5N + 1, twists ignored; empty = zero).
+Eigen::VectorXd StaticWindup(const NcvChain& chain,
+                             const std::vector<double>& torsional_stiffness_N_m_rad,
+                             double load_torque_N_m, const Eigen::VectorXd& static_slopes = {});
+
+}  // namespace design::coupling

@@ -33,9 +33,11 @@ struct EquivalentWall {
   /// ξn = η_bending / (2π f_ref) [s], the coefficient of C = ξ K (thesis Eq. A.3).
   /// The BENDING loss factor feeds it because (i) the thesis's FE model has one ξ for all of
   /// K and its damping and rotating-damping terms (Eqs. A.3, A.5) act on the bending modes
-  /// that the AMB loop controls, and (ii) tube bending loads the wall axially, the case
-  /// Table 5.2's single "elastic modulus" describes. Torsional damping is then understated by
-  /// the ratio torsion.loss_factor / bending.loss_factor (reported, not used).
+  /// that the AMB loop controls and whose whirl stability the rotating damping decides, and
+  /// (ii) Table 5.2 attaches one damping value to the shaft with a bending-stiffness
+  /// sensitivity δk. The torsion loss factor (reported, not used) differs: for Table 5.1 it is
+  /// 0.0019 against 0.0034 in bending, so torsional modes get about 1.8× the damping that the
+  /// strain-energy method predicts for them.
   double stiffness_damping_s{};
   double damping_reference_frequency_Hz{};  ///< f_ref used for ξn [Hz]
   LaminateAnalysis laminate{};              ///< A, B, D, both moduli variants, couplings

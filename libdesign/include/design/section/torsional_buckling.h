@@ -25,7 +25,8 @@
 //  critical stress approaches from above as L grows (the Donnell approximation behind (3) fails
 //  for n = 2), so the governing shell value is max(long, moderate). The tube is "long" when
 //  Z > Z_long = [c π²/(12 C √(1−ν²))]⁴ (R/t)², the Z where (3) meets the selected long-tube
-//  coefficient C = τ/(E (t/R)^{3/2}). The AH-64 tube (Z ≈ 1.1e5 vs Z_long ≈ 8e4) is long.
+//  coefficient C = τ/(E (t/R)^{3/2}). The AH-64 tube (Z = 1.10e5 vs Z_long = 7.1e4 for the 0.272
+//  coefficient, simple supports) is long.
 //
 // Orthotropic long-tube formulas (composite walls):
 //  (1o) T = 2πR²t · 0.272 (Ex Eθ³)^{1/4} (t/R)^{3/2}, Ex = 1/(t (A⁻¹)11), Eθ = 1/(t (A⁻¹)22):
@@ -33,7 +34,15 @@
 //  (2o) Nxy,cr = τ t = (12^{3/4}/(3√2)) (D*22)^{3/4} (Ex t)^{1/4} / R^{3/2}, the classical n = 2
 //       long-tube result written with the hoop bending stiffness D*22 (D* = D − B A⁻¹ B) and
 //       the axial membrane stiffness Ex t = 1/(A⁻¹)11: for an isotropic wall D22 = E t³/(12(1−ν²))
-//       and Ex t = E t, and it reduces to (2) exactly.
+//       and Ex t = E t, and it reduces to (2) exactly. D* (bending with the membrane resultants
+//       free) is used because the n = 2 ring mode carries hoop membrane forces only of order
+//       M/R: the wall bends about its own neutral surface, not about the geometric mid-surface.
+//  CAUTION for unsymmetric walls: (1o) sees the hoop stiffness only through the MEMBRANE
+//  modulus Eθ. When extension–bending coupling moves the neutral surface (the Table 5.1 FMC
+//  layup has its hoop plies in the outer half: D*22 = 42 N·m against Eθ t³/12 = 142 N·m),
+//  (1o) overestimates the buckling torque — 8337 N·m against 2903 N·m from (2o) for the FMC
+//  tube. Use kLowerOfBoth (or kClassical) for laminated designs; the result message warns
+//  when the two long-tube values differ by more than 20 %.
 //
 // Greenhill (beam) buckling of a shaft under a pure end torque, pinned (simply supported) ends
 // with the torque vector keeping its direction (axial torque): T_G = 2π E I / L
@@ -57,6 +66,7 @@ enum class ShellEdgeCondition {
 enum class LongTubeFormula {
   kDriveShaftDesign,  ///< (1)/(1o): coefficient 0.272; reproduces the thesis's 3359 N·m (0.3 %)
   kClassical,         ///< (2)/(2o): Timoshenko & Gere E/(3√2(1−ν²)^{3/4})
+  kLowerOfBoth,       ///< min of the two: the safe choice for laminated walls
 };
 
 /// Elastic description of the tube wall for buckling.
@@ -86,6 +96,7 @@ TubeWall LaminatedWall(const material::LaminateStiffness& stiffness);
 struct TorsionalBucklingOptions {
   double length_m{};  ///< length between supports L [m], > 0
   ShellEdgeCondition edges{ShellEdgeCondition::kSimplySupported};
+  /// The default reproduces the thesis for isotropic tubes; prefer kLowerOfBoth for laminates.
   LongTubeFormula long_tube{LongTubeFormula::kDriveShaftDesign};
   /// Names the bad field in `error` (if non-null).
   bool IsValid(std::string* error) const;

@@ -1,0 +1,5 @@
+design_test(material_lamination SOURCES lamination_test.cc DEPS design::material)
+design_test(material_damping SOURCES damping_test.cc DEPS design::material)
+design_test(material_temperature SOURCES temperature_test.cc DEPS design::material)
+design_test(material_validity SOURCES validity_test.cc DEPS design::material)
+design_test(material_fmc_table51 SOURCES fmc_table51_test.cc DEPS design::material)

@@ -40,10 +40,12 @@ TEST(TorsionalBuckling, Ah64TubeReproducesTable41) {
       r.shell_long_classical_Nm, 100 * (r.shell_long_classical_Nm / 3359 - 1),
       r.shell_moderate_length_Nm, r.batdorf_z, r.batdorf_z_long);
   // The thesis does not say which formula it used. The 0.272 long-tube formula with the mean
-  // radius lands 0.31 % above 3359 N·m, the closest of the candidates (classical long tube
-  // −1.7 %, Batdorf moderate-length −8 %); the residual is within what input rounding
-  // (OD and wall quoted from inch sizes, 4.5 in × 0.065 in) and an unknown radius convention
-  // explain. 0.5 % tolerance: tight enough to fail for any of the other formulas.
+  // radius lands 0.30 % above 3359 N·m, the closest of the candidates (classical long tube
+  // −1.7 %, Batdorf moderate-length −10 %). The residual is not explained: OD and wall are
+  // exact inch sizes (4.5 in, 0.065 in); T ∝ √R, so exactly 3359 N·m needs R = 55.98 mm,
+  // between the inner (55.50 mm) and mean (56.32 mm) radius; rounded moduli in the original
+  // (imperial) computation would also do it. Tolerance 0.5 %: it passes the 0.272 formula and
+  // fails every other candidate.
   constexpr double kThesisTolerance = 5e-3;
   EXPECT_NEAR(r.shell_long_drive_shaft_Nm / kThesisBucklingTorque, 1.0, kThesisTolerance);
   EXPECT_TRUE(r.long_tube);

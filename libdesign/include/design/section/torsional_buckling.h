@@ -121,8 +121,10 @@ struct TorsionalBucklingResult {
   std::string message{};     ///< one-line human-readable summary
 };
 
-/// Torsional buckling torques of `section` with wall `wall` (throws design::InputError on
-/// invalid input, including a wall that is not thin: t/R > 0.2, where shell theory fails).
+/// Torsional buckling torques of `section` with wall `wall`. Throws design::InputError on
+/// invalid input or when wall.thickness_m differs from the section's wall by more than 1 %.
+/// A solid section, or a wall that is not thin (t/R > 0.2, where shell theory fails), gets
+/// Greenhill only: the shell fields are NaN, shell_Nm = +∞, and the message says so.
 TorsionalBucklingResult TorsionalBuckling(const TubeSection& section, const TubeWall& wall,
                                           const TorsionalBucklingOptions& options);
 

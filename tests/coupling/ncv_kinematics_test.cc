@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "design/core/error.h"
@@ -14,6 +15,11 @@
 
 namespace design::coupling {
 namespace {
+
+// Prints an achieved error so the validation table (docs/validation/coupling.md) can quote it.
+void Report(const char* what, double value) {
+  std::printf("[ achieved ] %s = %.3e\n", what, value);
+}
 
 constexpr double kPi = units::kPi;
 constexpr double kDeg = units::kDegToRad;
@@ -47,6 +53,7 @@ TEST(NcvKinematics, SingleJointInPlaneBendFollowsTanLaw) {
       const double ref = std::atan2(std::sin(a), std::cos(a) * std::cos(beta));
       worst = std::max(worst, std::abs(Wrap(SingleJointOutput(chain, a) - ref)));
     }
+    Report("tan law, in-plane bend", worst);
     EXPECT_LT(worst, kExactTol) << "beta = " << beta_deg << " deg";
   }
 }
@@ -97,6 +104,9 @@ TEST(NcvKinematics, SingleJointSpeedRatioSpansCosBetaToSecBeta) {
     lo = std::min(lo, ratio);
     hi = std::max(hi, ratio);
   }
+  Report("speed ratio", worst);
+  Report("speed ratio max - 1/cos(beta)", std::abs(hi - 1.0 / std::cos(beta)));
+  Report("speed ratio min - cos(beta)", std::abs(lo - std::cos(beta)));
   EXPECT_LT(worst, kExactTol);
   EXPECT_NEAR(hi, 1.0 / std::cos(beta), kExactTol);  // the grid holds α = 0 and 90°
   EXPECT_NEAR(lo, std::cos(beta), kExactTol);
@@ -121,6 +131,7 @@ TEST(NcvKinematics, ZAndWArrangementsWithNinetyDegreeRelativePhaseCancel) {
     for (double sign : {-1.0, 1.0}) {  // Z: ξ = −δ (parallel offset), W: ξ = +δ
       NcvChain chain;
       chain.joints = {{beta, 0.0, psi_a}, {sign * beta, 0.0, psi_a + 90.0 * kDeg}};
+      Report("Z/W cancellation |f|", WorstDeviation(chain));
       EXPECT_LT(WorstDeviation(chain), kExactTol) << "sign " << sign << " psi_a " << psi_a;
     }
     // Same in the n1–n3 plane.
@@ -217,6 +228,8 @@ double SecondOrderError(double eps) {
 TEST(NcvKinematics, SmallAngleLimitIsTheSecondOrderLawWithFourthOrderError) {
   const double e1 = SecondOrderError(0.04), e2 = SecondOrderError(0.02);
   // The expansion's remainder is O(ε⁴): halving ε must divide it by about 16.
+  Report("second-order chain error at eps=0.04", e1);
+  Report("second-order chain error ratio eps 0.04/0.02", e1 / e2);
   EXPECT_GT(e1 / e2, 12.0) << e1 << " " << e2;
   EXPECT_LT(e1, 0.04 * 0.04 * 0.04 * 0.04);  // coefficient below 1 for these magnitudes
 }
@@ -232,6 +245,7 @@ TEST(NcvKinematics, SingleJointSmallAngleMatchesBetaSquaredOverFour) {
         worst, std::abs(SingleJointOutput(chain, t) - t - beta * beta / 4.0 * std::sin(2 * t)));
   }
   // Remainder: next harmonic tan⁴(β/2)/2 plus β⁴ corrections, ~1e-8 at 1°.
+  Report("beta^2/4 sin 2phi at 1 deg", worst);
   EXPECT_LT(worst, 0.2 * std::pow(beta, 4));
 }
 
@@ -257,6 +271,10 @@ TEST(NcvKinematics, JointAMatchesThesisEq210) {
   const double bv = d3 + vp, bw = d2 + wp;
   const double eps4 = std::pow(std::hypot(bv, bw), 4);  // size of the neglected terms
   // Measured remainder ≈ 0.03 ε⁴; the bound 0.1 ε⁴ is far below the terms (30–100 ε⁴).
+  Report("Eq 2.10 mean", std::abs(mean - 0.5 * (d2 * bv - d3 * bw)));
+  Report("Eq 2.10 sin", std::abs(s1 - 0.25 * (bv * bv - bw * bw)));
+  Report("Eq 2.10 cos", std::abs(c1 + 0.5 * bv * bw));
+  Report("Eq 2.10 eps^4", eps4);
   EXPECT_NEAR(mean, 0.5 * (d2 * bv - d3 * bw), 0.1 * eps4);
   EXPECT_NEAR(s1, 0.25 * (bv * bv - bw * bw), 0.1 * eps4);
   EXPECT_NEAR(c1, -0.5 * bv * bw, 0.1 * eps4);
@@ -298,6 +316,8 @@ TEST(NcvKinematics, AutomaticDerivativesMatchCentralFiniteDifferences) {
       }
     }
   }
+  Report("AD vs FD gradient", worst_g);
+  Report("AD vs FD Hessian", worst_h);
   EXPECT_LT(worst_g, 1e-9);  // central difference: h² f''' + ε/h ≈ 1e-10
   EXPECT_LT(worst_h, 1e-6);  // 4-point second difference: h² f'''' + ε/h² ≈ 1e-8
 }

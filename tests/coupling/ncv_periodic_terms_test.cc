@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -13,6 +14,11 @@
 
 namespace design::coupling {
 namespace {
+
+// Prints an achieved error so the validation table (docs/validation/coupling.md) can quote it.
+void Report(const char* what, double value) {
+  std::printf("[ achieved ] %s = %.3e\n", what, value);
+}
 
 constexpr double kPi = units::kPi;
 constexpr double kDeg = units::kDegToRad;
@@ -52,6 +58,10 @@ TEST(NcvPeriodicTerms, SingleJointSeriesIsTheExactUJointExpansion) {
     worst = std::max(worst, std::abs(t.deviation.sin(k)(0, 0) - std::pow(q, k) / k));
     worst = std::max(worst, std::abs(t.deviation.cos(k)(0, 0)));
   }
+  Report("U-joint series coefficients", worst);
+  Report("U-joint series aliasing", t.aliasing_error);
+  std::printf("[ achieved ] K = %d (expected >= %d), M = %d\n", t.kinematic_harmonics, expected_k,
+              t.num_samples);
   EXPECT_LT(worst, 1e-15);
   EXPECT_LT(t.aliasing_error, 1e-13);
   EXPECT_LT(t.tail, 1e-12);
@@ -82,6 +92,12 @@ TEST(NcvPeriodicTerms, FourierSeriesReconstructsDirectEvaluationOffGrid) {
     worst_k = std::max(worst_k, (t.torque_stiffness.Evaluate(theta) - k_ref).cwiseAbs().maxCoeff());
   }
   // Relative tolerance 1e-12 per harmonic, ~10 harmonics: reconstruction within 1e-11.
+  Report("reconstruction f (rel)", worst_f / t.deviation.MaxAbsCoefficient());
+  Report("reconstruction g (rel)", worst_g / t.gradient.MaxAbsCoefficient());
+  Report("reconstruction H (rel)", worst_h / t.hessian.MaxAbsCoefficient());
+  Report("reconstruction M (rel)", worst_m / t.inertia_mass.MaxAbsCoefficient());
+  Report("reconstruction K_Gamma (rel)", worst_k / t.torque_stiffness.MaxAbsCoefficient());
+  std::printf("[ achieved ] %s\n", t.message.c_str());
   EXPECT_LT(worst_f, 1e-11 * t.deviation.MaxAbsCoefficient());
   EXPECT_LT(worst_g, 1e-11 * t.gradient.MaxAbsCoefficient());
   EXPECT_LT(worst_h, 1e-11 * t.hessian.MaxAbsCoefficient());
@@ -162,6 +178,7 @@ TEST(NcvPeriodicTerms, TorqueAloneGivesPeriodicStiffnessFromSlopeProducts) {
         worst,
         (t.torque_stiffness.Evaluate(theta) - op.load_torque_N_m * h_ref).cwiseAbs().maxCoeff());
   }
+  Report("torque-only K_Gamma vs closed form (rel T)", worst / op.load_torque_N_m);
   EXPECT_LT(worst, 1e-12 * op.load_torque_N_m);
   // No misalignment: the inertia terms stay constant, and M_Δ is J_L on the twists.
   EXPECT_LE(PeriodicPart(t.inertia_mass), 1e-14 * op.load_inertia_kg_m2);
@@ -263,6 +280,10 @@ TEST(NcvPeriodicTerms, LinearisedTermsMatchFiniteDifferencesOfNonlinearForces) {
   }
   // Finite-difference error (stencils of 4th order in time and q, central in ε) ≈ 1e-8 of
   // each matrix's size; the bound 1e-6 leaves margin and still catches any missing term.
+  Report("FD nonlinear M (rel)", worst_m / mass.MaxAbsCoefficient());
+  Report("FD nonlinear C (rel)", worst_c / damping.MaxAbsCoefficient());
+  Report("FD nonlinear K (rel)", worst_k / stiffness.MaxAbsCoefficient());
+  Report("FD nonlinear F (rel)", worst_f / forcing.MaxAbsCoefficient());
   EXPECT_LT(worst_m, 1e-6 * mass.MaxAbsCoefficient());
   EXPECT_LT(worst_c, 1e-6 * damping.MaxAbsCoefficient());
   EXPECT_LT(worst_k, 1e-6 * stiffness.MaxAbsCoefficient());

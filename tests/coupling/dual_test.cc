@@ -39,7 +39,7 @@ void ExpectDerivatives(const D2& r, double f, double fx, double fy, double fxx, 
   EXPECT_NEAR(r.v[1].v[1], fyy, kTol * scale);
 }
 
-TEST(Dual, SinCosProductMatchesClosedForm) {
+TEST(CouplingDual, SinCosProductMatchesClosedForm) {
   const double x0 = 0.7, y0 = -1.3;
   D2 x, y;
   Seed(x0, y0, &x, &y);
@@ -49,7 +49,7 @@ TEST(Dual, SinCosProductMatchesClosedForm) {
                     -std::cos(x0) * std::sin(y0), -std::sin(x0) * std::cos(y0));
 }
 
-TEST(Dual, Atan2MatchesClosedForm) {
+TEST(CouplingDual, Atan2MatchesClosedForm) {
   const double x0 = -0.4, y0 = 0.9;  // second quadrant: atan2's branch matters
   D2 x, y;
   Seed(x0, y0, &x, &y);
@@ -59,7 +59,7 @@ TEST(Dual, Atan2MatchesClosedForm) {
                     (y0 * y0 - x0 * x0) / (r2 * r2), -2.0 * x0 * y0 / (r2 * r2));
 }
 
-TEST(Dual, QuotientAndSqrtMatchClosedForm) {
+TEST(CouplingDual, QuotientAndSqrtMatchClosedForm) {
   const double x0 = 1.7, y0 = 0.6;
   D2 x, y;
   Seed(x0, y0, &x, &y);
@@ -71,7 +71,7 @@ TEST(Dual, QuotientAndSqrtMatchClosedForm) {
                     0.0);
 }
 
-TEST(Dual, MixedScalarOperationsMatchClosedForm) {
+TEST(CouplingDual, MixedScalarOperationsMatchClosedForm) {
   const double x0 = 0.3, y0 = 2.1;
   D2 x, y;
   Seed(x0, y0, &x, &y);

@@ -19,7 +19,7 @@ double Signal(double t) {
          0.7 * std::sin(8 * t);
 }
 
-TEST(RealDft, RecoversTrigonometricPolynomialCoefficients) {
+TEST(CouplingRealDft, RecoversTrigonometricPolynomialCoefficients) {
   const int m = 16;
   Eigen::MatrixXd x(1, m);
   for (int j = 0; j < m; ++j) x(0, j) = Signal(kPi * j / m);
@@ -38,7 +38,7 @@ TEST(RealDft, RecoversTrigonometricPolynomialCoefficients) {
   EXPECT_LT((back - x).cwiseAbs().maxCoeff(), kTol);
 }
 
-TEST(RealDft, NyquistTermIsACosineWithUnitWeight) {
+TEST(CouplingRealDft, NyquistTermIsACosineWithUnitWeight) {
   const int m = 8;
   Eigen::MatrixXd x(1, m);
   for (int j = 0; j < m; ++j) x(0, j) = 0.25 * std::cos(2.0 * (m / 2) * kPi * j / m);
@@ -49,7 +49,7 @@ TEST(RealDft, NyquistTermIsACosineWithUnitWeight) {
   EXPECT_LT(a.leftCols(m / 2).cwiseAbs().maxCoeff(), kTol);
 }
 
-TEST(DifferentiateSpectrum, MatchesAnalyticDerivative) {
+TEST(CouplingDifferentiateSpectrum, MatchesAnalyticDerivative) {
   const int m = 32;
   Eigen::MatrixXd x(1, m);
   for (int j = 0; j < m; ++j) x(0, j) = Signal(kPi * j / m);
@@ -67,7 +67,7 @@ TEST(DifferentiateSpectrum, MatchesAnalyticDerivative) {
   EXPECT_LT(worst, 1e-12);
 }
 
-TEST(PeriodicMatrix, EvaluateDerivativeCongruenceAndTrim) {
+TEST(CouplingPeriodicMatrix, EvaluateDerivativeCongruenceAndTrim) {
   PeriodicMatrix p(2, 1, 3);
   p.mutable_cos(0) << 1.0, 2.0;
   p.mutable_cos(1) << 0.5, 0.0;

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "design/core/error.h"
 #include "design/model/dof.h"
 #include "design/model/shaft_element.h"
 

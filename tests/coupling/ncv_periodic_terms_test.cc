@@ -326,6 +326,32 @@ TEST(NcvPeriodicTerms, StaticWindupCarriesTheLoadTorque) {
   EXPECT_EQ(StaticWindup(bent, {inf, 3e4, 4e4, inf}, torque)[TwistIndex(0)], 0.0);
 }
 
+TEST(NcvPeriodicTerms, AssemblyFromOneKinematicSeriesServesEverySpeed) {
+  NcvChain chain = Ah64Chain(4.0 * kDeg, 2.0 * kDeg);
+  const NcvKinematicSeries series = ComputeNcvKinematicSeries(chain, {});
+  for (double speed : {0.0, 200.0, 504.0}) {
+    NcvOperatingPoint op;
+    op.shaft_speed_rad_s = speed;
+    op.load_inertia_kg_m2 = 12.5;
+    op.load_torque_N_m = 300.0;
+    const NcvPeriodicTerms direct = ComputeNcvPeriodicTerms(chain, op);
+    const NcvPeriodicTerms reused = AssembleNcvPeriodicTerms(series, op);
+    for (double theta : {0.2, 1.7}) {
+      EXPECT_EQ((direct.Stiffness().Evaluate(theta) - reused.Stiffness().Evaluate(theta))
+                    .cwiseAbs()
+                    .maxCoeff(),
+                0.0);
+      EXPECT_EQ((direct.Damping().Evaluate(theta) - reused.Damping().Evaluate(theta))
+                    .cwiseAbs()
+                    .maxCoeff(),
+                0.0);
+    }
+  }
+  NcvOperatingPoint other;
+  other.equilibrium = Eigen::VectorXd::Constant(chain.num_coordinates(), 1e-3);
+  EXPECT_THROW(AssembleNcvPeriodicTerms(series, other), InputError);
+}
+
 TEST(NcvPeriodicTerms, RejectsInvalidInput) {
   NcvChain chain = Ah64Chain(1.0 * kDeg, 0.0);
   NcvOperatingPoint op;

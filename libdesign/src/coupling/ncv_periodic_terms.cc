@@ -191,47 +191,44 @@ bool NcvFourierOptions::IsValid(std::string* error) const {
   return true;
 }
 
-NcvPeriodicTerms ComputeNcvPeriodicTerms(const NcvChain& chain,
-                                         const NcvOperatingPoint& operating_point,
-                                         const NcvFourierOptions& options) {
+NcvKinematicSeries ComputeNcvKinematicSeries(const NcvChain& chain,
+                                             const Eigen::VectorXd& equilibrium,
+                                             const NcvFourierOptions& options) {
   std::string error;
   DESIGN_THROW_UNLESS(chain.IsValid(&error), error);
-  DESIGN_THROW_UNLESS(operating_point.IsValid(&error), error);
   DESIGN_THROW_UNLESS(options.IsValid(&error), error);
   const int n = chain.num_coordinates();
-  DESIGN_THROW_UNLESS(
-      operating_point.equilibrium.size() == 0 || operating_point.equilibrium.size() == n,
-      "NcvOperatingPoint.equilibrium: must be empty or have 5N + 1 entries");
-  const Eigen::VectorXd qbar = operating_point.equilibrium.size() == n ? operating_point.equilibrium
-                                                                       : Eigen::VectorXd::Zero(n);
+  DESIGN_THROW_UNLESS(equilibrium.size() == 0 || equilibrium.size() == n,
+                      "NcvOperatingPoint.equilibrium: must be empty or have 5N + 1 entries");
+  DESIGN_THROW_UNLESS(equilibrium.allFinite(), "NcvOperatingPoint.equilibrium: must be finite");
+  NcvKinematicSeries out;
+  out.equilibrium = equilibrium.size() == n ? equilibrium : Eigen::VectorXd::Zero(n);
   const double tol = options.relative_tolerance;
 
   // 1. Sample count from the size of the tail: double M until harmonics M/4 … M/2 are tail.
   int m = options.min_samples;
-  Eigen::MatrixXd x = SampleKinematics(chain, qbar, m);
+  Eigen::MatrixXd x = SampleKinematics(chain, out.equilibrium, m);
   Eigen::MatrixXd a, b;
   RealDft(x, m / 2, &a, &b);
   double tail = RelativeMax(a, b, n, m / 4, m / 2);
   while (tail > tol && 2 * m <= options.max_samples) {
     m *= 2;
-    x = SampleKinematics(chain, qbar, m);
+    x = SampleKinematics(chain, out.equilibrium, m);
     RealDft(x, m / 2, &a, &b);
     tail = RelativeMax(a, b, n, m / 4, m / 2);
   }
-  NcvPeriodicTerms out;
   out.status = tail <= tol ? NcvTermsStatus::kConverged : NcvTermsStatus::kTailAboveTolerance;
 
-  // 2. Aliasing check: resample at 2M and compare the retained harmonics; the
-  //    finer samples are then used for everything.
+  // 2. Aliasing check: resample at 2M and compare the harmonics up to M/4; the finer samples
+  //    are then used for everything.
   if (out.status == NcvTermsStatus::kConverged) {
-    Eigen::MatrixXd x2 = SampleKinematics(chain, qbar, 2 * m);
+    const Eigen::MatrixXd x2 = SampleKinematics(chain, out.equilibrium, 2 * m);
     Eigen::MatrixXd a2, b2;
     RealDft(x2, m, &a2, &b2);
     const int kcheck = m / 4;
-    Eigen::MatrixXd da = a2.leftCols(kcheck + 1) - a.leftCols(kcheck + 1);
-    Eigen::MatrixXd db = b2.leftCols(kcheck + 1) - b.leftCols(kcheck + 1);
-    // Relative to the group scales of the fine spectrum.
-    double worst = 0.0;
+    const Eigen::MatrixXd da = a2.leftCols(kcheck + 1) - a.leftCols(kcheck + 1);
+    const Eigen::MatrixXd db = b2.leftCols(kcheck + 1) - b.leftCols(kcheck + 1);
+    double worst = 0.0;  // relative to the group scales of the fine spectrum
     for (const Group& g : Groups(n)) {
       const double scale = GroupScale(a2, b2, g);
       if (scale == 0.0) continue;
@@ -241,42 +238,82 @@ NcvPeriodicTerms ComputeNcvPeriodicTerms(const NcvChain& chain,
     }
     out.aliasing_error = worst;
     m *= 2;
-    x = std::move(x2);
-    a = std::move(a2);
-    b = std::move(b2);
+    a = a2;
+    b = b2;
   }
+  // 3. K harmonics, kept below M/4 so that products (up to 2K) are exact on the M-grid.
   const int k_kin = std::min(LastSignificantHarmonic(a, b, n, tol), m / 4 - 1);
   out.num_samples = m;
   out.kinematic_harmonics = k_kin;
   out.tail = RelativeMax(a, b, n, k_kin + 1, static_cast<int>(a.cols()) - 1);
-
   out.deviation = ToPeriodic(a, b, 0, 1, 1, k_kin);
   out.gradient = ToPeriodic(a, b, 1, n, 1, k_kin);
   out.hessian = ToPeriodic(a, b, 1 + n, n, n, k_kin);
+  std::ostringstream msg;
+  msg << (out.status == NcvTermsStatus::kConverged ? "converged" : "tail above tolerance")
+      << ": M = " << m << " samples per period, K = " << k_kin << " harmonics for f, g, H (tail "
+      << out.tail << ", aliasing " << out.aliasing_error << ")";
+  out.message = msg.str();
+  return out;
+}
 
-  // 3. θ-derivatives of f and g in Fourier space (truncated at K), back on the sample grid.
-  auto derivative_on_grid = [&](int begin, int rows, int order) {
-    Eigen::MatrixXd ca = a.block(begin, 0, rows, k_kin + 1);
-    Eigen::MatrixXd cb = b.block(begin, 0, rows, k_kin + 1);
+NcvPeriodicTerms AssembleNcvPeriodicTerms(const NcvKinematicSeries& series,
+                                          const NcvOperatingPoint& operating_point,
+                                          const NcvFourierOptions& options) {
+  std::string error;
+  DESIGN_THROW_UNLESS(operating_point.IsValid(&error), error);
+  DESIGN_THROW_UNLESS(options.IsValid(&error), error);
+  const int n = series.gradient.rows();
+  DESIGN_THROW_UNLESS(n > 0 && series.num_samples >= 4 * series.kinematic_harmonics + 4,
+                      "AssembleNcvPeriodicTerms: series must come from ComputeNcvKinematicSeries");
+  DESIGN_THROW_UNLESS(
+      operating_point.equilibrium.size() == 0 || operating_point.equilibrium == series.equilibrium,
+      "NcvOperatingPoint.equilibrium: must be empty or equal the equilibrium "
+      "the kinematic series was computed at");
+  const double tol = options.relative_tolerance;
+  const int m = series.num_samples;
+  const int k_kin = series.kinematic_harmonics;
+  const int nn = n * n;
+
+  NcvPeriodicTerms out;
+  out.status = series.status;
+  out.message = series.message;
+  out.num_samples = m;
+  out.kinematic_harmonics = k_kin;
+  out.tail = series.tail;
+  out.aliasing_error = series.aliasing_error;
+  out.deviation = series.deviation;
+  out.gradient = series.gradient;
+  out.hessian = series.hessian;
+
+  // Grid values of a series and of its θ-derivatives (differentiated in Fourier space).
+  auto on_grid = [m, k_kin](const PeriodicMatrix& p, int order) {
+    const int rows = p.rows() * p.cols();
+    Eigen::MatrixXd ca(rows, k_kin + 1), cb(rows, k_kin + 1);
+    for (int k = 0; k <= k_kin; ++k) {
+      ca.col(k) = Eigen::Map<const Eigen::VectorXd>(p.cos(k).data(), rows);
+      cb.col(k) = Eigen::Map<const Eigen::VectorXd>(p.sin(k).data(), rows);
+    }
     DifferentiateSpectrum(order, &ca, &cb);
     return InverseRealDft(ca, cb, m);
   };
-  const Eigen::MatrixXd f_t = derivative_on_grid(0, 1, 1);
-  const Eigen::MatrixXd f_tt = derivative_on_grid(0, 1, 2);
-  const Eigen::MatrixXd g_t = derivative_on_grid(1, n, 1);
-  const Eigen::MatrixXd g_tt = derivative_on_grid(1, n, 2);
+  const Eigen::MatrixXd f_t = on_grid(series.deviation, 1);
+  const Eigen::MatrixXd f_tt = on_grid(series.deviation, 2);
+  const Eigen::MatrixXd g_0 = on_grid(series.gradient, 0);
+  const Eigen::MatrixXd g_t = on_grid(series.gradient, 1);
+  const Eigen::MatrixXd g_tt = on_grid(series.gradient, 2);
+  const Eigen::MatrixXd h_0 = on_grid(series.hessian, 0);
 
-  // 4. Products sample by sample (so their harmonics, up to 2K, are right), then transformed.
+  // Products sample by sample (so their harmonics, up to 2K, are right), then transformed.
   const double jl = operating_point.load_inertia_kg_m2;
   const double w0 = operating_point.shaft_speed_rad_s;
   const double t0 = operating_point.load_torque_N_m;
   const double tp = operating_point.load_torque_speed_slope_N_m_s;
-  const int nn = n * n;
   Eigen::MatrixXd s_m(nn, m), s_c(nn, m), s_k(nn, m), s_ct(nn, m), s_kg(nn, m);
   Eigen::MatrixXd s_fd(n, m), s_fg(n, m);
   for (int j = 0; j < m; ++j) {
-    const Eigen::VectorXd g = x.col(j).segment(1, n);
-    const Eigen::VectorXd h_vec = x.col(j).segment(1 + n, nn);
+    const Eigen::VectorXd g = g_0.col(j);
+    const Eigen::VectorXd h_vec = h_0.col(j);
     const Eigen::MatrixXd hj = Eigen::Map<const Eigen::MatrixXd>(h_vec.data(), n, n);
     const Eigen::VectorXd gt = g_t.col(j);
     const Eigen::VectorXd gtt = g_tt.col(j);
@@ -284,7 +321,7 @@ NcvPeriodicTerms ComputeNcvPeriodicTerms(const NcvChain& chain,
     const double torque = t0 + tp * w0 * f_t(0, j);  // T̄(θ) on the nominal load speed
     const Eigen::MatrixXd ggT = g * g.transpose();
     const Eigen::MatrixXd ggtT = g * gt.transpose();
-    auto put = [&](Eigen::MatrixXd* s, const Eigen::MatrixXd& v) {
+    auto put = [j](Eigen::MatrixXd* s, const Eigen::MatrixXd& v) {
       s->col(j) = Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
     };
     put(&s_m, jl * ggT);
@@ -297,8 +334,8 @@ NcvPeriodicTerms ComputeNcvPeriodicTerms(const NcvChain& chain,
   }
   const int k_prod = std::min(2 * k_kin, m / 2 - 1);
   // Natural scales: the factors' sizes times the coefficients in front of each term.
-  const double g_max = x.middleRows(1, n).cwiseAbs().maxCoeff();
-  const double h_max = x.middleRows(1 + n, nn).cwiseAbs().maxCoeff();
+  const double g_max = g_0.cwiseAbs().maxCoeff();
+  const double h_max = h_0.cwiseAbs().maxCoeff();
   const double quad = std::max(g_max * g_max, h_max);
   const double torque_scale = std::abs(t0) + std::abs(tp) * w0;
   out.inertia_mass = SeriesFromSamples(s_m, n, n, k_prod, tol, jl * quad);
@@ -308,13 +345,17 @@ NcvPeriodicTerms ComputeNcvPeriodicTerms(const NcvChain& chain,
   out.torque_damping = SeriesFromSamples(s_ct, n, n, k_prod, tol, std::abs(tp) * quad);
   out.torque_stiffness = SeriesFromSamples(s_kg, n, n, k_prod, tol, torque_scale * quad);
   out.torque_forcing = SeriesFromSamples(s_fg, n, 1, k_prod, tol, torque_scale * g_max);
-
-  std::ostringstream msg;
-  msg << (out.status == NcvTermsStatus::kConverged ? "converged" : "tail above tolerance")
-      << ": M = " << m << " samples per period, K = " << k_kin << " harmonics for f, g, H (tail "
-      << out.tail << ", aliasing " << out.aliasing_error << ")";
-  out.message = msg.str();
   return out;
+}
+
+NcvPeriodicTerms ComputeNcvPeriodicTerms(const NcvChain& chain,
+                                         const NcvOperatingPoint& operating_point,
+                                         const NcvFourierOptions& options) {
+  std::string error;
+  DESIGN_THROW_UNLESS(operating_point.IsValid(&error), error);
+  return AssembleNcvPeriodicTerms(
+      ComputeNcvKinematicSeries(chain, operating_point.equilibrium, options), operating_point,
+      options);
 }
 
 NcvPeriodicTerms ToModelCoordinates(const NcvPeriodicTerms& terms,

@@ -113,11 +113,41 @@ struct NcvPeriodicTerms {
   PeriodicMatrix Forcing() const { return inertia_forcing + torque_forcing; }
 };
 
-/// Computes the linearised periodic NCV terms of `chain` at `operating_point`.
-/// Samples f, g, H (AD) at θ_j = jπ/M, doubles M until the harmonics in [M/4, M/2] are below
-/// the tolerance, checks aliasing against 2M and uses the 2M samples; θ-derivatives are taken
-/// in Fourier space, products are formed sample by sample and transformed back (so their
-/// harmonic content, up to 2K, is exact). Throws InputError on invalid input.
+/// The kinematic part of the terms: f, g, H as Fourier series at the equilibrium q̄. It
+/// depends on the chain and q̄ only, so a sweep over speed, load inertia or load torque at
+/// fixed misalignment and windup computes it once and calls AssembleNcvPeriodicTerms.
+struct NcvKinematicSeries {
+  NcvTermsStatus status{NcvTermsStatus::kConverged};  ///< see NcvTermsStatus
+  std::string message;                                ///< human-readable summary
+  int num_samples{0};                                 ///< samples M per period (≥ 4K + 4)
+  int kinematic_harmonics{0};                         ///< harmonics K kept
+  double tail{0.0};             ///< largest relative coefficient above harmonic K
+  double aliasing_error{0.0};   ///< largest relative change of the coefficients M/2 → M
+  Eigen::VectorXd equilibrium;  ///< q̄ the series was computed at (coupling coordinates)
+  PeriodicMatrix deviation;     ///< f(θ) (1 × 1), rad
+  PeriodicMatrix gradient;      ///< g(θ) (n × 1)
+  PeriodicMatrix hessian;       ///< H(θ) (n × n)
+};
+
+/// Samples f, g, H (nested AD) at θ_j = jπ/M, doubles M from options.min_samples until the
+/// harmonics in [M/4, M/2] are below options.relative_tolerance (relative to the largest
+/// coefficient of f, of g and of H separately), checks aliasing against 2M and keeps the 2M
+/// spectrum truncated at K < M/4. `equilibrium` is q̄ (empty = zero). Throws InputError on
+/// invalid input; a tail still above tolerance at max_samples is reported in the status.
+NcvKinematicSeries ComputeNcvKinematicSeries(const NcvChain& chain,
+                                             const Eigen::VectorXd& equilibrium,
+                                             const NcvFourierOptions& options = {});
+
+/// Assembles M_Δ, C_Δ, K_Δ, F_Δ, C_T, K_Γ, F_Γ from a kinematic series: θ-derivatives in
+/// Fourier space, products sample by sample on the series' M-point grid (exact up to 2K
+/// harmonics), transformed back and trimmed. operating_point.equilibrium must be empty or
+/// equal series.equilibrium.
+NcvPeriodicTerms AssembleNcvPeriodicTerms(const NcvKinematicSeries& series,
+                                          const NcvOperatingPoint& operating_point,
+                                          const NcvFourierOptions& options = {});
+
+/// ComputeNcvKinematicSeries at operating_point.equilibrium followed by
+/// AssembleNcvPeriodicTerms: the linearised periodic NCV terms of `chain` at `operating_point`.
 NcvPeriodicTerms ComputeNcvPeriodicTerms(const NcvChain& chain,
                                          const NcvOperatingPoint& operating_point,
                                          const NcvFourierOptions& options = {});

@@ -54,6 +54,24 @@ Eigen::MatrixXd SampleKinematics(const NcvChain& chain, const Eigen::VectorXd& q
   return x;
 }
 
+// Samples on the grid of 2M points reusing the M samples `coarse` at the even points.
+Eigen::MatrixXd RefineSamples(const NcvChain& chain, const Eigen::VectorXd& q,
+                              const Eigen::MatrixXd& coarse) {
+  const int n = static_cast<int>(q.size());
+  const int m = static_cast<int>(coarse.cols());
+  Eigen::MatrixXd x(coarse.rows(), 2 * m);
+  for (int j = 0; j < m; ++j) {
+    x.col(2 * j) = coarse.col(j);
+    const double theta = units::kPi * (2 * j + 1) / (2 * m);
+    const KinematicDerivatives d = ComputeKinematicDerivatives(chain, theta, q);
+    x(0, 2 * j + 1) = d.deviation;
+    x.col(2 * j + 1).segment(1, n) = d.gradient;
+    x.col(2 * j + 1).segment(1 + n, n * n) =
+        Eigen::Map<const Eigen::VectorXd>(d.hessian.data(), n * n);
+  }
+  return x;
+}
+
 // Row ranges of the three groups f, g, H; each is judged against its own largest coefficient.
 struct Group {
   int begin;
@@ -212,8 +230,8 @@ NcvKinematicSeries ComputeNcvKinematicSeries(const NcvChain& chain,
   RealDft(x, m / 2, &a, &b);
   double tail = RelativeMax(a, b, n, m / 4, m / 2);
   while (tail > tol && 2 * m <= options.max_samples) {
+    x = RefineSamples(chain, out.equilibrium, x);
     m *= 2;
-    x = SampleKinematics(chain, out.equilibrium, m);
     RealDft(x, m / 2, &a, &b);
     tail = RelativeMax(a, b, n, m / 4, m / 2);
   }
@@ -222,7 +240,7 @@ NcvKinematicSeries ComputeNcvKinematicSeries(const NcvChain& chain,
   // 2. Aliasing check: resample at 2M and compare the harmonics up to M/4; the finer samples
   //    are then used for everything.
   if (out.status == NcvTermsStatus::kConverged) {
-    const Eigen::MatrixXd x2 = SampleKinematics(chain, out.equilibrium, 2 * m);
+    const Eigen::MatrixXd x2 = RefineSamples(chain, out.equilibrium, x);
     Eigen::MatrixXd a2, b2;
     RealDft(x2, m, &a2, &b2);
     const int kcheck = m / 4;

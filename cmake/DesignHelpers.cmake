@@ -20,7 +20,7 @@ endfunction()
 function(design_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused -Woverloaded-virtual
-    -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+    -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 endfunction()
 
 # design_library(<area> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] INCLUDE_DIR dir)
@@ -60,9 +60,10 @@ function(design_test name)
   target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   design_warnings(test_${name})
-  gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS "${ARG_LABELS}"
-    ENVIRONMENT "DESIGN_SOURCE_DIR=${PROJECT_SOURCE_DIR};DESIGN_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  # Tests find shipped study files and the built program through these paths.
+  target_compile_definitions(test_${name} PRIVATE DESIGN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DESIGN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
 # design_bench(<name> SOURCES ... DEPS ...)

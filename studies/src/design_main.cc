@@ -85,7 +85,12 @@ int main(int argc, char** argv) {
   merge->add_option("--out,-o", out_dir, "output folder of the joined study")->required();
   merge->add_flag("--no-plots", no_plots, "do not render PNG plots");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; every real command-line error exits 2.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   const design::study::StudyRegistry registry = design::study::BuiltinStudies();
   design::cli::TerminalProgress progress(stderr);

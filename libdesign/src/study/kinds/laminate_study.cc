@@ -322,7 +322,8 @@ class LaminateKind final : public StudyKind {
            "      shear_modulus_GPa, major_poisson_ratio, longitudinal_loss_factor,\n"
            "      transverse_loss_factor, shear_loss_factor\n"
            "[layup] angles_deg (inner to outer), ply_thickness_mm\n"
-           "[tube] outer_diameter_m, length_m, edges?, long_tube_formula?, design_torque_Nm?\n"
+           "[tube] outer_diameter_m, length_m, edges?, long_tube_formula? (lower_of_both),\n"
+           "      design_torque_Nm?\n"
            "[damping] reference_frequency_Hz? (10), deformation? (\"membrane\")\n"
            "[temperature]? nominal_temperature_degF, *_sensitivity_percent_per_degF,\n"
            "      deviation_degF (axis)\n"
@@ -368,11 +369,11 @@ class LaminateKind final : public StudyKind {
                                     "simply_supported") == "clamped"
                             ? section::ShellEdgeCondition::kClamped
                             : section::ShellEdgeCondition::kSimplySupported;
-    in.buckling.long_tube =
-        tube.Choice("long_tube_formula", {"drive_shaft_design", "classical"},
-                    "drive_shaft_design") == "classical"
-            ? section::LongTubeFormula::kClassical
-            : section::LongTubeFormula::kDriveShaftDesign;
+    const std::string formula = tube.Choice(
+        "long_tube_formula", {"drive_shaft_design", "classical", "lower_of_both"}, "lower_of_both");
+    in.buckling.long_tube = formula == "classical"      ? section::LongTubeFormula::kClassical
+                            : formula == "lower_of_both" ? section::LongTubeFormula::kLowerOfBoth
+                                                         : section::LongTubeFormula::kDriveShaftDesign;
     if (tube.Has("design_torque_Nm")) {
       in.design_torque_Nm = tube.Quantity("design_torque_Nm", unit::kNewtonMetre, Range::Positive());
     }

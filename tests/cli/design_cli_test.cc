@@ -1,0 +1,217 @@
+// The `design` program end to end: exit codes, messages a user sees, the shipped laminate study,
+// and Ctrl-C followed by --resume.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Program() { return std::string(DESIGN_BINARY_DIR) + "/studies/design"; }
+std::string SourceDir() { return DESIGN_SOURCE_DIR; }
+
+struct Outcome {
+  int exit_code{-1};
+  std::string output;  // stdout and stderr
+};
+
+Outcome RunDesign(const std::string& args) {
+  const std::string cmd = Program() + " " + args + " 2>&1";
+  Outcome o;
+  std::FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
+  const int status = pclose(p);
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+std::string Read(const fs::path& p) {
+  std::ifstream is(p);
+  std::stringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+class DesignProgram : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(Program())) << Program();
+    dir_ = fs::temp_directory_path() /
+           ("design_cli_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  std::string Laminate() const { return SourceDir() + "/studies/laminate/fmc_table_5_1.toml"; }
+  fs::path dir_;
+};
+
+TEST_F(DesignProgram, VersionAndList) {
+  const Outcome v = RunDesign("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.output.find("design 0."), std::string::npos) << v.output;
+  const Outcome l = RunDesign("list");
+  EXPECT_EQ(l.exit_code, 0);
+  EXPECT_NE(l.output.find("laminate"), std::string::npos) << l.output;
+}
+
+TEST_F(DesignProgram, ValidateAcceptsTheShippedStudy) {
+  const Outcome o = RunDesign("validate " + Laminate());
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("valid laminate study"), std::string::npos) << o.output;
+}
+
+TEST_F(DesignProgram, RejectsBadFilesBeforeComputingWithExitCode1) {
+  struct Case {
+    std::string text;
+    std::vector<std::string> expected;
+  };
+  const std::string ply =
+      "[ply]\ndensity_kg_m3 = 1650\nlongitudinal_modulus_GPa = 115\n"
+      "transverse_modulus_GPa = 0.275\nshear_modulus_GPa = 0.25\nmajor_poisson_ratio = 0.38\n";
+  const std::string rest =
+      "[layup]\nangles_deg = [45, -45]\nply_thickness_mm = 0.772\n"
+      "[tube]\nouter_diameter_m = 0.1143\nlength_m = 6.667\n";
+  const std::vector<Case> cases = {
+      {"kind = \"laminat\"\n", {"bad.toml:1:1", "kind", "\"laminat\" is not allowed", "laminate"}},
+      {"kind = \"laminate\"\n" + ply + rest + "colour = 3\n",
+       {"bad.toml:", "unknown key", "colour"}},
+      {"kind = \"laminate\"\n" + ply + "[layup]\nangles_deg = [45, 120]\nply_thickness_mm = 0.772\n"
+       "[tube]\nouter_diameter_m = 0.1143\nlength_m = 6.667\n",
+       {"bad.toml:9:1", "layup.angles_deg", "entry 1 = 120", "[-90, 90]"}},
+      {"kind = \"laminate\"\n" + ply + rest + "[damping]\nreference_frequency_Hz = 0\n",
+       {"damping.reference_frequency_Hz", "out of range", "> 0", "hertz"}},
+      {"kind = \"laminate\"\n" + ply + "[layup]\nangles_deg = [45]\nply_thickness_mm = 60\n"
+       "[tube]\nouter_diameter_m = 0.1143\nlength_m = 6.667\n",
+       {"tube.outer_diameter_m"}},
+      {"kind = \"laminate\"\n[ply]\ndensity_kg_m3 = 1650\nlongitudinal_modulus_GPa = 0.2\n"
+       "transverse_modulus_GPa = 0.275\nshear_modulus_GPa = 0.25\nmajor_poisson_ratio = 5\n" + rest,
+       {"ply.major_poisson_ratio", "sqrt"}},
+  };
+  for (const auto& c : cases) {
+    const std::string file = Write("bad.toml", c.text);
+    for (const char* verb : {"validate ", "run --no-plots --out out_bad "}) {
+      const Outcome o = RunDesign(verb + file);
+      EXPECT_EQ(o.exit_code, 1) << verb << "\n" << c.text << "\n" << o.output;
+      for (const auto& e : c.expected) {
+        EXPECT_NE(o.output.find(e), std::string::npos) << "expected '" << e << "' in:\n" << o.output;
+      }
+    }
+    EXPECT_FALSE(fs::exists(fs::path("out_bad") / "results.json"));
+  }
+}
+
+TEST_F(DesignProgram, RejectsBadCommandLinesWithExitCode2) {
+  EXPECT_EQ(RunDesign("run " + Laminate() + " --shard 3/2").exit_code, 2);
+  EXPECT_EQ(RunDesign("run " + Laminate() + " --threads 0").exit_code, 2);
+  EXPECT_EQ(RunDesign("frobnicate").exit_code, 2);
+}
+
+TEST_F(DesignProgram, LaminateStudyWritesConsistentResults) {
+  const fs::path out = dir_ / "lam";
+  const Outcome o = RunDesign("run " + Laminate() + " --no-plots --threads 2 --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const auto j = nlohmann::json::parse(Read(out / "results.json"));
+  const auto& nominal = j.at("results").at("nominal_layup");
+  const double E = nominal.at("equivalent_isotropic").at("youngs_modulus_Pa");
+  const double G = nominal.at("equivalent_isotropic").at("shear_modulus_Pa");
+  // Inputs are echoed in SI: 0.772 mm plies, 115 GPa, and the 85 °F nominal in kelvin.
+  const auto& si = j.at("inputs").at("si");
+  EXPECT_DOUBLE_EQ(si.at("layup.ply_thickness_m").get<double>(), 0.772e-3);
+  EXPECT_DOUBLE_EQ(si.at("ply.longitudinal_modulus_Pa").get<double>(), 115e9);
+  EXPECT_NEAR(si.at("temperature.nominal_temperature_K").get<double>(), 302.5944, 1e-4);
+
+  // Invariant: the sweep row at the nominal ±45° equals the nominal layup.
+  std::istringstream sweep(Read(out / "ply_angle_sweep.csv"));
+  std::string line, header;
+  while (std::getline(sweep, header) && header[0] == '#') {
+  }
+  bool found = false;
+  while (std::getline(sweep, line)) {
+    double angle, e, e_free, e_hoop, g;
+    std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf", &angle, &e, &e_free, &e_hoop, &g);
+    if (std::abs(angle - M_PI / 4) < 1e-12) {
+      EXPECT_NEAR(e / E - 1, 0, 1e-12);
+      EXPECT_NEAR(g / G - 1, 0, 1e-12);
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found) << "no 45° row in the sweep";
+
+  // The temperature table follows Eq. 5.3 with the input sensitivities: E changes by
+  // −0.0625 %/°F, so at +100 °F E/En = 0.9375; G by −0.002 %/°F → 0.998; ξ by +12.5 %.
+  std::istringstream temp(Read(out / "temperature.csv"));
+  while (std::getline(temp, header) && header[0] == '#') {
+  }
+  std::string last;
+  while (std::getline(temp, line)) last = line;
+  double dT, e, g, xi;
+  std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf", &dT, &e, &g, &xi);
+  const double xi_n = nominal.at("equivalent_isotropic").at("stiffness_damping_s");
+  constexpr double kTol = 1e-12;
+  EXPECT_NEAR(dT, 100.0 * 5.0 / 9.0, kTol);
+  EXPECT_NEAR(e / E, 1 - 0.0625, kTol);
+  EXPECT_NEAR(g / G, 1 - 0.002, kTol);
+  EXPECT_NEAR(xi / xi_n, 1 + 0.125, kTol);
+}
+
+TEST_F(DesignProgram, InterruptThenResumeMatchesAnUninterruptedRun) {
+  // A 2-D ply-angle map big enough (≈40k layups) to interrupt half way.
+  std::string text = Read(Laminate());
+  text = text.substr(0, text.find("[sweep]"));
+  text += "[sweep]\nplies = [0, 1]\nangle_deg = { from = 0, to = 90, count = 200 }\n"
+          "plies_2 = [2, 3]\nangle_2_deg = { from = 0, to = 90, count = 200 }\n";
+  const std::string study = Write("map.toml", text);
+  const fs::path whole = dir_ / "whole", cut = dir_ / "cut";
+  ASSERT_EQ(RunDesign("run " + study + " --no-plots --threads 2 --out " + whole.string()).exit_code, 0);
+
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string log = (dir_ / "cut.log").string();
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen(log.c_str(), "a", stdout);
+    execl(Program().c_str(), "design", "run", study.c_str(), "--no-plots", "--threads", "2",
+          "--out", cut.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const fs::path journal = cut / "journal-ply_angles.jsonl";
+  for (int i = 0; i < 5000; ++i) {
+    if (fs::exists(journal) && fs::file_size(journal) > 200000) break;
+    usleep(1000);
+  }
+  kill(child, SIGINT);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3) << Read(dir_ / "cut.log");
+  EXPECT_NE(Read(dir_ / "cut.log").find("--resume"), std::string::npos) << Read(dir_ / "cut.log");
+  EXPECT_FALSE(fs::exists(cut / "results.json"));
+
+  const Outcome resumed = RunDesign("run " + study + " --no-plots --threads 1 --resume --out " + cut.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming"), std::string::npos) << resumed.output;
+  EXPECT_EQ(Read(cut / "ply_angle_sweep.csv"), Read(whole / "ply_angle_sweep.csv"));
+}
+
+}  // namespace

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.20)
+project(design_consumer LANGUAGES CXX)
+find_package(design REQUIRED)
+add_executable(consumer main.cc)
+target_link_libraries(consumer PRIVATE design::design)

@@ -27,6 +27,11 @@ find_package(nlohmann_json 3.10 REQUIRED)           # results.json, journals
 find_package(tomlplusplus 3 REQUIRED)               # study files, with source positions
 find_package(CLI11 2 REQUIRED)                      # the `design` command line
 find_package(Threads REQUIRED)                      # the explicit executor
+# Optimisation and sparse back-ends: each is linked PRIVATE by its own target in solvers/.
+find_package(NLopt 2.7 REQUIRED CONFIG)             # derivative-free and global optimisers
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)   # interior-point NLP (Debian: 3.11)
+find_package(SuiteSparse REQUIRED)                  # sparse Cholesky/LU for fine FE models
 
 design_version_info()   # DESIGN_GIT_REVISION
 

@@ -1,0 +1,161 @@
+#pragma once
+// Floquet stability of E(t) x' = A(t) x: multipliers, exponents, verdict and margin
+// (thesis Ch. 3.3.2, Eq. 3.28-3.30, and Ch. 4.4.1, Eq. 4.27-4.28: stable iff rho(Phi(T)) < 1).
+
+#include <Eigen/Dense>
+#include <complex>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "design/floquet/monodromy.h"
+#include "design/floquet/periodic_system.h"
+
+namespace design::floquet {
+
+/// Options of AnalyzeFloquet. Defaults meet "every near-unit multiplier to 1e-8".
+struct FloquetOptions {
+  Method method{Method::kExponentialRK4};  ///< integrator for the monodromy
+  /// > 0: use exactly this many steps per base period and skip the N-vs-2N check.
+  int fixed_steps{0};
+  int min_steps{8};        ///< smallest step count tried per base period [-]
+  int max_steps{1 << 16};  ///< give up (status kNotConverged) beyond this many steps [-]
+  /// Convergence: the estimated error of every watched multiplier of the reported 2N-step
+  /// monodromy (absolute, on mu over the full period T) must be at most this [-]. The estimate
+  /// is |mu(N) - mu(2N)| (matched pairwise), divided by 15 once two successive doublings show
+  /// 4th-order reduction (Richardson), in full otherwise.
+  double multiplier_tolerance{1e-8};
+  /// Multipliers with |mu| >= watch_radius are watched; the largest one always is [-].
+  double watch_radius{0.05};
+  /// Watched multipliers closer than this to each other are checked through their mean (a
+  /// defective multiplier splits by the square root of the error; its mean does not) [-].
+  double cluster_radius{1e-3};
+  /// Lower bound on N for the exponential methods: h * max_t ||P(t)||_inf <= this [-].
+  double max_step_times_periodic_norm{1.0};
+  /// Lower bound on N: h * (highest harmonic frequency) <= this [rad].
+  double max_phase_per_step{1.0};
+  /// Lower bound on N for kRungeKutta4: h * (rho(L) + ||P||) <= this (RK4 stability 2.78) [-].
+  double rk4_max_step_times_spectral_radius{2.5};
+  DormandPrinceOptions dopri;  ///< tolerances of the kDormandPrince54 reference
+  /// Verdict band: |max Re lambda| below max(this, the estimated exponent error) is kMarginal
+  /// [1/s].
+  double stability_tolerance_per_s{1e-9};
+  /// Associate each multiplier with a nominal mode (eigenvector of E0^-1 A0). Costs the
+  /// eigenvectors of the monodromy.
+  bool associate_nominal_modes{true};
+  /// Checks every field, naming the bad one.
+  bool IsValid(std::string* error) const;
+};
+
+/// Outcome of the computation (not of the stability question).
+enum class FloquetStatus {
+  kConverged,     ///< every watched multiplier met multiplier_tolerance (or fixed_steps used)
+  kNotConverged,  ///< max_steps reached; the finest result is reported
+  kFailed,        ///< non-finite monodromy or the DOPRI reference gave up
+};
+
+/// The stability verdict (thesis Eq. 4.28).
+enum class Verdict { kStable, kUnstable, kMarginal };
+
+/// One Floquet multiplier and what it belongs to.
+struct FloquetMultiplier {
+  std::complex<double> multiplier;  ///< mu, eigenvalue of Phi(T) [-]
+  /// lambda = ln(mu_b) / (T/g), principal branch of the log of the base-period multiplier
+  /// mu_b (mu = mu_b^g). Re lambda = ln|mu| / T is unique; Im lambda is only defined modulo
+  /// 2 pi g / T (the branch issue). [1/s]
+  std::complex<double> exponent_per_s;
+  /// Im lambda moved by a multiple of 2 pi g / T to lie nearest the frequency of the associated
+  /// nominal mode: the physical whirl/vibration frequency when the periodic part is a small
+  /// perturbation. Equals Im exponent_per_s if no association was made. [rad/s]
+  double frequency_rad_s{0.0};
+  int nominal_mode{-1};  ///< index into FloquetResult::nominal_eigenvalues, -1 if not associated
+  /// Share of the Floquet eigenvector on that nominal mode, sum_j |c_j| normalised (1 = pure).
+  double participation{0.0};
+  /// |mu(N) - mu(2N)| for watched multipliers, NaN for the others or without the check.
+  double convergence_error{0.0};
+};
+
+/// Result of AnalyzeFloquet (a value: status + message + data).
+struct FloquetResult {
+  FloquetStatus status{FloquetStatus::kFailed};
+  std::string message;  ///< human-readable account of what was done
+  Method method{Method::kExponentialRK4};
+  Eigen::MatrixXd monodromy;                   ///< Phi(T), user state order
+  std::vector<FloquetMultiplier> multipliers;  ///< all n, sorted by |mu| descending
+  double spectral_radius{0.0};                 ///< max |mu| [-]
+  /// The margin: max Re lambda [1/s] (< 0 stable). Continuous in the data and piecewise
+  /// smooth, so it suits optimisers as a constraint.
+  double max_real_exponent_per_s{0.0};
+  Verdict verdict{Verdict::kMarginal};
+  int steps{0};                ///< steps per base period of the reported monodromy
+  int period_multiplicity{1};  ///< g: Phi(T) = Phi(T/g)^g
+  /// Estimated max error of the watched multipliers (see multiplier_tolerance; NaN unchecked).
+  double estimated_multiplier_error{0.0};
+  int monodromies_computed{0};  ///< monodromy evaluations spent (N, 2N, ...)
+  bool reused_factors{false};   ///< the exponential factors came from the workspace cache
+  std::vector<std::complex<double>> nominal_eigenvalues;  ///< eig(E0^-1 A0) [1/s]
+  /// One line: verdict, margin, radius, steps, error.
+  std::string BriefReport() const;
+};
+
+/// Per-thread workspace for AnalyzeFloquet. It also caches, for the last constant part and base
+/// period it saw, the exponential factors of every step count tried and the nominal eigen-
+/// decomposition, so repeated calls at one operating point (same E0, A0, T; different periodic
+/// parts) skip every matrix exponential. The cache is checked by exact comparison of L.
+class FloquetWorkspace {
+ public:
+  /// Sized for `system` (and for any system of the same n and active-row count).
+  explicit FloquetWorkspace(const PreparedSystem& system);
+  ~FloquetWorkspace();
+  FloquetWorkspace(FloquetWorkspace&&) noexcept;
+  FloquetWorkspace& operator=(FloquetWorkspace&&) noexcept;
+  /// True if the sizes fit `system`.
+  bool Fits(const PreparedSystem& system) const;
+  /// Drops the cached factors.
+  void ClearCache();
+
+  struct Impl;  ///< internal storage (defined in floquet.cc)
+
+ private:
+  friend struct FloquetWorkspaceAccess;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Floquet analysis: monodromy over T, multipliers, exponents, verdict and margin. Step count:
+/// from the lower bounds in `options`, doubled until every watched multiplier agrees between N
+/// and 2N steps (matched pairwise); the 2N result is reported. A constant system is taken
+/// exactly: exponents are eig(E0^-1 A0), Phi = exp(L T). Throws InputError for invalid
+/// options or a workspace of the wrong size.
+FloquetResult AnalyzeFloquet(const PreparedSystem& system, const FloquetOptions& options,
+                             FloquetWorkspace* workspace);
+
+/// Convenience: prepares `system` and a workspace, then analyses.
+FloquetResult AnalyzeFloquet(const PeriodicSystem& system, const FloquetOptions& options = {});
+
+/// Options of AnalyzeFrozenPhase.
+struct FrozenPhaseOptions {
+  int num_phases{90};                      ///< uniform samples of psi in [0, 2 pi) [-]
+  int refinement_iterations{40};           ///< golden-section steps around the worst sample [-]
+  double stability_tolerance_per_s{1e-9};  ///< |margin| below this is kMarginal [1/s]
+  /// Checks every field, naming the bad one.
+  bool IsValid(std::string* error) const;
+};
+
+/// Result of AnalyzeFrozenPhase.
+struct FrozenPhaseResult {
+  std::string message;                  ///< what was done
+  double worst_phase_rad{0.0};          ///< psi* = w t at the worst frozen system [rad]
+  double max_real_exponent_per_s{0.0};  ///< max over psi of max Re eig [1/s] (the margin)
+  Verdict verdict{Verdict::kMarginal};
+  std::vector<std::complex<double>> eigenvalues;  ///< of the worst frozen system [1/s]
+};
+
+/// Zero shaft speed when the periodic terms do not scale with speed (e.g. misalignment-induced
+/// NCV stiffness under load torque): the shaft rests at a frozen angle and the system is the
+/// constant E(psi)^-1 A(psi) with psi = w t frozen. The verdict is the worst case over psi in
+/// [0, 2 pi); for the drivelines (T = pi / Omega, w = 2 Omega) the shaft angle is
+/// theta0 = psi / 2 in [0, pi). `system.period_s()` only fixes the meaning of the harmonics.
+FrozenPhaseResult AnalyzeFrozenPhase(const PreparedSystem& system,
+                                     const FrozenPhaseOptions& options = {});
+
+}  // namespace design::floquet

@@ -1,0 +1,491 @@
+#include "design/floquet/floquet.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "design/core/error.h"
+
+namespace design::floquet {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// mu^g by repeated squaring of the complex number (exact enough; g is small).
+std::complex<double> Power(std::complex<double> z, int g) {
+  std::complex<double> out = 1.0;
+  while (g > 0) {
+    if (g & 1) out *= z;
+    z *= z;
+    g >>= 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+bool FloquetOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (fixed_steps < 0) return fail("fixed_steps must be >= 0");
+  if (min_steps < 1) return fail("min_steps must be >= 1");
+  if (max_steps < min_steps) return fail("max_steps must be >= min_steps");
+  if (!(multiplier_tolerance > 0.0)) return fail("multiplier_tolerance must be > 0");
+  if (!(watch_radius >= 0.0)) return fail("watch_radius must be >= 0");
+  if (!(cluster_radius >= 0.0)) return fail("cluster_radius must be >= 0");
+  if (!(max_step_times_periodic_norm > 0.0))
+    return fail("max_step_times_periodic_norm must be > 0");
+  if (!(max_phase_per_step > 0.0)) return fail("max_phase_per_step must be > 0");
+  if (!(rk4_max_step_times_spectral_radius > 0.0))
+    return fail("rk4_max_step_times_spectral_radius must be > 0");
+  if (!(stability_tolerance_per_s >= 0.0)) return fail("stability_tolerance_per_s must be >= 0");
+  std::string sub;
+  if (!dopri.IsValid(&sub)) {
+    if (error) *error = "dopri." + sub;
+    return false;
+  }
+  return true;
+}
+
+bool FrozenPhaseOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (num_phases < 2) return fail("num_phases must be >= 2");
+  if (refinement_iterations < 0) return fail("refinement_iterations must be >= 0");
+  if (!(stability_tolerance_per_s >= 0.0)) return fail("stability_tolerance_per_s must be >= 0");
+  return true;
+}
+
+std::string FloquetResult::BriefReport() const {
+  std::ostringstream os;
+  os << (verdict == Verdict::kStable     ? "stable"
+         : verdict == Verdict::kUnstable ? "UNSTABLE"
+                                         : "marginal")
+     << ": max Re lambda = " << max_real_exponent_per_s << " 1/s, rho(Phi) = " << spectral_radius
+     << ", " << MethodName(method) << " with " << steps << " steps"
+     << (period_multiplicity > 1 ? " per T/" + std::to_string(period_multiplicity) : "")
+     << ", multiplier error estimate " << estimated_multiplier_error << " ("
+     << (status == FloquetStatus::kConverged      ? "converged"
+         : status == FloquetStatus::kNotConverged ? "NOT converged"
+                                                  : "failed")
+     << ")";
+  return os.str();
+}
+
+struct FloquetWorkspace::Impl {
+  explicit Impl(const PreparedSystem& s)
+      : n(s.num_states()), r(s.num_active_rows()), mono(s), coarse(n, n), fine(n, n), solver(n) {}
+  int n, r;
+  MonodromyWorkspace mono;
+  Eigen::MatrixXd coarse, fine;
+  Eigen::EigenSolver<Eigen::MatrixXd> solver;
+  // Cache for one (L, base period, method).
+  Eigen::MatrixXd cached_l;
+  double cached_base_period_s{0.0};
+  std::vector<ExponentialFactors> factors;
+  bool have_nominal{false};
+  Eigen::VectorXcd nominal_values;
+  Eigen::PartialPivLU<Eigen::MatrixXcd> nominal_lu;
+};
+
+struct FloquetWorkspaceAccess {
+  static FloquetWorkspace::Impl& Get(FloquetWorkspace* w) { return *w->impl_; }
+};
+
+FloquetWorkspace::FloquetWorkspace(const PreparedSystem& system)
+    : impl_(std::make_unique<Impl>(system)) {}
+FloquetWorkspace::~FloquetWorkspace() = default;
+FloquetWorkspace::FloquetWorkspace(FloquetWorkspace&&) noexcept = default;
+FloquetWorkspace& FloquetWorkspace::operator=(FloquetWorkspace&&) noexcept = default;
+bool FloquetWorkspace::Fits(const PreparedSystem& s) const {
+  return impl_->n == s.num_states() && impl_->r == s.num_active_rows();
+}
+void FloquetWorkspace::ClearCache() {
+  impl_->factors.clear();
+  impl_->have_nominal = false;
+  impl_->cached_l.resize(0, 0);
+}
+
+namespace {
+
+using Impl = FloquetWorkspace::Impl;
+
+// Makes the cache refer to this system's L and base period.
+bool SyncCache(const PreparedSystem& s, Impl& w) {
+  if (w.cached_base_period_s == s.base_period_s() && w.cached_l.rows() == s.num_states() &&
+      w.cached_l == s.internal_constant_part())
+    return true;
+  w.cached_l = s.internal_constant_part();
+  w.cached_base_period_s = s.base_period_s();
+  w.factors.clear();
+  w.have_nominal = false;
+  return false;
+}
+
+const ExponentialFactors& FactorsFor(const PreparedSystem& s, int steps, Method method, Impl& w,
+                                     bool* reused) {
+  for (const auto& f : w.factors) {
+    if (f.steps() == steps && f.method() == method) {
+      return f;
+    }
+  }
+  *reused = false;
+  w.factors.emplace_back(s, steps, method);
+  return w.factors.back();
+}
+
+void EnsureNominal(const PreparedSystem& s, Impl& w) {
+  if (w.have_nominal) return;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(s.ConstantPart(), true);
+  w.nominal_values = es.eigenvalues();
+  w.nominal_lu = Eigen::PartialPivLU<Eigen::MatrixXcd>(es.eigenvectors());
+  w.have_nominal = true;
+}
+
+// Monodromy over the base period with `steps` steps into `phi`.
+MonodromyInfo Monodromy(const PreparedSystem& s, const FloquetOptions& o, int steps, Impl& w,
+                        Eigen::MatrixXd& phi, bool* reused) {
+  if (o.method == Method::kDormandPrince54)
+    return ComputeMonodromyDormandPrince(s, o.dopri, &w.mono, phi);
+  if (o.method == Method::kRungeKutta4) return ComputeMonodromyRungeKutta4(s, steps, &w.mono, phi);
+  return ComputeMonodromy(s, FactorsFor(s, steps, o.method, w, reused), &w.mono, phi);
+}
+
+// Convergence measure of the fine multipliers against the coarse ones (both base-period
+// multipliers; compared as mu^g). Watched fine multipliers are matched to their nearest unmatched
+// coarse partners (greedy in order of increasing distance). Watched multipliers closer than
+// `cluster_radius` to each other form a cluster and are compared through the cluster mean: at a
+// defective (Jordan) multiplier, e.g. on a Mathieu transition curve, each eigenvalue moves by
+// sqrt(perturbation) while the mean is well conditioned (Kato, Perturbation Theory, II.5.3).
+double MatchedError(const Eigen::VectorXcd& fine, const Eigen::VectorXcd& coarse, int g,
+                    double watch_radius, double cluster_radius, std::vector<double>* per_fine) {
+  const Eigen::Index n = fine.size();
+  std::vector<std::complex<double>> f(n), c(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    f[i] = Power(fine(i), g);
+    c[i] = Power(coarse(i), g);
+  }
+  Eigen::Index largest = 0;
+  for (Eigen::Index i = 1; i < n; ++i)
+    if (std::abs(f[i]) > std::abs(f[largest])) largest = i;
+  std::vector<int> watched;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (std::abs(f[i]) >= watch_radius || i == largest) watched.push_back(static_cast<int>(i));
+  std::vector<std::tuple<double, int, int>> pairs;
+  for (int i : watched)
+    for (Eigen::Index j = 0; j < n; ++j)
+      pairs.emplace_back(std::abs(f[i] - c[j]), i, static_cast<int>(j));
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<char> used_f(n, 0), used_c(n, 0);
+  std::vector<int> partner(n, -1);
+  for (const auto& [d, i, j] : pairs) {
+    if (used_f[i] || used_c[j]) continue;
+    used_f[i] = used_c[j] = 1;
+    partner[i] = j;
+  }
+  // Single-linkage clusters of the watched fine multipliers.
+  std::vector<int> label(n, -1);
+  int clusters = 0;
+  for (int i : watched) {
+    if (label[i] >= 0) continue;
+    label[i] = clusters;
+    std::vector<int> stack{i};
+    while (!stack.empty()) {
+      const int k = stack.back();
+      stack.pop_back();
+      for (int j : watched) {
+        if (label[j] < 0 && std::abs(f[j] - f[k]) < cluster_radius) {
+          label[j] = clusters;
+          stack.push_back(j);
+        }
+      }
+    }
+    ++clusters;
+  }
+  std::vector<std::complex<double>> sum_f(clusters, 0.0), sum_c(clusters, 0.0);
+  std::vector<int> count(clusters, 0);
+  for (int i : watched) {
+    sum_f[label[i]] += f[i];
+    sum_c[label[i]] += c[partner[i]];
+    ++count[label[i]];
+  }
+  per_fine->assign(n, kNaN);
+  double worst = 0.0;
+  for (int i : watched) {
+    const int k = label[i];
+    const double e = std::abs(sum_f[k] - sum_c[k]) / count[k];
+    (*per_fine)[i] = e;
+    worst = std::max(worst, e);
+  }
+  return worst;
+}
+
+Verdict Judge(double margin, double band) {
+  if (margin < -band) return Verdict::kStable;
+  if (margin > band) return Verdict::kUnstable;
+  return Verdict::kMarginal;
+}
+
+}  // namespace
+
+FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
+                             FloquetWorkspace* workspace) {
+  std::string error;
+  DESIGN_THROW_UNLESS(o.IsValid(&error), "FloquetOptions: " + error);
+  DESIGN_THROW_UNLESS(workspace != nullptr && workspace->Fits(s),
+                      "AnalyzeFloquet: the workspace was not built for this system size");
+  Impl& w = FloquetWorkspaceAccess::Get(workspace);
+  FloquetResult result;
+  result.method = o.method;
+  const int n = s.num_states();
+  const int g = s.period_multiplicity();
+  const double tb = s.base_period_s();
+  result.period_multiplicity = g;
+  result.reused_factors = SyncCache(s, w);
+  EnsureNominal(s, w);
+  result.nominal_eigenvalues.assign(w.nominal_values.data(),
+                                    w.nominal_values.data() + w.nominal_values.size());
+  std::ostringstream msg;
+
+  Eigen::VectorXcd mu_b;     // base-period multipliers of the reported monodromy
+  Eigen::MatrixXcd vectors;  // their eigenvectors (user order)
+  std::vector<double> errors(n, kNaN);
+  bool have_vectors = false;
+
+  if (s.is_constant()) {
+    // Exact: exponents are the eigenvalues of L; Phi = exp(L T).
+    ExpmWorkspace ews(n);
+    result.monodromy.resize(n, n);
+    Expm(s.ConstantPart() * s.period_s(), &ews, result.monodromy);
+    mu_b = (w.nominal_values * tb).array().exp();
+    result.steps = 0;
+    result.status = FloquetStatus::kConverged;
+    result.estimated_multiplier_error = 0.0;
+    std::fill(errors.begin(), errors.end(), 0.0);
+    msg << "constant system: exponents are the eigenvalues of E0^-1 A0";
+  } else {
+    // Lower bounds on the step count.
+    int n0 = o.min_steps;
+    const double p_norm = s.periodic_part_norm_bound();
+    n0 = std::max(n0, static_cast<int>(std::ceil(tb * p_norm / o.max_step_times_periodic_norm)));
+    n0 = std::max(
+        n0, static_cast<int>(std::ceil(kTwoPi * s.max_harmonic_order() / o.max_phase_per_step)));
+    if (o.method == Method::kRungeKutta4) {
+      const double rho_l = w.nominal_values.cwiseAbs().maxCoeff();
+      n0 = std::max(n0, static_cast<int>(std::ceil(tb * (rho_l + p_norm) /
+                                                   o.rk4_max_step_times_spectral_radius)));
+    }
+    if (o.fixed_steps > 0) n0 = o.fixed_steps;
+    const bool single = o.fixed_steps > 0 || o.method == Method::kDormandPrince54;
+    if (n0 > o.max_steps && !single) {
+      result.status = FloquetStatus::kNotConverged;
+      result.message =
+          "the lower bound on the step count (" + std::to_string(n0) + ") exceeds max_steps";
+      return result;
+    }
+    bool reused = true;
+    int steps = n0;
+    MonodromyInfo info = Monodromy(s, o, steps, w, w.fine, &reused);
+    ++result.monodromies_computed;
+    if (!info.ok || !w.fine.allFinite()) {
+      result.status = FloquetStatus::kFailed;
+      result.message = "the monodromy is not finite or the integrator gave up";
+      return result;
+    }
+    w.solver.compute(w.fine, false);
+    mu_b = w.solver.eigenvalues();
+    result.status = FloquetStatus::kConverged;
+    result.estimated_multiplier_error = kNaN;
+    if (!single) {
+      result.status = FloquetStatus::kNotConverged;
+      double previous_diff = kNaN;
+      while (2 * steps <= o.max_steps) {
+        std::swap(w.coarse, w.fine);
+        const Eigen::VectorXcd mu_coarse = mu_b;
+        steps *= 2;
+        info = Monodromy(s, o, steps, w, w.fine, &reused);
+        ++result.monodromies_computed;
+        if (!info.ok || !w.fine.allFinite()) {
+          result.status = FloquetStatus::kFailed;
+          result.message = "the monodromy is not finite";
+          return result;
+        }
+        w.solver.compute(w.fine, false);
+        mu_b = w.solver.eigenvalues();
+        const double diff =
+            MatchedError(mu_b, mu_coarse, g, o.watch_radius, o.cluster_radius, &errors);
+        // The difference estimates the error of the N-step result. The 2N result is better by
+        // 2^4 - 1 = 15 (Richardson) once the observed reduction from the previous doubling
+        // confirms 4th order (ratio >= 11, i.e. order >= 3.46); until then it counts in full.
+        const bool asymptotic = std::isfinite(previous_diff) && diff > 0 &&
+                                previous_diff / diff >= 11.0 &&
+                                o.method != Method::kDormandPrince54;
+        result.estimated_multiplier_error = asymptotic ? diff / 15.0 : diff;
+        previous_diff = diff;
+        if (result.estimated_multiplier_error <= o.multiplier_tolerance) {
+          result.status = FloquetStatus::kConverged;
+          break;
+        }
+      }
+    }
+    result.reused_factors = result.reused_factors && reused;
+    result.steps = o.method == Method::kDormandPrince54 ? info.steps : steps;
+    msg << MethodName(o.method) << ": " << result.steps << " steps per base period T/" << g << ", "
+        << result.monodromies_computed << " monodromies";
+    if (o.associate_nominal_modes) {
+      w.solver.compute(w.fine, true);
+      mu_b = w.solver.eigenvalues();
+      vectors = w.solver.eigenvectors();
+      have_vectors = true;
+    }
+    // Phi(T) = Phi(T/g)^g by repeated squaring.
+    result.monodromy = w.fine;
+    if (g > 1) {
+      Eigen::MatrixXd base = w.fine, acc = Eigen::MatrixXd::Identity(n, n), tmp(n, n);
+      int e = g;
+      while (e > 0) {
+        if (e & 1) {
+          tmp.noalias() = acc * base;
+          acc = tmp;
+        }
+        e >>= 1;
+        if (e > 0) {
+          tmp.noalias() = base * base;
+          base = tmp;
+        }
+      }
+      result.monodromy = acc;
+    }
+  }
+
+  // Multipliers, exponents, nominal modes.
+  result.multipliers.resize(n);
+  const double branch = kTwoPi / tb;
+  for (int i = 0; i < n; ++i) {
+    FloquetMultiplier& m = result.multipliers[i];
+    m.multiplier = Power(mu_b(i), g);
+    m.exponent_per_s = s.is_constant() ? w.nominal_values(i) : std::log(mu_b(i)) / tb;
+    m.frequency_rad_s = m.exponent_per_s.imag();
+    m.convergence_error = errors[i];
+    if (s.is_constant()) {
+      m.nominal_mode = i;
+      m.participation = 1.0;
+      m.frequency_rad_s = w.nominal_values(i).imag();
+    } else if (have_vectors) {
+      const Eigen::VectorXcd c = w.nominal_lu.solve(vectors.col(i));
+      const double total = c.cwiseAbs().sum();
+      Eigen::Index j = 0;
+      c.cwiseAbs().maxCoeff(&j);
+      m.nominal_mode = static_cast<int>(j);
+      m.participation = total > 0 ? std::abs(c(j)) / total : 0.0;
+      const double shift = std::round((w.nominal_values(j).imag() - m.frequency_rad_s) / branch);
+      m.frequency_rad_s += shift * branch;
+    }
+  }
+  // With eigenvectors recomputed the eigenvalue order can change: attach errors by value.
+  if (!s.is_constant() && have_vectors && std::isfinite(result.estimated_multiplier_error)) {
+    // errors[] was indexed by the eigenvalue-only run; the vector run of the same matrix gives
+    // the same values up to rounding, so re-attach each error to the nearest multiplier.
+    Eigen::VectorXcd values_only = Eigen::EigenSolver<Eigen::MatrixXd>(w.fine, false).eigenvalues();
+    std::vector<double> by_value(n, kNaN);
+    for (int i = 0; i < n; ++i) {
+      Eigen::Index best = 0;
+      (values_only.array() - mu_b(i)).abs().minCoeff(&best);
+      by_value[i] = errors[best];
+    }
+    for (int i = 0; i < n; ++i) result.multipliers[i].convergence_error = by_value[i];
+  }
+  std::sort(result.multipliers.begin(), result.multipliers.end(),
+            [](const FloquetMultiplier& a, const FloquetMultiplier& b) {
+              return std::abs(a.multiplier) > std::abs(b.multiplier);
+            });
+  result.spectral_radius = std::abs(result.multipliers.front().multiplier);
+  result.max_real_exponent_per_s = -std::numeric_limits<double>::infinity();
+  for (const auto& m : result.multipliers)
+    result.max_real_exponent_per_s =
+        std::max(result.max_real_exponent_per_s, m.exponent_per_s.real());
+  double band = o.stability_tolerance_per_s;
+  if (std::isfinite(result.estimated_multiplier_error) && result.spectral_radius > 0)
+    band =
+        std::max(band, result.estimated_multiplier_error / (result.spectral_radius * s.period_s()));
+  result.verdict = Judge(result.max_real_exponent_per_s, band);
+  if (result.status == FloquetStatus::kNotConverged)
+    msg << "; NOT converged to " << o.multiplier_tolerance << " within " << o.max_steps << " steps";
+  result.message = msg.str();
+  return result;
+}
+
+FloquetResult AnalyzeFloquet(const PeriodicSystem& system, const FloquetOptions& options) {
+  const PreparedSystem prepared(system);
+  FloquetWorkspace workspace(prepared);
+  return AnalyzeFloquet(prepared, options, &workspace);
+}
+
+FrozenPhaseResult AnalyzeFrozenPhase(const PreparedSystem& system,
+                                     const FrozenPhaseOptions& options) {
+  std::string error;
+  DESIGN_THROW_UNLESS(options.IsValid(&error), "FrozenPhaseOptions: " + error);
+  auto margin = [&](double psi) {
+    return Eigen::EigenSolver<Eigen::MatrixXd>(system.FrozenExplicitMatrix(psi), false)
+        .eigenvalues()
+        .real()
+        .maxCoeff();
+  };
+  const int m = options.num_phases;
+  const double dpsi = kTwoPi / m;
+  int worst = 0;
+  double worst_value = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < m; ++k) {
+    const double v = margin(k * dpsi);
+    if (v > worst_value) {
+      worst_value = v;
+      worst = k;
+    }
+  }
+  // Golden-section maximisation in the bracket around the worst sample.
+  double a = (worst - 1) * dpsi, b = (worst + 1) * dpsi;
+  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
+  double f1 = margin(x1), f2 = margin(x2);
+  for (int it = 0; it < options.refinement_iterations; ++it) {
+    if (f1 > f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - ratio * (b - a);
+      f1 = margin(x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + ratio * (b - a);
+      f2 = margin(x2);
+    }
+  }
+  FrozenPhaseResult result;
+  double best_psi = worst * dpsi;
+  if (std::max(f1, f2) > worst_value) {
+    best_psi = f1 > f2 ? x1 : x2;
+    worst_value = std::max(f1, f2);
+  }
+  best_psi = std::fmod(best_psi + kTwoPi, kTwoPi);
+  result.worst_phase_rad = best_psi;
+  result.max_real_exponent_per_s = worst_value;
+  result.verdict = Judge(worst_value, options.stability_tolerance_per_s);
+  const Eigen::VectorXcd ev =
+      Eigen::EigenSolver<Eigen::MatrixXd>(system.FrozenExplicitMatrix(best_psi), false)
+          .eigenvalues();
+  result.eigenvalues.assign(ev.data(), ev.data() + ev.size());
+  result.message = "frozen-phase worst case over " + std::to_string(m) +
+                   " samples of psi in [0, 2 pi) refined by golden section";
+  return result;
+}
+
+}  // namespace design::floquet

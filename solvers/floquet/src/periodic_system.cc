@@ -1,0 +1,365 @@
+#include "design/floquet/periodic_system.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "design/core/error.h"
+#include "design/floquet/expm.h"
+
+namespace design::floquet {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+
+bool IsZero(const Eigen::MatrixXd& m) { return m.size() == 0 || (m.array() == 0.0).all(); }
+
+bool CheckMatrix(const Eigen::MatrixXd& m, Eigen::Index n, const std::string& name,
+                 std::string* error) {
+  if (m.size() == 0) return true;
+  if (m.rows() != n || m.cols() != n) {
+    if (error) *error = name + " must be " + std::to_string(n) + " x " + std::to_string(n);
+    return false;
+  }
+  if (!m.allFinite()) {
+    if (error) *error = name + " has a non-finite entry";
+    return false;
+  }
+  return true;
+}
+
+// ||D^-1 M D||_inf for the active rows M (r x n) of P, D = diag(d).
+double BalancedInfNorm(const Eigen::MatrixXd& m, const Eigen::VectorXd& d) {
+  double norm = 0.0;
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    double s = 0.0;
+    for (Eigen::Index j = 0; j < m.cols(); ++j) s += std::abs(m(i, j)) * d(j) / d(i);
+    norm = std::max(norm, s);
+  }
+  return norm;
+}
+
+// Permuted copy P M P^T with perm[i] = old index of new index i.
+Eigen::MatrixXd Permute(const Eigen::MatrixXd& m, const std::vector<int>& perm) {
+  if (m.size() == 0) return m;
+  const int n = static_cast<int>(perm.size());
+  Eigen::MatrixXd out(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) out(i, j) = m(perm[i], perm[j]);
+  return out;
+}
+
+// Explicit form rows of E^-1 A where E has identity rows re..n (internal order):
+// rows re..n equal A's, rows 0..re are E11^-1 (A_1 - E_1S A_S).
+Eigen::MatrixXd ExplicitForm(const Eigen::MatrixXd& e, const Eigen::MatrixXd& a, int re,
+                             const std::string& what) {
+  const Eigen::Index n = a.rows();
+  Eigen::MatrixXd out = a;
+  if (re == 0) return out;
+  Eigen::MatrixXd y = a.topRows(re);
+  if (re < n) y.noalias() -= e.topRightCorner(re, n - re) * a.bottomRows(n - re);
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(e.topLeftCorner(re, re));
+  const double rcond = lu.rcond();
+  DESIGN_THROW_UNLESS(rcond > 1e3 * std::numeric_limits<double>::epsilon(),
+                      what + ": the descriptor matrix E is singular (reciprocal condition " +
+                          std::to_string(rcond) + ")");
+  out.topRows(re) = lu.solve(y);
+  return out;
+}
+
+}  // namespace
+
+void FourierMatrix::EvaluateAtPhase(double phase_rad, Eigen::Ref<Eigen::MatrixXd> out) const {
+  out = mean;
+  for (const MatrixHarmonic& h : harmonics) {
+    const double s = std::sin(h.order * phase_rad), c = std::cos(h.order * phase_rad);
+    if (h.sine.size() != 0) out += s * h.sine;
+    if (h.cosine.size() != 0) out += c * h.cosine;
+  }
+}
+
+bool FourierMatrix::IsConstant() const {
+  return std::all_of(harmonics.begin(), harmonics.end(),
+                     [](const MatrixHarmonic& h) { return IsZero(h.sine) && IsZero(h.cosine); });
+}
+
+bool FourierMatrix::IsValid(std::string* error) const {
+  if (mean.rows() != mean.cols() || mean.rows() == 0) {
+    if (error) *error = "mean must be a non-empty square matrix";
+    return false;
+  }
+  if (!CheckMatrix(mean, mean.rows(), "mean", error)) return false;
+  std::vector<int> orders;
+  for (std::size_t i = 0; i < harmonics.size(); ++i) {
+    const MatrixHarmonic& h = harmonics[i];
+    const std::string name = "harmonics[" + std::to_string(i) + "]";
+    if (h.order < 1) {
+      if (error) *error = name + ".order must be >= 1";
+      return false;
+    }
+    if (!CheckMatrix(h.sine, mean.rows(), name + ".sine", error)) return false;
+    if (!CheckMatrix(h.cosine, mean.rows(), name + ".cosine", error)) return false;
+    orders.push_back(h.order);
+  }
+  std::sort(orders.begin(), orders.end());
+  if (std::adjacent_find(orders.begin(), orders.end()) != orders.end()) {
+    if (error) *error = "harmonics: orders must be distinct";
+    return false;
+  }
+  return true;
+}
+
+bool PeriodicSystem::IsValid(std::string* error) const {
+  if (!(period_s > 0.0) || !std::isfinite(period_s)) {
+    if (error) *error = "period_s must be finite and > 0";
+    return false;
+  }
+  std::string sub;
+  if (!A.IsValid(&sub)) {
+    if (error) *error = "A." + sub;
+    return false;
+  }
+  if (E) {
+    if (!E->IsValid(&sub)) {
+      if (error) *error = "E." + sub;
+      return false;
+    }
+    if (E->mean.rows() != A.mean.rows()) {
+      if (error) *error = "E and A must have the same size";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CallablePeriodicSystem::IsValid(std::string* error) const {
+  if (!(period_s > 0.0) || !std::isfinite(period_s)) {
+    if (error) *error = "period_s must be finite and > 0";
+    return false;
+  }
+  if (num_states <= 0) {
+    if (error) *error = "num_states must be > 0";
+    return false;
+  }
+  if (!evaluate) {
+    if (error) *error = "evaluate must be set";
+    return false;
+  }
+  if (mean_E && !CheckMatrix(*mean_E, num_states, "mean_E", error)) return false;
+  if (mean_A && !CheckMatrix(*mean_A, num_states, "mean_A", error)) return false;
+  if (mean_E.has_value() != mean_A.has_value()) {
+    if (error) *error = "mean_E and mean_A must be given together";
+    return false;
+  }
+  return true;
+}
+
+PreparedSystem::PreparedSystem(const PeriodicSystem& system) {
+  std::string error;
+  DESIGN_THROW_UNLESS(system.IsValid(&error), "PeriodicSystem: " + error);
+  n_ = system.num_states();
+  period_s_ = system.period_s;
+  const FourierMatrix identity{Eigen::MatrixXd::Identity(n_, n_), {}};
+  const FourierMatrix& e = system.E ? *system.E : identity;
+  const FourierMatrix& a = system.A;
+
+  // Harmonic orders that carry a non-zero coefficient; their gcd is the period multiplicity.
+  int g = 0;
+  auto note = [&](const MatrixHarmonic& h) {
+    if (!IsZero(h.sine) || !IsZero(h.cosine)) {
+      g = std::gcd(g, h.order);
+      max_order_ = std::max(max_order_, h.order);
+    }
+  };
+  for (const auto& h : a.harmonics) note(h);
+  for (const auto& h : e.harmonics) note(h);
+  constant_ = (g == 0);
+  multiplicity_ = constant_ ? 1 : g;
+  max_order_ = constant_ ? 0 : max_order_ / multiplicity_;
+
+  // Rows where E differs from the identity (any coefficient), and rows where A varies.
+  std::vector<char> row_e(n_, 0), row_a(n_, 0);
+  for (int i = 0; i < n_; ++i) {
+    Eigen::RowVectorXd unit = Eigen::RowVectorXd::Zero(n_);
+    unit(i) = 1.0;
+    if (e.mean.row(i) != unit) row_e[i] = 1;
+    for (const auto& h : e.harmonics) {
+      if ((h.sine.size() && !(h.sine.row(i).array() == 0.0).all()) ||
+          (h.cosine.size() && !(h.cosine.row(i).array() == 0.0).all()))
+        row_e[i] = 1;
+    }
+    for (const auto& h : a.harmonics) {
+      if ((h.sine.size() && !(h.sine.row(i).array() == 0.0).all()) ||
+          (h.cosine.size() && !(h.cosine.row(i).array() == 0.0).all()))
+        row_a[i] = 1;
+    }
+  }
+  // Internal order: E rows, then the other varying A rows, then constant identity rows.
+  for (int i = 0; i < n_; ++i)
+    if (row_e[i]) perm_.push_back(i);
+  re_ = static_cast<int>(perm_.size());
+  for (int i = 0; i < n_; ++i)
+    if (!row_e[i] && row_a[i]) perm_.push_back(i);
+  r_ = constant_ ? 0 : static_cast<int>(perm_.size());
+  for (int i = 0; i < n_; ++i)
+    if (!row_e[i] && !row_a[i]) perm_.push_back(i);
+
+  auto permute_series = [&](const FourierMatrix& m) {
+    FourierMatrix out{Permute(m.mean, perm_), {}};
+    for (const auto& h : m.harmonics) {
+      if (IsZero(h.sine) && IsZero(h.cosine)) continue;
+      out.harmonics.push_back(
+          {h.order / multiplicity_, Permute(h.sine, perm_), Permute(h.cosine, perm_)});
+    }
+    return out;
+  };
+  e_perm_ = permute_series(e);
+  a_perm_ = permute_series(a);
+  if (re_ < n_) {
+    e_coupled_ = !IsZero(e_perm_.mean.topRightCorner(re_, n_ - re_));
+    for (const auto& h : e_perm_.harmonics) {
+      if (h.sine.size() && !IsZero(h.sine.topRightCorner(re_, n_ - re_))) e_coupled_ = true;
+      if (h.cosine.size() && !IsZero(h.cosine.topRightCorner(re_, n_ - re_))) e_coupled_ = true;
+    }
+  }
+  l_ = ExplicitForm(e_perm_.mean, a_perm_.mean, re_, "PeriodicSystem");
+  balance_ = BalancingScale(l_);
+
+  const bool e_varies = !e_perm_.harmonics.empty();
+  kind_ = e_varies ? Kind::kDescriptorFourier : Kind::kExplicitFourier;
+  if (!e_varies) {
+    for (const auto& h : a_perm_.harmonics) {
+      orders_.push_back(h.order);
+      const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(n_, n_);
+      const Eigen::MatrixXd s =
+          ExplicitForm(e_perm_.mean, h.sine.size() ? h.sine : zero, re_, "PeriodicSystem");
+      const Eigen::MatrixXd c =
+          ExplicitForm(e_perm_.mean, h.cosine.size() ? h.cosine : zero, re_, "PeriodicSystem");
+      p_sin_.push_back(s.topRows(r_));
+      p_cos_.push_back(c.topRows(r_));
+      p_norm_bound_ +=
+          BalancedInfNorm(p_sin_.back(), balance_) + BalancedInfNorm(p_cos_.back(), balance_);
+    }
+    a_perm_.harmonics.clear();
+  }
+  Finish();
+}
+
+PreparedSystem::PreparedSystem(const CallablePeriodicSystem& system) {
+  std::string error;
+  DESIGN_THROW_UNLESS(system.IsValid(&error), "CallablePeriodicSystem: " + error);
+  kind_ = Kind::kCallable;
+  n_ = system.num_states;
+  r_ = re_ = n_;
+  period_s_ = system.period_s;
+  multiplicity_ = 1;
+  constant_ = false;
+  max_order_ = 1;
+  evaluator_ = system.evaluate;
+  perm_.resize(n_);
+  std::iota(perm_.begin(), perm_.end(), 0);
+  Eigen::MatrixXd e0, a0;
+  if (system.mean_E) {
+    e0 = *system.mean_E;
+    a0 = *system.mean_A;
+  } else {
+    constexpr int kSamples = 64;
+    e0 = a0 = Eigen::MatrixXd::Zero(n_, n_);
+    Eigen::MatrixXd e(n_, n_), a(n_, n_);
+    for (int k = 0; k < kSamples; ++k) {
+      e.setIdentity();
+      a.setZero();
+      evaluator_(period_s_ * k / kSamples, e, a);
+      e0 += e / kSamples;
+      a0 += a / kSamples;
+    }
+  }
+  l_ = ExplicitForm(e0, a0, n_, "CallablePeriodicSystem");
+  balance_ = BalancingScale(l_);
+  Finish();
+}
+
+void PreparedSystem::Finish() {
+  if (kind_ == Kind::kExplicitFourier) return;
+  // Sampled estimate of max ||P(t)||_inf where E^-1 makes P non-polynomial.
+  Scratch scratch = MakeScratch();
+  Eigen::MatrixXd p(r_, n_);
+  constexpr int kSamples = 64;
+  for (int k = 0; k < kSamples; ++k) {
+    EvaluatePeriodicRows(base_period_s() * k / kSamples, &scratch, p);
+    p_norm_bound_ = std::max(p_norm_bound_, BalancedInfNorm(p, balance_));
+  }
+  if (kind_ == Kind::kDescriptorFourier) max_order_ = std::max(max_order_, 1);
+}
+
+Eigen::MatrixXd PreparedSystem::ConstantPart() const {
+  Eigen::MatrixXd out(n_, n_);
+  for (int j = 0; j < n_; ++j)
+    for (int i = 0; i < n_; ++i) out(perm_[i], perm_[j]) = l_(i, j);
+  return out;
+}
+
+Eigen::MatrixXd PreparedSystem::FrozenExplicitMatrix(double phase_rad) const {
+  Eigen::MatrixXd internal = l_;
+  if (r_ > 0) {
+    Scratch scratch = MakeScratch();
+    Eigen::MatrixXd p(r_, n_);
+    // Base phase g * psi corresponds to time t = (g psi / 2 pi) * T / g = psi T / (2 pi).
+    const double t = std::fmod(phase_rad * multiplicity_ / kTwoPi, 1.0) * base_period_s();
+    EvaluatePeriodicRows(t < 0 ? t + base_period_s() : t, &scratch, p);
+    internal.topRows(r_) += p;
+  }
+  Eigen::MatrixXd out(n_, n_);
+  for (int j = 0; j < n_; ++j)
+    for (int i = 0; i < n_; ++i) out(perm_[i], perm_[j]) = internal(i, j);
+  return out;
+}
+
+PreparedSystem::Scratch PreparedSystem::MakeScratch() const {
+  Scratch s;
+  if (kind_ != Kind::kExplicitFourier) {
+    s.e.resize(n_, n_);
+    s.a.resize(n_, n_);
+    s.y.resize(re_, n_);
+    s.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(re_);
+  }
+  return s;
+}
+
+void PreparedSystem::EvaluatePeriodicRows(double t_s, Scratch* scratch,
+                                          Eigen::Ref<Eigen::MatrixXd> out) const {
+  DESIGN_DEMAND(out.rows() == r_ && out.cols() == n_);
+  const double phase = kTwoPi * t_s / base_period_s();
+  if (kind_ == Kind::kExplicitFourier) {
+    out.setZero();
+    for (std::size_t k = 0; k < orders_.size(); ++k) {
+      out += std::sin(orders_[k] * phase) * p_sin_[k];
+      out += std::cos(orders_[k] * phase) * p_cos_[k];
+    }
+    return;
+  }
+  DESIGN_DEMAND(scratch != nullptr && scratch->e.rows() == n_);
+  Eigen::MatrixXd& e = scratch->e;
+  Eigen::MatrixXd& a = scratch->a;
+  if (kind_ == Kind::kCallable) {
+    e.setIdentity();
+    a.setZero();
+    evaluator_(t_s, e, a);
+  } else {
+    e_perm_.EvaluateAtPhase(phase, e);
+    a_perm_.EvaluateAtPhase(phase, a);
+  }
+  if (re_ > 0) {
+    Eigen::MatrixXd& y = scratch->y;
+    y = a.topRows(re_);
+    if (e_coupled_) y.noalias() -= e.topRightCorner(re_, n_ - re_) * a.bottomRows(n_ - re_);
+    scratch->lu.compute(e.topLeftCorner(re_, re_));
+    out.topRows(re_).noalias() = scratch->lu.solve(y);
+    out.topRows(re_) -= l_.topRows(re_);
+  }
+  if (r_ > re_)
+    out.bottomRows(r_ - re_) = a.middleRows(re_, r_ - re_) - l_.middleRows(re_, r_ - re_);
+}
+
+}  // namespace design::floquet

@@ -1,0 +1,76 @@
+#pragma once
+// A synthetic second-order periodic system shaped like the AMB-driveline closed loops of the
+// thesis (Eq. 4.9): a lumped chain of n/2 masses, two AMB stations with derivative gain
+// c_amb = 6e4 N s/m on 6 kg (a pole near -1e4 1/s), light structural damping, and NCV-like
+// periodic stiffness and inertia at 2 Omega and 4 Omega (orders 1 and 2 of w = 2 pi / T with
+// T = pi / Omega), written in descriptor form E(t) = blockdiag(I, M(t)), A = [0 I; -K(t) -C].
+// Used by tests and benchmarks only.
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+
+#include "design/floquet/periodic_system.h"
+
+namespace design::floquet::testing {
+
+/// Builds the synthetic system with `num_states` (even) states at `speed_rpm`.
+inline PeriodicSystem DrivelineLikeSystem(int num_states, double speed_rpm,
+                                          double periodic_fraction = 0.02, unsigned seed = 12345) {
+  const int m = num_states / 2;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::VectorXd mass(m);
+  for (int i = 0; i < m; ++i) mass(i) = 1.0 + 3.0 * u(rng);  // [kg]
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(m, m);
+  for (int i = 0; i + 1 < m; ++i) {
+    const double ks = 2e5 + 8e5 * u(rng);  // [N/m]
+    k(i, i) += ks;
+    k(i + 1, i + 1) += ks;
+    k(i, i + 1) -= ks;
+    k(i + 1, i) -= ks;
+  }
+  Eigen::MatrixXd c = 1e-5 * k;  // light stiffness-proportional damping [N s/m]
+  for (int i = 0; i < m; ++i) c(i, i) += 0.2 * mass(i);
+  const int amb[2] = {std::min(2, m - 1), std::max(0, m - 3)};
+  for (int s : amb) {
+    mass(s) = 6.0;
+    k(s, s) += 4e5;  // net AMB stiffness k_i k_p - k_x [N/m]
+    c(s, s) += 6e4;  // k_i k_d [N s/m]
+  }
+  // Periodic stiffness: random symmetric, scaled to a fraction of the nominal stiffness.
+  auto random_sym = [&](double scale) {
+    Eigen::MatrixXd r(m, m);
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) r(i, j) = 2.0 * u(rng) - 1.0;
+    Eigen::MatrixXd s = 0.5 * (r + r.transpose());
+    return Eigen::MatrixXd(scale * s / s.norm() * k.norm());
+  };
+  const int n = 2 * m;
+  auto embed_bottom_left = [&](const Eigen::MatrixXd& b) {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, n);
+    out.bottomLeftCorner(m, m) = -b;
+    return out;
+  };
+  PeriodicSystem sys;
+  const double omega = speed_rpm * 2.0 * M_PI / 60.0;
+  sys.period_s = M_PI / omega;
+  sys.A.mean = Eigen::MatrixXd::Zero(n, n);
+  sys.A.mean.topRightCorner(m, m).setIdentity();
+  sys.A.mean.bottomLeftCorner(m, m) = -k;
+  sys.A.mean.bottomRightCorner(m, m) = -c;
+  sys.A.harmonics.push_back({1, embed_bottom_left(random_sym(periodic_fraction)),
+                             embed_bottom_left(random_sym(periodic_fraction))});
+  sys.A.harmonics.push_back(
+      {2, Eigen::MatrixXd(), embed_bottom_left(random_sym(periodic_fraction / 2))});
+  FourierMatrix e;
+  e.mean = Eigen::MatrixXd::Identity(n, n);
+  e.mean.bottomRightCorner(m, m) = mass.asDiagonal();
+  Eigen::MatrixXd dm = Eigen::MatrixXd::Zero(n, n);
+  dm.bottomRightCorner(m, m) = (0.01 * mass).asDiagonal();
+  e.harmonics.push_back({1, Eigen::MatrixXd(), dm});
+  sys.E = e;
+  return sys;
+}
+
+}  // namespace design::floquet::testing

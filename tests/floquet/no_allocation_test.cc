@@ -1,0 +1,80 @@
+// The monodromy step loop must not touch the heap. This executable interposes malloc/calloc/
+// realloc (glibc exports the __libc_* originals) and counts calls while a flag is set; Eigen's
+// aligned allocations and operator new both end in malloc.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+
+#include "design/floquet/monodromy.h"
+#include "floquet/driveline_like_system.h"
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+}
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t m) {
+  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
+  return __libc_calloc(n, m);
+}
+void* realloc(void* p, std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
+  return __libc_realloc(p, n);
+}
+}
+
+namespace design::floquet {
+namespace {
+
+long CountAllocations(const PreparedSystem& sys, Method method, int steps) {
+  const ExponentialFactors factors(sys, steps, method);
+  MonodromyWorkspace ws(sys);
+  Eigen::MatrixXd phi(sys.num_states(), sys.num_states());
+  ComputeMonodromy(sys, factors, &ws, phi);  // warm-up
+  g_allocations = 0;
+  g_counting = true;
+  ComputeMonodromy(sys, factors, &ws, phi);
+  g_counting = false;
+  return g_allocations.load();
+}
+
+TEST(NoAllocation, CounterSeesAllocations) {
+  // The interposition works: a fresh Eigen matrix is counted.
+  g_allocations = 0;
+  g_counting = true;
+  Eigen::MatrixXd m(50, 50);
+  g_counting = false;
+  m.setZero();
+  EXPECT_GE(g_allocations.load(), 1);
+}
+
+TEST(NoAllocation, MonodromyStepLoop) {
+  for (int n : {46, 100}) {
+    // Descriptor E(t) (LU per node) and constant E (explicit coefficients).
+    PeriodicSystem descriptor = testing::DrivelineLikeSystem(n, 1000.0);
+    PeriodicSystem explicit_form = descriptor;
+    if (explicit_form.E) explicit_form.E->harmonics.clear();
+    for (const PeriodicSystem& s : {descriptor, explicit_form}) {
+      const PreparedSystem sys(s);
+      for (Method m : {Method::kExponentialRK4, Method::kLawson4}) {
+        EXPECT_EQ(CountAllocations(sys, m, 16), 0) << "n = " << n << " " << MethodName(m);
+      }
+      EXPECT_EQ(CountAllocations(sys, Method::kRungeKutta4, 16), 0) << "rk4 n = " << n;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace design::floquet

@@ -1,1 +1,2 @@
 design_test(analysis_beam_modes SOURCES beam_modes_test.cc DEPS design::analysis)
+design_test(analysis_rotor_dynamics SOURCES rotor_dynamics_test.cc DEPS design::analysis)

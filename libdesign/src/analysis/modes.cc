@@ -53,6 +53,33 @@ const char* ToString(Whirl whirl) {
   return "?";
 }
 
+namespace {
+
+// Eigenpairs of (K, M) with M positive definite.
+bool SymmetricDefinite(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M, Eigen::VectorXd* lambda,
+                       Eigen::MatrixXd* shapes) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(M);
+  if (llt.info() != Eigen::Success) return false;
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M, Eigen::ComputeEigenvectors |
+                                                                         Eigen::Ax_lBx);
+  if (es.info() != Eigen::Success) return false;
+  *lambda = es.eigenvalues();   // ascending
+  *shapes = es.eigenvectors();  // M-normalised by the solver
+  return true;
+}
+
+// Indices of DOFs whose mass row and column are zero (massless DOFs).
+std::vector<int> MasslessDofs(const Eigen::MatrixXd& M) {
+  std::vector<int> z;
+  const double scale = M.cwiseAbs().maxCoeff();
+  for (int i = 0; i < M.rows(); ++i) {
+    if (M.row(i).cwiseAbs().maxCoeff() <= 1e-14 * scale) z.push_back(i);
+  }
+  return z;
+}
+
+}  // namespace
+
 UndampedModesResult UndampedModes(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M,
                                   const UndampedModesOptions& options) {
   std::string error;
@@ -60,18 +87,49 @@ UndampedModesResult UndampedModes(const Eigen::MatrixXd& K, const Eigen::MatrixX
   DESIGN_THROW_UNLESS(K.rows() == K.cols() && M.rows() == M.cols() && K.rows() == M.rows(),
                       "UndampedModes: K and M must be square and of the same size");
   UndampedModesResult r;
-  const Eigen::LLT<Eigen::MatrixXd> llt(M);
-  if (llt.info() != Eigen::Success) {
-    r.message = "mass matrix is not positive definite (a massless DOF?)";
-    return r;
+  Eigen::VectorXd lambda;
+  Eigen::MatrixXd shapes;
+  if (!SymmetricDefinite(K, M, &lambda, &shapes)) {
+    // Massless DOFs (a massless shaft, a coupling node): condense them statically, which is
+    // exact for undamped modes, q_z = -K_zz^-1 K_zm q_m.
+    const std::vector<int> z = MasslessDofs(M);
+    std::vector<int> m;
+    for (int i = 0, k = 0; i < M.rows(); ++i) {
+      if (k < static_cast<int>(z.size()) && z[k] == i) {
+        ++k;
+      } else {
+        m.push_back(i);
+      }
+    }
+    if (z.empty() || m.empty()) {
+      r.message = "mass matrix is not positive definite";
+      return r;
+    }
+    auto sub = [](const Eigen::MatrixXd& A, const std::vector<int>& rows,
+                  const std::vector<int>& cols) {
+      Eigen::MatrixXd out(rows.size(), cols.size());
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        for (std::size_t j = 0; j < cols.size(); ++j) out(i, j) = A(rows[i], cols[j]);
+      }
+      return out;
+    };
+    const Eigen::LDLT<Eigen::MatrixXd> kzz(sub(K, z, z));
+    if (kzz.info() != Eigen::Success || kzz.rcond() < 1e-14) {
+      r.message = "massless DOFs without stiffness: mass matrix singular and not condensable";
+      return r;
+    }
+    const Eigen::MatrixXd x = kzz.solve(sub(K, z, m));  // K_zz^-1 K_zm
+    const Eigen::MatrixXd kc = sub(K, m, m) - sub(K, m, z) * x;
+    Eigen::MatrixXd sc;
+    if (!SymmetricDefinite(0.5 * (kc + kc.transpose()), sub(M, m, m), &lambda, &sc)) {
+      r.message = "mass matrix of the massive DOFs is not positive definite";
+      return r;
+    }
+    shapes.resize(M.rows(), sc.cols());
+    const Eigen::MatrixXd qz = -x * sc;
+    for (std::size_t i = 0; i < m.size(); ++i) shapes.row(m[i]) = sc.row(i);
+    for (std::size_t i = 0; i < z.size(); ++i) shapes.row(z[i]) = qz.row(i);
   }
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(
-      K, M, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
-  if (es.info() != Eigen::Success) {
-    r.message = "generalised symmetric eigen-solver failed";
-    return r;
-  }
-  const Eigen::VectorXd lambda = es.eigenvalues();  // ascending
   int n = static_cast<int>(lambda.size());
   if (options.max_modes > 0) n = std::min(n, options.max_modes);
   if (options.max_frequency_rad_s > 0) {
@@ -81,7 +139,7 @@ UndampedModesResult UndampedModes(const Eigen::MatrixXd& K, const Eigen::MatrixX
     n = k;
   }
   r.frequencies_rad_s = lambda.head(n).cwiseMax(0.0).cwiseSqrt();
-  r.shapes = es.eigenvectors().leftCols(n);  // M-normalised by the solver
+  r.shapes = shapes.leftCols(n);
   r.status = Status::kSuccess;
   std::ostringstream os;
   os << n << " undamped modes";
@@ -142,24 +200,57 @@ DampedModesResult DampedModes(const model::RotorModel& model, double speed_rad_s
   r.speed_rad_s = speed_rad_s;
   const model::SystemMatrices sys = model.MatricesAt(speed_rad_s);
   const int n = model.num_dofs();
+  Eigen::VectorXcd lambda;
+  Eigen::MatrixXcd vectors;
   const Eigen::LLT<Eigen::MatrixXd> llt(sys.mass);
-  if (llt.info() != Eigen::Success) {
-    r.message = "mass matrix is not positive definite (a massless DOF?)";
-    return r;
+  if (llt.info() == Eigen::Success) {
+    // State matrix [[0, I], [-M^-1 K, -M^-1 C]], x = [q; q'].
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    A.topRightCorner(n, n).setIdentity();
+    A.bottomLeftCorner(n, n) = -llt.solve(sys.stiffness);
+    A.bottomRightCorner(n, n) = -llt.solve(sys.damping);
+    Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
+    if (es.info() != Eigen::Success) {
+      r.message = "eigen-solver failed on the state matrix";
+      return r;
+    }
+    lambda = es.eigenvalues();
+    vectors = es.eigenvectors();
+  } else {
+    // Singular mass (massless DOFs): QZ on the pencil of y = [q; q' / sigma],
+    //   [[0, sigma mbar I], [-K / sigma, -C]] - s [[mbar I, 0], [0, M]],
+    // scaled by sigma = sqrt(|K| / |M|) and mbar = |M| so that all blocks are comparable.
+    // Massless undamped DOFs give infinite eigenvalues (beta = 0), dropped below.
+    const double mbar = std::max(sys.mass.cwiseAbs().maxCoeff(), 1e-300);
+    const double sigma = std::sqrt(std::max(sys.stiffness.cwiseAbs().maxCoeff(), 1e-300) / mbar);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n), B = A;
+    A.topRightCorner(n, n) = sigma * mbar * Eigen::MatrixXd::Identity(n, n);
+    A.bottomLeftCorner(n, n) = -sys.stiffness / sigma;
+    A.bottomRightCorner(n, n) = -sys.damping;
+    B.topLeftCorner(n, n) = mbar * Eigen::MatrixXd::Identity(n, n);
+    B.bottomRightCorner(n, n) = sys.mass;
+    Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> qz(A, B, true);
+    if (qz.info() != Eigen::Success) {
+      r.message = "QZ eigen-solver failed on the state pencil";
+      return r;
+    }
+    const Eigen::VectorXd betas = qz.betas();
+    const Eigen::VectorXcd alphas = qz.alphas();
+    std::vector<int> finite;
+    for (int k = 0; k < 2 * n; ++k) {
+      if (std::abs(betas(k)) > 1e-12 * mbar) finite.push_back(k);
+    }
+    lambda.resize(finite.size());
+    vectors.resize(2 * n, finite.size());
+    const Eigen::MatrixXcd all = qz.eigenvectors();
+    for (std::size_t k = 0; k < finite.size(); ++k) {
+      lambda(k) = alphas(finite[k]) / betas(finite[k]);
+      vectors.col(k) = all.col(finite[k]);
+    }
   }
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-  A.topRightCorner(n, n).setIdentity();
-  A.bottomLeftCorner(n, n) = -llt.solve(sys.stiffness);
-  A.bottomRightCorner(n, n) = -llt.solve(sys.damping);
-  Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
-  if (es.info() != Eigen::Success) {
-    r.message = "eigen-solver failed on the state matrix";
-    return r;
-  }
-  const Eigen::VectorXcd lambda = es.eigenvalues();
   const double scale = std::max(1.0, lambda.cwiseAbs().maxCoeff());
   const double real_tol = 1e-10 * scale;
-  for (int k = 0; k < 2 * n; ++k) {
+  for (int k = 0; k < lambda.size(); ++k) {
     const std::complex<double> l = lambda(k);
     const bool is_real = std::abs(l.imag()) <= real_tol;
     if (l.imag() < -real_tol) continue;  // keep one of each conjugate pair
@@ -172,7 +263,7 @@ DampedModesResult DampedModes(const model::RotorModel& model, double speed_rad_s
     m.damping_ratio = m.natural_frequency_rad_s > 0 ? -l.real() / m.natural_frequency_rad_s : 0.0;
     m.log_decrement = is_real ? std::numeric_limits<double>::infinity()
                               : -2.0 * design::units::kPi * l.real() / l.imag();
-    m.shape = es.eigenvectors().col(k).head(n);
+    m.shape = vectors.col(k).head(n);
     const double norm = m.shape.norm();
     if (norm > 0) m.shape /= norm;
     m.whirl = ClassifyWhirl(model, m.shape, options, &m.forward_index);

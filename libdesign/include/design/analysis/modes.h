@@ -37,7 +37,8 @@ struct UndampedModesResult {
 };
 
 /// Undamped, non-gyroscopic modes of (model.stiffness() + model.load_stiffness(),
-/// model.mass()). Fails (status) if M is not positive definite.
+/// model.mass()). Massless DOFs (zero mass row, e.g. a shaft of zero density) are condensed
+/// statically, which is exact for undamped modes; fails (status) if that is impossible.
 UndampedModesResult UndampedModes(const model::RotorModel& model,
                                   const UndampedModesOptions& options = {});
 
@@ -94,7 +95,10 @@ struct DampedModesResult {
 };
 
 /// Damped complex modes of model.MatricesAt(speed) from the state matrix
-/// [[0, I], [-M^-1 K, -M^-1 C]] (M must be positive definite).
+/// [[0, I], [-M^-1 K, -M^-1 C]] when M is positive definite, else (massless DOFs) from the QZ
+/// decomposition of the pencil ([[0, I], [-K, -C]], [[I, 0], [0, M]]), dropping the infinite
+/// eigenvalues. A nearly massless stiff DOF makes the state matrix ill-conditioned: model a
+/// massless part with zero density rather than a tiny one.
 DampedModesResult DampedModes(const model::RotorModel& model, double speed_rad_s,
                               const DampedModesOptions& options = {});
 

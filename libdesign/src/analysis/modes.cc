@@ -60,8 +60,8 @@ bool SymmetricDefinite(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M, Eigen
                        Eigen::MatrixXd* shapes) {
   const Eigen::LLT<Eigen::MatrixXd> llt(M);
   if (llt.info() != Eigen::Success) return false;
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M, Eigen::ComputeEigenvectors |
-                                                                         Eigen::Ax_lBx);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(
+      K, M, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
   if (es.info() != Eigen::Success) return false;
   *lambda = es.eigenvalues();   // ascending
   *shapes = es.eigenvectors();  // M-normalised by the solver

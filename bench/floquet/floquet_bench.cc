@@ -1,0 +1,165 @@
+// Floquet engine benchmarks on synthetic driveline-shaped loops (46 and 100 states, AMB poles
+// near -1e4 1/s, 2 Omega and 4 Omega terms) at 100, 1000 and 5000 RPM. Every timed method
+// reports, as counters, the accuracy it reached against a tight DOPRI 5(4) reference computed in
+// the same run (max |mu - mu_ref| over multipliers with |mu| >= 0.05), and the step loop reports
+// its flop rate next to the measured single-core GEMM rate.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <tuple>
+
+#include "design/floquet/floquet.h"
+#include "floquet/driveline_like_system.h"
+
+namespace design::floquet {
+namespace {
+
+struct Case {
+  PreparedSystem system;
+  FloquetResult reference;
+};
+
+const Case& GetCase(int n, int rpm) {
+  static std::map<std::pair<int, int>, Case> cache;
+  auto it = cache.find({n, rpm});
+  if (it == cache.end()) {
+    PreparedSystem sys(testing::DrivelineLikeSystem(n, rpm));
+    FloquetWorkspace ws(sys);
+    FloquetOptions o;
+    o.method = Method::kDormandPrince54;
+    o.dopri.relative_tolerance = 1e-13;
+    o.associate_nominal_modes = false;
+    FloquetResult ref = AnalyzeFloquet(sys, o, &ws);
+    it = cache.emplace(std::make_pair(n, rpm), Case{std::move(sys), std::move(ref)}).first;
+  }
+  return it->second;
+}
+
+double ErrorAgainst(const FloquetResult& ref, const Eigen::VectorXcd& mu) {
+  double worst = 0;
+  for (const auto& m : ref.multipliers) {
+    if (std::abs(m.multiplier) < 0.05) continue;
+    worst = std::max(worst, (mu.array() - m.multiplier).abs().minCoeff());
+  }
+  return worst;
+}
+
+Eigen::VectorXcd Multipliers(const FloquetResult& r) {
+  Eigen::VectorXcd mu(r.multipliers.size());
+  for (std::size_t i = 0; i < r.multipliers.size(); ++i) mu(i) = r.multipliers[i].multiplier;
+  return mu;
+}
+
+// The yardstick: C = A B for n x n, one core.
+void BM_Gemm(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n), b = Eigen::MatrixXd::Random(n, n), c(n, n);
+  for (auto _ : state) {
+    c.noalias() = a * b;
+    benchmark::DoNotOptimize(c.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["GFLOPS"] = benchmark::Counter(
+      2.0 * n * n * n, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_Gemm)->Arg(23)->Arg(46)->Arg(50)->Arg(100)->Arg(200);
+
+// Full adaptive analysis as a caller sees it: default options (1e-8 on near-unit multipliers),
+// fresh workspace each time (includes every exponential), then the sweep case with a warm
+// workspace (factors cached: same E0, A0, T).
+void Analyze(benchmark::State& state, Method method, bool warm) {
+  const int n = static_cast<int>(state.range(0)), rpm = static_cast<int>(state.range(1));
+  const Case& c = GetCase(n, rpm);
+  FloquetOptions o;
+  o.method = method;
+  o.associate_nominal_modes = false;
+  FloquetWorkspace ws(c.system);
+  FloquetResult r;
+  if (warm) r = AnalyzeFloquet(c.system, o, &ws);
+  for (auto _ : state) {
+    if (!warm) ws.ClearCache();
+    r = AnalyzeFloquet(c.system, o, &ws);
+    benchmark::DoNotOptimize(r.spectral_radius);
+  }
+  state.counters["steps"] = r.steps;
+  state.counters["monodromies"] = r.monodromies_computed;
+  state.counters["err_vs_ref"] = ErrorAgainst(c.reference, Multipliers(r));
+  state.counters["err_estimate"] = r.estimated_multiplier_error;
+  state.counters["converged"] = r.status == FloquetStatus::kConverged;
+}
+void BM_AnalyzeExpRK4(benchmark::State& s) { Analyze(s, Method::kExponentialRK4, false); }
+void BM_AnalyzeExpRK4Warm(benchmark::State& s) { Analyze(s, Method::kExponentialRK4, true); }
+void BM_AnalyzeLawson4(benchmark::State& s) { Analyze(s, Method::kLawson4, false); }
+void BM_AnalyzeRK4(benchmark::State& s) { Analyze(s, Method::kRungeKutta4, false); }
+void BM_ReferenceDopri(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0)), rpm = static_cast<int>(state.range(1));
+  const Case& c = GetCase(n, rpm);
+  FloquetOptions o;
+  o.method = Method::kDormandPrince54;
+  o.dopri.relative_tolerance = 1e-10;  // a practical tight setting, timed against the 1e-13 one
+  o.associate_nominal_modes = false;
+  FloquetWorkspace ws(c.system);
+  FloquetResult r;
+  for (auto _ : state) {
+    r = AnalyzeFloquet(c.system, o, &ws);
+    benchmark::DoNotOptimize(r.spectral_radius);
+  }
+  state.counters["steps"] = r.steps;
+  state.counters["err_vs_ref"] = ErrorAgainst(c.reference, Multipliers(r));
+}
+#define DRIVELINE_CASES   \
+  ->Args({46, 100})       \
+      ->Args({46, 1000})  \
+      ->Args({46, 5000})  \
+      ->Args({100, 100})  \
+      ->Args({100, 1000}) \
+      ->Args({100, 5000}) \
+      ->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_AnalyzeExpRK4) DRIVELINE_CASES;
+BENCHMARK(BM_AnalyzeExpRK4Warm) DRIVELINE_CASES;
+BENCHMARK(BM_AnalyzeLawson4) DRIVELINE_CASES;
+BENCHMARK(BM_AnalyzeRK4)
+    ->Args({46, 1000})
+    ->Args({46, 5000})
+    ->Args({100, 1000})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReferenceDopri)
+    ->Args({46, 1000})
+    ->Args({46, 5000})
+    ->Args({100, 1000})
+    ->Unit(benchmark::kMillisecond);
+
+// The step loop alone: one monodromy with a fixed step count and prebuilt factors; reports
+// the flop rate of the products it performs (ETDRK4 forms U with 10 n^2 r + n^3 multiply-adds
+// per step, Lawson with 7 n^2 r + n^3; r = n/2 active rows).
+void StepLoop(benchmark::State& state, Method method) {
+  const int n = static_cast<int>(state.range(0)), steps = static_cast<int>(state.range(1));
+  const Case& c = GetCase(n, 1000);
+  const ExponentialFactors f(c.system, steps, method);
+  MonodromyWorkspace ws(c.system);
+  Eigen::MatrixXd phi(n, n);
+  for (auto _ : state) {
+    ComputeMonodromy(c.system, f, &ws, phi);
+    benchmark::DoNotOptimize(phi.data());
+  }
+  const double r = c.system.num_active_rows();
+  const double per_step =
+      2.0 * ((method == Method::kExponentialRK4 ? 10.0 : 7.0) * n * n * r + double(n) * n * n);
+  state.counters["GFLOPS"] = benchmark::Counter(
+      per_step * steps, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(phi, false);
+  state.counters["err_vs_ref"] = ErrorAgainst(c.reference, es.eigenvalues());
+}
+void BM_StepLoopExpRK4(benchmark::State& s) { StepLoop(s, Method::kExponentialRK4); }
+void BM_StepLoopLawson4(benchmark::State& s) { StepLoop(s, Method::kLawson4); }
+BENCHMARK(BM_StepLoopExpRK4)
+    ->Args({46, 256})
+    ->Args({100, 256})
+    ->Args({46, 32})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StepLoopLawson4)->Args({46, 256})->Args({100, 256})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace design::floquet
+
+BENCHMARK_MAIN();

@@ -1,7 +1,8 @@
 design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
   SOURCES input.cc output.cc run_context.cc sweep.cc study_kind.cc runner.cc builtin.cc
           kinds/laminate_study.cc
+          kinds/ncv_stability_study.cc
           ${DESIGN_STUDY_KIND_SOURCES}
   PUBLIC_DEPS design_core design_parallel nlohmann_json::nlohmann_json
-  PRIVATE_DEPS tomlplusplus::tomlplusplus design_material design_section ${DESIGN_STUDY_KIND_DEPS})
+  PRIVATE_DEPS tomlplusplus::tomlplusplus design_material design_section design_robust ${DESIGN_STUDY_KIND_DEPS})
 target_compile_definitions(design_study PRIVATE DESIGN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

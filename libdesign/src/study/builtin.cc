@@ -6,6 +6,7 @@ namespace design::study {
 StudyRegistry BuiltinStudies() {
   StudyRegistry registry;
   registry.Add(MakeLaminateStudyKind());
+  registry.Add(MakeNcvStabilityStudyKind());
   return registry;
 }
 

@@ -11,4 +11,8 @@ namespace design::study {
 /// temperature law and torsional buckling of a composite tube wall, with a ply-angle sweep.
 std::unique_ptr<StudyKind> MakeLaminateStudyKind();
 
+/// `kind = "ncv_stability"`: thesis Ch. 3 nominal whirl speeds and Floquet stability maps of the
+/// non-dimensional two-segment U-joint driveline (design/robust/two_segment_driveline.h).
+std::unique_ptr<StudyKind> MakeNcvStabilityStudyKind();
+
 }  // namespace design::study

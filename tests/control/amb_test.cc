@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "control_test_util.h"
 #include "design/core/error.h"
 
 namespace design::control {
@@ -41,6 +43,7 @@ TEST(ControlAmb, Table42GainsByHand) {
 
 TEST(ControlAmb, LinearisationMatchesFiniteDifferencesAtCentre) {
   AmbOptions amb;
+  double worst = 0.0;
   for (double bias : {0.55, 1.0, 1.5, 2.5}) {
     amb.bias_current_A = bias;
     const AmbLinearization lin = LinearizeAmb(amb);
@@ -50,12 +53,16 @@ TEST(ControlAmb, LinearisationMatchesFiniteDifferencesAtCentre) {
         << "bias " << bias;
     EXPECT_NEAR(lin.current_gain_N_A, ki_fd, kFiniteDifferenceTolerance * ki_fd) << "bias " << bias;
     EXPECT_NEAR(AmbForce(amb, 0.0, 0.0), 0.0, 1e-12);
+    worst = std::max({worst, std::abs(lin.position_stiffness_N_m / kx_fd - 1.0),
+                      std::abs(lin.current_gain_N_A / ki_fd - 1.0)});
   }
+  testing::ReportAchieved("k_x, k_i vs central differences at centre (relative)", worst);
 }
 
 TEST(ControlAmb, OffCentreLinearisationMatchesFiniteDifferences) {
   const AmbOptions amb;
   const double points[][2] = {{1e-4, 0.3}, {-2e-4, -1.0}, {5e-5, 2.0}, {0.0, 1.2}};
+  double worst = 0.0;
   for (const auto& pt : points) {
     const AmbLinearization lin = LinearizeAmbAt(amb, pt[0], pt[1]);
     const double kx_fd = CentralDx(amb, pt[0], pt[1], 1e-9);
@@ -63,7 +70,10 @@ TEST(ControlAmb, OffCentreLinearisationMatchesFiniteDifferences) {
     EXPECT_NEAR(lin.position_stiffness_N_m, kx_fd, kFiniteDifferenceTolerance * std::abs(kx_fd));
     EXPECT_NEAR(lin.current_gain_N_A, ki_fd, kFiniteDifferenceTolerance * std::abs(ki_fd));
     EXPECT_DOUBLE_EQ(lin.force_N, AmbForce(amb, pt[0], pt[1]));
+    worst = std::max({worst, std::abs(lin.position_stiffness_N_m / kx_fd - 1.0),
+                      std::abs(lin.current_gain_N_A / ki_fd - 1.0)});
   }
+  testing::ReportAchieved("k_x, k_i vs central differences off centre (relative)", worst);
   // At the centre the general linearisation is Eq. 2.72.
   const AmbLinearization c = LinearizeAmbAt(amb, 0.0, 0.0);
   EXPECT_NEAR(c.position_stiffness_N_m, LinearizeAmb(amb).position_stiffness_N_m, 1e-6);

@@ -66,6 +66,7 @@ TEST(ControlClosedLoop, PointMassPdPolesAreTheQuadraticRoots) {
     const double err =
         WorstMatchedRelativeError(DescriptorEigenvalues(loop.E, loop.A), ref, 1.0, &where);
     EXPECT_LT(err, kEigenvalueTolerance) << where;
+    testing::ReportAchieved("PD poles vs quadratic roots", err);
   }
 }
 
@@ -88,7 +89,9 @@ TEST(ControlClosedLoop, PointMassPidPolesSolveTheCubic) {
   // Relative to the spectral radius: the integrator pole (~0.1 s⁻¹ here) is resolved only to
   // ~eps·‖A‖ in absolute terms.
   const double floor = ref.cwiseAbs().maxCoeff();
-  EXPECT_LT(WorstMatchedRelativeError(ev, ref, floor, &where), kEigenvalueTolerance) << where;
+  const double err = WorstMatchedRelativeError(ev, ref, floor, &where);
+  EXPECT_LT(err, kEigenvalueTolerance) << where;
+  testing::ReportAchieved("PID poles vs Cardano roots (relative to spectral radius)", err);
 }
 
 TEST(ControlClosedLoop, PointMassWithAmplifierSolvesTheQuartic) {
@@ -109,9 +112,31 @@ TEST(ControlClosedLoop, PointMassWithAmplifierSolvesTheQuartic) {
   ref << roots, roots;
   const Eigen::VectorXcd ev = DescriptorEigenvalues(loop.E, loop.A);
   std::string where;
-  EXPECT_LT(WorstMatchedRelativeError(ev, ref, ref.cwiseAbs().maxCoeff(), &where),
-            kEigenvalueTolerance)
-      << where;
+  const double err = WorstMatchedRelativeError(ev, ref, ref.cwiseAbs().maxCoeff(), &where);
+  EXPECT_LT(err, kEigenvalueTolerance) << where;
+  testing::ReportAchieved("PD + amplifier poles vs Cardano roots", err);
+}
+
+TEST(ControlClosedLoop, ModalSummaryOfAPdPointMass) {
+  // ω_n = sqrt((k_i k_p − k_x)/m), ζ = k_i k_d / (2 sqrt(m (k_i k_p − k_x))).
+  const double m = 30.0;
+  PointMassOnAmb s = MakePointMass(m, 0.0);
+  AxisControllerOptions opt;
+  opt.pid = {15000.0, 10.0, 0.0, 0.0};
+  const ClosedLoop loop = AssembleClosedLoop(s.plant, UniformFeedback(s.ambs, opt));
+  const AmbLinearization lin = LinearizeAmb(s.ambs[0].amb);
+  const double k_net = lin.current_gain_N_A * 15000.0 - lin.position_stiffness_N_m;
+  const double wn = std::sqrt(k_net / m);
+  const double zeta = lin.current_gain_N_A * 10.0 / (2.0 * std::sqrt(m * k_net));
+  const std::vector<ClosedLoopMode> modes = ClosedLoopModes(loop);
+  ASSERT_EQ(modes.size(), 2u);  // one pair per axis, listed once
+  for (const ClosedLoopMode& mode : modes) {
+    EXPECT_NEAR(mode.natural_frequency_hz, wn / (2.0 * units::kPi), 1e-10 * wn);
+    EXPECT_NEAR(mode.damping_ratio, zeta, 1e-12);
+    EXPECT_NEAR(mode.frequency_hz, wn * std::sqrt(1.0 - zeta * zeta) / (2.0 * units::kPi),
+                1e-10 * wn);
+  }
+  EXPECT_NEAR(SpectralAbscissa(loop), -zeta * wn, 1e-10 * wn);
 }
 
 // The thesis's Eq. 4.11 written out literally for pure PID and ideal amplifiers.
@@ -246,6 +271,7 @@ TEST(ControlClosedLoop, NonCollocatedRigidRotorMatchesHandWrittenModel) {
   std::string where;
   const double err = WorstMatchedRelativeError(ev, ev_hand, 1.0, &where);
   EXPECT_LT(err, kEigenvalueTolerance) << where;
+  testing::ReportAchieved("non-collocated rigid rotor vs hand-written model", err);
 
   // The offset matters: the collocated rotor's eigenvalues differ far beyond the tolerance, so
   // the comparison above can fail.
@@ -253,7 +279,50 @@ TEST(ControlClosedLoop, NonCollocatedRigidRotorMatchesHandWrittenModel) {
   collocated.sensor_offset_m[0] = collocated.sensor_offset_m[1] = 0.0;
   const Eigen::VectorXcd ev_col =
       DescriptorEigenvalues(identity, HandWrittenRigidRotor(collocated, kp, kd, kI));
-  EXPECT_GT(WorstMatchedRelativeError(ev, ev_col, 1.0), 1e-3);
+  const double offset_effect = WorstMatchedRelativeError(ev, ev_col, 1.0);
+  EXPECT_GT(offset_effect, 1e-3);
+  testing::ReportAchieved("effect of the 25.4 mm offset on the eigenvalues", offset_effect);
+}
+
+// Spillover: a flexible mode whose node lies between coil and sensor sees the derivative
+// feedback with the opposite sign, i.e. as negative damping c_eff = c + k_i k_d φ_a φ_s.
+TEST(ControlClosedLoop, NonCollocatedDerivativeFeedbackDestabilisesAModeWithANodeBetween) {
+  const double m = 5.0;                            // modal masses [kg]
+  const double w_flex = 2.0 * units::kPi * 900.0;  // flexible mode [rad/s]
+  const double c_flex = 2.0 * 0.01 * m * w_flex;   // 1 % modal damping
+  SecondOrderPlant plant;  // q = (η_rigid,y, η_flex,y, η_rigid,z, η_flex,z)
+  plant.mass = m * Eigen::MatrixXd::Identity(4, 4);
+  plant.damping = Eigen::MatrixXd::Zero(4, 4);
+  plant.damping(1, 1) = plant.damping(3, 3) = c_flex;
+  plant.stiffness = Eigen::MatrixXd::Zero(4, 4);
+  plant.stiffness(1, 1) = plant.stiffness(3, 3) = m * w_flex * w_flex;
+  auto rows = [](double phi) {
+    Eigen::MatrixXd t = Eigen::MatrixXd::Zero(2, 4);
+    t(0, 0) = t(1, 2) = 1.0;
+    t(0, 1) = t(1, 3) = phi;
+    return t;
+  };
+  AxisControllerOptions opt;
+  opt.pid = {15000.0, 20.0, 0.0, 0.0};
+  auto abscissa = [&](double phi_sensor) {
+    std::vector<AmbPlacement> ambs(1);
+    ambs[0].actuator_rows = rows(0.5);
+    ambs[0].sensor_rows = rows(phi_sensor);
+    return SpectralAbscissa(AssembleClosedLoop(plant, UniformFeedback(ambs, opt)));
+  };
+  const double collocated = abscissa(0.5);
+  const double node_between = abscissa(-0.5);
+  EXPECT_LT(collocated, 0.0);
+  EXPECT_GT(node_between, 0.0);
+  // First-order estimate of the growth rate, −c_eff/(2m); the rigid mode's coupling through the
+  // k_p and k_x terms shifts it slightly, hence 2 %.
+  const double ki = LinearizeAmb(AmbOptions{}).current_gain_N_A;
+  const double growth = -(c_flex + ki * 20.0 * 0.5 * -0.5) / (2.0 * m);
+  EXPECT_NEAR(node_between, growth, 0.02 * growth);
+  std::printf(
+      "[ achieved ] spectral abscissa collocated / node between: %.3e / %.3e 1/s "
+      "(estimate %.3e)\n",
+      collocated, node_between, growth);
 }
 
 TEST(ControlClosedLoop, ControlAxisAngleLeavesAxisymmetricRotorUnchanged) {
@@ -272,11 +341,14 @@ TEST(ControlClosedLoop, ControlAxisAngleLeavesAxisymmetricRotorUnchanged) {
     return DescriptorEigenvalues(loop.E, loop.A);
   };
   const Eigen::VectorXcd ref = eigenvalues(0.0);
+  double worst = 0.0;
   for (double angle : {30.0, 45.0, 90.0, 137.0}) {
     std::string where;
-    EXPECT_LT(WorstMatchedRelativeError(eigenvalues(angle), ref, 1.0, &where), 1e-9)
-        << angle << " deg: " << where;
+    const double err = WorstMatchedRelativeError(eigenvalues(angle), ref, 1.0, &where);
+    EXPECT_LT(err, kEigenvalueTolerance) << angle << " deg: " << where;
+    worst = std::max(worst, err);
   }
+  testing::ReportAchieved("eigenvalues at 30/45/90/137 deg vs 0 deg", worst);
 }
 
 TEST(ControlClosedLoop, LinearInThePlantForThePeriodicParts) {

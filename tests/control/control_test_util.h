@@ -9,10 +9,17 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <sstream>
+#include <string>
 #include <vector>
 
 namespace design::control::testing {
+
+/// Prints an achieved error so the validation table (docs/validation/control.md) can quote it.
+inline void ReportAchieved(const std::string& what, double value) {
+  std::printf("[ achieved ] %s = %.3e\n", what.c_str(), value);
+}
 
 /// The three roots of c3 s³ + c2 s² + c1 s + c0 by Cardano's formula (complex arithmetic), each
 /// polished by two Newton steps on the polynomial itself: independent of any eigensolver.

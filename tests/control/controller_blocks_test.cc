@@ -7,9 +7,11 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <random>
 #include <vector>
 
+#include "control_test_util.h"
 #include "design/control/axis_controller.h"
 #include "design/core/error.h"
 #include "design/core/units.h"
@@ -37,6 +39,8 @@ double WorstRelativeError(const SisoBlock& block, Tf tf) {
     const Complex ref = tf(s);
     worst = std::max(worst, std::abs(Evaluate(block, s) - ref) / std::max(std::abs(ref), 1e-300));
   }
+  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  testing::ReportAchieved(std::string(info->name()) + ": G(jw) vs transfer function", worst);
   return worst;
 }
 
@@ -157,6 +161,10 @@ TEST(ControlBlocks, PadePhaseAgainstExactDelayBelowValidityLimit) {
       }
     }
     EXPECT_LE(worst_inside, kPhaseTolerance * (1.0 + 1e-6)) << "order " << n;
+    std::printf(
+        "[ achieved ] Pade order %d: phase error <= %.3e rad for w*tau <= %.4f (%.0f Hz at "
+        "tau = 150 us); |G| - 1 = %.1e\n",
+        n, worst_inside, x_limit, x_limit / tau / kTwoPi, worst_magnitude);
     EXPECT_GT(error_beyond, kPhaseTolerance) << "order " << n << ": the limit is not sharp";
     EXPECT_LT(worst_magnitude, 1e-12) << "order " << n << ": Padé [N/N] is all-pass";
   }
@@ -190,6 +198,8 @@ TEST(ControlBlocks, SeriesIsTheProductOfTransferFunctions) {
       worst = std::max(worst, std::abs(Evaluate(chain, s) - ref) / std::abs(ref));
     }
     EXPECT_LT(worst, 1e-10) << "derivative block at position " << position;
+    testing::ReportAchieved("series vs product, derivative block at " + std::to_string(position),
+                            worst);
   }
   EXPECT_THROW(Series(random_block(1, true), random_block(1, true)), InputError);
 }

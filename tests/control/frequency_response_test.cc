@@ -9,6 +9,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <random>
 
 #include "control_test_util.h"
@@ -43,6 +44,7 @@ TEST(ControlFrequencyResponse, HessenbergMatchesDenseSolve) {
     worst = std::max(worst, (g[k] - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, kResponseTolerance);
+  testing::ReportAchieved("balanced Hessenberg vs dense LU", worst);
 }
 
 TEST(ControlFrequencyResponse, SingleLoopSensitivityIsOneOverOnePlusL) {
@@ -87,6 +89,9 @@ TEST(ControlFrequencyResponse, SingleLoopSensitivityIsOneOverOnePlusL) {
   }
   EXPECT_LT(worst_s, kResponseTolerance);
   EXPECT_LT(worst_l, 1e-7);  // L = 1/S − 1 loses digits where |S| ≈ 1 and |L| is small
+  testing::ReportAchieved("single-loop S vs 1/(1 + L) from transfer functions", worst_s);
+  testing::ReportAchieved("single-loop L vs transfer functions", worst_l);
+  std::printf("[ achieved ] rig-like chain: %s", sens.BriefReport().c_str());
   EXPECT_GT(sens.worst_peak_magnitude, 1.0);
 }
 
@@ -119,6 +124,7 @@ TEST(ControlFrequencyResponse, CoupledSensitivityAgainstIndependentlyOpenedLoop)
       worst = std::max(worst, std::abs(sens.axes[j].sensitivity[k] - s_ref) / std::abs(s_ref));
     }
     EXPECT_LT(worst, kResponseTolerance) << "axis " << j;
+    testing::ReportAchieved("coupled S, axis " + std::to_string(j) + " vs opened loop", worst);
   }
 }
 

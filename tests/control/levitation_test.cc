@@ -7,7 +7,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 
+#include "control_test_util.h"
+#include "design/control/closed_loop_modes.h"
 #include "design/core/units.h"
 #include "rigid_rotor_fixture.h"
 
@@ -26,6 +29,7 @@ TEST(ControlLevitation, PointMassLimitIsKxOverKi) {
   ASSERT_EQ(lim.status, LevitationLimit::Status::kFound) << lim.message;
   EXPECT_NEAR(lim.kp_A_m, ref, kGainTolerance * ref);
   EXPECT_NEAR(ref, 5000.0, 1e-9);
+  testing::ReportAchieved("point-mass limit vs k_x/k_i", std::abs(lim.kp_A_m / ref - 1.0));
   // K_s positive definite just above, indefinite just below.
   const Eigen::MatrixXd above = StaticStiffness(Eigen::MatrixXd::Zero(2, 2), ambs, 1.001 * ref);
   const Eigen::MatrixXd below = StaticStiffness(Eigen::MatrixXd::Zero(2, 2), ambs, 0.999 * ref);
@@ -46,6 +50,7 @@ TEST(ControlLevitation, CollocatedRigidRotorWithFreeTorsion) {
   ASSERT_EQ(lim.status, LevitationLimit::Status::kFound) << lim.message;
   EXPECT_EQ(lim.num_unrestrained_directions, 1);
   EXPECT_NEAR(lim.kp_A_m, 5000.0, kGainTolerance * 5000.0);
+  testing::ReportAchieved("collocated rotor limit vs k_x/k_i", std::abs(lim.kp_A_m / 5000.0 - 1.0));
   // A stiff passive support on top makes feedback unnecessary.
   Eigen::MatrixXd k = 1e8 * Eigen::MatrixXd::Identity(5, 5);
   k(4, 4) = 0.0;
@@ -74,6 +79,30 @@ TEST(ControlLevitation, NonCollocatedRigidRotorClosedForm) {
   EXPECT_NEAR(lim.singular_gains_A_m[0], kp1, kGainTolerance * kp1);
   EXPECT_NEAR(lim.singular_gains_A_m[1], kp1, kGainTolerance * kp1);
   EXPECT_NEAR(lim.singular_gains_A_m[3], kp2, kGainTolerance * kp2);
+  testing::ReportAchieved("non-collocated limit vs k_x (a2 - a1)/(k_i (s2 - s1))",
+                          std::abs(lim.kp_A_m / kp2 - 1.0));
+  std::printf("[ achieved ] non-collocated limits: %.2f A/m (collocated %.2f A/m)\n", kp2, kp1);
+}
+
+// Second method: the static limit is where the PD closed loop's real pole crosses zero.
+TEST(ControlLevitation, StaticLimitIsWhereTheClosedLoopDiverges) {
+  testing::RigidRotor r;
+  r.sensor_offset_m[0] = 0.0254;
+  r.sensor_offset_m[1] = -0.0254;
+  const SecondOrderPlant plant = testing::RigidRotorPlant(r);
+  const std::vector<AmbPlacement> ambs = testing::RigidRotorAmbs(r);
+  const double kp_limit = FindLevitationLimit(Eigen::MatrixXd::Zero(4, 4), ambs).kp_A_m;
+  auto abscissa = [&](double kp) {
+    AxisControllerOptions opt;
+    opt.pid = {kp, 20.0, 0.0, 0.0};
+    return SpectralAbscissa(AssembleClosedLoop(plant, UniformFeedback(ambs, opt)));
+  };
+  const double below = abscissa(0.999 * kp_limit);
+  const double above = abscissa(1.001 * kp_limit);
+  EXPECT_GT(below, 0.0);
+  EXPECT_LT(above, 0.0);
+  std::printf("[ achieved ] spectral abscissa at 0.999 / 1.001 x limit: %.3e / %.3e 1/s\n", below,
+              above);
 }
 
 }  // namespace

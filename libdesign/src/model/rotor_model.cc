@@ -72,6 +72,11 @@ bool IsValid(const BeamSection& s, BeamTheory theory, std::string* error) {
     return fail("shear_coefficient must be > 0 for a Timoshenko element");
   }
   if (!(s.structural_damping_s >= 0)) return fail("structural_damping_s must be >= 0");
+  if (!(s.area_moment_y_m4 >= 0))
+    return fail("area_moment_y_m4 must be >= 0 (0: = area_moment_m4)");
+  if (!(s.torsion_constant_m4 >= 0)) {
+    return fail("torsion_constant_m4 must be >= 0 (0: = polar_moment_m4)");
+  }
   return true;
 }
 
@@ -96,6 +101,32 @@ Eigen::RowVectorXd RotorModel::DofRow(int node, Dof dof) const {
   return constraint_map_.row(FullDofIndex(node, dof));
 }
 
+int RotorModel::FirstNode(int segment) const {
+  DESIGN_THROW_UNLESS(segment >= 0 && segment < static_cast<int>(first_node_.size()),
+                      "segment " + std::to_string(segment) + " does not exist");
+  return first_node_[segment];
+}
+
+int RotorModel::LastNode(int segment) const {
+  DESIGN_THROW_UNLESS(segment >= 0 && segment < static_cast<int>(last_node_.size()),
+                      "segment " + std::to_string(segment) + " does not exist");
+  return last_node_[segment];
+}
+
+ShaftElementMatrices RotorModel::ElementMatrices(int element) const {
+  DESIGN_THROW_UNLESS(element >= 0 && element < static_cast<int>(elements_.size()),
+                      "element " + std::to_string(element) + " does not exist");
+  const ElementInfo& e = elements_[element];
+  return ComputeShaftElementMatrices(segments_[e.segment].section, e.length_m, element_options_);
+}
+
+Eigen::VectorXd RotorModel::ReduceLoad(const Eigen::VectorXd& full_load) const {
+  DESIGN_THROW_UNLESS(full_load.size() == num_full_dofs(),
+                      "ReduceLoad: the load has " + std::to_string(full_load.size()) +
+                          " entries, the model " + std::to_string(num_full_dofs()) + " full DOFs");
+  return constraint_map_.transpose() * full_load;
+}
+
 SystemMatrices RotorModel::MatricesAt(double speed_rad_s) const {
   SystemMatrices m;
   m.mass = mass_;
@@ -116,10 +147,16 @@ RotorModel BuildRotorModel(const RotorSpec& spec, const BuildOptions& options) {
     DESIGN_THROW_UNLESS(s.num_elements >= 1, w + ".num_elements must be >= 1");
     DESIGN_THROW_UNLESS(IsValid(s.section, options.element.theory, &error),
                         w + ".section." + error);
+    DESIGN_THROW_UNLESS(!s.rotating || s.section.area_moment_y_m4 == 0.0 ||
+                            s.section.area_moment_y_m4 == s.section.area_moment_m4,
+                        w + ".section.area_moment_y_m4 differs from area_moment_m4 on a rotating "
+                            "segment (only a non-rotating foundation beam may be asymmetric)");
   }
 
   RotorModel model;
   model.station_tolerance_ = options.station_tolerance;
+  model.segments_ = spec.segments;
+  model.element_options_ = options.element;
   for (const auto& s : spec.segments) model.segment_lengths_.push_back(s.length_m);
 
   // --- Stations per segment: every attachment gets a node. ---
@@ -202,6 +239,11 @@ RotorModel BuildRotorModel(const RotorSpec& spec, const BuildOptions& options) {
       }
     }
     last_node[i] = static_cast<int>(model.nodes_.size()) - 1;
+  }
+  model.first_node_ = first_node;
+  model.last_node_ = last_node;
+  for (const Element& e : elements) {
+    model.elements_.push_back({e.segment, e.node_a, e.node_b, e.length});
   }
 
   const int nfull = kDofsPerNode * static_cast<int>(model.nodes_.size());
@@ -317,6 +359,7 @@ RotorModel BuildRotorModel(const RotorSpec& spec, const BuildOptions& options) {
                             c.torsional_stiffness_N_m_rad >= 0 && c.loss_coefficient_s >= 0,
                         w + ": stiffnesses and loss_coefficient_s must be >= 0");
     const int a = last_node[c.from_segment], b = first_node[c.to_segment];
+    model.couplings_.push_back({a, b, c.kind});
     Eigen::MatrixXd Kc = Eigen::MatrixXd::Zero(nfull, nfull);
     auto spring = [&](Dof d, double k) { AddSpring(dof(a, d), dof(b, d), k, &Kc); };
     switch (c.kind) {
@@ -376,6 +419,12 @@ RotorModel BuildRotorModel(const RotorSpec& spec, const BuildOptions& options) {
   model.rotating_damping_ = reduce(Krd);
   model.load_stiffness_ = reduce(Kload);
   model.unit_torque_stiffness_ = reduce(Ktorque);
+  // Gravity (Eq. 2.60): M_full times the rigid translations along x, y, z.
+  Eigen::MatrixXd rigid = Eigen::MatrixXd::Zero(nfull, 3);
+  for (std::size_t n = 0; n < model.nodes_.size(); ++n) {
+    for (int k = 0; k < 3; ++k) rigid(kDofsPerNode * static_cast<int>(n) + k, k) = 1.0;
+  }
+  model.unit_gravity_loads_ = T.transpose() * (M * rigid);
   model.constraint_map_ = std::move(T);
   return model;
 }

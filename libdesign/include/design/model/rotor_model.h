@@ -149,6 +149,22 @@ struct Node {
   bool rotating{true};  ///< copied from its segment
 };
 
+/// One two-node element of the mesh (a shaft or foundation element).
+struct ElementInfo {
+  int segment{0};        ///< segment it belongs to
+  int node_a{0};         ///< first node (smaller x)
+  int node_b{0};         ///< second node
+  double length_m{0.0};  ///< [m]
+};
+
+/// The end nodes of a coupling in the full model (both nodes exist even for a rigid or pinned
+/// coupling, whose tied DOFs share a reduced coordinate).
+struct CouplingNodes {
+  int from_node{0};                         ///< last node of CouplingSpec::from_segment
+  int to_node{0};                           ///< first node of CouplingSpec::to_segment
+  CouplingKind kind{CouplingKind::kRigid};  ///< copied from the spec
+};
+
 /// The matrices of the equations of motion at one spin speed, in reduced (constrained) DOFs:
 ///   mass q'' + damping q' + stiffness q = f.
 struct SystemMatrices {
@@ -198,6 +214,29 @@ class RotorModel {
   /// Map from reduced to full DOFs (num_full_dofs x num_dofs, entries 0/1).
   const Eigen::MatrixXd& constraint_map() const { return constraint_map_; }
 
+  /// The segments as specified (sections, lengths, static loads).
+  const std::vector<SegmentSpec>& segments() const { return segments_; }
+  /// The mesh: elements in segment order, increasing x within a segment.
+  const std::vector<ElementInfo>& elements() const { return elements_; }
+  /// The couplings, in RotorSpec::couplings order.
+  const std::vector<CouplingNodes>& couplings() const { return couplings_; }
+  /// The element options the model was built with.
+  const ShaftElementOptions& element_options() const { return element_options_; }
+  /// First node of a segment (at its start).
+  int FirstNode(int segment) const;
+  /// Last node of a segment (at its end).
+  int LastNode(int segment) const;
+  /// The matrices of element `element` (recomputed from its segment's section; cheap).
+  ShaftElementMatrices ElementMatrices(int element) const;
+  /// Consistent gravity loads per unit acceleration along x, y and z (num_dofs x 3, [kg]):
+  /// column k is T^T M_full r_k with r_k the rigid translation along axis k (Eq. 2.60). It
+  /// includes the element masses (consistent: a rigid translation is in the span of the shape
+  /// functions), disks, and lumped masses with their CoM offset (force m g and moment r x m g).
+  const Eigen::MatrixXd& unit_gravity_loads() const { return unit_gravity_loads_; }
+  /// Generalised force in reduced DOFs of a force vector over the full DOFs: T^T f_full
+  /// (a force on a fixed DOF goes into the reaction and is dropped).
+  Eigen::VectorXd ReduceLoad(const Eigen::VectorXd& full_load) const;
+
   /// M, C(Omega), K(Omega) at a spin speed [rad/s]:
   /// C = damping + Omega G, K = stiffness + load_stiffness + Omega K_rd.
   SystemMatrices MatricesAt(double speed_rad_s) const;
@@ -206,9 +245,14 @@ class RotorModel {
   friend RotorModel BuildRotorModel(const RotorSpec& spec, const BuildOptions& options);
   std::vector<Node> nodes_;
   std::vector<double> segment_lengths_;
+  std::vector<SegmentSpec> segments_;
+  std::vector<ElementInfo> elements_;
+  std::vector<CouplingNodes> couplings_;
+  std::vector<int> first_node_, last_node_;
+  ShaftElementOptions element_options_;
   double station_tolerance_{1e-9};
   Eigen::MatrixXd mass_, gyroscopic_, stiffness_, damping_, rotating_damping_, load_stiffness_,
-      unit_torque_stiffness_, constraint_map_;
+      unit_torque_stiffness_, constraint_map_, unit_gravity_loads_;
 };
 
 /// Meshes and assembles a model (thesis Ch. 2.7). Throws design::InputError naming the bad

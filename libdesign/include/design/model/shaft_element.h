@@ -65,12 +65,22 @@ enum class TorqueStiffnessForm {
 /// an automatic-differentiation scalar. design::section / design::material fill this in.
 template <typename Scalar>
 struct BeamSectionT {
-  Scalar youngs_modulus_Pa{0};     ///< E [Pa]
-  Scalar shear_modulus_Pa{0};      ///< G [Pa]
-  Scalar density_kg_m3{0};         ///< rho [kg/m^3]
-  Scalar area_m2{0};               ///< A [m^2]
-  Scalar area_moment_m4{0};        ///< I, second moment of area about a diameter [m^4]
-  Scalar polar_moment_m4{0};       ///< J, polar second moment (= torsion constant of a tube) [m^4]
+  Scalar youngs_modulus_Pa{0};  ///< E [Pa]
+  Scalar shear_modulus_Pa{0};   ///< G [Pa]
+  Scalar density_kg_m3{0};      ///< rho [kg/m^3]
+  Scalar area_m2{0};            ///< A [m^2]
+  /// I, second moment of area about a diameter [m^4]. With `area_moment_y_m4` set, this is
+  /// I_z only: bending in the x-y plane (displacement v; thesis I_f3 of Eq. A.8, A.10).
+  Scalar area_moment_m4{0};
+  Scalar polar_moment_m4{0};  ///< J, polar second moment (torsional inertia rho J) [m^4]
+  /// I_y, second moment about y: bending in the x-z plane (displacement w; thesis I_f2 of
+  /// Eq. A.8, A.10) [m^4]. 0 means axisymmetric (= area_moment_m4). Only a non-rotating segment
+  /// (a foundation beam) may have I_y != I_z: a spinning asymmetric shaft is time-periodic in
+  /// the fixed frame and is not modelled here.
+  Scalar area_moment_y_m4{0};
+  /// Saint-Venant torsion constant J_cs of Eq. A.10 [m^4]; 0 means polar_moment_m4 (exact for
+  /// a circular tube). A non-circular foundation section has J_cs < J.
+  Scalar torsion_constant_m4{0};
   Scalar shear_coefficient{0};     ///< kappa, Timoshenko shear coefficient [-] (thin tube ~0.5)
   Scalar structural_damping_s{0};  ///< xi, material viscous damping coefficient, C_s = xi K [s]
 };
@@ -79,7 +89,7 @@ struct BeamSectionT {
 using BeamSection = BeamSectionT<double>;
 
 /// Checks a section for the given theory: E, rho, A, I, J > 0 (rho may be 0: massless shaft),
-/// G > 0, kappa > 0 for Timoshenko, xi >= 0. Names the bad field in `error`.
+/// G > 0, kappa > 0 for Timoshenko, xi >= 0, I_y and J_cs >= 0. Names the bad field in `error`.
 bool IsValid(const BeamSection& section, BeamTheory theory, std::string* error);
 
 /// Options of the shaft element.

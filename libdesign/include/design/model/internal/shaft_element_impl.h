@@ -72,32 +72,50 @@ ShaftElementMatricesT<Scalar> ComputeShaftElementMatrices(const BeamSectionT<Sca
   const bool rotary = options.theory != BeamTheory::kEulerBernoulli;
   const bool shear = options.theory == BeamTheory::kTimoshenko;
   const Scalar E = s.youngs_modulus_Pa, G = s.shear_modulus_Pa, rho = s.density_kg_m3;
-  const Scalar A = s.area_m2, I = s.area_moment_m4, J = s.polar_moment_m4;
+  const Scalar A = s.area_m2, J = s.polar_moment_m4;
   const Scalar kGA = s.shear_coefficient * G * A;
-  const Scalar phi = shear ? Scalar(12) * E * I / (kGA * L * L) : Scalar(0);
+  // v-plane bends about z (I_z = area_moment_m4), w-plane about y (I_y, Eq. A.8 / A.10).
+  const Scalar I_z = s.area_moment_m4;
+  const Scalar I_y = s.area_moment_y_m4 > Scalar(0) ? s.area_moment_y_m4 : s.area_moment_m4;
+  const bool axisymmetric = !(s.area_moment_y_m4 > Scalar(0)) || s.area_moment_y_m4 == I_z;
 
-  // 4-point Gauss-Legendre on [0, 1]: exact to degree 7, the integrands are degree <= 6.
-  static constexpr std::array<double, 4> kXi = {0.0694318442029737, 0.3300094782075719,
-                                                0.6699905217924281, 0.9305681557970263};
-  static constexpr std::array<double, 4> kW = {0.1739274225687269, 0.3260725774312731,
-                                               0.3260725774312731, 0.1739274225687269};
-  Mat4 m_trans = Mat4::Zero(), m_rot = Mat4::Zero(), k_bend = Mat4::Zero(), k_shear = Mat4::Zero(),
-       k_slope = Mat4::Zero(), p_torque = Mat4::Zero();
-  for (int g = 0; g < 4; ++g) {
-    const auto sh = internal::EvaluatePlanarShape<Scalar>(Scalar(kXi[g]), L, phi);
-    const Scalar w = Scalar(kW[g]) * L;
-    m_trans += w * sh.n.transpose() * sh.n;
-    m_rot += w * sh.psi.transpose() * sh.psi;
-    k_bend += w * sh.dpsi.transpose() * sh.dpsi;
-    const Eigen::Matrix<Scalar, 1, 4> gamma = sh.dn - sh.psi;
-    k_shear += w * gamma.transpose() * gamma;
-    k_slope += w * sh.dn.transpose() * sh.dn;
-    p_torque += w * sh.dn.transpose() * sh.ddn;  // P = int N'^T N''
-  }
-  const Mat4 mass_lat = rho * A * m_trans + (rotary ? Mat4(rho * I * m_rot) : Mat4::Zero());
-  const Mat4 gyro_lat = rotary ? Mat4(rho * J * m_rot) : Mat4::Zero();
-  const Mat4 stiff_lat = E * I * k_bend + (shear ? Mat4(kGA * k_shear) : Mat4::Zero());
-  const Mat4 q_skew = p_torque.transpose() - p_torque;  // int (N''^T N' - N'^T N'')
+  // The planar integrals of one bending plane with second moment I (shear parameter
+  // Phi = 12 E I / (kappa G A L^2) depends on I, so each plane has its own shape functions).
+  struct PlaneIntegrals {
+    Mat4 m_trans, m_rot, k_bend, k_shear, k_slope, p_torque;
+  };
+  auto integrate = [&](const Scalar& I) {
+    const Scalar phi = shear ? Scalar(12) * E * I / (kGA * L * L) : Scalar(0);
+    // 4-point Gauss-Legendre on [0, 1]: exact to degree 7, the integrands are degree <= 6.
+    static constexpr std::array<double, 4> kXi = {0.0694318442029737, 0.3300094782075719,
+                                                  0.6699905217924281, 0.9305681557970263};
+    static constexpr std::array<double, 4> kW = {0.1739274225687269, 0.3260725774312731,
+                                                 0.3260725774312731, 0.1739274225687269};
+    PlaneIntegrals p;
+    p.m_trans = p.m_rot = p.k_bend = p.k_shear = p.k_slope = p.p_torque = Mat4::Zero();
+    for (int g = 0; g < 4; ++g) {
+      const auto sh = internal::EvaluatePlanarShape<Scalar>(Scalar(kXi[g]), L, phi);
+      const Scalar w = Scalar(kW[g]) * L;
+      p.m_trans += w * sh.n.transpose() * sh.n;
+      p.m_rot += w * sh.psi.transpose() * sh.psi;
+      p.k_bend += w * sh.dpsi.transpose() * sh.dpsi;
+      const Eigen::Matrix<Scalar, 1, 4> gamma = sh.dn - sh.psi;
+      p.k_shear += w * gamma.transpose() * gamma;
+      p.k_slope += w * sh.dn.transpose() * sh.dn;
+      p.p_torque += w * sh.dn.transpose() * sh.ddn;  // P = int N'^T N''
+    }
+    return p;
+  };
+  const PlaneIntegrals pv = integrate(I_z);
+  const PlaneIntegrals pw = axisymmetric ? pv : integrate(I_y);
+  auto mass_of = [&](const PlaneIntegrals& p, const Scalar& I) {
+    return Mat4(rho * A * p.m_trans + (rotary ? Mat4(rho * I * p.m_rot) : Mat4::Zero()));
+  };
+  auto stiff_of = [&](const PlaneIntegrals& p, const Scalar& I) {
+    return Mat4(E * I * p.k_bend + (shear ? Mat4(kGA * p.k_shear) : Mat4::Zero()));
+  };
+  const Mat4 mass_v = mass_of(pv, I_z), mass_w = mass_of(pw, I_y);
+  const Mat4 stiff_v = stiff_of(pv, I_z), stiff_w = stiff_of(pw, I_y);
 
   const internal::PlanarMap vp = internal::VPlaneMap(), wp = internal::WPlaneMap();
   ShaftElementMatricesT<Scalar> out;
@@ -109,12 +127,18 @@ ShaftElementMatricesT<Scalar> ComputeShaftElementMatrices(const BeamSectionT<Sca
   out.axial_torque.setZero();
 
   // Lateral, symmetric: one block per plane.
-  internal::AddPlanarBlock<Scalar>(mass_lat, vp, vp, &out.mass);
-  internal::AddPlanarBlock<Scalar>(mass_lat, wp, wp, &out.mass);
-  internal::AddPlanarBlock<Scalar>(stiff_lat, vp, vp, &out.stiffness);
-  internal::AddPlanarBlock<Scalar>(stiff_lat, wp, wp, &out.stiffness);
-  internal::AddPlanarBlock<Scalar>(k_slope, vp, vp, &out.axial_load);
-  internal::AddPlanarBlock<Scalar>(k_slope, wp, wp, &out.axial_load);
+  internal::AddPlanarBlock<Scalar>(mass_v, vp, vp, &out.mass);
+  internal::AddPlanarBlock<Scalar>(mass_w, wp, wp, &out.mass);
+  internal::AddPlanarBlock<Scalar>(stiff_v, vp, vp, &out.stiffness);
+  internal::AddPlanarBlock<Scalar>(stiff_w, wp, wp, &out.stiffness);
+  internal::AddPlanarBlock<Scalar>(pv.k_slope, vp, vp, &out.axial_load);
+  internal::AddPlanarBlock<Scalar>(pw.k_slope, wp, wp, &out.axial_load);
+  // The spin-dependent and torque terms below couple the planes; they are defined for an
+  // axisymmetric section (a spinning shaft). For an asymmetric (foundation) section they are
+  // formed from the v-plane shape functions and are never assembled (the builder refuses a
+  // rotating asymmetric segment and a torque on a non-rotating one has no meaning here).
+  const Mat4 gyro_lat = rotary ? Mat4(rho * J * pv.m_rot) : Mat4::Zero();
+  const Mat4 q_skew = pv.p_torque.transpose() - pv.p_torque;  // int (N''^T N' - N'^T N'')
   // Gyroscopic: from -Omega rho J th_z_dot th_y, G = int rho J (N_thy^T N_thz - N_thz^T N_thy)
   // which in planar DOFs is [[0, R], [-R, 0]].
   internal::AddPlanarBlock<Scalar>(gyro_lat, vp, wp, &out.gyroscopic);
@@ -122,7 +146,7 @@ ShaftElementMatricesT<Scalar> ComputeShaftElementMatrices(const BeamSectionT<Sca
   // Rotating-frame damping: D = xi/2 [(eps_v_dot + Omega eps_w)^2 + (eps_w_dot - Omega eps_v)^2]
   // for every strain pair (curvature and shear), so dD/dq_dot = xi K q_dot + Omega K_rd q with
   // K_rd = xi [[0, K_lat], [-K_lat, 0]] in planar DOFs (Eq. 2.26, A.5).
-  const Mat4 krd = s.structural_damping_s * stiff_lat;
+  const Mat4 krd = s.structural_damping_s * stiff_v;
   internal::AddPlanarBlock<Scalar>(krd, vp, wp, &out.rotating_damping);
   internal::AddPlanarBlock<Scalar>(Mat4(-krd), wp, vp, &out.rotating_damping);
   // Axial torque.
@@ -132,14 +156,15 @@ ShaftElementMatricesT<Scalar> ComputeShaftElementMatrices(const BeamSectionT<Sca
     internal::AddPlanarBlock<Scalar>(Mat4(-q_skew / Scalar(2)), wp, vp, &out.axial_torque);
   } else {
     // -dW = T int (dv' w'' - dw' v'')... as written: K_T = [[0, -P], [P, 0]].
-    internal::AddPlanarBlock<Scalar>(Mat4(-p_torque), vp, wp, &out.axial_torque);
-    internal::AddPlanarBlock<Scalar>(p_torque, wp, vp, &out.axial_torque);
+    internal::AddPlanarBlock<Scalar>(Mat4(-pv.p_torque), vp, wp, &out.axial_torque);
+    internal::AddPlanarBlock<Scalar>(pv.p_torque, wp, vp, &out.axial_torque);
   }
 
   // Axial rod and torsion: linear interpolation, exact integrals.
   const int u1 = 0, u2 = 6, f1 = 3, f2 = 9;
   const Scalar ka = E * A / L, ma = rho * A * L / Scalar(6);
-  const Scalar kt = G * J / L, mt = rho * J * L / Scalar(6);
+  const Scalar J_cs = s.torsion_constant_m4 > Scalar(0) ? s.torsion_constant_m4 : J;
+  const Scalar kt = G * J_cs / L, mt = rho * J * L / Scalar(6);
   out.stiffness(u1, u1) += ka;
   out.stiffness(u2, u2) += ka;
   out.stiffness(u1, u2) -= ka;

@@ -81,10 +81,16 @@ std::string FloquetResult::BriefReport() const {
 
 struct FloquetWorkspace::Impl {
   explicit Impl(const PreparedSystem& s)
-      : n(s.num_states()), r(s.num_active_rows()), mono(s), coarse(n, n), fine(n, n), solver(n) {}
+      : n(s.num_states()),
+        r(s.num_active_rows()),
+        mono(s),
+        coarse(n, n),
+        fine(n, n),
+        extrap(n, n),
+        solver(n) {}
   int n, r;
   MonodromyWorkspace mono;
-  Eigen::MatrixXd coarse, fine;
+  Eigen::MatrixXd coarse, fine, extrap;  // Phi_N, Phi_2N, (16 Phi_2N - Phi_N) / 15
   Eigen::EigenSolver<Eigen::MatrixXd> solver;
   // Cache for one (L, base period, method).
   Eigen::MatrixXd cached_l;
@@ -303,13 +309,19 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
     mu_b = w.solver.eigenvalues();
     result.status = FloquetStatus::kConverged;
     result.estimated_multiplier_error = kNaN;
+    const bool extrapolate = !single && o.richardson_extrapolation;
+    // The matrix whose multipliers are reported: Phi_2N, or the extrapolation R_2N.
+    const Eigen::MatrixXd* reported = &w.fine;
     if (!single) {
       result.status = FloquetStatus::kNotConverged;
       double previous_diff = kNaN;
+      int level = 0;
       while (2 * steps <= o.max_steps) {
         std::swap(w.coarse, w.fine);
-        const Eigen::VectorXcd mu_coarse = mu_b;
+        const Eigen::VectorXcd mu_previous = mu_b;  // of Phi_N (first level, or no
+                                                    // extrapolation) or of R_N
         steps *= 2;
+        ++level;
         info = Monodromy(s, o, steps, w, w.fine, &reused);
         ++result.monodromies_computed;
         if (!info.ok || !w.fine.allFinite()) {
@@ -317,15 +329,24 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
           result.message = "the monodromy is not finite";
           return result;
         }
-        w.solver.compute(w.fine, false);
+        if (extrapolate) {
+          // Order 4: Phi_h = Phi + C h^4 + O(h^5), so R cancels the h^4 term.
+          w.extrap = (16.0 / 15.0) * w.fine - (1.0 / 15.0) * w.coarse;
+          reported = &w.extrap;
+        }
+        w.solver.compute(*reported, false);
         mu_b = w.solver.eigenvalues();
         const double diff =
-            MatchedError(mu_b, mu_coarse, g, o.watch_radius, o.cluster_radius, &errors);
-        // The difference estimates the error of the N-step result. The 2N result is better by
-        // 2^4 - 1 = 15 (Richardson) once the observed reduction from the previous doubling
-        // confirms 4th order (ratio >= 11, i.e. order >= 3.46); until then it counts in full.
-        const bool asymptotic = std::isfinite(previous_diff) && diff > 0 &&
-                                previous_diff / diff >= 11.0 &&
+            MatchedError(mu_b, mu_previous, g, o.watch_radius, o.cluster_radius, &errors);
+        // The difference estimates the error of the previous level's result. The new one is
+        // better by at least 2^4 - 1 = 15 once the observed reduction from the previous
+        // doubling confirms it. Without extrapolation the threshold 11 (order >= 3.46) is the
+        // historical one; with it the R-differences must fall by 16 and only R-differences
+        // count (the first difference R_2N - Phi_N measures Phi_N's error, not R's).
+        const bool comparable = !extrapolate || level >= 3;
+        const double threshold = extrapolate ? 16.0 : 11.0;
+        const bool asymptotic = comparable && std::isfinite(previous_diff) && diff > 0 &&
+                                previous_diff / diff >= threshold &&
                                 o.method != Method::kDormandPrince54;
         result.estimated_multiplier_error = asymptotic ? diff / 15.0 : diff;
         previous_diff = diff;
@@ -335,20 +356,22 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
         }
       }
     }
+    result.extrapolated = reported == &w.extrap;
     result.reused_factors = result.reused_factors && reused;
     result.steps = o.method == Method::kDormandPrince54 ? info.steps : steps;
     msg << MethodName(o.method) << ": " << result.steps << " steps per base period T/" << g << ", "
-        << result.monodromies_computed << " monodromies";
+        << result.monodromies_computed << " monodromies"
+        << (result.extrapolated ? ", Richardson-extrapolated" : "");
     if (o.associate_nominal_modes) {
-      w.solver.compute(w.fine, true);
+      w.solver.compute(*reported, true);
       mu_b = w.solver.eigenvalues();
       vectors = w.solver.eigenvectors();
       have_vectors = true;
     }
     // Phi(T) = Phi(T/g)^g by repeated squaring.
-    result.monodromy = w.fine;
+    result.monodromy = *reported;
     if (g > 1) {
-      Eigen::MatrixXd base = w.fine, acc = Eigen::MatrixXd::Identity(n, n), tmp(n, n);
+      Eigen::MatrixXd base = *reported, acc = Eigen::MatrixXd::Identity(n, n), tmp(n, n);
       int e = g;
       while (e > 0) {
         if (e & 1) {
@@ -393,7 +416,9 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
   if (!s.is_constant() && have_vectors && std::isfinite(result.estimated_multiplier_error)) {
     // errors[] was indexed by the eigenvalue-only run; the vector run of the same matrix gives
     // the same values up to rounding, so re-attach each error to the nearest multiplier.
-    Eigen::VectorXcd values_only = Eigen::EigenSolver<Eigen::MatrixXd>(w.fine, false).eigenvalues();
+    Eigen::VectorXcd values_only =
+        Eigen::EigenSolver<Eigen::MatrixXd>(result.extrapolated ? w.extrap : w.fine, false)
+            .eigenvalues();
     std::vector<double> by_value(n, kNaN);
     for (int i = 0; i < n; ++i) {
       Eigen::Index best = 0;

@@ -20,11 +20,18 @@ struct FloquetOptions {
   int fixed_steps{0};
   int min_steps{8};        ///< smallest step count tried per base period [-]
   int max_steps{1 << 16};  ///< give up (status kNotConverged) beyond this many steps [-]
-  /// Convergence: the estimated error of every watched multiplier of the reported 2N-step
-  /// monodromy (absolute, on mu over the full period T) must be at most this [-]. The estimate
-  /// is |mu(N) - mu(2N)| (matched pairwise), divided by 15 once two successive doublings show
-  /// 4th-order reduction (Richardson), in full otherwise.
+  /// Convergence: the estimated error of every watched multiplier of the reported monodromy
+  /// (absolute, on mu over the full period T) must be at most this [-]. Without extrapolation
+  /// the estimate is |mu(N) - mu(2N)| (matched pairwise), divided by 15 once two successive
+  /// doublings show 4th-order reduction, in full otherwise; with extrapolation see below.
   double multiplier_tolerance{1e-8};
+  /// Report the Richardson extrapolation R_2N = (16 Phi_2N - Phi_N) / 15 of the last two
+  /// fixed-step monodromies (all fixed-step methods here have order 4; Hairer, Norsett &
+  /// Wanner, Solving ODEs I, Sec. II.9), which cancels the h^4 error term. The estimate is then
+  /// |mu(R_2N) - mu(R_N)| (|mu(R_2N) - mu(Phi_N)| at the first doubling), divided by 15 once
+  /// two successive R-differences fall by >= 16 (at least the order-4 rate the division
+  /// assumes), in full otherwise. Ignored by kDormandPrince54 and with fixed_steps.
+  bool richardson_extrapolation{true};
   /// Multipliers with |mu| >= watch_radius are watched; the largest one always is [-].
   double watch_radius{0.05};
   /// Watched multipliers closer than this to each other are checked through their mean (a
@@ -87,7 +94,9 @@ struct FloquetResult {
   /// smooth, so it suits optimisers as a constraint.
   double max_real_exponent_per_s{0.0};
   Verdict verdict{Verdict::kMarginal};
-  int steps{0};                ///< steps per base period of the reported monodromy
+  int steps{0};  ///< steps per base period of the finest monodromy computed
+  /// The reported monodromy is the Richardson extrapolation of the N- and 2N-step ones.
+  bool extrapolated{false};
   int period_multiplicity{1};  ///< g: Phi(T) = Phi(T/g)^g
   /// Estimated max error of the watched multipliers (see multiplier_tolerance; NaN unchecked).
   double estimated_multiplier_error{0.0};
@@ -122,8 +131,9 @@ class FloquetWorkspace {
 };
 
 /// Floquet analysis: monodromy over T, multipliers, exponents, verdict and margin. Step count:
-/// from the lower bounds in `options`, doubled until every watched multiplier agrees between N
-/// and 2N steps (matched pairwise); the 2N result is reported. A constant system is taken
+/// from the lower bounds in `options`, doubled until every watched multiplier agrees between
+/// successive levels (matched pairwise); the Richardson extrapolation of the last two levels
+/// (or, with richardson_extrapolation off, the 2N result) is reported. A constant system is taken
 /// exactly: exponents are eig(E0^-1 A0), Phi = exp(L T). Throws InputError for invalid
 /// options or a workspace of the wrong size.
 FloquetResult AnalyzeFloquet(const PreparedSystem& system, const FloquetOptions& options,

@@ -1,8 +1,10 @@
 // Floquet engine benchmarks on synthetic driveline-shaped loops (46 and 100 states, AMB poles
-// near -1e4 1/s, 2 Omega and 4 Omega terms) at 100, 1000 and 5000 RPM. Every timed method
-// reports, as counters, the accuracy it reached against a tight DOPRI 5(4) reference computed in
-// the same run (max |mu - mu_ref| over multipliers with |mu| >= 0.05), and the step loop reports
-// its flop rate next to the measured single-core GEMM rate.
+// near -1e4 1/s, 2 Omega and 4 Omega terms) at 100, 1000 and 5000 RPM, with two periodic parts:
+// variant 0 a full random periodic stiffness (2% of ||K||), variant 1 an NCV-shaped one acting
+// through 16 coupling coordinates (0.5% of ||K||, rank 16; see driveline_like_system.h). Every
+// timed method reports, as counters, the accuracy it reached against a tight DOPRI 5(4) reference
+// computed in the same run (max |mu - mu_ref| over multipliers with |mu| >= 0.05), and the step
+// loop reports its flop rate next to the measured single-core GEMM rate.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -19,18 +21,25 @@ struct Case {
   FloquetResult reference;
 };
 
-const Case& GetCase(int n, int rpm) {
-  static std::map<std::pair<int, int>, Case> cache;
-  auto it = cache.find({n, rpm});
+// The low-rank system at 2% is parametrically unstable at 1000 RPM (rho = 3.3); 0.5% keeps all
+// benchmark speeds stable, which is the regime the step-count control is tuned for.
+constexpr double kLowRankFraction = 0.005;
+
+const Case& GetCase(int n, int rpm, int variant = 0) {
+  static std::map<std::tuple<int, int, int>, Case> cache;
+  auto it = cache.find({n, rpm, variant});
   if (it == cache.end()) {
-    PreparedSystem sys(testing::DrivelineLikeSystem(n, rpm));
+    PreparedSystem sys(variant == 0
+                           ? testing::DrivelineLikeSystem(n, rpm)
+                           : testing::DrivelineLikeLowRankSystem(n, rpm, 16, kLowRankFraction));
     FloquetWorkspace ws(sys);
     FloquetOptions o;
     o.method = Method::kDormandPrince54;
     o.dopri.relative_tolerance = 1e-13;
     o.associate_nominal_modes = false;
     FloquetResult ref = AnalyzeFloquet(sys, o, &ws);
-    it = cache.emplace(std::make_pair(n, rpm), Case{std::move(sys), std::move(ref)}).first;
+    it =
+        cache.emplace(std::make_tuple(n, rpm, variant), Case{std::move(sys), std::move(ref)}).first;
   }
   return it->second;
 }
@@ -66,12 +75,13 @@ BENCHMARK(BM_Gemm)->Arg(23)->Arg(46)->Arg(50)->Arg(100)->Arg(200);
 
 // Full adaptive analysis as a caller sees it: default options (1e-8 on near-unit multipliers),
 // fresh workspace each time (includes every exponential), then the sweep case with a warm
-// workspace (factors cached: same E0, A0, T).
-void Analyze(benchmark::State& state, Method method, bool warm) {
+// workspace (factors cached: same E0, A0, T). `richardson` false is the previous default.
+void Analyze(benchmark::State& state, Method method, bool warm, bool richardson = true) {
   const int n = static_cast<int>(state.range(0)), rpm = static_cast<int>(state.range(1));
-  const Case& c = GetCase(n, rpm);
+  const Case& c = GetCase(n, rpm, static_cast<int>(state.range(2)));
   FloquetOptions o;
   o.method = method;
+  o.richardson_extrapolation = richardson;
   o.associate_nominal_modes = false;
   FloquetWorkspace ws(c.system);
   FloquetResult r;
@@ -88,12 +98,15 @@ void Analyze(benchmark::State& state, Method method, bool warm) {
   state.counters["converged"] = r.status == FloquetStatus::kConverged;
 }
 void BM_AnalyzeExpRK4(benchmark::State& s) { Analyze(s, Method::kExponentialRK4, false); }
+void BM_AnalyzeExpRK4Plain(benchmark::State& s) {
+  Analyze(s, Method::kExponentialRK4, false, false);
+}
 void BM_AnalyzeExpRK4Warm(benchmark::State& s) { Analyze(s, Method::kExponentialRK4, true); }
 void BM_AnalyzeLawson4(benchmark::State& s) { Analyze(s, Method::kLawson4, false); }
 void BM_AnalyzeRK4(benchmark::State& s) { Analyze(s, Method::kRungeKutta4, false); }
 void BM_ReferenceDopri(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0)), rpm = static_cast<int>(state.range(1));
-  const Case& c = GetCase(n, rpm);
+  const Case& c = GetCase(n, rpm, static_cast<int>(state.range(2)));
   FloquetOptions o;
   o.method = Method::kDormandPrince54;
   o.dopri.relative_tolerance = 1e-10;  // a practical tight setting, timed against the 1e-13 one
@@ -107,27 +120,27 @@ void BM_ReferenceDopri(benchmark::State& state) {
   state.counters["steps"] = r.steps;
   state.counters["err_vs_ref"] = ErrorAgainst(c.reference, Multipliers(r));
 }
-#define DRIVELINE_CASES   \
-  ->Args({46, 100})       \
-      ->Args({46, 1000})  \
-      ->Args({46, 5000})  \
-      ->Args({100, 100})  \
-      ->Args({100, 1000}) \
-      ->Args({100, 5000}) \
-      ->Unit(benchmark::kMillisecond)
-BENCHMARK(BM_AnalyzeExpRK4) DRIVELINE_CASES;
-BENCHMARK(BM_AnalyzeExpRK4Warm) DRIVELINE_CASES;
-BENCHMARK(BM_AnalyzeLawson4) DRIVELINE_CASES;
-BENCHMARK(BM_AnalyzeRK4)
-    ->Args({46, 1000})
-    ->Args({46, 5000})
-    ->Args({100, 1000})
+#define DRIVELINE_CASES(V)   \
+  ->Args({46, 100, V})       \
+      ->Args({46, 1000, V})  \
+      ->Args({46, 5000, V})  \
+      ->Args({100, 100, V})  \
+      ->Args({100, 1000, V}) \
+      ->Args({100, 5000, V})
+#define REFERENCE_CASES(V) ->Args({46, 1000, V})->Args({46, 5000, V})->Args({100, 1000, V})
+BENCHMARK(BM_AnalyzeExpRK4) DRIVELINE_CASES(0) DRIVELINE_CASES(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeExpRK4Plain)
+DRIVELINE_CASES(0) DRIVELINE_CASES(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeExpRK4Warm)
+REFERENCE_CASES(0) REFERENCE_CASES(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeLawson4)
+    ->Args({46, 1000, 0})
+    ->Args({46, 5000, 0})
+    ->Args({46, 1000, 1})
+    ->Args({46, 5000, 1})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ReferenceDopri)
-    ->Args({46, 1000})
-    ->Args({46, 5000})
-    ->Args({100, 1000})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeRK4) REFERENCE_CASES(0) REFERENCE_CASES(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReferenceDopri) REFERENCE_CASES(0) REFERENCE_CASES(1)->Unit(benchmark::kMillisecond);
 
 // The step loop alone: one monodromy with a fixed step count and prebuilt factors; reports
 // the flop rate of the products it performs (ETDRK4 forms U with 10 n^2 r + n^3 multiply-adds

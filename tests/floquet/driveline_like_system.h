@@ -73,4 +73,46 @@ inline PeriodicSystem DrivelineLikeSystem(int num_states, double speed_rpm,
   return sys;
 }
 
+/// The same nominal chain with NCV-shaped periodic terms: the periodic stiffness and inertia act
+/// only through `coupling_coordinates` coordinates q_c = S q (the joint angles of a Cardan chain
+/// enter the thesis' Eq. 3.13-3.18 this way), S a fixed c x (n/2) map, so
+/// dK(t) = S^T K_c(t) S and dM(t) = S^T M_c(t) S have rank <= c. K_c has orders 1 and 2 (2 Omega,
+/// 4 Omega) and is scaled like the full system's (||dK_1|| = periodic_fraction ||K||), so the two
+/// systems differ in structure, not in size; M_c modulates by 1% of the mean mass.
+inline PeriodicSystem DrivelineLikeLowRankSystem(int num_states, double speed_rpm,
+                                                 int coupling_coordinates = 16,
+                                                 double periodic_fraction = 0.02,
+                                                 unsigned seed = 12345) {
+  PeriodicSystem sys = DrivelineLikeSystem(num_states, speed_rpm, 0.0, seed);
+  const int m = num_states / 2, c = std::min(coupling_coordinates, m);
+  std::mt19937 rng(seed + 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::MatrixXd map(c, m);  // S: each coupling coordinate sees a few neighbouring masses
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < c; ++i) map(i, j) = std::exp(-std::abs(i * double(m) / c - j)) * u(rng);
+  const Eigen::MatrixXd k = -sys.A.mean.bottomLeftCorner(m, m);
+  auto random_sym = [&](double scale) {
+    Eigen::MatrixXd r(c, c);
+    for (int j = 0; j < c; ++j)
+      for (int i = 0; i < c; ++i) r(i, j) = 2.0 * u(rng) - 1.0;
+    const Eigen::MatrixXd mapped = map.transpose() * (0.5 * (r + r.transpose())) * map;
+    return Eigen::MatrixXd(scale * mapped / mapped.norm() * k.norm());
+  };
+  const int n = 2 * m;
+  auto embed_bottom_left = [&](const Eigen::MatrixXd& b) {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, n);
+    out.bottomLeftCorner(m, m) = -b;
+    return out;
+  };
+  sys.A.harmonics.clear();
+  sys.A.harmonics.push_back({1, embed_bottom_left(random_sym(periodic_fraction)),
+                             embed_bottom_left(random_sym(periodic_fraction))});
+  sys.A.harmonics.push_back(
+      {2, Eigen::MatrixXd(), embed_bottom_left(random_sym(periodic_fraction / 2))});
+  const Eigen::MatrixXd mass = sys.E->mean.bottomRightCorner(m, m);
+  const Eigen::MatrixXd dm = map.transpose() * map;
+  sys.E->harmonics.front().cosine.bottomRightCorner(m, m) = 0.01 * mass.norm() / dm.norm() * dm;
+  return sys;
+}
+
 }  // namespace design::floquet::testing

@@ -1,5 +1,6 @@
 #include "design/analysis/misalignment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -151,10 +152,12 @@ MisalignmentInfluence InfluenceCoefficients(const MisalignmentSensitivity& s,
   std::ostringstream src;
   src << "computed from static load cases (Eq. 2.63-2.64): theta_v = " << tv
       << " rad, theta_w = " << tw << " rad per unit amplitude";
+  // Round-off leaves ~1e-30 in an unloaded plane: judge theta against both planes' angles.
+  const double scale =
+      std::max({av.cwiseAbs().maxCoeff(), aw.cwiseAbs().maxCoeff(), std::abs(tv), std::abs(tw)});
   auto coefficients = [&](const Eigen::VectorXd& a, double theta, const char* plane,
                           std::vector<double>* out) {
-    const double scale = a.size() ? a.cwiseAbs().maxCoeff() : 0.0;
-    if (!(std::abs(theta) > 1e-12 * scale) || theta == 0.0) {
+    if (!(std::abs(theta) > 1e-12 * scale)) {
       out->assign(a.size(), 0.0);
       src << "; no overall misalignment in the " << plane << " plane: its coefficients are 0";
       return;

@@ -11,7 +11,8 @@
 namespace design::analysis {
 namespace {
 
-// The DOF kinds that carry more than 10% of the squared amplitude of the null vectors.
+// The DOF kinds that carry more than 10% of the squared amplitude of the null vectors (given
+// in Jacobi-scaled reduced coordinates).
 std::string DescribeMechanisms(const model::RotorModel& model, const Eigen::MatrixXd& null_q) {
   std::array<double, model::kDofsPerNode> share{};
   double total = 0;
@@ -97,7 +98,9 @@ StaticResult SolveStatic(const model::RotorModel& model, const Eigen::VectorXd& 
   } else {
     const Eigen::MatrixXd null_right = lu.kernel();
     r.num_mechanisms = static_cast<int>(null_right.cols());
-    r.mechanism_dofs = DescribeMechanisms(model, d.asDiagonal() * null_right);
+    // Described in the scaled coordinates (unit diagonal stiffness), where translations and
+    // rotations are comparable.
+    r.mechanism_dofs = DescribeMechanisms(model, null_right);
     std::ostringstream os;
     os << "stiffness is singular: " << r.num_mechanisms << " mechanism"
        << (r.num_mechanisms > 1 ? "s" : "") << " (" << r.mechanism_dofs << ")";

@@ -103,7 +103,8 @@ MisalignmentSensitivity ComputeMisalignmentSensitivity(
 
 /// Influence coefficients of a combination of the load cases with amplitudes `amplitudes`
 /// (one per case): c = (S a) / (theta . a) per plane. A plane with no overall misalignment
-/// (|theta| below 1e-12 of the largest joint angle) gets zero coefficients, said in `source`.
+/// (|theta| below 1e-12 of the largest angle in either plane) gets zero coefficients, said in
+/// `source`.
 /// Throws InputError if the sensitivity failed or the sizes differ.
 MisalignmentInfluence InfluenceCoefficients(const MisalignmentSensitivity& sensitivity,
                                             const Eigen::VectorXd& amplitudes);

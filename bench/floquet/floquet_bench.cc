@@ -124,7 +124,6 @@ void BM_ReferenceDopri(benchmark::State& state) {
   ->Args({46, 100, V})       \
       ->Args({46, 1000, V})  \
       ->Args({46, 5000, V})  \
-      ->Args({100, 100, V})  \
       ->Args({100, 1000, V}) \
       ->Args({100, 5000, V})
 #define REFERENCE_CASES(V) ->Args({46, 1000, V})->Args({46, 5000, V})->Args({100, 1000, V})

@@ -205,6 +205,43 @@ TEST(Driveline, EveryMethodAgreesWithTightReferenceAt1000Rpm) {
   testing::CheckAgainstReference(1000.0);
 }
 
+TEST(Driveline, LowRankNcvShapedSystemWithAndWithoutExtrapolation) {
+  // The NCV-shaped system (periodic terms through 16 coupling coordinates, E(t) varying):
+  // ETDRK4 with and without Richardson extrapolation against DOPRI 5(4) at rtol 1e-13. Both
+  // must meet the requested 1e-8 and report an estimate no smaller than half the true error.
+  constexpr double kRequested = 1e-8, kEstimateHonesty = 2.0;
+  const PreparedSystem sys(testing::DrivelineLikeLowRankSystem(46, 1000.0, 16, 0.005));
+  FloquetWorkspace ws(sys);
+  FloquetOptions ref_o;
+  ref_o.method = Method::kDormandPrince54;
+  ref_o.dopri.relative_tolerance = 1e-13;
+  ref_o.associate_nominal_modes = false;
+  const FloquetResult ref = AnalyzeFloquet(sys, ref_o, &ws);
+  ASSERT_EQ(ref.status, FloquetStatus::kConverged);
+  for (bool extrapolate : {false, true}) {
+    FloquetOptions o;
+    o.multiplier_tolerance = kRequested;
+    o.richardson_extrapolation = extrapolate;
+    const FloquetResult r = AnalyzeFloquet(sys, o, &ws);
+    ASSERT_EQ(r.status, FloquetStatus::kConverged) << r.message;
+    EXPECT_EQ(r.extrapolated, extrapolate);
+    double worst = 0;
+    for (const auto& m : ref.multipliers) {
+      if (std::abs(m.multiplier) < o.watch_radius) continue;
+      double best = 1e300;
+      for (const auto& k : r.multipliers)
+        best = std::min(best, std::abs(k.multiplier - m.multiplier));
+      worst = std::max(worst, best);
+    }
+    EXPECT_LT(worst, kRequested) << "extrapolate = " << extrapolate;
+    EXPECT_LE(worst, kEstimateHonesty * r.estimated_multiplier_error);
+    std::printf(
+        "[ worst ] low-rank 1000 rpm, Richardson %-3s %4d steps, |mu - mu_ref| = %.2e "
+        "(est. %.1e)\n",
+        extrapolate ? "on" : "off", r.steps, worst, r.estimated_multiplier_error);
+  }
+}
+
 TEST(Driveline, FactorsAreReusedAcrossPeriodicParts) {
   const PeriodicSystem base = testing::DrivelineLikeSystem(46, 1000.0, 0.02, 1);
   PeriodicSystem other = base;

@@ -13,6 +13,7 @@ namespace design::floquet::testing {
 // with its default convergence control against DOPRI 5(4) at rtol 1e-13.
 inline void CheckAgainstReference(double rpm) {
   constexpr double kTol = 1e-7;
+  constexpr double kEstimateHonesty = 2.0;  // true error <= 2 x the reported estimate
   {
     const PreparedSystem sys(DrivelineLikeSystem(46, rpm));
     FloquetWorkspace ws(sys);
@@ -35,6 +36,10 @@ inline void CheckAgainstReference(double rpm) {
         worst = std::max(worst, best);
       }
       EXPECT_LT(worst, kTol) << MethodName(method) << " at " << rpm << " rpm";
+      // The estimate must not undersell the true error (Richardson's division by 15 is only
+      // taken once the observed reduction confirms it).
+      EXPECT_LE(worst, kEstimateHonesty * r.estimated_multiplier_error)
+          << MethodName(method) << " at " << rpm << " rpm";
       std::printf("[ worst ] %4.0f rpm %-16s %6d steps, max |mu - mu_ref| = %.2e (est. %.1e)\n",
                   rpm, MethodName(method), r.steps, worst, r.estimated_multiplier_error);
     }

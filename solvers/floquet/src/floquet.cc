@@ -348,7 +348,12 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
         const bool asymptotic = comparable && std::isfinite(previous_diff) && diff > 0 &&
                                 previous_diff / diff >= threshold &&
                                 o.method != Method::kDormandPrince54;
-        result.estimated_multiplier_error = asymptotic ? diff / 15.0 : diff;
+        // With extrapolation the asymptotic reduction is >= 2^5 (R has order >= 5), but the
+        // observed one fluctuates before that (10.5 on the NCV-shaped test system after a
+        // confirmed 16): dividing by 8 keeps the estimate above the true error for any
+        // reduction >= 9.
+        const double divisor = extrapolate ? 8.0 : 15.0;
+        result.estimated_multiplier_error = asymptotic ? diff / divisor : diff;
         previous_diff = diff;
         if (result.estimated_multiplier_error <= o.multiplier_tolerance) {
           result.status = FloquetStatus::kConverged;

@@ -28,9 +28,10 @@ struct FloquetOptions {
   /// Report the Richardson extrapolation R_2N = (16 Phi_2N - Phi_N) / 15 of the last two
   /// fixed-step monodromies (all fixed-step methods here have order 4; Hairer, Norsett &
   /// Wanner, Solving ODEs I, Sec. II.9), which cancels the h^4 error term. The estimate is then
-  /// |mu(R_2N) - mu(R_N)| (|mu(R_2N) - mu(Phi_N)| at the first doubling), divided by 15 once
-  /// two successive R-differences fall by >= 16 (at least the order-4 rate the division
-  /// assumes), in full otherwise. Ignored by kDormandPrince54 and with fixed_steps.
+  /// |mu(R_2N) - mu(R_N)| (|mu(R_2N) - mu(Phi_N)| at the first doubling), divided by 8 once
+  /// two successive R-differences fall by >= 16 (R has order >= 5, so the asymptotic reduction
+  /// is >= 32; 8 leaves room for the irregular reductions seen before that), in full
+  /// otherwise. Ignored by kDormandPrince54 and with fixed_steps.
   bool richardson_extrapolation{true};
   /// Multipliers with |mu| >= watch_radius are watched; the largest one always is [-].
   double watch_radius{0.05};

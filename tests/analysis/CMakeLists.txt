@@ -3,3 +3,4 @@ design_test(analysis_rotor_dynamics SOURCES rotor_dynamics_test.cc DEPS design::
 design_test(analysis_modal_reduction SOURCES modal_reduction_test.cc DEPS design::analysis)
 design_test(analysis_statics SOURCES statics_test.cc DEPS design::analysis)
 design_test(analysis_excitation SOURCES excitation_test.cc DEPS design::analysis)
+design_test(analysis_frequency_response SOURCES frequency_response_test.cc DEPS design::analysis)

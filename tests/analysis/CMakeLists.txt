@@ -4,3 +4,4 @@ design_test(analysis_modal_reduction SOURCES modal_reduction_test.cc DEPS design
 design_test(analysis_statics SOURCES statics_test.cc DEPS design::analysis)
 design_test(analysis_excitation SOURCES excitation_test.cc DEPS design::analysis)
 design_test(analysis_frequency_response SOURCES frequency_response_test.cc DEPS design::analysis)
+design_test(analysis_mesh_convergence SOURCES mesh_convergence_test.cc DEPS design::analysis)

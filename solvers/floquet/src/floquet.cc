@@ -314,12 +314,18 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
     const Eigen::MatrixXd* reported = &w.fine;
     if (!single) {
       result.status = FloquetStatus::kNotConverged;
-      double previous_diff = kNaN;
+      // Two estimate chains: the plain one on Phi_N -> Phi_2N (threshold 11, order >= 3.46,
+      // then / 15) and, with extrapolation, the one on R_N -> R_2N. The analysis stops when
+      // either meets the tolerance and reports the matrix that estimate belongs to, so
+      // extrapolation never needs more steps than the plain method.
+      Eigen::VectorXcd mu_plain = mu_b, mu_extrap;
+      std::vector<double> errors_plain(n, kNaN), errors_extrap(n, kNaN);
+      double previous_plain = kNaN, previous_extrap = kNaN;
+      double estimate_plain = kNaN, estimate_extrap = kNaN;
       int level = 0;
       while (2 * steps <= o.max_steps) {
         std::swap(w.coarse, w.fine);
-        const Eigen::VectorXcd mu_previous = mu_b;  // of Phi_N (first level, or no
-                                                    // extrapolation) or of R_N
+        const Eigen::VectorXcd mu_plain_coarse = mu_plain;
         steps *= 2;
         ++level;
         info = Monodromy(s, o, steps, w, w.fine, &reused);
@@ -329,32 +335,41 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
           result.message = "the monodromy is not finite";
           return result;
         }
+        w.solver.compute(w.fine, false);
+        mu_plain = w.solver.eigenvalues();
+        // The difference estimates the error of the previous level's result; the new one is
+        // better by 2^4 - 1 = 15 once the observed reduction from the previous doubling
+        // confirms order 4 (ratio >= 11, order >= 3.46).
+        const double diff_plain = MatchedError(mu_plain, mu_plain_coarse, g, o.watch_radius,
+                                               o.cluster_radius, &errors_plain);
+        const bool asymptotic_plain =
+            std::isfinite(previous_plain) && diff_plain > 0 && previous_plain / diff_plain >= 11.0;
+        estimate_plain = asymptotic_plain ? diff_plain / 15.0 : diff_plain;
+        previous_plain = diff_plain;
         if (extrapolate) {
           // Order 4: Phi_h = Phi + C h^4 + O(h^5), so R cancels the h^4 term.
+          const Eigen::VectorXcd mu_extrap_coarse = level == 1 ? mu_plain_coarse : mu_extrap;
           w.extrap = (16.0 / 15.0) * w.fine - (1.0 / 15.0) * w.coarse;
-          reported = &w.extrap;
+          w.solver.compute(w.extrap, false);
+          mu_extrap = w.solver.eigenvalues();
+          const double diff = MatchedError(mu_extrap, mu_extrap_coarse, g, o.watch_radius,
+                                           o.cluster_radius, &errors_extrap);
+          // Only R-differences count towards the rate (the first one, R_2N - Phi_N, measures
+          // Phi_N's error). R has order >= 5, so the asymptotic reduction is >= 32, but the
+          // observed one fluctuates before that (10.5 on the NCV-shaped test system after a
+          // confirmed 16): after a confirmed 16, dividing by 8 stays above the true error for
+          // any reduction >= 9.
+          const bool asymptotic = level >= 3 && std::isfinite(previous_extrap) && diff > 0 &&
+                                  previous_extrap / diff >= 16.0;
+          estimate_extrap = asymptotic ? diff / 8.0 : diff;
+          previous_extrap = diff;
         }
-        w.solver.compute(*reported, false);
-        mu_b = w.solver.eigenvalues();
-        const double diff =
-            MatchedError(mu_b, mu_previous, g, o.watch_radius, o.cluster_radius, &errors);
-        // The difference estimates the error of the previous level's result. The new one is
-        // better by at least 2^4 - 1 = 15 once the observed reduction from the previous
-        // doubling confirms it. Without extrapolation the threshold 11 (order >= 3.46) is the
-        // historical one; with it the R-differences must fall by 16 and only R-differences
-        // count (the first difference R_2N - Phi_N measures Phi_N's error, not R's).
-        const bool comparable = !extrapolate || level >= 3;
-        const double threshold = extrapolate ? 16.0 : 11.0;
-        const bool asymptotic = comparable && std::isfinite(previous_diff) && diff > 0 &&
-                                previous_diff / diff >= threshold &&
-                                o.method != Method::kDormandPrince54;
-        // With extrapolation the asymptotic reduction is >= 2^5 (R has order >= 5), but the
-        // observed one fluctuates before that (10.5 on the NCV-shaped test system after a
-        // confirmed 16): dividing by 8 keeps the estimate above the true error for any
-        // reduction >= 9.
-        const double divisor = extrapolate ? 8.0 : 15.0;
-        result.estimated_multiplier_error = asymptotic ? diff / divisor : diff;
-        previous_diff = diff;
+        const bool use_extrap =
+            extrapolate && !(estimate_plain < estimate_extrap);  // NaN-safe: prefer R on ties
+        reported = use_extrap ? &w.extrap : &w.fine;
+        result.estimated_multiplier_error = use_extrap ? estimate_extrap : estimate_plain;
+        errors = use_extrap ? errors_extrap : errors_plain;
+        mu_b = use_extrap ? mu_extrap : mu_plain;
         if (result.estimated_multiplier_error <= o.multiplier_tolerance) {
           result.status = FloquetStatus::kConverged;
           break;

@@ -31,7 +31,10 @@ struct FloquetOptions {
   /// |mu(R_2N) - mu(R_N)| (|mu(R_2N) - mu(Phi_N)| at the first doubling), divided by 8 once
   /// two successive R-differences fall by >= 16 (R has order >= 5, so the asymptotic reduction
   /// is >= 32; 8 leaves room for the irregular reductions seen before that), in full
-  /// otherwise. Ignored by kDormandPrince54 and with fixed_steps.
+  /// otherwise. The plain estimate is kept alongside; the analysis stops as soon as either meets
+  /// multiplier_tolerance and reports the matrix that estimate belongs to (`extrapolated`
+  /// says which), so extrapolation never costs more steps. Ignored by kDormandPrince54 and
+  /// with fixed_steps.
   bool richardson_extrapolation{true};
   /// Multipliers with |mu| >= watch_radius are watched; the largest one always is [-].
   double watch_radius{0.05};

@@ -11,10 +11,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -96,16 +95,19 @@ TEST_F(DesignProgram, RejectsBadFilesBeforeComputingWithExitCode1) {
       {"kind = \"laminat\"\n", {"bad.toml:1:1", "kind", "\"laminat\" is not allowed", "laminate"}},
       {"kind = \"laminate\"\n" + ply + rest + "colour = 3\n",
        {"bad.toml:", "unknown key", "colour"}},
-      {"kind = \"laminate\"\n" + ply + "[layup]\nangles_deg = [45, 120]\nply_thickness_mm = 0.772\n"
-       "[tube]\nouter_diameter_m = 0.1143\nlength_m = 6.667\n",
+      {"kind = \"laminate\"\n" + ply +
+           "[layup]\nangles_deg = [45, 120]\nply_thickness_mm = 0.772\n"
+           "[tube]\nouter_diameter_m = 0.1143\nlength_m = 6.667\n",
        {"bad.toml:9:1", "layup.angles_deg", "entry 1 = 120", "[-90, 90]"}},
       {"kind = \"laminate\"\n" + ply + rest + "[damping]\nreference_frequency_Hz = 0\n",
        {"damping.reference_frequency_Hz", "out of range", "> 0", "hertz"}},
-      {"kind = \"laminate\"\n" + ply + "[layup]\nangles_deg = [45]\nply_thickness_mm = 60\n"
-       "[tube]\nouter_diameter_m = 0.1143\nlength_m = 6.667\n",
+      {"kind = \"laminate\"\n" + ply +
+           "[layup]\nangles_deg = [45]\nply_thickness_mm = 60\n"
+           "[tube]\nouter_diameter_m = 0.1143\nlength_m = 6.667\n",
        {"tube.outer_diameter_m"}},
       {"kind = \"laminate\"\n[ply]\ndensity_kg_m3 = 1650\nlongitudinal_modulus_GPa = 0.2\n"
-       "transverse_modulus_GPa = 0.275\nshear_modulus_GPa = 0.25\nmajor_poisson_ratio = 5\n" + rest,
+       "transverse_modulus_GPa = 0.275\nshear_modulus_GPa = 0.25\nmajor_poisson_ratio = 5\n" +
+           rest,
        {"ply.major_poisson_ratio", "sqrt"}},
   };
   for (const auto& c : cases) {
@@ -114,7 +116,8 @@ TEST_F(DesignProgram, RejectsBadFilesBeforeComputingWithExitCode1) {
       const Outcome o = RunDesign(verb + file);
       EXPECT_EQ(o.exit_code, 1) << verb << "\n" << c.text << "\n" << o.output;
       for (const auto& e : c.expected) {
-        EXPECT_NE(o.output.find(e), std::string::npos) << "expected '" << e << "' in:\n" << o.output;
+        EXPECT_NE(o.output.find(e), std::string::npos) << "expected '" << e << "' in:\n"
+                                                       << o.output;
       }
     }
     EXPECT_FALSE(fs::exists(fs::path("out_bad") / "results.json"));
@@ -129,7 +132,8 @@ TEST_F(DesignProgram, RejectsBadCommandLinesWithExitCode2) {
 
 TEST_F(DesignProgram, LaminateStudyWritesConsistentResults) {
   const fs::path out = dir_ / "lam";
-  const Outcome o = RunDesign("run " + Laminate() + " --no-plots --threads 2 --out " + out.string());
+  const Outcome o =
+      RunDesign("run " + Laminate() + " --no-plots --threads 2 --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const auto j = nlohmann::json::parse(Read(out / "results.json"));
   const auto& nominal = j.at("results").at("nominal_layup");
@@ -179,11 +183,13 @@ TEST_F(DesignProgram, InterruptThenResumeMatchesAnUninterruptedRun) {
   // A 2-D ply-angle map big enough (≈40k layups) to interrupt half way.
   std::string text = Read(Laminate());
   text = text.substr(0, text.find("[sweep]"));
-  text += "[sweep]\nplies = [0, 1]\nangle_deg = { from = 0, to = 90, count = 200 }\n"
-          "plies_2 = [2, 3]\nangle_2_deg = { from = 0, to = 90, count = 200 }\n";
+  text +=
+      "[sweep]\nplies = [0, 1]\nangle_deg = { from = 0, to = 90, count = 200 }\n"
+      "plies_2 = [2, 3]\nangle_2_deg = { from = 0, to = 90, count = 200 }\n";
   const std::string study = Write("map.toml", text);
   const fs::path whole = dir_ / "whole", cut = dir_ / "cut";
-  ASSERT_EQ(RunDesign("run " + study + " --no-plots --threads 2 --out " + whole.string()).exit_code, 0);
+  ASSERT_EQ(RunDesign("run " + study + " --no-plots --threads 2 --out " + whole.string()).exit_code,
+            0);
 
   const pid_t child = fork();
   ASSERT_GE(child, 0);
@@ -208,10 +214,88 @@ TEST_F(DesignProgram, InterruptThenResumeMatchesAnUninterruptedRun) {
   EXPECT_NE(Read(dir_ / "cut.log").find("--resume"), std::string::npos) << Read(dir_ / "cut.log");
   EXPECT_FALSE(fs::exists(cut / "results.json"));
 
-  const Outcome resumed = RunDesign("run " + study + " --no-plots --threads 1 --resume --out " + cut.string());
+  const Outcome resumed =
+      RunDesign("run " + study + " --no-plots --threads 1 --resume --out " + cut.string());
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("resuming"), std::string::npos) << resumed.output;
   EXPECT_EQ(Read(cut / "ply_angle_sweep.csv"), Read(whole / "ply_angle_sweep.csv"));
+}
+
+TEST_F(DesignProgram, FloquetStudyPutsMathieuTransitionMultipliersOnTheUnitCircle) {
+  // A&S Table 20.1: a0(q = 1) = -0.45513860 is a transition value, so rho(Phi) = 1.
+  const fs::path out = dir_ / "mathieu";
+  const Outcome o = RunDesign("run " + SourceDir() + "/studies/floquet/mathieu_transition.toml " +
+                              "--no-plots --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const auto j = nlohmann::json::parse(Read(out / "results.json")).at("results");
+  constexpr double kTableDigits = 1e-7;  // a0 is quoted to 8 digits
+  EXPECT_NEAR(j.at("spectral_radius").get<double>(), 1.0, kTableDigits);
+  EXPECT_EQ(j.at("verdict"), "marginal");
+}
+
+TEST_F(DesignProgram, FloquetStudyDampingShiftsTheExponentByHalfC) {
+  // x'' + c x' + (a - 2q cos 2t) x = 0 maps by x = exp(-ct/2) y to y'' + (a - c^2/4 - 2q cos 2t) y
+  // = 0: every exponent of the damped system is that of the shifted undamped one minus c/2.
+  const double a = 1.0, q = 0.5, c = 0.2;
+  auto study = [&](double damping, double stiffness) {
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "kind = \"floquet\"\n[system]\nperiod_s = 3.141592653589793\n"
+                  "A_mean = [[0.0, 1.0], [%.17g, %.17g]]\n[[system.A_harmonics]]\norder = 1\n"
+                  "cosine = [[0.0, 0.0], [%.17g, 0.0]]\n",
+                  -stiffness, -damping, 2 * q);
+    return std::string(text);
+  };
+  const std::string damped = Write("damped.toml", study(c, a));
+  const std::string shifted = Write("shifted.toml", study(0.0, a - c * c / 4));
+  ASSERT_EQ(RunDesign("run " + damped + " --no-plots --out " + (dir_ / "d").string()).exit_code, 0);
+  ASSERT_EQ(RunDesign("run " + shifted + " --no-plots --out " + (dir_ / "s").string()).exit_code,
+            0);
+  const double lambda_d = nlohmann::json::parse(Read(dir_ / "d" / "results.json"))
+                              .at("results")
+                              .at("max_real_exponent_per_s");
+  const double lambda_s = nlohmann::json::parse(Read(dir_ / "s" / "results.json"))
+                              .at("results")
+                              .at("max_real_exponent_per_s");
+  constexpr double kExponentTolerance = 1e-8;  // multipliers converged to 1e-8 over T = pi
+  EXPECT_GT(lambda_s, 0.1);                    // inside the first instability tongue
+  EXPECT_NEAR(lambda_d, lambda_s - c / 2, kExponentTolerance);
+}
+
+TEST_F(DesignProgram, RotordynamicsStudyReproducesPinnedPinnedTubeFrequencies) {
+  // A pinned-pinned aluminium tube (the AH-64 section), Euler-Bernoulli elements:
+  // f_n = (n^2 pi / 2 L^2) sqrt(E I / rho A), each twice (two lateral planes).
+  const double L = 3.335, od = 0.1143, t = 1.651e-3, E = 75e9, rho = 2800;
+  const std::string text =
+      "kind = \"rotordynamics\"\n[driveline]\nelement = \"euler_bernoulli\"\n"
+      "[[driveline.materials]]\nname = \"al\"\ndensity_kg_m3 = 2800\nyoungs_modulus_GPa = 75\n"
+      "shear_modulus_GPa = 27\n[[driveline.segments]]\nname = \"tube\"\nstart_m = 0\n"
+      "length_m = 3.335\nouter_diameter_m = 0.1143\nwall_mm = 1.651\nmaterial = \"al\"\n"
+      "elements = 16\n[[driveline.constraints]]\nsegment = \"tube\"\nx_m = 0\n"
+      "dofs = [\"axial\", \"lateral_y\", \"lateral_z\", \"torsion\"]\n"
+      "[[driveline.constraints]]\nsegment = \"tube\"\nx_m = 3.335\n"
+      "dofs = [\"lateral_y\", \"lateral_z\"]\n[modes]\ncount = 6\n";
+  const std::string file = Write("tube.toml", text);
+  const fs::path out = dir_ / "tube";
+  const Outcome o = RunDesign("run " + file + " --no-plots --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const auto f = nlohmann::json::parse(Read(out / "results.json"))
+                     .at("results")
+                     .at("modes")
+                     .at("undamped_frequencies_Hz");
+  const double ro = od / 2, ri = ro - t;
+  const double A = M_PI * (ro * ro - ri * ri), I = M_PI / 4 * (std::pow(ro, 4) - std::pow(ri, 4));
+  const double f1 = M_PI / (2 * L * L) * std::sqrt(E * I / (rho * A));
+  // Lateral modes 1, 1, 2, 2 (the first torsion mode of a fixed-free tube, c/(4L) ~ 233 Hz,
+  // lies above the second bending pair at 4 f1 ~ 187 Hz).
+  // Cubic Hermite elements converge as (k h)^4 with k h = n pi / 16 for mode n: the bound
+  // (k h)^4 / 500 is 3.0e-6 for mode 1 and 4.9e-5 for mode 2.
+  const double expected[] = {f1, f1, 4 * f1, 4 * f1};
+  for (int i = 0; i < 4; ++i) {
+    const double kh = (i / 2 + 1) * M_PI / 16;
+    const double mesh_tolerance = std::pow(kh, 4) / 500;
+    EXPECT_NEAR(f.at(i).get<double>() / expected[i] - 1, 0, mesh_tolerance) << "mode " << i + 1;
+  }
 }
 
 }  // namespace

@@ -7,6 +7,8 @@ StudyRegistry BuiltinStudies() {
   StudyRegistry registry;
   registry.Add(MakeLaminateStudyKind());
   registry.Add(MakeNcvStabilityStudyKind());
+  registry.Add(MakeRotordynamicsStudyKind());
+  registry.Add(MakeFloquetStudyKind());
   return registry;
 }
 

@@ -1,5 +1,7 @@
 #include "design/study/input.h"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -8,8 +10,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-
-#include <toml++/toml.h>
 
 namespace design::study {
 
@@ -47,13 +47,20 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
 
 std::string TypeName(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
   }
 }
 
@@ -208,8 +215,7 @@ bool EndsWithUnit(std::string_view key, std::string_view suffix) {
 }
 }  // namespace
 
-Table::Table(internal::InputState* state, const void* node, std::string path,
-             SourceLocation where)
+Table::Table(internal::InputState* state, const void* node, std::string path, SourceLocation where)
     : state_(state), node_(node), path_(std::move(path)), where_(std::move(where)) {}
 
 bool Table::IsTable(std::string_view key) const {
@@ -251,8 +257,8 @@ bool Table::Has(std::string_view key) const { return Find(key) != nullptr; }
 
 namespace {
 // Reads a number node or fails with a message naming the key, what was there and the range.
-double ReadNumber(const Table& table, std::string_view key, const toml::node& n,
-                  const Range& range, const char* unit_description) {
+double ReadNumber(const Table& table, std::string_view key, const toml::node& n, const Range& range,
+                  const char* unit_description) {
   double x;
   if (auto i = n.as_integer()) {
     x = static_cast<double>(i->get());
@@ -323,7 +329,9 @@ std::string KelvinKey(std::string_view key) {
 double Table::AbsoluteTemperature(std::string_view key, const Range& range) const {
   DESIGN_DEMAND(EndsWithUnit(key, "degF") || EndsWithUnit(key, "degC") || EndsWithUnit(key, "K"));
   const auto* n = static_cast<const toml::node*>(Find(key));
-  if (!n) Fail(key, "required key is missing (an absolute temperature, allowed " + range.ToString() + ")");
+  if (!n)
+    Fail(key,
+         "required key is missing (an absolute temperature, allowed " + range.ToString() + ")");
   const double k = ToKelvin(key, ReadNumber(*this, key, *n, range, "absolute temperature"));
   if (!(k > 0)) Fail(key, "is below absolute zero");
   RecordSI(KelvinKey(key), k);
@@ -340,8 +348,8 @@ double Table::AbsoluteTemperature(std::string_view key, const Range& range,
   return AbsoluteTemperature(key, range);
 }
 
-std::vector<double> Table::Numbers(std::string_view key, const Range& range,
-                                   std::size_t min_count, std::size_t max_count) const {
+std::vector<double> Table::Numbers(std::string_view key, const Range& range, std::size_t min_count,
+                                   std::size_t max_count) const {
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) Fail(key, "required key is missing (an array of numbers)");
   const auto* arr = n->as_array();
@@ -356,11 +364,11 @@ std::vector<double> Table::Numbers(std::string_view key, const Range& range,
     if (!e.is_number()) {
       Fail(key, "entry " + std::to_string(i) + " is " + TypeName(e) + ", expected a number");
     }
-    const double x = e.is_integer() ? static_cast<double>(e.as_integer()->get())
-                                    : e.as_floating_point()->get();
+    const double x =
+        e.is_integer() ? static_cast<double>(e.as_integer()->get()) : e.as_floating_point()->get();
     if (!range.Contains(x)) {
-      Fail(key, "entry " + std::to_string(i) + " = " + Render(e) +
-                    " is out of range: allowed " + range.ToString());
+      Fail(key, "entry " + std::to_string(i) + " = " + Render(e) + " is out of range: allowed " +
+                    range.ToString());
     }
     out.push_back(x);
   }
@@ -380,12 +388,14 @@ std::vector<double> Table::Quantities(std::string_view key, const Unit& unit, co
 
 long long Table::Integer(std::string_view key, long long min, long long max) const {
   const auto* n = static_cast<const toml::node*>(Find(key));
-  const std::string allowed = "an integer in [" + std::to_string(min) + ", " +
-                              std::to_string(max) + "]";
+  const std::string allowed =
+      "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (!n) Fail(key, "required key is missing (" + allowed + ")");
-  if (!n->is_integer()) Fail(key, "expected " + allowed + ", found " + TypeName(*n) + " " + Render(*n));
+  if (!n->is_integer())
+    Fail(key, "expected " + allowed + ", found " + TypeName(*n) + " " + Render(*n));
   const long long v = n->as_integer()->get();
-  if (v < min || v > max) Fail(key, "value " + std::to_string(v) + " is out of range: allowed " + allowed);
+  if (v < min || v > max)
+    Fail(key, "value " + std::to_string(v) + " is out of range: allowed " + allowed);
   RecordSI(key, v);
   return v;
 }
@@ -403,7 +413,8 @@ bool Table::Boolean(std::string_view key, bool default_value) const {
   const auto* n = static_cast<const toml::node*>(Find(key));
   bool v = default_value;
   if (n) {
-    if (!n->is_boolean()) Fail(key, "expected true or false, found " + TypeName(*n) + " " + Render(*n));
+    if (!n->is_boolean())
+      Fail(key, "expected true or false, found " + TypeName(*n) + " " + Render(*n));
     v = n->as_boolean()->get();
   }
   RecordSI(key, v);
@@ -438,7 +449,8 @@ std::string JoinQuoted(const std::vector<std::string>& v) {
 std::string Table::Choice(std::string_view key, const std::vector<std::string>& allowed) const {
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) Fail(key, "required key is missing (one of " + JoinQuoted(allowed) + ")");
-  if (!n->is_string()) Fail(key, "expected one of " + JoinQuoted(allowed) + ", found " + TypeName(*n));
+  if (!n->is_string())
+    Fail(key, "expected one of " + JoinQuoted(allowed) + ", found " + TypeName(*n));
   const std::string v = n->as_string()->get();
   if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
     Fail(key, "\"" + v + "\" is not allowed: one of " + JoinQuoted(allowed));
@@ -454,6 +466,68 @@ std::string Table::Choice(std::string_view key, const std::vector<std::string>& 
     return default_value;
   }
   return Choice(key, allowed);
+}
+
+std::vector<std::vector<double>> Table::NumberMatrix(std::string_view key,
+                                                     const Range& range) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  if (!n) Fail(key, "required key is missing (a matrix: an array of rows)");
+  const auto* rows = n->as_array();
+  if (!rows || rows->empty()) Fail(key, "expected a non-empty array of rows [[...], [...]]");
+  std::vector<std::vector<double>> out;
+  for (std::size_t r = 0; r < rows->size(); ++r) {
+    const auto* row = rows->get(r)->as_array();
+    if (!row) Fail(key, "row " + std::to_string(r) + " is not an array of numbers");
+    std::vector<double> values;
+    for (std::size_t c = 0; c < row->size(); ++c) {
+      const auto& e = *row->get(c);
+      if (!e.is_number()) {
+        Fail(key, "entry (" + std::to_string(r) + ", " + std::to_string(c) + ") is " + TypeName(e) +
+                      ", expected a number");
+      }
+      const double x = e.is_integer() ? static_cast<double>(e.as_integer()->get())
+                                      : e.as_floating_point()->get();
+      if (!range.Contains(x)) {
+        Fail(key, "entry (" + std::to_string(r) + ", " + std::to_string(c) + ") = " + Render(e) +
+                      " is out of range: allowed " + range.ToString());
+      }
+      values.push_back(x);
+    }
+    if (!out.empty() && values.size() != out.front().size()) {
+      Fail(key, "row " + std::to_string(r) + " has " + std::to_string(values.size()) +
+                    " entries, row 0 has " + std::to_string(out.front().size()));
+    }
+    out.push_back(std::move(values));
+  }
+  RecordSI(key, out);
+  return out;
+}
+
+std::vector<std::string> Table::Strings(std::string_view key,
+                                        const std::vector<std::string>& allowed,
+                                        std::size_t min_count, std::size_t max_count) const {
+  const auto* n = static_cast<const toml::node*>(Find(key));
+  if (!n) Fail(key, "required key is missing (an array of strings)");
+  const auto* arr = n->as_array();
+  if (!arr) Fail(key, "expected an array of strings, found " + TypeName(*n));
+  if (arr->size() < min_count || arr->size() > max_count) {
+    Fail(key, "has " + std::to_string(arr->size()) + " entries: allowed " +
+                  std::to_string(min_count) + " to " + std::to_string(max_count));
+  }
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const auto& e = *arr->get(i);
+    if (!e.is_string())
+      Fail(key, "entry " + std::to_string(i) + " is " + TypeName(e) + ", expected a string");
+    const std::string v = e.as_string()->get();
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      Fail(key, "entry " + std::to_string(i) + " \"" + v + "\" is not allowed: one of " +
+                    JoinQuoted(allowed));
+    }
+    out.push_back(v);
+  }
+  RecordSI(key, out);
+  return out;
 }
 
 Table Table::Subtable(std::string_view key) const {

@@ -10,12 +10,11 @@
 // file on top (tables merge key by key; any other value, arrays included, is replaced whole).
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "design/core/error.h"
 
@@ -48,6 +47,12 @@ inline constexpr Unit kSecond{"s", "s", 1.0, "seconds"};
 inline constexpr Unit kNewton{"N", "N", 1.0, "newtons"};
 inline constexpr Unit kNewtonMetre{"Nm", "Nm", 1.0, "newton metres"};
 inline constexpr Unit kAmpere{"A", "A", 1.0, "amperes"};
+inline constexpr Unit kNewtonPerMetre{"N_m", "N_m", 1.0, "newtons per metre"};
+inline constexpr Unit kNewtonSecondPerMetre{"N_s_m", "N_s_m", 1.0, "newton seconds per metre"};
+inline constexpr Unit kNewtonMetrePerRadian{"Nm_rad", "Nm_rad", 1.0, "newton metres per radian"};
+inline constexpr Unit kKilogramSquareMetre{"kg_m2", "kg_m2", 1.0, "kilogram square metres"};
+inline constexpr Unit kKilogramMetre{"kg_m", "kg_m", 1.0, "kilogram metres"};
+inline constexpr Unit kGramMillimetre{"g_mm", "kg_m", 1e-6, "gram millimetres"};
 /// A temperature *deviation* in °F: a difference, so 1 °F = 5/9 K with no offset.
 inline constexpr Unit kDegFDeviation{"degF", "K", 5.0 / 9.0, "degrees Fahrenheit (deviation)"};
 /// A relative sensitivity per °F of deviation, in percent: per-kelvin fraction = x/100 × 9/5.
@@ -119,8 +124,7 @@ class Table {
                              double default_in_unit) const;
   /// An array of dimensional numbers, each in range, count in [min_count, max_count]; SI.
   std::vector<double> Quantities(std::string_view key, const Unit& unit, const Range& range,
-                                 std::size_t min_count = 1,
-                                 std::size_t max_count = 1000000) const;
+                                 std::size_t min_count = 1, std::size_t max_count = 1000000) const;
   /// An array of dimensionless numbers.
   std::vector<double> Numbers(std::string_view key, const Range& range, std::size_t min_count = 1,
                               std::size_t max_count = 1000000) const;
@@ -142,6 +146,14 @@ class Table {
   std::optional<Table> OptionalSubtable(std::string_view key) const;
   std::vector<Table> TableArray(std::string_view key, std::size_t min_count = 0,
                                 std::size_t max_count = 1000000) const;
+
+  /// A rectangular array of arrays of dimensionless numbers (a matrix, row by row).
+  std::vector<std::vector<double>> NumberMatrix(std::string_view key, const Range& range) const;
+
+  /// An array of strings, each one of `allowed` (empty `allowed`: any string).
+  std::vector<std::string> Strings(std::string_view key, const std::vector<std::string>& allowed,
+                                   std::size_t min_count = 1,
+                                   std::size_t max_count = 1000000) const;
 
   /// Dotted path of this table from the root, e.g. "layup.plies[2]" ("" for the root).
   const std::string& path() const { return path_; }

@@ -15,4 +15,11 @@ std::unique_ptr<StudyKind> MakeLaminateStudyKind();
 /// non-dimensional two-segment U-joint driveline (design/robust/two_segment_driveline.h).
 std::unique_ptr<StudyKind> MakeNcvStabilityStudyKind();
 
+/// `kind = "rotordynamics"`: modes, damped modes, Campbell diagram with critical speeds and
+/// separation margins, unbalance response with API 684 amplification factors.
+std::unique_ptr<StudyKind> MakeRotordynamicsStudyKind();
+
+/// `kind = "floquet"`: multipliers, exponents and the verdict of a user's periodic system.
+std::unique_ptr<StudyKind> MakeFloquetStudyKind();
+
 }  // namespace design::study

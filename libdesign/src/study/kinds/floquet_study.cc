@@ -1,0 +1,185 @@
+// The `floquet` study: Floquet stability of a user's linear periodic system
+// E(t) x' = A(t) x written in the study file as Fourier coefficient matrices (issue 5).
+
+#include <cmath>
+
+#include "design/floquet/floquet.h"
+#include "design/study/kinds.h"
+
+namespace design::study {
+namespace {
+
+using floquet::FourierMatrix;
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::MatrixXd ToMatrix(const std::vector<std::vector<double>>& rows) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
+                    static_cast<Eigen::Index>(rows.front().size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (std::size_t c = 0; c < rows[r].size(); ++c) {
+      m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows[r][c];
+    }
+  }
+  return m;
+}
+
+FourierMatrix ReadFourierMatrix(const Table& t, const std::string& name) {
+  FourierMatrix f;
+  f.mean = ToMatrix(t.NumberMatrix(name + "_mean", Range::Any()));
+  if (f.mean.rows() != f.mean.cols()) t.Fail(name + "_mean", "must be square");
+  for (const Table& h : t.TableArray(name + "_harmonics")) {
+    floquet::MatrixHarmonic mh;
+    mh.order = static_cast<int>(h.Integer("order", 1, 10000));
+    if (h.Has("sine")) mh.sine = ToMatrix(h.NumberMatrix("sine", Range::Any()));
+    if (h.Has("cosine")) mh.cosine = ToMatrix(h.NumberMatrix("cosine", Range::Any()));
+    for (const auto* m : {&mh.sine, &mh.cosine}) {
+      if (m->size() && (m->rows() != f.mean.rows() || m->cols() != f.mean.cols())) {
+        h.Fail(m == &mh.sine ? "sine" : "cosine", "must have the size of " + name + "_mean (" +
+                                                      std::to_string(f.mean.rows()) + "x" +
+                                                      std::to_string(f.mean.cols()) + ")");
+      }
+    }
+    if (!mh.sine.size() && !mh.cosine.size()) h.Fail("order", "give sine and/or cosine");
+    f.harmonics.push_back(std::move(mh));
+  }
+  return f;
+}
+
+std::string VerdictName(floquet::Verdict v) {
+  switch (v) {
+    case floquet::Verdict::kStable:
+      return "stable";
+    case floquet::Verdict::kUnstable:
+      return "unstable";
+    default:
+      return "marginal";
+  }
+}
+
+class FloquetStudy final : public PreparedStudy {
+ public:
+  FloquetStudy(floquet::PeriodicSystem system, floquet::FloquetOptions options, bool frozen)
+      : system_(std::move(system)), options_(options), frozen_(frozen) {}
+
+  StudyStatus Run(RunContext& context) const override {
+    nlohmann::json& j = context.results();
+    j["states"] = system_.num_states();
+    j["period_s"] = system_.period_s;
+    if (frozen_) {
+      const floquet::PreparedSystem prepared(system_);
+      const auto r = floquet::AnalyzeFrozenPhase(prepared);
+      j["frozen_phase"] = {{"message", r.message},
+                           {"worst_phase_rad", r.worst_phase_rad},
+                           {"max_real_exponent_per_s", r.max_real_exponent_per_s},
+                           {"verdict", VerdictName(r.verdict)}};
+      return {StudyStatus::Code::kComplete, "frozen-phase verdict: " + VerdictName(r.verdict)};
+    }
+    const floquet::FloquetResult r = floquet::AnalyzeFloquet(system_, options_);
+    j["status"] = r.status == floquet::FloquetStatus::kConverged      ? "converged"
+                  : r.status == floquet::FloquetStatus::kNotConverged ? "not_converged"
+                                                                      : "failed";
+    j["message"] = r.message;
+    j["summary"] = r.BriefReport();
+    j["verdict"] = VerdictName(r.verdict);
+    j["max_real_exponent_per_s"] = r.max_real_exponent_per_s;
+    j["spectral_radius"] = r.spectral_radius;
+    j["steps_per_base_period"] = r.steps;
+    j["period_multiplicity"] = r.period_multiplicity;
+    j["estimated_multiplier_error"] = r.estimated_multiplier_error;
+    nlohmann::json list = nlohmann::json::array();
+    CsvTable t;
+    t.comment = "Floquet multipliers mu (eigenvalues of the monodromy) and exponents ln(mu)/T";
+    t.columns = {"multiplier_re",     "multiplier_im",   "multiplier_abs", "exponent_re_per_s",
+                 "exponent_im_rad_s", "frequency_rad_s", "nominal_mode",   "participation"};
+    for (const auto& m : r.multipliers) {
+      list.push_back({{"multiplier", {m.multiplier.real(), m.multiplier.imag()}},
+                      {"abs", std::abs(m.multiplier)},
+                      {"exponent_per_s", {m.exponent_per_s.real(), m.exponent_per_s.imag()}},
+                      {"frequency_rad_s", m.frequency_rad_s},
+                      {"nominal_mode", m.nominal_mode},
+                      {"participation", m.participation},
+                      {"convergence_error", m.convergence_error}});
+      t.rows.push_back({m.multiplier.real(), m.multiplier.imag(), std::abs(m.multiplier),
+                        m.exponent_per_s.real(), m.exponent_per_s.imag(), m.frequency_rad_s,
+                        static_cast<double>(m.nominal_mode), m.participation});
+    }
+    j["multipliers"] = list;
+    context.output().WriteTable("multipliers.csv", t);
+    PlotSpec p;
+    p.kind = "scatter";
+    p.file = "multipliers.png";
+    p.title = "Floquet multipliers (stable inside the unit circle)";
+    p.csv = "multipliers.csv";
+    p.x = "multiplier_re";
+    p.y = {"multiplier_im"};
+    p.xlabel = "Re μ";
+    p.ylabel = "Im μ";
+    p.vlines = nlohmann::json::array(
+        {{{"value", 1.0}, {"label", "μ = 1"}}, {{"value", -1.0}, {"label", "μ = −1"}}});
+    context.output().AddPlot(p);
+    return {StudyStatus::Code::kComplete,
+            "Floquet verdict: " + VerdictName(r.verdict) + " (" + r.BriefReport() + ")"};
+  }
+
+ private:
+  floquet::PeriodicSystem system_;
+  floquet::FloquetOptions options_;
+  bool frozen_;
+};
+
+class FloquetKind final : public StudyKind {
+ public:
+  std::string name() const override { return "floquet"; }
+  std::string summary() const override {
+    return "Floquet multipliers, exponents and verdict of a periodic system E(t)x' = A(t)x "
+           "given as Fourier coefficient matrices";
+  }
+  std::string needs() const override {
+    return "[system] period_s (or speed_rpm + periods_per_revolution), A_mean,\n"
+           "      [[system.A_harmonics]] order, sine?, cosine?; E_mean?, [[system.E_harmonics]]\n"
+           "[analysis]? method (exponential_rk4 | lawson4 | rk4 | dormand_prince),\n"
+           "      multiplier_tolerance, frozen (zero-speed worst case over the frozen angle)";
+  }
+  std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
+    const Table s = root.Subtable("system");
+    floquet::PeriodicSystem system;
+    if (s.Has("period_s") == s.Has("speed_rpm")) {
+      s.Fail("period_s", "give exactly one of period_s or speed_rpm");
+    }
+    if (s.Has("period_s")) {
+      system.period_s = s.Quantity("period_s", unit::kSecond, Range::Positive());
+    } else {
+      const double omega = s.Quantity("speed_rpm", unit::kRpm, Range::Positive());
+      // NCV couplings repeat twice per revolution: T = 2 pi / (2 Omega).
+      const double per_rev = s.Number("periods_per_revolution", Range::Closed(1, 1000), 2);
+      system.period_s = 2 * kPi / (per_rev * omega);
+    }
+    system.A = ReadFourierMatrix(s, "A");
+    if (s.Has("E_mean")) system.E = ReadFourierMatrix(s, "E");
+    std::string error;
+    if (!system.IsValid(&error)) s.Fail("A_mean", error);
+
+    floquet::FloquetOptions options;
+    bool frozen = false;
+    if (const auto a = root.OptionalSubtable("analysis")) {
+      const std::string method = a->Choice(
+          "method", {"exponential_rk4", "lawson4", "rk4", "dormand_prince"}, "exponential_rk4");
+      options.method = method == "lawson4"          ? floquet::Method::kLawson4
+                       : method == "rk4"            ? floquet::Method::kRungeKutta4
+                       : method == "dormand_prince" ? floquet::Method::kDormandPrince54
+                                                    : floquet::Method::kExponentialRK4;
+      options.multiplier_tolerance = a->Number("multiplier_tolerance", Range::Closed(1e-14, 1e-1),
+                                               options.multiplier_tolerance);
+      frozen = a->Boolean("frozen", false);
+    }
+    if (!options.IsValid(&error)) root.Fail("analysis", error);
+    return std::make_unique<FloquetStudy>(std::move(system), options, frozen);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<StudyKind> MakeFloquetStudyKind() { return std::make_unique<FloquetKind>(); }
+
+}  // namespace design::study

@@ -1,0 +1,428 @@
+// The `rotordynamics` study: the analyses a rotordynamics reviewer expects of a driveline
+// (issue 4): natural frequencies and mode shapes, damped modes at a speed, the Campbell diagram
+// with critical speeds and separation margins, and the unbalance response with the API 684
+// amplification factors.
+
+#include <cmath>
+#include <complex>
+
+#include "design/analysis/campbell.h"
+#include "design/analysis/modes.h"
+#include "design/analysis/unbalance.h"
+#include "design/study/driveline_input.h"
+#include "design/study/kinds.h"
+#include "design/study/sweep.h"
+
+namespace design::study {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadPerSToHz = 1.0 / (2 * kPi);
+constexpr double kRadPerSToRpm = 60.0 / (2 * kPi);
+/// Branches at least this damped are not resonances (a critically damped mode has 1).
+constexpr double kOverdampedRatio = 0.7;
+
+double WhirlCode(analysis::Whirl w) {
+  switch (w) {
+    case analysis::Whirl::kForward:
+      return 1;
+    case analysis::Whirl::kBackward:
+      return -1;
+    case analysis::Whirl::kMixed:
+      return 0.5;
+    default:
+      return 0;
+  }
+}
+
+/// API 617 required separation margin for a peak of amplification factor AF [%]:
+/// none below AF 2.5, else 17 (1 − 1/(AF − 1.5)).
+double RequiredSeparationMarginPercent(double af) {
+  return af < 2.5 ? 0.0 : 17.0 * (1.0 - 1.0 / (af - 1.5));
+}
+
+struct ModesInput {
+  bool enabled{false};
+  int count{10};
+  double speed_rad_s{0};
+};
+struct CampbellInput {
+  bool enabled{false};
+  Eigen::VectorXd speeds;
+  analysis::CampbellOptions options;
+  double min_operating{0}, max_operating{0};
+};
+struct UnbalanceInput {
+  bool enabled{false};
+  Eigen::VectorXd speeds;
+  std::vector<analysis::PointUnbalance> masses;
+  std::vector<analysis::ResponseOutput> outputs;
+  std::vector<std::string> output_names;
+  double min_operating{0}, max_operating{0};
+};
+
+class RotordynamicsStudy final : public PreparedStudy {
+ public:
+  RotordynamicsStudy(DrivelineInput d, ModesInput m, CampbellInput c, UnbalanceInput u)
+      : driveline_(std::move(d)), modes_(m), campbell_(std::move(c)), unbalance_(std::move(u)) {}
+
+  StudyStatus Run(RunContext& context) const override {
+    const model::RotorModel model = model::BuildRotorModel(driveline_.spec, driveline_.build);
+    context.results()["model"] = {{"dofs", model.num_dofs()},
+                                  {"nodes", model.nodes().size()},
+                                  {"segments", driveline_.segment_names}};
+    if (modes_.enabled) Modes(context, model);
+    if (campbell_.enabled) Campbell(context, model);
+    if (unbalance_.enabled) Unbalance(context, model);
+    return {StudyStatus::Code::kComplete, "rotordynamic analyses done"};
+  }
+
+ private:
+  void Modes(RunContext& context, const model::RotorModel& model) const {
+    analysis::UndampedModesOptions o;
+    o.max_modes = modes_.count;
+    const auto undamped = analysis::UndampedModes(model, o);
+    nlohmann::json& j = context.results()["modes"];
+    j["undamped_message"] = undamped.message;
+    if (undamped.status != analysis::Status::kSuccess) return;
+    std::vector<double> f;
+    for (int i = 0; i < undamped.frequencies_rad_s.size(); ++i) {
+      f.push_back(undamped.frequencies_rad_s[i] * kRadPerSToHz);
+    }
+    j["undamped_frequencies_Hz"] = f;
+
+    // Mode shapes along the rotor: lateral v and torsion at every node, per mode.
+    CsvTable shapes;
+    shapes.comment = "Undamped, non-gyroscopic mode shapes (mass-normalised), per node";
+    shapes.columns = {"x_m"};
+    const int n_modes = static_cast<int>(undamped.shapes.cols());
+    for (int m = 0; m < n_modes; ++m) {
+      shapes.columns.push_back("mode" + std::to_string(m + 1) + "_lateral_y");
+      shapes.columns.push_back("mode" + std::to_string(m + 1) + "_lateral_z");
+      shapes.columns.push_back("mode" + std::to_string(m + 1) + "_torsion");
+    }
+    for (std::size_t node = 0; node < model.nodes().size(); ++node) {
+      if (!model.nodes()[node].rotating) continue;
+      std::vector<double> row{model.nodes()[node].x_m};
+      for (int m = 0; m < n_modes; ++m) {
+        const auto& v = undamped.shapes.col(m);
+        row.push_back(model.DofRow(static_cast<int>(node), model::Dof::kLateralY).dot(v));
+        row.push_back(model.DofRow(static_cast<int>(node), model::Dof::kLateralZ).dot(v));
+        row.push_back(model.DofRow(static_cast<int>(node), model::Dof::kTorsion).dot(v));
+      }
+      shapes.rows.push_back(row);
+    }
+    context.output().WriteTable("mode_shapes.csv", shapes);
+    PlotSpec p;
+    p.file = "mode_shapes.png";
+    p.title = "Undamped mode shapes (lateral y), first modes";
+    p.csv = "mode_shapes.csv";
+    p.x = "x_m";
+    p.xlabel = "axial position [m]";
+    p.ylabel = "v (mass-normalised)";
+    for (int m = 0; m < std::min(n_modes, 6); ++m) {
+      p.y.push_back("mode" + std::to_string(m + 1) + "_lateral_y");
+      char label[64];
+      std::snprintf(label, sizeof label, "mode %d, %.2f Hz", m + 1, f[static_cast<std::size_t>(m)]);
+      p.labels.push_back(label);
+    }
+    context.output().AddPlot(p);
+
+    analysis::DampedModesOptions dopt;
+    dopt.max_modes = modes_.count;
+    const auto damped = analysis::DampedModes(model, modes_.speed_rad_s, dopt);
+    j["damped_speed_rpm"] = modes_.speed_rad_s * kRadPerSToRpm;
+    j["damped_message"] = damped.message;
+    CsvTable t;
+    t.comment =
+        "Damped complex modes at the study speed; whirl +1 forward, -1 backward, 0.5 "
+        "mixed, 0 not lateral";
+    t.columns = {"mode",          "frequency_Hz", "damping_ratio",
+                 "log_decrement", "whirl",        "forward_index"};
+    for (std::size_t i = 0; i < damped.modes.size(); ++i) {
+      const auto& m = damped.modes[i];
+      t.rows.push_back({static_cast<double>(i + 1), m.frequency_rad_s * kRadPerSToHz,
+                        m.damping_ratio, m.log_decrement, WhirlCode(m.whirl), m.forward_index});
+    }
+    context.output().WriteTable("damped_modes.csv", t);
+  }
+
+  void Campbell(RunContext& context, const model::RotorModel& model) const {
+    const auto r = analysis::CampbellDiagram(model, campbell_.speeds, campbell_.options);
+    nlohmann::json& j = context.results()["campbell"];
+    j["message"] = r.message;
+    if (r.status != analysis::Status::kSuccess) return;
+    CsvTable t;
+    t.comment = "Campbell diagram: damped natural frequency of each tracked branch (MAC tracking)";
+    t.columns = {"speed_rad_s"};
+    for (std::size_t b = 0; b < r.branches.size(); ++b) {
+      t.columns.push_back("branch" + std::to_string(b + 1) + "_frequency_Hz");
+    }
+    for (std::size_t b = 0; b < r.branches.size(); ++b) {
+      t.columns.push_back("branch" + std::to_string(b + 1) + "_damping_ratio");
+    }
+    for (int k : campbell_.options.orders) t.columns.push_back(std::to_string(k) + "x_Hz");
+    for (int s = 0; s < r.speeds_rad_s.size(); ++s) {
+      std::vector<double> row{r.speeds_rad_s[s]};
+      for (const auto& b : r.branches) row.push_back(b.frequency_rad_s[s] * kRadPerSToHz);
+      for (const auto& b : r.branches) row.push_back(b.damping_ratio[s]);
+      for (int k : campbell_.options.orders) row.push_back(k * r.speeds_rad_s[s] * kRadPerSToHz);
+      t.rows.push_back(row);
+    }
+    context.output().WriteTable("campbell.csv", t);
+
+    nlohmann::json crit = nlohmann::json::array();
+    PlotSpec p;
+    int overdamped = 0;
+    for (const auto& c : r.critical_speeds) {
+      // A crossing of a (nearly) overdamped branch is no resonance: AMB loops make some
+      // low-frequency branches critically damped, and their crossings near zero speed are noise.
+      if (c.damping_ratio >= kOverdampedRatio) {
+        ++overdamped;
+        continue;
+      }
+      const double margin =
+          campbell_.max_operating > 0
+              ? analysis::SeparationMarginPercent(c.speed_rad_s, campbell_.min_operating,
+                                                  campbell_.max_operating)
+              : std::nan("");
+      crit.push_back({{"branch", c.branch + 1},
+                      {"order", c.order},
+                      {"speed_rpm", c.speed_rad_s * kRadPerSToRpm},
+                      {"frequency_Hz", c.frequency_rad_s * kRadPerSToHz},
+                      {"whirl", analysis::ToString(c.whirl)},
+                      {"damping_ratio", c.damping_ratio},
+                      {"separation_margin_percent", margin}});
+      p.markers.push_back({{"x", c.speed_rad_s * kRadPerSToRpm},
+                           {"y", c.frequency_rad_s * kRadPerSToHz},
+                           {"marker", "o"},
+                           {"color", "black"}});
+    }
+    j["critical_speeds"] = crit;
+    j["crossings_of_overdamped_branches_omitted"] = overdamped;
+    p.file = "campbell.png";
+    p.title = "Campbell diagram with running-speed orders and critical speeds";
+    p.csv = "campbell.csv";
+    p.x = "speed_rad_s";
+    p.x_scale = kRadPerSToRpm;
+    p.xlabel = "shaft speed [rpm]";
+    p.ylabel = "damped natural frequency [Hz]";
+    for (std::size_t b = 0; b < r.branches.size(); ++b) {
+      p.y.push_back("branch" + std::to_string(b + 1) + "_frequency_Hz");
+      p.labels.push_back("branch " + std::to_string(b + 1));
+    }
+    for (int k : campbell_.options.orders) {
+      p.y.push_back(std::to_string(k) + "x_Hz");
+      p.labels.push_back(std::to_string(k) + "×");
+    }
+    if (campbell_.max_operating > 0) {
+      p.vlines = nlohmann::json::array(
+          {{{"value", campbell_.min_operating * kRadPerSToRpm}, {"label", "operating min"}},
+           {{"value", campbell_.max_operating * kRadPerSToRpm}, {"label", "operating max"}}});
+    }
+    context.output().AddPlot(p);
+  }
+
+  void Unbalance(RunContext& context, const model::RotorModel& model) const {
+    const auto r = analysis::UnbalanceResponse(model, unbalance_.masses, unbalance_.outputs,
+                                               unbalance_.speeds);
+    nlohmann::json& j = context.results()["unbalance"];
+    j["message"] = r.message;
+    if (r.status != analysis::Status::kSuccess) return;
+    CsvTable t;
+    t.comment = "Steady unbalance response: amplitude and phase of each output";
+    t.columns = {"speed_rad_s"};
+    for (const auto& name : unbalance_.output_names) {
+      t.columns.push_back(name + "_amplitude_m");
+      t.columns.push_back(name + "_phase_deg");
+    }
+    for (int s = 0; s < r.speeds_rad_s.size(); ++s) {
+      std::vector<double> row{r.speeds_rad_s[s]};
+      for (int o = 0; o < r.amplitude.rows(); ++o) {
+        row.push_back(std::abs(r.amplitude(o, s)));
+        row.push_back(std::arg(r.amplitude(o, s)) * 180 / kPi);
+      }
+      t.rows.push_back(row);
+    }
+    context.output().WriteTable("unbalance.csv", t);
+
+    nlohmann::json peaks = nlohmann::json::object();
+    for (int o = 0; o < r.amplitude.rows(); ++o) {
+      const Eigen::VectorXd mag = r.amplitude.row(o).cwiseAbs().transpose();
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& pk : analysis::FindResponsePeaks(r.speeds_rad_s, mag)) {
+        nlohmann::json e{{"speed_rpm", pk.speed_rad_s * kRadPerSToRpm},
+                         {"amplitude_m", pk.amplitude},
+                         {"amplification_factor", pk.amplification_factor},
+                         {"half_power_points_complete", pk.complete}};
+        if (unbalance_.max_operating > 0) {
+          const double sm = analysis::SeparationMarginPercent(
+              pk.speed_rad_s, unbalance_.min_operating, unbalance_.max_operating);
+          const double req = RequiredSeparationMarginPercent(pk.amplification_factor);
+          e["separation_margin_percent"] = sm;
+          e["api_617_required_margin_percent"] = req;
+          e["meets_api_617"] = sm >= req;
+        }
+        list.push_back(e);
+      }
+      peaks[unbalance_.output_names[static_cast<std::size_t>(o)]] = list;
+    }
+    j["peaks"] = peaks;
+
+    PlotSpec bode;
+    bode.file = "unbalance_bode_amplitude.png";
+    bode.title = "Unbalance response amplitude (Bode)";
+    bode.csv = "unbalance.csv";
+    bode.x = "speed_rad_s";
+    bode.x_scale = kRadPerSToRpm;
+    bode.xlabel = "shaft speed [rpm]";
+    bode.ylabel = "amplitude [µm]";
+    bode.logy = true;
+    for (const auto& name : unbalance_.output_names) {
+      bode.y.push_back(name + "_amplitude_m");
+      bode.y_scales.push_back(1e6);
+      bode.labels.push_back(name);
+    }
+    if (unbalance_.max_operating > 0) {
+      bode.vlines = nlohmann::json::array(
+          {{{"value", unbalance_.min_operating * kRadPerSToRpm}, {"label", "operating min"}},
+           {{"value", unbalance_.max_operating * kRadPerSToRpm}, {"label", "operating max"}}});
+    }
+    context.output().AddPlot(bode);
+    PlotSpec phase = bode;
+    phase.file = "unbalance_bode_phase.png";
+    phase.title = "Unbalance response phase (Bode)";
+    phase.ylabel = "phase [deg]";
+    phase.logy = false;
+    phase.y.clear();
+    phase.y_scales.clear();
+    for (const auto& name : unbalance_.output_names) {
+      phase.y.push_back(name + "_phase_deg");
+      phase.y_scales.push_back(1.0);
+    }
+    context.output().AddPlot(phase);
+  }
+
+  DrivelineInput driveline_;
+  ModesInput modes_;
+  CampbellInput campbell_;
+  UnbalanceInput unbalance_;
+};
+
+Eigen::VectorXd SpeedAxis(const Table& t, const char* key) {
+  const GridAxis a = ReadAxis(t, key, unit::kRpm, Range::NonNegative(), "speed_rad_s");
+  Eigen::VectorXd v(static_cast<Eigen::Index>(a.values.size()));
+  for (std::size_t i = 0; i < a.values.size(); ++i) v[static_cast<Eigen::Index>(i)] = a.values[i];
+  for (Eigen::Index i = 1; i < v.size(); ++i) {
+    if (!(v[i] > v[i - 1])) t.Fail(key, "speeds must be strictly increasing");
+  }
+  return v;
+}
+
+void OperatingRange(const Table& t, double* lo, double* hi) {
+  if (!t.Has("operating_range_rpm")) return;
+  const auto r = t.Quantities("operating_range_rpm", unit::kRpm, Range::NonNegative(), 2, 2);
+  if (!(r[1] >= r[0])) t.Fail("operating_range_rpm", "expected [min, max] with min <= max");
+  *lo = r[0];
+  *hi = r[1];
+}
+
+class RotordynamicsKind final : public StudyKind {
+ public:
+  std::string name() const override { return "rotordynamics"; }
+  std::string summary() const override {
+    return "natural frequencies and mode shapes, damped modes, Campbell diagram with critical "
+           "speeds, unbalance response with API 684 amplification factors";
+  }
+  std::string needs() const override {
+    return "[driveline] (see design/study/driveline_input.h; usually included)\n"
+           "[modes]? count, speed_rpm\n"
+           "[campbell]? speed_rpm (axis), branches, orders, operating_range_rpm\n"
+           "[unbalance]? speed_rpm (axis), [[unbalance.masses]] segment, x_m, magnitude_g_mm,\n"
+           "      phase_deg; [[unbalance.outputs]] name, segment, x_m, dof; operating_range_rpm";
+  }
+  std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
+    DrivelineInput d = ReadDriveline(root.Subtable("driveline"));
+    ModesInput m;
+    if (const auto t = root.OptionalSubtable("modes")) {
+      m.enabled = true;
+      m.count = static_cast<int>(t->Integer("count", 1, 1000, 10));
+      m.speed_rad_s = t->Quantity("speed_rpm", unit::kRpm, Range::NonNegative(), 0);
+    }
+    CampbellInput c;
+    if (const auto t = root.OptionalSubtable("campbell")) {
+      c.enabled = true;
+      c.speeds = SpeedAxis(*t, "speed_rpm");
+      if (c.speeds.size() < 2) t->Fail("speed_rpm", "a Campbell diagram needs at least 2 speeds");
+      c.options.num_branches = static_cast<int>(t->Integer("branches", 1, 200, 8));
+      c.options.orders.clear();
+      for (double k : t->Numbers("orders", Range::Closed(1, 50), 0, 20)) {
+        if (k != std::floor(k)) t->Fail("orders", "orders must be integers");
+        c.options.orders.push_back(static_cast<int>(k));
+      }
+      OperatingRange(*t, &c.min_operating, &c.max_operating);
+    }
+    UnbalanceInput u;
+    if (const auto t = root.OptionalSubtable("unbalance")) {
+      u.enabled = true;
+      u.speeds = SpeedAxis(*t, "speed_rpm");
+      for (const Table& mt : t->TableArray("masses")) {
+        analysis::PointUnbalance pu;
+        pu.at = ReadStation(mt, d);
+        if (!d.spec.segments[static_cast<std::size_t>(pu.at.segment)].rotating) {
+          mt.Fail("segment", "an unbalance must sit on a rotating segment");
+        }
+        pu.magnitude_kg_m = mt.Quantity("magnitude_g_mm", unit::kGramMillimetre, Range::Positive());
+        pu.phase_rad = mt.Quantity("phase_deg", unit::kDegree, Range::Closed(-360, 360), 0);
+        u.masses.push_back(pu);
+        d.spec.extra_stations.push_back(pu.at);  // the mesh puts a node there
+      }
+      // A distributed eccentricity (thesis Eq. 4.5: a first-order sinusoidal bend per segment,
+      // or uniform) becomes point unbalances by the midpoint rule over `points` stations.
+      for (const Table& dt : t->TableArray("distributed")) {
+        const std::string name = dt.Choice("segment", d.segment_names);
+        const int s = d.SegmentIndex(name);
+        const auto& seg = d.spec.segments[static_cast<std::size_t>(s)];
+        const double e = dt.Quantity("eccentricity_um", unit::kMicrometre, Range::Positive());
+        const std::string shape = dt.Choice("shape", {"half_sine", "uniform"}, "half_sine");
+        const double phase = dt.Quantity("phase_deg", unit::kDegree, Range::Closed(-360, 360), 0);
+        const int points = static_cast<int>(dt.Integer("points", 1, 1000, 12));
+        const double mass_per_length = seg.section.density_kg_m3 * seg.section.area_m2;
+        const double dx = seg.length_m / points;
+        for (int k = 0; k < points; ++k) {
+          const double xi = (k + 0.5) / points;
+          const double amp = shape == "uniform" ? 1.0 : std::sin(kPi * xi);
+          analysis::PointUnbalance pu;
+          pu.at = model::Station{s, seg.start_m + xi * seg.length_m};
+          pu.magnitude_kg_m = mass_per_length * dx * e * amp;
+          pu.phase_rad = phase;
+          u.masses.push_back(pu);
+          d.spec.extra_stations.push_back(pu.at);
+        }
+      }
+      if (u.masses.empty())
+        t->Fail("masses", "give [[unbalance.masses]] or [[unbalance.distributed]]");
+      for (const Table& ot : t->TableArray("outputs", 1)) {
+        analysis::ResponseOutput o;
+        o.at = ReadStation(ot, d);
+        o.dof = ReadDof(ot, "dof");
+        d.spec.extra_stations.push_back(o.at);
+        u.output_names.push_back(ot.String("name"));
+        u.outputs.push_back(o);
+      }
+      OperatingRange(*t, &u.min_operating, &u.max_operating);
+    }
+    if (!m.enabled && !c.enabled && !u.enabled) {
+      root.Fail("", "name at least one analysis: [modes], [campbell] or [unbalance]");
+    }
+    return std::make_unique<RotordynamicsStudy>(std::move(d), m, std::move(c), std::move(u));
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<StudyKind> MakeRotordynamicsStudyKind() {
+  return std::make_unique<RotordynamicsKind>();
+}
+
+}  // namespace design::study

@@ -41,6 +41,25 @@ double RequiredSeparationMarginPercent(double af) {
   return af < 2.5 ? 0.0 : 17.0 * (1.0 - 1.0 / (af - 1.5));
 }
 
+/// A plot over shaft speed (x in rpm) of columns of `csv`, with the operating range marked.
+PlotSpec SpeedPlot(const std::string& file, const std::string& title, const std::string& csv,
+                   const std::string& ylabel, double min_operating, double max_operating) {
+  PlotSpec p;
+  p.file = file;
+  p.title = title;
+  p.csv = csv;
+  p.x = "speed_rad_s";
+  p.x_scale = kRadPerSToRpm;
+  p.xlabel = "shaft speed [rpm]";
+  p.ylabel = ylabel;
+  if (max_operating > 0) {
+    p.vlines = nlohmann::json::array(
+        {{{"value", min_operating * kRadPerSToRpm}, {"label", "operating min"}},
+         {{"value", max_operating * kRadPerSToRpm}, {"label", "operating max"}}});
+  }
+  return p;
+}
+
 struct ModesInput {
   bool enabled{false};
   int count{10};
@@ -172,7 +191,10 @@ class RotordynamicsStudy final : public PreparedStudy {
     context.output().WriteTable("campbell.csv", t);
 
     nlohmann::json crit = nlohmann::json::array();
-    PlotSpec p;
+    PlotSpec p =
+        SpeedPlot("campbell.png", "Campbell diagram with running-speed orders and critical speeds",
+                  "campbell.csv", "damped natural frequency [Hz]", campbell_.min_operating,
+                  campbell_.max_operating);
     int overdamped = 0;
     for (const auto& c : r.critical_speeds) {
       // A crossing of a (nearly) overdamped branch is no resonance: AMB loops make some
@@ -200,13 +222,6 @@ class RotordynamicsStudy final : public PreparedStudy {
     }
     j["critical_speeds"] = crit;
     j["crossings_of_overdamped_branches_omitted"] = overdamped;
-    p.file = "campbell.png";
-    p.title = "Campbell diagram with running-speed orders and critical speeds";
-    p.csv = "campbell.csv";
-    p.x = "speed_rad_s";
-    p.x_scale = kRadPerSToRpm;
-    p.xlabel = "shaft speed [rpm]";
-    p.ylabel = "damped natural frequency [Hz]";
     for (std::size_t b = 0; b < r.branches.size(); ++b) {
       p.y.push_back("branch" + std::to_string(b + 1) + "_frequency_Hz");
       p.labels.push_back("branch " + std::to_string(b + 1));
@@ -214,11 +229,6 @@ class RotordynamicsStudy final : public PreparedStudy {
     for (int k : campbell_.options.orders) {
       p.y.push_back(std::to_string(k) + "x_Hz");
       p.labels.push_back(std::to_string(k) + "×");
-    }
-    if (campbell_.max_operating > 0) {
-      p.vlines = nlohmann::json::array(
-          {{{"value", campbell_.min_operating * kRadPerSToRpm}, {"label", "operating min"}},
-           {{"value", campbell_.max_operating * kRadPerSToRpm}, {"label", "operating max"}}});
     }
     context.output().AddPlot(p);
   }
@@ -269,24 +279,14 @@ class RotordynamicsStudy final : public PreparedStudy {
     }
     j["peaks"] = peaks;
 
-    PlotSpec bode;
-    bode.file = "unbalance_bode_amplitude.png";
-    bode.title = "Unbalance response amplitude (Bode)";
-    bode.csv = "unbalance.csv";
-    bode.x = "speed_rad_s";
-    bode.x_scale = kRadPerSToRpm;
-    bode.xlabel = "shaft speed [rpm]";
-    bode.ylabel = "amplitude [µm]";
+    PlotSpec bode = SpeedPlot("unbalance_bode_amplitude.png", "Unbalance response amplitude (Bode)",
+                              "unbalance.csv", "amplitude [µm]", unbalance_.min_operating,
+                              unbalance_.max_operating);
     bode.logy = true;
     for (const auto& name : unbalance_.output_names) {
       bode.y.push_back(name + "_amplitude_m");
       bode.y_scales.push_back(1e6);
       bode.labels.push_back(name);
-    }
-    if (unbalance_.max_operating > 0) {
-      bode.vlines = nlohmann::json::array(
-          {{{"value", unbalance_.min_operating * kRadPerSToRpm}, {"label", "operating min"}},
-           {{"value", unbalance_.max_operating * kRadPerSToRpm}, {"label", "operating max"}}});
     }
     context.output().AddPlot(bode);
     PlotSpec phase = bode;

@@ -33,8 +33,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)   # interior-point NLP (Debian: 3.11)
 find_package(SuiteSparse REQUIRED)                  # sparse Cholesky/LU for fine FE models
 
-design_version_info()   # DESIGN_GIT_REVISION
-
 add_subdirectory(solvers)
 add_subdirectory(libdesign)
 add_subdirectory(studies)

@@ -81,14 +81,3 @@ function(design_bench name)
   target_link_libraries(bench_${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
   design_warnings(bench_${name})
 endfunction()
-
-# The git revision is baked into results.json so every result names the code that made it.
-function(design_version_info)
-  execute_process(COMMAND git rev-parse --short=12 HEAD
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE rev
-    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0 OR rev STREQUAL "")
-    set(rev "unknown")
-  endif()
-  set(DESIGN_GIT_REVISION ${rev} PARENT_SCOPE)
-endfunction()

@@ -285,6 +285,12 @@ double TwoSegmentStaticWindup(const TwoSegmentModalModel& model, const coupling:
   return eta;
 }
 
+coupling::NcvFourierOptions TwoSegmentFourierOptions() {
+  coupling::NcvFourierOptions o;
+  o.max_samples = 256;
+  return o;
+}
+
 TwoSegmentKinematics ComputeTwoSegmentKinematics(const TwoSegmentModalModel& model,
                                                  double offset_misalignment_rad, double torque,
                                                  const coupling::NcvFourierOptions& options) {
@@ -323,21 +329,15 @@ TwoSegmentPeriodicMatrices AssembleTwoSegmentMatrices(const TwoSegmentModalModel
                 out.ncv.Damping();
   out.stiffness =
       Constant(model.stiffness + speed * model.circulatory_per_speed) + out.ncv.Stiffness();
-  const double scale = model.stiffness.cwiseAbs().maxCoeff();
-  for (coupling::PeriodicMatrix* p : {&out.mass, &out.damping, &out.stiffness}) {
-    p->Chop(harmonic_tolerance * scale * 1e-3);
-    // Drop trailing harmonics below tolerance × the nominal stiffness scale.
-    int keep = p->num_harmonics();
-    while (keep > 0 && p->MaxAbsCoefficient(keep) <= harmonic_tolerance * scale) --keep;
-    if (keep < p->num_harmonics()) {
-      coupling::PeriodicMatrix trimmed(p->rows(), p->cols(), keep);
-      for (int h = 0; h <= keep; ++h) {
-        trimmed.mutable_cos(h) = p->cos(h);
-        if (h > 0) trimmed.mutable_sin(h) = p->sin(h);
-      }
-      *p = trimmed;
-    }
-  }
+  // Entries below tolerance × the nominal scale of their matrix (stiffness, mass, and the
+  // critical-damping scale √(k m) for damping) are dropped, then all-zero trailing harmonics:
+  // this removes the series' round-off floor (≈ 1e-12 of the nominal stiffness), which would
+  // otherwise keep hundreds of noise harmonics when the misalignment is tiny.
+  const double k_scale = model.stiffness.cwiseAbs().maxCoeff();
+  const double m_scale = model.mass.cwiseAbs().maxCoeff() + model.parameters.load_inertia;
+  out.stiffness.Chop(harmonic_tolerance * k_scale);
+  out.mass.Chop(harmonic_tolerance * m_scale);
+  out.damping.Chop(harmonic_tolerance * std::sqrt(k_scale * m_scale));
   return out;
 }
 
@@ -583,10 +583,14 @@ floquet::FloquetResult AnalyzeTwoSegmentStability(const TwoSegmentModalModel& mo
                                                   double harmonic_tolerance) {
   DESIGN_THROW_UNLESS(workspace != nullptr, "AnalyzeTwoSegmentStability: workspace is null");
   DESIGN_THROW_UNLESS(speed > 0, "AnalyzeTwoSegmentStability: speed must be > 0");
-  const floquet::PreparedSystem prepared(
-      ToFloquetSystem(AssembleTwoSegmentMatrices(model, kinematics, speed, harmonic_tolerance)));
-  if (!workspace->floquet || !workspace->floquet->Fits(prepared)) {
+  const TwoSegmentPeriodicMatrices matrices =
+      AssembleTwoSegmentMatrices(model, kinematics, speed, harmonic_tolerance);
+  const bool descriptor = matrices.mass.num_harmonics() > 0;
+  const floquet::PreparedSystem prepared(ToFloquetSystem(matrices));
+  if (!workspace->floquet || !workspace->floquet->Fits(prepared) ||
+      workspace->descriptor != descriptor) {
     workspace->floquet.emplace(prepared);
+    workspace->descriptor = descriptor;
   }
   return floquet::AnalyzeFloquet(prepared, options, &*workspace->floquet);
 }

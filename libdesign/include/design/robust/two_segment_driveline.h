@@ -129,10 +129,17 @@ struct TwoSegmentKinematics {
   coupling::NcvKinematicSeries series;  ///< f, g, H in coupling coordinates at q̄
 };
 
+/// Fourier options for the Ch. 3 kinematics: design::coupling's defaults with max_samples = 256.
+/// The harmonic tail of a bend δ falls like tan²(δ/2) per harmonic (M = 64 suffices at 8°); the
+/// cap matters at tiny misalignment, where f = O(δ²) is so small that its round-off floor never
+/// meets the *relative* tail criterion and the series would otherwise double to 4096 samples
+/// (status kTailAboveTolerance is then reported with a tail at round-off level).
+coupling::NcvFourierOptions TwoSegmentFourierOptions();
+
 /// Computes the chain, the windup and the kinematic series (the costly, speed-independent part).
-TwoSegmentKinematics ComputeTwoSegmentKinematics(const TwoSegmentModalModel& model,
-                                                 double offset_misalignment_rad, double torque,
-                                                 const coupling::NcvFourierOptions& options = {});
+TwoSegmentKinematics ComputeTwoSegmentKinematics(
+    const TwoSegmentModalModel& model, double offset_misalignment_rad, double torque,
+    const coupling::NcvFourierOptions& options = TwoSegmentFourierOptions());
 
 /// The linear periodic second-order system of Eq. 3.20 at speed f0 (forcing dropped):
 /// M(θ) η̈ + C(θ) η̇ + K(θ) η = 0 with
@@ -147,13 +154,15 @@ struct TwoSegmentPeriodicMatrices {
   coupling::NcvPeriodicTerms ncv;      ///< the NCV terms alone, modal coordinates
 };
 
-/// Assembles the periodic matrices at speed f0 ≥ 0 from the kinematics. Harmonics whose entries
-/// are all below `harmonic_tolerance` × the largest entry of the nominal stiffness are dropped
-/// (the exact law is an infinite series; 1e-12 keeps everything that matters in double).
+/// Assembles the periodic matrices at speed f0 ≥ 0 from the kinematics. Coefficient entries below
+/// `harmonic_tolerance` × the nominal scale of their matrix (largest nominal stiffness, mass, or
+/// √(k m) for damping) are set to zero and trailing zero harmonics dropped: the exact law is an
+/// infinite series, and the Fourier series carry a round-off floor near 1e-12 of the nominal
+/// stiffness that must not count as harmonics.
 TwoSegmentPeriodicMatrices AssembleTwoSegmentMatrices(const TwoSegmentModalModel& model,
                                                       const TwoSegmentKinematics& kinematics,
                                                       double speed,
-                                                      double harmonic_tolerance = 1e-12);
+                                                      double harmonic_tolerance = 1e-10);
 
 /// First-order descriptor form for design::floquet: x = [η; η̇], E = blockdiag(I, M(θ)),
 /// A = [0 I; −K(θ) −C(θ)], period T = π/f0 (Eq. 3.28; order k of the Floquet series is the
@@ -232,9 +241,12 @@ std::vector<double> BuildSpeedAxis(const std::vector<TwoSegmentModalModel>& mode
                                    const SpeedAxisOptions& options,
                                    std::vector<CombinationSpeed>* centres = nullptr);
 
-/// Per-thread workspace of AnalyzeTwoSegmentStability (the Floquet workspace, resized on demand).
+/// Per-thread workspace of AnalyzeTwoSegmentStability (the Floquet workspace, remade on demand).
 struct TwoSegmentStabilityWorkspace {
-  std::optional<floquet::FloquetWorkspace> floquet;  ///< made for the first system it sees
+  std::optional<floquet::FloquetWorkspace> floquet;  ///< made for the last system structure seen
+  /// Whether `floquet` was made for a periodic mass (descriptor form): FloquetWorkspace::Fits
+  /// checks sizes only, but its scratch differs between explicit and descriptor systems.
+  bool descriptor{false};
 };
 
 /// Floquet stability of the full periodic system at speed f0 > 0 from precomputed kinematics
@@ -244,6 +256,6 @@ floquet::FloquetResult AnalyzeTwoSegmentStability(const TwoSegmentModalModel& mo
                                                   double speed,
                                                   const floquet::FloquetOptions& options,
                                                   TwoSegmentStabilityWorkspace* workspace,
-                                                  double harmonic_tolerance = 1e-12);
+                                                  double harmonic_tolerance = 1e-10);
 
 }  // namespace design::robust

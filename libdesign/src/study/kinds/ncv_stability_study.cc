@@ -41,7 +41,7 @@ struct NcvInputs {
   robust::TwoSegmentDrivelineParameters driveline;
   floquet::FloquetOptions floquet;
   double harmonic_tolerance{1e-9};
-  coupling::NcvFourierOptions fourier;
+  coupling::NcvFourierOptions fourier = robust::TwoSegmentFourierOptions();
   WhirlInputs whirl;
   std::vector<MapInputs> maps;
 };

@@ -1,0 +1,4 @@
+# Ch. 3 two-segment driveline: modal model, NCV terms, Floquet maps, and the ncv_stability study.
+design_test(robust_two_segment_driveline SOURCES two_segment_driveline_test.cc DEPS design::robust)
+design_test(robust_ncv_stability_study SOURCES ncv_stability_study_test.cc
+  DEPS design::study nlohmann_json::nlohmann_json)

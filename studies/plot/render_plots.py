@@ -31,8 +31,9 @@ def read_csv(path):
 
 def decorate(ax, spec):
     for m in spec.get("markers", []):
-        ax.plot(m["x"], m["y"], marker=m.get("marker", "*"), markersize=12, linestyle="none",
-                color=m.get("color", "red"), label=m.get("label"))
+        ax.plot(m["x"], m["y"], marker=m.get("marker", "*"), markersize=m.get("size", 9),
+                linestyle="none", color=m.get("color", "red"), label=m.get("label"),
+                markerfacecolor=m.get("face", m.get("color", "red")))
     for v in spec.get("vlines", []):
         ax.axvline(v["value"], color=v.get("color", "gray"), linestyle="--", linewidth=0.8)
         if v.get("label"):
@@ -64,14 +65,18 @@ def render(spec, folder):
         mesh = ax.pcolormesh(ux, uy, grid, shading="nearest", cmap=spec.get("cmap", "viridis"))
         fig.colorbar(mesh, ax=ax, label=spec.get("clabel", vname))
     else:
-        for name, scale, label in zip(spec["y"], scales, labels):
+        styles = spec.get("styles") or [""] * len(spec["y"])
+        styles = styles + [""] * (len(spec["y"]) - len(styles))
+        for name, scale, label, style in zip(spec["y"], scales, labels, styles):
             ys = table[name] * scale
             if kind == "scatter":
                 ax.scatter(xs, ys, s=8, label=label)
+            elif style:
+                ax.plot(xs, ys, style, label=label, linewidth=0.8)
             else:
                 ax.plot(xs, ys, label=label, linewidth=1.4)
         if len(spec["y"]) > 1:
-            ax.legend(fontsize=8)
+            ax.legend(fontsize=7, ncol=2 if len(spec["y"]) > 6 else 1)
     if spec.get("logy"):
         ax.set_yscale("log")
     decorate(ax, spec)

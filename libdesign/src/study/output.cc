@@ -54,6 +54,7 @@ nlohmann::json PlotSpec::ToJson() const {
   j["x_scale"] = x_scale;
   j["y_scales"] = y_scales;
   j["labels"] = labels;
+  j["styles"] = styles;
   j["clabel"] = clabel;
   j["markers"] = markers;
   j["vlines"] = vlines;
@@ -141,7 +142,8 @@ PlotReport RenderPlots(const OutputDirectory& out, const PlotOptions& options) {
     return report;
   }
   if (!fs::exists(options.python)) {
-    report.message = "plots skipped: " + options.python + " not found (apt-get install python3-matplotlib)";
+    report.message =
+        "plots skipped: " + options.python + " not found (apt-get install python3-matplotlib)";
     return report;
   }
   const std::string probe = ShellQuote(options.python) + " -c 'import matplotlib' >/dev/null 2>&1";

@@ -2,10 +2,9 @@
 // What a study writes: an output folder with results.json, CSV tables and plot specifications
 // that a small renderer turns into PNG files.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace design::study {
 
@@ -24,17 +23,20 @@ struct CsvTable {
 
 /// One plot for the renderer (studies/plot/render_plots.py). Fields mirror the script's schema.
 struct PlotSpec {
-  std::string file;               ///< PNG name inside the output folder
+  std::string file;  ///< PNG name inside the output folder
   std::string title;
-  std::string kind{"line"};       ///< "line" | "scatter" | "heatmap"
-  std::string csv;                ///< source CSV name inside the output folder
-  std::string x;                  ///< column for the x axis
-  std::vector<std::string> y;     ///< columns for y (line/scatter), or {y, value} for heatmap
+  std::string kind{"line"};    ///< "line" | "scatter" | "heatmap"
+  std::string csv;             ///< source CSV name inside the output folder
+  std::string x;               ///< column for the x axis
+  std::vector<std::string> y;  ///< columns for y (line/scatter), or {y, value} for heatmap
   std::string xlabel, ylabel;
-  double x_scale{1.0};            ///< multiply x by this before plotting (SI → display unit)
-  std::vector<double> y_scales;   ///< per y column (default 1)
+  double x_scale{1.0};              ///< multiply x by this before plotting (SI → display unit)
+  std::vector<double> y_scales;     ///< per y column (default 1)
   std::vector<std::string> labels;  ///< legend labels for y columns
-  std::string clabel;             ///< colour-bar label (heatmap)
+  /// matplotlib format strings per y column ("" = default colour cycle), e.g. "k--" for
+  /// reference lines such as running-speed orders.
+  std::vector<std::string> styles;
+  std::string clabel;  ///< colour-bar label (heatmap)
   /// Markers drawn on top: each {"x": .., "y": .., "label": ..} in display units.
   nlohmann::json markers = nlohmann::json::array();
   /// Vertical / horizontal reference lines {"value": .., "label": ..} in display units.

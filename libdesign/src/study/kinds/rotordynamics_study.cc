@@ -52,7 +52,10 @@ PlotSpec SpeedPlot(const std::string& file, const std::string& title, const std:
   p.x_scale = kRadPerSToRpm;
   p.xlabel = "shaft speed [rpm]";
   p.ylabel = ylabel;
-  if (max_operating > 0) {
+  if (max_operating > 0 && max_operating == min_operating) {
+    p.vlines = nlohmann::json::array(
+        {{{"value", max_operating * kRadPerSToRpm}, {"label", "operating speed"}}});
+  } else if (max_operating > 0) {
     p.vlines = nlohmann::json::array(
         {{{"value", min_operating * kRadPerSToRpm}, {"label", "operating min"}},
          {{"value", max_operating * kRadPerSToRpm}, {"label", "operating max"}}});
@@ -218,7 +221,9 @@ class RotordynamicsStudy final : public PreparedStudy {
       p.markers.push_back({{"x", c.speed_rad_s * kRadPerSToRpm},
                            {"y", c.frequency_rad_s * kRadPerSToHz},
                            {"marker", "o"},
-                           {"color", "black"}});
+                           {"size", 6},
+                           {"color", "black"},
+                           {"face", "none"}});
     }
     j["critical_speeds"] = crit;
     j["crossings_of_overdamped_branches_omitted"] = overdamped;
@@ -229,6 +234,8 @@ class RotordynamicsStudy final : public PreparedStudy {
     for (int k : campbell_.options.orders) {
       p.y.push_back(std::to_string(k) + "x_Hz");
       p.labels.push_back(std::to_string(k) + "×");
+      p.styles.resize(p.y.size() - 1);
+      p.styles.push_back("k--");
     }
     context.output().AddPlot(p);
   }

@@ -309,17 +309,18 @@ TEST(NcvPeriodicTerms, StaticWindupCarriesTheLoadTorque) {
   NcvChain aligned = Ah64Chain(0.0, 0.0);
   const Eigen::VectorXd q0 = StaticWindup(aligned, k, torque);
   for (int s = 0; s < 4; ++s) {
-    EXPECT_NEAR(q0[TwistIndex(s)], torque / k[static_cast<std::size_t>(s)], 1e-15);
+    // The load resists: the twist balances −T0 ∂φ_L/∂τ, so the output end lags.
+    EXPECT_NEAR(q0[TwistIndex(s)], -torque / k[static_cast<std::size_t>(s)], 1e-15);
   }
   // Misaligned: the input shaft carries T ⟨1 + f_θ⟩ = T, the output shaft T exactly; the
   // intermediate shafts differ from T by O(β⁴) only.
   NcvChain bent = Ah64Chain(8.0 * kDeg, 6.0 * kDeg);
   const Eigen::VectorXd q1 = StaticWindup(bent, k, torque);
-  EXPECT_NEAR(q1[TwistIndex(0)], torque / k[0], 1e-14);
-  EXPECT_NEAR(q1[TwistIndex(3)], torque / k[3], 1e-14);
+  EXPECT_NEAR(q1[TwistIndex(0)], -torque / k[0], 1e-14);
+  EXPECT_NEAR(q1[TwistIndex(3)], -torque / k[3], 1e-14);
   for (int s = 1; s <= 2; ++s) {
-    const double ref = torque / k[static_cast<std::size_t>(s)];
-    EXPECT_NEAR(q1[TwistIndex(s)], ref, std::pow(8.0 * kDeg, 4) * ref);
+    const double ref = -torque / k[static_cast<std::size_t>(s)];
+    EXPECT_NEAR(q1[TwistIndex(s)], ref, std::pow(8.0 * kDeg, 4) * std::abs(ref));
   }
   // A rigid shaft (infinite stiffness) gets no windup.
   const double inf = std::numeric_limits<double>::infinity();

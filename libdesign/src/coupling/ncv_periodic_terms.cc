@@ -428,7 +428,9 @@ Eigen::VectorXd StaticWindup(const NcvChain& chain,
     double change = 0.0;
     for (int s = 0; s < shafts; ++s) {
       const double k = torsional_stiffness_N_m_rad[static_cast<std::size_t>(s)];
-      const double tau = std::isinf(k) ? 0.0 : load_torque_N_m * mean_g[TwistIndex(s)] / k;
+      // Equilibrium of the twist with the load torque's generalised force −T0 ∂φ_L/∂τ (the
+      // same −T_L g as F_Γ): k τ = −T0 ⟨∂φ_L/∂τ⟩, so a resisting load makes the output lag.
+      const double tau = std::isinf(k) ? 0.0 : -load_torque_N_m * mean_g[TwistIndex(s)] / k;
       change = std::max(change, std::abs(tau - q[TwistIndex(s)]));
       q[TwistIndex(s)] = tau;
     }

@@ -158,10 +158,12 @@ NcvPeriodicTerms ComputeNcvPeriodicTerms(const NcvChain& chain,
 NcvPeriodicTerms ToModelCoordinates(const NcvPeriodicTerms& terms,
                                     const Eigen::MatrixXd& coupling_from_model);
 
-/// Static windup of every shaft under the load torque (Eq. 2.14): the twists τ_s that make
-/// each shaft's elastic torque k_s τ_s equal the mean torque it carries, T0 ⟨∂φ_L/∂τ_s⟩
-/// (quasi-static, mean over one period at the given windups, solved by fixed-point iteration).
-/// At zero misalignment this is T0/k_s; for the input and output shafts it is T0/k_s exactly.
+/// Static windup of every shaft under the load torque (Eq. 2.14): the twists τ_s that balance
+/// each shaft's elastic torque against the load torque's generalised force,
+/// k_s τ_s = −T0 ⟨∂φ_L/∂τ_s⟩ (the static part of F_Γ = −T_L g; quasi-static, mean over one
+/// period at the given windups, solved by fixed-point iteration). τ_s is downstream minus
+/// upstream end, so a resisting load (T0 > 0) makes the output lag: at zero misalignment
+/// τ_s = −T0/k_s, and for the input and output shafts exactly so.
 /// `torsional_stiffness_N_m_rad` has one entry per shaft (N + 1); +infinity marks a shaft
 /// without a twist coordinate (its τ stays 0). Returns q̄ in coupling coordinates with the
 /// slopes taken from `static_slopes` (size 5N + 1, twists ignored; empty = zero).

@@ -344,3 +344,30 @@ TEST(Options, InvalidFieldsAreNamed) {
 
 }  // namespace
 }  // namespace design::floquet
+
+namespace design::floquet {
+namespace {
+
+// A workspace made for an explicit system lacks the descriptor scratch: reusing it on a system
+// of the same size with a periodic E must be refused as bad input, not abort (found by the
+// Chapter 3 study, whose mass matrix turns periodic with misalignment).
+TEST(Workspace, ExplicitWorkspaceIsRefusedForAPeriodicDescriptorSystem) {
+  const PeriodicSystem explicit_system = Mathieu(1.0, 0.5);
+  PeriodicSystem descriptor = explicit_system;
+  FourierMatrix e;
+  e.mean = Eigen::MatrixXd::Identity(2, 2);
+  e.harmonics.push_back({1, Eigen::MatrixXd(), (Eigen::MatrixXd(2, 2) << 0, 0, 0, 0.1).finished()});
+  descriptor.E = e;
+  const PreparedSystem prepared_explicit(explicit_system);
+  const PreparedSystem prepared_descriptor(descriptor);
+  FloquetWorkspace workspace(prepared_explicit);
+  EXPECT_TRUE(workspace.Fits(prepared_explicit));
+  EXPECT_FALSE(workspace.Fits(prepared_descriptor));
+  EXPECT_THROW(AnalyzeFloquet(prepared_descriptor, FloquetOptions{}, &workspace), InputError);
+  FloquetWorkspace fresh(prepared_descriptor);
+  const FloquetResult r = AnalyzeFloquet(prepared_descriptor, FloquetOptions{}, &fresh);
+  EXPECT_EQ(r.status, FloquetStatus::kConverged) << r.message;
+}
+
+}  // namespace
+}  // namespace design::floquet

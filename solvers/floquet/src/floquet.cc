@@ -111,7 +111,7 @@ FloquetWorkspace::~FloquetWorkspace() = default;
 FloquetWorkspace::FloquetWorkspace(FloquetWorkspace&&) noexcept = default;
 FloquetWorkspace& FloquetWorkspace::operator=(FloquetWorkspace&&) noexcept = default;
 bool FloquetWorkspace::Fits(const PreparedSystem& s) const {
-  return impl_->n == s.num_states() && impl_->r == s.num_active_rows();
+  return impl_->n == s.num_states() && impl_->r == s.num_active_rows() && impl_->mono.Fits(s);
 }
 void FloquetWorkspace::ClearCache() {
   impl_->factors.clear();

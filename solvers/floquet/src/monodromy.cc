@@ -85,7 +85,8 @@ MonodromyWorkspace::MonodromyWorkspace(const PreparedSystem& system)
 }
 
 bool MonodromyWorkspace::Fits(const PreparedSystem& system) const {
-  return n_ == system.num_states() && r_ == system.num_active_rows();
+  return n_ == system.num_states() && r_ == system.num_active_rows() &&
+         system.ScratchFits(scratch_);
 }
 
 // The step loops; a friend of the factors and the workspace.

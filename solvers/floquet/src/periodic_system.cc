@@ -327,6 +327,11 @@ PreparedSystem::Scratch PreparedSystem::MakeScratch() const {
   return s;
 }
 
+bool PreparedSystem::ScratchFits(const Scratch& scratch) const {
+  if (kind_ == Kind::kExplicitFourier) return true;
+  return scratch.e.rows() == n_ && scratch.a.rows() == n_ && scratch.y.rows() == re_;
+}
+
 void PreparedSystem::EvaluatePeriodicRows(double t_s, Scratch* scratch,
                                           Eigen::Ref<Eigen::MatrixXd> out) const {
   DESIGN_DEMAND(out.rows() == r_ && out.cols() == n_);

@@ -114,6 +114,9 @@ class PreparedSystem {
   };
   /// Allocates scratch of the right sizes.
   Scratch MakeScratch() const;
+  /// True if `scratch` (made by MakeScratch of some system) serves this system: a system
+  /// with a time-varying E needs the descriptor scratch that an explicit one does not have.
+  bool ScratchFits(const Scratch& scratch) const;
   /// Writes the r active rows of P(t) (internal order, r x n) for time t in base-period
   /// coordinates [s]. No allocation with Fourier input.
   void EvaluatePeriodicRows(double t_s, Scratch* scratch, Eigen::Ref<Eigen::MatrixXd> out) const;

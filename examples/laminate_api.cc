@@ -22,8 +22,8 @@ int main() {
       section::TorsionalBuckling(tube, section::LaminatedWall(wall.laminate.stiffness), buckling);
 
   std::printf("E* = %.3f GPa, G* = %.3f GPa, xi_n = %.3e s (bending loss factor %.3e)\n",
-              wall.youngs_modulus_Pa * 1e-9, wall.shear_modulus_Pa * 1e-9,
-              wall.stiffness_damping_s, wall.bending.loss_factor);
+              wall.youngs_modulus_Pa * 1e-9, wall.shear_modulus_Pa * 1e-9, wall.stiffness_damping_s,
+              wall.bending.loss_factor);
   std::printf("%s\n", b.message.c_str());
   return 0;
 }

@@ -9,13 +9,12 @@
 // 2 command-line error, 3 interrupted or partial (journals are kept; finish with --resume or
 // merge), 4 internal or I/O failure.
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "design/core/version.h"
 #include "design/study/runner.h"
@@ -52,8 +51,8 @@ bool ParseShard(const std::string& text, int* index, int* count) {
 int main(int argc, char** argv) {
   using design::study::RunOptions;
   CLI::App app{"design: robust design of actively controlled drivelines on magnetic bearings"};
-  app.set_version_flag("--version", "design " + design::Version() + " (git " +
-                                        design::GitRevision() + ")");
+  app.set_version_flag("--version",
+                       "design " + design::Version() + " (git " + design::GitRevision() + ")");
   app.require_subcommand(1);
 
   std::string study_file, out_dir = "out", shard = "0/1";
@@ -133,8 +132,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("merge")) {
       report = design::study::MergeShards(registry, study_file, shard_dirs, options, progress);
     } else {
-      report = design::study::RunStudyFile(registry, study_file, options, progress,
-                                           &g_interrupted);
+      report = design::study::RunStudyFile(registry, study_file, options, progress, &g_interrupted);
     }
     if (report.status.code != design::study::StudyStatus::Code::kComplete) {
       std::cerr << "design: " << report.status.message << "\n";

@@ -31,10 +31,11 @@ void TerminalProgress::Start(const std::string& label, std::size_t total,
   t0_ = last_draw_ = std::chrono::steady_clock::now();
   active_ = true;
   if (already_done > 0) {
-    std::fprintf(stream_, "%s: resuming, %zu of %zu points already in the journal\n",
-                 label.c_str(), already_done, total);
+    std::fprintf(stream_, "%s: resuming, %zu of %zu points already in the journal\n", label.c_str(),
+                 already_done, total);
   }
-  if (!tty_) std::fprintf(stream_, "%s: %zu points to compute\n", label.c_str(), total - already_done);
+  if (!tty_)
+    std::fprintf(stream_, "%s: %zu points to compute\n", label.c_str(), total - already_done);
   std::fflush(stream_);
 }
 

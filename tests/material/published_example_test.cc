@@ -39,8 +39,7 @@ TEST(PublishedClt, KawExample26ReducedStiffness) {
 }
 
 TEST(PublishedClt, KawExample27TransformedStiffnessAt60Degrees) {
-  const Eigen::Matrix3d Qb =
-      TransformedReducedStiffness(KawT300_5208(), 60.0 * M_PI / 180.0) / 1e9;
+  const Eigen::Matrix3d Qb = TransformedReducedStiffness(KawT300_5208(), 60.0 * M_PI / 180.0) / 1e9;
   // The book's sign convention for the angle (from the fibre-free x axis towards y) is the one
   // of design/material/layup.h, so Qbar16 and Qbar26 are positive at +60 degrees.
   struct Entry {

@@ -35,8 +35,8 @@ TEST(StudyInput, ConvertsUnitsToSI) {
       "units.toml");
   const Table t = in.Root();
   constexpr double kTight = 1e-15;
-  EXPECT_NEAR(t.Quantity("speed_rpm", unit::kRpm, Range::NonNegative()),
-              4815 * 2 * M_PI / 60, kTight * 1e3);
+  EXPECT_NEAR(t.Quantity("speed_rpm", unit::kRpm, Range::NonNegative()), 4815 * 2 * M_PI / 60,
+              kTight * 1e3);
   EXPECT_NEAR(t.Quantity("angle_deg", unit::kDegree, Range::Any()), 8 * M_PI / 180, kTight);
   EXPECT_NEAR(t.Quantity("gap_um", unit::kMicrometre, Range::Positive()), 500e-6, kTight);
   EXPECT_NEAR(t.Quantity("wall_mm", unit::kMillimetre, Range::Positive()), 1.651e-3, kTight);
@@ -81,9 +81,8 @@ TEST(StudyInput, RejectsUnknownKeyAndSuggestsTheNearest) {
   const auto in = StudyInput::Parse("[amb]\nbias_curent_A = 2.5\n", "typo.toml");
   const Table amb = in.Root().Subtable("amb");
   amb.Quantity("bias_current_A", unit::kAmpere, Range::Positive(), 2.5);
-  ExpectRejected([&] { in.CheckAllKnown(); },
-                 {"typo.toml:2:1", "amb.bias_curent_A", "unknown key",
-                  "did you mean \"bias_current_A\""});
+  ExpectRejected([&] { in.CheckAllKnown(); }, {"typo.toml:2:1", "amb.bias_curent_A", "unknown key",
+                                               "did you mean \"bias_current_A\""});
 }
 
 TEST(StudyInput, RejectsUnusedTable) {
@@ -100,7 +99,9 @@ TEST(StudyInput, RejectsInvalidTomlWithLine) {
 TEST(StudyInput, RejectsBadChoiceListingTheAllowed) {
   const auto in = StudyInput::Parse("element = \"bernoulli\"\n", "c.toml");
   ExpectRejected(
-      [&] { in.Root().Choice("element", {"euler_bernoulli", "rayleigh", "timoshenko"}); },
+      [&] {
+        in.Root().Choice("element", {"euler_bernoulli", "rayleigh", "timoshenko"});
+      },
       {"c.toml:1:1", "element", "\"bernoulli\" is not allowed",
        "\"euler_bernoulli\", \"rayleigh\", \"timoshenko\""});
 }
@@ -122,9 +123,10 @@ TEST(StudyInput, RejectsIntegerOutOfRange) {
 class IncludeFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("design_input_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ =
+        fs::temp_directory_path() /
+        ("design_input_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+         "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_ / "shared");
   }
   void TearDown() override { fs::remove_all(dir_); }

@@ -151,11 +151,10 @@ TEST_F(SweepRun, ShardsMergeToTheWhole) {
   o.output_dir = (dir_ / "merged").string();
   o.plots.enabled = false;
   SilentProgress quiet;
-  const RunReport merged =
-      MergeShards(ToyRegistry(), study_,
-                  {(dir_ / "shard0").string(), (dir_ / "shard1").string(),
-                   (dir_ / "shard2").string()},
-                  o, quiet);
+  const RunReport merged = MergeShards(
+      ToyRegistry(), study_,
+      {(dir_ / "shard0").string(), (dir_ / "shard1").string(), (dir_ / "shard2").string()}, o,
+      quiet);
   EXPECT_EQ(merged.status.code, StudyStatus::Code::kComplete);
   EXPECT_EQ(Csv("merged"), Csv("whole"));
 }

@@ -33,7 +33,8 @@ class ToyStudy final : public PreparedStudy {
     const SweepResult r = Sweep<ToyWorkspace>(
         context, spec, [] { return ToyWorkspace{}; },
         [this](const std::vector<double>& p, std::size_t index, ToyWorkspace& ws) {
-          if (hooks_.sleep_us) std::this_thread::sleep_for(std::chrono::microseconds(hooks_.sleep_us));
+          if (hooks_.sleep_us)
+            std::this_thread::sleep_for(std::chrono::microseconds(hooks_.sleep_us));
           ws.scratch[index % ws.scratch.size()] += 1.0;  // history must not matter
           if (hooks_.computed && hooks_.cancel) {
             if (++*hooks_.computed >= hooks_.cancel_after) hooks_.cancel->store(true);

@@ -5,7 +5,8 @@
 namespace design::study {
 
 void StudyRegistry::Add(std::unique_ptr<StudyKind> kind) {
-  if (Find(kind->name())) throw std::invalid_argument("study kind registered twice: " + kind->name());
+  if (Find(kind->name()))
+    throw std::invalid_argument("study kind registered twice: " + kind->name());
   kinds_.push_back(std::move(kind));
 }
 

@@ -74,8 +74,11 @@ struct JournalHeader {
 };
 
 nlohmann::json HeaderJson(const JournalHeader& h) {
-  return {{"design_journal", 1}, {"sweep", h.sweep},           {"study_hash", h.study_hash},
-          {"grid_size", h.grid_size}, {"columns", h.columns}};
+  return {{"design_journal", 1},
+          {"sweep", h.sweep},
+          {"study_hash", h.study_hash},
+          {"grid_size", h.grid_size},
+          {"columns", h.columns}};
 }
 
 struct JournalContents {

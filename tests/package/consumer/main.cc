@@ -5,7 +5,8 @@
 #include "design/material/reference_data.h"
 
 int main() {
-  const auto wall = design::material::ComputeEquivalentWall(design::material::reference::FmcLayup());
+  const auto wall =
+      design::material::ComputeEquivalentWall(design::material::reference::FmcLayup());
   std::printf("G* = %.4g GPa\n", wall.shear_modulus_Pa * 1e-9);
   return 0;
 }

@@ -3,9 +3,8 @@
 // resume, which shard of its grids to compute, where to report progress, when to stop.
 
 #include <atomic>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "design/parallel/executor.h"
 #include "design/study/output.h"

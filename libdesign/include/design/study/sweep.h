@@ -75,9 +75,8 @@ struct SweepResult {
 
 /// Type-erased point function: outputs of grid point `index` with axis values `point`, using
 /// the thread's workspace.
-using PointFunction =
-    std::function<std::vector<double>(const std::vector<double>& point, std::size_t index,
-                                      void* workspace)>;
+using PointFunction = std::function<std::vector<double>(const std::vector<double>& point,
+                                                        std::size_t index, void* workspace)>;
 
 /// A workspace behind a type-erased owner.
 using ErasedWorkspace = std::unique_ptr<void, void (*)(void*)>;
@@ -90,8 +89,7 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
 /// Runs `spec` with one `Workspace` per thread made by `make_workspace()`;
 /// `fn(point, index, workspace)` returns the point's outputs.
 template <typename Workspace, typename MakeWorkspace, typename Fn>
-SweepResult Sweep(RunContext& context, const SweepSpec& spec, MakeWorkspace make_workspace,
-                  Fn fn) {
+SweepResult Sweep(RunContext& context, const SweepSpec& spec, MakeWorkspace make_workspace, Fn fn) {
   return RunSweep(
       context, spec,
       [make_workspace]() {

@@ -51,15 +51,15 @@ LayupEvaluation Evaluate(const LaminateInputs& in, const Layup& layup) {
   LayupEvaluation e;
   e.wall = material::ComputeEquivalentWall(layup, in.wall_options);
   e.tube = section::ComputeTubeProperties(in.tube);
-  e.buckling = section::TorsionalBuckling(in.tube, section::LaminatedWall(e.wall.laminate.stiffness),
-                                          in.buckling);
+  e.buckling = section::TorsionalBuckling(
+      in.tube, section::LaminatedWall(e.wall.laminate.stiffness), in.buckling);
   e.mass_per_length_kg_m = section::MassPerLength(in.tube, e.wall.density_kg_m3);
   const double L = in.buckling.length_m;
   // Pinned–pinned Euler–Bernoulli beam, first mode: f = (π / 2L²) √(EI / ρA) (a closed form,
   // to place the tube relative to the running speed; the FE model refines it).
-  e.first_pinned_bending_Hz = kPi / (2 * L * L) *
-                              std::sqrt(e.wall.youngs_modulus_Pa * e.tube.second_moment_m4 /
-                                        e.mass_per_length_kg_m);
+  e.first_pinned_bending_Hz =
+      kPi / (2 * L * L) *
+      std::sqrt(e.wall.youngs_modulus_Pa * e.tube.second_moment_m4 / e.mass_per_length_kg_m);
   e.torsional_stiffness_Nm_rad = e.wall.shear_modulus_Pa * e.tube.polar_moment_m4 / L;
   return e;
 }
@@ -107,13 +107,13 @@ class LaminateStudy final : public PreparedStudy {
 
     std::vector<GridAxis> axes;
     for (const auto& s : in_.sweep) axes.push_back(s.axis);
-    SweepSpec spec{"ply_angles", Grid(axes),
+    SweepSpec spec{"ply_angles",
+                   Grid(axes),
                    {"axial_modulus_Pa", "axial_modulus_free_curvature_Pa", "hoop_modulus_Pa",
                     "shear_modulus_Pa", "bending_loss_factor", "torsion_loss_factor",
                     "stiffness_damping_s", "shell_buckling_Nm", "greenhill_buckling_Nm",
-                    "critical_buckling_Nm", "first_pinned_bending_Hz",
-                    "torsional_stiffness_Nm_rad", "bending_twist_coupling",
-                    "extension_bending_coupling"}};
+                    "critical_buckling_Nm", "first_pinned_bending_Hz", "torsional_stiffness_Nm_rad",
+                    "bending_twist_coupling", "extension_bending_coupling"}};
     struct NoWorkspace {};
     const SweepResult r = Sweep<NoWorkspace>(
         context, spec, [] { return NoWorkspace{}; },
@@ -137,9 +137,8 @@ class LaminateStudy final : public PreparedStudy {
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
     WriteSweep(context, r.table);
-    return {StudyStatus::Code::kComplete, "laminate evaluated, " +
-                                              std::to_string(r.table.rows.size()) +
-                                              " swept layups"};
+    return {StudyStatus::Code::kComplete,
+            "laminate evaluated, " + std::to_string(r.table.rows.size()) + " swept layups"};
   }
 
  private:
@@ -155,8 +154,9 @@ class LaminateStudy final : public PreparedStudy {
         {"hoop_modulus_Pa", w.hoop_modulus_Pa},
         {"stiffness_damping_s", w.stiffness_damping_s},
         {"damping_reference_frequency_Hz", w.damping_reference_frequency_Hz},
-        {"note", "E* = 1/(t (A^-1)11), G* = 1/(t (A^-1)66) as thesis App. F; xi_n = "
-                 "eta_bending / (2 pi f_ref), the coefficient of C = xi K (Eq. A.3)"}};
+        {"note",
+         "E* = 1/(t (A^-1)11), G* = 1/(t (A^-1)66) as thesis App. F; xi_n = "
+         "eta_bending / (2 pi f_ref), the coefficient of C = xi K (Eq. A.3)"}};
     j["moduli_membrane"] = ModuliJson(lam.membrane);
     j["moduli_free_curvature"] = ModuliJson(lam.free_curvature);
     j["cost_of_neglecting_couplings"] = {
@@ -181,15 +181,14 @@ class LaminateStudy final : public PreparedStudy {
                  {"first_pinned_bending_Hz", e.first_pinned_bending_Hz},
                  {"torsional_stiffness_Nm_rad", e.torsional_stiffness_Nm_rad}};
     const auto& b = e.buckling;
-    j["torsional_buckling"] = {{"shell_long_drive_shaft_Nm", b.shell_long_drive_shaft_Nm},
-                               {"shell_long_classical_Nm", b.shell_long_classical_Nm},
-                               {"shell_Nm", b.shell_Nm},
-                               {"greenhill_Nm", b.greenhill_Nm},
-                               {"critical_Nm", b.critical_Nm},
-                               {"governing", b.governing == section::BucklingMode::kShell
-                                                 ? "shell"
-                                                 : "greenhill"},
-                               {"summary", b.message}};
+    j["torsional_buckling"] = {
+        {"shell_long_drive_shaft_Nm", b.shell_long_drive_shaft_Nm},
+        {"shell_long_classical_Nm", b.shell_long_classical_Nm},
+        {"shell_Nm", b.shell_Nm},
+        {"greenhill_Nm", b.greenhill_Nm},
+        {"critical_Nm", b.critical_Nm},
+        {"governing", b.governing == section::BucklingMode::kShell ? "shell" : "greenhill"},
+        {"summary", b.message}};
     if (std::isfinite(in_.design_torque_Nm)) {
       j["torsional_buckling"]["design_torque_Nm"] = in_.design_torque_Nm;
       j["torsional_buckling"]["safety_factor"] = b.critical_Nm / in_.design_torque_Nm;
@@ -252,9 +251,10 @@ class LaminateStudy final : public PreparedStudy {
       return;
     }
     const std::string x = in_.sweep[0].axis.name;
-    const double nominal_deg = std::abs(in_.layup.plies[in_.sweep[0].plies[0]].angle_rad) * 180 / kPi;
-    const nlohmann::json nominal_line = nlohmann::json::array(
-        {{{"value", nominal_deg}, {"label", "nominal layup"}}});
+    const double nominal_deg =
+        std::abs(in_.layup.plies[in_.sweep[0].plies[0]].angle_rad) * 180 / kPi;
+    const nlohmann::json nominal_line =
+        nlohmann::json::array({{{"value", nominal_deg}, {"label", "nominal layup"}}});
     PlotSpec moduli;
     moduli.file = "moduli_vs_angle.png";
     moduli.title = "Equivalent wall moduli vs winding angle of the swept plies";
@@ -265,8 +265,8 @@ class LaminateStudy final : public PreparedStudy {
     moduli.y = {"axial_modulus_Pa", "axial_modulus_free_curvature_Pa", "hoop_modulus_Pa",
                 "shear_modulus_Pa"};
     moduli.y_scales = {1e-9, 1e-9, 1e-9, 1e-9};
-    moduli.labels = {"E* axial (A⁻¹, thesis)", "E* axial (ABD⁻¹, curvature free)",
-                     "E*θ hoop", "G* shear"};
+    moduli.labels = {"E* axial (A⁻¹, thesis)", "E* axial (ABD⁻¹, curvature free)", "E*θ hoop",
+                     "G* shear"};
     moduli.ylabel = "modulus [GPa]";
     moduli.logy = true;
     moduli.vlines = nominal_line;
@@ -291,8 +291,8 @@ class LaminateStudy final : public PreparedStudy {
     buck.ylabel = "torque [N·m]";
     buck.logy = true;
     if (std::isfinite(in_.design_torque_Nm)) {
-      buck.hlines = nlohmann::json::array(
-          {{{"value", in_.design_torque_Nm}, {"label", "design torque"}}});
+      buck.hlines =
+          nlohmann::json::array({{{"value", in_.design_torque_Nm}, {"label", "design torque"}}});
     }
     context.output().AddPlot(buck);
 
@@ -365,28 +365,29 @@ class LaminateKind final : public StudyKind {
                                         std::to_string(in.layup.Thickness() * 1e3) + " mm)");
     }
     in.buckling.length_m = tube.Quantity("length_m", unit::kMetre, Range::Positive());
-    in.buckling.edges = tube.Choice("edges", {"simply_supported", "clamped"},
-                                    "simply_supported") == "clamped"
-                            ? section::ShellEdgeCondition::kClamped
-                            : section::ShellEdgeCondition::kSimplySupported;
+    in.buckling.edges =
+        tube.Choice("edges", {"simply_supported", "clamped"}, "simply_supported") == "clamped"
+            ? section::ShellEdgeCondition::kClamped
+            : section::ShellEdgeCondition::kSimplySupported;
     const std::string formula = tube.Choice(
         "long_tube_formula", {"drive_shaft_design", "classical", "lower_of_both"}, "lower_of_both");
-    in.buckling.long_tube = formula == "classical"      ? section::LongTubeFormula::kClassical
-                            : formula == "lower_of_both" ? section::LongTubeFormula::kLowerOfBoth
-                                                         : section::LongTubeFormula::kDriveShaftDesign;
+    in.buckling.long_tube = formula == "classical" ? section::LongTubeFormula::kClassical
+                            : formula == "lower_of_both"
+                                ? section::LongTubeFormula::kLowerOfBoth
+                                : section::LongTubeFormula::kDriveShaftDesign;
     if (tube.Has("design_torque_Nm")) {
-      in.design_torque_Nm = tube.Quantity("design_torque_Nm", unit::kNewtonMetre, Range::Positive());
+      in.design_torque_Nm =
+          tube.Quantity("design_torque_Nm", unit::kNewtonMetre, Range::Positive());
     }
 
     const auto damping = root.OptionalSubtable("damping");
     if (damping) {
       in.wall_options.damping_reference_frequency_Hz =
           damping->Quantity("reference_frequency_Hz", unit::kHertz, Range::Positive(), 10.0);
-      in.wall_options.deformation =
-          damping->Choice("deformation", {"membrane", "free_curvature"}, "membrane") ==
-                  "free_curvature"
-              ? material::WallDeformation::kFreeCurvature
-              : material::WallDeformation::kMembrane;
+      in.wall_options.deformation = damping->Choice("deformation", {"membrane", "free_curvature"},
+                                                    "membrane") == "free_curvature"
+                                        ? material::WallDeformation::kFreeCurvature
+                                        : material::WallDeformation::kMembrane;
     }
     if (!in.wall_options.IsValid(&error)) damping->Fail("reference_frequency_Hz", error);
 
@@ -398,8 +399,8 @@ class LaminateKind final : public StudyKind {
           "bending_stiffness_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
       in.sensitivity.torsion_stiffness_per_K = temp->Quantity(
           "torsion_stiffness_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
-      in.sensitivity.damping_per_K = temp->Quantity("damping_sensitivity_percent_per_degF",
-                                                    unit::kPercentPerDegF, sens, 0);
+      in.sensitivity.damping_per_K =
+          temp->Quantity("damping_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
       in.deviations_K = ReadAxis(*temp, "deviation_degF", unit::kDegFDeviation,
                                  Range::Closed(-1000, 1000), "temperature_deviation_K")
                             .values;
@@ -425,11 +426,11 @@ class LaminateKind final : public StudyKind {
     if (const auto sweep = root.OptionalSubtable("sweep")) {
       auto read_axis = [&](const char* plies_key, const char* angle_key, const char* name) {
         AngleSweepAxis a;
-        const auto idx = sweep->Numbers(plies_key, Range::Closed(0, 1e6), 1,
-                                        in.layup.plies.size());
+        const auto idx = sweep->Numbers(plies_key, Range::Closed(0, 1e6), 1, in.layup.plies.size());
         for (double d : idx) {
           if (d != std::floor(d) || d >= static_cast<double>(in.layup.plies.size())) {
-            sweep->Fail(plies_key, "ply index " + std::to_string(d) + " must be an integer in [0, " +
+            sweep->Fail(plies_key, "ply index " + std::to_string(d) +
+                                       " must be an integer in [0, " +
                                        std::to_string(in.layup.plies.size() - 1) + "]");
           }
           a.plies.push_back(static_cast<std::size_t>(d));

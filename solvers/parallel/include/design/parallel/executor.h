@@ -31,8 +31,8 @@ struct Parallelism {
 
 /// Outcome of a ParallelFor.
 struct ParallelForSummary {
-  std::size_t completed{0};   ///< bodies that ran to completion
-  bool cancelled{false};      ///< the cancel flag stopped the loop early
+  std::size_t completed{0};  ///< bodies that ran to completion
+  bool cancelled{false};     ///< the cancel flag stopped the loop early
 };
 
 /// Type-erased core: calls body(index, thread_id) for every index in [0, count) in increasing

@@ -6,6 +6,7 @@
 
 #include "design/core/error.h"
 #include "design/model/static_load.h"
+#include "synchronous_solve.h"
 
 namespace design::analysis {
 namespace {
@@ -222,19 +223,9 @@ SynchronousResponseResult SynchronousResponse(const model::RotorModel& model,
   r.measured.resize(no, speeds.size());
   for (int s = 0; s < speeds.size(); ++s) {
     const double w = speeds(s);
-    const model::SystemMatrices m = model.MatricesAt(w);
-    const Eigen::MatrixXcd Z =
-        (m.stiffness - w * w * m.mass).cast<cd>() + kI * w * m.damping.cast<cd>();
     const Eigen::VectorXcd F = f_static + (w * w) * (f_unit_points + f_unit_distributed);
-    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(Z);
-    const Eigen::VectorXcd Q = lu.solve(F);
-    const double residual = (Z * Q - F).norm();
-    if (!Q.allFinite() || residual > 1e-6 * std::max(F.norm(), 1e-300)) {
-      std::ostringstream os;
-      os << "dynamic stiffness singular at " << w << " rad/s (undamped resonance?)";
-      r.message = os.str();
-      return r;
-    }
+    Eigen::VectorXcd Q;
+    if (!internal::SolveSynchronous(model, w, F, &Q, &r.message)) return r;
     r.displacement.col(s) = Out * Q;
     r.measured.col(s) = r.displacement.col(s) + runout;
   }

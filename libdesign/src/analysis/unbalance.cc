@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "design/core/error.h"
+#include "synchronous_solve.h"
 
 namespace design::analysis {
 
@@ -48,20 +49,11 @@ UnbalanceResponseResult UnbalanceResponse(const model::RotorModel& model,
     Out.row(k) = model.DofRow(outputs[k].at, outputs[k].dof).cast<std::complex<double>>();
   }
   r.amplitude.resize(no, speeds.size());
-  const std::complex<double> i(0.0, 1.0);
   for (int s = 0; s < speeds.size(); ++s) {
     const double w = speeds(s);
-    const model::SystemMatrices m = model.MatricesAt(w);
-    const Eigen::MatrixXcd Z = (m.stiffness - w * w * m.mass).cast<std::complex<double>>() +
-                               i * w * m.damping.cast<std::complex<double>>();
-    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(Z);
-    const Eigen::VectorXcd F = UnbalanceForce(model, unbalances, w);
-    const Eigen::VectorXcd Q = lu.solve(F);
-    const double residual = (Z * Q - F).norm();
-    if (!Q.allFinite() || residual > 1e-6 * std::max(F.norm(), 1e-300)) {
-      std::ostringstream os;
-      os << "dynamic stiffness singular at " << w << " rad/s (undamped resonance?)";
-      r.message = os.str();
+    Eigen::VectorXcd Q;
+    if (!internal::SolveSynchronous(model, w, UnbalanceForce(model, unbalances, w), &Q,
+                                    &r.message)) {
       return r;
     }
     r.amplitude.col(s) = Out * Q;

@@ -1,0 +1,7 @@
+# The optimisation framework on problems of its own with known optima.
+design_test(optimize_design_space SOURCES design_space_test.cc DEPS design::optimize)
+design_test(optimize_smooth SOURCES smooth_test.cc DEPS design::optimize)
+design_test(optimize_starts SOURCES starts_test.cc DEPS design::optimize)
+design_test(optimize_gradient SOURCES gradient_test.cc DEPS design::optimize)
+design_test(optimize_history SOURCES history_test.cc DEPS design::optimize)
+design_test(optimize_drivers SOURCES optimize_test.cc DEPS design::optimize)

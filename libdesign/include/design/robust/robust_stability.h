@@ -1,0 +1,176 @@
+#pragma once
+// Robust stability of an AMB–NCV driveline over a box of uncertain operating conditions (thesis
+// Ch. 4.4.1, Eq. 4.26–4.29): the Floquet verdict at every grid point, the robust stability index
+// S (the stable fraction of the box), a smooth margin for optimisers (the worst Floquet exponent
+// over the box) and where the worst point is; maps of S and the margin over two controller
+// gains, and the nominal closed-loop modal summary (Table 4.6).
+//
+// Work is shared where it can be: the kinematic series of every (torque, misalignment,
+// temperature) is computed once per box (OperatingBoxKinematics, independent of the controller
+// and of speed); a verdict-only evaluation stops at the first unstable point, trying first the
+// point that made the previous design unstable; maps run designs in parallel, one workspace per
+// thread, with results independent of the thread count.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "design/parallel/executor.h"
+#include "design/robust/ncv_amb_driveline.h"
+
+namespace design::robust {
+
+/// The uncertainty box as a grid (Eq. 4.26; Table 4.4 by default through DefaultBox).
+struct OperatingBox {
+  std::vector<double> speeds_rad_s{};       ///< Ω_0 grid, ascending, ≥ 0
+  std::vector<double> torques_N_m{};        ///< T_L grid, ascending
+  std::vector<double> misalignments_rad{};  ///< overall θ grid, ascending, ≥ 0
+  /// Plane of the overall misalignment: θ_v = θ cos(angle), θ_w = θ sin(angle) (0: the
+  /// vertical-plane case of Eq. 4.3) [rad].
+  double misalignment_plane_rad{0.0};
+  std::vector<double> temperature_deviations_K{0.0};  ///< ΔT grid, ascending
+
+  /// Number of grid points.
+  std::size_t size() const {
+    return speeds_rad_s.size() * torques_N_m.size() * misalignments_rad.size() *
+           temperature_deviations_K.size();
+  }
+  /// Number of (torque, misalignment, temperature) combinations (kinematic cases).
+  std::size_t num_cases() const {
+    return torques_N_m.size() * misalignments_rad.size() * temperature_deviations_K.size();
+  }
+  /// Point `index`: speed varies fastest, then torque, misalignment, temperature.
+  DrivelineOperatingPoint Point(std::size_t index) const;
+  /// Kinematic case of point `index` (index / number of speeds).
+  std::size_t CaseOf(std::size_t index) const { return index / speeds_rad_s.size(); }
+  /// Integration weight of point `index` for S (product of trapezoid weights per axis,
+  /// normalised to sum 1; an axis of one value has weight 1).
+  double Weight(std::size_t index) const;
+  /// Checks every axis is non-empty, finite and ascending; speeds and misalignments ≥ 0.
+  bool IsValid(std::string* error) const;
+};
+
+/// Table 4.4 (0–5000 RPM, 0–2500 N·m, 0–8°, vertical plane) with the given resolution
+/// (counts ≥ 1; a count of 1 takes the lower bound).
+OperatingBox DefaultBox(int num_speeds, int num_torques, int num_misalignments);
+
+/// Options of RefineSpeedsAtCombinations.
+struct SpeedRefinementOptions {
+  int max_order{2};  ///< k of 2kΩ = ω_i ± ω_j (orders of the 2Ω harmonics), ≥ 1
+  /// Modes with damping ratio above this are not followed (their zones are wide and shallow).
+  double max_damping_ratio{0.3};
+  /// Points inserted at each crossing: the crossing and ± this fraction of its speed [-].
+  double relative_offset{0.002};
+  bool IsValid(std::string* error) const;
+};
+
+/// The speed grid `base` refined around the combination speeds of the nominal closed loop
+/// (zero torque and misalignment) under `feedback`: wherever 2kΩ − (ω_i ± ω_j)(Ω) changes sign
+/// between grid speeds (ω from the closed-loop eigenvalues at each base speed), the crossing
+/// (linear interpolation) and two points around it are added. Zones are born at these speeds
+/// with zero width, so a uniform grid misses them at small misalignment.
+std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
+                                               const control::AmbFeedback& feedback,
+                                               const std::vector<double>& base,
+                                               const SpeedRefinementOptions& options = {});
+
+/// The kinematic series of every case of a box (design- and speed-independent).
+struct OperatingBoxKinematics {
+  OperatingBox box{};
+  std::vector<NcvDrivelineKinematics> cases{};  ///< index = OperatingBox::CaseOf
+};
+
+/// Computes the kinematics of every case of `box`, in parallel.
+OperatingBoxKinematics ComputeBoxKinematics(const NcvAmbDriveline& driveline,
+                                            const OperatingBox& box,
+                                            const parallel::Parallelism& parallelism = {});
+
+/// Options of EvaluateRobustStability.
+struct RobustStabilityOptions {
+  floquet::FloquetOptions floquet{};  ///< per point
+  /// Stop at the first unstable (or marginal) point: the verdict is then exact, S and the margin
+  /// are not (RobustStabilityResult::complete = false).
+  bool stop_at_first_unstable{false};
+  /// Box point tried first when stopping early (e.g. the one that broke a neighbouring design);
+  /// out of range: none.
+  std::size_t first_point_hint{static_cast<std::size_t>(-1)};
+  bool IsValid(std::string* error) const;
+};
+
+/// Robust stability of one design over a box.
+struct RobustStabilityResult {
+  bool complete{false};          ///< every point was evaluated
+  bool robustly_stable{false};   ///< every point is stable (exact also when stopped early)
+  std::size_t evaluated{0};      ///< points evaluated
+  std::size_t unstable_count{0};  ///< unstable or marginal points among them
+  /// S of Eq. 4.29: the weighted stable fraction of the box (NaN if not complete) [-].
+  double index{0.0};
+  /// The smooth margin: max over the evaluated points of max Re λ [1/s] (< 0: robustly stable).
+  double worst_exponent_per_s{0.0};
+  std::size_t worst_point{0};  ///< box index of the worst point
+  std::size_t first_unstable_point{static_cast<std::size_t>(-1)};  ///< box index, or -1
+  /// Per box point: max Re λ (NaN where not evaluated) [1/s].
+  std::vector<double> exponents_per_s{};
+  int unconverged{0};  ///< points whose Floquet computation missed its tolerance
+};
+
+/// Evaluates `feedback` over the box (sequentially; parallelism is over designs or points by the
+/// callers). Throws InputError on invalid options.
+RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
+                                              const OperatingBoxKinematics& kinematics,
+                                              const control::AmbFeedback& feedback,
+                                              const RobustStabilityOptions& options,
+                                              StabilityWorkspace* workspace);
+
+/// The same over the box's points in parallel (complete evaluation; identical for any thread
+/// count).
+RobustStabilityResult EvaluateRobustStabilityParallel(const NcvAmbDriveline& driveline,
+                                                      const OperatingBoxKinematics& kinematics,
+                                                      const control::AmbFeedback& feedback,
+                                                      const floquet::FloquetOptions& options,
+                                                      const parallel::Parallelism& parallelism);
+
+/// A map over (k_p, k_d) at fixed k_I and fixed other chain elements (Fig. 4.3).
+struct GainMapOptions {
+  std::vector<double> kp_A_m{};    ///< rows
+  std::vector<double> kd_A_s_m{};  ///< columns
+  control::AxisControllerOptions controller{};  ///< k_I and filters; k_p, k_d replaced
+  /// Verdict only (stops each design at its first unstable point): S and the margin are then
+  /// only filled for robustly stable designs (S = 1) and NaN elsewhere.
+  bool verdict_only{false};
+  floquet::FloquetOptions floquet{};  ///< per point
+  bool IsValid(std::string* error) const;
+};
+
+/// Result of ComputeGainMap: row-major kp × kd matrices.
+struct GainMapResult {
+  Eigen::MatrixXd index;             ///< S per design (NaN when not computed)
+  Eigen::MatrixXd worst_exponent_per_s;  ///< margin per design (NaN when not computed)
+  Eigen::MatrixXi robust;            ///< 1 if S = 1 (every point stable)
+  Eigen::MatrixXi points_evaluated;  ///< Floquet analyses spent per design
+  double levitation_limit_kp_A_m{0.0};  ///< from the static stiffness at Ω = 0
+};
+
+/// Computes the map, designs in parallel. Designs with k_p below the levitation limit are
+/// unstable at every point (the static stiffness is indefinite) and are counted as S = 0
+/// after one check.
+GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
+                             const OperatingBoxKinematics& kinematics,
+                             const GainMapOptions& options,
+                             const parallel::Parallelism& parallelism = {});
+
+/// One row of the nominal modal summary (Table 4.6).
+struct NominalMode {
+  std::string kind;  ///< "bending" (a y–z pair at Ω = 0, listed once) or "torsion"
+  double frequency_hz{0.0};     ///< damped frequency |Im λ|/2π
+  double damping_ratio{0.0};    ///< −Re λ/|λ|
+};
+
+/// The nominal closed loop (Ω = 0, no torque or misalignment) under `feedback`: torsion modes
+/// (the torsion basis modes, which the AMBs do not see at zero misalignment) and underdamped
+/// bending modes of the closed loop, ascending; overdamped and controller poles are left out.
+std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
+                                             const control::AmbFeedback& feedback);
+
+}  // namespace design::robust

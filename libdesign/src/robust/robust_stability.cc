@@ -1,0 +1,402 @@
+#include "design/robust/robust_stability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+
+#include "design/control/closed_loop_modes.h"
+#include "design/control/levitation.h"
+#include "design/core/error.h"
+#include "design/core/units.h"
+
+namespace design::robust {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+bool AxisOk(const std::vector<double>& axis, bool nonnegative) {
+  if (axis.empty()) return false;
+  for (std::size_t i = 0; i < axis.size(); ++i) {
+    if (!std::isfinite(axis[i]) || (nonnegative && axis[i] < 0)) return false;
+    if (i > 0 && !(axis[i] > axis[i - 1])) return false;
+  }
+  return true;
+}
+
+// Trapezoid weights of an axis, normalised to sum 1 (1 for a single value).
+double TrapezoidWeight(const std::vector<double>& axis, std::size_t i) {
+  const std::size_t n = axis.size();
+  if (n == 1) return 1.0;
+  const double span = axis.back() - axis.front();
+  const double left = i > 0 ? axis[i] - axis[i - 1] : 0.0;
+  const double right = i + 1 < n ? axis[i + 1] - axis[i] : 0.0;
+  return 0.5 * (left + right) / span;
+}
+
+std::vector<double> Linspace(double a, double b, int n) {
+  std::vector<double> v(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) v[i] = n == 1 ? a : a + (b - a) * i / (n - 1);
+  return v;
+}
+
+// Damped frequencies [rad/s] of the lightly damped nominal closed-loop modes at a speed.
+std::vector<double> NominalFrequencies(const NcvAmbDriveline& d, const control::AmbFeedback& fb,
+                                       double speed, double max_damping_ratio) {
+  const control::ClosedLoop loop = control::AssembleClosedLoop(d.NominalPlant(speed), fb);
+  std::vector<double> out;
+  for (const control::ClosedLoopMode& m : control::ClosedLoopModes(loop)) {
+    if (m.frequency_hz > 0 && m.damping_ratio <= max_damping_ratio) {
+      out.push_back(2 * units::kPi * m.frequency_hz);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+DrivelineOperatingPoint OperatingBox::Point(std::size_t index) const {
+  const std::size_t ns = speeds_rad_s.size(), nt = torques_N_m.size(),
+                    nm = misalignments_rad.size();
+  DrivelineOperatingPoint p;
+  p.speed_rad_s = speeds_rad_s[index % ns];
+  std::size_t rest = index / ns;
+  p.load_torque_N_m = torques_N_m[rest % nt];
+  rest /= nt;
+  const double theta = misalignments_rad[rest % nm];
+  rest /= nm;
+  p.misalignment_v_rad = theta * std::cos(misalignment_plane_rad);
+  p.misalignment_w_rad = theta * std::sin(misalignment_plane_rad);
+  p.temperature_deviation_K = temperature_deviations_K[rest];
+  return p;
+}
+
+double OperatingBox::Weight(std::size_t index) const {
+  const std::size_t ns = speeds_rad_s.size(), nt = torques_N_m.size(),
+                    nm = misalignments_rad.size();
+  std::size_t rest = index / ns;
+  const std::size_t it = rest % nt;
+  rest /= nt;
+  const std::size_t im = rest % nm;
+  rest /= nm;
+  return TrapezoidWeight(speeds_rad_s, index % ns) * TrapezoidWeight(torques_N_m, it) *
+         TrapezoidWeight(misalignments_rad, im) * TrapezoidWeight(temperature_deviations_K, rest);
+}
+
+bool OperatingBox::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!AxisOk(speeds_rad_s, true)) return fail("speeds_rad_s: non-empty, finite, ascending, >= 0");
+  if (!AxisOk(torques_N_m, false)) return fail("torques_N_m: non-empty, finite, ascending");
+  if (!AxisOk(misalignments_rad, true)) {
+    return fail("misalignments_rad: non-empty, finite, ascending, >= 0");
+  }
+  if (!AxisOk(temperature_deviations_K, false)) {
+    return fail("temperature_deviations_K: non-empty, finite, ascending");
+  }
+  if (!std::isfinite(misalignment_plane_rad)) return fail("misalignment_plane_rad: finite");
+  return true;
+}
+
+OperatingBox DefaultBox(int num_speeds, int num_torques, int num_misalignments) {
+  DESIGN_THROW_UNLESS(num_speeds >= 1 && num_torques >= 1 && num_misalignments >= 1,
+                      "DefaultBox: every count must be >= 1");
+  OperatingBox box;
+  box.speeds_rad_s = Linspace(0.0, 5000.0 * units::kRpmToRadPerS, num_speeds);
+  box.torques_N_m = Linspace(0.0, 2500.0, num_torques);
+  box.misalignments_rad = Linspace(0.0, 8.0 * units::kDegToRad, num_misalignments);
+  return box;
+}
+
+bool SpeedRefinementOptions::IsValid(std::string* error) const {
+  if (max_order < 1) {
+    if (error) *error = "max_order must be >= 1";
+    return false;
+  }
+  if (!(max_damping_ratio > 0) || !(relative_offset > 0 && relative_offset < 0.5)) {
+    if (error) *error = "max_damping_ratio > 0 and relative_offset in (0, 0.5)";
+    return false;
+  }
+  return true;
+}
+
+std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
+                                               const control::AmbFeedback& feedback,
+                                               const std::vector<double>& base,
+                                               const SpeedRefinementOptions& options) {
+  std::string error;
+  DESIGN_THROW_UNLESS(options.IsValid(&error), "SpeedRefinementOptions." + error);
+  DESIGN_THROW_UNLESS(AxisOk(base, true), "RefineSpeedsAtCombinations: base speeds must be "
+                                          "non-empty, finite, ascending, >= 0");
+  std::vector<std::vector<double>> freq(base.size());
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    freq[i] = NominalFrequencies(driveline, feedback, base[i], options.max_damping_ratio);
+  }
+  std::vector<double> out = base;
+  for (std::size_t i = 0; i + 1 < base.size(); ++i) {
+    const std::size_t nf = std::min(freq[i].size(), freq[i + 1].size());
+    for (std::size_t a = 0; a < nf; ++a) {
+      for (std::size_t b = a; b < nf; ++b) {
+        for (int sign : {+1, -1}) {
+          if (sign < 0 && a == b) continue;
+          const double w0 = freq[i][a] + sign * freq[i][b];
+          const double w1 = freq[i + 1][a] + sign * freq[i + 1][b];
+          for (int k = 1; k <= options.max_order; ++k) {
+            const double g0 = 2 * k * base[i] - std::abs(w0);
+            const double g1 = 2 * k * base[i + 1] - std::abs(w1);
+            if (g0 == 0 || g1 == 0 || (g0 < 0) == (g1 < 0)) continue;
+            const double s = base[i] + (base[i + 1] - base[i]) * g0 / (g0 - g1);
+            for (double f : {1.0 - options.relative_offset, 1.0, 1.0 + options.relative_offset}) {
+              out.push_back(s * f);
+            }
+          }
+        }
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  // Merge points closer than a quarter of the offset (relative), keep the range of `base`.
+  std::vector<double> merged;
+  for (double v : out) {
+    if (v < base.front() || v > base.back()) continue;
+    if (!merged.empty() &&
+        v - merged.back() <= 0.25 * options.relative_offset * std::max(v, 1e-12)) {
+      continue;
+    }
+    merged.push_back(v);
+  }
+  return merged;
+}
+
+OperatingBoxKinematics ComputeBoxKinematics(const NcvAmbDriveline& driveline,
+                                            const OperatingBox& box,
+                                            const parallel::Parallelism& parallelism) {
+  std::string error;
+  DESIGN_THROW_UNLESS(box.IsValid(&error), "OperatingBox." + error);
+  OperatingBoxKinematics out;
+  out.box = box;
+  out.cases.resize(box.num_cases());
+  const std::size_t ns = box.speeds_rad_s.size();
+  parallel::ParallelForIndex(parallelism, box.num_cases(), [&](std::size_t c, int) {
+    out.cases[c] = driveline.Kinematics(box.Point(c * ns));
+  });
+  return out;
+}
+
+bool RobustStabilityOptions::IsValid(std::string* error) const {
+  return floquet.IsValid(error);
+}
+
+RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
+                                              const OperatingBoxKinematics& kinematics,
+                                              const control::AmbFeedback& feedback,
+                                              const RobustStabilityOptions& options,
+                                              StabilityWorkspace* workspace) {
+  std::string error;
+  DESIGN_THROW_UNLESS(options.IsValid(&error), "RobustStabilityOptions." + error);
+  DESIGN_DEMAND(workspace != nullptr);
+  const OperatingBox& box = kinematics.box;
+  const std::size_t n = box.size();
+  RobustStabilityResult r;
+  r.exponents_per_s.assign(n, kNaN);
+  r.worst_exponent_per_s = -std::numeric_limits<double>::infinity();
+  std::vector<std::size_t> order;
+  order.reserve(n);
+  const bool hint = options.stop_at_first_unstable && options.first_point_hint < n;
+  if (hint) order.push_back(options.first_point_hint);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!hint || i != options.first_point_hint) order.push_back(i);
+  }
+  bool stopped = false;
+  for (std::size_t i : order) {
+    const DrivelineOperatingPoint p = box.Point(i);
+    const DrivelinePeriodicPlant plant = driveline.Plant(p, kinematics.cases[box.CaseOf(i)]);
+    const PointStability s = EvaluatePointStability(plant, feedback, options.floquet, workspace);
+    ++r.evaluated;
+    if (!s.converged) ++r.unconverged;
+    r.exponents_per_s[i] = s.max_real_exponent_per_s;
+    if (s.max_real_exponent_per_s > r.worst_exponent_per_s) {
+      r.worst_exponent_per_s = s.max_real_exponent_per_s;
+      r.worst_point = i;
+    }
+    if (s.verdict != floquet::Verdict::kStable) {
+      ++r.unstable_count;
+      if (r.first_unstable_point == kNone) r.first_unstable_point = i;
+      if (options.stop_at_first_unstable) {
+        stopped = true;
+        break;
+      }
+    }
+  }
+  r.complete = !stopped && r.evaluated == n;
+  r.robustly_stable = r.unstable_count == 0 && r.evaluated == n;
+  if (r.complete) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      // Marginal points count as unstable (Eq. 4.28: stable iff ρ < 1).
+      if (r.exponents_per_s[i] < 0) s += box.Weight(i);
+    }
+    r.index = std::min(1.0, s);
+    if (r.robustly_stable) r.index = 1.0;
+  } else {
+    r.index = kNaN;
+  }
+  return r;
+}
+
+RobustStabilityResult EvaluateRobustStabilityParallel(const NcvAmbDriveline& driveline,
+                                                      const OperatingBoxKinematics& kinematics,
+                                                      const control::AmbFeedback& feedback,
+                                                      const floquet::FloquetOptions& options,
+                                                      const parallel::Parallelism& parallelism) {
+  const OperatingBox& box = kinematics.box;
+  const std::size_t n = box.size();
+  std::vector<PointStability> points(n);
+  parallel::ParallelFor<StabilityWorkspace>(
+      parallelism, n, [] { return StabilityWorkspace{}; },
+      [&](std::size_t i, StabilityWorkspace& ws) {
+        const DrivelinePeriodicPlant plant =
+            driveline.Plant(box.Point(i), kinematics.cases[box.CaseOf(i)]);
+        points[i] = EvaluatePointStability(plant, feedback, options, &ws);
+      });
+  RobustStabilityResult r;
+  r.complete = true;
+  r.evaluated = n;
+  r.exponents_per_s.resize(n);
+  r.worst_exponent_per_s = -std::numeric_limits<double>::infinity();
+  double s = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const PointStability& p = points[i];
+    r.exponents_per_s[i] = p.max_real_exponent_per_s;
+    if (!p.converged) ++r.unconverged;
+    if (p.max_real_exponent_per_s > r.worst_exponent_per_s) {
+      r.worst_exponent_per_s = p.max_real_exponent_per_s;
+      r.worst_point = i;
+    }
+    if (p.verdict != floquet::Verdict::kStable) {
+      ++r.unstable_count;
+      if (r.first_unstable_point == kNone) r.first_unstable_point = i;
+    } else {
+      s += box.Weight(i);
+    }
+  }
+  r.robustly_stable = r.unstable_count == 0;
+  r.index = r.robustly_stable ? 1.0 : std::min(1.0, s);
+  return r;
+}
+
+bool GainMapOptions::IsValid(std::string* error) const {
+  if (kp_A_m.empty() || kd_A_s_m.empty()) {
+    if (error) *error = "kp_A_m and kd_A_s_m must be non-empty";
+    return false;
+  }
+  if (!controller.IsValid(error)) return false;
+  return floquet.IsValid(error);
+}
+
+GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
+                             const OperatingBoxKinematics& kinematics,
+                             const GainMapOptions& options,
+                             const parallel::Parallelism& parallelism) {
+  std::string error;
+  DESIGN_THROW_UNLESS(options.IsValid(&error), "GainMapOptions." + error);
+  const int nr = static_cast<int>(options.kp_A_m.size());
+  const int nc = static_cast<int>(options.kd_A_s_m.size());
+  GainMapResult out;
+  out.index = Eigen::MatrixXd::Constant(nr, nc, kNaN);
+  out.worst_exponent_per_s = Eigen::MatrixXd::Constant(nr, nc, kNaN);
+  out.robust = Eigen::MatrixXi::Zero(nr, nc);
+  out.points_evaluated = Eigen::MatrixXi::Zero(nr, nc);
+  const control::LevitationLimit lev =
+      control::FindLevitationLimit(driveline.NominalPlant(0.0).stiffness, driveline.ambs());
+  out.levitation_limit_kp_A_m = lev.kp_A_m;
+  struct Ws {
+    StabilityWorkspace stability;
+    std::size_t hint{kNone};
+  };
+  parallel::ParallelFor<Ws>(
+      parallelism, static_cast<std::size_t>(nr) * nc, [] { return Ws{}; },
+      [&](std::size_t cell, Ws& ws) {
+        const int i = static_cast<int>(cell / nc), j = static_cast<int>(cell % nc);
+        control::AxisControllerOptions c = options.controller;
+        c.pid.kp_A_m = options.kp_A_m[i];
+        c.pid.kd_A_s_m = options.kd_A_s_m[j];
+        const control::AmbFeedback fb = control::UniformFeedback(driveline.ambs(), c);
+        RobustStabilityOptions ro;
+        ro.floquet = options.floquet;
+        ro.stop_at_first_unstable = options.verdict_only;
+        ro.first_point_hint = ws.hint;
+        const RobustStabilityResult r =
+            EvaluateRobustStability(driveline, kinematics, fb, ro, &ws.stability);
+        if (r.first_unstable_point != kNone) ws.hint = r.first_unstable_point;
+        out.points_evaluated(i, j) = static_cast<int>(r.evaluated);
+        out.robust(i, j) = r.robustly_stable ? 1 : 0;
+        if (r.complete) {
+          out.index(i, j) = r.index;
+          out.worst_exponent_per_s(i, j) = r.worst_exponent_per_s;
+        }
+      });
+  return out;
+}
+
+std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
+                                             const control::AmbFeedback& feedback) {
+  const control::SecondOrderPlant p = driveline.NominalPlant(0.0);
+  const std::vector<bool>& tors = driveline.torsion_modes();
+  std::vector<int> ti, bi;
+  for (int i = 0; i < driveline.num_modes(); ++i) (tors[i] ? ti : bi).push_back(i);
+  auto sub = [](const Eigen::MatrixXd& a, const std::vector<int>& idx) {
+    Eigen::MatrixXd s(idx.size(), idx.size());
+    for (std::size_t r = 0; r < idx.size(); ++r) {
+      for (std::size_t c = 0; c < idx.size(); ++c) s(r, c) = a(idx[r], idx[c]);
+    }
+    return s;
+  };
+  std::vector<NominalMode> out;
+  if (!ti.empty()) {
+    // Torsion block: no AMB acts on it at zero misalignment.
+    const Eigen::MatrixXd m = sub(p.mass, ti), c = sub(p.damping, ti), k = sub(p.stiffness, ti);
+    const int nt = static_cast<int>(ti.size());
+    Eigen::MatrixXd e = Eigen::MatrixXd::Identity(2 * nt, 2 * nt), a = Eigen::MatrixXd::Zero(2 * nt, 2 * nt);
+    e.bottomRightCorner(nt, nt) = m;
+    a.topRightCorner(nt, nt).setIdentity();
+    a.bottomLeftCorner(nt, nt) = -k;
+    a.bottomRightCorner(nt, nt) = -c;
+    for (const std::complex<double>& l : control::DescriptorEigenvalues(e, a)) {
+      if (l.imag() > 0) out.push_back({"torsion", l.imag() / (2 * units::kPi), -l.real() / std::abs(l)});
+    }
+  }
+  // Bending: the closed loop on the bending basis modes only.
+  control::SecondOrderPlant pb{sub(p.mass, bi), sub(p.damping, bi), sub(p.stiffness, bi)};
+  control::AmbFeedback fb = feedback;
+  for (control::AmbPlacement& amb : fb.ambs) {
+    Eigen::MatrixXd act(2, bi.size()), sen(2, bi.size());
+    for (std::size_t c = 0; c < bi.size(); ++c) {
+      act.col(c) = amb.actuator_rows.col(bi[c]);
+      sen.col(c) = amb.sensor_rows.col(bi[c]);
+    }
+    amb.actuator_rows = act;
+    amb.sensor_rows = sen;
+  }
+  const control::ClosedLoop loop = control::AssembleClosedLoop(pb, fb);
+  std::vector<NominalMode> bending;
+  for (const control::ClosedLoopMode& m : control::ClosedLoopModes(loop)) {
+    if (m.frequency_hz <= 0 || m.damping_ratio >= 0.999) continue;
+    // y–z pairs are degenerate at Ω = 0: list each pair once.
+    if (!bending.empty() &&
+        std::abs(bending.back().frequency_hz - m.frequency_hz) <= 1e-6 * m.frequency_hz) {
+      continue;
+    }
+    bending.push_back({"bending", m.frequency_hz, m.damping_ratio});
+  }
+  out.insert(out.end(), bending.begin(), bending.end());
+  std::stable_sort(out.begin(), out.end(), [](const NominalMode& a, const NominalMode& b) {
+    return a.kind != b.kind ? a.kind < b.kind : a.frequency_hz < b.frequency_hz;
+  });
+  return out;
+}
+
+}  // namespace design::robust

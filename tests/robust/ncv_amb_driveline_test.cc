@@ -1,0 +1,177 @@
+// Configuration I (thesis Ch. 4): the AMB–NCV driveline model, its Floquet closed loop and the
+// robust stability machinery, against independent references.
+
+#include "design/robust/ncv_amb_driveline.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <complex>
+
+#include "design/control/closed_loop_modes.h"
+#include "design/control/levitation.h"
+#include "design/core/units.h"
+#include "design/robust/robust_stability.h"
+
+namespace design::robust {
+namespace {
+
+using units::kDegToRad;
+using units::kPi;
+using units::kRpmToRadPerS;
+
+const NcvAmbDriveline& Driveline() {
+  static const NcvAmbDriveline d(ConfigurationOneSpec());
+  return d;
+}
+
+control::AmbFeedback ThesisFeedback(const NcvAmbDriveline& d) {
+  return control::UniformFeedback(d.ambs(), control::AxisControllerOptions{});
+}
+
+// Torsion on the load inertia: the two tubes in series, fixed at the drive, J_L at the load end,
+// with a third of the tubes' polar inertia (Rayleigh's correction): ω² = k/(J_L + J_s/3).
+TEST(NcvAmbDriveline, TorsionModeMatchesTheLoadInertiaClosedForm) {
+  const NcvAmbDriveline& d = Driveline();
+  const double ro = 0.1143 / 2, ri = ro - 1.651e-3;
+  const double jp = 0.5 * kPi * (std::pow(ro, 4) - std::pow(ri, 4));
+  const double k = 27e9 * jp / 6.67;
+  const double js = 2800 * jp * 6.67;
+  const double f_ref = std::sqrt(k / (12.5 + js / 3)) / (2 * kPi);
+  EXPECT_NEAR(d.shaft_torsional_stiffness()[1], 2 * k, 1e-9 * k);
+  ASSERT_TRUE(d.torsion_modes()[0]);
+  EXPECT_NEAR(d.basis_frequencies_rad_s()[0] / (2 * kPi), f_ref, 1e-4 * f_ref);
+  const std::vector<NominalMode> modes = NominalModalSummary(d, ThesisFeedback(d));
+  ASSERT_FALSE(modes.empty());
+  const auto it = std::find_if(modes.begin(), modes.end(),
+                               [](const NominalMode& m) { return m.kind == "torsion"; });
+  ASSERT_NE(it, modes.end());
+  EXPECT_NEAR(it->frequency_hz, f_ref, 1e-4 * f_ref);
+  EXPECT_NEAR(it->damping_ratio, 0.002, 2e-4);  // ζ_φ plus the small ξK part
+}
+
+// The levitation limit of the Configuration I loop: the collocated rigid-rotor value k_x/k_i is
+// a lower bound for a flexible shaft held at its ends (the shaft's own stiffness helps), and
+// the limit must be where the static stiffness turns singular.
+TEST(NcvAmbDriveline, LevitationLimitIsWhereStaticStiffnessTurnsSingular) {
+  const NcvAmbDriveline& d = Driveline();
+  const control::LevitationLimit lev =
+      control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs());
+  ASSERT_EQ(lev.status, control::LevitationLimit::Status::kFound) << lev.message;
+  const control::AmbLinearization lin = control::LinearizeAmb(control::AmbOptions{});
+  EXPECT_LT(lev.kp_A_m, lin.position_stiffness_N_m / lin.current_gain_N_A);
+  const Eigen::MatrixXd ks =
+      control::StaticStiffness(d.NominalPlant(0.0).stiffness, d.ambs(), lev.kp_A_m);
+  const Eigen::VectorXcd ev = ks.eigenvalues();
+  double smallest = 1e300, largest = 0;
+  for (int i = 0; i < ev.size(); ++i) {
+    smallest = std::min(smallest, std::abs(ev[i]));
+    largest = std::max(largest, std::abs(ev[i]));
+  }
+  EXPECT_LT(smallest, 1e-8 * largest);
+}
+
+// Zero misalignment and torque: the periodic closed loop is constant and Floquet's exponent is
+// the spectral abscissa of the nominal LTI closed loop assembled directly.
+TEST(NcvAmbDriveline, AlignedWithoutTorqueReducesToTheLtiEigenvalueTest) {
+  const NcvAmbDriveline& d = Driveline();
+  const control::AmbFeedback fb = ThesisFeedback(d);
+  for (double rpm : {0.0, 2000.0, 4815.0}) {
+    DrivelineOperatingPoint p;
+    p.speed_rad_s = rpm * kRpmToRadPerS;
+    const DrivelinePeriodicPlant plant = d.Plant(p, d.Kinematics(p));
+    const floquet::PeriodicSystem sys = ClosedLoopSystem(plant, fb);
+    EXPECT_TRUE(sys.A.IsConstant() && sys.E->IsConstant()) << rpm;
+    StabilityWorkspace ws;
+    const PointStability s = EvaluatePointStability(plant, fb, {}, &ws);
+    const double lti =
+        control::SpectralAbscissa(control::AssembleClosedLoop(d.NominalPlant(p.speed_rad_s), fb));
+    EXPECT_NEAR(s.max_real_exponent_per_s, lti, 1e-6 * std::abs(lti)) << rpm;
+    EXPECT_FALSE(s.periodic);
+  }
+}
+
+// E(t) x' = A(t) x integrated by classical RK4 written here (E solved at every stage), on both
+// sides of the levitation boundary of the robust region (k_p = 3000 A/m below it, the thesis's
+// 15000 above it) at a strongly periodic point (4815 RPM, 2500 N·m, 8°): the simulated
+// monodromy's spectral radius agrees with the Floquet engine's, and a long simulation started
+// on the dominant Floquet eigenvector grows (or decays) at the engine's max Re λ.
+TEST(NcvAmbDriveline, FloquetAgreesWithTimeDomainSimulationOnBothSidesOfTheBoundary) {
+  const NcvAmbDriveline& d = Driveline();
+  DrivelineOperatingPoint p;
+  p.speed_rad_s = 4815 * kRpmToRadPerS;
+  p.load_torque_N_m = 2500;
+  p.misalignment_v_rad = 8 * kDegToRad;
+  const DrivelinePeriodicPlant plant = d.Plant(p, d.Kinematics(p));
+  for (double kp : {3000.0, 15000.0}) {
+    SCOPED_TRACE(kp);
+    control::AxisControllerOptions c;
+    c.pid.kp_A_m = kp;
+    const control::AmbFeedback fb = control::UniformFeedback(d.ambs(), c);
+    const floquet::PeriodicSystem sys = ClosedLoopSystem(plant, fb);
+    ASSERT_FALSE(sys.A.IsConstant());
+    const floquet::FloquetResult fr = floquet::AnalyzeFloquet(sys);
+    ASSERT_EQ(fr.status, floquet::FloquetStatus::kConverged) << fr.message;
+    EXPECT_EQ(fr.verdict, kp < 4000 ? floquet::Verdict::kUnstable : floquet::Verdict::kStable);
+
+    const int n = sys.num_states();
+    const double t_period = sys.period_s;
+    const double w = 2 * kPi / t_period;
+    Eigen::MatrixXd e(n, n), a(n, n);
+    auto rhs = [&](double t, const Eigen::MatrixXd& x) -> Eigen::MatrixXd {
+      sys.E->EvaluateAtPhase(w * t, e);
+      sys.A.EvaluateAtPhase(w * t, a);
+      return e.partialPivLu().solve(a * x);
+    };
+    sys.E->EvaluateAtPhase(0.0, e);
+    sys.A.EvaluateAtPhase(0.0, a);
+    const double rho = (e.partialPivLu().solve(a)).eigenvalues().cwiseAbs().maxCoeff();
+    const int steps = static_cast<int>(std::ceil(t_period * rho / 0.5));
+    const double h = t_period / steps;
+    auto integrate = [&](Eigen::MatrixXd x, int periods) {
+      for (int s = 0; s < steps * periods; ++s) {
+        const double t = (s % steps) * h;
+        const Eigen::MatrixXd k1 = rhs(t, x);
+        const Eigen::MatrixXd k2 = rhs(t + 0.5 * h, x + 0.5 * h * k1);
+        const Eigen::MatrixXd k3 = rhs(t + 0.5 * h, x + 0.5 * h * k2);
+        const Eigen::MatrixXd k4 = rhs(t + h, x + h * k3);
+        x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      }
+      return x;
+    };
+    const Eigen::MatrixXd phi = integrate(Eigen::MatrixXd::Identity(n, n), 1);
+    Eigen::ComplexEigenSolver<Eigen::MatrixXd> es(phi);
+    int dom = 0;
+    const double rho_sim = es.eigenvalues().cwiseAbs().maxCoeff(&dom);
+    EXPECT_NEAR(rho_sim, fr.spectral_radius, 1e-6 * fr.spectral_radius);
+
+    // Long simulation from the dominant eigenvector (real and imaginary parts together).
+    const Eigen::VectorXcd v = es.eigenvectors().col(dom);
+    Eigen::MatrixXd x0(n, 2);
+    x0.col(0) = v.real();
+    x0.col(1) = v.imag();
+    const int periods = 20;
+    const Eigen::MatrixXd xk = integrate(x0, periods);
+    const double rate = std::log(xk.norm() / x0.norm()) / (periods * t_period);
+    EXPECT_NEAR(rate, fr.max_real_exponent_per_s, 1e-3 * std::abs(fr.max_real_exponent_per_s));
+    EXPECT_EQ(rate > 0, fr.max_real_exponent_per_s > 0);
+  }
+}
+
+TEST(NcvAmbDriveline, OperatingBoxWeightsIntegrateToOneAndIndexCountsStablePoints) {
+  OperatingBox box = DefaultBox(5, 3, 4);
+  double sum = 0;
+  for (std::size_t i = 0; i < box.size(); ++i) sum += box.Weight(i);
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  box.speeds_rad_s = {0, 1, 3};  // non-uniform: trapezoid weights 1/6, 1/2, 1/3
+  EXPECT_NEAR(box.Weight(0) / box.Weight(1), 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(box.Weight(2) / box.Weight(1), 2.0 / 3.0, 1e-12);
+  std::string error;
+  box.torques_N_m = {1, 0};
+  EXPECT_FALSE(box.IsValid(&error));
+  EXPECT_NE(error.find("torques_N_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace design::robust

@@ -242,6 +242,59 @@ TEST(Driveline, LowRankNcvShapedSystemWithAndWithoutExtrapolation) {
   }
 }
 
+// x = D z with D diagonal: E D z' = A D z, i.e. the system D^-1 E D, D^-1 A D has the same
+// multipliers and the monodromy D^-1 Phi D (an exact invariance, independent of the engine).
+PeriodicSystem DiagonalSimilarity(PeriodicSystem s, const Eigen::VectorXd& d) {
+  auto transform = [&](Eigen::MatrixXd& m) {
+    if (m.size()) m = d.cwiseInverse().asDiagonal() * m * d.asDiagonal();
+  };
+  auto transform_series = [&](FourierMatrix& f) {
+    transform(f.mean);
+    for (auto& h : f.harmonics) {
+      transform(h.sine);
+      transform(h.cosine);
+    }
+  };
+  transform_series(s.A);
+  if (s.E) transform_series(*s.E);
+  return s;
+}
+
+TEST(Driveline, BadlyScaledUnitsGiveTheSameMultipliersAndSteps) {
+  // Closed AMB loops in SI units mix metres, velocities and controller states (A s), so
+  // ||E^-1 A|| reaches ~1e9. Scaling the states of the driveline-like systems by decades from
+  // 1e-9 to 1e9 (not powers of two) must change neither the multipliers, beyond rounding, nor
+  // the step count, nor the convergence. Before the balancing of PreparedSystem covered P(t)
+  // this case needed 43776 steps and did not converge.
+  constexpr double kTol = 1e-11;
+  Eigen::VectorXd d(46);
+  for (int i = 0; i < 46; ++i) d(i) = std::pow(10.0, (i * 7) % 19 - 9.0);
+  for (int variant = 0; variant < 2; ++variant) {
+    const PeriodicSystem original =
+        variant == 0 ? testing::DrivelineLikeSystem(46, 1000.0)
+                     : testing::DrivelineLikeLowRankSystem(46, 1000.0, 16, 0.005);
+    const FloquetResult a = AnalyzeFloquet(original);
+    const FloquetResult b = AnalyzeFloquet(DiagonalSimilarity(original, d));
+    ASSERT_EQ(a.status, FloquetStatus::kConverged) << a.message;
+    ASSERT_EQ(b.status, FloquetStatus::kConverged) << b.message;
+    EXPECT_EQ(a.steps, b.steps) << "variant " << variant;
+    double worst = 0;
+    for (const auto& m : a.multipliers) {
+      double best = 1e300;
+      for (const auto& k : b.multipliers)
+        best = std::min(best, std::abs(k.multiplier - m.multiplier));
+      worst = std::max(worst, best);
+    }
+    EXPECT_LT(worst, kTol) << "variant " << variant;
+    // The reported monodromy is in the user's (scaled) coordinates: D Phi_b D^-1 = Phi_a.
+    const Eigen::MatrixXd back = d.asDiagonal() * b.monodromy * d.cwiseInverse().asDiagonal();
+    EXPECT_LT((back - a.monodromy).cwiseAbs().maxCoeff(), kTol * a.monodromy.cwiseAbs().maxCoeff())
+        << "variant " << variant;
+    std::printf("[ worst ] scaled units variant %d: %d vs %d steps, max |mu - mu_scaled| = %.1e\n",
+                variant, a.steps, b.steps, worst);
+  }
+}
+
 TEST(Driveline, FactorsAreReusedAcrossPeriodicParts) {
   const PeriodicSystem base = testing::DrivelineLikeSystem(46, 1000.0, 0.02, 1);
   PeriodicSystem other = base;

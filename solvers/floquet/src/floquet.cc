@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "design/core/error.h"
+#include "internal.h"
 
 namespace design::floquet {
 namespace {
@@ -149,19 +150,18 @@ const ExponentialFactors& FactorsFor(const PreparedSystem& s, int steps, Method 
 
 void EnsureNominal(const PreparedSystem& s, Impl& w) {
   if (w.have_nominal) return;
-  Eigen::EigenSolver<Eigen::MatrixXd> es(s.ConstantPart(), true);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(s.internal_constant_part(), true);
   w.nominal_values = es.eigenvalues();
   w.nominal_lu = Eigen::PartialPivLU<Eigen::MatrixXcd>(es.eigenvectors());
   w.have_nominal = true;
 }
 
-// Monodromy over the base period with `steps` steps into `phi`.
+// Monodromy over the base period with `steps` steps into `phi`, internal coordinates.
 MonodromyInfo Monodromy(const PreparedSystem& s, const FloquetOptions& o, int steps, Impl& w,
                         Eigen::MatrixXd& phi, bool* reused) {
-  if (o.method == Method::kDormandPrince54)
-    return ComputeMonodromyDormandPrince(s, o.dopri, &w.mono, phi);
-  if (o.method == Method::kRungeKutta4) return ComputeMonodromyRungeKutta4(s, steps, &w.mono, phi);
-  return ComputeMonodromy(s, FactorsFor(s, steps, o.method, w, reused), &w.mono, phi);
+  const bool exponential = o.method == Method::kExponentialRK4 || o.method == Method::kLawson4;
+  const ExponentialFactors* f = exponential ? &FactorsFor(s, steps, o.method, w, reused) : nullptr;
+  return internal::InternalMonodromy(s, o.method, f, steps, o.dopri, &w.mono, phi);
 }
 
 // Convergence measure of the fine multipliers against the coarse ones (both base-period
@@ -260,8 +260,9 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
                                     w.nominal_values.data() + w.nominal_values.size());
   std::ostringstream msg;
 
-  Eigen::VectorXcd mu_b;     // base-period multipliers of the reported monodromy
-  Eigen::MatrixXcd vectors;  // their eigenvectors (user order)
+  Eigen::VectorXcd mu_b;         // base-period multipliers of the reported monodromy
+  Eigen::MatrixXcd vectors;      // their eigenvectors (internal coordinates)
+  Eigen::VectorXcd values_only;  // mu_b from the eigenvalue-only solve that errors[] refers to
   std::vector<double> errors(n, kNaN);
   bool have_vectors = false;
 
@@ -383,15 +384,17 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
         << result.monodromies_computed << " monodromies"
         << (result.extrapolated ? ", Richardson-extrapolated" : "");
     if (o.associate_nominal_modes) {
+      values_only = mu_b;
       w.solver.compute(*reported, true);
       mu_b = w.solver.eigenvalues();
       vectors = w.solver.eigenvectors();
       have_vectors = true;
     }
-    // Phi(T) = Phi(T/g)^g by repeated squaring.
-    result.monodromy = *reported;
+    // Phi(T) = Phi(T/g)^g by repeated squaring, then in user coordinates.
+    result.monodromy.resize(n, n);
+    s.InternalToUser(*reported, result.monodromy);
     if (g > 1) {
-      Eigen::MatrixXd base = *reported, acc = Eigen::MatrixXd::Identity(n, n), tmp(n, n);
+      Eigen::MatrixXd base = result.monodromy, acc = Eigen::MatrixXd::Identity(n, n), tmp(n, n);
       int e = g;
       while (e > 0) {
         if (e & 1) {
@@ -436,9 +439,6 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
   if (!s.is_constant() && have_vectors && std::isfinite(result.estimated_multiplier_error)) {
     // errors[] was indexed by the eigenvalue-only run; the vector run of the same matrix gives
     // the same values up to rounding, so re-attach each error to the nearest multiplier.
-    Eigen::VectorXcd values_only =
-        Eigen::EigenSolver<Eigen::MatrixXd>(result.extrapolated ? w.extrap : w.fine, false)
-            .eigenvalues();
     std::vector<double> by_value(n, kNaN);
     for (int i = 0; i < n; ++i) {
       Eigen::Index best = 0;

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "design/core/error.h"
+#include "internal.h"
 
 namespace design::floquet {
 
@@ -270,14 +271,6 @@ class MonodromyStepper {
     return info;
   }
 
-  static void Unpermute(const PreparedSystem& sys, const Eigen::MatrixXd& x,
-                        Eigen::Ref<Eigen::MatrixXd> phi) {
-    const auto& perm = sys.permutation();
-    const int n = sys.num_states();
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) phi(perm[i], perm[j]) = x(i, j);
-  }
-
   static const Eigen::MatrixXd& Result(const MonodromyWorkspace* w) { return w->x_; }
 
   static void Check(const PreparedSystem& sys, MonodromyWorkspace* w,
@@ -288,6 +281,37 @@ class MonodromyStepper {
                         "ComputeMonodromy: phi must be n x n");
   }
 };
+
+namespace internal {
+
+MonodromyInfo InternalMonodromy(const PreparedSystem& system, Method method,
+                                const ExponentialFactors* factors, int steps,
+                                const DormandPrinceOptions& dopri, MonodromyWorkspace* workspace,
+                                Eigen::Ref<Eigen::MatrixXd> phi) {
+  MonodromyStepper::Check(system, workspace, phi);
+  MonodromyInfo info;
+  if (method == Method::kDormandPrince54) {
+    std::string error;
+    DESIGN_THROW_UNLESS(dopri.IsValid(&error), "DormandPrinceOptions: " + error);
+    info = MonodromyStepper::DormandPrince(system, dopri, workspace);
+  } else if (method == Method::kRungeKutta4) {
+    DESIGN_THROW_UNLESS(steps >= 1, "InternalMonodromy: steps must be >= 1");
+    MonodromyStepper::RungeKutta4(system, steps, workspace);
+    info.steps = steps;
+  } else {
+    DESIGN_DEMAND(factors != nullptr && factors->method() == method);
+    DESIGN_THROW_UNLESS(factors->Matches(system),
+                        "ComputeMonodromy: the exponential factors were built for a different "
+                        "constant part or period");
+    MonodromyStepper::Exponential(system, *factors, workspace);
+    info.steps = factors->steps();
+  }
+  phi = MonodromyStepper::Result(workspace);
+  info.ok = info.ok && phi.allFinite();
+  return info;
+}
+
+}  // namespace internal
 
 MonodromyInfo ComputeMonodromy(const PreparedSystem& system, const ExponentialFactors& factors,
                                MonodromyWorkspace* workspace, Eigen::Ref<Eigen::MatrixXd> phi,
@@ -301,7 +325,7 @@ MonodromyInfo ComputeMonodromy(const PreparedSystem& system, const ExponentialFa
                       "ComputeMonodromy: the exponential factors were built for a different "
                       "constant part or period");
   MonodromyStepper::Exponential(system, factors, workspace);
-  MonodromyStepper::Unpermute(system, MonodromyStepper::Result(workspace), phi);
+  system.InternalToUser(MonodromyStepper::Result(workspace), phi);
   MonodromyInfo info;
   info.steps = factors.steps();
   info.ok = MonodromyStepper::Result(workspace).allFinite();
@@ -314,7 +338,7 @@ MonodromyInfo ComputeMonodromyRungeKutta4(const PreparedSystem& system, int step
   MonodromyStepper::Check(system, workspace, phi);
   DESIGN_THROW_UNLESS(steps >= 1, "ComputeMonodromyRungeKutta4: steps must be >= 1");
   MonodromyStepper::RungeKutta4(system, steps, workspace);
-  MonodromyStepper::Unpermute(system, MonodromyStepper::Result(workspace), phi);
+  system.InternalToUser(MonodromyStepper::Result(workspace), phi);
   MonodromyInfo info;
   info.steps = steps;
   info.ok = MonodromyStepper::Result(workspace).allFinite();
@@ -329,7 +353,7 @@ MonodromyInfo ComputeMonodromyDormandPrince(const PreparedSystem& system,
   DESIGN_THROW_UNLESS(options.IsValid(&error), "DormandPrinceOptions: " + error);
   MonodromyStepper::Check(system, workspace, phi);
   MonodromyInfo info = MonodromyStepper::DormandPrince(system, options, workspace);
-  MonodromyStepper::Unpermute(system, MonodromyStepper::Result(workspace), phi);
+  system.InternalToUser(MonodromyStepper::Result(workspace), phi);
   return info;
 }
 

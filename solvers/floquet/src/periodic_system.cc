@@ -29,15 +29,25 @@ bool CheckMatrix(const Eigen::MatrixXd& m, Eigen::Index n, const std::string& na
   return true;
 }
 
-// ||D^-1 M D||_inf for the active rows M (r x n) of P, D = diag(d).
-double BalancedInfNorm(const Eigen::MatrixXd& m, const Eigen::VectorXd& d) {
-  double norm = 0.0;
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    double s = 0.0;
-    for (Eigen::Index j = 0; j < m.cols(); ++j) s += std::abs(m(i, j)) * d(j) / d(i);
-    norm = std::max(norm, s);
+// ||M||_inf (largest absolute row sum) of the active rows M (r x n) of P.
+double InfNorm(const Eigen::MatrixXd& m) {
+  return m.size() == 0 ? 0.0 : m.cwiseAbs().rowwise().sum().maxCoeff();
+}
+
+// In place M <- D^-1 M D with D = diag(d): exact, d holds powers of two.
+// For an r x n block of rows 0..r it scales like the top rows of the n x n similarity.
+void Similarity(const Eigen::VectorXd& d, Eigen::MatrixXd* m) {
+  if (m->size() == 0) return;
+  for (Eigen::Index j = 0; j < m->cols(); ++j)
+    for (Eigen::Index i = 0; i < m->rows(); ++i) (*m)(i, j) *= d(j) / d(i);
+}
+
+void Similarity(const Eigen::VectorXd& d, FourierMatrix* m) {
+  Similarity(d, &m->mean);
+  for (MatrixHarmonic& h : m->harmonics) {
+    Similarity(d, &h.sine);
+    Similarity(d, &h.cosine);
   }
-  return norm;
 }
 
 // Permuted copy P M P^T with perm[i] = old index of new index i.
@@ -224,7 +234,7 @@ PreparedSystem::PreparedSystem(const PeriodicSystem& system) {
     }
   }
   l_ = ExplicitForm(e_perm_.mean, a_perm_.mean, re_, "PeriodicSystem");
-  balance_ = BalancingScale(l_);
+  balance_ = Eigen::VectorXd::Ones(n_);
 
   const bool e_varies = !e_perm_.harmonics.empty();
   kind_ = e_varies ? Kind::kDescriptorFourier : Kind::kExplicitFourier;
@@ -238,10 +248,13 @@ PreparedSystem::PreparedSystem(const PeriodicSystem& system) {
           ExplicitForm(e_perm_.mean, h.cosine.size() ? h.cosine : zero, re_, "PeriodicSystem");
       p_sin_.push_back(s.topRows(r_));
       p_cos_.push_back(c.topRows(r_));
-      p_norm_bound_ +=
-          BalancedInfNorm(p_sin_.back(), balance_) + BalancedInfNorm(p_cos_.back(), balance_);
     }
     a_perm_.harmonics.clear();
+  }
+  Balance();
+  if (kind_ == Kind::kExplicitFourier) {
+    for (std::size_t k = 0; k < orders_.size(); ++k)
+      p_norm_bound_ += InfNorm(p_sin_[k]) + InfNorm(p_cos_[k]);
   }
   Finish();
 }
@@ -276,8 +289,34 @@ PreparedSystem::PreparedSystem(const CallablePeriodicSystem& system) {
     }
   }
   l_ = ExplicitForm(e0, a0, n_, "CallablePeriodicSystem");
-  balance_ = BalancingScale(l_);
+  balance_ = Eigen::VectorXd::Ones(n_);
+  Balance();
   Finish();
+}
+
+void PreparedSystem::Balance() {
+  // Work in balanced coordinates z = D^-1 x: closed AMB loops mix metres and controller states
+  // (||E^-1 A|| ~ 1e9 in SI units), and neither the eigen-solvers nor the step-count bound from
+  // ||P|| are invariant under such scaling. D balances |L| + sum_s |P(t_s)| (8 samples): L
+  // alone leaves a nearly flat family of balancings for chain-like second-order forms (D
+  // differing by 400x gave the same ||D^-1 L D|| but a 35x larger ||D^-1 P D||). Powers of two
+  // keep D^-1 E D, D^-1 A D exact and the identity rows of E intact.
+  Eigen::MatrixXd magnitude = l_.cwiseAbs();
+  if (r_ > 0) {
+    Scratch scratch = MakeScratch();
+    Eigen::MatrixXd p(r_, n_);
+    constexpr int kSamples = 8;
+    for (int k = 0; k < kSamples; ++k) {
+      EvaluatePeriodicRows(base_period_s() * k / kSamples, &scratch, p);
+      magnitude.topRows(r_) += p.cwiseAbs();
+    }
+  }
+  balance_ = BalancingScale(magnitude);
+  Similarity(balance_, &l_);
+  Similarity(balance_, &e_perm_);
+  Similarity(balance_, &a_perm_);
+  for (auto* series : {&p_sin_, &p_cos_})
+    for (Eigen::MatrixXd& m : *series) Similarity(balance_, &m);
 }
 
 void PreparedSystem::Finish() {
@@ -288,16 +327,24 @@ void PreparedSystem::Finish() {
   constexpr int kSamples = 64;
   for (int k = 0; k < kSamples; ++k) {
     EvaluatePeriodicRows(base_period_s() * k / kSamples, &scratch, p);
-    p_norm_bound_ = std::max(p_norm_bound_, BalancedInfNorm(p, balance_));
+    p_norm_bound_ = std::max(p_norm_bound_, InfNorm(p));
   }
   if (kind_ == Kind::kDescriptorFourier) max_order_ = std::max(max_order_, 1);
 }
 
 Eigen::MatrixXd PreparedSystem::ConstantPart() const {
   Eigen::MatrixXd out(n_, n_);
-  for (int j = 0; j < n_; ++j)
-    for (int i = 0; i < n_; ++i) out(perm_[i], perm_[j]) = l_(i, j);
+  InternalToUser(l_, out);
   return out;
+}
+
+void PreparedSystem::InternalToUser(const Eigen::Ref<const Eigen::MatrixXd>& internal,
+                                    Eigen::Ref<Eigen::MatrixXd> user) const {
+  DESIGN_DEMAND(internal.rows() == n_ && internal.cols() == n_ && user.rows() == n_ &&
+                user.cols() == n_);
+  for (int j = 0; j < n_; ++j)
+    for (int i = 0; i < n_; ++i)
+      user(perm_[i], perm_[j]) = internal(i, j) * (balance_(i) / balance_(j));
 }
 
 Eigen::MatrixXd PreparedSystem::FrozenExplicitMatrix(double phase_rad) const {
@@ -311,8 +358,7 @@ Eigen::MatrixXd PreparedSystem::FrozenExplicitMatrix(double phase_rad) const {
     internal.topRows(r_) += p;
   }
   Eigen::MatrixXd out(n_, n_);
-  for (int j = 0; j < n_; ++j)
-    for (int i = 0; i < n_; ++i) out(perm_[i], perm_[j]) = internal(i, j);
+  InternalToUser(internal, out);
   return out;
 }
 
@@ -351,6 +397,13 @@ void PreparedSystem::EvaluatePeriodicRows(double t_s, Scratch* scratch,
     e.setIdentity();
     a.setZero();
     evaluator_(t_s, e, a);
+    for (int j = 0; j < n_; ++j) {
+      for (int i = 0; i < n_; ++i) {
+        const double f = balance_(j) / balance_(i);
+        e(i, j) *= f;
+        a(i, j) *= f;
+      }
+    }
   } else {
     e_perm_.EvaluateAtPhase(phase, e);
     a_perm_.EvaluateAtPhase(phase, a);

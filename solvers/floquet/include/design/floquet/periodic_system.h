@@ -94,18 +94,28 @@ class PreparedSystem {
   bool is_constant() const { return constant_; }
   /// Largest harmonic order in units of the base fundamental 2 pi g / T (0 if constant).
   int max_harmonic_order() const { return max_order_; }
-  /// max_t ||D^-1 P(t) D||_inf [1/s], D the balancing scale of L (so that position and velocity
-  /// rows of a second-order form are comparable): a bound from the coefficients, or sampled at
+  /// max_t ||P(t)||_inf in the internal (balanced) coordinates, where position and velocity rows
+  /// of a second-order form are comparable [1/s]: a bound from the coefficients, or sampled at
   /// 64 points when E varies or for callables. Sets the lower bound on the step count.
   double periodic_part_norm_bound() const { return p_norm_bound_; }
   /// L = E0^-1 A0 in the user's state order [1/s].
   Eigen::MatrixXd ConstantPart() const;
   /// E0^-1 A0 + P at phase (explicit frozen system) in the user's state order [1/s].
   Eigen::MatrixXd FrozenExplicitMatrix(double phase_rad) const;
-  /// L in the internal (permuted) order.
+  /// L in the internal coordinates: permuted and balanced, D^-1 Pi L Pi^T D.
   const Eigen::MatrixXd& internal_constant_part() const { return l_; }
   /// perm[i] = user index of internal state i.
   const std::vector<int>& permutation() const { return perm_; }
+  /// d: internal state i is user state perm[i] divided by d[i]. Powers of two from the
+  /// Parlett-Reinsch balancing (see BalancingScale) of |L| + sum of |P(t)| at 8 samples, so the
+  /// similarity is exact. Every
+  /// computation runs in these coordinates, which makes the results independent of the units
+  /// the user chose (metres vs micrometres, A s for controller states).
+  const Eigen::VectorXd& balancing_scale() const { return balance_; }
+  /// Writes the user-coordinate matrix D M D^-1 (un-permuted) of an internal-coordinate n x n
+  /// matrix M (e.g. a monodromy) into `user`. No allocation.
+  void InternalToUser(const Eigen::Ref<const Eigen::MatrixXd>& internal,
+                      Eigen::Ref<Eigen::MatrixXd> user) const;
 
   /// Scratch for EvaluatePeriodicRows, sized from the model.
   struct Scratch {
@@ -117,12 +127,13 @@ class PreparedSystem {
   /// True if `scratch` (made by MakeScratch of some system) serves this system: a system
   /// with a time-varying E needs the descriptor scratch that an explicit one does not have.
   bool ScratchFits(const Scratch& scratch) const;
-  /// Writes the r active rows of P(t) (internal order, r x n) for time t in base-period
+  /// Writes the r active rows of P(t) (internal coordinates, r x n) for time t in base-period
   /// coordinates [s]. No allocation with Fourier input.
   void EvaluatePeriodicRows(double t_s, Scratch* scratch, Eigen::Ref<Eigen::MatrixXd> out) const;
 
  private:
   enum class Kind { kExplicitFourier, kDescriptorFourier, kCallable };
+  void Balance();
   void Finish();
   Kind kind_{Kind::kExplicitFourier};
   int n_{0}, r_{0}, re_{0};  // states, active rows, rows where E differs from identity
@@ -134,7 +145,7 @@ class PreparedSystem {
   double p_norm_bound_{0.0};
   std::vector<int> perm_;
   Eigen::MatrixXd l_;
-  Eigen::VectorXd balance_;  // balancing scale of l_
+  Eigen::VectorXd balance_;  // balancing scale d of the permuted L; l_ = D^-1 L D
   // kExplicitFourier: rows 0..r of E0^-1 A_k (sine, cosine), internal order, orders in base units.
   std::vector<int> orders_;
   std::vector<Eigen::MatrixXd> p_sin_, p_cos_;

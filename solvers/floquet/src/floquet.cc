@@ -98,6 +98,7 @@ struct FloquetWorkspace::Impl {
   double cached_base_period_s{0.0};
   std::vector<ExponentialFactors> factors;
   bool have_nominal{false};
+  bool have_nominal_vectors{false};
   Eigen::VectorXcd nominal_values;
   Eigen::PartialPivLU<Eigen::MatrixXcd> nominal_lu;
 };
@@ -148,12 +149,14 @@ const ExponentialFactors& FactorsFor(const PreparedSystem& s, int steps, Method 
   return w.factors.back();
 }
 
-void EnsureNominal(const PreparedSystem& s, Impl& w) {
-  if (w.have_nominal) return;
-  Eigen::EigenSolver<Eigen::MatrixXd> es(s.internal_constant_part(), true);
+// The nominal eigenvalues, and the eigenvector factorisation only if `vectors` (association).
+void EnsureNominal(const PreparedSystem& s, bool vectors, Impl& w) {
+  if (w.have_nominal && (w.have_nominal_vectors || !vectors)) return;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(s.internal_constant_part(), vectors);
   w.nominal_values = es.eigenvalues();
-  w.nominal_lu = Eigen::PartialPivLU<Eigen::MatrixXcd>(es.eigenvectors());
+  if (vectors) w.nominal_lu = Eigen::PartialPivLU<Eigen::MatrixXcd>(es.eigenvectors());
   w.have_nominal = true;
+  w.have_nominal_vectors = vectors;
 }
 
 // Monodromy over the base period with `steps` steps into `phi`, internal coordinates.
@@ -255,7 +258,7 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
   const double tb = s.base_period_s();
   result.period_multiplicity = g;
   result.reused_factors = SyncCache(s, w);
-  EnsureNominal(s, w);
+  EnsureNominal(s, o.associate_nominal_modes && !s.is_constant(), w);
   result.nominal_eigenvalues.assign(w.nominal_values.data(),
                                     w.nominal_values.data() + w.nominal_values.size());
   std::ostringstream msg;
@@ -358,11 +361,14 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
           // Only R-differences count towards the rate (the first one, R_2N - Phi_N, measures
           // Phi_N's error). R has order >= 5, so the asymptotic reduction is >= 32, but the
           // observed one fluctuates before that (10.5 on the NCV-shaped test system after a
-          // confirmed 16): after a confirmed 16, dividing by 8 stays above the true error for
-          // any reduction >= 9.
-          const bool asymptotic = level >= 3 && std::isfinite(previous_extrap) && diff > 0 &&
-                                  previous_extrap / diff >= 16.0;
-          estimate_extrap = asymptotic ? diff / 8.0 : diff;
+          // confirmed 16; 19 -> 11.5 -> 16 and 70 -> 51 elsewhere): once a reduction >= 16 is
+          // seen, the next one is taken as half the observed one, clamped to [8, 32] (32 = the
+          // order-5 rate): the estimate stays above the true error while the reduction does
+          // not fall by more than 2x from one doubling to the next.
+          const double reduction = diff > 0 ? previous_extrap / diff : 0.0;
+          const bool asymptotic =
+              level >= 3 && std::isfinite(previous_extrap) && diff > 0 && reduction >= 16.0;
+          estimate_extrap = asymptotic ? diff / std::clamp(0.5 * reduction, 8.0, 32.0) : diff;
           previous_extrap = diff;
         }
         const bool use_extrap =

@@ -1,10 +1,10 @@
 design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
   SOURCES input.cc output.cc run_context.cc sweep.cc study_kind.cc runner.cc builtin.cc
           kinds/laminate_study.cc kinds/rotordynamics_study.cc kinds/floquet_study.cc
-          driveline_input.cc
+          driveline_input.cc amb_input.cc
           kinds/ncv_stability_study.cc
           ${DESIGN_STUDY_KIND_SOURCES}
-  PUBLIC_DEPS design_core design_parallel design_model nlohmann_json::nlohmann_json
+  PUBLIC_DEPS design_core design_parallel design_model design_control design_robust nlohmann_json::nlohmann_json
   PRIVATE_DEPS tomlplusplus::tomlplusplus design_material design_section design_analysis design_floquet
-               design_robust ${DESIGN_STUDY_KIND_DEPS})
+               ${DESIGN_STUDY_KIND_DEPS})
 target_compile_definitions(design_study PRIVATE DESIGN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,158 @@
+#include "design/study/amb_input.h"
+
+#include <string>
+
+#include "design/control/amb.h"
+#include "design/core/error.h"
+
+namespace design::study {
+
+namespace {
+
+std::string Str(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+robust::AmbSite ReadAmbSite(const Table& t, const DrivelineInput& d, std::size_t index) {
+  robust::AmbSite site;
+  site.name = t.String("name", "AMB" + std::to_string(index + 1));
+  site.at = ReadStation(t, d);
+  if (!d.spec.segments[static_cast<std::size_t>(site.at.segment)].rotating) {
+    t.Fail("segment", "an AMB acts on a rotating segment (a shaft), not on a foundation beam");
+  }
+  const control::AmbOptions def;
+  control::AmbOptions& a = site.amb;
+  a.gap_m = t.Quantity("gap_um", unit::kMicrometre, Range::Positive(), def.gap_m * 1e6);
+  a.backup_gap_m =
+      t.Quantity("backup_gap_um", unit::kMicrometre, Range::Positive(), def.backup_gap_m * 1e6);
+  if (a.backup_gap_m > a.gap_m) {
+    t.Fail("backup_gap_um",
+           "the backup gap " + Str(a.backup_gap_m * 1e6) + " um exceeds the magnetic gap " +
+               Str(a.gap_m * 1e6) +
+               " um: the rotor would touch the stator first (allowed (0, gap_um])");
+  }
+  a.bias_current_A =
+      t.Quantity("bias_current_A", unit::kAmpere, Range::Positive(), def.bias_current_A);
+  a.saturation_current_A = t.Quantity("saturation_current_A", unit::kAmpere, Range::Positive(),
+                                      def.saturation_current_A);
+  if (!(a.saturation_current_A > a.bias_current_A)) {
+    t.Fail("saturation_current_A", "must exceed bias_current_A = " + Str(a.bias_current_A) +
+                                       " A (allowed (bias_current_A, inf))");
+  }
+  a.force_constant_N_m2_A2 =
+      t.Number("force_constant_N_m2_A2", Range::Positive(), def.force_constant_N_m2_A2);
+  a.peak_force_N = t.Quantity("peak_force_N", unit::kNewton, Range::Positive(), def.peak_force_N);
+  a.rms_force_N = t.Quantity("rms_force_N", unit::kNewton, Range::Positive(), def.rms_force_N);
+  a.control_axis_angle_rad =
+      t.Quantity("control_axis_angle_deg", unit::kDegree, Range::Closed(-360, 360),
+                 def.control_axis_angle_rad / units::kDegToRad);
+  a.sensor_offset_m =
+      t.Quantity("sensor_offset_mm", unit::kMillimetre, Range::Any(), def.sensor_offset_m * 1e3);
+  a.rotor_mass_kg =
+      t.Quantity("rotor_mass_kg", unit::kKilogram, Range::NonNegative(), def.rotor_mass_kg);
+  a.rotor_length_m = t.Quantity("rotor_length_mm", unit::kMillimetre, Range::NonNegative(),
+                                def.rotor_length_m * 1e3);
+  a.rotor_polar_inertia_kg_m2 = t.Quantity("rotor_polar_inertia_kg_m2", unit::kKilogramSquareMetre,
+                                           Range::NonNegative(), def.rotor_polar_inertia_kg_m2);
+  a.rotor_transverse_inertia_kg_m2 =
+      t.Quantity("rotor_transverse_inertia_kg_m2", unit::kKilogramSquareMetre, Range::NonNegative(),
+                 def.rotor_transverse_inertia_kg_m2);
+  std::string error;
+  if (!site.IsValid(d.spec, &error)) {
+    // The field checks above leave only the sensor plane falling off the segment.
+    t.Fail(t.Has("sensor_offset_mm") ? "sensor_offset_mm" : "x_m", error);
+  }
+  return site;
+}
+
+}  // namespace
+
+control::AxisControllerOptions ReadAxisController(const Table& t) {
+  control::AxisControllerOptions c;
+  c.pid.kp_A_m = t.Number("kp_A_m", Range::Any());
+  c.pid.kd_A_s_m = t.Number("kd_A_s_m", Range::Any());
+  c.pid.ki_A_m_s = t.Number("ki_A_m_s", Range::Any());
+  c.pid.derivative_rolloff_hz =
+      t.Quantity("derivative_rolloff_Hz", unit::kHertz, Range::NonNegative(), 0);
+  if (const auto s = t.OptionalSubtable("delay")) {
+    control::PadeDelayOptions o;
+    const bool rate = s->Has("sample_rate_Hz");
+    const bool tau = s->Has("delay_s");
+    if (rate == tau) s->Fail("delay_s", "give either sample_rate_Hz or delay_s (exactly one)");
+    if (rate) {
+      const double fs = s->Quantity("sample_rate_Hz", unit::kHertz, Range::Positive());
+      const double n = s->Number("computation_samples", Range::NonNegative(), 1.0);
+      o.delay_s = control::PadeDelayOptions::DigitalControllerDelay(fs, n);
+    } else {
+      o.delay_s = s->Quantity("delay_s", unit::kSecond, Range::NonNegative());
+    }
+    o.order = static_cast<int>(s->Integer("pade_order", 1, 10, o.order));
+    c.delay = o;
+  }
+  if (const auto s = t.OptionalSubtable("low_pass")) {
+    control::SecondOrderLowPassOptions o;
+    o.natural_frequency_hz = s->Quantity("corner_Hz", unit::kHertz, Range::Positive());
+    o.damping_ratio = s->Number("damping_ratio", Range::Positive(), o.damping_ratio);
+    c.low_pass = o;
+  }
+  if (const auto s = t.OptionalSubtable("lead_lag")) {
+    control::LeadLagOptions o;
+    o.zero_hz = s->Quantity("zero_Hz", unit::kHertz, Range::Positive());
+    o.pole_hz = s->Quantity("pole_Hz", unit::kHertz, Range::Positive());
+    c.lead_lag = o;
+  }
+  if (const auto s = t.OptionalSubtable("amplifier")) {
+    control::FirstOrderLowPassOptions o;
+    o.bandwidth_hz = s->Quantity("bandwidth_Hz", unit::kHertz, Range::Positive());
+    c.amplifier = o;
+  }
+  std::string error;
+  DESIGN_DEMAND(c.IsValid(&error));  // every field was range-checked above
+  return c;
+}
+
+AmbDrivelineInput ReadAmbDriveline(const Table& t) {
+  AmbDrivelineInput in;
+  in.driveline = ReadDriveline(t);
+  const std::vector<Table> ambs = t.TableArray("ambs");
+  for (std::size_t k = 0; k < ambs.size(); ++k) {
+    robust::AmbSite site = ReadAmbSite(ambs[k], in.driveline, k);
+    for (const robust::AmbSite& other : in.ambs) {
+      if (other.name == site.name) ambs[k].Fail("name", "AMB \"" + site.name + "\" given twice");
+    }
+    in.ambs.push_back(std::move(site));
+  }
+  if (const auto c = t.OptionalSubtable("controller")) {
+    in.controller = ReadAxisController(*c);
+    in.has_controller = true;
+  } else if (!in.ambs.empty()) {
+    t.Fail("controller",
+           "[driveline.controller] is required with [[driveline.ambs]] (kp_A_m, kd_A_s_m, "
+           "ki_A_m_s, optional delay, low_pass, lead_lag, amplifier)");
+  }
+  robust::AddAmbsToSpec(in.ambs, &in.driveline.spec);  // sites validated above: cannot throw
+  return in;
+}
+
+std::vector<model::BearingSpec> AmbEquivalentBearings(const AmbDrivelineInput& input) {
+  std::vector<model::BearingSpec> out;
+  for (const robust::AmbSite& site : input.ambs) {
+    const control::AmbLinearization g = control::LinearizeAmb(site.amb);
+    const double k = g.current_gain_N_A * input.controller.pid.kp_A_m - g.position_stiffness_N_m;
+    const double c = g.current_gain_N_A * input.controller.pid.kd_A_s_m;
+    DESIGN_THROW_UNLESS(k > 0, "AMB '" + site.name + "': k_i kp - k_x = " + Str(k) +
+                                   " N/m is not positive: the PD-equivalent bearing cannot "
+                                   "levitate (need kp_A_m > " +
+                                   Str(g.position_stiffness_N_m / g.current_gain_N_A) + ")");
+    model::BearingSpec b;
+    b.at = site.at;
+    b.stiffness_N_m = Eigen::Matrix2d::Identity() * k;
+    b.damping_N_s_m = Eigen::Matrix2d::Identity() * c;
+    out.push_back(b);
+  }
+  return out;
+}
+
+}  // namespace design::study

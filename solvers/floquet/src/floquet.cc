@@ -97,6 +97,8 @@ struct FloquetWorkspace::Impl {
   Eigen::MatrixXd cached_l;
   double cached_base_period_s{0.0};
   std::vector<ExponentialFactors> factors;
+  // (m, phi_k(L h / 2)) with h = base period / m, for the ETDRK4 levels and finer ones.
+  std::vector<std::pair<int, PhiFunctions>> phi_sets;
   bool have_nominal{false};
   bool have_nominal_vectors{false};
   Eigen::VectorXcd nominal_values;
@@ -117,6 +119,7 @@ bool FloquetWorkspace::Fits(const PreparedSystem& s) const {
 }
 void FloquetWorkspace::ClearCache() {
   impl_->factors.clear();
+  impl_->phi_sets.clear();
   impl_->have_nominal = false;
   impl_->cached_l.resize(0, 0);
 }
@@ -133,9 +136,15 @@ bool SyncCache(const PreparedSystem& s, Impl& w) {
   w.cached_l = s.internal_constant_part();
   w.cached_base_period_s = s.base_period_s();
   w.factors.clear();
+  w.phi_sets.clear();
   w.have_nominal = false;
   return false;
 }
+
+// How many step-count doublings finer than the first level the ETDRK4 phi-functions are
+// computed at: coarser levels then cost one doubling (4 products) each instead of a Taylor sum
+// and log2(|L|h) doublings (about 25-45 products). 3 covers the usual 3-5 levels.
+constexpr int kPhiLevelsAhead = 3;
 
 const ExponentialFactors& FactorsFor(const PreparedSystem& s, int steps, Method method, Impl& w,
                                      bool* reused) {
@@ -145,7 +154,30 @@ const ExponentialFactors& FactorsFor(const PreparedSystem& s, int steps, Method 
     }
   }
   *reused = false;
-  w.factors.emplace_back(s, steps, method);
+  if (method != Method::kExponentialRK4) {
+    w.factors.emplace_back(s, steps, method);
+    return w.factors.back();
+  }
+  // phi_k(L h / 2) for this level: cached, or computed kPhiLevelsAhead doublings finer and
+  // doubled down to this level, caching every set on the way.
+  const PhiFunctions* half = nullptr;
+  for (const auto& [m, set] : w.phi_sets)
+    if (m == steps) half = &set;
+  if (half == nullptr) {
+    int m = steps << kPhiLevelsAhead;
+    PhiFunctions set =
+        ComputePhiFunctions(s.internal_constant_part() * (0.5 * s.base_period_s() / m));
+    while (true) {
+      bool known = false;
+      for (const auto& entry : w.phi_sets) known = known || entry.first == m;
+      if (!known) w.phi_sets.emplace_back(m, set);
+      if (m == steps) break;
+      set = DoublePhiFunctions(set);
+      m /= 2;
+    }
+    half = &w.phi_sets.back().second;
+  }
+  w.factors.emplace_back(s, steps, *half);
   return w.factors.back();
 }
 

@@ -47,18 +47,7 @@ ExponentialFactors::ExponentialFactors(const PreparedSystem& system, int steps, 
   const int n = system.num_states(), r = system.num_active_rows();
   const double h = step_s_;
   if (method == Method::kExponentialRK4) {
-    const PhiFunctions half = ComputePhiFunctions(l_ * (0.5 * h));
-    const PhiFunctions full = DoublePhiFunctions(half);
-    e_half_ = half.phi[0];
-    e_full_ = full.phi[0];
-    g1_ = (0.5 * h) * half.phi[1].leftCols(r);
-    g2_ = h * half.phi[2].leftCols(r);
-    g3_.resize(n, 2 * r);
-    g3_ << h * full.phi[1].leftCols(r), (2.0 * h) * full.phi[2].leftCols(r);
-    g4_.resize(n, 3 * r);
-    g4_ << h * (full.phi[1] - 3.0 * full.phi[2] + 4.0 * full.phi[3]).leftCols(r),
-        h * (2.0 * full.phi[2] - 4.0 * full.phi[3]).leftCols(r),
-        h * (4.0 * full.phi[3] - full.phi[2]).leftCols(r);
+    InitKrogstad(ComputePhiFunctions(l_ * (0.5 * h)), r);
   } else if (method == Method::kLawson4) {
     ExpmWorkspace ws(n);
     e_half_.resize(n, n);
@@ -69,6 +58,35 @@ ExponentialFactors::ExponentialFactors(const PreparedSystem& system, int steps, 
     g3_.resize(n, 2 * r);
     g3_ << (h / 6.0) * e_full_.leftCols(r), (h / 3.0) * e_half_.leftCols(r);
   }
+}
+
+ExponentialFactors::ExponentialFactors(const PreparedSystem& system, int steps,
+                                       const PhiFunctions& half)
+    : steps_(steps), method_(Method::kExponentialRK4), base_period_s_(system.base_period_s()) {
+  DESIGN_THROW_UNLESS(steps >= 1, "ExponentialFactors: steps must be >= 1");
+  const int n = system.num_states();
+  for (const Eigen::MatrixXd& m : half.phi)
+    DESIGN_THROW_UNLESS(m.rows() == n && m.cols() == n,
+                        "ExponentialFactors: the phi-functions must be n x n");
+  step_s_ = system.base_period_s() / steps;
+  l_ = system.internal_constant_part();
+  InitKrogstad(half, system.num_active_rows());
+}
+
+void ExponentialFactors::InitKrogstad(const PhiFunctions& half, int active) {
+  const int n = static_cast<int>(l_.rows());
+  const double h = step_s_;
+  const PhiFunctions full = DoublePhiFunctions(half);
+  e_half_ = half.phi[0];
+  e_full_ = full.phi[0];
+  g1_ = (0.5 * h) * half.phi[1].leftCols(active);
+  g2_ = h * half.phi[2].leftCols(active);
+  g3_.resize(n, 2 * active);
+  g3_ << h * full.phi[1].leftCols(active), (2.0 * h) * full.phi[2].leftCols(active);
+  g4_.resize(n, 3 * active);
+  g4_ << h * (full.phi[1] - 3.0 * full.phi[2] + 4.0 * full.phi[3]).leftCols(active),
+      h * (2.0 * full.phi[2] - 4.0 * full.phi[3]).leftCols(active),
+      h * (4.0 * full.phi[3] - full.phi[2]).leftCols(active);
 }
 
 bool ExponentialFactors::Matches(const PreparedSystem& system) const {

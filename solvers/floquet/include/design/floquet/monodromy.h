@@ -42,6 +42,10 @@ class ExponentialFactors {
   /// Builds the factors of `system` for `steps` steps over its base period. For kRungeKutta4 and
   /// kDormandPrince54 nothing is stored. Allocates; costs about 20 + 4 log2(|L|h) products.
   ExponentialFactors(const PreparedSystem& system, int steps, Method method);
+  /// kExponentialRK4 factors from `half` = phi_0..phi_3 of L h / 2 (internal coordinates, h =
+  /// base period / steps), e.g. obtained by DoublePhiFunctions from a finer step count's: then
+  /// the set-up costs 4 products (the doubling to L h) instead of 20 + 4 log2(|L|h).
+  ExponentialFactors(const PreparedSystem& system, int steps, const PhiFunctions& half);
 
   /// Steps per base period.
   int steps() const { return steps_; }
@@ -54,6 +58,7 @@ class ExponentialFactors {
 
  private:
   friend class MonodromyStepper;
+  void InitKrogstad(const PhiFunctions& half, int active_rows);
   int steps_{0};
   double step_s_{0.0};
   Method method_{Method::kExponentialRK4};

@@ -353,6 +353,62 @@ TEST(NcvPeriodicTerms, AssemblyFromOneKinematicSeriesServesEverySpeed) {
   EXPECT_THROW(AssembleNcvPeriodicTerms(series, other), InputError);
 }
 
+// Tiny and zero bends: f = O(β²) sits near its own round-off, so a purely relative tail test
+// never converges (it used to double to 4096 samples and report kTailAboveTolerance). With the
+// absolute floor (NcvFourierOptions::absolute_tolerance) the series converges at once and
+// matches the small-angle law of one joint, whose neglected terms are O(β³) in g and O(β²) in H
+// (below 1e-11 for β ≤ 1e-6 rad):
+//   f = (β²/4) sin 2θ,   g(v'_in, w'_in, v'_out, w'_out) = (β/2)(−sin 2θ, cos 2θ − 1, sin 2θ,
+//   −cos 2θ − 1),   g(τ_0) = 1 + f_θ,   g(τ_1) = 1,   H_slopes = JointHessianAtZero(θ).
+TEST(NcvPeriodicTerms, TinyAndZeroMisalignmentConvergeWithFewSamples) {
+  for (double beta : {1e-6, 1e-9, 0.0}) {
+    NcvChain chain;
+    chain.joints = {{beta, 0.0, 0.0}};
+    const NcvKinematicSeries series = ComputeNcvKinematicSeries(chain, {});
+    std::printf("[ achieved ] beta = %.0e: %s\n", beta, series.message.c_str());
+    ASSERT_EQ(series.status, NcvTermsStatus::kConverged) << series.message;
+    EXPECT_LE(series.num_samples, 64) << series.message;
+    const int i0 = SlopeIndex(0, JointSide::kInput, SlopePlane::kV);
+    double worst_f = 0.0, worst_g = 0.0, worst_h = 0.0;
+    for (int j = 0; j < 11; ++j) {
+      const double theta = 0.05 + kPi * j / 11.0;
+      const double s2 = std::sin(2 * theta), c2 = std::cos(2 * theta);
+      worst_f = std::max(
+          worst_f, std::abs(series.deviation.Evaluate(theta)(0, 0) - 0.25 * beta * beta * s2));
+      Eigen::VectorXd g_ref(6);
+      g_ref << 1.0 + 0.5 * beta * beta * c2, -0.5 * beta * s2, 0.5 * beta * (c2 - 1.0),
+          0.5 * beta * s2, -0.5 * beta * (c2 + 1.0), 1.0;
+      worst_g = std::max(worst_g, (series.gradient.Evaluate(theta) - g_ref).cwiseAbs().maxCoeff());
+      const Eigen::MatrixXd h = series.hessian.Evaluate(theta);
+      worst_h = std::max(worst_h,
+                         (h.block(i0, i0, 4, 4) - JointHessianAtZero(theta)).cwiseAbs().maxCoeff());
+    }
+    Report("tiny bend: f vs (beta^2/4) sin 2theta (abs)", worst_f);
+    Report("tiny bend: g vs small-angle law (abs)", worst_g);
+    Report("tiny bend: H slopes vs closed form (abs)", worst_h);
+    EXPECT_LT(worst_f, 1e-15);
+    EXPECT_LT(worst_g, 1e-14);
+    EXPECT_LT(worst_h, 1e-11);
+  }
+  // The thesis's Ch. 3 chain (ψ = 0°, 90°, 0°; A: δ, C: −δ) at a tiny offset, wound up.
+  NcvChain offset;
+  offset.joints = {{1e-6, 0.0, 0.0}, {0.0, 0.0, 90.0 * kDeg}, {-1e-6, 0.0, 0.0}};
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(offset.num_coordinates());
+  q[TwistIndex(1)] = q[TwistIndex(2)] = -0.45;
+  const NcvKinematicSeries wound = ComputeNcvKinematicSeries(offset, q);
+  std::printf("[ achieved ] Ch. 3 chain at 1e-6 rad, wound up: %s\n", wound.message.c_str());
+  EXPECT_EQ(wound.status, NcvTermsStatus::kConverged) << wound.message;
+  EXPECT_LE(wound.num_samples, 64);
+  // Without the floor (the former purely relative test) the same bend does not converge.
+  NcvFourierOptions relative_only;
+  relative_only.absolute_tolerance = 0.0;
+  relative_only.max_samples = 128;
+  NcvChain tiny;
+  tiny.joints = {{1e-6, 0.0, 0.0}};
+  EXPECT_EQ(ComputeNcvKinematicSeries(tiny, {}, relative_only).status,
+            NcvTermsStatus::kTailAboveTolerance);
+}
+
 TEST(NcvPeriodicTerms, RejectsInvalidInput) {
   NcvChain chain = Ah64Chain(1.0 * kDeg, 0.0);
   NcvOperatingPoint op;
@@ -368,6 +424,10 @@ TEST(NcvPeriodicTerms, RejectsInvalidInput) {
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("min_samples"), std::string::npos);
   EXPECT_THROW(ComputeNcvPeriodicTerms(chain, op, options), InputError);
+  options = NcvFourierOptions{};
+  options.absolute_tolerance = -1.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("absolute_tolerance"), std::string::npos);
 }
 
 }  // namespace

@@ -79,17 +79,22 @@ struct Group {
 };
 std::vector<Group> Groups(int n) { return {{0, 1}, {1, n}, {1 + n, n * n}}; }
 
-double GroupScale(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Group& g) {
-  return std::max(a.middleRows(g.begin, g.size).cwiseAbs().maxCoeff(),
-                  b.middleRows(g.begin, g.size).cwiseAbs().maxCoeff());
+// The reference a group's coefficients are judged against: its largest coefficient, but not
+// less than `floor` = absolute / relative tolerance (NcvFourierOptions::absolute_tolerance), so
+// that a tiny series (f = O(β²) at a tiny bend) is not judged by its own round-off.
+double GroupScale(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Group& g,
+                  double floor) {
+  return std::max({a.middleRows(g.begin, g.size).cwiseAbs().maxCoeff(),
+                   b.middleRows(g.begin, g.size).cwiseAbs().maxCoeff(), floor});
 }
 
-// Largest |coefficient| / group scale over harmonics k ∈ [k0, k1] (inclusive), all groups.
-double RelativeMax(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int n, int k0, int k1) {
+// Largest |coefficient| / group reference over harmonics k ∈ [k0, k1] (inclusive), all groups.
+double RelativeMax(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int n, int k0, int k1,
+                   double floor) {
   double worst = 0.0;
   if (k1 < k0) return 0.0;
   for (const Group& g : Groups(n)) {
-    const double scale = GroupScale(a, b, g);
+    const double scale = GroupScale(a, b, g, floor);
     if (scale == 0.0) continue;
     const double m = std::max(a.block(g.begin, k0, g.size, k1 - k0 + 1).cwiseAbs().maxCoeff(),
                               b.block(g.begin, k0, g.size, k1 - k0 + 1).cwiseAbs().maxCoeff());
@@ -100,10 +105,10 @@ double RelativeMax(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int n, in
 
 // Highest harmonic with a coefficient above tolerance × its group's scale.
 int LastSignificantHarmonic(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int n,
-                            double tolerance) {
+                            double tolerance, double floor) {
   const int kmax = static_cast<int>(a.cols()) - 1;
   for (int k = kmax; k >= 1; --k) {
-    if (RelativeMax(a, b, n, k, k) > tolerance) return k;
+    if (RelativeMax(a, b, n, k, k, floor) > tolerance) return k;
   }
   return 0;
 }
@@ -203,6 +208,9 @@ bool NcvFourierOptions::IsValid(std::string* error) const {
   }
   const bool power_of_two = min_samples >= 8 && (min_samples & (min_samples - 1)) == 0;
   if (!power_of_two) return fail("NcvFourierOptions.min_samples: must be a power of two >= 8");
+  if (!(std::isfinite(absolute_tolerance) && absolute_tolerance >= 0.0)) {
+    return fail("NcvFourierOptions.absolute_tolerance: must be finite and >= 0");
+  }
   if (max_samples < min_samples) {
     return fail("NcvFourierOptions.max_samples: must be >= min_samples");
   }
@@ -222,18 +230,19 @@ NcvKinematicSeries ComputeNcvKinematicSeries(const NcvChain& chain,
   NcvKinematicSeries out;
   out.equilibrium = equilibrium.size() == n ? equilibrium : Eigen::VectorXd::Zero(n);
   const double tol = options.relative_tolerance;
+  const double floor = options.absolute_tolerance / tol;  // smallest reference of a group
 
   // 1. Sample count from the size of the tail: double M until harmonics M/4 … M/2 are tail.
   int m = options.min_samples;
   Eigen::MatrixXd x = SampleKinematics(chain, out.equilibrium, m);
   Eigen::MatrixXd a, b;
   RealDft(x, m / 2, &a, &b);
-  double tail = RelativeMax(a, b, n, m / 4, m / 2);
+  double tail = RelativeMax(a, b, n, m / 4, m / 2, floor);
   while (tail > tol && 2 * m <= options.max_samples) {
     x = RefineSamples(chain, out.equilibrium, x);
     m *= 2;
     RealDft(x, m / 2, &a, &b);
-    tail = RelativeMax(a, b, n, m / 4, m / 2);
+    tail = RelativeMax(a, b, n, m / 4, m / 2, floor);
   }
   out.status = tail <= tol ? NcvTermsStatus::kConverged : NcvTermsStatus::kTailAboveTolerance;
 
@@ -246,9 +255,9 @@ NcvKinematicSeries ComputeNcvKinematicSeries(const NcvChain& chain,
     const int kcheck = m / 4;
     const Eigen::MatrixXd da = a2.leftCols(kcheck + 1) - a.leftCols(kcheck + 1);
     const Eigen::MatrixXd db = b2.leftCols(kcheck + 1) - b.leftCols(kcheck + 1);
-    double worst = 0.0;  // relative to the group scales of the fine spectrum
+    double worst = 0.0;  // relative to the group references of the fine spectrum
     for (const Group& g : Groups(n)) {
-      const double scale = GroupScale(a2, b2, g);
+      const double scale = GroupScale(a2, b2, g, floor);
       if (scale == 0.0) continue;
       worst = std::max(worst, std::max(da.middleRows(g.begin, g.size).cwiseAbs().maxCoeff(),
                                        db.middleRows(g.begin, g.size).cwiseAbs().maxCoeff()) /
@@ -260,10 +269,10 @@ NcvKinematicSeries ComputeNcvKinematicSeries(const NcvChain& chain,
     b = b2;
   }
   // 3. K harmonics, kept below M/4 so that products (up to 2K) are exact on the M-grid.
-  const int k_kin = std::min(LastSignificantHarmonic(a, b, n, tol), m / 4 - 1);
+  const int k_kin = std::min(LastSignificantHarmonic(a, b, n, tol, floor), m / 4 - 1);
   out.num_samples = m;
   out.kinematic_harmonics = k_kin;
-  out.tail = RelativeMax(a, b, n, k_kin + 1, static_cast<int>(a.cols()) - 1);
+  out.tail = RelativeMax(a, b, n, k_kin + 1, static_cast<int>(a.cols()) - 1, floor);
   out.deviation = ToPeriodic(a, b, 0, 1, 1, k_kin);
   out.gradient = ToPeriodic(a, b, 1, n, 1, k_kin);
   out.hessian = ToPeriodic(a, b, 1 + n, n, n, k_kin);

@@ -285,11 +285,7 @@ double TwoSegmentStaticWindup(const TwoSegmentModalModel& model, const coupling:
   return eta;
 }
 
-coupling::NcvFourierOptions TwoSegmentFourierOptions() {
-  coupling::NcvFourierOptions o;
-  o.max_samples = 256;
-  return o;
-}
+coupling::NcvFourierOptions TwoSegmentFourierOptions() { return coupling::NcvFourierOptions{}; }
 
 TwoSegmentKinematics ComputeTwoSegmentKinematics(const TwoSegmentModalModel& model,
                                                  double offset_misalignment_rad, double torque,

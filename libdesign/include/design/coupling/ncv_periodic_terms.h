@@ -60,8 +60,22 @@ struct NcvOperatingPoint {
 /// Controls of the sampling and of the harmonic count.
 struct NcvFourierOptions {
   /// Relative size below which a harmonic counts as the tail: a series keeps harmonic k while
-  /// some entry exceeds relative_tolerance × its largest coefficient. Dimensionless.
+  /// some entry exceeds max(relative_tolerance × its largest coefficient, absolute_tolerance).
+  /// Dimensionless.
   double relative_tolerance{1e-12};
+  /// Absolute size below which a coefficient of f, g or H counts as tail whatever the size of
+  /// its series, rad (f in rad; g and H in rad per rad and per rad², since every coupling
+  /// coordinate is an angle). The reference per series is 1 rad, the size of what it is
+  /// computed from or compared with: f = φ_L − θ is a difference of O(1) angles, so its samples
+  /// carry a round-off of about machine epsilon × π however small f is (f = O(β²), about 1e-12
+  /// at β = 1e-6 rad, would otherwise never meet the relative test and M would double to
+  /// max_samples); g always has the O(1) entry ∂φ_L/∂τ_N = 1 and H the O(1) slope products
+  /// (½ cos 2α at an aligned joint), so for them the floor coincides with the relative test;
+  /// and f enters the terms only beside g and H (K_Δ = J_L Ω0²(f_θθ H + g g_θθᵀ), T̄ = T0 +
+  /// T'Ω0 f_θ), so 1e-12 rad of f is as negligible as 1e-12 of g. The default is therefore
+  /// relative_tolerance × 1 rad. ≥ 0 (0 gives the purely relative test); values below about
+  /// 1e-15 rad are under the round-off floor and make tiny misalignments run to max_samples.
+  double absolute_tolerance{1e-12};
   /// First sample count M over one period θ ∈ [0, π) (power of two ≥ 8); doubled until the
   /// harmonics from M/4 to M/2 are all tail.
   int min_samples{16};
@@ -121,8 +135,10 @@ struct NcvKinematicSeries {
   std::string message;                                ///< human-readable summary
   int num_samples{0};                                 ///< samples M per period (≥ 4K + 4)
   int kinematic_harmonics{0};                         ///< harmonics K kept
-  double tail{0.0};             ///< largest relative coefficient above harmonic K
-  double aliasing_error{0.0};   ///< largest relative change of the coefficients M/2 → M
+  /// Largest coefficient above harmonic K relative to its series' reference (see
+  /// ComputeNcvKinematicSeries).
+  double tail{0.0};
+  double aliasing_error{0.0};   ///< largest change of the coefficients M/2 → M, same reference
   Eigen::VectorXd equilibrium;  ///< q̄ the series was computed at (coupling coordinates)
   PeriodicMatrix deviation;     ///< f(θ) (1 × 1), rad
   PeriodicMatrix gradient;      ///< g(θ) (n × 1)
@@ -130,10 +146,12 @@ struct NcvKinematicSeries {
 };
 
 /// Samples f, g, H (nested AD) at θ_j = jπ/M, doubles M from options.min_samples until the
-/// harmonics in [M/4, M/2] are below options.relative_tolerance (relative to the largest
-/// coefficient of f, of g and of H separately), checks aliasing against 2M and keeps the 2M
-/// spectrum truncated at K < M/4. `equilibrium` is q̄ (empty = zero). Throws InputError on
-/// invalid input; a tail still above tolerance at max_samples is reported in the status.
+/// harmonics in [M/4, M/2] are tail: below max(options.relative_tolerance × the largest
+/// coefficient of f, of g and of H separately, options.absolute_tolerance). Checks aliasing
+/// against 2M and keeps the 2M spectrum truncated at K < M/4. `tail` and `aliasing_error` are
+/// relative to each series' reference max(largest coefficient, absolute / relative tolerance).
+/// `equilibrium` is q̄ (empty = zero). Throws InputError on invalid input; a tail still above
+/// tolerance at max_samples is reported in the status.
 NcvKinematicSeries ComputeNcvKinematicSeries(const NcvChain& chain,
                                              const Eigen::VectorXd& equilibrium,
                                              const NcvFourierOptions& options = {});

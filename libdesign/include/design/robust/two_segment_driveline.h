@@ -129,11 +129,11 @@ struct TwoSegmentKinematics {
   coupling::NcvKinematicSeries series;  ///< f, g, H in coupling coordinates at q̄
 };
 
-/// Fourier options for the Ch. 3 kinematics: design::coupling's defaults with max_samples = 256.
-/// The harmonic tail of a bend δ falls like tan²(δ/2) per harmonic (M = 64 suffices at 8°); the
-/// cap matters at tiny misalignment, where f = O(δ²) is so small that its round-off floor never
-/// meets the *relative* tail criterion and the series would otherwise double to 4096 samples
-/// (status kTailAboveTolerance is then reported with a tail at round-off level).
+/// Fourier options for the Ch. 3 kinematics: design::coupling's defaults. The harmonic tail of
+/// a bend δ falls like tan²(δ/2) per harmonic: M = 32 at zero or tiny offsets, 64 up to 10°,
+/// 128 at 15°, at any windup. (A former cap max_samples = 256 worked around tiny offsets, where
+/// f = O(δ²) never met the purely relative tail test; NcvFourierOptions::absolute_tolerance
+/// now ends that, so the cap is gone and no Ch. 3 point reaches it.)
 coupling::NcvFourierOptions TwoSegmentFourierOptions();
 
 /// Computes the chain, the windup and the kinematic series (the costly, speed-independent part).

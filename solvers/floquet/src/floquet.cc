@@ -393,14 +393,13 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
           // Only R-differences count towards the rate (the first one, R_2N - Phi_N, measures
           // Phi_N's error). R has order >= 5, so the asymptotic reduction is >= 32, but the
           // observed one fluctuates before that (10.5 on the NCV-shaped test system after a
-          // confirmed 16; 19 -> 11.5 -> 16 and 70 -> 51 elsewhere): once a reduction >= 16 is
-          // seen, the next one is taken as half the observed one, clamped to [8, 32] (32 = the
-          // order-5 rate): the estimate stays above the true error while the reduction does
-          // not fall by more than 2x from one doubling to the next.
-          const double reduction = diff > 0 ? previous_extrap / diff : 0.0;
-          const bool asymptotic =
-              level >= 3 && std::isfinite(previous_extrap) && diff > 0 && reduction >= 16.0;
-          estimate_extrap = asymptotic ? diff / std::clamp(0.5 * reduction, 8.0, 32.0) : diff;
+          // confirmed 16): after a confirmed 16, dividing by 8 stays above the true error for
+          // any reduction >= 9. (Half the observed reduction, up to 32, was tried: on the
+          // NCV-shaped system at 100 RPM a reduction of 64 was followed by one of 10, and the
+          // estimate undersold the true error 3.5x.)
+          const bool asymptotic = level >= 3 && std::isfinite(previous_extrap) && diff > 0 &&
+                                  previous_extrap / diff >= 16.0;
+          estimate_extrap = asymptotic ? diff / 8.0 : diff;
           previous_extrap = diff;
         }
         const bool use_extrap =

@@ -28,10 +28,9 @@ struct FloquetOptions {
   /// Report the Richardson extrapolation R_2N = (16 Phi_2N - Phi_N) / 15 of the last two
   /// fixed-step monodromies (all fixed-step methods here have order 4; Hairer, Norsett &
   /// Wanner, Solving ODEs I, Sec. II.9), which cancels the h^4 error term. The estimate is then
-  /// |mu(R_2N) - mu(R_N)| (|mu(R_2N) - mu(Phi_N)| at the first doubling), divided by half the
-  /// observed reduction of the R-differences, clamped to [8, 32], once two successive
-  /// R-differences fall by >= 16 (R has order >= 5, so the asymptotic reduction is >= 32; half
-  /// the observed one leaves room for the irregular reductions seen before that), in full
+  /// |mu(R_2N) - mu(R_N)| (|mu(R_2N) - mu(Phi_N)| at the first doubling), divided by 8 once
+  /// two successive R-differences fall by >= 16 (R has order >= 5, so the asymptotic reduction
+  /// is >= 32; 8 leaves room for the irregular reductions seen before that), in full
   /// otherwise. The plain estimate is kept alongside; the analysis stops as soon as either meets
   /// multiplier_tolerance and reports the matrix that estimate belongs to (`extrapolated`
   /// says which), so extrapolation never costs more steps. Ignored by kDormandPrince54 and

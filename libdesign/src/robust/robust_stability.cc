@@ -144,11 +144,15 @@ std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
           if (sign < 0 && a == b) continue;
           const double w0 = freq[i][a] + sign * freq[i][b];
           const double w1 = freq[i + 1][a] + sign * freq[i + 1][b];
+          // Near-degenerate pairs (y–z twins, forward/backward of one mode) have difference
+          // frequencies that are not zones of the periodic system: skip them.
+          if (sign < 0 && std::abs(w0) < 0.05 * std::min(freq[i][a], freq[i][b])) continue;
           for (int k = 1; k <= options.max_order; ++k) {
             const double g0 = 2 * k * base[i] - std::abs(w0);
             const double g1 = 2 * k * base[i + 1] - std::abs(w1);
             if (g0 == 0 || g1 == 0 || (g0 < 0) == (g1 < 0)) continue;
             const double s = base[i] + (base[i + 1] - base[i]) * g0 / (g0 - g1);
+            if (s < options.min_speed_fraction * base.back()) continue;
             for (double f : {1.0 - options.relative_offset, 1.0, 1.0 + options.relative_offset}) {
               out.push_back(s * f);
             }
@@ -163,7 +167,7 @@ std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
   for (double v : out) {
     if (v < base.front() || v > base.back()) continue;
     if (!merged.empty() &&
-        v - merged.back() <= 0.25 * options.relative_offset * std::max(v, 1e-12)) {
+        v - merged.back() <= options.merge_fraction * std::max(v, 1e-12)) {
       continue;
     }
     merged.push_back(v);

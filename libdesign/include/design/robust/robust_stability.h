@@ -57,11 +57,16 @@ OperatingBox DefaultBox(int num_speeds, int num_torques, int num_misalignments);
 
 /// Options of RefineSpeedsAtCombinations.
 struct SpeedRefinementOptions {
-  int max_order{2};  ///< k of 2kΩ = ω_i ± ω_j (orders of the 2Ω harmonics), ≥ 1
+  int max_order{1};  ///< k of 2kΩ = ω_i ± ω_j (orders of the 2Ω harmonics), ≥ 1
   /// Modes with damping ratio above this are not followed (their zones are wide and shallow).
-  double max_damping_ratio{0.3};
+  double max_damping_ratio{0.1};
   /// Points inserted at each crossing: the crossing and ± this fraction of its speed [-].
   double relative_offset{0.002};
+  /// Crossings below this fraction of the top speed are not refined (at Ω → 0 the period
+  /// grows without bound and the zero-speed point is the frozen-angle case anyway) [-].
+  double min_speed_fraction{0.02};
+  /// Inserted points closer than this fraction of their speed to a neighbour are merged [-].
+  double merge_fraction{0.005};
   bool IsValid(std::string* error) const;
 };
 

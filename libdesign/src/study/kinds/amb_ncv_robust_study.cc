@@ -1,0 +1,349 @@
+// The `amb_ncv_robust` study: Configuration I (thesis Ch. 4) — the AH-64 driveline on three AMBs
+// with U-joint couplings under decentralised PID control (design/robust/ncv_amb_driveline.h):
+// the nominal closed-loop modal summary (Table 4.6), the robust stability of one design over the
+// operating box (Eq. 4.26–4.29: verdict per point, S, the worst Floquet exponent and where it
+// is), and S and the margin mapped over (k_p, k_d) at fixed k_I (Fig. 4.3), with the robust
+// region's intervals and the levitation limit.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "design/control/levitation.h"
+#include "design/robust/robust_stability.h"
+#include "design/study/kinds.h"
+#include "design/study/sweep.h"
+
+namespace design::study {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadToDeg = 180.0 / kPi;
+constexpr double kRadSToRpm = 60.0 / (2 * kPi);
+constexpr Unit kAmpPerMetre{"A_m", "A_m", 1.0, "amperes per metre"};
+constexpr Unit kAmpSecondPerMetre{"A_s_m", "A_s_m", 1.0, "ampere seconds per metre"};
+constexpr Unit kAmpPerMetreSecond{"A_m_s", "A_m_s", 1.0, "amperes per metre second"};
+constexpr Unit kDimensionless{"", "", 1.0, "dimensionless"};
+constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+struct Inputs {
+  robust::NcvAmbDrivelineSpec driveline = robust::ConfigurationOneSpec();
+  control::AxisControllerOptions controller{};
+  robust::OperatingBox box{};
+  bool refine_speeds{true};
+  floquet::FloquetOptions floquet{};
+  bool map{false};
+  std::vector<double> map_kp, map_kd;
+  bool map_verdict_only{false};
+};
+
+std::vector<double> Respace(const std::vector<double>& v, bool log) {
+  if (!log || v.size() < 2) return v;
+  std::vector<double> out(v.size());
+  const double a = std::log(v.front()), b = std::log(v.back());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    out[i] = std::exp(a + (b - a) * static_cast<double>(i) / static_cast<double>(v.size() - 1));
+  }
+  return out;
+}
+
+class AmbNcvRobustStudy final : public PreparedStudy {
+ public:
+  explicit AmbNcvRobustStudy(Inputs in) : in_(std::move(in)), driveline_(in_.driveline) {}
+
+  StudyStatus Run(RunContext& context) const override {
+    nlohmann::json& j = context.results();
+    const control::AmbFeedback fb = control::UniformFeedback(driveline_.ambs(), in_.controller);
+    j["model"] = {{"fe_dofs", driveline_.fe_model().num_dofs()},
+                  {"modes", driveline_.num_modes()},
+                  {"highest_retained_frequency_Hz",
+                   driveline_.basis_frequencies_rad_s().maxCoeff() / (2 * kPi)},
+                  {"first_truncated_frequency_Hz",
+                   driveline_.first_truncated_frequency_rad_s() / (2 * kPi)},
+                  {"closed_loop_states", 2 * driveline_.num_modes() + 6}};
+    WriteModalSummary(context, fb);
+    const control::LevitationLimit lev =
+        control::FindLevitationLimit(driveline_.NominalPlant(0.0).stiffness, driveline_.ambs());
+    j["levitation_limit_kp_A_m"] = lev.kp_A_m;
+
+    robust::OperatingBox box = in_.box;
+    if (in_.refine_speeds) {
+      box.speeds_rad_s = robust::RefineSpeedsAtCombinations(driveline_, fb, box.speeds_rad_s);
+    }
+    context.progress().Note("operating box: " + std::to_string(box.speeds_rad_s.size()) +
+                            " speeds x " + std::to_string(box.torques_N_m.size()) + " torques x " +
+                            std::to_string(box.misalignments_rad.size()) + " misalignments");
+    const robust::OperatingBoxKinematics kin =
+        robust::ComputeBoxKinematics(driveline_, box, context.options().parallelism);
+
+    // 1. The design point over the box, one sweep point per operating point.
+    SweepSpec spec{"design_point",
+                   Grid({{"misalignment_rad", box.misalignments_rad},
+                         {"load_torque_N_m", box.torques_N_m},
+                         {"speed_rad_s", box.speeds_rad_s}}),
+                   {"max_real_exponent_per_s", "unstable", "floquet_steps"}};
+    const SweepResult r = Sweep<robust::StabilityWorkspace>(
+        context, spec, [] { return robust::StabilityWorkspace{}; },
+        [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws) {
+          const std::size_t index = BoxIndex(box, p[2], p[1], p[0]);
+          const robust::DrivelinePeriodicPlant plant =
+              driveline_.Plant(box.Point(index), kin.cases[box.CaseOf(index)]);
+          const robust::PointStability s =
+              robust::EvaluatePointStability(plant, fb, in_.floquet, &ws);
+          return std::vector<double>{s.max_real_exponent_per_s,
+                                     s.verdict == floquet::Verdict::kStable ? 0.0 : 1.0,
+                                     static_cast<double>(s.steps)};
+        });
+    if (!r.complete) return IncompleteStatus(context, spec, r);
+    double stable_weight = 0, worst = -std::numeric_limits<double>::infinity();
+    std::size_t worst_row = 0, unstable = 0;
+    for (std::size_t row = 0; row < r.table.rows.size(); ++row) {
+      const std::vector<double>& v = r.table.rows[row];
+      const std::size_t index = BoxIndex(box, v[2], v[1], v[0]);
+      if (v[4] == 0.0) {
+        stable_weight += box.Weight(index);
+      } else {
+        ++unstable;
+      }
+      if (v[3] > worst) {
+        worst = v[3];
+        worst_row = row;
+      }
+    }
+    const std::vector<double>& wv = r.table.rows[worst_row];
+    const double index_s = unstable == 0 ? 1.0 : std::min(1.0, stable_weight);
+    j["design_point"] = {
+        {"kp_A_m", in_.controller.pid.kp_A_m},
+        {"kd_A_s_m", in_.controller.pid.kd_A_s_m},
+        {"ki_A_m_s", in_.controller.pid.ki_A_m_s},
+        {"points", r.table.rows.size()},
+        {"unstable_points", unstable},
+        {"robust_stability_index_S", index_s},
+        {"worst_exponent_per_s", worst},
+        {"worst_point",
+         {{"speed_rpm", wv[2] * kRadSToRpm},
+          {"load_torque_N_m", wv[1]},
+          {"misalignment_deg", wv[0] * kRadToDeg}}}};
+    CsvTable t = r.table;
+    t.comment = "Floquet stability of the design point over the operating box (Eq. 4.28); "
+                "unstable = 1 where rho(Phi(T)) >= 1";
+    context.output().WriteTable("design_point.csv", t);
+    for (std::size_t it = 0; it < box.torques_N_m.size(); it += std::max<std::size_t>(1, box.torques_N_m.size() - 1)) {
+      // Per extreme torque: exponent over speed and misalignment.
+      CsvTable slice;
+      slice.columns = {"speed_rad_s", "misalignment_rad", "max_real_exponent_per_s"};
+      for (const std::vector<double>& v : r.table.rows) {
+        if (v[1] == box.torques_N_m[it]) slice.rows.push_back({v[2], v[0], v[3]});
+      }
+      const std::string tag = "design_point_T" + std::to_string(static_cast<int>(box.torques_N_m[it]));
+      context.output().WriteTable(tag + ".csv", slice);
+      PlotSpec p;
+      p.kind = "heatmap";
+      p.file = tag + ".png";
+      p.title = "max Re λ of the design point, T_L = " + std::to_string(static_cast<int>(box.torques_N_m[it])) + " N·m";
+      p.csv = tag + ".csv";
+      p.x = "speed_rad_s";
+      p.x_scale = kRadSToRpm;
+      p.y = {"misalignment_rad", "max_real_exponent_per_s"};
+      p.y_scales = {kRadToDeg, 1.0};
+      p.xlabel = "shaft speed [RPM]";
+      p.ylabel = "misalignment θ [deg]";
+      p.clabel = "max Re λ [1/s]";
+      context.output().AddPlot(p);
+      if (box.torques_N_m.size() == 1) break;
+    }
+
+    if (in_.map) {
+      const StudyStatus s = RunMap(context, kin, lev.kp_A_m);
+      if (s.code != StudyStatus::Code::kComplete) return s;
+    }
+    return {StudyStatus::Code::kComplete,
+            "S = " + std::to_string(index_s) + ", worst exponent " + std::to_string(worst) +
+                " 1/s over " + std::to_string(r.table.rows.size()) + " operating points"};
+  }
+
+ private:
+  static std::size_t Find(const std::vector<double>& axis, double v) {
+    return static_cast<std::size_t>(std::find(axis.begin(), axis.end(), v) - axis.begin());
+  }
+  static std::size_t BoxIndex(const robust::OperatingBox& box, double speed, double torque,
+                              double mis) {
+    const std::size_t ns = box.speeds_rad_s.size(), nt = box.torques_N_m.size();
+    return Find(box.speeds_rad_s, speed) +
+           ns * (Find(box.torques_N_m, torque) + nt * Find(box.misalignments_rad, mis));
+  }
+
+  void WriteModalSummary(RunContext& context, const control::AmbFeedback& fb) const {
+    CsvTable t;
+    t.comment = "Nominal closed-loop natural frequencies (thesis Table 4.6): Omega = 0, no torque, "
+                "aligned; kind 0 = bending pair, 1 = torsion";
+    t.columns = {"kind", "frequency_Hz", "damping_ratio"};
+    nlohmann::json list = nlohmann::json::array();
+    for (const robust::NominalMode& m : robust::NominalModalSummary(driveline_, fb)) {
+      t.rows.push_back({m.kind == "torsion" ? 1.0 : 0.0, m.frequency_hz, m.damping_ratio});
+      list.push_back(
+          {{"kind", m.kind}, {"frequency_Hz", m.frequency_hz}, {"damping_ratio", m.damping_ratio}});
+    }
+    context.results()["table_4_6"] = list;
+    context.output().WriteTable("table_4_6.csv", t);
+  }
+
+  StudyStatus RunMap(RunContext& context, const robust::OperatingBoxKinematics& kin,
+                     double levitation_kp) const {
+    SweepSpec spec{"gain_map",
+                   Grid({{"kp_A_m", in_.map_kp}, {"kd_A_s_m", in_.map_kd}}),
+                   {"robust_stability_index_S", "worst_exponent_per_s", "robust",
+                    "points_evaluated"}};
+    struct Ws {
+      robust::StabilityWorkspace stability;
+      std::size_t hint{kNone};
+    };
+    const SweepResult r = Sweep<Ws>(
+        context, spec, [] { return Ws{}; },
+        [&](const std::vector<double>& p, std::size_t, Ws& ws) {
+          control::AxisControllerOptions c = in_.controller;
+          c.pid.kp_A_m = p[0];
+          c.pid.kd_A_s_m = p[1];
+          const control::AmbFeedback fb = control::UniformFeedback(driveline_.ambs(), c);
+          robust::RobustStabilityOptions ro;
+          ro.floquet = in_.floquet;
+          ro.stop_at_first_unstable = in_.map_verdict_only;
+          ro.first_point_hint = ws.hint;
+          const robust::RobustStabilityResult rr =
+              robust::EvaluateRobustStability(driveline_, kin, fb, ro, &ws.stability);
+          if (rr.first_unstable_point != kNone) ws.hint = rr.first_unstable_point;
+          const double nan = std::nan("");
+          return std::vector<double>{rr.complete ? rr.index : nan,
+                                     rr.complete ? rr.worst_exponent_per_s : nan,
+                                     rr.robustly_stable ? 1.0 : 0.0,
+                                     static_cast<double>(rr.evaluated)};
+        });
+    if (!r.complete) return IncompleteStatus(context, spec, r);
+    CsvTable t = r.table;
+    t.comment = "Robust stability index S (Eq. 4.29) and worst Floquet exponent over the box per "
+                "(kp, kd) design at kI = " + std::to_string(in_.controller.pid.ki_A_m_s);
+    context.output().WriteTable("gain_map.csv", t);
+    // Robust region: the bounding intervals of the S = 1 designs.
+    double kp_lo = HUGE_VAL, kp_hi = -HUGE_VAL, kd_lo = HUGE_VAL, kd_hi = -HUGE_VAL;
+    std::size_t robust_count = 0;
+    for (const std::vector<double>& v : r.table.rows) {
+      if (v[4] != 1.0) continue;
+      ++robust_count;
+      kp_lo = std::min(kp_lo, v[0]);
+      kp_hi = std::max(kp_hi, v[0]);
+      kd_lo = std::min(kd_lo, v[1]);
+      kd_hi = std::max(kd_hi, v[1]);
+    }
+    nlohmann::json region = {{"designs", r.table.rows.size()}, {"robust_designs", robust_count}};
+    if (robust_count > 0) {
+      region["kp_A_m"] = {kp_lo, kp_hi};
+      region["kd_A_s_m"] = {kd_lo, kd_hi};
+    }
+    context.results()["gain_map"] = region;
+    for (const char* col : {"robust_stability_index_S", "worst_exponent_per_s"}) {
+      if (in_.map_verdict_only && std::string(col) == "worst_exponent_per_s") continue;
+      PlotSpec p;
+      p.kind = "heatmap";
+      p.file = std::string("gain_map_") + (col[0] == 'r' ? "S" : "margin") + ".png";
+      p.title = std::string(col[0] == 'r' ? "Robust stability index S" : "Worst Floquet exponent") +
+                " (Fig. 4.3), kI = " + std::to_string(static_cast<int>(in_.controller.pid.ki_A_m_s)) +
+                " A/(m s)";
+      p.csv = "gain_map.csv";
+      p.x = "kd_A_s_m";
+      p.y = {"kp_A_m", col};
+      p.xlabel = "kd [A s/m]";
+      p.ylabel = "kp [A/m]";
+      p.logy = true;
+      p.clabel = col[0] == 'r' ? "S" : "max Re λ [1/s]";
+      p.markers = nlohmann::json::array(
+          {{{"x", in_.controller.pid.kd_A_s_m}, {"y", in_.controller.pid.kp_A_m},
+            {"label", "design point"}}});
+      p.hlines = nlohmann::json::array(
+          {{{"value", levitation_kp}, {"label", "levitation limit"}}});
+      context.output().AddPlot(p);
+    }
+    return {StudyStatus::Code::kComplete, ""};
+  }
+
+  Inputs in_;
+  robust::NcvAmbDriveline driveline_;
+};
+
+class AmbNcvRobustKind final : public StudyKind {
+ public:
+  std::string name() const override { return "amb_ncv_robust"; }
+  std::string summary() const override {
+    return "Configuration I: AMB-NCV driveline under PID, Table 4.6 modes, robust Floquet "
+           "stability over the operating box (S, margin) and (kp, kd) maps (Fig. 4.3)";
+  }
+  std::string needs() const override {
+    return "[driveline]? modes, torsion_damping_ratio, load_inertia_kg_m2, sensor_offset_mm,\n"
+           "      load_torque_speed_exponent (the Configuration I model of Tables 4.1-4.3)\n"
+           "[controller] kp_A_m, kd_A_s_m, ki_A_m_s\n"
+           "[box] speed_rpm, load_torque_Nm, misalignment_deg ({from,to,count} or arrays),\n"
+           "      misalignment_plane_deg, refine_speeds\n"
+           "[map]? kp_A_m, kd_A_s_m (axes), kp_spacing = linear|log, verdict_only\n"
+           "[floquet]? multiplier_tolerance";
+  }
+  std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
+    Inputs in;
+    if (const auto d = root.OptionalSubtable("driveline")) {
+      if (d->Has("modes")) in.driveline.num_modes = static_cast<int>(d->Integer("modes", 2, 60));
+      in.driveline.torsion_damping_ratio = d->Number(
+          "torsion_damping_ratio", Range::Closed(0, 1), in.driveline.torsion_damping_ratio);
+      if (d->Has("load_inertia_kg_m2")) {
+        in.driveline.load_inertia_kg_m2 =
+            d->Quantity("load_inertia_kg_m2", unit::kKilogramSquareMetre, Range::Closed(0, 1e4));
+      }
+      in.driveline.load_torque_speed_exponent =
+          d->Number("load_torque_speed_exponent", Range::Closed(0, 3), 0.0);
+      if (d->Has("sensor_offset_mm")) {
+        const double off =
+            d->Quantity("sensor_offset_mm", unit::kMillimetre, Range::Closed(-200, 200));
+        for (robust::AmbSite& s : in.driveline.ambs) s.amb.sensor_offset_m = off;
+      }
+    }
+    const Table c = root.Subtable("controller");
+    in.controller.pid.kp_A_m = c.Quantity("kp_A_m", kAmpPerMetre, Range::Positive());
+    in.controller.pid.kd_A_s_m = c.Quantity("kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6));
+    in.controller.pid.ki_A_m_s = c.Quantity("ki_A_m_s", kAmpPerMetreSecond, Range::Closed(0, 1e9));
+    const Table b = root.Subtable("box");
+    in.box.speeds_rad_s =
+        ReadAxis(b, "speed_rpm", unit::kRpm, Range::Closed(0, 60000), "speed_rad_s").values;
+    in.box.torques_N_m =
+        ReadAxis(b, "load_torque_Nm", unit::kNewtonMetre, Range::Closed(0, 1e5), "load_torque_N_m")
+            .values;
+    in.box.misalignments_rad =
+        ReadAxis(b, "misalignment_deg", unit::kDegree, Range::Closed(0, 30), "misalignment_rad")
+            .values;
+    if (b.Has("misalignment_plane_deg")) {
+      in.box.misalignment_plane_rad =
+          b.Quantity("misalignment_plane_deg", unit::kDegree, Range::Closed(-180, 180));
+    }
+    in.refine_speeds = b.Boolean("refine_speeds", true);
+    std::string error;
+    if (!in.box.IsValid(&error)) b.Fail("speed_rpm", error);
+    if (const auto m = root.OptionalSubtable("map")) {
+      in.map = true;
+      const bool log =
+          !m->Has("kp_spacing") || m->Choice("kp_spacing", {"linear", "log"}) == "log";
+      in.map_kp = Respace(ReadAxis(*m, "kp_A_m", kAmpPerMetre, Range::Positive(), "kp_A_m").values, log);
+      in.map_kd = ReadAxis(*m, "kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6), "kd_A_s_m").values;
+      in.map_verdict_only = m->Boolean("verdict_only", false);
+    }
+    if (const auto f = root.OptionalSubtable("floquet")) {
+      in.floquet.multiplier_tolerance = f->Number("multiplier_tolerance", Range::Closed(1e-12, 1e-3),
+                                                  in.floquet.multiplier_tolerance);
+    }
+    if (!in.driveline.IsValid(&error)) root.Fail("driveline", error);
+    return std::make_unique<AmbNcvRobustStudy>(std::move(in));
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<StudyKind> MakeAmbNcvRobustStudyKind() {
+  return std::make_unique<AmbNcvRobustKind>();
+}
+
+}  // namespace design::study

@@ -1,0 +1,77 @@
+// The `amb_ncv_robust` study kind end to end on studies/robust/smoke.toml: it runs, writes the
+// Table 4.6 summary and the design-point table, gives identical tables on one and two threads,
+// reports the levitation limit the library computes, and a design below it is not robust.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "design/control/levitation.h"
+#include "design/robust/ncv_amb_driveline.h"
+#include "design/study/runner.h"
+#include "design/study/study_kind.h"
+
+namespace design::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Read(const fs::path& p) {
+  std::ifstream is(p);
+  std::stringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+RunReport RunSmoke(const fs::path& out, int threads) {
+  RunOptions options;
+  options.output_dir = out.string();
+  options.parallelism.num_threads = threads;
+  options.plots.enabled = false;
+  SilentProgress progress;
+  return RunStudyFile(BuiltinStudies(),
+                      std::string(DESIGN_SOURCE_DIR) + "/studies/robust/smoke.toml", options,
+                      progress);
+}
+
+TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimit) {
+  const fs::path dir = fs::temp_directory_path() / ("amb_ncv_test_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const RunReport one = RunSmoke(dir / "one", 1);
+  ASSERT_EQ(one.status.code, StudyStatus::Code::kComplete) << one.status.message;
+  const RunReport two = RunSmoke(dir / "two", 2);
+  ASSERT_EQ(two.status.code, StudyStatus::Code::kComplete) << two.status.message;
+  for (const char* f : {"design_point.csv", "table_4_6.csv", "gain_map.csv"}) {
+    ASSERT_TRUE(fs::exists(dir / "one" / f)) << f;
+    EXPECT_EQ(Read(dir / "one" / f), Read(dir / "two" / f)) << f << " differs between threads";
+  }
+  const nlohmann::json r = nlohmann::json::parse(Read(one.results_json))["results"];
+  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  spec.num_modes = 8;
+  const robust::NcvAmbDriveline d(spec);
+  const control::LevitationLimit lev =
+      control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs());
+  EXPECT_NEAR(r["levitation_limit_kp_A_m"].get<double>(), lev.kp_A_m, 1e-9 * lev.kp_A_m);
+  EXPECT_EQ(r["design_point"]["points"].get<int>(), 12);
+  // kp = 1000 A/m is below the levitation limit: not robust, stopped at its first point.
+  ASSERT_LT(1000, lev.kp_A_m);
+  const std::string map = Read(dir / "one" / "gain_map.csv");
+  EXPECT_NE(map.find("1000,175,nan,nan,0,1"), std::string::npos) << map;
+  // The first torsion mode on the load inertia (closed form in ncv_amb_driveline_test).
+  bool torsion = false;
+  for (const auto& m : r["table_4_6"]) {
+    if (m["kind"] == "torsion" && std::abs(m["frequency_Hz"].get<double>() - 3.8977) < 2e-3) {
+      torsion = true;
+    }
+  }
+  EXPECT_TRUE(torsion);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace design::study

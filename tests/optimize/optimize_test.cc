@@ -248,6 +248,18 @@ TEST(Optimize, NanEvaluationsStopNloptAndAreRejectedByIpopt) {
     EXPECT_LE(Distance(r.best.continuous, kDiskOptimum), 1e-4) << r.FullReport(p);
   }
   {
+    // Ipopt with finite differences: the start sits 1e-6 m from the NaN region, so the first
+    // gradient's + point is NaN; Ipopt cannot recover from a failed gradient: nan_evaluation.
+    std::atomic<int> nans{0};
+    Problem p = make(&nans);
+    p.space.continuous[0].initial = 0.9 - 1e-6;
+    const OptimizeResult r = Optimize(p, Ipopt());
+    EXPECT_GT(nans.load(), 0);
+    EXPECT_EQ(r.status, Status::kNanEvaluation) << r.FullReport(p);
+    EXPECT_TRUE(r.feasible);
+    EXPECT_TRUE(r.best_evaluation.IsFinite());
+  }
+  {
     // Ipopt (analytic gradients): every fifth evaluator call returns NaN; Ipopt rejects those
     // trial points, shortens its steps and still converges.
     Problem p = Disk(true);

@@ -155,6 +155,10 @@ class Adaptor final : public Ipopt::TNLP {
     gu_ = u;
     have_gradients_ = true;
     gradients_ok_ = evaluator_->Gradients(x, &df_, &dc_);
+    if (!gradients_ok_ && !evaluator_->must_stop()) {
+      // Ipopt has no recovery from a failed gradient at an accepted point: stop and say why.
+      evaluator_->RequestStop(StopReason::kNan, "a gradient returned NaN or infinity");
+    }
     return gradients_ok_;
   }
 

@@ -109,6 +109,7 @@ bool StartEvaluator::Gradients(const double* u, Eigen::VectorXd* df, Eigen::Matr
   Evaluation e;
   if (!EvaluateAt(uv, &point, &e)) return false;
   if (!e.IsFinite()) return false;
+  Consider(point, e);  // the solver may ask for a gradient before the value (Ipopt does)
   if (!evaluator_.ProvidesGradients()) {
     const DifferencePlan plan =
         PlanDifferences(problem_.space, point, uv, options_.driver.differences);

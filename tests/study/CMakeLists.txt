@@ -1,3 +1,6 @@
 design_test(study_input SOURCES input_test.cc DEPS design::study)
 design_test(study_sweep SOURCES sweep_test.cc DEPS design::study)
 design_test(study_amb_input SOURCES amb_input_test.cc DEPS design::study)
+design_test(study_amb_frequency_response SOURCES amb_frequency_response_test.cc DEPS design::study)
+design_test(study_static_input SOURCES static_input_test.cc DEPS design::study design::analysis)
+design_test(study_amb_input_shipped SOURCES amb_input_shipped_test.cc DEPS design::study design::section)

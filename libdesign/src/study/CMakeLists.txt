@@ -1,8 +1,9 @@
 design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
   SOURCES input.cc output.cc run_context.cc sweep.cc study_kind.cc runner.cc builtin.cc
           kinds/laminate_study.cc kinds/rotordynamics_study.cc kinds/floquet_study.cc
-          driveline_input.cc amb_input.cc
-          kinds/ncv_stability_study.cc
+          driveline_input.cc amb_input.cc static_input.cc
+          kinds/ncv_stability_study.cc kinds/amb_frequency_response_study.cc
+          kinds/amb_ncv_robust_study.cc
           ${DESIGN_STUDY_KIND_SOURCES}
   PUBLIC_DEPS design_core design_parallel design_model design_control design_robust nlohmann_json::nlohmann_json
   PRIVATE_DEPS tomlplusplus::tomlplusplus design_material design_section design_analysis design_floquet

@@ -9,6 +9,8 @@ StudyRegistry BuiltinStudies() {
   registry.Add(MakeNcvStabilityStudyKind());
   registry.Add(MakeRotordynamicsStudyKind());
   registry.Add(MakeFloquetStudyKind());
+  registry.Add(MakeAmbFrequencyResponseStudyKind());
+  registry.Add(MakeAmbNcvRobustStudyKind());
   return registry;
 }
 

@@ -22,4 +22,10 @@ std::unique_ptr<StudyKind> MakeRotordynamicsStudyKind();
 /// `kind = "floquet"`: multipliers, exponents and the verdict of a user's periodic system.
 std::unique_ptr<StudyKind> MakeFloquetStudyKind();
 
+/// `kind = "amb_frequency_response"`: AMB closed loop at a speed: FRFs, sensitivity per axis
+/// with ISO 14839-3 zones, closed-loop modes, modal-reduction convergence.
+std::unique_ptr<StudyKind> MakeAmbFrequencyResponseStudyKind();
+/// Configuration I (thesis Ch. 4): AMB-NCV driveline under PID, robust Floquet stability.
+std::unique_ptr<StudyKind> MakeAmbNcvRobustStudyKind();
+
 }  // namespace design::study

@@ -9,8 +9,10 @@
 #include "design/analysis/campbell.h"
 #include "design/analysis/modes.h"
 #include "design/analysis/unbalance.h"
+#include "design/study/amb_input.h"
 #include "design/study/driveline_input.h"
 #include "design/study/kinds.h"
+#include "design/study/static_input.h"
 #include "design/study/sweep.h"
 
 namespace design::study {
@@ -85,17 +87,25 @@ struct UnbalanceInput {
 
 class RotordynamicsStudy final : public PreparedStudy {
  public:
-  RotordynamicsStudy(DrivelineInput d, ModesInput m, CampbellInput c, UnbalanceInput u)
-      : driveline_(std::move(d)), modes_(m), campbell_(std::move(c)), unbalance_(std::move(u)) {}
+  RotordynamicsStudy(DrivelineInput d, ModesInput m, CampbellInput c, UnbalanceInput u,
+                     std::string amb_note, StaticInput statics)
+      : driveline_(std::move(d)),
+        modes_(m),
+        campbell_(std::move(c)),
+        unbalance_(std::move(u)),
+        amb_note_(std::move(amb_note)),
+        statics_(std::move(statics)) {}
 
   StudyStatus Run(RunContext& context) const override {
     const model::RotorModel model = model::BuildRotorModel(driveline_.spec, driveline_.build);
     context.results()["model"] = {{"dofs", model.num_dofs()},
                                   {"nodes", model.nodes().size()},
                                   {"segments", driveline_.segment_names}};
+    if (!amb_note_.empty()) context.results()["model"]["ambs"] = amb_note_;
     if (modes_.enabled) Modes(context, model);
     if (campbell_.enabled) Campbell(context, model);
     if (unbalance_.enabled) Unbalance(context, model);
+    if (statics_.present) Statics(context, model);
     return {StudyStatus::Code::kComplete, "rotordynamic analyses done"};
   }
 
@@ -310,10 +320,88 @@ class RotordynamicsStudy final : public PreparedStudy {
     context.output().AddPlot(phase);
   }
 
+  /// Static equilibrium of every load case (Eq. 2.63) along the rotating segments, and the
+  /// coupling-misalignment influence coefficients (Eq. 2.64, or given as in Table 4.3).
+  void Statics(RunContext& context, const model::RotorModel& model) const {
+    nlohmann::json& j = context.results()["static"];
+    j["speed_rpm"] = statics_.speed_rad_s * kRadPerSToRpm;
+    analysis::StaticOptions o;
+    o.speed_rad_s = statics_.speed_rad_s;
+    CsvTable t;
+    t.comment = "Static equilibrium (thesis Eq. 2.63) of each load case along the rotating shaft";
+    t.columns = {"x_m"};
+    std::vector<Eigen::VectorXd> q;
+    nlohmann::json cases = nlohmann::json::array();
+    for (const auto& c : statics_.load_cases) {
+      const auto r = analysis::StaticEquilibrium(model, c, o);
+      nlohmann::json e{{"name", c.name}, {"message", r.message}};
+      if (r.status == analysis::Status::kSuccess) {
+        double vmax = 0, wmax = 0;
+        for (std::size_t n = 0; n < model.nodes().size(); ++n) {
+          if (!model.nodes()[n].rotating) continue;
+          const int node = static_cast<int>(n);
+          vmax = std::max(vmax,
+                          std::abs(model.DofRow(node, model::Dof::kLateralY).dot(r.displacement)));
+          wmax = std::max(wmax,
+                          std::abs(model.DofRow(node, model::Dof::kLateralZ).dot(r.displacement)));
+        }
+        e["max_abs_v_m"] = vmax;
+        e["max_abs_w_m"] = wmax;
+        e["relative_residual"] = r.relative_residual;
+        t.columns.push_back(c.name + "_v_m");
+        t.columns.push_back(c.name + "_w_m");
+        q.push_back(r.displacement);
+      }
+      cases.push_back(e);
+    }
+    j["load_cases"] = cases;
+    if (!q.empty()) {
+      for (std::size_t n = 0; n < model.nodes().size(); ++n) {
+        if (!model.nodes()[n].rotating) continue;
+        const int node = static_cast<int>(n);
+        std::vector<double> row{model.nodes()[n].x_m};
+        for (const auto& d : q) {
+          row.push_back(model.DofRow(node, model::Dof::kLateralY).dot(d));
+          row.push_back(model.DofRow(node, model::Dof::kLateralZ).dot(d));
+        }
+        t.rows.push_back(row);
+      }
+      context.output().WriteTable("static_equilibrium.csv", t);
+      PlotSpec p;
+      p.file = "static_equilibrium.png";
+      p.title = "Static deflection of the shaft under each load case";
+      p.csv = "static_equilibrium.csv";
+      p.x = "x_m";
+      p.xlabel = "axial position [m]";
+      p.ylabel = "deflection [mm]";
+      for (std::size_t k = 1; k < t.columns.size(); ++k) {
+        p.y.push_back(t.columns[k]);
+        p.y_scales.push_back(1e3);
+        p.labels.push_back(t.columns[k]);
+      }
+      context.output().AddPlot(p);
+    }
+    if (statics_.influence.present) {
+      nlohmann::json& f = j["influence_coefficients"];
+      try {
+        const analysis::MisalignmentInfluence c = ResolveInfluence(model, statics_);
+        f = {{"joints", c.joints},
+             {"c_v", c.c_v},
+             {"c_w", c.c_w},
+             {"source", c.source},
+             {"computed", !statics_.influence.given}};
+      } catch (const InputError& e) {
+        f = {{"error", e.what()}};
+      }
+    }
+  }
+
   DrivelineInput driveline_;
   ModesInput modes_;
   CampbellInput campbell_;
   UnbalanceInput unbalance_;
+  std::string amb_note_;  ///< how [[driveline.ambs]] entered the model (empty: none)
+  StaticInput statics_;
 };
 
 Eigen::VectorXd SpeedAxis(const Table& t, const char* key) {
@@ -342,14 +430,32 @@ class RotordynamicsKind final : public StudyKind {
            "speeds, unbalance response with API 684 amplification factors";
   }
   std::string needs() const override {
-    return "[driveline] (see design/study/driveline_input.h; usually included)\n"
+    return "[driveline] (see design/study/driveline_input.h, amb_input.h; usually included;\n"
+           "      [[driveline.ambs]] enter as PD-equivalent bearings)\n"
            "[modes]? count, speed_rpm\n"
            "[campbell]? speed_rpm (axis), branches, orders, operating_range_rpm\n"
            "[unbalance]? speed_rpm (axis), [[unbalance.masses]] segment, x_m, magnitude_g_mm,\n"
-           "      phase_deg; [[unbalance.outputs]] name, segment, x_m, dof; operating_range_rpm";
+           "      phase_deg; [[unbalance.outputs]] name, segment, x_m, dof; operating_range_rpm\n"
+           "[static]? speed_rpm, [[static.load_cases]], [static.influence] (static_input.h)";
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
-    DrivelineInput d = ReadDriveline(root.Subtable("driveline"));
+    const Table driveline = root.Subtable("driveline");
+    AmbDrivelineInput amb = ReadAmbDriveline(driveline);
+    DrivelineInput d = std::move(amb.driveline);
+    // A structural analysis sees real AMBs ([[driveline.ambs]]) as their collocated PD
+    // equivalents; the full loop (sensor offset, filters, integrator) is the business of the
+    // amb_frequency_response kind.
+    std::string amb_note;
+    if (!amb.ambs.empty()) {
+      try {
+        for (const model::BearingSpec& b : AmbEquivalentBearings(amb)) d.spec.bearings.push_back(b);
+      } catch (const InputError& e) {
+        driveline.Fail("controller", e.what());
+      }
+      amb_note = std::to_string(amb.ambs.size()) +
+                 " AMBs as PD-equivalent bearings at the actuator planes: k = k_i kp - k_x, "
+                 "c = k_i kd (integrator, filters, amplifier, delay and sensor offset left out)";
+    }
     ModesInput m;
     if (const auto t = root.OptionalSubtable("modes")) {
       m.enabled = true;
@@ -419,10 +525,12 @@ class RotordynamicsKind final : public StudyKind {
       }
       OperatingRange(*t, &u.min_operating, &u.max_operating);
     }
-    if (!m.enabled && !c.enabled && !u.enabled) {
-      root.Fail("", "name at least one analysis: [modes], [campbell] or [unbalance]");
+    StaticInput statics = ReadStatic(root, &d);
+    if (!m.enabled && !c.enabled && !u.enabled && !statics.present) {
+      root.Fail("", "name at least one analysis: [modes], [campbell], [unbalance] or [static]");
     }
-    return std::make_unique<RotordynamicsStudy>(std::move(d), m, std::move(c), std::move(u));
+    return std::make_unique<RotordynamicsStudy>(std::move(d), m, std::move(c), std::move(u),
+                                                std::move(amb_note), std::move(statics));
   }
 };
 

@@ -448,6 +448,35 @@ TEST(Optimize, ResumedRunReachesTheSameResultWithoutReEvaluating) {
   std::filesystem::remove(path);
 }
 
+TEST(Optimize, StartRangesSplitARunAcrossProcessesWithoutChangingIt) {
+  // Starts [0, 2) and [2, 4) run separately (as two processes would, each with its own history)
+  // give exactly the starts of the whole run; the history has one line per evaluation.
+  const std::string path = TempPath("split");
+  std::filesystem::remove(path);
+  const Problem p = Disk();
+  OptimizeOptions o = Ipopt();
+  o.multistart.num_starts = 4;
+  const OptimizeResult whole = Optimize(p, o);
+  o.multistart.count = 2;
+  o.history.path = path;
+  const OptimizeResult first = Optimize(p, o);
+  std::filesystem::remove(path);
+  o.multistart.first_start = 2;
+  const OptimizeResult second = Optimize(p, o);
+  ASSERT_EQ(first.starts.size() + second.starts.size(), whole.starts.size());
+  for (int s = 0; s < 4; ++s) {
+    const StartResult& part = s < 2 ? first.starts[s] : second.starts[s - 2];
+    EXPECT_EQ(part.start, s);
+    EXPECT_TRUE(part.best.continuous == whole.starts[s].best.continuous) << s;
+  }
+  std::ifstream in(path);
+  std::string line;
+  std::size_t lines = 0;
+  while (std::getline(in, line)) lines += line.find("\"seconds\"") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(lines, second.evaluations);
+  std::filesystem::remove(path);
+}
+
 TEST(Optimize, CancelFlagStopsTheRun) {
   std::atomic<bool> cancel{true};
   const Problem p = Rosenbrock();

@@ -1,7 +1,8 @@
 // Floquet engine benchmarks on synthetic driveline-shaped loops (46 and 100 states, AMB poles
 // near -1e4 1/s, 2 Omega and 4 Omega terms) at 100, 1000 and 5000 RPM, with two periodic parts:
 // variant 0 a full random periodic stiffness (2% of ||K||), variant 1 an NCV-shaped one acting
-// through 16 coupling coordinates (0.5% of ||K||, rank 16; see driveline_like_system.h). Every
+// through 16 coupling coordinates (0.5% of ||K||, rank 16; see driveline_like_system.h); variant 2
+// is variant 0 in badly scaled units (states scaled by decades from 1e-9 to 1e9). Every
 // timed method reports, as counters, the accuracy it reached against a tight DOPRI 5(4) reference
 // computed in the same run (max |mu - mu_ref| over multipliers with |mu| >= 0.05), and the step
 // loop reports its flop rate next to the measured single-core GEMM rate.
@@ -29,9 +30,12 @@ const Case& GetCase(int n, int rpm, int variant = 0) {
   static std::map<std::tuple<int, int, int>, Case> cache;
   auto it = cache.find({n, rpm, variant});
   if (it == cache.end()) {
-    PreparedSystem sys(variant == 0
-                           ? testing::DrivelineLikeSystem(n, rpm)
-                           : testing::DrivelineLikeLowRankSystem(n, rpm, 16, kLowRankFraction));
+    // Variant 2: the full system in badly scaled units (decades 1e-9 ... 1e9 per state).
+    PreparedSystem sys(variant == 0 ? testing::DrivelineLikeSystem(n, rpm)
+                       : variant == 1
+                           ? testing::DrivelineLikeLowRankSystem(n, rpm, 16, kLowRankFraction)
+                           : testing::DiagonalSimilarity(testing::DrivelineLikeSystem(n, rpm),
+                                                         testing::DecadeScales(n)));
     FloquetWorkspace ws(sys);
     FloquetOptions o;
     o.method = Method::kDormandPrince54;
@@ -127,7 +131,8 @@ void BM_ReferenceDopri(benchmark::State& state) {
       ->Args({100, 1000, V}) \
       ->Args({100, 5000, V})
 #define REFERENCE_CASES(V) ->Args({46, 1000, V})->Args({46, 5000, V})->Args({100, 1000, V})
-BENCHMARK(BM_AnalyzeExpRK4) DRIVELINE_CASES(0) DRIVELINE_CASES(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeExpRK4)
+DRIVELINE_CASES(0) DRIVELINE_CASES(1)->Args({46, 1000, 2})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeExpRK4Plain)
 DRIVELINE_CASES(0) DRIVELINE_CASES(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeExpRK4Warm)

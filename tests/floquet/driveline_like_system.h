@@ -115,4 +115,30 @@ inline PeriodicSystem DrivelineLikeLowRankSystem(int num_states, double speed_rp
   return sys;
 }
 
+/// The system in the coordinates z = D^-1 x, D diagonal: D^-1 E D z' = D^-1 A D z. The
+/// multipliers are those of `system` and the monodromy is D^-1 Phi D (an exact invariance).
+inline PeriodicSystem DiagonalSimilarity(PeriodicSystem system, const Eigen::VectorXd& d) {
+  auto transform = [&](Eigen::MatrixXd& m) {
+    if (m.size()) m = d.cwiseInverse().asDiagonal() * m * d.asDiagonal();
+  };
+  auto transform_series = [&](FourierMatrix& f) {
+    transform(f.mean);
+    for (auto& h : f.harmonics) {
+      transform(h.sine);
+      transform(h.cosine);
+    }
+  };
+  transform_series(system.A);
+  if (system.E) transform_series(*system.E);
+  return system;
+}
+
+/// Decade scales 10^((7 i) mod 19 - 9), i.e. 1e-9 ... 1e9 spread over the states, as when metres,
+/// velocities and controller states in A s mix in a closed AMB loop.
+inline Eigen::VectorXd DecadeScales(int num_states) {
+  Eigen::VectorXd d(num_states);
+  for (int i = 0; i < num_states; ++i) d(i) = std::pow(10.0, (i * 7) % 19 - 9.0);
+  return d;
+}
+
 }  // namespace design::floquet::testing

@@ -242,24 +242,6 @@ TEST(Driveline, LowRankNcvShapedSystemWithAndWithoutExtrapolation) {
   }
 }
 
-// x = D z with D diagonal: E D z' = A D z, i.e. the system D^-1 E D, D^-1 A D has the same
-// multipliers and the monodromy D^-1 Phi D (an exact invariance, independent of the engine).
-PeriodicSystem DiagonalSimilarity(PeriodicSystem s, const Eigen::VectorXd& d) {
-  auto transform = [&](Eigen::MatrixXd& m) {
-    if (m.size()) m = d.cwiseInverse().asDiagonal() * m * d.asDiagonal();
-  };
-  auto transform_series = [&](FourierMatrix& f) {
-    transform(f.mean);
-    for (auto& h : f.harmonics) {
-      transform(h.sine);
-      transform(h.cosine);
-    }
-  };
-  transform_series(s.A);
-  if (s.E) transform_series(*s.E);
-  return s;
-}
-
 TEST(Driveline, BadlyScaledUnitsGiveTheSameMultipliersAndSteps) {
   // Closed AMB loops in SI units mix metres, velocities and controller states (A s), so
   // ||E^-1 A|| reaches ~1e9. Scaling the states of the driveline-like systems by decades from
@@ -267,14 +249,13 @@ TEST(Driveline, BadlyScaledUnitsGiveTheSameMultipliersAndSteps) {
   // the step count, nor the convergence. Before the balancing of PreparedSystem covered P(t)
   // this case needed 43776 steps and did not converge.
   constexpr double kTol = 1e-11;
-  Eigen::VectorXd d(46);
-  for (int i = 0; i < 46; ++i) d(i) = std::pow(10.0, (i * 7) % 19 - 9.0);
+  const Eigen::VectorXd d = testing::DecadeScales(46);
   for (int variant = 0; variant < 2; ++variant) {
     const PeriodicSystem original =
         variant == 0 ? testing::DrivelineLikeSystem(46, 1000.0)
                      : testing::DrivelineLikeLowRankSystem(46, 1000.0, 16, 0.005);
     const FloquetResult a = AnalyzeFloquet(original);
-    const FloquetResult b = AnalyzeFloquet(DiagonalSimilarity(original, d));
+    const FloquetResult b = AnalyzeFloquet(testing::DiagonalSimilarity(original, d));
     ASSERT_EQ(a.status, FloquetStatus::kConverged) << a.message;
     ASSERT_EQ(b.status, FloquetStatus::kConverged) << b.message;
     EXPECT_EQ(a.steps, b.steps) << "variant " << variant;

@@ -78,6 +78,17 @@ Eigen::MatrixXd ExplicitForm(const Eigen::MatrixXd& e, const Eigen::MatrixXd& a,
   return out;
 }
 
+// Rows 0..rows of m(phase) into the same rows of `out`; no allocation.
+void EvaluateTopRows(const FourierMatrix& m, double phase, int rows, Eigen::MatrixXd& out) {
+  if (rows == 0) return;
+  out.topRows(rows) = m.mean.topRows(rows);
+  for (const MatrixHarmonic& h : m.harmonics) {
+    if (h.sine.size() != 0) out.topRows(rows) += std::sin(h.order * phase) * h.sine.topRows(rows);
+    if (h.cosine.size() != 0)
+      out.topRows(rows) += std::cos(h.order * phase) * h.cosine.topRows(rows);
+  }
+}
+
 }  // namespace
 
 void FourierMatrix::EvaluateAtPhase(double phase_rad, Eigen::Ref<Eigen::MatrixXd> out) const {
@@ -405,8 +416,9 @@ void PreparedSystem::EvaluatePeriodicRows(double t_s, Scratch* scratch,
       }
     }
   } else {
-    e_perm_.EvaluateAtPhase(phase, e);
-    a_perm_.EvaluateAtPhase(phase, a);
+    // Only rows 0..re of E and 0..r of A enter below (all of A if E couples to the rest).
+    EvaluateTopRows(e_perm_, phase, re_, e);
+    EvaluateTopRows(a_perm_, phase, e_coupled_ ? n_ : r_, a);
   }
   if (re_ > 0) {
     Eigen::MatrixXd& y = scratch->y;

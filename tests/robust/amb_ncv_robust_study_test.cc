@@ -46,7 +46,7 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   ASSERT_EQ(one.status.code, StudyStatus::Code::kComplete) << one.status.message;
   const RunReport two = RunSmoke(dir / "two", 2);
   ASSERT_EQ(two.status.code, StudyStatus::Code::kComplete) << two.status.message;
-  for (const char* f : {"design_point.csv", "table_4_6.csv", "gain_map.csv"}) {
+  for (const char* f : {"design_point.csv", "table_4_6.csv", "gain_map.csv", "variants.csv"}) {
     ASSERT_TRUE(fs::exists(dir / "one" / f)) << f;
     EXPECT_EQ(Read(dir / "one" / f), Read(dir / "two" / f)) << f << " differs between threads";
   }
@@ -70,6 +70,16 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
     }
   }
   EXPECT_TRUE(torsion);
+  // Variants: the 6-mode model's levitation limit is the library's for 6 modes, and the
+  // collocated variant keeps the 8 modes of the file.
+  ASSERT_EQ(r["variants"].size(), 2u);
+  spec.num_modes = 6;
+  const robust::NcvAmbDriveline d6(spec);
+  const double lev6 =
+      control::FindLevitationLimit(d6.NominalPlant(0.0).stiffness, d6.ambs()).kp_A_m;
+  EXPECT_NEAR(r["variants"][0]["levitation_limit_kp_A_m"].get<double>(), lev6, 1e-9 * lev6);
+  EXPECT_EQ(r["variants"][1]["modes"].get<int>(), 8);
+  EXPECT_EQ(r["variants"][1]["sensor_offset_mm"].get<double>(), 0.0);
   fs::remove_all(dir);
 }
 

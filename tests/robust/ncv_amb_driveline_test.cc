@@ -173,5 +173,104 @@ TEST(NcvAmbDriveline, OperatingBoxWeightsIntegrateToOneAndIndexCountsStablePoint
   EXPECT_NE(error.find("torques_N_m"), std::string::npos);
 }
 
+// A small box and model for the map tests (8 modes: fast).
+struct SmallCase {
+  NcvAmbDriveline driveline;
+  OperatingBoxKinematics kinematics;
+};
+
+const SmallCase& Small() {
+  static const SmallCase c = [] {
+    NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+    spec.num_modes = 8;
+    NcvAmbDriveline d(spec);
+    OperatingBox box;
+    box.speeds_rad_s = {0.0, 2500 * kRpmToRadPerS, 4815 * kRpmToRadPerS};
+    box.torques_N_m = {0.0, 2500.0};
+    box.misalignments_rad = {0.0, 8 * kDegToRad};
+    OperatingBoxKinematics k = ComputeBoxKinematics(d, box);
+    return SmallCase{std::move(d), std::move(k)};
+  }();
+  return c;
+}
+
+bool RobustFull(const SmallCase& c, double kp, double kd) {
+  control::AxisControllerOptions o;
+  o.pid.kp_A_m = kp;
+  o.pid.kd_A_s_m = kd;
+  StabilityWorkspace ws;
+  const RobustStabilityResult r = EvaluateRobustStability(
+      c.driveline, c.kinematics, control::UniformFeedback(c.driveline.ambs(), o), {}, &ws);
+  EXPECT_TRUE(r.complete);
+  return r.robustly_stable;
+}
+
+// The verdict-only map (early stop with a hint) must classify every design as the brute-force
+// map does, and give the same S and margin where it completes.
+TEST(RobustStability, VerdictOnlyMapAgreesWithBruteForce) {
+  const SmallCase& c = Small();
+  GainMapOptions o;
+  o.kp_A_m = {1000, 1900, 15000};  // below the levitation limit (1843 A/m), near it, nominal
+  o.kd_A_s_m = {1, 8, 175};
+  const GainMapResult full = ComputeGainMap(c.driveline, c.kinematics, o, {2});
+  o.verdict_only = true;
+  o.first_point_hint = c.kinematics.box.size() - 1;
+  const GainMapResult fast = ComputeGainMap(c.driveline, c.kinematics, o, {1});
+  int robust = 0, spared = 0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_EQ(full.robust(i, j), fast.robust(i, j)) << i << "," << j;
+      EXPECT_EQ(full.robust(i, j) == 1, full.index(i, j) == 1.0);
+      if (fast.robust(i, j)) {
+        ++robust;
+        EXPECT_EQ(fast.worst_exponent_per_s(i, j), full.worst_exponent_per_s(i, j));
+      }
+      spared += full.points_evaluated(i, j) - fast.points_evaluated(i, j);
+    }
+  }
+  EXPECT_GT(robust, 0);
+  EXPECT_LT(robust, 9);  // both kinds of design present, so the comparison means something
+  EXPECT_GT(spared, 0);
+  // Below the levitation limit the static stiffness is indefinite: no design levitates.
+  EXPECT_LT(o.kp_A_m[0], full.levitation_limit_kp_A_m);
+  for (int j = 0; j < 3; ++j) EXPECT_EQ(full.robust(0, j), 0);
+}
+
+// Each traced interval's ends are robust by a full evaluation, and just outside an end that
+// is not a search bound the design is not robust.
+TEST(RobustStability, TracedIntervalEndsAreRobustAndBracketed) {
+  const SmallCase& c = Small();
+  RobustRegionOptions o;
+  o.kp_A_m = {1900, 15000};  // near the levitation limit a low k_d is not robust
+  o.kd_min_A_s_m = 0.5;
+  o.kd_max_A_s_m = 1000;
+  o.coarse_points = 7;
+  o.kd_relative_tolerance = 0.05;
+  const std::vector<RobustRow> rows = TraceRobustRegion(c.driveline, c.kinematics, o, {2});
+  ASSERT_EQ(rows.size(), 2u);
+  int ends_checked = 0;
+  for (const RobustRow& row : rows) {
+    for (const auto& [lo, hi] : row.kd_intervals_A_s_m) {
+      EXPECT_TRUE(RobustFull(c, row.kp_A_m, lo)) << row.kp_A_m << " " << lo;
+      EXPECT_TRUE(RobustFull(c, row.kp_A_m, hi)) << row.kp_A_m << " " << hi;
+      if (lo > o.kd_min_A_s_m) {
+        EXPECT_FALSE(RobustFull(c, row.kp_A_m, lo / (1 + o.kd_relative_tolerance)));
+        ++ends_checked;
+      }
+      if (hi < o.kd_max_A_s_m) {
+        EXPECT_FALSE(RobustFull(c, row.kp_A_m, hi * (1 + o.kd_relative_tolerance)));
+        ++ends_checked;
+      }
+    }
+  }
+  EXPECT_GE(ends_checked, 1);  // the k_p = 1900 row has a lower k_d boundary
+  // The same rows on one thread.
+  const std::vector<RobustRow> one = TraceRobustRegion(c.driveline, c.kinematics, o, {1});
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    EXPECT_EQ(one[r].kd_intervals_A_s_m, rows[r].kd_intervals_A_s_m);
+    EXPECT_EQ(one[r].points_evaluated, rows[r].points_evaluated);
+  }
+}
+
 }  // namespace
 }  // namespace design::robust

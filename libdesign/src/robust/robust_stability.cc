@@ -319,7 +319,6 @@ GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
   out.levitation_limit_kp_A_m = lev.kp_A_m;
   struct Ws {
     StabilityWorkspace stability;
-    std::size_t hint{kNone};
   };
   parallel::ParallelFor<Ws>(
       parallelism, static_cast<std::size_t>(nr) * nc, [] { return Ws{}; },
@@ -332,10 +331,9 @@ GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
         RobustStabilityOptions ro;
         ro.floquet = options.floquet;
         ro.stop_at_first_unstable = options.verdict_only;
-        ro.first_point_hint = ws.hint;
+        ro.first_point_hint = options.first_point_hint;
         const RobustStabilityResult r =
             EvaluateRobustStability(driveline, kinematics, fb, ro, &ws.stability);
-        if (r.first_unstable_point != kNone) ws.hint = r.first_unstable_point;
         out.points_evaluated(i, j) = static_cast<int>(r.evaluated);
         out.robust(i, j) = r.robustly_stable ? 1 : 0;
         if (r.complete) {
@@ -344,6 +342,96 @@ GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
         }
       });
   return out;
+}
+
+bool RobustRegionOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (kp_A_m.empty()) return fail("kp_A_m must be non-empty");
+  for (double kp : kp_A_m) {
+    if (!(kp > 0) || !std::isfinite(kp)) return fail("kp_A_m entries must be > 0 and finite");
+  }
+  if (!(kd_min_A_s_m > 0) || !(kd_max_A_s_m > kd_min_A_s_m) || !std::isfinite(kd_max_A_s_m)) {
+    return fail("kd_min_A_s_m > 0 and kd_max_A_s_m > kd_min_A_s_m (finite)");
+  }
+  if (coarse_points < 2) return fail("coarse_points must be >= 2");
+  if (!(kd_relative_tolerance > 0)) return fail("kd_relative_tolerance must be > 0");
+  if (!controller.IsValid(error)) return false;
+  return floquet.IsValid(error);
+}
+
+std::vector<RobustRow> TraceRobustRegion(const NcvAmbDriveline& driveline,
+                                         const OperatingBoxKinematics& kinematics,
+                                         const RobustRegionOptions& options,
+                                         const parallel::Parallelism& parallelism) {
+  std::string error;
+  DESIGN_THROW_UNLESS(options.IsValid(&error), "RobustRegionOptions." + error);
+  std::vector<RobustRow> rows(options.kp_A_m.size());
+  struct Ws {
+    StabilityWorkspace stability;
+  };
+  parallel::ParallelFor<Ws>(
+      parallelism, rows.size(), [] { return Ws{}; },
+      [&](std::size_t row, Ws& ws) {
+        RobustRow& out = rows[row];
+        out.kp_A_m = options.kp_A_m[row];
+        // The hint is per row (not per thread), so the row's result and cost do not depend
+        // on which thread ran which row before.
+        std::size_t hint = kNone;
+        auto robust_at = [&](double kd) {
+          control::AxisControllerOptions c = options.controller;
+          c.pid.kp_A_m = out.kp_A_m;
+          c.pid.kd_A_s_m = kd;
+          RobustStabilityOptions ro;
+          ro.floquet = options.floquet;
+          ro.stop_at_first_unstable = true;
+          ro.first_point_hint = hint;
+          const RobustStabilityResult r = EvaluateRobustStability(
+              driveline, kinematics, control::UniformFeedback(driveline.ambs(), c), ro,
+              &ws.stability);
+          if (r.first_unstable_point != kNone) hint = r.first_unstable_point;
+          ++out.designs_evaluated;
+          out.points_evaluated += r.evaluated;
+          return r.robustly_stable;
+        };
+        const int n = options.coarse_points;
+        std::vector<double> kd(n);
+        std::vector<bool> ok(n);
+        const double a = std::log(options.kd_min_A_s_m), b = std::log(options.kd_max_A_s_m);
+        for (int i = 0; i < n; ++i) {
+          kd[i] = i == 0       ? options.kd_min_A_s_m
+                  : i == n - 1 ? options.kd_max_A_s_m
+                               : std::exp(a + (b - a) * i / (n - 1));
+          ok[i] = robust_at(kd[i]);
+        }
+        // Bisect a bracket [lo, hi] with ok(lo) != ok(hi); returns the robust end.
+        auto bisect = [&](double lo, double hi, bool ok_lo) {
+          while (hi / lo > 1.0 + options.kd_relative_tolerance) {
+            const double mid = std::sqrt(lo * hi);
+            if (robust_at(mid) == ok_lo) {
+              lo = mid;
+            } else {
+              hi = mid;
+            }
+          }
+          return ok_lo ? lo : hi;
+        };
+        for (int i = 0; i < n;) {
+          if (!ok[i]) {
+            ++i;
+            continue;
+          }
+          const double lo = i == 0 ? kd[0] : bisect(kd[i - 1], kd[i], false);
+          int j = i;
+          while (j + 1 < n && ok[j + 1]) ++j;
+          const double hi = j == n - 1 ? kd[n - 1] : bisect(kd[j], kd[j + 1], true);
+          out.kd_intervals_A_s_m.push_back({lo, hi});
+          i = j + 1;
+        }
+      });
+  return rows;
 }
 
 std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,

@@ -144,6 +144,10 @@ struct GainMapOptions {
   /// Verdict only (stops each design at its first unstable point): S and the margin are then
   /// only filled for robustly stable designs (S = 1) and NaN elsewhere.
   bool verdict_only{false};
+  /// Box point every design tries first when verdict_only (e.g. the worst point of a reference
+  /// design); the same for every design, so the cost per design is independent of the thread
+  /// count. Out of range: none.
+  std::size_t first_point_hint{static_cast<std::size_t>(-1)};
   floquet::FloquetOptions floquet{};  ///< per point
   bool IsValid(std::string* error) const;
 };
@@ -164,6 +168,39 @@ GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
                              const OperatingBoxKinematics& kinematics,
                              const GainMapOptions& options,
                              const parallel::Parallelism& parallelism = {});
+
+/// Options of TraceRobustRegion.
+struct RobustRegionOptions {
+  std::vector<double> kp_A_m{};  ///< the k_p rows to trace, > 0
+  double kd_min_A_s_m{1.0};      ///< k_d search interval, 0 < min < max
+  double kd_max_A_s_m{1000.0};   ///< see kd_min_A_s_m
+  int coarse_points{9};          ///< log-spaced k_d probes per row before bisection, ≥ 2
+  /// Bisect each verdict change until kd_hi / kd_lo ≤ 1 + this [-], > 0.
+  double kd_relative_tolerance{0.02};
+  control::AxisControllerOptions controller{};  ///< k_I and filters; k_p, k_d replaced
+  floquet::FloquetOptions floquet{};            ///< per point
+  bool IsValid(std::string* error) const;
+};
+
+/// The robust k_d intervals (S = 1) of one k_p row.
+struct RobustRow {
+  double kp_A_m{0.0};
+  /// Disjoint [lo, hi] intervals of k_d where every box point is stable; each end is the
+  /// robust side of a bracket of relative width ≤ kd_relative_tolerance (or the search bound).
+  std::vector<std::pair<double, double>> kd_intervals_A_s_m{};
+  int designs_evaluated{0};        ///< robust-stability evaluations (probes + bisection)
+  std::size_t points_evaluated{0};  ///< Floquet analyses spent on the row
+};
+
+/// Traces the boundary of the robust region along k_d for each k_p row: verdict-only probes on
+/// a log grid, then bisection of every verdict change (each probe stops at its first unstable
+/// point, trying first the point that broke the previous probe). Assumes the robust set of a
+/// row is resolved by the coarse grid (a robust island narrower than one coarse step is
+/// missed). Rows run in parallel; results are independent of the thread count.
+std::vector<RobustRow> TraceRobustRegion(const NcvAmbDriveline& driveline,
+                                         const OperatingBoxKinematics& kinematics,
+                                         const RobustRegionOptions& options,
+                                         const parallel::Parallelism& parallelism = {});
 
 /// One row of the nominal modal summary (Table 4.6).
 struct NominalMode {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "design/control/levitation.h"
 #include "design/robust/robust_stability.h"
@@ -24,7 +25,6 @@ constexpr Unit kAmpPerMetre{"A_m", "A_m", 1.0, "amperes per metre"};
 constexpr Unit kAmpSecondPerMetre{"A_s_m", "A_s_m", 1.0, "ampere seconds per metre"};
 constexpr Unit kAmpPerMetreSecond{"A_m_s", "A_m_s", 1.0, "amperes per metre second"};
 constexpr Unit kDimensionless{"", "", 1.0, "dimensionless"};
-constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
 struct Inputs {
   robust::NcvAmbDrivelineSpec driveline = robust::ConfigurationOneSpec();
@@ -35,6 +35,16 @@ struct Inputs {
   bool map{false};
   std::vector<double> map_kp, map_kd;
   bool map_verdict_only{false};
+  // Model variants evaluated on the same box: retained modes, sensor offset.
+  std::vector<int> variant_modes;
+  std::vector<double> variant_sensor_offsets_m;
+};
+
+// One model variant of the design point (retained modes or sensor offset changed).
+struct Variant {
+  std::string label;
+  int modes{0};
+  double sensor_offset_m{0.0};
 };
 
 std::vector<double> Respace(const std::vector<double>& v, bool log) {
@@ -153,8 +163,13 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       if (box.torques_N_m.size() == 1) break;
     }
 
+    if (!in_.variant_modes.empty() || !in_.variant_sensor_offsets_m.empty()) {
+      const StudyStatus s = RunVariants(context, kin);
+      if (s.code != StudyStatus::Code::kComplete) return s;
+    }
     if (in_.map) {
-      const StudyStatus s = RunMap(context, kin, lev.kp_A_m);
+      const StudyStatus s =
+          RunMap(context, kin, lev.kp_A_m, BoxIndex(box, wv[2], wv[1], wv[0]));
       if (s.code != StudyStatus::Code::kComplete) return s;
     }
     return {StudyStatus::Code::kComplete,
@@ -188,15 +203,106 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     context.output().WriteTable("table_4_6.csv", t);
   }
 
+  // The design point's verdict, S and worst exponent over the same box for model variants:
+  // how the verdict depends on the retained modes and on the sensor (non-collocation) offset.
+  StudyStatus RunVariants(RunContext& context, const robust::OperatingBoxKinematics& kin) const {
+    std::vector<Variant> variants;
+    const double base_offset = in_.driveline.ambs.front().amb.sensor_offset_m;
+    for (int m : in_.variant_modes) {
+      variants.push_back({"modes " + std::to_string(m), m, base_offset});
+    }
+    for (double o : in_.variant_sensor_offsets_m) {
+      variants.push_back(
+          {"sensor offset " + std::to_string(o * 1e3) + " mm", in_.driveline.num_modes, o});
+    }
+    std::vector<std::unique_ptr<robust::NcvAmbDriveline>> models;
+    for (const Variant& v : variants) {
+      robust::NcvAmbDrivelineSpec spec = in_.driveline;
+      spec.num_modes = v.modes;
+      for (robust::AmbSite& site : spec.ambs) site.amb.sensor_offset_m = v.sensor_offset_m;
+      models.push_back(std::make_unique<robust::NcvAmbDriveline>(spec));
+    }
+    const robust::OperatingBox& box = kin.box;
+    std::vector<double> vindex(variants.size()), pindex(box.size());
+    for (std::size_t i = 0; i < vindex.size(); ++i) vindex[i] = static_cast<double>(i);
+    for (std::size_t i = 0; i < pindex.size(); ++i) pindex[i] = static_cast<double>(i);
+    SweepSpec spec{"variants", Grid({{"variant", vindex}, {"box_point", pindex}}),
+                   {"max_real_exponent_per_s", "unstable"}};
+    const SweepResult r = Sweep<robust::StabilityWorkspace>(
+        context, spec, [] { return robust::StabilityWorkspace{}; },
+        [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws) {
+          const auto v = static_cast<std::size_t>(p[0]);
+          const auto i = static_cast<std::size_t>(p[1]);
+          const robust::NcvAmbDriveline& d = *models[v];
+          const control::AmbFeedback fb = control::UniformFeedback(d.ambs(), in_.controller);
+          const robust::PointStability s = robust::EvaluatePointStability(
+              d.Plant(box.Point(i), kin.cases[box.CaseOf(i)]), fb, in_.floquet, &ws);
+          return std::vector<double>{s.max_real_exponent_per_s,
+                                     s.verdict == floquet::Verdict::kStable ? 0.0 : 1.0};
+        });
+    if (!r.complete) return IncompleteStatus(context, spec, r);
+    CsvTable t;
+    t.comment = "Design point over the same box for model variants (retained modes, sensor "
+                "offset): levitation limit, S (Eq. 4.29), worst exponent and where";
+    t.columns = {"variant", "modes", "sensor_offset_m", "highest_retained_frequency_Hz",
+                 "levitation_limit_kp_A_m", "robust_stability_index_S", "unstable_points",
+                 "worst_exponent_per_s", "worst_speed_rad_s", "worst_load_torque_N_m",
+                 "worst_misalignment_rad"};
+    nlohmann::json list = nlohmann::json::array();
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      double stable = 0, worst = -HUGE_VAL;
+      std::size_t worst_i = 0, unstable = 0;
+      for (const std::vector<double>& row : r.table.rows) {
+        if (static_cast<std::size_t>(row[0]) != v) continue;
+        const auto i = static_cast<std::size_t>(row[1]);
+        if (row[3] == 0.0) {
+          stable += box.Weight(i);
+        } else {
+          ++unstable;
+        }
+        if (row[2] > worst) {
+          worst = row[2];
+          worst_i = i;
+        }
+      }
+      const robust::NcvAmbDriveline& d = *models[v];
+      const double lev =
+          control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs()).kp_A_m;
+      const double s_index = unstable == 0 ? 1.0 : std::min(1.0, stable);
+      const robust::DrivelineOperatingPoint wp = box.Point(worst_i);
+      const double f_hi = d.basis_frequencies_rad_s().maxCoeff() / (2 * kPi);
+      t.rows.push_back({static_cast<double>(v), static_cast<double>(variants[v].modes),
+                        variants[v].sensor_offset_m, f_hi, lev, s_index,
+                        static_cast<double>(unstable), worst, wp.speed_rad_s, wp.load_torque_N_m,
+                        wp.misalignment_v_rad});
+      list.push_back({{"variant", variants[v].label},
+                      {"modes", variants[v].modes},
+                      {"sensor_offset_mm", variants[v].sensor_offset_m * 1e3},
+                      {"highest_retained_frequency_Hz", f_hi},
+                      {"levitation_limit_kp_A_m", lev},
+                      {"robust_stability_index_S", s_index},
+                      {"unstable_points", unstable},
+                      {"worst_exponent_per_s", worst},
+                      {"worst_point",
+                       {{"speed_rpm", wp.speed_rad_s * kRadSToRpm},
+                        {"load_torque_N_m", wp.load_torque_N_m},
+                        {"misalignment_deg", wp.misalignment_v_rad * kRadToDeg}}}});
+    }
+    context.output().WriteTable("variants.csv", t);
+    context.results()["variants"] = list;
+    return {StudyStatus::Code::kComplete, ""};
+  }
+
+  // `hint`: the design point's worst box point, tried first by every design (the same for all,
+  // so the map and its cost column do not depend on the thread count).
   StudyStatus RunMap(RunContext& context, const robust::OperatingBoxKinematics& kin,
-                     double levitation_kp) const {
+                     double levitation_kp, std::size_t hint) const {
     SweepSpec spec{"gain_map",
                    Grid({{"kp_A_m", in_.map_kp}, {"kd_A_s_m", in_.map_kd}}),
                    {"robust_stability_index_S", "worst_exponent_per_s", "robust",
                     "points_evaluated"}};
     struct Ws {
       robust::StabilityWorkspace stability;
-      std::size_t hint{kNone};
     };
     const SweepResult r = Sweep<Ws>(
         context, spec, [] { return Ws{}; },
@@ -208,10 +314,9 @@ class AmbNcvRobustStudy final : public PreparedStudy {
           robust::RobustStabilityOptions ro;
           ro.floquet = in_.floquet;
           ro.stop_at_first_unstable = in_.map_verdict_only;
-          ro.first_point_hint = ws.hint;
+          ro.first_point_hint = hint;
           const robust::RobustStabilityResult rr =
               robust::EvaluateRobustStability(driveline_, kin, fb, ro, &ws.stability);
-          if (rr.first_unstable_point != kNone) ws.hint = rr.first_unstable_point;
           const double nan = std::nan("");
           return std::vector<double>{rr.complete ? rr.index : nan,
                                      rr.complete ? rr.worst_exponent_per_s : nan,
@@ -283,6 +388,7 @@ class AmbNcvRobustKind final : public StudyKind {
            "[box] speed_rpm, load_torque_Nm, misalignment_deg ({from,to,count} or arrays),\n"
            "      misalignment_plane_deg, refine_speeds\n"
            "[map]? kp_A_m, kd_A_s_m (axes), kp_spacing = linear|log, verdict_only\n"
+           "[variants]? modes = [...], sensor_offset_mm = [...] (the design point over the box)\n"
            "[floquet]? multiplier_tolerance";
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
@@ -330,6 +436,18 @@ class AmbNcvRobustKind final : public StudyKind {
       in.map_kp = Respace(ReadAxis(*m, "kp_A_m", kAmpPerMetre, Range::Positive(), "kp_A_m").values, log);
       in.map_kd = ReadAxis(*m, "kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6), "kd_A_s_m").values;
       in.map_verdict_only = m->Boolean("verdict_only", false);
+    }
+    if (const auto v = root.OptionalSubtable("variants")) {
+      if (v->Has("modes")) {
+        for (double m : v->Numbers("modes", Range::Closed(2, 60))) {
+          if (m != std::floor(m)) v->Fail("modes", "must be whole numbers");
+          in.variant_modes.push_back(static_cast<int>(m));
+        }
+      }
+      if (v->Has("sensor_offset_mm")) {
+        in.variant_sensor_offsets_m =
+            v->Quantities("sensor_offset_mm", unit::kMillimetre, Range::Closed(-200, 200));
+      }
     }
     if (const auto f = root.OptionalSubtable("floquet")) {
       in.floquet.multiplier_tolerance = f->Number("multiplier_tolerance", Range::Closed(1e-12, 1e-3),

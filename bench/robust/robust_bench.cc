@@ -1,0 +1,112 @@
+// Robust (k_p, k_d) maps of Configuration I (thesis Fig. 4.3) three ways, in the same run:
+//   BM_MapBruteForce   every design over the whole box (S and margin everywhere),
+//   BM_MapVerdictOnly  each design stops at its first unstable point (tried first: the worst
+//                      point of the thesis design), S and margin only where S = 1,
+//   BM_TraceBoundary   the k_d interval of S = 1 per k_p row by probes and bisection.
+// Counters: designs, Floquet points evaluated, and `agree` = 1 if the verdict-only map
+// classifies every design as the brute-force map does. Model: 8 or 20 modes (argument), box
+// 0/2500/4815 RPM x {0, 2500} N m x {0, 8} deg; map 6 x 6 (k_p 1e3 ... 1e6.5 log, k_d 1 ... 1000
+// log), as a scaled-down Fig. 4.3.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "design/core/units.h"
+#include "design/robust/robust_stability.h"
+
+namespace {
+
+using namespace design;
+using namespace design::robust;
+
+struct Case {
+  std::unique_ptr<NcvAmbDriveline> driveline;
+  OperatingBoxKinematics kinematics;
+  std::size_t hint{0};
+};
+
+const Case& GetCase(int modes) {
+  static std::map<int, Case> cases;
+  auto it = cases.find(modes);
+  if (it != cases.end()) return it->second;
+  Case c;
+  NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+  spec.num_modes = modes;
+  c.driveline = std::make_unique<NcvAmbDriveline>(spec);
+  OperatingBox box;
+  box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 4815 * units::kRpmToRadPerS};
+  box.torques_N_m = {0.0, 2500.0};
+  box.misalignments_rad = {0.0, 8 * units::kDegToRad};
+  c.kinematics = ComputeBoxKinematics(*c.driveline, box);
+  StabilityWorkspace ws;
+  const RobustStabilityResult r = EvaluateRobustStability(
+      *c.driveline, c.kinematics,
+      control::UniformFeedback(c.driveline->ambs(), control::AxisControllerOptions{}), {}, &ws);
+  c.hint = r.worst_point;
+  return cases.emplace(modes, std::move(c)).first->second;
+}
+
+std::vector<double> LogAxis(double lo, double hi, int n) {
+  std::vector<double> v(n);
+  for (int i = 0; i < n; ++i) v[i] = lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1));
+  return v;
+}
+
+GainMapOptions MapOptions(const Case& c, bool verdict_only) {
+  GainMapOptions o;
+  o.kp_A_m = LogAxis(1e3, std::pow(10.0, 6.5), 6);
+  o.kd_A_s_m = LogAxis(1.0, 1000.0, 6);
+  o.verdict_only = verdict_only;
+  o.first_point_hint = c.hint;
+  o.floquet.multiplier_tolerance = 1e-6;
+  return o;
+}
+
+void BM_MapBruteForce(benchmark::State& state) {
+  const Case& c = GetCase(static_cast<int>(state.range(0)));
+  GainMapResult r;
+  for (auto _ : state) r = ComputeGainMap(*c.driveline, c.kinematics, MapOptions(c, false));
+  state.counters["designs"] = static_cast<double>(r.robust.size());
+  state.counters["points"] = r.points_evaluated.sum();
+  state.counters["robust_designs"] = r.robust.sum();
+}
+
+void BM_MapVerdictOnly(benchmark::State& state) {
+  const Case& c = GetCase(static_cast<int>(state.range(0)));
+  GainMapResult r;
+  for (auto _ : state) r = ComputeGainMap(*c.driveline, c.kinematics, MapOptions(c, true));
+  const GainMapResult full = ComputeGainMap(*c.driveline, c.kinematics, MapOptions(c, false));
+  state.counters["designs"] = static_cast<double>(r.robust.size());
+  state.counters["points"] = r.points_evaluated.sum();
+  state.counters["robust_designs"] = r.robust.sum();
+  state.counters["agree"] = (r.robust.array() == full.robust.array()).all() ? 1 : 0;
+}
+
+void BM_TraceBoundary(benchmark::State& state) {
+  const Case& c = GetCase(static_cast<int>(state.range(0)));
+  RobustRegionOptions o;
+  o.kp_A_m = LogAxis(1e3, std::pow(10.0, 6.5), 6);
+  o.coarse_points = 6;
+  o.kd_relative_tolerance = 0.05;
+  o.floquet.multiplier_tolerance = 1e-6;
+  std::vector<RobustRow> rows;
+  for (auto _ : state) rows = TraceRobustRegion(*c.driveline, c.kinematics, o);
+  double points = 0, designs = 0;
+  for (const RobustRow& r : rows) {
+    points += static_cast<double>(r.points_evaluated);
+    designs += r.designs_evaluated;
+  }
+  state.counters["designs"] = designs;
+  state.counters["points"] = points;
+}
+
+BENCHMARK(BM_MapBruteForce)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MapVerdictOnly)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_TraceBoundary)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

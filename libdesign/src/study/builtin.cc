@@ -11,6 +11,7 @@ StudyRegistry BuiltinStudies() {
   registry.Add(MakeFloquetStudyKind());
   registry.Add(MakeAmbFrequencyResponseStudyKind());
   registry.Add(MakeAmbNcvRobustStudyKind());
+  registry.Add(MakePidOptimizationStudyKind());
   return registry;
 }
 

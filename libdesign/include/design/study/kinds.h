@@ -27,5 +27,7 @@ std::unique_ptr<StudyKind> MakeFloquetStudyKind();
 std::unique_ptr<StudyKind> MakeAmbFrequencyResponseStudyKind();
 /// Configuration I (thesis Ch. 4): AMB-NCV driveline under PID, robust Floquet stability.
 std::unique_ptr<StudyKind> MakeAmbNcvRobustStudyKind();
+/// `kind = "pid_optimization"`: Configuration I PID gains optimised for the robust margin.
+std::unique_ptr<StudyKind> MakePidOptimizationStudyKind();
 
 }  // namespace design::study

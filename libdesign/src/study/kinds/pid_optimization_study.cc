@@ -1,0 +1,697 @@
+// The `pid_optimization` study: Configuration I (thesis Ch. 4) PID gains chosen by optimisation
+// instead of "by eye" from the Fig. 4.3 map (Ch. 4.4.1).
+//
+// The robust margin of a design is the worst Floquet exponent over the operating box (Eq. 4.28:
+// max Re λ; < 0 is robustly stable). One full coarse box costs ~35–75 s on 2 cores, so the
+// optimiser never sees the full box. It works on a small *critical set* of operating points and
+// an outer active-set loop (outer approximation of a semi-infinite constraint) keeps that set
+// honest:
+//   round 0   the start design (Table 4.5) over the full box; the critical set is its worst
+//             points;
+//   round r   minimise over the critical set (NLopt, derivative-free, multistart), then verify
+//             the optimum over the full box (speeds refined at the optimum's own combination
+//             speeds); if the full-box worst exceeds the critical-set worst by more than the
+//             agreement tolerance, add the full box's worst points to the set and repeat.
+// The result says how many full-box verifications it took and whether they agreed.
+//
+// Objective. The worst exponent of a stable design is often set by a mode the AMBs cannot move
+// (the torsion mode on the load inertia, ≈ −ζ_φ ω ≈ −0.049 1/s; AMBs act laterally) — a plateau.
+// F = worst/σ + w × (peak sensitivity) with a small w: off the plateau the exponent dominates
+// (σ = 0.01 1/s, w = 0.01: one unit of sensitivity is worth 1e-4 1/s of exponent); on it the
+// tie-break prefers the design with the lower peak sensitivity (ISO 14839-3). Constraints:
+// k_p ≥ 1.2 × levitation limit, nominal bending damping ≥ bound, peak sensitivity ≤ 3 (zone A).
+// The worst case over points is a max (kinked), so the drivers are derivative-free: COBYLA
+// (native inequality constraints) from several Latin-hypercube starts for globality.
+
+#include "pid_optimization_study.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include "design/control/frequency_response.h"
+#include "design/control/levitation.h"
+#include "design/core/error.h"
+#include "design/optimize/optimize.h"
+#include "design/study/kinds.h"
+#include "design/study/sweep.h"
+
+namespace design::study {
+namespace pid_optimization {
+
+namespace {
+constexpr double kTwoPi = 6.28318530717958647692;
+}  // namespace
+
+PidStudyModel::PidStudyModel(const robust::NcvAmbDrivelineSpec& spec,
+                             const robust::OperatingBox& box,
+                             control::AxisControllerOptions base_controller, Criteria criteria,
+                             floquet::FloquetOptions floquet,
+                             const parallel::Parallelism& parallelism)
+    : driveline_(std::make_unique<robust::NcvAmbDriveline>(spec)),
+      base_(std::move(base_controller)),
+      criteria_(std::move(criteria)),
+      floquet_(floquet) {
+  kinematics_ = robust::ComputeBoxKinematics(*driveline_, box, parallelism);
+  const control::LevitationLimit lev =
+      control::FindLevitationLimit(driveline_->NominalPlant(0.0).stiffness, driveline_->ambs());
+  levitation_kp_ = lev.kp_A_m;
+}
+
+control::AxisControllerOptions PidStudyModel::Controller(double kp, double kd, double ki) const {
+  control::AxisControllerOptions c = base_;
+  c.pid.kp_A_m = kp;
+  c.pid.kd_A_s_m = kd;
+  if (ki > 0) c.pid.ki_A_m_s = ki;
+  return c;
+}
+
+robust::DrivelineOperatingPoint PidStudyModel::Point(const CriticalPoint& p) const {
+  robust::OperatingBox b = kinematics_.box;
+  b.speeds_rad_s = {p.speed_rad_s};
+  return b.Point(p.case_index);  // one speed: the point index is the case index
+}
+
+DesignMetrics PidStudyModel::Evaluate(const control::AxisControllerOptions& controller,
+                                      const std::vector<CriticalPoint>& points,
+                                      robust::StabilityWorkspace* workspace) const {
+  DesignMetrics m;
+  const control::AmbFeedback fb = control::UniformFeedback(driveline_->ambs(), controller);
+  m.kp_over_levitation = controller.pid.kp_A_m / levitation_kp_;
+  m.worst_exponent_per_s = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const robust::DrivelinePeriodicPlant plant =
+        driveline_->Plant(Point(points[i]), kinematics_.cases[points[i].case_index]);
+    const robust::PointStability s = robust::EvaluatePointStability(plant, fb, floquet_, workspace);
+    m.exponents_per_s.push_back(s.max_real_exponent_per_s);
+    if (!(s.max_real_exponent_per_s <= m.worst_exponent_per_s)) {  // NaN propagates
+      m.worst_exponent_per_s = s.max_real_exponent_per_s;
+      m.worst_point = i;
+    }
+  }
+  // Nominal loop: sensitivity peaks per axis (ISO 14839-3) at the listed speeds.
+  std::vector<double> omegas =
+      control::LogSpace(kTwoPi * criteria_.sensitivity_low_hz,
+                        kTwoPi * criteria_.sensitivity_high_hz, criteria_.sensitivity_points);
+  m.peak_sensitivity = 0.0;
+  for (double speed : criteria_.sensitivity_speeds_rad_s) {
+    const control::ClosedLoop loop =
+        control::AssembleClosedLoop(driveline_->NominalPlant(speed), fb);
+    m.peak_sensitivity =
+        std::max(m.peak_sensitivity, control::AxisSensitivities(loop, omegas).worst_peak_magnitude);
+  }
+  m.min_bending_damping_ratio = std::numeric_limits<double>::infinity();
+  for (const robust::NominalMode& mode : robust::NominalModalSummary(*driveline_, fb)) {
+    if (mode.kind == "bending") {
+      m.min_bending_damping_ratio = std::min(m.min_bending_damping_ratio, mode.damping_ratio);
+    }
+  }
+  // No underdamped bending mode at all: every bending mode is overdamped, which meets any bound.
+  if (std::isinf(m.min_bending_damping_ratio)) m.min_bending_damping_ratio = 1.0;
+  return m;
+}
+
+double PidStudyModel::Objective(const DesignMetrics& m) const {
+  return m.worst_exponent_per_s / criteria_.exponent_scale_per_s +
+         criteria_.tie_break_weight * m.peak_sensitivity;
+}
+
+namespace {
+
+class PidEvaluator final : public optimize::Evaluator {
+ public:
+  PidEvaluator(const PidStudyModel& model, const std::vector<CriticalPoint>& points, bool ki_free)
+      : model_(model), points_(points), ki_free_(ki_free) {}
+  void Evaluate(const optimize::DesignPoint& x, optimize::Evaluation* out) override {
+    const control::AxisControllerOptions c =
+        model_.Controller(x.continuous[0], x.continuous[1], ki_free_ ? x.continuous[2] : -1.0);
+    const DesignMetrics m = model_.Evaluate(c, points_, &workspace_);
+    out->objectives = {m.worst_exponent_per_s, m.peak_sensitivity};
+    out->constraints = {m.kp_over_levitation, m.min_bending_damping_ratio, m.peak_sensitivity};
+  }
+
+ private:
+  const PidStudyModel& model_;
+  const std::vector<CriticalPoint>& points_;
+  bool ki_free_;
+  robust::StabilityWorkspace workspace_;
+};
+
+}  // namespace
+
+optimize::Problem MakeProblem(const PidStudyModel& model, const GainSpace& space,
+                              const std::vector<CriticalPoint>& points,
+                              const std::vector<double>& initial) {
+  using optimize::Scaling;
+  optimize::Problem p;
+  p.space.continuous = {
+      {"kp", "A/m", space.kp_lower_A_m, space.kp_upper_A_m, Scaling::kLog, initial.at(0)},
+      {"kd", "A*s/m", space.kd_lower_A_s_m, space.kd_upper_A_s_m, Scaling::kLog, initial.at(1)}};
+  if (space.ki_free) {
+    p.space.continuous.push_back({"ki", "A/(m*s)", space.ki_lower_A_m_s, space.ki_upper_A_m_s,
+                                  Scaling::kLog, initial.at(2)});
+  }
+  const Criteria& c = model.criteria();
+  p.objectives = {
+      {"worst_exponent", "1/s", optimize::Sense::kMinimize, c.exponent_scale_per_s, 1.0},
+      {"tie_break_peak_sensitivity", "", optimize::Sense::kMinimize, 1.0, c.tie_break_weight}};
+  p.constraints = {
+      {"kp_over_levitation_limit", "", optimize::Bound::kGreaterEqual, c.levitation_factor, 0.1},
+      {"min_bending_damping_ratio", "", optimize::Bound::kGreaterEqual, c.min_bending_damping_ratio,
+       1e-3},
+      {"peak_sensitivity", "", optimize::Bound::kLessEqual, c.max_peak_sensitivity, 0.1}};
+  const bool ki_free = space.ki_free;
+  p.make_evaluator = [&model, &points, ki_free]() -> std::unique_ptr<optimize::Evaluator> {
+    return std::make_unique<PidEvaluator>(model, points, ki_free);
+  };
+  return p;
+}
+
+}  // namespace pid_optimization
+
+namespace {
+
+using pid_optimization::CriticalPoint;
+using pid_optimization::DesignMetrics;
+using pid_optimization::PidStudyModel;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadToDeg = 180.0 / kPi;
+constexpr double kRadSToRpm = 60.0 / (2 * kPi);
+constexpr Unit kAmpPerMetre{"A_m", "A_m", 1.0, "amperes per metre"};
+constexpr Unit kAmpSecondPerMetre{"A_s_m", "A_s_m", 1.0, "ampere seconds per metre"};
+constexpr Unit kAmpPerMetreSecond{"A_m_s", "A_m_s", 1.0, "amperes per metre second"};
+
+struct Inputs {
+  robust::NcvAmbDrivelineSpec driveline = robust::ConfigurationOneSpec();
+  control::AxisControllerOptions controller{};  // the reference (Table 4.5) and start design
+  robust::OperatingBox box{};
+  bool refine_speeds{true};
+  floquet::FloquetOptions floquet{};
+  pid_optimization::Criteria criteria{};
+  pid_optimization::GainSpace space{};
+  optimize::NloptAlgorithm algorithm{optimize::NloptAlgorithm::kCobyla};
+  int starts{4};
+  int max_evaluations{60};
+  double initial_step{0.1};
+  double x_tolerance{1e-3};
+  std::uint64_t seed{1};
+  int initial_points{8};
+  int points_added{4};
+  double agreement_tolerance_per_s{1e-3};
+  int max_rounds{4};
+  int map_count{6};
+};
+
+/// The full-box verification of one design.
+struct FullBox {
+  bool complete{false};
+  SweepResult sweep;
+  robust::OperatingBox box;
+  std::vector<double> exponents;  ///< per box index
+  double index{0.0};              ///< S
+  double worst{0.0};
+  std::size_t worst_point{0};
+  std::size_t unstable{0};
+};
+
+nlohmann::json PointJson(const robust::DrivelineOperatingPoint& p) {
+  return {{"speed_rpm", p.speed_rad_s * kRadSToRpm},
+          {"load_torque_N_m", p.load_torque_N_m},
+          {"misalignment_deg", std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * kRadToDeg}};
+}
+
+class PidOptimizationStudy final : public PreparedStudy {
+ public:
+  explicit PidOptimizationStudy(Inputs in) : in_(std::move(in)) {}
+
+  StudyStatus Run(RunContext& context) const override {
+    DESIGN_THROW_UNLESS(context.options().shard_count == 1,
+                        "pid_optimization runs as one process (its rounds depend on each other); "
+                        "use --threads instead of --shard");
+    const auto t0 = std::chrono::steady_clock::now();
+    const PidStudyModel model(in_.driveline, in_.box, in_.controller, in_.criteria, in_.floquet,
+                              context.options().parallelism);
+    nlohmann::json& j = context.results();
+    const robust::NcvAmbDriveline& d = model.driveline();
+    j["model"] = {{"modes", d.num_modes()}, {"closed_loop_states", 2 * d.num_modes() + 6}};
+    j["levitation_limit_kp_A_m"] = model.levitation_limit_kp_A_m();
+    j["method"] = {
+        {"driver", std::string("NLopt ") + optimize::ToString(in_.algorithm)},
+        {"why",
+         "the worst exponent over operating points is a max (kinked where the worst point "
+         "changes) and the sensitivity peak and mode set change discretely: a derivative-free "
+         "driver with native inequality constraints (COBYLA), from several Latin-hypercube "
+         "starts for globality, takes the true max"},
+        {"objective", "F = worst_exponent / " + std::to_string(in_.criteria.exponent_scale_per_s) +
+                          " 1/s + " + std::to_string(in_.criteria.tie_break_weight) +
+                          " * peak_sensitivity (the tie-break on the torsion plateau)"},
+        {"scheme",
+         "active set: optimise over the critical set, verify over the full box, add the "
+         "full box's worst points, until they agree within the agreement tolerance"},
+        {"starts", in_.starts},
+        {"max_evaluations_per_start", in_.max_evaluations},
+        {"agreement_tolerance_per_s", in_.agreement_tolerance_per_s}};
+
+    const control::AxisControllerOptions thesis = in_.controller;
+    std::vector<double> x = {thesis.pid.kp_A_m, thesis.pid.kd_A_s_m};
+    if (in_.space.ki_free) x.push_back(thesis.pid.ki_A_m_s);
+
+    // Round 0: the Table 4.5 design over the full box.
+    FullBox thesis_box;
+    if (!VerifyFullBox(context, model, thesis, "full_box_thesis", &thesis_box)) {
+      return IncompleteStatus(context, {"full_box_thesis", {}, {}}, thesis_box.sweep);
+    }
+    std::vector<CriticalPoint> critical;
+    AddWorst(model, thesis_box, in_.initial_points, &critical);
+
+    nlohmann::json rounds = nlohmann::json::array();
+    optimize::OptimizeResult best;
+    FullBox best_box;
+    bool agreed = false;
+    int verifications = 1;  // the thesis design's
+    std::size_t evaluations = 0, replayed = 0;
+    std::vector<CriticalPoint> final_set;
+    for (int round = 1; round <= in_.max_rounds; ++round) {
+      final_set = critical;
+      const optimize::Problem problem =
+          pid_optimization::MakeProblem(model, in_.space, final_set, x);
+      optimize::OptimizeOptions o;
+      o.driver.nlopt.algorithm = in_.algorithm;
+      o.driver.nlopt.initial_step = in_.initial_step;
+      o.driver.max_evaluations = in_.max_evaluations;
+      o.driver.x_tolerance = in_.x_tolerance;
+      o.driver.f_tolerance = 1e-6;
+      o.driver.nan_policy = optimize::NanPolicy::kPenalty;
+      o.multistart.num_starts = in_.starts;
+      o.multistart.seed = in_.seed;
+      o.parallelism = context.options().parallelism;
+      const std::string history = "history_round" + std::to_string(round) + ".jsonl";
+      o.history.path = context.output().File(history);
+      o.history.resume = context.options().resume;
+      DESIGN_THROW_UNLESS(
+          context.options().resume || !std::filesystem::exists(o.history.path),
+          o.history.path + " exists: run with --resume to continue it, or choose another --out");
+      o.cancel = context.cancel();
+      context.progress().Note("round " + std::to_string(round) + ": optimising over " +
+                              std::to_string(final_set.size()) + " critical points");
+      best = optimize::Optimize(problem, o);
+      evaluations += best.evaluations;
+      replayed += best.replayed;
+      if (best.status == optimize::Status::kCancelled || context.cancelled()) {
+        return {StudyStatus::Code::kPartial, "interrupted in round " + std::to_string(round) +
+                                                 "; evaluations so far are in " + o.history.path +
+                                                 "; run again with --resume to finish"};
+      }
+      x.assign(best.best.continuous.data(),
+               best.best.continuous.data() + best.best.continuous.size());
+      const control::AxisControllerOptions c = Controller(model, x);
+      const std::string tag = "full_box_round" + std::to_string(round);
+      if (!VerifyFullBox(context, model, c, tag, &best_box)) {
+        return IncompleteStatus(context, {tag, {}, {}}, best_box.sweep);
+      }
+      ++verifications;
+      const double set_worst = best.best_evaluation.objectives[0];
+      nlohmann::json rj = {{"round", round},
+                           {"critical_points", final_set.size()},
+                           {"status", optimize::ToString(best.status)},
+                           {"message", best.message},
+                           {"kp_A_m", x[0]},
+                           {"kd_A_s_m", x[1]},
+                           {"objective_F", best.best_objective},
+                           {"feasible", best.feasible},
+                           {"critical_set_worst_exponent_per_s", set_worst},
+                           {"full_box_worst_exponent_per_s", best_box.worst},
+                           {"full_box_S", best_box.index},
+                           {"evaluations", best.evaluations},
+                           {"replayed", best.replayed},
+                           {"optimise_seconds", best.wall_seconds},
+                           {"history", history}};
+      if (in_.space.ki_free) rj["ki_A_m_s"] = x[2];
+      rounds.push_back(rj);
+      if (best_box.worst <= set_worst + in_.agreement_tolerance_per_s) {
+        agreed = true;
+        break;
+      }
+      const std::size_t before = critical.size();
+      AddWorst(model, best_box, in_.points_added, &critical);
+      if (critical.size() == before) break;  // nothing new to add: cannot improve the set
+    }
+    j["rounds"] = rounds;
+    j["full_box_verifications"] = verifications;
+    j["verification_agreed"] = agreed;
+    j["evaluations"] = evaluations;
+    j["replayed"] = replayed;
+    nlohmann::json set = nlohmann::json::array();
+    for (const CriticalPoint& p : final_set) {
+      nlohmann::json pj = PointJson(model.Point(p));
+      pj["speed_rad_s"] = p.speed_rad_s;
+      pj["case"] = p.case_index;
+      set.push_back(pj);
+    }
+    j["critical_set"] = set;
+
+    // Both designs on the final critical set and over their full boxes.
+    robust::StabilityWorkspace ws;
+    const control::AxisControllerOptions opt = Controller(model, x);
+    const DesignMetrics mt = model.Evaluate(thesis, final_set, &ws);
+    const DesignMetrics mo = model.Evaluate(opt, final_set, &ws);
+    j["thesis_design"] = DesignJson(model, thesis, mt, thesis_box);
+    j["optimised_design"] = DesignJson(model, opt, mo, best_box);
+    nlohmann::json cons = nlohmann::json::array();
+    for (const optimize::ConstraintReport& r : best.constraints) {
+      cons.push_back({{"name", r.name},
+                      {"value", r.value},
+                      {"normalised", r.normalised},
+                      {"active", r.active},
+                      {"violated", r.violated}});
+    }
+    j["optimised_design"]["constraints"] = cons;
+    j["optimised_design"]["status"] = optimize::ToString(best.status);
+
+    const StudyStatus map = RunMap(context, model, final_set, thesis, opt);
+    if (map.code != StudyStatus::Code::kComplete) return map;
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    j["wall_seconds"] = seconds;
+    std::ostringstream msg;
+    msg << "optimised kp = " << x[0] << " A/m, kd = " << x[1]
+        << " A s/m: full-box S = " << best_box.index << ", worst exponent " << best_box.worst
+        << " 1/s (thesis design: S = " << thesis_box.index << ", " << thesis_box.worst << " 1/s); "
+        << verifications << " full-box verifications, " << (agreed ? "agreed" : "NOT agreed");
+    return {StudyStatus::Code::kComplete, msg.str()};
+  }
+
+ private:
+  control::AxisControllerOptions Controller(const PidStudyModel& model,
+                                            const std::vector<double>& x) const {
+    return model.Controller(x[0], x[1], in_.space.ki_free ? x[2] : -1.0);
+  }
+
+  nlohmann::json DesignJson(const PidStudyModel& model, const control::AxisControllerOptions& c,
+                            const DesignMetrics& m, const FullBox& fb) const {
+    return {
+        {"kp_A_m", c.pid.kp_A_m},
+        {"kd_A_s_m", c.pid.kd_A_s_m},
+        {"ki_A_m_s", c.pid.ki_A_m_s},
+        {"full_box",
+         {{"points", fb.box.size()},
+          {"unstable_points", fb.unstable},
+          {"robust_stability_index_S", fb.index},
+          {"worst_exponent_per_s", fb.worst},
+          {"worst_point", PointJson(fb.box.Point(fb.worst_point))}}},
+        {"critical_set",
+         {{"worst_exponent_per_s", m.worst_exponent_per_s}, {"objective_F", model.Objective(m)}}},
+        {"peak_sensitivity", m.peak_sensitivity},
+        {"iso_14839_zone",
+         std::string(1, control::IsoZoneLetter(control::IsoSensitivityZone(m.peak_sensitivity)))},
+        {"min_bending_damping_ratio", m.min_bending_damping_ratio},
+        {"kp_over_levitation_limit", m.kp_over_levitation}};
+  }
+
+  /// Adds up to `count` of the worst points of `fb` (unstable first) not yet in the set.
+  static void AddWorst(const PidStudyModel& model, const FullBox& fb, int count,
+                       std::vector<CriticalPoint>* set) {
+    std::vector<std::size_t> order(fb.exponents.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return fb.exponents[a] > fb.exponents[b];
+    });
+    int added = 0;
+    for (std::size_t i : order) {
+      if (added >= count) break;
+      const CriticalPoint p{fb.box.speeds_rad_s[i % fb.box.speeds_rad_s.size()], fb.box.CaseOf(i)};
+      const bool present = std::any_of(set->begin(), set->end(), [&](const CriticalPoint& q) {
+        return q.case_index == p.case_index && q.speed_rad_s == p.speed_rad_s;
+      });
+      if (present) continue;
+      set->push_back(p);
+      ++added;
+    }
+    (void)model;
+  }
+
+  /// The design over the full box, speeds refined at its own nominal combination speeds; a
+  /// journalled sweep (resumable). Returns false if the sweep did not complete.
+  bool VerifyFullBox(RunContext& context, const PidStudyModel& model,
+                     const control::AxisControllerOptions& c, const std::string& name,
+                     FullBox* out) const {
+    const robust::NcvAmbDriveline& d = model.driveline();
+    const control::AmbFeedback fb = control::UniformFeedback(d.ambs(), c);
+    robust::OperatingBoxKinematics kin = model.kinematics();  // cases are speed-independent
+    if (in_.refine_speeds) {
+      kin.box.speeds_rad_s = robust::RefineSpeedsAtCombinations(d, fb, in_.box.speeds_rad_s);
+    }
+    const robust::OperatingBox& box = kin.box;
+    out->box = box;
+    SweepSpec spec{name,
+                   Grid({{"misalignment_rad", box.misalignments_rad},
+                         {"load_torque_N_m", box.torques_N_m},
+                         {"speed_rad_s", box.speeds_rad_s}}),
+                   {"max_real_exponent_per_s", "unstable", "floquet_steps"}};
+    // Grid order (last axis fastest) equals the box order (speed fastest, then torque, then
+    // misalignment): the sweep index is the box index.
+    out->sweep = Sweep<robust::StabilityWorkspace>(
+        context, spec, [] { return robust::StabilityWorkspace{}; },
+        [&](const std::vector<double>&, std::size_t index, robust::StabilityWorkspace& ws) {
+          const robust::DrivelinePeriodicPlant plant =
+              d.Plant(box.Point(index), kin.cases[box.CaseOf(index)]);
+          const robust::PointStability s =
+              robust::EvaluatePointStability(plant, fb, model.floquet(), &ws);
+          return std::vector<double>{s.max_real_exponent_per_s,
+                                     s.verdict == floquet::Verdict::kStable ? 0.0 : 1.0,
+                                     static_cast<double>(s.steps)};
+        });
+    if (!out->sweep.complete) return false;
+    out->exponents.assign(box.size(), 0.0);
+    double stable_weight = 0.0;
+    out->worst = -std::numeric_limits<double>::infinity();
+    out->unstable = 0;
+    for (std::size_t i = 0; i < box.size(); ++i) {
+      const std::vector<double>& v = out->sweep.table.rows[i];
+      out->exponents[i] = v[3];
+      if (v[4] == 0.0) {
+        stable_weight += box.Weight(i);
+      } else {
+        ++out->unstable;
+      }
+      if (!(v[3] <= out->worst)) {
+        out->worst = v[3];
+        out->worst_point = i;
+      }
+    }
+    out->index = out->unstable == 0 ? 1.0 : std::min(1.0, stable_weight);
+    out->complete = true;
+    CsvTable t = out->sweep.table;
+    t.comment = "Floquet stability of kp = " + std::to_string(c.pid.kp_A_m) +
+                " A/m, kd = " + std::to_string(c.pid.kd_A_s_m) +
+                " A s/m, kI = " + std::to_string(c.pid.ki_A_m_s) +
+                " A/(m s) over the full box (speeds refined at its combination speeds)";
+    context.output().WriteTable(name + ".csv", t);
+    return true;
+  }
+
+  StudyStatus RunMap(RunContext& context, const PidStudyModel& model,
+                     const std::vector<CriticalPoint>& set,
+                     const control::AxisControllerOptions& thesis,
+                     const control::AxisControllerOptions& opt) const {
+    if (in_.map_count < 2) return {StudyStatus::Code::kComplete, ""};
+    auto axis = [&](double lo, double hi) {
+      std::vector<double> v(in_.map_count);
+      for (int i = 0; i < in_.map_count; ++i) {
+        v[i] = lo * std::pow(hi / lo, static_cast<double>(i) / (in_.map_count - 1));
+      }
+      return v;
+    };
+    const pid_optimization::Criteria& cr = model.criteria();
+    SweepSpec spec{"gain_map",
+                   Grid({{"kp_A_m", axis(in_.space.kp_lower_A_m, in_.space.kp_upper_A_m)},
+                         {"kd_A_s_m", axis(in_.space.kd_lower_A_s_m, in_.space.kd_upper_A_s_m)}}),
+                   {"worst_exponent_per_s", "worst_exponent_clipped_per_s", "peak_sensitivity",
+                    "min_bending_damping_ratio", "verdict"}};
+    const SweepResult r = Sweep<robust::StabilityWorkspace>(
+        context, spec, [] { return robust::StabilityWorkspace{}; },
+        [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws) {
+          const DesignMetrics m =
+              model.Evaluate(model.Controller(p[0], p[1], opt.pid.ki_A_m_s), set, &ws);
+          const bool feasible = m.kp_over_levitation >= cr.levitation_factor &&
+                                m.min_bending_damping_ratio >= cr.min_bending_damping_ratio &&
+                                m.peak_sensitivity <= cr.max_peak_sensitivity;
+          const double verdict = !(m.worst_exponent_per_s < 0) ? 0.0 : (feasible ? 2.0 : 1.0);
+          return std::vector<double>{m.worst_exponent_per_s,
+                                     std::clamp(m.worst_exponent_per_s, -0.1, 0.1),
+                                     m.peak_sensitivity, m.min_bending_damping_ratio, verdict};
+        });
+    if (!r.complete) return IncompleteStatus(context, spec, r);
+    CsvTable t = r.table;
+    t.comment =
+        "(kp, kd) map at kI = " + std::to_string(opt.pid.ki_A_m_s) +
+        " A/(m s) over the FINAL CRITICAL SET (not the full box): verdict 0 = unstable on the "
+        "set, 1 = stable but a constraint violated, 2 = stable and feasible; the exponent is "
+        "clipped to [-0.1, 0.1] 1/s for the colour scale";
+    context.output().WriteTable("gain_map.csv", t);
+    const nlohmann::json markers = nlohmann::json::array(
+        {{{"x", thesis.pid.kd_A_s_m}, {"y", thesis.pid.kp_A_m}, {"label", "Table 4.5 design"}},
+         {{"x", opt.pid.kd_A_s_m}, {"y", opt.pid.kp_A_m}, {"label", "optimised"}}});
+    for (const char* col : {"verdict", "worst_exponent_clipped_per_s"}) {
+      const bool verdict = std::string(col) == "verdict";
+      PlotSpec p;
+      p.kind = "heatmap";
+      p.file = std::string("gain_map_") + (verdict ? "verdict" : "margin") + ".png";
+      p.title = std::string(verdict ? "Verdict" : "Worst Floquet exponent") +
+                " over the critical set, kI = " + std::to_string(opt.pid.ki_A_m_s) + " A/(m s)";
+      p.csv = "gain_map.csv";
+      p.x = "kd_A_s_m";
+      p.y = {"kp_A_m", col};
+      p.xlabel = "kd [A s/m]";
+      p.ylabel = "kp [A/m]";
+      p.logy = true;
+      p.clabel = verdict ? "0 unstable, 1 infeasible, 2 feasible" : "max Re λ [1/s] (clipped)";
+      p.markers = markers;
+      p.hlines = nlohmann::json::array(
+          {{{"value", model.levitation_limit_kp_A_m()}, {"label", "levitation limit"}}});
+      context.output().AddPlot(p);
+    }
+    return {StudyStatus::Code::kComplete, ""};
+  }
+
+  Inputs in_;
+};
+
+class PidOptimizationKind final : public StudyKind {
+ public:
+  std::string name() const override { return "pid_optimization"; }
+  std::string summary() const override {
+    return "Configuration I: PID gains optimised for the robust Floquet margin over the "
+           "operating box (active-set loop with full-box verification), vs Table 4.5";
+  }
+  std::string needs() const override {
+    return "[driveline]? modes, torsion_damping_ratio\n"
+           "[controller] kp_A_m, kd_A_s_m, ki_A_m_s (the reference design and start 0)\n"
+           "[box] speed_rpm, load_torque_Nm, misalignment_deg, refine_speeds\n"
+           "[design_space] kp_A_m = [lo, hi], kd_A_s_m = [lo, hi], ki_free, ki_A_m_s = [lo, hi]\n"
+           "[objective]? exponent_scale_per_s, tie_break_weight\n"
+           "[constraints]? levitation_factor, min_bending_damping_ratio, max_peak_sensitivity,\n"
+           "      sensitivity_speeds_rpm, sensitivity_points\n"
+           "[driver]? algorithm = cobyla|bobyqa|sbplx|direct_l|isres, starts, max_evaluations,\n"
+           "      initial_step, x_tolerance, seed\n"
+           "[active_set]? initial_points, points_added, agreement_tolerance_per_s, max_rounds\n"
+           "[map]? count (per axis, log-spaced over the design space; 0: no map)\n"
+           "[floquet]? multiplier_tolerance";
+  }
+  std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
+    Inputs in;
+    if (const auto d = root.OptionalSubtable("driveline")) {
+      if (d->Has("modes")) in.driveline.num_modes = static_cast<int>(d->Integer("modes", 2, 60));
+      in.driveline.torsion_damping_ratio = d->Number("torsion_damping_ratio", Range::Closed(0, 1),
+                                                     in.driveline.torsion_damping_ratio);
+    }
+    const Table c = root.Subtable("controller");
+    in.controller.pid.kp_A_m = c.Quantity("kp_A_m", kAmpPerMetre, Range::Positive());
+    in.controller.pid.kd_A_s_m = c.Quantity("kd_A_s_m", kAmpSecondPerMetre, Range::Positive());
+    in.controller.pid.ki_A_m_s = c.Quantity("ki_A_m_s", kAmpPerMetreSecond, Range::Positive());
+    const Table b = root.Subtable("box");
+    in.box.speeds_rad_s =
+        ReadAxis(b, "speed_rpm", unit::kRpm, Range::Closed(0, 60000), "speed_rad_s").values;
+    in.box.torques_N_m =
+        ReadAxis(b, "load_torque_Nm", unit::kNewtonMetre, Range::Closed(0, 1e5), "load_torque_N_m")
+            .values;
+    in.box.misalignments_rad =
+        ReadAxis(b, "misalignment_deg", unit::kDegree, Range::Closed(0, 30), "misalignment_rad")
+            .values;
+    in.refine_speeds = b.Boolean("refine_speeds", true);
+    std::string error;
+    if (!in.box.IsValid(&error)) b.Fail("speed_rpm", error);
+
+    const Table s = root.Subtable("design_space");
+    const std::vector<double> kp = s.Quantities("kp_A_m", kAmpPerMetre, Range::Positive(), 2, 2);
+    const std::vector<double> kd =
+        s.Quantities("kd_A_s_m", kAmpSecondPerMetre, Range::Positive(), 2, 2);
+    in.space.kp_lower_A_m = kp[0];
+    in.space.kp_upper_A_m = kp[1];
+    in.space.kd_lower_A_s_m = kd[0];
+    in.space.kd_upper_A_s_m = kd[1];
+    if (!(kp[0] < kp[1])) s.Fail("kp_A_m", "lower bound must be below the upper");
+    if (!(kd[0] < kd[1])) s.Fail("kd_A_s_m", "lower bound must be below the upper");
+    in.space.ki_free = s.Boolean("ki_free", false);
+    if (in.space.ki_free) {
+      const std::vector<double> ki =
+          s.Quantities("ki_A_m_s", kAmpPerMetreSecond, Range::Positive(), 2, 2);
+      if (!(ki[0] < ki[1])) s.Fail("ki_A_m_s", "lower bound must be below the upper");
+      in.space.ki_lower_A_m_s = ki[0];
+      in.space.ki_upper_A_m_s = ki[1];
+    }
+    auto inside = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
+    if (!inside(in.controller.pid.kp_A_m, kp[0], kp[1]) ||
+        !inside(in.controller.pid.kd_A_s_m, kd[0], kd[1]) ||
+        (in.space.ki_free &&
+         !inside(in.controller.pid.ki_A_m_s, in.space.ki_lower_A_m_s, in.space.ki_upper_A_m_s))) {
+      c.Fail("kp_A_m", "the reference design must lie inside [design_space] (it is start 0)");
+    }
+
+    if (const auto o = root.OptionalSubtable("objective")) {
+      in.criteria.exponent_scale_per_s =
+          o->Number("exponent_scale_per_s", Range::Positive(), in.criteria.exponent_scale_per_s);
+      in.criteria.tie_break_weight =
+          o->Number("tie_break_weight", Range::Closed(0, 1e3), in.criteria.tie_break_weight);
+    }
+    if (const auto k = root.OptionalSubtable("constraints")) {
+      in.criteria.levitation_factor =
+          k->Number("levitation_factor", Range::Closed(0, 100), in.criteria.levitation_factor);
+      in.criteria.min_bending_damping_ratio = k->Number(
+          "min_bending_damping_ratio", Range::Closed(0, 1), in.criteria.min_bending_damping_ratio);
+      in.criteria.max_peak_sensitivity = k->Number("max_peak_sensitivity", Range::Closed(1, 100),
+                                                   in.criteria.max_peak_sensitivity);
+      if (k->Has("sensitivity_speeds_rpm")) {
+        in.criteria.sensitivity_speeds_rad_s =
+            k->Quantities("sensitivity_speeds_rpm", unit::kRpm, Range::Closed(0, 60000));
+      }
+      in.criteria.sensitivity_points = static_cast<int>(
+          k->Integer("sensitivity_points", 10, 100000, in.criteria.sensitivity_points));
+    }
+    if (const auto dr = root.OptionalSubtable("driver")) {
+      const std::string a =
+          dr->Choice("algorithm", {"cobyla", "bobyqa", "sbplx", "direct_l", "isres"}, "cobyla");
+      using optimize::NloptAlgorithm;
+      in.algorithm = a == "cobyla"     ? NloptAlgorithm::kCobyla
+                     : a == "bobyqa"   ? NloptAlgorithm::kBobyqa
+                     : a == "sbplx"    ? NloptAlgorithm::kSbplx
+                     : a == "direct_l" ? NloptAlgorithm::kDirectL
+                                       : NloptAlgorithm::kIsres;
+      in.starts = static_cast<int>(dr->Integer("starts", 1, 1000, in.starts));
+      in.max_evaluations =
+          static_cast<int>(dr->Integer("max_evaluations", 1, 100000, in.max_evaluations));
+      in.initial_step = dr->Number("initial_step", Range::Closed(1e-6, 1), in.initial_step);
+      in.x_tolerance = dr->Number("x_tolerance", Range::Closed(0, 1), in.x_tolerance);
+      in.seed = static_cast<std::uint64_t>(dr->Integer("seed", 0, 1LL << 62, 1));
+    }
+    if (const auto a = root.OptionalSubtable("active_set")) {
+      in.initial_points =
+          static_cast<int>(a->Integer("initial_points", 1, 10000, in.initial_points));
+      in.points_added = static_cast<int>(a->Integer("points_added", 1, 10000, in.points_added));
+      in.agreement_tolerance_per_s = a->Number("agreement_tolerance_per_s", Range::Closed(0, 10),
+                                               in.agreement_tolerance_per_s);
+      in.max_rounds = static_cast<int>(a->Integer("max_rounds", 1, 100, in.max_rounds));
+    }
+    if (const auto m = root.OptionalSubtable("map")) {
+      in.map_count = static_cast<int>(m->Integer("count", 0, 100, in.map_count));
+    }
+    if (const auto f = root.OptionalSubtable("floquet")) {
+      in.floquet.multiplier_tolerance = f->Number(
+          "multiplier_tolerance", Range::Closed(1e-12, 1e-3), in.floquet.multiplier_tolerance);
+    }
+    if (!in.driveline.IsValid(&error)) root.Fail("driveline", error);
+    return std::make_unique<PidOptimizationStudy>(std::move(in));
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<StudyKind> MakePidOptimizationStudyKind() {
+  return std::make_unique<PidOptimizationKind>();
+}
+
+}  // namespace design::study

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 
 #include "design/control/levitation.h"
 #include "design/robust/ncv_amb_driveline.h"
+#include "design/robust/robust_stability.h"
 #include "design/study/runner.h"
 #include "design/study/study_kind.h"
 
@@ -80,6 +82,50 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   EXPECT_NEAR(r["variants"][0]["levitation_limit_kp_A_m"].get<double>(), lev6, 1e-9 * lev6);
   EXPECT_EQ(r["variants"][1]["modes"].get<int>(), 8);
   EXPECT_EQ(r["variants"][1]["sensor_offset_mm"].get<double>(), 0.0);
+  fs::remove_all(dir);
+}
+
+// The driveline described in study files (structure and AMBs from the shipped
+// ah64_config1_amb.toml, the U-joint chain in [ncv]) is the library's built-in Configuration I:
+// same levitation limit, Table 4.6 rows and Floquet exponents over the box.
+TEST(AmbNcvRobustStudy, DrivelineFromFilesReproducesTheBuiltInConfigurationOne) {
+  const fs::path dir = fs::temp_directory_path() / ("amb_ncv_file_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  RunOptions options;
+  options.output_dir = dir.string();
+  options.parallelism.num_threads = 2;
+  options.plots.enabled = false;
+  SilentProgress progress;
+  const RunReport rep = RunStudyFile(
+      BuiltinStudies(), std::string(DESIGN_SOURCE_DIR) + "/studies/robust/config1_from_file.toml",
+      options, progress);
+  ASSERT_EQ(rep.status.code, StudyStatus::Code::kComplete) << rep.status.message;
+  const nlohmann::json r = nlohmann::json::parse(Read(rep.results_json))["results"];
+
+  const robust::NcvAmbDriveline d(robust::ConfigurationOneSpec());
+  const double lev = control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs()).kp_A_m;
+  EXPECT_NEAR(r["levitation_limit_kp_A_m"].get<double>(), lev, 1e-8 * lev);
+  const std::vector<robust::NominalMode> modes = robust::NominalModalSummary(
+      d, control::UniformFeedback(d.ambs(), control::AxisControllerOptions{}));
+  ASSERT_EQ(r["table_4_6"].size(), modes.size());
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    EXPECT_EQ(r["table_4_6"][i]["kind"].get<std::string>(), modes[i].kind);
+    EXPECT_NEAR(r["table_4_6"][i]["frequency_Hz"].get<double>(), modes[i].frequency_hz,
+                1e-8 * modes[i].frequency_hz);
+  }
+  // Exponents per box point against the library on the same box.
+  robust::OperatingBox box;
+  box.speeds_rad_s = {0.0, 2500 * 2 * M_PI / 60, 4815 * 2 * M_PI / 60};
+  box.torques_N_m = {0.0, 2500.0};
+  box.misalignments_rad = {0.0, 4 * M_PI / 180};
+  const robust::OperatingBoxKinematics kin = robust::ComputeBoxKinematics(d, box);
+  floquet::FloquetOptions fo;
+  fo.multiplier_tolerance = 1e-6;
+  const robust::RobustStabilityResult lib = robust::EvaluateRobustStabilityParallel(
+      d, kin, control::UniformFeedback(d.ambs(), control::AxisControllerOptions{}), fo, {2});
+  EXPECT_NEAR(r["design_point"]["worst_exponent_per_s"].get<double>(), lib.worst_exponent_per_s,
+              1e-6 * std::abs(lib.worst_exponent_per_s));
+  EXPECT_EQ(r["design_point"]["unstable_points"].get<int>(), static_cast<int>(lib.unstable_count));
   fs::remove_all(dir);
 }
 

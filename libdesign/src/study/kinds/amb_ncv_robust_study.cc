@@ -12,6 +12,8 @@
 
 #include "design/control/levitation.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/amb_input.h"
+#include "design/study/driveline_input.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
 
@@ -374,6 +376,20 @@ class AmbNcvRobustStudy final : public PreparedStudy {
   robust::NcvAmbDriveline driveline_;
 };
 
+// Retained modes, torsion damping, load inertia and torque law (from [driveline] for the
+// built-in Configuration I, from [ncv] for a driveline of the user's).
+void ReadModelOptions(const Table& t, robust::NcvAmbDrivelineSpec* spec) {
+  if (t.Has("modes")) spec->num_modes = static_cast<int>(t.Integer("modes", 2, 60));
+  spec->torsion_damping_ratio =
+      t.Number("torsion_damping_ratio", Range::Closed(0, 1), spec->torsion_damping_ratio);
+  if (t.Has("load_inertia_kg_m2")) {
+    spec->load_inertia_kg_m2 =
+        t.Quantity("load_inertia_kg_m2", unit::kKilogramSquareMetre, Range::Closed(0, 1e4));
+  }
+  spec->load_torque_speed_exponent =
+      t.Number("load_torque_speed_exponent", Range::Closed(0, 3), spec->load_torque_speed_exponent);
+}
+
 class AmbNcvRobustKind final : public StudyKind {
  public:
   std::string name() const override { return "amb_ncv_robust"; }
@@ -382,9 +398,13 @@ class AmbNcvRobustKind final : public StudyKind {
            "stability over the operating box (S, margin) and (kp, kd) maps (Fig. 4.3)";
   }
   std::string needs() const override {
-    return "[driveline]? modes, torsion_damping_ratio, load_inertia_kg_m2, sensor_offset_mm,\n"
-           "      load_torque_speed_exponent (the Configuration I model of Tables 4.1-4.3)\n"
-           "[controller] kp_A_m, kd_A_s_m, ki_A_m_s\n"
+    return "[driveline]? either overrides of the built-in Configuration I (Tables 4.1-4.3):\n"
+           "      modes, torsion_damping_ratio, load_inertia_kg_m2, sensor_offset_mm,\n"
+           "      load_torque_speed_exponent; or a full driveline (segments, ..., ambs,\n"
+           "      controller?) with [ncv] modes, torsion_damping_ratio, load_inertia_kg_m2,\n"
+           "      [[ncv.joints]] name, input_end, output_end ({segment, x_m}), phase_deg,\n"
+           "      influence_v, influence_w\n"
+           "[controller] kp_A_m, kd_A_s_m, ki_A_m_s (optional if [driveline.controller])\n"
            "[box] speed_rpm, load_torque_Nm, misalignment_deg ({from,to,count} or arrays),\n"
            "      misalignment_plane_deg, refine_speeds\n"
            "[map]? kp_A_m, kd_A_s_m (axes), kp_spacing = linear|log, verdict_only\n"
@@ -393,26 +413,62 @@ class AmbNcvRobustKind final : public StudyKind {
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
     Inputs in;
-    if (const auto d = root.OptionalSubtable("driveline")) {
-      if (d->Has("modes")) in.driveline.num_modes = static_cast<int>(d->Integer("modes", 2, 60));
-      in.driveline.torsion_damping_ratio = d->Number(
-          "torsion_damping_ratio", Range::Closed(0, 1), in.driveline.torsion_damping_ratio);
-      if (d->Has("load_inertia_kg_m2")) {
-        in.driveline.load_inertia_kg_m2 =
-            d->Quantity("load_inertia_kg_m2", unit::kKilogramSquareMetre, Range::Closed(0, 1e4));
+    bool file_controller = false;
+    const auto d = root.OptionalSubtable("driveline");
+    if (d && d->Has("segments")) {
+      // A driveline of the user's: structure, AMBs and (optionally) controller from [driveline],
+      // the NCV chain and the model options from [ncv].
+      const AmbDrivelineInput a = ReadAmbDriveline(*d);
+      if (a.ambs.empty()) d->Fail("ambs", "the closed loop needs [[driveline.ambs]]");
+      const Table ncv = root.Subtable("ncv");
+      robust::NcvAmbDrivelineSpec& spec = in.driveline;
+      spec = robust::NcvAmbDrivelineSpec{};
+      spec.rotor = a.driveline.spec;
+      spec.build = a.driveline.build;
+      spec.ambs = a.ambs;
+      // ReadAmbDriveline already put the AMB rotors and their stations into the spec.
+      for (robust::AmbSite& site : spec.ambs) {
+        site.amb.rotor_mass_kg = 0.0;
+        site.amb.rotor_polar_inertia_kg_m2 = 0.0;
+        site.amb.rotor_transverse_inertia_kg_m2 = 0.0;
       }
-      in.driveline.load_torque_speed_exponent =
-          d->Number("load_torque_speed_exponent", Range::Closed(0, 3), 0.0);
+      for (const Table& j : ncv.TableArray("joints")) {
+        robust::NcvJointSite site;
+        site.name = j.String("name", "joint " + std::to_string(spec.joints.size()));
+        if (j.Has("input_end")) site.input_end = ReadStation(j.Subtable("input_end"), a.driveline);
+        if (j.Has("output_end")) {
+          site.output_end = ReadStation(j.Subtable("output_end"), a.driveline);
+        }
+        if (j.Has("phase_deg")) {
+          site.phase_rad = j.Quantity("phase_deg", unit::kDegree, Range::Closed(-360, 360));
+        }
+        site.influence_v = j.Number("influence_v", Range::Closed(-10, 10), 0.0);
+        site.influence_w = j.Number("influence_w", Range::Closed(-10, 10), 0.0);
+        spec.joints.push_back(site);
+      }
+      if (spec.joints.empty()) ncv.Fail("joints", "at least one [[ncv.joints]] is needed");
+      ReadModelOptions(ncv, &spec);
+      if (a.has_controller) {
+        in.controller = a.controller;
+        file_controller = true;
+      }
+    } else if (d) {
+      ReadModelOptions(*d, &in.driveline);
       if (d->Has("sensor_offset_mm")) {
         const double off =
             d->Quantity("sensor_offset_mm", unit::kMillimetre, Range::Closed(-200, 200));
         for (robust::AmbSite& s : in.driveline.ambs) s.amb.sensor_offset_m = off;
       }
     }
-    const Table c = root.Subtable("controller");
-    in.controller.pid.kp_A_m = c.Quantity("kp_A_m", kAmpPerMetre, Range::Positive());
-    in.controller.pid.kd_A_s_m = c.Quantity("kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6));
-    in.controller.pid.ki_A_m_s = c.Quantity("ki_A_m_s", kAmpPerMetreSecond, Range::Closed(0, 1e9));
+    if (root.Has("controller") || !file_controller) {
+      const Table c = root.Subtable("controller");
+      in.controller = control::AxisControllerOptions{};
+      in.controller.pid.kp_A_m = c.Quantity("kp_A_m", kAmpPerMetre, Range::Positive());
+      in.controller.pid.kd_A_s_m =
+          c.Quantity("kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6));
+      in.controller.pid.ki_A_m_s =
+          c.Quantity("ki_A_m_s", kAmpPerMetreSecond, Range::Closed(0, 1e9));
+    }
     const Table b = root.Subtable("box");
     in.box.speeds_rad_s =
         ReadAxis(b, "speed_rpm", unit::kRpm, Range::Closed(0, 60000), "speed_rad_s").values;

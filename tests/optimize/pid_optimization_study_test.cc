@@ -1,5 +1,5 @@
 // The `pid_optimization` study kind end to end on studies/optimize/smoke.toml (8 modes, a
-// 3 x 2 x 2 box, two short COBYLA starts):
+// 3 x 2 x 2 box, two short COBYLA starts, two active-set rounds):
 //  - the run completes and says how many full-box verifications it took;
 //  - the optimised design is at least as good as the start (Table 4.5) by the study's own
 //    objective F = worst/σ + w·peak, re-evaluated here from library calls (the Floquet stability
@@ -66,9 +66,10 @@ nlohmann::json Results(const RunReport& r) {
 // The smoke file's box and driveline, built here from the library.
 robust::OperatingBox SmokeBox() {
   robust::OperatingBox box;
-  box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 4815 * units::kRpmToRadPerS};
+  box.speeds_rad_s = {1000 * units::kRpmToRadPerS, 3000 * units::kRpmToRadPerS,
+                      4815 * units::kRpmToRadPerS};
   box.torques_N_m = {0.0, 2500.0};
-  box.misalignments_rad = {0.0, 4.0 * units::kDegToRad};
+  box.misalignments_rad = {0.0, 8.0 * units::kDegToRad};
   return box;
 }
 
@@ -115,7 +116,12 @@ TEST(PidOptimizationStudy, SmokeRunImprovesTheStartResumesWithoutWorkAndIsThread
   const RunReport one = RunSmoke(dir / "one", 1, false);
   ASSERT_EQ(one.status.code, StudyStatus::Code::kComplete) << one.status.message;
   const nlohmann::json r = Results(one);
-  ASSERT_GE(r["full_box_verifications"].get<int>(), 2);
+  // The one-point initial set misses the optimum's worst point: the loop adds points and runs a
+  // second round, which agrees (start design + 2 rounds = 3 full-box verifications).
+  ASSERT_EQ(r["rounds"].size(), 2u);
+  EXPECT_EQ(r["full_box_verifications"].get<int>(), 3);
+  EXPECT_TRUE(r["verification_agreed"].get<bool>());
+  EXPECT_GT(r["critical_set"].size(), 1u);
   ASSERT_GT(r["evaluations"].get<int>(), 0);
 
   // Independent re-evaluation of the objective of both designs over the final critical set.
@@ -173,7 +179,8 @@ TEST(PidOptimizationStudy, SmokeRunImprovesTheStartResumesWithoutWorkAndIsThread
   }
   EXPECT_EQ(r["critical_set"], r2["critical_set"]);
   EXPECT_EQ(r["full_box_verifications"], r2["full_box_verifications"]);
-  for (const char* f : {"full_box_thesis.csv", "full_box_round1.csv", "gain_map.csv"}) {
+  for (const char* f :
+       {"full_box_thesis.csv", "full_box_round1.csv", "full_box_round2.csv", "gain_map.csv"}) {
     ASSERT_TRUE(fs::exists(dir / "one" / f)) << f;
     EXPECT_EQ(Read(dir / "one" / f), Read(dir / "two" / f)) << f << " differs between threads";
   }

@@ -218,6 +218,12 @@ struct FullBox {
   std::size_t unstable{0};
 };
 
+std::string Format(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 nlohmann::json PointJson(const robust::DrivelineOperatingPoint& p) {
   return {{"speed_rpm", p.speed_rad_s * kRadSToRpm},
           {"load_torque_N_m", p.load_torque_N_m},
@@ -486,9 +492,8 @@ class PidOptimizationStudy final : public PreparedStudy {
     out->index = out->unstable == 0 ? 1.0 : std::min(1.0, stable_weight);
     out->complete = true;
     CsvTable t = out->sweep.table;
-    t.comment = "Floquet stability of kp = " + std::to_string(c.pid.kp_A_m) +
-                " A/m, kd = " + std::to_string(c.pid.kd_A_s_m) +
-                " A s/m, kI = " + std::to_string(c.pid.ki_A_m_s) +
+    t.comment = "Floquet stability of kp = " + Format(c.pid.kp_A_m) +
+                " A/m, kd = " + Format(c.pid.kd_A_s_m) + " A s/m, kI = " + Format(c.pid.ki_A_m_s) +
                 " A/(m s) over the full box (speeds refined at its combination speeds)";
     context.output().WriteTable(name + ".csv", t);
     return true;
@@ -527,32 +532,50 @@ class PidOptimizationStudy final : public PreparedStudy {
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
     CsvTable t = r.table;
+    // The renderer has no log x axis: both gains are also given as log10 columns (the grid is
+    // log-spaced, so the heatmap cells are then uniform).
+    t.columns.push_back("log10_kp_A_m");
+    t.columns.push_back("log10_kd_A_s_m");
+    for (std::vector<double>& row : t.rows) {
+      const double lkp = std::log10(row[0]), lkd = std::log10(row[1]);
+      row.push_back(lkp);
+      row.push_back(lkd);
+    }
+    const std::string ki = Format(opt.pid.ki_A_m_s);
     t.comment =
-        "(kp, kd) map at kI = " + std::to_string(opt.pid.ki_A_m_s) +
+        "(kp, kd) map at kI = " + ki +
         " A/(m s) over the FINAL CRITICAL SET (not the full box): verdict 0 = unstable on the "
         "set, 1 = stable but a constraint violated, 2 = stable and feasible; the exponent is "
         "clipped to [-0.1, 0.1] 1/s for the colour scale";
     context.output().WriteTable("gain_map.csv", t);
-    const nlohmann::json markers = nlohmann::json::array(
-        {{{"x", thesis.pid.kd_A_s_m}, {"y", thesis.pid.kp_A_m}, {"label", "Table 4.5 design"}},
-         {{"x", opt.pid.kd_A_s_m}, {"y", opt.pid.kp_A_m}, {"label", "optimised"}}});
+    const nlohmann::json markers = nlohmann::json::array({{{"x", std::log10(thesis.pid.kd_A_s_m)},
+                                                           {"y", std::log10(thesis.pid.kp_A_m)},
+                                                           {"marker", "s"},
+                                                           {"color", "white"},
+                                                           {"label", "Table 4.5 design"}},
+                                                          {{"x", std::log10(opt.pid.kd_A_s_m)},
+                                                           {"y", std::log10(opt.pid.kp_A_m)},
+                                                           {"marker", "*"},
+                                                           {"color", "red"},
+                                                           {"size", 14},
+                                                           {"label", "optimised"}}});
     for (const char* col : {"verdict", "worst_exponent_clipped_per_s"}) {
       const bool verdict = std::string(col) == "verdict";
       PlotSpec p;
       p.kind = "heatmap";
       p.file = std::string("gain_map_") + (verdict ? "verdict" : "margin") + ".png";
       p.title = std::string(verdict ? "Verdict" : "Worst Floquet exponent") +
-                " over the critical set, kI = " + std::to_string(opt.pid.ki_A_m_s) + " A/(m s)";
+                " over the critical set, kI = " + ki +
+                " A/(m s)\nwhite square: Table 4.5 design, red star: optimised";
       p.csv = "gain_map.csv";
-      p.x = "kd_A_s_m";
-      p.y = {"kp_A_m", col};
-      p.xlabel = "kd [A s/m]";
-      p.ylabel = "kp [A/m]";
-      p.logy = true;
+      p.x = "log10_kd_A_s_m";
+      p.y = {"log10_kp_A_m", col};
+      p.xlabel = "log10 kd [A s/m]";
+      p.ylabel = "log10 kp [A/m]";
       p.clabel = verdict ? "0 unstable, 1 infeasible, 2 feasible" : "max Re λ [1/s] (clipped)";
       p.markers = markers;
-      p.hlines = nlohmann::json::array(
-          {{{"value", model.levitation_limit_kp_A_m()}, {"label", "levitation limit"}}});
+      p.hlines = nlohmann::json::array({{{"value", std::log10(model.levitation_limit_kp_A_m())},
+                                         {"label", "levitation limit"}}});
       context.output().AddPlot(p);
     }
     return {StudyStatus::Code::kComplete, ""};

@@ -48,7 +48,8 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   ASSERT_EQ(one.status.code, StudyStatus::Code::kComplete) << one.status.message;
   const RunReport two = RunSmoke(dir / "two", 2);
   ASSERT_EQ(two.status.code, StudyStatus::Code::kComplete) << two.status.message;
-  for (const char* f : {"design_point.csv", "table_4_6.csv", "gain_map.csv", "variants.csv"}) {
+  for (const char* f :
+       {"design_point.csv", "table_4_6.csv", "gain_map.csv", "variants.csv", "robust_region.csv"}) {
     ASSERT_TRUE(fs::exists(dir / "one" / f)) << f;
     EXPECT_EQ(Read(dir / "one" / f), Read(dir / "two" / f)) << f << " differs between threads";
   }
@@ -64,6 +65,16 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   ASSERT_LT(1000, lev.kp_A_m);
   const std::string map = Read(dir / "one" / "gain_map.csv");
   EXPECT_NE(map.find("1000,175,nan,nan,0,1"), std::string::npos) << map;
+  // Near the levitation limit (1843 A/m with 8 modes) a low k_d is not robust: the traced
+  // lower edge of the k_p = 1900 row lies where a direct scan puts it (between 2 and 4 A s/m,
+  // ncv_amb_driveline_test), and k_p = 1000 has no robust interval.
+  const auto& region = r["robust_region"];
+  ASSERT_EQ(region.size(), 3u);
+  EXPECT_TRUE(region[0]["kd_intervals_A_s_m"].empty());
+  ASSERT_EQ(region[1]["kd_intervals_A_s_m"].size(), 1u);
+  const double lo = region[1]["kd_intervals_A_s_m"][0][0].get<double>();
+  EXPECT_GT(lo, 2.0);
+  EXPECT_LT(lo, 4.0);
   // The first torsion mode on the load inertia (closed form in ncv_amb_driveline_test).
   bool torsion = false;
   for (const auto& m : r["table_4_6"]) {

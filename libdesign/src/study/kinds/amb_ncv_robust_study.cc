@@ -37,6 +37,8 @@ struct Inputs {
   bool map{false};
   std::vector<double> map_kp, map_kd;
   bool map_verdict_only{false};
+  bool map_trace_boundary{false};
+  double map_trace_tolerance{0.02};
   // Model variants evaluated on the same box: retained modes, sensor offset.
   std::vector<int> variant_modes;
   std::vector<double> variant_sensor_offsets_m;
@@ -326,6 +328,10 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                                      static_cast<double>(rr.evaluated)};
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
+    if (in_.map_trace_boundary) {
+      const StudyStatus s = TraceBoundary(context, kin);
+      if (s.code != StudyStatus::Code::kComplete) return s;
+    }
     CsvTable t = r.table;
     t.comment = "Robust stability index S (Eq. 4.29) and worst Floquet exponent over the box per "
                 "(kp, kd) design at kI = " + std::to_string(in_.controller.pid.ki_A_m_s);
@@ -372,6 +378,56 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     return {StudyStatus::Code::kComplete, ""};
   }
 
+  // The robust region's k_d boundary per k_p row of the map (probes at the map's k_d values,
+  // log-spaced between its ends, then bisection), one journaled sweep point per row.
+  StudyStatus TraceBoundary(RunContext& context, const robust::OperatingBoxKinematics& kin) const {
+    constexpr int kMaxIntervals = 2;
+    SweepSpec spec{"robust_region",
+                   Grid({{"kp_A_m", in_.map_kp}}),
+                   {"intervals", "kd_lo_1_A_s_m", "kd_hi_1_A_s_m", "kd_lo_2_A_s_m",
+                    "kd_hi_2_A_s_m", "designs_evaluated", "points_evaluated"}};
+    struct NoWorkspace {};
+    const SweepResult r = Sweep<NoWorkspace>(
+        context, spec, [] { return NoWorkspace{}; },
+        [&](const std::vector<double>& p, std::size_t, NoWorkspace&) {
+          robust::RobustRegionOptions o;
+          o.kp_A_m = {p[0]};
+          o.kd_min_A_s_m = in_.map_kd.front();
+          o.kd_max_A_s_m = in_.map_kd.back();
+          o.coarse_points = static_cast<int>(in_.map_kd.size());
+          o.kd_relative_tolerance = in_.map_trace_tolerance;
+          o.controller = in_.controller;
+          o.floquet = in_.floquet;
+          const robust::RobustRow row =
+              robust::TraceRobustRegion(driveline_, kin, o, parallel::Parallelism{1}).front();
+          const double nan = std::nan("");
+          std::vector<double> out{static_cast<double>(row.kd_intervals_A_s_m.size())};
+          for (int k = 0; k < kMaxIntervals; ++k) {
+            const bool has = k < static_cast<int>(row.kd_intervals_A_s_m.size());
+            out.push_back(has ? row.kd_intervals_A_s_m[k].first : nan);
+            out.push_back(has ? row.kd_intervals_A_s_m[k].second : nan);
+          }
+          out.push_back(row.designs_evaluated);
+          out.push_back(static_cast<double>(row.points_evaluated));
+          return out;
+        });
+    if (!r.complete) return IncompleteStatus(context, spec, r);
+    CsvTable t = r.table;
+    t.comment = "Robust region boundary along kd per kp (S = 1 intervals; ends bracketed to the "
+                "relative tolerance; at most two intervals listed, `intervals` counts all)";
+    context.output().WriteTable("robust_region.csv", t);
+    nlohmann::json rows = nlohmann::json::array();
+    for (const std::vector<double>& v : r.table.rows) {
+      nlohmann::json iv = nlohmann::json::array();
+      for (int k = 0; k < kMaxIntervals && k < static_cast<int>(v[1]); ++k) {
+        iv.push_back({v[2 + 2 * k], v[3 + 2 * k]});
+      }
+      rows.push_back({{"kp_A_m", v[0]}, {"kd_intervals_A_s_m", iv}});
+    }
+    context.results()["robust_region"] = rows;
+    return {StudyStatus::Code::kComplete, ""};
+  }
+
   Inputs in_;
   robust::NcvAmbDriveline driveline_;
 };
@@ -407,7 +463,8 @@ class AmbNcvRobustKind final : public StudyKind {
            "[controller] kp_A_m, kd_A_s_m, ki_A_m_s (optional if [driveline.controller])\n"
            "[box] speed_rpm, load_torque_Nm, misalignment_deg ({from,to,count} or arrays),\n"
            "      misalignment_plane_deg, refine_speeds\n"
-           "[map]? kp_A_m, kd_A_s_m (axes), kp_spacing = linear|log, verdict_only\n"
+           "[map]? kp_A_m, kd_A_s_m (axes), kp_spacing = linear|log, verdict_only,\n"
+           "      trace_boundary, trace_relative_tolerance\n"
            "[variants]? modes = [...], sensor_offset_mm = [...] (the design point over the box)\n"
            "[floquet]? multiplier_tolerance";
   }
@@ -492,6 +549,15 @@ class AmbNcvRobustKind final : public StudyKind {
       in.map_kp = Respace(ReadAxis(*m, "kp_A_m", kAmpPerMetre, Range::Positive(), "kp_A_m").values, log);
       in.map_kd = ReadAxis(*m, "kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6), "kd_A_s_m").values;
       in.map_verdict_only = m->Boolean("verdict_only", false);
+      in.map_trace_boundary = m->Boolean("trace_boundary", false);
+      if (m->Has("trace_relative_tolerance")) {
+        in.map_trace_tolerance =
+            m->Number("trace_relative_tolerance", Range::Closed(1e-4, 1.0));
+      }
+      if (in.map_trace_boundary &&
+          (in.map_kd.size() < 2 || !(in.map_kd.front() > 0))) {
+        m->Fail("kd_A_s_m", "boundary tracing needs at least two k_d values, the first > 0");
+      }
     }
     if (const auto v = root.OptionalSubtable("variants")) {
       if (v->Has("modes")) {

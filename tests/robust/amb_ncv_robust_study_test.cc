@@ -55,26 +55,51 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   }
   const nlohmann::json r = nlohmann::json::parse(Read(one.results_json))["results"];
   robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
-  spec.num_modes = 8;
+  spec.num_modes = 8;  // the smoke file's model (the temperature law does not change K at 0)
   const robust::NcvAmbDriveline d(spec);
   const control::LevitationLimit lev =
       control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs());
   EXPECT_NEAR(r["levitation_limit_kp_A_m"].get<double>(), lev.kp_A_m, 1e-9 * lev.kp_A_m);
-  EXPECT_EQ(r["design_point"]["points"].get<int>(), 12);
+  EXPECT_EQ(r["design_point"]["points"].get<int>(), 24);
   // kp = 1000 A/m is below the levitation limit: not robust, stopped at its first point.
   ASSERT_LT(1000, lev.kp_A_m);
   const std::string map = Read(dir / "one" / "gain_map.csv");
   EXPECT_NE(map.find("1000,175,nan,nan,0,1"), std::string::npos) << map;
-  // Near the levitation limit (1843 A/m with 8 modes) a low k_d is not robust: the traced
-  // lower edge of the k_p = 1900 row lies where a direct scan puts it (between 2 and 4 A s/m,
-  // ncv_amb_driveline_test), and k_p = 1000 has no robust interval.
+  // The traced robust intervals agree with the map's verdict at every map design (two methods:
+  // verdict-only evaluation of the grid designs, probes + bisection of the tracer).
   const auto& region = r["robust_region"];
   ASSERT_EQ(region.size(), 3u);
-  EXPECT_TRUE(region[0]["kd_intervals_A_s_m"].empty());
-  ASSERT_EQ(region[1]["kd_intervals_A_s_m"].size(), 1u);
-  const double lo = region[1]["kd_intervals_A_s_m"][0][0].get<double>();
-  EXPECT_GT(lo, 2.0);
-  EXPECT_LT(lo, 4.0);
+  std::istringstream csv(map);
+  std::string line;
+  int checked = 0, robust_designs = 0;
+  while (std::getline(csv, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'k') continue;
+    double kp, kd, s_index, margin, robust_flag, points;
+    char c;
+    std::istringstream row(line);
+    row >> kp >> c >> kd >> c;
+    std::string rest;
+    std::getline(row, rest);
+    // S and margin may be "nan": take the last two numbers.
+    const std::size_t p2 = rest.rfind(','), p1 = rest.rfind(',', p2 - 1);
+    robust_flag = std::stod(rest.substr(p1 + 1, p2 - p1 - 1));
+    (void)s_index;
+    (void)margin;
+    (void)points;
+    bool inside = false;
+    for (const auto& rr : region) {
+      if (rr["kp_A_m"].get<double>() != kp) continue;
+      for (const auto& iv : rr["kd_intervals_A_s_m"]) {
+        if (kd >= iv[0].get<double>() && kd <= iv[1].get<double>()) inside = true;
+      }
+    }
+    EXPECT_EQ(inside, robust_flag == 1.0) << line;
+    robust_designs += robust_flag == 1.0;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 9);
+  EXPECT_GT(robust_designs, 0);
+  EXPECT_LT(robust_designs, 9);
   // The first torsion mode on the load inertia (closed form in ncv_amb_driveline_test).
   bool torsion = false;
   for (const auto& m : r["table_4_6"]) {

@@ -173,6 +173,37 @@ TEST(NcvAmbDriveline, OperatingBoxWeightsIntegrateToOneAndIndexCountsStablePoint
   EXPECT_NE(error.find("torques_N_m"), std::string::npos);
 }
 
+// Temperature (Eq. 5.3 linear law): the torsion modes are pure torsion at zero misalignment, so
+// their ω² scale exactly by 1 + s_t ΔT, whatever the bending sensitivity does.
+TEST(NcvAmbDriveline, TemperatureScalesTheTorsionStiffnessByItsSensitivity) {
+  NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+  spec.num_modes = 8;
+  spec.bending_stiffness_per_K = -0.0625e-2 * 1.8;  // FMC Table 5.x values, per K
+  spec.torsion_stiffness_per_K = -2.0e-5 * 1.8;
+  spec.damping_per_K = 0.0;
+  const NcvAmbDriveline d(spec);
+  auto torsion_w2 = [&](double dt) {
+    DrivelineOperatingPoint p;
+    p.temperature_deviation_K = dt;
+    const DrivelinePeriodicPlant plant = d.Plant(p, d.Kinematics(p));
+    std::vector<int> idx;
+    for (int i = 0; i < d.num_modes(); ++i) {
+      if (d.torsion_modes()[i]) idx.push_back(i);
+    }
+    Eigen::MatrixXd m(idx.size(), idx.size()), k(idx.size(), idx.size());
+    for (std::size_t r = 0; r < idx.size(); ++r) {
+      for (std::size_t c = 0; c < idx.size(); ++c) {
+        m(r, c) = plant.mass.mean()(idx[r], idx[c]);
+        k(r, c) = plant.stiffness.mean()(idx[r], idx[c]);
+      }
+    }
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(k, m);
+    return es.eigenvalues()[0];
+  };
+  const double dt = 100 / 1.8;  // 100 °F
+  EXPECT_NEAR(torsion_w2(dt) / torsion_w2(0), 1 + spec.torsion_stiffness_per_K * dt, 1e-9);
+}
+
 // A small box and model for the map tests (8 modes: fast).
 struct SmallCase {
   NcvAmbDriveline driveline;

@@ -92,14 +92,15 @@ class AmbNcvRobustStudy final : public PreparedStudy {
 
     // 1. The design point over the box, one sweep point per operating point.
     SweepSpec spec{"design_point",
-                   Grid({{"misalignment_rad", box.misalignments_rad},
+                   Grid({{"temperature_deviation_K", box.temperature_deviations_K},
+                         {"misalignment_rad", box.misalignments_rad},
                          {"load_torque_N_m", box.torques_N_m},
                          {"speed_rad_s", box.speeds_rad_s}}),
                    {"max_real_exponent_per_s", "unstable", "floquet_steps"}};
     const SweepResult r = Sweep<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },
         [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws) {
-          const std::size_t index = BoxIndex(box, p[2], p[1], p[0]);
+          const std::size_t index = BoxIndex(box, p[3], p[2], p[1], p[0]);
           const robust::DrivelinePeriodicPlant plant =
               driveline_.Plant(box.Point(index), kin.cases[box.CaseOf(index)]);
           const robust::PointStability s =
@@ -113,14 +114,14 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     std::size_t worst_row = 0, unstable = 0;
     for (std::size_t row = 0; row < r.table.rows.size(); ++row) {
       const std::vector<double>& v = r.table.rows[row];
-      const std::size_t index = BoxIndex(box, v[2], v[1], v[0]);
-      if (v[4] == 0.0) {
+      const std::size_t index = BoxIndex(box, v[3], v[2], v[1], v[0]);
+      if (v[5] == 0.0) {
         stable_weight += box.Weight(index);
       } else {
         ++unstable;
       }
-      if (v[3] > worst) {
-        worst = v[3];
+      if (v[4] > worst) {
+        worst = v[4];
         worst_row = row;
       }
     }
@@ -135,19 +136,22 @@ class AmbNcvRobustStudy final : public PreparedStudy {
         {"robust_stability_index_S", index_s},
         {"worst_exponent_per_s", worst},
         {"worst_point",
-         {{"speed_rpm", wv[2] * kRadSToRpm},
-          {"load_torque_N_m", wv[1]},
-          {"misalignment_deg", wv[0] * kRadToDeg}}}};
+         {{"speed_rpm", wv[3] * kRadSToRpm},
+          {"load_torque_N_m", wv[2]},
+          {"misalignment_deg", wv[1] * kRadToDeg},
+          {"temperature_deviation_degF", wv[0] * 9.0 / 5.0}}}};
     CsvTable t = r.table;
     t.comment = "Floquet stability of the design point over the operating box (Eq. 4.28); "
                 "unstable = 1 where rho(Phi(T)) >= 1";
     context.output().WriteTable("design_point.csv", t);
     for (std::size_t it = 0; it < box.torques_N_m.size(); it += std::max<std::size_t>(1, box.torques_N_m.size() - 1)) {
-      // Per extreme torque: exponent over speed and misalignment.
+      // Per extreme torque: exponent over speed and misalignment (at the first temperature).
       CsvTable slice;
       slice.columns = {"speed_rad_s", "misalignment_rad", "max_real_exponent_per_s"};
       for (const std::vector<double>& v : r.table.rows) {
-        if (v[1] == box.torques_N_m[it]) slice.rows.push_back({v[2], v[0], v[3]});
+        if (v[2] == box.torques_N_m[it] && v[0] == box.temperature_deviations_K.front()) {
+          slice.rows.push_back({v[3], v[1], v[4]});
+        }
       }
       const std::string tag = "design_point_T" + std::to_string(static_cast<int>(box.torques_N_m[it]));
       context.output().WriteTable(tag + ".csv", slice);
@@ -173,7 +177,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     }
     if (in_.map) {
       const StudyStatus s =
-          RunMap(context, kin, lev.kp_A_m, BoxIndex(box, wv[2], wv[1], wv[0]));
+          RunMap(context, kin, lev.kp_A_m, BoxIndex(box, wv[3], wv[2], wv[1], wv[0]));
       if (s.code != StudyStatus::Code::kComplete) return s;
     }
     return {StudyStatus::Code::kComplete,
@@ -186,10 +190,13 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     return static_cast<std::size_t>(std::find(axis.begin(), axis.end(), v) - axis.begin());
   }
   static std::size_t BoxIndex(const robust::OperatingBox& box, double speed, double torque,
-                              double mis) {
-    const std::size_t ns = box.speeds_rad_s.size(), nt = box.torques_N_m.size();
+                              double mis, double temperature) {
+    const std::size_t ns = box.speeds_rad_s.size(), nt = box.torques_N_m.size(),
+                      nm = box.misalignments_rad.size();
     return Find(box.speeds_rad_s, speed) +
-           ns * (Find(box.torques_N_m, torque) + nt * Find(box.misalignments_rad, mis));
+           ns * (Find(box.torques_N_m, torque) +
+                 nt * (Find(box.misalignments_rad, mis) +
+                       nm * Find(box.temperature_deviations_K, temperature)));
   }
 
   void WriteModalSummary(RunContext& context, const control::AmbFeedback& fb) const {
@@ -444,6 +451,19 @@ void ReadModelOptions(const Table& t, robust::NcvAmbDrivelineSpec* spec) {
   }
   spec->load_torque_speed_exponent =
       t.Number("load_torque_speed_exponent", Range::Closed(0, 3), spec->load_torque_speed_exponent);
+  // Linear temperature law (Eq. 5.3): sensitivities per °F of deviation, SI per kelvin inside.
+  const Range r = Range::Closed(-10, 10);
+  if (t.Has("bending_stiffness_percent_per_degF")) {
+    spec->bending_stiffness_per_K =
+        t.Quantity("bending_stiffness_percent_per_degF", unit::kPercentPerDegF, r);
+  }
+  if (t.Has("torsion_stiffness_percent_per_degF")) {
+    spec->torsion_stiffness_per_K =
+        t.Quantity("torsion_stiffness_percent_per_degF", unit::kPercentPerDegF, r);
+  }
+  if (t.Has("damping_percent_per_degF")) {
+    spec->damping_per_K = t.Quantity("damping_percent_per_degF", unit::kPercentPerDegF, r);
+  }
 }
 
 class AmbNcvRobustKind final : public StudyKind {
@@ -456,12 +476,14 @@ class AmbNcvRobustKind final : public StudyKind {
   std::string needs() const override {
     return "[driveline]? either overrides of the built-in Configuration I (Tables 4.1-4.3):\n"
            "      modes, torsion_damping_ratio, load_inertia_kg_m2, sensor_offset_mm,\n"
+           "      bending/torsion_stiffness_percent_per_degF, damping_percent_per_degF,\n"
            "      load_torque_speed_exponent; or a full driveline (segments, ..., ambs,\n"
            "      controller?) with [ncv] modes, torsion_damping_ratio, load_inertia_kg_m2,\n"
            "      [[ncv.joints]] name, input_end, output_end ({segment, x_m}), phase_deg,\n"
            "      influence_v, influence_w\n"
            "[controller] kp_A_m, kd_A_s_m, ki_A_m_s (optional if [driveline.controller])\n"
-           "[box] speed_rpm, load_torque_Nm, misalignment_deg ({from,to,count} or arrays),\n"
+           "[box] speed_rpm, load_torque_Nm, misalignment_deg, temperature_deviation_degF?\n"
+           "      ({from,to,count} or arrays),\n"
            "      misalignment_plane_deg, refine_speeds\n"
            "[map]? kp_A_m, kd_A_s_m (axes), kp_spacing = linear|log, verdict_only,\n"
            "      trace_boundary, trace_relative_tolerance\n"
@@ -538,6 +560,12 @@ class AmbNcvRobustKind final : public StudyKind {
     if (b.Has("misalignment_plane_deg")) {
       in.box.misalignment_plane_rad =
           b.Quantity("misalignment_plane_deg", unit::kDegree, Range::Closed(-180, 180));
+    }
+    if (b.Has("temperature_deviation_degF")) {
+      in.box.temperature_deviations_K =
+          ReadAxis(b, "temperature_deviation_degF", unit::kDegFDeviation, Range::Closed(-300, 300),
+                   "temperature_deviation_K")
+              .values;
     }
     in.refine_speeds = b.Boolean("refine_speeds", true);
     std::string error;

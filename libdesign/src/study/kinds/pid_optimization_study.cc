@@ -31,6 +31,7 @@
 #include <filesystem>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "design/control/frequency_response.h"
 #include "design/control/levitation.h"
@@ -272,7 +273,7 @@ class PidOptimizationStudy final : public PreparedStudy {
       return IncompleteStatus(context, {"full_box_thesis", {}, {}}, thesis_box.sweep);
     }
     std::vector<CriticalPoint> critical;
-    AddWorst(model, thesis_box, in_.initial_points, &critical);
+    AddWorst(thesis_box, in_.initial_points, &critical);
 
     nlohmann::json rounds = nlohmann::json::array();
     optimize::OptimizeResult best;
@@ -312,6 +313,10 @@ class PidOptimizationStudy final : public PreparedStudy {
                                                  "; evaluations so far are in " + o.history.path +
                                                  "; run again with --resume to finish"};
       }
+      if (best.best_evaluation.objectives.empty()) {
+        throw std::runtime_error("pid_optimization round " + std::to_string(round) +
+                                 ": no design was evaluated successfully (" + best.message + ")");
+      }
       x.assign(best.best.continuous.data(),
                best.best.continuous.data() + best.best.continuous.size());
       const control::AxisControllerOptions c = Controller(model, x);
@@ -343,7 +348,7 @@ class PidOptimizationStudy final : public PreparedStudy {
         break;
       }
       const std::size_t before = critical.size();
-      AddWorst(model, best_box, in_.points_added, &critical);
+      AddWorst(best_box, in_.points_added, &critical);
       if (critical.size() == before) break;  // nothing new to add: cannot improve the set
     }
     j["rounds"] = rounds;
@@ -419,8 +424,7 @@ class PidOptimizationStudy final : public PreparedStudy {
   }
 
   /// Adds up to `count` of the worst points of `fb` (unstable first) not yet in the set.
-  static void AddWorst(const PidStudyModel& model, const FullBox& fb, int count,
-                       std::vector<CriticalPoint>* set) {
+  static void AddWorst(const FullBox& fb, int count, std::vector<CriticalPoint>* set) {
     std::vector<std::size_t> order(fb.exponents.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -437,7 +441,6 @@ class PidOptimizationStudy final : public PreparedStudy {
       set->push_back(p);
       ++added;
     }
-    (void)model;
   }
 
   /// The design over the full box, speeds refined at its own nominal combination speeds; a

@@ -31,10 +31,10 @@ int main(int argc, char** argv) {
   const robust::DrivelineOperatingPoint worst = box.Point(r.worst_point);
   std::printf("kp = %.0f A/m, kd = %.1f A s/m, kI = %.0f A/(m s)\n", controller.pid.kp_A_m,
               controller.pid.kd_A_s_m, controller.pid.ki_A_m_s);
-  std::printf("%zu operating points: S = %.3f, worst max Re(lambda) = %.4e 1/s at %.0f RPM, "
-              "%.0f N m, %.1f deg\n",
-              box.size(), r.index, r.worst_exponent_per_s,
-              worst.speed_rad_s / units::kRpmToRadPerS, worst.load_torque_N_m,
-              worst.misalignment_v_rad / units::kDegToRad);
+  std::printf(
+      "%zu operating points: S = %.3f, worst max Re(lambda) = %.4e 1/s at %.0f RPM, "
+      "%.0f N m, %.1f deg\n",
+      box.size(), r.index, r.worst_exponent_per_s, worst.speed_rad_s / units::kRpmToRadPerS,
+      worst.load_torque_N_m, worst.misalignment_v_rad / units::kDegToRad);
   return r.robustly_stable ? 0 : 1;
 }

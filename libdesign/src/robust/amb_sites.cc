@@ -26,7 +26,8 @@ bool AmbSite::IsValid(const model::RotorSpec& spec, std::string* error) const {
     return fail("at.segment = " + std::to_string(at.segment) + " is not a segment index");
   }
   const model::SegmentSpec& seg = spec.segments[at.segment];
-  if (!seg.rotating) return fail("segment '" + seg.name + "' does not rotate (an AMB is on a shaft)");
+  if (!seg.rotating)
+    return fail("segment '" + seg.name + "' does not rotate (an AMB is on a shaft)");
   const double tol = 1e-9 * seg.length_m;
   if (!OnSegment(spec, at, tol)) {
     return fail("at.x_m = " + std::to_string(at.x_m) + " m is outside segment '" + seg.name +

@@ -38,7 +38,7 @@ double TorsionalStiffnessBetween(const model::RotorSpec& spec, const model::Stat
     const double from = s == a.segment ? a.x_m : seg.start_m;
     const double to = s == b.segment ? b.x_m : seg.start_m + seg.length_m;
     const double j = seg.section.torsion_constant_m4 > 0 ? seg.section.torsion_constant_m4
-                                                          : seg.section.polar_moment_m4;
+                                                         : seg.section.polar_moment_m4;
     compliance += std::max(0.0, to - from) / (seg.section.shear_modulus_Pa * j);
   }
   return compliance > 0 ? 1.0 / compliance : kInf;
@@ -75,7 +75,8 @@ bool NcvAmbDrivelineSpec::IsValid(std::string* error) const {
     }
   }
   if (!joints.back().input_end) {
-    return fail("joints[last].input_end: the load end of the last shaft is needed (J_L acts there)");
+    return fail(
+        "joints[last].input_end: the load end of the last shaft is needed (J_L acts there)");
   }
   for (const AmbSite& site : ambs) {
     if (!site.IsValid(rotor, error)) return false;
@@ -129,9 +130,9 @@ NcvAmbDriveline::NcvAmbDriveline(const NcvAmbDrivelineSpec& spec) : spec_(spec) 
   if (k_ref == 0) {
     const control::AmbLinearization lin = control::LinearizeAmb(spec.ambs.front().amb);
     k_ref = lin.current_gain_N_A * spec.basis_kp_A_m - lin.position_stiffness_N_m;
-    DESIGN_THROW_UNLESS(k_ref > 0, "NcvAmbDrivelineSpec.basis_kp_A_m: k_i k_p - k_x = " +
-                                       std::to_string(k_ref) +
-                                       " N/m is not a positive reference stiffness");
+    DESIGN_THROW_UNLESS(
+        k_ref > 0, "NcvAmbDrivelineSpec.basis_kp_A_m: k_i k_p - k_x = " + std::to_string(k_ref) +
+                       " N/m is not a positive reference stiffness");
   }
   analysis::ModalReductionOptions ro;
   ro.num_modes = spec.num_modes;
@@ -218,15 +219,15 @@ NcvAmbDriveline::NcvAmbDriveline(const NcvAmbDrivelineSpec& spec) : spec_(spec) 
 
   k_shaft_.assign(nj + 1, kInf);
   for (int p = 1; p < nj; ++p) {
-    k_shaft_[p] = TorsionalStiffnessBetween(rotor, *spec.joints[p - 1].output_end,
-                                            *spec.joints[p].input_end);
+    k_shaft_[p] =
+        TorsionalStiffnessBetween(rotor, *spec.joints[p - 1].output_end, *spec.joints[p].input_end);
   }
   if (spec.joints[0].input_end) {
-    k_shaft_[0] = TorsionalStiffnessBetween(rotor, {spec.joints[0].input_end->segment,
-                                                    rotor.segments[spec.joints[0].input_end
-                                                                       ->segment]
-                                                        .start_m},
-                                            *spec.joints[0].input_end);
+    k_shaft_[0] =
+        TorsionalStiffnessBetween(rotor,
+                                  {spec.joints[0].input_end->segment,
+                                   rotor.segments[spec.joints[0].input_end->segment].start_m},
+                                  *spec.joints[0].input_end);
   }
   ambs_ = PlaceAmbs(fe, spec.ambs, basis_);
 }
@@ -332,9 +333,9 @@ NcvAmbDrivelineSpec ConfigurationOneSpec() {
   b.kind = model::CouplingKind::kPinned;
   spec.rotor.couplings.push_back(b);
   // A and C: translations held by the gearboxes, bending free; torsion held at the drive.
-  spec.rotor.constraints.push_back({{0, 0.0},
-                                    {model::Dof::kAxial, model::Dof::kLateralY,
-                                     model::Dof::kLateralZ, model::Dof::kTorsion}});
+  spec.rotor.constraints.push_back(
+      {{0, 0.0},
+       {model::Dof::kAxial, model::Dof::kLateralY, model::Dof::kLateralZ, model::Dof::kTorsion}});
   spec.rotor.constraints.push_back({{1, 6.67}, {model::Dof::kLateralY, model::Dof::kLateralZ}});
   // Table 4.2 AMBs; rotor inertias (not given) of a thin ring of the shaft's outer radius.
   const double xs[3] = {1.33, 3.67, 5.34};

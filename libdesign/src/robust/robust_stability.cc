@@ -129,8 +129,9 @@ std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
                                                const SpeedRefinementOptions& options) {
   std::string error;
   DESIGN_THROW_UNLESS(options.IsValid(&error), "SpeedRefinementOptions." + error);
-  DESIGN_THROW_UNLESS(AxisOk(base, true), "RefineSpeedsAtCombinations: base speeds must be "
-                                          "non-empty, finite, ascending, >= 0");
+  DESIGN_THROW_UNLESS(AxisOk(base, true),
+                      "RefineSpeedsAtCombinations: base speeds must be "
+                      "non-empty, finite, ascending, >= 0");
   std::vector<std::vector<double>> freq(base.size());
   for (std::size_t i = 0; i < base.size(); ++i) {
     freq[i] = NominalFrequencies(driveline, feedback, base[i], options.max_damping_ratio);
@@ -166,8 +167,7 @@ std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
   std::vector<double> merged;
   for (double v : out) {
     if (v < base.front() || v > base.back()) continue;
-    if (!merged.empty() &&
-        v - merged.back() <= options.merge_fraction * std::max(v, 1e-12)) {
+    if (!merged.empty() && v - merged.back() <= options.merge_fraction * std::max(v, 1e-12)) {
       continue;
     }
     merged.push_back(v);
@@ -190,9 +190,7 @@ OperatingBoxKinematics ComputeBoxKinematics(const NcvAmbDriveline& driveline,
   return out;
 }
 
-bool RobustStabilityOptions::IsValid(std::string* error) const {
-  return floquet.IsValid(error);
-}
+bool RobustStabilityOptions::IsValid(std::string* error) const { return floquet.IsValid(error); }
 
 RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
                                               const OperatingBoxKinematics& kinematics,
@@ -452,13 +450,15 @@ std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
     // Torsion block: no AMB acts on it at zero misalignment.
     const Eigen::MatrixXd m = sub(p.mass, ti), c = sub(p.damping, ti), k = sub(p.stiffness, ti);
     const int nt = static_cast<int>(ti.size());
-    Eigen::MatrixXd e = Eigen::MatrixXd::Identity(2 * nt, 2 * nt), a = Eigen::MatrixXd::Zero(2 * nt, 2 * nt);
+    Eigen::MatrixXd e = Eigen::MatrixXd::Identity(2 * nt, 2 * nt),
+                    a = Eigen::MatrixXd::Zero(2 * nt, 2 * nt);
     e.bottomRightCorner(nt, nt) = m;
     a.topRightCorner(nt, nt).setIdentity();
     a.bottomLeftCorner(nt, nt) = -k;
     a.bottomRightCorner(nt, nt) = -c;
     for (const std::complex<double>& l : control::DescriptorEigenvalues(e, a)) {
-      if (l.imag() > 0) out.push_back({"torsion", l.imag() / (2 * units::kPi), -l.real() / std::abs(l)});
+      if (l.imag() > 0)
+        out.push_back({"torsion", l.imag() / (2 * units::kPi), -l.real() / std::abs(l)});
     }
   }
   // Bending: the closed loop on the bending basis modes only.

@@ -60,9 +60,9 @@ struct NcvJointSite {
 
 /// Everything that defines the driveline (the controller is supplied per evaluation).
 struct NcvAmbDrivelineSpec {
-  model::RotorSpec rotor{};        ///< shafts, couplings, constraints; no AMBs, no load inertia
-  model::BuildOptions build{};     ///< beam theory (the thesis: Rayleigh)
-  std::vector<AmbSite> ambs{};     ///< the AMBs (AddAmbsToSpec is applied by the builder)
+  model::RotorSpec rotor{};            ///< shafts, couplings, constraints; no AMBs, no load inertia
+  model::BuildOptions build{};         ///< beam theory (the thesis: Rayleigh)
+  std::vector<AmbSite> ambs{};         ///< the AMBs (AddAmbsToSpec is applied by the builder)
   std::vector<NcvJointSite> joints{};  ///< in order from the input; ≥ 1
   double load_inertia_kg_m2{12.5};     ///< J_L (Table 4.1) [kg·m²], ≥ 0
   /// n of T_L(Ω_L) = T_0 (Ω_L/Ω_0)ⁿ, giving T' = n T_0/Ω_0 (0: constant torque, as the thesis;
@@ -95,10 +95,10 @@ struct NcvAmbDrivelineSpec {
 
 /// One operating condition (the uncertain parameters of Eq. 4.26 plus temperature).
 struct DrivelineOperatingPoint {
-  double speed_rad_s{0.0};        ///< Ω_0 ≥ 0
-  double load_torque_N_m{0.0};    ///< T_L (resistive when > 0)
-  double misalignment_v_rad{0.0};  ///< overall θ_v (vertical plane, Eq. 4.3)
-  double misalignment_w_rad{0.0};  ///< overall θ_w (horizontal plane)
+  double speed_rad_s{0.0};              ///< Ω_0 ≥ 0
+  double load_torque_N_m{0.0};          ///< T_L (resistive when > 0)
+  double misalignment_v_rad{0.0};       ///< overall θ_v (vertical plane, Eq. 4.3)
+  double misalignment_w_rad{0.0};       ///< overall θ_w (horizontal plane)
   double temperature_deviation_K{0.0};  ///< ΔT from the material reference temperature
 };
 
@@ -143,9 +143,9 @@ class NcvAmbDriveline {
   const Eigen::MatrixXd& damping() const { return c_; }  ///< structural ξK + torsion ζ_φ
   /// Which basis modes are torsion-dominated (see torsion_damping_ratio).
   const std::vector<bool>& torsion_modes() const { return torsion_modes_; }
-  const Eigen::MatrixXd& gyroscopic() const { return g_; }        ///< per unit speed
-  const Eigen::MatrixXd& stiffness() const { return k_; }         ///< elastic K
-  const Eigen::MatrixXd& rotating_damping() const { return krd_; }  ///< per unit speed
+  const Eigen::MatrixXd& gyroscopic() const { return g_; }              ///< per unit speed
+  const Eigen::MatrixXd& stiffness() const { return k_; }               ///< elastic K
+  const Eigen::MatrixXd& rotating_damping() const { return krd_; }      ///< per unit speed
   const Eigen::MatrixXd& unit_torque_stiffness() const { return kt_; }  ///< per N·m
   /// G J / L of each shaft of the chain (inf for the rigid input and output shafts) [N·m/rad].
   const std::vector<double>& shaft_torsional_stiffness() const { return k_shaft_; }

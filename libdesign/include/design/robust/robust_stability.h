@@ -105,15 +105,15 @@ struct RobustStabilityOptions {
 
 /// Robust stability of one design over a box.
 struct RobustStabilityResult {
-  bool complete{false};          ///< every point was evaluated
-  bool robustly_stable{false};   ///< every point is stable (exact also when stopped early)
-  std::size_t evaluated{0};      ///< points evaluated
+  bool complete{false};           ///< every point was evaluated
+  bool robustly_stable{false};    ///< every point is stable (exact also when stopped early)
+  std::size_t evaluated{0};       ///< points evaluated
   std::size_t unstable_count{0};  ///< unstable or marginal points among them
   /// S of Eq. 4.29: the weighted stable fraction of the box (NaN if not complete) [-].
   double index{0.0};
   /// The smooth margin: max over the evaluated points of max Re λ [1/s] (< 0: robustly stable).
   double worst_exponent_per_s{0.0};
-  std::size_t worst_point{0};  ///< box index of the worst point
+  std::size_t worst_point{0};                                      ///< box index of the worst point
   std::size_t first_unstable_point{static_cast<std::size_t>(-1)};  ///< box index, or -1
   /// Per box point: max Re λ (NaN where not evaluated) [1/s].
   std::vector<double> exponents_per_s{};
@@ -138,8 +138,8 @@ RobustStabilityResult EvaluateRobustStabilityParallel(const NcvAmbDriveline& dri
 
 /// A map over (k_p, k_d) at fixed k_I and fixed other chain elements (Fig. 4.3).
 struct GainMapOptions {
-  std::vector<double> kp_A_m{};    ///< rows
-  std::vector<double> kd_A_s_m{};  ///< columns
+  std::vector<double> kp_A_m{};                 ///< rows
+  std::vector<double> kd_A_s_m{};               ///< columns
   control::AxisControllerOptions controller{};  ///< k_I and filters; k_p, k_d replaced
   /// Verdict only (stops each design at its first unstable point): S and the margin are then
   /// only filled for robustly stable designs (S = 1) and NaN elsewhere.
@@ -154,11 +154,11 @@ struct GainMapOptions {
 
 /// Result of ComputeGainMap: row-major kp × kd matrices.
 struct GainMapResult {
-  Eigen::MatrixXd index;             ///< S per design (NaN when not computed)
+  Eigen::MatrixXd index;                 ///< S per design (NaN when not computed)
   Eigen::MatrixXd worst_exponent_per_s;  ///< margin per design (NaN when not computed)
-  Eigen::MatrixXi robust;            ///< 1 if S = 1 (every point stable)
-  Eigen::MatrixXi points_evaluated;  ///< Floquet analyses spent per design
-  double levitation_limit_kp_A_m{0.0};  ///< from the static stiffness at Ω = 0
+  Eigen::MatrixXi robust;                ///< 1 if S = 1 (every point stable)
+  Eigen::MatrixXi points_evaluated;      ///< Floquet analyses spent per design
+  double levitation_limit_kp_A_m{0.0};   ///< from the static stiffness at Ω = 0
 };
 
 /// Computes the map, designs in parallel. Designs with k_p below the levitation limit are
@@ -188,7 +188,7 @@ struct RobustRow {
   /// Disjoint [lo, hi] intervals of k_d where every box point is stable; each end is the
   /// robust side of a bracket of relative width ≤ kd_relative_tolerance (or the search bound).
   std::vector<std::pair<double, double>> kd_intervals_A_s_m{};
-  int designs_evaluated{0};        ///< robust-stability evaluations (probes + bisection)
+  int designs_evaluated{0};         ///< robust-stability evaluations (probes + bisection)
   std::size_t points_evaluated{0};  ///< Floquet analyses spent on the row
 };
 
@@ -204,9 +204,9 @@ std::vector<RobustRow> TraceRobustRegion(const NcvAmbDriveline& driveline,
 
 /// One row of the nominal modal summary (Table 4.6).
 struct NominalMode {
-  std::string kind;  ///< "bending" (a y–z pair at Ω = 0, listed once) or "torsion"
-  double frequency_hz{0.0};     ///< damped frequency |Im λ|/2π
-  double damping_ratio{0.0};    ///< −Re λ/|λ|
+  std::string kind;           ///< "bending" (a y–z pair at Ω = 0, listed once) or "torsion"
+  double frequency_hz{0.0};   ///< damped frequency |Im λ|/2π
+  double damping_ratio{0.0};  ///< −Re λ/|λ|
 };
 
 /// The nominal closed loop (Ω = 0, no torque or misalignment) under `feedback`: torsion modes

@@ -68,13 +68,13 @@ class AmbNcvRobustStudy final : public PreparedStudy {
   StudyStatus Run(RunContext& context) const override {
     nlohmann::json& j = context.results();
     const control::AmbFeedback fb = control::UniformFeedback(driveline_.ambs(), in_.controller);
-    j["model"] = {{"fe_dofs", driveline_.fe_model().num_dofs()},
-                  {"modes", driveline_.num_modes()},
-                  {"highest_retained_frequency_Hz",
-                   driveline_.basis_frequencies_rad_s().maxCoeff() / (2 * kPi)},
-                  {"first_truncated_frequency_Hz",
-                   driveline_.first_truncated_frequency_rad_s() / (2 * kPi)},
-                  {"closed_loop_states", 2 * driveline_.num_modes() + 6}};
+    j["model"] = {
+        {"fe_dofs", driveline_.fe_model().num_dofs()},
+        {"modes", driveline_.num_modes()},
+        {"highest_retained_frequency_Hz",
+         driveline_.basis_frequencies_rad_s().maxCoeff() / (2 * kPi)},
+        {"first_truncated_frequency_Hz", driveline_.first_truncated_frequency_rad_s() / (2 * kPi)},
+        {"closed_loop_states", 2 * driveline_.num_modes() + 6}};
     WriteModalSummary(context, fb);
     const control::LevitationLimit lev =
         control::FindLevitationLimit(driveline_.NominalPlant(0.0).stiffness, driveline_.ambs());
@@ -127,24 +127,25 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     }
     const std::vector<double>& wv = r.table.rows[worst_row];
     const double index_s = unstable == 0 ? 1.0 : std::min(1.0, stable_weight);
-    j["design_point"] = {
-        {"kp_A_m", in_.controller.pid.kp_A_m},
-        {"kd_A_s_m", in_.controller.pid.kd_A_s_m},
-        {"ki_A_m_s", in_.controller.pid.ki_A_m_s},
-        {"points", r.table.rows.size()},
-        {"unstable_points", unstable},
-        {"robust_stability_index_S", index_s},
-        {"worst_exponent_per_s", worst},
-        {"worst_point",
-         {{"speed_rpm", wv[3] * kRadSToRpm},
-          {"load_torque_N_m", wv[2]},
-          {"misalignment_deg", wv[1] * kRadToDeg},
-          {"temperature_deviation_degF", wv[0] * 9.0 / 5.0}}}};
+    j["design_point"] = {{"kp_A_m", in_.controller.pid.kp_A_m},
+                         {"kd_A_s_m", in_.controller.pid.kd_A_s_m},
+                         {"ki_A_m_s", in_.controller.pid.ki_A_m_s},
+                         {"points", r.table.rows.size()},
+                         {"unstable_points", unstable},
+                         {"robust_stability_index_S", index_s},
+                         {"worst_exponent_per_s", worst},
+                         {"worst_point",
+                          {{"speed_rpm", wv[3] * kRadSToRpm},
+                           {"load_torque_N_m", wv[2]},
+                           {"misalignment_deg", wv[1] * kRadToDeg},
+                           {"temperature_deviation_degF", wv[0] * 9.0 / 5.0}}}};
     CsvTable t = r.table;
-    t.comment = "Floquet stability of the design point over the operating box (Eq. 4.28); "
-                "unstable = 1 where rho(Phi(T)) >= 1";
+    t.comment =
+        "Floquet stability of the design point over the operating box (Eq. 4.28); "
+        "unstable = 1 where rho(Phi(T)) >= 1";
     context.output().WriteTable("design_point.csv", t);
-    for (std::size_t it = 0; it < box.torques_N_m.size(); it += std::max<std::size_t>(1, box.torques_N_m.size() - 1)) {
+    for (std::size_t it = 0; it < box.torques_N_m.size();
+         it += std::max<std::size_t>(1, box.torques_N_m.size() - 1)) {
       // Per extreme torque: exponent over speed and misalignment (at the first temperature).
       CsvTable slice;
       slice.columns = {"speed_rad_s", "misalignment_rad", "max_real_exponent_per_s"};
@@ -153,12 +154,14 @@ class AmbNcvRobustStudy final : public PreparedStudy {
           slice.rows.push_back({v[3], v[1], v[4]});
         }
       }
-      const std::string tag = "design_point_T" + std::to_string(static_cast<int>(box.torques_N_m[it]));
+      const std::string tag =
+          "design_point_T" + std::to_string(static_cast<int>(box.torques_N_m[it]));
       context.output().WriteTable(tag + ".csv", slice);
       PlotSpec p;
       p.kind = "heatmap";
       p.file = tag + ".png";
-      p.title = "max Re λ of the design point, T_L = " + std::to_string(static_cast<int>(box.torques_N_m[it])) + " N·m";
+      p.title = "max Re λ of the design point, T_L = " +
+                std::to_string(static_cast<int>(box.torques_N_m[it])) + " N·m";
       p.csv = tag + ".csv";
       p.x = "speed_rad_s";
       p.x_scale = kRadSToRpm;
@@ -201,8 +204,9 @@ class AmbNcvRobustStudy final : public PreparedStudy {
 
   void WriteModalSummary(RunContext& context, const control::AmbFeedback& fb) const {
     CsvTable t;
-    t.comment = "Nominal closed-loop natural frequencies (thesis Table 4.6): Omega = 0, no torque, "
-                "aligned; kind 0 = bending pair, 1 = torsion";
+    t.comment =
+        "Nominal closed-loop natural frequencies (thesis Table 4.6): Omega = 0, no torque, "
+        "aligned; kind 0 = bending pair, 1 = torsion";
     t.columns = {"kind", "frequency_Hz", "damping_ratio"};
     nlohmann::json list = nlohmann::json::array();
     for (const robust::NominalMode& m : robust::NominalModalSummary(driveline_, fb)) {
@@ -237,7 +241,8 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     std::vector<double> vindex(variants.size()), pindex(box.size());
     for (std::size_t i = 0; i < vindex.size(); ++i) vindex[i] = static_cast<double>(i);
     for (std::size_t i = 0; i < pindex.size(); ++i) pindex[i] = static_cast<double>(i);
-    SweepSpec spec{"variants", Grid({{"variant", vindex}, {"box_point", pindex}}),
+    SweepSpec spec{"variants",
+                   Grid({{"variant", vindex}, {"box_point", pindex}}),
                    {"max_real_exponent_per_s", "unstable"}};
     const SweepResult r = Sweep<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },
@@ -253,11 +258,19 @@ class AmbNcvRobustStudy final : public PreparedStudy {
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
     CsvTable t;
-    t.comment = "Design point over the same box for model variants (retained modes, sensor "
-                "offset): levitation limit, S (Eq. 4.29), worst exponent and where";
-    t.columns = {"variant", "modes", "sensor_offset_m", "highest_retained_frequency_Hz",
-                 "levitation_limit_kp_A_m", "robust_stability_index_S", "unstable_points",
-                 "worst_exponent_per_s", "worst_speed_rad_s", "worst_load_torque_N_m",
+    t.comment =
+        "Design point over the same box for model variants (retained modes, sensor "
+        "offset): levitation limit, S (Eq. 4.29), worst exponent and where";
+    t.columns = {"variant",
+                 "modes",
+                 "sensor_offset_m",
+                 "highest_retained_frequency_Hz",
+                 "levitation_limit_kp_A_m",
+                 "robust_stability_index_S",
+                 "unstable_points",
+                 "worst_exponent_per_s",
+                 "worst_speed_rad_s",
+                 "worst_load_torque_N_m",
                  "worst_misalignment_rad"};
     nlohmann::json list = nlohmann::json::array();
     for (std::size_t v = 0; v < variants.size(); ++v) {
@@ -308,10 +321,10 @@ class AmbNcvRobustStudy final : public PreparedStudy {
   // so the map and its cost column do not depend on the thread count).
   StudyStatus RunMap(RunContext& context, const robust::OperatingBoxKinematics& kin,
                      double levitation_kp, std::size_t hint) const {
-    SweepSpec spec{"gain_map",
-                   Grid({{"kp_A_m", in_.map_kp}, {"kd_A_s_m", in_.map_kd}}),
-                   {"robust_stability_index_S", "worst_exponent_per_s", "robust",
-                    "points_evaluated"}};
+    SweepSpec spec{
+        "gain_map",
+        Grid({{"kp_A_m", in_.map_kp}, {"kd_A_s_m", in_.map_kd}}),
+        {"robust_stability_index_S", "worst_exponent_per_s", "robust", "points_evaluated"}};
     struct Ws {
       robust::StabilityWorkspace stability;
     };
@@ -329,10 +342,9 @@ class AmbNcvRobustStudy final : public PreparedStudy {
           const robust::RobustStabilityResult rr =
               robust::EvaluateRobustStability(driveline_, kin, fb, ro, &ws.stability);
           const double nan = std::nan("");
-          return std::vector<double>{rr.complete ? rr.index : nan,
-                                     rr.complete ? rr.worst_exponent_per_s : nan,
-                                     rr.robustly_stable ? 1.0 : 0.0,
-                                     static_cast<double>(rr.evaluated)};
+          return std::vector<double>{
+              rr.complete ? rr.index : nan, rr.complete ? rr.worst_exponent_per_s : nan,
+              rr.robustly_stable ? 1.0 : 0.0, static_cast<double>(rr.evaluated)};
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
     if (in_.map_trace_boundary) {
@@ -340,8 +352,10 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       if (s.code != StudyStatus::Code::kComplete) return s;
     }
     CsvTable t = r.table;
-    t.comment = "Robust stability index S (Eq. 4.29) and worst Floquet exponent over the box per "
-                "(kp, kd) design at kI = " + std::to_string(in_.controller.pid.ki_A_m_s);
+    t.comment =
+        "Robust stability index S (Eq. 4.29) and worst Floquet exponent over the box per "
+        "(kp, kd) design at kI = " +
+        std::to_string(in_.controller.pid.ki_A_m_s);
     context.output().WriteTable("gain_map.csv", t);
     // Robust region: the bounding intervals of the S = 1 designs.
     double kp_lo = HUGE_VAL, kp_hi = -HUGE_VAL, kd_lo = HUGE_VAL, kd_hi = -HUGE_VAL;
@@ -365,9 +379,10 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       PlotSpec p;
       p.kind = "heatmap";
       p.file = std::string("gain_map_") + (col[0] == 'r' ? "S" : "margin") + ".png";
-      p.title = std::string(col[0] == 'r' ? "Robust stability index S" : "Worst Floquet exponent") +
-                " (Fig. 4.3), kI = " + std::to_string(static_cast<int>(in_.controller.pid.ki_A_m_s)) +
-                " A/(m s)";
+      p.title =
+          std::string(col[0] == 'r' ? "Robust stability index S" : "Worst Floquet exponent") +
+          " (Fig. 4.3), kI = " + std::to_string(static_cast<int>(in_.controller.pid.ki_A_m_s)) +
+          " A/(m s)";
       p.csv = "gain_map.csv";
       p.x = "kd_A_s_m";
       p.y = {"kp_A_m", col};
@@ -375,11 +390,10 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       p.ylabel = "kp [A/m]";
       p.logy = true;
       p.clabel = col[0] == 'r' ? "S" : "max Re λ [1/s]";
-      p.markers = nlohmann::json::array(
-          {{{"x", in_.controller.pid.kd_A_s_m}, {"y", in_.controller.pid.kp_A_m},
-            {"label", "design point"}}});
-      p.hlines = nlohmann::json::array(
-          {{{"value", levitation_kp}, {"label", "levitation limit"}}});
+      p.markers = nlohmann::json::array({{{"x", in_.controller.pid.kd_A_s_m},
+                                          {"y", in_.controller.pid.kp_A_m},
+                                          {"label", "design point"}}});
+      p.hlines = nlohmann::json::array({{{"value", levitation_kp}, {"label", "levitation limit"}}});
       context.output().AddPlot(p);
     }
     return {StudyStatus::Code::kComplete, ""};
@@ -391,8 +405,8 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     constexpr int kMaxIntervals = 2;
     SweepSpec spec{"robust_region",
                    Grid({{"kp_A_m", in_.map_kp}}),
-                   {"intervals", "kd_lo_1_A_s_m", "kd_hi_1_A_s_m", "kd_lo_2_A_s_m",
-                    "kd_hi_2_A_s_m", "designs_evaluated", "points_evaluated"}};
+                   {"intervals", "kd_lo_1_A_s_m", "kd_hi_1_A_s_m", "kd_lo_2_A_s_m", "kd_hi_2_A_s_m",
+                    "designs_evaluated", "points_evaluated"}};
     struct NoWorkspace {};
     const SweepResult r = Sweep<NoWorkspace>(
         context, spec, [] { return NoWorkspace{}; },
@@ -420,8 +434,9 @@ class AmbNcvRobustStudy final : public PreparedStudy {
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
     CsvTable t = r.table;
-    t.comment = "Robust region boundary along kd per kp (S = 1 intervals; ends bracketed to the "
-                "relative tolerance; at most two intervals listed, `intervals` counts all)";
+    t.comment =
+        "Robust region boundary along kd per kp (S = 1 intervals; ends bracketed to the "
+        "relative tolerance; at most two intervals listed, `intervals` counts all)";
     context.output().WriteTable("robust_region.csv", t);
     nlohmann::json rows = nlohmann::json::array();
     for (const std::vector<double>& v : r.table.rows) {
@@ -572,18 +587,17 @@ class AmbNcvRobustKind final : public StudyKind {
     if (!in.box.IsValid(&error)) b.Fail("speed_rpm", error);
     if (const auto m = root.OptionalSubtable("map")) {
       in.map = true;
-      const bool log =
-          !m->Has("kp_spacing") || m->Choice("kp_spacing", {"linear", "log"}) == "log";
-      in.map_kp = Respace(ReadAxis(*m, "kp_A_m", kAmpPerMetre, Range::Positive(), "kp_A_m").values, log);
-      in.map_kd = ReadAxis(*m, "kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6), "kd_A_s_m").values;
+      const bool log = !m->Has("kp_spacing") || m->Choice("kp_spacing", {"linear", "log"}) == "log";
+      in.map_kp =
+          Respace(ReadAxis(*m, "kp_A_m", kAmpPerMetre, Range::Positive(), "kp_A_m").values, log);
+      in.map_kd =
+          ReadAxis(*m, "kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6), "kd_A_s_m").values;
       in.map_verdict_only = m->Boolean("verdict_only", false);
       in.map_trace_boundary = m->Boolean("trace_boundary", false);
       if (m->Has("trace_relative_tolerance")) {
-        in.map_trace_tolerance =
-            m->Number("trace_relative_tolerance", Range::Closed(1e-4, 1.0));
+        in.map_trace_tolerance = m->Number("trace_relative_tolerance", Range::Closed(1e-4, 1.0));
       }
-      if (in.map_trace_boundary &&
-          (in.map_kd.size() < 2 || !(in.map_kd.front() > 0))) {
+      if (in.map_trace_boundary && (in.map_kd.size() < 2 || !(in.map_kd.front() > 0))) {
         m->Fail("kd_A_s_m", "boundary tracing needs at least two k_d values, the first > 0");
       }
     }
@@ -600,8 +614,8 @@ class AmbNcvRobustKind final : public StudyKind {
       }
     }
     if (const auto f = root.OptionalSubtable("floquet")) {
-      in.floquet.multiplier_tolerance = f->Number("multiplier_tolerance", Range::Closed(1e-12, 1e-3),
-                                                  in.floquet.multiplier_tolerance);
+      in.floquet.multiplier_tolerance = f->Number(
+          "multiplier_tolerance", Range::Closed(1e-12, 1e-3), in.floquet.multiplier_tolerance);
     }
     if (!in.driveline.IsValid(&error)) root.Fail("driveline", error);
     return std::make_unique<AmbNcvRobustStudy>(std::move(in));

@@ -12,10 +12,9 @@
 
 #include "design/control/levitation.h"
 #include "design/robust/robust_stability.h"
-#include "design/study/amb_input.h"
-#include "design/study/driveline_input.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
+#include "ncv_amb_input.h"
 
 namespace design::study {
 namespace {
@@ -23,9 +22,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kRadSToRpm = 60.0 / (2 * kPi);
-constexpr Unit kAmpPerMetre{"A_m", "A_m", 1.0, "amperes per metre"};
-constexpr Unit kAmpSecondPerMetre{"A_s_m", "A_s_m", 1.0, "ampere seconds per metre"};
-constexpr Unit kAmpPerMetreSecond{"A_m_s", "A_m_s", 1.0, "amperes per metre second"};
 constexpr Unit kDimensionless{"", "", 1.0, "dimensionless"};
 
 struct Inputs {
@@ -454,33 +450,6 @@ class AmbNcvRobustStudy final : public PreparedStudy {
   robust::NcvAmbDriveline driveline_;
 };
 
-// Retained modes, torsion damping, load inertia and torque law (from [driveline] for the
-// built-in Configuration I, from [ncv] for a driveline of the user's).
-void ReadModelOptions(const Table& t, robust::NcvAmbDrivelineSpec* spec) {
-  if (t.Has("modes")) spec->num_modes = static_cast<int>(t.Integer("modes", 2, 60));
-  spec->torsion_damping_ratio =
-      t.Number("torsion_damping_ratio", Range::Closed(0, 1), spec->torsion_damping_ratio);
-  if (t.Has("load_inertia_kg_m2")) {
-    spec->load_inertia_kg_m2 =
-        t.Quantity("load_inertia_kg_m2", unit::kKilogramSquareMetre, Range::Closed(0, 1e4));
-  }
-  spec->load_torque_speed_exponent =
-      t.Number("load_torque_speed_exponent", Range::Closed(0, 3), spec->load_torque_speed_exponent);
-  // Linear temperature law (Eq. 5.3): sensitivities per °F of deviation, SI per kelvin inside.
-  const Range r = Range::Closed(-10, 10);
-  if (t.Has("bending_stiffness_percent_per_degF")) {
-    spec->bending_stiffness_per_K =
-        t.Quantity("bending_stiffness_percent_per_degF", unit::kPercentPerDegF, r);
-  }
-  if (t.Has("torsion_stiffness_percent_per_degF")) {
-    spec->torsion_stiffness_per_K =
-        t.Quantity("torsion_stiffness_percent_per_degF", unit::kPercentPerDegF, r);
-  }
-  if (t.Has("damping_percent_per_degF")) {
-    spec->damping_per_K = t.Quantity("damping_percent_per_degF", unit::kPercentPerDegF, r);
-  }
-}
-
 class AmbNcvRobustKind final : public StudyKind {
  public:
   std::string name() const override { return "amb_ncv_robust"; }
@@ -508,83 +477,12 @@ class AmbNcvRobustKind final : public StudyKind {
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
     Inputs in;
     bool file_controller = false;
-    const auto d = root.OptionalSubtable("driveline");
-    if (d && d->Has("segments")) {
-      // A driveline of the user's: structure, AMBs and (optionally) controller from [driveline],
-      // the NCV chain and the model options from [ncv].
-      const AmbDrivelineInput a = ReadAmbDriveline(*d);
-      if (a.ambs.empty()) d->Fail("ambs", "the closed loop needs [[driveline.ambs]]");
-      const Table ncv = root.Subtable("ncv");
-      robust::NcvAmbDrivelineSpec& spec = in.driveline;
-      spec = robust::NcvAmbDrivelineSpec{};
-      spec.rotor = a.driveline.spec;
-      spec.build = a.driveline.build;
-      spec.ambs = a.ambs;
-      // ReadAmbDriveline already put the AMB rotors and their stations into the spec.
-      for (robust::AmbSite& site : spec.ambs) {
-        site.amb.rotor_mass_kg = 0.0;
-        site.amb.rotor_polar_inertia_kg_m2 = 0.0;
-        site.amb.rotor_transverse_inertia_kg_m2 = 0.0;
-      }
-      for (const Table& j : ncv.TableArray("joints")) {
-        robust::NcvJointSite site;
-        site.name = j.String("name", "joint " + std::to_string(spec.joints.size()));
-        if (j.Has("input_end")) site.input_end = ReadStation(j.Subtable("input_end"), a.driveline);
-        if (j.Has("output_end")) {
-          site.output_end = ReadStation(j.Subtable("output_end"), a.driveline);
-        }
-        if (j.Has("phase_deg")) {
-          site.phase_rad = j.Quantity("phase_deg", unit::kDegree, Range::Closed(-360, 360));
-        }
-        site.influence_v = j.Number("influence_v", Range::Closed(-10, 10), 0.0);
-        site.influence_w = j.Number("influence_w", Range::Closed(-10, 10), 0.0);
-        spec.joints.push_back(site);
-      }
-      if (spec.joints.empty()) ncv.Fail("joints", "at least one [[ncv.joints]] is needed");
-      ReadModelOptions(ncv, &spec);
-      if (a.has_controller) {
-        in.controller = a.controller;
-        file_controller = true;
-      }
-    } else if (d) {
-      ReadModelOptions(*d, &in.driveline);
-      if (d->Has("sensor_offset_mm")) {
-        const double off =
-            d->Quantity("sensor_offset_mm", unit::kMillimetre, Range::Closed(-200, 200));
-        for (robust::AmbSite& s : in.driveline.ambs) s.amb.sensor_offset_m = off;
-      }
-    }
+    in.driveline = ReadNcvAmbDriveline(root, &in.controller, &file_controller);
     if (root.Has("controller") || !file_controller) {
-      const Table c = root.Subtable("controller");
-      in.controller = control::AxisControllerOptions{};
-      in.controller.pid.kp_A_m = c.Quantity("kp_A_m", kAmpPerMetre, Range::Positive());
-      in.controller.pid.kd_A_s_m =
-          c.Quantity("kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6));
-      in.controller.pid.ki_A_m_s =
-          c.Quantity("ki_A_m_s", kAmpPerMetreSecond, Range::Closed(0, 1e9));
+      in.controller = ReadPidController(root.Subtable("controller"));
     }
-    const Table b = root.Subtable("box");
-    in.box.speeds_rad_s =
-        ReadAxis(b, "speed_rpm", unit::kRpm, Range::Closed(0, 60000), "speed_rad_s").values;
-    in.box.torques_N_m =
-        ReadAxis(b, "load_torque_Nm", unit::kNewtonMetre, Range::Closed(0, 1e5), "load_torque_N_m")
-            .values;
-    in.box.misalignments_rad =
-        ReadAxis(b, "misalignment_deg", unit::kDegree, Range::Closed(0, 30), "misalignment_rad")
-            .values;
-    if (b.Has("misalignment_plane_deg")) {
-      in.box.misalignment_plane_rad =
-          b.Quantity("misalignment_plane_deg", unit::kDegree, Range::Closed(-180, 180));
-    }
-    if (b.Has("temperature_deviation_degF")) {
-      in.box.temperature_deviations_K =
-          ReadAxis(b, "temperature_deviation_degF", unit::kDegFDeviation, Range::Closed(-300, 300),
-                   "temperature_deviation_K")
-              .values;
-    }
-    in.refine_speeds = b.Boolean("refine_speeds", true);
+    in.box = ReadOperatingBox(root.Subtable("box"), &in.refine_speeds);
     std::string error;
-    if (!in.box.IsValid(&error)) b.Fail("speed_rpm", error);
     if (const auto m = root.OptionalSubtable("map")) {
       in.map = true;
       const bool log = !m->Has("kp_spacing") || m->Choice("kp_spacing", {"linear", "log"}) == "log";

@@ -39,6 +39,7 @@
 #include "design/optimize/optimize.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
+#include "ncv_amb_input.h"
 
 namespace design::study {
 namespace pid_optimization {
@@ -182,9 +183,6 @@ using pid_optimization::PidStudyModel;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kRadSToRpm = 60.0 / (2 * kPi);
-constexpr Unit kAmpPerMetre{"A_m", "A_m", 1.0, "amperes per metre"};
-constexpr Unit kAmpSecondPerMetre{"A_s_m", "A_s_m", 1.0, "ampere seconds per metre"};
-constexpr Unit kAmpPerMetreSecond{"A_m_s", "A_m_s", 1.0, "amperes per metre second"};
 
 struct Inputs {
   robust::NcvAmbDrivelineSpec driveline = robust::ConfigurationOneSpec();
@@ -595,9 +593,12 @@ class PidOptimizationKind final : public StudyKind {
            "operating box (active-set loop with full-box verification), vs Table 4.5";
   }
   std::string needs() const override {
-    return "[driveline]? modes, torsion_damping_ratio\n"
-           "[controller] kp_A_m, kd_A_s_m, ki_A_m_s (the reference design and start 0)\n"
-           "[box] speed_rpm, load_torque_Nm, misalignment_deg, refine_speeds\n"
+    return "[driveline]? the Configuration I driveline, as for amb_ncv_robust (overrides of the\n"
+           "      built-in model, or a full [driveline] with AMBs and [[ncv.joints]])\n"
+           "[controller] kp_A_m, kd_A_s_m, ki_A_m_s (the reference design and start 0;\n"
+           "      optional if [driveline.controller])\n"
+           "[box] speed_rpm, load_torque_Nm, misalignment_deg, temperature_deviation_degF?,\n"
+           "      misalignment_plane_deg?, refine_speeds\n"
            "[design_space] kp_A_m = [lo, hi], kd_A_s_m = [lo, hi], ki_free, ki_A_m_s = [lo, hi]\n"
            "[objective]? exponent_scale_per_s, tie_break_weight\n"
            "[constraints]? levitation_factor, min_bending_damping_ratio, max_peak_sensitivity,\n"
@@ -610,27 +611,18 @@ class PidOptimizationKind final : public StudyKind {
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
     Inputs in;
-    if (const auto d = root.OptionalSubtable("driveline")) {
-      if (d->Has("modes")) in.driveline.num_modes = static_cast<int>(d->Integer("modes", 2, 60));
-      in.driveline.torsion_damping_ratio = d->Number("torsion_damping_ratio", Range::Closed(0, 1),
-                                                     in.driveline.torsion_damping_ratio);
+    bool file_controller = false;
+    in.driveline = ReadNcvAmbDriveline(root, &in.controller, &file_controller);
+    if (root.Has("controller") || !file_controller) {
+      in.controller = ReadPidController(root.Subtable("controller"));
     }
-    const Table c = root.Subtable("controller");
-    in.controller.pid.kp_A_m = c.Quantity("kp_A_m", kAmpPerMetre, Range::Positive());
-    in.controller.pid.kd_A_s_m = c.Quantity("kd_A_s_m", kAmpSecondPerMetre, Range::Positive());
-    in.controller.pid.ki_A_m_s = c.Quantity("ki_A_m_s", kAmpPerMetreSecond, Range::Positive());
-    const Table b = root.Subtable("box");
-    in.box.speeds_rad_s =
-        ReadAxis(b, "speed_rpm", unit::kRpm, Range::Closed(0, 60000), "speed_rad_s").values;
-    in.box.torques_N_m =
-        ReadAxis(b, "load_torque_Nm", unit::kNewtonMetre, Range::Closed(0, 1e5), "load_torque_N_m")
-            .values;
-    in.box.misalignments_rad =
-        ReadAxis(b, "misalignment_deg", unit::kDegree, Range::Closed(0, 30), "misalignment_rad")
-            .values;
-    in.refine_speeds = b.Boolean("refine_speeds", true);
+    if (!(in.controller.pid.kd_A_s_m > 0) || !(in.controller.pid.ki_A_m_s > 0)) {
+      root.Fail("controller",
+                "the reference design needs kd_A_s_m > 0 and ki_A_m_s > 0 (the "
+                "design space is log-scaled)");
+    }
+    in.box = ReadOperatingBox(root.Subtable("box"), &in.refine_speeds);
     std::string error;
-    if (!in.box.IsValid(&error)) b.Fail("speed_rpm", error);
 
     const Table s = root.Subtable("design_space");
     const std::vector<double> kp = s.Quantities("kp_A_m", kAmpPerMetre, Range::Positive(), 2, 2);
@@ -655,7 +647,9 @@ class PidOptimizationKind final : public StudyKind {
         !inside(in.controller.pid.kd_A_s_m, kd[0], kd[1]) ||
         (in.space.ki_free &&
          !inside(in.controller.pid.ki_A_m_s, in.space.ki_lower_A_m_s, in.space.ki_upper_A_m_s))) {
-      c.Fail("kp_A_m", "the reference design must lie inside [design_space] (it is start 0)");
+      s.Fail("kp_A_m",
+             "the reference design ([controller]) must lie inside [design_space] (it is "
+             "start 0)");
     }
 
     if (const auto o = root.OptionalSubtable("objective")) {

@@ -1,0 +1,124 @@
+#include "ncv_amb_input.h"
+
+#include "design/study/amb_input.h"
+#include "design/study/driveline_input.h"
+#include "design/study/sweep.h"
+
+namespace design::study {
+namespace {
+
+// Retained modes, torsion damping, load inertia, torque law and temperature law.
+void ReadModelOptions(const Table& t, robust::NcvAmbDrivelineSpec* spec) {
+  if (t.Has("modes")) spec->num_modes = static_cast<int>(t.Integer("modes", 2, 60));
+  spec->torsion_damping_ratio =
+      t.Number("torsion_damping_ratio", Range::Closed(0, 1), spec->torsion_damping_ratio);
+  if (t.Has("load_inertia_kg_m2")) {
+    spec->load_inertia_kg_m2 =
+        t.Quantity("load_inertia_kg_m2", unit::kKilogramSquareMetre, Range::Closed(0, 1e4));
+  }
+  spec->load_torque_speed_exponent =
+      t.Number("load_torque_speed_exponent", Range::Closed(0, 3), spec->load_torque_speed_exponent);
+  // Linear temperature law (Eq. 5.3): sensitivities per °F of deviation, SI per kelvin inside.
+  const Range r = Range::Closed(-10, 10);
+  if (t.Has("bending_stiffness_percent_per_degF")) {
+    spec->bending_stiffness_per_K =
+        t.Quantity("bending_stiffness_percent_per_degF", unit::kPercentPerDegF, r);
+  }
+  if (t.Has("torsion_stiffness_percent_per_degF")) {
+    spec->torsion_stiffness_per_K =
+        t.Quantity("torsion_stiffness_percent_per_degF", unit::kPercentPerDegF, r);
+  }
+  if (t.Has("damping_percent_per_degF")) {
+    spec->damping_per_K = t.Quantity("damping_percent_per_degF", unit::kPercentPerDegF, r);
+  }
+}
+
+}  // namespace
+
+robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
+                                                control::AxisControllerOptions* controller,
+                                                bool* from_file) {
+  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  *from_file = false;
+  const auto d = root.OptionalSubtable("driveline");
+  if (d && d->Has("segments")) {
+    const AmbDrivelineInput a = ReadAmbDriveline(*d);
+    if (a.ambs.empty()) d->Fail("ambs", "the closed loop needs [[driveline.ambs]]");
+    const Table ncv = root.Subtable("ncv");
+    spec = robust::NcvAmbDrivelineSpec{};
+    spec.rotor = a.driveline.spec;
+    spec.build = a.driveline.build;
+    spec.ambs = a.ambs;
+    // ReadAmbDriveline already put the AMB rotors and their stations into the spec.
+    for (robust::AmbSite& site : spec.ambs) {
+      site.amb.rotor_mass_kg = 0.0;
+      site.amb.rotor_polar_inertia_kg_m2 = 0.0;
+      site.amb.rotor_transverse_inertia_kg_m2 = 0.0;
+    }
+    for (const Table& j : ncv.TableArray("joints")) {
+      robust::NcvJointSite site;
+      site.name = j.String("name", "joint " + std::to_string(spec.joints.size()));
+      if (j.Has("input_end")) site.input_end = ReadStation(j.Subtable("input_end"), a.driveline);
+      if (j.Has("output_end")) {
+        site.output_end = ReadStation(j.Subtable("output_end"), a.driveline);
+      }
+      if (j.Has("phase_deg")) {
+        site.phase_rad = j.Quantity("phase_deg", unit::kDegree, Range::Closed(-360, 360));
+      }
+      site.influence_v = j.Number("influence_v", Range::Closed(-10, 10), 0.0);
+      site.influence_w = j.Number("influence_w", Range::Closed(-10, 10), 0.0);
+      spec.joints.push_back(site);
+    }
+    if (spec.joints.empty()) ncv.Fail("joints", "at least one [[ncv.joints]] is needed");
+    ReadModelOptions(ncv, &spec);
+    if (a.has_controller) {
+      *controller = a.controller;
+      *from_file = true;
+    }
+  } else if (d) {
+    ReadModelOptions(*d, &spec);
+    if (d->Has("sensor_offset_mm")) {
+      const double off =
+          d->Quantity("sensor_offset_mm", unit::kMillimetre, Range::Closed(-200, 200));
+      for (robust::AmbSite& s : spec.ambs) s.amb.sensor_offset_m = off;
+    }
+  }
+  std::string error;
+  if (!spec.IsValid(&error)) root.Fail("driveline", error);
+  return spec;
+}
+
+control::AxisControllerOptions ReadPidController(const Table& c) {
+  control::AxisControllerOptions o;
+  o.pid.kp_A_m = c.Quantity("kp_A_m", kAmpPerMetre, Range::Positive());
+  o.pid.kd_A_s_m = c.Quantity("kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6));
+  o.pid.ki_A_m_s = c.Quantity("ki_A_m_s", kAmpPerMetreSecond, Range::Closed(0, 1e9));
+  return o;
+}
+
+robust::OperatingBox ReadOperatingBox(const Table& b, bool* refine) {
+  robust::OperatingBox box;
+  box.speeds_rad_s =
+      ReadAxis(b, "speed_rpm", unit::kRpm, Range::Closed(0, 60000), "speed_rad_s").values;
+  box.torques_N_m =
+      ReadAxis(b, "load_torque_Nm", unit::kNewtonMetre, Range::Closed(0, 1e5), "load_torque_N_m")
+          .values;
+  box.misalignments_rad =
+      ReadAxis(b, "misalignment_deg", unit::kDegree, Range::Closed(0, 30), "misalignment_rad")
+          .values;
+  if (b.Has("misalignment_plane_deg")) {
+    box.misalignment_plane_rad =
+        b.Quantity("misalignment_plane_deg", unit::kDegree, Range::Closed(-180, 180));
+  }
+  if (b.Has("temperature_deviation_degF")) {
+    box.temperature_deviations_K = ReadAxis(b, "temperature_deviation_degF", unit::kDegFDeviation,
+                                            Range::Closed(-300, 300), "temperature_deviation_K")
+                                       .values;
+  }
+  *refine = b.Boolean("refine_speeds", true);
+  std::string error;
+  if (!box.IsValid(&error)) b.Fail("speed_rpm", error);
+  return box;
+}
+
+}  // namespace design::study

@@ -1,0 +1,41 @@
+#pragma once
+// Study-file readers shared by the Configuration I kinds (`amb_ncv_robust`,
+// `pid_optimization`): the AMB–NCV driveline (the built-in Configuration I with overrides, or a
+// driveline of the user's from [driveline] + [[ncv.joints]]), the PID controller and the
+// operating box (Eq. 4.26 plus temperature). Private to the study kinds.
+
+#include "design/robust/ncv_amb_driveline.h"
+#include "design/robust/robust_stability.h"
+#include "design/study/input.h"
+
+namespace design::study {
+
+/// Units of the PID gains in study-file keys.
+inline constexpr Unit kAmpPerMetre{"A_m", "A_m", 1.0, "amperes per metre"};
+inline constexpr Unit kAmpSecondPerMetre{"A_s_m", "A_s_m", 1.0, "ampere seconds per metre"};
+inline constexpr Unit kAmpPerMetreSecond{"A_m_s", "A_m_s", 1.0, "amperes per metre second"};
+
+/// The driveline of a Configuration I study:
+///  - `[driveline]` without `segments` (or absent): robust::ConfigurationOneSpec() with the
+///    overrides modes, torsion_damping_ratio, load_inertia_kg_m2, load_torque_speed_exponent,
+///    sensor_offset_mm and the temperature sensitivities
+///    bending/torsion_stiffness_percent_per_degF, damping_percent_per_degF;
+///  - `[driveline]` with `segments`: the structure, `[[driveline.ambs]]` and an optional
+///    `[driveline.controller]` (ReadAmbDriveline), the U-joint chain `[[ncv.joints]]` (name,
+///    input_end and output_end {segment, x_m}, phase_deg, influence_v, influence_w) and the
+///    model options above in `[ncv]`.
+/// `*controller` receives the file's [driveline.controller] when there is one
+/// (`*from_file` = true); otherwise it is left as is.
+robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
+                                                control::AxisControllerOptions* controller,
+                                                bool* from_file);
+
+/// `[controller]` kp_A_m (> 0), kd_A_s_m, ki_A_m_s (≥ 0): a pure PID with ideal amplifier.
+control::AxisControllerOptions ReadPidController(const Table& controller);
+
+/// `[box]` speed_rpm, load_torque_Nm, misalignment_deg, temperature_deviation_degF? (each
+/// {from, to, count} or an array), misalignment_plane_deg?; `*refine` from refine_speeds
+/// (default true). Checked with OperatingBox::IsValid.
+robust::OperatingBox ReadOperatingBox(const Table& box, bool* refine);
+
+}  // namespace design::study

@@ -21,8 +21,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 material::EquivalentWall Wall(double theta) {
-  const material::Layup layup = material::MakeLayup(
-      material::reference::FmcPly(), {theta, -theta, theta, -theta}, material::reference::FmcPlyThickness_m());
+  const material::Layup layup =
+      material::MakeLayup(material::reference::FmcPly(), {theta, -theta, theta, -theta},
+                          material::reference::FmcPlyThickness_m());
   return material::ComputeEquivalentWall(layup);
 }
 
@@ -30,8 +31,8 @@ double ShearFloor() { return 0.5 * Wall(kPi / 4).shear_modulus_Pa; }
 
 Problem LayupProblem() {
   Problem p;
-  p.space.continuous = {{"theta", "rad", 1.0 * kPi / 180, 44.0 * kPi / 180, Scaling::kLinear,
-                         10.0 * kPi / 180}};
+  p.space.continuous = {
+      {"theta", "rad", 1.0 * kPi / 180, 44.0 * kPi / 180, Scaling::kLinear, 10.0 * kPi / 180}};
   const double e0 = Wall(0.0).youngs_modulus_Pa;
   const double g_min = ShearFloor();
   p.objectives = {{"axial_modulus", "Pa", Sense::kMaximize, e0}};

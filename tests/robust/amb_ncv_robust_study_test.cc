@@ -3,11 +3,9 @@
 // reports the levitation limit the library computes, and a design below it is not robust.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -15,35 +13,23 @@
 #include "design/control/levitation.h"
 #include "design/robust/ncv_amb_driveline.h"
 #include "design/robust/robust_stability.h"
-#include "design/study/runner.h"
-#include "design/study/study_kind.h"
+#include "study_test_support.h"
 
 namespace design::study {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Read(const fs::path& p) {
-  std::ifstream is(p);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using testing::ReadFile;
+using testing::RunShippedStudy;
+using testing::ScratchDir;
 
 RunReport RunSmoke(const fs::path& out, int threads) {
-  RunOptions options;
-  options.output_dir = out.string();
-  options.parallelism.num_threads = threads;
-  options.plots.enabled = false;
-  SilentProgress progress;
-  return RunStudyFile(BuiltinStudies(),
-                      std::string(DESIGN_SOURCE_DIR) + "/studies/robust/smoke.toml", options,
-                      progress);
+  return RunShippedStudy("studies/robust/smoke.toml", out, threads);
 }
 
 TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimit) {
-  const fs::path dir = fs::temp_directory_path() / ("amb_ncv_test_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = ScratchDir("amb_ncv_test");
   const RunReport one = RunSmoke(dir / "one", 1);
   ASSERT_EQ(one.status.code, StudyStatus::Code::kComplete) << one.status.message;
   const RunReport two = RunSmoke(dir / "two", 2);
@@ -51,9 +37,10 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   for (const char* f :
        {"design_point.csv", "table_4_6.csv", "gain_map.csv", "variants.csv", "robust_region.csv"}) {
     ASSERT_TRUE(fs::exists(dir / "one" / f)) << f;
-    EXPECT_EQ(Read(dir / "one" / f), Read(dir / "two" / f)) << f << " differs between threads";
+    EXPECT_EQ(ReadFile(dir / "one" / f), ReadFile(dir / "two" / f))
+        << f << " differs between threads";
   }
-  const nlohmann::json r = nlohmann::json::parse(Read(one.results_json))["results"];
+  const nlohmann::json r = nlohmann::json::parse(ReadFile(one.results_json))["results"];
   robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
   spec.num_modes = 8;  // the smoke file's model (the temperature law does not change K at 0)
   const robust::NcvAmbDriveline d(spec);
@@ -63,7 +50,7 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   EXPECT_EQ(r["design_point"]["points"].get<int>(), 24);
   // kp = 1000 A/m is below the levitation limit: not robust, stopped at its first point.
   ASSERT_LT(1000, lev.kp_A_m);
-  const std::string map = Read(dir / "one" / "gain_map.csv");
+  const std::string map = ReadFile(dir / "one" / "gain_map.csv");
   EXPECT_NE(map.find("1000,175,nan,nan,0,1"), std::string::npos) << map;
   // The traced robust intervals agree with the map's verdict at every map design (two methods:
   // verdict-only evaluation of the grid designs, probes + bisection of the tracer).
@@ -125,18 +112,10 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
 // ah64_config1_amb.toml, the U-joint chain in [ncv]) is the library's built-in Configuration I:
 // same levitation limit, Table 4.6 rows and Floquet exponents over the box.
 TEST(AmbNcvRobustStudy, DrivelineFromFilesReproducesTheBuiltInConfigurationOne) {
-  const fs::path dir = fs::temp_directory_path() / ("amb_ncv_file_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  RunOptions options;
-  options.output_dir = dir.string();
-  options.parallelism.num_threads = 2;
-  options.plots.enabled = false;
-  SilentProgress progress;
-  const RunReport rep = RunStudyFile(
-      BuiltinStudies(), std::string(DESIGN_SOURCE_DIR) + "/studies/robust/config1_from_file.toml",
-      options, progress);
+  const fs::path dir = ScratchDir("amb_ncv_file");
+  const RunReport rep = RunShippedStudy("studies/robust/config1_from_file.toml", dir, 2);
   ASSERT_EQ(rep.status.code, StudyStatus::Code::kComplete) << rep.status.message;
-  const nlohmann::json r = nlohmann::json::parse(Read(rep.results_json))["results"];
+  const nlohmann::json r = nlohmann::json::parse(ReadFile(rep.results_json))["results"];
 
   const robust::NcvAmbDriveline d(robust::ConfigurationOneSpec());
   const double lev = control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs()).kp_A_m;

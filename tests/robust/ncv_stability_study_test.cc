@@ -4,42 +4,28 @@
 // and two threads.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
-#include "design/study/runner.h"
-#include "design/study/study_kind.h"
+#include "study_test_support.h"
 
 namespace design::study {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Read(const fs::path& p) {
-  std::ifstream is(p);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using testing::ReadFile;
+using testing::RunShippedStudy;
+using testing::ScratchDir;
 
 RunReport RunSmoke(const fs::path& out, int threads) {
-  RunOptions options;
-  options.output_dir = out.string();
-  options.parallelism.num_threads = threads;
-  options.plots.enabled = false;
-  SilentProgress progress;
-  return RunStudyFile(BuiltinStudies(), std::string(DESIGN_SOURCE_DIR) + "/studies/ncv/smoke.toml",
-                      options, progress);
+  return RunShippedStudy("studies/ncv/smoke.toml", out, threads);
 }
 
 TEST(Chapter3Study, SmokeStudyRunsAndReproducesTheOnsetsAndTheFirstTorsionBendingZone) {
-  const fs::path dir = fs::temp_directory_path() / ("ncv_study_test_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = ScratchDir("ncv_study_test");
   const RunReport one = RunSmoke(dir / "one", 1);
   ASSERT_EQ(one.status.code, StudyStatus::Code::kComplete) << one.status.message;
   const RunReport two = RunSmoke(dir / "two", 2);
@@ -47,10 +33,10 @@ TEST(Chapter3Study, SmokeStudyRunsAndReproducesTheOnsetsAndTheFirstTorsionBendin
   for (const char* f :
        {"whirl_speed.csv", "smoke.csv", "smoke_cd0_tau0.csv", "smoke_tau0_threshold.csv"}) {
     ASSERT_TRUE(fs::exists(dir / "one" / f)) << f;
-    EXPECT_EQ(Read(dir / "one" / f), Read(dir / "two" / f))
+    EXPECT_EQ(ReadFile(dir / "one" / f), ReadFile(dir / "two" / f))
         << f << " differs between thread counts";
   }
-  const nlohmann::json r = nlohmann::json::parse(Read(one.results_json))["results"];
+  const nlohmann::json r = nlohmann::json::parse(ReadFile(one.results_json))["results"];
   // Eq. 3.27 / Fig. 3.3 captions: f_w = 1 without damper, 1.75 at c_d = 0.003.
   EXPECT_NEAR(r["whirl"]["cd_0"]["whirl_speed_mode1"].get<double>(), 1.0, 1e-3);
   EXPECT_NEAR(r["whirl"]["cd_0.003"]["whirl_speed_mode1"].get<double>(), 1.75, 1e-3);

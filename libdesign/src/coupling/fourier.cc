@@ -17,6 +17,12 @@ PeriodicMatrix::PeriodicMatrix(int rows, int cols, int num_harmonics)
                       "PeriodicMatrix: rows, cols and num_harmonics must be >= 0");
 }
 
+PeriodicMatrix PeriodicMatrix::Constant(const Eigen::MatrixXd& value) {
+  PeriodicMatrix p(static_cast<int>(value.rows()), static_cast<int>(value.cols()), 0);
+  p.cos_[0] = value;
+  return p;
+}
+
 Eigen::MatrixXd PeriodicMatrix::Evaluate(double theta) const {
   return EvaluateDerivative(theta, 0);
 }

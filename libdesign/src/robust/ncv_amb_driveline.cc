@@ -15,12 +15,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-coupling::PeriodicMatrix Constant(const Eigen::MatrixXd& value) {
-  coupling::PeriodicMatrix p(static_cast<int>(value.rows()), static_cast<int>(value.cols()), 0);
-  p.mutable_cos(0) = value;
-  return p;
-}
-
 bool StationOnSpec(const model::RotorSpec& spec, const model::Station& s) {
   if (s.segment < 0 || s.segment >= static_cast<int>(spec.segments.size())) return false;
   const model::SegmentSpec& seg = spec.segments[s.segment];
@@ -280,10 +274,12 @@ DrivelinePeriodicPlant NcvAmbDriveline::Plant(const DrivelineOperatingPoint& poi
   const double sc = 1.0 + spec_.damping_per_K * dt;
   DrivelinePeriodicPlant out;
   out.point = point;
-  out.mass = Constant(m_) + terms.Mass();
-  out.damping = Constant(sc * c_ + point.speed_rad_s * g_) + terms.Damping();
-  out.stiffness = Constant(sb * k_bend_ + st * k_tors_ + sc * point.speed_rad_s * krd_ +
-                           point.load_torque_N_m * kt_) +
+  out.mass = coupling::PeriodicMatrix::Constant(m_) + terms.Mass();
+  out.damping =
+      coupling::PeriodicMatrix::Constant(sc * c_ + point.speed_rad_s * g_) + terms.Damping();
+  out.stiffness = coupling::PeriodicMatrix::Constant(sb * k_bend_ + st * k_tors_ +
+                                                     sc * point.speed_rad_s * krd_ +
+                                                     point.load_torque_N_m * kt_) +
                   terms.Stiffness();
   return out;
 }

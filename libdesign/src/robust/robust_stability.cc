@@ -192,6 +192,38 @@ OperatingBoxKinematics ComputeBoxKinematics(const NcvAmbDriveline& driveline,
 
 bool RobustStabilityOptions::IsValid(std::string* error) const { return floquet.IsValid(error); }
 
+RobustStabilityResult SummarizeRobustStability(const OperatingBox& box,
+                                               std::vector<double> exponents_per_s,
+                                               const std::vector<bool>& stable) {
+  const std::size_t n = box.size();
+  DESIGN_THROW_UNLESS(exponents_per_s.size() == n && stable.size() == n,
+                      "SummarizeRobustStability: one exponent and one verdict per box point");
+  RobustStabilityResult r;
+  r.worst_exponent_per_s = -std::numeric_limits<double>::infinity();
+  double stable_weight = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = exponents_per_s[i];
+    if (std::isnan(e)) continue;
+    ++r.evaluated;
+    if (e > r.worst_exponent_per_s) {
+      r.worst_exponent_per_s = e;
+      r.worst_point = i;
+    }
+    // Marginal points count as unstable (Eq. 4.28: stable iff ρ < 1).
+    if (stable[i]) {
+      stable_weight += box.Weight(i);
+    } else {
+      ++r.unstable_count;
+      if (r.first_unstable_point == kNone) r.first_unstable_point = i;
+    }
+  }
+  r.complete = r.evaluated == n;
+  r.robustly_stable = r.complete && r.unstable_count == 0;
+  r.index = !r.complete ? kNaN : r.robustly_stable ? 1.0 : std::min(1.0, stable_weight);
+  r.exponents_per_s = std::move(exponents_per_s);
+  return r;
+}
+
 RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
                                               const OperatingBoxKinematics& kinematics,
                                               const control::AmbFeedback& feedback,
@@ -202,9 +234,8 @@ RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
   DESIGN_DEMAND(workspace != nullptr);
   const OperatingBox& box = kinematics.box;
   const std::size_t n = box.size();
-  RobustStabilityResult r;
-  r.exponents_per_s.assign(n, kNaN);
-  r.worst_exponent_per_s = -std::numeric_limits<double>::infinity();
+  std::vector<double> exponents(n, kNaN);
+  std::vector<bool> stable(n, false);
   std::vector<std::size_t> order;
   order.reserve(n);
   const bool hint = options.stop_at_first_unstable && options.first_point_hint < n;
@@ -212,40 +243,18 @@ RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
   for (std::size_t i = 0; i < n; ++i) {
     if (!hint || i != options.first_point_hint) order.push_back(i);
   }
-  bool stopped = false;
+  int unconverged = 0;
   for (std::size_t i : order) {
-    const DrivelineOperatingPoint p = box.Point(i);
-    const DrivelinePeriodicPlant plant = driveline.Plant(p, kinematics.cases[box.CaseOf(i)]);
+    const DrivelinePeriodicPlant plant =
+        driveline.Plant(box.Point(i), kinematics.cases[box.CaseOf(i)]);
     const PointStability s = EvaluatePointStability(plant, feedback, options.floquet, workspace);
-    ++r.evaluated;
-    if (!s.converged) ++r.unconverged;
-    r.exponents_per_s[i] = s.max_real_exponent_per_s;
-    if (s.max_real_exponent_per_s > r.worst_exponent_per_s) {
-      r.worst_exponent_per_s = s.max_real_exponent_per_s;
-      r.worst_point = i;
-    }
-    if (s.verdict != floquet::Verdict::kStable) {
-      ++r.unstable_count;
-      if (r.first_unstable_point == kNone) r.first_unstable_point = i;
-      if (options.stop_at_first_unstable) {
-        stopped = true;
-        break;
-      }
-    }
+    if (!s.converged) ++unconverged;
+    exponents[i] = s.max_real_exponent_per_s;
+    stable[i] = s.verdict == floquet::Verdict::kStable;
+    if (!stable[i] && options.stop_at_first_unstable) break;
   }
-  r.complete = !stopped && r.evaluated == n;
-  r.robustly_stable = r.unstable_count == 0 && r.evaluated == n;
-  if (r.complete) {
-    double s = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      // Marginal points count as unstable (Eq. 4.28: stable iff ρ < 1).
-      if (r.exponents_per_s[i] < 0) s += box.Weight(i);
-    }
-    r.index = std::min(1.0, s);
-    if (r.robustly_stable) r.index = 1.0;
-  } else {
-    r.index = kNaN;
-  }
+  RobustStabilityResult r = SummarizeRobustStability(box, std::move(exponents), stable);
+  r.unconverged = unconverged;
   return r;
 }
 
@@ -264,29 +273,16 @@ RobustStabilityResult EvaluateRobustStabilityParallel(const NcvAmbDriveline& dri
             driveline.Plant(box.Point(i), kinematics.cases[box.CaseOf(i)]);
         points[i] = EvaluatePointStability(plant, feedback, options, &ws);
       });
-  RobustStabilityResult r;
-  r.complete = true;
-  r.evaluated = n;
-  r.exponents_per_s.resize(n);
-  r.worst_exponent_per_s = -std::numeric_limits<double>::infinity();
-  double s = 0.0;
+  std::vector<double> exponents(n);
+  std::vector<bool> stable(n);
+  int unconverged = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const PointStability& p = points[i];
-    r.exponents_per_s[i] = p.max_real_exponent_per_s;
-    if (!p.converged) ++r.unconverged;
-    if (p.max_real_exponent_per_s > r.worst_exponent_per_s) {
-      r.worst_exponent_per_s = p.max_real_exponent_per_s;
-      r.worst_point = i;
-    }
-    if (p.verdict != floquet::Verdict::kStable) {
-      ++r.unstable_count;
-      if (r.first_unstable_point == kNone) r.first_unstable_point = i;
-    } else {
-      s += box.Weight(i);
-    }
+    exponents[i] = points[i].max_real_exponent_per_s;
+    stable[i] = points[i].verdict == floquet::Verdict::kStable;
+    if (!points[i].converged) ++unconverged;
   }
-  r.robustly_stable = r.unstable_count == 0;
-  r.index = r.robustly_stable ? 1.0 : std::min(1.0, s);
+  RobustStabilityResult r = SummarizeRobustStability(box, std::move(exponents), stable);
+  r.unconverged = unconverged;
   return r;
 }
 

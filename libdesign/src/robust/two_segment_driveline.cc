@@ -26,12 +26,6 @@ double SlopeAtEnd(int n) { return n * kPi * ((n % 2 == 0) ? 1.0 : -1.0); }
 double MidSpanValue(int n) { return n % 2 == 0 ? 0.0 : (n % 4 == 1 ? 1.0 : -1.0); }
 
 // A constant series.
-coupling::PeriodicMatrix Constant(const Eigen::MatrixXd& value) {
-  coupling::PeriodicMatrix p(static_cast<int>(value.rows()), static_cast<int>(value.cols()), 0);
-  p.mutable_cos(0) = value;
-  return p;
-}
-
 // Per-mode scalars of bending mode n (one shaft, one plane).
 struct BendingModeScalars {
   double mass{0}, stiffness{0}, internal{0}, external{0}, gyroscopic{0};
@@ -319,12 +313,13 @@ TwoSegmentPeriodicMatrices AssembleTwoSegmentMatrices(const TwoSegmentModalModel
   TwoSegmentPeriodicMatrices out;
   out.speed = speed;
   out.ncv = coupling::ToModelCoordinates(terms, model.coupling_from_modal);
-  out.mass = Constant(model.mass) + out.ncv.Mass();
-  out.damping = Constant(model.internal_damping + model.external_damping +
-                         speed * model.gyroscopic_per_speed) +
+  out.mass = coupling::PeriodicMatrix::Constant(model.mass) + out.ncv.Mass();
+  out.damping = coupling::PeriodicMatrix::Constant(model.internal_damping + model.external_damping +
+                                                   speed * model.gyroscopic_per_speed) +
                 out.ncv.Damping();
   out.stiffness =
-      Constant(model.stiffness + speed * model.circulatory_per_speed) + out.ncv.Stiffness();
+      coupling::PeriodicMatrix::Constant(model.stiffness + speed * model.circulatory_per_speed) +
+      out.ncv.Stiffness();
   // Entries below tolerance × the nominal scale of their matrix (stiffness, mass, and the
   // critical-damping scale √(k m) for damping) are dropped, then all-zero trailing harmonics:
   // this removes the series' round-off floor (≈ 1e-12 of the nominal stiffness), which would

@@ -19,6 +19,8 @@ class PeriodicMatrix {
   PeriodicMatrix() = default;
   /// A zero series of `rows`×`cols` matrices with harmonics 0 … `num_harmonics`.
   PeriodicMatrix(int rows, int cols, int num_harmonics);
+  /// The constant series A(θ) = `value` (harmonic 0 only).
+  static PeriodicMatrix Constant(const Eigen::MatrixXd& value);
 
   /// Rows of every coefficient.
   int rows() const { return rows_; }

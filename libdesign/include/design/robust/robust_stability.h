@@ -113,12 +113,22 @@ struct RobustStabilityResult {
   double index{0.0};
   /// The smooth margin: max over the evaluated points of max Re λ [1/s] (< 0: robustly stable).
   double worst_exponent_per_s{0.0};
-  std::size_t worst_point{0};                                      ///< box index of the worst point
-  std::size_t first_unstable_point{static_cast<std::size_t>(-1)};  ///< box index, or -1
+  std::size_t worst_point{0};  ///< box index of the worst point
+  /// Lowest box index of an unstable (or marginal) point found, or -1.
+  std::size_t first_unstable_point{static_cast<std::size_t>(-1)};
   /// Per box point: max Re λ (NaN where not evaluated) [1/s].
   std::vector<double> exponents_per_s{};
   int unconverged{0};  ///< points whose Floquet computation missed its tolerance
 };
+
+/// Aggregates one design's per-point results over `box` (Eq. 4.29), in box-index order:
+/// `exponents_per_s[i]` is max Re λ at point i (NaN where not evaluated) and `stable[i]` whether
+/// its verdict was kStable (a marginal point is not). Fills every field but `unconverged`;
+/// `index` is NaN unless every point was evaluated. Used by the evaluators below and by studies
+/// that evaluate the points themselves (one journaled sweep point per operating point).
+RobustStabilityResult SummarizeRobustStability(const OperatingBox& box,
+                                               std::vector<double> exponents_per_s,
+                                               const std::vector<bool>& stable);
 
 /// Evaluates `feedback` over the box (sequentially; parallelism is over designs or points by the
 /// callers). Throws InputError on invalid options.

@@ -57,6 +57,14 @@ std::vector<double> Respace(const std::vector<double>& v, bool log) {
   return out;
 }
 
+// An operating point in the units of the study file.
+nlohmann::json PointJson(const robust::DrivelineOperatingPoint& p) {
+  return {{"speed_rpm", p.speed_rad_s * kRadSToRpm},
+          {"load_torque_N_m", p.load_torque_N_m},
+          {"misalignment_deg", std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * kRadToDeg},
+          {"temperature_deviation_degF", p.temperature_deviation_K * 9.0 / 5.0}};
+}
+
 class AmbNcvRobustStudy final : public PreparedStudy {
  public:
   explicit AmbNcvRobustStudy(Inputs in) : in_(std::move(in)), driveline_(in_.driveline) {}
@@ -106,35 +114,26 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                                      static_cast<double>(s.steps)};
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
-    double stable_weight = 0, worst = -std::numeric_limits<double>::infinity();
-    std::size_t worst_row = 0, unstable = 0;
-    for (std::size_t row = 0; row < r.table.rows.size(); ++row) {
-      const std::vector<double>& v = r.table.rows[row];
+    std::vector<double> exponents(box.size(), std::nan(""));
+    std::vector<bool> stable(box.size(), false);
+    for (const std::vector<double>& v : r.table.rows) {
       const std::size_t index = BoxIndex(box, v[3], v[2], v[1], v[0]);
-      if (v[5] == 0.0) {
-        stable_weight += box.Weight(index);
-      } else {
-        ++unstable;
-      }
-      if (v[4] > worst) {
-        worst = v[4];
-        worst_row = row;
-      }
+      exponents[index] = v[4];
+      stable[index] = v[5] == 0.0;
     }
-    const std::vector<double>& wv = r.table.rows[worst_row];
-    const double index_s = unstable == 0 ? 1.0 : std::min(1.0, stable_weight);
+    const robust::RobustStabilityResult summary =
+        robust::SummarizeRobustStability(box, std::move(exponents), stable);
+    const robust::DrivelineOperatingPoint wp = box.Point(summary.worst_point);
+    const double worst = summary.worst_exponent_per_s;
+    const double index_s = summary.index;
     j["design_point"] = {{"kp_A_m", in_.controller.pid.kp_A_m},
                          {"kd_A_s_m", in_.controller.pid.kd_A_s_m},
                          {"ki_A_m_s", in_.controller.pid.ki_A_m_s},
                          {"points", r.table.rows.size()},
-                         {"unstable_points", unstable},
+                         {"unstable_points", summary.unstable_count},
                          {"robust_stability_index_S", index_s},
                          {"worst_exponent_per_s", worst},
-                         {"worst_point",
-                          {{"speed_rpm", wv[3] * kRadSToRpm},
-                           {"load_torque_N_m", wv[2]},
-                           {"misalignment_deg", wv[1] * kRadToDeg},
-                           {"temperature_deviation_degF", wv[0] * 9.0 / 5.0}}}};
+                         {"worst_point", PointJson(wp)}};
     CsvTable t = r.table;
     t.comment =
         "Floquet stability of the design point over the operating box (Eq. 4.28); "
@@ -175,8 +174,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       if (s.code != StudyStatus::Code::kComplete) return s;
     }
     if (in_.map) {
-      const StudyStatus s =
-          RunMap(context, kin, lev.kp_A_m, BoxIndex(box, wv[3], wv[2], wv[1], wv[0]));
+      const StudyStatus s = RunMap(context, kin, lev.kp_A_m, summary.worst_point);
       if (s.code != StudyStatus::Code::kComplete) return s;
     }
     return {StudyStatus::Code::kComplete,
@@ -270,31 +268,27 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                  "worst_misalignment_rad"};
     nlohmann::json list = nlohmann::json::array();
     for (std::size_t v = 0; v < variants.size(); ++v) {
-      double stable = 0, worst = -HUGE_VAL;
-      std::size_t worst_i = 0, unstable = 0;
+      std::vector<double> exponents(box.size(), std::nan(""));
+      std::vector<bool> stable(box.size(), false);
       for (const std::vector<double>& row : r.table.rows) {
         if (static_cast<std::size_t>(row[0]) != v) continue;
         const auto i = static_cast<std::size_t>(row[1]);
-        if (row[3] == 0.0) {
-          stable += box.Weight(i);
-        } else {
-          ++unstable;
-        }
-        if (row[2] > worst) {
-          worst = row[2];
-          worst_i = i;
-        }
+        exponents[i] = row[2];
+        stable[i] = row[3] == 0.0;
       }
+      const robust::RobustStabilityResult summary =
+          robust::SummarizeRobustStability(box, std::move(exponents), stable);
+      const double s_index = summary.index, worst = summary.worst_exponent_per_s;
+      const std::size_t unstable = summary.unstable_count;
       const robust::NcvAmbDriveline& d = *models[v];
       const double lev =
           control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs()).kp_A_m;
-      const double s_index = unstable == 0 ? 1.0 : std::min(1.0, stable);
-      const robust::DrivelineOperatingPoint wp = box.Point(worst_i);
+      const robust::DrivelineOperatingPoint wp = box.Point(summary.worst_point);
       const double f_hi = d.basis_frequencies_rad_s().maxCoeff() / (2 * kPi);
       t.rows.push_back({static_cast<double>(v), static_cast<double>(variants[v].modes),
                         variants[v].sensor_offset_m, f_hi, lev, s_index,
                         static_cast<double>(unstable), worst, wp.speed_rad_s, wp.load_torque_N_m,
-                        wp.misalignment_v_rad});
+                        std::hypot(wp.misalignment_v_rad, wp.misalignment_w_rad)});
       list.push_back({{"variant", variants[v].label},
                       {"modes", variants[v].modes},
                       {"sensor_offset_mm", variants[v].sensor_offset_m * 1e3},
@@ -303,10 +297,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                       {"robust_stability_index_S", s_index},
                       {"unstable_points", unstable},
                       {"worst_exponent_per_s", worst},
-                      {"worst_point",
-                       {{"speed_rpm", wp.speed_rad_s * kRadSToRpm},
-                        {"load_torque_N_m", wp.load_torque_N_m},
-                        {"misalignment_deg", wp.misalignment_v_rad * kRadToDeg}}}});
+                      {"worst_point", PointJson(wp)}});
     }
     context.output().WriteTable("variants.csv", t);
     context.results()["variants"] = list;

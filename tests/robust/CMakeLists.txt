@@ -5,3 +5,4 @@ design_test(robust_ncv_stability_study SOURCES ncv_stability_study_test.cc
 design_test(robust_ncv_amb_driveline SOURCES ncv_amb_driveline_test.cc DEPS design::robust)
 design_test(robust_amb_ncv_robust_study SOURCES amb_ncv_robust_study_test.cc
   DEPS design::study design::robust nlohmann_json::nlohmann_json)
+design_test(robust_amb_imbalance SOURCES amb_imbalance_test.cc DEPS design::robust)

@@ -2,5 +2,6 @@
 # model + exact NCV terms + Floquet stability). amb_sites: AMBs on a driveline FE model.
 design_library(robust INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
   SOURCES two_segment_driveline.cc amb_sites.cc ncv_amb_driveline.cc robust_stability.cc
+          amb_imbalance.cc
   PUBLIC_DEPS design_core design_coupling design_floquet design_model design_control
               design_analysis design_section design_parallel Eigen3::Eigen)

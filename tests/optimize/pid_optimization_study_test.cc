@@ -7,7 +7,12 @@
 //  - the full-box verdict of the optimum agrees with robust::EvaluateRobustStability over the
 //    same box (a second code path: the library's box loop instead of the study's sweep);
 //  - a second run with --resume re-evaluates nothing and gives the same optimum;
-//  - 1 and 2 threads give identical results.
+//  - 1 and 2 threads give identical results;
+//  - the nominal checks ([imbalance], [frequency_placement], the optional constraints) are wired:
+//    the reported peak-current/force ratios and frequency separation of both designs equal the
+//    library's evaluators on a driveline built here, the constraints appear in the optimiser's
+//    report with those values, and bad keys name file, key and the allowed range;
+//  - the shipped study files validate.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,13 +20,16 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
 #include "design/control/frequency_response.h"
 #include "design/core/units.h"
+#include "design/robust/amb_imbalance.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/input.h"
 #include "design/study/runner.h"
 #include "design/study/study_kind.h"
 
@@ -185,6 +193,127 @@ TEST(PidOptimizationStudy, SmokeRunImprovesTheStartResumesWithoutWorkAndIsThread
     EXPECT_EQ(Read(dir / "one" / f), Read(dir / "two" / f)) << f << " differs between threads";
   }
   fs::remove_all(dir);
+}
+
+// smoke.toml with the nominal checks on and constrained (one round, no map), written to `dir`.
+fs::path NominalChecksStudy(const fs::path& dir, const std::string& extra) {
+  std::string text = Read(fs::path(DESIGN_SOURCE_DIR) / "studies/optimize/smoke.toml");
+  const auto cut = [&](const std::string& from) { text = text.substr(0, text.find(from)); };
+  cut("[active_set]");
+  text +=
+      "[active_set]\ninitial_points = 2\nmax_rounds = 1\n\n[map]\ncount = 0\n\n"
+      "[floquet]\nmultiplier_tolerance = 1e-6\n\n" +
+      extra;
+  fs::create_directories(dir);
+  const fs::path file = dir / "study.toml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+RunReport RunFile(const fs::path& file, const fs::path& out) {
+  RunOptions options;
+  options.output_dir = out.string();
+  options.parallelism.num_threads = 2;
+  options.plots.enabled = false;
+  SilentProgress progress;
+  return RunStudyFile(BuiltinStudies(), file.string(), options, progress);
+}
+
+TEST(PidOptimizationStudy, NominalImbalanceAndFrequencyPlacementAreReportedAndConstrained) {
+  const fs::path dir = fs::temp_directory_path() / ("pid_opt_nominal_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  // The smoke box has no [constraints] table: add one with the three optional bounds.
+  const std::string extra =
+      "[constraints]\nmax_current_ratio = 1.0\nmax_force_ratio = 1.0\n"
+      "min_frequency_separation = 0.001\n\n"
+      "[imbalance]\ngrade_mm_s = 40\nservice_speed_rpm = 5000\nuniform_speeds = 20\n\n"
+      "[frequency_placement]\noperating_speed_rpm = 4815\nband_percent = 5\norders = [1, 2]\n";
+  const RunReport run = RunFile(NominalChecksStudy(dir, extra), dir / "out");
+  ASSERT_EQ(run.status.code, StudyStatus::Code::kComplete) << run.status.message;
+  const nlohmann::json r = Results(run);
+
+  // The library's evaluators on a driveline built here: 8 modes (+ static correction for the
+  // imbalance), the smoke box's speeds, G 40 at 5000 RPM on the Eq. 4.5 distribution.
+  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  spec.num_modes = 8;
+  const robust::NcvAmbDriveline d(spec);
+  spec.static_correction = true;
+  const robust::NcvAmbDriveline dc(spec);
+  robust::ReferenceImbalance imb;
+  imb.midspan_eccentricity_m =
+      robust::MidspanEccentricityForBalanceGrade(40.0, 5000 * units::kRpmToRadPerS);
+  control::SynchronousSweepOptions so;
+  so.speeds_rad_s = SmokeBox().speeds_rad_s;
+  so.uniform_points = 20;
+  control::FrequencyPlacementOptions fo;
+  fo.operating_speed_rad_s = 4815 * units::kRpmToRadPerS;
+  for (const char* name : {"thesis_design", "optimised_design"}) {
+    const nlohmann::json& design = r[name];
+    control::AxisControllerOptions c;
+    c.pid.kp_A_m = design["kp_A_m"];
+    c.pid.kd_A_s_m = design["kd_A_s_m"];
+    c.pid.ki_A_m_s = design["ki_A_m_s"];
+    const control::SynchronousSweepResult sw =
+        robust::EvaluateAmbImbalance(dc, control::UniformFeedback(dc.ambs(), c),
+                                     robust::ReferenceExcitation(dc.fe_model(), imb), so);
+    const control::FrequencyPlacementResult fp =
+        robust::EvaluateFrequencyPlacement(d, control::UniformFeedback(d.ambs(), c), fo);
+    const nlohmann::json& ji = design["imbalance"];
+    EXPECT_EQ(ji["max_current_ratio"].get<double>(), sw.max_current_ratio) << name;
+    EXPECT_EQ(ji["max_force_ratio"].get<double>(), sw.max_force_ratio) << name;
+    ASSERT_EQ(ji["ambs"].size(), 3u);
+    EXPECT_EQ(ji["ambs"][0]["current_limit_A"].get<double>(), 2.5);
+    EXPECT_EQ(ji["ambs"][0]["force_limit_N"].get<double>(), 445.0);
+    EXPECT_NEAR(ji["ambs"][0]["peak_force_speed_rpm"].get<double>(),
+                sw.ambs[0].force_speed_rad_s / units::kRpmToRadPerS, 1e-9);
+    EXPECT_EQ(design["frequency_placement"]["min_separation"].get<double>(),
+              std::min(fp.min_separation, 100.0))
+        << name;
+    std::printf("[ achieved ] %s: current ratio %.4f, force ratio %.4f, separation %.4f\n", name,
+                sw.max_current_ratio, sw.max_force_ratio, fp.min_separation);
+  }
+  // The optimiser saw the three constraints with the reported values.
+  const nlohmann::json& op = r["optimised_design"];
+  std::map<std::string, double> reported;
+  for (const nlohmann::json& c : op["constraints"]) reported[c["name"]] = c["value"];
+  ASSERT_EQ(reported.count("max_current_ratio"), 1u);
+  ASSERT_EQ(reported.count("max_force_ratio"), 1u);
+  ASSERT_EQ(reported.count("min_frequency_separation"), 1u);
+  EXPECT_EQ(reported["max_current_ratio"], op["imbalance"]["max_current_ratio"].get<double>());
+  EXPECT_EQ(reported["max_force_ratio"], op["imbalance"]["max_force_ratio"].get<double>());
+  EXPECT_EQ(reported["min_frequency_separation"],
+            op["frequency_placement"]["min_separation"].get<double>());
+  EXPECT_TRUE(fs::exists(dir / "out" / "imbalance_thesis.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "imbalance_optimised.csv"));
+
+  // Input errors name the key and what is allowed.
+  auto error_of = [&](const std::string& bad) -> std::string {
+    try {
+      ValidateStudyFile(BuiltinStudies(), NominalChecksStudy(dir / "bad", bad).string());
+    } catch (const StudyFileError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string both =
+      error_of("[imbalance]\nmidspan_eccentricity_m = 2e-4\ngrade_mm_s = 6.3\n");
+  EXPECT_NE(both.find("grade_mm_s"), std::string::npos) << both;
+  EXPECT_NE(both.find("study.toml"), std::string::npos) << both;
+  const std::string order = error_of("[frequency_placement]\norders = [1, 2.5]\n");
+  EXPECT_NE(order.find("orders"), std::string::npos) << order;
+  const std::string range = error_of("[frequency_placement]\nband_percent = 150\n");
+  EXPECT_NE(range.find("band_percent"), std::string::npos) << range;
+  EXPECT_NE(range.find("99"), std::string::npos) << range;
+  fs::remove_all(dir);
+}
+
+TEST(PidOptimizationStudy, ShippedStudyFilesValidate) {
+  for (const char* f :
+       {"config1_pid.toml", "config1_pid_ki.toml", "config1_pid_imbalance.toml", "smoke.toml"}) {
+    EXPECT_NO_THROW(ValidateStudyFile(BuiltinStudies(),
+                                      std::string(DESIGN_SOURCE_DIR) + "/studies/optimize/" + f))
+        << f;
+  }
 }
 
 }  // namespace

@@ -58,6 +58,17 @@ PidStudyModel::PidStudyModel(const robust::NcvAmbDrivelineSpec& spec,
       criteria_(std::move(criteria)),
       floquet_(floquet) {
   kinematics_ = robust::ComputeBoxKinematics(*driveline_, box, parallelism);
+  if (criteria_.imbalance) {
+    if (criteria_.imbalance_static_correction && !spec.static_correction) {
+      robust::NcvAmbDrivelineSpec corrected = spec;
+      corrected.static_correction = true;
+      corrected_ = std::make_unique<robust::NcvAmbDriveline>(corrected);
+    }
+    // The sweep's base speeds are the box's (the refinement adds critical and peak speeds).
+    criteria_.imbalance_sweep.speeds_rad_s = box.speeds_rad_s;
+    excitation_ = robust::ReferenceExcitation(imbalance_driveline().fe_model(),
+                                              criteria_.reference_imbalance);
+  }
   const control::LevitationLimit lev =
       control::FindLevitationLimit(driveline_->NominalPlant(0.0).stiffness, driveline_->ambs());
   levitation_kp_ = lev.kp_A_m;
@@ -113,6 +124,19 @@ DesignMetrics PidStudyModel::Evaluate(const control::AxisControllerOptions& cont
   }
   // No underdamped bending mode at all: every bending mode is overdamped, which meets any bound.
   if (std::isinf(m.min_bending_damping_ratio)) m.min_bending_damping_ratio = 1.0;
+  if (criteria_.imbalance) {
+    const robust::NcvAmbDriveline& d = imbalance_driveline();
+    m.sweep = robust::EvaluateAmbImbalance(d, control::UniformFeedback(d.ambs(), controller),
+                                           excitation_, criteria_.imbalance_sweep);
+    // No steady state without stability: NaN, which the driver's NaN policy moves away from.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    m.max_current_ratio = m.sweep.stable ? m.sweep.max_current_ratio : nan;
+    m.max_force_ratio = m.sweep.stable ? m.sweep.max_force_ratio : nan;
+  }
+  if (criteria_.placement) {
+    m.placement = robust::EvaluateFrequencyPlacement(*driveline_, fb, criteria_.placement_options);
+    m.min_frequency_separation = std::min(m.placement.min_separation, kNoModeSeparation);
+  }
   return m;
 }
 
@@ -133,6 +157,10 @@ class PidEvaluator final : public optimize::Evaluator {
     const DesignMetrics m = model_.Evaluate(c, points_, &workspace_);
     out->objectives = {m.worst_exponent_per_s, m.peak_sensitivity};
     out->constraints = {m.kp_over_levitation, m.min_bending_damping_ratio, m.peak_sensitivity};
+    const Criteria& cr = model_.criteria();
+    if (cr.max_current_ratio > 0) out->constraints.push_back(m.max_current_ratio);
+    if (cr.max_force_ratio > 0) out->constraints.push_back(m.max_force_ratio);
+    if (cr.min_frequency_separation > 0) out->constraints.push_back(m.min_frequency_separation);
   }
 
  private:
@@ -165,6 +193,19 @@ optimize::Problem MakeProblem(const PidStudyModel& model, const GainSpace& space
       {"min_bending_damping_ratio", "", optimize::Bound::kGreaterEqual, c.min_bending_damping_ratio,
        1e-3},
       {"peak_sensitivity", "", optimize::Bound::kLessEqual, c.max_peak_sensitivity, 0.1}};
+  // Same order as PidEvaluator pushes them.
+  if (c.max_current_ratio > 0) {
+    p.constraints.push_back(
+        {"max_current_ratio", "", optimize::Bound::kLessEqual, c.max_current_ratio, 0.1});
+  }
+  if (c.max_force_ratio > 0) {
+    p.constraints.push_back(
+        {"max_force_ratio", "", optimize::Bound::kLessEqual, c.max_force_ratio, 0.1});
+  }
+  if (c.min_frequency_separation > 0) {
+    p.constraints.push_back({"min_frequency_separation", "", optimize::Bound::kGreaterEqual,
+                             c.min_frequency_separation, 0.01});
+  }
   const bool ki_free = space.ki_free;
   p.make_evaluator = [&model, &points, ki_free]() -> std::unique_ptr<optimize::Evaluator> {
     return std::make_unique<PidEvaluator>(model, points, ki_free);
@@ -370,6 +411,10 @@ class PidOptimizationStudy final : public PreparedStudy {
     const DesignMetrics mo = model.Evaluate(opt, final_set, &ws);
     j["thesis_design"] = DesignJson(model, thesis, mt, thesis_box);
     j["optimised_design"] = DesignJson(model, opt, mo, best_box);
+    if (in_.criteria.imbalance) {
+      WriteImbalanceTable(context, model, thesis, mt, "imbalance_thesis.csv");
+      WriteImbalanceTable(context, model, opt, mo, "imbalance_optimised.csv");
+    }
     nlohmann::json cons = nlohmann::json::array();
     for (const optimize::ConstraintReport& r : best.constraints) {
       cons.push_back({{"name", r.name},
@@ -402,7 +447,7 @@ class PidOptimizationStudy final : public PreparedStudy {
 
   nlohmann::json DesignJson(const PidStudyModel& model, const control::AxisControllerOptions& c,
                             const DesignMetrics& m, const FullBox& fb) const {
-    return {
+    nlohmann::json j = {
         {"kp_A_m", c.pid.kp_A_m},
         {"kd_A_s_m", c.pid.kd_A_s_m},
         {"ki_A_m_s", c.pid.ki_A_m_s},
@@ -419,6 +464,77 @@ class PidOptimizationStudy final : public PreparedStudy {
          std::string(1, control::IsoZoneLetter(control::IsoSensitivityZone(m.peak_sensitivity)))},
         {"min_bending_damping_ratio", m.min_bending_damping_ratio},
         {"kp_over_levitation_limit", m.kp_over_levitation}};
+    const pid_optimization::Criteria& cr = model.criteria();
+    if (cr.imbalance) {
+      nlohmann::json ambs = nlohmann::json::array();
+      const std::vector<robust::AmbSite>& sites = model.imbalance_driveline().spec().ambs;
+      for (std::size_t k = 0; k < m.sweep.ambs.size(); ++k) {
+        const control::AmbPeak& p = m.sweep.ambs[k];
+        ambs.push_back({{"name", sites[k].name},
+                        {"peak_current_A", p.peak_current_A},
+                        {"peak_current_speed_rpm", p.current_speed_rad_s * kRadSToRpm},
+                        {"current_limit_A", p.current_limit_A},
+                        {"current_ratio", p.current_ratio},
+                        {"peak_force_N", p.peak_force_N},
+                        {"peak_force_speed_rpm", p.force_speed_rad_s * kRadSToRpm},
+                        {"force_limit_N", p.force_limit_N},
+                        {"force_ratio", p.force_ratio}});
+      }
+      j["imbalance"] = {{"nominal_loop_stable", m.sweep.stable},
+                        {"max_current_ratio", m.sweep.max_current_ratio},
+                        {"max_force_ratio", m.sweep.max_force_ratio},
+                        {"speeds", m.sweep.speeds_rad_s.size()},
+                        {"ambs", ambs}};
+    }
+    if (cr.placement) {
+      const control::FrequencyPlacementResult& f = m.placement;
+      j["frequency_placement"] = {{"min_separation", m.min_frequency_separation},
+                                  {"modes_considered", f.modes_considered},
+                                  {"max_frequency_Hz", f.max_frequency_hz},
+                                  {"message", f.message}};
+      if (!std::isinf(f.min_separation)) {
+        j["frequency_placement"]["mode_frequency_Hz"] = f.worst.mode_frequency_hz;
+        j["frequency_placement"]["mode_damping_ratio"] = f.worst.damping_ratio;
+        j["frequency_placement"]["order"] = f.worst.order;
+        j["frequency_placement"]["speed_rpm"] = f.worst.speed_rad_s * kRadSToRpm;
+        j["frequency_placement"]["crossing_in_band"] = f.worst.crossing;
+      }
+    }
+    return j;
+  }
+
+  /// The imbalance sweep of a design as a table: per speed, |i| and |F| of every AMB axis.
+  void WriteImbalanceTable(RunContext& context, const PidStudyModel& model,
+                           const control::AxisControllerOptions& c, const DesignMetrics& m,
+                           const std::string& file) const {
+    CsvTable t;
+    t.columns = {"speed_rpm"};
+    const std::vector<robust::AmbSite>& sites = model.imbalance_driveline().spec().ambs;
+    for (const char* q : {"current_A", "force_N"}) {
+      for (const robust::AmbSite& site : sites) {
+        for (const char* axis : {"b2", "b3"}) {
+          t.columns.push_back(site.name + "_" + axis + "_" + q);
+        }
+      }
+    }
+    const control::SynchronousSweepResult& r = m.sweep;
+    for (std::size_t s = 0; s < r.speeds_rad_s.size(); ++s) {
+      std::vector<double> row = {r.speeds_rad_s[s] * kRadSToRpm};
+      for (Eigen::Index a = 0; a < r.current_amplitude_A.cols(); ++a) {
+        row.push_back(r.current_amplitude_A(static_cast<Eigen::Index>(s), a));
+      }
+      for (Eigen::Index a = 0; a < r.force_amplitude_N.cols(); ++a) {
+        row.push_back(r.force_amplitude_N(static_cast<Eigen::Index>(s), a));
+      }
+      t.rows.push_back(row);
+    }
+    t.comment =
+        "synchronous control-current and force amplitudes of every AMB axis at the "
+        "reference imbalance (nominal loop, thesis Eq. 4.5), kp = " +
+        Format(c.pid.kp_A_m) + " A/m, kd = " + Format(c.pid.kd_A_s_m) +
+        " A s/m; limits: " + Format(r.ambs.front().current_limit_A) + " A, " +
+        Format(r.ambs.front().force_limit_N) + " N per axis";
+    context.output().WriteTable(file, t);
   }
 
   /// Adds up to `count` of the worst points of `fb` (unstable first) not yet in the set.
@@ -518,18 +634,35 @@ class PidOptimizationStudy final : public PreparedStudy {
                          {"kd_A_s_m", axis(in_.space.kd_lower_A_s_m, in_.space.kd_upper_A_s_m)}}),
                    {"worst_exponent_per_s", "worst_exponent_clipped_per_s", "peak_sensitivity",
                     "min_bending_damping_ratio", "verdict"}};
+    // The optional evaluators' columns only when they are on (the default map is unchanged).
+    if (cr.imbalance) {
+      spec.output_columns.push_back("max_current_ratio");
+      spec.output_columns.push_back("max_force_ratio");
+    }
+    if (cr.placement) spec.output_columns.push_back("min_frequency_separation");
     const SweepResult r = Sweep<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },
         [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws) {
           const DesignMetrics m =
               model.Evaluate(model.Controller(p[0], p[1], opt.pid.ki_A_m_s), set, &ws);
-          const bool feasible = m.kp_over_levitation >= cr.levitation_factor &&
-                                m.min_bending_damping_ratio >= cr.min_bending_damping_ratio &&
-                                m.peak_sensitivity <= cr.max_peak_sensitivity;
+          const bool feasible =
+              m.kp_over_levitation >= cr.levitation_factor &&
+              m.min_bending_damping_ratio >= cr.min_bending_damping_ratio &&
+              m.peak_sensitivity <= cr.max_peak_sensitivity &&
+              (cr.max_current_ratio <= 0 || m.max_current_ratio <= cr.max_current_ratio) &&
+              (cr.max_force_ratio <= 0 || m.max_force_ratio <= cr.max_force_ratio) &&
+              (cr.min_frequency_separation <= 0 ||
+               m.min_frequency_separation >= cr.min_frequency_separation);
           const double verdict = !(m.worst_exponent_per_s < 0) ? 0.0 : (feasible ? 2.0 : 1.0);
-          return std::vector<double>{m.worst_exponent_per_s,
+          std::vector<double> row = {m.worst_exponent_per_s,
                                      std::clamp(m.worst_exponent_per_s, -0.1, 0.1),
                                      m.peak_sensitivity, m.min_bending_damping_ratio, verdict};
+          if (cr.imbalance) {
+            row.push_back(m.max_current_ratio);
+            row.push_back(m.max_force_ratio);
+          }
+          if (cr.placement) row.push_back(m.min_frequency_separation);
+          return row;
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
     CsvTable t = r.table;
@@ -585,6 +718,60 @@ class PidOptimizationStudy final : public PreparedStudy {
   Inputs in_;
 };
 
+// [imbalance] and [frequency_placement]: the nominal checks of the design (reported when the
+// table is there or its constraint is set; a constraint without its table uses the defaults).
+void ReadNominalChecks(const Table& root, const robust::OperatingBox& box,
+                       pid_optimization::Criteria* c) {
+  const double top_speed = box.speeds_rad_s.back();
+  const auto im = root.OptionalSubtable("imbalance");
+  c->imbalance = im.has_value() || c->max_current_ratio > 0 || c->max_force_ratio > 0;
+  if (im) {
+    const bool by_ecc = im->Has("midspan_eccentricity_m"), by_grade = im->Has("grade_mm_s");
+    if (by_ecc && by_grade) {
+      im->Fail("grade_mm_s", "give either midspan_eccentricity_m or grade_mm_s, not both");
+    }
+    if (by_ecc) {
+      c->reference_imbalance.midspan_eccentricity_m =
+          im->Quantity("midspan_eccentricity_m", unit::kMetre, Range::Closed(0, 0.01));
+    } else if (by_grade) {
+      // ISO 21940-11 grade at the maximum service speed (default: the box's top speed).
+      const double grade = im->Number("grade_mm_s", Range::Closed(0, 4000));
+      const double service = im->Quantity("service_speed_rpm", unit::kRpm, Range::Positive(),
+                                          top_speed > 0 ? top_speed / unit::kRpm.scale : 5000.0);
+      c->reference_imbalance.midspan_eccentricity_m =
+          robust::MidspanEccentricityForBalanceGrade(grade, service);
+    }
+    if (im->Has("segment_phases_deg")) {
+      c->reference_imbalance.segment_phases_rad =
+          im->Quantities("segment_phases_deg", unit::kDegree, Range::Closed(-360, 360));
+    }
+    c->imbalance_sweep.uniform_points = static_cast<int>(
+        im->Integer("uniform_speeds", 0, 10000, c->imbalance_sweep.uniform_points));
+    c->imbalance_static_correction =
+        im->Boolean("static_correction", c->imbalance_static_correction);
+  }
+  const auto fp = root.OptionalSubtable("frequency_placement");
+  c->placement = fp.has_value() || c->min_frequency_separation > 0;
+  control::FrequencyPlacementOptions& o = c->placement_options;
+  if (fp) {
+    o.operating_speed_rad_s =
+        fp->Quantity("operating_speed_rpm", unit::kRpm, Range::Closed(1, 1e6), 4815.0);
+    o.band_fraction =
+        0.01 * fp->Number("band_percent", Range::Closed(0, 99), 100.0 * o.band_fraction);
+    o.band_points = static_cast<int>(fp->Integer("band_points", 1, 1000, o.band_points));
+    if (fp->Has("orders")) {
+      o.orders.clear();
+      for (double k : fp->Numbers("orders", Range::Closed(1, 100))) {
+        if (k != std::floor(k)) fp->Fail("orders", "orders must be whole numbers (1, 2, 4, ...)");
+        o.orders.push_back(static_cast<int>(k));
+      }
+    }
+    o.max_frequency_hz =
+        fp->Quantity("max_frequency_Hz", unit::kHertz, Range::Closed(0, 1e6), o.max_frequency_hz);
+    o.max_damping_ratio = fp->Number("max_damping_ratio", Range::Closed(0, 1), o.max_damping_ratio);
+  }
+}
+
 class PidOptimizationKind final : public StudyKind {
  public:
   std::string name() const override { return "pid_optimization"; }
@@ -602,7 +789,13 @@ class PidOptimizationKind final : public StudyKind {
            "[design_space] kp_A_m = [lo, hi], kd_A_s_m = [lo, hi], ki_free, ki_A_m_s = [lo, hi]\n"
            "[objective]? exponent_scale_per_s, tie_break_weight\n"
            "[constraints]? levitation_factor, min_bending_damping_ratio, max_peak_sensitivity,\n"
-           "      sensitivity_speeds_rpm, sensitivity_points\n"
+           "      sensitivity_speeds_rpm, sensitivity_points, max_current_ratio?,\n"
+           "      max_force_ratio?, min_frequency_separation? (the last three: optional)\n"
+           "[imbalance]? midspan_eccentricity_m (Eq. 4.5 sine per shaft, default 2e-4) or\n"
+           "      grade_mm_s (ISO 21940-11) with service_speed_rpm?, segment_phases_deg?,\n"
+           "      uniform_speeds, static_correction\n"
+           "[frequency_placement]? operating_speed_rpm, band_percent, band_points, orders,\n"
+           "      max_frequency_Hz (0: automatic), max_damping_ratio\n"
            "[driver]? algorithm = cobyla|bobyqa|sbplx|direct_l|isres, starts, max_evaluations,\n"
            "      initial_step, x_tolerance, seed\n"
            "[active_set]? initial_points, points_added, agreement_tolerance_per_s, max_rounds\n"
@@ -671,7 +864,15 @@ class PidOptimizationKind final : public StudyKind {
       }
       in.criteria.sensitivity_points = static_cast<int>(
           k->Integer("sensitivity_points", 10, 100000, in.criteria.sensitivity_points));
+      // Optional constraints of the nominal checks below (absent: reported only, if at all).
+      in.criteria.max_current_ratio =
+          k->Number("max_current_ratio", Range::Closed(0, 100), in.criteria.max_current_ratio);
+      in.criteria.max_force_ratio =
+          k->Number("max_force_ratio", Range::Closed(0, 100), in.criteria.max_force_ratio);
+      in.criteria.min_frequency_separation = k->Number(
+          "min_frequency_separation", Range::Closed(0, 10), in.criteria.min_frequency_separation);
     }
+    ReadNominalChecks(root, in.box, &in.criteria);
     if (const auto dr = root.OptionalSubtable("driver")) {
       const std::string a =
           dr->Choice("algorithm", {"cobyla", "bobyqa", "sbplx", "direct_l", "isres"}, "cobyla");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "design/optimize/problem.h"
+#include "design/robust/amb_imbalance.h"
 #include "design/robust/robust_stability.h"
 
 namespace design::study::pid_optimization {
@@ -33,7 +34,31 @@ struct Criteria {
   double exponent_scale_per_s{0.01};
   /// Weight of the peak sensitivity (scale 1) in F: the tie-break on the torsion plateau [-].
   double tie_break_weight{0.01};
+
+  /// AMB demand at the reference imbalance ([imbalance]): evaluated and reported when set.
+  bool imbalance{false};
+  /// The reference imbalance (thesis Eq. 4.5 on every shaft; e_cc from the file).
+  robust::ReferenceImbalance reference_imbalance{};
+  /// The speed sweep; its base speeds are the box's (set by PidStudyModel) [rad/s].
+  control::SynchronousSweepOptions imbalance_sweep{};
+  /// Evaluate the imbalance on the study's basis plus one static correction mode per AMB axis
+  /// (a second driveline built once): the plain 20-mode basis is ~10 % off at the AMBs against
+  /// the full FE model, the corrected one 1e-4 (tests/robust/amb_imbalance_test.cc).
+  bool imbalance_static_correction{true};
+  /// Constraints on the peak control current / MaxControlCurrent and peak force / peak force
+  /// capacity over the AMBs (≤ bound) [-]; ≤ 0: not a constraint (reported only).
+  double max_current_ratio{0.0};
+  double max_force_ratio{0.0};  ///< see max_current_ratio
+
+  /// Frequency placement of the nominal modes ([frequency_placement]): reported when set.
+  bool placement{false};
+  control::FrequencyPlacementOptions placement_options{};  ///< band, orders, cap, damping
+  /// Constraint: smallest relative separation ≥ bound [-]; ≤ 0: not a constraint.
+  double min_frequency_separation{0.0};
 };
+
+/// Reported separation when no mode qualifies (FrequencyPlacementResult: +inf) [-].
+inline constexpr double kNoModeSeparation = 100.0;
 
 /// One operating point of the critical set: a speed and a kinematic case of the box.
 struct CriticalPoint {
@@ -49,6 +74,14 @@ struct DesignMetrics {
   double peak_sensitivity{0.0};           ///< max over axes and sensitivity speeds [-]
   double min_bending_damping_ratio{0.0};  ///< NaN if the summary has no bending mode
   double kp_over_levitation{0.0};         ///< k_p / levitation limit [-]
+  /// Imbalance sweep (when Criteria::imbalance): max over AMBs of the peak-current and
+  /// peak-force ratios [-], NaN if the nominal loop is unstable at a box speed (no steady state).
+  double max_current_ratio{0.0};
+  double max_force_ratio{0.0};              ///< see max_current_ratio
+  control::SynchronousSweepResult sweep{};  ///< the sweep itself (peaks per AMB, speeds)
+  /// Smallest frequency separation (when Criteria::placement), kNoModeSeparation if none [-].
+  double min_frequency_separation{0.0};
+  control::FrequencyPlacementResult placement{};  ///< where it is
 };
 
 /// The immutable model of the study: driveline, box kinematics, levitation limit, criteria.
@@ -63,6 +96,10 @@ class PidStudyModel {
   const Criteria& criteria() const { return criteria_; }
   const floquet::FloquetOptions& floquet() const { return floquet_; }
   double levitation_limit_kp_A_m() const { return levitation_kp_; }
+  /// The driveline the imbalance sweep uses (driveline() or its static-corrected twin).
+  const robust::NcvAmbDriveline& imbalance_driveline() const {
+    return corrected_ ? *corrected_ : *driveline_;
+  }
   /// The base controller with k_p, k_d (and k_I if ki_A_m_s > 0) replaced.
   control::AxisControllerOptions Controller(double kp_A_m, double kd_A_s_m,
                                             double ki_A_m_s = -1.0) const;
@@ -80,6 +117,8 @@ class PidStudyModel {
 
  private:
   std::unique_ptr<robust::NcvAmbDriveline> driveline_;
+  std::unique_ptr<robust::NcvAmbDriveline> corrected_;  // imbalance basis, when asked for
+  analysis::SynchronousExcitation excitation_;          // the reference imbalance
   robust::OperatingBoxKinematics kinematics_;
   control::AxisControllerOptions base_;
   Criteria criteria_;
@@ -97,7 +136,8 @@ struct GainSpace {
 
 /// The optimisation problem over `space` on the critical set `points` (objectives: worst exponent
 /// [1/s], peak sensitivity [-]; constraints: k_p / levitation limit ≥ factor, bending damping ≥
-/// bound, peak sensitivity ≤ bound). `model` and `points` must outlive the problem. `initial`
+/// bound, peak sensitivity ≤ bound, and when asked for: current ratio ≤ bound, force ratio ≤
+/// bound, frequency separation ≥ bound). `model` and `points` must outlive the problem. `initial`
 /// holds the start-0 values (k_p, k_d[, k_I]).
 optimize::Problem MakeProblem(const PidStudyModel& model, const GainSpace& space,
                               const std::vector<CriticalPoint>& points,

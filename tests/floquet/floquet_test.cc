@@ -77,7 +77,7 @@ TEST(Mathieu, TransitionCurvesHaveMultipliersAtPlusMinusOne) {
   // test above) and a trace tolerance of 1e-8.
   constexpr double kTraceTol = 1e-8;
   for (Method method : {Method::kExponentialRK4, Method::kLawson4, Method::kRungeKutta4,
-                        Method::kDormandPrince54}) {
+                        Method::kDormandPrince54, Method::kMagnus4}) {
     double worst = 0;
     for (const Transition& t : kTransitions) {
       FloquetOptions o;
@@ -136,6 +136,51 @@ PeriodicSystem RotatingFrame(const Eigen::MatrixXd& b, double period) {
   return s;
 }
 
+// a(nu, q) such that x'' + (a - 2q cos 2t) x = 0 has the characteristic exponent nu (solutions
+// e^{i nu t} sum_k c_k e^{2ikt}, McLachlan Sec. 4.1): the smallest eigenvalue of the symmetric
+// tridiagonal Hill matrix diag((nu + 2k)^2) + q (sub- and super-diagonal), k = -K..K. With nu
+// real in (0, 1) the point lies inside the first stability band and the multipliers over T = pi
+// are exactly e^{+-i pi nu}.
+double HillValueForExponent(double nu, double q) {
+  const int k_max = 30, size = 2 * k_max + 1;
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(size, size);
+  for (int i = 0; i < size; ++i) {
+    const double order = nu + 2.0 * (i - k_max);
+    m(i, i) = order * order;
+    if (i + 1 < size) m(i, i + 1) = m(i + 1, i) = q;
+  }
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues()(0);
+}
+
+TEST(Magnus, LargeSlowPeriodicPartMatchesHillExponentWithFewerSteps) {
+  // q = 10: ||P|| T = 2 q pi = 63, so ETDRK4 (P explicit, h ||P|| <= 1) needs many steps; the
+  // Gauss-Magnus step exponentiates P with L. Both must reach the exact multipliers
+  // e^{+-i pi nu}, Magnus in fewer steps (measured: 1024 against 2048 at 1e-10; the large gains
+  // are on the stiff driveline loops, tests/robust and docs/performance.md round 4).
+  constexpr double kTol = 1e-8;
+  const double q = 10.0, nu = 0.4;
+  const double a = HillValueForExponent(nu, q);
+  const std::complex<double> exact = std::exp(std::complex<double>(0.0, M_PI * nu));
+  int steps[2] = {0, 0};
+  int k = 0;
+  for (Method method : {Method::kExponentialRK4, Method::kMagnus4}) {
+    FloquetOptions o;
+    o.method = method;
+    o.multiplier_tolerance = 1e-10;
+    const FloquetResult r = AnalyzeFloquet(Mathieu(a, q), o);
+    ASSERT_EQ(r.status, FloquetStatus::kConverged) << MethodName(method) << " " << r.message;
+    double err = 0;
+    for (const auto& m : r.multipliers)
+      err = std::max(
+          err, std::min(std::abs(m.multiplier - exact), std::abs(m.multiplier - std::conj(exact))));
+    EXPECT_LT(err, kTol) << MethodName(method);
+    steps[k++] = r.steps;
+    std::printf("[ worst ] Mathieu q = %g, nu = %g: %s %d steps, |mu - e^{i pi nu}| = %.2e\n", q,
+                nu, MethodName(method), r.steps, err);
+  }
+  EXPECT_LT(steps[1], steps[0]);
+}
+
 TEST(ClosedForm, RotatingFrameMonodromyIsExpBT) {
   constexpr double kTol = 1e-9;
   std::mt19937 rng(5);
@@ -149,7 +194,8 @@ TEST(ClosedForm, RotatingFrameMonodromyIsExpBT) {
   using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   const Eigen::MatrixXd expected =
       MatrixXld((b * period).cast<long double>().eval().exp()).cast<double>();
-  for (Method method : {Method::kExponentialRK4, Method::kLawson4, Method::kDormandPrince54}) {
+  for (Method method :
+       {Method::kExponentialRK4, Method::kLawson4, Method::kDormandPrince54, Method::kMagnus4}) {
     FloquetOptions o;
     o.method = method;
     o.multiplier_tolerance = 1e-11;
@@ -175,7 +221,8 @@ TEST(ClosedForm, CommutingSystemMonodromy) {
   s.A.harmonics.push_back({1, Eigen::MatrixXd(), 0.6 * a0});
   s.A.harmonics.push_back({2, 0.4 * a0, Eigen::MatrixXd()});
   const Eigen::MatrixXd expected = (a0 * s.period_s).exp();
-  for (Method method : {Method::kExponentialRK4, Method::kLawson4, Method::kRungeKutta4}) {
+  for (Method method :
+       {Method::kExponentialRK4, Method::kLawson4, Method::kRungeKutta4, Method::kMagnus4}) {
     FloquetOptions o;
     o.method = method;
     o.multiplier_tolerance = 1e-12;

@@ -72,6 +72,7 @@ TEST(NoAllocation, MonodromyStepLoop) {
         EXPECT_EQ(CountAllocations(sys, m, 16), 0) << "n = " << n << " " << MethodName(m);
       }
       EXPECT_EQ(CountAllocations(sys, Method::kRungeKutta4, 16), 0) << "rk4 n = " << n;
+      EXPECT_EQ(CountAllocations(sys, Method::kMagnus4, 16), 0) << "magnus4 n = " << n;
     }
   }
 }

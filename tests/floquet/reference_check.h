@@ -22,7 +22,8 @@ inline void CheckAgainstReference(double rpm) {
     ref_o.dopri.relative_tolerance = 1e-13;
     const FloquetResult ref = AnalyzeFloquet(sys, ref_o, &ws);
     ASSERT_EQ(ref.status, FloquetStatus::kConverged);
-    for (Method method : {Method::kExponentialRK4, Method::kLawson4, Method::kRungeKutta4}) {
+    for (Method method : {Method::kExponentialRK4, Method::kLawson4, Method::kRungeKutta4,
+                          Method::kMagnus4, Method::kAutomatic}) {
       FloquetOptions o;
       o.method = method;
       const FloquetResult r = AnalyzeFloquet(sys, o, &ws);

@@ -41,6 +41,10 @@ bool FloquetOptions::IsValid(std::string* error) const {
   if (!(cluster_radius >= 0.0)) return fail("cluster_radius must be >= 0");
   if (!(max_step_times_periodic_norm > 0.0))
     return fail("max_step_times_periodic_norm must be > 0");
+  if (!(magnus_max_step_times_periodic_norm > 0.0))
+    return fail("magnus_max_step_times_periodic_norm must be > 0");
+  if (!(automatic_magnus_norm_period >= 0.0))
+    return fail("automatic_magnus_norm_period must be >= 0");
   if (!(max_phase_per_step > 0.0)) return fail("max_phase_per_step must be > 0");
   if (!(rk4_max_step_times_spectral_radius > 0.0))
     return fail("rk4_max_step_times_spectral_radius must be > 0");
@@ -276,10 +280,15 @@ Verdict Judge(double margin, double band) {
 
 }  // namespace
 
-FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
+FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& options,
                              FloquetWorkspace* workspace) {
   std::string error;
-  DESIGN_THROW_UNLESS(o.IsValid(&error), "FloquetOptions: " + error);
+  DESIGN_THROW_UNLESS(options.IsValid(&error), "FloquetOptions: " + error);
+  FloquetOptions o = options;
+  if (o.method == Method::kAutomatic)
+    o.method = s.periodic_part_norm_bound() * s.base_period_s() >= o.automatic_magnus_norm_period
+                   ? Method::kMagnus4
+                   : Method::kExponentialRK4;
   DESIGN_THROW_UNLESS(workspace != nullptr && workspace->Fits(s),
                       "AnalyzeFloquet: the workspace was not built for this system size");
   Impl& w = FloquetWorkspaceAccess::Get(workspace);
@@ -316,7 +325,9 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
     // Lower bounds on the step count.
     int n0 = o.min_steps;
     const double p_norm = s.periodic_part_norm_bound();
-    n0 = std::max(n0, static_cast<int>(std::ceil(tb * p_norm / o.max_step_times_periodic_norm)));
+    const double step_norm = o.method == Method::kMagnus4 ? o.magnus_max_step_times_periodic_norm
+                                                          : o.max_step_times_periodic_norm;
+    n0 = std::max(n0, static_cast<int>(std::ceil(tb * p_norm / step_norm)));
     n0 = std::max(
         n0, static_cast<int>(std::ceil(kTwoPi * s.max_harmonic_order() / o.max_phase_per_step)));
     if (o.method == Method::kRungeKutta4) {
@@ -397,8 +408,14 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& o,
           // any reduction >= 9. (Half the observed reduction, up to 32, was tried: on the
           // NCV-shaped system at 100 RPM a reduction of 64 was followed by one of 10, and the
           // estimate undersold the true error 3.5x.)
-          const bool asymptotic = level >= 3 && std::isfinite(previous_extrap) && diff > 0 &&
-                                  previous_extrap / diff >= 16.0;
+          // A reduction far above the asymptotic 2^5-2^6 means the coarser R was accidentally
+          // accurate, not that this one is 8x better (Magnus-4 on the low-rank test system at
+          // 100 RPM: R errors 2.1e-5, 1.39e-8, 1.43e-8, 1.0e-9, so R_208 - R_104 / R_416 - R_208
+          // = 1500 while R_416 was no better than R_208): beyond 256 the difference is taken in
+          // full.
+          const double reduction = diff > 0 ? previous_extrap / diff : 0.0;
+          const bool asymptotic = level >= 3 && std::isfinite(previous_extrap) &&
+                                  reduction >= 16.0 && reduction <= 256.0;
           estimate_extrap = asymptotic ? diff / 8.0 : diff;
           previous_extrap = diff;
         }

@@ -19,8 +19,33 @@ const char* MethodName(Method method) {
       return "rk4";
     case Method::kDormandPrince54:
       return "dopri54";
+    case Method::kMagnus4:
+      return "magnus4";
+    case Method::kAutomatic:
+      return "automatic";
   }
   return "unknown";
+}
+
+bool MethodFromName(const std::string& name, Method* method) {
+  for (Method m : {Method::kAutomatic, Method::kExponentialRK4, Method::kMagnus4, Method::kLawson4,
+                   Method::kRungeKutta4, Method::kDormandPrince54}) {
+    if (name == MethodName(m)) {
+      *method = m;
+      return true;
+    }
+  }
+  if (name == "dormand_prince") {
+    *method = Method::kDormandPrince54;
+    return true;
+  }
+  return false;
+}
+
+const std::vector<std::string>& MethodNames() {
+  static const std::vector<std::string> names = {
+      "automatic", "exponential_rk4", "magnus4", "lawson4", "rk4", "dopri54"};
+  return names;
 }
 
 bool DormandPrinceOptions::IsValid(std::string* error) const {
@@ -42,6 +67,8 @@ bool DormandPrinceOptions::IsValid(std::string* error) const {
 ExponentialFactors::ExponentialFactors(const PreparedSystem& system, int steps, Method method)
     : steps_(steps), method_(method), base_period_s_(system.base_period_s()) {
   DESIGN_THROW_UNLESS(steps >= 1, "ExponentialFactors: steps must be >= 1");
+  DESIGN_THROW_UNLESS(method != Method::kAutomatic,
+                      "ExponentialFactors: kAutomatic is resolved by AnalyzeFloquet only");
   step_s_ = system.base_period_s() / steps;
   l_ = system.internal_constant_part();
   const int n = system.num_states(), r = system.num_active_rows();
@@ -95,7 +122,10 @@ bool ExponentialFactors::Matches(const PreparedSystem& system) const {
 }
 
 MonodromyWorkspace::MonodromyWorkspace(const PreparedSystem& system)
-    : n_(system.num_states()), r_(system.num_active_rows()), scratch_(system.MakeScratch()) {
+    : n_(system.num_states()),
+      r_(system.num_active_rows()),
+      scratch_(system.MakeScratch()),
+      expm_(system.num_states()) {
   for (Eigen::MatrixXd* m : {&p0_, &pm_, &p1_, &na_, &nb_, &nc_}) m->resize(r_, n_);
   stack2_.resize(2 * r_, n_);
   stack3_.resize(3 * r_, n_);
@@ -184,6 +214,44 @@ class MonodromyStepper {
     u = f.e_full_;
     u.noalias() += f.g3_ * w->stack2_;
     u.topRows(r) += (h / 6.0) * k4;
+  }
+
+  // Fourth-order Gauss–Magnus: Omega = h/2 (A1 + A2) + sqrt(3) h^2 / 12 [A2, A1] with
+  // A_i = L + P_i. Only the top r rows of P_i are non-zero, so with D = P1 - P2
+  //   [A2, A1] = [L, D] + [P2, P1] = L[:, :r] D - (D L on the top rows) + (P2[:, :r] P1 - P1[:, :r]
+  //   P2
+  // on the top rows), 2 n^2 r + 2 r^2 n multiply-adds instead of 2 n^3.
+  static void Magnus4(const PreparedSystem& sys, int steps, MonodromyWorkspace* w) {
+    const int r = w->r_;
+    const double h = sys.base_period_s() / steps;
+    const double node1 = 0.5 - std::sqrt(3.0) / 6.0, node2 = 0.5 + std::sqrt(3.0) / 6.0;
+    const double kc = std::sqrt(3.0) / 12.0 * h * h;
+    const Eigen::MatrixXd& l = sys.internal_constant_part();
+    auto &omega = w->a_, &u = w->u_, &x = w->x_, &y = w->y_;
+    auto &p1 = w->p0_, &p2 = w->p1_, &d = w->na_;
+    for (int step = 0; step < steps; ++step) {
+      const double t = step * h;
+      if (r == 0) {
+        omega = h * l;
+      } else {
+        sys.EvaluatePeriodicRows(t + node1 * h, &w->scratch_, p1);
+        sys.EvaluatePeriodicRows(t + node2 * h, &w->scratch_, p2);
+        d = p1 - p2;
+        omega.noalias() = kc * (l.leftCols(r) * d);
+        omega.topRows(r).noalias() -= kc * (d * l);
+        omega.topRows(r).noalias() += kc * (p2.leftCols(r) * p1);
+        omega.topRows(r).noalias() -= kc * (p1.leftCols(r) * p2);
+        omega += h * l;
+        omega.topRows(r) += (0.5 * h) * (p1 + p2);
+      }
+      Expm(omega, &w->expm_, u);
+      if (step == 0) {
+        x = u;
+      } else {
+        y.noalias() = u * x;
+        std::swap(x, y);
+      }
+    }
   }
 
   // out = (L + P(t)) y with P's active rows evaluated into w->pm_.
@@ -316,6 +384,10 @@ MonodromyInfo InternalMonodromy(const PreparedSystem& system, Method method,
     DESIGN_THROW_UNLESS(steps >= 1, "InternalMonodromy: steps must be >= 1");
     MonodromyStepper::RungeKutta4(system, steps, workspace);
     info.steps = steps;
+  } else if (method == Method::kMagnus4) {
+    DESIGN_THROW_UNLESS(steps >= 1, "InternalMonodromy: steps must be >= 1");
+    MonodromyStepper::Magnus4(system, steps, workspace);
+    info.steps = steps;
   } else {
     DESIGN_DEMAND(factors != nullptr && factors->method() == method);
     DESIGN_THROW_UNLESS(factors->Matches(system),
@@ -338,6 +410,8 @@ MonodromyInfo ComputeMonodromy(const PreparedSystem& system, const ExponentialFa
     return ComputeMonodromyDormandPrince(system, dopri, workspace, phi);
   if (factors.method() == Method::kRungeKutta4)
     return ComputeMonodromyRungeKutta4(system, factors.steps(), workspace, phi);
+  if (factors.method() == Method::kMagnus4)
+    return ComputeMonodromyMagnus4(system, factors.steps(), workspace, phi);
   MonodromyStepper::Check(system, workspace, phi);
   DESIGN_THROW_UNLESS(factors.Matches(system),
                       "ComputeMonodromy: the exponential factors were built for a different "
@@ -356,6 +430,19 @@ MonodromyInfo ComputeMonodromyRungeKutta4(const PreparedSystem& system, int step
   MonodromyStepper::Check(system, workspace, phi);
   DESIGN_THROW_UNLESS(steps >= 1, "ComputeMonodromyRungeKutta4: steps must be >= 1");
   MonodromyStepper::RungeKutta4(system, steps, workspace);
+  system.InternalToUser(MonodromyStepper::Result(workspace), phi);
+  MonodromyInfo info;
+  info.steps = steps;
+  info.ok = MonodromyStepper::Result(workspace).allFinite();
+  return info;
+}
+
+MonodromyInfo ComputeMonodromyMagnus4(const PreparedSystem& system, int steps,
+                                      MonodromyWorkspace* workspace,
+                                      Eigen::Ref<Eigen::MatrixXd> phi) {
+  MonodromyStepper::Check(system, workspace, phi);
+  DESIGN_THROW_UNLESS(steps >= 1, "ComputeMonodromyMagnus4: steps must be >= 1");
+  MonodromyStepper::Magnus4(system, steps, workspace);
   system.InternalToUser(MonodromyStepper::Result(workspace), phi);
   MonodromyInfo info;
   info.steps = steps;

@@ -15,7 +15,9 @@ namespace design::floquet {
 
 /// Options of AnalyzeFloquet. Defaults meet "every near-unit multiplier to 1e-8".
 struct FloquetOptions {
-  Method method{Method::kExponentialRK4};  ///< integrator for the monodromy
+  /// Integrator for the monodromy. kAutomatic: ETDRK4, or Gauss-Magnus where the periodic part
+  /// is large over a period (automatic_magnus_norm_period).
+  Method method{Method::kAutomatic};
   /// > 0: use exactly this many steps per base period and skip the N-vs-2N check.
   int fixed_steps{0};
   int min_steps{8};        ///< smallest step count tried per base period [-]
@@ -41,8 +43,19 @@ struct FloquetOptions {
   /// Watched multipliers closer than this to each other are checked through their mean (a
   /// defective multiplier splits by the square root of the error; its mean does not) [-].
   double cluster_radius{1e-3};
-  /// Lower bound on N for the exponential methods: h * max_t ||P(t)||_inf <= this [-].
+  /// Lower bound on N for the exponential Runge-Kutta methods (kExponentialRK4, kLawson4, which
+  /// treat P explicitly): h * max_t ||P(t)||_inf <= this [-].
   double max_step_times_periodic_norm{1.0};
+  /// The same bound for kMagnus4, which exponentiates P with L and stays accurate far beyond
+  /// h ||P|| = 1 (on Configuration I at 200-4090 RPM and 8 deg its error is in the asymptotic
+  /// h^4 regime from h ||P|| <= 3-13); the bound keeps the first level out of the
+  /// pre-asymptotic range where N and 2N can agree by accident [-].
+  double magnus_max_step_times_periodic_norm{8.0};
+  /// Method::kAutomatic uses kMagnus4 when (base period) * max_t ||P(t)||_inf is at least this,
+  /// kExponentialRK4 otherwise [-]. The crossover was measured on Configuration I closed loops
+  /// (46 states, 0-8 deg, 100-5000 RPM, tolerance 1e-6; docs/performance.md, round 4): below
+  /// ~80 ETDRK4's cheaper step wins, above ~150 Magnus's 4-8x fewer steps do.
+  double automatic_magnus_norm_period{100.0};
   /// Lower bound on N: h * (highest harmonic frequency) <= this [rad].
   double max_phase_per_step{1.0};
   /// Lower bound on N for kRungeKutta4: h * (rho(L) + ||P||) <= this (RK4 stability 2.78) [-].

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "design/floquet/expm.h"
 #include "design/floquet/periodic_system.h"
@@ -16,7 +17,8 @@ enum class Method {
   /// 72-88; Hochbruck & Ostermann, Acta Numerica 2010, Table 5.2): L is integrated exactly via
   /// exp(Lh/2), exp(Lh) and phi_1..phi_3, P(t) x by 4th-order exponential quadrature. The stiff
   /// constant part is exact, and the phi-weights integrate e^{L(h-s)} exactly against
-  /// polynomials, so the step does not have to resolve the AMB poles. Default.
+  /// polynomials, so the step does not have to resolve the AMB poles. kAutomatic's choice for
+  /// small periodic parts.
   kExponentialRK4,
   /// Lawson's integrating-factor RK4 (Lawson, SIAM J. Numer. Anal. 4 (1967) 372-380): classical
   /// RK4 in the interaction picture, using only exp(Lh/2), exp(Lh). Cheaper per step, but its
@@ -27,10 +29,32 @@ enum class Method {
   /// Adaptive Dormand-Prince 5(4) (Hairer, Norsett & Wanner, Solving ODEs I, Table 5.2) on the
   /// whole matrix with tight tolerances: the tight reference. Its step count is not fixed.
   kDormandPrince54,
+  /// Fourth-order Gauss–Magnus integrator (Iserles & Nørsett, Phil. Trans. R. Soc. A 357 (1999)
+  /// 983-1019; Blanes, Casas, Oteo & Ros, Phys. Rep. 470 (2009) 151-238, Eq. 253): per step
+  /// Φ ← exp(Ω) Φ with Ω = h/2 (A₁ + A₂) + √3 h²/12 [A₂, A₁], A_i = L + P(t + c_i h) at the two
+  /// Gauss nodes c = 1/2 ∓ √3/6. The whole A(t) is exponentiated, so the step does not have to
+  /// resolve a large but slowly varying periodic part (h‖P‖ ≫ 1 is allowed, unlike the
+  /// exponential Runge–Kutta methods, which treat P explicitly): at low shaft speed with large
+  /// misalignment (‖P‖T in the hundreds) it needs 10–25× fewer steps than ETDRK4 for the same
+  /// multiplier accuracy. The method is time-symmetric, so its error expands in h⁴, h⁶, …. A step
+  /// costs one n × n exponential (Padé + squarings) and a commutator, about 2–3× an ETDRK4 step.
+  kMagnus4,
+  /// AnalyzeFloquet only, and its default: kMagnus4 where the periodic part is large over a
+  /// period, otherwise
+  /// kExponentialRK4 (see FloquetOptions::automatic_magnus_norm_period). FloquetResult::method
+  /// reports the method used. Not accepted by the monodromy functions.
+  kAutomatic,
 };
 
-/// Name of a method ("exponential_rk4", "lawson4", "rk4", "dopri54").
+/// Name of a method ("exponential_rk4", "lawson4", "rk4", "dopri54", "magnus4", "automatic").
 const char* MethodName(Method method);
+
+/// The method named `name` (a MethodName, or "dormand_prince" for kDormandPrince54); false if
+/// there is none, `method` unchanged.
+bool MethodFromName(const std::string& name, Method* method);
+
+/// Every MethodName, kAutomatic first (for study-file choices).
+const std::vector<std::string>& MethodNames();
 
 /// The constant-part propagators for one (L, base period, step count, method) - computed once
 /// per operating point and reusable for any periodic part with the same L (the robust sweeps at
@@ -39,8 +63,9 @@ class ExponentialFactors {
  public:
   /// Empty factors (steps() == 0).
   ExponentialFactors() = default;
-  /// Builds the factors of `system` for `steps` steps over its base period. For kRungeKutta4 and
-  /// kDormandPrince54 nothing is stored. Allocates; costs about 20 + 4 log2(|L|h) products.
+  /// Builds the factors of `system` for `steps` steps over its base period. For kRungeKutta4,
+  /// kDormandPrince54 and kMagnus4 nothing is stored. Allocates; costs about 20 + 4 log2(|L|h)
+  /// products.
   ExponentialFactors(const PreparedSystem& system, int steps, Method method);
   /// kExponentialRK4 factors from `half` = phi_0..phi_3 of L h / 2 (internal coordinates, h =
   /// base period / steps), e.g. obtained by DoublePhiFunctions from a finer step count's: then
@@ -91,6 +116,7 @@ class MonodromyWorkspace {
   Eigen::MatrixXd a_, b_, c_, u_, x_, y_;        // n x n
   Eigen::MatrixXd k_[7];                         // n x n, classical stages
   Eigen::MatrixXd err_;                          // n x n, DOPRI error estimate
+  ExpmWorkspace expm_;                           // Magnus: exp(Omega) per step
 };
 
 /// What one monodromy computation did.
@@ -121,6 +147,12 @@ MonodromyInfo ComputeMonodromy(const PreparedSystem& system, const ExponentialFa
 MonodromyInfo ComputeMonodromyRungeKutta4(const PreparedSystem& system, int steps,
                                           MonodromyWorkspace* workspace,
                                           Eigen::Ref<Eigen::MatrixXd> phi);
+
+/// Fixed-step fourth-order Gauss–Magnus monodromy with `steps` steps (see Method::kMagnus4; no
+/// factors needed). No heap allocation in the step loop for n up to ~120 (see Expm).
+MonodromyInfo ComputeMonodromyMagnus4(const PreparedSystem& system, int steps,
+                                      MonodromyWorkspace* workspace,
+                                      Eigen::Ref<Eigen::MatrixXd> phi);
 
 /// Adaptive Dormand-Prince 5(4) monodromy (tight reference).
 MonodromyInfo ComputeMonodromyDormandPrince(const PreparedSystem& system,

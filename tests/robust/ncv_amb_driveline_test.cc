@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 
 #include "design/control/closed_loop_modes.h"
 #include "design/control/levitation.h"
@@ -157,6 +159,53 @@ TEST(NcvAmbDriveline, FloquetAgreesWithTimeDomainSimulationOnBothSidesOfTheBound
     EXPECT_NEAR(rate, fr.max_real_exponent_per_s, 1e-3 * std::abs(fr.max_real_exponent_per_s));
     EXPECT_EQ(rate > 0, fr.max_real_exponent_per_s > 0);
   }
+}
+
+// The low-speed, large-misalignment points that dominate a robust box (T_b ||P|| = 171 at
+// 1000 RPM and 8 deg: the load inertia's NCV coupling): the default (kAutomatic) picks the
+// Gauss-Magnus step; it and ETDRK4 must both match the adaptive DOPRI 5(4) reference on every
+// watched multiplier at the sweeps' tolerance, Magnus in fewer steps.
+TEST(NcvAmbDriveline, LargePeriodicPartPointsAgreeWithTheAdaptiveReference) {
+  constexpr double kTol = 1e-6;
+  const NcvAmbDriveline& d = Driveline();
+  DrivelineOperatingPoint p;
+  p.speed_rad_s = 1000 * kRpmToRadPerS;
+  p.load_torque_N_m = 2500;
+  p.misalignment_v_rad = 8 * kDegToRad;
+  const floquet::PreparedSystem sys(
+      ClosedLoopSystem(d.Plant(p, d.Kinematics(p)), ThesisFeedback(d)));
+  ASSERT_GE(sys.periodic_part_norm_bound() * sys.base_period_s(), 100.0);
+  floquet::FloquetWorkspace ws(sys);
+  floquet::FloquetOptions ref_o;
+  ref_o.method = floquet::Method::kDormandPrince54;
+  ref_o.associate_nominal_modes = false;
+  const floquet::FloquetResult ref = floquet::AnalyzeFloquet(sys, ref_o, &ws);
+  ASSERT_EQ(ref.status, floquet::FloquetStatus::kConverged) << ref.message;
+  int steps[2] = {0, 0};
+  int k = 0;
+  for (floquet::Method method : {floquet::Method::kExponentialRK4, floquet::Method::kAutomatic}) {
+    floquet::FloquetOptions o;
+    o.method = method;
+    o.multiplier_tolerance = kTol;
+    o.associate_nominal_modes = false;
+    const floquet::FloquetResult r = floquet::AnalyzeFloquet(sys, o, &ws);
+    ASSERT_EQ(r.status, floquet::FloquetStatus::kConverged) << r.message;
+    double worst = 0;
+    for (const auto& m : ref.multipliers) {
+      if (std::abs(m.multiplier) < o.watch_radius) continue;
+      double best = 1e300;
+      for (const auto& q : r.multipliers)
+        best = std::min(best, std::abs(q.multiplier - m.multiplier));
+      worst = std::max(worst, best);
+    }
+    EXPECT_LT(worst, kTol) << floquet::MethodName(r.method);
+    EXPECT_EQ(r.verdict, ref.verdict);
+    steps[k++] = r.steps;
+    std::printf("[ worst ] 1000 RPM, 8 deg: %s %d steps, max |mu - mu_ref| = %.2e (est. %.1e)\n",
+                floquet::MethodName(r.method), r.steps, worst, r.estimated_multiplier_error);
+    if (method == floquet::Method::kAutomatic) EXPECT_EQ(r.method, floquet::Method::kMagnus4);
+  }
+  EXPECT_LT(steps[1], steps[0]);
 }
 
 TEST(NcvAmbDriveline, OperatingBoxWeightsIntegrateToOneAndIndexCountsStablePoints) {

@@ -463,7 +463,7 @@ class AmbNcvRobustKind final : public StudyKind {
            "[map]? kp_A_m, kd_A_s_m (axes), kp_spacing = linear|log, verdict_only,\n"
            "      trace_boundary, trace_relative_tolerance\n"
            "[variants]? modes = [...], sensor_offset_mm = [...] (the design point over the box)\n"
-           "[floquet]? multiplier_tolerance";
+           "[floquet]? multiplier_tolerance, method (automatic | exponential_rk4 | magnus4 | ...)";
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
     Inputs in;
@@ -505,6 +505,8 @@ class AmbNcvRobustKind final : public StudyKind {
     if (const auto f = root.OptionalSubtable("floquet")) {
       in.floquet.multiplier_tolerance = f->Number(
           "multiplier_tolerance", Range::Closed(1e-12, 1e-3), in.floquet.multiplier_tolerance);
+      floquet::MethodFromName(f->Choice("method", floquet::MethodNames(), "automatic"),
+                              &in.floquet.method);
     }
     if (!in.driveline.IsValid(&error)) root.Fail("driveline", error);
     return std::make_unique<AmbNcvRobustStudy>(std::move(in));

@@ -138,7 +138,7 @@ class FloquetKind final : public StudyKind {
   std::string needs() const override {
     return "[system] period_s (or speed_rpm + periods_per_revolution), A_mean,\n"
            "      [[system.A_harmonics]] order, sine?, cosine?; E_mean?, [[system.E_harmonics]]\n"
-           "[analysis]? method (exponential_rk4 | lawson4 | rk4 | dormand_prince),\n"
+           "[analysis]? method (automatic | exponential_rk4 | magnus4 | lawson4 | rk4 | dopri54),\n"
            "      multiplier_tolerance, frozen (zero-speed worst case over the frozen angle)";
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
@@ -163,12 +163,9 @@ class FloquetKind final : public StudyKind {
     floquet::FloquetOptions options;
     bool frozen = false;
     if (const auto a = root.OptionalSubtable("analysis")) {
-      const std::string method = a->Choice(
-          "method", {"exponential_rk4", "lawson4", "rk4", "dormand_prince"}, "exponential_rk4");
-      options.method = method == "lawson4"          ? floquet::Method::kLawson4
-                       : method == "rk4"            ? floquet::Method::kRungeKutta4
-                       : method == "dormand_prince" ? floquet::Method::kDormandPrince54
-                                                    : floquet::Method::kExponentialRK4;
+      std::vector<std::string> names = floquet::MethodNames();
+      names.push_back("dormand_prince");  // the name this kind used before "dopri54"
+      floquet::MethodFromName(a->Choice("method", names, "automatic"), &options.method);
       options.multiplier_tolerance = a->Number("multiplier_tolerance", Range::Closed(1e-14, 1e-1),
                                                options.multiplier_tolerance);
       frozen = a->Boolean("frozen", false);

@@ -418,7 +418,7 @@ class NcvStabilityKind final : public StudyKind {
            "      load_inertia (0.253), bending_modes_per_shaft (2), joint_phases_deg ([0, 90, "
            "0]),\n"
            "      rotary_inertia (true), gyroscopic (true)\n"
-           "[floquet]? method (exponential_rk4 | lawson4 | rk4 | dopri54),\n"
+           "[floquet]? method (automatic | exponential_rk4 | magnus4 | lawson4 | rk4 | dopri54),\n"
            "      multiplier_tolerance (1e-6), harmonic_tolerance (1e-9)\n"
            "[whirl]? damping_ratio_ratio (axis of c_d/(2 zeta)), max_speed (7)\n"
            "[[map]]* name, title?, damper (axis of c_d), torque_fraction (axis of tau/tau_max),\n"
@@ -455,12 +455,8 @@ class NcvStabilityKind final : public StudyKind {
       if (!p.IsValid(&error)) d->Fail("", error);
     }
     if (const auto f = root.OptionalSubtable("floquet")) {
-      const std::string method =
-          f->Choice("method", {"exponential_rk4", "lawson4", "rk4", "dopri54"}, "exponential_rk4");
-      in.floquet.method = method == "lawson4"   ? floquet::Method::kLawson4
-                          : method == "rk4"     ? floquet::Method::kRungeKutta4
-                          : method == "dopri54" ? floquet::Method::kDormandPrince54
-                                                : floquet::Method::kExponentialRK4;
+      floquet::MethodFromName(f->Choice("method", floquet::MethodNames(), "automatic"),
+                              &in.floquet.method);
       in.floquet.multiplier_tolerance =
           f->Number("multiplier_tolerance", Range{0, 1e-2, true, false}, 1e-6);
       in.harmonic_tolerance = f->Number("harmonic_tolerance", Range::Closed(0, 1e-3), 1e-9);

@@ -107,6 +107,8 @@ void BM_AnalyzeExpRK4Plain(benchmark::State& s) {
 }
 void BM_AnalyzeExpRK4Warm(benchmark::State& s) { Analyze(s, Method::kExponentialRK4, true); }
 void BM_AnalyzeLawson4(benchmark::State& s) { Analyze(s, Method::kLawson4, false); }
+void BM_AnalyzeMagnus4(benchmark::State& s) { Analyze(s, Method::kMagnus4, false); }
+void BM_AnalyzeAutomatic(benchmark::State& s) { Analyze(s, Method::kAutomatic, false); }
 void BM_AnalyzeRK4(benchmark::State& s) { Analyze(s, Method::kRungeKutta4, false); }
 void BM_ReferenceDopri(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0)), rpm = static_cast<int>(state.range(1));
@@ -133,6 +135,10 @@ void BM_ReferenceDopri(benchmark::State& state) {
 #define REFERENCE_CASES(V) ->Args({46, 1000, V})->Args({46, 5000, V})->Args({100, 1000, V})
 BENCHMARK(BM_AnalyzeExpRK4)
 DRIVELINE_CASES(0) DRIVELINE_CASES(1)->Args({46, 1000, 2})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeMagnus4)
+DRIVELINE_CASES(0) DRIVELINE_CASES(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyzeAutomatic)
+DRIVELINE_CASES(0) DRIVELINE_CASES(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeExpRK4Plain)
 DRIVELINE_CASES(0) DRIVELINE_CASES(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeExpRK4Warm)

@@ -103,6 +103,77 @@ void BM_TraceBoundary(benchmark::State& state) {
   state.counters["points"] = points;
 }
 
+// One operating point of the 20-mode closed loop under the Table 4.5 design (2500 N m; speed
+// and misalignment from the arguments), analysed as the robust sweeps do (tolerance 1e-6, no
+// mode association, fresh workspace) by ETDRK4 (method 0), Gauss-Magnus (1) or kAutomatic (2),
+// against DOPRI 5(4) at rtol 1e-12 computed once per point. Counters: steps of the finest level,
+// `err_vs_ref` = the worst watched multiplier's distance to the reference.
+struct PointCase {
+  floquet::PreparedSystem system;
+  Eigen::VectorXcd reference;
+};
+
+const PointCase& GetPoint(int rpm, int deg) {
+  static std::map<std::pair<int, int>, std::unique_ptr<PointCase>> points;
+  auto& slot = points[{rpm, deg}];
+  if (slot) return *slot;
+  const Case& c = GetCase(20);
+  DrivelineOperatingPoint p;
+  p.speed_rad_s = rpm * units::kRpmToRadPerS;
+  p.load_torque_N_m = 2500.0;
+  p.misalignment_v_rad = deg * units::kDegToRad;
+  const DrivelinePeriodicPlant plant = c.driveline->Plant(p, c.driveline->Kinematics(p));
+  const control::AmbFeedback feedback =
+      control::UniformFeedback(c.driveline->ambs(), control::AxisControllerOptions{});
+  floquet::PreparedSystem system(ClosedLoopSystem(plant, feedback));
+  floquet::FloquetOptions o;
+  o.method = floquet::Method::kDormandPrince54;
+  o.associate_nominal_modes = false;
+  floquet::FloquetWorkspace ws(system);
+  const floquet::FloquetResult ref = floquet::AnalyzeFloquet(system, o, &ws);
+  Eigen::VectorXcd mu(ref.multipliers.size());
+  for (std::size_t i = 0; i < ref.multipliers.size(); ++i) mu(i) = ref.multipliers[i].multiplier;
+  slot = std::make_unique<PointCase>(PointCase{std::move(system), mu});
+  return *slot;
+}
+
+void BM_ConfigOnePoint(benchmark::State& state) {
+  const PointCase& c = GetPoint(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const floquet::Method methods[] = {floquet::Method::kExponentialRK4, floquet::Method::kMagnus4,
+                                     floquet::Method::kAutomatic};
+  floquet::FloquetOptions o;
+  o.method = methods[state.range(2)];
+  o.multiplier_tolerance = 1e-6;
+  o.associate_nominal_modes = false;
+  floquet::FloquetResult r;
+  for (auto _ : state) {
+    floquet::FloquetWorkspace ws(c.system);
+    r = floquet::AnalyzeFloquet(c.system, o, &ws);
+    benchmark::DoNotOptimize(r.spectral_radius);
+  }
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < c.reference.size(); ++i) {
+    if (std::abs(c.reference(i)) < o.watch_radius) continue;
+    double best = 1e300;
+    for (const auto& m : r.multipliers)
+      best = std::min(best, std::abs(m.multiplier - c.reference(i)));
+    worst = std::max(worst, best);
+  }
+  state.SetLabel(floquet::MethodName(r.method));
+  state.counters["steps"] = r.steps;
+  state.counters["err_vs_ref"] = worst;
+  state.counters["err_estimate"] = r.estimated_multiplier_error;
+}
+#define CONFIG_ONE_POINTS(M) \
+  ->Args({200, 8, M})        \
+      ->Args({500, 8, M})    \
+      ->Args({1000, 8, M})   \
+      ->Args({1000, 2, M})   \
+      ->Args({4090, 8, M})   \
+      ->Args({5000, 2, M})
+BENCHMARK(BM_ConfigOnePoint)
+CONFIG_ONE_POINTS(0) CONFIG_ONE_POINTS(1) CONFIG_ONE_POINTS(2)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_MapBruteForce)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_MapVerdictOnly)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_TraceBoundary)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);

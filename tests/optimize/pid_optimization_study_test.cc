@@ -12,18 +12,26 @@
 //    the reported peak-current/force ratios and frequency separation of both designs equal the
 //    library's evaluators on a driveline built here, the constraints appear in the optimiser's
 //    report with those values, and bad keys name file, key and the allowed range;
+//  - [map] over = "full_box": every cell is robust::EvaluateRobustStability of that design over
+//    its own refined box (built in the test), the start design's cell is the study's own
+//    verification of it (a different code path: a per-point sweep), a resumed run computes no
+//    map design again; with verdict_only the map equals robust::ComputeGainMap with the same
+//    early stop (robust flags, S, Floquet analyses per design);
 //  - the shipped study files validate.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "design/control/frequency_response.h"
 #include "design/core/units.h"
@@ -307,9 +315,230 @@ TEST(PidOptimizationStudy, NominalImbalanceAndFrequencyPlacementAreReportedAndCo
   fs::remove_all(dir);
 }
 
+// A CSV table written by the study (comment lines `#`, a header, numbers; "nan" parses).
+struct Csv {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  std::size_t Column(const std::string& name) const {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (columns[c] == name) return c;
+    }
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+Csv ReadCsv(const fs::path& path) {
+  Csv t;
+  std::istringstream is(Read(path));
+  std::string line;
+  while (std::getline(is, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string cell;
+    if (t.columns.empty()) {
+      while (std::getline(ls, cell, ',')) t.columns.push_back(cell);
+      continue;
+    }
+    std::vector<double> row;
+    while (std::getline(ls, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+// smoke.toml with the given (text, replacement) edits, written to `dir`/study.toml.
+fs::path EditedSmokeStudy(const fs::path& dir,
+                          const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string text = Read(fs::path(DESIGN_SOURCE_DIR) / "studies/optimize/smoke.toml");
+  for (const auto& [from, to] : edits) {
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  fs::create_directories(dir);
+  const fs::path file = dir / "study.toml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+control::AxisControllerOptions Pid(double kp, double kd, double ki) {
+  control::AxisControllerOptions c;
+  c.pid.kp_A_m = kp;
+  c.pid.kd_A_s_m = kd;
+  c.pid.ki_A_m_s = ki;
+  return c;
+}
+
+// [map] over = "full_box" with [box] refine_speeds = true: every map cell is the library's
+// robust stability (EvaluateRobustStability) of that design over ITS OWN refined box, built here
+// from RefineSpeedsAtCombinations; the start design is a map corner, and its cell equals the
+// study's own full-box verification of it (results.json). A resumed run computes nothing again.
+TEST(PidOptimizationStudy, FullBoxMapCellsAreEachDesignsRobustStabilityOverItsOwnBox) {
+  const fs::path dir = fs::temp_directory_path() / ("pid_opt_fullmap_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  // 20 modes and a box through the 4088 RPM combination zone at 2500 N m, 8 deg that breaks the
+  // Table 4.5 design (config1.md), so S lies strictly between 0 and 1 on a refined, non-uniform
+  // speed grid; kp lower and kd upper = the start design (15000, 175), a map corner. The
+  // optimisation is cut to one short start: only the map is under test here.
+  const fs::path file =
+      EditedSmokeStudy(dir, {{"modes = 8", "modes = 20"},
+                             {"speed_rpm = [1000, 3000, 4815]", "speed_rpm = [3000, 4088, 4815]"},
+                             {"refine_speeds = false", "refine_speeds = true"},
+                             {"kp_A_m = [1000, 3162277.66]\nkd_A_s_m = [1, 1000]",
+                              "kp_A_m = [15000, 60000]\nkd_A_s_m = [20, 175]"},
+                             {"starts = 2\nmax_evaluations = 8", "starts = 1\nmax_evaluations = 3"},
+                             {"max_rounds = 2", "max_rounds = 1"},
+                             {"[map]\ncount = 3\n", "[map]\ncount = 2\nover = \"full_box\"\n"}});
+  const RunReport run = RunFile(file, dir / "out");
+  ASSERT_EQ(run.status.code, StudyStatus::Code::kComplete) << run.status.message;
+  const nlohmann::json r = Results(run);
+  EXPECT_EQ(r["gain_map"]["over"], "full_box");
+  const Csv map = ReadCsv(dir / "out" / "gain_map_full_box.csv");
+  ASSERT_EQ(map.rows.size(), 4u);
+  const std::size_t ckp = map.Column("kp_A_m"), ckd = map.Column("kd_A_s_m"),
+                    cs = map.Column("robust_stability_index_S"),
+                    cw = map.Column("worst_exponent_per_s"), cn = map.Column("box_points"),
+                    cu = map.Column("unstable_points"), cr = map.Column("robust");
+
+  robust::OperatingBox box = SmokeBox();
+  box.speeds_rad_s = {3000 * units::kRpmToRadPerS, 4088 * units::kRpmToRadPerS,
+                      4815 * units::kRpmToRadPerS};
+  const robust::NcvAmbDriveline d(robust::ConfigurationOneSpec());  // 20 modes
+  const robust::OperatingBoxKinematics base = robust::ComputeBoxKinematics(d, box);
+  robust::RobustStabilityOptions ro;
+  ro.floquet.multiplier_tolerance = 1e-6;
+  robust::StabilityWorkspace ws;
+  bool any_refined = false, any_fractional = false;
+  for (const std::vector<double>& row : map.rows) {
+    const control::AmbFeedback fb =
+        control::UniformFeedback(d.ambs(), Pid(row[ckp], row[ckd], 1000.0));
+    robust::OperatingBoxKinematics kin = base;
+    kin.box.speeds_rad_s = robust::RefineSpeedsAtCombinations(d, fb, base.box.speeds_rad_s);
+    any_refined |= kin.box.speeds_rad_s.size() > base.box.speeds_rad_s.size();
+    const robust::RobustStabilityResult rr = robust::EvaluateRobustStability(d, kin, fb, ro, &ws);
+    any_fractional |= rr.index > 0 && rr.index < 1;
+    EXPECT_EQ(row[cn], static_cast<double>(kin.box.size())) << row[ckp] << ", " << row[ckd];
+    EXPECT_EQ(row[cs], rr.index) << row[ckp] << ", " << row[ckd];
+    EXPECT_EQ(row[cw], rr.worst_exponent_per_s) << row[ckp] << ", " << row[ckd];
+    EXPECT_EQ(row[cu], static_cast<double>(rr.unstable_count));
+    EXPECT_EQ(row[cr], rr.robustly_stable ? 1.0 : 0.0);
+    std::printf("[ achieved ] cell kp %.0f kd %.0f: %zu points, S %.6f, worst %.6g 1/s\n", row[ckp],
+                row[ckd], kin.box.size(), rr.index, rr.worst_exponent_per_s);
+  }
+  EXPECT_TRUE(any_refined) << "the refinement added no speed: the per-design box is untested";
+  EXPECT_TRUE(any_fractional) << "no cell has 0 < S < 1: the weights of Eq. 4.29 are untested";
+  // The start design's cell (15000, 175) is its verification in results.json.
+  const nlohmann::json& th = r["thesis_design"]["full_box"];
+  bool found = false;
+  for (const std::vector<double>& row : map.rows) {
+    if (row[ckp] != 15000.0 || row[ckd] != 175.0) continue;
+    found = true;
+    EXPECT_EQ(row[cs], th["robust_stability_index_S"].get<double>());
+    EXPECT_EQ(row[cw], th["worst_exponent_per_s"].get<double>());
+    EXPECT_EQ(row[cn], th["points"].get<double>());
+    EXPECT_EQ(row[cu], th["unstable_points"].get<double>());
+  }
+  EXPECT_TRUE(found) << "the start design is not a map cell";
+
+  // Resume in the same folder: the map's journal gains no line (nothing computed again).
+  const std::string journal = Read(dir / "out" / "journal-gain_map_full_box.jsonl");
+  const std::string table = Read(dir / "out" / "gain_map_full_box.csv");
+  RunOptions options;
+  options.output_dir = (dir / "out").string();
+  options.parallelism.num_threads = 2;
+  options.plots.enabled = false;
+  options.resume = true;
+  SilentProgress progress;
+  const RunReport again = RunStudyFile(BuiltinStudies(), file.string(), options, progress);
+  ASSERT_EQ(again.status.code, StudyStatus::Code::kComplete) << again.status.message;
+  EXPECT_EQ(Results(again)["evaluations"].get<int>(), 0);
+  EXPECT_EQ(Read(dir / "out" / "journal-gain_map_full_box.jsonl"), journal);
+  EXPECT_EQ(Read(dir / "out" / "gain_map_full_box.csv"), table);
+  fs::remove_all(dir);
+}
+
+// Verdict only, unrefined smoke box, 3 x 3 over the smoke design space: the map's robust flags,
+// S (where robust) and Floquet analyses per design equal robust::ComputeGainMap with the same
+// early stop and first point (the start design's worst box point, found here).
+TEST(PidOptimizationStudy, VerdictOnlyFullBoxMapEqualsTheLibrarysGainMap) {
+  const fs::path dir = fs::temp_directory_path() / ("pid_opt_verdict_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const fs::path file = EditedSmokeStudy(
+      dir,
+      {{"[map]\ncount = 3\n", "[map]\ncount = 3\nover = \"full_box\"\nverdict_only = true\n"}});
+  const RunReport run = RunFile(file, dir / "out");
+  ASSERT_EQ(run.status.code, StudyStatus::Code::kComplete) << run.status.message;
+  const nlohmann::json r = Results(run);
+  EXPECT_TRUE(r["gain_map"]["verdict_only"].get<bool>());
+  const Csv map = ReadCsv(dir / "out" / "gain_map_full_box.csv");
+  ASSERT_EQ(map.rows.size(), 9u);
+
+  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  spec.num_modes = 8;
+  const robust::NcvAmbDriveline d(spec);
+  const robust::OperatingBoxKinematics kin = robust::ComputeBoxKinematics(d, SmokeBox());
+  robust::RobustStabilityOptions ro;
+  ro.floquet.multiplier_tolerance = 1e-6;
+  robust::StabilityWorkspace ws;
+  const robust::RobustStabilityResult start = robust::EvaluateRobustStability(
+      d, kin, control::UniformFeedback(d.ambs(), Pid(15000, 175, 1000)), ro, &ws);
+  robust::GainMapOptions go;
+  for (std::size_t i = 0; i < 3; ++i) {
+    go.kp_A_m.push_back(map.rows[3 * i][map.Column("kp_A_m")]);
+    go.kd_A_s_m.push_back(map.rows[i][map.Column("kd_A_s_m")]);
+  }
+  go.controller = Pid(1.0, 1.0, 1000.0);
+  go.verdict_only = true;
+  go.first_point_hint = start.worst_point;
+  go.floquet.multiplier_tolerance = 1e-6;
+  const robust::GainMapResult g = robust::ComputeGainMap(d, kin, go, {2});
+  int robust_cells = 0, stopped_early = 0;
+  for (std::size_t k = 0; k < map.rows.size(); ++k) {
+    const std::vector<double>& row = map.rows[k];
+    const int i = static_cast<int>(k / 3), j = static_cast<int>(k % 3);
+    EXPECT_EQ(row[map.Column("robust")], g.robust(i, j)) << k;
+    EXPECT_EQ(row[map.Column("points_evaluated")], g.points_evaluated(i, j)) << k;
+    const double s = row[map.Column("robust_stability_index_S")];
+    if (g.robust(i, j)) {
+      ++robust_cells;
+      EXPECT_EQ(s, 1.0) << k;
+      EXPECT_EQ(row[map.Column("worst_exponent_per_s")], g.worst_exponent_per_s(i, j)) << k;
+    } else {
+      EXPECT_TRUE(std::isnan(s)) << k;
+      if (g.points_evaluated(i, j) < static_cast<int>(kin.box.size())) ++stopped_early;
+    }
+  }
+  std::printf("[ achieved ] verdict-only 3 x 3: %d robust cells, %d stopped early\n", robust_cells,
+              stopped_early);
+  EXPECT_GT(stopped_early, 0) << "no design stopped early: the early stop is untested";
+  fs::remove_all(dir);
+}
+
+TEST(PidOptimizationStudy, MapOverKeysValidate) {
+  const fs::path dir = fs::temp_directory_path() / ("pid_opt_mapkeys_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  auto error_of = [&](const std::string& map) -> std::string {
+    try {
+      ValidateStudyFile(BuiltinStudies(),
+                        EditedSmokeStudy(dir, {{"[map]\ncount = 3\n", map}}).string());
+    } catch (const StudyFileError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error_of("[map]\ncount = 3\nover = \"full_box\"\nverdict_only = true\n"), "");
+  const std::string bad = error_of("[map]\ncount = 3\nover = \"everywhere\"\n");
+  EXPECT_NE(bad.find("over"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("full_box"), std::string::npos) << bad;
+  const std::string misplaced = error_of("[map]\ncount = 3\nverdict_only = true\n");
+  EXPECT_NE(misplaced.find("verdict_only"), std::string::npos) << misplaced;
+  fs::remove_all(dir);
+}
+
 TEST(PidOptimizationStudy, ShippedStudyFilesValidate) {
-  for (const char* f :
-       {"config1_pid.toml", "config1_pid_ki.toml", "config1_pid_imbalance.toml", "smoke.toml"}) {
+  for (const char* f : {"config1_pid.toml", "config1_pid_ki.toml", "config1_pid_imbalance.toml",
+                        "config1_pid_fullmap.toml", "smoke.toml"}) {
     EXPECT_NO_THROW(ValidateStudyFile(BuiltinStudies(),
                                       std::string(DESIGN_SOURCE_DIR) + "/studies/optimize/" + f))
         << f;

@@ -22,6 +22,12 @@
 // k_p ≥ 1.2 × levitation limit, nominal bending damping ≥ bound, peak sensitivity ≤ 3 (zone A).
 // The worst case over points is a max (kinked), so the drivers are derivative-free: COBYLA
 // (native inequality constraints) from several Latin-hypercube starts for globality.
+//
+// Map. A (kp, kd) grid over the design space with both designs marked, each design judged
+// either over the final critical set ([map] over = "critical_set": seconds, but its "stable"
+// is not robust stability) or over its full box exactly as a verification judges a design
+// (over = "full_box": S of Eq. 4.29 per design through robust::EvaluateRobustStability, with
+// its verdict-only early stop; minutes). One journalled sweep point per design either way.
 
 #include "pid_optimization_study.h"
 
@@ -225,6 +231,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kRadSToRpm = 60.0 / (2 * kPi);
 
+/// What the (kp, kd) map evaluates each design over ([map] over).
+enum class MapDomain { kCriticalSet, kFullBox };
+
 struct Inputs {
   robust::NcvAmbDrivelineSpec driveline = robust::ConfigurationOneSpec();
   control::AxisControllerOptions controller{};  // the reference (Table 4.5) and start design
@@ -244,6 +253,12 @@ struct Inputs {
   double agreement_tolerance_per_s{1e-3};
   int max_rounds{4};
   int map_count{6};
+  /// Where the map's designs are judged: the final critical set (cheap: seconds) or, as the
+  /// study verifies a design, the full box with its own refined speeds (S of Eq. 4.29).
+  MapDomain map_over{MapDomain::kCriticalSet};
+  /// Full-box map only: stop each design at its first unstable point (S and the margin are
+  /// then only known for robustly stable designs).
+  bool map_verdict_only{false};
 };
 
 /// The full-box verification of one design.
@@ -426,7 +441,7 @@ class PidOptimizationStudy final : public PreparedStudy {
     j["optimised_design"]["constraints"] = cons;
     j["optimised_design"]["status"] = optimize::ToString(best.status);
 
-    const StudyStatus map = RunMap(context, model, final_set, thesis, opt);
+    const StudyStatus map = RunMap(context, model, final_set, thesis_box, thesis, opt);
     if (map.code != StudyStatus::Code::kComplete) return map;
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -557,17 +572,30 @@ class PidOptimizationStudy final : public PreparedStudy {
     }
   }
 
-  /// The design over the full box, speeds refined at its own nominal combination speeds; a
-  /// journalled sweep (resumable). Returns false if the sweep did not complete.
+  /// The full box of a design as the study judges it: the [box] grid with its speeds refined at
+  /// the design's own nominal combination speeds (RefineSpeedsAtCombinations) when [box]
+  /// refine_speeds. The kinematic cases are speed-independent and taken from the model. The
+  /// verification and the full-box map both use this, so a map cell at a verified design is
+  /// that design's verification.
+  robust::OperatingBoxKinematics DesignBox(const PidStudyModel& model,
+                                           const control::AmbFeedback& fb) const {
+    robust::OperatingBoxKinematics kin = model.kinematics();
+    if (in_.refine_speeds) {
+      kin.box.speeds_rad_s =
+          robust::RefineSpeedsAtCombinations(model.driveline(), fb, in_.box.speeds_rad_s);
+    }
+    return kin;
+  }
+
+  /// The design over its full box (DesignBox); a journalled sweep, one line per operating point
+  /// (resumable). S and the worst point as robust::SummarizeRobustStability (Eq. 4.29). Returns
+  /// false if the sweep did not complete.
   bool VerifyFullBox(RunContext& context, const PidStudyModel& model,
                      const control::AxisControllerOptions& c, const std::string& name,
                      FullBox* out) const {
     const robust::NcvAmbDriveline& d = model.driveline();
     const control::AmbFeedback fb = control::UniformFeedback(d.ambs(), c);
-    robust::OperatingBoxKinematics kin = model.kinematics();  // cases are speed-independent
-    if (in_.refine_speeds) {
-      kin.box.speeds_rad_s = robust::RefineSpeedsAtCombinations(d, fb, in_.box.speeds_rad_s);
-    }
+    const robust::OperatingBoxKinematics kin = DesignBox(model, fb);
     const robust::OperatingBox& box = kin.box;
     out->box = box;
     SweepSpec spec{name,
@@ -590,23 +618,18 @@ class PidOptimizationStudy final : public PreparedStudy {
         });
     if (!out->sweep.complete) return false;
     out->exponents.assign(box.size(), 0.0);
-    double stable_weight = 0.0;
-    out->worst = -std::numeric_limits<double>::infinity();
-    out->unstable = 0;
+    std::vector<bool> stable(box.size(), false);
     for (std::size_t i = 0; i < box.size(); ++i) {
       const std::vector<double>& v = out->sweep.table.rows[i];
       out->exponents[i] = v[3];
-      if (v[4] == 0.0) {
-        stable_weight += box.Weight(i);
-      } else {
-        ++out->unstable;
-      }
-      if (!(v[3] <= out->worst)) {
-        out->worst = v[3];
-        out->worst_point = i;
-      }
+      stable[i] = v[4] == 0.0;
     }
-    out->index = out->unstable == 0 ? 1.0 : std::min(1.0, stable_weight);
+    const robust::RobustStabilityResult s =
+        robust::SummarizeRobustStability(box, out->exponents, stable);
+    out->index = s.index;
+    out->worst = s.worst_exponent_per_s;
+    out->worst_point = s.worst_point;
+    out->unstable = s.unstable_count;
     out->complete = true;
     CsvTable t = out->sweep.table;
     t.comment = "Floquet stability of kp = " + Format(c.pid.kp_A_m) +
@@ -616,8 +639,36 @@ class PidOptimizationStudy final : public PreparedStudy {
     return true;
   }
 
+  /// Whether the nominal metrics of a design meet every constraint of the study.
+  static bool MeetsNominalConstraints(const pid_optimization::Criteria& cr,
+                                      const DesignMetrics& m) {
+    return m.kp_over_levitation >= cr.levitation_factor &&
+           m.min_bending_damping_ratio >= cr.min_bending_damping_ratio &&
+           m.peak_sensitivity <= cr.max_peak_sensitivity &&
+           (cr.max_current_ratio <= 0 || m.max_current_ratio <= cr.max_current_ratio) &&
+           (cr.max_force_ratio <= 0 || m.max_force_ratio <= cr.max_force_ratio) &&
+           (cr.min_frequency_separation <= 0 ||
+            m.min_frequency_separation >= cr.min_frequency_separation);
+  }
+
+  /// The nominal columns of a map row (after the stability columns), in spec order.
+  static void AppendNominalColumns(const pid_optimization::Criteria& cr, const DesignMetrics& m,
+                                   double verdict, std::vector<double>* row) {
+    row->push_back(m.peak_sensitivity);
+    row->push_back(m.min_bending_damping_ratio);
+    row->push_back(verdict);
+    if (cr.imbalance) {
+      row->push_back(m.max_current_ratio);
+      row->push_back(m.max_force_ratio);
+    }
+    if (cr.placement) row->push_back(m.min_frequency_separation);
+  }
+
+  /// The (kp, kd) map over the design space ([map] count log-spaced values per axis, kI of the
+  /// optimum), each design judged over the final critical set or over its full box ([map] over);
+  /// one journalled sweep point per design. Both designs are marked on the plots.
   StudyStatus RunMap(RunContext& context, const PidStudyModel& model,
-                     const std::vector<CriticalPoint>& set,
+                     const std::vector<CriticalPoint>& set, const FullBox& thesis_box,
                      const control::AxisControllerOptions& thesis,
                      const control::AxisControllerOptions& opt) const {
     if (in_.map_count < 2) return {StudyStatus::Code::kComplete, ""};
@@ -626,42 +677,84 @@ class PidOptimizationStudy final : public PreparedStudy {
       for (int i = 0; i < in_.map_count; ++i) {
         v[i] = lo * std::pow(hi / lo, static_cast<double>(i) / (in_.map_count - 1));
       }
+      // The ends exactly (a design on a bound is then a map cell, bit for bit).
+      v.front() = lo;
+      v.back() = hi;
       return v;
     };
     const pid_optimization::Criteria& cr = model.criteria();
-    SweepSpec spec{"gain_map",
-                   Grid({{"kp_A_m", axis(in_.space.kp_lower_A_m, in_.space.kp_upper_A_m)},
-                         {"kd_A_s_m", axis(in_.space.kd_lower_A_s_m, in_.space.kd_upper_A_s_m)}}),
-                   {"worst_exponent_per_s", "worst_exponent_clipped_per_s", "peak_sensitivity",
-                    "min_bending_damping_ratio", "verdict"}};
+    const bool full = in_.map_over == MapDomain::kFullBox;
+    const std::string name = full ? "gain_map_full_box" : "gain_map";
+    std::vector<std::string> columns;
+    if (full) {
+      columns = {"robust_stability_index_S",
+                 "worst_exponent_per_s",
+                 "worst_exponent_clipped_per_s",
+                 "robust",
+                 "unstable_points",
+                 "box_points",
+                 "points_evaluated",
+                 "unconverged_points"};
+    } else {
+      columns = {"worst_exponent_per_s", "worst_exponent_clipped_per_s"};
+    }
+    for (const char* c : {"peak_sensitivity", "min_bending_damping_ratio", "verdict"}) {
+      columns.push_back(c);
+    }
     // The optional evaluators' columns only when they are on (the default map is unchanged).
     if (cr.imbalance) {
-      spec.output_columns.push_back("max_current_ratio");
-      spec.output_columns.push_back("max_force_ratio");
+      columns.push_back("max_current_ratio");
+      columns.push_back("max_force_ratio");
     }
-    if (cr.placement) spec.output_columns.push_back("min_frequency_separation");
+    if (cr.placement) columns.push_back("min_frequency_separation");
+    const SweepSpec spec{
+        name,
+        Grid({{"kp_A_m", axis(in_.space.kp_lower_A_m, in_.space.kp_upper_A_m)},
+              {"kd_A_s_m", axis(in_.space.kd_lower_A_s_m, in_.space.kd_upper_A_s_m)}}),
+        columns};
+    // Verdict-only designs try the start design's worst point first (the same speed and case in
+    // each design's own refined box): the same for every design, so cost and results do not
+    // depend on the thread count.
+    const CriticalPoint hint_point{
+        thesis_box.box.speeds_rad_s[thesis_box.worst_point % thesis_box.box.speeds_rad_s.size()],
+        thesis_box.box.CaseOf(thesis_box.worst_point)};
+    const robust::NcvAmbDriveline& d = model.driveline();
     const SweepResult r = Sweep<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },
         [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws) {
-          const DesignMetrics m =
-              model.Evaluate(model.Controller(p[0], p[1], opt.pid.ki_A_m_s), set, &ws);
-          const bool feasible =
-              m.kp_over_levitation >= cr.levitation_factor &&
-              m.min_bending_damping_ratio >= cr.min_bending_damping_ratio &&
-              m.peak_sensitivity <= cr.max_peak_sensitivity &&
-              (cr.max_current_ratio <= 0 || m.max_current_ratio <= cr.max_current_ratio) &&
-              (cr.max_force_ratio <= 0 || m.max_force_ratio <= cr.max_force_ratio) &&
-              (cr.min_frequency_separation <= 0 ||
-               m.min_frequency_separation >= cr.min_frequency_separation);
-          const double verdict = !(m.worst_exponent_per_s < 0) ? 0.0 : (feasible ? 2.0 : 1.0);
-          std::vector<double> row = {m.worst_exponent_per_s,
-                                     std::clamp(m.worst_exponent_per_s, -0.1, 0.1),
-                                     m.peak_sensitivity, m.min_bending_damping_ratio, verdict};
-          if (cr.imbalance) {
-            row.push_back(m.max_current_ratio);
-            row.push_back(m.max_force_ratio);
+          const control::AxisControllerOptions c = model.Controller(p[0], p[1], opt.pid.ki_A_m_s);
+          if (!full) {
+            const DesignMetrics m = model.Evaluate(c, set, &ws);
+            const double verdict =
+                !(m.worst_exponent_per_s < 0) ? 0.0 : (MeetsNominalConstraints(cr, m) ? 2.0 : 1.0);
+            std::vector<double> row = {m.worst_exponent_per_s,
+                                       std::clamp(m.worst_exponent_per_s, -0.1, 0.1)};
+            AppendNominalColumns(cr, m, verdict, &row);
+            return row;
           }
-          if (cr.placement) row.push_back(m.min_frequency_separation);
+          // Full box: the library's box loop (with its early stop) on the design's own box.
+          const control::AmbFeedback fb = control::UniformFeedback(d.ambs(), c);
+          const robust::OperatingBoxKinematics kin = DesignBox(model, fb);
+          robust::RobustStabilityOptions ro;
+          ro.floquet = model.floquet();
+          ro.stop_at_first_unstable = in_.map_verdict_only;
+          ro.first_point_hint = NearestBoxPoint(kin.box, hint_point);
+          const robust::RobustStabilityResult rr =
+              robust::EvaluateRobustStability(d, kin, fb, ro, &ws);
+          const DesignMetrics m = model.Evaluate(c, {}, &ws);  // the nominal metrics only
+          const double verdict =
+              !rr.robustly_stable ? 0.0 : (MeetsNominalConstraints(cr, m) ? 2.0 : 1.0);
+          const double nan = std::numeric_limits<double>::quiet_NaN();
+          const double worst = rr.complete ? rr.worst_exponent_per_s : nan;
+          std::vector<double> row = {rr.complete ? rr.index : nan,
+                                     worst,
+                                     std::clamp(worst, -0.1, 0.1),
+                                     rr.robustly_stable ? 1.0 : 0.0,
+                                     rr.complete ? static_cast<double>(rr.unstable_count) : nan,
+                                     static_cast<double>(kin.box.size()),
+                                     static_cast<double>(rr.evaluated),
+                                     static_cast<double>(rr.unconverged)};
+          AppendNominalColumns(cr, m, verdict, &row);
           return row;
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
@@ -676,12 +769,38 @@ class PidOptimizationStudy final : public PreparedStudy {
       row.push_back(lkd);
     }
     const std::string ki = Format(opt.pid.ki_A_m_s);
-    t.comment =
-        "(kp, kd) map at kI = " + ki +
-        " A/(m s) over the FINAL CRITICAL SET (not the full box): verdict 0 = unstable on the "
-        "set, 1 = stable but a constraint violated, 2 = stable and feasible; the exponent is "
-        "clipped to [-0.1, 0.1] 1/s for the colour scale";
-    context.output().WriteTable("gain_map.csv", t);
+    const std::string where = full ? "over the FULL BOX" : "over the final critical set";
+    if (full) {
+      t.comment = "(kp, kd) map at kI = " + ki +
+                  " A/(m s), every design over its full box (speeds refined at its own "
+                  "combination speeds when [box] refine_speeds, as the study verifies a design): "
+                  "S of Eq. 4.29, worst exponent; verdict 0 = not robustly stable, 1 = robust but "
+                  "a nominal constraint violated, 2 = robust and feasible" +
+                  std::string(in_.map_verdict_only
+                                  ? "; verdict only: S and the exponent NaN where not robust"
+                                  : "");
+    } else {
+      t.comment =
+          "(kp, kd) map at kI = " + ki +
+          " A/(m s) over the FINAL CRITICAL SET (not the full box): verdict 0 = unstable on the "
+          "set, 1 = stable but a constraint violated, 2 = stable and feasible; the exponent is "
+          "clipped to [-0.1, 0.1] 1/s for the colour scale";
+    }
+    const std::string csv = name + ".csv";
+    context.output().WriteTable(csv, t);
+    const auto verdict_col = static_cast<std::size_t>(
+        std::find(t.columns.begin(), t.columns.end(), "verdict") - t.columns.begin());
+    std::size_t robust_designs = 0, feasible_designs = 0;
+    for (const std::vector<double>& row : t.rows) {
+      if (row[verdict_col] >= 1.0) ++robust_designs;
+      if (row[verdict_col] == 2.0) ++feasible_designs;
+    }
+    context.results()["gain_map"] = {{"over", full ? "full_box" : "critical_set"},
+                                     {"verdict_only", full && in_.map_verdict_only},
+                                     {"designs", t.rows.size()},
+                                     {"stable_designs", robust_designs},
+                                     {"stable_feasible_designs", feasible_designs},
+                                     {"table", csv}};
     const nlohmann::json markers = nlohmann::json::array({{{"x", std::log10(thesis.pid.kd_A_s_m)},
                                                            {"y", std::log10(thesis.pid.kp_A_m)},
                                                            {"marker", "s"},
@@ -693,26 +812,46 @@ class PidOptimizationStudy final : public PreparedStudy {
                                                            {"color", "red"},
                                                            {"size", 14},
                                                            {"label", "optimised"}}});
-    for (const char* col : {"verdict", "worst_exponent_clipped_per_s"}) {
-      const bool verdict = std::string(col) == "verdict";
+    std::vector<std::string> plotted = {"verdict", "worst_exponent_clipped_per_s"};
+    if (full) plotted.push_back("robust_stability_index_S");
+    for (const std::string& col : plotted) {
+      // Verdict only: the exponent is NaN off the robust region, which says nothing.
+      if (full && in_.map_verdict_only && col == "worst_exponent_clipped_per_s") continue;
+      const bool verdict = col == "verdict", index = col == "robust_stability_index_S";
       PlotSpec p;
       p.kind = "heatmap";
-      p.file = std::string("gain_map_") + (verdict ? "verdict" : "margin") + ".png";
-      p.title = std::string(verdict ? "Verdict" : "Worst Floquet exponent") +
-                " over the critical set, kI = " + ki +
+      p.file = name + "_" + (verdict ? "verdict" : index ? "S" : "margin") + ".png";
+      p.title = std::string(verdict ? "Verdict"
+                            : index ? "Robust stability index S (Eq. 4.29)"
+                                    : "Worst Floquet exponent") +
+                " " + where + ", kI = " + ki +
                 " A/(m s)\nwhite square: Table 4.5 design, red star: optimised";
-      p.csv = "gain_map.csv";
+      p.csv = csv;
       p.x = "log10_kd_A_s_m";
       p.y = {"log10_kp_A_m", col};
       p.xlabel = "log10 kd [A s/m]";
       p.ylabel = "log10 kp [A/m]";
-      p.clabel = verdict ? "0 unstable, 1 infeasible, 2 feasible" : "max Re λ [1/s] (clipped)";
+      p.clabel = verdict ? (full ? "0 not robust, 1 infeasible, 2 feasible"
+                                 : "0 unstable, 1 infeasible, 2 feasible")
+                 : index ? "S"
+                         : "max Re λ [1/s] (clipped)";
       p.markers = markers;
       p.hlines = nlohmann::json::array({{{"value", std::log10(model.levitation_limit_kp_A_m())},
                                          {"label", "levitation limit"}}});
       context.output().AddPlot(p);
     }
     return {StudyStatus::Code::kComplete, ""};
+  }
+
+  /// Index in `box` of the point with the case of `p` and the speed nearest to p's (lowest
+  /// index on a tie).
+  static std::size_t NearestBoxPoint(const robust::OperatingBox& box, const CriticalPoint& p) {
+    const std::vector<double>& s = box.speeds_rad_s;
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < s.size(); ++i) {
+      if (std::abs(s[i] - p.speed_rad_s) < std::abs(s[best] - p.speed_rad_s)) best = i;
+    }
+    return p.case_index * s.size() + best;
   }
 
   Inputs in_;
@@ -799,7 +938,8 @@ class PidOptimizationKind final : public StudyKind {
            "[driver]? algorithm = cobyla|bobyqa|sbplx|direct_l|isres, starts, max_evaluations,\n"
            "      initial_step, x_tolerance, seed\n"
            "[active_set]? initial_points, points_added, agreement_tolerance_per_s, max_rounds\n"
-           "[map]? count (per axis, log-spaced over the design space; 0: no map)\n"
+           "[map]? count (per axis, log-spaced over the design space; 0: no map),\n"
+           "      over = critical_set|full_box, verdict_only (full_box only)\n"
            "[floquet]? multiplier_tolerance";
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
@@ -899,6 +1039,16 @@ class PidOptimizationKind final : public StudyKind {
     }
     if (const auto m = root.OptionalSubtable("map")) {
       in.map_count = static_cast<int>(m->Integer("count", 0, 100, in.map_count));
+      // critical_set: seconds, but not S; full_box: each design as the study verifies one.
+      in.map_over = m->Choice("over", {"critical_set", "full_box"}, "critical_set") == "full_box"
+                        ? MapDomain::kFullBox
+                        : MapDomain::kCriticalSet;
+      in.map_verdict_only = m->Boolean("verdict_only", false);
+      if (in.map_verdict_only && in.map_over != MapDomain::kFullBox) {
+        m->Fail("verdict_only",
+                "applies to over = \"full_box\" only (the critical-set map "
+                "evaluates every point anyway)");
+      }
     }
     if (const auto f = root.OptionalSubtable("floquet")) {
       in.floquet.multiplier_tolerance = f->Number(

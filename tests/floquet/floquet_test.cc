@@ -323,6 +323,43 @@ TEST(Driveline, BadlyScaledUnitsGiveTheSameMultipliersAndSteps) {
   }
 }
 
+TEST(Driveline, VerdictDecidedEarlyMatchesTheConvergedVerdict) {
+  // Far from the boundary (the 46-state system at 1000 RPM, rho = 0.83 or 1.8 for the two
+  // periodic parts) the verdict is settled before the multipliers meet 1e-8: fewer monodromies,
+  // the same verdict as the converged analysis and the DOPRI reference, and the true error of
+  // rho within the reported estimate's safety margin. On a Mathieu transition curve (rho = 1
+  // exactly) it is never settled, and the analysis runs to convergence.
+  for (const bool low_rank : {false, true}) {
+    const PreparedSystem sys(low_rank ? testing::DrivelineLikeLowRankSystem(46, 1000.0)
+                                      : testing::DrivelineLikeSystem(46, 1000.0));
+    FloquetWorkspace ws(sys);
+    FloquetOptions ref_o;
+    ref_o.method = Method::kDormandPrince54;
+    ref_o.dopri.relative_tolerance = 1e-13;
+    const FloquetResult ref = AnalyzeFloquet(sys, ref_o, &ws);
+    const FloquetResult full = AnalyzeFloquet(sys, FloquetOptions{}, &ws);
+    FloquetOptions o;
+    o.decide_verdict_early = true;
+    const FloquetResult early = AnalyzeFloquet(sys, o, &ws);
+    ASSERT_EQ(early.status, FloquetStatus::kVerdictDecided) << early.message;
+    EXPECT_LT(early.monodromies_computed, full.monodromies_computed);
+    EXPECT_EQ(early.verdict, full.verdict);
+    EXPECT_EQ(early.verdict, ref.verdict);
+    const double err = std::abs(early.spectral_radius - ref.spectral_radius);
+    EXPECT_LT(err, std::abs(ref.spectral_radius - 1.0) / 2.0);
+    std::printf(
+        "[ worst ] verdict early (%s): rho %.6f vs ref %.6f, |err| %.1e, %d vs %d monodromies\n",
+        low_rank ? "NCV-shaped" : "full", early.spectral_radius, ref.spectral_radius, err,
+        early.monodromies_computed, full.monodromies_computed);
+  }
+  FloquetOptions o;
+  o.decide_verdict_early = true;
+  o.multiplier_tolerance = 1e-10;
+  const double a = HillCharacteristicValue(0, 0, 1.0);  // a0(1): period-pi transition curve
+  const FloquetResult r = AnalyzeFloquet(Mathieu(a, 1.0), o);
+  EXPECT_EQ(r.status, FloquetStatus::kConverged) << r.message;
+}
+
 TEST(Driveline, FactorsAreReusedAcrossPeriodicParts) {
   const PeriodicSystem base = testing::DrivelineLikeSystem(46, 1000.0, 0.02, 1);
   PeriodicSystem other = base;

@@ -431,7 +431,8 @@ PointStability EvaluatePointStability(const DrivelinePeriodicPlant& plant,
   out.spectral_radius = fr.spectral_radius;
   out.periodic = !prepared.is_constant();
   out.steps = fr.steps;
-  out.converged = fr.status == floquet::FloquetStatus::kConverged;
+  out.converged = fr.status == floquet::FloquetStatus::kConverged ||
+                  fr.status == floquet::FloquetStatus::kVerdictDecided;
   return out;
 }
 

@@ -324,6 +324,8 @@ GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
         const control::AmbFeedback fb = control::UniformFeedback(driveline.ambs(), c);
         RobustStabilityOptions ro;
         ro.floquet = options.floquet;
+        ro.floquet.decide_verdict_early =
+            options.floquet.decide_verdict_early || options.verdict_only;
         ro.stop_at_first_unstable = options.verdict_only;
         ro.first_point_hint = options.first_point_hint;
         const RobustStabilityResult r =
@@ -380,6 +382,7 @@ std::vector<RobustRow> TraceRobustRegion(const NcvAmbDriveline& driveline,
           c.pid.kd_A_s_m = kd;
           RobustStabilityOptions ro;
           ro.floquet = options.floquet;
+          ro.floquet.decide_verdict_early = true;  // only verdicts are asked
           ro.stop_at_first_unstable = true;
           ro.first_point_hint = hint;
           const RobustStabilityResult r = EvaluateRobustStability(

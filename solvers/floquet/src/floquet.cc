@@ -45,6 +45,7 @@ bool FloquetOptions::IsValid(std::string* error) const {
     return fail("magnus_max_step_times_periodic_norm must be > 0");
   if (!(automatic_magnus_norm_period >= 0.0))
     return fail("automatic_magnus_norm_period must be >= 0");
+  if (!(verdict_certainty_factor >= 1.0)) return fail("verdict_certainty_factor must be >= 1");
   if (!(max_phase_per_step > 0.0)) return fail("max_phase_per_step must be > 0");
   if (!(rk4_max_step_times_spectral_radius > 0.0))
     return fail("rk4_max_step_times_spectral_radius must be > 0");
@@ -77,9 +78,10 @@ std::string FloquetResult::BriefReport() const {
      << ", " << MethodName(method) << " with " << steps << " steps"
      << (period_multiplicity > 1 ? " per T/" + std::to_string(period_multiplicity) : "")
      << ", multiplier error estimate " << estimated_multiplier_error << " ("
-     << (status == FloquetStatus::kConverged      ? "converged"
-         : status == FloquetStatus::kNotConverged ? "NOT converged"
-                                                  : "failed")
+     << (status == FloquetStatus::kConverged        ? "converged"
+         : status == FloquetStatus::kVerdictDecided ? "verdict decided"
+         : status == FloquetStatus::kNotConverged   ? "NOT converged"
+                                                    : "failed")
      << ")";
   return os.str();
 }
@@ -272,6 +274,27 @@ double MatchedError(const Eigen::VectorXcd& fine, const Eigen::VectorXcd& coarse
   return worst;
 }
 
+// True if rho (base period) is settled on one side of 1 by more than `margin`. The largest
+// multiplier is judged together with its cluster (multipliers within `cluster_radius`): at a
+// defective multiplier the members split by the square root of the monodromy error while the
+// error estimate (formed on the cluster mean) stays small, so both the largest modulus and the
+// mean's modulus must be on the same side (a Jordan pair at 1 splits to 1 +- delta, mean 1).
+bool VerdictSettled(const Eigen::VectorXcd& mu, double cluster_radius, double margin) {
+  Eigen::Index top = 0;
+  const double rho = mu.cwiseAbs().maxCoeff(&top);
+  std::complex<double> sum = 0.0;
+  int members = 0;
+  for (Eigen::Index i = 0; i < mu.size(); ++i) {
+    if (std::abs(mu(i) - mu(top)) <= cluster_radius) {
+      sum += mu(i);
+      ++members;
+    }
+  }
+  const double mean = std::abs(sum / static_cast<double>(members));
+  const double hi = std::max(rho, mean), lo = std::min(rho, mean);
+  return hi < 1.0 - margin || lo > 1.0 + margin;
+}
+
 Verdict Judge(double margin, double band) {
   if (margin < -band) return Verdict::kStable;
   if (margin > band) return Verdict::kUnstable;
@@ -429,6 +452,12 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& opti
           result.status = FloquetStatus::kConverged;
           break;
         }
+        if (o.decide_verdict_early && std::isfinite(result.estimated_multiplier_error) &&
+            VerdictSettled(mu_b, o.cluster_radius,
+                           o.verdict_certainty_factor * result.estimated_multiplier_error)) {
+          result.status = FloquetStatus::kVerdictDecided;
+          break;
+        }
       }
     }
     result.extrapolated = reported == &w.extrap;
@@ -517,6 +546,9 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& opti
   result.verdict = Judge(result.max_real_exponent_per_s, band);
   if (result.status == FloquetStatus::kNotConverged)
     msg << "; NOT converged to " << o.multiplier_tolerance << " within " << o.max_steps << " steps";
+  if (result.status == FloquetStatus::kVerdictDecided)
+    msg << "; stopped early: rho is " << o.verdict_certainty_factor
+        << "x the estimated error away from 1 (verdict settled)";
   result.message = msg.str();
   return result;
 }

@@ -151,8 +151,11 @@ struct GainMapOptions {
   std::vector<double> kp_A_m{};                 ///< rows
   std::vector<double> kd_A_s_m{};               ///< columns
   control::AxisControllerOptions controller{};  ///< k_I and filters; k_p, k_d replaced
-  /// Verdict only (stops each design at its first unstable point): S and the margin are then
-  /// only filled for robustly stable designs (S = 1) and NaN elsewhere.
+  /// Verdict only (stops each design at its first unstable point, and each point's Floquet
+  /// refinement once its verdict is settled, FloquetOptions::decide_verdict_early): S and the
+  /// margin are then only filled for robustly stable designs (S = 1) and NaN elsewhere, and the
+  /// margin is only as accurate as a settled verdict needs (its error below ~1/10 of its
+  /// distance from 0).
   bool verdict_only{false};
   /// Box point every design tries first when verdict_only (e.g. the worst point of a reference
   /// design); the same for every design, so the cost per design is independent of the thread
@@ -188,7 +191,8 @@ struct RobustRegionOptions {
   /// Bisect each verdict change until kd_hi / kd_lo ≤ 1 + this [-], > 0.
   double kd_relative_tolerance{0.02};
   control::AxisControllerOptions controller{};  ///< k_I and filters; k_p, k_d replaced
-  floquet::FloquetOptions floquet{};            ///< per point
+  /// Per point; decide_verdict_early is always on here (only verdicts are asked).
+  floquet::FloquetOptions floquet{};
   bool IsValid(std::string* error) const;
 };
 

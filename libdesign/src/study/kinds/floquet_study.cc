@@ -76,9 +76,10 @@ class FloquetStudy final : public PreparedStudy {
       return {StudyStatus::Code::kComplete, "frozen-phase verdict: " + VerdictName(r.verdict)};
     }
     const floquet::FloquetResult r = floquet::AnalyzeFloquet(system_, options_);
-    j["status"] = r.status == floquet::FloquetStatus::kConverged      ? "converged"
-                  : r.status == floquet::FloquetStatus::kNotConverged ? "not_converged"
-                                                                      : "failed";
+    j["status"] = r.status == floquet::FloquetStatus::kConverged        ? "converged"
+                  : r.status == floquet::FloquetStatus::kVerdictDecided ? "verdict_decided"
+                  : r.status == floquet::FloquetStatus::kNotConverged   ? "not_converged"
+                                                                        : "failed";
     j["message"] = r.message;
     j["summary"] = r.BriefReport();
     j["verdict"] = VerdictName(r.verdict);

@@ -67,13 +67,26 @@ struct FloquetOptions {
   /// Associate each multiplier with a nominal mode (eigenvector of E0^-1 A0). Costs the
   /// eigenvectors of the monodromy.
   bool associate_nominal_modes{true};
+  /// For callers that need only the verdict (verdict-only maps): stop refining as soon as the
+  /// spectral radius over the base period is farther from 1 than verdict_certainty_factor x the
+  /// estimated multiplier error (status kVerdictDecided), instead of at multiplier_tolerance.
+  /// Each level saved halves the work. The estimate must have been formed from two levels
+  /// (never from the first monodromy alone).
+  bool decide_verdict_early{false};
+  /// Safety factor of decide_verdict_early (>= 1) [-]. The estimate is not a bound (it has
+  /// undersold the true error up to ~1.4x in the tests), hence a margin of 10.
+  double verdict_certainty_factor{10.0};
   /// Checks every field, naming the bad one.
   bool IsValid(std::string* error) const;
 };
 
 /// Outcome of the computation (not of the stability question).
 enum class FloquetStatus {
-  kConverged,     ///< every watched multiplier met multiplier_tolerance (or fixed_steps used)
+  kConverged,  ///< every watched multiplier met multiplier_tolerance (or fixed_steps used)
+  /// decide_verdict_early: stopped before multiplier_tolerance because rho was farther from 1
+  /// than verdict_certainty_factor x the estimated error; the verdict is settled, the
+  /// multipliers are only as accurate as estimated_multiplier_error says.
+  kVerdictDecided,
   kNotConverged,  ///< max_steps reached; the finest result is reported
   kFailed,        ///< non-finite monodromy or the DOPRI reference gave up
 };

@@ -12,6 +12,7 @@
 
 #include "design/core/error.h"
 #include "floquet/driveline_like_system.h"
+#include "floquet/multiplier_match.h"
 #include "floquet/reference_check.h"
 
 namespace design::floquet {
@@ -272,14 +273,7 @@ TEST(Driveline, LowRankNcvShapedSystemWithAndWithoutExtrapolation) {
     const FloquetResult r = AnalyzeFloquet(sys, o, &ws);
     ASSERT_EQ(r.status, FloquetStatus::kConverged) << r.message;
     EXPECT_EQ(r.extrapolated, extrapolate);
-    double worst = 0;
-    for (const auto& m : ref.multipliers) {
-      if (std::abs(m.multiplier) < o.watch_radius) continue;
-      double best = 1e300;
-      for (const auto& k : r.multipliers)
-        best = std::min(best, std::abs(k.multiplier - m.multiplier));
-      worst = std::max(worst, best);
-    }
+    const double worst = testing::WorstWatchedMultiplierError(ref, r, o.watch_radius);
     EXPECT_LT(worst, kRequested) << "extrapolate = " << extrapolate;
     EXPECT_LE(worst, kEstimateHonesty * r.estimated_multiplier_error);
     std::printf(

@@ -6,6 +6,7 @@
 
 #include "design/floquet/floquet.h"
 #include "floquet/driveline_like_system.h"
+#include "floquet/multiplier_match.h"
 
 namespace design::floquet::testing {
 
@@ -28,14 +29,7 @@ inline void CheckAgainstReference(double rpm) {
       o.method = method;
       const FloquetResult r = AnalyzeFloquet(sys, o, &ws);
       ASSERT_EQ(r.status, FloquetStatus::kConverged) << r.message;
-      double worst = 0;
-      for (const auto& m : ref.multipliers) {
-        if (std::abs(m.multiplier) < o.watch_radius) continue;
-        double best = 1e300;
-        for (const auto& k : r.multipliers)
-          best = std::min(best, std::abs(k.multiplier - m.multiplier));
-        worst = std::max(worst, best);
-      }
+      const double worst = WorstWatchedMultiplierError(ref, r, o.watch_radius);
       EXPECT_LT(worst, kTol) << MethodName(method) << " at " << rpm << " rpm";
       // The estimate must not undersell the true error (Richardson's division by 15 is only
       // taken once the observed reduction confirms it).

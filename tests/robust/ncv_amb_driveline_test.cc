@@ -15,6 +15,7 @@
 #include "design/control/levitation.h"
 #include "design/core/units.h"
 #include "design/robust/robust_stability.h"
+#include "floquet/multiplier_match.h"
 
 namespace design::robust {
 namespace {
@@ -190,14 +191,7 @@ TEST(NcvAmbDriveline, LargePeriodicPartPointsAgreeWithTheAdaptiveReference) {
     o.associate_nominal_modes = false;
     const floquet::FloquetResult r = floquet::AnalyzeFloquet(sys, o, &ws);
     ASSERT_EQ(r.status, floquet::FloquetStatus::kConverged) << r.message;
-    double worst = 0;
-    for (const auto& m : ref.multipliers) {
-      if (std::abs(m.multiplier) < o.watch_radius) continue;
-      double best = 1e300;
-      for (const auto& q : r.multipliers)
-        best = std::min(best, std::abs(q.multiplier - m.multiplier));
-      worst = std::max(worst, best);
-    }
+    const double worst = floquet::testing::WorstWatchedMultiplierError(ref, r, o.watch_radius);
     EXPECT_LT(worst, kTol) << floquet::MethodName(r.method);
     EXPECT_EQ(r.verdict, ref.verdict);
     steps[k++] = r.steps;

@@ -3,12 +3,14 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
 
 #include "design/control/closed_loop_modes.h"
 #include "design/core/error.h"
+#include "design/core/golden_section.h"
 
 namespace design::control {
 
@@ -174,7 +176,6 @@ SynchronousSweepResult SynchronousSweep(const PlantAtSpeed& plant, const AmbFeed
       w.push_back(speed);
       v.push_back(&sample);
     }
-    const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
     std::vector<std::pair<double, Sample>> added;
     for (int k = 0; k < num_ambs; ++k) {
       for (int which = 0; which < 2; ++which) {
@@ -194,23 +195,10 @@ SynchronousSweepResult SynchronousSweep(const PlantAtSpeed& plant, const AmbFeed
             added.emplace_back(x, std::move(s));
             return val;
           };
-          double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-          double f1 = at(x1), f2 = at(x2);
-          while (b - a > options.peak_speed_tolerance * 0.5 * (a + b)) {
-            if (f1 >= f2) {
-              b = x2;
-              x2 = x1;
-              f2 = f1;
-              x1 = b - phi * (b - a);
-              f1 = at(x1);
-            } else {
-              a = x1;
-              x1 = x2;
-              f1 = f2;
-              x2 = a + phi * (b - a);
-              f2 = at(x2);
-            }
-          }
+          GoldenSectionMaximize(at, a, b, std::numeric_limits<int>::max(),
+                                [&](double lo, double hi) {
+                                  return hi - lo <= options.peak_speed_tolerance * 0.5 * (lo + hi);
+                                });
         }
       }
     }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "design/core/error.h"
+#include "design/core/golden_section.h"
 #include "internal.h"
 
 namespace design::floquet {
@@ -581,30 +582,14 @@ FrozenPhaseResult AnalyzeFrozenPhase(const PreparedSystem& system,
     }
   }
   // Golden-section maximisation in the bracket around the worst sample.
-  double a = (worst - 1) * dpsi, b = (worst + 1) * dpsi;
-  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
-  double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
-  double f1 = margin(x1), f2 = margin(x2);
-  for (int it = 0; it < options.refinement_iterations; ++it) {
-    if (f1 > f2) {
-      b = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = b - ratio * (b - a);
-      f1 = margin(x1);
-    } else {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + ratio * (b - a);
-      f2 = margin(x2);
-    }
-  }
+  const GoldenSectionResult refined =
+      GoldenSectionMaximize(margin, (worst - 1) * dpsi, (worst + 1) * dpsi,
+                            options.refinement_iterations, [](double, double) { return false; });
   FrozenPhaseResult result;
   double best_psi = worst * dpsi;
-  if (std::max(f1, f2) > worst_value) {
-    best_psi = f1 > f2 ? x1 : x2;
-    worst_value = std::max(f1, f2);
+  if (refined.value > worst_value) {
+    best_psi = refined.x;
+    worst_value = refined.value;
   }
   best_psi = std::fmod(best_psi + kTwoPi, kTwoPi);
   result.worst_phase_rad = best_psi;

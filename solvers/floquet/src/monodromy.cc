@@ -424,12 +424,19 @@ MonodromyInfo ComputeMonodromy(const PreparedSystem& system, const ExponentialFa
   return info;
 }
 
-MonodromyInfo ComputeMonodromyRungeKutta4(const PreparedSystem& system, int steps,
-                                          MonodromyWorkspace* workspace,
-                                          Eigen::Ref<Eigen::MatrixXd> phi) {
+namespace {
+
+// The fixed-step methods that need no factors (RK4, Gauss-Magnus), in user coordinates.
+MonodromyInfo FactorFreeMonodromy(const PreparedSystem& system, Method method, int steps,
+                                  MonodromyWorkspace* workspace, Eigen::Ref<Eigen::MatrixXd> phi) {
   MonodromyStepper::Check(system, workspace, phi);
-  DESIGN_THROW_UNLESS(steps >= 1, "ComputeMonodromyRungeKutta4: steps must be >= 1");
-  MonodromyStepper::RungeKutta4(system, steps, workspace);
+  DESIGN_THROW_UNLESS(
+      steps >= 1, std::string("ComputeMonodromy (") + MethodName(method) + "): steps must be >= 1");
+  if (method == Method::kMagnus4) {
+    MonodromyStepper::Magnus4(system, steps, workspace);
+  } else {
+    MonodromyStepper::RungeKutta4(system, steps, workspace);
+  }
   system.InternalToUser(MonodromyStepper::Result(workspace), phi);
   MonodromyInfo info;
   info.steps = steps;
@@ -437,17 +444,18 @@ MonodromyInfo ComputeMonodromyRungeKutta4(const PreparedSystem& system, int step
   return info;
 }
 
+}  // namespace
+
+MonodromyInfo ComputeMonodromyRungeKutta4(const PreparedSystem& system, int steps,
+                                          MonodromyWorkspace* workspace,
+                                          Eigen::Ref<Eigen::MatrixXd> phi) {
+  return FactorFreeMonodromy(system, Method::kRungeKutta4, steps, workspace, phi);
+}
+
 MonodromyInfo ComputeMonodromyMagnus4(const PreparedSystem& system, int steps,
                                       MonodromyWorkspace* workspace,
                                       Eigen::Ref<Eigen::MatrixXd> phi) {
-  MonodromyStepper::Check(system, workspace, phi);
-  DESIGN_THROW_UNLESS(steps >= 1, "ComputeMonodromyMagnus4: steps must be >= 1");
-  MonodromyStepper::Magnus4(system, steps, workspace);
-  system.InternalToUser(MonodromyStepper::Result(workspace), phi);
-  MonodromyInfo info;
-  info.steps = steps;
-  info.ok = MonodromyStepper::Result(workspace).allFinite();
-  return info;
+  return FactorFreeMonodromy(system, Method::kMagnus4, steps, workspace, phi);
 }
 
 MonodromyInfo ComputeMonodromyDormandPrince(const PreparedSystem& system,

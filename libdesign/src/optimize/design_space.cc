@@ -6,20 +6,13 @@
 #include <set>
 
 #include "design/core/error.h"
+#include "internal.h"
 
 namespace design::optimize {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-
-std::string Num(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", v);
-  return buffer;
-}
+using internal::Fail;
+using internal::FormatNumber;
 
 double Clamp01(double u) { return std::min(1.0, std::max(0.0, u)); }
 
@@ -27,17 +20,21 @@ double Clamp01(double u) { return std::min(1.0, std::max(0.0, u)); }
 
 bool ContinuousParameter::IsValid(std::string* error) const {
   if (name.empty()) return Fail(error, "name: must not be empty");
-  if (!std::isfinite(lower)) return Fail(error, "lower = " + Num(lower) + ": must be finite");
-  if (!std::isfinite(upper)) return Fail(error, "upper = " + Num(upper) + ": must be finite");
+  if (!std::isfinite(lower))
+    return Fail(error, "lower = " + FormatNumber(lower) + ": must be finite");
+  if (!std::isfinite(upper))
+    return Fail(error, "upper = " + FormatNumber(upper) + ": must be finite");
   if (!(upper > lower)) {
-    return Fail(error, "upper = " + Num(upper) + ": must be > lower = " + Num(lower));
+    return Fail(error,
+                "upper = " + FormatNumber(upper) + ": must be > lower = " + FormatNumber(lower));
   }
   if (scaling == Scaling::kLog && !(lower > 0.0)) {
-    return Fail(error, "lower = " + Num(lower) + ": must be > 0 for log scaling");
+    return Fail(error, "lower = " + FormatNumber(lower) + ": must be > 0 for log scaling");
   }
   if (!std::isnan(initial) && !(initial >= lower && initial <= upper)) {
-    return Fail(error, "initial = " + Num(initial) + ": must be NaN or in [lower, upper] = [" +
-                           Num(lower) + ", " + Num(upper) + "]");
+    return Fail(error, "initial = " + FormatNumber(initial) +
+                           ": must be NaN or in [lower, upper] = [" + FormatNumber(lower) + ", " +
+                           FormatNumber(upper) + "]");
   }
   return true;
 }
@@ -48,12 +45,12 @@ bool DiscreteParameter::IsValid(std::string* error) const {
   std::set<double> seen;
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
-      return Fail(error,
-                  "values[" + std::to_string(i) + "] = " + Num(values[i]) + ": must be finite");
+      return Fail(error, "values[" + std::to_string(i) + "] = " + FormatNumber(values[i]) +
+                             ": must be finite");
     }
     if (!seen.insert(values[i]).second) {
-      return Fail(error,
-                  "values[" + std::to_string(i) + "] = " + Num(values[i]) + ": appears twice");
+      return Fail(error, "values[" + std::to_string(i) + "] = " + FormatNumber(values[i]) +
+                             ": appears twice");
     }
   }
   return true;

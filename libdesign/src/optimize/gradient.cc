@@ -11,10 +11,7 @@
 namespace design::optimize {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
+using internal::Fail;
 
 bool GoodStep(double h) { return h > 0.0 && h <= 0.1; }
 

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <atomic>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <string>
@@ -18,6 +19,19 @@
 #include "design/parallel/executor.h"
 
 namespace design::optimize::internal {
+
+/// Writes `message` to *error (if given) and returns false: the IsValid idiom.
+inline bool Fail(std::string* error, const std::string& message) {
+  if (error) *error = message;
+  return false;
+}
+
+/// A number for a message, with `digits` significant digits (17: round-trips a double).
+inline std::string FormatNumber(double v, int digits = 17) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*g", digits, v);
+  return buffer;
+}
 
 /// The perturbed points of a finite-difference gradient around `base` (scaled point u).
 struct DifferencePlan {

@@ -13,16 +13,8 @@
 namespace design::optimize {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-
-std::string Num(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", v);
-  return buffer;
-}
+using internal::Fail;
+using internal::FormatNumber;
 
 bool IsLocal(NloptAlgorithm a) {
   return a == NloptAlgorithm::kCobyla || a == NloptAlgorithm::kBobyqa ||
@@ -130,14 +122,15 @@ bool NloptOptions::IsValid(std::string* error) const {
                            ": must be COBYLA, BOBYQA, SBPLX or SLSQP");
   }
   if (!(initial_step > 0.0 && initial_step <= 1.0)) {
-    return Fail(error, "initial_step = " + Num(initial_step) + ": must be in (0, 1]");
+    return Fail(error, "initial_step = " + FormatNumber(initial_step, 10) + ": must be in (0, 1]");
   }
   if (population < 0) return Fail(error, "population: must be >= 0");
   return true;
 }
 
 bool IpoptOptions::IsValid(std::string* error) const {
-  if (!(tolerance > 0.0)) return Fail(error, "tolerance = " + Num(tolerance) + ": must be > 0");
+  if (!(tolerance > 0.0))
+    return Fail(error, "tolerance = " + FormatNumber(tolerance, 10) + ": must be > 0");
   if (!(constraint_violation_tolerance > 0.0)) {
     return Fail(error, "constraint_violation_tolerance: must be > 0");
   }
@@ -191,10 +184,10 @@ bool OptimizeOptions::IsValid(std::string* error) const {
 std::string OptimizeResult::BriefReport() const {
   std::ostringstream s;
   s << "status: " << ToString(status) << " — " << message << "\n";
-  s << "best F = " << Num(best_objective) << (feasible ? " (feasible)" : " (INFEASIBLE)")
-    << " from start " << best_start << "\n";
+  s << "best F = " << FormatNumber(best_objective, 10)
+    << (feasible ? " (feasible)" : " (INFEASIBLE)") << " from start " << best_start << "\n";
   s << "evaluations: " << evaluations << " new, " << replayed << " replayed from history; "
-    << Num(wall_seconds) << " s\n";
+    << FormatNumber(wall_seconds, 10) << " s\n";
   return s.str();
 }
 
@@ -204,30 +197,31 @@ std::string OptimizeResult::FullReport(const Problem& problem) const {
   s << "best design:\n";
   for (int k = 0; k < problem.space.num_continuous() && k < best.continuous.size(); ++k) {
     const auto& p = problem.space.continuous[static_cast<std::size_t>(k)];
-    s << "  " << p.name << " = " << Num(best.continuous[k]) << " " << p.unit << "  (bounds ["
-      << Num(p.lower) << ", " << Num(p.upper) << "])\n";
+    s << "  " << p.name << " = " << FormatNumber(best.continuous[k], 10) << " " << p.unit
+      << "  (bounds [" << FormatNumber(p.lower, 10) << ", " << FormatNumber(p.upper, 10) << "])\n";
   }
   for (std::size_t k = 0; k < problem.space.discrete.size() && k < best.discrete.size(); ++k) {
-    s << "  " << problem.space.discrete[k].name << " = " << Num(best.discrete[k]) << " "
-      << problem.space.discrete[k].unit << "\n";
+    s << "  " << problem.space.discrete[k].name << " = " << FormatNumber(best.discrete[k], 10)
+      << " " << problem.space.discrete[k].unit << "\n";
   }
   s << "objectives:\n";
   for (std::size_t i = 0; i < problem.objectives.size() && i < best_evaluation.objectives.size();
        ++i) {
     const auto& o = problem.objectives[i];
-    s << "  " << o.name << " = " << Num(best_evaluation.objectives[i]) << " " << o.unit << " ("
-      << (o.sense == Sense::kMinimize ? "minimise" : "maximise") << ")\n";
+    s << "  " << o.name << " = " << FormatNumber(best_evaluation.objectives[i], 10) << " " << o.unit
+      << " (" << (o.sense == Sense::kMinimize ? "minimise" : "maximise") << ")\n";
   }
   if (!constraints.empty()) s << "constraints:\n";
   for (const auto& c : constraints) {
-    s << "  " << c.name << " = " << Num(c.value) << " (c = " << Num(c.normalised) << ")"
-      << (c.active ? " ACTIVE" : "") << (c.violated ? " VIOLATED" : "") << "\n";
+    s << "  " << c.name << " = " << FormatNumber(c.value, 10)
+      << " (c = " << FormatNumber(c.normalised, 10) << ")" << (c.active ? " ACTIVE" : "")
+      << (c.violated ? " VIOLATED" : "") << "\n";
   }
   s << "starts:\n";
   for (std::size_t i = 0; i < starts.size(); ++i) {
     const auto& r = starts[i];
     s << "  [" << i << "] combination " << r.combination << " start " << r.start << ": "
-      << ToString(r.status) << ", F = " << Num(r.best_objective)
+      << ToString(r.status) << ", F = " << FormatNumber(r.best_objective, 10)
       << (r.feasible ? "" : " infeasible") << ", " << r.evaluations << " evaluations — "
       << r.message << "\n";
   }

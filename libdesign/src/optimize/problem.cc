@@ -6,19 +6,13 @@
 #include <limits>
 #include <set>
 
+#include "internal.h"
+
 namespace design::optimize {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-
-std::string Num(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", v);
-  return buffer;
-}
+using internal::Fail;
+using internal::FormatNumber;
 
 using EvaluateFunction = std::function<void(const DesignPoint&, Evaluation*)>;
 
@@ -40,19 +34,20 @@ class FunctionEvaluator final : public Evaluator {
 bool Objective::IsValid(std::string* error) const {
   if (name.empty()) return Fail(error, "name: must not be empty");
   if (!(scale > 0.0) || !std::isfinite(scale)) {
-    return Fail(error, "scale = " + Num(scale) + ": must be finite and > 0");
+    return Fail(error, "scale = " + FormatNumber(scale) + ": must be finite and > 0");
   }
   if (!(weight >= 0.0) || !std::isfinite(weight)) {
-    return Fail(error, "weight = " + Num(weight) + ": must be finite and >= 0");
+    return Fail(error, "weight = " + FormatNumber(weight) + ": must be finite and >= 0");
   }
   return true;
 }
 
 bool Constraint::IsValid(std::string* error) const {
   if (name.empty()) return Fail(error, "name: must not be empty");
-  if (!std::isfinite(bound)) return Fail(error, "bound = " + Num(bound) + ": must be finite");
+  if (!std::isfinite(bound))
+    return Fail(error, "bound = " + FormatNumber(bound) + ": must be finite");
   if (!(scale > 0.0) || !std::isfinite(scale)) {
-    return Fail(error, "scale = " + Num(scale) + ": must be finite and > 0");
+    return Fail(error, "scale = " + FormatNumber(scale) + ": must be finite and > 0");
   }
   return true;
 }

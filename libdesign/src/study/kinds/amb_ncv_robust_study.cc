@@ -502,12 +502,7 @@ class AmbNcvRobustKind final : public StudyKind {
             v->Quantities("sensor_offset_mm", unit::kMillimetre, Range::Closed(-200, 200));
       }
     }
-    if (const auto f = root.OptionalSubtable("floquet")) {
-      in.floquet.multiplier_tolerance = f->Number(
-          "multiplier_tolerance", Range::Closed(1e-12, 1e-3), in.floquet.multiplier_tolerance);
-      floquet::MethodFromName(f->Choice("method", floquet::MethodNames(), "automatic"),
-                              &in.floquet.method);
-    }
+    if (const auto f = root.OptionalSubtable("floquet")) ReadFloquetOptions(*f, &in.floquet);
     if (!in.driveline.IsValid(&error)) root.Fail("driveline", error);
     return std::make_unique<AmbNcvRobustStudy>(std::move(in));
   }

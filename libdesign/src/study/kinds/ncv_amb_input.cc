@@ -121,4 +121,11 @@ robust::OperatingBox ReadOperatingBox(const Table& b, bool* refine) {
   return box;
 }
 
+void ReadFloquetOptions(const Table& f, floquet::FloquetOptions* options) {
+  options->multiplier_tolerance =
+      f.Number("multiplier_tolerance", Range::Closed(1e-12, 1e-3), options->multiplier_tolerance);
+  floquet::MethodFromName(f.Choice("method", floquet::MethodNames(), "automatic"),
+                          &options->method);
+}
+
 }  // namespace design::study

@@ -38,4 +38,8 @@ control::AxisControllerOptions ReadPidController(const Table& controller);
 /// (default true). Checked with OperatingBox::IsValid.
 robust::OperatingBox ReadOperatingBox(const Table& box, bool* refine);
 
+/// `[floquet]` multiplier_tolerance (1e-12 … 1e-3), method (floquet::MethodNames(), default
+/// automatic) into `*options`; fields without a key keep their value.
+void ReadFloquetOptions(const Table& floquet, floquet::FloquetOptions* options);
+
 }  // namespace design::study

@@ -533,6 +533,9 @@ TEST(PidOptimizationStudy, MapOverKeysValidate) {
   EXPECT_NE(bad.find("full_box"), std::string::npos) << bad;
   const std::string misplaced = error_of("[map]\ncount = 3\nverdict_only = true\n");
   EXPECT_NE(misplaced.find("verdict_only"), std::string::npos) << misplaced;
+  EXPECT_EQ(error_of("[map]\ncount = 3\nkp_A_m = [5000, 80000]\nkd_A_s_m = [2, 320]\n"), "");
+  const std::string window = error_of("[map]\ncount = 3\nkd_A_s_m = [320, 2]\n");
+  EXPECT_NE(window.find("kd_A_s_m"), std::string::npos) << window;
   fs::remove_all(dir);
 }
 

@@ -259,6 +259,8 @@ struct Inputs {
   /// Full-box map only: stop each design at its first unstable point (S and the margin are
   /// then only known for robustly stable designs).
   bool map_verdict_only{false};
+  /// Map axes' ends [A/m], [A s/m]; empty: the design space's bounds.
+  std::vector<double> map_kp_A_m, map_kd_A_s_m;
 };
 
 /// The full-box verification of one design.
@@ -707,11 +709,15 @@ class PidOptimizationStudy final : public PreparedStudy {
       columns.push_back("max_force_ratio");
     }
     if (cr.placement) columns.push_back("min_frequency_separation");
+    const std::vector<double> kp =
+        in_.map_kp_A_m.empty() ? std::vector<double>{in_.space.kp_lower_A_m, in_.space.kp_upper_A_m}
+                               : in_.map_kp_A_m;
+    const std::vector<double> kd =
+        in_.map_kd_A_s_m.empty()
+            ? std::vector<double>{in_.space.kd_lower_A_s_m, in_.space.kd_upper_A_s_m}
+            : in_.map_kd_A_s_m;
     const SweepSpec spec{
-        name,
-        Grid({{"kp_A_m", axis(in_.space.kp_lower_A_m, in_.space.kp_upper_A_m)},
-              {"kd_A_s_m", axis(in_.space.kd_lower_A_s_m, in_.space.kd_upper_A_s_m)}}),
-        columns};
+        name, Grid({{"kp_A_m", axis(kp[0], kp[1])}, {"kd_A_s_m", axis(kd[0], kd[1])}}), columns};
     // Verdict-only designs try the start design's worst point first (the same speed and case in
     // each design's own refined box): the same for every design, so cost and results do not
     // depend on the thread count.
@@ -939,7 +945,8 @@ class PidOptimizationKind final : public StudyKind {
            "      initial_step, x_tolerance, seed\n"
            "[active_set]? initial_points, points_added, agreement_tolerance_per_s, max_rounds\n"
            "[map]? count (per axis, log-spaced over the design space; 0: no map),\n"
-           "      over = critical_set|full_box, verdict_only (full_box only)\n"
+           "      over = critical_set|full_box, verdict_only (full_box only),\n"
+           "      kp_A_m = [lo, hi]?, kd_A_s_m = [lo, hi]? (default: the design space)\n"
            "[floquet]? multiplier_tolerance";
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
@@ -1044,6 +1051,18 @@ class PidOptimizationKind final : public StudyKind {
                         ? MapDomain::kFullBox
                         : MapDomain::kCriticalSet;
       in.map_verdict_only = m->Boolean("verdict_only", false);
+      // A window of the design space (e.g. around both designs, leaving out the rows below the
+      // levitation limit, whose full boxes are the most expensive ones and all unstable).
+      if (m->Has("kp_A_m")) {
+        in.map_kp_A_m = m->Quantities("kp_A_m", kAmpPerMetre, Range::Positive(), 2, 2);
+        if (!(in.map_kp_A_m[0] < in.map_kp_A_m[1]))
+          m->Fail("kp_A_m", "lower end must be below the upper");
+      }
+      if (m->Has("kd_A_s_m")) {
+        in.map_kd_A_s_m = m->Quantities("kd_A_s_m", kAmpSecondPerMetre, Range::Positive(), 2, 2);
+        if (!(in.map_kd_A_s_m[0] < in.map_kd_A_s_m[1]))
+          m->Fail("kd_A_s_m", "lower end must be below the upper");
+      }
       if (in.map_verdict_only && in.map_over != MapDomain::kFullBox) {
         m->Fail("verdict_only",
                 "applies to over = \"full_box\" only (the critical-set map "

@@ -5,7 +5,13 @@
 // 5000 RPM). The critical set is fixed here — 500, 2000, 4090 and 5000 RPM at 2500 N·m, each at
 // 0° and 8° — so the cost is representative of the study's rounds (which pick their own points).
 // The designs are 8 Latin-hypercube points in log kp ∈ [5e3, 1e5], log kd ∈ [10, 500]. No cache.
-// Results in docs/performance.md, section "Optimisation".
+//
+// Second argument 1: the evaluator also runs the nominal checks as config1_pid.toml reports
+// them — the AMB current/force sweep at the Eq. 4.5 reference imbalance (e_cc = 2e-4 m, the
+// box's 6 speeds + 40 uniform + critical speeds, peaks refined, static-corrected basis) and the
+// frequency placement against 1x and 2x over 4815 RPM ± 5 % — so the difference of the two
+// rows is what those checks cost per evaluation.
+// Results in docs/performance.md, section "The Configuration I PID study's evaluator".
 //
 //   ./build/bench/optimize/bench_optimize_pid_evaluator --benchmark_min_time=1
 
@@ -25,6 +31,7 @@ using study::pid_optimization::CriticalPoint;
 
 struct Fixture {
   std::unique_ptr<study::pid_optimization::PidStudyModel> model;
+  std::unique_ptr<study::pid_optimization::PidStudyModel> checked;  // + the nominal checks
   std::vector<CriticalPoint> points;
   std::vector<optimize::DesignPoint> designs;
 };
@@ -32,8 +39,8 @@ struct Fixture {
 const Fixture& Get() {
   static const Fixture f = [] {
     Fixture x;
-    robust::OperatingBox box;
-    box.speeds_rad_s = {0.0};
+    robust::OperatingBox box;  // config1_pid.toml's base speeds (the imbalance sweep's grid)
+    for (int k = 0; k <= 5; ++k) box.speeds_rad_s.push_back(1000.0 * k * units::kRpmToRadPerS);
     box.torques_N_m = {0.0, 2500.0};
     box.misalignments_rad = {0.0, 8.0 * units::kDegToRad};
     study::pid_optimization::Criteria c;
@@ -41,6 +48,21 @@ const Fixture& Get() {
     floquet::FloquetOptions fo;
     fo.multiplier_tolerance = 1e-6;
     x.model = std::make_unique<study::pid_optimization::PidStudyModel>(
+        robust::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
+        parallel::Parallelism{2});
+    // As config1_pid.toml's [imbalance] and [frequency_placement] (reported, not constrained).
+    c.imbalance = true;
+    c.reference_imbalance.midspan_eccentricity_m = 2e-4;
+    c.imbalance_sweep.uniform_points = 40;
+    c.imbalance_static_correction = true;
+    c.placement = true;
+    c.placement_options.operating_speed_rad_s = 4815 * units::kRpmToRadPerS;
+    c.placement_options.band_fraction = 0.05;
+    c.placement_options.band_points = 5;
+    c.placement_options.orders = {1, 2};
+    c.placement_options.max_frequency_hz = 0.0;
+    c.placement_options.max_damping_ratio = 0.2;
+    x.checked = std::make_unique<study::pid_optimization::PidStudyModel>(
         robust::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
         parallel::Parallelism{2});
     // Case index = torque index + 2 × misalignment index: (2500, 0°) = 1, (2500, 8°) = 3.
@@ -58,10 +80,12 @@ const Fixture& Get() {
   return f;
 }
 
+// Arguments: threads, nominal checks (0/1).
 void BM_PidStudyEvaluator(benchmark::State& state) {
   const Fixture& f = Get();
-  const optimize::Problem problem =
-      study::pid_optimization::MakeProblem(*f.model, {}, f.points, {15000.0, 175.0});
+  const bool checks = state.range(1) != 0;
+  const optimize::Problem problem = study::pid_optimization::MakeProblem(
+      checks ? *f.checked : *f.model, {}, f.points, {15000.0, 175.0});
   const parallel::Parallelism par{static_cast<int>(state.range(0))};
   std::size_t evaluated = 0;
   for (auto _ : state) {
@@ -74,7 +98,35 @@ void BM_PidStudyEvaluator(benchmark::State& state) {
   state.counters["floquet_points_per_s"] = benchmark::Counter(
       static_cast<double>(evaluated * f.points.size()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PidStudyEvaluator)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PidStudyEvaluator)
+    ->ArgNames({"threads", "checks"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The nominal checks alone (imbalance sweep + frequency placement + the nominal constraints) on
+// one thread: one design per iteration over an empty critical set.
+void BM_PidStudyNominalChecks(benchmark::State& state) {
+  const Fixture& f = Get();
+  const bool checks = state.range(0) != 0;
+  const study::pid_optimization::PidStudyModel& m = checks ? *f.checked : *f.model;
+  robust::StabilityWorkspace ws;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const optimize::DesignPoint& p = f.designs[i++ % f.designs.size()];
+    const study::pid_optimization::DesignMetrics r =
+        m.Evaluate(m.Controller(p.continuous[0], p.continuous[1]), {}, &ws);
+    benchmark::DoNotOptimize(r.peak_sensitivity);
+  }
+}
+BENCHMARK(BM_PidStudyNominalChecks)
+    ->ArgName("checks")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

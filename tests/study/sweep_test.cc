@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "design/study/runner.h"
@@ -81,15 +82,19 @@ TEST_F(SweepRun, ValuesMatchTheFormulaAtEveryPoint) {
   std::istringstream is(Csv("v"));
   std::string line;
   std::getline(is, line);
-  EXPECT_EQ(line, "x_rad,y_rad,f,g");
+  EXPECT_EQ(line, "x_rad,y_rad,f,g,h");
   std::size_t n = 0;
+  std::set<std::string> non_finite;
   while (std::getline(is, line)) {
     double x, y, f, g;
     ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &x, &y, &f, &g), 4);
     EXPECT_EQ(f, std::sin(x) * std::cos(y) + x * y / 7.0);  // round-trip exact
     EXPECT_EQ(g, std::exp(-x * x) / (1.0 + y * y));
+    const std::string h = line.substr(line.rfind(',') + 1);
+    if (n % 4 < 3) non_finite.insert(h);
     ++n;
   }
+  EXPECT_EQ(non_finite.size(), 3u) << "NaN, +inf and -inf must be written distinctly";
   EXPECT_EQ(n, kPoints);
 }
 

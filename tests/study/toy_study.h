@@ -1,10 +1,12 @@
 #pragma once
 // A small study kind used to test the machinery (input, sweeps, journals, resume, shards)
-// independently of any physics: f(x, y) = sin(x)·cos(y) + x·y/7 over a grid.
+// independently of any physics: f(x, y) = sin(x)·cos(y) + x·y/7 over a grid, and a column h
+// that is NaN, +inf, -inf or x by the point index (non-finite values must survive journals).
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "design/study/study_kind.h"
@@ -29,7 +31,7 @@ class ToyStudy final : public PreparedStudy {
  public:
   ToyStudy(Grid grid, ToyHooks hooks) : grid_(std::move(grid)), hooks_(hooks) {}
   StudyStatus Run(RunContext& context) const override {
-    SweepSpec spec{"toy", grid_, {"f", "g"}};
+    SweepSpec spec{"toy", grid_, {"f", "g", "h"}};
     const SweepResult r = Sweep<ToyWorkspace>(
         context, spec, [] { return ToyWorkspace{}; },
         [this](const std::vector<double>& p, std::size_t index, ToyWorkspace& ws) {
@@ -40,8 +42,10 @@ class ToyStudy final : public PreparedStudy {
             if (++*hooks_.computed >= hooks_.cancel_after) hooks_.cancel->store(true);
           }
           const double x = p[0], y = p[1];
+          const double inf = std::numeric_limits<double>::infinity();
+          const double h[] = {std::numeric_limits<double>::quiet_NaN(), inf, -inf, x};
           return std::vector<double>{std::sin(x) * std::cos(y) + x * y / 7.0,
-                                     std::exp(-x * x) / (1.0 + y * y)};
+                                     std::exp(-x * x) / (1.0 + y * y), h[index % 4]};
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
     context.output().WriteTable("toy.csv", r.table);

@@ -2,9 +2,11 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -81,6 +83,27 @@ nlohmann::json HeaderJson(const JournalHeader& h) {
           {"columns", h.columns}};
 }
 
+// A journal row's values: numbers, or "nan", "inf", "-inf" (see LineOf); null (how earlier
+// journals stored NaN) reads as NaN.
+std::vector<double> ValuesOf(const nlohmann::json& v, const std::string& path) {
+  std::vector<double> out;
+  out.reserve(v.size());
+  for (const nlohmann::json& x : v) {
+    if (x.is_number()) {
+      out.push_back(x.get<double>());
+    } else if (x.is_string() && x.get<std::string>() == "inf") {
+      out.push_back(std::numeric_limits<double>::infinity());
+    } else if (x.is_string() && x.get<std::string>() == "-inf") {
+      out.push_back(-std::numeric_limits<double>::infinity());
+    } else if (x.is_null() || (x.is_string() && x.get<std::string>() == "nan")) {
+      out.push_back(std::numeric_limits<double>::quiet_NaN());
+    } else {
+      throw InputError(path + ": a journal value is not a number: " + x.dump());
+    }
+  }
+  return out;
+}
+
 struct JournalContents {
   bool exists{false};
   JournalHeader header;
@@ -116,7 +139,7 @@ JournalContents ReadJournal(const std::string& path) {
       first = false;
     } else {
       const std::size_t i = j.at("i").get<std::size_t>();
-      c.rows.emplace(i, j.at("v").get<std::vector<double>>());
+      c.rows.emplace(i, ValuesOf(j.at("v"), path));
     }
     offset += line.size() + 1;
     c.good_bytes = offset;
@@ -138,7 +161,17 @@ void CheckHeader(const JournalContents& c, const JournalHeader& expected, const 
 }
 
 std::string LineOf(std::size_t index, const std::vector<double>& v) {
-  nlohmann::json j{{"i", index}, {"v", v}};
+  nlohmann::json values = nlohmann::json::array();
+  for (double x : v) {
+    // JSON has no NaN or infinity (nlohmann writes them as null); a study's NaN ("not
+    // computed") and +-inf must come back as they were.
+    if (std::isfinite(x)) {
+      values.push_back(x);
+    } else {
+      values.push_back(std::isnan(x) ? "nan" : x > 0 ? "inf" : "-inf");
+    }
+  }
+  nlohmann::json j{{"i", index}, {"v", values}};
   return j.dump() + "\n";
 }
 

@@ -175,8 +175,9 @@ struct GainMapResult {
 };
 
 /// Computes the map, designs in parallel. Designs with k_p below the levitation limit are
-/// unstable at every point (the static stiffness is indefinite) and are counted as S = 0
-/// after one check.
+/// unstable at every point (the static stiffness is indefinite); they are evaluated like any
+/// other design (with verdict_only they stop at their first point), and
+/// levitation_limit_kp_A_m lets the caller mark them.
 GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
                              const OperatingBoxKinematics& kinematics,
                              const GainMapOptions& options,

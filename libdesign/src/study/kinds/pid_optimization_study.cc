@@ -947,7 +947,7 @@ class PidOptimizationKind final : public StudyKind {
            "[map]? count (per axis, log-spaced over the design space; 0: no map),\n"
            "      over = critical_set|full_box, verdict_only (full_box only),\n"
            "      kp_A_m = [lo, hi]?, kd_A_s_m = [lo, hi]? (default: the design space)\n"
-           "[floquet]? multiplier_tolerance";
+           "[floquet]? multiplier_tolerance, method (automatic | exponential_rk4 | magnus4 | ...)";
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
     Inputs in;
@@ -1069,10 +1069,7 @@ class PidOptimizationKind final : public StudyKind {
                 "evaluates every point anyway)");
       }
     }
-    if (const auto f = root.OptionalSubtable("floquet")) {
-      in.floquet.multiplier_tolerance = f->Number(
-          "multiplier_tolerance", Range::Closed(1e-12, 1e-3), in.floquet.multiplier_tolerance);
-    }
+    if (const auto f = root.OptionalSubtable("floquet")) ReadFloquetOptions(*f, &in.floquet);
     if (!in.driveline.IsValid(&error)) root.Fail("driveline", error);
     return std::make_unique<PidOptimizationStudy>(std::move(in));
   }

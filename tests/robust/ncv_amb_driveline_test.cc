@@ -54,16 +54,13 @@ TEST(NcvAmbDriveline, TorsionModeMatchesTheLoadInertiaClosedForm) {
   EXPECT_NEAR(it->damping_ratio, 0.002, 2e-4);  // ζ_φ plus the small ξK part
 }
 
-// The levitation limit of the Configuration I loop: the collocated rigid-rotor value k_x/k_i is
-// a lower bound for a flexible shaft held at its ends (the shaft's own stiffness helps), and
-// the limit must be where the static stiffness turns singular.
+// The levitation limit of the Configuration I loop must be where the static stiffness turns
+// singular.
 TEST(NcvAmbDriveline, LevitationLimitIsWhereStaticStiffnessTurnsSingular) {
   const NcvAmbDriveline& d = Driveline();
   const control::LevitationLimit lev =
       control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs());
   ASSERT_EQ(lev.status, control::LevitationLimit::Status::kFound) << lev.message;
-  const control::AmbLinearization lin = control::LinearizeAmb(control::AmbOptions{});
-  EXPECT_LT(lev.kp_A_m, lin.position_stiffness_N_m / lin.current_gain_N_A);
   const Eigen::MatrixXd ks =
       control::StaticStiffness(d.NominalPlant(0.0).stiffness, d.ambs(), lev.kp_A_m);
   const Eigen::VectorXcd ev = ks.eigenvalues();
@@ -73,6 +70,38 @@ TEST(NcvAmbDriveline, LevitationLimitIsWhereStaticStiffnessTurnsSingular) {
     largest = std::max(largest, std::abs(ev[i]));
   }
   EXPECT_LT(smallest, 1e-8 * largest);
+}
+
+// Converged values of the levitation limit. (a) Collocated sensors: K_shaft is positive
+// semi-definite and k_p acts on the actuator-plane displacement, so the limit is at most the
+// rigid-rotor value k_x/k_i (the shaft's own stiffness helps). (b) The Table 4.2 sensor offset
+// (25.4 mm) makes the static stiffness non-symmetric and the bound no longer holds; there the
+// plain modal basis converges with the number of modes to the statically corrected basis's value
+// (the truncated modes' static flexibility at the AMBs is what it misses): 4587 A/m with 20
+// modes, 5019 with 80, 5023 statically corrected.
+TEST(NcvAmbDriveline, LevitationLimitConvergesToTheStaticallyCorrectedValue) {
+  constexpr double kTol = 2e-3;  // relative; 80 plain modes are measured 7.6e-4 below
+  auto limit = [](bool static_correction, int modes, double sensor_offset_m) {
+    NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+    spec.static_correction = static_correction;
+    spec.num_modes = modes;
+    for (AmbSite& site : spec.ambs) site.amb.sensor_offset_m = sensor_offset_m;
+    const NcvAmbDriveline d(spec);
+    return control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs()).kp_A_m;
+  };
+  const control::AmbLinearization lin = control::LinearizeAmb(ConfigurationOneSpec().ambs[0].amb);
+  const double rigid = lin.position_stiffness_N_m / lin.current_gain_N_A;
+  const double collocated = limit(true, 20, 0.0);
+  EXPECT_LE(collocated, rigid * (1 + 1e-9));
+  const double corrected = limit(true, 20, 25.4e-3);
+  const double plain80 = limit(false, 80, 25.4e-3);
+  const double plain20 = limit(false, 20, 25.4e-3);
+  EXPECT_NEAR(plain80 / corrected, 1.0, kTol);
+  EXPECT_LT(plain20, plain80);  // truncation: converges from below here
+  std::printf(
+      "[ worst ] levitation limit: collocated %.1f <= k_x/k_i = %.1f; offset 25.4 mm: plain 20 "
+      "modes %.1f, plain 80 %.1f, statically corrected %.1f A/m (80 vs corrected %.1e)\n",
+      collocated, rigid, plain20, plain80, corrected, std::abs(plain80 / corrected - 1.0));
 }
 
 // Zero misalignment and torque: the periodic closed loop is constant and Floquet's exponent is

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "design/control/amb.h"
+#include "study/expect_rejected.h"
 
 namespace design::study {
 namespace {
@@ -40,18 +41,7 @@ kd_A_s_m = 175
 ki_A_m_s = 1000
 )";
 
-template <typename Fn>
-void ExpectRejected(Fn fn, const std::vector<std::string>& fragments) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected a StudyFileError";
-  } catch (const StudyFileError& e) {
-    for (const auto& f : fragments) {
-      EXPECT_NE(std::string(e.what()).find(f), std::string::npos)
-          << "message: " << e.what() << "\nmissing: " << f;
-    }
-  }
-}
+using testing::ExpectRejected;
 
 TEST(AmbInput, ReadsEveryFieldInSI) {
   const auto in = StudyInput::Parse(Shaft(R"(

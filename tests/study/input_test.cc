@@ -9,24 +9,14 @@
 #include <filesystem>
 #include <fstream>
 
+#include "study/expect_rejected.h"
+
 namespace design::study {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Expects `fn` to throw a StudyFileError whose message contains every fragment.
-template <typename Fn>
-void ExpectRejected(Fn fn, const std::vector<std::string>& fragments) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected a StudyFileError";
-  } catch (const StudyFileError& e) {
-    for (const auto& f : fragments) {
-      EXPECT_NE(std::string(e.what()).find(f), std::string::npos)
-          << "message: " << e.what() << "\nmissing: " << f;
-    }
-  }
-}
+using testing::ExpectRejected;
 
 TEST(StudyInput, ConvertsUnitsToSI) {
   const auto in = StudyInput::Parse(

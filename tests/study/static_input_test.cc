@@ -8,6 +8,8 @@
 
 #include <cmath>
 
+#include "study/expect_rejected.h"
+
 namespace design::study {
 namespace {
 
@@ -39,18 +41,7 @@ dofs = ["lateral_y", "lateral_z"]
 )" + extra;
 }
 
-template <typename Fn>
-void ExpectRejected(Fn fn, const std::vector<std::string>& fragments) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected a StudyFileError";
-  } catch (const StudyFileError& e) {
-    for (const auto& f : fragments) {
-      EXPECT_NE(std::string(e.what()).find(f), std::string::npos)
-          << "message: " << e.what() << "\nmissing: " << f;
-    }
-  }
-}
+using testing::ExpectRejected;
 
 const std::string kJoints = R"(
 [[static.influence.joints]]

@@ -48,21 +48,6 @@ const Case& GetCase(int n, int rpm, int variant = 0) {
   return it->second;
 }
 
-double ErrorAgainst(const FloquetResult& ref, const Eigen::VectorXcd& mu) {
-  double worst = 0;
-  for (const auto& m : ref.multipliers) {
-    if (std::abs(m.multiplier) < 0.05) continue;
-    worst = std::max(worst, (mu.array() - m.multiplier).abs().minCoeff());
-  }
-  return worst;
-}
-
-Eigen::VectorXcd Multipliers(const FloquetResult& r) {
-  Eigen::VectorXcd mu(r.multipliers.size());
-  for (std::size_t i = 0; i < r.multipliers.size(); ++i) mu(i) = r.multipliers[i].multiplier;
-  return mu;
-}
-
 // The yardstick: C = A B for n x n, one core.
 void BM_Gemm(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -97,7 +82,7 @@ void Analyze(benchmark::State& state, Method method, bool warm, bool richardson 
   }
   state.counters["steps"] = r.steps;
   state.counters["monodromies"] = r.monodromies_computed;
-  state.counters["err_vs_ref"] = ErrorAgainst(c.reference, Multipliers(r));
+  state.counters["err_vs_ref"] = MaxMultiplierDistance(c.reference, r, 0.05);
   state.counters["err_estimate"] = r.estimated_multiplier_error;
   state.counters["converged"] = r.status == FloquetStatus::kConverged;
 }
@@ -124,7 +109,7 @@ void BM_ReferenceDopri(benchmark::State& state) {
     benchmark::DoNotOptimize(r.spectral_radius);
   }
   state.counters["steps"] = r.steps;
-  state.counters["err_vs_ref"] = ErrorAgainst(c.reference, Multipliers(r));
+  state.counters["err_vs_ref"] = MaxMultiplierDistance(c.reference, r, 0.05);
 }
 #define DRIVELINE_CASES(V)   \
   ->Args({46, 100, V})       \
@@ -171,7 +156,7 @@ void StepLoop(benchmark::State& state, Method method) {
   state.counters["GFLOPS"] = benchmark::Counter(
       per_step * steps, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
   Eigen::EigenSolver<Eigen::MatrixXd> es(phi, false);
-  state.counters["err_vs_ref"] = ErrorAgainst(c.reference, es.eigenvalues());
+  state.counters["err_vs_ref"] = MaxMultiplierDistance(c.reference, es.eigenvalues(), 0.05);
 }
 void BM_StepLoopExpRK4(benchmark::State& s) { StepLoop(s, Method::kExponentialRK4); }
 void BM_StepLoopLawson4(benchmark::State& s) { StepLoop(s, Method::kLawson4); }

@@ -110,7 +110,7 @@ void BM_TraceBoundary(benchmark::State& state) {
 // `err_vs_ref` = the worst watched multiplier's distance to the reference.
 struct PointCase {
   floquet::PreparedSystem system;
-  Eigen::VectorXcd reference;
+  floquet::FloquetResult reference;
 };
 
 const PointCase& GetPoint(int rpm, int deg) {
@@ -131,9 +131,7 @@ const PointCase& GetPoint(int rpm, int deg) {
   o.associate_nominal_modes = false;
   floquet::FloquetWorkspace ws(system);
   const floquet::FloquetResult ref = floquet::AnalyzeFloquet(system, o, &ws);
-  Eigen::VectorXcd mu(ref.multipliers.size());
-  for (std::size_t i = 0; i < ref.multipliers.size(); ++i) mu(i) = ref.multipliers[i].multiplier;
-  slot = std::make_unique<PointCase>(PointCase{std::move(system), mu});
+  slot = std::make_unique<PointCase>(PointCase{std::move(system), ref});
   return *slot;
 }
 
@@ -151,17 +149,9 @@ void BM_ConfigOnePoint(benchmark::State& state) {
     r = floquet::AnalyzeFloquet(c.system, o, &ws);
     benchmark::DoNotOptimize(r.spectral_radius);
   }
-  double worst = 0.0;
-  for (Eigen::Index i = 0; i < c.reference.size(); ++i) {
-    if (std::abs(c.reference(i)) < o.watch_radius) continue;
-    double best = 1e300;
-    for (const auto& m : r.multipliers)
-      best = std::min(best, std::abs(m.multiplier - c.reference(i)));
-    worst = std::max(worst, best);
-  }
   state.SetLabel(floquet::MethodName(r.method));
   state.counters["steps"] = r.steps;
-  state.counters["err_vs_ref"] = worst;
+  state.counters["err_vs_ref"] = floquet::MaxMultiplierDistance(c.reference, r, o.watch_radius);
   state.counters["err_estimate"] = r.estimated_multiplier_error;
 }
 #define CONFIG_ONE_POINTS(M) \

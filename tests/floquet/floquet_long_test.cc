@@ -2,7 +2,6 @@
 // per period because their step is bounded by the stiffness (h rho(A) < 2.8) and T = 0.3 s.
 #include <gtest/gtest.h>
 
-#include "floquet/multiplier_match.h"
 #include "floquet/reference_check.h"
 
 namespace design::floquet {
@@ -35,7 +34,7 @@ TEST(DrivelineLong, NcvShapedSystemAt100RpmEstimateIsHonest) {
   o.multiplier_tolerance = kRequested;
   const FloquetResult r = AnalyzeFloquet(sys, o, &ws);
   ASSERT_EQ(r.status, FloquetStatus::kConverged) << r.message;
-  const double worst = testing::WorstWatchedMultiplierError(ref, r, o.watch_radius);
+  const double worst = MaxMultiplierDistance(ref, r, o.watch_radius);
   EXPECT_LT(worst, kRequested);
   EXPECT_LE(worst, kEstimateHonesty * r.estimated_multiplier_error);
   std::printf("[ worst ] low-rank 100 rpm %5d steps, |mu - mu_ref| = %.2e (est. %.1e)\n", r.steps,

@@ -12,7 +12,6 @@
 
 #include "design/core/error.h"
 #include "floquet/driveline_like_system.h"
-#include "floquet/multiplier_match.h"
 #include "floquet/reference_check.h"
 
 namespace design::floquet {
@@ -273,7 +272,7 @@ TEST(Driveline, LowRankNcvShapedSystemWithAndWithoutExtrapolation) {
     const FloquetResult r = AnalyzeFloquet(sys, o, &ws);
     ASSERT_EQ(r.status, FloquetStatus::kConverged) << r.message;
     EXPECT_EQ(r.extrapolated, extrapolate);
-    const double worst = testing::WorstWatchedMultiplierError(ref, r, o.watch_radius);
+    const double worst = MaxMultiplierDistance(ref, r, o.watch_radius);
     EXPECT_LT(worst, kRequested) << "extrapolate = " << extrapolate;
     EXPECT_LE(worst, kEstimateHonesty * r.estimated_multiplier_error);
     std::printf(
@@ -441,6 +440,26 @@ TEST(FrozenPhase, WorstCaseOverTheAngle) {
   EXPECT_NEAR(r.max_real_exponent_per_s, -0.5, 1e-12);
   EXPECT_NEAR(r.worst_phase_rad, 1.0, 1e-5);
   EXPECT_EQ(r.verdict, Verdict::kStable);
+}
+
+TEST(Options, MethodNamesRoundTripAndDistanceIgnoresUnwatchedMultipliers) {
+  for (const std::string& name : MethodNames()) {
+    Method m = Method::kRungeKutta4;
+    ASSERT_TRUE(MethodFromName(name, &m)) << name;
+    EXPECT_EQ(name, MethodName(m));
+  }
+  Method m = Method::kAutomatic;
+  EXPECT_FALSE(MethodFromName("euler", &m));
+  EXPECT_EQ(m, Method::kAutomatic);
+  // Reference {1, 0.5i, 0.01}: with radius 0.05 only the first two count; nearest distances 1e-3
+  // and 0.
+  FloquetResult ref;
+  for (std::complex<double> mu : {std::complex<double>(1.0, 0.0), {0.0, 0.5}, {0.01, 0.0}})
+    ref.multipliers.push_back({mu});
+  Eigen::VectorXcd computed(3);
+  computed << std::complex<double>(1.001, 0.0), std::complex<double>(0.0, 0.5),
+      std::complex<double>(0.3, 0.0);
+  EXPECT_NEAR(MaxMultiplierDistance(ref, computed, 0.05), 1e-3, 1e-15);
 }
 
 TEST(Options, InvalidFieldsAreNamed) {

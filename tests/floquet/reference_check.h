@@ -6,7 +6,6 @@
 
 #include "design/floquet/floquet.h"
 #include "floquet/driveline_like_system.h"
-#include "floquet/multiplier_match.h"
 
 namespace design::floquet::testing {
 
@@ -29,7 +28,7 @@ inline void CheckAgainstReference(double rpm) {
       o.method = method;
       const FloquetResult r = AnalyzeFloquet(sys, o, &ws);
       ASSERT_EQ(r.status, FloquetStatus::kConverged) << r.message;
-      const double worst = WorstWatchedMultiplierError(ref, r, o.watch_radius);
+      const double worst = MaxMultiplierDistance(ref, r, o.watch_radius);
       EXPECT_LT(worst, kTol) << MethodName(method) << " at " << rpm << " rpm";
       // The estimate must not undersell the true error (Richardson's division by 15 is only
       // taken once the observed reduction confirms it).

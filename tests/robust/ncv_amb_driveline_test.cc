@@ -15,7 +15,6 @@
 #include "design/control/levitation.h"
 #include "design/core/units.h"
 #include "design/robust/robust_stability.h"
-#include "floquet/multiplier_match.h"
 
 namespace design::robust {
 namespace {
@@ -220,7 +219,7 @@ TEST(NcvAmbDriveline, LargePeriodicPartPointsAgreeWithTheAdaptiveReference) {
     o.associate_nominal_modes = false;
     const floquet::FloquetResult r = floquet::AnalyzeFloquet(sys, o, &ws);
     ASSERT_EQ(r.status, floquet::FloquetStatus::kConverged) << r.message;
-    const double worst = floquet::testing::WorstWatchedMultiplierError(ref, r, o.watch_radius);
+    const double worst = floquet::MaxMultiplierDistance(ref, r, o.watch_radius);
     EXPECT_LT(worst, kTol) << floquet::MethodName(r.method);
     EXPECT_EQ(r.verdict, ref.verdict);
     steps[k++] = r.steps;

@@ -554,6 +554,24 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& opti
   return result;
 }
 
+double MaxMultiplierDistance(const FloquetResult& reference, const Eigen::VectorXcd& multipliers,
+                             double watch_radius) {
+  double worst = 0.0;
+  for (const FloquetMultiplier& m : reference.multipliers) {
+    if (std::abs(m.multiplier) < watch_radius) continue;
+    worst = std::max(worst, (multipliers.array() - m.multiplier).abs().minCoeff());
+  }
+  return worst;
+}
+
+double MaxMultiplierDistance(const FloquetResult& reference, const FloquetResult& result,
+                             double watch_radius) {
+  Eigen::VectorXcd mu(result.multipliers.size());
+  for (std::size_t i = 0; i < result.multipliers.size(); ++i)
+    mu(static_cast<Eigen::Index>(i)) = result.multipliers[i].multiplier;
+  return MaxMultiplierDistance(reference, mu, watch_radius);
+}
+
 FloquetResult AnalyzeFloquet(const PeriodicSystem& system, const FloquetOptions& options) {
   const PreparedSystem prepared(system);
   FloquetWorkspace workspace(prepared);

@@ -27,9 +27,15 @@ const char* MethodName(Method method) {
   return "unknown";
 }
 
+namespace {
+// Every method, in the order MethodNames() lists them.
+constexpr Method kMethods[] = {Method::kAutomatic,   Method::kExponentialRK4,
+                               Method::kMagnus4,     Method::kLawson4,
+                               Method::kRungeKutta4, Method::kDormandPrince54};
+}  // namespace
+
 bool MethodFromName(const std::string& name, Method* method) {
-  for (Method m : {Method::kAutomatic, Method::kExponentialRK4, Method::kMagnus4, Method::kLawson4,
-                   Method::kRungeKutta4, Method::kDormandPrince54}) {
+  for (Method m : kMethods) {
     if (name == MethodName(m)) {
       *method = m;
       return true;
@@ -43,8 +49,11 @@ bool MethodFromName(const std::string& name, Method* method) {
 }
 
 const std::vector<std::string>& MethodNames() {
-  static const std::vector<std::string> names = {
-      "automatic", "exponential_rk4", "magnus4", "lawson4", "rk4", "dopri54"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (Method m : kMethods) v.emplace_back(MethodName(m));
+    return v;
+  }();
   return names;
 }
 

@@ -467,11 +467,7 @@ class AmbNcvRobustKind final : public StudyKind {
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
     Inputs in;
-    bool file_controller = false;
-    in.driveline = ReadNcvAmbDriveline(root, &in.controller, &file_controller);
-    if (root.Has("controller") || !file_controller) {
-      in.controller = ReadPidController(root.Subtable("controller"));
-    }
+    in.driveline = ReadNcvAmbDriveline(root, &in.controller);
     in.box = ReadOperatingBox(root.Subtable("box"), &in.refine_speeds);
     std::string error;
     if (const auto m = root.OptionalSubtable("map")) {

@@ -33,13 +33,21 @@ void ReadModelOptions(const Table& t, robust::NcvAmbDrivelineSpec* spec) {
   }
 }
 
+// `[controller]`: a pure PID with ideal amplifier.
+control::AxisControllerOptions ReadPidController(const Table& c) {
+  control::AxisControllerOptions o;
+  o.pid.kp_A_m = c.Quantity("kp_A_m", kAmpPerMetre, Range::Positive());
+  o.pid.kd_A_s_m = c.Quantity("kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6));
+  o.pid.ki_A_m_s = c.Quantity("ki_A_m_s", kAmpPerMetreSecond, Range::Closed(0, 1e9));
+  return o;
+}
+
 }  // namespace
 
 robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
-                                                control::AxisControllerOptions* controller,
-                                                bool* from_file) {
+                                                control::AxisControllerOptions* controller) {
   robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
-  *from_file = false;
+  bool from_file = false;
   const auto d = root.OptionalSubtable("driveline");
   if (d && d->Has("segments")) {
     const AmbDrivelineInput a = ReadAmbDriveline(*d);
@@ -73,7 +81,7 @@ robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
     ReadModelOptions(ncv, &spec);
     if (a.has_controller) {
       *controller = a.controller;
-      *from_file = true;
+      from_file = true;
     }
   } else if (d) {
     ReadModelOptions(*d, &spec);
@@ -83,17 +91,12 @@ robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
       for (robust::AmbSite& s : spec.ambs) s.amb.sensor_offset_m = off;
     }
   }
+  if (root.Has("controller") || !from_file) {
+    *controller = ReadPidController(root.Subtable("controller"));
+  }
   std::string error;
   if (!spec.IsValid(&error)) root.Fail("driveline", error);
   return spec;
-}
-
-control::AxisControllerOptions ReadPidController(const Table& c) {
-  control::AxisControllerOptions o;
-  o.pid.kp_A_m = c.Quantity("kp_A_m", kAmpPerMetre, Range::Positive());
-  o.pid.kd_A_s_m = c.Quantity("kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6));
-  o.pid.ki_A_m_s = c.Quantity("ki_A_m_s", kAmpPerMetreSecond, Range::Closed(0, 1e9));
-  return o;
 }
 
 robust::OperatingBox ReadOperatingBox(const Table& b, bool* refine) {

@@ -24,14 +24,11 @@ inline constexpr Unit kAmpPerMetreSecond{"A_m_s", "A_m_s", 1.0, "amperes per met
 ///    `[driveline.controller]` (ReadAmbDriveline), the U-joint chain `[[ncv.joints]]` (name,
 ///    input_end and output_end {segment, x_m}, phase_deg, influence_v, influence_w) and the
 ///    model options above in `[ncv]`.
-/// `*controller` receives the file's [driveline.controller] when there is one
-/// (`*from_file` = true); otherwise it is left as is.
+/// `*controller` is the study's PID controller: `[controller]` (kp_A_m > 0, kd_A_s_m,
+/// ki_A_m_s ≥ 0: a pure PID with ideal amplifier) when the file has one or when the driveline
+/// brings none, otherwise the driveline's `[driveline.controller]`.
 robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
-                                                control::AxisControllerOptions* controller,
-                                                bool* from_file);
-
-/// `[controller]` kp_A_m (> 0), kd_A_s_m, ki_A_m_s (≥ 0): a pure PID with ideal amplifier.
-control::AxisControllerOptions ReadPidController(const Table& controller);
+                                                control::AxisControllerOptions* controller);
 
 /// `[box]` speed_rpm, load_torque_Nm, misalignment_deg, temperature_deviation_degF? (each
 /// {from, to, count} or an array), misalignment_plane_deg?; `*refine` from refine_speeds

@@ -951,11 +951,7 @@ class PidOptimizationKind final : public StudyKind {
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
     Inputs in;
-    bool file_controller = false;
-    in.driveline = ReadNcvAmbDriveline(root, &in.controller, &file_controller);
-    if (root.Has("controller") || !file_controller) {
-      in.controller = ReadPidController(root.Subtable("controller"));
-    }
+    in.driveline = ReadNcvAmbDriveline(root, &in.controller);
     if (!(in.controller.pid.kd_A_s_m > 0) || !(in.controller.pid.ki_A_m_s > 0)) {
       root.Fail("controller",
                 "the reference design needs kd_A_s_m > 0 and ki_A_m_s > 0 (the "

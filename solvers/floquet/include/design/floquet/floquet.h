@@ -172,6 +172,15 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& system, const FloquetOptions&
 /// Convenience: prepares `system` and a workspace, then analyses.
 FloquetResult AnalyzeFloquet(const PeriodicSystem& system, const FloquetOptions& options = {});
 
+/// How far a computed set of multipliers is from a reference analysis: the largest distance from
+/// a reference multiplier with |mu| >= watch_radius to the nearest of `multipliers` [-]. For
+/// checking one method against another (tests, benchmarks, method studies).
+double MaxMultiplierDistance(const FloquetResult& reference, const Eigen::VectorXcd& multipliers,
+                             double watch_radius);
+/// The same with the multipliers of `result`.
+double MaxMultiplierDistance(const FloquetResult& reference, const FloquetResult& result,
+                             double watch_radius);
+
 /// Options of AnalyzeFrozenPhase.
 struct FrozenPhaseOptions {
   int num_phases{90};                      ///< uniform samples of psi in [0, 2 pi) [-]

@@ -6,7 +6,8 @@ Usage: /usr/bin/python3 render_plots.py OUTPUT_DIR/plots.json
 Needs Debian's python3-matplotlib and python3-numpy (seen by /usr/bin/python3). The C++ side
 checks for them first and reports "plots skipped" when absent, so a study never fails here.
 Each entry of plots.json: file, title, kind (line | scatter | heatmap), csv, x, y (list),
-xlabel, ylabel, x_scale, y_scales, labels, clabel, markers, vlines, hlines, logy.
+xlabel, ylabel, x_scale, y_scales, labels, clabel, markers, vlines, hlines, logy, and for
+heatmaps vmin, vmax (fixed colour range) and nan_label (NaN cells grey, with this legend).
 """
 import json
 import os
@@ -15,6 +16,7 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -62,8 +64,16 @@ def render(spec, folder):
         ix = np.searchsorted(ux, xs)
         iy = np.searchsorted(uy, ys)
         grid[iy, ix] = vs
-        mesh = ax.pcolormesh(ux, uy, grid, shading="nearest", cmap=spec.get("cmap", "viridis"))
+        cmap = matplotlib.colormaps[spec.get("cmap", "viridis")].copy()
+        nan_label = spec.get("nan_label")
+        if nan_label:
+            cmap.set_bad("lightgray")
+        mesh = ax.pcolormesh(ux, uy, np.ma.masked_invalid(grid), shading="nearest", cmap=cmap,
+                             vmin=spec.get("vmin"), vmax=spec.get("vmax"))
         fig.colorbar(mesh, ax=ax, label=spec.get("clabel", vname))
+        if nan_label and np.isnan(grid).any():
+            ax.add_patch(matplotlib.patches.Rectangle((0, 0), 0, 0, facecolor="lightgray",
+                                                      label=nan_label))
     else:
         styles = spec.get("styles") or [""] * len(spec["y"])
         styles = styles + [""] * (len(spec["y"]) - len(styles))
@@ -82,6 +92,8 @@ def render(spec, folder):
     decorate(ax, spec)
     if spec.get("markers") and kind != "heatmap" and len(spec["y"]) <= 1:
         ax.legend(fontsize=8)
+    if kind == "heatmap" and (spec.get("markers") or spec.get("nan_label")):
+        ax.legend(fontsize=7, loc="best", framealpha=0.85)
     ax.set_xlabel(spec.get("xlabel", spec["x"]))
     ax.set_ylabel(spec.get("ylabel", ""))
     ax.set_title(spec.get("title", ""), fontsize=10)

@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -60,6 +61,9 @@ nlohmann::json PlotSpec::ToJson() const {
   j["vlines"] = vlines;
   j["hlines"] = hlines;
   j["logy"] = logy;
+  if (std::isfinite(vmin)) j["vmin"] = vmin;
+  if (std::isfinite(vmax)) j["vmax"] = vmax;
+  if (!nan_label.empty()) j["nan_label"] = nan_label;
   return j;
 }
 

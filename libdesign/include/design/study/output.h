@@ -2,6 +2,7 @@
 // What a study writes: an output folder with results.json, CSV tables and plot specifications
 // that a small renderer turns into PNG files.
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -43,6 +44,13 @@ struct PlotSpec {
   nlohmann::json vlines = nlohmann::json::array();
   nlohmann::json hlines = nlohmann::json::array();
   bool logy{false};
+  /// Heatmap colour range; NaN = from the data. Fixed ranges keep maps of a bounded quantity
+  /// (S ∈ [0, 1]) comparable between runs.
+  double vmin{std::numeric_limits<double>::quiet_NaN()};
+  double vmax{std::numeric_limits<double>::quiet_NaN()};
+  /// Heatmap: cells whose value is NaN are drawn light grey and explained by this legend text
+  /// (e.g. "not robust: stopped at the first unstable point"); empty = left blank.
+  std::string nan_label;
 
   nlohmann::json ToJson() const;
 };

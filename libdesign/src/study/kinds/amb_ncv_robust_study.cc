@@ -377,6 +377,12 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       p.ylabel = "kp [A/m]";
       p.logy = true;
       p.clabel = col[0] == 'r' ? "S" : "max Re λ [1/s]";
+      if (col[0] == 'r') {
+        p.vmin = 0.0;
+        p.vmax = 1.0;
+        // Verdict-only designs stop at their first unstable point: S < 1, value not computed.
+        if (in_.map_verdict_only) p.nan_label = "not robust (stopped at first unstable point)";
+      }
       p.markers = nlohmann::json::array({{{"x", in_.controller.pid.kd_A_s_m},
                                           {"y", in_.controller.pid.kp_A_m},
                                           {"label", "design point"}}});

@@ -841,6 +841,14 @@ class PidOptimizationStudy final : public PreparedStudy {
                                  : "0 unstable, 1 infeasible, 2 feasible")
                  : index ? "S"
                          : "max Re λ [1/s] (clipped)";
+      if (verdict) {
+        p.vmin = 0.0;
+        p.vmax = 2.0;
+      } else if (index) {
+        p.vmin = 0.0;
+        p.vmax = 1.0;
+        if (in_.map_verdict_only) p.nan_label = "not robust (stopped at first unstable point)";
+      }
       p.markers = markers;
       p.hlines = nlohmann::json::array({{{"value", std::log10(model.levitation_limit_kp_A_m())},
                                          {"label", "levitation limit"}}});

@@ -5,3 +5,4 @@ design_test(study_amb_frequency_response SOURCES amb_frequency_response_test.cc 
 design_test(study_static_input SOURCES static_input_test.cc DEPS design::study design::analysis)
 design_test(study_amb_input_shipped SOURCES amb_input_shipped_test.cc DEPS design::study design::section)
 design_test(study_plot SOURCES plot_test.cc DEPS design::study)
+design_test(study_shipped_studies SOURCES shipped_studies_test.cc DEPS design::study)

@@ -307,14 +307,66 @@ bool RobustFull(const SmallCase& c, double kp, double kd) {
   return r.robustly_stable;
 }
 
+RobustStabilityResult BruteForce(const SmallCase& c, double kp, double kd,
+                                 const RobustStabilityOptions& ro = {}) {
+  control::AxisControllerOptions o;
+  o.pid.kp_A_m = kp;
+  o.pid.kd_A_s_m = kd;
+  StabilityWorkspace ws;
+  return EvaluateRobustStability(c.driveline, c.kinematics,
+                                 control::UniformFeedback(c.driveline.ambs(), o), ro, &ws);
+}
+
+// Verdicts first (each point stops refining once its verdict is settled, then only the
+// worst-point candidates are recomputed) must give exactly the brute-force S, verdict count,
+// worst exponent and worst point, on designs that are robust, partly stable and unstable.
+TEST(RobustStability, DecidingVerdictsFirstGivesTheBruteForceIndexAndMargin) {
+  const SmallCase& c = Small();
+  RobustStabilityOptions first;
+  first.decide_verdicts_first = true;
+  int partly = 0, recomputed_somewhere = 0;
+  for (auto [kp, kd] : std::vector<std::pair<double, double>>{
+           {1000, 8}, {1900, 1}, {1900, 8}, {15000, 175}, {15000, 1}}) {
+    SCOPED_TRACE(::testing::Message() << "kp " << kp << " kd " << kd);
+    const RobustStabilityResult brute = BruteForce(c, kp, kd);
+    const RobustStabilityResult fast = BruteForce(c, kp, kd, first);
+    ASSERT_TRUE(brute.complete && fast.complete);
+    EXPECT_EQ(fast.index, brute.index);
+    EXPECT_EQ(fast.unstable_count, brute.unstable_count);
+    EXPECT_EQ(fast.worst_exponent_per_s, brute.worst_exponent_per_s);
+    EXPECT_EQ(fast.worst_point, brute.worst_point);
+    EXPECT_EQ(brute.recomputed, 0u);
+    for (std::size_t i = 0; i < brute.exponents_per_s.size(); ++i) {
+      // Same verdict everywhere; the other exponents carry the early estimates' accuracy.
+      EXPECT_EQ(fast.exponents_per_s[i] < 0, brute.exponents_per_s[i] < 0) << "point " << i;
+      EXPECT_NEAR(fast.exponents_per_s[i], brute.exponents_per_s[i],
+                  0.1 * std::abs(brute.exponents_per_s[i]) + 1e-6);
+    }
+    if (brute.index > 0 && brute.index < 1) ++partly;
+    if (fast.recomputed > 0) ++recomputed_somewhere;
+    EXPECT_LT(fast.recomputed, brute.exponents_per_s.size());
+  }
+  EXPECT_GT(partly, 0);  // a design with stable and unstable points is among them
+  EXPECT_GT(recomputed_somewhere, 0);
+}
+
 // The verdict-only map (early stop with a hint) must classify every design as the brute-force
-// map does, and give the same S and margin where it completes.
+// evaluation does, and give the same S and margin where it completes; so must the full map.
 TEST(RobustStability, VerdictOnlyMapAgreesWithBruteForce) {
   const SmallCase& c = Small();
   GainMapOptions o;
   o.kp_A_m = {1000, 1900, 15000};  // below the levitation limit (1843 A/m), near it, nominal
   o.kd_A_s_m = {1, 8, 175};
-  const GainMapResult full = ComputeGainMap(c.driveline, c.kinematics, o, {2});
+  GainMapResult full = ComputeGainMap(c.driveline, c.kinematics, o, {2});
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const RobustStabilityResult b = BruteForce(c, o.kp_A_m[i], o.kd_A_s_m[j]);
+      EXPECT_EQ(full.robust(i, j), b.robustly_stable ? 1 : 0);
+      EXPECT_EQ(full.index(i, j), b.index);
+      EXPECT_EQ(full.worst_exponent_per_s(i, j), b.worst_exponent_per_s);
+      EXPECT_EQ(full.points_evaluated(i, j), static_cast<int>(b.evaluated));
+    }
+  }
   o.verdict_only = true;
   o.first_point_hint = c.kinematics.box.size() - 1;
   const GainMapResult fast = ComputeGainMap(c.driveline, c.kinematics, o, {1});

@@ -324,6 +324,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
           const control::AmbFeedback fb = control::UniformFeedback(driveline_.ambs(), c);
           robust::RobustStabilityOptions ro;
           ro.floquet = in_.floquet;
+          ro.decide_verdicts_first = true;  // S and margin as brute force, cheaper
           ro.stop_at_first_unstable = in_.map_verdict_only;
           ro.first_point_hint = hint;
           const robust::RobustStabilityResult rr =

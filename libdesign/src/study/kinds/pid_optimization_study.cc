@@ -743,6 +743,7 @@ class PidOptimizationStudy final : public PreparedStudy {
           const robust::OperatingBoxKinematics kin = DesignBox(model, fb);
           robust::RobustStabilityOptions ro;
           ro.floquet = model.floquet();
+          ro.decide_verdicts_first = true;  // S and margin as brute force, cheaper
           ro.stop_at_first_unstable = in_.map_verdict_only;
           ro.first_point_hint = NearestBoxPoint(kin.box, hint_point);
           const robust::RobustStabilityResult rr =

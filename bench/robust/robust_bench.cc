@@ -1,12 +1,18 @@
-// Robust (k_p, k_d) maps of Configuration I (thesis Fig. 4.3) three ways, in the same run:
-//   BM_MapBruteForce   every design over the whole box (S and margin everywhere),
+// Robust (k_p, k_d) maps of Configuration I (thesis Fig. 4.3) four ways, in the same run:
+//   BM_MapBruteForce   every design over the whole box, every point to full tolerance (the
+//                      baseline: EvaluateRobustStability with default options per design),
+//   BM_MapFull         ComputeGainMap: S and margin everywhere, verdicts decided first and
+//                      only the worst-point candidates refined (decide_verdicts_first),
 //   BM_MapVerdictOnly  each design stops at its first unstable point (tried first: the worst
 //                      point of the thesis design), S and margin only where S = 1,
 //   BM_TraceBoundary   the k_d interval of S = 1 per k_p row by probes and bisection.
-// Counters: designs, Floquet points evaluated, and `agree` = 1 if the verdict-only map
-// classifies every design as the brute-force map does. Model: 8 or 20 modes (argument), box
-// 0/2500/4815 RPM x {0, 2500} N m x {0, 8} deg; map 6 x 6 (k_p 1e3 ... 1e6.5 log, k_d 1 ... 1000
-// log), as a scaled-down Fig. 4.3.
+// Counters: designs, Floquet points evaluated, and `agree` = 1 if the map gives every design
+// the brute-force verdict (and, for BM_MapFull, bit-identical S and worst exponent). Model: 8 or
+// 20 modes (argument), box 0/2500/4815 RPM x {0, 2500} N m x {0, 8} deg; map 6 x 6 (k_p 1e3 ...
+// 1e6.5 log, k_d 1 ... 1000 log), as a scaled-down Fig. 4.3.
+// BM_DesignBox: one design over the refined 248-point box of studies/robust/config1_pid.toml
+// (20 modes), brute force (arg 0) against decide_verdicts_first (arg 1); second argument the
+// design: 0 = Table 4.5 (not robust), 1 = k_d 20 (robust).
 
 #include <benchmark/benchmark.h>
 
@@ -65,24 +71,98 @@ GainMapOptions MapOptions(const Case& c, bool verdict_only) {
   return o;
 }
 
+// The baseline: every design of the map over the whole box, every point to full tolerance.
+GainMapResult BruteForceMap(const Case& c) {
+  const GainMapOptions o = MapOptions(c, false);
+  const int nr = static_cast<int>(o.kp_A_m.size()), nc = static_cast<int>(o.kd_A_s_m.size());
+  GainMapResult out;
+  out.index.resize(nr, nc);
+  out.worst_exponent_per_s.resize(nr, nc);
+  out.robust.resize(nr, nc);
+  out.points_evaluated.resize(nr, nc);
+  StabilityWorkspace ws;
+  for (int i = 0; i < nr; ++i) {
+    for (int j = 0; j < nc; ++j) {
+      control::AxisControllerOptions k;
+      k.pid.kp_A_m = o.kp_A_m[i];
+      k.pid.kd_A_s_m = o.kd_A_s_m[j];
+      RobustStabilityOptions ro;
+      ro.floquet = o.floquet;
+      const RobustStabilityResult r = EvaluateRobustStability(
+          *c.driveline, c.kinematics, control::UniformFeedback(c.driveline->ambs(), k), ro, &ws);
+      out.index(i, j) = r.index;
+      out.worst_exponent_per_s(i, j) = r.worst_exponent_per_s;
+      out.robust(i, j) = r.robustly_stable ? 1 : 0;
+      out.points_evaluated(i, j) = static_cast<int>(r.evaluated);
+    }
+  }
+  return out;
+}
+
+const GainMapResult& BruteForceMapOnce(const Case& c) {
+  static std::map<const Case*, GainMapResult> maps;
+  auto it = maps.find(&c);
+  if (it == maps.end()) it = maps.emplace(&c, BruteForceMap(c)).first;
+  return it->second;
+}
+
 void BM_MapBruteForce(benchmark::State& state) {
   const Case& c = GetCase(static_cast<int>(state.range(0)));
   GainMapResult r;
-  for (auto _ : state) r = ComputeGainMap(*c.driveline, c.kinematics, MapOptions(c, false));
+  for (auto _ : state) r = BruteForceMap(c);
   state.counters["designs"] = static_cast<double>(r.robust.size());
   state.counters["points"] = r.points_evaluated.sum();
   state.counters["robust_designs"] = r.robust.sum();
+}
+
+void BM_MapFull(benchmark::State& state) {
+  const Case& c = GetCase(static_cast<int>(state.range(0)));
+  GainMapResult r;
+  for (auto _ : state) r = ComputeGainMap(*c.driveline, c.kinematics, MapOptions(c, false));
+  const GainMapResult& brute = BruteForceMapOnce(c);
+  state.counters["designs"] = static_cast<double>(r.robust.size());
+  state.counters["points"] = r.points_evaluated.sum();
+  state.counters["robust_designs"] = r.robust.sum();
+  state.counters["agree"] = (r.robust.array() == brute.robust.array()).all() &&
+                                    (r.index.array() == brute.index.array()).all() &&
+                                    (r.worst_exponent_per_s.array() ==
+                                     brute.worst_exponent_per_s.array())
+                                        .all()
+                                ? 1
+                                : 0;
 }
 
 void BM_MapVerdictOnly(benchmark::State& state) {
   const Case& c = GetCase(static_cast<int>(state.range(0)));
   GainMapResult r;
   for (auto _ : state) r = ComputeGainMap(*c.driveline, c.kinematics, MapOptions(c, true));
-  const GainMapResult full = ComputeGainMap(*c.driveline, c.kinematics, MapOptions(c, false));
+  const GainMapResult& brute = BruteForceMapOnce(c);
   state.counters["designs"] = static_cast<double>(r.robust.size());
   state.counters["points"] = r.points_evaluated.sum();
   state.counters["robust_designs"] = r.robust.sum();
-  state.counters["agree"] = (r.robust.array() == full.robust.array()).all() ? 1 : 0;
+  state.counters["agree"] = (r.robust.array() == brute.robust.array()).all() ? 1 : 0;
+}
+
+void BM_DesignBox(benchmark::State& state) {
+  const Case& c = GetCase(20);
+  control::AxisControllerOptions k;  // Table 4.5
+  if (state.range(1) == 1) k.pid.kd_A_s_m = 20.0;
+  const control::AmbFeedback fb = control::UniformFeedback(c.driveline->ambs(), k);
+  OperatingBox box = DefaultBox(6, 2, 2);
+  box.speeds_rad_s = RefineSpeedsAtCombinations(*c.driveline, fb, box.speeds_rad_s);
+  const OperatingBoxKinematics kin = ComputeBoxKinematics(*c.driveline, box);
+  RobustStabilityOptions ro;
+  ro.floquet.multiplier_tolerance = 1e-6;
+  ro.decide_verdicts_first = state.range(0) == 1;
+  RobustStabilityResult r;
+  for (auto _ : state) {
+    StabilityWorkspace ws;
+    r = EvaluateRobustStability(*c.driveline, kin, fb, ro, &ws);
+  }
+  state.counters["points"] = static_cast<double>(r.evaluated);
+  state.counters["S"] = r.index;
+  state.counters["worst_exponent"] = r.worst_exponent_per_s;
+  state.counters["recomputed"] = static_cast<double>(r.recomputed);
 }
 
 void BM_TraceBoundary(benchmark::State& state) {
@@ -165,6 +245,12 @@ BENCHMARK(BM_ConfigOnePoint)
 CONFIG_ONE_POINTS(0) CONFIG_ONE_POINTS(1) CONFIG_ONE_POINTS(2)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_MapBruteForce)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MapFull)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_DesignBox)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"verdicts_first", "design"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK(BM_MapVerdictOnly)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_TraceBoundary)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -433,6 +433,7 @@ PointStability EvaluatePointStability(const DrivelinePeriodicPlant& plant,
   out.steps = fr.steps;
   out.converged = fr.status == floquet::FloquetStatus::kConverged ||
                   fr.status == floquet::FloquetStatus::kVerdictDecided;
+  out.decided_early = fr.status == floquet::FloquetStatus::kVerdictDecided;
   if (out.periodic) {
     // max Re λ = ln ρ / T, and the error estimate is on the multipliers of Φ(T), so an error ε
     // is ε / (ρ T) in the exponent (the band AnalyzeFloquet judges marginality with).

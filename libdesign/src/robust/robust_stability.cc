@@ -251,12 +251,13 @@ RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
   floquet::FloquetOptions first = options.floquet;
   if (options.decide_verdicts_first) first.decide_verdict_early = true;
   std::vector<double> errors(n, 0.0);
-  std::vector<bool> converged(n, true);
+  std::vector<bool> converged(n, true), early(n, false);
   auto evaluate = [&](std::size_t i, const floquet::FloquetOptions& fo) {
     const DrivelinePeriodicPlant plant =
         driveline.Plant(box.Point(i), kinematics.cases[box.CaseOf(i)]);
     const PointStability s = EvaluatePointStability(plant, feedback, fo, workspace);
     converged[i] = s.converged;
+    early[i] = s.decided_early;
     exponents[i] = s.max_real_exponent_per_s;
     errors[i] = s.exponent_error_per_s;
     stable[i] = s.verdict == floquet::Verdict::kStable;
@@ -271,16 +272,17 @@ RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
   }
   std::size_t recomputed = 0;
   if (options.decide_verdicts_first && !options.floquet.decide_verdict_early && !stopped) {
-    // Recompute, with the caller's options, every point that can hold the largest exponent:
-    // candidates by decreasing upper bound e + c δ, each exact value raising the lower bound
-    // that the remaining candidates must reach.
+    // Recompute, with the caller's options, every point decided early that can hold the
+    // largest exponent: candidates by decreasing upper bound e + c δ, each exact value raising
+    // the lower bound that the remaining candidates must reach. Points that met the tolerance
+    // in the first pass are already what brute force gives.
     const double c = kWorstPointErrorFactor;
     double best_lower = -std::numeric_limits<double>::infinity();
     std::vector<std::size_t> candidates;
     for (std::size_t i = 0; i < n; ++i) {
       if (std::isnan(exponents[i])) continue;
       best_lower = std::max(best_lower, exponents[i] - c * errors[i]);
-      if (errors[i] > 0) candidates.push_back(i);
+      if (early[i]) candidates.push_back(i);  // the others already met the tolerance
     }
     auto upper = [&](std::size_t i) { return exponents[i] + c * errors[i]; };
     std::sort(candidates.begin(), candidates.end(), [&](std::size_t a, std::size_t b) {

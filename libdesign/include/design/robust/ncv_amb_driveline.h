@@ -195,6 +195,9 @@ struct PointStability {
   bool periodic{false};         ///< false: constant system (exact eigenvalues) or frozen
   int steps{0};                 ///< Floquet steps of the finest level (0 if not integrated)
   bool converged{true};         ///< the Floquet computation met its tolerance
+  /// It stopped refining once the verdict was settled (FloquetStatus::kVerdictDecided), before
+  /// the multiplier tolerance was met.
+  bool decided_early{false};
   /// Estimated error of max_real_exponent_per_s: the multiplier error estimate over ρ T
   /// (0 for constant and frozen systems, whose eigenvalues are exact) [1/s].
   double exponent_error_per_s{0.0};

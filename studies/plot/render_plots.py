@@ -6,7 +6,7 @@ Usage: /usr/bin/python3 render_plots.py OUTPUT_DIR/plots.json
 Needs Debian's python3-matplotlib and python3-numpy (seen by /usr/bin/python3). The C++ side
 checks for them first and reports "plots skipped" when absent, so a study never fails here.
 Each entry of plots.json: file, title, kind (line | scatter | heatmap), csv, x, y (list),
-xlabel, ylabel, x_scale, y_scales, labels, clabel, markers, vlines, hlines, logy, and for
+xlabel, ylabel, x_scale, y_scales, labels, clabel, markers, vlines, hlines, logy, logx, and for
 heatmaps vmin, vmax (fixed colour range) and nan_label (NaN cells grey, with this legend).
 """
 import json
@@ -89,6 +89,8 @@ def render(spec, folder):
             ax.legend(fontsize=7, ncol=2 if len(spec["y"]) > 6 else 1)
     if spec.get("logy"):
         ax.set_yscale("log")
+    if spec.get("logx"):
+        ax.set_xscale("log")
     decorate(ax, spec)
     if spec.get("markers") and kind != "heatmap" and len(spec["y"]) <= 1:
         ax.legend(fontsize=8)

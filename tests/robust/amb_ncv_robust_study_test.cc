@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "design/control/levitation.h"
 #include "design/robust/ncv_amb_driveline.h"
@@ -35,7 +37,8 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   const RunReport two = RunSmoke(dir / "two", 2);
   ASSERT_EQ(two.status.code, StudyStatus::Code::kComplete) << two.status.message;
   for (const char* f :
-       {"design_point.csv", "table_4_6.csv", "gain_map.csv", "variants.csv", "robust_region.csv"}) {
+       {"design_point.csv", "table_4_6.csv", "gain_map.csv", "variants.csv", "robust_region.csv",
+        "robust_region_outline.csv"}) {
     ASSERT_TRUE(fs::exists(dir / "one" / f)) << f;
     EXPECT_EQ(ReadFile(dir / "one" / f), ReadFile(dir / "two" / f))
         << f << " differs between threads";
@@ -87,6 +90,30 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   EXPECT_EQ(checked, 9);
   EXPECT_GT(robust_designs, 0);
   EXPECT_LT(robust_designs, 9);
+  // The plotted outline is closed and runs through the first interval's ends of every row
+  // that has one: lower ends up the rows, upper ends back down.
+  {
+    std::vector<std::pair<double, double>> expected;  // (kd, kp)
+    for (const auto& rr : region) {
+      if (!rr["kd_intervals_A_s_m"].empty())
+        expected.emplace_back(rr["kd_intervals_A_s_m"][0][0].get<double>(), rr["kp_A_m"].get<double>());
+    }
+    for (auto it = region.rbegin(); it != region.rend(); ++it) {
+      if (!(*it)["kd_intervals_A_s_m"].empty())
+        expected.emplace_back((*it)["kd_intervals_A_s_m"][0][1].get<double>(),
+                              (*it)["kp_A_m"].get<double>());
+    }
+    ASSERT_FALSE(expected.empty());
+    expected.push_back(expected.front());
+    std::istringstream ol(ReadFile(dir / "one" / "robust_region_outline.csv"));
+    std::vector<std::pair<double, double>> got;
+    while (std::getline(ol, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 'k') continue;
+      const std::size_t comma = line.find(',');
+      got.emplace_back(std::stod(line.substr(0, comma)), std::stod(line.substr(comma + 1)));
+    }
+    EXPECT_EQ(got, expected);
+  }
   // The first torsion mode on the load inertia (closed form in ncv_amb_driveline_test).
   bool torsion = false;
   for (const auto& m : r["table_4_6"]) {

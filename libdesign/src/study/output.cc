@@ -61,6 +61,7 @@ nlohmann::json PlotSpec::ToJson() const {
   j["vlines"] = vlines;
   j["hlines"] = hlines;
   j["logy"] = logy;
+  if (logx) j["logx"] = true;
   if (std::isfinite(vmin)) j["vmin"] = vmin;
   if (std::isfinite(vmax)) j["vmax"] = vmax;
   if (!nan_label.empty()) j["nan_label"] = nan_label;

@@ -44,6 +44,7 @@ struct PlotSpec {
   nlohmann::json vlines = nlohmann::json::array();
   nlohmann::json hlines = nlohmann::json::array();
   bool logy{false};
+  bool logx{false};
   /// Heatmap colour range; NaN = from the data. Fixed ranges keep maps of a bounded quantity
   /// (S ∈ [0, 1]) comparable between runs.
   double vmin{std::numeric_limits<double>::quiet_NaN()};

@@ -336,7 +336,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
     if (in_.map_trace_boundary) {
-      const StudyStatus s = TraceBoundary(context, kin);
+      const StudyStatus s = TraceBoundary(context, kin, levitation_kp);
       if (s.code != StudyStatus::Code::kComplete) return s;
     }
     CsvTable t = r.table;
@@ -395,7 +395,8 @@ class AmbNcvRobustStudy final : public PreparedStudy {
 
   // The robust region's k_d boundary per k_p row of the map (probes at the map's k_d values,
   // log-spaced between its ends, then bisection), one journaled sweep point per row.
-  StudyStatus TraceBoundary(RunContext& context, const robust::OperatingBoxKinematics& kin) const {
+  StudyStatus TraceBoundary(RunContext& context, const robust::OperatingBoxKinematics& kin,
+                            double levitation_kp) const {
     constexpr int kMaxIntervals = 2;
     SweepSpec spec{"robust_region",
                    Grid({{"kp_A_m", in_.map_kp}}),
@@ -441,6 +442,40 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       rows.push_back({{"kp_A_m", v[0]}, {"kd_intervals_A_s_m", iv}});
     }
     context.results()["robust_region"] = rows;
+    // The region as a closed outline in the (kd, kp) plane: the first interval's lower ends up
+    // the rows, its upper ends back down.
+    CsvTable outline;
+    outline.comment = "Outline of the robust region (first S = 1 interval of each kp row)";
+    outline.columns = {"kd_A_s_m", "kp_A_m"};
+    for (const std::vector<double>& v : r.table.rows) {
+      if (v[1] >= 1) outline.rows.push_back({v[2], v[0]});
+    }
+    for (auto it = r.table.rows.rbegin(); it != r.table.rows.rend(); ++it) {
+      if ((*it)[1] >= 1) outline.rows.push_back({(*it)[3], (*it)[0]});
+    }
+    if (!outline.rows.empty()) {
+      outline.rows.push_back(outline.rows.front());
+      context.output().WriteTable("robust_region_outline.csv", outline);
+      PlotSpec p;
+      p.kind = "line";
+      p.file = "robust_region.png";
+      p.title = "Robust region (S = 1, Eq. 4.29) traced per kp row, kI = " +
+                std::to_string(static_cast<int>(in_.controller.pid.ki_A_m_s)) + " A/(m s)";
+      p.csv = "robust_region_outline.csv";
+      p.x = "kd_A_s_m";
+      p.y = {"kp_A_m"};
+      p.labels = {"S = 1 boundary"};
+      p.styles = {"o-"};
+      p.xlabel = "kd [A s/m]";
+      p.ylabel = "kp [A/m]";
+      p.logx = true;
+      p.logy = true;
+      p.markers = nlohmann::json::array({{{"x", in_.controller.pid.kd_A_s_m},
+                                          {"y", in_.controller.pid.kp_A_m},
+                                          {"label", "design point"}}});
+      p.hlines = nlohmann::json::array({{{"value", levitation_kp}, {"label", "levitation limit"}}});
+      context.output().AddPlot(p);
+    }
     return {StudyStatus::Code::kComplete, ""};
   }
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <set>
 
 #include "design/control/closed_loop_modes.h"
 #include "design/control/levitation.h"
@@ -348,6 +349,50 @@ TEST(RobustStability, DecidingVerdictsFirstGivesTheBruteForceIndexAndMargin) {
   }
   EXPECT_GT(partly, 0);  // a design with stable and unstable points is among them
   EXPECT_GT(recomputed_somewhere, 0);
+}
+
+// With refine_base_speeds_rad_s every design is judged over its own box, refined at its own
+// combination speeds: the boxes differ between designs, and every map cell (full and verdict
+// only) is the brute-force evaluation of that design over its own box.
+TEST(RobustStability, MapJudgesEachDesignOverItsOwnRefinedBox) {
+  const SmallCase& c = Small();
+  GainMapOptions o;
+  o.kp_A_m = {1900, 15000};
+  o.kd_A_s_m = {8, 175};
+  o.refine_base_speeds_rad_s = c.kinematics.box.speeds_rad_s;
+  const GainMapResult full = ComputeGainMap(c.driveline, c.kinematics, o, {2});
+  o.verdict_only = true;
+  o.first_point_hint = c.kinematics.box.size() - 1;
+  const GainMapResult fast = ComputeGainMap(c.driveline, c.kinematics, o, {1});
+  std::set<std::vector<double>> axes;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      control::AxisControllerOptions k;
+      k.pid.kp_A_m = o.kp_A_m[i];
+      k.pid.kd_A_s_m = o.kd_A_s_m[j];
+      const control::AmbFeedback fb = control::UniformFeedback(c.driveline.ambs(), k);
+      const OperatingBoxKinematics own =
+          DesignBoxKinematics(c.driveline, fb, c.kinematics, o.refine_base_speeds_rad_s);
+      EXPECT_EQ(own.box.speeds_rad_s,
+                RefineSpeedsAtCombinations(c.driveline, fb, c.kinematics.box.speeds_rad_s));
+      axes.insert(own.box.speeds_rad_s);
+      StabilityWorkspace ws;
+      const RobustStabilityResult b = EvaluateRobustStability(c.driveline, own, fb, {}, &ws);
+      SCOPED_TRACE(::testing::Message() << "kp " << k.pid.kp_A_m << " kd " << k.pid.kd_A_s_m);
+      EXPECT_EQ(full.points_evaluated(i, j), static_cast<int>(b.evaluated));
+      EXPECT_EQ(full.index(i, j), b.index);
+      EXPECT_EQ(full.worst_exponent_per_s(i, j), b.worst_exponent_per_s);
+      EXPECT_EQ(fast.robust(i, j), b.robustly_stable ? 1 : 0);
+    }
+  }
+  EXPECT_GT(axes.size(), 1u);  // the designs' boxes differ, so the option matters
+  // The hint maps to the same case at the nearest speed.
+  const OperatingBox& from = c.kinematics.box;
+  OperatingBox to = from;
+  to.speeds_rad_s = {0.0, 2400 * kRpmToRadPerS, 4900 * kRpmToRadPerS, 5000 * kRpmToRadPerS};
+  const std::size_t last = from.size() - 1;  // 4815 RPM in the last case
+  EXPECT_EQ(CorrespondingPoint(from, last, to), from.CaseOf(last) * 4 + 2);
+  EXPECT_EQ(CorrespondingPoint(from, from.size(), to), static_cast<std::size_t>(-1));
 }
 
 // The verdict-only map (early stop with a hint) must classify every design as the brute-force

@@ -190,6 +190,31 @@ OperatingBoxKinematics ComputeBoxKinematics(const NcvAmbDriveline& driveline,
   return out;
 }
 
+OperatingBoxKinematics DesignBoxKinematics(const NcvAmbDriveline& driveline,
+                                           const control::AmbFeedback& feedback,
+                                           const OperatingBoxKinematics& kinematics,
+                                           const std::vector<double>& base_speeds_rad_s,
+                                           const SpeedRefinementOptions& options) {
+  OperatingBoxKinematics out = kinematics;
+  if (!base_speeds_rad_s.empty()) {
+    out.box.speeds_rad_s =
+        RefineSpeedsAtCombinations(driveline, feedback, base_speeds_rad_s, options);
+  }
+  return out;
+}
+
+std::size_t CorrespondingPoint(const OperatingBox& from, std::size_t index,
+                               const OperatingBox& to) {
+  if (index >= from.size() || to.speeds_rad_s.empty()) return static_cast<std::size_t>(-1);
+  const double speed = from.speeds_rad_s[index % from.speeds_rad_s.size()];
+  const std::vector<double>& s = to.speeds_rad_s;
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    if (std::abs(s[i] - speed) < std::abs(s[best] - speed)) best = i;
+  }
+  return from.CaseOf(index) * s.size() + best;
+}
+
 bool RobustStabilityOptions::IsValid(std::string* error) const { return floquet.IsValid(error); }
 
 RobustStabilityResult SummarizeRobustStability(const OperatingBox& box,
@@ -369,13 +394,16 @@ GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
         c.pid.kp_A_m = options.kp_A_m[i];
         c.pid.kd_A_s_m = options.kd_A_s_m[j];
         const control::AmbFeedback fb = control::UniformFeedback(driveline.ambs(), c);
+        const OperatingBoxKinematics own =
+            DesignBoxKinematics(driveline, fb, kinematics, options.refine_base_speeds_rad_s);
         RobustStabilityOptions ro;
         ro.floquet = options.floquet;
         ro.decide_verdicts_first = true;  // S and the margin as brute force, 1.4-2.6x cheaper
         ro.stop_at_first_unstable = options.verdict_only;
-        ro.first_point_hint = options.first_point_hint;
+        ro.first_point_hint =
+            CorrespondingPoint(kinematics.box, options.first_point_hint, own.box);
         const RobustStabilityResult r =
-            EvaluateRobustStability(driveline, kinematics, fb, ro, &ws.stability);
+            EvaluateRobustStability(driveline, own, fb, ro, &ws.stability);
         out.points_evaluated(i, j) = static_cast<int>(r.evaluated);
         out.robust(i, j) = r.robustly_stable ? 1 : 0;
         if (r.complete) {
@@ -422,19 +450,25 @@ std::vector<RobustRow> TraceRobustRegion(const NcvAmbDriveline& driveline,
         // The hint is per row (not per thread), so the row's result and cost do not depend
         // on which thread ran which row before.
         std::size_t hint = kNone;
+        OperatingBox hint_box;  // the box `hint` indexes (designs may have their own boxes)
         auto robust_at = [&](double kd) {
           control::AxisControllerOptions c = options.controller;
           c.pid.kp_A_m = out.kp_A_m;
           c.pid.kd_A_s_m = kd;
+          const control::AmbFeedback fb = control::UniformFeedback(driveline.ambs(), c);
+          const OperatingBoxKinematics own =
+              DesignBoxKinematics(driveline, fb, kinematics, options.refine_base_speeds_rad_s);
           RobustStabilityOptions ro;
           ro.floquet = options.floquet;
           ro.floquet.decide_verdict_early = true;  // only verdicts are asked
           ro.stop_at_first_unstable = true;
-          ro.first_point_hint = hint;
-          const RobustStabilityResult r = EvaluateRobustStability(
-              driveline, kinematics, control::UniformFeedback(driveline.ambs(), c), ro,
-              &ws.stability);
-          if (r.first_unstable_point != kNone) hint = r.first_unstable_point;
+          ro.first_point_hint = CorrespondingPoint(hint_box, hint, own.box);
+          const RobustStabilityResult r =
+              EvaluateRobustStability(driveline, own, fb, ro, &ws.stability);
+          if (r.first_unstable_point != kNone) {
+            hint = r.first_unstable_point;
+            hint_box = own.box;
+          }
           ++out.designs_evaluated;
           out.points_evaluated += r.evaluated;
           return r.robustly_stable;

@@ -91,6 +91,22 @@ OperatingBoxKinematics ComputeBoxKinematics(const NcvAmbDriveline& driveline,
                                             const OperatingBox& box,
                                             const parallel::Parallelism& parallelism = {});
 
+/// The box of `kinematics` with its speed axis refined at the combination speeds of this
+/// design's own nominal closed loop (RefineSpeedsAtCombinations of `base_speeds_rad_s` under
+/// `feedback`); the kinematic cases do not depend on speed and are shared. Zones are born at a
+/// design's combination speeds, so a box refined for another design can step over them.
+/// `base_speeds_rad_s` empty: `kinematics` unchanged.
+OperatingBoxKinematics DesignBoxKinematics(const NcvAmbDriveline& driveline,
+                                           const control::AmbFeedback& feedback,
+                                           const OperatingBoxKinematics& kinematics,
+                                           const std::vector<double>& base_speeds_rad_s,
+                                           const SpeedRefinementOptions& options = {});
+
+/// The point of `to` in the same (torque, misalignment, temperature) case as point `index` of
+/// `from`, at the nearest speed (the boxes share their case axes); -1 if `index` is out of range.
+std::size_t CorrespondingPoint(const OperatingBox& from, std::size_t index,
+                               const OperatingBox& to);
+
 /// Options of EvaluateRobustStability.
 struct RobustStabilityOptions {
   floquet::FloquetOptions floquet{};  ///< per point
@@ -173,6 +189,10 @@ struct GainMapOptions {
   /// count. Out of range: none.
   std::size_t first_point_hint{static_cast<std::size_t>(-1)};
   floquet::FloquetOptions floquet{};  ///< per point
+  /// Non-empty: every design is judged over its own box, these speeds refined at its own
+  /// combination speeds (DesignBoxKinematics; the hint is carried over by CorrespondingPoint).
+  /// Empty: every design over the box of the kinematics as given.
+  std::vector<double> refine_base_speeds_rad_s{};
   bool IsValid(std::string* error) const;
 };
 
@@ -205,6 +225,9 @@ struct RobustRegionOptions {
   control::AxisControllerOptions controller{};  ///< k_I and filters; k_p, k_d replaced
   /// Per point; decide_verdict_early is always on here (only verdicts are asked).
   floquet::FloquetOptions floquet{};
+  /// As GainMapOptions::refine_base_speeds_rad_s: non-empty, every probed design over its own
+  /// refined box.
+  std::vector<double> refine_base_speeds_rad_s{};
   bool IsValid(std::string* error) const;
 };
 

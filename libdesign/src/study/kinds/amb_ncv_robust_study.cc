@@ -306,6 +306,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
 
   // `hint`: the design point's worst box point, tried first by every design (the same for all,
   // so the map and its cost column do not depend on the thread count).
+  inline static const std::vector<double> kNoSpeeds{};
   StudyStatus RunMap(RunContext& context, const robust::OperatingBoxKinematics& kin,
                      double levitation_kp, std::size_t hint) const {
     SweepSpec spec{
@@ -322,13 +323,16 @@ class AmbNcvRobustStudy final : public PreparedStudy {
           c.pid.kp_A_m = p[0];
           c.pid.kd_A_s_m = p[1];
           const control::AmbFeedback fb = control::UniformFeedback(driveline_.ambs(), c);
+          // Each design over its own box: the speed axis refined at ITS combination speeds.
+          const robust::OperatingBoxKinematics own = robust::DesignBoxKinematics(
+              driveline_, fb, kin, in_.refine_speeds ? in_.box.speeds_rad_s : kNoSpeeds);
           robust::RobustStabilityOptions ro;
           ro.floquet = in_.floquet;
           ro.decide_verdicts_first = true;  // S and margin as brute force, cheaper
           ro.stop_at_first_unstable = in_.map_verdict_only;
-          ro.first_point_hint = hint;
+          ro.first_point_hint = robust::CorrespondingPoint(kin.box, hint, own.box);
           const robust::RobustStabilityResult rr =
-              robust::EvaluateRobustStability(driveline_, kin, fb, ro, &ws.stability);
+              robust::EvaluateRobustStability(driveline_, own, fb, ro, &ws.stability);
           const double nan = std::nan("");
           return std::vector<double>{
               rr.complete ? rr.index : nan, rr.complete ? rr.worst_exponent_per_s : nan,
@@ -363,7 +367,6 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     }
     context.results()["gain_map"] = region;
     for (const char* col : {"robust_stability_index_S", "worst_exponent_per_s"}) {
-      if (in_.map_verdict_only && std::string(col) == "worst_exponent_per_s") continue;
       PlotSpec p;
       p.kind = "heatmap";
       p.file = std::string("gain_map_") + (col[0] == 'r' ? "S" : "margin") + ".png";
@@ -381,9 +384,10 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       if (col[0] == 'r') {
         p.vmin = 0.0;
         p.vmax = 1.0;
-        // Verdict-only designs stop at their first unstable point: S < 1, value not computed.
-        if (in_.map_verdict_only) p.nan_label = "not robust (stopped at first unstable point)";
       }
+      // Verdict-only designs stop at their first unstable point: S < 1 and the margin > 0 are
+      // not computed there. Robust designs have both exactly (decide_verdicts_first).
+      if (in_.map_verdict_only) p.nan_label = "not robust (stopped at first unstable point)";
       p.markers = nlohmann::json::array({{{"x", in_.controller.pid.kd_A_s_m},
                                           {"y", in_.controller.pid.kp_A_m},
                                           {"label", "design point"}}});
@@ -414,6 +418,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
           o.kd_relative_tolerance = in_.map_trace_tolerance;
           o.controller = in_.controller;
           o.floquet = in_.floquet;
+          if (in_.refine_speeds) o.refine_base_speeds_rad_s = in_.box.speeds_rad_s;
           const robust::RobustRow row =
               robust::TraceRobustRegion(driveline_, kin, o, parallel::Parallelism{1}).front();
           const double nan = std::nan("");

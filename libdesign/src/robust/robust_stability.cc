@@ -398,7 +398,7 @@ GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
             DesignBoxKinematics(driveline, fb, kinematics, options.refine_base_speeds_rad_s);
         RobustStabilityOptions ro;
         ro.floquet = options.floquet;
-        ro.decide_verdicts_first = true;  // S and the margin as brute force, 1.4-2.6x cheaper
+        ro.decide_verdicts_first = true;  // S and the margin as brute force, cheaper
         ro.stop_at_first_unstable = options.verdict_only;
         ro.first_point_hint =
             CorrespondingPoint(kinematics.box, options.first_point_hint, own.box);

@@ -117,14 +117,15 @@ struct RobustStabilityOptions {
   /// out of range: none.
   std::size_t first_point_hint{static_cast<std::size_t>(-1)};
   /// Verdicts first, margin to full accuracy only where it can be the worst: every point's
-  /// Floquet analysis stops once its verdict is settled (FloquetOptions::decide_verdict_early),
-  /// then the points whose exponent could be the largest (e + 2δ ≥ max over points of e − 2δ,
-  /// δ the point's error estimate, the bound tightened as recomputed values come in) are
-  /// recomputed with `floquet` as given. S, every verdict, the worst exponent and the worst point are then those of the
-  /// full computation (a settled verdict does not change with refinement; the worst point is
-  /// recomputed with the same options); `exponents_per_s` elsewhere carries only the early
-  /// estimates' accuracy (well inside 1/c of |ρ − 1| per point). 1.4–2.6× cheaper on the
-  /// Configuration I box. For maps of S and the margin; off for per-point exponent tables.
+  /// Floquet analysis stops once its verdict is settled (FloquetOptions::decide_verdict_early);
+  /// then the points that stopped early and whose exponent could be the largest
+  /// (e + 2δ ≥ max over points of e − 2δ, δ the point's error estimate, the bound tightened as
+  /// recomputed values come in) are recomputed with `floquet` as given. S, every verdict, the
+  /// worst exponent and the worst point are then those of the full computation (a settled
+  /// verdict does not change with refinement; the worst point is recomputed with the same
+  /// options); `exponents_per_s` elsewhere carries only the early estimates' accuracy (well
+  /// inside 1/10 of |ρ − 1| per point). 1.6–2.7× cheaper per design on the Configuration I boxes
+  /// (docs/performance.md). For maps of S and the margin; off for per-point exponent tables.
   bool decide_verdicts_first{false};
   bool IsValid(std::string* error) const;
 };

@@ -226,7 +226,9 @@ TEST(NcvAmbDriveline, LargePeriodicPartPointsAgreeWithTheAdaptiveReference) {
     steps[k++] = r.steps;
     std::printf("[ worst ] 1000 RPM, 8 deg: %s %d steps, max |mu - mu_ref| = %.2e (est. %.1e)\n",
                 floquet::MethodName(r.method), r.steps, worst, r.estimated_multiplier_error);
-    if (method == floquet::Method::kAutomatic) EXPECT_EQ(r.method, floquet::Method::kMagnus4);
+    if (method == floquet::Method::kAutomatic) {
+      EXPECT_EQ(r.method, floquet::Method::kMagnus4);
+    }
   }
   EXPECT_LT(steps[1], steps[0]);
 }

@@ -123,13 +123,12 @@ void BM_MapFull(benchmark::State& state) {
   state.counters["designs"] = static_cast<double>(r.robust.size());
   state.counters["points"] = r.points_evaluated.sum();
   state.counters["robust_designs"] = r.robust.sum();
-  state.counters["agree"] = (r.robust.array() == brute.robust.array()).all() &&
-                                    (r.index.array() == brute.index.array()).all() &&
-                                    (r.worst_exponent_per_s.array() ==
-                                     brute.worst_exponent_per_s.array())
-                                        .all()
-                                ? 1
-                                : 0;
+  state.counters["agree"] =
+      (r.robust.array() == brute.robust.array()).all() &&
+              (r.index.array() == brute.index.array()).all() &&
+              (r.worst_exponent_per_s.array() == brute.worst_exponent_per_s.array()).all()
+          ? 1
+          : 0;
 }
 
 void BM_MapVerdictOnly(benchmark::State& state) {

@@ -28,9 +28,9 @@ TEST(GoldenSection, FindsTheClosedFormMaximumAndShrinksTheBracketByTheGoldenRati
 
 TEST(GoldenSection, StopsWhenTheBracketIsNarrowEnough) {
   // cos on [-1, 2]: maximum at 0; the bracket must contain it when the stopping rule fires.
-  const GoldenSectionResult r = GoldenSectionMaximize(
-      [](double x) { return std::cos(x); }, -1.0, 2.0, 1000,
-      [](double lo, double hi) { return hi - lo <= 1e-6; });
+  const GoldenSectionResult r =
+      GoldenSectionMaximize([](double x) { return std::cos(x); }, -1.0, 2.0, 1000,
+                            [](double lo, double hi) { return hi - lo <= 1e-6; });
   EXPECT_LE(r.upper - r.lower, 1e-6);
   EXPECT_GT(r.upper - r.lower, 1e-6 * 0.5);  // it stopped at the first bracket below 1e-6
   EXPECT_LE(r.lower, 0.0);

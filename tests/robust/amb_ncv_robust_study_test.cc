@@ -36,9 +36,8 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   ASSERT_EQ(one.status.code, StudyStatus::Code::kComplete) << one.status.message;
   const RunReport two = RunSmoke(dir / "two", 2);
   ASSERT_EQ(two.status.code, StudyStatus::Code::kComplete) << two.status.message;
-  for (const char* f :
-       {"design_point.csv", "table_4_6.csv", "gain_map.csv", "variants.csv", "robust_region.csv",
-        "robust_region_outline.csv"}) {
+  for (const char* f : {"design_point.csv", "table_4_6.csv", "gain_map.csv", "variants.csv",
+                        "robust_region.csv", "robust_region_outline.csv"}) {
     ASSERT_TRUE(fs::exists(dir / "one" / f)) << f;
     EXPECT_EQ(ReadFile(dir / "one" / f), ReadFile(dir / "two" / f))
         << f << " differs between threads";
@@ -96,7 +95,8 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
     std::vector<std::pair<double, double>> expected;  // (kd, kp)
     for (const auto& rr : region) {
       if (!rr["kd_intervals_A_s_m"].empty())
-        expected.emplace_back(rr["kd_intervals_A_s_m"][0][0].get<double>(), rr["kp_A_m"].get<double>());
+        expected.emplace_back(rr["kd_intervals_A_s_m"][0][0].get<double>(),
+                              rr["kp_A_m"].get<double>());
     }
     for (auto it = region.rbegin(); it != region.rend(); ++it) {
       if (!(*it)["kd_intervals_A_s_m"].empty())

@@ -67,8 +67,11 @@ TEST(RenderPlots, HeatmapDrawsNanCellsGreyWithAFixedRange) {
   auto grey_fraction = [&](const std::string& png) {
     const std::string cmd =
         "/usr/bin/python3 -c \"import matplotlib.image as m, numpy as n; "
-        "a = (m.imread('" + (dir / png).string() + "')[:, :, :3] * 255).round(); "
-        "print(n.mean(n.all(n.abs(a - 211) <= 1, axis=2)))\" > " + (dir / "frac.txt").string();
+        "a = (m.imread('" +
+        (dir / png).string() +
+        "')[:, :, :3] * 255).round(); "
+        "print(n.mean(n.all(n.abs(a - 211) <= 1, axis=2)))\" > " +
+        (dir / "frac.txt").string();
     EXPECT_EQ(std::system(cmd.c_str()), 0);
     std::ifstream is(dir / "frac.txt");
     double f = -1;

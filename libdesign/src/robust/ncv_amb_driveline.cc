@@ -438,9 +438,10 @@ PointStability EvaluatePointStability(const DrivelinePeriodicPlant& plant,
     // max Re λ = ln ρ / T, and the error estimate is on the multipliers of Φ(T), so an error ε
     // is ε / (ρ T) in the exponent (the band AnalyzeFloquet judges marginality with).
     const double t = prepared.period_s();
-    out.exponent_error_per_s = std::isfinite(fr.estimated_multiplier_error) && fr.spectral_radius > 0
-                                   ? fr.estimated_multiplier_error / (fr.spectral_radius * t)
-                                   : std::numeric_limits<double>::infinity();
+    out.exponent_error_per_s =
+        std::isfinite(fr.estimated_multiplier_error) && fr.spectral_radius > 0
+            ? fr.estimated_multiplier_error / (fr.spectral_radius * t)
+            : std::numeric_limits<double>::infinity();
   }
   return out;
 }

@@ -400,8 +400,7 @@ GainMapResult ComputeGainMap(const NcvAmbDriveline& driveline,
         ro.floquet = options.floquet;
         ro.decide_verdicts_first = true;  // S and the margin as brute force, cheaper
         ro.stop_at_first_unstable = options.verdict_only;
-        ro.first_point_hint =
-            CorrespondingPoint(kinematics.box, options.first_point_hint, own.box);
+        ro.first_point_hint = CorrespondingPoint(kinematics.box, options.first_point_hint, own.box);
         const RobustStabilityResult r =
             EvaluateRobustStability(driveline, own, fb, ro, &ws.stability);
         out.points_evaluated(i, j) = static_cast<int>(r.evaluated);

@@ -104,8 +104,7 @@ OperatingBoxKinematics DesignBoxKinematics(const NcvAmbDriveline& driveline,
 
 /// The point of `to` in the same (torque, misalignment, temperature) case as point `index` of
 /// `from`, at the nearest speed (the boxes share their case axes); -1 if `index` is out of range.
-std::size_t CorrespondingPoint(const OperatingBox& from, std::size_t index,
-                               const OperatingBox& to);
+std::size_t CorrespondingPoint(const OperatingBox& from, std::size_t index, const OperatingBox& to);
 
 /// Options of EvaluateRobustStability.
 struct RobustStabilityOptions {

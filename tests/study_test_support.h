@@ -1,13 +1,16 @@
 #pragma once
-// Helpers shared by the tests that run shipped study files end to end: read an output file,
-// make a scratch folder, run a study file of the source tree with plots off.
+// Helpers shared by the tests that run shipped study files end to end: read an output file or
+// CSV table, make a scratch folder, run a study file of the source tree with plots off.
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "design/study/runner.h"
 #include "design/study/study_kind.h"
@@ -20,6 +23,40 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   std::stringstream ss;
   ss << is.rdbuf();
   return ss.str();
+}
+
+/// A CSV table written by a study: `#` comment lines, a header, numbers ("nan", "inf" parse).
+struct Csv {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  /// Index of the column `name`; a test failure (and 0) if there is none.
+  std::size_t Column(const std::string& name) const {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (columns[c] == name) return c;
+    }
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+/// Reads a study's CSV table (empty if the file cannot be read).
+inline Csv ReadCsv(const std::filesystem::path& path) {
+  Csv t;
+  std::istringstream is(ReadFile(path));
+  std::string line;
+  while (std::getline(is, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string cell;
+    if (t.columns.empty()) {
+      while (std::getline(ls, cell, ',')) t.columns.push_back(cell);
+      continue;
+    }
+    std::vector<double> row;
+    while (std::getline(ls, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
+    t.rows.push_back(row);
+  }
+  return t;
 }
 
 /// An empty folder `<temp>/<tag>_<pid>` (removed first if it exists).

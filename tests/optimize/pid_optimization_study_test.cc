@@ -40,11 +40,15 @@
 #include "design/study/input.h"
 #include "design/study/runner.h"
 #include "design/study/study_kind.h"
+#include "study_test_support.h"
 
 namespace design::study {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Csv;
+using testing::ReadCsv;
+using testing::ReadFile;
 
 // The smoke file's settings the independent re-evaluation needs.
 constexpr double kExponentScale = 0.01;   // [objective] default exponent_scale_per_s
@@ -55,13 +59,6 @@ constexpr double kObjectiveSlack = 1e-12;
 // The re-evaluated F is the same computation in a different order of calls: bit-identical up to
 // round-off of the sum.
 constexpr double kReEvaluationTolerance = 1e-9;
-
-std::string Read(const fs::path& p) {
-  std::ifstream is(p);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
 
 RunReport RunSmoke(const fs::path& out, int threads, bool resume) {
   RunOptions options;
@@ -76,7 +73,7 @@ RunReport RunSmoke(const fs::path& out, int threads, bool resume) {
 }
 
 nlohmann::json Results(const RunReport& r) {
-  return nlohmann::json::parse(Read(r.results_json))["results"];
+  return nlohmann::json::parse(ReadFile(r.results_json))["results"];
 }
 
 // The smoke file's box and driveline, built here from the library.
@@ -198,14 +195,15 @@ TEST(PidOptimizationStudy, SmokeRunImprovesTheStartResumesWithoutWorkAndIsThread
   for (const char* f :
        {"full_box_thesis.csv", "full_box_round1.csv", "full_box_round2.csv", "gain_map.csv"}) {
     ASSERT_TRUE(fs::exists(dir / "one" / f)) << f;
-    EXPECT_EQ(Read(dir / "one" / f), Read(dir / "two" / f)) << f << " differs between threads";
+    EXPECT_EQ(ReadFile(dir / "one" / f), ReadFile(dir / "two" / f))
+        << f << " differs between threads";
   }
   fs::remove_all(dir);
 }
 
 // smoke.toml with the nominal checks on and constrained (one round, no map), written to `dir`.
 fs::path NominalChecksStudy(const fs::path& dir, const std::string& extra) {
-  std::string text = Read(fs::path(DESIGN_SOURCE_DIR) / "studies/optimize/smoke.toml");
+  std::string text = ReadFile(fs::path(DESIGN_SOURCE_DIR) / "studies/optimize/smoke.toml");
   const auto cut = [&](const std::string& from) { text = text.substr(0, text.find(from)); };
   cut("[active_set]");
   text +=
@@ -315,42 +313,10 @@ TEST(PidOptimizationStudy, NominalImbalanceAndFrequencyPlacementAreReportedAndCo
   fs::remove_all(dir);
 }
 
-// A CSV table written by the study (comment lines `#`, a header, numbers; "nan" parses).
-struct Csv {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  std::size_t Column(const std::string& name) const {
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      if (columns[c] == name) return c;
-    }
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-};
-
-Csv ReadCsv(const fs::path& path) {
-  Csv t;
-  std::istringstream is(Read(path));
-  std::string line;
-  while (std::getline(is, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ls(line);
-    std::string cell;
-    if (t.columns.empty()) {
-      while (std::getline(ls, cell, ',')) t.columns.push_back(cell);
-      continue;
-    }
-    std::vector<double> row;
-    while (std::getline(ls, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
-    t.rows.push_back(row);
-  }
-  return t;
-}
-
 // smoke.toml with the given (text, replacement) edits, written to `dir`/study.toml.
 fs::path EditedSmokeStudy(const fs::path& dir,
                           const std::vector<std::pair<std::string, std::string>>& edits) {
-  std::string text = Read(fs::path(DESIGN_SOURCE_DIR) / "studies/optimize/smoke.toml");
+  std::string text = ReadFile(fs::path(DESIGN_SOURCE_DIR) / "studies/optimize/smoke.toml");
   for (const auto& [from, to] : edits) {
     const std::size_t at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
@@ -442,8 +408,8 @@ TEST(PidOptimizationStudy, FullBoxMapCellsAreEachDesignsRobustStabilityOverItsOw
   EXPECT_TRUE(found) << "the start design is not a map cell";
 
   // Resume in the same folder: the map's journal gains no line (nothing computed again).
-  const std::string journal = Read(dir / "out" / "journal-gain_map_full_box.jsonl");
-  const std::string table = Read(dir / "out" / "gain_map_full_box.csv");
+  const std::string journal = ReadFile(dir / "out" / "journal-gain_map_full_box.jsonl");
+  const std::string table = ReadFile(dir / "out" / "gain_map_full_box.csv");
   RunOptions options;
   options.output_dir = (dir / "out").string();
   options.parallelism.num_threads = 2;
@@ -453,8 +419,8 @@ TEST(PidOptimizationStudy, FullBoxMapCellsAreEachDesignsRobustStabilityOverItsOw
   const RunReport again = RunStudyFile(BuiltinStudies(), file.string(), options, progress);
   ASSERT_EQ(again.status.code, StudyStatus::Code::kComplete) << again.status.message;
   EXPECT_EQ(Results(again)["evaluations"].get<int>(), 0);
-  EXPECT_EQ(Read(dir / "out" / "journal-gain_map_full_box.jsonl"), journal);
-  EXPECT_EQ(Read(dir / "out" / "gain_map_full_box.csv"), table);
+  EXPECT_EQ(ReadFile(dir / "out" / "journal-gain_map_full_box.jsonl"), journal);
+  EXPECT_EQ(ReadFile(dir / "out" / "gain_map_full_box.csv"), table);
   fs::remove_all(dir);
 }
 

@@ -105,13 +105,9 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
     }
     ASSERT_FALSE(expected.empty());
     expected.push_back(expected.front());
-    std::istringstream ol(ReadFile(dir / "one" / "robust_region_outline.csv"));
+    const testing::Csv outline = testing::ReadCsv(dir / "one" / "robust_region_outline.csv");
     std::vector<std::pair<double, double>> got;
-    while (std::getline(ol, line)) {
-      if (line.empty() || line[0] == '#' || line[0] == 'k') continue;
-      const std::size_t comma = line.find(',');
-      got.emplace_back(std::stod(line.substr(0, comma)), std::stod(line.substr(comma + 1)));
-    }
+    for (const std::vector<double>& v : outline.rows) got.emplace_back(v[0], v[1]);
     EXPECT_EQ(got, expected);
   }
   // The first torsion mode on the load inertia (closed form in ncv_amb_driveline_test).

@@ -19,11 +19,14 @@
 #include "design/study/kinds.h"
 #include "design/study/progress.h"
 #include "design/study/run_context.h"
+#include "study_test_support.h"
 
 namespace design::study {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Csv;
+using testing::ReadCsv;
 using cd = std::complex<double>;
 
 // Rotor: one element 50 mm long, 100 mm diameter, rotations, axial and torsion held at both
@@ -80,36 +83,6 @@ kp_A_m = 15000
 kd_A_s_m = 175
 ki_A_m_s = 1000
 )" + controller_extra;
-}
-
-struct Csv {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  std::size_t Col(const std::string& name) const {
-    for (std::size_t c = 0; c < columns.size(); ++c)
-      if (columns[c] == name) return c;
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-};
-
-Csv ReadCsv(const fs::path& p) {
-  std::ifstream is(p);
-  Csv csv;
-  std::string line;
-  while (std::getline(is, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::stringstream ss(line);
-    std::string cell;
-    if (csv.columns.empty()) {
-      while (std::getline(ss, cell, ',')) csv.columns.push_back(cell);
-    } else {
-      std::vector<double> row;
-      while (std::getline(ss, cell, ',')) row.push_back(std::stod(cell));
-      csv.rows.push_back(row);
-    }
-  }
-  return csv;
 }
 
 struct StudyRun {
@@ -174,8 +147,8 @@ void CheckSensitivityAgainstClosedForm(const HandLoop& hand, const StudyRun& r, 
   ASSERT_GT(s.rows.size(), 10u);
   double worst = 0, worst_f = 0;
   for (const char* axis : {"AMB_b2", "AMB_b3"}) {
-    const std::size_t cm = s.Col(std::string(axis) + "_magnitude");
-    const std::size_t cp = s.Col(std::string(axis) + "_phase_deg");
+    const std::size_t cm = s.Column(std::string(axis) + "_magnitude");
+    const std::size_t cp = s.Column(std::string(axis) + "_phase_deg");
     for (const auto& row : s.rows) {
       const double w = 2 * M_PI * row[0];
       const cd got = std::polar(row[cm], row[cp] * M_PI / 180);
@@ -222,7 +195,7 @@ TEST(AmbFrequencyResponse, PidSensitivityIsTheClosedForm) {
   companion(1, 0) = companion(2, 1) = 1;
   const Eigen::Vector3cd roots = companion.eigenvalues();
   const Csv modes = ReadCsv(r.dir / "closed_loop_modes.csv");
-  const std::size_t cf = modes.Col("natural_frequency_Hz"), cz = modes.Col("damping_ratio");
+  const std::size_t cf = modes.Column("natural_frequency_Hz"), cz = modes.Column("damping_ratio");
   for (int i = 0; i < 3; ++i) {
     const double fn = std::abs(roots[i]) / (2 * M_PI);
     const double zeta = -roots[i].real() / std::abs(roots[i]);
@@ -277,8 +250,8 @@ axis = "b2"
 )",
                               "frf");
   const Csv f = ReadCsv(r.dir / "frf.csv");
-  const std::size_t cm = f.Col("y_b2_per_u_b2_magnitude_m_per_A");
-  const std::size_t cp = f.Col("y_b2_per_u_b2_phase_deg");
+  const std::size_t cm = f.Column("y_b2_per_u_b2_magnitude_m_per_A");
+  const std::size_t cp = f.Column("y_b2_per_u_b2_phase_deg");
   const HandLoop hand{true, 1.5e-4};
   double worst = 0;
   for (const auto& row : f.rows) {

@@ -203,16 +203,21 @@ OperatingBoxKinematics DesignBoxKinematics(const NcvAmbDriveline& driveline,
   return out;
 }
 
+std::size_t NearestPointInCase(const OperatingBox& box, std::size_t case_index,
+                               double speed_rad_s) {
+  const std::vector<double>& s = box.speeds_rad_s;
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    if (std::abs(s[i] - speed_rad_s) < std::abs(s[best] - speed_rad_s)) best = i;
+  }
+  return case_index * s.size() + best;
+}
+
 std::size_t CorrespondingPoint(const OperatingBox& from, std::size_t index,
                                const OperatingBox& to) {
   if (index >= from.size() || to.speeds_rad_s.empty()) return static_cast<std::size_t>(-1);
-  const double speed = from.speeds_rad_s[index % from.speeds_rad_s.size()];
-  const std::vector<double>& s = to.speeds_rad_s;
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < s.size(); ++i) {
-    if (std::abs(s[i] - speed) < std::abs(s[best] - speed)) best = i;
-  }
-  return from.CaseOf(index) * s.size() + best;
+  return NearestPointInCase(to, from.CaseOf(index),
+                            from.speeds_rad_s[index % from.speeds_rad_s.size()]);
 }
 
 bool RobustStabilityOptions::IsValid(std::string* error) const { return floquet.IsValid(error); }
@@ -448,8 +453,9 @@ std::vector<RobustRow> TraceRobustRegion(const NcvAmbDriveline& driveline,
         out.kp_A_m = options.kp_A_m[row];
         // The hint is per row (not per thread), so the row's result and cost do not depend
         // on which thread ran which row before.
-        std::size_t hint = kNone;
-        OperatingBox hint_box;  // the box `hint` indexes (designs may have their own boxes)
+        // The last unstable point as (kinematic case, speed): designs may have their own boxes.
+        std::size_t hint_case = kNone;
+        double hint_speed_rad_s = 0.0;
         auto robust_at = [&](double kd) {
           control::AxisControllerOptions c = options.controller;
           c.pid.kp_A_m = out.kp_A_m;
@@ -461,12 +467,13 @@ std::vector<RobustRow> TraceRobustRegion(const NcvAmbDriveline& driveline,
           ro.floquet = options.floquet;
           ro.floquet.decide_verdict_early = true;  // only verdicts are asked
           ro.stop_at_first_unstable = true;
-          ro.first_point_hint = CorrespondingPoint(hint_box, hint, own.box);
+          ro.first_point_hint =
+              hint_case == kNone ? kNone : NearestPointInCase(own.box, hint_case, hint_speed_rad_s);
           const RobustStabilityResult r =
               EvaluateRobustStability(driveline, own, fb, ro, &ws.stability);
           if (r.first_unstable_point != kNone) {
-            hint = r.first_unstable_point;
-            hint_box = own.box;
+            hint_case = own.box.CaseOf(r.first_unstable_point);
+            hint_speed_rad_s = own.box.Point(r.first_unstable_point).speed_rad_s;
           }
           ++out.designs_evaluated;
           out.points_evaluated += r.evaluated;

@@ -102,6 +102,9 @@ OperatingBoxKinematics DesignBoxKinematics(const NcvAmbDriveline& driveline,
                                            const std::vector<double>& base_speeds_rad_s,
                                            const SpeedRefinementOptions& options = {});
 
+/// The point of `box` in kinematic case `case_index` at the speed nearest to `speed_rad_s`.
+std::size_t NearestPointInCase(const OperatingBox& box, std::size_t case_index, double speed_rad_s);
+
 /// The point of `to` in the same (torque, misalignment, temperature) case as point `index` of
 /// `from`, at the nearest speed (the boxes share their case axes); -1 if `index` is out of range.
 std::size_t CorrespondingPoint(const OperatingBox& from, std::size_t index, const OperatingBox& to);

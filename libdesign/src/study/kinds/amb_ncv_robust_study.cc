@@ -306,7 +306,6 @@ class AmbNcvRobustStudy final : public PreparedStudy {
 
   // `hint`: the design point's worst box point, tried first by every design (the same for all,
   // so the map and its cost column do not depend on the thread count).
-  inline static const std::vector<double> kNoSpeeds{};
   StudyStatus RunMap(RunContext& context, const robust::OperatingBoxKinematics& kin,
                      double levitation_kp, std::size_t hint) const {
     SweepSpec spec{
@@ -325,7 +324,8 @@ class AmbNcvRobustStudy final : public PreparedStudy {
           const control::AmbFeedback fb = control::UniformFeedback(driveline_.ambs(), c);
           // Each design over its own box: the speed axis refined at ITS combination speeds.
           const robust::OperatingBoxKinematics own = robust::DesignBoxKinematics(
-              driveline_, fb, kin, in_.refine_speeds ? in_.box.speeds_rad_s : kNoSpeeds);
+              driveline_, fb, kin,
+              in_.refine_speeds ? in_.box.speeds_rad_s : std::vector<double>{});
           robust::RobustStabilityOptions ro;
           ro.floquet = in_.floquet;
           ro.decide_verdicts_first = true;  // S and margin as brute force, cheaper

@@ -581,12 +581,9 @@ class PidOptimizationStudy final : public PreparedStudy {
   /// that design's verification.
   robust::OperatingBoxKinematics DesignBox(const PidStudyModel& model,
                                            const control::AmbFeedback& fb) const {
-    robust::OperatingBoxKinematics kin = model.kinematics();
-    if (in_.refine_speeds) {
-      kin.box.speeds_rad_s =
-          robust::RefineSpeedsAtCombinations(model.driveline(), fb, in_.box.speeds_rad_s);
-    }
-    return kin;
+    return robust::DesignBoxKinematics(
+        model.driveline(), fb, model.kinematics(),
+        in_.refine_speeds ? in_.box.speeds_rad_s : std::vector<double>{});
   }
 
   /// The design over its full box (DesignBox); a journalled sweep, one line per operating point
@@ -745,7 +742,8 @@ class PidOptimizationStudy final : public PreparedStudy {
           ro.floquet = model.floquet();
           ro.decide_verdicts_first = true;  // S and margin as brute force, cheaper
           ro.stop_at_first_unstable = in_.map_verdict_only;
-          ro.first_point_hint = NearestBoxPoint(kin.box, hint_point);
+          ro.first_point_hint =
+              robust::NearestPointInCase(kin.box, hint_point.case_index, hint_point.speed_rad_s);
           const robust::RobustStabilityResult rr =
               robust::EvaluateRobustStability(d, kin, fb, ro, &ws);
           const DesignMetrics m = model.Evaluate(c, {}, &ws);  // the nominal metrics only
@@ -860,15 +858,6 @@ class PidOptimizationStudy final : public PreparedStudy {
 
   /// Index in `box` of the point with the case of `p` and the speed nearest to p's (lowest
   /// index on a tie).
-  static std::size_t NearestBoxPoint(const robust::OperatingBox& box, const CriticalPoint& p) {
-    const std::vector<double>& s = box.speeds_rad_s;
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < s.size(); ++i) {
-      if (std::abs(s[i] - p.speed_rad_s) < std::abs(s[best] - p.speed_rad_s)) best = i;
-    }
-    return p.case_index * s.size() + best;
-  }
-
   Inputs in_;
 };
 

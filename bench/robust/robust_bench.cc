@@ -7,7 +7,7 @@
 //                      point of the thesis design), S and margin only where S = 1,
 //   BM_TraceBoundary   the k_d interval of S = 1 per k_p row by probes and bisection.
 // Counters: designs, Floquet points evaluated, and `agree` = 1 if the map gives every design
-// the brute-force verdict (and, for BM_MapFull, bit-identical S and worst exponent). Model: 8 or
+// the brute-force verdict (and, for BM_MapFull, bit-identical S and worst exponent). Model: 9 or
 // 20 modes (argument), box 0/2500/4815 RPM x {0, 2500} N m x {0, 8} deg; map 6 x 6 (k_p 1e3 ...
 // 1e6.5 log, k_d 1 ... 1000 log), as a scaled-down Fig. 4.3.
 // BM_DesignBox: one design over the refined 248-point box of studies/robust/config1_pid.toml
@@ -243,15 +243,15 @@ void BM_ConfigOnePoint(benchmark::State& state) {
 BENCHMARK(BM_ConfigOnePoint)
 CONFIG_ONE_POINTS(0) CONFIG_ONE_POINTS(1) CONFIG_ONE_POINTS(2)->Unit(benchmark::kMillisecond);
 
-BENCHMARK(BM_MapBruteForce)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_MapFull)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MapBruteForce)->Arg(9)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MapFull)->Arg(9)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_DesignBox)
     ->ArgsProduct({{0, 1}, {0, 1}})
     ->ArgNames({"verdicts_first", "design"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK(BM_MapVerdictOnly)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_TraceBoundary)->Arg(8)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MapVerdictOnly)->Arg(9)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_TraceBoundary)->Arg(9)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

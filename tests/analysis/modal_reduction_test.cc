@@ -111,5 +111,33 @@ TEST(ModalReduction, OptionsValidation) {
   EXPECT_NE(err.find("static_correction"), std::string::npos);
 }
 
+// The shaft is axisymmetric with the same springs in y and z: every bending frequency is a
+// y/z pair. A truncation through a pair keeps an arbitrary, rounding-chosen part of the pair's
+// eigenspace, so it is refused with the two whole counts on either side; whole pairs are kept.
+TEST(ModalReduction, TruncationThroughARepeatedFrequencyIsRefused) {
+  const Case c = MakeCase();
+  ModalReductionOptions o;
+  o.reference = c.springs;
+  o.num_modes = 6;
+  const ModalReductionResult whole = ModalReduction(c.model, o);
+  ASSERT_EQ(whole.status, Status::kSuccess) << whole.message;
+  for (int k = 0; k < 6; k += 2) {  // the independent fact the check relies on: y/z pairs
+    EXPECT_NEAR(whole.basis_frequencies_rad_s(k + 1), whole.basis_frequencies_rad_s(k),
+                1e-9 * whole.basis_frequencies_rad_s(k));
+  }
+  EXPECT_GT(whole.first_truncated_frequency_rad_s,
+            (1 + 1e-3) * whole.highest_retained_frequency_rad_s);
+  o.num_modes = 5;
+  try {
+    ModalReduction(c.model, o);
+    ADD_FAILURE() << "a truncation through the third pair must be refused";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("num_modes = 5"), std::string::npos) << m;
+    EXPECT_NE(m.find("modes 5-6"), std::string::npos) << m;
+    EXPECT_NE(m.find("Use 4 or 6 modes"), std::string::npos) << m;
+  }
+}
+
 }  // namespace
 }  // namespace design::analysis

@@ -1,4 +1,4 @@
-// The `pid_optimization` study kind end to end on studies/optimize/smoke.toml (8 modes, a
+// The `pid_optimization` study kind end to end on studies/optimize/smoke.toml (9 modes, a
 // 3 x 2 x 2 box, two short COBYLA starts, two active-set rounds):
 //  - the run completes and says how many full-box verifications it took;
 //  - the optimised design is at least as good as the start (Table 4.5) by the study's own
@@ -139,7 +139,7 @@ TEST(PidOptimizationStudy, SmokeRunImprovesTheStartResumesWithoutWorkAndIsThread
 
   // Independent re-evaluation of the objective of both designs over the final critical set.
   robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
-  spec.num_modes = 8;
+  spec.num_modes = 9;
   const robust::NcvAmbDriveline d(spec);
   const robust::OperatingBoxKinematics kin = robust::ComputeBoxKinematics(d, SmokeBox());
   const nlohmann::json& th = r["thesis_design"];
@@ -238,10 +238,10 @@ TEST(PidOptimizationStudy, NominalImbalanceAndFrequencyPlacementAreReportedAndCo
   ASSERT_EQ(run.status.code, StudyStatus::Code::kComplete) << run.status.message;
   const nlohmann::json r = Results(run);
 
-  // The library's evaluators on a driveline built here: 8 modes (+ static correction for the
+  // The library's evaluators on a driveline built here: 9 modes (+ static correction for the
   // imbalance), the smoke box's speeds, G 40 at 5000 RPM on the Eq. 4.5 distribution.
   robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
-  spec.num_modes = 8;
+  spec.num_modes = 9;
   const robust::NcvAmbDriveline d(spec);
   spec.static_correction = true;
   const robust::NcvAmbDriveline dc(spec);
@@ -347,15 +347,15 @@ TEST(PidOptimizationStudy, FullBoxMapCellsAreEachDesignsRobustStabilityOverItsOw
   // Table 4.5 design (config1.md), so S lies strictly between 0 and 1 on a refined, non-uniform
   // speed grid; kp lower and kd upper = the start design (15000, 175), a map corner. The
   // optimisation is cut to one short start: only the map is under test here.
-  const fs::path file =
-      EditedSmokeStudy(dir, {{"modes = 8", "modes = 20"},
-                             {"speed_rpm = [1000, 3000, 4815]", "speed_rpm = [3000, 4088, 4815]"},
-                             {"refine_speeds = false", "refine_speeds = true"},
-                             {"kp_A_m = [1000, 3162277.66]\nkd_A_s_m = [1, 1000]",
-                              "kp_A_m = [15000, 60000]\nkd_A_s_m = [20, 175]"},
-                             {"starts = 2\nmax_evaluations = 8", "starts = 1\nmax_evaluations = 3"},
-                             {"max_rounds = 2", "max_rounds = 1"},
-                             {"[map]\ncount = 3\n", "[map]\ncount = 2\nover = \"full_box\"\n"}});
+  const fs::path file = EditedSmokeStudy(
+      dir, {{"modes = 9", "modes = 20"},
+            {"speed_rpm = [1000, 3000, 4815]", "speed_rpm = [3000, 4088, 4815]"},
+            {"refine_speeds = false", "refine_speeds = true"},
+            {"kp_A_m = [1000, 3162277.66]\nkd_A_s_m = [1, 1000]",
+             "kp_A_m = [15000, 60000]\nkd_A_s_m = [20, 175]"},
+            {"starts = 2\nmax_evaluations = 16", "starts = 1\nmax_evaluations = 3"},
+            {"max_rounds = 2", "max_rounds = 1"},
+            {"[map]\ncount = 3\n", "[map]\ncount = 2\nover = \"full_box\"\n"}});
   const RunReport run = RunFile(file, dir / "out");
   ASSERT_EQ(run.status.code, StudyStatus::Code::kComplete) << run.status.message;
   const nlohmann::json r = Results(run);
@@ -441,7 +441,7 @@ TEST(PidOptimizationStudy, VerdictOnlyFullBoxMapEqualsTheLibrarysGainMap) {
   ASSERT_EQ(map.rows.size(), 9u);
 
   robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
-  spec.num_modes = 8;
+  spec.num_modes = 9;
   const robust::NcvAmbDriveline d(spec);
   const robust::OperatingBoxKinematics kin = robust::ComputeBoxKinematics(d, SmokeBox());
   robust::RobustStabilityOptions ro;

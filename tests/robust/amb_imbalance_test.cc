@@ -4,7 +4,7 @@
 //    rest) whose steady-state synchronous harmonic matches the phasor solution;
 //  - the modal response against the full FE model's closed loop (placements on FE DOFs, force
 //    from the FE model directly): 20 modes with static correction agree to 1e-3; plain 20 modes
-//    are off by ~10 % (reported) and 40 plain modes are closer;
+//    are off by ~10 % (reported) and 41 plain modes are closer;
 //  - the balance-grade conversion against ISO 21940-11's permissible residual unbalance of each
 //    segment's mass (the lumped integral of the sine distribution);
 //  - the sweep's bookkeeping on the real driveline (peaks are the table's maxima, limits are
@@ -121,14 +121,14 @@ TEST(AmbImbalance, PhasorMatchesTheSteadyStateOfATimeDomainSimulation) {
 TEST(AmbImbalance, ModalResponseConvergesToTheFullFiniteElementModel) {
   NcvAmbDrivelineSpec corrected = Spec(20);
   corrected.static_correction = true;
-  const NcvAmbDriveline d20(Spec(20)), d40(Spec(40)), dsc(corrected);
+  const NcvAmbDriveline d20(Spec(20)), d41(Spec(41)), dsc(corrected);
   const model::RotorModel& fe = d20.fe_model();
   // The full model: FE matrices, AMBs placed on FE DOFs, the same controller. J_L acts on the
   // load end's torsion only, which the lateral imbalance does not excite at zero misalignment.
   const std::vector<control::AmbPlacement> fe_ambs = PlaceAmbs(fe, d20.spec().ambs);
   const control::AmbFeedback fb_fe = control::UniformFeedback(fe_ambs, Table45());
   const analysis::SynchronousExcitation exc = ReferenceExcitation(fe, {});
-  const std::vector<const NcvAmbDriveline*> models = {&d20, &d40, &dsc};
+  const std::vector<const NcvAmbDriveline*> models = {&d20, &d41, &dsc};
   std::vector<double> worst(models.size(), 0.0);
   for (double rpm : {1500.0, 3000.0, 4815.0}) {
     const double w = rpm * units::kRpmToRadPerS;
@@ -148,7 +148,7 @@ TEST(AmbImbalance, ModalResponseConvergesToTheFullFiniteElementModel) {
     }
   }
   std::printf(
-      "[ achieved ] modal vs full FE (%d DOFs), 1500/3000/4815 RPM: 20 modes %.2e, 40 modes "
+      "[ achieved ] modal vs full FE (%d DOFs), 1500/3000/4815 RPM: 20 modes %.2e, 41 modes "
       "%.2e, 20 modes + static correction (%d) %.2e\n",
       fe.num_dofs(), worst[0], worst[1], dsc.num_modes(), worst[2]);
   EXPECT_LT(worst[2], kModalVsFeTolerance);
@@ -156,7 +156,7 @@ TEST(AmbImbalance, ModalResponseConvergesToTheFullFiniteElementModel) {
 }
 
 TEST(AmbImbalance, BalanceGradeGivesEachSegmentItsIsoPermissibleUnbalance) {
-  const NcvAmbDriveline d(Spec(8));
+  const NcvAmbDriveline d(Spec(9));
   const model::RotorModel& fe = d.fe_model();
   const double grade = 6.3, speed = 5000 * units::kRpmToRadPerS;
   ReferenceImbalance ref;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -44,7 +45,7 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   }
   const nlohmann::json r = nlohmann::json::parse(ReadFile(one.results_json))["results"];
   robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
-  spec.num_modes = 8;  // the smoke file's model (the temperature law does not change K at 0)
+  spec.num_modes = 9;  // the smoke file's model (the temperature law does not change K at 0)
   const robust::NcvAmbDriveline d(spec);
   const control::LevitationLimit lev =
       control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs());
@@ -118,15 +119,15 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
     }
   }
   EXPECT_TRUE(torsion);
-  // Variants: the 6-mode model's levitation limit is the library's for 6 modes, and the
-  // collocated variant keeps the 8 modes of the file.
+  // Variants: the 7-mode model's levitation limit is the library's for 7 modes, and the
+  // collocated variant keeps the 9 modes of the file.
   ASSERT_EQ(r["variants"].size(), 2u);
-  spec.num_modes = 6;
-  const robust::NcvAmbDriveline d6(spec);
-  const double lev6 =
-      control::FindLevitationLimit(d6.NominalPlant(0.0).stiffness, d6.ambs()).kp_A_m;
-  EXPECT_NEAR(r["variants"][0]["levitation_limit_kp_A_m"].get<double>(), lev6, 1e-9 * lev6);
-  EXPECT_EQ(r["variants"][1]["modes"].get<int>(), 8);
+  spec.num_modes = 7;
+  const robust::NcvAmbDriveline d7(spec);
+  const double lev7 =
+      control::FindLevitationLimit(d7.NominalPlant(0.0).stiffness, d7.ambs()).kp_A_m;
+  EXPECT_NEAR(r["variants"][0]["levitation_limit_kp_A_m"].get<double>(), lev7, 1e-9 * lev7);
+  EXPECT_EQ(r["variants"][1]["modes"].get<int>(), 9);
   EXPECT_EQ(r["variants"][1]["sensor_offset_mm"].get<double>(), 0.0);
   fs::remove_all(dir);
 }
@@ -134,6 +135,29 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
 // The driveline described in study files (structure and AMBs from the shipped
 // ah64_config1_amb.toml, the U-joint chain in [ncv]) is the library's built-in Configuration I:
 // same levitation limit, Table 4.6 rows and Floquet exponents over the box.
+// Eight modes cut through Configuration I's repeated 1086.8 rad/s pair (the two bending planes):
+// refused when the file is read, at the key, with the whole counts either side.
+TEST(AmbNcvRobustStudy, ModesThroughARepeatedFrequencyAreRefusedAtTheKey) {
+  const fs::path dir = ScratchDir("amb_ncv_modes");
+  std::string text = ReadFile(fs::path(DESIGN_SOURCE_DIR) / "studies/robust/smoke.toml");
+  const std::size_t at = text.find("modes = 9\n");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 9, "modes = 8");
+  fs::create_directories(dir);
+  const fs::path file = dir / "study.toml";
+  std::ofstream(file) << text;
+  try {
+    ValidateStudyFile(BuiltinStudies(), file.string());
+    ADD_FAILURE() << "8 modes must be refused";
+  } catch (const StudyFileError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.key_path(), "driveline.modes") << m;
+    EXPECT_NE(m.find("study.toml:"), std::string::npos) << m;
+    EXPECT_NE(m.find("Use 7 or 9 modes"), std::string::npos) << m;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(AmbNcvRobustStudy, DrivelineFromFilesReproducesTheBuiltInConfigurationOne) {
   const fs::path dir = ScratchDir("amb_ncv_file");
   const RunReport rep = RunShippedStudy("studies/robust/config1_from_file.toml", dir, 2);

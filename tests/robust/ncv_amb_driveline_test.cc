@@ -251,7 +251,7 @@ TEST(NcvAmbDriveline, OperatingBoxWeightsIntegrateToOneAndIndexCountsStablePoint
 // their ω² scale exactly by 1 + s_t ΔT, whatever the bending sensitivity does.
 TEST(NcvAmbDriveline, TemperatureScalesTheTorsionStiffnessByItsSensitivity) {
   NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
-  spec.num_modes = 8;
+  spec.num_modes = 9;
   spec.bending_stiffness_per_K = -0.0625e-2 * 1.8;  // FMC Table 5.x values, per K
   spec.torsion_stiffness_per_K = -2.0e-5 * 1.8;
   spec.damping_per_K = 0.0;
@@ -278,7 +278,7 @@ TEST(NcvAmbDriveline, TemperatureScalesTheTorsionStiffnessByItsSensitivity) {
   EXPECT_NEAR(torsion_w2(dt) / torsion_w2(0), 1 + spec.torsion_stiffness_per_K * dt, 1e-9);
 }
 
-// A small box and model for the map tests (8 modes: fast).
+// A small box and model for the map tests (9 modes, every repeated frequency whole: fast).
 struct SmallCase {
   NcvAmbDriveline driveline;
   OperatingBoxKinematics kinematics;
@@ -287,7 +287,7 @@ struct SmallCase {
 const SmallCase& Small() {
   static const SmallCase c = [] {
     NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
-    spec.num_modes = 8;
+    spec.num_modes = 9;
     NcvAmbDriveline d(spec);
     OperatingBox box;
     box.speeds_rad_s = {0.0, 2500 * kRpmToRadPerS, 4815 * kRpmToRadPerS};

@@ -51,6 +51,28 @@ ModalReductionResult ModalReduction(const model::RotorModel& model,
     return r;
   }
   const int N = options.num_modes;
+  if (N < n) {
+    // A repeated natural frequency (the two bending planes of an axisymmetric shaft) has no
+    // preferred basis: cutting through it keeps an arbitrary part of the eigenspace, chosen by
+    // rounding, and a model that differs between builds (a 1% different modal mass at the NCV
+    // joints and opposite stability verdicts were seen between SSE2 and AVX-512 builds).
+    const double last = modes.frequencies_rad_s(N - 1), next = modes.frequencies_rad_s(N);
+    if (next - last <= kRepeatedFrequencyTolerance * next) {
+      int first = N - 1, end = N + 1;
+      while (first > 0 &&
+             last - modes.frequencies_rad_s(first - 1) <= kRepeatedFrequencyTolerance * last)
+        --first;
+      while (end < n && modes.frequencies_rad_s(end) - next <= kRepeatedFrequencyTolerance * next)
+        ++end;
+      std::ostringstream m;
+      m.precision(6);
+      m << "ModalReductionOptions.num_modes = " << N << " splits the repeated natural frequency "
+        << last << " rad/s (modes " << first + 1 << "-" << end
+        << "; the two planes of an axisymmetric shaft): the retained part of its eigenspace "
+        << "would be arbitrary. Use " << first << " or " << end << " modes";
+      throw InputError(m.str());
+    }
+  }
   Eigen::MatrixXd basis = modes.shapes.leftCols(N);
   r.highest_retained_frequency_rad_s = modes.frequencies_rad_s(N - 1);
   r.first_truncated_frequency_rad_s = N < n ? modes.frequencies_rad_s(N) : 0.0;

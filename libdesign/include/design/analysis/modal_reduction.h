@@ -23,9 +23,15 @@ struct ReferenceSpring {
   double stiffness{0.0};                  ///< [N/m] or [N m/rad], > 0
 };
 
+/// Natural frequencies within this relative distance count as one repeated frequency, which a
+/// truncation must keep or drop whole (ModalReduction throws InputError otherwise) [-].
+inline constexpr double kRepeatedFrequencyTolerance = 1e-6;
+
 /// Options of ModalReduction.
 struct ModalReductionOptions {
-  int num_modes{10};                       ///< retained undamped modes N [-]
+  /// Retained undamped modes N [-]; must not split a repeated frequency (see
+  /// kRepeatedFrequencyTolerance).
+  int num_modes{10};
   std::vector<ReferenceSpring> reference;  ///< added to K for the basis only
   /// Add one static correction mode per reference spring (needs `reference`).
   bool static_correction{false};

@@ -1,5 +1,7 @@
 #include "ncv_amb_input.h"
 
+#include <optional>
+
 #include "design/study/amb_input.h"
 #include "design/study/driveline_input.h"
 #include "design/study/sweep.h"
@@ -96,6 +98,20 @@ robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
   }
   std::string error;
   if (!spec.IsValid(&error)) root.Fail("driveline", error);
+  // The checks that need the model itself (a modal truncation through a repeated frequency):
+  // the model is built once here (tens of ms) so that they point at the study file's key.
+  try {
+    const robust::NcvAmbDriveline probe(spec);
+  } catch (const StudyFileError&) {
+    throw;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    const std::optional<Table> options = d && d->Has("segments") ? root.OptionalSubtable("ncv") : d;
+    if (options && options->Has("modes") && message.find("num_modes") != std::string::npos) {
+      options->Fail("modes", message);
+    }
+    root.Fail("driveline", message);
+  }
   return spec;
 }
 

@@ -13,6 +13,28 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Instruction set. The Floquet step loops and the robust sweeps are matrix products; Eigen's
+# kernels for the host's vector units (AVX2/AVX-512 with FMA) run them 2.2-2.8x faster than the
+# x86-64 baseline's SSE2 (docs/performance.md, "Round 6"). The flag is part of the ABI: Eigen
+# aligns its allocations to the vector width, so every translation unit that shares Eigen objects
+# must use the same value. It is applied to every target here and exported to consumers of
+# find_package(design). Set it empty (-DDESIGN_ARCH=) for a portable build, or to a fixed level
+# such as x86-64-v3 for binaries that run on other machines.
+set(DESIGN_ARCH "native" CACHE STRING
+  "Value of -march= for the project and its consumers; empty for the compiler's default")
+set(DESIGN_ARCH_FLAGS "")
+if(DESIGN_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=${DESIGN_ARCH}" DESIGN_ARCH_SUPPORTED_${DESIGN_ARCH})
+  if(DESIGN_ARCH_SUPPORTED_${DESIGN_ARCH})
+    set(DESIGN_ARCH_FLAGS "-march=${DESIGN_ARCH}")
+    add_compile_options(${DESIGN_ARCH_FLAGS})
+  else()
+    message(WARNING "design: the compiler does not accept -march=${DESIGN_ARCH}; building for its default")
+  endif()
+endif()
+message(STATUS "design: instruction set: ${DESIGN_ARCH_FLAGS}")
+
 option(DESIGN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DESIGN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(DESIGN_BUILD_EXAMPLES "Build the API examples" ON)

@@ -17,4 +17,7 @@ add_library(design INTERFACE)
 add_library(design::design ALIAS design)
 set_target_properties(design PROPERTIES EXPORT_NAME design)
 target_link_libraries(design INTERFACE ${design_present_areas} ${DESIGN_SOLVER_TARGETS})
+# Consumers compile Eigen code that exchanges objects with ours: same instruction set (see the
+# top-level DESIGN_ARCH).
+target_compile_options(design INTERFACE ${DESIGN_ARCH_FLAGS})
 install(TARGETS design EXPORT designTargets)

@@ -245,7 +245,10 @@ TEST(ClosedForm, ConstantSystemExponentsAreEigenvaluesExactly) {
     for (int i = 0; i < 4; ++i) best = std::min(best, std::abs(ev(i) - m.exponent_per_s));
     EXPECT_LT(best, 1e-12 * std::abs(m.exponent_per_s));
   }
-  EXPECT_NEAR(r.max_real_exponent_per_s, ev.real().maxCoeff(), 1e-12);
+  // Relative, as above: |A0| ~ 1e6 leaves the -4 1/s eigenvalue ~1e-12 of rounding freedom
+  // between two eigen-solves (balanced and not, SSE2 or AVX-512 kernels).
+  EXPECT_NEAR(r.max_real_exponent_per_s, ev.real().maxCoeff(),
+              1e-12 * std::abs(ev.real().maxCoeff()));
 }
 
 TEST(Driveline, EveryMethodAgreesWithTightReferenceAt1000Rpm) {

@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "design/core/version.h"
 #include "design/study/runner.h"
 #include "study/toy_study.h"
 
@@ -196,6 +197,10 @@ TEST_F(SweepRun, ResultsJsonEchoesInputsAndProvenance) {
   EXPECT_EQ(j.at("study").at("kind"), "toy");
   EXPECT_EQ(j.at("inputs").at("as_given").at("grid").at("y_deg").size(), 7u);
   EXPECT_TRUE(j.at("program").contains("git_revision"));
+  // The instruction sets the numbers were computed with (they differ in the last bits).
+  EXPECT_EQ(j.at("program").at("instruction_sets"), design::InstructionSets());
+  EXPECT_NE(j.at("program").at("instruction_sets").get<std::string>().find("SSE2"),
+            std::string::npos);
   EXPECT_TRUE(j.at("run").contains("wall_time_s"));
   EXPECT_EQ(j.at("results").at("points"), kPoints);
 }

@@ -48,7 +48,10 @@ RunReport RunValidated(ValidatedStudy& study, const RunOptions& options, Progres
   if (report.status.code != StudyStatus::Code::kComplete) return report;
 
   nlohmann::json j;
-  j["program"] = {{"name", "design"}, {"version", Version()}, {"git_revision", GitRevision()}};
+  j["program"] = {{"name", "design"},
+                  {"version", Version()},
+                  {"git_revision", GitRevision()},
+                  {"instruction_sets", InstructionSets()}};
   j["study"] = {{"file", study.file},
                 {"files", study.input.Files()},
                 {"kind", study.kind},

@@ -25,6 +25,13 @@ function(design_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused -Woverloaded-virtual
     -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  # GCC 12 reports its own AVX-512 intrinsic headers as reading uninitialised values when Eigen
+  # inlines them (GCC bug 105593, fixed in GCC 13): ~1700 false warnings per translation unit
+  # that multiplies matrices with DESIGN_ARCH=native on an AVX-512 machine.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13
+     AND DESIGN_ARCH_FLAGS)
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+  endif()
 endfunction()
 
 # design_library(<area> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] INCLUDE_DIR dir)

@@ -457,8 +457,11 @@ TEST(Options, MethodNamesRoundTripAndDistanceIgnoresUnwatchedMultipliers) {
   // Reference {1, 0.5i, 0.01}: with radius 0.05 only the first two count; nearest distances 1e-3
   // and 0.
   FloquetResult ref;
-  for (std::complex<double> mu : {std::complex<double>(1.0, 0.0), {0.0, 0.5}, {0.01, 0.0}})
-    ref.multipliers.push_back({mu});
+  for (std::complex<double> mu : {std::complex<double>(1.0, 0.0), {0.0, 0.5}, {0.01, 0.0}}) {
+    FloquetMultiplier entry;
+    entry.multiplier = mu;
+    ref.multipliers.push_back(entry);
+  }
   Eigen::VectorXcd computed(3);
   computed << std::complex<double>(1.001, 0.0), std::complex<double>(0.0, 0.5),
       std::complex<double>(0.3, 0.0);
@@ -476,6 +479,57 @@ TEST(Options, InvalidFieldsAreNamed) {
   EXPECT_THROW(PreparedSystem{s}, InputError);
 }
 
+// The same E(t), A(t) given as a callable, which always solves the E rows at every evaluation:
+// the independent reference for the Fourier-series evaluation of a descriptor system's P(t).
+CallablePeriodicSystem AsCallable(const PeriodicSystem& s) {
+  CallablePeriodicSystem c;
+  c.period_s = s.period_s;
+  c.num_states = s.num_states();
+  c.mean_E = s.E->mean;
+  c.mean_A = s.A.mean;
+  c.evaluate = [s](double t, Eigen::Ref<Eigen::MatrixXd> e, Eigen::Ref<Eigen::MatrixXd> a) {
+    const double phase = 2.0 * M_PI * t / s.period_s;
+    s.E->EvaluateAtPhase(phase, e);
+    s.A.EvaluateAtPhase(phase, a);
+  };
+  return c;
+}
+
+// A descriptor system (1 % inertia modulation) is evaluated through the Fourier series of
+// E^-1 A - L; with the same fixed steps the multipliers equal the callable's (LU per
+// evaluation) to round-off, and the default analyses agree within their tolerance. A strong
+// modulation (90 %: harmonics decay by 0.63 per order, too slowly for 256 samples) keeps the
+// solve.
+TEST(DescriptorSeries, MatchesTheSolvePerEvaluation) {
+  for (double modulation : {0.01, 0.9}) {
+    SCOPED_TRACE(::testing::Message() << "E modulation " << modulation);
+    PeriodicSystem sys = testing::DrivelineLikeSystem(46, 1000.0);
+    const int m = 23;
+    sys.E->harmonics.front().cosine.bottomRightCorner(m, m) =
+        modulation * sys.E->mean.bottomRightCorner(m, m);
+    const PreparedSystem fourier(sys), callable(AsCallable(sys));
+    EXPECT_EQ(fourier.descriptor_as_series(), modulation < 0.5);
+    EXPECT_FALSE(callable.descriptor_as_series());
+    if (!fourier.descriptor_as_series()) continue;  // (the Workspace test analyses such a one)
+    EXPECT_LT(fourier.descriptor_series_error(), 1e-12);
+    FloquetOptions fixed;
+    fixed.method = Method::kExponentialRK4;
+    fixed.fixed_steps = 208;
+    fixed.associate_nominal_modes = false;
+    FloquetWorkspace wf(fourier), wc(callable);
+    const FloquetResult a = AnalyzeFloquet(fourier, fixed, &wf);
+    const FloquetResult b = AnalyzeFloquet(callable, fixed, &wc);
+    EXPECT_LT(MaxMultiplierDistance(b, a, 0.05), 1e-11);
+    FloquetOptions tight;
+    tight.associate_nominal_modes = false;
+    const FloquetResult c = AnalyzeFloquet(fourier, tight, &wf);
+    const FloquetResult d = AnalyzeFloquet(callable, tight, &wc);
+    ASSERT_EQ(c.status, FloquetStatus::kConverged) << c.message;
+    ASSERT_EQ(d.status, FloquetStatus::kConverged) << d.message;
+    EXPECT_LT(MaxMultiplierDistance(d, c, 0.05), 2e-8);
+  }
+}
+
 }  // namespace
 }  // namespace design::floquet
 
@@ -485,15 +539,19 @@ namespace {
 // A workspace made for an explicit system lacks the descriptor scratch: reusing it on a system
 // of the same size with a periodic E must be refused as bad input, not abort (found by the
 // Chapter 3 study, whose mass matrix turns periodic with misalignment).
+// The E modulation is 95 % so that P(t) = E^-1 A - L has no series that converges by 256
+// samples and the descriptor path (LU solve per evaluation, its own scratch) is kept.
 TEST(Workspace, ExplicitWorkspaceIsRefusedForAPeriodicDescriptorSystem) {
   const PeriodicSystem explicit_system = Mathieu(1.0, 0.5);
   PeriodicSystem descriptor = explicit_system;
   FourierMatrix e;
   e.mean = Eigen::MatrixXd::Identity(2, 2);
-  e.harmonics.push_back({1, Eigen::MatrixXd(), (Eigen::MatrixXd(2, 2) << 0, 0, 0, 0.1).finished()});
+  e.harmonics.push_back(
+      {1, Eigen::MatrixXd(), (Eigen::MatrixXd(2, 2) << 0, 0, 0, 0.95).finished()});
   descriptor.E = e;
   const PreparedSystem prepared_explicit(explicit_system);
   const PreparedSystem prepared_descriptor(descriptor);
+  ASSERT_FALSE(prepared_descriptor.descriptor_as_series());
   FloquetWorkspace workspace(prepared_explicit);
   EXPECT_TRUE(workspace.Fits(prepared_explicit));
   EXPECT_FALSE(workspace.Fits(prepared_descriptor));

@@ -62,12 +62,17 @@ TEST(NoAllocation, CounterSeesAllocations) {
 
 TEST(NoAllocation, MonodromyStepLoop) {
   for (int n : {46, 100}) {
-    // Descriptor E(t) (LU per node) and constant E (explicit coefficients).
+    // Descriptor E(t): 1 % inertia modulation (evaluated as a Fourier series of E^-1 A) and
+    // 90 % (no series converges: LU per node); constant E (explicit coefficients).
     PeriodicSystem descriptor = testing::DrivelineLikeSystem(n, 1000.0);
+    PeriodicSystem strong = descriptor;
+    strong.E->harmonics.front().cosine.bottomRightCorner(n / 2, n / 2) =
+        0.9 * strong.E->mean.bottomRightCorner(n / 2, n / 2);
     PeriodicSystem explicit_form = descriptor;
     if (explicit_form.E) explicit_form.E->harmonics.clear();
-    for (const PeriodicSystem& s : {descriptor, explicit_form}) {
-      const PreparedSystem sys(s);
+    for (const PeriodicSystem* s : {&descriptor, &strong, &explicit_form}) {
+      const PreparedSystem sys(*s);
+      EXPECT_EQ(sys.descriptor_as_series(), s == &descriptor);
       for (Method m : {Method::kExponentialRK4, Method::kLawson4}) {
         EXPECT_EQ(CountAllocations(sys, m, 16), 0) << "n = " << n << " " << MethodName(m);
       }

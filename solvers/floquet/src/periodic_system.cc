@@ -340,7 +340,82 @@ void PreparedSystem::Finish() {
     EvaluatePeriodicRows(base_period_s() * k / kSamples, &scratch, p);
     p_norm_bound_ = std::max(p_norm_bound_, InfNorm(p));
   }
-  if (kind_ == Kind::kDescriptorFourier) max_order_ = std::max(max_order_, 1);
+  if (kind_ == Kind::kDescriptorFourier) {
+    max_order_ = std::max(max_order_, 1);
+    ConvertDescriptorToSeries(&scratch);
+  }
+}
+
+void PreparedSystem::ConvertDescriptorToSeries(Scratch* scratch) {
+  // P(t) = E(t)^-1 A(t) - L is smooth and periodic but not a trigonometric polynomial: its
+  // harmonics decay geometrically with the relative size of the E modulation. Sampled at M
+  // points per base period, its discrete Fourier coefficients up to order K < M/4 are exact to
+  // the aliasing of orders beyond M - K, so once the coefficients above K fall below
+  // kSeriesTolerance of the largest, the series is P(t) to that accuracy and is evaluated as
+  // a sum of K harmonics: no LU solve of the E rows per evaluation (a quarter of the step loop
+  // at 100 states with AVX-512, docs/performance.md round 6). Checked at points between the
+  // samples; a series that does not converge by M = kMaxSamples keeps the descriptor path.
+  constexpr double kSeriesTolerance = 1e-15;
+  constexpr int kMaxSamples = 256;
+  const double scale = std::max(p_norm_bound_, InfNorm(l_.topRows(r_)));
+  if (!(scale > 0)) return;
+  Eigen::MatrixXd p(r_, n_);
+  for (int m = 32; m <= kMaxSamples; m *= 2) {
+    std::vector<Eigen::MatrixXd> samples(static_cast<std::size_t>(m));
+    for (int j = 0; j < m; ++j) {
+      EvaluatePeriodicRows(base_period_s() * j / m, scratch, p);
+      samples[static_cast<std::size_t>(j)] = p;
+    }
+    // Coefficients of orders 0 .. m/2 - 1 (p = a_0 + sum_k a_k cos k phi + b_k sin k phi).
+    std::vector<Eigen::MatrixXd> cos_k, sin_k;
+    double tail = 0.0;
+    int order = 0;
+    for (int k = 0; k < m / 2; ++k) {
+      Eigen::MatrixXd c = Eigen::MatrixXd::Zero(r_, n_), sn = Eigen::MatrixXd::Zero(r_, n_);
+      for (int j = 0; j < m; ++j) {
+        const double phi = kTwoPi * k * j / m;
+        c += std::cos(phi) * samples[static_cast<std::size_t>(j)];
+        sn += std::sin(phi) * samples[static_cast<std::size_t>(j)];
+      }
+      c *= (k == 0 ? 1.0 : 2.0) / m;
+      sn *= 2.0 / m;
+      const double size = std::max(InfNorm(c), InfNorm(sn));
+      if (k > m / 4) {
+        tail = std::max(tail, size);
+      } else if (size > kSeriesTolerance * scale) {
+        order = k;
+      }
+      cos_k.push_back(std::move(c));
+      sin_k.push_back(std::move(sn));
+    }
+    if (tail > kSeriesTolerance * scale) continue;  // not resolved by m samples
+    std::vector<int> orders;
+    std::vector<Eigen::MatrixXd> ps, pc;
+    for (int k = 0; k <= order; ++k) {
+      orders.push_back(k);
+      ps.push_back(std::move(sin_k[static_cast<std::size_t>(k)]));
+      pc.push_back(std::move(cos_k[static_cast<std::size_t>(k)]));
+    }
+    // Independent check between the samples, where the series is interpolating.
+    double error = 0.0;
+    for (int j = 0; j < 16; ++j) {
+      const double t = base_period_s() * (j + 0.3819660112501051) / 16;
+      EvaluatePeriodicRows(t, scratch, p);
+      const double phase = kTwoPi * t / base_period_s();
+      for (std::size_t k = 0; k < orders.size(); ++k) {
+        p -= std::sin(orders[k] * phase) * ps[k] + std::cos(orders[k] * phase) * pc[k];
+      }
+      error = std::max(error, InfNorm(p));
+    }
+    if (error > 1e3 * kSeriesTolerance * scale) return;
+    orders_ = std::move(orders);
+    p_sin_ = std::move(ps);
+    p_cos_ = std::move(pc);
+    series_error_ = error / scale;
+    series_orders_ = order + 1;
+    kind_ = Kind::kExplicitFourier;
+    return;
+  }
 }
 
 Eigen::MatrixXd PreparedSystem::ConstantPart() const {

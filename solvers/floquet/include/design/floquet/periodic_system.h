@@ -117,6 +117,15 @@ class PreparedSystem {
   void InternalToUser(const Eigen::Ref<const Eigen::MatrixXd>& internal,
                       Eigen::Ref<Eigen::MatrixXd> user) const;
 
+  /// A periodic E(t) whose P(t) = E(t)^-1 A(t) - L is evaluated from its Fourier series (the
+  /// harmonics above the last kept are below 1e-15 of max(||P||, ||L||), checked between the
+  /// samples) instead of by an LU solve of the E rows per evaluation. False for an explicit or
+  /// callable system and for a descriptor series that does not converge by 256 samples.
+  bool descriptor_as_series() const { return series_orders_ > 0; }
+  /// Largest deviation of that series from the solve at the check points, relative to
+  /// max(||P||, ||L||) (0 when not converted) [-].
+  double descriptor_series_error() const { return series_error_; }
+
   /// Scratch for EvaluatePeriodicRows, sized from the model.
   struct Scratch {
     Eigen::MatrixXd e, a, y;
@@ -135,6 +144,7 @@ class PreparedSystem {
   enum class Kind { kExplicitFourier, kDescriptorFourier, kCallable };
   void Balance();
   void Finish();
+  void ConvertDescriptorToSeries(Scratch* scratch);
   Kind kind_{Kind::kExplicitFourier};
   int n_{0}, r_{0}, re_{0};  // states, active rows, rows where E differs from identity
   bool e_coupled_{false};    // E[0:re, re:n] not identically zero
@@ -143,6 +153,8 @@ class PreparedSystem {
   int max_order_{0};
   bool constant_{true};
   double p_norm_bound_{0.0};
+  double series_error_{0.0};  // descriptor systems evaluated as a series: its checked error
+  int series_orders_{0};      // and its number of harmonics (0: not converted)
   std::vector<int> perm_;
   Eigen::MatrixXd l_;
   Eigen::VectorXd balance_;  // balancing scale d of the permuted L; l_ = D^-1 L D

@@ -195,10 +195,10 @@ SynchronousSweepResult SynchronousSweep(const PlantAtSpeed& plant, const AmbFeed
             added.emplace_back(x, std::move(s));
             return val;
           };
-          GoldenSectionMaximize(at, a, b, std::numeric_limits<int>::max(),
-                                [&](double lo, double hi) {
-                                  return hi - lo <= options.peak_speed_tolerance * 0.5 * (lo + hi);
-                                });
+          GoldenSectionMaximize(
+              at, a, b, std::numeric_limits<int>::max(), [&](double left, double right) {
+                return right - left <= options.peak_speed_tolerance * 0.5 * (left + right);
+              });
         }
       }
     }

@@ -132,9 +132,6 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
   fs::remove_all(dir);
 }
 
-// The driveline described in study files (structure and AMBs from the shipped
-// ah64_config1_amb.toml, the U-joint chain in [ncv]) is the library's built-in Configuration I:
-// same levitation limit, Table 4.6 rows and Floquet exponents over the box.
 // Eight modes cut through Configuration I's repeated 1086.8 rad/s pair (the two bending planes):
 // refused when the file is read, at the key, with the whole counts either side.
 TEST(AmbNcvRobustStudy, ModesThroughARepeatedFrequencyAreRefusedAtTheKey) {
@@ -158,6 +155,9 @@ TEST(AmbNcvRobustStudy, ModesThroughARepeatedFrequencyAreRefusedAtTheKey) {
   fs::remove_all(dir);
 }
 
+// The driveline described in study files (structure and AMBs from the shipped
+// ah64_config1_amb.toml, the U-joint chain in [ncv]) is the library's built-in Configuration I:
+// same levitation limit, Table 4.6 rows and Floquet exponents over the box.
 TEST(AmbNcvRobustStudy, DrivelineFromFilesReproducesTheBuiltInConfigurationOne) {
   const fs::path dir = ScratchDir("amb_ncv_file");
   const RunReport rep = RunShippedStudy("studies/robust/config1_from_file.toml", dir, 2);

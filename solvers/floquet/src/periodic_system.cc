@@ -332,21 +332,25 @@ void PreparedSystem::Balance() {
 
 void PreparedSystem::Finish() {
   if (kind_ == Kind::kExplicitFourier) return;
-  // Sampled estimate of max ||P(t)||_inf where E^-1 makes P non-polynomial.
+  // Sampled estimate of max ||P(t)||_inf where E^-1 makes P non-polynomial; a descriptor
+  // system keeps the samples for its Fourier series.
   Scratch scratch = MakeScratch();
-  Eigen::MatrixXd p(r_, n_);
   constexpr int kSamples = 64;
+  const bool keep = kind_ == Kind::kDescriptorFourier;
+  std::vector<Eigen::MatrixXd> samples(keep ? kSamples : 1, Eigen::MatrixXd(r_, n_));
   for (int k = 0; k < kSamples; ++k) {
+    Eigen::MatrixXd& p = samples[keep ? static_cast<std::size_t>(k) : 0];
     EvaluatePeriodicRows(base_period_s() * k / kSamples, &scratch, p);
     p_norm_bound_ = std::max(p_norm_bound_, InfNorm(p));
   }
   if (kind_ == Kind::kDescriptorFourier) {
     max_order_ = std::max(max_order_, 1);
-    ConvertDescriptorToSeries(&scratch);
+    ConvertDescriptorToSeries(std::move(samples), &scratch);
   }
 }
 
-void PreparedSystem::ConvertDescriptorToSeries(Scratch* scratch) {
+void PreparedSystem::ConvertDescriptorToSeries(std::vector<Eigen::MatrixXd> samples,
+                                               Scratch* scratch) {
   // P(t) = E(t)^-1 A(t) - L is smooth and periodic but not a trigonometric polynomial: its
   // harmonics decay geometrically with the relative size of the E modulation. Sampled at M
   // points per base period, its discrete Fourier coefficients up to order K < M/4 are exact to
@@ -355,17 +359,27 @@ void PreparedSystem::ConvertDescriptorToSeries(Scratch* scratch) {
   // a sum of K harmonics: no LU solve of the E rows per evaluation (a quarter of the step loop
   // at 100 states with AVX-512, docs/performance.md round 6). Checked at points between the
   // samples; a series that does not converge by M = kMaxSamples keeps the descriptor path.
+  // `samples` holds P at j T / samples.size(); finer levels interleave new samples with them.
   constexpr double kSeriesTolerance = 1e-15;
   constexpr int kMaxSamples = 256;
   const double scale = std::max(p_norm_bound_, InfNorm(l_.topRows(r_)));
   if (!(scale > 0)) return;
   Eigen::MatrixXd p(r_, n_);
   for (int m = 32; m <= kMaxSamples; m *= 2) {
-    std::vector<Eigen::MatrixXd> samples(static_cast<std::size_t>(m));
-    for (int j = 0; j < m; ++j) {
-      EvaluatePeriodicRows(base_period_s() * j / m, scratch, p);
-      samples[static_cast<std::size_t>(j)] = p;
+    while (static_cast<int>(samples.size()) < m) {
+      const int have = static_cast<int>(samples.size());
+      std::vector<Eigen::MatrixXd> finer(2 * static_cast<std::size_t>(have));
+      for (int j = 0; j < have; ++j) {
+        finer[2 * static_cast<std::size_t>(j)] = std::move(samples[static_cast<std::size_t>(j)]);
+        EvaluatePeriodicRows(base_period_s() * (2 * j + 1) / (2 * have), scratch, p);
+        finer[2 * static_cast<std::size_t>(j) + 1] = p;
+      }
+      samples = std::move(finer);
     }
+    const int stride = static_cast<int>(samples.size()) / m;
+    auto sample = [&](int j) -> const Eigen::MatrixXd& {
+      return samples[static_cast<std::size_t>(j * stride)];
+    };
     // Coefficients of orders 0 .. m/2 - 1 (p = a_0 + sum_k a_k cos k phi + b_k sin k phi).
     std::vector<Eigen::MatrixXd> cos_k, sin_k;
     double tail = 0.0;
@@ -374,8 +388,8 @@ void PreparedSystem::ConvertDescriptorToSeries(Scratch* scratch) {
       Eigen::MatrixXd c = Eigen::MatrixXd::Zero(r_, n_), sn = Eigen::MatrixXd::Zero(r_, n_);
       for (int j = 0; j < m; ++j) {
         const double phi = kTwoPi * k * j / m;
-        c += std::cos(phi) * samples[static_cast<std::size_t>(j)];
-        sn += std::sin(phi) * samples[static_cast<std::size_t>(j)];
+        c += std::cos(phi) * sample(j);
+        sn += std::sin(phi) * sample(j);
       }
       c *= (k == 0 ? 1.0 : 2.0) / m;
       sn *= 2.0 / m;
@@ -412,7 +426,7 @@ void PreparedSystem::ConvertDescriptorToSeries(Scratch* scratch) {
     p_sin_ = std::move(ps);
     p_cos_ = std::move(pc);
     series_error_ = error / scale;
-    series_orders_ = order + 1;
+    descriptor_as_series_ = true;
     kind_ = Kind::kExplicitFourier;
     return;
   }

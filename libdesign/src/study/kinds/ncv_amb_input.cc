@@ -102,8 +102,6 @@ robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
   // the model is built once here (tens of ms) so that they point at the study file's key.
   try {
     const robust::NcvAmbDriveline probe(spec);
-  } catch (const StudyFileError&) {
-    throw;
   } catch (const InputError& e) {
     const std::string message = e.what();
     const std::optional<Table> options = d && d->Has("segments") ? root.OptionalSubtable("ncv") : d;

@@ -121,7 +121,7 @@ class PreparedSystem {
   /// harmonics above the last kept are below 1e-15 of max(||P||, ||L||), checked between the
   /// samples) instead of by an LU solve of the E rows per evaluation. False for an explicit or
   /// callable system and for a descriptor series that does not converge by 256 samples.
-  bool descriptor_as_series() const { return series_orders_ > 0; }
+  bool descriptor_as_series() const { return descriptor_as_series_; }
   /// Largest deviation of that series from the solve at the check points, relative to
   /// max(||P||, ||L||) (0 when not converted) [-].
   double descriptor_series_error() const { return series_error_; }
@@ -144,7 +144,7 @@ class PreparedSystem {
   enum class Kind { kExplicitFourier, kDescriptorFourier, kCallable };
   void Balance();
   void Finish();
-  void ConvertDescriptorToSeries(Scratch* scratch);
+  void ConvertDescriptorToSeries(std::vector<Eigen::MatrixXd> samples, Scratch* scratch);
   Kind kind_{Kind::kExplicitFourier};
   int n_{0}, r_{0}, re_{0};  // states, active rows, rows where E differs from identity
   bool e_coupled_{false};    // E[0:re, re:n] not identically zero
@@ -153,8 +153,8 @@ class PreparedSystem {
   int max_order_{0};
   bool constant_{true};
   double p_norm_bound_{0.0};
-  double series_error_{0.0};  // descriptor systems evaluated as a series: its checked error
-  int series_orders_{0};      // and its number of harmonics (0: not converted)
+  bool descriptor_as_series_{false};  // a descriptor system evaluated as a series,
+  double series_error_{0.0};          // with this checked error
   std::vector<int> perm_;
   Eigen::MatrixXd l_;
   Eigen::VectorXd balance_;  // balancing scale d of the permuted L; l_ = D^-1 L D

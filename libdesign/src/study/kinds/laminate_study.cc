@@ -5,10 +5,12 @@
 #include <limits>
 
 #include "design/material/equivalent_wall.h"
+#include "design/core/units.h"
 #include "design/material/temperature.h"
 #include "design/section/torsional_buckling.h"
 #include "design/section/tube.h"
 #include "design/study/kinds.h"
+#include "design/study/laminate_input.h"
 #include "design/study/sweep.h"
 
 namespace design::study {
@@ -17,7 +19,7 @@ namespace {
 using material::EquivalentWall;
 using material::Layup;
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 
 /// One axis of the ply-angle sweep: the listed plies take ±θ with the sign of their nominal angle.
 struct AngleSweepAxis {
@@ -334,28 +336,8 @@ class LaminateKind final : public StudyKind {
     LaminateInputs in;
     std::string error;
 
-    const Table ply = root.Subtable("ply");
-    material::OrthotropicPly m;
-    m.density_kg_m3 = ply.Quantity("density_kg_m3", unit::kDensity, Range::Positive());
-    m.longitudinal_modulus_Pa =
-        ply.Quantity("longitudinal_modulus_GPa", unit::kGigapascal, Range::Positive());
-    m.transverse_modulus_Pa =
-        ply.Quantity("transverse_modulus_GPa", unit::kGigapascal, Range::Positive());
-    m.in_plane_shear_modulus_Pa =
-        ply.Quantity("shear_modulus_GPa", unit::kGigapascal, Range::Positive());
-    m.major_poisson_ratio = ply.Number("major_poisson_ratio", Range::Closed(-1, 10));
-    m.longitudinal_loss_factor = ply.Number("longitudinal_loss_factor", Range::Closed(0, 2), 0);
-    m.transverse_loss_factor = ply.Number("transverse_loss_factor", Range::Closed(0, 2), 0);
-    m.shear_loss_factor = ply.Number("shear_loss_factor", Range::Closed(0, 2), 0);
-    if (!m.IsValid(&error)) ply.Fail("major_poisson_ratio", error);
-
-    const Table layup = root.Subtable("layup");
-    const std::vector<double> angles =
-        layup.Quantities("angles_deg", unit::kDegree, Range::Closed(-90, 90), 1, 1000);
-    const double t_ply =
-        layup.Quantity("ply_thickness_mm", unit::kMillimetre, Range::Closed(1e-3, 100));
-    in.layup = material::MakeLayup(m, angles, t_ply);
-    if (!in.layup.IsValid(&error)) layup.Fail("angles_deg", error);
+    const material::OrthotropicPly ply = ReadPly(root.Subtable("ply"));
+    in.layup = ReadLayup(root.Subtable("layup"), ply);
 
     const Table tube = root.Subtable("tube");
     in.tube.outer_diameter_m = tube.Quantity("outer_diameter_m", unit::kMetre, Range::Positive());
@@ -392,15 +374,9 @@ class LaminateKind final : public StudyKind {
     if (!in.wall_options.IsValid(&error)) damping->Fail("reference_frequency_Hz", error);
 
     if (const auto temp = root.OptionalSubtable("temperature")) {
-      in.nominal_temperature_K =
-          temp->AbsoluteTemperature("nominal_temperature_degF", Range::Closed(-400, 1000));
-      const Range sens = Range::Closed(-10, 10);
-      in.sensitivity.bending_stiffness_per_K = temp->Quantity(
-          "bending_stiffness_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
-      in.sensitivity.torsion_stiffness_per_K = temp->Quantity(
-          "torsion_stiffness_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
-      in.sensitivity.damping_per_K =
-          temp->Quantity("damping_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
+      const TemperatureLaw law = ReadTemperatureLaw(*temp);
+      in.nominal_temperature_K = law.nominal_temperature_K;
+      in.sensitivity = law.sensitivity;
       in.deviations_K = ReadAxis(*temp, "deviation_degF", unit::kDegFDeviation,
                                  Range::Closed(-1000, 1000), "temperature_deviation_K")
                             .values;

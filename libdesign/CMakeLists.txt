@@ -2,7 +2,7 @@
 set(DESIGN_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 # Areas in dependency order. An area exists once its src/<area>/CMakeLists.txt does.
-set(DESIGN_AREAS core material section model coupling control analysis robust optimize study)
+set(DESIGN_AREAS core material section model coupling control analysis robust optimize parametric study)
 set(design_present_areas "")
 foreach(area IN LISTS DESIGN_AREAS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)

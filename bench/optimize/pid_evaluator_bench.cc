@@ -22,16 +22,16 @@
 #include "design/core/units.h"
 #include "design/optimize/batch.h"
 #include "design/optimize/starts.h"
-#include "pid_optimization_study.h"
+#include "design/parametric/config1_pid.h"
 
 namespace {
 
 using namespace design;
-using study::pid_optimization::CriticalPoint;
+using parametric::config1_pid::CriticalPoint;
 
 struct Fixture {
-  std::unique_ptr<study::pid_optimization::PidStudyModel> model;
-  std::unique_ptr<study::pid_optimization::PidStudyModel> checked;  // + the nominal checks
+  std::unique_ptr<parametric::config1_pid::PidStudyModel> model;
+  std::unique_ptr<parametric::config1_pid::PidStudyModel> checked;  // + the nominal checks
   std::vector<CriticalPoint> points;
   std::vector<optimize::DesignPoint> designs;
 };
@@ -43,11 +43,11 @@ const Fixture& Get() {
     for (int k = 0; k <= 5; ++k) box.speeds_rad_s.push_back(1000.0 * k * units::kRpmToRadPerS);
     box.torques_N_m = {0.0, 2500.0};
     box.misalignments_rad = {0.0, 8.0 * units::kDegToRad};
-    study::pid_optimization::Criteria c;
+    parametric::config1_pid::Criteria c;
     c.sensitivity_speeds_rad_s = {0.0, 5000 * units::kRpmToRadPerS};
     floquet::FloquetOptions fo;
     fo.multiplier_tolerance = 1e-6;
-    x.model = std::make_unique<study::pid_optimization::PidStudyModel>(
+    x.model = std::make_unique<parametric::config1_pid::PidStudyModel>(
         robust::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
         parallel::Parallelism{2});
     // As config1_pid.toml's [imbalance] and [frequency_placement] (reported, not constrained).
@@ -62,7 +62,7 @@ const Fixture& Get() {
     c.placement_options.orders = {1, 2};
     c.placement_options.max_frequency_hz = 0.0;
     c.placement_options.max_damping_ratio = 0.2;
-    x.checked = std::make_unique<study::pid_optimization::PidStudyModel>(
+    x.checked = std::make_unique<parametric::config1_pid::PidStudyModel>(
         robust::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
         parallel::Parallelism{2});
     // Case index = torque index + 2 × misalignment index: (2500, 0°) = 1, (2500, 8°) = 3.
@@ -84,7 +84,7 @@ const Fixture& Get() {
 void BM_PidStudyEvaluator(benchmark::State& state) {
   const Fixture& f = Get();
   const bool checks = state.range(1) != 0;
-  const optimize::Problem problem = study::pid_optimization::MakeProblem(
+  const optimize::Problem problem = parametric::config1_pid::MakeProblem(
       checks ? *f.checked : *f.model, {}, f.points, {15000.0, 175.0});
   const parallel::Parallelism par{static_cast<int>(state.range(0))};
   std::size_t evaluated = 0;
@@ -112,12 +112,12 @@ BENCHMARK(BM_PidStudyEvaluator)
 void BM_PidStudyNominalChecks(benchmark::State& state) {
   const Fixture& f = Get();
   const bool checks = state.range(0) != 0;
-  const study::pid_optimization::PidStudyModel& m = checks ? *f.checked : *f.model;
+  const parametric::config1_pid::PidStudyModel& m = checks ? *f.checked : *f.model;
   robust::StabilityWorkspace ws;
   std::size_t i = 0;
   for (auto _ : state) {
     const optimize::DesignPoint& p = f.designs[i++ % f.designs.size()];
-    const study::pid_optimization::DesignMetrics r =
+    const parametric::config1_pid::DesignMetrics r =
         m.Evaluate(m.Controller(p.continuous[0], p.continuous[1]), {}, &ws);
     benchmark::DoNotOptimize(r.peak_sensitivity);
   }

@@ -1,12 +1,13 @@
 design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
   SOURCES input.cc output.cc run_context.cc sweep.cc study_kind.cc runner.cc builtin.cc
           kinds/laminate_study.cc kinds/rotordynamics_study.cc kinds/floquet_study.cc
-          driveline_input.cc amb_input.cc static_input.cc
+          driveline_input.cc amb_input.cc static_input.cc laminate_input.cc
           kinds/ncv_stability_study.cc kinds/amb_frequency_response_study.cc
           kinds/amb_ncv_robust_study.cc
           kinds/pid_optimization_study.cc kinds/ncv_amb_input.cc
+          kinds/design_optimization_study.cc
           ${DESIGN_STUDY_KIND_SOURCES}
-  PUBLIC_DEPS design_core design_parallel design_model design_control design_robust nlohmann_json::nlohmann_json
+  PUBLIC_DEPS design_core design_parallel design_model design_control design_robust design_parametric nlohmann_json::nlohmann_json
   PRIVATE_DEPS tomlplusplus::tomlplusplus design_material design_section design_analysis design_floquet design_optimize
                ${DESIGN_STUDY_KIND_DEPS})
 target_compile_definitions(design_study PRIVATE DESIGN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

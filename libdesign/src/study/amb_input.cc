@@ -4,6 +4,7 @@
 
 #include "design/control/amb.h"
 #include "design/core/error.h"
+#include "design/parametric/evaluators.h"
 
 namespace design::study {
 
@@ -71,9 +72,11 @@ robust::AmbSite ReadAmbSite(const Table& t, const DrivelineInput& d, std::size_t
 
 control::AxisControllerOptions ReadAxisController(const Table& t) {
   control::AxisControllerOptions c;
-  c.pid.kp_A_m = t.Number("kp_A_m", Range::Any());
-  c.pid.kd_A_s_m = t.Number("kd_A_s_m", Range::Any());
-  c.pid.ki_A_m_s = t.Number("ki_A_m_s", Range::Any());
+  // One reader for every study kind that takes a feedback chain (the Floquet studies and the
+  // frequency-response study alike).
+  c.pid.kp_A_m = t.Number("kp_A_m", Range::Positive());
+  c.pid.kd_A_s_m = t.Number("kd_A_s_m", Range::Closed(0, 1e6));
+  c.pid.ki_A_m_s = t.Number("ki_A_m_s", Range::Closed(0, 1e9));
   c.pid.derivative_rolloff_hz =
       t.Quantity("derivative_rolloff_Hz", unit::kHertz, Range::NonNegative(), 0);
   if (const auto s = t.OptionalSubtable("delay")) {
@@ -133,26 +136,13 @@ AmbDrivelineInput ReadAmbDriveline(const Table& t) {
            "ki_A_m_s, optional delay, low_pass, lead_lag, amplifier)");
   }
   robust::AddAmbsToSpec(in.ambs, &in.driveline.spec);  // sites validated above: cannot throw
+  in.driveline.baseline.ambs = in.ambs;
+  in.driveline.baseline.controller = in.controller;
   return in;
 }
 
 std::vector<model::BearingSpec> AmbEquivalentBearings(const AmbDrivelineInput& input) {
-  std::vector<model::BearingSpec> out;
-  for (const robust::AmbSite& site : input.ambs) {
-    const control::AmbLinearization g = control::LinearizeAmb(site.amb);
-    const double k = g.current_gain_N_A * input.controller.pid.kp_A_m - g.position_stiffness_N_m;
-    const double c = g.current_gain_N_A * input.controller.pid.kd_A_s_m;
-    DESIGN_THROW_UNLESS(k > 0, "AMB '" + site.name + "': k_i kp - k_x = " + Str(k) +
-                                   " N/m is not positive: the PD-equivalent bearing cannot "
-                                   "levitate (need kp_A_m > " +
-                                   Str(g.position_stiffness_N_m / g.current_gain_N_A) + ")");
-    model::BearingSpec b;
-    b.at = site.at;
-    b.stiffness_N_m = Eigen::Matrix2d::Identity() * k;
-    b.damping_N_s_m = Eigen::Matrix2d::Identity() * c;
-    out.push_back(b);
-  }
-  return out;
+  return parametric::PdEquivalentBearings(input.ambs, input.controller);
 }
 
 }  // namespace design::study

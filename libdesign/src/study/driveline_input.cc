@@ -1,9 +1,9 @@
 #include "design/study/driveline_input.h"
 
 #include <cmath>
-#include <map>
 
 #include "design/section/tube.h"
+#include "design/study/laminate_input.h"
 
 namespace design::study {
 
@@ -19,28 +19,28 @@ model::Dof DofFromName(const std::string& name) {
   return model::Dof::kAxial;  // unreachable: names are validated by Choice
 }
 
-struct Material {
-  double density{}, E{}, G{}, xi{};
-  double nu() const { return E / (2 * G) - 1; }
-};
-
-Material ReadMaterial(const Table& t) {
-  Material m;
-  m.density = t.Quantity("density_kg_m3", unit::kDensity, Range::NonNegative());
-  m.E = t.Quantity("youngs_modulus_GPa", unit::kGigapascal, Range::Positive());
-  m.G = t.Quantity("shear_modulus_GPa", unit::kGigapascal, Range::Positive());
-  if (!(m.nu() > -1 && m.nu() < 0.5)) {
+// An isotropic `[[driveline.materials]]` entry.
+material::ShaftMaterial ReadIsotropicMaterial(const Table& t) {
+  material::ShaftMaterial m;
+  m.name = t.String("name");
+  m.density_kg_m3 = t.Quantity("density_kg_m3", unit::kDensity, Range::NonNegative());
+  m.youngs_modulus_Pa = t.Quantity("youngs_modulus_GPa", unit::kGigapascal, Range::Positive());
+  m.shear_modulus_Pa = t.Quantity("shear_modulus_GPa", unit::kGigapascal, Range::Positive());
+  const double nu = m.youngs_modulus_Pa / (2 * m.shear_modulus_Pa) - 1;
+  if (!(nu > -1 && nu < 0.5)) {
     t.Fail("shear_modulus_GPa",
-           "E/(2G) - 1 = " + std::to_string(m.nu()) + " is not a Poisson ratio in (-1, 0.5)");
+           "E/(2G) - 1 = " + std::to_string(nu) + " is not a Poisson ratio in (-1, 0.5)");
   }
   const bool has_xi = t.Has("stiffness_damping_s");
   const bool has_eta = t.Has("loss_factor");
   if (has_xi && has_eta) t.Fail("loss_factor", "give stiffness_damping_s or loss_factor, not both");
-  if (has_xi) m.xi = t.Quantity("stiffness_damping_s", unit::kSecond, Range::NonNegative());
+  if (has_xi) {
+    m.stiffness_damping_s = t.Quantity("stiffness_damping_s", unit::kSecond, Range::NonNegative());
+  }
   if (has_eta) {
     const double eta = t.Number("loss_factor", Range::Closed(0, 2));
     const double f = t.Quantity("loss_frequency_Hz", unit::kHertz, Range::Positive());
-    m.xi = eta / (2 * 3.14159265358979323846 * f);  // C = xi K matches eta at omega = 2 pi f
+    m.stiffness_damping_s = eta / (2 * 3.14159265358979323846 * f);  // C = xi K matches eta at 2 pi f
   }
   return m;
 }
@@ -95,14 +95,22 @@ DrivelineInput ReadDriveline(const Table& t) {
                            : element == "rayleigh"      ? model::BeamTheory::kRayleigh
                                                         : model::BeamTheory::kTimoshenko;
 
-  std::map<std::string, Material> materials;
+  // Materials: isotropic entries and laminates share one name space; segments name either.
   std::vector<std::string> material_names;
-  for (const Table& m : t.TableArray("materials", 1)) {
-    const std::string name = m.String("name");
-    if (materials.count(name)) m.Fail("name", "material \"" + name + "\" is defined twice");
-    materials[name] = ReadMaterial(m);
-    material_names.push_back(name);
+  auto add_material = [&](const Table& entry, material::ShaftMaterial m) {
+    for (const std::string& n : material_names) {
+      if (n == m.name) entry.Fail("name", "material \"" + m.name + "\" is defined twice");
+    }
+    material_names.push_back(m.name);
+    d.baseline.materials.push_back(std::move(m));
+  };
+  const std::vector<Table> isotropic = t.TableArray("materials");
+  const std::vector<Table> laminates = t.TableArray("laminates");
+  if (isotropic.empty() && laminates.empty()) {
+    t.Fail("materials", "at least one [[driveline.materials]] or [[driveline.laminates]] is needed");
   }
+  for (const Table& m : isotropic) add_material(m, ReadIsotropicMaterial(m));
+  for (const Table& m : laminates) add_material(m, ReadLaminateMaterial(m));
 
   for (const Table& s : t.TableArray("segments", 1)) {
     model::SegmentSpec seg;
@@ -111,28 +119,36 @@ DrivelineInput ReadDriveline(const Table& t) {
       s.Fail("name", "segment \"" + seg.name + "\" is defined twice");
     seg.start_m = s.Quantity("start_m", unit::kMetre, Range::Any());
     seg.length_m = s.Quantity("length_m", unit::kMetre, Range::Positive());
-    const double od = s.Quantity("outer_diameter_m", unit::kMetre, Range::Positive());
-    const double wall =
-        s.Has("wall_mm") ? s.Quantity("wall_mm", unit::kMillimetre, Range::Positive()) : od / 2;
-    section::TubeSection tube{od, wall};
+    parametric::SegmentWall wall;
+    wall.outer_diameter_m = s.Quantity("outer_diameter_m", unit::kMetre, Range::Positive());
+    const std::string material_name = s.Choice("material", material_names);
+    for (std::size_t k = 0; k < material_names.size(); ++k) {
+      if (material_names[k] == material_name) wall.material = static_cast<int>(k);
+    }
+    const material::ShaftMaterial& mat = d.baseline.materials[static_cast<std::size_t>(wall.material)];
+    if (mat.IsLaminate()) {
+      if (s.Has("wall_mm")) {
+        s.Fail("wall_mm", "the wall of a segment of laminate \"" + mat.name +
+                              "\" is its layup (" + std::to_string(mat.layup.Thickness() * 1e3) +
+                              " mm): remove wall_mm, or change the plies");
+      }
+      wall.wall_thickness_m = mat.layup.Thickness();
+    } else {
+      wall.wall_thickness_m = s.Has("wall_mm")
+                                  ? s.Quantity("wall_mm", unit::kMillimetre, Range::Positive())
+                                  : wall.outer_diameter_m / 2;
+    }
+    const section::TubeSection tube{wall.outer_diameter_m, wall.wall_thickness_m};
     std::string error;
-    if (!tube.IsValid(&error)) s.Fail("wall_mm", error);
-    const Material& mat = materials.at(s.Choice("material", material_names));
-    const section::TubeProperties p = section::ComputeTubeProperties(tube);
-    seg.section.youngs_modulus_Pa = mat.E;
-    seg.section.shear_modulus_Pa = mat.G;
-    seg.section.density_kg_m3 = mat.density;
-    seg.section.area_m2 = p.area_m2;
-    seg.section.area_moment_m4 = p.second_moment_m4;
-    seg.section.polar_moment_m4 = p.polar_moment_m4;
-    seg.section.shear_coefficient = section::TimoshenkoShearCoefficient(tube, mat.nu());
-    seg.section.structural_damping_s = mat.xi;
+    if (!tube.IsValid(&error)) s.Fail(mat.IsLaminate() ? "outer_diameter_m" : "wall_mm", error);
+    seg.section = parametric::TubeBeamSection(material::EvaluateShaftMaterial(mat), tube);
     seg.num_elements = static_cast<int>(s.Integer("elements", 1, 10000, 8));
     seg.rotating = s.Boolean("rotating", true);
     seg.axial_force_N = s.Quantity("axial_force_N", unit::kNewton, Range::Any(), 0);
     seg.torque_N_m = s.Quantity("torque_Nm", unit::kNewtonMetre, Range::Any(), 0);
     d.spec.segments.push_back(seg);
     d.segment_names.push_back(seg.name);
+    d.baseline.walls.push_back(wall);
   }
 
   for (const Table& c : t.TableArray("couplings")) {
@@ -219,6 +235,8 @@ DrivelineInput ReadDriveline(const Table& t) {
     }
     d.spec.constraints.push_back(c);
   }
+  d.baseline.structure = d.spec;
+  d.baseline.build = d.build;
   return d;
 }
 

@@ -6,8 +6,8 @@
 //
 //   [driveline]
 //   element = "rayleigh"                 # euler_bernoulli | rayleigh | timoshenko (default)
-//   [[driveline.materials]]
-//   name = "aluminium"
+//   [[driveline.materials]]              # isotropic; or [[driveline.laminates]], whose plies
+//   name = "aluminium"                   # give E*, G*, xi by CLT (design/study/laminate_input.h)
 //   density_kg_m3 = 2800
 //   youngs_modulus_GPa = 75
 //   shear_modulus_GPa = 27
@@ -17,8 +17,8 @@
 //   start_m = 0.0
 //   length_m = 3.335
 //   outer_diameter_m = 0.1143
-//   wall_mm = 1.651                      # omit for a solid shaft
-//   material = "aluminium"
+//   wall_mm = 1.651                      # omit for a solid shaft; never for a laminate (its
+//   material = "aluminium"               # layup is the wall)
 //   elements = 8
 //   rotating = true                      # false: a foundation (tail boom) beam
 //   [[driveline.couplings]]  from = "shaft 1", to = "shaft 2", type = "pinned" | "rigid" |
@@ -34,14 +34,19 @@
 #include <vector>
 
 #include "design/model/rotor_model.h"
+#include "design/parametric/driveline.h"
 #include "design/study/input.h"
 
 namespace design::study {
 
 /// A driveline read from a study file.
 struct DrivelineInput {
-  model::RotorSpec spec;
+  model::RotorSpec spec;  ///< the structure, sections at the nominal temperature
   model::BuildOptions build;
+  /// The same driveline as a parametric baseline: materials (isotropic or laminated), each
+  /// tube's geometry, and (filled by ReadAmbDriveline) the AMBs and their chain. `spec` is
+  /// parametric::StructureAt(baseline, 0, false) as read (bit-identical).
+  parametric::Driveline baseline;
   std::vector<std::string> segment_names;  ///< index = segment index of `spec`
 
   /// Segment index by name; -1 when absent.

@@ -35,15 +35,6 @@ void ReadModelOptions(const Table& t, robust::NcvAmbDrivelineSpec* spec) {
   }
 }
 
-// `[controller]`: a pure PID with ideal amplifier.
-control::AxisControllerOptions ReadPidController(const Table& c) {
-  control::AxisControllerOptions o;
-  o.pid.kp_A_m = c.Quantity("kp_A_m", kAmpPerMetre, Range::Positive());
-  o.pid.kd_A_s_m = c.Quantity("kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6));
-  o.pid.ki_A_m_s = c.Quantity("ki_A_m_s", kAmpPerMetreSecond, Range::Closed(0, 1e9));
-  return o;
-}
-
 }  // namespace
 
 robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
@@ -94,7 +85,7 @@ robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
     }
   }
   if (root.Has("controller") || !from_file) {
-    *controller = ReadPidController(root.Subtable("controller"));
+    *controller = ReadAxisController(root.Subtable("controller"));
   }
   std::string error;
   if (!spec.IsValid(&error)) root.Fail("driveline", error);

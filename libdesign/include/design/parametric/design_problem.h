@@ -1,0 +1,85 @@
+#pragma once
+// A design problem over a parametric driveline: variables (design_variables.h), an objective and
+// constraints named by evaluator (evaluators.h), and the settings that carry the uncertainty
+// grid's axes. MakeProblem turns it into an optimize::Problem that the NLopt/Ipopt drivers and
+// the parallel multistart solve; every evaluation applies the design point to the baseline and
+// runs the named evaluators (one Design per point, evaluators share nothing mutable, so any
+// thread count gives the same result).
+//
+//   DesignProblem p;
+//   p.baseline = ...;                              // from a driveline file or the API
+//   p.variables = {{"theta", VariableKind::kPlyAngle, "FMC", {0, 1}, 0.17, 1.4}};
+//   p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};
+//   p.constraints = {{"torsional_buckling_safety_factor", optimize::Bound::kGreaterEqual, 2.0}};
+//   const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), options);
+
+#include <string>
+#include <vector>
+
+#include "design/optimize/optimize.h"
+#include "design/parametric/design_variables.h"
+#include "design/parametric/evaluators.h"
+
+namespace design::parametric {
+
+/// The objective: an evaluator to minimise or maximise.
+struct DesignObjective {
+  std::string evaluator;  ///< a registered name
+  optimize::Sense sense{optimize::Sense::kMinimize};
+  double scale{1.0};  ///< typical magnitude in the evaluator's unit, > 0
+};
+
+/// A constraint: an evaluator on one side of a bound.
+struct DesignConstraint {
+  std::string evaluator;  ///< a registered name
+  optimize::Bound type{optimize::Bound::kGreaterEqual};
+  double bound{0.0};  ///< in the evaluator's unit
+  double scale{1.0};  ///< typical magnitude of g − bound, > 0
+};
+
+/// The problem.
+struct DesignProblem {
+  Design baseline{};                        ///< everything the variables do not free
+  std::vector<DesignVariable> variables{};  ///< at least one
+  DesignObjective objective{};
+  std::vector<DesignConstraint> constraints{};
+  EvaluatorSettings settings{};  ///< shared by every evaluator (grid axes, torque, limits)
+
+  /// Checks names against `registry`, scales, settings and the variables (CheckVariables).
+  /// Throws design::InputError naming the bad entry.
+  void Check(const EvaluatorRegistry& registry) const;
+};
+
+/// The optimize::Problem of `problem` (objective, then constraints, in order). `problem` and
+/// `registry` must outlive it. An evaluator that fails gives NaN (the drivers report it).
+optimize::Problem MakeProblem(const DesignProblem& problem, const EvaluatorRegistry& registry);
+
+/// One evaluator's value at a design, for reports.
+struct NamedValue {
+  std::string name;
+  std::string unit;
+  EvaluatorValue value;
+};
+
+/// Every evaluator of `names` at `design` (failures are kept with their message; an exception
+/// of an evaluator becomes a failed value).
+std::vector<NamedValue> EvaluateAll(const Design& design, const std::vector<std::string>& names,
+                                    const EvaluatorRegistry& registry,
+                                    const EvaluatorSettings& settings);
+
+/// What SolveDesignProblem found.
+struct DesignSolution {
+  optimize::OptimizeResult result;     ///< status, best point, starts, constraint reports
+  std::vector<double> best_values;     ///< per variable, SI (empty if nothing was evaluated)
+  Design best;                         ///< the best design (the baseline if nothing was)
+  std::vector<NamedValue> at_baseline; ///< objective and constraint evaluators at the baseline
+  std::vector<NamedValue> at_best;     ///< the same at the best design
+};
+
+/// Checks the problem, optimises it with `options` and evaluates the objective and every
+/// constraint at the baseline and at the best design. Never throws on non-convergence (see
+/// result.status); throws InputError on invalid input.
+DesignSolution SolveDesignProblem(const DesignProblem& problem, const EvaluatorRegistry& registry,
+                                  const optimize::OptimizeOptions& options);
+
+}  // namespace design::parametric

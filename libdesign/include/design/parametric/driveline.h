@@ -1,0 +1,79 @@
+#pragma once
+// The baseline of a parametric driveline: the structure with each tube segment described by its
+// material and geometry (not by a resolved section), the AMBs and the feedback chain. The
+// builder (design/parametric/design_variables.h) changes a copy of it at a design point, and
+// StructureAt turns it into a model::RotorSpec at an operating point's temperature deviation:
+//
+//   layup ──CLT (App. F)──► E*, G*, ξn ──Eq. 5.3 at δT──► E, G, ξ ──tube geometry──► BeamSection
+//   AMB positions ──────────────────────────────────────► stations (nodes) + AMB rotor disks
+//
+// Every consumer of a driveline (studies, evaluators, the Configuration I/II closed loops) reads
+// its structure through this one path, so that a ply angle or a temperature reaches the model
+// the same way everywhere.
+
+#include <string>
+#include <vector>
+
+#include "design/control/axis_controller.h"
+#include "design/material/shaft_material.h"
+#include "design/model/rotor_model.h"
+#include "design/robust/amb_sites.h"
+#include "design/section/tube.h"
+
+namespace design::parametric {
+
+/// How a segment's section is obtained.
+struct SegmentWall {
+  /// Index into Driveline::materials; −1: the segment's section in `structure` is used as given
+  /// (a foundation beam, or a section from another source).
+  int material{-1};
+  double outer_diameter_m{};  ///< tube outer diameter [m], > 0
+  /// Wall thickness [m], (0, outer_diameter_m/2]; outer_diameter_m/2 is a solid shaft. For a
+  /// laminated material the layup's thickness is used instead (this field is then ignored).
+  double wall_thickness_m{};
+};
+
+/// The baseline driveline.
+struct Driveline {
+  /// Segments, couplings, disks, bearings, dampers, constraints, without the AMBs. The sections
+  /// of segments whose wall names a material are recomputed by StructureAt.
+  model::RotorSpec structure{};
+  model::BuildOptions build{};                    ///< element theory, station tolerance
+  std::vector<material::ShaftMaterial> materials{};  ///< referred to by SegmentWall::material
+  std::vector<SegmentWall> walls{};               ///< one per structure.segments
+  std::vector<robust::AmbSite> ambs{};            ///< actuator planes and bearing data
+  control::AxisControllerOptions controller{};    ///< the chain of every AMB axis
+
+  /// Index of the material called `name`; −1 when absent.
+  int MaterialIndex(const std::string& name) const;
+  /// Index of the segment called `name`; −1 when absent.
+  int SegmentIndex(const std::string& name) const;
+  /// Index of the AMB called `name`; −1 when absent.
+  int AmbIndex(const std::string& name) const;
+  /// Sizes agree, every wall's material exists and is valid, the geometry is a tube, the AMBs
+  /// lie on rotating segments. Names the bad entry in `error`.
+  bool IsValid(std::string* error) const;
+};
+
+/// The tube of segment `segment` as built: the laminate's wall thickness for a laminated
+/// material. Throws InputError if the wall names no material.
+section::TubeSection SegmentTube(const Driveline& driveline, int segment);
+
+/// The beam section of a tube of `tube` geometry made of a material in state `state`: area,
+/// second and polar moments of the tube, E, G, ρ and ξ of the state, and Cowper's Timoshenko
+/// shear coefficient with ν = state.BeamPoissonRatio().
+model::BeamSection TubeBeamSection(const material::ShaftMaterialState& state,
+                                   const section::TubeSection& tube);
+
+/// The structure at a temperature deviation δT [K] (Eq. 5.3 applied to every material): the
+/// sections recomputed from the materials, and, when `with_ambs`, the AMBs added
+/// (robust::AddAmbsToSpec: actuator and sensor stations, AMB rotors as disks). Throws
+/// InputError naming the bad entry.
+model::RotorSpec StructureAt(const Driveline& driveline, double temperature_deviation_K = 0.0,
+                             bool with_ambs = true);
+
+/// Mass of the rotating tube segments Σ ρ A L [kg] (the shafting of Table 7.4; AMB rotors,
+/// disks and foundation beams excluded).
+double ShaftMass(const Driveline& driveline);
+
+}  // namespace design::parametric

@@ -1,0 +1,112 @@
+#pragma once
+// Evaluators by name: functions of a design (and the shared settings, which carry the
+// uncertainty grid's axes) returning one number with a status. Each can be a study's objective
+// or a constraint with a bound; a study file names them, so new capabilities (AVC convergence,
+// RMS vibration and current, temperature margins) plug in by registering one more.
+//
+//   const EvaluatorRegistry registry = BuiltinEvaluators();
+//   const EvaluatorValue m = registry.Get("shaft_mass_kg").evaluate(design, settings);
+//
+// Every evaluator is deterministic and keeps no state, so a driver may call it from any thread.
+
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "design/parametric/design_variables.h"
+#include "design/section/torsional_buckling.h"
+
+namespace design::parametric {
+
+/// Settings the evaluators share. Units SI.
+struct EvaluatorSettings {
+  /// Torque the torsional buckling safety factor is taken at [N·m], > 0 (Table 4.1: 488).
+  double design_torque_N_m{488.0};
+  /// Edge condition of the shell buckling formulas (the tube between its supports).
+  section::ShellEdgeCondition buckling_edges{section::ShellEdgeCondition::kSimplySupported};
+  /// Long-tube formula for laminated walls: the lower of both is the safe value (the
+  /// drive-shaft formula ignores the stacking; docs/validation/materials.md).
+  section::LongTubeFormula laminate_long_tube{section::LongTubeFormula::kLowerOfBoth};
+  /// Long-tube formula for isotropic walls: the one that reproduces Table 4.1's 3359 N·m.
+  section::LongTubeFormula isotropic_long_tube{section::LongTubeFormula::kDriveShaftDesign};
+  /// The temperature axis of the uncertainty grid [K of deviation]: evaluators that depend on
+  /// temperature take their worst value over it. Non-empty.
+  std::vector<double> temperature_deviations_K{0.0};
+  /// Shaft speed of the closed-loop evaluators [rad/s], ≥ 0.
+  double speed_rad_s{0.0};
+  /// Closed-loop lateral modes with a natural frequency below this are constrained [Hz], > 0.
+  double damping_max_frequency_Hz{200.0};
+  /// Limits of the AMB placement clearance.
+  PlacementLimits placement{};
+
+  /// Names the bad field in `error`.
+  bool IsValid(std::string* error) const;
+};
+
+/// One evaluator's answer.
+struct EvaluatorValue {
+  double value{std::numeric_limits<double>::quiet_NaN()};  ///< in the evaluator's unit
+  bool ok{false};       ///< false: `value` is NaN and `message` says why
+  std::string message;  ///< where the value comes from (e.g. the governing segment or mode)
+};
+
+/// A named evaluator.
+struct EvaluatorInfo {
+  std::string name;         ///< unique, as written in study files ("shaft_mass_kg")
+  std::string unit;         ///< SI unit of the value, for reports
+  std::string description;  ///< one line: what it measures and from which model
+  std::function<EvaluatorValue(const Design&, const EvaluatorSettings&)> evaluate;
+};
+
+/// A set of evaluators by name.
+class EvaluatorRegistry {
+ public:
+  /// Adds one; throws InputError if the name is taken or empty or `evaluate` is empty.
+  void Add(EvaluatorInfo info);
+  /// The evaluator called `name`, or nullptr.
+  const EvaluatorInfo* Find(const std::string& name) const;
+  /// The evaluator called `name`; throws InputError listing the known names if there is none.
+  const EvaluatorInfo& Get(const std::string& name) const;
+  /// Every name, in registration order.
+  std::vector<std::string> Names() const;
+
+ private:
+  std::vector<EvaluatorInfo> evaluators_;
+};
+
+/// The evaluators of this library:
+///  - shaft_mass_kg: Σ ρ A L of the rotating tubes [kg];
+///  - torsional_buckling_safety_factor: min over rotating tube segments of the governing
+///    buckling torque (shell or Greenhill, section/torsional_buckling.h, the segment's own
+///    length between supports) over design_torque_N_m [-];
+///  - first_bending_frequency_Hz, first_torsion_frequency_Hz: the lowest undamped mode whose
+///    kinetic energy is mostly lateral (resp. torsional), of the structure at δT = 0 with the
+///    AMBs as their PD-equivalent bearings [Hz];
+///  - levitation_margin: min over AMBs of k_i k_p / k_x (> 1 levitates, thesis Eq. 2.72) [-];
+///  - amb_placement_clearance_m: AmbPlacementClearance [m] (≥ 0 respects the limits);
+///  - min_lateral_damping_ratio: min over the temperature axis of the damping ratio of the
+///    closed loop's lateral modes below damping_max_frequency_Hz, from the full FE closed loop
+///    under the design's PID chain at speed_rad_s (control::AssembleClosedLoop) [-];
+///  - closed_loop_spectral_abscissa_per_s: max over the temperature axis of max Re λ of that
+///    closed loop [1/s] (< 0: stable levitation).
+EvaluatorRegistry BuiltinEvaluators();
+
+/// The AMBs of `driveline` seen as linear bearings at their actuator planes: the collocated PD
+/// equivalent k = k_i k_p − k_x, c = k_i k_d (thesis Eq. 2.72–2.73), leaving out the
+/// integrator, filters, amplifier, delay and sensor offset. Throws InputError naming the AMB if
+/// k_i k_p ≤ k_x (no levitation).
+std::vector<model::BearingSpec> PdEquivalentBearings(const std::vector<robust::AmbSite>& ambs,
+                                                     const control::AxisControllerOptions& chain);
+
+/// Which DOF kind dominates a mode: fractions of q^H M q carried by the lateral (v, w, θy, θz),
+/// torsional and axial DOFs of `model` for the reduced-coordinate vector `shape`.
+struct ModeEnergySplit {
+  double lateral{};    ///< [-]
+  double torsional{};  ///< [-]
+  double axial{};      ///< [-]
+};
+/// See ModeEnergySplit.
+ModeEnergySplit SplitModeEnergy(const model::RotorModel& model, const Eigen::VectorXcd& shape);
+
+}  // namespace design::parametric

@@ -1,0 +1,115 @@
+#include "design/parametric/driveline.h"
+
+#include <cmath>
+
+#include "design/core/error.h"
+
+namespace design::parametric {
+namespace {
+template <class T>
+int IndexByName(const std::vector<T>& items, const std::string& name) {
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (items[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+bool Fail(std::string* error, const std::string& message) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+}  // namespace
+
+int Driveline::MaterialIndex(const std::string& name) const { return IndexByName(materials, name); }
+int Driveline::SegmentIndex(const std::string& name) const {
+  return IndexByName(structure.segments, name);
+}
+int Driveline::AmbIndex(const std::string& name) const { return IndexByName(ambs, name); }
+
+bool Driveline::IsValid(std::string* error) const {
+  if (walls.size() != structure.segments.size()) {
+    return Fail(error, "walls: " + std::to_string(walls.size()) + " entries for " +
+                           std::to_string(structure.segments.size()) + " segments");
+  }
+  std::string why;
+  for (const material::ShaftMaterial& m : materials) {
+    if (!m.IsValid(&why)) return Fail(error, "materials: " + why);
+  }
+  for (std::size_t s = 0; s < walls.size(); ++s) {
+    const SegmentWall& w = walls[s];
+    const std::string where = "segments[" + std::to_string(s) + "] (" +
+                              structure.segments[s].name + "): ";
+    if (w.material < 0) continue;
+    if (w.material >= static_cast<int>(materials.size())) {
+      return Fail(error, where + "material index " + std::to_string(w.material) + " out of range");
+    }
+    const section::TubeSection tube = SegmentTube(*this, static_cast<int>(s));
+    if (!tube.IsValid(&why)) return Fail(error, where + why);
+  }
+  const model::RotorSpec spec = structure;
+  for (const robust::AmbSite& a : ambs) {
+    if (!a.IsValid(spec, &why)) return Fail(error, "ambs: " + why);
+    if (!spec.segments[static_cast<std::size_t>(a.at.segment)].rotating) {
+      return Fail(error, "ambs: " + a.name + " is on a foundation beam, not on a shaft");
+    }
+  }
+  return true;
+}
+
+section::TubeSection SegmentTube(const Driveline& driveline, int segment) {
+  DESIGN_THROW_UNLESS(segment >= 0 && segment < static_cast<int>(driveline.walls.size()),
+                      "segment index " + std::to_string(segment) + " out of range");
+  const SegmentWall& w = driveline.walls[static_cast<std::size_t>(segment)];
+  DESIGN_THROW_UNLESS(w.material >= 0 && w.material < static_cast<int>(driveline.materials.size()),
+                      "segment " + driveline.structure.segments[static_cast<std::size_t>(segment)].name +
+                          " names no material");
+  const material::ShaftMaterial& m = driveline.materials[static_cast<std::size_t>(w.material)];
+  return section::TubeSection{w.outer_diameter_m,
+                              m.IsLaminate() ? m.layup.Thickness() : w.wall_thickness_m};
+}
+
+model::BeamSection TubeBeamSection(const material::ShaftMaterialState& state,
+                                   const section::TubeSection& tube) {
+  const section::TubeProperties p = section::ComputeTubeProperties(tube);
+  model::BeamSection s;
+  s.youngs_modulus_Pa = state.youngs_modulus_Pa;
+  s.shear_modulus_Pa = state.shear_modulus_Pa;
+  s.density_kg_m3 = state.density_kg_m3;
+  s.area_m2 = p.area_m2;
+  s.area_moment_m4 = p.second_moment_m4;
+  s.polar_moment_m4 = p.polar_moment_m4;
+  s.shear_coefficient = section::TimoshenkoShearCoefficient(tube, state.BeamPoissonRatio());
+  s.structural_damping_s = state.stiffness_damping_s;
+  return s;
+}
+
+model::RotorSpec StructureAt(const Driveline& driveline, double temperature_deviation_K,
+                             bool with_ambs) {
+  std::string why;
+  DESIGN_THROW_UNLESS(driveline.IsValid(&why), "invalid parametric driveline: " + why);
+  model::RotorSpec spec = driveline.structure;
+  // One evaluation per material (CLT is cheap, but a driveline may have many segments).
+  std::vector<material::ShaftMaterialState> states;
+  states.reserve(driveline.materials.size());
+  for (const material::ShaftMaterial& m : driveline.materials) {
+    states.push_back(material::EvaluateShaftMaterial(m, temperature_deviation_K));
+  }
+  for (std::size_t s = 0; s < spec.segments.size(); ++s) {
+    const SegmentWall& w = driveline.walls[s];
+    if (w.material < 0) continue;
+    spec.segments[s].section = TubeBeamSection(states[static_cast<std::size_t>(w.material)],
+                                               SegmentTube(driveline, static_cast<int>(s)));
+  }
+  if (with_ambs) robust::AddAmbsToSpec(driveline.ambs, &spec);
+  return spec;
+}
+
+double ShaftMass(const Driveline& driveline) {
+  const model::RotorSpec spec = StructureAt(driveline, 0.0, false);
+  double mass = 0;
+  for (const model::SegmentSpec& s : spec.segments) {
+    if (s.rotating) mass += s.section.density_kg_m3 * s.section.area_m2 * s.length_m;
+  }
+  return mass;
+}
+
+}  // namespace design::parametric

@@ -1,0 +1,299 @@
+#include "design/parametric/evaluators.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "design/analysis/modes.h"
+#include "design/control/amb.h"
+#include "design/control/closed_loop.h"
+#include "design/core/error.h"
+#include "design/core/units.h"
+#include "design/material/lamination.h"
+
+namespace design::parametric {
+namespace {
+
+constexpr double kTwoPi = units::kHzToRadPerS;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Str(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+EvaluatorValue Ok(double value, std::string message) { return {value, true, std::move(message)}; }
+EvaluatorValue Failed(std::string message) { return {kNaN, false, std::move(message)}; }
+
+// The structure at δT with the AMBs as PD bearings: what the structural modes are taken of.
+model::RotorModel SupportedModel(const Design& d, double temperature_deviation_K) {
+  model::RotorSpec spec = StructureAt(d.driveline, temperature_deviation_K, true);
+  for (const model::BearingSpec& b : PdEquivalentBearings(d.driveline.ambs, d.driveline.controller)) {
+    spec.bearings.push_back(b);
+  }
+  return model::BuildRotorModel(spec, d.driveline.build);
+}
+
+enum class Family { kLateral, kTorsional };
+
+EvaluatorValue FirstMode(const Design& d, Family family) {
+  const model::RotorModel model = SupportedModel(d, 0.0);
+  const analysis::UndampedModesResult modes = analysis::UndampedModes(model);
+  if (modes.status != analysis::Status::kSuccess) return Failed(modes.message);
+  for (Eigen::Index i = 0; i < modes.frequencies_rad_s.size(); ++i) {
+    if (modes.frequencies_rad_s(i) < 1e-6) continue;  // a rigid-body mode
+    const ModeEnergySplit e = SplitModeEnergy(model, modes.shapes.col(i).cast<std::complex<double>>());
+    const double fraction = family == Family::kLateral ? e.lateral : e.torsional;
+    if (fraction > 0.5) {
+      return Ok(modes.frequencies_rad_s(i) / kTwoPi,
+                "mode " + std::to_string(i + 1) + " (" + Str(100 * fraction) + " % " +
+                    (family == Family::kLateral ? "lateral" : "torsional") + " energy)");
+    }
+  }
+  return Failed(std::string("the model has no ") +
+                (family == Family::kLateral ? "lateral" : "torsional") + " mode");
+}
+
+EvaluatorValue BucklingSafetyFactor(const Design& d, const EvaluatorSettings& s) {
+  const Driveline& dl = d.driveline;
+  double worst = std::numeric_limits<double>::infinity();
+  std::string where;
+  for (std::size_t k = 0; k < dl.walls.size(); ++k) {
+    const SegmentWall& w = dl.walls[k];
+    const model::SegmentSpec& seg = dl.structure.segments[k];
+    if (w.material < 0 || !seg.rotating) continue;
+    const material::ShaftMaterial& m = dl.materials[static_cast<std::size_t>(w.material)];
+    const section::TubeSection tube = SegmentTube(dl, static_cast<int>(k));
+    section::TorsionalBucklingOptions o;
+    o.length_m = seg.length_m;
+    o.edges = s.buckling_edges;
+    section::TubeWall wall;
+    if (m.IsLaminate()) {
+      wall = section::LaminatedWall(material::ComputeLaminateStiffness(m.layup));
+      o.long_tube = s.laminate_long_tube;
+    } else {
+      const material::ShaftMaterialState st = material::EvaluateShaftMaterial(m);
+      wall = section::IsotropicWall(st.youngs_modulus_Pa, st.BeamPoissonRatio(),
+                                    tube.wall_thickness_m);
+      o.long_tube = s.isotropic_long_tube;
+    }
+    const section::TorsionalBucklingResult r = section::TorsionalBuckling(tube, wall, o);
+    const double factor = r.critical_Nm / s.design_torque_N_m;
+    if (factor < worst) {
+      worst = factor;
+      where = seg.name + ": " + r.message;
+    }
+  }
+  if (!std::isfinite(worst)) return Failed("no rotating tube segment of a named material");
+  return Ok(worst, where);
+}
+
+EvaluatorValue LevitationMargin(const Design& d) {
+  if (d.driveline.ambs.empty()) return Failed("the driveline has no AMBs");
+  double worst = std::numeric_limits<double>::infinity();
+  std::string who;
+  for (const robust::AmbSite& a : d.driveline.ambs) {
+    const control::AmbLinearization g = control::LinearizeAmb(a.amb);
+    const double margin =
+        g.current_gain_N_A * d.driveline.controller.pid.kp_A_m / g.position_stiffness_N_m;
+    if (margin < worst) {
+      worst = margin;
+      who = a.name;
+    }
+  }
+  return Ok(worst, who + ": k_i k_p / k_x");
+}
+
+// Closed-loop eigen-analysis over the temperature axis: the worst lateral damping ratio below
+// the frequency limit and the worst spectral abscissa.
+struct ClosedLoopSummary {
+  double min_lateral_damping_ratio{std::numeric_limits<double>::infinity()};
+  double spectral_abscissa_per_s{-std::numeric_limits<double>::infinity()};
+  std::string damping_where, abscissa_where;
+};
+
+ClosedLoopSummary SummariseClosedLoop(const Design& d, const EvaluatorSettings& s,
+                                      bool lateral_damping) {
+  DESIGN_THROW_UNLESS(!d.driveline.ambs.empty(), "the driveline has no AMBs");
+  ClosedLoopSummary out;
+  for (double dT : s.temperature_deviations_K) {
+    const model::RotorModel model = model::BuildRotorModel(StructureAt(d.driveline, dT, true),
+                                                           d.driveline.build);
+    const model::SystemMatrices m = model.MatricesAt(s.speed_rad_s);
+    const control::ClosedLoop loop = control::AssembleClosedLoop(
+        control::SecondOrderPlant{m.mass, m.damping, m.stiffness},
+        control::UniformFeedback(robust::PlaceAmbs(model, d.driveline.ambs),
+                                 d.driveline.controller));
+    const Eigen::MatrixXd system = loop.E.partialPivLu().solve(loop.A);
+    // Eigenvectors only when the modes must be classified (3x the cost of the values alone).
+    const Eigen::EigenSolver<Eigen::MatrixXd> eig(system, lateral_damping);
+    DESIGN_THROW_UNLESS(eig.info() == Eigen::Success, "closed-loop eigen-solve failed");
+    const int n = model.num_dofs();
+    const std::string at = "dT = " + Str(dT) + " K";
+    for (Eigen::Index k = 0; k < eig.eigenvalues().size(); ++k) {
+      const std::complex<double> lambda = eig.eigenvalues()(k);
+      if (lambda.real() > out.spectral_abscissa_per_s) {
+        out.spectral_abscissa_per_s = lambda.real();
+        out.abscissa_where = at + ", lambda = " + Str(lambda.real()) + " + " + Str(lambda.imag()) + "i";
+      }
+      if (!lateral_damping || lambda.imag() <= 0) continue;  // one of each pair; real poles
+                                                              // are not oscillations
+      const double fn = std::abs(lambda) / kTwoPi;
+      if (fn >= s.damping_max_frequency_Hz) continue;
+      const ModeEnergySplit e = SplitModeEnergy(model, eig.eigenvectors().col(k).head(n));
+      if (e.lateral <= 0.5) continue;
+      const double zeta = -lambda.real() / std::abs(lambda);
+      if (zeta < out.min_lateral_damping_ratio) {
+        out.min_lateral_damping_ratio = zeta;
+        out.damping_where = at + ", lateral mode at " + Str(fn) + " Hz";
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+bool EvaluatorSettings::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (!(std::isfinite(design_torque_N_m) && design_torque_N_m > 0)) {
+    return fail("design_torque_N_m must be finite and > 0");
+  }
+  if (temperature_deviations_K.empty()) return fail("temperature_deviations_K is empty");
+  for (double t : temperature_deviations_K) {
+    if (!std::isfinite(t)) return fail("temperature_deviations_K must be finite");
+  }
+  if (!(std::isfinite(speed_rad_s) && speed_rad_s >= 0)) {
+    return fail("speed_rad_s must be finite and >= 0");
+  }
+  if (!(std::isfinite(damping_max_frequency_Hz) && damping_max_frequency_Hz > 0)) {
+    return fail("damping_max_frequency_Hz must be finite and > 0");
+  }
+  if (!(placement.min_joint_clearance_m >= 0 && placement.min_amb_spacing_m >= 0)) {
+    return fail("placement limits must be >= 0");
+  }
+  return true;
+}
+
+void EvaluatorRegistry::Add(EvaluatorInfo info) {
+  DESIGN_THROW_UNLESS(!info.name.empty(), "an evaluator needs a name");
+  DESIGN_THROW_UNLESS(static_cast<bool>(info.evaluate), "evaluator " + info.name + " has no function");
+  DESIGN_THROW_UNLESS(Find(info.name) == nullptr, "evaluator " + info.name + " is registered twice");
+  evaluators_.push_back(std::move(info));
+}
+
+const EvaluatorInfo* EvaluatorRegistry::Find(const std::string& name) const {
+  for (const EvaluatorInfo& e : evaluators_) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+const EvaluatorInfo& EvaluatorRegistry::Get(const std::string& name) const {
+  const EvaluatorInfo* e = Find(name);
+  if (e == nullptr) {
+    std::string known;
+    for (const EvaluatorInfo& i : evaluators_) known += (known.empty() ? "" : ", ") + i.name;
+    throw InputError("unknown evaluator \"" + name + "\" (known: " + known + ")");
+  }
+  return *e;
+}
+
+std::vector<std::string> EvaluatorRegistry::Names() const {
+  std::vector<std::string> names;
+  for (const EvaluatorInfo& e : evaluators_) names.push_back(e.name);
+  return names;
+}
+
+std::vector<model::BearingSpec> PdEquivalentBearings(const std::vector<robust::AmbSite>& ambs,
+                                                     const control::AxisControllerOptions& chain) {
+  std::vector<model::BearingSpec> out;
+  for (const robust::AmbSite& site : ambs) {
+    const control::AmbLinearization g = control::LinearizeAmb(site.amb);
+    const double k = g.current_gain_N_A * chain.pid.kp_A_m - g.position_stiffness_N_m;
+    const double c = g.current_gain_N_A * chain.pid.kd_A_s_m;
+    DESIGN_THROW_UNLESS(k > 0, "AMB '" + site.name + "': k_i kp - k_x = " + Str(k) +
+                                   " N/m is not positive: the PD-equivalent bearing cannot "
+                                   "levitate (need kp_A_m > " +
+                                   Str(g.position_stiffness_N_m / g.current_gain_N_A) + ")");
+    model::BearingSpec b;
+    b.at = site.at;
+    b.stiffness_N_m = Eigen::Matrix2d::Identity() * k;
+    b.damping_N_s_m = Eigen::Matrix2d::Identity() * c;
+    out.push_back(b);
+  }
+  return out;
+}
+
+ModeEnergySplit SplitModeEnergy(const model::RotorModel& model, const Eigen::VectorXcd& shape) {
+  const Eigen::MatrixXd& T = model.constraint_map();
+  const Eigen::VectorXcd Mv = model.mass() * shape;
+  double lateral = 0, torsional = 0, axial = 0;
+  for (Eigen::Index r = 0; r < shape.size(); ++r) {
+    Eigen::Index row = 0;
+    T.col(r).cwiseAbs().maxCoeff(&row);  // a reduced DOF ties full DOFs of one kind
+    const auto dof = static_cast<model::Dof>(row % model::kDofsPerNode);
+    const double e = (std::conj(shape(r)) * Mv(r)).real();
+    if (dof == model::Dof::kTorsion) {
+      torsional += e;
+    } else if (dof == model::Dof::kAxial) {
+      axial += e;
+    } else {
+      lateral += e;
+    }
+  }
+  const double total = lateral + torsional + axial;
+  if (!(total > 0)) return {};
+  return {lateral / total, torsional / total, axial / total};
+}
+
+EvaluatorRegistry BuiltinEvaluators() {
+  EvaluatorRegistry r;
+  r.Add({"shaft_mass_kg", "kg", "mass of the rotating tubes, sum of rho A L",
+         [](const Design& d, const EvaluatorSettings&) {
+           return Ok(ShaftMass(d.driveline), "rotating tube segments");
+         }});
+  r.Add({"torsional_buckling_safety_factor", "",
+         "min over rotating tubes of the governing buckling torque / design torque",
+         [](const Design& d, const EvaluatorSettings& s) { return BucklingSafetyFactor(d, s); }});
+  r.Add({"first_bending_frequency_Hz", "Hz",
+         "lowest mostly-lateral undamped mode, AMBs as PD-equivalent bearings, dT = 0",
+         [](const Design& d, const EvaluatorSettings&) { return FirstMode(d, Family::kLateral); }});
+  r.Add({"first_torsion_frequency_Hz", "Hz",
+         "lowest mostly-torsional undamped mode, AMBs as PD-equivalent bearings, dT = 0",
+         [](const Design& d, const EvaluatorSettings&) {
+           return FirstMode(d, Family::kTorsional);
+         }});
+  r.Add({"levitation_margin", "", "min over AMBs of k_i k_p / k_x (> 1 levitates)",
+         [](const Design& d, const EvaluatorSettings&) { return LevitationMargin(d); }});
+  r.Add({"amb_placement_clearance_m", "m",
+         "smallest AMB distance to a joint/support or another AMB, minus its limit",
+         [](const Design& d, const EvaluatorSettings& s) {
+           if (d.driveline.ambs.empty()) return Failed("the driveline has no AMBs");
+           return Ok(AmbPlacementClearance(d.driveline, s.placement), "actuator planes");
+         }});
+  r.Add({"min_lateral_damping_ratio", "",
+         "worst damping ratio of the FE closed loop's lateral modes below the frequency limit, "
+         "over the temperature axis",
+         [](const Design& d, const EvaluatorSettings& s) {
+           const ClosedLoopSummary c = SummariseClosedLoop(d, s, true);
+           if (!std::isfinite(c.min_lateral_damping_ratio)) {
+             return Failed("no lateral closed-loop mode below the frequency limit");
+           }
+           return Ok(c.min_lateral_damping_ratio, c.damping_where);
+         }});
+  r.Add({"closed_loop_spectral_abscissa_per_s", "1/s",
+         "max Re(lambda) of the FE closed loop over the temperature axis (< 0: stable)",
+         [](const Design& d, const EvaluatorSettings& s) {
+           const ClosedLoopSummary c = SummariseClosedLoop(d, s, false);
+           return Ok(c.spectral_abscissa_per_s, c.abscissa_where);
+         }});
+  return r;
+}
+
+}  // namespace design::parametric

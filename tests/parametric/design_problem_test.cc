@@ -1,0 +1,196 @@
+// Drivers on design problems whose optimum is known in closed form, one per new variable kind
+// (tube diameter, ply angle, AMB position, PID gain, ply count), and thread-count invariance.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "design/control/amb.h"
+#include "design/parametric/design_problem.h"
+
+namespace design::parametric {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180;
+constexpr double kLength = 3.0;
+
+// An aluminium tube (Table 4.1), pinned-pinned laterally, torsion and axial held at x = 0.
+Design AluminiumTube(int elements = 16) {
+  Design d;
+  Driveline& dl = d.driveline;
+  dl.build.element.theory = model::BeamTheory::kEulerBernoulli;
+  material::ShaftMaterial m;
+  m.name = "Al";
+  m.density_kg_m3 = 2800;
+  m.youngs_modulus_Pa = 75e9;
+  m.shear_modulus_Pa = 27e9;
+  dl.materials.push_back(m);
+  model::SegmentSpec s;
+  s.name = "tube";
+  s.length_m = kLength;
+  s.num_elements = elements;
+  dl.structure.segments.push_back(s);
+  dl.walls.push_back({0, 0.1143, 1.651e-3});
+  using model::Dof;
+  dl.structure.constraints.push_back({{0, 0.0}, {Dof::kAxial, Dof::kLateralY, Dof::kLateralZ,
+                                                 Dof::kTorsion}});
+  dl.structure.constraints.push_back({{0, kLength}, {Dof::kLateralY, Dof::kLateralZ}});
+  dl.controller.pid.kp_A_m = 15000;
+  dl.controller.pid.kd_A_s_m = 10;
+  return d;
+}
+
+optimize::OptimizeOptions Options(int threads = 1, int starts = 1) {
+  optimize::OptimizeOptions o;
+  o.driver.max_evaluations = 300;
+  o.driver.x_tolerance = 1e-10;
+  o.driver.f_tolerance = 1e-14;
+  o.multistart.num_starts = starts;
+  o.parallelism = parallel::Parallelism{threads};
+  return o;
+}
+
+// Minimum-mass tube with f1 >= f*: the constraint is active, and for a pinned-pinned
+// Euler-Bernoulli tube f1 = (pi / L)^2 sqrt(E (ro^2 + ri^2) / (4 rho)) / (2 pi), so
+// ro^2 + (ro - t)^2 = 4 rho / E (2 pi f* L^2 / pi^2)^2 has one root.
+TEST(DesignProblem, TubeDiameterForMinimumMassAtAFrequencyBound) {
+  DesignProblem p;
+  p.baseline = AluminiumTube();
+  const double t = 1.651e-3, f_target = 40.0;
+  p.variables = {{"od", VariableKind::kOuterDiameter, "tube", {}, 0.05, 0.2}};
+  p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};
+  p.constraints = {{"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual, f_target, 1.0}};
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  ASSERT_TRUE(s.result.feasible) << s.result.message;
+  const double rhs = 4 * 2800 / 75e9 * std::pow(2 * kPi * f_target * kLength * kLength / (kPi * kPi), 2);
+  // 2 ro^2 - 2 t ro + t^2 - rhs = 0
+  const double ro = (2 * t + std::sqrt(4 * t * t - 8 * (t * t - rhs))) / 4;
+  std::cout << "[ achieved ] od " << s.best_values[0] << " vs closed form " << 2 * ro << "\n";
+  EXPECT_NEAR(s.best_values[0] / (2 * ro), 1.0, 2e-4);  // 16-element FE frequency error ~1e-5
+  EXPECT_TRUE(s.result.constraints[0].active);
+}
+
+// G* of [theta, -theta, -90, 90] is largest at 45 degrees (Q-bar66 peaks there), and so is the
+// first torsion frequency.
+TEST(DesignProblem, PlyAngleForMaximumTorsionFrequency) {
+  DesignProblem p;
+  p.baseline = AluminiumTube();
+  material::ShaftMaterial fmc;
+  fmc.name = "FMC";
+  fmc.layup = material::MakeLayup(
+      material::OrthotropicPly{1650, 115e9, 0.275e9, 0.250e9, 0.38, 0, 0, 0},
+      {30 * kDeg, -30 * kDeg, -90 * kDeg, 90 * kDeg}, 0.772e-3);
+  p.baseline.driveline.materials = {fmc};
+  p.baseline.driveline.walls[0].material = 0;
+  p.variables = {{"theta", VariableKind::kPlyAngle, "FMC", {0, 1}, 10 * kDeg, 80 * kDeg}};
+  p.objective = {"first_torsion_frequency_Hz", optimize::Sense::kMaximize, 100.0};
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  std::cout << "[ achieved ] theta " << s.best_values[0] / kDeg << " deg\n";
+  EXPECT_NEAR(s.best_values[0] / kDeg, 45.0, 0.05);
+}
+
+// One stiff AMB on a pinned-pinned tube: the first bending frequency is largest with the
+// support at mid-span (symmetry; the first mode's antinode).
+TEST(DesignProblem, AmbPositionForMaximumFirstFrequency) {
+  DesignProblem p;
+  p.baseline = AluminiumTube(20);
+  robust::AmbSite a;
+  a.name = "AMB";
+  a.at = {0, 0.9};
+  a.amb.rotor_mass_kg = 0;
+  a.amb.sensor_offset_m = 0;
+  p.baseline.driveline.ambs.push_back(a);
+  p.variables = {{"x", VariableKind::kAmbPosition, "AMB", {}, 0.5, kLength - 0.5}};
+  p.objective = {"first_bending_frequency_Hz", optimize::Sense::kMaximize, 10.0};
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  std::cout << "[ achieved ] x " << s.best_values[0] << " m vs L/2 = " << kLength / 2 << "\n";
+  // The optimum is a kink (mode 1 and 2 cross there): derivative-free COBYLA lands on it to
+  // its x tolerance; the node is where the design puts it.
+  EXPECT_NEAR(s.best_values[0], kLength / 2, 5e-3);
+}
+
+// The smallest k_p with k_i k_p / k_x >= 1.5 minimises the (stiffness-driven) first frequency.
+TEST(DesignProblem, ProportionalGainAtTheLevitationMarginBound) {
+  DesignProblem p;
+  p.baseline = AluminiumTube(12);
+  robust::AmbSite a;
+  a.name = "AMB";
+  a.at = {0, 1.5};
+  p.baseline.driveline.ambs.push_back(a);
+  p.variables = {{"kp", VariableKind::kProportionalGain, "", {}, 5e3, 1e5, optimize::Scaling::kLog}};
+  p.objective = {"first_bending_frequency_Hz", optimize::Sense::kMinimize, 10.0};
+  p.constraints = {{"levitation_margin", optimize::Bound::kGreaterEqual, 1.5, 1.0}};
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  const control::AmbLinearization g = control::LinearizeAmb(a.amb);
+  const double kp = 1.5 * g.position_stiffness_N_m / g.current_gain_N_A;
+  std::cout << "[ achieved ] kp " << s.best_values[0] << " vs " << kp << "\n";
+  EXPECT_NEAR(s.best_values[0] / kp, 1.0, 1e-5);
+}
+
+// Ply counts are enumerated: the lightest count whose buckling factor meets the bound.
+TEST(DesignProblem, PlyCountIsTheLightestFeasibleOne) {
+  DesignProblem p;
+  p.baseline = AluminiumTube();
+  material::ShaftMaterial fmc;
+  fmc.name = "FMC";
+  fmc.layup = material::MakeLayup(
+      material::OrthotropicPly{1650, 115e9, 0.275e9, 0.250e9, 0.38, 0, 0, 0},
+      {45 * kDeg, -45 * kDeg, -90 * kDeg, 90 * kDeg}, 0.3e-3);
+  p.baseline.driveline.materials = {fmc};
+  p.baseline.driveline.walls[0].material = 0;
+  p.variables = {{"n", VariableKind::kPlyCount, "FMC", {0, 1, 2, 3}, 1, 6},
+                 {"od", VariableKind::kOuterDiameter, "tube", {}, 0.1, 0.12}};
+  p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};
+  const double bound = 2.0;
+  p.constraints = {{"torsional_buckling_safety_factor", optimize::Bound::kGreaterEqual, bound, 1.0}};
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  ASSERT_TRUE(s.result.feasible) << s.result.message;
+  // Independent: enumerate the counts at the smallest diameter directly.
+  const EvaluatorRegistry r = BuiltinEvaluators();
+  int lightest = 0;
+  for (int n = 1; n <= 6 && lightest == 0; ++n) {
+    const Design d = ApplyDesign(p.baseline, p.variables, {static_cast<double>(n), 0.1});
+    if (r.Get("torsional_buckling_safety_factor").evaluate(d, p.settings).value >= bound) lightest = n;
+  }
+  ASSERT_GT(lightest, 1) << "the test needs a bound the thinnest wall misses";
+  EXPECT_EQ(static_cast<int>(s.best_values[0]), lightest);
+}
+
+TEST(DesignProblem, ResultsAreIdenticalForAnyThreadCount) {
+  DesignProblem p;
+  p.baseline = AluminiumTube();
+  p.variables = {{"od", VariableKind::kOuterDiameter, "tube", {}, 0.05, 0.2},
+                 {"wall", VariableKind::kWallThickness, "tube", {}, 1e-3, 4e-3}};
+  p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};
+  p.constraints = {{"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual, 40.0, 1.0},
+                   {"torsional_buckling_safety_factor", optimize::Bound::kGreaterEqual, 3.0, 1.0}};
+  const DesignSolution one = SolveDesignProblem(p, BuiltinEvaluators(), Options(1, 3));
+  const DesignSolution two = SolveDesignProblem(p, BuiltinEvaluators(), Options(2, 3));
+  ASSERT_EQ(one.best_values.size(), 2u);
+  EXPECT_EQ(one.best_values, two.best_values);
+  EXPECT_EQ(one.result.best_objective, two.result.best_objective);
+  ASSERT_EQ(one.result.starts.size(), two.result.starts.size());
+  for (std::size_t k = 0; k < one.result.starts.size(); ++k) {
+    EXPECT_EQ(one.result.starts[k].best_objective, two.result.starts[k].best_objective);
+  }
+}
+
+TEST(DesignProblem, UnknownEvaluatorsAndBadScalesAreRefused) {
+  DesignProblem p;
+  p.baseline = AluminiumTube();
+  p.variables = {{"od", VariableKind::kOuterDiameter, "tube", {}, 0.05, 0.2}};
+  p.objective = {"shaft_mas_kg", optimize::Sense::kMinimize, 1.0};
+  try {
+    p.Check(BuiltinEvaluators());
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("known: shaft_mass_kg"), std::string::npos) << e.what();
+  }
+  p.objective.evaluator = "shaft_mass_kg";
+  p.constraints = {{"levitation_margin", optimize::Bound::kGreaterEqual, 1.0, 0.0}};
+  EXPECT_THROW(p.Check(BuiltinEvaluators()), InputError);
+}
+
+}  // namespace
+}  // namespace design::parametric

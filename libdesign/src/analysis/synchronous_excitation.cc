@@ -1,4 +1,5 @@
 #include "design/analysis/synchronous_excitation.h"
+#include "design/core/units.h"
 
 #include <Eigen/LU>
 #include <cmath>
@@ -12,7 +13,7 @@ namespace design::analysis {
 namespace {
 
 using cd = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 const cd kI(0.0, 1.0);
 
 // Profile value and derivative of a distribution shape at absolute x on a segment.

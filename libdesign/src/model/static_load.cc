@@ -1,4 +1,5 @@
 #include "design/model/static_load.h"
+#include "design/core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,7 @@
 namespace design::model {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 
 // Gauss-Legendre nodes and weights on [0, 1] (Newton on the Legendre polynomial).
 void GaussLegendre(int n, std::vector<double>* x, std::vector<double>* w) {

@@ -1,4 +1,5 @@
 #include "design/robust/amb_imbalance.h"
+#include "design/core/units.h"
 
 #include <cmath>
 
@@ -6,7 +7,7 @@
 
 namespace design::robust {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 }  // namespace
 
 bool ReferenceImbalance::IsValid(std::string* error) const {

@@ -12,7 +12,7 @@
 namespace design::robust {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool StationOnSpec(const model::RotorSpec& spec, const model::Station& s) {

@@ -1,4 +1,5 @@
 #include "design/robust/two_segment_driveline.h"
+#include "design/core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,7 @@
 namespace design::robust {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 
 bool Fail(std::string* error, const std::string& message) {
   if (error) *error = message;

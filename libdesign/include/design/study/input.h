@@ -58,6 +58,12 @@ inline constexpr Unit kDegFDeviation{"degF", "K", 5.0 / 9.0, "degrees Fahrenheit
 /// A relative sensitivity per °F of deviation, in percent: per-kelvin fraction = x/100 × 9/5.
 inline constexpr Unit kPercentPerDegF{"percent_per_degF", "per_K", 0.01 * 9.0 / 5.0,
                                       "percent per degree Fahrenheit"};
+/// PID gains of an AMB axis (thesis Eq. 4.7): k_p, k_d, k_I.
+inline constexpr Unit kAmpPerMetre{"A_m", "A_m", 1.0, "amperes per metre"};
+inline constexpr Unit kAmpSecondPerMetre{"A_s_m", "A_s_m", 1.0, "ampere seconds per metre"};
+inline constexpr Unit kAmpPerMetreSecond{"A_m_s", "A_m_s", 1.0, "amperes per metre second"};
+/// A dimensionless number read through the Quantity interface (no key suffix).
+inline constexpr Unit kDimensionless{"", "", 1.0, "dimensionless"};
 }  // namespace unit
 
 /// An allowed interval, stated in the unit the user writes.

@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "design/analysis/modal_reduction.h"
+#include "design/core/units.h"
 #include "design/control/closed_loop.h"
 #include "design/control/closed_loop_modes.h"
 #include "design/control/frequency_response.h"
@@ -24,7 +25,7 @@
 namespace design::study {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 constexpr double kTwoPi = 2 * kPi;
 constexpr const char* kAxisNames[2] = {"b2", "b3"};
 

@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "design/control/levitation.h"
+#include "design/core/units.h"
 #include "design/robust/robust_stability.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
@@ -19,10 +20,9 @@
 namespace design::study {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kRadSToRpm = 60.0 / (2 * kPi);
-constexpr Unit kDimensionless{"", "", 1.0, "dimensionless"};
 
 struct Inputs {
   robust::NcvAmbDrivelineSpec driveline = robust::ConfigurationOneSpec();
@@ -521,9 +521,9 @@ class AmbNcvRobustKind final : public StudyKind {
       in.map = true;
       const bool log = !m->Has("kp_spacing") || m->Choice("kp_spacing", {"linear", "log"}) == "log";
       in.map_kp =
-          Respace(ReadAxis(*m, "kp_A_m", kAmpPerMetre, Range::Positive(), "kp_A_m").values, log);
+          Respace(ReadAxis(*m, "kp_A_m", unit::kAmpPerMetre, Range::Positive(), "kp_A_m").values, log);
       in.map_kd =
-          ReadAxis(*m, "kd_A_s_m", kAmpSecondPerMetre, Range::Closed(0, 1e6), "kd_A_s_m").values;
+          ReadAxis(*m, "kd_A_s_m", unit::kAmpSecondPerMetre, Range::Closed(0, 1e6), "kd_A_s_m").values;
       in.map_verdict_only = m->Boolean("verdict_only", false);
       in.map_trace_boundary = m->Boolean("trace_boundary", false);
       if (m->Has("trace_relative_tolerance")) {

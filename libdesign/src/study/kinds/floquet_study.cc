@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "design/floquet/floquet.h"
+#include "design/core/units.h"
 #include "design/study/kinds.h"
 
 namespace design::study {
@@ -11,7 +12,7 @@ namespace {
 
 using floquet::FourierMatrix;
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 
 Eigen::MatrixXd ToMatrix(const std::vector<std::vector<double>>& rows) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),

@@ -10,11 +10,6 @@
 
 namespace design::study {
 
-/// Units of the PID gains in study-file keys.
-inline constexpr Unit kAmpPerMetre{"A_m", "A_m", 1.0, "amperes per metre"};
-inline constexpr Unit kAmpSecondPerMetre{"A_s_m", "A_s_m", 1.0, "ampere seconds per metre"};
-inline constexpr Unit kAmpPerMetreSecond{"A_m_s", "A_m_s", 1.0, "amperes per metre second"};
-
 /// The driveline of a Configuration I study:
 ///  - `[driveline]` without `segments` (or absent): robust::ConfigurationOneSpec() with the
 ///    overrides modes, torsion_damping_ratio, load_inertia_kg_m2, load_torque_speed_exponent,

@@ -11,16 +11,15 @@
 #include <utility>
 
 #include "design/robust/two_segment_driveline.h"
+#include "design/core/units.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
 
 namespace design::study {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 constexpr double kRadToDeg = 180.0 / kPi;
-// Dimensionless axes (no unit suffix in the key).
-constexpr Unit kDimensionless{"", "", 1.0, "dimensionless"};
 
 struct WhirlInputs {
   bool enabled{false};
@@ -467,7 +466,7 @@ class NcvStabilityKind final : public StudyKind {
 
     if (const auto w = root.OptionalSubtable("whirl")) {
       in.whirl.enabled = true;
-      in.whirl.damping_ratio_ratios = ReadAxis(*w, "damping_ratio_ratio", kDimensionless,
+      in.whirl.damping_ratio_ratios = ReadAxis(*w, "damping_ratio_ratio", unit::kDimensionless,
                                                Range::Closed(0, 1e4), "damping_ratio_ratio")
                                           .values;
       in.whirl.max_speed = w->Number("max_speed", Range{0, 100, true, false}, 7.0);
@@ -484,9 +483,9 @@ class NcvStabilityKind final : public StudyKind {
         if (other.name == m.name) t.Fail("name", "map name '" + m.name + "' is used twice");
       }
       m.title = t.String("title", m.name);
-      m.dampers = ReadAxis(t, "damper", kDimensionless, Range::Closed(0, 100), "damper_cd").values;
+      m.dampers = ReadAxis(t, "damper", unit::kDimensionless, Range::Closed(0, 100), "damper_cd").values;
       m.torque_fractions =
-          ReadAxis(t, "torque_fraction", kDimensionless, Range::Closed(0, 10), "torque_fraction")
+          ReadAxis(t, "torque_fraction", unit::kDimensionless, Range::Closed(0, 10), "torque_fraction")
               .values;
       m.misalignments_rad =
           ReadAxis(t, "misalignment_deg", unit::kDegree, Range::Closed(-30, 30), "misalignment_rad")

@@ -7,6 +7,7 @@
 #include <complex>
 
 #include "design/analysis/campbell.h"
+#include "design/core/units.h"
 #include "design/analysis/modes.h"
 #include "design/analysis/unbalance.h"
 #include "design/study/amb_input.h"
@@ -18,7 +19,7 @@
 namespace design::study {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using units::kPi;
 constexpr double kRadPerSToHz = 1.0 / (2 * kPi);
 constexpr double kRadPerSToRpm = 60.0 / (2 * kPi);
 /// Branches at least this damped are not resonances (a critically damped mode has 1).

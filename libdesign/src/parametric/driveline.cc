@@ -1,5 +1,6 @@
 #include "design/parametric/driveline.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "design/core/error.h"
@@ -77,7 +78,15 @@ model::BeamSection TubeBeamSection(const material::ShaftMaterialState& state,
   s.area_m2 = p.area_m2;
   s.area_moment_m4 = p.second_moment_m4;
   s.polar_moment_m4 = p.polar_moment_m4;
-  s.shear_coefficient = section::TimoshenkoShearCoefficient(tube, state.BeamPoissonRatio());
+  // Cowper's coefficient takes an isotropic Poisson ratio. E/(2G) - 1 is one for an isotropic
+  // material (the reader checks it), but a laminate's E*/(2G*) - 1 can leave (-1, 0.5] (a +/-30
+  // degree wall at -100 degF: 0.52). The shear coefficient of a laminated tube needs the
+  // transverse shear modulus, which membrane CLT does not give, so it is approximate anyway
+  // (0.50-0.53 for thin tubes over that whole range); the ratio is held inside the formula's
+  // domain instead of refusing the design. The Rayleigh element of the shipped FMC files has no
+  // shear term at all.
+  const double nu = std::min(0.5, std::max(-0.99, state.BeamPoissonRatio()));
+  s.shear_coefficient = section::TimoshenkoShearCoefficient(tube, nu);
   s.structural_damping_s = state.stiffness_damping_s;
   return s;
 }

@@ -61,7 +61,8 @@ section::TubeSection SegmentTube(const Driveline& driveline, int segment);
 
 /// The beam section of a tube of `tube` geometry made of a material in state `state`: area,
 /// second and polar moments of the tube, E, G, ρ and ξ of the state, and Cowper's Timoshenko
-/// shear coefficient with ν = state.BeamPoissonRatio().
+/// shear coefficient with ν = state.BeamPoissonRatio() held inside Cowper's domain [−0.99, 0.5]
+/// (a laminate's E*/(2G*) − 1 is not a Poisson ratio and can leave it; see driveline.cc).
 model::BeamSection TubeBeamSection(const material::ShaftMaterialState& state,
                                    const section::TubeSection& tube);
 

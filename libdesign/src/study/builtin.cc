@@ -12,6 +12,7 @@ StudyRegistry BuiltinStudies() {
   registry.Add(MakeAmbFrequencyResponseStudyKind());
   registry.Add(MakeAmbNcvRobustStudyKind());
   registry.Add(MakePidOptimizationStudyKind());
+  registry.Add(MakeDesignOptimizationStudyKind());
   return registry;
 }
 

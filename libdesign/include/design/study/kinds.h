@@ -29,5 +29,8 @@ std::unique_ptr<StudyKind> MakeAmbFrequencyResponseStudyKind();
 std::unique_ptr<StudyKind> MakeAmbNcvRobustStudyKind();
 /// `kind = "pid_optimization"`: Configuration I PID gains optimised for the robust margin.
 std::unique_ptr<StudyKind> MakePidOptimizationStudyKind();
+/// `kind = "design_optimization"`: named design variables of a parametric driveline (layup,
+/// tube, AMB placement, controller) optimised for a named objective under named constraints.
+std::unique_ptr<StudyKind> MakeDesignOptimizationStudyKind();
 
 }  // namespace design::study

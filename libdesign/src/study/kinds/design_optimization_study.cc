@@ -1,0 +1,473 @@
+// The `design_optimization` study: a parametric driveline, named design variables, an objective
+// and constraints named by evaluator (design/parametric/), solved by the NLopt drivers with a
+// parallel multistart. The study reads the file, calls parametric::SolveDesignProblem and writes
+// what it found: the optimum against the baseline, every evaluator at both, the history with a
+// convergence plot, and a map of the objective over two variables around the optimum.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "design/core/error.h"
+#include "design/parametric/design_problem.h"
+#include "design/study/amb_input.h"
+#include "design/study/kinds.h"
+#include "design/study/sweep.h"
+
+namespace design::study {
+namespace {
+
+using parametric::VariableKind;
+
+
+// The study-file unit of each kind's bounds: `lower_<suffix>`, `upper_<suffix>`, `initial_<suffix>`.
+const Unit& FileUnit(VariableKind k) {
+  switch (k) {
+    case VariableKind::kPlyAngle: return unit::kDegree;
+    case VariableKind::kPlyThickness:
+    case VariableKind::kWallThickness:
+    case VariableKind::kSensorOffset: return unit::kMillimetre;
+    case VariableKind::kOuterDiameter:
+    case VariableKind::kAmbPosition: return unit::kMetre;
+    case VariableKind::kProportionalGain: return unit::kAmpPerMetre;
+    case VariableKind::kDerivativeGain: return unit::kAmpSecondPerMetre;
+    case VariableKind::kIntegralGain: return unit::kAmpPerMetreSecond;
+    case VariableKind::kDerivativeRolloff: return unit::kHertz;
+    default: return unit::kDimensionless;
+  }
+}
+
+std::string Key(const char* stem, VariableKind k) {
+  const Unit& u = FileUnit(k);
+  return std::string(stem) + (u.suffix[0] != '\0' ? std::string("_") + u.suffix : "");
+}
+
+double ReadBound(const Table& t, const char* stem, VariableKind k) {
+  const Unit& u = FileUnit(k);
+  return u.suffix[0] != '\0' ? t.Quantity(Key(stem, k), u, Range::Any())
+                             : t.Number(Key(stem, k), Range::Any());
+}
+
+parametric::DesignVariable ReadVariable(const Table& t) {
+  parametric::DesignVariable v;
+  v.name = t.String("name");
+  const std::string kind = t.Choice("kind", parametric::VariableKindNames());
+  parametric::VariableKindFromName(kind, &v.kind);
+  const bool ply = v.kind == VariableKind::kPlyAngle || v.kind == VariableKind::kPlyThickness ||
+                   v.kind == VariableKind::kPlyCount;
+  const bool shared = v.kind == VariableKind::kProportionalGain ||
+                      v.kind == VariableKind::kDerivativeGain ||
+                      v.kind == VariableKind::kIntegralGain ||
+                      v.kind == VariableKind::kDerivativeRolloff ||
+                      v.kind == VariableKind::kAvcEffortWeight ||
+                      v.kind == VariableKind::kAvcPerformanceWeight;
+  if (!shared) v.target = t.String("target");
+  if (ply) {
+    for (double p : t.Numbers("plies", Range::Closed(0, 1000), 1, 1000)) {
+      if (p != std::floor(p)) t.Fail("plies", "ply indices are whole numbers (inner ply = 0)");
+      v.plies.push_back(static_cast<int>(p));
+    }
+  }
+  v.lower = ReadBound(t, "lower", v.kind);
+  v.upper = ReadBound(t, "upper", v.kind);
+  if (t.Has(Key("initial", v.kind))) v.initial = ReadBound(t, "initial", v.kind);
+  v.scaling = t.Choice("scale", {"linear", "log"}, "linear") == "log" ? optimize::Scaling::kLog
+                                                                        : optimize::Scaling::kLinear;
+  return v;
+}
+
+struct Inputs {
+  parametric::DesignProblem problem;
+  optimize::NloptAlgorithm algorithm{optimize::NloptAlgorithm::kCobyla};
+  int max_evaluations{200};
+  int starts{1};
+  std::uint64_t seed{1};
+  double initial_step{0.1};
+  double x_tolerance{1e-6};
+  double f_tolerance{1e-8};
+  // Map of the objective over two variables, the others at the optimum.
+  bool map{false};
+  std::size_t map_x{0}, map_y{0};
+  int map_count{9};
+};
+
+class DesignOptimizationStudy final : public PreparedStudy {
+ public:
+  explicit DesignOptimizationStudy(Inputs in)
+      : in_(std::move(in)), registry_(parametric::BuiltinEvaluators()) {}
+
+  StudyStatus Run(RunContext& context) const override {
+    const parametric::DesignProblem& p = in_.problem;
+    optimize::OptimizeOptions o;
+    o.driver.nlopt.algorithm = in_.algorithm;
+    o.driver.nlopt.initial_step = in_.initial_step;
+    o.driver.max_evaluations = in_.max_evaluations;
+    o.driver.x_tolerance = in_.x_tolerance;
+    o.driver.f_tolerance = in_.f_tolerance;
+    o.driver.nan_policy = optimize::NanPolicy::kPenalty;
+    o.multistart.num_starts = in_.starts;
+    o.multistart.seed = in_.seed;
+    o.parallelism = context.options().parallelism;
+    o.history.path = context.output().File("history.jsonl");
+    o.history.resume = context.options().resume;
+    DESIGN_THROW_UNLESS(
+        context.options().resume || !std::filesystem::exists(o.history.path),
+        o.history.path + " exists: run with --resume to continue it, or choose another --out");
+    o.cancel = context.cancel();
+    context.progress().Note("optimising " + std::to_string(p.variables.size()) +
+                            " variables, " + std::to_string(in_.starts) + " start(s), up to " +
+                            std::to_string(in_.max_evaluations) + " evaluations each");
+    const parametric::DesignSolution s = parametric::SolveDesignProblem(p, registry_, o);
+    if (s.result.status == optimize::Status::kCancelled || context.cancelled()) {
+      return {StudyStatus::Code::kPartial,
+              "interrupted; evaluations so far are in " + o.history.path +
+                  "; run again with --resume to finish"};
+    }
+    WriteResults(context, s);
+    WriteHistory(context);
+    if (in_.map && !s.best_values.empty()) {
+      const StudyStatus m = WriteMap(context, s);
+      if (m.code != StudyStatus::Code::kComplete) return m;
+    }
+    return {StudyStatus::Code::kComplete, s.result.BriefReport()};
+  }
+
+ private:
+  static nlohmann::json ValuesJson(const std::vector<parametric::NamedValue>& values) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const parametric::NamedValue& v : values) {
+      j[v.name] = {{"value", v.value.ok ? nlohmann::json(v.value.value) : nlohmann::json(nullptr)},
+                   {"unit", v.unit},
+                   {"ok", v.value.ok},
+                   {"where", v.value.message}};
+    }
+    return j;
+  }
+
+  void WriteResults(RunContext& context, const parametric::DesignSolution& s) const {
+    const parametric::DesignProblem& p = in_.problem;
+    nlohmann::json& j = context.results();
+    j["status"] = optimize::ToString(s.result.status);
+    j["message"] = s.result.message;
+    j["feasible"] = s.result.feasible;
+    j["evaluations"] = s.result.evaluations;
+    j["replayed"] = s.result.replayed;
+    nlohmann::json vars = nlohmann::json::array();
+    for (std::size_t k = 0; k < p.variables.size(); ++k) {
+      const parametric::DesignVariable& v = p.variables[k];
+      nlohmann::json vj = {{"name", v.name},
+                           {"kind", parametric::ToString(v.kind)},
+                           {"unit", parametric::Unit(v.kind)},
+                           {"lower", v.lower},
+                           {"upper", v.upper},
+                           {"baseline", parametric::BaselineValue(p.baseline, v)}};
+      if (!s.best_values.empty()) {
+        vj["optimum"] = s.best_values[k];
+        const double span = v.upper - v.lower;
+        vj["at_bound"] = std::abs(s.best_values[k] - v.lower) < 1e-6 * span   ? "lower"
+                         : std::abs(s.best_values[k] - v.upper) < 1e-6 * span ? "upper"
+                                                                              : "";
+      }
+      vars.push_back(vj);
+    }
+    j["variables"] = vars;
+    j["baseline"] = ValuesJson(s.at_baseline);
+    j["optimum"] = ValuesJson(s.at_best);
+    nlohmann::json cons = nlohmann::json::array();
+    for (const optimize::ConstraintReport& c : s.result.constraints) {
+      cons.push_back({{"name", c.name},
+                      {"value", c.value},
+                      {"normalised", c.normalised},
+                      {"active", c.active},
+                      {"violated", c.violated}});
+    }
+    j["constraints"] = cons;
+    nlohmann::json starts = nlohmann::json::array();
+    for (const optimize::StartResult& st : s.result.starts) {
+      starts.push_back({{"start", st.start},
+                        {"combination", st.combination},
+                        {"status", optimize::ToString(st.status)},
+                        {"message", st.message},
+                        {"objective_F", st.best_objective},
+                        {"feasible", st.feasible},
+                        {"evaluations", st.evaluations},
+                        {"requests", st.requests}});
+    }
+    j["starts"] = starts;
+    j["wall_seconds"] = s.result.wall_seconds;
+
+    // The optimum against the baseline, one row per evaluator.
+    CsvTable t;
+    t.comment = "Objective and constraint evaluators at the baseline and at the optimum (SI)";
+    t.columns = {"evaluator_index", "baseline", "optimum"};
+    for (std::size_t k = 0; k < s.at_baseline.size(); ++k) {
+      t.rows.push_back({static_cast<double>(k), s.at_baseline[k].value.value,
+                        s.at_best[k].value.value});
+    }
+    context.output().WriteTable("evaluators.csv", t);
+  }
+
+  // history.csv from the optimiser's history (one line per evaluation, in the order they were
+  // made: with several starts on several threads that order is the completion order).
+  void WriteHistory(RunContext& context) const {
+    const optimize::Problem problem = parametric::MakeProblem(in_.problem, registry_);
+    std::ifstream in(context.output().File("history.jsonl"));
+    CsvTable t;
+    t.comment = "Every evaluation: variables (SI), objective, constraints, scalar F, violation";
+    t.columns = {"evaluation"};
+    for (const auto& v : in_.problem.variables) t.columns.push_back(v.name);
+    t.columns.push_back(problem.objectives[0].name);
+    for (const auto& c : problem.constraints) t.columns.push_back(c.name);
+    t.columns.insert(t.columns.end(), {"F", "max_violation", "best_feasible_objective"});
+    std::string line;
+    double best = std::numeric_limits<double>::quiet_NaN();
+    int n = 0;
+    auto num = [](const nlohmann::json& x) {
+      return x.is_number() ? x.get<double>() : std::numeric_limits<double>::quiet_NaN();
+    };
+    while (std::getline(in, line)) {
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_discarded() || !j.contains("x")) continue;
+      optimize::DesignPoint point;
+      point.continuous.resize(static_cast<Eigen::Index>(j["x"].size()));
+      for (std::size_t k = 0; k < j["x"].size(); ++k) {
+        point.continuous(static_cast<Eigen::Index>(k)) = num(j["x"][k]);
+      }
+      for (const auto& d : j["discrete"]) point.discrete.push_back(num(d));
+      optimize::Evaluation e;
+      for (const auto& v : j["objectives"]) e.objectives.push_back(num(v));
+      for (const auto& v : j["constraints"]) e.constraints.push_back(num(v));
+      std::vector<double> row = {static_cast<double>(++n)};
+      for (double v : parametric::VariableValues(in_.problem.variables, point)) row.push_back(v);
+      row.insert(row.end(), e.objectives.begin(), e.objectives.end());
+      row.insert(row.end(), e.constraints.begin(), e.constraints.end());
+      const double violation = problem.MaxViolation(e);
+      if (std::isfinite(e.objectives[0]) && violation <= 1e-7 &&
+          (std::isnan(best) || (in_.problem.objective.sense == optimize::Sense::kMinimize
+                                    ? e.objectives[0] < best
+                                    : e.objectives[0] > best))) {
+        best = e.objectives[0];
+      }
+      row.insert(row.end(), {problem.ScalarObjective(e), violation, best});
+      t.rows.push_back(row);
+    }
+    context.output().WriteTable("history.csv", t);
+    PlotSpec plot;
+    plot.file = "convergence.png";
+    plot.title = "Convergence: objective of every evaluation and best feasible so far";
+    plot.csv = "history.csv";
+    plot.x = "evaluation";
+    plot.xlabel = "evaluation";
+    plot.y = {problem.objectives[0].name, "best_feasible_objective"};
+    plot.labels = {"evaluated", "best feasible so far"};
+    plot.styles = {"o", "k-"};
+    plot.ylabel = problem.objectives[0].name + " [" + problem.objectives[0].unit + "]";
+    context.output().AddPlot(plot);
+  }
+
+  // The objective and the feasibility over two variables, the others at the optimum; resumable
+  // (a sweep journal), the baseline and the optimum marked.
+  StudyStatus WriteMap(RunContext& context, const parametric::DesignSolution& s) const {
+    const parametric::DesignProblem& p = in_.problem;
+    const auto& vx = p.variables[in_.map_x];
+    const auto& vy = p.variables[in_.map_y];
+    auto axis = [&](const parametric::DesignVariable& v) {
+      GridAxis a;
+      a.name = v.name;
+      for (int k = 0; k < in_.map_count; ++k) {
+        const double u = static_cast<double>(k) / (in_.map_count - 1);
+        a.values.push_back(v.scaling == optimize::Scaling::kLog
+                               ? v.lower * std::pow(v.upper / v.lower, u)
+                               : v.lower + u * (v.upper - v.lower));
+      }
+      return a;
+    };
+    std::vector<std::string> outputs = {p.objective.evaluator, "max_violation"};
+    SweepSpec spec{"design_map", Grid({axis(vx), axis(vy)}), outputs};
+    const optimize::Problem problem = parametric::MakeProblem(p, registry_);
+    struct Workspace {
+      std::unique_ptr<optimize::Evaluator> evaluator;
+    };
+    const std::vector<double> best = s.best_values;
+    const SweepResult r = Sweep<Workspace>(
+        context, spec, [&problem] { return Workspace{problem.make_evaluator()}; },
+        [&](const std::vector<double>& xy, std::size_t, Workspace& w) {
+          std::vector<double> values = best;
+          values[in_.map_x] = xy[0];
+          values[in_.map_y] = xy[1];
+          optimize::DesignPoint point;
+          std::vector<double> cont;
+          for (std::size_t k = 0; k < p.variables.size(); ++k) {
+            if (p.variables[k].kind == VariableKind::kPlyCount) {
+              point.discrete.push_back(values[k]);
+            } else {
+              cont.push_back(values[k]);
+            }
+          }
+          point.continuous = Eigen::Map<Eigen::VectorXd>(cont.data(), static_cast<Eigen::Index>(cont.size()));
+          optimize::Evaluation e;
+          w.evaluator->Evaluate(point, &e);
+          return std::vector<double>{e.objectives[0], problem.MaxViolation(e)};
+        });
+    if (!r.complete) return IncompleteStatus(context, spec, r);
+    CsvTable t = r.table;
+    t.comment = "Objective and normalised constraint violation over two variables, others at the optimum";
+    context.output().WriteTable("design_map.csv", t);
+    const double sx = vx.kind == VariableKind::kPlyAngle ? 180 / 3.14159265358979323846 : 1.0;
+    const double sy = vy.kind == VariableKind::kPlyAngle ? 180 / 3.14159265358979323846 : 1.0;
+    for (const auto& [col, label] : std::vector<std::pair<std::string, std::string>>{
+             {p.objective.evaluator, p.objective.evaluator},
+             {"max_violation", "normalised constraint violation (0: feasible)"}}) {
+      PlotSpec m;
+      m.kind = "heatmap";
+      m.file = "map_" + col + ".png";
+      m.title = label + " over " + vx.name + " and " + vy.name + " (others at the optimum)";
+      m.csv = "design_map.csv";
+      m.x = vx.name;
+      m.y = {vy.name, col};
+      m.x_scale = sx;
+      m.y_scales = {sy, 1.0};
+      m.xlabel = vx.name + (sx != 1.0 ? " [deg]" : " [" + std::string(parametric::Unit(vx.kind)) + "]");
+      m.ylabel = vy.name + (sy != 1.0 ? " [deg]" : " [" + std::string(parametric::Unit(vy.kind)) + "]");
+      m.clabel = label;
+      m.logx = vx.scaling == optimize::Scaling::kLog;
+      m.markers = nlohmann::json::array(
+          {{{"x", parametric::BaselineValue(p.baseline, vx) * sx},
+            {"y", parametric::BaselineValue(p.baseline, vy) * sy},
+            {"label", "baseline"}},
+           {{"x", s.best_values[in_.map_x] * sx}, {"y", s.best_values[in_.map_y] * sy}, {"label", "optimum"}}});
+      context.output().AddPlot(m);
+    }
+    return {StudyStatus::Code::kComplete, "map written"};
+  }
+
+  Inputs in_;
+  parametric::EvaluatorRegistry registry_;
+};
+
+class DesignOptimizationKind final : public StudyKind {
+ public:
+  std::string name() const override { return "design_optimization"; }
+  std::string summary() const override {
+    return "layup, tube, AMB placement and controller variables of a driveline optimised for a "
+           "named objective under named constraints";
+  }
+  std::string needs() const override {
+    return "[driveline] (materials or laminates, segments, ambs, controller; usually included)\n"
+           "[[variables]] name, kind (ply_angle | ply_thickness | ply_count | outer_diameter |\n"
+           "      wall_thickness | amb_position | sensor_offset | kp | kd | ki |\n"
+           "      derivative_rolloff | avc_effort_weight | avc_performance_weight), target,\n"
+           "      plies (ply kinds), lower_<unit>, upper_<unit>, initial_<unit>?, scale?\n"
+           "      (units: deg for angles, mm for ply/wall thickness and sensor offset, m for\n"
+           "      diameters and positions, A_m / A_s_m / A_m_s for gains, Hz for roll-off)\n"
+           "[objective] evaluator, sense? (minimize), scale?\n"
+           "[[constraints]]? evaluator, min or max, scale?\n"
+           "[settings]? design_torque_Nm, temperature_deviation_degF (axis), speed_rpm,\n"
+           "      damping_max_frequency_Hz, min_joint_clearance_m, min_amb_spacing_m\n"
+           "[driver]? algorithm (cobyla | bobyqa | sbplx), max_evaluations, starts, seed,\n"
+           "      initial_step, x_tolerance, f_tolerance\n"
+           "[map]? x, y (variable names), count";
+  }
+
+  std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
+    Inputs in;
+    parametric::DesignProblem& p = in.problem;
+    const Table dt = root.Subtable("driveline");
+    const AmbDrivelineInput d = ReadAmbDriveline(dt);
+    p.baseline.driveline = d.driveline.baseline;
+    const parametric::EvaluatorRegistry registry = parametric::BuiltinEvaluators();
+
+    if (const auto s = root.OptionalSubtable("settings")) {
+      auto& st = p.settings;
+      st.design_torque_N_m = s->Quantity("design_torque_Nm", unit::kNewtonMetre,
+                                         Range::Closed(1e-3, 1e7), st.design_torque_N_m);
+      if (s->Has("temperature_deviation_degF")) {
+        st.temperature_deviations_K = ReadAxis(*s, "temperature_deviation_degF",
+                                               unit::kDegFDeviation, Range::Closed(-300, 300),
+                                               "temperature_deviation_K")
+                                          .values;
+      }
+      st.speed_rad_s = s->Quantity("speed_rpm", unit::kRpm, Range::Closed(0, 60000), 0.0);
+      st.damping_max_frequency_Hz = s->Quantity("damping_max_frequency_Hz", unit::kHertz,
+                                                Range::Closed(1e-3, 1e6), st.damping_max_frequency_Hz);
+      st.placement.min_joint_clearance_m =
+          s->Quantity("min_joint_clearance_m", unit::kMetre, Range::Closed(0, 100),
+                      st.placement.min_joint_clearance_m);
+      st.placement.min_amb_spacing_m = s->Quantity(
+          "min_amb_spacing_m", unit::kMetre, Range::Closed(0, 100), st.placement.min_amb_spacing_m);
+    }
+
+    const std::vector<Table> vars = root.TableArray("variables", 1);
+    for (const Table& v : vars) {
+      p.variables.push_back(ReadVariable(v));
+      try {
+        parametric::CheckVariables(p.baseline, p.variables, p.settings.placement);
+      } catch (const InputError& e) {
+        v.Fail("name", e.what());
+      }
+    }
+
+    const Table obj = root.Subtable("objective");
+    p.objective.evaluator = obj.Choice("evaluator", registry.Names());
+    p.objective.sense = obj.Choice("sense", {"minimize", "maximize"}, "minimize") == "maximize"
+                            ? optimize::Sense::kMaximize
+                            : optimize::Sense::kMinimize;
+    p.objective.scale = obj.Number("scale", Range::Positive(), 1.0);
+    for (const Table& c : root.TableArray("constraints")) {
+      parametric::DesignConstraint dc;
+      dc.evaluator = c.Choice("evaluator", registry.Names());
+      const bool has_min = c.Has("min"), has_max = c.Has("max");
+      if (has_min == has_max) c.Fail("min", "give exactly one of min or max");
+      dc.type = has_min ? optimize::Bound::kGreaterEqual : optimize::Bound::kLessEqual;
+      dc.bound = c.Number(has_min ? "min" : "max", Range::Any());
+      dc.scale = c.Number("scale", Range::Positive(), 1.0);
+      p.constraints.push_back(dc);
+    }
+
+    if (const auto dr = root.OptionalSubtable("driver")) {
+      const std::string a = dr->Choice("algorithm", {"cobyla", "bobyqa", "sbplx"}, "cobyla");
+      in.algorithm = a == "bobyqa"  ? optimize::NloptAlgorithm::kBobyqa
+                     : a == "sbplx" ? optimize::NloptAlgorithm::kSbplx
+                                    : optimize::NloptAlgorithm::kCobyla;
+      in.max_evaluations = static_cast<int>(dr->Integer("max_evaluations", 1, 1000000, 200));
+      in.starts = static_cast<int>(dr->Integer("starts", 1, 10000, 1));
+      in.seed = static_cast<std::uint64_t>(dr->Integer("seed", 0, 1LL << 62, 1));
+      in.initial_step = dr->Number("initial_step", Range::Closed(1e-6, 1), 0.1);
+      in.x_tolerance = dr->Number("x_tolerance", Range::Closed(0, 1), 1e-6);
+      in.f_tolerance = dr->Number("f_tolerance", Range::Closed(0, 1), 1e-8);
+    }
+    if (const auto m = root.OptionalSubtable("map")) {
+      std::vector<std::string> names;
+      for (const auto& v : p.variables) names.push_back(v.name);
+      const std::string x = m->Choice("x", names), y = m->Choice("y", names);
+      if (x == y) m->Fail("y", "the map needs two different variables");
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        if (names[k] == x) in.map_x = k;
+        if (names[k] == y) in.map_y = k;
+      }
+      for (std::size_t k : {in.map_x, in.map_y}) {
+        if (p.variables[k].kind == VariableKind::kPlyCount) {
+          m->Fail(k == in.map_x ? "x" : "y", "a ply count is not a map axis (it is discrete)");
+        }
+      }
+      in.map_count = static_cast<int>(m->Integer("count", 2, 200, 9));
+      in.map = true;
+    }
+    try {
+      p.Check(registry);
+    } catch (const InputError& e) {
+      root.Fail("objective", e.what());
+    }
+    return std::make_unique<DesignOptimizationStudy>(std::move(in));
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<StudyKind> MakeDesignOptimizationStudyKind() {
+  return std::make_unique<DesignOptimizationKind>();
+}
+
+}  // namespace design::study

@@ -1,79 +1,280 @@
 #!/usr/bin/python3
-"""Render the PNG plots a study asked for (plots.json) from its CSV tables.
+"""Render the plots a study asked for (plots.json) from its CSV tables.
 
-Usage: /usr/bin/python3 render_plots.py OUTPUT_DIR/plots.json
+Usage: /usr/bin/python3 render_plots.py OUTPUT_DIR/plots.json [--format svg|pdf]
 
 Needs Debian's python3-matplotlib and python3-numpy (seen by /usr/bin/python3). The C++ side
 checks for them first and reports "plots skipped" when absent, so a study never fails here.
-Each entry of plots.json: file, title, kind (line | scatter | heatmap), csv, x, y (list),
-xlabel, ylabel, x_scale, y_scales, labels, clabel, markers, vlines, hlines, logy, logx, and for
-heatmaps vmin, vmax (fixed colour range) and nan_label (NaN cells grey, with this legend).
+Every plot is written as the PNG named by `file`; --format also writes it as SVG or PDF beside
+it (same name, that extension).
+
+Each entry of plots.json (libdesign/include/design/study/output.h, PlotSpec, is the schema):
+  file, title, kind, csv, x, y (list), xlabel, ylabel, x_scale, y_scales, labels, styles,
+  markers, vlines, hlines, vbands, logx, logy, and per kind:
+  line | scatter   curves of y over x.
+  heatmap         y = [row column, value column] on the (x, row) grid. clabel, cmap, vmin, vmax;
+                  nan_label (NaN cells grey, with this legend); categories (a categorical map:
+                  [{value, label, color}], a legend instead of a colour bar, every category
+                  listed whether present or not); center (a signed quantity: diverging map
+                  centred on this value, TwoSlopeNorm). Log axes place cells at their true
+                  positions (edges at geometric midpoints).
+  campbell        y = branch frequency columns; whirl = forward-index columns (> 0 forward,
+                  < 0 backward), damping = damping-ratio columns, overdamped_ratio (points at or
+                  above it are left out); orders = [{column, label}] running-speed lines,
+                  labelled where they leave the plot; vbands for the operating range.
+  complex_plane   x = real part, y = [imaginary part]; the unit circle drawn, points outside it
+                  (|z| >= 1) marked unstable.
+  mode_shape      y = shapes in the first plane, y2 = the same modes in the second plane (one
+                  panel each, y2label); stations = [{x, kind: bearing | amb | joint | ...,
+                  label}] marked on the axis of both panels.
 """
+import csv
 import json
+import math
 import os
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.colors  # noqa: E402
 import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+# Fixed colours keep the meaning of a colour the same in every plot (and let the tests find it).
+FORWARD_COLOR = "#1f77b4"  # forward whirl
+BACKWARD_COLOR = "#d62728"  # backward whirl
+OTHER_WHIRL_COLOR = "#7f7f7f"  # mixed / not lateral
+BAND_COLOR = "#2ca02c"  # operating range (drawn translucent)
+STABLE_POINT_COLOR = "#1f77b4"
+UNSTABLE_POINT_COLOR = "#d62728"
+STATION_STYLE = {  # marker, colour per station kind on mode-shape plots (none of the mode colours)
+    "bearing": ("^", "#000080"),
+    "amb": ("s", "#ff00ff"),
+    "joint": ("D", "#008080"),
+}
+
 
 def read_csv(path):
-    with open(path) as f:
-        lines = [ln for ln in f if not ln.startswith("#")]
-    header = lines[0].strip().split(",")
-    data = np.array([[float(v) for v in ln.strip().split(",")] for ln in lines[1:] if ln.strip()])
+    """The table as {column: float array}; '# ' lines before the header are comments."""
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(ln for ln in f if not ln.startswith("#")) if r]
+    header = [h.strip() for h in rows[0]]
+    data = np.array([[float(v) for v in r] for r in rows[1:]], dtype=float)
     if data.size == 0:
         data = np.zeros((0, len(header)))
     return {name: data[:, i] for i, name in enumerate(header)}
 
 
 def decorate(ax, spec):
+    for b in spec.get("vbands", []):
+        ax.axvspan(b["lo"], b["hi"], color=b.get("color", BAND_COLOR), alpha=b.get("alpha", 0.15),
+                   linewidth=0, label=b.get("label"))
     for m in spec.get("markers", []):
         ax.plot(m["x"], m["y"], marker=m.get("marker", "*"), markersize=m.get("size", 9),
                 linestyle="none", color=m.get("color", "red"), label=m.get("label"),
-                markerfacecolor=m.get("face", m.get("color", "red")))
+                markerfacecolor=m.get("face", m.get("color", "red")),
+                markeredgecolor=m.get("edge", m.get("color", "red")), zorder=5)
     for v in spec.get("vlines", []):
         ax.axvline(v["value"], color=v.get("color", "gray"), linestyle="--", linewidth=0.8)
         if v.get("label"):
             ax.annotate(v["label"], (v["value"], 1.0), xycoords=("data", "axes fraction"),
                         rotation=90, va="top", ha="right", fontsize=7, color="gray")
     for h in spec.get("hlines", []):
-        ax.axhline(h["value"], color=h.get("color", "gray"), linestyle=":", linewidth=0.8)
+        ax.axhline(h["value"], color=h.get("color", "gray"), linestyle=h.get("style", ":"),
+                   linewidth=h.get("width", 0.8))
         if h.get("label"):
             ax.annotate(h["label"], (1.0, h["value"]), xycoords=("axes fraction", "data"),
-                        va="bottom", ha="right", fontsize=7, color="gray")
+                        va="bottom", ha="right", fontsize=7, color=h.get("color", "gray"))
 
 
-def render(spec, folder):
-    table = read_csv(os.path.join(folder, spec["csv"]))
-    fig, ax = plt.subplots(figsize=(7.0, 4.6), dpi=130)
-    xs = table[spec["x"]] * spec.get("x_scale", 1.0)
-    kind = spec.get("kind", "line")
-    scales = spec.get("y_scales") or [1.0] * len(spec["y"])
-    labels = spec.get("labels") or spec["y"]
-    if kind == "heatmap":
-        yname, vname = spec["y"][0], spec["y"][1]
-        ys = table[yname] * scales[0]
-        vs = table[vname] * (scales[1] if len(scales) > 1 else 1.0)
-        ux, uy = np.unique(xs), np.unique(ys)
-        grid = np.full((len(uy), len(ux)), np.nan)
-        ix = np.searchsorted(ux, xs)
-        iy = np.searchsorted(uy, ys)
-        grid[iy, ix] = vs
-        cmap = matplotlib.colormaps[spec.get("cmap", "viridis")].copy()
-        nan_label = spec.get("nan_label")
+def cell_edges(centres, log):
+    """Edges of cells centred on sorted `centres`: midpoints (geometric on a log axis)."""
+    c = np.log10(centres) if log else np.asarray(centres, dtype=float)
+    if len(c) == 1:
+        e = np.array([c[0] - 0.5, c[0] + 0.5])
+    else:
+        mid = 0.5 * (c[1:] + c[:-1])
+        e = np.concatenate([[c[0] - (mid[0] - c[0])], mid, [c[-1] + (c[-1] - mid[-1])]])
+    return 10.0 ** e if log else e
+
+
+def heatmap(fig, ax, spec, xs, table, scales):
+    yname, vname = spec["y"][0], spec["y"][1]
+    ys = table[yname] * scales[0]
+    vs = table[vname] * (scales[1] if len(scales) > 1 else 1.0)
+    ux, uy = np.unique(xs), np.unique(ys)
+    grid = np.full((len(uy), len(ux)), np.nan)
+    grid[np.searchsorted(uy, ys), np.searchsorted(ux, xs)] = vs
+    ex = cell_edges(ux, spec.get("logx", False))
+    ey = cell_edges(uy, spec.get("logy", False))
+    masked = np.ma.masked_invalid(grid)
+    nan_label = spec.get("nan_label")
+    categories = spec.get("categories")
+    if categories:
+        # One flat colour per category, bounds half-way between the category values.
+        cats = sorted(categories, key=lambda c: c["value"])
+        values = np.array([c["value"] for c in cats], dtype=float)
+        cmap = matplotlib.colors.ListedColormap([c["color"] for c in cats])
+        bounds = np.concatenate([[values[0] - 0.5], 0.5 * (values[1:] + values[:-1]),
+                                 [values[-1] + 0.5]])
+        norm = matplotlib.colors.BoundaryNorm(bounds, cmap.N)
         if nan_label:
             cmap.set_bad("lightgray")
-        mesh = ax.pcolormesh(ux, uy, np.ma.masked_invalid(grid), shading="nearest", cmap=cmap,
-                             vmin=spec.get("vmin"), vmax=spec.get("vmax"))
+        ax.pcolormesh(ex, ey, masked, cmap=cmap, norm=norm)
+        for c in cats:
+            ax.add_patch(matplotlib.patches.Rectangle((0, 0), 0, 0, facecolor=c["color"],
+                                                      edgecolor="black", linewidth=0.5,
+                                                      label=c["label"]))
+    else:
+        center = spec.get("center")
+        cmap = matplotlib.colormaps[spec.get("cmap", "RdBu_r" if center is not None
+                                             else "viridis")].copy()
+        if nan_label:
+            cmap.set_bad("lightgray")
+        if center is not None:
+            # A signed quantity: the centre value neutral, each side scaled to its own extreme.
+            finite = grid[np.isfinite(grid)]
+            lo = spec.get("vmin", float(finite.min()) if finite.size else center - 1.0)
+            hi = spec.get("vmax", float(finite.max()) if finite.size else center + 1.0)
+            span = max(abs(lo - center), abs(hi - center), 1e-300)
+            lo = min(lo, center - 1e-6 * span)
+            hi = max(hi, center + 1e-6 * span)
+            norm = matplotlib.colors.TwoSlopeNorm(vcenter=center, vmin=lo, vmax=hi)
+            mesh = ax.pcolormesh(ex, ey, masked, cmap=cmap, norm=norm)
+        else:
+            mesh = ax.pcolormesh(ex, ey, masked, cmap=cmap, vmin=spec.get("vmin"),
+                                 vmax=spec.get("vmax"))
         fig.colorbar(mesh, ax=ax, label=spec.get("clabel", vname))
-        if nan_label and np.isnan(grid).any():
-            ax.add_patch(matplotlib.patches.Rectangle((0, 0), 0, 0, facecolor="lightgray",
-                                                      label=nan_label))
+    if nan_label and np.isnan(grid).any():
+        ax.add_patch(matplotlib.patches.Rectangle((0, 0), 0, 0, facecolor="lightgray",
+                                                  label=nan_label))
+    ax.set_xlim(ex[0], ex[-1])
+    ax.set_ylim(ey[0], ey[-1])
+
+
+def campbell(ax, spec, xs, table):
+    limit = spec.get("overdamped_ratio", math.inf)
+    whirls = spec.get("whirl") or [None] * len(spec["y"])
+    dampings = spec.get("damping") or [None] * len(spec["y"])
+    drawn = {"forward": False, "backward": False, "other": False}
+    omitted = 0
+    top = 0.0
+    for name, wname, dname in zip(spec["y"], whirls, dampings):
+        f = table[name].astype(float)
+        keep = np.isfinite(f)
+        if dname is not None:
+            keep &= table[dname] < limit
+        if not keep.any():
+            omitted += 1
+            continue
+        top = max(top, float(np.nanmax(f[keep])))
+        fi = table[wname] if wname is not None else np.zeros_like(f)
+        # Each class drawn where it holds (a segment joins two samples of that class).
+        for cls, sel, color, style in (("forward", fi > 0, FORWARD_COLOR, "-"),
+                                       ("backward", fi < 0, BACKWARD_COLOR, "--"),
+                                       ("other", fi == 0, OTHER_WHIRL_COLOR, ":")):
+            mask = keep & sel
+            if not mask.any():
+                continue
+            # Joined to the next sample as well, so that a change of whirl leaves no gap.
+            mask = keep & (mask | np.concatenate([[False], mask[:-1]]))
+            ax.plot(xs, np.where(mask, f, np.nan), style, color=color, linewidth=1.3,
+                    marker="." if mask.sum() == 1 else None)
+            drawn[cls] = True
+    for cls, color, style, label in (("forward", FORWARD_COLOR, "-", "forward whirl"),
+                                     ("backward", BACKWARD_COLOR, "--", "backward whirl"),
+                                     ("other", OTHER_WHIRL_COLOR, ":", "mixed / not lateral")):
+        if drawn[cls]:
+            ax.plot([], [], style, color=color, label=label)
+    if omitted:
+        ax.plot([], [], " ", label="%d overdamped branch(es) left out" % omitted)
+    if top <= 0:
+        top = 1.0
+    ax.set_ylim(0, 1.08 * top)
+    ax.set_xlim(float(np.min(xs)), float(np.max(xs)))
+    for order in spec.get("orders", []):
+        yo = table[order["column"]]
+        ax.plot(xs, yo, color="black", linestyle=(0, (4, 3)), linewidth=0.7)
+        # The label where the line leaves the plot: at the top edge or at the right end.
+        inside = np.nonzero(yo <= 1.08 * top)[0]
+        if inside.size == 0:
+            continue
+        i = inside[-1]
+        ax.annotate(order.get("label", order["column"]), (xs[i], yo[i]), fontsize=7,
+                    xytext=(-2, -2), textcoords="offset points", ha="right", va="top",
+                    bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8))
+
+
+def complex_plane(ax, spec, xs, table):
+    t = np.linspace(0, 2 * np.pi, 721)
+    ax.plot(np.cos(t), np.sin(t), color="0.35", linewidth=0.9, label="unit circle")
+    ys = table[spec["y"][0]] * (spec.get("y_scales") or [1.0])[0]
+    outside = np.hypot(xs, ys) >= 1.0
+    ax.scatter(xs[~outside], ys[~outside], s=22, color=STABLE_POINT_COLOR, zorder=4,
+               label=spec.get("inside_label", "|μ| < 1"))
+    if outside.any():
+        ax.scatter(xs[outside], ys[outside], s=30, marker="x", color=UNSTABLE_POINT_COLOR,
+                   zorder=4, label=spec.get("outside_label", "|μ| ≥ 1 (unstable)"))
+    ax.axhline(0, color="0.7", linewidth=0.5)
+    ax.axvline(0, color="0.7", linewidth=0.5)
+    r = max(1.1, 1.05 * float(np.max(np.hypot(xs, ys)))) if xs.size else 1.1
+    ax.set_xlim(-r, r)
+    ax.set_ylim(-r, r)
+    ax.set_aspect("equal")
+
+
+def mode_shape(fig, spec, xs, table, scales, labels):
+    axes = fig.subplots(2, 1, sharex=True)
+    planes = ((axes[0], spec["y"], spec.get("ylabel", "")),
+              (axes[1], spec.get("y2", []), spec.get("y2label", "")))
+    for ax, names, ylabel in planes:
+        for k, name in enumerate(names):
+            ax.plot(xs, table[name] * scales[k % len(scales)], linewidth=1.3,
+                    color="C%d" % k, label=labels[k] if k < len(labels) else name)
+        ax.axhline(0, color="0.6", linewidth=0.5)
+        seen = set()
+        for s in spec.get("stations", []):
+            marker, color = STATION_STYLE.get(s.get("kind"), ("o", "black"))
+            label = s.get("label", s.get("kind"))
+            ax.axvline(s["x"], color=color, linewidth=0.5, alpha=0.4)
+            ax.plot(s["x"], 0.0, marker=marker, color=color, markersize=8, linestyle="none",
+                    markeredgecolor="black", markeredgewidth=0.5, zorder=5,
+                    label=None if label in seen else label)
+            seen.add(label)
+        ax.set_ylabel(ylabel)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=7, ncol=2, loc="best", framealpha=0.85)
+    axes[0].set_title(spec.get("title", ""), fontsize=10)
+    axes[1].set_xlabel(spec.get("xlabel", spec["x"]))
+    return axes
+
+
+def render(spec, folder, vector_format=None):
+    table = read_csv(os.path.join(folder, spec["csv"]))
+    kind = spec.get("kind", "line")
+    xs = table[spec["x"]] * spec.get("x_scale", 1.0)
+    scales = spec.get("y_scales") or [1.0] * len(spec["y"])
+    labels = spec.get("labels") or spec["y"]
+    if kind == "mode_shape":
+        fig = plt.figure(figsize=(7.0, 6.2), dpi=130)
+        mode_shape(fig, spec, xs, table, scales, labels)
+        fig.tight_layout()
+        save(fig, folder, spec["file"], vector_format)
+        return
+    fig, ax = plt.subplots(figsize=(7.0, 4.6) if kind != "complex_plane" else (5.6, 5.2),
+                           dpi=130)
+    if spec.get("logy"):
+        ax.set_yscale("log")
+    if spec.get("logx"):
+        ax.set_xscale("log")
+    if kind == "heatmap":
+        heatmap(fig, ax, spec, xs, table, scales)
+    elif kind == "campbell":
+        campbell(ax, spec, xs, table)
+    elif kind == "complex_plane":
+        complex_plane(ax, spec, xs, table)
     else:
         styles = spec.get("styles") or [""] * len(spec["y"])
         styles = styles + [""] * (len(spec["y"]) - len(styles))
@@ -85,38 +286,50 @@ def render(spec, folder):
                 ax.plot(xs, ys, style, label=label, linewidth=0.8)
             else:
                 ax.plot(xs, ys, label=label, linewidth=1.4)
-        if len(spec["y"]) > 1:
-            ax.legend(fontsize=7, ncol=2 if len(spec["y"]) > 6 else 1)
-    if spec.get("logy"):
-        ax.set_yscale("log")
-    if spec.get("logx"):
-        ax.set_xscale("log")
     decorate(ax, spec)
-    if spec.get("markers") and kind != "heatmap" and len(spec["y"]) <= 1:
-        ax.legend(fontsize=8)
-    if kind == "heatmap" and (spec.get("markers") or spec.get("nan_label")):
-        ax.legend(fontsize=7, loc="best", framealpha=0.85)
+    handles, _ = ax.get_legend_handles_labels()
+    if handles and (kind in ("heatmap", "campbell", "complex_plane") or len(spec["y"]) > 1
+                    or spec.get("markers") or spec.get("vbands")):
+        if kind == "heatmap" and spec.get("categories"):
+            # Outside the axes, where a colour bar would sit: it must not hide cells.
+            ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.9)
+        else:
+            ax.legend(fontsize=7, loc="best", framealpha=0.85,
+                      ncol=2 if len(handles) > 6 else 1)
     ax.set_xlabel(spec.get("xlabel", spec["x"]))
     ax.set_ylabel(spec.get("ylabel", ""))
     ax.set_title(spec.get("title", ""), fontsize=10)
     ax.grid(True, alpha=0.3)
+    if spec.get("logx") or spec.get("logy"):
+        ax.grid(True, which="minor", alpha=0.1)
     fig.tight_layout()
-    fig.savefig(os.path.join(folder, spec["file"]))
+    save(fig, folder, spec["file"], vector_format)
+
+
+def save(fig, folder, name, vector_format):
+    fig.savefig(os.path.join(folder, name))
+    if vector_format:
+        fig.savefig(os.path.join(folder, os.path.splitext(name)[0] + "." + vector_format))
     plt.close(fig)
 
 
-def main():
-    if len(sys.argv) != 2:
+def main(argv):
+    args = argv[1:]
+    vector_format = None
+    if len(args) == 3 and args[1] == "--format" and args[2] in ("svg", "pdf"):
+        vector_format = args[2]
+        args = args[:1]
+    if len(args) != 1:
         print(__doc__)
         return 2
-    path = sys.argv[1]
+    path = args[0]
     folder = os.path.dirname(os.path.abspath(path))
     with open(path) as f:
         specs = json.load(f)
     failed = 0
     for spec in specs:
         try:
-            render(spec, folder)
+            render(spec, folder, vector_format)
             print("wrote", spec["file"])
         except Exception as e:  # one bad plot must not hide the others
             failed += 1
@@ -125,4 +338,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv))

@@ -1,6 +1,7 @@
 // The `design` command: run, validate, list and merge studies.
 //
 //   design run STUDY.toml [--out DIR] [--threads N] [--resume] [--shard i/N] [--no-plots]
+//              [--plot-format svg|pdf]
 //   design validate STUDY.toml
 //   design list
 //   design merge STUDY.toml SHARD_DIR... --out DIR
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
                        "design " + design::Version() + " (git " + design::GitRevision() + ")");
   app.require_subcommand(1);
 
-  std::string study_file, out_dir = "out", shard = "0/1";
+  std::string study_file, out_dir = "out", shard = "0/1", plot_format;
   int threads = 1;
   bool resume = false, no_plots = false;
   std::vector<std::string> shard_dirs;
@@ -68,6 +69,8 @@ int main(int argc, char** argv) {
   run->add_flag("--resume", resume, "continue the journals in the output folder");
   run->add_option("--shard", shard, "compute slice i of N (0-based), e.g. 2/8; join with merge");
   run->add_flag("--no-plots", no_plots, "do not render PNG plots");
+  run->add_option("--plot-format", plot_format, "also write each plot as a vector file")
+      ->check(CLI::IsMember({"svg", "pdf"}));
 
   auto* validate = app.add_subcommand("validate", "check a study file without computing");
   validate->add_option("study", study_file, "study file (TOML)")
@@ -83,6 +86,8 @@ int main(int argc, char** argv) {
   merge->add_option("shards", shard_dirs, "shard output folders")->required();
   merge->add_option("--out,-o", out_dir, "output folder of the joined study")->required();
   merge->add_flag("--no-plots", no_plots, "do not render PNG plots");
+  merge->add_option("--plot-format", plot_format, "also write each plot as a vector file")
+      ->check(CLI::IsMember({"svg", "pdf"}));
 
   try {
     app.parse(argc, argv);
@@ -122,6 +127,7 @@ int main(int argc, char** argv) {
     options.parallelism.num_threads = threads;
     options.resume = resume;
     options.plots.enabled = !no_plots;
+    options.plots.vector_format = plot_format;
     if (!ParseShard(shard, &options.shard_index, &options.shard_count)) {
       std::cerr << "design: --shard " << shard << ": expected i/N with 0 <= i < N\n";
       return 2;

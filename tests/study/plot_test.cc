@@ -1,5 +1,8 @@
-// Plot specifications and the renderer: what plots.json carries, and that a heatmap with a fixed
-// colour range draws its NaN cells (designs stopped at their first unstable point) grey.
+// Plot specifications and the renderer: what plots.json carries, and, per plot kind, that the
+// renderer draws what the spec means. Each renderer test renders a small constructed CSV and
+// reads the PNG back with matplotlib's own PNG reader (pixel colours are the evidence: the
+// renderer's fixed colours are named beside each check). They skip when /usr/bin/python3 has no
+// matplotlib (a study skips its plots then too).
 
 #include <gtest/gtest.h>
 
@@ -8,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "design/study/output.h"
@@ -81,6 +85,312 @@ TEST(RenderPlots, HeatmapDrawsNanCellsGreyWithAFixedRange) {
   // The axes cover roughly 55 % of the 7 x 4.6 in figure; half of them are NaN cells.
   EXPECT_GT(grey_fraction("grey.png"), 0.15);
   EXPECT_LT(grey_fraction("blank.png"), 0.02);
+  fs::remove_all(dir);
+}
+
+
+TEST(PlotSpec, NewFieldsAreWrittenOnlyWhenSet) {
+  PlotSpec p;
+  const nlohmann::json plain = p.ToJson();
+  for (const char* key : {"categories", "center", "vbands", "whirl", "damping",
+                          "overdamped_ratio", "orders", "y2", "y2label", "stations"}) {
+    EXPECT_FALSE(plain.contains(key)) << key;
+  }
+  p.center = 0.0;
+  p.categories = nlohmann::json::array({{{"value", 0}, {"label", "a"}, {"color", "red"}}});
+  p.overdamped_ratio = 0.7;
+  p.y2 = {"z"};
+  const nlohmann::json set = p.ToJson();
+  EXPECT_EQ(set.at("center").get<double>(), 0.0);
+  EXPECT_EQ(set.at("categories").size(), 1u);
+  EXPECT_EQ(set.at("overdamped_ratio").get<double>(), 0.7);
+  EXPECT_EQ(set.at("y2").size(), 1u);
+}
+
+TEST(PlotOptions, VectorFormatIsSvgPdfOrNothing) {
+  PlotOptions o;
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error));
+  o.vector_format = "svg";
+  EXPECT_TRUE(o.IsValid(&error));
+  o.vector_format = "eps";
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("vector_format"), std::string::npos) << error;
+}
+
+/// What the PNG holds of one colour (within `tolerance` per channel, 0..255): the fraction of
+/// all pixels, the fractions in the top and bottom halves of the image, and the first and last
+/// pixel column that has it, in the whole image and in its bottom half (-1 when none).
+struct ColourStats {
+  double fraction{-1}, top{-1}, bottom{-1};
+  int first_column{-1}, last_column{-1};
+  int bottom_first_column{-1}, bottom_last_column{-1};
+};
+
+ColourStats Colour(const fs::path& png, int r, int g, int b, int tolerance = 2) {
+  const fs::path out = png.parent_path() / "colour.txt";
+  std::ostringstream cmd;
+  cmd << "/usr/bin/python3 -c \"import matplotlib.image as m, numpy as n; "
+      << "a = (m.imread('" << png.string() << "')[:, :, :3] * 255).round(); "
+      << "k = n.all(n.abs(a - n.array([" << r << "," << g << "," << b << "])) <= " << tolerance
+      << ", axis=2); h = k.shape[0] // 2; c = n.nonzero(k.any(axis=0))[0]; "
+      << "b = n.nonzero(k[h:].any(axis=0))[0]; "
+      << "print(k.mean(), k[:h].mean(), k[h:].mean(), c.min() if c.size else -1, "
+      << "c.max() if c.size else -1, b.min() if b.size else -1, b.max() if b.size else -1)\" > "
+      << out.string();
+  EXPECT_EQ(std::system(cmd.str().c_str()), 0);
+  std::ifstream is(out);
+  ColourStats s;
+  is >> s.fraction >> s.top >> s.bottom >> s.first_column >> s.last_column >>
+      s.bottom_first_column >> s.bottom_last_column;
+  return s;
+}
+
+/// Renders the plots of `out`; false (after GTEST_SKIP in the caller) when not rendered.
+bool Rendered(const OutputDirectory& out, const PlotOptions& options = {}) {
+  const PlotReport report = RenderPlots(out, options);
+  if (!report.rendered) std::cerr << "plots not rendered: " << report.message << "\n";
+  return report.rendered;
+}
+
+// The verdict maps: values 0 and 2 only, three categories. Each cell's colour is its category's
+// and the legend (outside the axes) lists all three, so the absent category 1 still shows as a
+// small legend patch; there is no continuous colour bar (viridis' middle, #21918c, is absent).
+TEST(RenderPlots, CategoricalHeatmapHasFlatCategoryColoursAndALegendOfEveryCategory) {
+  const fs::path dir = testing::ScratchDir("design_plot_categorical");
+  OutputDirectory out(dir.string());
+  CsvTable t;
+  t.columns = {"kd", "kp", "verdict"};
+  for (int iy = 0; iy < 6; ++iy) {
+    for (int ix = 0; ix < 6; ++ix) {
+      t.rows.push_back({std::pow(10.0, ix * 0.5), std::pow(10.0, 3 + iy * 0.4), ix < 3 ? 0.0 : 2.0});
+    }
+  }
+  out.WriteTable("map.csv", t);
+  PlotSpec p;
+  p.kind = "heatmap";
+  p.file = "verdict.png";
+  p.csv = "map.csv";
+  p.x = "kd";
+  p.y = {"kp", "verdict"};
+  p.logx = p.logy = true;
+  p.categories = nlohmann::json::array({{{"value", 0}, {"label", "unstable"}, {"color", "#d62728"}},
+                                        {{"value", 1}, {"label", "infeasible"}, {"color", "#ff7f0e"}},
+                                        {{"value", 2}, {"label", "feasible"}, {"color", "#2ca02c"}}});
+  out.AddPlot(p);
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  const fs::path png = dir / "verdict.png";
+  const ColourStats unstable = Colour(png, 0xd6, 0x27, 0x28);
+  const ColourStats infeasible = Colour(png, 0xff, 0x7f, 0x0e);
+  const ColourStats feasible = Colour(png, 0x2c, 0xa0, 0x2c);
+  EXPECT_GT(unstable.fraction, 0.1);
+  EXPECT_GT(feasible.fraction, 0.1);
+  // Log-spaced cells on log axes are equal in width: the two halves of the map cover equal
+  // columns (measured in the image's bottom half, below the legend at the top right).
+  EXPECT_NEAR(unstable.bottom_last_column - unstable.bottom_first_column,
+              feasible.bottom_last_column - feasible.bottom_first_column, 8);
+  EXPECT_GT(infeasible.fraction, 0.0) << "the legend lists the absent category";
+  EXPECT_LT(infeasible.fraction, 0.01) << "no cell has category 1";
+  EXPECT_GT(infeasible.first_column, feasible.bottom_last_column) << "legend right of the map";
+  EXPECT_EQ(Colour(png, 0x21, 0x91, 0x8c, 6).fraction, 0.0) << "no continuous colour bar";
+  fs::remove_all(dir);
+}
+
+// A signed quantity over [-2, 1] with half its cells exactly 0: centred on 0 (TwoSlopeNorm) the
+// zero cells are RdBu_r's neutral middle (247, 247, 247), the negative ones its blue end
+// (5, 48, 97) and the positive ones its red end (103, 0, 31). Without a centre (the maps as they
+// were: viridis over the data range) no cell is neutral.
+TEST(RenderPlots, DivergingHeatmapDrawsZeroNeutralAndEachSignToItsEnd) {
+  const fs::path dir = testing::ScratchDir("design_plot_diverging");
+  OutputDirectory out(dir.string());
+  CsvTable t;
+  t.columns = {"x", "y", "v"};
+  for (int iy = 0; iy < 4; ++iy) {
+    for (int ix = 0; ix < 4; ++ix) {
+      t.rows.push_back({1.0 * ix, 1.0 * iy, iy < 2 ? 0.0 : (ix < 2 ? -2.0 : 1.0)});
+    }
+  }
+  out.WriteTable("map.csv", t);
+  for (bool centred : {true, false}) {
+    PlotSpec p;
+    p.kind = "heatmap";
+    p.file = centred ? "centred.png" : "linear.png";
+    p.csv = "map.csv";
+    p.x = "x";
+    p.y = {"y", "v"};
+    if (centred) p.center = 0.0;
+    out.AddPlot(p);
+  }
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  const fs::path centred = dir / "centred.png";
+  EXPECT_GT(Colour(centred, 247, 247, 247).fraction, 0.15);
+  EXPECT_GT(Colour(centred, 5, 48, 97).fraction, 0.05);
+  EXPECT_GT(Colour(centred, 103, 0, 31).fraction, 0.05);
+  EXPECT_LT(Colour(dir / "linear.png", 247, 247, 247).fraction, 0.01);
+  fs::remove_all(dir);
+}
+
+
+// Frequency responses on log axes: markers at 1, 10 and 100 Hz (pure blue, red and green, no
+// legend) lie equally spaced on a log axis and 1 : 10 on a linear one.
+TEST(RenderPlots, LogAxisGivesEveryDecadeTheSameWidth) {
+  const fs::path dir = testing::ScratchDir("design_plot_logx");
+  OutputDirectory out(dir.string());
+  CsvTable t;
+  t.columns = {"frequency_Hz", "magnitude"};
+  for (int k = 0; k <= 200; ++k) t.rows.push_back({std::pow(10.0, k / 100.0), 1.0});
+  out.WriteTable("frf.csv", t);
+  for (bool log : {true, false}) {
+    PlotSpec p;
+    p.file = log ? "log.png" : "linear.png";
+    p.csv = "frf.csv";
+    p.x = "frequency_Hz";
+    p.y = {"magnitude"};
+    p.styles = {"k-"};
+    p.logx = log;
+    p.markers = nlohmann::json::array({{{"x", 1.0}, {"y", 1.0}, {"color", "#0000ff"}},
+                                       {{"x", 10.0}, {"y", 1.0}, {"color", "#ff0000"}},
+                                       {{"x", 100.0}, {"y", 1.0}, {"color", "#00ff00"}}});
+    out.AddPlot(p);
+  }
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  auto spacing_ratio = [&](const std::string& png) {
+    auto centre = [](const ColourStats& s) { return 0.5 * (s.first_column + s.last_column); };
+    const double c1 = centre(Colour(dir / png, 0, 0, 255, 10));
+    const double c10 = centre(Colour(dir / png, 255, 0, 0, 10));
+    const double c100 = centre(Colour(dir / png, 0, 255, 0, 10));
+    return (c100 - c10) / (c10 - c1);
+  };
+  EXPECT_NEAR(spacing_ratio("log.png"), 1.0, 0.05);
+  EXPECT_NEAR(spacing_ratio("linear.png"), 10.0, 1.0);
+  fs::remove_all(dir);
+}
+
+// Campbell: a forward branch (blue #1f77b4, solid) rising and a backward one (red #d62728,
+// dashed) falling; made overdamped (zeta 0.9 >= 0.7), the backward branch is left out (no red
+// at all: not drawn and not in the legend). The operating range is a translucent green band
+// (#2ca02c at alpha 0.15 over white: 223, 241, 223).
+TEST(RenderPlots, CampbellDistinguishesWhirlShowsTheBandAndLeavesOutOverdampedBranches) {
+  const fs::path dir = testing::ScratchDir("design_plot_campbell");
+  OutputDirectory out(dir.string());
+  for (double zeta : {0.01, 0.9}) {
+    CsvTable t;
+    t.columns = {"speed_rad_s",        "branch1_frequency_Hz", "branch2_frequency_Hz",
+                 "branch1_damping_ratio", "branch2_damping_ratio", "branch1_forward_index",
+                 "branch2_forward_index", "1x_Hz"};
+    for (int k = 0; k <= 50; ++k) {
+      const double w = 20.0 * k;
+      t.rows.push_back({w, 50 + 0.02 * w, 50 - 0.02 * w, 0.01, zeta, 1.0, -1.0, w / (2 * 3.14159)});
+    }
+    const std::string tag = zeta < 0.5 ? "damped" : "overdamped";
+    out.WriteTable(tag + ".csv", t);
+    PlotSpec p;
+    p.kind = "campbell";
+    p.file = tag + ".png";
+    p.csv = tag + ".csv";
+    p.x = "speed_rad_s";
+    p.y = {"branch1_frequency_Hz", "branch2_frequency_Hz"};
+    p.damping = {"branch1_damping_ratio", "branch2_damping_ratio"};
+    p.whirl = {"branch1_forward_index", "branch2_forward_index"};
+    p.overdamped_ratio = 0.7;
+    p.orders = nlohmann::json::array({{{"column", "1x_Hz"}, {"label", "1×"}}});
+    p.vbands = nlohmann::json::array({{{"lo", 600.0}, {"hi", 800.0}, {"label", "operating"}}});
+    out.AddPlot(p);
+  }
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  const ColourStats forward = Colour(dir / "damped.png", 0x1f, 0x77, 0xb4);
+  const ColourStats backward = Colour(dir / "damped.png", 0xd6, 0x27, 0x28);
+  const ColourStats band = Colour(dir / "damped.png", 223, 241, 223, 3);
+  EXPECT_GT(forward.fraction, 1e-3);
+  EXPECT_GT(backward.fraction, 1e-3);
+  EXPECT_GT(band.fraction, 0.03);
+  EXPECT_GT(Colour(dir / "overdamped.png", 0x1f, 0x77, 0xb4).fraction, 1e-3);
+  EXPECT_EQ(Colour(dir / "overdamped.png", 0xd6, 0x27, 0x28).fraction, 0.0);
+  fs::remove_all(dir);
+}
+
+// Floquet multipliers: the unit circle (grey 0.35 = 89, 89, 89) is drawn; a multiplier inside
+// it is a blue dot (#1f77b4), one outside a red cross (#d62728), and with all inside no red.
+TEST(RenderPlots, ComplexPlaneDrawsTheUnitCircleAndMarksPointsOutsideIt) {
+  const fs::path dir = testing::ScratchDir("design_plot_complex");
+  OutputDirectory out(dir.string());
+  for (bool unstable : {true, false}) {
+    CsvTable t;
+    t.columns = {"re", "im"};
+    t.rows = {{0.5, 0.2}, {0.5, -0.2}, {unstable ? 1.3 : 0.9, 0.0}};
+    const std::string tag = unstable ? "unstable" : "stable";
+    out.WriteTable(tag + ".csv", t);
+    PlotSpec p;
+    p.kind = "complex_plane";
+    p.file = tag + ".png";
+    p.csv = tag + ".csv";
+    p.x = "re";
+    p.y = {"im"};
+    out.AddPlot(p);
+  }
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  const fs::path png = dir / "unstable.png";
+  EXPECT_GT(Colour(png, 89, 89, 89, 3).fraction, 1e-3);
+  EXPECT_GT(Colour(png, 0x1f, 0x77, 0xb4).fraction, 1e-4);
+  EXPECT_GT(Colour(png, 0xd6, 0x27, 0x28).fraction, 1e-4);
+  EXPECT_EQ(Colour(dir / "stable.png", 0xd6, 0x27, 0x28).fraction, 0.0);
+  fs::remove_all(dir);
+}
+
+// Mode shapes: one panel per plane (y above, z below), with the bearing (navy #000080), AMB
+// (magenta #ff00ff) and joint (teal #008080) positions marked in both.
+TEST(RenderPlots, ModeShapeHasBothPlanesWithStationsMarkedInEach) {
+  const fs::path dir = testing::ScratchDir("design_plot_modes");
+  OutputDirectory out(dir.string());
+  CsvTable t;
+  t.columns = {"x_m", "mode1_y", "mode1_z"};
+  for (int k = 0; k <= 40; ++k) {
+    const double x = k / 40.0;
+    t.rows.push_back({x, std::sin(3.14159 * x), 0.5 * std::sin(2 * 3.14159 * x)});
+  }
+  out.WriteTable("shapes.csv", t);
+  PlotSpec p;
+  p.kind = "mode_shape";
+  p.file = "shapes.png";
+  p.csv = "shapes.csv";
+  p.x = "x_m";
+  p.y = {"mode1_y"};
+  p.y2 = {"mode1_z"};
+  p.stations = nlohmann::json::array({{{"x", 0.0}, {"kind", "bearing"}, {"label", "bearing"}},
+                                      {{"x", 0.3}, {"kind", "amb"}, {"label", "AMB"}},
+                                      {{"x", 0.6}, {"kind", "joint"}, {"label", "joint"}}});
+  out.AddPlot(p);
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  const fs::path png = dir / "shapes.png";
+  for (const ColourStats& s : {Colour(png, 0, 0, 0x80), Colour(png, 0xff, 0, 0xff),
+                               Colour(png, 0, 0x80, 0x80)}) {
+    EXPECT_GT(s.top, 1e-4);
+    EXPECT_GT(s.bottom, 1e-4);
+  }
+  fs::remove_all(dir);
+}
+
+// --plot-format svg: each plot is also written as an SVG beside its PNG and reported.
+TEST(RenderPlots, VectorFormatWritesAnSvgBesideEachPng) {
+  const fs::path dir = testing::ScratchDir("design_plot_svg");
+  OutputDirectory out(dir.string());
+  CsvTable t;
+  t.columns = {"x", "y"};
+  t.rows = {{0, 0}, {1, 1}};
+  out.WriteTable("line.csv", t);
+  PlotSpec p;
+  p.file = "line.png";
+  p.csv = "line.csv";
+  p.x = "x";
+  p.y = {"y"};
+  out.AddPlot(p);
+  PlotOptions o;
+  o.vector_format = "svg";
+  const PlotReport report = RenderPlots(out, o);
+  if (!report.rendered) GTEST_SKIP() << "plots not rendered: " << report.message;
+  EXPECT_TRUE(fs::exists(dir / "line.png"));
+  EXPECT_NE(testing::ReadFile(dir / "line.svg").find("<svg"), std::string::npos);
+  EXPECT_EQ(report.files, (std::vector<std::string>{"line.png", "line.svg"}));
   fs::remove_all(dir);
 }
 

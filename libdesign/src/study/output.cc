@@ -9,6 +9,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "design/core/error.h"
+
 namespace design::study {
 
 namespace fs = std::filesystem;
@@ -65,6 +67,18 @@ nlohmann::json PlotSpec::ToJson() const {
   if (std::isfinite(vmin)) j["vmin"] = vmin;
   if (std::isfinite(vmax)) j["vmax"] = vmax;
   if (!nan_label.empty()) j["nan_label"] = nan_label;
+  // The fields below are written only when set, so a plot that does not use them keeps the
+  // specification it had.
+  if (!categories.empty()) j["categories"] = categories;
+  if (std::isfinite(center)) j["center"] = center;
+  if (!vbands.empty()) j["vbands"] = vbands;
+  if (!whirl.empty()) j["whirl"] = whirl;
+  if (!damping.empty()) j["damping"] = damping;
+  if (std::isfinite(overdamped_ratio)) j["overdamped_ratio"] = overdamped_ratio;
+  if (!orders.empty()) j["orders"] = orders;
+  if (!y2.empty()) j["y2"] = y2;
+  if (!y2label.empty()) j["y2label"] = y2label;
+  if (!stations.empty()) j["stations"] = stations;
   return j;
 }
 
@@ -128,7 +142,18 @@ std::string ShellQuote(const std::string& s) {
 }
 }  // namespace
 
+bool PlotOptions::IsValid(std::string* error) const {
+  if (!vector_format.empty() && vector_format != "svg" && vector_format != "pdf") {
+    if (error) *error = "vector_format must be \"svg\", \"pdf\" or empty, not \"" +
+                        vector_format + "\"";
+    return false;
+  }
+  return true;
+}
+
 PlotReport RenderPlots(const OutputDirectory& out, const PlotOptions& options) {
+  std::string error;
+  DESIGN_THROW_UNLESS(options.IsValid(&error), "PlotOptions." + error);
   PlotReport report;
   if (out.plots().empty()) {
     report.message = "no plots for this study";
@@ -159,7 +184,9 @@ PlotReport RenderPlots(const OutputDirectory& out, const PlotOptions& options) {
   }
   const std::string log = out.File("plots.log");
   const std::string cmd = ShellQuote(options.python) + " " + ShellQuote(script) + " " +
-                          ShellQuote(out.File("plots.json")) + " >" + ShellQuote(log) + " 2>&1";
+                          ShellQuote(out.File("plots.json")) +
+                          (options.vector_format.empty() ? "" : " --format " + options.vector_format) +
+                          " >" + ShellQuote(log) + " 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
     report.message = "plots failed: see " + log;
@@ -167,6 +194,11 @@ PlotReport RenderPlots(const OutputDirectory& out, const PlotOptions& options) {
   }
   for (const auto& p : out.plots()) {
     if (fs::exists(out.File(p.file))) report.files.push_back(p.file);
+    if (!options.vector_format.empty()) {
+      const std::string vector =
+          fs::path(p.file).replace_extension(options.vector_format).string();
+      if (fs::exists(out.File(vector))) report.files.push_back(vector);
+    }
   }
   report.rendered = true;
   report.message = std::to_string(report.files.size()) + " plot(s) rendered";

@@ -26,7 +26,9 @@ struct CsvTable {
 struct PlotSpec {
   std::string file;  ///< PNG name inside the output folder
   std::string title;
-  std::string kind{"line"};    ///< "line" | "scatter" | "heatmap"
+  /// "line" | "scatter" | "heatmap" | "campbell" | "complex_plane" | "mode_shape" (the
+  /// renderer's docstring says what each draws).
+  std::string kind{"line"};
   std::string csv;             ///< source CSV name inside the output folder
   std::string x;               ///< column for the x axis
   std::vector<std::string> y;  ///< columns for y (line/scatter), or {y, value} for heatmap
@@ -52,6 +54,30 @@ struct PlotSpec {
   /// Heatmap: cells whose value is NaN are drawn light grey and explained by this legend text
   /// (e.g. "not robust: stopped at the first unstable point"); empty = left blank.
   std::string nan_label;
+  /// Heatmap of a categorical value: [{"value": 0, "label": "unstable", "color": "#d62728"},
+  /// ...]. Drawn with one flat colour per category and a legend listing every category (present
+  /// or not), instead of a colour bar. Empty = a continuous map.
+  nlohmann::json categories = nlohmann::json::array();
+  /// Heatmap of a signed quantity (exponents, margins): a diverging colour map whose neutral
+  /// colour is this value (TwoSlopeNorm), each side scaled to its own extreme. NaN = not
+  /// diverging.
+  double center{std::numeric_limits<double>::quiet_NaN()};
+  /// Shaded x ranges {"lo": .., "hi": .., "label": ..} in display units (the operating range).
+  nlohmann::json vbands = nlohmann::json::array();
+  /// Campbell: forward-index column per `y` branch (> 0 forward, < 0 backward whirl) and
+  /// damping-ratio column per branch; points with a damping ratio >= overdamped_ratio are left
+  /// out (a branch that is overdamped everywhere is not drawn).
+  std::vector<std::string> whirl, damping;
+  double overdamped_ratio{std::numeric_limits<double>::quiet_NaN()};
+  /// Campbell: running-speed order lines [{"column": "1x_Hz", "label": "1×"}], labelled where
+  /// they leave the plot.
+  nlohmann::json orders = nlohmann::json::array();
+  /// Mode shape: the same modes in the second plane (second panel) and its axis label.
+  std::vector<std::string> y2;
+  std::string y2label;
+  /// Mode shape: positions marked on the shaft axis, {"x": .., "kind": "bearing" | "amb" |
+  /// "joint", "label": ..} in display units.
+  nlohmann::json stations = nlohmann::json::array();
 
   nlohmann::json ToJson() const;
 };
@@ -90,6 +116,10 @@ struct PlotOptions {
   /// The renderer; empty: look beside the program, then in the source tree.
   std::string script;
   bool enabled{true};
+  /// Also write every plot as a vector file beside its PNG: "svg", "pdf", or "" (PNG only).
+  std::string vector_format;
+  /// Checks the options; names the bad field.
+  bool IsValid(std::string* error) const;
 };
 
 /// Result of rendering: whether plots were made, or why they were skipped.

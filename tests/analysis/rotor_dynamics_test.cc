@@ -304,6 +304,43 @@ TEST(Campbell, TracksThroughCrossingsAndFindsCriticalSpeeds) {
   EXPECT_NEAR(got_b / bwd1, 1.0, kCrossingTol);
 }
 
+// The speeds' eigen-solves run in parallel and the tracking after them: the diagram (through
+// the branch crossing above) is bit-identical for 1, 2 and 3 threads, an uneven split of 121
+// speeds included.
+TEST(Campbell, ResultIsBitIdenticalForAnyThreadCount) {
+  Overhung o;
+  const Eigen::VectorXd speeds = Eigen::VectorXd::LinSpaced(121, 10.0, 3000.0);
+  const model::BeamSection s = o.Section();
+  const double gj_l = s.shear_modulus_Pa * s.polar_moment_m4 / o.L;
+  const double wt = (-o.Whirl(speeds(0))[0] - o.Whirl(speeds(speeds.size() - 1))[0]) / 2;
+  o.torsion_spring = o.Ip * wt * wt - gj_l;
+  const model::RotorModel model = o.Build();
+  CampbellOptions opt;
+  opt.num_branches = 5;
+  const CampbellResult one = CampbellDiagram(model, speeds, opt, parallel::Parallelism{1});
+  ASSERT_EQ(one.status, Status::kSuccess) << one.message;
+  for (int threads : {2, 3}) {
+    const CampbellResult many =
+        CampbellDiagram(model, speeds, opt, parallel::Parallelism{threads});
+    ASSERT_EQ(many.status, Status::kSuccess) << many.message;
+    EXPECT_EQ(many.message, one.message);
+    ASSERT_EQ(many.branches.size(), one.branches.size());
+    for (std::size_t b = 0; b < one.branches.size(); ++b) {
+      // Exact equality (==), not a tolerance: the same solves, the same order of tracking.
+      EXPECT_TRUE(many.branches[b].frequency_rad_s == one.branches[b].frequency_rad_s) << b;
+      EXPECT_TRUE(many.branches[b].damping_ratio == one.branches[b].damping_ratio) << b;
+      EXPECT_TRUE(many.branches[b].forward_index == one.branches[b].forward_index) << b;
+      EXPECT_TRUE(many.branches[b].min_mac == one.branches[b].min_mac) << b;
+      EXPECT_EQ(many.branches[b].whirl, one.branches[b].whirl) << b;
+    }
+    ASSERT_EQ(many.critical_speeds.size(), one.critical_speeds.size());
+    for (std::size_t c = 0; c < one.critical_speeds.size(); ++c) {
+      EXPECT_EQ(many.critical_speeds[c].speed_rad_s, one.critical_speeds[c].speed_rad_s);
+      EXPECT_EQ(many.critical_speeds[c].branch, one.critical_speeds[c].branch);
+    }
+  }
+}
+
 TEST(Unbalance, JeffcottResponseAndAmplificationFactor) {
   Jeffcott j;
   const double zeta = 0.02;

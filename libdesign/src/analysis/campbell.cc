@@ -33,9 +33,11 @@ double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
 }
 
 CampbellResult CampbellDiagram(const model::RotorModel& model, const Eigen::VectorXd& speeds,
-                               const CampbellOptions& options) {
+                               const CampbellOptions& options,
+                               const parallel::Parallelism& parallelism) {
   std::string error;
   DESIGN_THROW_UNLESS(options.IsValid(&error), "CampbellOptions." + error);
+  DESIGN_THROW_UNLESS(parallelism.IsValid(&error), "Parallelism." + error);
   DESIGN_THROW_UNLESS(speeds.size() >= 2, "CampbellDiagram: need at least two speeds");
   for (int k = 1; k < speeds.size(); ++k) {
     DESIGN_THROW_UNLESS(speeds(k) > speeds(k - 1),
@@ -47,11 +49,19 @@ CampbellResult CampbellDiagram(const model::RotorModel& model, const Eigen::Vect
   DampedModesOptions mo = options.modes;
   mo.max_modes = options.num_branches + options.extra_candidates;
 
+  // The solves first, one slot per speed (the only state a solve writes), in parallel: a
+  // DampedModes call owns its matrices, and the model is immutable. Tracking needs the
+  // previous speed's branches, so it runs after, in speed order, exactly as a sequential loop.
+  std::vector<DampedModesResult> solved(static_cast<std::size_t>(ns));
+  parallel::ParallelForIndex(parallelism, solved.size(), [&](std::size_t s, int) {
+    solved[s] = DampedModes(model, speeds(static_cast<Eigen::Index>(s)), mo);
+  });
+
   std::vector<Eigen::VectorXcd> previous;  // eigenvector of each branch at the previous speed
   int nb = 0;
   double worst_mac = 1.0;
   for (int s = 0; s < ns; ++s) {
-    const DampedModesResult dm = DampedModes(model, speeds(s), mo);
+    const DampedModesResult& dm = solved[static_cast<std::size_t>(s)];
     if (dm.status != Status::kSuccess) {
       r.message = "at speed " + std::to_string(speeds(s)) + " rad/s: " + dm.message;
       return r;

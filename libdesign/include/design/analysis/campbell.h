@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "design/analysis/modes.h"
+#include "design/parallel/executor.h"
 
 namespace design::analysis {
 
@@ -56,8 +57,13 @@ struct CampbellResult {
 /// grid tracks better). Mode tracking: at each speed the candidates are matched to the
 /// branches of the previous speed by greatest complex MAC |a^H b|^2 / (|a|^2 |b|^2), greedily
 /// on the MAC table. Critical speeds: sign changes of f(Omega) - k Omega between samples.
+///
+/// The eigen-solves of the speeds are independent and run on `parallelism.num_threads` threads
+/// (each speed's solve depends on its speed alone); the tracking, which chains the speeds, runs
+/// afterwards on the caller. The result is therefore bit-identical for any thread count.
 CampbellResult CampbellDiagram(const model::RotorModel& model, const Eigen::VectorXd& speeds_rad_s,
-                               const CampbellOptions& options = {});
+                               const CampbellOptions& options = {},
+                               const parallel::Parallelism& parallelism = {});
 
 /// Complex modal assurance criterion |a^H b|^2 / ((a^H a)(b^H b)) in [0, 1].
 double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b);

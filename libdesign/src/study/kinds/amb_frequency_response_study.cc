@@ -307,8 +307,9 @@ class AmbFrequencyResponseStudy final : public PreparedStudy {
     mag.title = "Closed-loop FRF magnitude";
     mag.csv = "frf.csv";
     mag.x = "frequency_Hz";
-    mag.xlabel = "frequency [Hz] (linear: the renderer has no log x axis)";
+    mag.xlabel = "frequency [Hz]";
     mag.ylabel = "|G| [m per N or A]";
+    mag.logx = true;
     mag.logy = true;
     PlotSpec phase = mag;
     phase.file = "frf_phase.png";
@@ -388,6 +389,7 @@ class AmbFrequencyResponseStudy final : public PreparedStudy {
     p.x = "frequency_Hz";
     p.xlabel = "frequency [Hz]";
     p.ylabel = "|S| [-]";
+    p.logx = true;
     for (int a = 0; a < na; ++a) {
       p.y.push_back(AxisName(in_, a) + "_magnitude");
       p.labels.push_back(AxisName(in_, a));

@@ -165,6 +165,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       p.xlabel = "shaft speed [RPM]";
       p.ylabel = "misalignment θ [deg]";
       p.clabel = "max Re λ [1/s]";
+      p.center = 0.0;  // stable below zero
       context.output().AddPlot(p);
       if (box.torques_N_m.size() == 1) break;
     }
@@ -384,6 +385,8 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       if (col[0] == 'r') {
         p.vmin = 0.0;
         p.vmax = 1.0;
+      } else {
+        p.center = 0.0;  // the worst exponent's sign is the verdict
       }
       // Verdict-only designs stop at their first unstable point: S < 1 and the margin > 0 are
       // not computed there. Robust designs have both exactly (decide_verdicts_first).

@@ -108,7 +108,7 @@ class FloquetStudy final : public PreparedStudy {
     j["multipliers"] = list;
     context.output().WriteTable("multipliers.csv", t);
     PlotSpec p;
-    p.kind = "scatter";
+    p.kind = "complex_plane";
     p.file = "multipliers.png";
     p.title = "Floquet multipliers (stable inside the unit circle)";
     p.csv = "multipliers.csv";
@@ -116,8 +116,6 @@ class FloquetStudy final : public PreparedStudy {
     p.y = {"multiplier_im"};
     p.xlabel = "Re μ";
     p.ylabel = "Im μ";
-    p.vlines = nlohmann::json::array(
-        {{{"value", 1.0}, {"label", "μ = 1"}}, {{"value", -1.0}, {"label", "μ = −1"}}});
     context.output().AddPlot(p);
     return {StudyStatus::Code::kComplete,
             "Floquet verdict: " + VerdictName(r.verdict) + " (" + r.BriefReport() + ")"};

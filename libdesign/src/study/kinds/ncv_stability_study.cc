@@ -340,6 +340,10 @@ class NcvStabilityStudy final : public PreparedStudy {
           p.ylabel = "τ / τmax";
         }
         p.clabel = "unstable (1) / stable (0)";
+        p.categories = nlohmann::json::array(
+            {{{"value", 0}, {"label", "stable"}, {"color", "#2ca02c"}},
+             {{"value", 0.5}, {"label", "inconclusive"}, {"color", "#bcbd22"}},
+             {{"value", 1}, {"label", "unstable"}, {"color", "#d62728"}}});
         p.vlines = vlines;
         context.output().AddPlot(p);
         PlotSpec e = p;
@@ -347,6 +351,8 @@ class NcvStabilityStudy final : public PreparedStudy {
         e.title = "max Re λ (Floquet) — " + p.title;
         e.y[1] = "max_real_exponent";
         e.clabel = "max Re λ [1/N.D. time]";
+        e.categories = nlohmann::json::array();
+        e.center = 0.0;  // stable below zero
         context.output().AddPlot(e);
       }
     }

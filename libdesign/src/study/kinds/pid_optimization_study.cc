@@ -764,8 +764,8 @@ class PidOptimizationStudy final : public PreparedStudy {
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
     CsvTable t = r.table;
-    // The renderer has no log x axis: both gains are also given as log10 columns (the grid is
-    // log-spaced, so the heatmap cells are then uniform).
+    // Both gains also as log10 columns (the grid is log-spaced); kept for readers of the table,
+    // the plots use the gains themselves on log axes.
     t.columns.push_back("log10_kp_A_m");
     t.columns.push_back("log10_kd_A_s_m");
     for (std::vector<double>& row : t.rows) {
@@ -806,17 +806,34 @@ class PidOptimizationStudy final : public PreparedStudy {
                                      {"stable_designs", robust_designs},
                                      {"stable_feasible_designs", feasible_designs},
                                      {"table", csv}};
-    const nlohmann::json markers = nlohmann::json::array({{{"x", std::log10(thesis.pid.kd_A_s_m)},
-                                                           {"y", std::log10(thesis.pid.kp_A_m)},
+    // At their true positions on log axes (the cell under a marker is the design's own
+    // verdict only as far as the map's resolution goes); black edges keep them visible on
+    // every category colour.
+    const nlohmann::json markers = nlohmann::json::array({{{"x", thesis.pid.kd_A_s_m},
+                                                           {"y", thesis.pid.kp_A_m},
                                                            {"marker", "s"},
                                                            {"color", "white"},
+                                                           {"edge", "black"},
                                                            {"label", "Table 4.5 design"}},
-                                                          {{"x", std::log10(opt.pid.kd_A_s_m)},
-                                                           {"y", std::log10(opt.pid.kp_A_m)},
+                                                          {{"x", opt.pid.kd_A_s_m},
+                                                           {"y", opt.pid.kp_A_m},
                                                            {"marker", "*"},
-                                                           {"color", "red"},
-                                                           {"size", 14},
+                                                           {"color", "gold"},
+                                                           {"edge", "black"},
+                                                           {"size", 15},
                                                            {"label", "optimised"}}});
+    // The levitation limit itself and the constraint kp >= factor x limit.
+    const double levitation = model.levitation_limit_kp_A_m();
+    const double factor = in_.criteria.levitation_factor;
+    nlohmann::json hlines = nlohmann::json::array(
+        {{{"value", levitation}, {"label", "levitation limit"}, {"color", "dimgray"}}});
+    if (factor != 1.0) {
+      hlines.push_back({{"value", factor * levitation},
+                        {"label", "constraint kp ≥ " + Format(factor) + " × levitation limit"},
+                        {"color", "black"},
+                        {"style", "--"},
+                        {"width", 1.2}});
+    }
     std::vector<std::string> plotted = {"verdict", "worst_exponent_clipped_per_s"};
     if (full) plotted.push_back("robust_stability_index_S");
     for (const std::string& col : plotted) {
@@ -830,27 +847,28 @@ class PidOptimizationStudy final : public PreparedStudy {
                             : index ? "Robust stability index S (Eq. 4.29)"
                                     : "Worst Floquet exponent") +
                 " " + where + ", kI = " + ki +
-                " A/(m s)\nwhite square: Table 4.5 design, red star: optimised";
+                " A/(m s)";
       p.csv = csv;
-      p.x = "log10_kd_A_s_m";
-      p.y = {"log10_kp_A_m", col};
-      p.xlabel = "log10 kd [A s/m]";
-      p.ylabel = "log10 kp [A/m]";
-      p.clabel = verdict ? (full ? "0 not robust, 1 infeasible, 2 feasible"
-                                 : "0 unstable, 1 infeasible, 2 feasible")
-                 : index ? "S"
-                         : "max Re λ [1/s] (clipped)";
+      p.x = "kd_A_s_m";
+      p.y = {"kp_A_m", col};
+      p.logx = p.logy = true;
+      p.xlabel = "kd [A s/m]";
+      p.ylabel = "kp [A/m]";
+      p.clabel = index ? "S" : "max Re λ [1/s] (clipped)";
       if (verdict) {
-        p.vmin = 0.0;
-        p.vmax = 2.0;
-      } else if (index) {
+        p.categories = nlohmann::json::array(
+            {{{"value", 0}, {"label", full ? "not robust" : "unstable"}, {"color", "#d62728"}},
+             {{"value", 1}, {"label", "infeasible (a constraint violated)"}, {"color", "#ff7f0e"}},
+             {{"value", 2}, {"label", "feasible"}, {"color", "#2ca02c"}}});
+      } else if (!index) {
+        p.center = 0.0;  // the sign is the verdict: stable below zero
+      } else {
         p.vmin = 0.0;
         p.vmax = 1.0;
         if (in_.map_verdict_only) p.nan_label = "not robust (stopped at first unstable point)";
       }
       p.markers = markers;
-      p.hlines = nlohmann::json::array({{{"value", std::log10(model.levitation_limit_kp_A_m())},
-                                         {"label", "levitation limit"}}});
+      p.hlines = hlines;
       context.output().AddPlot(p);
     }
     return {StudyStatus::Code::kComplete, ""};

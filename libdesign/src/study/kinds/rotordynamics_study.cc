@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 
 #include "design/analysis/campbell.h"
 #include "design/analysis/modes.h"
@@ -23,6 +24,13 @@ constexpr double kRadPerSToHz = 1.0 / (2 * kPi);
 constexpr double kRadPerSToRpm = 60.0 / (2 * kPi);
 /// Branches at least this damped are not resonances (a critically damped mode has 1).
 constexpr double kOverdampedRatio = 0.7;
+
+/// `v` with two decimals ("0.70").
+std::string Fixed(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
 
 double WhirlCode(analysis::Whirl w) {
   switch (w) {
@@ -43,7 +51,8 @@ double RequiredSeparationMarginPercent(double af) {
   return af < 2.5 ? 0.0 : 17.0 * (1.0 - 1.0 / (af - 1.5));
 }
 
-/// A plot over shaft speed (x in rpm) of columns of `csv`, with the operating range marked.
+/// A plot over shaft speed (x in rpm) of columns of `csv`, with the operating range marked (a
+/// band, or a line for a single operating speed).
 PlotSpec SpeedPlot(const std::string& file, const std::string& title, const std::string& csv,
                    const std::string& ylabel, double min_operating, double max_operating) {
   PlotSpec p;
@@ -58,9 +67,9 @@ PlotSpec SpeedPlot(const std::string& file, const std::string& title, const std:
     p.vlines = nlohmann::json::array(
         {{{"value", max_operating * kRadPerSToRpm}, {"label", "operating speed"}}});
   } else if (max_operating > 0) {
-    p.vlines = nlohmann::json::array(
-        {{{"value", min_operating * kRadPerSToRpm}, {"label", "operating min"}},
-         {{"value", max_operating * kRadPerSToRpm}, {"label", "operating max"}}});
+    p.vbands = nlohmann::json::array({{{"lo", min_operating * kRadPerSToRpm},
+                                       {"hi", max_operating * kRadPerSToRpm},
+                                       {"label", "operating range"}}});
   }
   return p;
 }
@@ -88,12 +97,13 @@ struct UnbalanceInput {
 class RotordynamicsStudy final : public PreparedStudy {
  public:
   RotordynamicsStudy(DrivelineInput d, ModesInput m, CampbellInput c, UnbalanceInput u,
-                     std::string amb_note, StaticInput statics)
+                     std::string amb_note, std::size_t amb_bearings, StaticInput statics)
       : driveline_(std::move(d)),
         modes_(m),
         campbell_(std::move(c)),
         unbalance_(std::move(u)),
         amb_note_(std::move(amb_note)),
+        amb_bearings_(amb_bearings),
         statics_(std::move(statics)) {}
 
   StudyStatus Run(RunContext& context) const override {
@@ -146,14 +156,18 @@ class RotordynamicsStudy final : public PreparedStudy {
     }
     context.output().WriteTable("mode_shapes.csv", shapes);
     PlotSpec p;
+    p.kind = "mode_shape";
     p.file = "mode_shapes.png";
-    p.title = "Undamped mode shapes (lateral y), first modes";
+    p.title = "Undamped mode shapes, first modes: lateral y (top) and z (bottom)";
     p.csv = "mode_shapes.csv";
     p.x = "x_m";
     p.xlabel = "axial position [m]";
     p.ylabel = "v (mass-normalised)";
+    p.y2label = "w (mass-normalised)";
+    p.stations = Stations(model);
     for (int m = 0; m < std::min(n_modes, 6); ++m) {
       p.y.push_back("mode" + std::to_string(m + 1) + "_lateral_y");
+      p.y2.push_back("mode" + std::to_string(m + 1) + "_lateral_z");
       char label[64];
       std::snprintf(label, sizeof label, "mode %d, %.2f Hz", m + 1, f[static_cast<std::size_t>(m)]);
       p.labels.push_back(label);
@@ -179,13 +193,36 @@ class RotordynamicsStudy final : public PreparedStudy {
     context.output().WriteTable("damped_modes.csv", t);
   }
 
+  /// Where the mode-shape plot marks the shaft's supports and joints: bearings, the AMBs' PD
+  /// equivalents (the last amb_bearings_ bearings) and the couplings between rotating segments.
+  nlohmann::json Stations(const model::RotorModel& model) const {
+    nlohmann::json s = nlohmann::json::array();
+    const auto& bearings = driveline_.spec.bearings;
+    for (std::size_t b = 0; b < bearings.size(); ++b) {
+      const bool amb = b + amb_bearings_ >= bearings.size();
+      s.push_back({{"x", bearings[b].at.x_m},
+                   {"kind", amb ? "amb" : "bearing"},
+                   {"label", amb ? "AMB" : "bearing"}});
+    }
+    for (const model::CouplingNodes& c : model.couplings()) {
+      const model::Node& n = model.nodes()[static_cast<std::size_t>(c.from_node)];
+      if (!n.rotating) continue;
+      s.push_back({{"x", n.x_m}, {"kind", "joint"}, {"label", "joint"}});
+    }
+    return s;
+  }
+
   void Campbell(RunContext& context, const model::RotorModel& model) const {
-    const auto r = analysis::CampbellDiagram(model, campbell_.speeds, campbell_.options);
+    // The speeds' eigen-solves on --threads threads; tracked afterwards (identical results).
+    const auto r = analysis::CampbellDiagram(model, campbell_.speeds, campbell_.options,
+                                             context.options().parallelism);
     nlohmann::json& j = context.results()["campbell"];
     j["message"] = r.message;
     if (r.status != analysis::Status::kSuccess) return;
     CsvTable t;
-    t.comment = "Campbell diagram: damped natural frequency of each tracked branch (MAC tracking)";
+    t.comment =
+        "Campbell diagram: damped natural frequency of each tracked branch (MAC tracking); "
+        "forward index +1 forward .. -1 backward whirl";
     t.columns = {"speed_rad_s"};
     for (std::size_t b = 0; b < r.branches.size(); ++b) {
       t.columns.push_back("branch" + std::to_string(b + 1) + "_frequency_Hz");
@@ -194,20 +231,28 @@ class RotordynamicsStudy final : public PreparedStudy {
       t.columns.push_back("branch" + std::to_string(b + 1) + "_damping_ratio");
     }
     for (int k : campbell_.options.orders) t.columns.push_back(std::to_string(k) + "x_Hz");
+    // Appended after the columns the table always had, so that readers by position still work.
+    for (std::size_t b = 0; b < r.branches.size(); ++b) {
+      t.columns.push_back("branch" + std::to_string(b + 1) + "_forward_index");
+    }
     for (int s = 0; s < r.speeds_rad_s.size(); ++s) {
       std::vector<double> row{r.speeds_rad_s[s]};
       for (const auto& b : r.branches) row.push_back(b.frequency_rad_s[s] * kRadPerSToHz);
       for (const auto& b : r.branches) row.push_back(b.damping_ratio[s]);
       for (int k : campbell_.options.orders) row.push_back(k * r.speeds_rad_s[s] * kRadPerSToHz);
+      for (const auto& b : r.branches) row.push_back(b.forward_index[s]);
       t.rows.push_back(row);
     }
     context.output().WriteTable("campbell.csv", t);
 
     nlohmann::json crit = nlohmann::json::array();
-    PlotSpec p =
-        SpeedPlot("campbell.png", "Campbell diagram with running-speed orders and critical speeds",
-                  "campbell.csv", "damped natural frequency [Hz]", campbell_.min_operating,
-                  campbell_.max_operating);
+    PlotSpec p = SpeedPlot("campbell.png",
+                           "Campbell diagram, critical speeds circled (points with ζ ≥ " +
+                               Fixed(kOverdampedRatio) + " left out)",
+                           "campbell.csv", "damped natural frequency [Hz]",
+                           campbell_.min_operating, campbell_.max_operating);
+    p.kind = "campbell";
+    p.overdamped_ratio = kOverdampedRatio;
     int overdamped = 0;
     for (const auto& c : r.critical_speeds) {
       // A crossing of a (nearly) overdamped branch is no resonance: AMB loops make some
@@ -238,14 +283,14 @@ class RotordynamicsStudy final : public PreparedStudy {
     j["critical_speeds"] = crit;
     j["crossings_of_overdamped_branches_omitted"] = overdamped;
     for (std::size_t b = 0; b < r.branches.size(); ++b) {
-      p.y.push_back("branch" + std::to_string(b + 1) + "_frequency_Hz");
+      const std::string branch = "branch" + std::to_string(b + 1);
+      p.y.push_back(branch + "_frequency_Hz");
+      p.damping.push_back(branch + "_damping_ratio");
+      p.whirl.push_back(branch + "_forward_index");
       p.labels.push_back("branch " + std::to_string(b + 1));
     }
     for (int k : campbell_.options.orders) {
-      p.y.push_back(std::to_string(k) + "x_Hz");
-      p.labels.push_back(std::to_string(k) + "×");
-      p.styles.resize(p.y.size() - 1);
-      p.styles.push_back("k--");
+      p.orders.push_back({{"column", std::to_string(k) + "x_Hz"}, {"label", std::to_string(k) + "×"}});
     }
     context.output().AddPlot(p);
   }
@@ -401,6 +446,8 @@ class RotordynamicsStudy final : public PreparedStudy {
   CampbellInput campbell_;
   UnbalanceInput unbalance_;
   std::string amb_note_;  ///< how [[driveline.ambs]] entered the model (empty: none)
+  /// The last this many of driveline_.spec.bearings are the AMBs' PD equivalents.
+  std::size_t amb_bearings_{0};
   StaticInput statics_;
 };
 
@@ -446,9 +493,13 @@ class RotordynamicsKind final : public StudyKind {
     // equivalents; the full loop (sensor offset, filters, integrator) is the business of the
     // amb_frequency_response kind.
     std::string amb_note;
+    std::size_t amb_bearings = 0;
     if (!amb.ambs.empty()) {
       try {
-        for (const model::BearingSpec& b : AmbEquivalentBearings(amb)) d.spec.bearings.push_back(b);
+        for (const model::BearingSpec& b : AmbEquivalentBearings(amb)) {
+          d.spec.bearings.push_back(b);
+          ++amb_bearings;
+        }
       } catch (const InputError& e) {
         driveline.Fail("controller", e.what());
       }
@@ -530,7 +581,8 @@ class RotordynamicsKind final : public StudyKind {
       root.Fail("", "name at least one analysis: [modes], [campbell], [unbalance] or [static]");
     }
     return std::make_unique<RotordynamicsStudy>(std::move(d), m, std::move(c), std::move(u),
-                                                std::move(amb_note), std::move(statics));
+                                                std::move(amb_note), amb_bearings,
+                                                std::move(statics));
   }
 };
 

@@ -143,10 +143,15 @@ def heatmap(fig, ax, spec, xs, table, scales):
             hi = max(hi, center + 1e-6 * span)
             norm = matplotlib.colors.TwoSlopeNorm(vcenter=center, vmin=lo, vmax=hi)
             mesh = ax.pcolormesh(ex, ey, masked, cmap=cmap, norm=norm)
+            # Each half of the bar spans its own range: ticks at the ends, halves and centre
+            # (the default locator leaves the shorter-ranged half bare).
+            bar = fig.colorbar(mesh, ax=ax, label=spec.get("clabel", vname))
+            ticks = [lo, 0.5 * (lo + center), center, 0.5 * (center + hi), hi]
+            bar.set_ticks(ticks, labels=["%.3g" % t for t in ticks])
         else:
             mesh = ax.pcolormesh(ex, ey, masked, cmap=cmap, vmin=spec.get("vmin"),
                                  vmax=spec.get("vmax"))
-        fig.colorbar(mesh, ax=ax, label=spec.get("clabel", vname))
+            fig.colorbar(mesh, ax=ax, label=spec.get("clabel", vname))
     if nan_label and np.isnan(grid).any():
         ax.add_patch(matplotlib.patches.Rectangle((0, 0), 0, 0, facecolor="lightgray",
                                                   label=nan_label))

@@ -85,8 +85,10 @@ def decorate(ax, spec):
         ax.axhline(h["value"], color=h.get("color", "gray"), linestyle=h.get("style", ":"),
                    linewidth=h.get("width", 0.8))
         if h.get("label"):
-            ax.annotate(h["label"], (1.0, h["value"]), xycoords=("axes fraction", "data"),
-                        va="bottom", ha="right", fontsize=7, color=h.get("color", "gray"))
+            left = h.get("label_at") == "left"  # two lines close together: one label each side
+            ax.annotate(h["label"], (0.0 if left else 1.0, h["value"]),
+                        xycoords=("axes fraction", "data"), va="bottom",
+                        ha="left" if left else "right", fontsize=7, color=h.get("color", "gray"))
 
 
 def cell_edges(centres, log):

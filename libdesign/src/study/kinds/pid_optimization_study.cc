@@ -831,6 +831,7 @@ class PidOptimizationStudy final : public PreparedStudy {
       hlines.push_back({{"value", factor * levitation},
                         {"label", "constraint kp ≥ " + Format(factor) + " × levitation limit"},
                         {"color", "black"},
+                        {"label_at", "left"},
                         {"style", "--"},
                         {"width", 1.2}});
     }

@@ -128,6 +128,7 @@ TEST_F(DesignProgram, RejectsBadCommandLinesWithExitCode2) {
   EXPECT_EQ(RunDesign("run " + Laminate() + " --shard 3/2").exit_code, 2);
   EXPECT_EQ(RunDesign("run " + Laminate() + " --threads 0").exit_code, 2);
   EXPECT_EQ(RunDesign("frobnicate").exit_code, 2);
+  EXPECT_EQ(RunDesign("run " + Laminate() + " --plot-format eps").exit_code, 2);
 }
 
 TEST_F(DesignProgram, LaminateStudyWritesConsistentResults) {

@@ -315,8 +315,14 @@ class DesignOptimizationStudy final : public PreparedStudy {
     CsvTable t = r.table;
     t.comment = "Objective and normalised constraint violation over two variables, others at the optimum";
     context.output().WriteTable("design_map.csv", t);
-    const double sx = vx.kind == VariableKind::kPlyAngle ? 180 / 3.14159265358979323846 : 1.0;
-    const double sy = vy.kind == VariableKind::kPlyAngle ? 180 / 3.14159265358979323846 : 1.0;
+    // Display in the study file's units (degrees, millimetres), SI in the CSV.
+    auto display = [](const parametric::DesignVariable& v) {
+      const Unit& u = FileUnit(v.kind);
+      return std::pair<double, std::string>(
+          1.0 / u.scale, v.name + " [" + (u.suffix[0] != '\0' ? u.suffix : "-") + "]");
+    };
+    const auto [sx, xlabel] = display(vx);
+    const auto [sy, ylabel] = display(vy);
     for (const auto& [col, label] : std::vector<std::pair<std::string, std::string>>{
              {p.objective.evaluator, p.objective.evaluator},
              {"max_violation", "normalised constraint violation (0: feasible)"}}) {
@@ -329,15 +335,23 @@ class DesignOptimizationStudy final : public PreparedStudy {
       m.y = {vy.name, col};
       m.x_scale = sx;
       m.y_scales = {sy, 1.0};
-      m.xlabel = vx.name + (sx != 1.0 ? " [deg]" : " [" + std::string(parametric::Unit(vx.kind)) + "]");
-      m.ylabel = vy.name + (sy != 1.0 ? " [deg]" : " [" + std::string(parametric::Unit(vy.kind)) + "]");
+      m.xlabel = xlabel;
+      m.ylabel = ylabel;
       m.clabel = label;
       m.logx = vx.scaling == optimize::Scaling::kLog;
       m.markers = nlohmann::json::array(
           {{{"x", parametric::BaselineValue(p.baseline, vx) * sx},
             {"y", parametric::BaselineValue(p.baseline, vy) * sy},
-            {"label", "baseline"}},
-           {{"x", s.best_values[in_.map_x] * sx}, {"y", s.best_values[in_.map_y] * sy}, {"label", "optimum"}}});
+            {"label", "baseline"},
+            {"marker", "o"},
+            {"face", "white"},
+            {"edge", "black"}},
+           {{"x", s.best_values[in_.map_x] * sx},
+            {"y", s.best_values[in_.map_y] * sy},
+            {"label", s.result.feasible ? "optimum" : "least infeasible (no feasible design found)"},
+            {"marker", "*"},
+            {"color", "red"},
+            {"edge", "black"}}});
       context.output().AddPlot(m);
     }
     return {StudyStatus::Code::kComplete, "map written"};

@@ -4,10 +4,12 @@
 #include "design/study/input.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "study/expect_rejected.h"
 
@@ -154,6 +156,90 @@ TEST_F(IncludeFiles, RejectsMissingInclude) {
   const std::string study = Write("s.toml", "x = 1\ninclude = \"nowhere.toml\"\n");
   ExpectRejected([&] { StudyInput::Load(study); },
                  {"s.toml:2", "include", "cannot read study file", "nowhere.toml"});
+}
+
+TEST_F(IncludeFiles, RejectsAnIncludeChainDeeperThanTheBoundNamingTheChain) {
+  // 126 nested files used to overflow the stack (SIGSEGV); 40 used to load.
+  for (int depth : {40, 126}) {
+    for (int i = 0; i < depth; ++i) {
+      Write("c" + std::to_string(i) + ".toml",
+            "include = \"c" + std::to_string(i + 1) + ".toml\"\nx" + std::to_string(i) + " = 1\n");
+    }
+    Write("c" + std::to_string(depth) + ".toml", "y = 1\n");
+    ExpectRejected([&] { StudyInput::Load((dir_ / "c0.toml").string()); },
+                   {"c31.toml:1", "include", "nested more than 32 deep", "c0.toml -> ",
+                    "c1.toml -> ", "-> " + (dir_ / "c32.toml").string()});
+  }
+  // 31 levels below the study are fine.
+  Write("c31.toml", "y = 1\n");
+  EXPECT_NO_THROW(StudyInput::Load((dir_ / "c0.toml").string()));
+}
+
+TEST_F(IncludeFiles, RefusesFoldersDevicesFifosAndProcEntries) {
+  // Each of these used to read as an empty file, without end (/dev/zero) or block (a FIFO).
+  ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {".", "it is a folder"},
+      {"shared", "it is a folder"},
+      {"/dev/zero", "not a regular file"},
+      {"/dev/null", "not a regular file"},
+      {"fifo", "not a regular file"},
+      {"/proc/self/mem", "/proc or /sys"},
+      {"/proc/self/status", "/proc or /sys"},
+      {"", "file name is empty"},
+  };
+  for (const auto& [name, why] : cases) {
+    const std::string study = Write("s.toml", "x = 1\ninclude = [\"" + name + "\"]\n");
+    ExpectRejected([&] { StudyInput::Load(study); }, {"s.toml:2", "include", why});
+  }
+  // The study file itself goes through the same door.
+  ExpectRejected([&] { StudyInput::Load((dir_ / "fifo").string()); }, {"not a regular file"});
+  ExpectRejected([&] { StudyInput::Load(dir_.string()); }, {"it is a folder"});
+}
+
+TEST_F(IncludeFiles, RefusesAFileLargerThan16MiB) {
+  const std::string big = Write("big.toml", "x = 1\n");
+  fs::resize_file(big, 16u * 1024 * 1024 + 1);  // sparse: costs no disk
+  const std::string study = Write("s.toml", "include = \"big.toml\"\n");
+  ExpectRejected([&] { StudyInput::Load(study); },
+                 {"s.toml:1", "include", "big.toml", "16777217 bytes", "16 MiB"});
+}
+
+TEST_F(IncludeFiles, RefusesANulInAFileName) {
+  // Was cut at the NUL and loaded "shared/a.toml".
+  Write("shared/a.toml", "x = 1\n");
+  const std::string study = Write("s.toml", "include = \"shared/a.toml\\u0000.bak\"\n");
+  ExpectRejected([&] { StudyInput::Load(study); },
+                 {"s.toml:1", "include", "NUL character", "shared/a.toml\\x00.bak"});
+  ExpectRejected([&] { StudyInput::Load(study + std::string(1, '\0') + "x"); }, {"NUL character"});
+}
+
+TEST(StudyInput, RefusesANulInANameOrAnArrayOfNames) {
+  // A NUL in an output name cut the CSV header it went into.
+  const auto in =
+      StudyInput::Parse("name = \"rotor\\u0000speed\"\nnames = [\"a\", \"b\\u0000\"]\n", "n.toml");
+  ExpectRejected([&] { in.Root().String("name"); },
+                 {"n.toml:1:1", "name", "NUL character", "rotor\\x00speed"});
+  ExpectRejected([&] { in.Root().Strings("names", {}); },
+                 {"n.toml:2:1", "names", "entry 1", "NUL character"});
+}
+
+TEST(StudyInput, EchoedValuesAreTruncated) {
+  // A 1 MB value used to be echoed whole in the message.
+  const std::string huge(1 << 20, 'x');
+  const auto in =
+      StudyInput::Parse("kind = \"" + huge + "\"\nspeed_rpm = \"" + huge + "\"\n", "h.toml");
+  for (int k = 0; k < 2; ++k) {
+    try {
+      if (k == 0) in.Root().Choice("kind", {"laminate", "floquet"});
+      if (k == 1) in.Root().Quantity("speed_rpm", unit::kRpm, Range::Any());
+      ADD_FAILURE() << "expected a StudyFileError";
+    } catch (const StudyFileError& e) {
+      const std::string what = e.what();
+      EXPECT_LT(what.size(), 400u) << what.substr(0, 400);
+      EXPECT_NE(what.find("(1048576 characters)"), std::string::npos) << what.substr(0, 400);
+    }
+  }
 }
 
 TEST(StudyInput, HashIsStableAndSensitive) {

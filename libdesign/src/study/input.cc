@@ -1,11 +1,17 @@
 #include "design/study/input.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/vfs.h>
 #include <toml++/toml.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -16,6 +22,35 @@ namespace design::study {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Bounds of what the loader reads (see ReadStudyText).
+constexpr std::size_t kMaxIncludeDepth = 32;                      // files in one include chain
+constexpr std::uintmax_t kMaxStudyFileBytes = 16u * 1024 * 1024;  // 16 MiB per file
+constexpr long kProcSuperMagic = 0x9fa0;                          // statfs f_type of /proc
+constexpr long kSysfsMagic = 0x62656572;                          // and of /sys
+// Longest value echoed back in a message: a megabyte string must not become a megabyte error.
+constexpr std::size_t kMaxEchoChars = 80;
+
+// `text` as echoed in a message: at most kMaxEchoChars, with NUL and control characters shown
+// as escapes so the message stays one readable line.
+std::string EchoValue(std::string_view text) {
+  std::string out;
+  std::size_t shown = 0;
+  for (; shown < text.size() && out.size() < kMaxEchoChars; ++shown) {
+    const unsigned char c = static_cast<unsigned char>(text[shown]);
+    if (c < 0x20 || c == 0x7f) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\x%02x", c);
+      out += esc;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (shown < text.size()) {
+    out += "... (" + std::to_string(text.size()) + " characters)";
+  }
+  return out;
+}
 
 std::string FormatNumber(double x) {
   char buf[64];
@@ -67,7 +102,7 @@ std::string TypeName(const toml::node& n) {
 std::string Render(const toml::node& n) {
   std::ostringstream os;
   if (auto s = n.as_string()) {
-    os << '"' << s->get() << '"';
+    os << '"' << EchoValue(s->get()) << '"';
   } else if (auto d = n.as_floating_point()) {
     os << FormatNumber(d->get());
   } else if (auto i = n.as_integer()) {
@@ -129,7 +164,15 @@ toml::table InputState::FromText(std::string_view text, const std::string& path,
         throw StudyFileError(LocationOf(n.source(), path), "include",
                              "must be a file name or an array of file names, not " + TypeName(n));
       }
-      includes.emplace_back(n.as_string()->get(), LocationOf(n.source(), path));
+      const std::string& name = n.as_string()->get();
+      if (name.find('\0') != std::string::npos) {
+        throw StudyFileError(LocationOf(n.source(), path), "include",
+                             "the file name \"" + EchoValue(name) + "\" holds a NUL character");
+      }
+      if (name.empty()) {
+        throw StudyFileError(LocationOf(n.source(), path), "include", "the file name is empty");
+      }
+      includes.emplace_back(name, LocationOf(n.source(), path));
     };
     if (auto* arr = inc->as_array()) {
       for (auto& n : *arr) add(n);
@@ -147,6 +190,60 @@ toml::table InputState::FromText(std::string_view text, const std::string& path,
   return merged;
 }
 
+namespace {
+
+// The loader reads only what a person could have written: a regular file on a real file
+// system, of a size a study file can have. Anything else (a folder, a FIFO, /dev/zero,
+// /proc/self/mem) used to read as empty, block forever or read without end.
+std::string ReadStudyText(const std::string& name, const SourceLocation& included_from) {
+  const std::string key = included_from.line ? "include" : "";
+  auto fail = [&](const std::string& why) -> void {
+    throw StudyFileError(included_from, key, "cannot read study file " + name + ": " + why);
+  };
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
+  const int fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) fail(std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) fail(std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) fail("it is a folder, not a file");
+  if (!S_ISREG(st.st_mode)) fail("not a regular file (a device, FIFO or socket)");
+  struct statfs fsinfo {};
+  if (::fstatfs(fd, &fsinfo) == 0 &&
+      (fsinfo.f_type == kProcSuperMagic || fsinfo.f_type == kSysfsMagic)) {
+    fail("a /proc or /sys entry is not a study file");
+  }
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxStudyFileBytes) {
+    fail("it has " + std::to_string(st.st_size) + " bytes; a study file may have at most " +
+         std::to_string(kMaxStudyFileBytes) + " (16 MiB)");
+  }
+  std::string text;
+  char buf[65536];
+  for (;;) {
+    const ssize_t got = ::read(fd, buf, sizeof buf);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      fail(std::strerror(errno));
+    }
+    if (got == 0) break;
+    text.append(buf, static_cast<std::size_t>(got));
+    // A file growing while it is read must not get past the limit either.
+    if (text.size() > kMaxStudyFileBytes) fail("it is larger than 16 MiB");
+  }
+  return text;
+}
+
+std::string Chain(const std::vector<std::string>& stack, const std::string& last) {
+  std::string s;
+  for (const auto& f : stack) s += f + " -> ";
+  return s + last;
+}
+
+}  // namespace
+
 toml::table InputState::LoadRecursive(const fs::path& path, std::vector<std::string>& stack,
                                       const SourceLocation& included_from) {
   const std::string name = path.lexically_normal().string();
@@ -155,16 +252,12 @@ toml::table InputState::LoadRecursive(const fs::path& path, std::vector<std::str
   if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
     throw StudyFileError(included_from, "include", "includes itself (cycle through " + name + ")");
   }
-  std::FILE* f = std::fopen(name.c_str(), "rb");
-  if (!f) {
-    throw StudyFileError(included_from, included_from.line ? "include" : "",
-                         "cannot read study file " + name);
+  if (stack.size() >= kMaxIncludeDepth) {
+    throw StudyFileError(included_from, "include",
+                         "includes are nested more than " + std::to_string(kMaxIncludeDepth) +
+                             " deep: " + Chain(stack, name));
   }
-  std::string text;
-  char buf[65536];
-  std::size_t got;
-  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, got);
-  std::fclose(f);
+  const std::string text = ReadStudyText(name, included_from);
   stack.push_back(canonical);
   toml::table result = FromText(text, name, stack);
   stack.pop_back();
@@ -426,6 +519,9 @@ std::string Table::String(std::string_view key) const {
   if (!n) Fail(key, "required key is missing (a string)");
   if (!n->is_string()) Fail(key, "expected a string, found " + TypeName(*n) + " " + Render(*n));
   std::string v = n->as_string()->get();
+  // A NUL would cut the string wherever it meets C (file names, CSV headers, plot labels).
+  if (v.find('\0') != std::string::npos)
+    Fail(key, "\"" + EchoValue(v) + "\" holds a NUL character (\\u0000)");
   RecordSI(key, v);
   return v;
 }
@@ -453,7 +549,7 @@ std::string Table::Choice(std::string_view key, const std::vector<std::string>& 
     Fail(key, "expected one of " + JoinQuoted(allowed) + ", found " + TypeName(*n));
   const std::string v = n->as_string()->get();
   if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-    Fail(key, "\"" + v + "\" is not allowed: one of " + JoinQuoted(allowed));
+    Fail(key, "\"" + EchoValue(v) + "\" is not allowed: one of " + JoinQuoted(allowed));
   }
   RecordSI(key, v);
   return v;
@@ -520,8 +616,12 @@ std::vector<std::string> Table::Strings(std::string_view key,
     if (!e.is_string())
       Fail(key, "entry " + std::to_string(i) + " is " + TypeName(e) + ", expected a string");
     const std::string v = e.as_string()->get();
+    if (v.find('\0') != std::string::npos) {
+      Fail(key, "entry " + std::to_string(i) + " \"" + EchoValue(v) +
+                    "\" holds a NUL character (\\u0000)");
+    }
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-      Fail(key, "entry " + std::to_string(i) + " \"" + v + "\" is not allowed: one of " +
+      Fail(key, "entry " + std::to_string(i) + " \"" + EchoValue(v) + "\" is not allowed: one of " +
                     JoinQuoted(allowed));
     }
     out.push_back(v);
@@ -539,7 +639,7 @@ Table Table::Subtable(std::string_view key) const {
 std::optional<Table> Table::OptionalSubtable(std::string_view key) const {
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) return std::nullopt;
-  if (!n->is_table()) Fail(key, "expected a table, found " + TypeName(*n));
+  if (!n->is_table()) Fail(key, "expected a table, found " + TypeName(*n) + " " + Render(*n));
   return Table(state_, n->as_table(), KeyPath(key), Location(key));
 }
 
@@ -576,6 +676,10 @@ StudyInput& StudyInput::operator=(StudyInput&&) noexcept = default;
 StudyInput::~StudyInput() = default;
 
 StudyInput StudyInput::Load(const std::string& path) {
+  if (path.find('\0') != std::string::npos) {
+    throw StudyFileError(SourceLocation{EchoValue(path), 0, 0}, "",
+                         "the study file name holds a NUL character");
+  }
   auto state = std::make_unique<internal::InputState>();
   state->main_file = path;
   std::vector<std::string> stack;
@@ -600,7 +704,7 @@ void CheckTable(const toml::table& t, const std::string& path, const internal::I
   const auto it = st.asked.find(&t);
   for (auto&& [k, v] : t) {
     const std::string key(k.str());
-    const std::string key_path = path.empty() ? key : path + "." + key;
+    const std::string key_path = path.empty() ? EchoValue(key) : path + "." + EchoValue(key);
     const bool known = it != st.asked.end() && it->second.count(key) > 0;
     if (!known) {
       std::string message = "unknown key";

@@ -6,3 +6,4 @@ design_test(study_static_input SOURCES static_input_test.cc DEPS design::study d
 design_test(study_amb_input_shipped SOURCES amb_input_shipped_test.cc DEPS design::study design::section)
 design_test(study_plot SOURCES plot_test.cc DEPS design::study)
 design_test(study_shipped_studies SOURCES shipped_studies_test.cc DEPS design::study)
+design_test(study_driveline_input SOURCES driveline_input_test.cc DEPS design::study)

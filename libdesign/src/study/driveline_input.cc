@@ -170,13 +170,15 @@ DrivelineInput ReadDriveline(const Table& t) {
   for (const Table& b : t.TableArray("bearings")) {
     model::BearingSpec bearing;
     bearing.at = ReadStation(b, d);
-    if (b.IsTable("amb_pd")) {
+    // OptionalSubtable, not IsTable: `amb_pd = nan` (or any non-table) must be refused, not
+    // read as "no AMB here" with the bearing silently dropped.
+    if (const std::optional<Table> amb_table = b.OptionalSubtable("amb_pd")) {
       // An AMB under decentralised PD control seen as a bearing: the collocated,
       // filter-free equivalent k = k_i kp - k_x, c = k_i kd with the linearised gains of thesis
       // Eq. 2.72, k_x = 4 Gb ib^2 / h^3 and k_i = 4 Gb ib / h^2. Identical gains on both
       // control axes make it isotropic whatever the axis angle. The full loop (sensor offset,
       // amplifier, filters, integrator) is the closed-loop model's business, not this one's.
-      const Table amb = *b.OptionalSubtable("amb_pd");
+      const Table& amb = *amb_table;
       const double Gb = amb.Number("force_constant_N_m2_A2", Range::Positive());
       const double ib = amb.Quantity("bias_current_A", unit::kAmpere, Range::Positive());
       const double h = amb.Quantity("gap_um", unit::kMicrometre, Range::Positive());

@@ -479,6 +479,32 @@ TEST(Options, InvalidFieldsAreNamed) {
   EXPECT_THROW(PreparedSystem{s}, InputError);
 }
 
+// A period so short that ln(mu)/T loses every digit used to give "marginal, error estimate 0
+// (converged)" for a stable damped Mathieu system (1e-20 s) and NaN multipliers (1e-320 s).
+TEST(PeriodicSystem, APeriodTooShortForTheExponentsIsRefused) {
+  for (double period : {1e-20, 1e-320, 0.5 * kMinPeriodS}) {
+    SCOPED_TRACE(::testing::Message() << "period_s = " << period);
+    PeriodicSystem s = Mathieu(1, 1, 0.2);
+    s.period_s = period;
+    std::string error;
+    EXPECT_FALSE(s.IsValid(&error));
+    EXPECT_NE(error.find("period_s"), std::string::npos) << error;
+    EXPECT_NE(error.find(">= 1e-12 s"), std::string::npos) << error;
+    EXPECT_THROW(PreparedSystem{s}, InputError);
+    CallablePeriodicSystem c;
+    c.period_s = period;
+    c.num_states = 2;
+    c.evaluate = [](double, Eigen::Ref<Eigen::MatrixXd>, Eigen::Ref<Eigen::MatrixXd> a) {
+      a.setIdentity();
+    };
+    EXPECT_FALSE(c.IsValid(&error));
+    EXPECT_THROW(PreparedSystem{c}, InputError);
+  }
+  PeriodicSystem s = Mathieu(1, 1, 0.2);
+  s.period_s = kMinPeriodS;
+  EXPECT_TRUE(s.IsValid(nullptr));
+}
+
 // The same E(t), A(t) given as a callable, which always solves the E rows at every evaluation:
 // the independent reference for the Fourier-series evaluation of a descriptor system's P(t).
 CallablePeriodicSystem AsCallable(const PeriodicSystem& s) {

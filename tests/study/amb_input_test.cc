@@ -257,6 +257,18 @@ TEST(AmbInput, RejectionsNameFileLineKeyAndAllowedRange) {
       {"kp_A_mm"});
 }
 
+TEST(AmbInput, ARotorMassOutsideOneGramToTenTonnesIsRefused) {
+  // Each used to validate and then fail the run's modal reduction.
+  for (const char* mass : {"0", "1e-320", "9.2e18", "-1"}) {
+    const auto in = StudyInput::Parse(Shaft("\n[[driveline.ambs]]\nsegment = \"shaft\"\nx_m = 1\n"
+                                            "rotor_mass_kg = " +
+                                            std::string(mass) + "\n" + kController),
+                                      "m.toml");
+    ExpectRejected([&] { ReadAmbDriveline(in.Root().Subtable("driveline")); },
+                   {"m.toml:19", "driveline.ambs[0].rotor_mass_kg", "[0.001, 10000]", "kilograms"});
+  }
+}
+
 TEST(AmbInput, EquivalentBearingRefusesAnAmbThatCannotLevitate) {
   const auto in = StudyInput::Parse(Shaft(R"(
 [[driveline.ambs]]

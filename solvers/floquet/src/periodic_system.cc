@@ -131,11 +131,25 @@ bool FourierMatrix::IsValid(std::string* error) const {
   return true;
 }
 
-bool PeriodicSystem::IsValid(std::string* error) const {
-  if (!(period_s > 0.0) || !std::isfinite(period_s)) {
-    if (error) *error = "period_s must be finite and > 0";
+namespace {
+// Below kMinPeriodS the exponents ln(mu)/T lose their digits (a stable system's multipliers
+// round to exactly 1, "marginal, error 0"), and near the denormal range the step h = T/N and
+// the conversion give NaN.
+bool CheckPeriod(double period_s, std::string* error) {
+  if (!(period_s >= kMinPeriodS) || !std::isfinite(period_s)) {
+    if (error) {
+      std::ostringstream os;
+      os << "period_s = " << period_s << " must be finite and >= " << kMinPeriodS << " s";
+      *error = os.str();
+    }
     return false;
   }
+  return true;
+}
+}  // namespace
+
+bool PeriodicSystem::IsValid(std::string* error) const {
+  if (!CheckPeriod(period_s, error)) return false;
   std::string sub;
   if (!A.IsValid(&sub)) {
     if (error) *error = "A." + sub;
@@ -155,10 +169,7 @@ bool PeriodicSystem::IsValid(std::string* error) const {
 }
 
 bool CallablePeriodicSystem::IsValid(std::string* error) const {
-  if (!(period_s > 0.0) || !std::isfinite(period_s)) {
-    if (error) *error = "period_s must be finite and > 0";
-    return false;
-  }
+  if (!CheckPeriod(period_s, error)) return false;
   if (num_states <= 0) {
     if (error) *error = "num_states must be > 0";
     return false;

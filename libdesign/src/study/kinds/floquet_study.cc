@@ -2,6 +2,7 @@
 // E(t) x' = A(t) x written in the study file as Fourier coefficient matrices (issue 5).
 
 #include <cmath>
+#include <cstdio>
 
 #include "design/floquet/floquet.h"
 #include "design/study/kinds.h"
@@ -148,13 +149,25 @@ class FloquetKind final : public StudyKind {
     if (s.Has("period_s") == s.Has("speed_rpm")) {
       s.Fail("period_s", "give exactly one of period_s or speed_rpm");
     }
+    // A period outside [1 ns, 1e9 s] has no meaning for a drive and, far below it, the
+    // exponents ln(mu)/T lose their digits ("marginal, error 0" for a stable system at 1e-20 s,
+    // NaN at 1e-320 s): refused here, where the line is known (the library refuses below
+    // floquet::kMinPeriodS as well).
+    const Range period_range = Range::Closed(1e-9, 1e9);
     if (s.Has("period_s")) {
-      system.period_s = s.Quantity("period_s", unit::kSecond, Range::Positive());
+      system.period_s = s.Quantity("period_s", unit::kSecond, period_range);
     } else {
       const double omega = s.Quantity("speed_rpm", unit::kRpm, Range::Positive());
       // NCV couplings repeat twice per revolution: T = 2 pi / (2 Omega).
       const double per_rev = s.Number("periods_per_revolution", Range::Closed(1, 1000), 2);
       system.period_s = 2 * kPi / (per_rev * omega);
+      if (!period_range.Contains(system.period_s)) {
+        char period[32];
+        std::snprintf(period, sizeof period, "%.6g", system.period_s);
+        s.Fail("speed_rpm", std::string("gives a period T = 2 pi / (periods_per_revolution x ") +
+                                "speed) = " + period + " s outside the allowed " +
+                                period_range.ToString() + " s");
+      }
     }
     system.A = ReadFourierMatrix(s, "A");
     if (s.Has("E_mean")) system.E = ReadFourierMatrix(s, "E");

@@ -492,8 +492,11 @@ class NcvStabilityKind final : public StudyKind {
           ReadAxis(t, "misalignment_deg", unit::kDegree, Range::Closed(-30, 30), "misalignment_rad")
               .values;
       const Table s = t.Subtable("speed");
-      m.speed.min_speed = s.Number("from", Range::Positive());
-      m.speed.max_speed = s.Number("to", Range::Positive());
+      // Non-dimensional speeds (units of the first bending frequency): 1e-320 used to validate
+      // and fail the run after a sweep ("period_s must be finite").
+      const Range speed_range = Range::Closed(1e-6, 1e6);
+      m.speed.min_speed = s.Number("from", speed_range);
+      m.speed.max_speed = s.Number("to", speed_range);
       m.speed.uniform_points = static_cast<int>(s.Integer("count", 2, 100000));
       m.speed.refine = s.Boolean("refine", true);
       m.speed.max_harmonic = static_cast<int>(s.Integer("max_harmonic", 1, 10, 2));

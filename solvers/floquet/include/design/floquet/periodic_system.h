@@ -30,11 +30,15 @@ struct FourierMatrix {
   bool IsValid(std::string* error) const;
 };
 
+/// Shortest period a system may have [s]: far below any drive's (1 ns is 6e10 RPM), and far
+/// above where ln(mu)/T loses every digit of the exponent or T/N underflows.
+inline constexpr double kMinPeriodS = 1e-12;
+
 /// E(t) x' = A(t) x given by Fourier coefficients (thesis Eq. 4.9 in first-order form).
 /// For the NCV drivelines T = pi / Omega (the coupling terms repeat twice per revolution), so the
 /// fundamental w = 2 pi / T = 2 Omega and the 2 Omega, 4 Omega terms are orders 1 and 2.
 struct PeriodicSystem {
-  double period_s{0.0};            ///< T [s] > 0
+  double period_s{0.0};            ///< T [s] >= kMinPeriodS
   FourierMatrix A;                 ///< state matrix [units of E / s]
   std::optional<FourierMatrix> E;  ///< descriptor matrix, invertible for all t; identity if empty
 
@@ -52,7 +56,7 @@ struct CallablePeriodicSystem {
   /// Writes E(t) and A(t). E is preset to the identity before each call.
   using Evaluator =
       std::function<void(double t_s, Eigen::Ref<Eigen::MatrixXd> E, Eigen::Ref<Eigen::MatrixXd> A)>;
-  double period_s{0.0};  ///< T [s] > 0
+  double period_s{0.0};  ///< T [s] >= kMinPeriodS
   int num_states{0};     ///< n > 0
   Evaluator evaluate;    ///< required
   /// Time averages E0, A0 defining the nominal system E0 x' = A0 x and the constant part

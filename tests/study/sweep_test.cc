@@ -4,8 +4,10 @@
 
 #include "design/study/sweep.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -189,6 +191,105 @@ TEST_F(SweepRun, RefusesToOverwriteOrResumeAnotherStudy) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("different study"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(SweepRun, OverlappingShardsWithNanPointsMerge) {
+  // Every fourth point's h is NaN: the same shard given twice used to be "point 0 differs
+  // between shards" (NaN != NaN).
+  Run("whole", 2);
+  for (int s = 0; s < 2; ++s) Run("shard" + std::to_string(s), 1, false, {}, nullptr, s, 2);
+  RunOptions o;
+  o.output_dir = (dir_ / "merged").string();
+  o.plots.enabled = false;
+  SilentProgress quiet;
+  const RunReport merged = MergeShards(
+      ToyRegistry(), study_,
+      {(dir_ / "shard0").string(), (dir_ / "shard0").string(), (dir_ / "shard1").string()}, o,
+      quiet);
+  EXPECT_EQ(merged.status.code, StudyStatus::Code::kComplete);
+  EXPECT_EQ(Csv("merged"), Csv("whole"));
+}
+
+TEST_F(SweepRun, DifferingShardsAreStillRefused) {
+  Run("shard0", 1, false, {}, nullptr, 0, 2);
+  fs::copy(dir_ / "shard0", dir_ / "other");
+  // Change one value of one point in the copy.
+  const fs::path j = dir_ / "other" / "journal-toy.jsonl";
+  std::string text = ReadFile(j);
+  const auto at = text.find("{\"i\":2,\"v\":[");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t first = at + std::string("{\"i\":2,\"v\":[").size();
+  text.replace(first, text.find(',', first) - first, "12345");
+  std::ofstream(j, std::ios::binary | std::ios::trunc) << text;
+  RunOptions o;
+  o.output_dir = (dir_ / "merged").string();
+  o.plots.enabled = false;
+  SilentProgress quiet;
+  try {
+    MergeShards(ToyRegistry(), study_, {(dir_ / "shard0").string(), (dir_ / "other").string()}, o,
+                quiet);
+    ADD_FAILURE() << "differing shards must not merge";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("point 2 differs"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SweepRun, ARefusedRunHasWrittenNothing) {
+  Run("out", 1);
+  const std::string before = ReadFile(dir_ / "out" / "toy_grid.csv");
+  const std::string results = ReadFile(dir_ / "out" / "results.json");
+  // Another study into the same folder: refused before its first file (it used to overwrite the
+  // tables it writes before its sweep).
+  std::ofstream(study_, std::ios::trunc) << "kind = \"toy\"\n[grid]\nx_deg = [1, 2]\ny_deg = [3]\n";
+  for (bool resume : {false, true}) {
+    try {
+      Run("out", 1, resume);
+      ADD_FAILURE() << "another study's folder must be refused";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("different study"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(ReadFile(dir_ / "out" / "toy_grid.csv"), before);
+    EXPECT_EQ(ReadFile(dir_ / "out" / "results.json"), results);
+  }
+}
+
+TEST_F(SweepRun, RefusesAFolderThatHoldsNothingOfThisStudy) {
+  // `--out /` used to write into the root folder.
+  fs::create_directories(dir_ / "busy");
+  std::ofstream(dir_ / "busy" / "notes.txt") << "mine\n";
+  try {
+    Run("busy", 1);
+    ADD_FAILURE() << "a non-empty foreign folder must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not empty"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "busy" / "toy_grid.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "busy" / "journal-toy.jsonl"));
+  EXPECT_FALSE(fs::exists(dir_ / "busy" / ".design.lock"));
+  // A file in place of the folder.
+  std::ofstream(dir_ / "plain") << "x\n";
+  EXPECT_THROW(Run("plain", 1), InputError);
+  // Its own finished folder is this study's: a rerun with --resume computes nothing new.
+  Run("mine", 1);
+  EXPECT_NO_THROW(Run("mine", 1, true));
+}
+
+TEST_F(SweepRun, ASecondWriterIsRefusedByTheFolderLock) {
+  // No lock used to let two runs (or a run and a --resume) interleave journal lines.
+  fs::create_directories(dir_ / "out");
+  const int fd = ::open((dir_ / "out" / ".design.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // as another design process would hold it
+  try {
+    Run("out", 1);
+    ADD_FAILURE() << "a locked folder must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("in use by another design run"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "journal-toy.jsonl"));
+  ::close(fd);  // the other run ends: the folder is free
+  EXPECT_EQ(Run("out", 1).status.code, StudyStatus::Code::kComplete);
 }
 
 TEST_F(SweepRun, ResultsJsonEchoesInputsAndProvenance) {

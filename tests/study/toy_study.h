@@ -31,6 +31,15 @@ class ToyStudy final : public PreparedStudy {
  public:
   ToyStudy(Grid grid, ToyHooks hooks) : grid_(std::move(grid)), hooks_(hooks) {}
   StudyStatus Run(RunContext& context) const override {
+    // Written before the sweep, as real studies write their model tables: a run refused for
+    // its output folder must not have touched this file.
+    CsvTable axes;
+    axes.columns = {"axis", "values"};
+    for (std::size_t a = 0; a < grid_.axes().size(); ++a) {
+      axes.rows.push_back(
+          {static_cast<double>(a), static_cast<double>(grid_.axes()[a].values.size())});
+    }
+    context.output().WriteTable("toy_grid.csv", axes);
     SweepSpec spec{"toy", grid_, {"f", "g", "h"}};
     const SweepResult r = Sweep<ToyWorkspace>(
         context, spec, [] { return ToyWorkspace{}; },

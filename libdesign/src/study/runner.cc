@@ -1,9 +1,17 @@
 #include "design/study/runner.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <memory>
 #include <set>
+#include <stdexcept>
 
 #include "design/core/version.h"
 #include "design/study/sweep.h"
@@ -32,10 +40,56 @@ std::string UtcNow() {
   return buf;
 }
 
+constexpr const char* kLockFile = ".design.lock";
+
+// An exclusive flock on the output folder for the whole run: a second run (or a --resume, or a
+// merge) into the same folder is refused instead of interleaving journal lines. The kernel
+// drops the lock when the process ends, however it ends.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    const std::string path = (fs::path(dir) / kLockFile).string();
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
+    }
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      ::close(fd_);
+      if (e == EWOULDBLOCK) {
+        throw InputError("output folder " + dir +
+                         " is in use by another design run (it holds the lock " + path +
+                         "): wait for it to end, or choose another --out");
+      }
+      throw std::runtime_error("cannot lock " + path + ": " + std::strerror(e));
+    }
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock() { ::close(fd_); }
+
+ private:
+  int fd_{-1};
+};
+
+// Everything about the folder is checked before anything is written to it, then checked again
+// under the lock (another run may have written between the two).
+std::unique_ptr<FolderLock> PrepareOutputFolder(const RunOptions& options,
+                                                const std::string& study_hash) {
+  CheckOutputFolder(options.output_dir, study_hash, options.resume, kLockFile);
+  auto lock = std::make_unique<FolderLock>(options.output_dir);
+  CheckOutputFolder(options.output_dir, study_hash, options.resume, kLockFile);
+  return lock;
+}
+
 RunReport RunValidated(ValidatedStudy& study, const RunOptions& options, ProgressSink& progress,
-                       const std::atomic<bool>* cancel) {
+                       const std::atomic<bool>* cancel, bool locked = false) {
   std::string error;
   DESIGN_THROW_UNLESS(options.IsValid(&error), error);
+  std::unique_ptr<FolderLock> lock;
+  if (!locked) lock = PrepareOutputFolder(options, study.input.Hash());
   const auto t0 = std::chrono::steady_clock::now();
   RunContext context(options, study.input.Hash(), &progress, cancel);
   RunReport report;
@@ -97,7 +151,9 @@ RunReport MergeShards(const StudyRegistry& registry, const std::string& path,
     }
   }
   DESIGN_THROW_UNLESS(!names.empty(), "merge: the shard folders hold no journals");
-  fs::create_directories(options.output_dir);
+  RunOptions into = options;
+  into.resume = true;  // journals of this study in the output folder are replaced by the merge
+  const std::unique_ptr<FolderLock> lock = PrepareOutputFolder(into, study.input.Hash());
   for (const auto& name : names) {
     std::vector<std::string> files;
     for (const auto& dir : shard_dirs) {
@@ -111,7 +167,7 @@ RunReport MergeShards(const StudyRegistry& registry, const std::string& path,
   finish.no_compute = true;
   finish.shard_index = 0;
   finish.shard_count = 1;
-  return RunValidated(study, finish, progress, nullptr);
+  return RunValidated(study, finish, progress, nullptr, /*locked=*/true);
 }
 
 }  // namespace design::study

@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -200,10 +202,11 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
   // Points this run is responsible for and still has to compute.
   std::vector<std::size_t> todo;
   std::size_t mine = 0;
+  const std::size_t shard_count =
+      spec.whole_in_every_shard ? 1 : static_cast<std::size_t>(opt.shard_count);
+  const std::size_t shard_index = spec.whole_in_every_shard ? 0 : opt.shard_index;
   for (std::size_t i = 0; i < n; ++i) {
-    if (static_cast<int>(i % static_cast<std::size_t>(opt.shard_count)) != opt.shard_index) {
-      continue;
-    }
+    if (i % shard_count != shard_index) continue;
     ++mine;
     if (!journal.rows.count(i)) todo.push_back(i);
   }
@@ -216,14 +219,29 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
   }
 
   std::FILE* f = nullptr;
+  // Every journal write is checked: a full disk stops the sweep at once (the exception ends the
+  // parallel loop and the program exits 4) instead of computing on with nothing saved. What
+  // was written stays resumable: a torn last line is dropped on --resume.
+  auto write = [&](const std::string& text) {
+    errno = 0;
+    if (std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fflush(f) != 0) {
+      const int e = errno;
+      throw std::runtime_error("cannot write journal " + path + ": " +
+                               (e ? std::strerror(e) : "write failed") +
+                               "; the points saved so far are kept: free space, then run again "
+                               "with --resume");
+    }
+  };
+  struct FileCloser {
+    std::FILE*& f;
+    ~FileCloser() {
+      if (f) std::fclose(f);
+    }
+  } closer{f};
   if (!todo.empty()) {
     f = std::fopen(path.c_str(), journal.exists ? "ab" : "wb");
-    if (!f) throw std::runtime_error("cannot write " + path);
-    if (!journal.exists) {
-      const std::string h = HeaderJson(header).dump() + "\n";
-      std::fwrite(h.data(), 1, h.size(), f);
-      std::fflush(f);
-    }
+    if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    if (!journal.exists) write(HeaderJson(header).dump() + "\n");
   }
 
   std::mutex mutex;  // guards the journal file, the in-memory rows and progress
@@ -239,16 +257,20 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
         std::lock_guard<std::mutex> lock(mutex);
         // Written and flushed to the kernel before the point counts as done: a kill -9 after
         // this loses nothing.
-        std::fwrite(line.data(), 1, line.size(), f);
-        std::fflush(f);
+        write(line);
         journal.rows.emplace(index, std::move(out));
         context.progress().Update(++done_mine);
       },
       context.cancel());
   context.progress().Finish();
   if (f) {
-    ::fsync(fileno(f));
-    std::fclose(f);
+    const bool synced = ::fsync(fileno(f)) == 0 || errno == EINVAL;  // EINVAL: no fsync (pipe)
+    const int e = errno;
+    const bool closed = std::fclose(f) == 0;
+    f = nullptr;
+    if (!synced || !closed) {
+      throw std::runtime_error("cannot write journal " + path + ": " + std::strerror(e));
+    }
   }
   result.computed = summary.completed;
   result.cancelled = summary.cancelled;
@@ -270,6 +292,56 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
   return result;
 }
 
+void CheckOutputFolder(const std::string& dir, const std::string& study_hash, bool resume,
+                       const std::string& ignore) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (!fs::exists(st)) return;
+  if (!fs::is_directory(st)) throw InputError("output folder " + dir + " is a file, not a folder");
+  bool ours = false, empty = true;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name == ignore) continue;
+    empty = false;
+    const std::string path = e.path().string();
+    if (name.rfind("journal-", 0) == 0 && e.path().extension() == ".jsonl") {
+      const JournalContents c = ReadJournal(path);
+      if (!c.exists) continue;  // an empty or torn header: RunSweep starts it afresh
+      if (c.header.study_hash != study_hash) {
+        throw InputError(path + " was written by a different study (inputs hash " +
+                         c.header.study_hash + ", this study " + study_hash +
+                         "): use a fresh --out folder");
+      }
+      if (!resume) {
+        throw InputError(path +
+                         " exists: run with --resume to continue it, or choose another --out");
+      }
+      ours = true;
+    } else if (name == "results.json") {
+      nlohmann::json j;
+      try {
+        std::ifstream is(path);
+        j = nlohmann::json::parse(is);
+      } catch (const std::exception&) {
+      }
+      const nlohmann::json* hash = j.is_object() && j.contains("study") && j["study"].is_object() &&
+                                           j["study"].contains("inputs_hash")
+                                       ? &j["study"]["inputs_hash"]
+                                       : nullptr;
+      if (!hash || !hash->is_string() || hash->get<std::string>() != study_hash) {
+        throw InputError(path + " holds the results of a different study: use a fresh --out folder");
+      }
+      ours = true;
+    }
+  }
+  if (ec) throw InputError("cannot read output folder " + dir + ": " + ec.message());
+  if (!empty && !ours) {
+    throw InputError("output folder " + dir +
+                     " is not empty and holds no journal or results of this study: choose a new "
+                     "or empty --out folder");
+  }
+}
+
 std::size_t MergeJournals(const std::vector<std::string>& journal_files,
                           const std::string& study_hash, const std::string& merged_path) {
   DESIGN_THROW_UNLESS(!journal_files.empty(), "merge: no journals given");
@@ -288,7 +360,12 @@ std::size_t MergeJournals(const std::vector<std::string>& journal_files,
     }
     for (const auto& [i, v] : c.rows) {
       auto [it, inserted] = rows.emplace(i, v);
-      if (!inserted && it->second != v) {
+      // Bit for bit: shards computed the same point the same way, and NaN ("not computed")
+      // must equal NaN (operator== said "differs" for the same shard merged twice).
+      const bool same =
+          it->second.size() == v.size() &&
+          (v.empty() || std::memcmp(it->second.data(), v.data(), v.size() * sizeof(double)) == 0);
+      if (!inserted && !same) {
         throw InputError("merge: point " + std::to_string(i) + " differs between shards");
       }
     }
@@ -316,10 +393,20 @@ StudyStatus IncompleteStatus(const RunContext& context, const SweepSpec& spec,
                 "' are saved in " + where + "; run again with --resume to finish";
   } else {
     s.message = "shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) +
-                " of sweep '" + spec.name + "' done (" + where +
+                " done: its slice of every sweep is in the output folder (first: " + where +
                 "); join the shards with `design merge`";
   }
   return s;
+}
+
+bool ContinueAfter(const RunContext& context, const StudyStatus& part, StudyStatus* pending) {
+  if (part.code == StudyStatus::Code::kComplete) return true;
+  if (context.cancelled() || context.options().shard_count == 1) {
+    *pending = part;
+    return false;
+  }
+  if (pending->code == StudyStatus::Code::kComplete) *pending = part;
+  return true;
 }
 
 }  // namespace design::study

@@ -7,8 +7,9 @@
 //    (the workspace is scratch), and the final table is ordered by grid index;
 //  - an interrupted run (Ctrl-C, kill -9) loses at most the points in flight; `--resume`
 //    recomputes nothing already in the journal (a torn last line is discarded);
-//  - `--shard i/N` computes the points with index % N == i; `design merge` joins the shard
-//    journals and finishes the study exactly as an unsharded run would.
+//  - `--shard i/N` computes the points with index % N == i of every sweep (all points of a
+//    sweep marked whole_in_every_shard); `design merge` joins the shard journals and finishes
+//    the study exactly as an unsharded run would.
 //
 // Journal format (`journal-<name>.jsonl`): a header line
 //   {"design_journal":1,"sweep":..,"study_hash":..,"grid_size":..,"columns":[..]}
@@ -60,6 +61,10 @@ struct SweepSpec {
   Grid grid;
   /// Names (with units) of the outputs a point returns, in order.
   std::vector<std::string> output_columns;
+  /// A later sweep of the study needs this one's result (not only its journal): under
+  /// `--shard i/N` every shard then computes all of it, so that each shard can go on to its
+  /// slice of the later sweep with the same input. Leave false for a sweep nothing else reads.
+  bool whole_in_every_shard{false};
 };
 
 /// Outcome of a sweep.
@@ -106,8 +111,24 @@ SweepResult Sweep(RunContext& context, const SweepSpec& spec, MakeWorkspace make
 StudyStatus IncompleteStatus(const RunContext& context, const SweepSpec& spec,
                              const SweepResult& result);
 
+/// For a study of several sweeps: whether to go on to the next part after a part that returned
+/// `part`. A complete part goes on; so does a shard's finished slice (the shard must do its
+/// slice of every sweep in one go), recorded in `*pending` for the study to return at its end
+/// (return `*pending` if its code is kPartial); an interrupted part stops the study (false).
+bool ContinueAfter(const RunContext& context, const StudyStatus& part, StudyStatus* pending);
+
+/// Checks output folder `dir` before a run of the study `study_hash` writes anything to it
+/// (reads only). Accepted: a folder that does not exist, an empty one, or one that holds journals
+/// or a results.json of this study (journals only with `resume`). Throws InputError naming the
+/// file otherwise: a journal or results.json of another study, a journal without --resume, a
+/// file in place of the folder, or a non-empty folder with nothing of this study in it (`--out /`).
+/// `ignore` names files to pass over (the run's lock file).
+void CheckOutputFolder(const std::string& dir, const std::string& study_hash, bool resume,
+                       const std::string& ignore = {});
+
 /// Joins shard journals `journal_files` (all written for `study_hash`) into one journal at
-/// `merged_path`. Throws InputError when a journal belongs to another study or sweep.
+/// `merged_path`. Throws InputError when a journal belongs to another study or sweep, or when two
+/// journals hold different values for one point (compared bit for bit: a NaN equals a NaN).
 /// Returns the number of distinct points merged.
 std::size_t MergeJournals(const std::vector<std::string>& journal_files,
                           const std::string& study_hash, const std::string& merged_path);

@@ -101,6 +101,8 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                          {"load_torque_N_m", box.torques_N_m},
                          {"speed_rad_s", box.speeds_rad_s}}),
                    {"max_real_exponent_per_s", "unstable", "floquet_steps"}};
+    // The gain map starts every design at the design point's worst box point.
+    spec.whole_in_every_shard = in_.map;
     const SweepResult r = Sweep<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },
         [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws) {
@@ -169,14 +171,18 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       if (box.torques_N_m.size() == 1) break;
     }
 
+    // The variants and the gain map read nothing of each other: a shard does its slice of each
+    // in one go.
+    StudyStatus pending;
     if (!in_.variant_modes.empty() || !in_.variant_sensor_offsets_m.empty()) {
       const StudyStatus s = RunVariants(context, kin);
-      if (s.code != StudyStatus::Code::kComplete) return s;
+      if (!ContinueAfter(context, s, &pending)) return pending;
     }
     if (in_.map) {
       const StudyStatus s = RunMap(context, kin, lev.kp_A_m, summary.worst_point);
-      if (s.code != StudyStatus::Code::kComplete) return s;
+      if (!ContinueAfter(context, s, &pending)) return pending;
     }
+    if (pending.code != StudyStatus::Code::kComplete) return pending;
     return {StudyStatus::Code::kComplete,
             "S = " + std::to_string(index_s) + ", worst exponent " + std::to_string(worst) +
                 " 1/s over " + std::to_string(r.table.rows.size()) + " operating points"};
@@ -338,11 +344,16 @@ class AmbNcvRobustStudy final : public PreparedStudy {
               rr.complete ? rr.index : nan, rr.complete ? rr.worst_exponent_per_s : nan,
               rr.robustly_stable ? 1.0 : 0.0, static_cast<double>(rr.evaluated)};
         });
-    if (!r.complete) return IncompleteStatus(context, spec, r);
+    // The boundary trace reads nothing of the map: in a shard it runs after the map's slice.
+    StudyStatus pending;
+    if (!r.complete && !ContinueAfter(context, IncompleteStatus(context, spec, r), &pending)) {
+      return pending;
+    }
     if (in_.map_trace_boundary) {
       const StudyStatus s = TraceBoundary(context, kin, levitation_kp);
-      if (s.code != StudyStatus::Code::kComplete) return s;
+      if (!ContinueAfter(context, s, &pending)) return pending;
     }
+    if (!r.complete) return pending;
     CsvTable t = r.table;
     t.comment =
         "Robust stability index S (Eq. 4.29) and worst Floquet exponent over the box per "
@@ -394,7 +405,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       p.hlines = nlohmann::json::array({{{"value", levitation_kp}, {"label", "levitation limit"}}});
       context.output().AddPlot(p);
     }
-    return {StudyStatus::Code::kComplete, ""};
+    return pending;  // complete, or the trace's shard slice
   }
 
   // The robust region's k_d boundary per k_p row of the map (probes at the map's k_d values,

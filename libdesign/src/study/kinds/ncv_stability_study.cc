@@ -98,16 +98,19 @@ class NcvStabilityStudy final : public PreparedStudy {
     const robust::TwoSegmentModalModel reference = robust::BuildTwoSegmentModalModel(in_.driveline);
     WriteModel(context, reference);
     std::string done;
+    // The whirl sweep and the maps are independent: a shard does its slice of each in one go.
+    StudyStatus pending;
     if (in_.whirl.enabled) {
       const StudyStatus s = RunWhirl(context);
-      if (s.code != StudyStatus::Code::kComplete) return s;
+      if (!ContinueAfter(context, s, &pending)) return pending;
       done += "nominal whirl speeds";
     }
     for (const MapInputs& map : in_.maps) {
       const StudyStatus s = RunMap(context, map);
-      if (s.code != StudyStatus::Code::kComplete) return s;
+      if (!ContinueAfter(context, s, &pending)) return pending;
       done += (done.empty() ? "" : ", ") + std::string("map ") + map.name;
     }
+    if (pending.code != StudyStatus::Code::kComplete) return pending;
     return {StudyStatus::Code::kComplete, done.empty() ? "model written" : done};
   }
 

@@ -11,10 +11,13 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
+#include <thread>
 
 #include "design/core/version.h"
 #include "design/study/runner.h"
@@ -24,6 +27,8 @@ namespace {
 
 // The one piece of process state: a signal handler can only talk through a static flag.
 std::atomic<bool> g_interrupted{false};
+// True while a sweep runs: it watches g_interrupted and stops at the next point by itself.
+std::atomic<bool> g_in_sweep{false};
 
 void OnInterrupt(int) {
   g_interrupted.store(true);
@@ -31,6 +36,67 @@ void OnInterrupt(int) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 }
+
+// How long a phase that does not watch the flag (validation, a modal analysis, writing
+// results) may run on after SIGINT/SIGTERM before the program ends itself. Long enough for an
+// optimiser, which watches the flag between evaluations, to stop and say so.
+constexpr auto kInterruptGrace = std::chrono::seconds(2);
+
+// SIGTERM and SIGINT stop every phase, not only sweeps: a sweep stops itself (and says what is
+// saved); any other phase is ended with exit code 3 after kInterruptGrace. Ending there is safe:
+// journals are consistent at every line and results.json is written by rename.
+void WatchForInterrupt() {
+  std::thread([] {
+    while (!g_interrupted.load()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    auto outside_since = std::chrono::steady_clock::now();
+    for (;;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const auto now = std::chrono::steady_clock::now();
+      if (g_in_sweep.load()) {
+        outside_since = now;
+      } else if (now - outside_since >= kInterruptGrace) {
+        std::fputs(
+            "\ndesign: interrupted; journals in the output folder are kept: run again "
+            "with --resume to finish\n",
+            stderr);
+        std::fflush(stderr);
+        std::_Exit(3);
+      }
+    }
+  }).detach();
+}
+
+// Tells the watcher when a sweep (which stops itself) is running; passes everything on.
+class SweepAwareProgress final : public design::study::ProgressSink {
+ public:
+  explicit SweepAwareProgress(design::study::ProgressSink* sink) : sink_(sink) {}
+  void Start(const std::string& label, std::size_t total, std::size_t already_done) override {
+    g_in_sweep.store(true);
+    sink_->Start(label, total, already_done);
+  }
+  void Update(std::size_t done) override { sink_->Update(done); }
+  void Finish() override {
+    sink_->Finish();
+    g_in_sweep.store(false);
+  }
+  void Note(const std::string& message) override { sink_->Note(message); }
+
+ private:
+  design::study::ProgressSink* sink_;
+};
+
+// Accepts decimal digits only: CLI11 alone would read "0x10" as 16 and "1e1" as 10.
+const CLI::Validator kDecimal(
+    [](std::string& s) -> std::string {
+      if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
+        return "expected a decimal integer, not '" + s + "'";
+      }
+      return {};
+    },
+    "DECIMAL");
+
+const CLI::Validator kNonEmpty(
+    [](std::string& s) -> std::string { return s.empty() ? "must not be empty" : ""; }, "NONEMPTY");
 
 bool ParseShard(const std::string& text, int* index, int* count) {
   const auto slash = text.find('/');
@@ -62,8 +128,10 @@ int main(int argc, char** argv) {
 
   auto* run = app.add_subcommand("run", "validate a study file, then run it");
   run->add_option("study", study_file, "study file (TOML)")->required()->check(CLI::ExistingFile);
-  run->add_option("--out,-o", out_dir, "output folder (results.json, CSV, PNG, journals)");
+  run->add_option("--out,-o", out_dir, "output folder (results.json, CSV, PNG, journals)")
+      ->check(kNonEmpty);
   run->add_option("--threads,-j", threads, "worker threads for grid evaluations")
+      ->check(kDecimal)
       ->check(CLI::Range(1, 1024));
   run->add_flag("--resume", resume, "continue the journals in the output folder");
   run->add_option("--shard", shard, "compute slice i of N (0-based), e.g. 2/8; join with merge");
@@ -81,8 +149,25 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   merge->add_option("shards", shard_dirs, "shard output folders")->required();
-  merge->add_option("--out,-o", out_dir, "output folder of the joined study")->required();
+  merge->add_option("--out,-o", out_dir, "output folder of the joined study")
+      ->required()
+      ->check(kNonEmpty);
   merge->add_flag("--no-plots", no_plots, "do not render PNG plots");
+
+  // An unknown verb: say so and list the verbs (CLI11 would only say one is required).
+  if (argc >= 2 && argv[1][0] != '-') {
+    bool known = false;
+    std::string verbs;
+    for (const auto* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == argv[1];
+      verbs += (verbs.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "design: unknown command '" << argv[1] << "'; the commands are: " << verbs
+                << " (see design --help)\n";
+      return 2;
+    }
+  }
 
   try {
     app.parse(argc, argv);
@@ -91,8 +176,15 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  // From here on SIGINT and SIGTERM stop any phase with exit code 3 (validation included: a
+  // study file can be slow to read).
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
+  WatchForInterrupt();
+
   const design::study::StudyRegistry registry = design::study::BuiltinStudies();
-  design::cli::TerminalProgress progress(stderr);
+  design::cli::TerminalProgress terminal(stderr);
+  SweepAwareProgress progress(&terminal);
   try {
     if (app.got_subcommand("list")) {
       for (const auto* kind : registry.kinds()) {
@@ -126,8 +218,6 @@ int main(int argc, char** argv) {
       std::cerr << "design: --shard " << shard << ": expected i/N with 0 <= i < N\n";
       return 2;
     }
-    std::signal(SIGINT, OnInterrupt);
-    std::signal(SIGTERM, OnInterrupt);
     design::study::RunReport report;
     if (app.got_subcommand("merge")) {
       report = design::study::MergeShards(registry, study_file, shard_dirs, options, progress);

@@ -3,10 +3,13 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -128,6 +131,52 @@ TEST_F(DesignProgram, RejectsBadCommandLinesWithExitCode2) {
   EXPECT_EQ(RunDesign("run " + Laminate() + " --shard 3/2").exit_code, 2);
   EXPECT_EQ(RunDesign("run " + Laminate() + " --threads 0").exit_code, 2);
   EXPECT_EQ(RunDesign("frobnicate").exit_code, 2);
+  // CLI11 alone read these as 16 and 10 threads.
+  for (const char* threads : {"0x10", "1e1", "+4"}) {
+    const Outcome o = RunDesign("run " + Laminate() + " --threads '" + threads + "' --out " +
+                                (dir_ / "t").string());
+    EXPECT_EQ(o.exit_code, 2) << threads << "\n" << o.output;
+    EXPECT_NE(o.output.find("decimal"), std::string::npos) << o.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "t"));
+  // An empty output folder is a command-line error (it exited 1, as bad input).
+  EXPECT_EQ(RunDesign("run " + Laminate() + " --out ''").exit_code, 2);
+  EXPECT_EQ(RunDesign("merge " + Laminate() + " a b --out ''").exit_code, 2);
+  // An unknown verb is named, and the verbs are listed.
+  const Outcome bogus = RunDesign("bogus");
+  EXPECT_EQ(bogus.exit_code, 2);
+  for (const char* e : {"unknown command 'bogus'", "run", "validate", "list", "merge"}) {
+    EXPECT_NE(bogus.output.find(e), std::string::npos) << e << " in\n" << bogus.output;
+  }
+}
+
+TEST_F(DesignProgram, SigtermStopsAPhaseOutsideASweepWithExitCode3) {
+  // The AH-64 rotordynamics study runs no sweep: SIGTERM used to be ignored until it had
+  // finished (about 20 s) and exited 0.
+  const std::string study = SourceDir() + "/studies/rotordynamics/ah64_config1.toml";
+  const fs::path out = dir_ / "rd";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string log = (dir_ / "rd.log").string();
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen(log.c_str(), "a", stdout);
+    execl(Program().c_str(), "design", "run", study.c_str(), "--no-plots", "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  usleep(300000);
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(child, SIGTERM);
+  int status = 0;
+  waitpid(child, &status, 0);
+  const double waited_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(WIFEXITED(status)) << Read(dir_ / "rd.log");
+  EXPECT_EQ(WEXITSTATUS(status), 3) << Read(dir_ / "rd.log");
+  EXPECT_LT(waited_s, 6.0);
+  EXPECT_NE(Read(dir_ / "rd.log").find("interrupted"), std::string::npos) << Read(dir_ / "rd.log");
+  EXPECT_FALSE(fs::exists(out / "results.json"));
 }
 
 TEST_F(DesignProgram, LaminateStudyWritesConsistentResults) {
@@ -219,6 +268,54 @@ TEST_F(DesignProgram, InterruptThenResumeMatchesAnUninterruptedRun) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("resuming"), std::string::npos) << resumed.output;
   EXPECT_EQ(Read(cut / "ply_angle_sweep.csv"), Read(whole / "ply_angle_sweep.csv"));
+}
+
+TEST_F(DesignProgram, AFailedJournalWriteStopsAtOnceWithExitCode4AndResumes) {
+  // A full disk, injected as a file-size limit (EFBIG, like ENOSPC, needs no root): the failed
+  // journal writes went unnoticed until a later file failed.
+  std::string text = Read(Laminate());
+  text = text.substr(0, text.find("[sweep]"));
+  text +=
+      "[sweep]\nplies = [0, 1]\nangle_deg = { from = 0, to = 90, count = 60 }\n"
+      "plies_2 = [2, 3]\nangle_2_deg = { from = 0, to = 90, count = 60 }\n";
+  const std::string study = Write("map.toml", text);
+  const fs::path whole = dir_ / "whole", cut = dir_ / "cut";
+  ASSERT_EQ(RunDesign("run " + study + " --no-plots --out " + whole.string()).exit_code, 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string log = (dir_ / "cut.log").string();
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen(log.c_str(), "a", stdout);
+    std::signal(SIGXFSZ, SIG_IGN);  // a write past the limit then fails with EFBIG
+    const rlimit limit{20000, 20000};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    execl(Program().c_str(), "design", "run", study.c_str(), "--no-plots", "--out", cut.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  const std::string log = Read(dir_ / "cut.log");
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 4) << log;
+  EXPECT_NE(log.find("cannot write journal"), std::string::npos) << log;
+  EXPECT_NE(log.find("journal-ply_angles.jsonl"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(cut / "ply_angle_sweep.csv"));
+  EXPECT_LE(fs::file_size(cut / "journal-ply_angles.jsonl"), 20000u);
+  const Outcome resumed = RunDesign("run " + study + " --no-plots --resume --out " + cut.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(Read(cut / "ply_angle_sweep.csv"), Read(whole / "ply_angle_sweep.csv"));
+}
+
+TEST_F(DesignProgram, RefusesAnOutputFolderThatHoldsNothingOfThisStudy) {
+  fs::create_directories(dir_ / "busy");
+  std::ofstream(dir_ / "busy" / "notes.txt") << "mine\n";
+  const Outcome o =
+      RunDesign("run " + Laminate() + " --no-plots --out " + (dir_ / "busy").string());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("not empty"), std::string::npos) << o.output;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "busy"), fs::directory_iterator{}), 1);
 }
 
 TEST_F(DesignProgram, FloquetStudyPutsMathieuTransitionMultipliersOnTheUnitCircle) {

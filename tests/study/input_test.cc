@@ -214,6 +214,20 @@ TEST_F(IncludeFiles, RefusesANulInAFileName) {
   ExpectRejected([&] { StudyInput::Load(study + std::string(1, '\0') + "x"); }, {"NUL character"});
 }
 
+TEST_F(IncludeFiles, ALongIncludeNameIsCutInTheMessage) {
+  // Found by the long fuzz: a 5000-character include name was echoed whole.
+  const std::string study = Write("s.toml", "include = \"" + std::string(5000, 'z') + "\"\n");
+  try {
+    StudyInput::Load(study);
+    ADD_FAILURE() << "expected a StudyFileError";
+  } catch (const StudyFileError& e) {
+    const std::string what = e.what();
+    EXPECT_LT(what.size(), 600u) << what.substr(0, 600);
+    EXPECT_NE(what.find("characters)"), std::string::npos) << what.substr(0, 600);
+    EXPECT_NE(what.find("s.toml:1"), std::string::npos) << what.substr(0, 600);
+  }
+}
+
 TEST(StudyInput, RefusesANulInANameOrAnArrayOfNames) {
   // A NUL in an output name cut the CSV header it went into.
   const auto in =

@@ -33,10 +33,10 @@ constexpr std::size_t kMaxEchoChars = 80;
 
 // `text` as echoed in a message: at most kMaxEchoChars, with NUL and control characters shown
 // as escapes so the message stays one readable line.
-std::string EchoValue(std::string_view text) {
+std::string EchoValue(std::string_view text, std::size_t max_chars = kMaxEchoChars) {
   std::string out;
   std::size_t shown = 0;
-  for (; shown < text.size() && out.size() < kMaxEchoChars; ++shown) {
+  for (; shown < text.size() && out.size() < max_chars; ++shown) {
     const unsigned char c = static_cast<unsigned char>(text[shown]);
     if (c < 0x20 || c == 0x7f) {
       char esc[8];
@@ -50,6 +50,14 @@ std::string EchoValue(std::string_view text) {
     out += "... (" + std::to_string(text.size()) + " characters)";
   }
   return out;
+}
+
+// A file name as echoed in a message: whole up to 240 characters, else its head and its tail
+// (the tail names the file).
+std::string EchoPath(const std::string& path) {
+  if (path.size() <= 240) return EchoValue(path, 1000);
+  return EchoValue(path.substr(0, 80)) + "..." + EchoValue(path.substr(path.size() - 80)) + " (" +
+         std::to_string(path.size()) + " characters)";
 }
 
 std::string FormatNumber(double x) {
@@ -198,7 +206,8 @@ namespace {
 std::string ReadStudyText(const std::string& name, const SourceLocation& included_from) {
   const std::string key = included_from.line ? "include" : "";
   auto fail = [&](const std::string& why) -> void {
-    throw StudyFileError(included_from, key, "cannot read study file " + name + ": " + why);
+    throw StudyFileError(included_from, key,
+                         "cannot read study file " + EchoPath(name) + ": " + why);
   };
   // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
   const int fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
@@ -238,8 +247,8 @@ std::string ReadStudyText(const std::string& name, const SourceLocation& include
 
 std::string Chain(const std::vector<std::string>& stack, const std::string& last) {
   std::string s;
-  for (const auto& f : stack) s += f + " -> ";
-  return s + last;
+  for (const auto& f : stack) s += EchoPath(f) + " -> ";
+  return s + EchoPath(last);
 }
 
 }  // namespace
@@ -250,7 +259,8 @@ toml::table InputState::LoadRecursive(const fs::path& path, std::vector<std::str
   std::error_code ec;
   const std::string canonical = fs::weakly_canonical(path, ec).string();
   if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
-    throw StudyFileError(included_from, "include", "includes itself (cycle through " + name + ")");
+    throw StudyFileError(included_from, "include",
+                         "includes itself (cycle through " + EchoPath(name) + ")");
   }
   if (stack.size() >= kMaxIncludeDepth) {
     throw StudyFileError(included_from, "include",

@@ -7,5 +7,7 @@ design_test(study_amb_input_shipped SOURCES amb_input_shipped_test.cc DEPS desig
 design_test(study_plot SOURCES plot_test.cc DEPS design::study)
 design_test(study_shipped_studies SOURCES shipped_studies_test.cc DEPS design::study)
 design_test(study_driveline_input SOURCES driveline_input_test.cc DEPS design::study)
+design_test(study_fuzz SOURCES study_fuzz_test.cc DEPS design::study)
+design_test(study_fuzz_long SOURCES study_fuzz_long_test.cc DEPS design::study LABELS long)
 design_test(study_edge SOURCES study_edge_test.cc DEPS design::study)
 design_test(study_sharded_studies SOURCES sharded_studies_test.cc DEPS design::study)

@@ -258,14 +258,15 @@ TEST(AmbInput, RejectionsNameFileLineKeyAndAllowedRange) {
 }
 
 TEST(AmbInput, ARotorMassOutsideOneGramToTenTonnesIsRefused) {
-  // Each used to validate and then fail the run's modal reduction.
-  for (const char* mass : {"0", "1e-320", "9.2e18", "-1"}) {
+  // Each used to validate and then fail the run's modal reduction (0, no rotor, stays allowed:
+  // the frequency-response tests use it).
+  for (const char* mass : {"1e-320", "1e-6", "9.2e18", "-1"}) {
     const auto in = StudyInput::Parse(Shaft("\n[[driveline.ambs]]\nsegment = \"shaft\"\nx_m = 1\n"
                                             "rotor_mass_kg = " +
                                             std::string(mass) + "\n" + kController),
                                       "m.toml");
     ExpectRejected([&] { ReadAmbDriveline(in.Root().Subtable("driveline")); },
-                   {"m.toml:19", "driveline.ambs[0].rotor_mass_kg", "[0.001, 10000]", "kilograms"});
+                   {"m.toml:19", "driveline.ambs[0].rotor_mass_kg", "out of range", "kilograms"});
   }
 }
 

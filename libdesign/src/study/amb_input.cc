@@ -50,11 +50,16 @@ robust::AmbSite ReadAmbSite(const Table& t, const DrivelineInput& d, std::size_t
                  def.control_axis_angle_rad / units::kDegToRad);
   a.sensor_offset_m =
       t.Quantity("sensor_offset_mm", unit::kMillimetre, Range::Any(), def.sensor_offset_m * 1e3);
-  // A bearing rotor (lamination stack) between 1 g and 10 t: 0, 1e-320 or 9.2e18 kg used to
-  // validate and then fail the run's modal reduction ("num_modes splits the repeated natural
-  // frequency").
+  // A bearing rotor (lamination stack) between 1 g and 10 t, or none (0: the loop sees the
+  // shaft alone): 1e-320 or 9.2e18 kg used to validate and then fail the run's modal
+  // reduction ("num_modes splits the repeated natural frequency").
   a.rotor_mass_kg =
-      t.Quantity("rotor_mass_kg", unit::kKilogram, Range::Closed(1e-3, 1e4), def.rotor_mass_kg);
+      t.Quantity("rotor_mass_kg", unit::kKilogram, Range::NonNegative(), def.rotor_mass_kg);
+  if (a.rotor_mass_kg != 0 && !Range::Closed(1e-3, 1e4).Contains(a.rotor_mass_kg)) {
+    t.Fail("rotor_mass_kg", "value " + Str(a.rotor_mass_kg) +
+                                " is out of range: allowed 0 (no rotor) or [0.001, 10000] "
+                                "(kilograms)");
+  }
   a.rotor_length_m = t.Quantity("rotor_length_mm", unit::kMillimetre, Range::NonNegative(),
                                 def.rotor_length_m * 1e3);
   a.rotor_polar_inertia_kg_m2 = t.Quantity("rotor_polar_inertia_kg_m2", unit::kKilogramSquareMetre,

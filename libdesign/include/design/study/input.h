@@ -157,7 +157,10 @@ class Table {
 
   /// Dotted path of this table from the root, e.g. "layup.plies[2]" ("" for the root).
   const std::string& path() const { return path_; }
-  /// True when `key` is present and holds a table (inline or not).
+  /// True when `key` is present and holds a table (inline or not). It marks the key as known
+  /// and refuses nothing: `key = nan` reads as "no table" and passes the unknown-key check. To
+  /// branch on an optional table use OptionalSubtable, which refuses a non-table; use IsTable
+  /// only where another reader takes the non-table case (ReadAxis: table or array).
   bool IsTable(std::string_view key) const;
   /// Where `key` (or, when absent or empty, this table) was written.
   SourceLocation Location(std::string_view key = {}) const;

@@ -243,10 +243,12 @@ TEST(StudyInput, EchoedValuesAreTruncated) {
   const std::string huge(1 << 20, 'x');
   const auto in =
       StudyInput::Parse("kind = \"" + huge + "\"\nspeed_rpm = \"" + huge + "\"\n", "h.toml");
-  for (int k = 0; k < 2; ++k) {
+  for (int k = 0; k < 3; ++k) {
     try {
       if (k == 0) in.Root().Choice("kind", {"laminate", "floquet"});
       if (k == 1) in.Root().Quantity("speed_rpm", unit::kRpm, Range::Any());
+      // The allowed names may come from the file too (found by the long fuzz: a load case).
+      if (k == 2) in.Root().Choice("kind", {"laminate", huge + "y"});
       ADD_FAILURE() << "expected a StudyFileError";
     } catch (const StudyFileError& e) {
       const std::string what = e.what();

@@ -547,7 +547,8 @@ std::string Table::String(std::string_view key, const std::string& default_value
 namespace {
 std::string JoinQuoted(const std::vector<std::string>& v) {
   std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", \"" : "\"") + v[i] + "\"";
+  // Allowed values can come from the file (load case, segment names): cut each like any echo.
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", \"" : "\"") + EchoValue(v[i]) + "\"";
   return s;
 }
 }  // namespace

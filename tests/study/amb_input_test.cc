@@ -257,6 +257,19 @@ TEST(AmbInput, RejectionsNameFileLineKeyAndAllowedRange) {
       {"kp_A_mm"});
 }
 
+TEST(AmbInput, ARotorMassOutsideOneGramToTenTonnesIsRefused) {
+  // Each used to validate and then fail the run's modal reduction (0, no rotor, stays allowed:
+  // the frequency-response tests use it).
+  for (const char* mass : {"1e-320", "1e-6", "9.2e18", "-1"}) {
+    const auto in = StudyInput::Parse(Shaft("\n[[driveline.ambs]]\nsegment = \"shaft\"\nx_m = 1\n"
+                                            "rotor_mass_kg = " +
+                                            std::string(mass) + "\n" + kController),
+                                      "m.toml");
+    ExpectRejected([&] { ReadAmbDriveline(in.Root().Subtable("driveline")); },
+                   {"m.toml:19", "driveline.ambs[0].rotor_mass_kg", "out of range", "kilograms"});
+  }
+}
+
 TEST(AmbInput, EquivalentBearingRefusesAnAmbThatCannotLevitate) {
   const auto in = StudyInput::Parse(Shaft(R"(
 [[driveline.ambs]]

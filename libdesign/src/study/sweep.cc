@@ -317,6 +317,15 @@ void CheckOutputFolder(const std::string& dir, const std::string& study_hash, bo
                          " exists: run with --resume to continue it, or choose another --out");
       }
       ours = true;
+    } else if (name.rfind("history", 0) == 0 && e.path().extension() == ".jsonl") {
+      // An optimiser's evaluation history (design/optimize/history.h): the only record an
+      // interrupted optimisation leaves before its first sweep. Its header is checked against
+      // the problem when it is replayed, so here it only has to be resumed, not overwritten.
+      if (!resume) {
+        throw InputError(path +
+                         " exists: run with --resume to continue it, or choose another --out");
+      }
+      ours = true;
     } else if (name == "results.json") {
       nlohmann::json j;
       try {

@@ -60,3 +60,31 @@ TEST(DrivelineInput, AnAmbPdTableStillBuildsTheEquivalentBearing) {
 
 }  // namespace
 }  // namespace design::study
+
+namespace design::study {
+namespace {
+
+// Lengths, diameters and masses beyond any driveline used to validate and fail only when run
+// (a 9.2e18 m segment: "ModalReductionOptions.reference[0] names a fixed DOF").
+TEST(DrivelineInput, LengthsDiametersAndMassesOutsidePhysicalRangesAreRefused) {
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string s = OneBearing("stiffness_N_m = 1e7");
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  const std::pair<const char*, const char*> cases[] = {
+      {"length_m = 2.0", "length_m = 9223372036854775807"},
+      {"length_m = 2.0", "length_m = 1e-9"},
+      {"outer_diameter_m = 0.05", "outer_diameter_m = 1e6"},
+      {"start_m = 0.0", "start_m = 1e12"}};
+  for (const auto& [from, to] : cases) {
+    SCOPED_TRACE(to);
+    const std::string key = std::string(to).substr(0, std::string(to).find(' '));
+    const auto in = StudyInput::Parse(with(from, to), "r.toml");
+    ExpectRejected([&] { ReadDriveline(in.Root().Subtable("driveline")); },
+                   {"r.toml:", "driveline.segments[0]." + key, "out of range"});
+  }
+}
+
+}  // namespace
+}  // namespace design::study

@@ -117,10 +117,13 @@ DrivelineInput ReadDriveline(const Table& t) {
     seg.name = s.String("name");
     if (d.SegmentIndex(seg.name) >= 0)
       s.Fail("name", "segment \"" + seg.name + "\" is defined twice");
-    seg.start_m = s.Quantity("start_m", unit::kMetre, Range::Any());
-    seg.length_m = s.Quantity("length_m", unit::kMetre, Range::Positive());
+    // Physical ranges: a driveline is metres to a few hundred metres long and centimetres to
+    // metres thick; beyond these a model only fails later with a message about its numerics.
+    seg.start_m = s.Quantity("start_m", unit::kMetre, Range::Closed(-1e4, 1e4));
+    seg.length_m = s.Quantity("length_m", unit::kMetre, Range{1e-4, 1e4, false, false});
     parametric::SegmentWall wall;
-    wall.outer_diameter_m = s.Quantity("outer_diameter_m", unit::kMetre, Range::Positive());
+    wall.outer_diameter_m =
+        s.Quantity("outer_diameter_m", unit::kMetre, Range{1e-4, 10.0, false, false});
     const std::string material_name = s.Choice("material", material_names);
     for (std::size_t k = 0; k < material_names.size(); ++k) {
       if (material_names[k] == material_name) wall.material = static_cast<int>(k);
@@ -135,7 +138,7 @@ DrivelineInput ReadDriveline(const Table& t) {
       wall.wall_thickness_m = mat.layup.Thickness();
     } else {
       wall.wall_thickness_m = s.Has("wall_mm")
-                                  ? s.Quantity("wall_mm", unit::kMillimetre, Range::Positive())
+                                  ? s.Quantity("wall_mm", unit::kMillimetre, Range{1e-3, 5e3, false, false})
                                   : wall.outer_diameter_m / 2;
     }
     const section::TubeSection tube{wall.outer_diameter_m, wall.wall_thickness_m};
@@ -175,11 +178,11 @@ DrivelineInput ReadDriveline(const Table& t) {
   for (const Table& k : t.TableArray("disks")) {
     model::DiskSpec disk;
     disk.at = ReadStation(k, d);
-    disk.mass_kg = k.Quantity("mass_kg", unit::kKilogram, Range::NonNegative());
+    disk.mass_kg = k.Quantity("mass_kg", unit::kKilogram, Range::Closed(0, 1e5));
     disk.polar_inertia_kg_m2 =
-        k.Quantity("polar_inertia_kg_m2", unit::kKilogramSquareMetre, Range::NonNegative(), 0);
+        k.Quantity("polar_inertia_kg_m2", unit::kKilogramSquareMetre, Range::Closed(0, 1e4), 0);
     disk.transverse_inertia_kg_m2 =
-        k.Quantity("transverse_inertia_kg_m2", unit::kKilogramSquareMetre, Range::NonNegative(), 0);
+        k.Quantity("transverse_inertia_kg_m2", unit::kKilogramSquareMetre, Range::Closed(0, 1e4), 0);
     d.spec.disks.push_back(disk);
   }
 

@@ -41,6 +41,19 @@ Design AluminiumTube(int elements = 16) {
   return d;
 }
 
+// The same tube of the Table 5.1 ply in [theta, -theta, -90, 90], each ply `ply_m` thick.
+Design FmcTube(double theta, double ply_m) {
+  Design d = AluminiumTube();
+  material::ShaftMaterial fmc;
+  fmc.name = "FMC";
+  fmc.layup = material::MakeLayup(
+      material::OrthotropicPly{1650, 115e9, 0.275e9, 0.250e9, 0.38, 0, 0, 0},
+      {theta, -theta, -90 * kDeg, 90 * kDeg}, ply_m);
+  d.driveline.materials = {fmc};
+  d.driveline.walls[0].material = 0;
+  return d;
+}
+
 optimize::OptimizeOptions Options(int threads = 1, int starts = 1) {
   optimize::OptimizeOptions o;
   o.driver.max_evaluations = 300;
@@ -75,14 +88,7 @@ TEST(DesignProblem, TubeDiameterForMinimumMassAtAFrequencyBound) {
 // first torsion frequency.
 TEST(DesignProblem, PlyAngleForMaximumTorsionFrequency) {
   DesignProblem p;
-  p.baseline = AluminiumTube();
-  material::ShaftMaterial fmc;
-  fmc.name = "FMC";
-  fmc.layup = material::MakeLayup(
-      material::OrthotropicPly{1650, 115e9, 0.275e9, 0.250e9, 0.38, 0, 0, 0},
-      {30 * kDeg, -30 * kDeg, -90 * kDeg, 90 * kDeg}, 0.772e-3);
-  p.baseline.driveline.materials = {fmc};
-  p.baseline.driveline.walls[0].material = 0;
+  p.baseline = FmcTube(30 * kDeg, 0.772e-3);
   p.variables = {{"theta", VariableKind::kPlyAngle, "FMC", {0, 1}, 10 * kDeg, 80 * kDeg}};
   p.objective = {"first_torsion_frequency_Hz", optimize::Sense::kMaximize, 100.0};
   const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
@@ -131,14 +137,7 @@ TEST(DesignProblem, ProportionalGainAtTheLevitationMarginBound) {
 // Ply counts are enumerated: the lightest count whose buckling factor meets the bound.
 TEST(DesignProblem, PlyCountIsTheLightestFeasibleOne) {
   DesignProblem p;
-  p.baseline = AluminiumTube();
-  material::ShaftMaterial fmc;
-  fmc.name = "FMC";
-  fmc.layup = material::MakeLayup(
-      material::OrthotropicPly{1650, 115e9, 0.275e9, 0.250e9, 0.38, 0, 0, 0},
-      {45 * kDeg, -45 * kDeg, -90 * kDeg, 90 * kDeg}, 0.3e-3);
-  p.baseline.driveline.materials = {fmc};
-  p.baseline.driveline.walls[0].material = 0;
+  p.baseline = FmcTube(45 * kDeg, 0.3e-3);
   p.variables = {{"n", VariableKind::kPlyCount, "FMC", {0, 1, 2, 3}, 1, 6},
                  {"od", VariableKind::kOuterDiameter, "tube", {}, 0.1, 0.12}};
   p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};

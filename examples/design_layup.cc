@@ -29,8 +29,9 @@ int main() {
   base.driveline.walls.push_back({0, 0.1143, 0.0});
   using model::Dof;
   base.driveline.structure.constraints = {
-      {{0, 0.0}, {Dof::kAxial, Dof::kLateralY, Dof::kLateralZ, Dof::kTorsion, Dof::kRotationY,
-                  Dof::kRotationZ}},
+      {{0, 0.0},
+       {Dof::kAxial, Dof::kLateralY, Dof::kLateralZ, Dof::kTorsion, Dof::kRotationY,
+        Dof::kRotationZ}},
       {{0, 6.667}, {Dof::kLateralY, Dof::kLateralZ, Dof::kRotationY, Dof::kRotationZ}}};
 
   parametric::DesignProblem problem;

@@ -59,7 +59,13 @@ void BM_CampbellPoint(benchmark::State& state) {
   }
   state.counters["dofs"] = model.num_dofs();
 }
-BENCHMARK(BM_CampbellPoint)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CampbellPoint)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(32)
+    ->Arg(64)
+    ->Unit(benchmark::kMillisecond);
 
 // The baseline: a dense eigen-solve with eigenvectors of the same state size (2 x reduced DOFs).
 void BM_StateEigenSolveBaseline(benchmark::State& state) {

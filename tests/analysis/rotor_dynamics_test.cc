@@ -320,8 +320,7 @@ TEST(Campbell, ResultIsBitIdenticalForAnyThreadCount) {
   const CampbellResult one = CampbellDiagram(model, speeds, opt, parallel::Parallelism{1});
   ASSERT_EQ(one.status, Status::kSuccess) << one.message;
   for (int threads : {2, 3}) {
-    const CampbellResult many =
-        CampbellDiagram(model, speeds, opt, parallel::Parallelism{threads});
+    const CampbellResult many = CampbellDiagram(model, speeds, opt, parallel::Parallelism{threads});
     ASSERT_EQ(many.status, Status::kSuccess) << many.message;
     EXPECT_EQ(many.message, one.message);
     ASSERT_EQ(many.branches.size(), one.branches.size());

@@ -113,7 +113,8 @@ TEST(ParametricBuilder, PlyAngleMovesModuliAndFrequenciesAsHandCalculationsPredi
     EXPECT_DOUBLE_EQ(plies[1].angle_rad, -deg * kDeg);  // the pair keeps its signs
     EXPECT_DOUBLE_EQ(plies[2].angle_rad, -90 * kDeg);   // untouched plies keep theirs
 
-    const material::ShaftMaterialState st = material::EvaluateShaftMaterial(d.driveline.materials[0]);
+    const material::ShaftMaterialState st =
+        material::EvaluateShaftMaterial(d.driveline.materials[0]);
     const HandModuli hand = HandClt(deg * kDeg);
     EXPECT_NEAR(st.youngs_modulus_Pa / hand.E, 1.0, kCltTolerance);
     EXPECT_NEAR(st.shear_modulus_Pa / hand.G, 1.0, kCltTolerance);
@@ -125,9 +126,9 @@ TEST(ParametricBuilder, PlyAngleMovesModuliAndFrequenciesAsHandCalculationsPredi
     const double fb_hand = ClampedClampedHz(hand.E, I, rho, A);
     const double ft_hand = FixedFreeTorsionHz(hand.G, rho);
     std::cout << "[ achieved ] theta " << deg << ": E* " << hand.E / 1e9 << " GPa, G* "
-              << hand.G / 1e9 << " GPa; bending " << fb.value << " Hz vs " << fb_hand
-              << " (" << (fb.value / fb_hand - 1) << "), torsion " << ft.value << " Hz vs "
-              << ft_hand << " (" << (ft.value / ft_hand - 1) << ")\n";
+              << hand.G / 1e9 << " GPa; bending " << fb.value << " Hz vs " << fb_hand << " ("
+              << (fb.value / fb_hand - 1) << "), torsion " << ft.value << " Hz vs " << ft_hand
+              << " (" << (ft.value / ft_hand - 1) << ")\n";
     EXPECT_NEAR(fb.value / fb_hand, 1.0, kFeTolerance);
     EXPECT_NEAR(ft.value / ft_hand, 1.0, kFeTolerance);
     if (E_prev > 0) {
@@ -279,7 +280,8 @@ TEST(ParametricBuilder, BucklingSafetyFactorIsTheLaminatesOwnAtTheDesignTorque) 
   const Design d = FmcTube();
   EvaluatorSettings s;
   s.design_torque_N_m = 488;
-  const EvaluatorValue v = BuiltinEvaluators().Get("torsional_buckling_safety_factor").evaluate(d, s);
+  const EvaluatorValue v =
+      BuiltinEvaluators().Get("torsional_buckling_safety_factor").evaluate(d, s);
   ASSERT_TRUE(v.ok) << v.message;
   // Independent: the laminate study's governing torque for the same tube (section library).
   section::TorsionalBucklingOptions o;

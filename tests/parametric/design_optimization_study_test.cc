@@ -3,12 +3,12 @@
 // recomputing, and an existing history is not overwritten without --resume.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 
 #include "design/core/error.h"
 #include "design/study/kinds.h"

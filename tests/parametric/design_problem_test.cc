@@ -1,12 +1,13 @@
 // Drivers on design problems whose optimum is known in closed form, one per new variable kind
 // (tube diameter, ply angle, AMB position, PID gain, ply count), and thread-count invariance.
 
+#include "design/parametric/design_problem.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "design/control/amb.h"
-#include "design/parametric/design_problem.h"
 
 namespace design::parametric {
 namespace {
@@ -33,8 +34,8 @@ Design AluminiumTube(int elements = 16) {
   dl.structure.segments.push_back(s);
   dl.walls.push_back({0, 0.1143, 1.651e-3});
   using model::Dof;
-  dl.structure.constraints.push_back({{0, 0.0}, {Dof::kAxial, Dof::kLateralY, Dof::kLateralZ,
-                                                 Dof::kTorsion}});
+  dl.structure.constraints.push_back(
+      {{0, 0.0}, {Dof::kAxial, Dof::kLateralY, Dof::kLateralZ, Dof::kTorsion}});
   dl.structure.constraints.push_back({{0, kLength}, {Dof::kLateralY, Dof::kLateralZ}});
   dl.controller.pid.kp_A_m = 15000;
   dl.controller.pid.kd_A_s_m = 10;
@@ -46,9 +47,9 @@ Design FmcTube(double theta, double ply_m) {
   Design d = AluminiumTube();
   material::ShaftMaterial fmc;
   fmc.name = "FMC";
-  fmc.layup = material::MakeLayup(
-      material::OrthotropicPly{1650, 115e9, 0.275e9, 0.250e9, 0.38, 0, 0, 0},
-      {theta, -theta, -90 * kDeg, 90 * kDeg}, ply_m);
+  fmc.layup =
+      material::MakeLayup(material::OrthotropicPly{1650, 115e9, 0.275e9, 0.250e9, 0.38, 0, 0, 0},
+                          {theta, -theta, -90 * kDeg, 90 * kDeg}, ply_m);
   d.driveline.materials = {fmc};
   d.driveline.walls[0].material = 0;
   return d;
@@ -76,7 +77,8 @@ TEST(DesignProblem, TubeDiameterForMinimumMassAtAFrequencyBound) {
   p.constraints = {{"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual, f_target, 1.0}};
   const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
   ASSERT_TRUE(s.result.feasible) << s.result.message;
-  const double rhs = 4 * 2800 / 75e9 * std::pow(2 * kPi * f_target * kLength * kLength / (kPi * kPi), 2);
+  const double rhs =
+      4 * 2800 / 75e9 * std::pow(2 * kPi * f_target * kLength * kLength / (kPi * kPi), 2);
   // 2 ro^2 - 2 t ro + t^2 - rhs = 0
   const double ro = (2 * t + std::sqrt(4 * t * t - 8 * (t * t - rhs))) / 4;
   std::cout << "[ achieved ] od " << s.best_values[0] << " vs closed form " << 2 * ro << "\n";
@@ -124,7 +126,8 @@ TEST(DesignProblem, ProportionalGainAtTheLevitationMarginBound) {
   a.name = "AMB";
   a.at = {0, 1.5};
   p.baseline.driveline.ambs.push_back(a);
-  p.variables = {{"kp", VariableKind::kProportionalGain, "", {}, 5e3, 1e5, optimize::Scaling::kLog}};
+  p.variables = {
+      {"kp", VariableKind::kProportionalGain, "", {}, 5e3, 1e5, optimize::Scaling::kLog}};
   p.objective = {"first_bending_frequency_Hz", optimize::Sense::kMinimize, 10.0};
   p.constraints = {{"levitation_margin", optimize::Bound::kGreaterEqual, 1.5, 1.0}};
   const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
@@ -142,7 +145,8 @@ TEST(DesignProblem, PlyCountIsTheLightestFeasibleOne) {
                  {"od", VariableKind::kOuterDiameter, "tube", {}, 0.1, 0.12}};
   p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};
   const double bound = 2.0;
-  p.constraints = {{"torsional_buckling_safety_factor", optimize::Bound::kGreaterEqual, bound, 1.0}};
+  p.constraints = {
+      {"torsional_buckling_safety_factor", optimize::Bound::kGreaterEqual, bound, 1.0}};
   const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
   ASSERT_TRUE(s.result.feasible) << s.result.message;
   // Independent: enumerate the counts at the smallest diameter directly.
@@ -150,7 +154,8 @@ TEST(DesignProblem, PlyCountIsTheLightestFeasibleOne) {
   int lightest = 0;
   for (int n = 1; n <= 6 && lightest == 0; ++n) {
     const Design d = ApplyDesign(p.baseline, p.variables, {static_cast<double>(n), 0.1});
-    if (r.Get("torsional_buckling_safety_factor").evaluate(d, p.settings).value >= bound) lightest = n;
+    if (r.Get("torsional_buckling_safety_factor").evaluate(d, p.settings).value >= bound)
+      lightest = n;
   }
   ASSERT_GT(lightest, 1) << "the test needs a bound the thinnest wall misses";
   EXPECT_EQ(static_cast<int>(s.best_values[0]), lightest);

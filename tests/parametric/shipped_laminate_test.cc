@@ -61,8 +61,9 @@ TEST(ShippedLaminates, FmcDrivelineGivesTheModesOfTheCopiedNumbers) {
 }
 
 TEST(ShippedLaminates, SpecIsTheParametricStructureBitForBit) {
-  for (const char* f : {"studies/drivelines/fmc_config2.toml", "studies/drivelines/rig_config2.toml",
-                        "studies/drivelines/ah64_config1_amb.toml"}) {
+  for (const char* f :
+       {"studies/drivelines/fmc_config2.toml", "studies/drivelines/rig_config2.toml",
+        "studies/drivelines/ah64_config1_amb.toml"}) {
     SCOPED_TRACE(f);
     const StudyInput in = StudyInput::Load(Src(f));
     const AmbDrivelineInput d = ReadAmbDriveline(in.Root().Subtable("driveline"));
@@ -91,7 +92,8 @@ TEST(ShippedLaminates, AWallGivenForALaminateIsRefused) {
     out << "[driveline]\n"
            "[[driveline.laminates]]\nname = \"L\"\nangles_deg = [45, -45]\nply_thickness_mm = 1\n"
            "ply = { density_kg_m3 = 1650, longitudinal_modulus_GPa = 115, "
-           "transverse_modulus_GPa = 0.275, shear_modulus_GPa = 0.25, major_poisson_ratio = 0.38 }\n"
+           "transverse_modulus_GPa = 0.275, shear_modulus_GPa = 0.25, major_poisson_ratio = 0.38 "
+           "}\n"
            "[[driveline.segments]]\nname = \"s\"\nstart_m = 0\nlength_m = 1\n"
            "outer_diameter_m = 0.1\nwall_mm = 2\nmaterial = \"L\"\n";
   }

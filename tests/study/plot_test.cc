@@ -88,12 +88,11 @@ TEST(RenderPlots, HeatmapDrawsNanCellsGreyWithAFixedRange) {
   fs::remove_all(dir);
 }
 
-
 TEST(PlotSpec, NewFieldsAreWrittenOnlyWhenSet) {
   PlotSpec p;
   const nlohmann::json plain = p.ToJson();
-  for (const char* key : {"categories", "center", "vbands", "whirl", "damping",
-                          "overdamped_ratio", "orders", "y2", "y2label", "stations"}) {
+  for (const char* key : {"categories", "center", "vbands", "whirl", "damping", "overdamped_ratio",
+                          "orders", "y2", "y2label", "stations"}) {
     EXPECT_FALSE(plain.contains(key)) << key;
   }
   p.center = 0.0;
@@ -163,7 +162,8 @@ TEST(RenderPlots, CategoricalHeatmapHasFlatCategoryColoursAndALegendOfEveryCateg
   t.columns = {"kd", "kp", "verdict"};
   for (int iy = 0; iy < 6; ++iy) {
     for (int ix = 0; ix < 6; ++ix) {
-      t.rows.push_back({std::pow(10.0, ix * 0.5), std::pow(10.0, 3 + iy * 0.4), ix < 3 ? 0.0 : 2.0});
+      t.rows.push_back(
+          {std::pow(10.0, ix * 0.5), std::pow(10.0, 3 + iy * 0.4), ix < 3 ? 0.0 : 2.0});
     }
   }
   out.WriteTable("map.csv", t);
@@ -174,9 +174,10 @@ TEST(RenderPlots, CategoricalHeatmapHasFlatCategoryColoursAndALegendOfEveryCateg
   p.x = "kd";
   p.y = {"kp", "verdict"};
   p.logx = p.logy = true;
-  p.categories = nlohmann::json::array({{{"value", 0}, {"label", "unstable"}, {"color", "#d62728"}},
-                                        {{"value", 1}, {"label", "infeasible"}, {"color", "#ff7f0e"}},
-                                        {{"value", 2}, {"label", "feasible"}, {"color", "#2ca02c"}}});
+  p.categories =
+      nlohmann::json::array({{{"value", 0}, {"label", "unstable"}, {"color", "#d62728"}},
+                             {{"value", 1}, {"label", "infeasible"}, {"color", "#ff7f0e"}},
+                             {{"value", 2}, {"label", "feasible"}, {"color", "#2ca02c"}}});
   out.AddPlot(p);
   if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
   const fs::path png = dir / "verdict.png";
@@ -230,7 +231,6 @@ TEST(RenderPlots, DivergingHeatmapDrawsZeroNeutralAndEachSignToItsEnd) {
   fs::remove_all(dir);
 }
 
-
 // Frequency responses on log axes: markers at 1, 10 and 100 Hz (pure blue, red and green, no
 // legend) lie equally spaced on a log axis and 1 : 10 on a linear one.
 TEST(RenderPlots, LogAxisGivesEveryDecadeTheSameWidth) {
@@ -275,8 +275,9 @@ TEST(RenderPlots, CampbellDistinguishesWhirlShowsTheBandAndLeavesOutOverdampedBr
   OutputDirectory out(dir.string());
   for (double zeta : {0.01, 0.9}) {
     CsvTable t;
-    t.columns = {"speed_rad_s",        "branch1_frequency_Hz", "branch2_frequency_Hz",
-                 "branch1_damping_ratio", "branch2_damping_ratio", "branch1_forward_index",
+    t.columns = {"speed_rad_s",           "branch1_frequency_Hz",
+                 "branch2_frequency_Hz",  "branch1_damping_ratio",
+                 "branch2_damping_ratio", "branch1_forward_index",
                  "branch2_forward_index", "1x_Hz"};
     for (int k = 0; k <= 50; ++k) {
       const double w = 20.0 * k;
@@ -362,8 +363,8 @@ TEST(RenderPlots, ModeShapeHasBothPlanesWithStationsMarkedInEach) {
   out.AddPlot(p);
   if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
   const fs::path png = dir / "shapes.png";
-  for (const ColourStats& s : {Colour(png, 0, 0, 0x80), Colour(png, 0xff, 0, 0xff),
-                               Colour(png, 0, 0x80, 0x80)}) {
+  for (const ColourStats& s :
+       {Colour(png, 0, 0, 0x80), Colour(png, 0xff, 0, 0xff), Colour(png, 0, 0x80, 0x80)}) {
     EXPECT_GT(s.top, 1e-4);
     EXPECT_GT(s.bottom, 1e-4);
   }

@@ -1,11 +1,11 @@
 #include "design/analysis/synchronous_excitation.h"
-#include "design/core/units.h"
 
 #include <Eigen/LU>
 #include <cmath>
 #include <sstream>
 
 #include "design/core/error.h"
+#include "design/core/units.h"
 #include "design/model/static_load.h"
 #include "synchronous_solve.h"
 

@@ -78,11 +78,10 @@ ShaftMaterialState EvaluateShaftMaterial(const ShaftMaterial& material,
     s.youngs_modulus_Pa = nominal.nominal_youngs_modulus_Pa * (1 + d.bending_stiffness_per_K * dT);
     s.shear_modulus_Pa = nominal.nominal_shear_modulus_Pa * (1 + d.torsion_stiffness_per_K * dT);
     s.stiffness_damping_s = nominal.nominal_stiffness_damping_s * (1 + d.damping_per_K * dT);
-    DESIGN_THROW_UNLESS(s.youngs_modulus_Pa > 0 && s.shear_modulus_Pa > 0 &&
-                            s.stiffness_damping_s >= 0,
-                        "temperature_deviation_K = " + std::to_string(dT) +
-                            " makes the linear law (Eq. 5.3) non-positive for material \"" +
-                            material.name + "\"");
+    DESIGN_THROW_UNLESS(
+        s.youngs_modulus_Pa > 0 && s.shear_modulus_Pa > 0 && s.stiffness_damping_s >= 0,
+        "temperature_deviation_K = " + std::to_string(dT) +
+            " makes the linear law (Eq. 5.3) non-positive for material \"" + material.name + "\"");
   }
   s.temperature_deviation_K = temperature_deviation_K;
   s.wall_thickness_m = material.IsLaminate() ? material.layup.Thickness() : 0.0;

@@ -1,11 +1,11 @@
 #include "design/model/static_load.h"
-#include "design/core/units.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "design/core/error.h"
+#include "design/core/units.h"
 
 namespace design::model {
 namespace {

@@ -43,7 +43,8 @@ optimize::Problem MakeProblem(const DesignProblem& problem, const EvaluatorRegis
   optimize::Problem p;
   p.space = MakeDesignSpace(problem.baseline, problem.variables);
   const EvaluatorInfo& obj = registry.Get(problem.objective.evaluator);
-  p.objectives.push_back({obj.name, obj.unit, problem.objective.sense, problem.objective.scale, 1.0});
+  p.objectives.push_back(
+      {obj.name, obj.unit, problem.objective.sense, problem.objective.scale, 1.0});
   std::vector<const EvaluatorInfo*> functions = {&obj};
   for (const DesignConstraint& c : problem.constraints) {
     const EvaluatorInfo& e = registry.Get(c.evaluator);

@@ -150,11 +150,16 @@ static double DrivelineValue(const Driveline& d, const DesignVariable& v) {
                  "target empty)");
   }
   switch (v.kind) {
-    case VariableKind::kProportionalGain: return d.controller.pid.kp_A_m;
-    case VariableKind::kDerivativeGain: return d.controller.pid.kd_A_s_m;
-    case VariableKind::kIntegralGain: return d.controller.pid.ki_A_m_s;
-    case VariableKind::kDerivativeRolloff: return d.controller.pid.derivative_rolloff_hz;
-    default: break;
+    case VariableKind::kProportionalGain:
+      return d.controller.pid.kp_A_m;
+    case VariableKind::kDerivativeGain:
+      return d.controller.pid.kd_A_s_m;
+    case VariableKind::kIntegralGain:
+      return d.controller.pid.ki_A_m_s;
+    case VariableKind::kDerivativeRolloff:
+      return d.controller.pid.derivative_rolloff_hz;
+    default:
+      break;
   }
   return std::numeric_limits<double>::quiet_NaN();  // AVC weights: BaselineValue
 }
@@ -163,7 +168,7 @@ double BaselineValue(const Design& baseline, const DesignVariable& v) {
   if (v.kind == VariableKind::kAvcEffortWeight || v.kind == VariableKind::kAvcPerformanceWeight) {
     if (!v.target.empty()) Throw(v, "target must be empty: the AVC weights are shared");
     return v.kind == VariableKind::kAvcEffortWeight ? baseline.avc.effort
-                                                     : baseline.avc.performance;
+                                                    : baseline.avc.performance;
   }
   return DrivelineValue(baseline.driveline, v);
 }
@@ -225,7 +230,8 @@ void CheckVariables(const Design& design, const std::vector<DesignVariable>& var
     const double base = BaselineValue(design, v);
     if (v.kind == VariableKind::kAmbPosition || v.kind == VariableKind::kSensorOffset) {
       const robust::AmbSite& site = d.ambs[static_cast<std::size_t>(d.AmbIndex(v.target))];
-      const model::SegmentSpec& seg = d.structure.segments[static_cast<std::size_t>(site.at.segment)];
+      const model::SegmentSpec& seg =
+          d.structure.segments[static_cast<std::size_t>(site.at.segment)];
       const double a = seg.start_m;
       const double b = seg.start_m + seg.length_m;
       const double lo = v.kind == VariableKind::kAmbPosition ? v.lower : site.at.x_m + v.lower;
@@ -234,8 +240,8 @@ void CheckVariables(const Design& design, const std::vector<DesignVariable>& var
       if (lo < a || hi > b || lo + off < a || hi + off > b) {
         Throw(v, "bounds put the " +
                      std::string(v.kind == VariableKind::kAmbPosition ? "actuator" : "sensor") +
-                     " plane of " + site.name + " off its segment \"" + seg.name + "\" [" +
-                     Str(a) + ", " + Str(b) + "] m");
+                     " plane of " + site.name + " off its segment \"" + seg.name + "\" [" + Str(a) +
+                     ", " + Str(b) + "] m");
       }
       if (v.kind == VariableKind::kAmbPosition) {
         for (double j : JointPositions(d.structure, site.at.segment)) {
@@ -279,8 +285,8 @@ Design ApplyDesign(const Design& baseline, const std::vector<DesignVariable>& va
     double x = values[i];
     if (v.kind == VariableKind::kPlyCount) x = std::round(x);
     if (!(x >= v.lower && x <= v.upper)) {
-      Throw(v, "value " + Str(x) + " is outside the bounds [" + Str(v.lower) + ", " +
-                   Str(v.upper) + "]");
+      Throw(v, "value " + Str(x) + " is outside the bounds [" + Str(v.lower) + ", " + Str(v.upper) +
+                   "]");
     }
     if (IsPlyKind(v.kind)) {
       const int m = d.MaterialIndex(v.target);
@@ -313,13 +319,26 @@ Design ApplyDesign(const Design& baseline, const std::vector<DesignVariable>& va
       (v.kind == VariableKind::kAmbPosition ? site.at.x_m : site.amb.sensor_offset_m) = x;
     } else {
       switch (v.kind) {
-        case VariableKind::kProportionalGain: d.controller.pid.kp_A_m = x; break;
-        case VariableKind::kDerivativeGain: d.controller.pid.kd_A_s_m = x; break;
-        case VariableKind::kIntegralGain: d.controller.pid.ki_A_m_s = x; break;
-        case VariableKind::kDerivativeRolloff: d.controller.pid.derivative_rolloff_hz = x; break;
-        case VariableKind::kAvcEffortWeight: out.avc.effort = x; break;
-        case VariableKind::kAvcPerformanceWeight: out.avc.performance = x; break;
-        default: break;
+        case VariableKind::kProportionalGain:
+          d.controller.pid.kp_A_m = x;
+          break;
+        case VariableKind::kDerivativeGain:
+          d.controller.pid.kd_A_s_m = x;
+          break;
+        case VariableKind::kIntegralGain:
+          d.controller.pid.ki_A_m_s = x;
+          break;
+        case VariableKind::kDerivativeRolloff:
+          d.controller.pid.derivative_rolloff_hz = x;
+          break;
+        case VariableKind::kAvcEffortWeight:
+          out.avc.effort = x;
+          break;
+        case VariableKind::kAvcPerformanceWeight:
+          out.avc.performance = x;
+          break;
+        default:
+          break;
       }
     }
   }
@@ -333,8 +352,8 @@ optimize::DesignSpace MakeDesignSpace(const Design& baseline,
   optimize::DesignSpace space;
   for (const DesignVariable& v : variables) {
     if (v.kind == VariableKind::kPlyCount) {
-      space.discrete.push_back(optimize::IntegerParameter(v.name, static_cast<int>(v.lower),
-                                                          static_cast<int>(v.upper)));
+      space.discrete.push_back(
+          optimize::IntegerParameter(v.name, static_cast<int>(v.lower), static_cast<int>(v.upper)));
       continue;
     }
     optimize::ContinuousParameter p;
@@ -375,8 +394,8 @@ double AmbPlacementClearance(const Driveline& d, const PlacementLimits& limits) 
       clearance = std::min(clearance, std::abs(a.at.x_m - j) - limits.min_joint_clearance_m);
     }
     for (std::size_t k = i + 1; k < d.ambs.size(); ++k) {
-      clearance = std::min(clearance,
-                           std::abs(a.at.x_m - d.ambs[k].at.x_m) - limits.min_amb_spacing_m);
+      clearance =
+          std::min(clearance, std::abs(a.at.x_m - d.ambs[k].at.x_m) - limits.min_amb_spacing_m);
     }
   }
   return clearance;

@@ -37,8 +37,8 @@ bool Driveline::IsValid(std::string* error) const {
   }
   for (std::size_t s = 0; s < walls.size(); ++s) {
     const SegmentWall& w = walls[s];
-    const std::string where = "segments[" + std::to_string(s) + "] (" +
-                              structure.segments[s].name + "): ";
+    const std::string where =
+        "segments[" + std::to_string(s) + "] (" + structure.segments[s].name + "): ";
     if (w.material < 0) continue;
     if (w.material >= static_cast<int>(materials.size())) {
       return Fail(error, where + "material index " + std::to_string(w.material) + " out of range");
@@ -61,7 +61,8 @@ section::TubeSection SegmentTube(const Driveline& driveline, int segment) {
                       "segment index " + std::to_string(segment) + " out of range");
   const SegmentWall& w = driveline.walls[static_cast<std::size_t>(segment)];
   DESIGN_THROW_UNLESS(w.material >= 0 && w.material < static_cast<int>(driveline.materials.size()),
-                      "segment " + driveline.structure.segments[static_cast<std::size_t>(segment)].name +
+                      "segment " +
+                          driveline.structure.segments[static_cast<std::size_t>(segment)].name +
                           " names no material");
   const material::ShaftMaterial& m = driveline.materials[static_cast<std::size_t>(w.material)];
   return section::TubeSection{w.outer_diameter_m,

@@ -30,7 +30,8 @@ EvaluatorValue Failed(std::string message) { return {kNaN, false, std::move(mess
 // The structure at δT with the AMBs as PD bearings: what the structural modes are taken of.
 model::RotorModel SupportedModel(const Design& d, double temperature_deviation_K) {
   model::RotorSpec spec = StructureAt(d.driveline, temperature_deviation_K, true);
-  for (const model::BearingSpec& b : PdEquivalentBearings(d.driveline.ambs, d.driveline.controller)) {
+  for (const model::BearingSpec& b :
+       PdEquivalentBearings(d.driveline.ambs, d.driveline.controller)) {
     spec.bearings.push_back(b);
   }
   return model::BuildRotorModel(spec, d.driveline.build);
@@ -44,7 +45,8 @@ EvaluatorValue FirstMode(const Design& d, Family family) {
   if (modes.status != analysis::Status::kSuccess) return Failed(modes.message);
   for (Eigen::Index i = 0; i < modes.frequencies_rad_s.size(); ++i) {
     if (modes.frequencies_rad_s(i) < 1e-6) continue;  // a rigid-body mode
-    const ModeEnergySplit e = SplitModeEnergy(model, modes.shapes.col(i).cast<std::complex<double>>());
+    const ModeEnergySplit e =
+        SplitModeEnergy(model, modes.shapes.col(i).cast<std::complex<double>>());
     const double fraction = family == Family::kLateral ? e.lateral : e.torsional;
     if (fraction > 0.5) {
       return Ok(modes.frequencies_rad_s(i) / kTwoPi,
@@ -119,8 +121,8 @@ ClosedLoopSummary SummariseClosedLoop(const Design& d, const EvaluatorSettings& 
   DESIGN_THROW_UNLESS(!d.driveline.ambs.empty(), "the driveline has no AMBs");
   ClosedLoopSummary out;
   for (double dT : s.temperature_deviations_K) {
-    const model::RotorModel model = model::BuildRotorModel(StructureAt(d.driveline, dT, true),
-                                                           d.driveline.build);
+    const model::RotorModel model =
+        model::BuildRotorModel(StructureAt(d.driveline, dT, true), d.driveline.build);
     const model::SystemMatrices m = model.MatricesAt(s.speed_rad_s);
     const control::ClosedLoop loop = control::AssembleClosedLoop(
         control::SecondOrderPlant{m.mass, m.damping, m.stiffness},
@@ -136,10 +138,12 @@ ClosedLoopSummary SummariseClosedLoop(const Design& d, const EvaluatorSettings& 
       const std::complex<double> lambda = eig.eigenvalues()(k);
       if (lambda.real() > out.spectral_abscissa_per_s) {
         out.spectral_abscissa_per_s = lambda.real();
-        out.abscissa_where = at + ", lambda = " + Str(lambda.real()) + " + " + Str(lambda.imag()) + "i";
+        out.abscissa_where =
+            at + ", lambda = " + Str(lambda.real()) + " + " + Str(lambda.imag()) + "i";
       }
-      if (!lateral_damping || lambda.imag() <= 0) continue;  // one of each pair; real poles
-                                                              // are not oscillations
+      if (!lateral_damping || lambda.imag() <= 0)
+        continue;  // one of each pair; real poles
+                   // are not oscillations
       const double fn = std::abs(lambda) / kTwoPi;
       if (fn >= s.damping_max_frequency_Hz) continue;
       const ModeEnergySplit e = SplitModeEnergy(model, eig.eigenvectors().col(k).head(n));
@@ -182,8 +186,10 @@ bool EvaluatorSettings::IsValid(std::string* error) const {
 
 void EvaluatorRegistry::Add(EvaluatorInfo info) {
   DESIGN_THROW_UNLESS(!info.name.empty(), "an evaluator needs a name");
-  DESIGN_THROW_UNLESS(static_cast<bool>(info.evaluate), "evaluator " + info.name + " has no function");
-  DESIGN_THROW_UNLESS(Find(info.name) == nullptr, "evaluator " + info.name + " is registered twice");
+  DESIGN_THROW_UNLESS(static_cast<bool>(info.evaluate),
+                      "evaluator " + info.name + " has no function");
+  DESIGN_THROW_UNLESS(Find(info.name) == nullptr,
+                      "evaluator " + info.name + " is registered twice");
   evaluators_.push_back(std::move(info));
 }
 
@@ -264,11 +270,10 @@ EvaluatorRegistry BuiltinEvaluators() {
   r.Add({"first_bending_frequency_Hz", "Hz",
          "lowest mostly-lateral undamped mode, AMBs as PD-equivalent bearings, dT = 0",
          [](const Design& d, const EvaluatorSettings&) { return FirstMode(d, Family::kLateral); }});
-  r.Add({"first_torsion_frequency_Hz", "Hz",
-         "lowest mostly-torsional undamped mode, AMBs as PD-equivalent bearings, dT = 0",
-         [](const Design& d, const EvaluatorSettings&) {
-           return FirstMode(d, Family::kTorsional);
-         }});
+  r.Add(
+      {"first_torsion_frequency_Hz", "Hz",
+       "lowest mostly-torsional undamped mode, AMBs as PD-equivalent bearings, dT = 0",
+       [](const Design& d, const EvaluatorSettings&) { return FirstMode(d, Family::kTorsional); }});
   r.Add({"levitation_margin", "", "min over AMBs of k_i k_p / k_x (> 1 levitates)",
          [](const Design& d, const EvaluatorSettings&) { return LevitationMargin(d); }});
   r.Add({"amb_placement_clearance_m", "m",

@@ -1,9 +1,9 @@
 #include "design/robust/amb_imbalance.h"
-#include "design/core/units.h"
 
 #include <cmath>
 
 #include "design/core/error.h"
+#include "design/core/units.h"
 
 namespace design::robust {
 namespace {

@@ -1,5 +1,4 @@
 #include "design/robust/two_segment_driveline.h"
-#include "design/core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +6,7 @@
 #include <sstream>
 
 #include "design/core/error.h"
+#include "design/core/units.h"
 #include "design/coupling/dual.h"
 
 namespace design::robust {

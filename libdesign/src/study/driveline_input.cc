@@ -40,7 +40,8 @@ material::ShaftMaterial ReadIsotropicMaterial(const Table& t) {
   if (has_eta) {
     const double eta = t.Number("loss_factor", Range::Closed(0, 2));
     const double f = t.Quantity("loss_frequency_Hz", unit::kHertz, Range::Positive());
-    m.stiffness_damping_s = eta / (2 * 3.14159265358979323846 * f);  // C = xi K matches eta at 2 pi f
+    m.stiffness_damping_s =
+        eta / (2 * 3.14159265358979323846 * f);  // C = xi K matches eta at 2 pi f
   }
   return m;
 }
@@ -107,7 +108,8 @@ DrivelineInput ReadDriveline(const Table& t) {
   const std::vector<Table> isotropic = t.TableArray("materials");
   const std::vector<Table> laminates = t.TableArray("laminates");
   if (isotropic.empty() && laminates.empty()) {
-    t.Fail("materials", "at least one [[driveline.materials]] or [[driveline.laminates]] is needed");
+    t.Fail("materials",
+           "at least one [[driveline.materials]] or [[driveline.laminates]] is needed");
   }
   for (const Table& m : isotropic) add_material(m, ReadIsotropicMaterial(m));
   for (const Table& m : laminates) add_material(m, ReadLaminateMaterial(m));
@@ -128,18 +130,19 @@ DrivelineInput ReadDriveline(const Table& t) {
     for (std::size_t k = 0; k < material_names.size(); ++k) {
       if (material_names[k] == material_name) wall.material = static_cast<int>(k);
     }
-    const material::ShaftMaterial& mat = d.baseline.materials[static_cast<std::size_t>(wall.material)];
+    const material::ShaftMaterial& mat =
+        d.baseline.materials[static_cast<std::size_t>(wall.material)];
     if (mat.IsLaminate()) {
       if (s.Has("wall_mm")) {
-        s.Fail("wall_mm", "the wall of a segment of laminate \"" + mat.name +
-                              "\" is its layup (" + std::to_string(mat.layup.Thickness() * 1e3) +
+        s.Fail("wall_mm", "the wall of a segment of laminate \"" + mat.name + "\" is its layup (" +
+                              std::to_string(mat.layup.Thickness() * 1e3) +
                               " mm): remove wall_mm, or change the plies");
       }
       wall.wall_thickness_m = mat.layup.Thickness();
     } else {
-      wall.wall_thickness_m = s.Has("wall_mm")
-                                  ? s.Quantity("wall_mm", unit::kMillimetre, Range{1e-3, 5e3, false, false})
-                                  : wall.outer_diameter_m / 2;
+      wall.wall_thickness_m = s.Has("wall_mm") ? s.Quantity("wall_mm", unit::kMillimetre,
+                                                            Range{1e-3, 5e3, false, false})
+                                               : wall.outer_diameter_m / 2;
     }
     const section::TubeSection tube{wall.outer_diameter_m, wall.wall_thickness_m};
     std::string error;
@@ -181,8 +184,8 @@ DrivelineInput ReadDriveline(const Table& t) {
     disk.mass_kg = k.Quantity("mass_kg", unit::kKilogram, Range::Closed(0, 1e5));
     disk.polar_inertia_kg_m2 =
         k.Quantity("polar_inertia_kg_m2", unit::kKilogramSquareMetre, Range::Closed(0, 1e4), 0);
-    disk.transverse_inertia_kg_m2 =
-        k.Quantity("transverse_inertia_kg_m2", unit::kKilogramSquareMetre, Range::Closed(0, 1e4), 0);
+    disk.transverse_inertia_kg_m2 = k.Quantity(
+        "transverse_inertia_kg_m2", unit::kKilogramSquareMetre, Range::Closed(0, 1e4), 0);
     d.spec.disks.push_back(disk);
   }
 

@@ -36,10 +36,10 @@ TemperatureLaw ReadTemperatureLaw(const Table& t) {
   law.nominal_temperature_K =
       t.AbsoluteTemperature("nominal_temperature_degF", Range::Closed(-400, 1000));
   const Range sens = Range::Closed(-10, 10);
-  law.sensitivity.bending_stiffness_per_K = t.Quantity(
-      "bending_stiffness_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
-  law.sensitivity.torsion_stiffness_per_K = t.Quantity(
-      "torsion_stiffness_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
+  law.sensitivity.bending_stiffness_per_K =
+      t.Quantity("bending_stiffness_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
+  law.sensitivity.torsion_stiffness_per_K =
+      t.Quantity("torsion_stiffness_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
   law.sensitivity.damping_per_K =
       t.Quantity("damping_sensitivity_percent_per_degF", unit::kPercentPerDegF, sens, 0);
   return law;

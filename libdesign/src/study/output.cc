@@ -144,8 +144,8 @@ std::string ShellQuote(const std::string& s) {
 
 bool PlotOptions::IsValid(std::string* error) const {
   if (!vector_format.empty() && vector_format != "svg" && vector_format != "pdf") {
-    if (error) *error = "vector_format must be \"svg\", \"pdf\" or empty, not \"" +
-                        vector_format + "\"";
+    if (error)
+      *error = "vector_format must be \"svg\", \"pdf\" or empty, not \"" + vector_format + "\"";
     return false;
   }
   return true;
@@ -183,10 +183,11 @@ PlotReport RenderPlots(const OutputDirectory& out, const PlotOptions& options) {
     return report;
   }
   const std::string log = out.File("plots.log");
-  const std::string cmd = ShellQuote(options.python) + " " + ShellQuote(script) + " " +
-                          ShellQuote(out.File("plots.json")) +
-                          (options.vector_format.empty() ? "" : " --format " + options.vector_format) +
-                          " >" + ShellQuote(log) + " 2>&1";
+  const std::string cmd =
+      ShellQuote(options.python) + " " + ShellQuote(script) + " " +
+      ShellQuote(out.File("plots.json")) +
+      (options.vector_format.empty() ? "" : " --format " + options.vector_format) + " >" +
+      ShellQuote(log) + " 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
     report.message = "plots failed: see " + log;
@@ -195,8 +196,7 @@ PlotReport RenderPlots(const OutputDirectory& out, const PlotOptions& options) {
   for (const auto& p : out.plots()) {
     if (fs::exists(out.File(p.file))) report.files.push_back(p.file);
     if (!options.vector_format.empty()) {
-      const std::string vector =
-          fs::path(p.file).replace_extension(options.vector_format).string();
+      const std::string vector = fs::path(p.file).replace_extension(options.vector_format).string();
       if (fs::exists(out.File(vector))) report.files.push_back(vector);
     }
   }

@@ -338,7 +338,8 @@ void CheckOutputFolder(const std::string& dir, const std::string& study_hash, bo
                                        ? &j["study"]["inputs_hash"]
                                        : nullptr;
       if (!hash || !hash->is_string() || hash->get<std::string>() != study_hash) {
-        throw InputError(path + " holds the results of a different study: use a fresh --out folder");
+        throw InputError(path +
+                         " holds the results of a different study: use a fresh --out folder");
       }
       ours = true;
     }

@@ -69,11 +69,11 @@ std::vector<NamedValue> EvaluateAll(const Design& design, const std::vector<std:
 
 /// What SolveDesignProblem found.
 struct DesignSolution {
-  optimize::OptimizeResult result;     ///< status, best point, starts, constraint reports
-  std::vector<double> best_values;     ///< per variable, SI (empty if nothing was evaluated)
-  Design best;                         ///< the best design (the baseline if nothing was)
-  std::vector<NamedValue> at_baseline; ///< objective and constraint evaluators at the baseline
-  std::vector<NamedValue> at_best;     ///< the same at the best design
+  optimize::OptimizeResult result;      ///< status, best point, starts, constraint reports
+  std::vector<double> best_values;      ///< per variable, SI (empty if nothing was evaluated)
+  Design best;                          ///< the best design (the baseline if nothing was)
+  std::vector<NamedValue> at_baseline;  ///< objective and constraint evaluators at the baseline
+  std::vector<NamedValue> at_best;      ///< the same at the best design
 };
 
 /// Checks the problem, optimises it with `options` and evaluates the objective and every

@@ -24,18 +24,18 @@ namespace design::parametric {
 
 /// What a design variable moves. Units are SI; the study-file edge converts.
 enum class VariableKind {
-  kPlyAngle,        ///< fibre angle of the listed plies [rad]; each keeps its baseline sign (±θ)
-  kPlyThickness,    ///< thickness of each listed ply [m]
-  kPlyCount,        ///< the listed (contiguous) plies repeated n times in place [-], integer
-  kOuterDiameter,   ///< tube outer diameter of a segment [m]
-  kWallThickness,   ///< wall of an isotropic tube segment [m]
-  kAmbPosition,     ///< actuator plane of an AMB [m]; the sensor plane moves with it
-  kSensorOffset,    ///< sensor-plane offset from the actuator plane [m]
-  kProportionalGain,  ///< k_p of every axis [A/m]
-  kDerivativeGain,    ///< k_d of every axis [A·s/m]
-  kIntegralGain,      ///< k_I of every axis [A/(m·s)]
-  kDerivativeRolloff,  ///< derivative roll-off corner of every axis [Hz]
-  kAvcEffortWeight,    ///< w_eff of the adaptive vibration control (Eq. 4.22) [-]
+  kPlyAngle,       ///< fibre angle of the listed plies [rad]; each keeps its baseline sign (±θ)
+  kPlyThickness,   ///< thickness of each listed ply [m]
+  kPlyCount,       ///< the listed (contiguous) plies repeated n times in place [-], integer
+  kOuterDiameter,  ///< tube outer diameter of a segment [m]
+  kWallThickness,  ///< wall of an isotropic tube segment [m]
+  kAmbPosition,    ///< actuator plane of an AMB [m]; the sensor plane moves with it
+  kSensorOffset,   ///< sensor-plane offset from the actuator plane [m]
+  kProportionalGain,      ///< k_p of every axis [A/m]
+  kDerivativeGain,        ///< k_d of every axis [A·s/m]
+  kIntegralGain,          ///< k_I of every axis [A/(m·s)]
+  kDerivativeRolloff,     ///< derivative roll-off corner of every axis [Hz]
+  kAvcEffortWeight,       ///< w_eff of the adaptive vibration control (Eq. 4.22) [-]
   kAvcPerformanceWeight,  ///< w_perf of the adaptive vibration control [-]
 };
 

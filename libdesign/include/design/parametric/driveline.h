@@ -38,11 +38,11 @@ struct Driveline {
   /// Segments, couplings, disks, bearings, dampers, constraints, without the AMBs. The sections
   /// of segments whose wall names a material are recomputed by StructureAt.
   model::RotorSpec structure{};
-  model::BuildOptions build{};                    ///< element theory, station tolerance
+  model::BuildOptions build{};                       ///< element theory, station tolerance
   std::vector<material::ShaftMaterial> materials{};  ///< referred to by SegmentWall::material
-  std::vector<SegmentWall> walls{};               ///< one per structure.segments
-  std::vector<robust::AmbSite> ambs{};            ///< actuator planes and bearing data
-  control::AxisControllerOptions controller{};    ///< the chain of every AMB axis
+  std::vector<SegmentWall> walls{};                  ///< one per structure.segments
+  std::vector<robust::AmbSite> ambs{};               ///< actuator planes and bearing data
+  control::AxisControllerOptions controller{};       ///< the chain of every AMB axis
 
   /// Index of the material called `name`; −1 when absent.
   int MaterialIndex(const std::string& name) const;

@@ -14,10 +14,10 @@
 #include <limits>
 
 #include "design/analysis/modal_reduction.h"
-#include "design/core/units.h"
 #include "design/control/closed_loop.h"
 #include "design/control/closed_loop_modes.h"
 #include "design/control/frequency_response.h"
+#include "design/core/units.h"
 #include "design/robust/amb_sites.h"
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"

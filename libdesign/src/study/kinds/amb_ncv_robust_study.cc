@@ -534,10 +534,11 @@ class AmbNcvRobustKind final : public StudyKind {
     if (const auto m = root.OptionalSubtable("map")) {
       in.map = true;
       const bool log = !m->Has("kp_spacing") || m->Choice("kp_spacing", {"linear", "log"}) == "log";
-      in.map_kp =
-          Respace(ReadAxis(*m, "kp_A_m", unit::kAmpPerMetre, Range::Positive(), "kp_A_m").values, log);
+      in.map_kp = Respace(
+          ReadAxis(*m, "kp_A_m", unit::kAmpPerMetre, Range::Positive(), "kp_A_m").values, log);
       in.map_kd =
-          ReadAxis(*m, "kd_A_s_m", unit::kAmpSecondPerMetre, Range::Closed(0, 1e6), "kd_A_s_m").values;
+          ReadAxis(*m, "kd_A_s_m", unit::kAmpSecondPerMetre, Range::Closed(0, 1e6), "kd_A_s_m")
+              .values;
       in.map_verdict_only = m->Boolean("verdict_only", false);
       in.map_trace_boundary = m->Boolean("trace_boundary", false);
       if (m->Has("trace_relative_tolerance")) {

@@ -21,21 +21,29 @@ namespace {
 
 using parametric::VariableKind;
 
-
-// The study-file unit of each kind's bounds: `lower_<suffix>`, `upper_<suffix>`, `initial_<suffix>`.
+// The study-file unit of each kind's bounds: `lower_<suffix>`, `upper_<suffix>`,
+// `initial_<suffix>`.
 const Unit& FileUnit(VariableKind k) {
   switch (k) {
-    case VariableKind::kPlyAngle: return unit::kDegree;
+    case VariableKind::kPlyAngle:
+      return unit::kDegree;
     case VariableKind::kPlyThickness:
     case VariableKind::kWallThickness:
-    case VariableKind::kSensorOffset: return unit::kMillimetre;
+    case VariableKind::kSensorOffset:
+      return unit::kMillimetre;
     case VariableKind::kOuterDiameter:
-    case VariableKind::kAmbPosition: return unit::kMetre;
-    case VariableKind::kProportionalGain: return unit::kAmpPerMetre;
-    case VariableKind::kDerivativeGain: return unit::kAmpSecondPerMetre;
-    case VariableKind::kIntegralGain: return unit::kAmpPerMetreSecond;
-    case VariableKind::kDerivativeRolloff: return unit::kHertz;
-    default: return unit::kDimensionless;
+    case VariableKind::kAmbPosition:
+      return unit::kMetre;
+    case VariableKind::kProportionalGain:
+      return unit::kAmpPerMetre;
+    case VariableKind::kDerivativeGain:
+      return unit::kAmpSecondPerMetre;
+    case VariableKind::kIntegralGain:
+      return unit::kAmpPerMetreSecond;
+    case VariableKind::kDerivativeRolloff:
+      return unit::kHertz;
+    default:
+      return unit::kDimensionless;
   }
 }
 
@@ -57,12 +65,10 @@ parametric::DesignVariable ReadVariable(const Table& t) {
   parametric::VariableKindFromName(kind, &v.kind);
   const bool ply = v.kind == VariableKind::kPlyAngle || v.kind == VariableKind::kPlyThickness ||
                    v.kind == VariableKind::kPlyCount;
-  const bool shared = v.kind == VariableKind::kProportionalGain ||
-                      v.kind == VariableKind::kDerivativeGain ||
-                      v.kind == VariableKind::kIntegralGain ||
-                      v.kind == VariableKind::kDerivativeRolloff ||
-                      v.kind == VariableKind::kAvcEffortWeight ||
-                      v.kind == VariableKind::kAvcPerformanceWeight;
+  const bool shared =
+      v.kind == VariableKind::kProportionalGain || v.kind == VariableKind::kDerivativeGain ||
+      v.kind == VariableKind::kIntegralGain || v.kind == VariableKind::kDerivativeRolloff ||
+      v.kind == VariableKind::kAvcEffortWeight || v.kind == VariableKind::kAvcPerformanceWeight;
   if (!shared) v.target = t.String("target");
   if (ply) {
     for (double p : t.Numbers("plies", Range::Closed(0, 1000), 1, 1000)) {
@@ -74,7 +80,7 @@ parametric::DesignVariable ReadVariable(const Table& t) {
   v.upper = ReadBound(t, "upper", v.kind);
   if (t.Has(Key("initial", v.kind))) v.initial = ReadBound(t, "initial", v.kind);
   v.scaling = t.Choice("scale", {"linear", "log"}, "linear") == "log" ? optimize::Scaling::kLog
-                                                                        : optimize::Scaling::kLinear;
+                                                                      : optimize::Scaling::kLinear;
   return v;
 }
 
@@ -116,14 +122,14 @@ class DesignOptimizationStudy final : public PreparedStudy {
         context.options().resume || !std::filesystem::exists(o.history.path),
         o.history.path + " exists: run with --resume to continue it, or choose another --out");
     o.cancel = context.cancel();
-    context.progress().Note("optimising " + std::to_string(p.variables.size()) +
-                            " variables, " + std::to_string(in_.starts) + " start(s), up to " +
+    context.progress().Note("optimising " + std::to_string(p.variables.size()) + " variables, " +
+                            std::to_string(in_.starts) + " start(s), up to " +
                             std::to_string(in_.max_evaluations) + " evaluations each");
     const parametric::DesignSolution s = parametric::SolveDesignProblem(p, registry_, o);
     if (s.result.status == optimize::Status::kCancelled || context.cancelled()) {
-      return {StudyStatus::Code::kPartial,
-              "interrupted; evaluations so far are in " + o.history.path +
-                  "; run again with --resume to finish"};
+      return {StudyStatus::Code::kPartial, "interrupted; evaluations so far are in " +
+                                               o.history.path +
+                                               "; run again with --resume to finish"};
     }
     WriteResults(context, s);
     WriteHistory(context);
@@ -203,8 +209,8 @@ class DesignOptimizationStudy final : public PreparedStudy {
     t.comment = "Objective and constraint evaluators at the baseline and at the optimum (SI)";
     t.columns = {"evaluator_index", "baseline", "optimum"};
     for (std::size_t k = 0; k < s.at_baseline.size(); ++k) {
-      t.rows.push_back({static_cast<double>(k), s.at_baseline[k].value.value,
-                        s.at_best[k].value.value});
+      t.rows.push_back(
+          {static_cast<double>(k), s.at_baseline[k].value.value, s.at_best[k].value.value});
     }
     context.output().WriteTable("evaluators.csv", t);
   }
@@ -245,9 +251,9 @@ class DesignOptimizationStudy final : public PreparedStudy {
       row.insert(row.end(), e.constraints.begin(), e.constraints.end());
       const double violation = problem.MaxViolation(e);
       if (std::isfinite(e.objectives[0]) && violation <= 1e-7 &&
-          (std::isnan(best) || (in_.problem.objective.sense == optimize::Sense::kMinimize
-                                    ? e.objectives[0] < best
-                                    : e.objectives[0] > best))) {
+          (std::isnan(best) ||
+           (in_.problem.objective.sense == optimize::Sense::kMinimize ? e.objectives[0] < best
+                                                                      : e.objectives[0] > best))) {
         best = e.objectives[0];
       }
       row.insert(row.end(), {problem.ScalarObjective(e), violation, best});
@@ -306,14 +312,16 @@ class DesignOptimizationStudy final : public PreparedStudy {
               cont.push_back(values[k]);
             }
           }
-          point.continuous = Eigen::Map<Eigen::VectorXd>(cont.data(), static_cast<Eigen::Index>(cont.size()));
+          point.continuous =
+              Eigen::Map<Eigen::VectorXd>(cont.data(), static_cast<Eigen::Index>(cont.size()));
           optimize::Evaluation e;
           w.evaluator->Evaluate(point, &e);
           return std::vector<double>{e.objectives[0], problem.MaxViolation(e)};
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
     CsvTable t = r.table;
-    t.comment = "Objective and normalised constraint violation over two variables, others at the optimum";
+    t.comment =
+        "Objective and normalised constraint violation over two variables, others at the optimum";
     context.output().WriteTable("design_map.csv", t);
     // Display in the study file's units (degrees, millimetres), SI in the CSV.
     auto display = [](const parametric::DesignVariable& v) {
@@ -348,7 +356,8 @@ class DesignOptimizationStudy final : public PreparedStudy {
             {"edge", "black"}},
            {{"x", s.best_values[in_.map_x] * sx},
             {"y", s.best_values[in_.map_y] * sy},
-            {"label", s.result.feasible ? "optimum" : "least infeasible (no feasible design found)"},
+            {"label",
+             s.result.feasible ? "optimum" : "least infeasible (no feasible design found)"},
             {"marker", "*"},
             {"color", "red"},
             {"edge", "black"}}});
@@ -398,14 +407,15 @@ class DesignOptimizationKind final : public StudyKind {
       st.design_torque_N_m = s->Quantity("design_torque_Nm", unit::kNewtonMetre,
                                          Range::Closed(1e-3, 1e7), st.design_torque_N_m);
       if (s->Has("temperature_deviation_degF")) {
-        st.temperature_deviations_K = ReadAxis(*s, "temperature_deviation_degF",
-                                               unit::kDegFDeviation, Range::Closed(-300, 300),
-                                               "temperature_deviation_K")
-                                          .values;
+        st.temperature_deviations_K =
+            ReadAxis(*s, "temperature_deviation_degF", unit::kDegFDeviation,
+                     Range::Closed(-300, 300), "temperature_deviation_K")
+                .values;
       }
       st.speed_rad_s = s->Quantity("speed_rpm", unit::kRpm, Range::Closed(0, 60000), 0.0);
-      st.damping_max_frequency_Hz = s->Quantity("damping_max_frequency_Hz", unit::kHertz,
-                                                Range::Closed(1e-3, 1e6), st.damping_max_frequency_Hz);
+      st.damping_max_frequency_Hz =
+          s->Quantity("damping_max_frequency_Hz", unit::kHertz, Range::Closed(1e-3, 1e6),
+                      st.damping_max_frequency_Hz);
       st.placement.min_joint_clearance_m =
           s->Quantity("min_joint_clearance_m", unit::kMetre, Range::Closed(0, 100),
                       st.placement.min_joint_clearance_m);

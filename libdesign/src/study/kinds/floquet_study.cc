@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "design/floquet/floquet.h"
 #include "design/core/units.h"
+#include "design/floquet/floquet.h"
 #include "design/study/kinds.h"
 
 namespace design::study {

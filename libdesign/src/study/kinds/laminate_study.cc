@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "design/material/equivalent_wall.h"
 #include "design/core/units.h"
+#include "design/material/equivalent_wall.h"
 #include "design/material/temperature.h"
 #include "design/section/torsional_buckling.h"
 #include "design/section/tube.h"

@@ -10,8 +10,8 @@
 #include <map>
 #include <utility>
 
-#include "design/robust/two_segment_driveline.h"
 #include "design/core/units.h"
+#include "design/robust/two_segment_driveline.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
 
@@ -492,10 +492,11 @@ class NcvStabilityKind final : public StudyKind {
         if (other.name == m.name) t.Fail("name", "map name '" + m.name + "' is used twice");
       }
       m.title = t.String("title", m.name);
-      m.dampers = ReadAxis(t, "damper", unit::kDimensionless, Range::Closed(0, 100), "damper_cd").values;
-      m.torque_fractions =
-          ReadAxis(t, "torque_fraction", unit::kDimensionless, Range::Closed(0, 10), "torque_fraction")
-              .values;
+      m.dampers =
+          ReadAxis(t, "damper", unit::kDimensionless, Range::Closed(0, 100), "damper_cd").values;
+      m.torque_fractions = ReadAxis(t, "torque_fraction", unit::kDimensionless,
+                                    Range::Closed(0, 10), "torque_fraction")
+                               .values;
       m.misalignments_rad =
           ReadAxis(t, "misalignment_deg", unit::kDegree, Range::Closed(-30, 30), "misalignment_rad")
               .values;

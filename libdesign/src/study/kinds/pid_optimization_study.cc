@@ -29,8 +29,6 @@
 // (over = "full_box": S of Eq. 4.29 per design through robust::EvaluateRobustStability, with
 // its verdict-only early stop; minutes). One journalled sweep point per design either way.
 
-#include "design/parametric/config1_pid.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -40,10 +38,11 @@
 #include <stdexcept>
 
 #include "design/control/frequency_response.h"
-#include "design/core/units.h"
 #include "design/control/levitation.h"
 #include "design/core/error.h"
+#include "design/core/units.h"
 #include "design/optimize/optimize.h"
+#include "design/parametric/config1_pid.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
@@ -677,8 +676,7 @@ class PidOptimizationStudy final : public PreparedStudy {
       p.title = std::string(verdict ? "Verdict"
                             : index ? "Robust stability index S (Eq. 4.29)"
                                     : "Worst Floquet exponent") +
-                " " + where + ", kI = " + ki +
-                " A/(m s)";
+                " " + where + ", kI = " + ki + " A/(m s)";
       p.csv = csv;
       p.x = "kd_A_s_m";
       p.y = {"kp_A_m", col};
@@ -808,7 +806,8 @@ class PidOptimizationKind final : public StudyKind {
     std::string error;
 
     const Table s = root.Subtable("design_space");
-    const std::vector<double> kp = s.Quantities("kp_A_m", unit::kAmpPerMetre, Range::Positive(), 2, 2);
+    const std::vector<double> kp =
+        s.Quantities("kp_A_m", unit::kAmpPerMetre, Range::Positive(), 2, 2);
     const std::vector<double> kd =
         s.Quantities("kd_A_s_m", unit::kAmpSecondPerMetre, Range::Positive(), 2, 2);
     in.space.kp_lower_A_m = kp[0];
@@ -902,7 +901,8 @@ class PidOptimizationKind final : public StudyKind {
           m->Fail("kp_A_m", "lower end must be below the upper");
       }
       if (m->Has("kd_A_s_m")) {
-        in.map_kd_A_s_m = m->Quantities("kd_A_s_m", unit::kAmpSecondPerMetre, Range::Positive(), 2, 2);
+        in.map_kd_A_s_m =
+            m->Quantities("kd_A_s_m", unit::kAmpSecondPerMetre, Range::Positive(), 2, 2);
         if (!(in.map_kd_A_s_m[0] < in.map_kd_A_s_m[1]))
           m->Fail("kd_A_s_m", "lower end must be below the upper");
       }

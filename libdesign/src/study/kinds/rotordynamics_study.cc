@@ -8,9 +8,9 @@
 #include <cstdio>
 
 #include "design/analysis/campbell.h"
-#include "design/core/units.h"
 #include "design/analysis/modes.h"
 #include "design/analysis/unbalance.h"
+#include "design/core/units.h"
 #include "design/study/amb_input.h"
 #include "design/study/driveline_input.h"
 #include "design/study/kinds.h"
@@ -250,8 +250,8 @@ class RotordynamicsStudy final : public PreparedStudy {
     PlotSpec p = SpeedPlot("campbell.png",
                            "Campbell diagram, critical speeds circled (points with ζ ≥ " +
                                Fixed(kOverdampedRatio) + " left out)",
-                           "campbell.csv", "damped natural frequency [Hz]",
-                           campbell_.min_operating, campbell_.max_operating);
+                           "campbell.csv", "damped natural frequency [Hz]", campbell_.min_operating,
+                           campbell_.max_operating);
     p.kind = "campbell";
     p.overdamped_ratio = kOverdampedRatio;
     int overdamped = 0;
@@ -291,7 +291,8 @@ class RotordynamicsStudy final : public PreparedStudy {
       p.labels.push_back("branch " + std::to_string(b + 1));
     }
     for (int k : campbell_.options.orders) {
-      p.orders.push_back({{"column", std::to_string(k) + "x_Hz"}, {"label", std::to_string(k) + "×"}});
+      p.orders.push_back(
+          {{"column", std::to_string(k) + "x_Hz"}, {"label", std::to_string(k) + "×"}});
     }
     context.output().AddPlot(p);
   }

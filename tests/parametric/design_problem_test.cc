@@ -55,6 +55,14 @@ Design FmcTube(double theta, double ply_m) {
   return d;
 }
 
+// An AMB called "AMB" at x on the tube, Table 4.2 data.
+robust::AmbSite Amb(double x_m) {
+  robust::AmbSite a;
+  a.name = "AMB";
+  a.at = {0, x_m};
+  return a;
+}
+
 optimize::OptimizeOptions Options(int threads = 1, int starts = 1) {
   optimize::OptimizeOptions o;
   o.driver.max_evaluations = 300;
@@ -103,9 +111,7 @@ TEST(DesignProblem, PlyAngleForMaximumTorsionFrequency) {
 TEST(DesignProblem, AmbPositionForMaximumFirstFrequency) {
   DesignProblem p;
   p.baseline = AluminiumTube(20);
-  robust::AmbSite a;
-  a.name = "AMB";
-  a.at = {0, 0.9};
+  robust::AmbSite a = Amb(0.9);
   a.amb.rotor_mass_kg = 0;
   a.amb.sensor_offset_m = 0;
   p.baseline.driveline.ambs.push_back(a);
@@ -122,9 +128,7 @@ TEST(DesignProblem, AmbPositionForMaximumFirstFrequency) {
 TEST(DesignProblem, ProportionalGainAtTheLevitationMarginBound) {
   DesignProblem p;
   p.baseline = AluminiumTube(12);
-  robust::AmbSite a;
-  a.name = "AMB";
-  a.at = {0, 1.5};
+  const robust::AmbSite a = Amb(1.5);
   p.baseline.driveline.ambs.push_back(a);
   p.variables = {
       {"kp", VariableKind::kProportionalGain, "", {}, 5e3, 1e5, optimize::Scaling::kLog}};

@@ -61,28 +61,17 @@ TemperatureDependentMaterial NominalConstants(const ShaftMaterial& material) {
 
 ShaftMaterialState EvaluateShaftMaterial(const ShaftMaterial& material,
                                          double temperature_deviation_K) {
-  const TemperatureDependentMaterial nominal = NominalConstants(material);
+  // A massless shaft (ρ = 0) is a valid beam but not a valid TemperatureDependentMaterial; ρ
+  // does not enter the law, so it is evaluated with a unit density and ρ put back.
+  TemperatureDependentMaterial law = NominalConstants(material);
+  const double density = law.density_kg_m3;
+  if (density == 0.0) law.density_kg_m3 = 1.0;
+  const MaterialState t = EvaluateMaterialState(law, temperature_deviation_K);
   ShaftMaterialState s;
-  if (nominal.density_kg_m3 > 0) {
-    const MaterialState t = EvaluateMaterialState(nominal, temperature_deviation_K);
-    s.density_kg_m3 = t.density_kg_m3;
-    s.youngs_modulus_Pa = t.youngs_modulus_Pa;
-    s.shear_modulus_Pa = t.shear_modulus_Pa;
-    s.stiffness_damping_s = t.stiffness_damping_s;
-  } else {
-    // A massless isotropic shaft (a valid beam, not a valid TemperatureDependentMaterial): the
-    // same law, evaluated here.
-    const TemperatureSensitivity& d = material.sensitivity;
-    const double dT = temperature_deviation_K;
-    DESIGN_THROW_UNLESS(std::isfinite(dT), "temperature_deviation_K must be finite");
-    s.youngs_modulus_Pa = nominal.nominal_youngs_modulus_Pa * (1 + d.bending_stiffness_per_K * dT);
-    s.shear_modulus_Pa = nominal.nominal_shear_modulus_Pa * (1 + d.torsion_stiffness_per_K * dT);
-    s.stiffness_damping_s = nominal.nominal_stiffness_damping_s * (1 + d.damping_per_K * dT);
-    DESIGN_THROW_UNLESS(
-        s.youngs_modulus_Pa > 0 && s.shear_modulus_Pa > 0 && s.stiffness_damping_s >= 0,
-        "temperature_deviation_K = " + std::to_string(dT) +
-            " makes the linear law (Eq. 5.3) non-positive for material \"" + material.name + "\"");
-  }
+  s.density_kg_m3 = density;
+  s.youngs_modulus_Pa = t.youngs_modulus_Pa;
+  s.shear_modulus_Pa = t.shear_modulus_Pa;
+  s.stiffness_damping_s = t.stiffness_damping_s;
   s.temperature_deviation_K = temperature_deviation_K;
   s.wall_thickness_m = material.IsLaminate() ? material.layup.Thickness() : 0.0;
   return s;

@@ -386,6 +386,25 @@ std::vector<double> VariableValues(const std::vector<DesignVariable>& variables,
   return values;
 }
 
+optimize::DesignPoint MakeDesignPoint(const std::vector<DesignVariable>& variables,
+                                      const std::vector<double>& values) {
+  DESIGN_THROW_UNLESS(values.size() == variables.size(),
+                      "MakeDesignPoint: " + std::to_string(values.size()) + " values for " +
+                          std::to_string(variables.size()) + " variables");
+  optimize::DesignPoint point;
+  std::vector<double> continuous;
+  for (std::size_t k = 0; k < variables.size(); ++k) {
+    if (variables[k].kind == VariableKind::kPlyCount) {
+      point.discrete.push_back(values[k]);
+    } else {
+      continuous.push_back(values[k]);
+    }
+  }
+  point.continuous = Eigen::Map<const Eigen::VectorXd>(
+      continuous.data(), static_cast<Eigen::Index>(continuous.size()));
+  return point;
+}
+
 double AmbPlacementClearance(const Driveline& d, const PlacementLimits& limits) {
   double clearance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < d.ambs.size(); ++i) {

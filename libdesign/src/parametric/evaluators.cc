@@ -15,7 +15,6 @@
 namespace design::parametric {
 namespace {
 
-constexpr double kTwoPi = units::kHzToRadPerS;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string Str(double x) {
@@ -49,7 +48,7 @@ EvaluatorValue FirstMode(const Design& d, Family family) {
         SplitModeEnergy(model, modes.shapes.col(i).cast<std::complex<double>>());
     const double fraction = family == Family::kLateral ? e.lateral : e.torsional;
     if (fraction > 0.5) {
-      return Ok(modes.frequencies_rad_s(i) / kTwoPi,
+      return Ok(modes.frequencies_rad_s(i) / units::kHzToRadPerS,
                 "mode " + std::to_string(i + 1) + " (" + Str(100 * fraction) + " % " +
                     (family == Family::kLateral ? "lateral" : "torsional") + " energy)");
     }
@@ -144,7 +143,7 @@ ClosedLoopSummary SummariseClosedLoop(const Design& d, const EvaluatorSettings& 
       if (!lateral_damping || lambda.imag() <= 0)
         continue;  // one of each pair; real poles
                    // are not oscillations
-      const double fn = std::abs(lambda) / kTwoPi;
+      const double fn = std::abs(lambda) / units::kHzToRadPerS;
       if (fn >= s.damping_max_frequency_Hz) continue;
       const ModeEnergySplit e = SplitModeEnergy(model, eig.eigenvectors().col(k).head(n));
       if (e.lateral <= 0.5) continue;

@@ -113,6 +113,11 @@ optimize::DesignSpace MakeDesignSpace(const Design& baseline,
 std::vector<double> VariableValues(const std::vector<DesignVariable>& variables,
                                    const optimize::DesignPoint& point);
 
+/// The optimisation point of MakeDesignSpace(variables) holding `values` (one per variable, in
+/// order): the inverse of VariableValues.
+optimize::DesignPoint MakeDesignPoint(const std::vector<DesignVariable>& variables,
+                                      const std::vector<double>& values);
+
 /// Smallest clearance of the AMB actuator planes: min over AMBs of the distance to the nearest
 /// joint or support end of its segment and to every other AMB on the same shaft line, minus the
 /// corresponding limit [m]; ≥ 0 means the placement respects `limits`. +∞ without AMBs.

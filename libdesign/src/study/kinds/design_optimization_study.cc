@@ -303,19 +303,8 @@ class DesignOptimizationStudy final : public PreparedStudy {
           std::vector<double> values = best;
           values[in_.map_x] = xy[0];
           values[in_.map_y] = xy[1];
-          optimize::DesignPoint point;
-          std::vector<double> cont;
-          for (std::size_t k = 0; k < p.variables.size(); ++k) {
-            if (p.variables[k].kind == VariableKind::kPlyCount) {
-              point.discrete.push_back(values[k]);
-            } else {
-              cont.push_back(values[k]);
-            }
-          }
-          point.continuous =
-              Eigen::Map<Eigen::VectorXd>(cont.data(), static_cast<Eigen::Index>(cont.size()));
           optimize::Evaluation e;
-          w.evaluator->Evaluate(point, &e);
+          w.evaluator->Evaluate(parametric::MakeDesignPoint(p.variables, values), &e);
           return std::vector<double>{e.objectives[0], problem.MaxViolation(e)};
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);

@@ -137,6 +137,14 @@ TEST(ModalReduction, TruncationThroughARepeatedFrequencyIsRefused) {
     EXPECT_NE(m.find("modes 5-6"), std::string::npos) << m;
     EXPECT_NE(m.find("Use 4 or 6 modes"), std::string::npos) << m;
   }
+  // Asked to complete the group instead, 5 modes become the 6 of the whole pairs.
+  o.complete_repeated_groups = true;
+  const ModalReductionResult completed = ModalReduction(c.model, o);
+  ASSERT_EQ(completed.status, Status::kSuccess) << completed.message;
+  EXPECT_EQ(completed.basis.cols(), 6);
+  EXPECT_EQ(completed.basis_frequencies_rad_s, whole.basis_frequencies_rad_s);
+  o.num_modes = 4;  // no pair cut: the option changes nothing
+  EXPECT_EQ(ModalReduction(c.model, o).basis.cols(), 4);
 }
 
 }  // namespace

@@ -9,3 +9,5 @@ design_test(optimize_pid_study SOURCES pid_optimization_study_test.cc
   DEPS design::study design::robust design::control nlohmann_json::nlohmann_json)
 design_test(optimize_toolkit_problem SOURCES toolkit_problem_test.cc
   DEPS design::optimize design::material)
+design_test(optimize_pid_placement SOURCES pid_placement_study_test.cc
+  DEPS design::study design::parametric design::robust design::control nlohmann_json::nlohmann_json)

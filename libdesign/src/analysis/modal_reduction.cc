@@ -50,7 +50,7 @@ ModalReductionResult ModalReduction(const model::RotorModel& model,
     r.message = modes.message;
     return r;
   }
-  const int N = options.num_modes;
+  int N = options.num_modes;
   if (N < n) {
     // A repeated natural frequency (the two bending planes of an axisymmetric shaft) has no
     // preferred basis: cutting through it keeps an arbitrary part of the eigenspace, chosen by
@@ -64,13 +64,17 @@ ModalReductionResult ModalReduction(const model::RotorModel& model,
         --first;
       while (end < n && modes.frequencies_rad_s(end) - next <= kRepeatedFrequencyTolerance * next)
         ++end;
-      std::ostringstream m;
-      m.precision(6);
-      m << "ModalReductionOptions.num_modes = " << N << " splits the repeated natural frequency "
+      if (options.complete_repeated_groups) {
+        N = end;
+      } else {
+        std::ostringstream m;
+        m.precision(6);
+        m << "ModalReductionOptions.num_modes = " << N << " splits the repeated natural frequency "
         << last << " rad/s (modes " << first + 1 << "-" << end
         << "; the two planes of an axisymmetric shaft): the retained part of its eigenspace "
-        << "would be arbitrary. Use " << first << " or " << end << " modes";
-      throw InputError(m.str());
+          << "would be arbitrary. Use " << first << " or " << end << " modes";
+        throw InputError(m.str());
+      }
     }
   }
   Eigen::MatrixXd basis = modes.shapes.leftCols(N);

@@ -18,34 +18,64 @@ namespace {
 constexpr double kTwoPi = 6.28318530717958647692;
 }  // namespace
 
+std::vector<double> PlacedDriveline::amb_positions_m() const {
+  std::vector<double> x;
+  for (const robust::AmbSite& site : driveline->spec().ambs) x.push_back(site.at.x_m);
+  return x;
+}
+
 PidStudyModel::PidStudyModel(const robust::NcvAmbDrivelineSpec& spec,
                              const robust::OperatingBox& box,
                              control::AxisControllerOptions base_controller, Criteria criteria,
                              floquet::FloquetOptions floquet,
                              const parallel::Parallelism& parallelism)
-    : driveline_(std::make_unique<robust::NcvAmbDriveline>(spec)),
-      base_(std::move(base_controller)),
+    : spec_(spec),
+      box_(box),
+      base_controller_(std::move(base_controller)),
       criteria_(std::move(criteria)),
       floquet_(floquet) {
-  kinematics_ = robust::ComputeBoxKinematics(*driveline_, box, parallelism);
+  // The sweep's base speeds are the box's (the refinement adds critical and peak speeds).
+  if (criteria_.imbalance) criteria_.imbalance_sweep.speeds_rad_s = box.speeds_rad_s;
+  base_ = Build(spec_, parallelism);
+}
+
+PlacedDriveline PidStudyModel::Build(const robust::NcvAmbDrivelineSpec& spec,
+                                     const parallel::Parallelism& parallelism) const {
+  PlacedDriveline p;
+  p.driveline = std::make_unique<robust::NcvAmbDriveline>(spec);
+  p.kinematics = robust::ComputeBoxKinematics(*p.driveline, box_, parallelism);
   if (criteria_.imbalance) {
     if (criteria_.imbalance_static_correction && !spec.static_correction) {
       robust::NcvAmbDrivelineSpec corrected = spec;
       corrected.static_correction = true;
-      corrected_ = std::make_unique<robust::NcvAmbDriveline>(corrected);
+      p.corrected = std::make_unique<robust::NcvAmbDriveline>(corrected);
     }
-    // The sweep's base speeds are the box's (the refinement adds critical and peak speeds).
-    criteria_.imbalance_sweep.speeds_rad_s = box.speeds_rad_s;
-    excitation_ = robust::ReferenceExcitation(imbalance_driveline().fe_model(),
-                                              criteria_.reference_imbalance);
+    p.excitation = robust::ReferenceExcitation(p.imbalance_driveline().fe_model(),
+                                               criteria_.reference_imbalance);
   }
-  const control::LevitationLimit lev =
-      control::FindLevitationLimit(driveline_->NominalPlant(0.0).stiffness, driveline_->ambs());
-  levitation_kp_ = lev.kp_A_m;
+  const control::LevitationLimit lev = control::FindLevitationLimit(
+      p.driveline->NominalPlant(0.0).stiffness, p.driveline->ambs());
+  p.levitation_kp_A_m = lev.kp_A_m;
+  return p;
+}
+
+std::unique_ptr<PlacedDriveline> PidStudyModel::Place(
+    const std::vector<double>& positions_m) const {
+  DESIGN_THROW_UNLESS(positions_m.size() == spec_.ambs.size(),
+                      "PidStudyModel::Place: one position per AMB expected (" +
+                          std::to_string(spec_.ambs.size()) + ")");
+  robust::NcvAmbDrivelineSpec spec = spec_;
+  for (std::size_t k = 0; k < positions_m.size(); ++k) spec.ambs[k].at.x_m = positions_m[k];
+  // Moving an AMB moves the bending pairs past the torsion modes: where N would split a pair,
+  // the placement keeps the whole pair (N + 1 modes) rather than being refused.
+  spec.complete_repeated_groups = true;
+  std::string error;
+  DESIGN_THROW_UNLESS(spec.IsValid(&error), "AMB placement: " + error);
+  return std::make_unique<PlacedDriveline>(Build(spec, parallel::Parallelism{1}));
 }
 
 control::AxisControllerOptions PidStudyModel::Controller(double kp, double kd, double ki) const {
-  control::AxisControllerOptions c = base_;
+  control::AxisControllerOptions c = base_controller_;
   c.pid.kp_A_m = kp;
   c.pid.kd_A_s_m = kd;
   if (ki > 0) c.pid.ki_A_m_s = ki;
@@ -53,7 +83,7 @@ control::AxisControllerOptions PidStudyModel::Controller(double kp, double kd, d
 }
 
 robust::DrivelineOperatingPoint PidStudyModel::Point(const CriticalPoint& p) const {
-  robust::OperatingBox b = kinematics_.box;
+  robust::OperatingBox b = base_.kinematics.box;
   b.speeds_rad_s = {p.speed_rad_s};
   return b.Point(p.case_index);  // one speed: the point index is the case index
 }
@@ -61,13 +91,21 @@ robust::DrivelineOperatingPoint PidStudyModel::Point(const CriticalPoint& p) con
 DesignMetrics PidStudyModel::Evaluate(const control::AxisControllerOptions& controller,
                                       const std::vector<CriticalPoint>& points,
                                       robust::StabilityWorkspace* workspace) const {
+  return Evaluate(base_, controller, points, workspace);
+}
+
+DesignMetrics PidStudyModel::Evaluate(const PlacedDriveline& placed,
+                                      const control::AxisControllerOptions& controller,
+                                      const std::vector<CriticalPoint>& points,
+                                      robust::StabilityWorkspace* workspace) const {
+  const robust::NcvAmbDriveline& driveline = *placed.driveline;
   DesignMetrics m;
-  const control::AmbFeedback fb = control::UniformFeedback(driveline_->ambs(), controller);
-  m.kp_over_levitation = controller.pid.kp_A_m / levitation_kp_;
+  const control::AmbFeedback fb = control::UniformFeedback(driveline.ambs(), controller);
+  m.kp_over_levitation = controller.pid.kp_A_m / placed.levitation_kp_A_m;
   m.worst_exponent_per_s = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < points.size(); ++i) {
     const robust::DrivelinePeriodicPlant plant =
-        driveline_->Plant(Point(points[i]), kinematics_.cases[points[i].case_index]);
+        driveline.Plant(Point(points[i]), placed.kinematics.cases[points[i].case_index]);
     const robust::PointStability s = robust::EvaluatePointStability(plant, fb, floquet_, workspace);
     m.exponents_per_s.push_back(s.max_real_exponent_per_s);
     if (!(s.max_real_exponent_per_s <= m.worst_exponent_per_s)) {  // NaN propagates
@@ -82,12 +120,12 @@ DesignMetrics PidStudyModel::Evaluate(const control::AxisControllerOptions& cont
   m.peak_sensitivity = 0.0;
   for (double speed : criteria_.sensitivity_speeds_rad_s) {
     const control::ClosedLoop loop =
-        control::AssembleClosedLoop(driveline_->NominalPlant(speed), fb);
+        control::AssembleClosedLoop(driveline.NominalPlant(speed), fb);
     m.peak_sensitivity =
         std::max(m.peak_sensitivity, control::AxisSensitivities(loop, omegas).worst_peak_magnitude);
   }
   m.min_bending_damping_ratio = std::numeric_limits<double>::infinity();
-  for (const robust::NominalMode& mode : robust::NominalModalSummary(*driveline_, fb)) {
+  for (const robust::NominalMode& mode : robust::NominalModalSummary(driveline, fb)) {
     if (mode.kind == "bending") {
       m.min_bending_damping_ratio = std::min(m.min_bending_damping_ratio, mode.damping_ratio);
     }
@@ -95,16 +133,16 @@ DesignMetrics PidStudyModel::Evaluate(const control::AxisControllerOptions& cont
   // No underdamped bending mode at all: every bending mode is overdamped, which meets any bound.
   if (std::isinf(m.min_bending_damping_ratio)) m.min_bending_damping_ratio = 1.0;
   if (criteria_.imbalance) {
-    const robust::NcvAmbDriveline& d = imbalance_driveline();
+    const robust::NcvAmbDriveline& d = placed.imbalance_driveline();
     m.sweep = robust::EvaluateAmbImbalance(d, control::UniformFeedback(d.ambs(), controller),
-                                           excitation_, criteria_.imbalance_sweep);
+                                           placed.excitation, criteria_.imbalance_sweep);
     // No steady state without stability: NaN, which the driver's NaN policy moves away from.
     const double nan = std::numeric_limits<double>::quiet_NaN();
     m.max_current_ratio = m.sweep.stable ? m.sweep.max_current_ratio : nan;
     m.max_force_ratio = m.sweep.stable ? m.sweep.max_force_ratio : nan;
   }
   if (criteria_.placement) {
-    m.placement = robust::EvaluateFrequencyPlacement(*driveline_, fb, criteria_.placement_options);
+    m.placement = robust::EvaluateFrequencyPlacement(driveline, fb, criteria_.placement_options);
     m.min_frequency_separation = std::min(m.placement.min_separation, kNoModeSeparation);
   }
   return m;
@@ -115,29 +153,91 @@ double PidStudyModel::Objective(const DesignMetrics& m) const {
          criteria_.tie_break_weight * m.peak_sensitivity;
 }
 
+std::vector<double> GainSpace::Positions(const std::vector<double>& baseline,
+                                         const std::vector<double>& x) const {
+  std::vector<double> p = baseline;
+  for (std::size_t k = 0; k < amb_positions.size(); ++k) {
+    p.at(amb_positions[k].amb) = x.at(num_gains() + k);
+  }
+  return p;
+}
+
+double PlacementClearance(const robust::NcvAmbDrivelineSpec& spec,
+                          const std::vector<double>& positions_m, const PlacementLimits& limits) {
+  std::vector<robust::AmbSite> ambs = spec.ambs;
+  for (std::size_t k = 0; k < ambs.size(); ++k) ambs[k].at.x_m = positions_m.at(k);
+  return AmbPlacementClearance(spec.rotor, ambs, limits);
+}
+
 namespace {
 
 class PidEvaluator final : public optimize::Evaluator {
  public:
-  PidEvaluator(const PidStudyModel& model, const std::vector<CriticalPoint>& points, bool ki_free)
-      : model_(model), points_(points), ki_free_(ki_free) {}
+  PidEvaluator(const PidStudyModel& model, GainSpace space,
+               const std::vector<CriticalPoint>& points)
+      : model_(model), space_(std::move(space)), points_(points) {}
   void Evaluate(const optimize::DesignPoint& x, optimize::Evaluation* out) override {
+    const bool ki_free = space_.ki_free;
     const control::AxisControllerOptions c =
-        model_.Controller(x.continuous[0], x.continuous[1], ki_free_ ? x.continuous[2] : -1.0);
-    const DesignMetrics m = model_.Evaluate(c, points_, &workspace_);
+        model_.Controller(x.continuous[0], x.continuous[1], ki_free ? x.continuous[2] : -1.0);
+    const PlacedDriveline* placed = &model_.baseline();
+    double clearance = 0.0;
+    if (!space_.amb_positions.empty()) {
+      const std::vector<double> xs(x.continuous.data(), x.continuous.data() + x.continuous.size());
+      const std::vector<double> positions =
+          space_.Positions(model_.baseline().amb_positions_m(), xs);
+      clearance = PlacementClearance(model_.baseline().driveline->spec(), positions,
+                                     space_.placement);
+      if (clearance < 0) {
+        // Too close to a joint or another AMB: not a design to build.
+        FailedPlacement(clearance, out);
+        return;
+      }
+      if (!placed_ || positions != positions_) {
+        placed_.reset();
+        try {
+          placed_ = model_.Place(positions);
+        } catch (const InputError&) {
+          // A placement the model refuses (e.g. its basis would split a pair of repeated
+          // frequencies): not a design, as above.
+          FailedPlacement(clearance, out);
+          return;
+        }
+        positions_ = positions;
+      }
+      placed = placed_.get();
+    }
+    const DesignMetrics m = model_.Evaluate(*placed, c, points_, &workspace_);
     out->objectives = {m.worst_exponent_per_s, m.peak_sensitivity};
     out->constraints = {m.kp_over_levitation, m.min_bending_damping_ratio, m.peak_sensitivity};
     const Criteria& cr = model_.criteria();
     if (cr.max_current_ratio > 0) out->constraints.push_back(m.max_current_ratio);
     if (cr.max_force_ratio > 0) out->constraints.push_back(m.max_force_ratio);
     if (cr.min_frequency_separation > 0) out->constraints.push_back(m.min_frequency_separation);
+    if (!space_.amb_positions.empty()) out->constraints.push_back(clearance);
   }
 
  private:
+  /// Everything NaN but the clearance, which tells the driver the way back (NaN policy).
+  void FailedPlacement(double clearance, optimize::Evaluation* out) const {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    out->objectives = {nan, nan};
+    out->constraints.assign(NumConstraints(), nan);
+    out->constraints.back() = clearance;
+  }
+
+  std::size_t NumConstraints() const {
+    const Criteria& cr = model_.criteria();
+    return 3 + (cr.max_current_ratio > 0) + (cr.max_force_ratio > 0) +
+           (cr.min_frequency_separation > 0) + !space_.amb_positions.empty();
+  }
+
   const PidStudyModel& model_;
+  const GainSpace space_;
   const std::vector<CriticalPoint>& points_;
-  bool ki_free_;
   robust::StabilityWorkspace workspace_;
+  std::unique_ptr<PlacedDriveline> placed_;  // the last placement built, reused while it holds
+  std::vector<double> positions_;
 };
 
 }  // namespace
@@ -153,6 +253,14 @@ optimize::Problem MakeProblem(const PidStudyModel& model, const GainSpace& space
   if (space.ki_free) {
     p.space.continuous.push_back({"ki", "A/(m*s)", space.ki_lower_A_m_s, space.ki_upper_A_m_s,
                                   Scaling::kLog, initial.at(2)});
+  }
+  const std::vector<robust::AmbSite>& sites = model.driveline().spec().ambs;
+  for (std::size_t k = 0; k < space.amb_positions.size(); ++k) {
+    const AmbPositionRange& r = space.amb_positions[k];
+    DESIGN_THROW_UNLESS(r.amb < sites.size(), "GainSpace.amb_positions[" + std::to_string(k) +
+                                                  "]: no AMB " + std::to_string(r.amb));
+    p.space.continuous.push_back({sites[r.amb].name + "_position", "m", r.lower_m, r.upper_m,
+                                  Scaling::kLinear, initial.at(space.num_gains() + k)});
   }
   const Criteria& c = model.criteria();
   p.objectives = {
@@ -176,9 +284,12 @@ optimize::Problem MakeProblem(const PidStudyModel& model, const GainSpace& space
     p.constraints.push_back({"min_frequency_separation", "", optimize::Bound::kGreaterEqual,
                              c.min_frequency_separation, 0.01});
   }
-  const bool ki_free = space.ki_free;
-  p.make_evaluator = [&model, &points, ki_free]() -> std::unique_ptr<optimize::Evaluator> {
-    return std::make_unique<PidEvaluator>(model, points, ki_free);
+  if (!space.amb_positions.empty()) {
+    p.constraints.push_back(
+        {"amb_placement_clearance_m", "m", optimize::Bound::kGreaterEqual, 0.0, 0.05});
+  }
+  p.make_evaluator = [&model, space, &points]() -> std::unique_ptr<optimize::Evaluator> {
+    return std::make_unique<PidEvaluator>(model, space, points);
   };
   return p;
 }

@@ -405,19 +405,25 @@ optimize::DesignPoint MakeDesignPoint(const std::vector<DesignVariable>& variabl
   return point;
 }
 
-double AmbPlacementClearance(const Driveline& d, const PlacementLimits& limits) {
+double AmbPlacementClearance(const model::RotorSpec& structure,
+                             const std::vector<robust::AmbSite>& ambs,
+                             const PlacementLimits& limits) {
   double clearance = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < d.ambs.size(); ++i) {
-    const robust::AmbSite& a = d.ambs[i];
-    for (double j : JointPositions(d.structure, a.at.segment)) {
+  for (std::size_t i = 0; i < ambs.size(); ++i) {
+    const robust::AmbSite& a = ambs[i];
+    for (double j : JointPositions(structure, a.at.segment)) {
       clearance = std::min(clearance, std::abs(a.at.x_m - j) - limits.min_joint_clearance_m);
     }
-    for (std::size_t k = i + 1; k < d.ambs.size(); ++k) {
+    for (std::size_t k = i + 1; k < ambs.size(); ++k) {
       clearance =
-          std::min(clearance, std::abs(a.at.x_m - d.ambs[k].at.x_m) - limits.min_amb_spacing_m);
+          std::min(clearance, std::abs(a.at.x_m - ambs[k].at.x_m) - limits.min_amb_spacing_m);
     }
   }
   return clearance;
+}
+
+double AmbPlacementClearance(const Driveline& d, const PlacementLimits& limits) {
+  return AmbPlacementClearance(d.structure, d.ambs, limits);
 }
 
 }  // namespace design::parametric

@@ -131,6 +131,7 @@ NcvAmbDriveline::NcvAmbDriveline(const NcvAmbDrivelineSpec& spec) : spec_(spec) 
   analysis::ModalReductionOptions ro;
   ro.num_modes = spec.num_modes;
   ro.static_correction = spec.static_correction;
+  ro.complete_repeated_groups = spec.complete_repeated_groups;
   for (const AmbSite& site : spec.ambs) {
     ro.reference.push_back({site.at, model::Dof::kLateralY, k_ref});
     ro.reference.push_back({site.at, model::Dof::kLateralZ, k_ref});

@@ -35,6 +35,11 @@ struct ModalReductionOptions {
   std::vector<ReferenceSpring> reference;  ///< added to K for the basis only
   /// Add one static correction mode per reference spring (needs `reference`).
   bool static_correction{false};
+  /// When num_modes would cut through a repeated frequency, keep the whole repeated group (the
+  /// basis gets the group's end as its mode count) instead of refusing. For studies whose
+  /// designs reorder the modes (moving an AMB moves a bending pair past a torsion mode), so that
+  /// num_modes is the smallest count and no design is refused for its mode order.
+  bool complete_repeated_groups{false};
   /// Checks the options; names the bad field.
   bool IsValid(std::string* error) const;
 };

@@ -3,8 +3,9 @@
 // Floquet exponent over a set of critical operating points of the AMB-NCV driveline, and the
 // nominal constraints (levitation, bending damping, ISO 14839-3 sensitivity, AMB current and
 // force at a reference imbalance, frequency placement) — and the optimisation problem built on
-// it. The `pid_optimization` study kind reads its input into these and runs the active-set loop
-// (optimise over the critical set, verify over the full box, grow the set) on top of them.
+// it. The `pid_optimization` study kind reads its input into these and runs the robust driver
+// (robust_design.h: optimise over the critical set, verify over the full box, grow the set) on
+// top of them.
 
 #include <cstddef>
 #include <memory>
@@ -12,6 +13,8 @@
 #include <vector>
 
 #include "design/optimize/problem.h"
+#include "design/parametric/design_variables.h"
+#include "design/parametric/robust_design.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/robust_stability.h"
 
@@ -62,11 +65,9 @@ struct Criteria {
 /// Reported separation when no mode qualifies (FrequencyPlacementResult: +inf) [-].
 inline constexpr double kNoModeSeparation = 100.0;
 
-/// One operating point of the critical set: a speed and a kinematic case of the box.
-struct CriticalPoint {
-  double speed_rad_s{0.0};
-  std::size_t case_index{0};  ///< index into OperatingBoxKinematics::cases
-};
+/// One operating point of the critical set: a speed and a kinematic case of the box (the case
+/// indexes OperatingBoxKinematics::cases).
+using CriticalPoint = GridPoint;
 
 /// Everything one design gives.
 struct DesignMetrics {
@@ -86,30 +87,62 @@ struct DesignMetrics {
   control::FrequencyPlacementResult placement{};  ///< where it is
 };
 
-/// The immutable model of the study: driveline, box kinematics, levitation limit, criteria.
+/// The parts of the study's model that depend on where the AMBs are: the reduced driveline (and
+/// its static-corrected twin for the imbalance), the reference excitation on its FE model, the
+/// box kinematics and the levitation limit. Immutable.
+struct PlacedDriveline {
+  std::unique_ptr<robust::NcvAmbDriveline> driveline;
+  std::unique_ptr<robust::NcvAmbDriveline> corrected;  ///< imbalance basis, when asked for
+  analysis::SynchronousExcitation excitation{};        ///< the reference imbalance
+  robust::OperatingBoxKinematics kinematics{};
+  double levitation_kp_A_m{0.0};
+
+  /// The driveline the imbalance sweep uses (driveline or its static-corrected twin).
+  const robust::NcvAmbDriveline& imbalance_driveline() const {
+    return corrected ? *corrected : *driveline;
+  }
+  /// The AMB actuator-plane positions [m], in the spec's AMB order.
+  std::vector<double> amb_positions_m() const;
+};
+
+/// The immutable model of the study: driveline, box kinematics, levitation limit, criteria, at
+/// the baseline AMB placement, and the same at any other placement (Place).
 class PidStudyModel {
  public:
   PidStudyModel(const robust::NcvAmbDrivelineSpec& spec, const robust::OperatingBox& box,
                 control::AxisControllerOptions base_controller, Criteria criteria,
                 floquet::FloquetOptions floquet, const parallel::Parallelism& parallelism);
 
-  const robust::NcvAmbDriveline& driveline() const { return *driveline_; }
-  const robust::OperatingBoxKinematics& kinematics() const { return kinematics_; }
+  /// The baseline placement (the spec's AMB positions).
+  const PlacedDriveline& baseline() const { return base_; }
+  const robust::NcvAmbDriveline& driveline() const { return *base_.driveline; }
+  const robust::OperatingBoxKinematics& kinematics() const { return base_.kinematics; }
   const Criteria& criteria() const { return criteria_; }
   const floquet::FloquetOptions& floquet() const { return floquet_; }
-  double levitation_limit_kp_A_m() const { return levitation_kp_; }
+  double levitation_limit_kp_A_m() const { return base_.levitation_kp_A_m; }
   /// The driveline the imbalance sweep uses (driveline() or its static-corrected twin).
   const robust::NcvAmbDriveline& imbalance_driveline() const {
-    return corrected_ ? *corrected_ : *driveline_;
+    return base_.imbalance_driveline();
   }
+  /// The model with AMB k's actuator plane at positions_m[k] (same segments; the FE mesh gets
+  /// nodes there, the modal basis, kinematics and levitation limit are recomputed). The basis
+  /// keeps the spec's N modes, or N + 1 where N would split a pair of repeated frequencies (the
+  /// mode order changes with the placement). Throws InputError if a plane leaves its segment.
+  /// Sequential (called inside optimiser threads).
+  std::unique_ptr<PlacedDriveline> Place(const std::vector<double>& positions_m) const;
   /// The base controller with k_p, k_d (and k_I if ki_A_m_s > 0) replaced.
   control::AxisControllerOptions Controller(double kp_A_m, double kd_A_s_m,
                                             double ki_A_m_s = -1.0) const;
-  /// The operating point of a critical point.
+  /// The operating point of a critical point (the cases are the same at every placement).
   robust::DrivelineOperatingPoint Point(const CriticalPoint& p) const;
 
-  /// Evaluates a design over `points` (sequentially, with the caller's workspace).
+  /// Evaluates a design over `points` (sequentially, with the caller's workspace), at the
+  /// baseline placement or at `placed`.
   DesignMetrics Evaluate(const control::AxisControllerOptions& controller,
+                         const std::vector<CriticalPoint>& points,
+                         robust::StabilityWorkspace* workspace) const;
+  DesignMetrics Evaluate(const PlacedDriveline& placed,
+                         const control::AxisControllerOptions& controller,
                          const std::vector<CriticalPoint>& points,
                          robust::StabilityWorkspace* workspace) const;
 
@@ -118,29 +151,58 @@ class PidStudyModel {
   double Objective(const DesignMetrics& m) const;
 
  private:
-  std::unique_ptr<robust::NcvAmbDriveline> driveline_;
-  std::unique_ptr<robust::NcvAmbDriveline> corrected_;  // imbalance basis, when asked for
-  analysis::SynchronousExcitation excitation_;          // the reference imbalance
-  robust::OperatingBoxKinematics kinematics_;
-  control::AxisControllerOptions base_;
+  PlacedDriveline Build(const robust::NcvAmbDrivelineSpec& spec,
+                        const parallel::Parallelism& parallelism) const;
+
+  robust::NcvAmbDrivelineSpec spec_;
+  robust::OperatingBox box_;
+  control::AxisControllerOptions base_controller_;
   Criteria criteria_;
   floquet::FloquetOptions floquet_;
-  double levitation_kp_{0.0};
+  PlacedDriveline base_;
 };
 
-/// Design space of the study: k_p, k_d (and k_I when free), all log-scaled.
+/// A free AMB position: the actuator plane of AMB `amb` (index into the spec's AMBs) moves
+/// along its segment within [lower_m, upper_m] (global axial coordinate) [m].
+struct AmbPositionRange {
+  std::size_t amb{0};
+  double lower_m{0.0};
+  double upper_m{0.0};
+};
+
+/// Design space of the study: k_p, k_d (and k_I when free), all log-scaled, then the free AMB
+/// positions (linear), in the order of amb_positions.
 struct GainSpace {
   double kp_lower_A_m{1e3}, kp_upper_A_m{3.1623e6};
   double kd_lower_A_s_m{1.0}, kd_upper_A_s_m{1000.0};
   bool ki_free{false};
   double ki_lower_A_m_s{10.0}, ki_upper_A_m_s{1e4};
+  std::vector<AmbPositionRange> amb_positions{};
+  /// Spacing the free AMBs keep from joints, supports and each other (the constraint
+  /// amb_placement_clearance_m ≥ 0 when positions are free).
+  PlacementLimits placement{};
+
+  /// Number of gain variables (2 or 3); the positions follow them in a design vector.
+  std::size_t num_gains() const { return ki_free ? 3 : 2; }
+  /// The AMB positions of design vector `x` applied to `baseline` (all AMBs, spec order).
+  std::vector<double> Positions(const std::vector<double>& baseline,
+                                const std::vector<double>& x) const;
 };
+
+/// The smallest AMB clearance of a placement of `spec`'s AMBs (AmbPlacementClearance) [m].
+double PlacementClearance(const robust::NcvAmbDrivelineSpec& spec,
+                          const std::vector<double>& positions_m, const PlacementLimits& limits);
 
 /// The optimisation problem over `space` on the critical set `points` (objectives: worst exponent
 /// [1/s], peak sensitivity [-]; constraints: k_p / levitation limit ≥ factor, bending damping ≥
 /// bound, peak sensitivity ≤ bound, and when asked for: current ratio ≤ bound, force ratio ≤
-/// bound, frequency separation ≥ bound). `model` and `points` must outlive the problem. `initial`
-/// holds the start-0 values (k_p, k_d[, k_I]).
+/// bound, frequency separation ≥ bound, and with free AMB positions the placement clearance ≥ 0).
+/// `model`, `space` and `points` must outlive the problem. `initial` holds the start-0 values
+/// (k_p, k_d[, k_I][, positions]). With free positions every evaluation builds its placement
+/// (PidStudyModel::Place; the evaluator reuses it while the positions do not change); a placement
+/// with negative clearance, or one the model refuses (a modal basis that would split a pair of
+/// repeated frequencies), is not built: its metrics are NaN but the clearance, which the drivers
+/// then move away from (NanPolicy).
 optimize::Problem MakeProblem(const PidStudyModel& model, const GainSpace& space,
                               const std::vector<CriticalPoint>& points,
                               const std::vector<double>& initial);

@@ -122,5 +122,9 @@ optimize::DesignPoint MakeDesignPoint(const std::vector<DesignVariable>& variabl
 /// joint or support end of its segment and to every other AMB on the same shaft line, minus the
 /// corresponding limit [m]; ≥ 0 means the placement respects `limits`. +∞ without AMBs.
 double AmbPlacementClearance(const Driveline& driveline, const PlacementLimits& limits);
+/// The same for AMB sites on any rotor structure (e.g. a robust::NcvAmbDrivelineSpec's).
+double AmbPlacementClearance(const model::RotorSpec& structure,
+                             const std::vector<robust::AmbSite>& ambs,
+                             const PlacementLimits& limits);
 
 }  // namespace design::parametric

@@ -69,6 +69,9 @@ struct NcvAmbDrivelineSpec {
   /// 2: an ideal rotor's quadratic drag) [-], ≥ 0.
   double load_torque_speed_exponent{0.0};
   int num_modes{20};  ///< retained modes N (Ch. 4.2: 20), ≥ 1
+  /// Keep a whole repeated-frequency group where N would split it (N + 1 modes then; see
+  /// analysis::ModalReductionOptions::complete_repeated_groups) instead of refusing the model.
+  bool complete_repeated_groups{false};
   /// Modal damping ratio ζ_φ added to every torsion-dominated basis mode (more than half of its
   /// kinetic energy in torsion DOFs) as 2 ζ_φ ω_i on the mass-normalised mode [-], ≥ 0. The
   /// stiffness-proportional material damping ξK matched at bending frequencies leaves the

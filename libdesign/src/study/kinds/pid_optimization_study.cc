@@ -12,7 +12,9 @@
 //             the optimum over the full box (speeds refined at the optimum's own combination
 //             speeds); if the full-box worst exceeds the critical-set worst by more than the
 //             agreement tolerance, add the full box's worst points to the set and repeat.
-// The result says how many full-box verifications it took and whether they agreed.
+// The loop is the library's robust driver (parametric::SolveRobustDesign); this file gives it
+// the Configuration I problem and a journalled full-box verification. The result says how many
+// full-box verifications it took and whether they agreed.
 //
 // Objective. The worst exponent of a stable design is often set by a mode the AMBs cannot move
 // (the torsion mode on the load inertia, ≈ −ζ_φ ω ≈ −0.049 1/s; AMBs act laterally) — a plateau.
@@ -34,6 +36,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -55,6 +58,7 @@ namespace {
 using pid_optimization::CriticalPoint;
 using pid_optimization::DesignMetrics;
 using pid_optimization::PidStudyModel;
+using pid_optimization::PlacedDriveline;
 
 using units::kPi;
 constexpr double kRadToDeg = 180.0 / kPi;
@@ -117,6 +121,41 @@ nlohmann::json PointJson(const robust::DrivelineOperatingPoint& p) {
 }
 
 class PidOptimizationStudy final : public PreparedStudy {
+  /// The study's robust problem for parametric::SolveRobustDesign: the critical-set problem of
+  /// config1_pid and the journalled full-box verification, each kept in `boxes` by tag.
+  class PidRobustProblem final : public parametric::RobustDesignProblem {
+   public:
+    PidRobustProblem(const PidOptimizationStudy& study, RunContext& context,
+                     const PidStudyModel& model, std::map<std::string, FullBox>* boxes)
+        : study_(study), context_(context), model_(model), boxes_(boxes) {}
+    optimize::Problem Problem(const std::vector<CriticalPoint>& critical,
+                              const std::vector<double>& start) const override {
+      return pid_optimization::MakeProblem(model_, study_.in_.space, critical, start);
+    }
+    parametric::GridVerification Verify(const std::vector<double>& x,
+                                        const std::string& tag) const override {
+      FullBox& fb = (*boxes_)[tag];
+      parametric::GridVerification v;
+      const std::unique_ptr<PlacedDriveline> placed = study_.Place(model_, x);
+      v.complete = study_.VerifyFullBox(context_, model_, placed ? *placed : model_.baseline(),
+                                        study_.Controller(model_, x), tag, &fb);
+      if (!v.complete) return v;
+      const std::size_t ns = fb.box.speeds_rad_s.size();
+      for (std::size_t i = 0; i < fb.box.size(); ++i) {
+        v.points.push_back({fb.box.speeds_rad_s[i % ns], fb.box.CaseOf(i)});
+      }
+      v.values = fb.exponents;
+      v.worst = fb.worst;
+      return v;
+    }
+
+   private:
+    const PidOptimizationStudy& study_;
+    RunContext& context_;
+    const PidStudyModel& model_;
+    std::map<std::string, FullBox>* boxes_;
+  };
+
  public:
   explicit PidOptimizationStudy(Inputs in) : in_(std::move(in)) {}
 
@@ -151,26 +190,21 @@ class PidOptimizationStudy final : public PreparedStudy {
     const control::AxisControllerOptions thesis = in_.controller;
     std::vector<double> x = {thesis.pid.kp_A_m, thesis.pid.kd_A_s_m};
     if (in_.space.ki_free) x.push_back(thesis.pid.ki_A_m_s);
-
-    // Round 0: the Table 4.5 design over the full box.
-    FullBox thesis_box;
-    if (!VerifyFullBox(context, model, thesis, "full_box_thesis", &thesis_box)) {
-      return IncompleteStatus(context, {"full_box_thesis", {}, {}}, thesis_box.sweep);
+    for (const pid_optimization::AmbPositionRange& r : in_.space.amb_positions) {
+      x.push_back(in_.driveline.ambs[r.amb].at.x_m);
     }
-    std::vector<CriticalPoint> critical;
-    AddWorst(thesis_box, in_.initial_points, &critical);
 
-    nlohmann::json rounds = nlohmann::json::array();
-    optimize::OptimizeResult best;
-    FullBox best_box;
-    bool agreed = false;
-    int verifications = 1;  // the thesis design's
-    std::size_t evaluations = 0, replayed = 0;
-    std::vector<CriticalPoint> final_set;
-    for (int round = 1; round <= in_.max_rounds; ++round) {
-      final_set = critical;
-      const optimize::Problem problem =
-          pid_optimization::MakeProblem(model, in_.space, final_set, x);
+    // The robust driver: round 0 is the Table 4.5 design over the full box.
+    std::map<std::string, FullBox> boxes;  // every verification, by tag
+    const PidRobustProblem problem(*this, context, model, &boxes);
+    parametric::RobustDesignOptions ro;
+    ro.active_set.initial_points = in_.initial_points;
+    ro.active_set.points_added = in_.points_added;
+    ro.active_set.agreement_tolerance = in_.agreement_tolerance_per_s;
+    ro.active_set.max_rounds = in_.max_rounds;
+    ro.active_set.start_tag = "full_box_thesis";
+    ro.active_set.round_tag = "full_box_round";
+    ro.optimize = [&](int round) {
       optimize::OptimizeOptions o;
       o.driver.nlopt.algorithm = in_.algorithm;
       o.driver.nlopt.initial_step = in_.initial_step;
@@ -181,61 +215,63 @@ class PidOptimizationStudy final : public PreparedStudy {
       o.multistart.num_starts = in_.starts;
       o.multistart.seed = in_.seed;
       o.parallelism = context.options().parallelism;
-      const std::string history = "history_round" + std::to_string(round) + ".jsonl";
-      o.history.path = context.output().File(history);
+      o.history.path = context.output().File(HistoryFile(round));
       o.history.resume = context.options().resume;
       DESIGN_THROW_UNLESS(
           context.options().resume || !std::filesystem::exists(o.history.path),
           o.history.path + " exists: run with --resume to continue it, or choose another --out");
       o.cancel = context.cancel();
-      context.progress().Note("round " + std::to_string(round) + ": optimising over " +
-                              std::to_string(final_set.size()) + " critical points");
-      best = optimize::Optimize(problem, o);
-      evaluations += best.evaluations;
-      replayed += best.replayed;
-      if (best.status == optimize::Status::kCancelled || context.cancelled()) {
-        return {StudyStatus::Code::kPartial, "interrupted in round " + std::to_string(round) +
-                                                 "; evaluations so far are in " + o.history.path +
-                                                 "; run again with --resume to finish"};
-      }
-      if (best.best_evaluation.objectives.empty()) {
-        throw std::runtime_error("pid_optimization round " + std::to_string(round) +
-                                 ": no design was evaluated successfully (" + best.message + ")");
-      }
-      x.assign(best.best.continuous.data(),
-               best.best.continuous.data() + best.best.continuous.size());
-      const control::AxisControllerOptions c = Controller(model, x);
-      const std::string tag = "full_box_round" + std::to_string(round);
-      if (!VerifyFullBox(context, model, c, tag, &best_box)) {
-        return IncompleteStatus(context, {tag, {}, {}}, best_box.sweep);
-      }
-      ++verifications;
-      const double set_worst = best.best_evaluation.objectives[0];
-      nlohmann::json rj = {{"round", round},
-                           {"critical_points", final_set.size()},
-                           {"status", optimize::ToString(best.status)},
-                           {"message", best.message},
-                           {"kp_A_m", x[0]},
-                           {"kd_A_s_m", x[1]},
-                           {"objective_F", best.best_objective},
-                           {"feasible", best.feasible},
-                           {"critical_set_worst_exponent_per_s", set_worst},
-                           {"full_box_worst_exponent_per_s", best_box.worst},
-                           {"full_box_S", best_box.index},
-                           {"evaluations", best.evaluations},
-                           {"replayed", best.replayed},
-                           {"optimise_seconds", best.wall_seconds},
-                           {"history", history}};
-      if (in_.space.ki_free) rj["ki_A_m_s"] = x[2];
-      rounds.push_back(rj);
-      if (best_box.worst <= set_worst + in_.agreement_tolerance_per_s) {
-        agreed = true;
-        break;
-      }
-      const std::size_t before = critical.size();
-      AddWorst(best_box, in_.points_added, &critical);
-      if (critical.size() == before) break;  // nothing new to add: cannot improve the set
+      return o;
+    };
+    ro.note = [&](const std::string& m) { context.progress().Note(m); };
+    ro.cancelled = [&] { return context.cancelled(); };
+    const parametric::RobustDesignResult robust = parametric::SolveRobustDesign(problem, x, ro);
+    using RobustStatus = parametric::RobustDesignResult::Status;
+    if (robust.status == RobustStatus::kIncomplete) {
+      return IncompleteStatus(context, {robust.incomplete_tag, {}, {}},
+                              boxes[robust.incomplete_tag].sweep);
     }
+    if (robust.status == RobustStatus::kCancelled) {
+      return {StudyStatus::Code::kPartial,
+              "interrupted in round " + std::to_string(robust.interrupted_round) +
+                  "; evaluations so far are in " +
+                  context.output().File(HistoryFile(robust.interrupted_round)) +
+                  "; run again with --resume to finish"};
+    }
+    if (robust.status == RobustStatus::kFailed) {
+      throw std::runtime_error("pid_optimization " + robust.message);
+    }
+    const FullBox& thesis_box = boxes.at(ro.active_set.start_tag);
+    nlohmann::json rounds = nlohmann::json::array();
+    for (const parametric::RobustRound& rr : robust.rounds) {
+      const FullBox& fb = boxes.at(ro.active_set.round_tag + std::to_string(rr.round));
+      nlohmann::json rj = {{"round", rr.round},
+                           {"critical_points", rr.critical_points},
+                           {"status", optimize::ToString(rr.result.status)},
+                           {"message", rr.result.message},
+                           {"kp_A_m", rr.x[0]},
+                           {"kd_A_s_m", rr.x[1]},
+                           {"objective_F", rr.result.best_objective},
+                           {"feasible", rr.result.feasible},
+                           {"critical_set_worst_exponent_per_s", rr.set_worst},
+                           {"full_box_worst_exponent_per_s", fb.worst},
+                           {"full_box_S", fb.index},
+                           {"evaluations", rr.result.evaluations},
+                           {"replayed", rr.result.replayed},
+                           {"optimise_seconds", rr.result.wall_seconds},
+                           {"history", HistoryFile(rr.round)}};
+      if (in_.space.ki_free) rj["ki_A_m_s"] = rr.x[2];
+      if (!in_.space.amb_positions.empty()) rj["amb_positions_m"] = PositionsJson(model, rr.x);
+      rounds.push_back(rj);
+    }
+    const parametric::RobustRound& last = robust.rounds.back();
+    const optimize::OptimizeResult& best = last.result;
+    const FullBox& best_box = boxes.at(ro.active_set.round_tag + std::to_string(last.round));
+    x = robust.x;
+    const bool agreed = robust.status == RobustStatus::kAgreed;
+    const int verifications = robust.verifications;
+    const std::size_t evaluations = robust.evaluations, replayed = robust.replayed;
+    const std::vector<CriticalPoint>& final_set = robust.final_set;
     j["rounds"] = rounds;
     j["full_box_verifications"] = verifications;
     j["verification_agreed"] = agreed;
@@ -253,13 +289,27 @@ class PidOptimizationStudy final : public PreparedStudy {
     // Both designs on the final critical set and over their full boxes.
     robust::StabilityWorkspace ws;
     const control::AxisControllerOptions opt = Controller(model, x);
+    const std::unique_ptr<PlacedDriveline> placed_opt = Place(model, x);
+    const PlacedDriveline& at_opt = placed_opt ? *placed_opt : model.baseline();
     const DesignMetrics mt = model.Evaluate(thesis, final_set, &ws);
-    const DesignMetrics mo = model.Evaluate(opt, final_set, &ws);
-    j["thesis_design"] = DesignJson(model, thesis, mt, thesis_box);
-    j["optimised_design"] = DesignJson(model, opt, mo, best_box);
+    const DesignMetrics mo = model.Evaluate(at_opt, opt, final_set, &ws);
+    j["thesis_design"] = DesignJson(model, model.baseline(), thesis, mt, thesis_box);
+    j["optimised_design"] = DesignJson(model, at_opt, opt, mo, best_box);
     if (in_.criteria.imbalance) {
       WriteImbalanceTable(context, model, thesis, mt, "imbalance_thesis.csv");
       WriteImbalanceTable(context, model, opt, mo, "imbalance_optimised.csv");
+    }
+    if (!in_.space.amb_positions.empty()) {
+      // The optimised gains with the AMBs where the baseline has them (Table 4.2 for the
+      // built-in driveline): what the placement adds beyond the gains.
+      const std::string tag = "full_box_baseline_positions";
+      FullBox fb;
+      if (!VerifyFullBox(context, model, model.baseline(), opt, tag, &fb)) {
+        return IncompleteStatus(context, {tag, {}, {}}, fb.sweep);
+      }
+      const DesignMetrics mb = model.Evaluate(opt, final_set, &ws);
+      j["optimised_gains_at_baseline_positions"] =
+          DesignJson(model, model.baseline(), opt, mb, fb);
     }
     nlohmann::json cons = nlohmann::json::array();
     for (const optimize::ConstraintReport& r : best.constraints) {
@@ -286,13 +336,37 @@ class PidOptimizationStudy final : public PreparedStudy {
   }
 
  private:
+  /// The optimiser's journal of round `round`.
+  static std::string HistoryFile(int round) {
+    return "history_round" + std::to_string(round) + ".jsonl";
+  }
+
+  /// The placement of design vector `x`: null when the study frees no AMB position (the
+  /// baseline's), else built (PidStudyModel::Place).
+  std::unique_ptr<PlacedDriveline> Place(const PidStudyModel& model,
+                                         const std::vector<double>& x) const {
+    if (in_.space.amb_positions.empty()) return nullptr;
+    return model.Place(in_.space.Positions(model.baseline().amb_positions_m(), x));
+  }
+
   control::AxisControllerOptions Controller(const PidStudyModel& model,
                                             const std::vector<double>& x) const {
     return model.Controller(x[0], x[1], in_.space.ki_free ? x[2] : -1.0);
   }
 
-  nlohmann::json DesignJson(const PidStudyModel& model, const control::AxisControllerOptions& c,
-                            const DesignMetrics& m, const FullBox& fb) const {
+  /// The free AMB positions of design vector `x`, by AMB name [m].
+  nlohmann::json PositionsJson(const PidStudyModel& model, const std::vector<double>& x) const {
+    nlohmann::json j = nlohmann::json::object();
+    const std::vector<robust::AmbSite>& sites = model.driveline().spec().ambs;
+    for (std::size_t k = 0; k < in_.space.amb_positions.size(); ++k) {
+      j[sites[in_.space.amb_positions[k].amb].name] = x[in_.space.num_gains() + k];
+    }
+    return j;
+  }
+
+  nlohmann::json DesignJson(const PidStudyModel& model, const PlacedDriveline& placed,
+                            const control::AxisControllerOptions& c, const DesignMetrics& m,
+                            const FullBox& fb) const {
     nlohmann::json j = {
         {"kp_A_m", c.pid.kp_A_m},
         {"kd_A_s_m", c.pid.kd_A_s_m},
@@ -310,6 +384,12 @@ class PidOptimizationStudy final : public PreparedStudy {
          std::string(1, control::IsoZoneLetter(control::IsoSensitivityZone(m.peak_sensitivity)))},
         {"min_bending_damping_ratio", m.min_bending_damping_ratio},
         {"kp_over_levitation_limit", m.kp_over_levitation}};
+    if (!in_.space.amb_positions.empty()) {
+      nlohmann::json at = nlohmann::json::object();
+      for (const robust::AmbSite& site : placed.driveline->spec().ambs) at[site.name] = site.at.x_m;
+      j["amb_positions_m"] = at;
+      j["levitation_limit_kp_A_m"] = placed.levitation_kp_A_m;
+    }
     const pid_optimization::Criteria& cr = model.criteria();
     if (cr.imbalance) {
       nlohmann::json ambs = nlohmann::json::array();
@@ -383,35 +463,15 @@ class PidOptimizationStudy final : public PreparedStudy {
     context.output().WriteTable(file, t);
   }
 
-  /// Adds up to `count` of the worst points of `fb` (unstable first) not yet in the set.
-  static void AddWorst(const FullBox& fb, int count, std::vector<CriticalPoint>* set) {
-    std::vector<std::size_t> order(fb.exponents.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return fb.exponents[a] > fb.exponents[b];
-    });
-    int added = 0;
-    for (std::size_t i : order) {
-      if (added >= count) break;
-      const CriticalPoint p{fb.box.speeds_rad_s[i % fb.box.speeds_rad_s.size()], fb.box.CaseOf(i)};
-      const bool present = std::any_of(set->begin(), set->end(), [&](const CriticalPoint& q) {
-        return q.case_index == p.case_index && q.speed_rad_s == p.speed_rad_s;
-      });
-      if (present) continue;
-      set->push_back(p);
-      ++added;
-    }
-  }
-
   /// The full box of a design as the study judges it: the [box] grid with its speeds refined at
   /// the design's own nominal combination speeds (RefineSpeedsAtCombinations) when [box]
   /// refine_speeds. The kinematic cases are speed-independent and taken from the model. The
   /// verification and the full-box map both use this, so a map cell at a verified design is
   /// that design's verification.
-  robust::OperatingBoxKinematics DesignBox(const PidStudyModel& model,
+  robust::OperatingBoxKinematics DesignBox(const PlacedDriveline& placed,
                                            const control::AmbFeedback& fb) const {
     return robust::DesignBoxKinematics(
-        model.driveline(), fb, model.kinematics(),
+        *placed.driveline, fb, placed.kinematics,
         in_.refine_speeds ? in_.box.speeds_rad_s : std::vector<double>{});
   }
 
@@ -419,11 +479,11 @@ class PidOptimizationStudy final : public PreparedStudy {
   /// (resumable). S and the worst point as robust::SummarizeRobustStability (Eq. 4.29). Returns
   /// false if the sweep did not complete.
   bool VerifyFullBox(RunContext& context, const PidStudyModel& model,
-                     const control::AxisControllerOptions& c, const std::string& name,
-                     FullBox* out) const {
-    const robust::NcvAmbDriveline& d = model.driveline();
+                     const PlacedDriveline& placed, const control::AxisControllerOptions& c,
+                     const std::string& name, FullBox* out) const {
+    const robust::NcvAmbDriveline& d = *placed.driveline;
     const control::AmbFeedback fb = control::UniformFeedback(d.ambs(), c);
-    const robust::OperatingBoxKinematics kin = DesignBox(model, fb);
+    const robust::OperatingBoxKinematics kin = DesignBox(placed, fb);
     const robust::OperatingBox& box = kin.box;
     out->box = box;
     SweepSpec spec{name,
@@ -566,7 +626,7 @@ class PidOptimizationStudy final : public PreparedStudy {
           }
           // Full box: the library's box loop (with its early stop) on the design's own box.
           const control::AmbFeedback fb = control::UniformFeedback(d.ambs(), c);
-          const robust::OperatingBoxKinematics kin = DesignBox(model, fb);
+          const robust::OperatingBoxKinematics kin = DesignBox(model.baseline(), fb);
           robust::RobustStabilityOptions ro;
           ro.floquet = model.floquet();
           ro.decide_verdicts_first = true;  // S and margin as brute force, cheaper
@@ -776,7 +836,10 @@ class PidOptimizationKind final : public StudyKind {
            "      optional if [driveline.controller])\n"
            "[box] speed_rpm, load_torque_Nm, misalignment_deg, temperature_deviation_degF?,\n"
            "      misalignment_plane_deg?, refine_speeds\n"
-           "[design_space] kp_A_m = [lo, hi], kd_A_s_m = [lo, hi], ki_free, ki_A_m_s = [lo, hi]\n"
+           "[design_space] kp_A_m = [lo, hi], kd_A_s_m = [lo, hi], ki_free, ki_A_m_s = [lo, hi],\n"
+           "      min_joint_clearance_m, min_amb_spacing_m (with free AMB positions)\n"
+           "[[design_space.amb_positions]]? amb = \"AMB1\", range_m = [lo, hi] (the actuator\n"
+           "      plane moves along its segment; no (kp, kd) map then)\n"
            "[objective]? exponent_scale_per_s, tie_break_weight\n"
            "[constraints]? levitation_factor, min_bending_damping_ratio, max_peak_sensitivity,\n"
            "      sensitivity_speeds_rpm, sensitivity_points, max_current_ratio?,\n"
@@ -823,6 +886,43 @@ class PidOptimizationKind final : public StudyKind {
       if (!(ki[0] < ki[1])) s.Fail("ki_A_m_s", "lower bound must be below the upper");
       in.space.ki_lower_A_m_s = ki[0];
       in.space.ki_upper_A_m_s = ki[1];
+    }
+    // Free AMB positions ([[design_space.amb_positions]]): each range on its AMB's segment,
+    // the sensor plane included, and clear of the segment's ends by the joint clearance.
+    in.space.placement.min_joint_clearance_m =
+        s.Quantity("min_joint_clearance_m", unit::kMetre, Range::Closed(0, 100),
+                   in.space.placement.min_joint_clearance_m);
+    in.space.placement.min_amb_spacing_m =
+        s.Quantity("min_amb_spacing_m", unit::kMetre, Range::Closed(0, 100),
+                   in.space.placement.min_amb_spacing_m);
+    const std::vector<robust::AmbSite>& sites = in.driveline.ambs;
+    const std::vector<Table> free = s.TableArray("amb_positions", 0, sites.size());
+    for (const Table& t : free) {
+      const std::string name = t.String("amb");
+      std::size_t k = 0;
+      while (k < sites.size() && sites[k].name != name) ++k;
+      if (k == sites.size()) {
+        std::string names;
+        for (const robust::AmbSite& a : sites) names += (names.empty() ? "" : ", ") + a.name;
+        t.Fail("amb", "no AMB called \"" + name + "\" in the driveline (it has " + names + ")");
+      }
+      for (const pid_optimization::AmbPositionRange& r : in.space.amb_positions) {
+        if (r.amb == k) t.Fail("amb", "AMB \"" + name + "\" is freed twice");
+      }
+      const model::SegmentSpec& seg = in.driveline.rotor.segments[sites[k].at.segment];
+      const double c = in.space.placement.min_joint_clearance_m;
+      const double lo = seg.start_m + c, hi = seg.start_m + seg.length_m - c;
+      const double offset = sites[k].amb.sensor_offset_m;
+      const double hi_plane = std::min(hi, hi - offset), lo_plane = std::max(lo, lo - offset);
+      const std::vector<double> range = t.Quantities(
+          "range_m", unit::kMetre, Range::Closed(lo_plane, hi_plane), 2, 2);
+      if (!(range[0] < range[1])) t.Fail("range_m", "lower bound must be below the upper");
+      const double x0 = sites[k].at.x_m;
+      if (!(x0 >= range[0] && x0 <= range[1])) {
+        t.Fail("range_m", "the reference position of " + name + " (" + Format(x0) +
+                              " m) must lie inside the range (it is start 0)");
+      }
+      in.space.amb_positions.push_back({k, range[0], range[1]});
     }
     auto inside = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
     if (!inside(in.controller.pid.kp_A_m, kp[0], kp[1]) ||
@@ -911,6 +1011,17 @@ class PidOptimizationKind final : public StudyKind {
                 "applies to over = \"full_box\" only (the critical-set map "
                 "evaluates every point anyway)");
       }
+    }
+    if (!in.space.amb_positions.empty() && in.map_count > 0) {
+      // The (kp, kd) map holds the AMBs where the baseline has them, which is not where the
+      // optimised design has them: it would mark that design on a map it is not part of.
+      const auto m = root.OptionalSubtable("map");
+      if (m && m->Has("count")) {
+        m->Fail("count",
+                "the (kp, kd) map is drawn at one AMB placement; with free AMB positions "
+                "([[design_space.amb_positions]]) set count = 0 (or leave [map] out)");
+      }
+      in.map_count = 0;
     }
     if (const auto f = root.OptionalSubtable("floquet")) ReadFloquetOptions(*f, &in.floquet);
     if (!in.driveline.IsValid(&error)) root.Fail("driveline", error);

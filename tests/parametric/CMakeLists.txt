@@ -3,3 +3,4 @@ design_test(parametric_shipped SOURCES shipped_laminate_test.cc DEPS design::stu
 design_test(parametric_design_problem SOURCES design_problem_test.cc DEPS design::parametric)
 design_test(parametric_design_optimization_study SOURCES design_optimization_study_test.cc DEPS design::study)
 design_test(parametric_robust_design SOURCES robust_design_test.cc DEPS design::parametric)
+design_test(parametric_evaluator_gradients SOURCES evaluator_gradient_test.cc DEPS design::parametric)

@@ -85,5 +85,58 @@ TEST_F(DesignOptimizationStudy, ResumeReplaysTheHistoryAndARunWithoutResumeKeeps
   EXPECT_EQ(again["optimum"], first["optimum"]);
 }
 
+// smoke.toml with its [driver] table replaced by `driver`, written into `dir`.
+fs::path WithDriver(const fs::path& dir, const std::string& driver) {
+  std::ifstream in(Smoke());
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::size_t from = s.find("[driver]"), to = s.find("[map]");
+  s.replace(from, to - from, driver + "\n\n");
+  fs::create_directories(dir);
+  const fs::path file = dir / "study.toml";
+  std::ofstream(file) << s;
+  return file;
+}
+
+// Ipopt (central differences) from the study file reaches the optimum COBYLA finds.
+TEST_F(DesignOptimizationStudy, IpoptFromTheStudyFileReachesTheSameOptimum) {
+  const nlohmann::json cobyla = Results(RunSmoke(dir_ / "cobyla", 2, false));
+  RunOptions o;
+  o.output_dir = (dir_ / "ipopt").string();
+  o.parallelism.num_threads = 2;
+  o.plots.enabled = false;
+  SilentProgress progress;
+  const fs::path file = WithDriver(
+      dir_, "[driver]\nalgorithm = \"ipopt\"\nmax_evaluations = 200\ntolerance = 1e-9\n");
+  const nlohmann::json ipopt =
+      Results(RunStudyFile(BuiltinStudies(), file.string(), o, progress));
+  EXPECT_NE(ipopt["driver"].get<std::string>().find("Ipopt"), std::string::npos);
+  ASSERT_TRUE(ipopt["feasible"].get<bool>()) << ipopt["message"];
+  const double mc = cobyla["optimum"]["shaft_mass_kg"]["value"];
+  const double mi = ipopt["optimum"]["shaft_mass_kg"]["value"];
+  std::cout << "[ achieved ] Ipopt " << mi << " kg vs COBYLA " << mc << " kg\n";
+  EXPECT_NEAR(mi / mc, 1.0, 1e-3);
+}
+
+TEST_F(DesignOptimizationStudy, DriverKeysOfAnotherAlgorithmAreRefused) {
+  auto error_of = [&](const std::string& driver) -> std::string {
+    try {
+      ValidateStudyFile(BuiltinStudies(), WithDriver(dir_, driver).string());
+    } catch (const StudyFileError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error_of("[driver]\nalgorithm = \"slsqp\"\ndifference_step = 1e-5"), "");
+  const std::string tol = error_of("[driver]\nalgorithm = \"cobyla\"\ntolerance = 1e-9");
+  EXPECT_NE(tol.find("tolerance"), std::string::npos) << tol;
+  EXPECT_NE(tol.find("ipopt"), std::string::npos) << tol;
+  const std::string step = error_of("[driver]\ndifference_step = 1e-5");
+  EXPECT_NE(step.find("difference_step"), std::string::npos) << step;
+  const std::string range = error_of("[driver]\nalgorithm = \"ipopt\"\ndifference_step = 0.5");
+  EXPECT_NE(range.find("0.1"), std::string::npos) << range;
+}
+
 }  // namespace
 }  // namespace design::study

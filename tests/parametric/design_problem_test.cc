@@ -8,60 +8,12 @@
 #include <cmath>
 
 #include "design/control/amb.h"
+#include "test_designs.h"
 
 namespace design::parametric {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180;
-constexpr double kLength = 3.0;
-
-// An aluminium tube (Table 4.1), pinned-pinned laterally, torsion and axial held at x = 0.
-Design AluminiumTube(int elements = 16) {
-  Design d;
-  Driveline& dl = d.driveline;
-  dl.build.element.theory = model::BeamTheory::kEulerBernoulli;
-  material::ShaftMaterial m;
-  m.name = "Al";
-  m.density_kg_m3 = 2800;
-  m.youngs_modulus_Pa = 75e9;
-  m.shear_modulus_Pa = 27e9;
-  dl.materials.push_back(m);
-  model::SegmentSpec s;
-  s.name = "tube";
-  s.length_m = kLength;
-  s.num_elements = elements;
-  dl.structure.segments.push_back(s);
-  dl.walls.push_back({0, 0.1143, 1.651e-3});
-  using model::Dof;
-  dl.structure.constraints.push_back(
-      {{0, 0.0}, {Dof::kAxial, Dof::kLateralY, Dof::kLateralZ, Dof::kTorsion}});
-  dl.structure.constraints.push_back({{0, kLength}, {Dof::kLateralY, Dof::kLateralZ}});
-  dl.controller.pid.kp_A_m = 15000;
-  dl.controller.pid.kd_A_s_m = 10;
-  return d;
-}
-
-// The same tube of the Table 5.1 ply in [theta, -theta, -90, 90], each ply `ply_m` thick.
-Design FmcTube(double theta, double ply_m) {
-  Design d = AluminiumTube();
-  material::ShaftMaterial fmc;
-  fmc.name = "FMC";
-  fmc.layup =
-      material::MakeLayup(material::OrthotropicPly{1650, 115e9, 0.275e9, 0.250e9, 0.38, 0, 0, 0},
-                          {theta, -theta, -90 * kDeg, 90 * kDeg}, ply_m);
-  d.driveline.materials = {fmc};
-  d.driveline.walls[0].material = 0;
-  return d;
-}
-
-// An AMB called "AMB" at x on the tube, Table 4.2 data.
-robust::AmbSite Amb(double x_m) {
-  robust::AmbSite a;
-  a.name = "AMB";
-  a.at = {0, x_m};
-  return a;
-}
+using namespace test_designs;
 
 optimize::OptimizeOptions Options(int threads = 1, int starts = 1) {
   optimize::OptimizeOptions o;

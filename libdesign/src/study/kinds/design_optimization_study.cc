@@ -86,8 +86,11 @@ parametric::DesignVariable ReadVariable(const Table& t) {
 
 struct Inputs {
   parametric::DesignProblem problem;
+  optimize::Driver driver{optimize::Driver::kNlopt};
   optimize::NloptAlgorithm algorithm{optimize::NloptAlgorithm::kCobyla};
   int max_evaluations{200};
+  double ipopt_tolerance{1e-8};
+  double difference_step{1e-6};  // finite differences of the gradient-based drivers [scaled]
   int starts{1};
   std::uint64_t seed{1};
   double initial_step{0.1};
@@ -107,6 +110,10 @@ class DesignOptimizationStudy final : public PreparedStudy {
   StudyStatus Run(RunContext& context) const override {
     const parametric::DesignProblem& p = in_.problem;
     optimize::OptimizeOptions o;
+    o.driver.driver = in_.driver;
+    o.driver.ipopt.tolerance = in_.ipopt_tolerance;
+    o.driver.ipopt.max_iterations = in_.max_evaluations;
+    o.driver.differences.step = in_.difference_step;
     o.driver.nlopt.algorithm = in_.algorithm;
     o.driver.nlopt.initial_step = in_.initial_step;
     o.driver.max_evaluations = in_.max_evaluations;
@@ -155,6 +162,10 @@ class DesignOptimizationStudy final : public PreparedStudy {
   void WriteResults(RunContext& context, const parametric::DesignSolution& s) const {
     const parametric::DesignProblem& p = in_.problem;
     nlohmann::json& j = context.results();
+    j["driver"] = in_.driver == optimize::Driver::kIpopt
+                      ? std::string("Ipopt (central differences, step ") +
+                            std::to_string(in_.difference_step) + " scaled)"
+                      : std::string("NLopt ") + optimize::ToString(in_.algorithm);
     j["status"] = optimize::ToString(s.result.status);
     j["message"] = s.result.message;
     j["feasible"] = s.result.feasible;
@@ -378,8 +389,10 @@ class DesignOptimizationKind final : public StudyKind {
            "[[constraints]]? evaluator, min or max, scale?\n"
            "[settings]? design_torque_Nm, temperature_deviation_degF (axis), speed_rpm,\n"
            "      damping_max_frequency_Hz, min_joint_clearance_m, min_amb_spacing_m\n"
-           "[driver]? algorithm (cobyla | bobyqa | sbplx), max_evaluations, starts, seed,\n"
-           "      initial_step, x_tolerance, f_tolerance\n"
+           "[driver]? algorithm (cobyla | bobyqa | sbplx: derivative-free; slsqp | ipopt:\n"
+           "      gradients by central differences, for smooth evaluators), max_evaluations,\n"
+           "      starts, seed, initial_step, x_tolerance, f_tolerance, difference_step\n"
+           "      (slsqp/ipopt, scaled units), tolerance (ipopt)\n"
            "[map]? x, y (variable names), count";
   }
 
@@ -440,10 +453,25 @@ class DesignOptimizationKind final : public StudyKind {
     }
 
     if (const auto dr = root.OptionalSubtable("driver")) {
-      const std::string a = dr->Choice("algorithm", {"cobyla", "bobyqa", "sbplx"}, "cobyla");
+      const std::string a =
+          dr->Choice("algorithm", {"cobyla", "bobyqa", "sbplx", "slsqp", "ipopt"}, "cobyla");
       in.algorithm = a == "bobyqa"  ? optimize::NloptAlgorithm::kBobyqa
                      : a == "sbplx" ? optimize::NloptAlgorithm::kSbplx
+                     : a == "slsqp" ? optimize::NloptAlgorithm::kSlsqp
                                     : optimize::NloptAlgorithm::kCobyla;
+      // Ipopt (interior point, limited-memory Hessian) for smooth problems; its starts run one
+      // after another (Ipopt 3.11 is not thread-safe), the finite differences in parallel.
+      if (a == "ipopt") in.driver = optimize::Driver::kIpopt;
+      const bool gradients = a == "slsqp" || a == "ipopt";
+      if (!gradients && dr->Has("difference_step")) {
+        dr->Fail("difference_step", "applies to the gradient-based drivers (slsqp, ipopt) only");
+      }
+      in.difference_step = dr->Number("difference_step", Range::Closed(1e-10, 0.1), 1e-6);
+      if (a != "ipopt" && dr->Has("tolerance")) {
+        dr->Fail("tolerance", "applies to algorithm = \"ipopt\" only (the others stop on "
+                              "x_tolerance and f_tolerance)");
+      }
+      in.ipopt_tolerance = dr->Number("tolerance", Range::Closed(1e-14, 1), 1e-8);
       in.max_evaluations = static_cast<int>(dr->Integer("max_evaluations", 1, 1000000, 200));
       in.starts = static_cast<int>(dr->Integer("starts", 1, 10000, 1));
       in.seed = static_cast<std::uint64_t>(dr->Integer("seed", 0, 1LL << 62, 1));

@@ -12,6 +12,7 @@
 
 #include "control_test_util.h"
 #include "design/control/closed_loop_modes.h"
+#include "design/control/frequency_response.h"
 #include "design/core/error.h"
 #include "design/core/units.h"
 #include "rigid_rotor_fixture.h"
@@ -422,6 +423,24 @@ TEST(ControlClosedLoop, PortsAndValidation) {
   fb.ambs[1].sensor_rows = Eigen::MatrixXd::Zero(2, 3);
   EXPECT_FALSE(fb.IsValid(4, &error));
   EXPECT_EQ(error, "ambs[1].sensor_rows must be 2 x 4");
+}
+
+// A large, perfectly conditioned E with small entries (as a mass matrix in kg with many DOFs):
+// det E = 1e-3^400 underflows to 0, which must not read as singular; the eigenvalues of
+// (1e-3 I)⁻¹ A are 1e3 × those of A, and the frequency response 1e-3-scaled likewise.
+TEST(ControlClosedLoop, SmallEntriesInALargeDescriptorAreNotSingular) {
+  const int n = 400;
+  const Eigen::MatrixXd E = 1e-3 * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd A = -Eigen::VectorXd::LinSpaced(n, 1.0, 2.0).asDiagonal().toDenseMatrix();
+  const Eigen::VectorXcd ev = DescriptorEigenvalues(E, A);
+  EXPECT_NEAR(ev.real().maxCoeff(), -1e3, 1e-9);
+  EXPECT_NEAR(ev.real().minCoeff(), -2e3, 1e-9);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, 1);
+  B(0, 0) = 1.0;
+  const Eigen::MatrixXd C = B.transpose();
+  const std::vector<Eigen::MatrixXcd> h = DescriptorFrequencyResponse(E, A, B, C, {}, {0.0});
+  EXPECT_NEAR(std::abs(h[0](0, 0)), 1.0, 1e-12);  // (0 − A/1e-3·1e-3)⁻¹ = 1 for the first state
+  EXPECT_THROW(DescriptorEigenvalues(Eigen::MatrixXd::Zero(n, n), A), InputError);
 }
 
 }  // namespace

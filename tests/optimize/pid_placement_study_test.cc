@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -45,20 +46,20 @@ robust::OperatingBox SmallBox() {
   return box;
 }
 
-robust::NcvAmbDrivelineSpec TenModes() {
+robust::NcvAmbDrivelineSpec NineModes() {
   robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
   spec.num_modes = 9;
   return spec;
 }
 
 TEST(PidPlacement, PlaceEqualsADrivelineBuiltFromTheEditedSpecAndMovesTheNode) {
-  const PidStudyModel model(TenModes(), SmallBox(), {}, {}, {}, parallel::Parallelism{1});
+  const PidStudyModel model(NineModes(), SmallBox(), {}, {}, {}, parallel::Parallelism{1});
   const std::vector<double> baseline = model.baseline().amb_positions_m();
   ASSERT_EQ(baseline, (std::vector<double>{1.33, 3.67, 5.34}));
 
   const std::vector<double> moved = {0.8, 3.67, 5.34};
   const std::unique_ptr<PlacedDriveline> placed = model.Place(moved);
-  robust::NcvAmbDrivelineSpec edited = TenModes();
+  robust::NcvAmbDrivelineSpec edited = NineModes();
   edited.ambs[0].at.x_m = 0.8;
   edited.ambs[2].at.x_m = 5.34;
   edited.complete_repeated_groups = true;  // as Place builds it (no pair is cut here)
@@ -93,6 +94,60 @@ TEST(PidPlacement, PlaceEqualsADrivelineBuiltFromTheEditedSpecAndMovesTheNode) {
               1e-6 * pair->driveline->basis_frequencies_rad_s()(9));
   // Off its segment: refused.
   EXPECT_THROW(model.Place({3.5, 3.67, 5.34}), InputError);
+}
+
+// A critical point at one design's combination speed follows the next design's own refined
+// speeds (the zones move with the gains): it is evaluated at the nearest speed of
+// RefineSpeedsAtCombinations for that design, and its exponent is the Floquet analysis there.
+TEST(PidPlacement, TrackedCriticalPointsMoveToTheDesignsOwnCombinationSpeeds) {
+  robust::OperatingBox box;
+  for (int k = 0; k <= 5; ++k) box.speeds_rad_s.push_back(1000.0 * k * units::kRpmToRadPerS);
+  box.torques_N_m = {2500.0};
+  box.misalignments_rad = {8.0 * units::kDegToRad};
+  parametric::config1_pid::Criteria c;
+  c.tracked_base_speeds_rad_s = box.speeds_rad_s;
+  floquet::FloquetOptions fo;
+  fo.multiplier_tolerance = 1e-6;
+  const PidStudyModel model(NineModes(), box, {}, c, fo, parallel::Parallelism{1});
+  const control::AxisControllerOptions a = model.Controller(15000, 175, 1000);
+  const control::AxisControllerOptions b = model.Controller(13000, 150, 1000);
+  const robust::NcvAmbDriveline& d = model.driveline();
+  const std::vector<double> ra = robust::RefineSpeedsAtCombinations(
+      d, control::UniformFeedback(d.ambs(), a), box.speeds_rad_s);
+  const std::vector<double> rb = robust::RefineSpeedsAtCombinations(
+      d, control::UniformFeedback(d.ambs(), b), box.speeds_rad_s);
+  // A refined (not base) speed of design a near 4000 RPM.
+  double from = 0.0;
+  for (double w : ra) {
+    const bool is_base =
+        std::find(box.speeds_rad_s.begin(), box.speeds_rad_s.end(), w) != box.speeds_rad_s.end();
+    if (!is_base && std::abs(w - 4000 * units::kRpmToRadPerS) <
+                        std::abs(from - 4000 * units::kRpmToRadPerS)) {
+      from = w;
+    }
+  }
+  ASSERT_GT(from, 0.0);
+  double to = -1.0;  // the nearest refined, not base, speed of design b
+  for (double w : rb) {
+    const bool is_base =
+        std::find(box.speeds_rad_s.begin(), box.speeds_rad_s.end(), w) != box.speeds_rad_s.end();
+    if (!is_base && (to < 0 || std::abs(w - from) < std::abs(to - from))) to = w;
+  }
+  ASSERT_LE(std::abs(to - from), 0.05 * from) << "no speed of design b within 5 %";
+  ASSERT_NE(to, from);  // the zone moved with the gains
+  std::cout << "[ achieved ] point at " << from << " rad/s moved to " << to << " rad/s\n";
+  robust::StabilityWorkspace ws;
+  const parametric::config1_pid::DesignMetrics m = model.Evaluate(b, {{from, 0}}, &ws);
+  ASSERT_EQ(m.speeds_rad_s.size(), 1u);
+  EXPECT_EQ(m.speeds_rad_s[0], to);
+  robust::DrivelineOperatingPoint op = model.Point({to, 0});
+  const robust::PointStability ps = robust::EvaluatePointStability(
+      d.Plant(op, model.kinematics().cases[0]), control::UniformFeedback(d.ambs(), b), fo, &ws);
+  EXPECT_EQ(m.exponents_per_s[0], ps.max_real_exponent_per_s);
+  // A base speed stays where it is.
+  const parametric::config1_pid::DesignMetrics mb =
+      model.Evaluate(b, {{box.speeds_rad_s[3], 0}}, &ws);
+  EXPECT_EQ(mb.speeds_rad_s[0], box.speeds_rad_s[3]);
 }
 
 TEST(PidPlacement, ClearanceIsTheSmallestDistanceToAJointOrAnotherAmbMinusItsLimit) {

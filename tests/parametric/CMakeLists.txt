@@ -4,3 +4,4 @@ design_test(parametric_design_problem SOURCES design_problem_test.cc DEPS design
 design_test(parametric_design_optimization_study SOURCES design_optimization_study_test.cc DEPS design::study)
 design_test(parametric_robust_design SOURCES robust_design_test.cc DEPS design::parametric)
 design_test(parametric_evaluator_gradients SOURCES evaluator_gradient_test.cc DEPS design::parametric)
+design_test(parametric_nominal_evaluators SOURCES nominal_evaluators_test.cc DEPS design::parametric design::control)

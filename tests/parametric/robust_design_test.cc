@@ -156,6 +156,48 @@ TEST(RobustDesign, StopsWithoutAgreementWhenRoundsRunOut) {
   EXPECT_NE(r.message.find("NOT agreed"), std::string::npos);
 }
 
+// A problem whose critical-set optimum moves to x = r in round r and whose grid worst at x is
+// {1: 2.0, 2: 1.0, 3: 3.0}: the loop never agrees (the set's worst is 0), and the design it
+// reports is round 2's, the best verified, not the last.
+class MovingOptimum final : public RobustDesignProblem {
+ public:
+  optimize::Problem Problem(const std::vector<GridPoint>& critical,
+                            const std::vector<double>& start) const override {
+    const double target = static_cast<double>(critical.size());  // one point added per round
+    optimize::Problem p;
+    p.space.continuous = {{"x", "", 0.0, 5.0, optimize::Scaling::kLinear, start[0]}};
+    p.objectives = {{"worst", "", optimize::Sense::kMinimize, 1.0, 1.0}};
+    p.make_evaluator = optimize::MakeEvaluatorFactory(
+        [target](const optimize::DesignPoint& x, optimize::Evaluation* out) {
+          out->objectives = {(x.continuous[0] - target) * (x.continuous[0] - target)};
+        });
+    return p;
+  }
+  GridVerification Verify(const std::vector<double>& x, const std::string&) const override {
+    GridVerification v;
+    v.complete = true;
+    const int r = static_cast<int>(std::lround(x[0]));
+    v.worst = r == 1 ? 2.0 : r == 2 ? 1.0 : r == 3 ? 3.0 : 5.0;
+    for (std::size_t i = 0; i < 5; ++i) {
+      v.points.push_back({static_cast<double>(i), 0});
+      v.values.push_back(i == static_cast<std::size_t>(r) ? v.worst : 0.0);
+    }
+    return v;
+  }
+};
+
+TEST(RobustDesign, ReportsTheBestVerifiedRoundWhenLaterRoundsVerifyWorse) {
+  RobustDesignOptions o = Options(1, 1);
+  o.active_set.max_rounds = 3;
+  const RobustDesignResult r = SolveRobustDesign(MovingOptimum{}, {0.0}, o);
+  ASSERT_EQ(r.rounds.size(), 3u);
+  EXPECT_EQ(r.status, RobustDesignResult::Status::kNotAgreed);
+  EXPECT_EQ(r.best_round, 1u);
+  EXPECT_NEAR(r.x[0], 2.0, 1e-6);
+  EXPECT_EQ(r.best()->verification.worst, 1.0);
+  EXPECT_NE(r.message.find("round 2"), std::string::npos) << r.message;
+}
+
 TEST(RobustDesign, WorstPointsPutFailedEvaluationsFirstAndSkipKnownPoints) {
   GridVerification v;
   v.complete = true;

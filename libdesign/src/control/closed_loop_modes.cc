@@ -16,7 +16,9 @@ Eigen::VectorXcd DescriptorEigenvalues(const Eigen::MatrixXd& E, const Eigen::Ma
   DESIGN_THROW_UNLESS(n > 0 && A.cols() == n && E.rows() == n && E.cols() == n,
                       "DescriptorEigenvalues: E and A must be square and of equal size");
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(E);
-  DESIGN_THROW_UNLESS(std::abs(lu.determinant()) > 0.0,
+  // A zero pivot, not a zero determinant: the determinant of a large well-conditioned E with
+  // small entries (a mass matrix in kg) underflows to 0.
+  DESIGN_THROW_UNLESS((lu.matrixLU().diagonal().array() != 0.0).all(),
                       "DescriptorEigenvalues: E must be nonsingular");
   Eigen::MatrixXd f = lu.solve(A);
   internal::BalanceInPlace(&f);

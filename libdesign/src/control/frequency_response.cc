@@ -51,7 +51,9 @@ std::vector<Eigen::MatrixXcd> DescriptorFrequencyResponse(
                         "DescriptorFrequencyResponse: frequencies must be finite");
   }
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(E);
-  DESIGN_THROW_UNLESS(std::abs(lu.determinant()) > 0.0,
+  // A zero pivot, not a zero determinant: the determinant of a large well-conditioned E with
+  // small entries (a mass matrix in kg) underflows to 0.
+  DESIGN_THROW_UNLESS((lu.matrixLU().diagonal().array() != 0.0).all(),
                       "DescriptorFrequencyResponse: E must be nonsingular");
   // F = E⁻¹A balanced as D⁻¹ F D, then F = Q H Qᵀ: C (jωI − F)⁻¹ G = (C D Q)(jωI − H)⁻¹(Qᵀ D⁻¹ G).
   Eigen::MatrixXd f = lu.solve(A);

@@ -6,8 +6,11 @@
 #include <cstdio>
 
 #include "design/analysis/modes.h"
+#include "design/analysis/synchronous_excitation.h"
+#include "design/control/frequency_response.h"
 #include "design/control/amb.h"
 #include "design/control/closed_loop.h"
+#include "design/control/closed_loop_modes.h"
 #include "design/core/error.h"
 #include "design/core/units.h"
 #include "design/material/lamination.h"
@@ -157,6 +160,144 @@ ClosedLoopSummary SummariseClosedLoop(const Design& d, const EvaluatorSettings& 
   return out;
 }
 
+// The FE closed loop of the design at δT and speed Ω: the plant and the AMB feedback.
+struct FeLoop {
+  model::RotorModel model;
+  control::AmbFeedback feedback;
+};
+
+FeLoop BuildFeLoop(const Design& d, double temperature_deviation_K) {
+  DESIGN_THROW_UNLESS(!d.driveline.ambs.empty(), "the driveline has no AMBs");
+  model::RotorModel model = model::BuildRotorModel(
+      StructureAt(d.driveline, temperature_deviation_K, true), d.driveline.build);
+  control::AmbFeedback fb = control::UniformFeedback(robust::PlaceAmbs(model, d.driveline.ambs),
+                                                     d.driveline.controller);
+  return {std::move(model), std::move(fb)};
+}
+
+control::PlantAtSpeed PlantOf(const model::RotorModel& model) {
+  return [&model](double speed_rad_s) {
+    const model::SystemMatrices m = model.MatricesAt(speed_rad_s);
+    return control::SecondOrderPlant{m.mass, m.damping, m.stiffness};
+  };
+}
+
+// The largest |S| of any AMB axis over the temperature axis and the sensitivity speeds. A
+// lightly damped mode's resonance is narrower than any practical log grid (2ζ relative), so the
+// grid is augmented with the damped frequencies of the closed-loop poles inside it; the maximum
+// of that grid is then refined by golden-section search between its two neighbours.
+EvaluatorValue PeakSensitivity(const Design& d, const EvaluatorSettings& s) {
+  const std::vector<double> speeds =
+      s.sensitivity_speeds_rad_s.empty() ? std::vector<double>{s.speed_rad_s}
+                                         : s.sensitivity_speeds_rad_s;
+  const std::vector<double> grid =
+      control::LogSpace(units::kHzToRadPerS * s.sensitivity_low_Hz,
+                        units::kHzToRadPerS * s.sensitivity_high_Hz, s.sensitivity_points);
+  double worst = -1.0, worst_omega = 0.0;
+  std::string where;
+  for (double dT : s.temperature_deviations_K) {
+    const FeLoop fe = BuildFeLoop(d, dT);
+    for (double speed : speeds) {
+      const control::ClosedLoop loop =
+          control::AssembleClosedLoop(PlantOf(fe.model)(speed), fe.feedback);
+      std::vector<double> omegas = grid;
+      for (const control::ClosedLoopMode& m : control::ClosedLoopModes(loop)) {
+        const double w = units::kHzToRadPerS * m.frequency_hz;
+        if (w > grid.front() && w < grid.back()) omegas.push_back(w);
+      }
+      std::sort(omegas.begin(), omegas.end());
+      omegas.erase(std::unique(omegas.begin(), omegas.end()), omegas.end());
+      const control::SensitivityResult r = control::AxisSensitivities(loop, omegas);
+      const int axis = r.worst_axis;
+      const control::AxisSensitivity& a = r.axes[static_cast<std::size_t>(axis)];
+      std::size_t i = 0;
+      while (i + 1 < omegas.size() && omegas[i] != a.peak_omega_rad_s) ++i;
+      double peak = a.peak_magnitude, omega = a.peak_omega_rad_s;
+      const bool at_end = i == 0 || i + 1 == omegas.size();
+      if (!at_end) {
+        auto magnitude = [&](double w) {
+          return std::abs(control::AxisSensitivities(loop, {w})
+                              .axes[static_cast<std::size_t>(axis)]
+                              .sensitivity[0]);
+        };
+        // Golden-section search for the maximum on [grid[i-1], grid[i+1]] in log ω.
+        const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+        double lo = std::log(omegas[i - 1]), hi = std::log(omegas[i + 1]);
+        double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+        double f1 = magnitude(std::exp(x1)), f2 = magnitude(std::exp(x2));
+        while (hi - lo > 1e-6) {
+          if (f1 < f2) {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + g * (hi - lo);
+            f2 = magnitude(std::exp(x2));
+          } else {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - g * (hi - lo);
+            f1 = magnitude(std::exp(x1));
+          }
+        }
+        if (std::max(f1, f2) > peak) {
+          peak = std::max(f1, f2);
+          omega = std::exp(f1 > f2 ? x1 : x2);
+        }
+      }
+      if (peak > worst) {
+        worst = peak;
+        worst_omega = omega;
+        where = "axis " + std::to_string(axis) + " at " + Str(omega / units::kHzToRadPerS) +
+                " Hz, speed " + Str(speed) + " rad/s, dT = " + Str(dT) + " K" +
+                (at_end ? " (at the end of the frequency grid: widen it)" : "");
+      }
+    }
+  }
+  (void)worst_omega;
+  const char zone = control::IsoZoneLetter(control::IsoSensitivityZone(worst));
+  return Ok(worst, "ISO 14839-3 zone " + std::string(1, zone) + ": " + where);
+}
+
+// The peak AMB control current or force over the imbalance sweep, as a ratio to its limit.
+EvaluatorValue ImbalanceRatio(const Design& d, const EvaluatorSettings& s, bool force) {
+  if (s.imbalance_sweep.speeds_rad_s.empty()) {
+    return Failed("no imbalance sweep speeds are set (settings.imbalance_sweep.speeds_rad_s)");
+  }
+  const FeLoop fe = BuildFeLoop(d, 0.0);
+  const analysis::SynchronousExcitation excitation =
+      robust::ReferenceExcitation(fe.model, s.imbalance);
+  const model::RotorModel& model = fe.model;
+  const control::SynchronousSweepResult r = control::SynchronousSweep(
+      PlantOf(model), fe.feedback,
+      [&](double speed) { return analysis::SynchronousForce(model, excitation, speed); },
+      s.imbalance_sweep);
+  if (!r.stable) return Failed("no steady state: " + r.message);
+  const int k = force ? r.worst_force_amb : r.worst_current_amb;
+  const control::AmbPeak& p = r.ambs[static_cast<std::size_t>(k)];
+  const std::string who = d.driveline.ambs[static_cast<std::size_t>(k)].name;
+  if (force) {
+    return Ok(r.max_force_ratio, who + ": " + Str(p.peak_force_N) + " N of " +
+                                     Str(p.force_limit_N) + " N at " +
+                                     Str(p.force_speed_rad_s) + " rad/s");
+  }
+  return Ok(r.max_current_ratio, who + ": " + Str(p.peak_current_A) + " A of " +
+                                     Str(p.current_limit_A) + " A at " +
+                                     Str(p.current_speed_rad_s) + " rad/s");
+}
+
+EvaluatorValue FrequencySeparation(const Design& d, const EvaluatorSettings& s) {
+  const FeLoop fe = BuildFeLoop(d, 0.0);
+  const control::FrequencyPlacementResult r =
+      control::EvaluateFrequencyPlacement(PlantOf(fe.model), fe.feedback, s.frequency_placement);
+  if (std::isinf(r.min_separation)) return Ok(kNoModeSeparation, r.message);
+  return Ok(r.min_separation, "mode at " + Str(r.worst.mode_frequency_hz) + " Hz (zeta " +
+                                  Str(r.worst.damping_ratio) + ") vs " +
+                                  std::to_string(r.worst.order) + "x at " +
+                                  Str(r.worst.speed_rad_s) + " rad/s" +
+                                  (r.worst.crossing ? ", crossing inside the band" : ""));
+}
+
 }  // namespace
 
 bool EvaluatorSettings::IsValid(std::string* error) const {
@@ -179,6 +320,19 @@ bool EvaluatorSettings::IsValid(std::string* error) const {
   }
   if (!(placement.min_joint_clearance_m >= 0 && placement.min_amb_spacing_m >= 0)) {
     return fail("placement limits must be >= 0");
+  }
+  for (double w : sensitivity_speeds_rad_s) {
+    if (!(std::isfinite(w) && w >= 0)) return fail("sensitivity_speeds_rad_s must be >= 0");
+  }
+  if (!(sensitivity_low_Hz > 0 && sensitivity_high_Hz > sensitivity_low_Hz &&
+        std::isfinite(sensitivity_high_Hz))) {
+    return fail("sensitivity grid: need 0 < sensitivity_low_Hz < sensitivity_high_Hz");
+  }
+  if (sensitivity_points < 10) return fail("sensitivity_points must be >= 10");
+  std::string sub;
+  if (!frequency_placement.IsValid(&sub)) return fail("frequency_placement." + sub);
+  if (!imbalance_sweep.speeds_rad_s.empty() && !imbalance_sweep.IsValid(&sub)) {
+    return fail("imbalance_sweep." + sub);
   }
   return true;
 }
@@ -291,6 +445,22 @@ EvaluatorRegistry BuiltinEvaluators() {
            }
            return Ok(c.min_lateral_damping_ratio, c.damping_where);
          }});
+  r.Add({"peak_sensitivity", "",
+         "largest |S| of any AMB axis of the FE closed loop (ISO 14839-3; zone in 'where'), "
+         "over the temperature axis and the sensitivity speeds, grid maximum refined",
+         [](const Design& d, const EvaluatorSettings& s) { return PeakSensitivity(d, s); }});
+  r.Add({"max_amb_current_ratio", "",
+         "peak synchronous control current at the reference imbalance / the AMB's limit, "
+         "max over AMBs and the sweep (FE closed loop, dT = 0)",
+         [](const Design& d, const EvaluatorSettings& s) { return ImbalanceRatio(d, s, false); }});
+  r.Add({"max_amb_force_ratio", "",
+         "peak synchronous AMB force at the reference imbalance / peak force capacity, max over "
+         "AMBs and the sweep (FE closed loop, dT = 0)",
+         [](const Design& d, const EvaluatorSettings& s) { return ImbalanceRatio(d, s, true); }});
+  r.Add({"min_frequency_separation", "",
+         "smallest |f_mode - k f_run| / f_mode of the lightly damped FE closed-loop modes from "
+         "the order lines over the operating band (API 684/617 style; dT = 0)",
+         [](const Design& d, const EvaluatorSettings& s) { return FrequencySeparation(d, s); }});
   r.Add({"closed_loop_spectral_abscissa_per_s", "1/s",
          "max Re(lambda) of the FE closed loop over the temperature axis (< 0: stable)",
          [](const Design& d, const EvaluatorSettings& s) {

@@ -123,9 +123,24 @@ RobustDesignResult SolveRobustDesign(const RobustDesignProblem& problem,
     AddWorstPoints(v, as.points_added, &critical);
     if (critical.size() == before) break;  // nothing new to add: cannot improve the set
   }
+  // The best verified round (ties: the later one, which has seen the larger set).
+  r.best_round = r.rounds.size() - 1;
+  bool any_feasible = false;
+  for (std::size_t k = 0; k < r.rounds.size(); ++k) {
+    const RobustRound& rr = r.rounds[k];
+    if (!rr.result.feasible) continue;
+    if (!any_feasible || !(rr.verification.worst > r.rounds[r.best_round].verification.worst)) {
+      r.best_round = k;
+    }
+    any_feasible = true;
+  }
+  r.x = r.rounds[r.best_round].x;
   const bool agreed = r.status == RobustDesignResult::Status::kAgreed;
   r.message = std::to_string(r.verifications) + " full-grid verifications, " +
               (agreed ? "agreed" : "NOT agreed");
+  if (r.best_round + 1 != r.rounds.size()) {
+    r.message += "; the best verified design is round " + std::to_string(r.best_round + 1) + "'s";
+  }
   return r;
 }
 

@@ -14,6 +14,7 @@
 
 #include "design/optimize/problem.h"
 #include "design/parametric/design_variables.h"
+#include "design/parametric/evaluators.h"
 #include "design/parametric/robust_design.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/robust_stability.h"
@@ -55,6 +56,17 @@ struct Criteria {
   double max_current_ratio{0.0};
   double max_force_ratio{0.0};  ///< see max_current_ratio
 
+  /// Critical points that move with the design: when non-empty (the box's base speeds), each
+  /// evaluation refines these speeds at the design's own combination speeds (as its full-box
+  /// verification does, robust::RefineSpeedsAtCombinations) and moves every critical point that
+  /// is not a base speed to the design's nearest refined speed that is not a base speed either,
+  /// when that is within track_fraction. A zone
+  /// of the periodic system is born at a design's combination speed and is ~0.2 % wide, so a
+  /// point refined for another design (other gains, other AMB positions) can miss it; empty:
+  /// the points stay where they are (the PID study's default).
+  std::vector<double> tracked_base_speeds_rad_s{};
+  double track_fraction{0.05};  ///< largest relative move of a tracked point [-]
+
   /// Frequency placement of the nominal modes ([frequency_placement]): reported when set.
   bool placement{false};
   control::FrequencyPlacementOptions placement_options{};  ///< band, orders, cap, damping
@@ -62,8 +74,6 @@ struct Criteria {
   double min_frequency_separation{0.0};
 };
 
-/// Reported separation when no mode qualifies (FrequencyPlacementResult: +inf) [-].
-inline constexpr double kNoModeSeparation = 100.0;
 
 /// One operating point of the critical set: a speed and a kinematic case of the box (the case
 /// indexes OperatingBoxKinematics::cases).
@@ -74,6 +84,7 @@ struct DesignMetrics {
   double worst_exponent_per_s{0.0};       ///< max over the critical set of max Re λ [1/s]
   std::size_t worst_point{0};             ///< index into the critical set
   std::vector<double> exponents_per_s;    ///< per critical point [1/s]
+  std::vector<double> speeds_rad_s;       ///< per critical point, after tracking [rad/s]
   double peak_sensitivity{0.0};           ///< max over axes and sensitivity speeds [-]
   double min_bending_damping_ratio{0.0};  ///< NaN if the summary has no bending mode
   double kp_over_levitation{0.0};         ///< k_p / levitation limit [-]

@@ -14,10 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "design/control/frequency_placement.h"
+#include "design/control/synchronous_response.h"
 #include "design/parametric/design_variables.h"
+#include "design/robust/amb_imbalance.h"
 #include "design/section/torsional_buckling.h"
 
 namespace design::parametric {
+
+/// Frequency separation reported when no mode qualifies (FrequencyPlacementResult: +inf) [-].
+inline constexpr double kNoModeSeparation = 100.0;
 
 /// Settings the evaluators share. Units SI.
 struct EvaluatorSettings {
@@ -39,6 +45,20 @@ struct EvaluatorSettings {
   double damping_max_frequency_Hz{200.0};
   /// Limits of the AMB placement clearance.
   PlacementLimits placement{};
+
+  /// peak_sensitivity (ISO 14839-3): the speeds [rad/s] (empty: speed_rad_s) and the log-spaced
+  /// frequency grid [Hz] whose largest value is refined by golden-section search.
+  std::vector<double> sensitivity_speeds_rad_s{};
+  double sensitivity_low_Hz{1.0};
+  double sensitivity_high_Hz{2000.0};  ///< see sensitivity_low_Hz
+  int sensitivity_points{300};         ///< see sensitivity_low_Hz, ≥ 10
+  /// max_amb_current_ratio, max_amb_force_ratio: the reference imbalance (thesis Eq. 4.5 on
+  /// every rotating segment) and the speed sweep (its speeds_rad_s must be set for these two
+  /// evaluators; the sweep adds critical speeds and refines peaks).
+  robust::ReferenceImbalance imbalance{};
+  control::SynchronousSweepOptions imbalance_sweep{};
+  /// min_frequency_separation: the operating band, the orders, the mode cap and damping limit.
+  control::FrequencyPlacementOptions frequency_placement{};
 
   /// Names the bad field in `error`.
   bool IsValid(std::string* error) const;

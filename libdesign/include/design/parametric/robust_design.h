@@ -112,12 +112,19 @@ struct RobustDesignResult {
   GridVerification start;        ///< the start design over its grid
   std::vector<RobustRound> rounds{};
   std::vector<GridPoint> final_set{};  ///< C of the last round
-  std::vector<double> x{};             ///< the last round's optimum (the start if none)
+  /// The round whose optimum has the best verified (full-grid) worst value among the rounds
+  /// whose optimum met the problem's constraints (the last round if none did). Every round's
+  /// optimum is verified, so this is the best design the loop has proven, agreed or not: when
+  /// the set keeps moving with the design (its grid refined per design), a later round can be
+  /// worse over the full grid than an earlier one.
+  std::size_t best_round{0};
+  std::vector<double> x{};  ///< the best round's optimum (the start if no round ran)
   int verifications{0};                ///< full-grid evaluations, the start's included
   std::size_t evaluations{0};          ///< optimiser evaluations over all rounds
   std::size_t replayed{0};             ///< of which replayed from journals
 
   const RobustRound* last() const { return rounds.empty() ? nullptr : &rounds.back(); }
+  const RobustRound* best() const { return rounds.empty() ? nullptr : &rounds[best_round]; }
 };
 
 /// Adds up to `count` of the worst points of `v` (largest value first, NaN first of all, ties

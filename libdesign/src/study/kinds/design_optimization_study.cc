@@ -15,6 +15,7 @@
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
+#include "ncv_amb_input.h"
 
 namespace design::study {
 namespace {
@@ -388,7 +389,13 @@ class DesignOptimizationKind final : public StudyKind {
            "[objective] evaluator, sense? (minimize), scale?\n"
            "[[constraints]]? evaluator, min or max, scale?\n"
            "[settings]? design_torque_Nm, temperature_deviation_degF (axis), speed_rpm,\n"
-           "      damping_max_frequency_Hz, min_joint_clearance_m, min_amb_spacing_m\n"
+           "      damping_max_frequency_Hz, min_joint_clearance_m, min_amb_spacing_m,\n"
+           "      sensitivity_speeds_rpm?, sensitivity_low_Hz, sensitivity_high_Hz,\n"
+           "      sensitivity_points (peak_sensitivity)\n"
+           "[settings.imbalance]? speed_rpm (axis), midspan_eccentricity_m or grade_mm_s,\n"
+           "      segment_phases_deg?, uniform_speeds (max_amb_current/force_ratio)\n"
+           "[settings.frequency_placement]? operating_speed_rpm, band_percent, band_points,\n"
+           "      orders, max_frequency_Hz, max_damping_ratio (min_frequency_separation)\n"
            "[driver]? algorithm (cobyla | bobyqa | sbplx: derivative-free; slsqp | ipopt:\n"
            "      gradients by central differences, for smooth evaluators), max_evaluations,\n"
            "      starts, seed, initial_step, x_tolerance, f_tolerance, difference_step\n"
@@ -423,6 +430,31 @@ class DesignOptimizationKind final : public StudyKind {
                       st.placement.min_joint_clearance_m);
       st.placement.min_amb_spacing_m = s->Quantity(
           "min_amb_spacing_m", unit::kMetre, Range::Closed(0, 100), st.placement.min_amb_spacing_m);
+      // peak_sensitivity
+      if (s->Has("sensitivity_speeds_rpm")) {
+        st.sensitivity_speeds_rad_s =
+            s->Quantities("sensitivity_speeds_rpm", unit::kRpm, Range::Closed(0, 60000));
+      }
+      st.sensitivity_low_Hz = s->Quantity("sensitivity_low_Hz", unit::kHertz,
+                                          Range::Closed(1e-3, 1e6), st.sensitivity_low_Hz);
+      st.sensitivity_high_Hz = s->Quantity("sensitivity_high_Hz", unit::kHertz,
+                                           Range::Closed(1e-3, 1e6), st.sensitivity_high_Hz);
+      if (!(st.sensitivity_high_Hz > st.sensitivity_low_Hz)) {
+        s->Fail("sensitivity_high_Hz", "must be above sensitivity_low_Hz");
+      }
+      st.sensitivity_points = static_cast<int>(
+          s->Integer("sensitivity_points", 10, 100000, st.sensitivity_points));
+      // max_amb_current_ratio, max_amb_force_ratio: the sweep speeds and the imbalance.
+      if (const auto im = s->OptionalSubtable("imbalance")) {
+        st.imbalance_sweep.speeds_rad_s =
+            ReadAxis(*im, "speed_rpm", unit::kRpm, Range::Closed(0, 60000), "speed_rad_s").values;
+        ReadReferenceImbalance(*im, st.imbalance_sweep.speeds_rad_s.back(), &st.imbalance,
+                               &st.imbalance_sweep, nullptr);
+      }
+      // min_frequency_separation
+      if (const auto fp = s->OptionalSubtable("frequency_placement")) {
+        ReadFrequencyPlacement(*fp, &st.frequency_placement);
+      }
     }
 
     const std::vector<Table> vars = root.TableArray("variables", 1);
@@ -437,6 +469,15 @@ class DesignOptimizationKind final : public StudyKind {
 
     const Table obj = root.Subtable("objective");
     p.objective.evaluator = obj.Choice("evaluator", registry.Names());
+    // The imbalance evaluators have no default sweep: say where it goes.
+    auto needs_sweep = [&](const Table& t, const std::string& name) {
+      if ((name == "max_amb_current_ratio" || name == "max_amb_force_ratio") &&
+          p.settings.imbalance_sweep.speeds_rad_s.empty()) {
+        t.Fail("evaluator", name + " needs [settings.imbalance] with speed_rpm (the sweep) and "
+                                   "the reference imbalance");
+      }
+    };
+    needs_sweep(obj, p.objective.evaluator);
     p.objective.sense = obj.Choice("sense", {"minimize", "maximize"}, "minimize") == "maximize"
                             ? optimize::Sense::kMaximize
                             : optimize::Sense::kMinimize;
@@ -444,6 +485,7 @@ class DesignOptimizationKind final : public StudyKind {
     for (const Table& c : root.TableArray("constraints")) {
       parametric::DesignConstraint dc;
       dc.evaluator = c.Choice("evaluator", registry.Names());
+      needs_sweep(c, dc.evaluator);
       const bool has_min = c.Has("min"), has_max = c.Has("max");
       if (has_min == has_max) c.Fail("min", "give exactly one of min or max");
       dc.type = has_min ? optimize::Bound::kGreaterEqual : optimize::Bound::kLessEqual;

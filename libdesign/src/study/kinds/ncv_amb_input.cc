@@ -1,5 +1,6 @@
 #include "ncv_amb_input.h"
 
+#include <cmath>
 #include <optional>
 
 #include "design/study/amb_input.h"
@@ -134,6 +135,56 @@ void ReadFloquetOptions(const Table& f, floquet::FloquetOptions* options) {
       f.Number("multiplier_tolerance", Range::Closed(1e-12, 1e-3), options->multiplier_tolerance);
   floquet::MethodFromName(f.Choice("method", floquet::MethodNames(), "automatic"),
                           &options->method);
+}
+
+}  // namespace design::study
+
+namespace design::study {
+
+void ReadReferenceImbalance(const Table& im, double top_speed,
+                            robust::ReferenceImbalance* reference,
+                            control::SynchronousSweepOptions* sweep, bool* static_correction) {
+  const bool by_ecc = im.Has("midspan_eccentricity_m"), by_grade = im.Has("grade_mm_s");
+  if (by_ecc && by_grade) {
+    im.Fail("grade_mm_s", "give either midspan_eccentricity_m or grade_mm_s, not both");
+  }
+  if (by_ecc) {
+    reference->midspan_eccentricity_m =
+        im.Quantity("midspan_eccentricity_m", unit::kMetre, Range::Closed(0, 0.01));
+  } else if (by_grade) {
+    // ISO 21940-11 grade at the maximum service speed (default: the top speed given).
+    const double grade = im.Number("grade_mm_s", Range::Closed(0, 4000));
+    const double service = im.Quantity("service_speed_rpm", unit::kRpm, Range::Positive(),
+                                       top_speed > 0 ? top_speed / unit::kRpm.scale : 5000.0);
+    reference->midspan_eccentricity_m = robust::MidspanEccentricityForBalanceGrade(grade, service);
+  }
+  if (im.Has("segment_phases_deg")) {
+    reference->segment_phases_rad =
+        im.Quantities("segment_phases_deg", unit::kDegree, Range::Closed(-360, 360));
+  }
+  sweep->uniform_points =
+      static_cast<int>(im.Integer("uniform_speeds", 0, 10000, sweep->uniform_points));
+  if (static_correction != nullptr) {
+    *static_correction = im.Boolean("static_correction", *static_correction);
+  }
+}
+
+void ReadFrequencyPlacement(const Table& fp, control::FrequencyPlacementOptions* o) {
+  o->operating_speed_rad_s =
+      fp.Quantity("operating_speed_rpm", unit::kRpm, Range::Closed(1, 1e6), 4815.0);
+  o->band_fraction =
+      0.01 * fp.Number("band_percent", Range::Closed(0, 99), 100.0 * o->band_fraction);
+  o->band_points = static_cast<int>(fp.Integer("band_points", 1, 1000, o->band_points));
+  if (fp.Has("orders")) {
+    o->orders.clear();
+    for (double k : fp.Numbers("orders", Range::Closed(1, 100))) {
+      if (k != std::floor(k)) fp.Fail("orders", "orders must be whole numbers (1, 2, 4, ...)");
+      o->orders.push_back(static_cast<int>(k));
+    }
+  }
+  o->max_frequency_hz =
+      fp.Quantity("max_frequency_Hz", unit::kHertz, Range::Closed(0, 1e6), o->max_frequency_hz);
+  o->max_damping_ratio = fp.Number("max_damping_ratio", Range::Closed(0, 1), o->max_damping_ratio);
 }
 
 }  // namespace design::study

@@ -1,9 +1,12 @@
 #pragma once
 // Study-file readers shared by the Configuration I kinds (`amb_ncv_robust`,
-// `pid_optimization`): the AMB–NCV driveline (the built-in Configuration I with overrides, or a
+// `pid_optimization`; the nominal checks also by `design_optimization`): the AMB–NCV driveline (the built-in Configuration I with overrides, or a
 // driveline of the user's from [driveline] + [[ncv.joints]]), the PID controller and the
 // operating box (Eq. 4.26 plus temperature). Private to the study kinds.
 
+#include "design/control/frequency_placement.h"
+#include "design/control/synchronous_response.h"
+#include "design/robust/amb_imbalance.h"
 #include "design/robust/ncv_amb_driveline.h"
 #include "design/robust/robust_stability.h"
 #include "design/study/input.h"
@@ -33,5 +36,17 @@ robust::OperatingBox ReadOperatingBox(const Table& box, bool* refine);
 /// `[floquet]` multiplier_tolerance (1e-12 … 1e-3), method (floquet::MethodNames(), default
 /// automatic) into `*options`; fields without a key keep their value.
 void ReadFloquetOptions(const Table& floquet, floquet::FloquetOptions* options);
+
+/// `[imbalance]`: midspan_eccentricity_m (Eq. 4.5) or grade_mm_s (ISO 21940-11) with
+/// service_speed_rpm? (default `top_speed_rad_s`), segment_phases_deg?, uniform_speeds,
+/// static_correction (when `static_correction` is not null) into the outputs; fields without a
+/// key keep their value. The sweep's speeds are the caller's.
+void ReadReferenceImbalance(const Table& imbalance, double top_speed_rad_s,
+                            robust::ReferenceImbalance* reference,
+                            control::SynchronousSweepOptions* sweep, bool* static_correction);
+
+/// `[frequency_placement]`: operating_speed_rpm, band_percent, band_points, orders,
+/// max_frequency_Hz (0: automatic), max_damping_ratio into `*options`.
+void ReadFrequencyPlacement(const Table& placement, control::FrequencyPlacementOptions* options);
 
 }  // namespace design::study

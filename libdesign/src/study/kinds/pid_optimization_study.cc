@@ -194,6 +194,11 @@ class PidOptimizationStudy final : public PreparedStudy {
       x.push_back(in_.driveline.ambs[r.amb].at.x_m);
     }
 
+    if (!in_.criteria.tracked_base_speeds_rad_s.empty()) {
+      j["method"]["tracked_critical_points"] =
+          "each evaluation moves the critical points to the design's own nearest combination "
+          "speed within " + Format(in_.criteria.track_fraction) + " (relative)";
+    }
     // The robust driver: round 0 is the Table 4.5 design over the full box.
     std::map<std::string, FullBox> boxes;  // every verification, by tag
     const PidRobustProblem problem(*this, context, model, &boxes);
@@ -264,9 +269,11 @@ class PidOptimizationStudy final : public PreparedStudy {
       if (!in_.space.amb_positions.empty()) rj["amb_positions_m"] = PositionsJson(model, rr.x);
       rounds.push_back(rj);
     }
-    const parametric::RobustRound& last = robust.rounds.back();
-    const optimize::OptimizeResult& best = last.result;
-    const FullBox& best_box = boxes.at(ro.active_set.round_tag + std::to_string(last.round));
+    // The best verified round's optimum (the last round's unless a later one verified worse).
+    const parametric::RobustRound& chosen = *robust.best();
+    const optimize::OptimizeResult& best = chosen.result;
+    const FullBox& best_box = boxes.at(ro.active_set.round_tag + std::to_string(chosen.round));
+    j["optimised_round"] = chosen.round;
     x = robust.x;
     const bool agreed = robust.status == RobustStatus::kAgreed;
     const int verifications = robust.verifications;
@@ -332,6 +339,9 @@ class PidOptimizationStudy final : public PreparedStudy {
         << " A s/m: full-box S = " << best_box.index << ", worst exponent " << best_box.worst
         << " 1/s (thesis design: S = " << thesis_box.index << ", " << thesis_box.worst << " 1/s); "
         << verifications << " full-box verifications, " << (agreed ? "agreed" : "NOT agreed");
+    if (chosen.round != robust.rounds.back().round) {
+      msg << "; the optimum is round " << chosen.round << "'s, the best verified";
+    }
     return {StudyStatus::Code::kComplete, msg.str()};
   }
 
@@ -776,50 +786,12 @@ void ReadNominalChecks(const Table& root, const robust::OperatingBox& box,
   const auto im = root.OptionalSubtable("imbalance");
   c->imbalance = im.has_value() || c->max_current_ratio > 0 || c->max_force_ratio > 0;
   if (im) {
-    const bool by_ecc = im->Has("midspan_eccentricity_m"), by_grade = im->Has("grade_mm_s");
-    if (by_ecc && by_grade) {
-      im->Fail("grade_mm_s", "give either midspan_eccentricity_m or grade_mm_s, not both");
-    }
-    if (by_ecc) {
-      c->reference_imbalance.midspan_eccentricity_m =
-          im->Quantity("midspan_eccentricity_m", unit::kMetre, Range::Closed(0, 0.01));
-    } else if (by_grade) {
-      // ISO 21940-11 grade at the maximum service speed (default: the box's top speed).
-      const double grade = im->Number("grade_mm_s", Range::Closed(0, 4000));
-      const double service = im->Quantity("service_speed_rpm", unit::kRpm, Range::Positive(),
-                                          top_speed > 0 ? top_speed / unit::kRpm.scale : 5000.0);
-      c->reference_imbalance.midspan_eccentricity_m =
-          robust::MidspanEccentricityForBalanceGrade(grade, service);
-    }
-    if (im->Has("segment_phases_deg")) {
-      c->reference_imbalance.segment_phases_rad =
-          im->Quantities("segment_phases_deg", unit::kDegree, Range::Closed(-360, 360));
-    }
-    c->imbalance_sweep.uniform_points = static_cast<int>(
-        im->Integer("uniform_speeds", 0, 10000, c->imbalance_sweep.uniform_points));
-    c->imbalance_static_correction =
-        im->Boolean("static_correction", c->imbalance_static_correction);
+    ReadReferenceImbalance(*im, top_speed, &c->reference_imbalance, &c->imbalance_sweep,
+                           &c->imbalance_static_correction);
   }
   const auto fp = root.OptionalSubtable("frequency_placement");
   c->placement = fp.has_value() || c->min_frequency_separation > 0;
-  control::FrequencyPlacementOptions& o = c->placement_options;
-  if (fp) {
-    o.operating_speed_rad_s =
-        fp->Quantity("operating_speed_rpm", unit::kRpm, Range::Closed(1, 1e6), 4815.0);
-    o.band_fraction =
-        0.01 * fp->Number("band_percent", Range::Closed(0, 99), 100.0 * o.band_fraction);
-    o.band_points = static_cast<int>(fp->Integer("band_points", 1, 1000, o.band_points));
-    if (fp->Has("orders")) {
-      o.orders.clear();
-      for (double k : fp->Numbers("orders", Range::Closed(1, 100))) {
-        if (k != std::floor(k)) fp->Fail("orders", "orders must be whole numbers (1, 2, 4, ...)");
-        o.orders.push_back(static_cast<int>(k));
-      }
-    }
-    o.max_frequency_hz =
-        fp->Quantity("max_frequency_Hz", unit::kHertz, Range::Closed(0, 1e6), o.max_frequency_hz);
-    o.max_damping_ratio = fp->Number("max_damping_ratio", Range::Closed(0, 1), o.max_damping_ratio);
-  }
+  if (fp) ReadFrequencyPlacement(*fp, &c->placement_options);
 }
 
 class PidOptimizationKind final : public StudyKind {
@@ -851,7 +823,9 @@ class PidOptimizationKind final : public StudyKind {
            "      max_frequency_Hz (0: automatic), max_damping_ratio\n"
            "[driver]? algorithm = cobyla|bobyqa|sbplx|direct_l|isres, starts, max_evaluations,\n"
            "      initial_step, x_tolerance, seed\n"
-           "[active_set]? initial_points, points_added, agreement_tolerance_per_s, max_rounds\n"
+           "[active_set]? initial_points, points_added, agreement_tolerance_per_s, max_rounds,\n"
+           "      track_refined_speeds (points follow each design's combination speeds),\n"
+           "      track_fraction\n"
            "[map]? count (per axis, log-spaced over the design space; 0: no map),\n"
            "      over = critical_set|full_box, verdict_only (full_box only),\n"
            "      kp_A_m = [lo, hi]?, kd_A_s_m = [lo, hi]? (default: the design space)\n"
@@ -985,6 +959,17 @@ class PidOptimizationKind final : public StudyKind {
       in.agreement_tolerance_per_s = a->Number("agreement_tolerance_per_s", Range::Closed(0, 10),
                                                in.agreement_tolerance_per_s);
       in.max_rounds = static_cast<int>(a->Integer("max_rounds", 1, 100, in.max_rounds));
+      // Critical points that follow each design's own combination speeds (the zones move with
+      // the gains and the AMB positions; see Criteria::tracked_base_speeds_rad_s).
+      if (a->Boolean("track_refined_speeds", false)) {
+        if (!in.refine_speeds) {
+          a->Fail("track_refined_speeds",
+                  "needs [box] refine_speeds = true (the points follow the refined speeds)");
+        }
+        in.criteria.tracked_base_speeds_rad_s = in.box.speeds_rad_s;
+        in.criteria.track_fraction =
+            a->Number("track_fraction", Range::Closed(1e-6, 0.5), in.criteria.track_fraction);
+      }
     }
     if (const auto m = root.OptionalSubtable("map")) {
       in.map_count = static_cast<int>(m->Integer("count", 0, 100, in.map_count));

@@ -1,0 +1,156 @@
+// The nominal AMB checks as evaluators of a parametric design (the FE closed loop), each against
+// an independent computation:
+//  - peak_sensitivity: the refined peak against a brute-force search (401 frequencies across
+//    every lightly damped resonance, poles from an eigen-solve here, and 2001 across the coarse
+//    grid's maximum), and a grid that ends
+//    below the peak is reported as such;
+//  - max_amb_force_ratio: at a speed far below every closed-loop mode the AMBs of a laterally
+//    free tube carry the imbalance quasi-statically: two symmetric AMBs carry half of the
+//    resultant (2/π) m e_cc Ω² of the Eq. 4.5 sine eccentricity each;
+//  - min_frequency_separation: the closed-loop modes from an eigen-solve done here (E⁻¹A, not
+//    control::ClosedLoopModes) and |f − f_run| / f by hand.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "design/control/closed_loop.h"
+#include "design/control/frequency_response.h"
+#include "design/parametric/design_problem.h"
+#include "design/parametric/driveline.h"
+#include "test_designs.h"
+
+namespace design::parametric {
+namespace {
+
+using namespace test_designs;
+
+// The aluminium tube free laterally (axial and torsion held at x = 0) on two collocated,
+// massless AMBs at L/4 and 3L/4.
+Design FreeTubeOnTwoAmbs() {
+  Design d = AluminiumTube(24);
+  d.driveline.structure.constraints = {
+      {{0, 0.0}, {model::Dof::kAxial, model::Dof::kTorsion}}};
+  for (double x : {0.25 * kLength, 0.75 * kLength}) {
+    robust::AmbSite a = Amb(x);
+    a.name = x < 1.5 ? "A" : "B";
+    a.amb.rotor_mass_kg = 0;
+    a.amb.rotor_polar_inertia_kg_m2 = 0;
+    a.amb.rotor_transverse_inertia_kg_m2 = 0;
+    a.amb.sensor_offset_m = 0;
+    d.driveline.ambs.push_back(a);
+  }
+  d.driveline.controller.pid.kp_A_m = 15000;
+  d.driveline.controller.pid.kd_A_s_m = 20;
+  // Config I's structural damping (loss factor 0.002 at 50 Hz): without it the axial and
+  // torsion modes, which the AMBs do not touch, are undamped and the loop only marginal.
+  d.driveline.materials[0].stiffness_damping_s = 0.002 / (2 * kPi * 50.0);
+  return d;
+}
+
+control::ClosedLoop LoopOf(const Design& d, double speed) {
+  const model::RotorModel m =
+      model::BuildRotorModel(StructureAt(d.driveline, 0.0, true), d.driveline.build);
+  const model::SystemMatrices s = m.MatricesAt(speed);
+  return control::AssembleClosedLoop(
+      control::SecondOrderPlant{s.mass, s.damping, s.stiffness},
+      control::UniformFeedback(robust::PlaceAmbs(m, d.driveline.ambs), d.driveline.controller));
+}
+
+TEST(NominalEvaluators, PeakSensitivityIsTheRefinedMaximum) {
+  const Design d = FreeTubeOnTwoAmbs();
+  EvaluatorSettings s;
+  s.sensitivity_points = 60;  // coarse: the refinement has work to do
+  const EvaluatorRegistry r = BuiltinEvaluators();
+  const EvaluatorValue v = r.Get("peak_sensitivity").evaluate(d, s);
+  ASSERT_TRUE(v.ok) << v.message;
+  // Brute force: 401 frequencies across every lightly damped resonance (±10 ζ about each
+  // closed-loop pole's damped frequency, poles from an eigen-solve here) and the coarse grid.
+  const control::ClosedLoop loop = LoopOf(d, 0.0);
+  const Eigen::MatrixXd a = loop.E.partialPivLu().solve(loop.A);
+  const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
+  std::vector<double> fine = control::LogSpace(2 * kPi * 1.0, 2 * kPi * 2000.0, 60);
+  for (Eigen::Index k = 0; k < lambda.size(); ++k) {
+    const double w = lambda(k).imag(), zeta = -lambda(k).real() / std::abs(lambda(k));
+    if (w <= 2 * kPi * 1.0 || w >= 2 * kPi * 2000.0 || zeta > 0.05) continue;
+    const double half = 10 * zeta + 1e-3;
+    for (double x : control::LogSpace(w * (1 - half), w * (1 + half), 401)) fine.push_back(x);
+  }
+  // ... and 2001 across the coarse grid's maximum (a broad peak of the loop, not of a mode).
+  const std::vector<double> coarse = control::LogSpace(2 * kPi * 1.0, 2 * kPi * 2000.0, 60);
+  const control::SensitivityResult cr = control::AxisSensitivities(loop, coarse);
+  const double grid = cr.worst_peak_magnitude;
+  const double w0 = cr.axes[static_cast<std::size_t>(cr.worst_axis)].peak_omega_rad_s;
+  const double step = std::pow(2000.0, 1.0 / 59);
+  for (double x : control::LogSpace(w0 / step, w0 * step, 2001)) fine.push_back(x);
+  const double brute = control::AxisSensitivities(loop, fine).worst_peak_magnitude;
+  std::cout << "[ achieved ] refined " << v.value << ", fine grid " << brute << ", 60-point grid "
+            << grid << "; " << v.message << "\n";
+  EXPECT_GE(v.value, grid);
+  EXPECT_NEAR(v.value, brute, 1e-6 * brute);
+  EXPECT_GE(v.value, brute - 1e-12);  // the refinement finds at least what the fine grid does
+  const char zone = control::IsoZoneLetter(control::IsoSensitivityZone(v.value));
+  EXPECT_NE(v.message.find(std::string("zone ") + zone), std::string::npos) << v.message;
+  // A grid that stops on the rising flank reports its end.
+  s.sensitivity_high_Hz = 2.0;
+  const EvaluatorValue end = r.Get("peak_sensitivity").evaluate(d, s);
+  EXPECT_NE(end.message.find("end of the frequency grid"), std::string::npos) << end.message;
+}
+
+TEST(NominalEvaluators, ImbalanceForceIsQuasiStaticallyHalfTheResultantPerAmb) {
+  const Design d = FreeTubeOnTwoAmbs();
+  EvaluatorSettings s;
+  const double omega = 5.0;  // rad/s, far below the closed-loop modes (> 50 rad/s)
+  s.imbalance_sweep.speeds_rad_s = {omega};
+  s.imbalance_sweep.uniform_points = 0;
+  s.imbalance_sweep.insert_critical_speeds = false;
+  s.imbalance_sweep.refine_peaks = false;
+  s.imbalance.midspan_eccentricity_m = 2e-4;
+  const EvaluatorRegistry r = BuiltinEvaluators();
+  const EvaluatorValue f = r.Get("max_amb_force_ratio").evaluate(d, s);
+  ASSERT_TRUE(f.ok) << f.message;
+  const double mass = ShaftMass(d.driveline);
+  const double resultant = 2 / kPi * mass * 2e-4 * omega * omega;
+  const double per_amb = f.value * d.driveline.ambs[0].amb.peak_force_N;
+  std::cout << "[ achieved ] per-AMB force " << per_amb << " N vs " << resultant / 2
+            << " N; " << f.message << "\n";
+  EXPECT_NEAR(per_amb / (resultant / 2), 1.0, 1e-3);
+  const EvaluatorValue i = r.Get("max_amb_current_ratio").evaluate(d, s);
+  ASSERT_TRUE(i.ok) << i.message;
+  EXPECT_GT(i.value, 0.0);
+  // Without a sweep the evaluators say so instead of guessing one.
+  s.imbalance_sweep.speeds_rad_s.clear();
+  EXPECT_FALSE(r.Get("max_amb_force_ratio").evaluate(d, s).ok);
+}
+
+TEST(NominalEvaluators, FrequencySeparationFromAnIndependentEigenSolve) {
+  const Design d = FreeTubeOnTwoAmbs();
+  EvaluatorSettings s;
+  s.frequency_placement.operating_speed_rad_s = 300.0;
+  s.frequency_placement.band_points = 1;  // Ω_0 only
+  s.frequency_placement.orders = {1};
+  s.frequency_placement.max_frequency_hz = 150.0;
+  s.frequency_placement.max_damping_ratio = 0.2;
+  const EvaluatorValue v = BuiltinEvaluators().Get("min_frequency_separation").evaluate(d, s);
+  ASSERT_TRUE(v.ok) << v.message;
+  const control::ClosedLoop loop = LoopOf(d, 300.0);
+  const Eigen::MatrixXd a = loop.E.partialPivLu().solve(loop.A);
+  const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
+  const double f_run = 300.0 / (2 * kPi);
+  double expected = HUGE_VAL;
+  for (Eigen::Index k = 0; k < lambda.size(); ++k) {
+    if (lambda(k).imag() <= 0) continue;
+    const double f = lambda(k).imag() / (2 * kPi), zeta = -lambda(k).real() / std::abs(lambda(k));
+    if (f > 150.0 || zeta > 0.2) continue;
+    expected = std::min(expected, std::abs(f - f_run) / f);
+  }
+  ASSERT_TRUE(std::isfinite(expected));
+  std::cout << "[ achieved ] separation " << v.value << " vs " << expected << "; " << v.message
+            << "\n";
+  // The two eigen-solvers agree on the ζ = 0.002 mode's frequency to ~1e-6 relative.
+  EXPECT_NEAR(v.value, expected, 1e-5);
+}
+
+}  // namespace
+}  // namespace design::parametric

@@ -32,6 +32,8 @@ using parametric::config1_pid::CriticalPoint;
 struct Fixture {
   std::unique_ptr<parametric::config1_pid::PidStudyModel> model;
   std::unique_ptr<parametric::config1_pid::PidStudyModel> checked;  // + the nominal checks
+  std::unique_ptr<parametric::config1_pid::PidStudyModel> tracked;  // + tracked points
+  std::vector<optimize::DesignPoint> placed_designs;  // gains and three AMB positions
   std::vector<CriticalPoint> points;
   std::vector<optimize::DesignPoint> designs;
 };
@@ -65,6 +67,19 @@ const Fixture& Get() {
     x.checked = std::make_unique<parametric::config1_pid::PidStudyModel>(
         robust::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
         parallel::Parallelism{2});
+    c.tracked_base_speeds_rad_s = box.speeds_rad_s;
+    x.tracked = std::make_unique<parametric::config1_pid::PidStudyModel>(
+        robust::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
+        parallel::Parallelism{2});
+    // config1_placement_pid.toml's ranges.
+    const Eigen::MatrixXd v = optimize::LatinHypercube(8, 5, 11);
+    for (int j = 0; j < v.cols(); ++j) {
+      optimize::DesignPoint p;
+      p.continuous.resize(5);
+      p.continuous << 5e3 * std::pow(20.0, v(0, j)), 10.0 * std::pow(50.0, v(1, j)),
+          0.3 + 2.7 * v(2, j), 3.45 + 1.55 * v(3, j), 4.6 + 1.9 * v(4, j);
+      x.placed_designs.push_back(p);
+    }
     // Case index = torque index + 2 × misalignment index: (2500, 0°) = 1, (2500, 8°) = 3.
     for (double rpm : {500.0, 2000.0, 4090.0, 5000.0}) {
       for (std::size_t k : {1u, 3u}) x.points.push_back({rpm * units::kRpmToRadPerS, k});
@@ -104,6 +119,42 @@ BENCHMARK(BM_PidStudyEvaluator)
     ->Args({2, 0})
     ->Args({1, 1})
     ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// What the Configuration I design space costs per evaluation on one thread, all with the nominal
+// checks of config1_placement_pid.toml: 0 gains only (the baseline of the ratios, = checks:1
+// above), 1 gains with tracked critical points (each evaluation refines the box speeds at the
+// design's combination speeds), 2 gains and the three AMB positions (each evaluation builds its
+// placement: FE mesh, basis, its static-corrected twin, kinematics, levitation limit), 3 both.
+void BM_PidStudyDesignSpace(benchmark::State& state) {
+  const Fixture& f = Get();
+  const int mode = static_cast<int>(state.range(0));
+  const bool track = mode == 1 || mode == 3, place = mode >= 2;
+  parametric::config1_pid::GainSpace space;
+  std::vector<double> initial = {15000.0, 175.0};
+  if (place) {
+    space.amb_positions = {{0, 0.3, 3.0}, {1, 3.45, 5.0}, {2, 4.6, 6.5}};
+    initial.insert(initial.end(), {1.33, 3.67, 5.34});
+  }
+  const optimize::Problem problem = parametric::config1_pid::MakeProblem(
+      track ? *f.tracked : *f.checked, space, f.points, initial);
+  const std::vector<optimize::DesignPoint>& designs = place ? f.placed_designs : f.designs;
+  std::size_t evaluated = 0;
+  for (auto _ : state) {
+    const optimize::BatchResult r = optimize::EvaluateBatch(problem, designs, {1});
+    evaluated += r.evaluated;
+    benchmark::DoNotOptimize(r.entries.data());
+  }
+  state.counters["evals_per_s"] =
+      benchmark::Counter(static_cast<double>(evaluated), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PidStudyDesignSpace)
+    ->ArgName("mode")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

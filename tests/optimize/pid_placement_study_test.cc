@@ -28,6 +28,7 @@
 #include "design/study/input.h"
 #include "design/study/runner.h"
 #include "design/study/study_kind.h"
+#include "reported_design.h"
 #include "study_test_support.h"
 
 namespace design {
@@ -215,15 +216,7 @@ TEST(PidPlacement, StudyKeepsPositionsInRangeAndReportsEachDesignAtItsOwnPlaceme
   box.speeds_rad_s = {1000 * units::kRpmToRadPerS, 3000 * units::kRpmToRadPerS,
                       4815 * units::kRpmToRadPerS};
   const robust::OperatingBoxKinematics kin = robust::ComputeBoxKinematics(d, box);
-  control::AxisControllerOptions c;
-  c.pid.kp_A_m = op["kp_A_m"];
-  c.pid.kd_A_s_m = op["kd_A_s_m"];
-  c.pid.ki_A_m_s = op["ki_A_m_s"];
-  robust::RobustStabilityOptions ro;
-  ro.floquet.multiplier_tolerance = 1e-6;
-  robust::StabilityWorkspace ws;
-  const robust::RobustStabilityResult rr =
-      robust::EvaluateRobustStability(d, kin, control::UniformFeedback(d.ambs(), c), ro, &ws);
+  const robust::RobustStabilityResult rr = testing::ReportedFullBox(d, kin, op);
   EXPECT_EQ(rr.worst_exponent_per_s, op["full_box"]["worst_exponent_per_s"].get<double>());
   EXPECT_EQ(rr.index, op["full_box"]["robust_stability_index_S"].get<double>());
   EXPECT_FALSE(fs::exists(dir / "gain_map.csv"));  // no (kp, kd) map with free positions

@@ -25,24 +25,14 @@ optimize::OptimizeOptions Options(int threads = 1, int starts = 1) {
   return o;
 }
 
-// Minimum-mass tube with f1 >= f*: the constraint is active, and for a pinned-pinned
-// Euler-Bernoulli tube f1 = (pi / L)^2 sqrt(E (ro^2 + ri^2) / (4 rho)) / (2 pi), so
-// ro^2 + (ro - t)^2 = 4 rho / E (2 pi f* L^2 / pi^2)^2 has one root.
+// Minimum-mass tube with f1 >= f*: the constraint is active at the closed-form diameter
+// (test_designs.h).
 TEST(DesignProblem, TubeDiameterForMinimumMassAtAFrequencyBound) {
-  DesignProblem p;
-  p.baseline = AluminiumTube();
-  const double t = 1.651e-3, f_target = 40.0;
-  p.variables = {{"od", VariableKind::kOuterDiameter, "tube", {}, 0.05, 0.2}};
-  p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};
-  p.constraints = {{"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual, f_target, 1.0}};
-  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  const DesignSolution s = SolveDesignProblem(MinimumMassTube(), BuiltinEvaluators(), Options());
   ASSERT_TRUE(s.result.feasible) << s.result.message;
-  const double rhs =
-      4 * 2800 / 75e9 * std::pow(2 * kPi * f_target * kLength * kLength / (kPi * kPi), 2);
-  // 2 ro^2 - 2 t ro + t^2 - rhs = 0
-  const double ro = (2 * t + std::sqrt(4 * t * t - 8 * (t * t - rhs))) / 4;
-  std::cout << "[ achieved ] od " << s.best_values[0] << " vs closed form " << 2 * ro << "\n";
-  EXPECT_NEAR(s.best_values[0] / (2 * ro), 1.0, 2e-4);  // 16-element FE frequency error ~1e-5
+  const double od = MinimumMassTubeDiameter();
+  std::cout << "[ achieved ] od " << s.best_values[0] << " vs closed form " << od << "\n";
+  EXPECT_NEAR(s.best_values[0] / od, 1.0, 2e-4);  // 16-element FE frequency error ~1e-5
   EXPECT_TRUE(s.result.constraints[0].active);
 }
 

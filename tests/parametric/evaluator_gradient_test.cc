@@ -89,24 +89,16 @@ TEST(EvaluatorGradients, TorsionFrequencyAgainstPlyAngleCalculus) {
 }
 
 TEST(EvaluatorGradients, IpoptFindsTheClosedFormMinimumMassTube) {
-  DesignProblem p;
-  p.baseline = AluminiumTube();
-  const double t = 1.651e-3, f_target = 40.0;
-  p.variables = {{"od", VariableKind::kOuterDiameter, "tube", {}, 0.05, 0.2}};
-  p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};
-  p.constraints = {{"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual, f_target, 1.0}};
   optimize::OptimizeOptions o;
   o.driver.driver = optimize::Driver::kIpopt;
   o.driver.ipopt.tolerance = 1e-10;
   o.driver.differences.step = 1e-6;
-  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), o);
+  const DesignSolution s = SolveDesignProblem(MinimumMassTube(), BuiltinEvaluators(), o);
   ASSERT_TRUE(s.result.feasible) << s.result.message;
-  const double rhs =
-      4 * 2800 / 75e9 * std::pow(2 * kPi * f_target * kLength * kLength / (kPi * kPi), 2);
-  const double ro = (2 * t + std::sqrt(4 * t * t - 8 * (t * t - rhs))) / 4;
-  std::cout << "[ achieved ] Ipopt od " << s.best_values[0] << " vs closed form " << 2 * ro
-            << " (" << s.result.evaluations << " evaluations)\n";
-  EXPECT_NEAR(s.best_values[0] / (2 * ro), 1.0, 2e-4);
+  const double od = MinimumMassTubeDiameter();
+  std::cout << "[ achieved ] Ipopt od " << s.best_values[0] << " vs closed form " << od << " ("
+            << s.result.evaluations << " evaluations)\n";
+  EXPECT_NEAR(s.best_values[0] / od, 1.0, 2e-4);
 }
 
 }  // namespace

@@ -3,6 +3,9 @@
 // pinned-pinned laterally, torsion and axial held at x = 0), the same tube of the Table 5.1 ply,
 // and a Table 4.2 AMB.
 
+#include <cmath>
+
+#include "design/parametric/design_problem.h"
 #include "design/parametric/design_variables.h"
 
 namespace design::parametric::test_designs {
@@ -56,6 +59,30 @@ inline robust::AmbSite Amb(double x_m) {
   a.name = "AMB";
   a.at = {0, x_m};
   return a;
+}
+
+// The minimum-mass tube at f1 >= 40 Hz over its outer diameter (wall 1.651 mm), and its optimum
+// in closed form: for a pinned-pinned Euler-Bernoulli tube f1 = (pi / L)^2 sqrt(E (ro^2 + ri^2)
+// / (4 rho)) / (2 pi), so ro^2 + (ro - t)^2 = 4 rho / E (2 pi f* L^2 / pi^2)^2 has one root.
+inline constexpr double kTubeWall = 1.651e-3;
+inline constexpr double kTubeFrequencyBound = 40.0;
+
+inline DesignProblem MinimumMassTube() {
+  DesignProblem p;
+  p.baseline = AluminiumTube();
+  p.variables = {{"od", VariableKind::kOuterDiameter, "tube", {}, 0.05, 0.2}};
+  p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};
+  p.constraints = {{"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual,
+                    kTubeFrequencyBound, 1.0}};
+  return p;
+}
+
+inline double MinimumMassTubeDiameter() {
+  const double t = kTubeWall;
+  const double rhs = 4 * 2800 / 75e9 *
+                     std::pow(2 * kPi * kTubeFrequencyBound * kLength * kLength / (kPi * kPi), 2);
+  // 2 ro^2 - 2 t ro + t^2 - rhs = 0
+  return 2 * (2 * t + std::sqrt(4 * t * t - 8 * (t * t - rhs))) / 4;
 }
 
 }  // namespace design::parametric::test_designs

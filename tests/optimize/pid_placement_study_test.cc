@@ -220,6 +220,13 @@ TEST(PidPlacement, StudyKeepsPositionsInRangeAndReportsEachDesignAtItsOwnPlaceme
   EXPECT_EQ(rr.worst_exponent_per_s, op["full_box"]["worst_exponent_per_s"].get<double>());
   EXPECT_EQ(rr.index, op["full_box"]["robust_stability_index_S"].get<double>());
   EXPECT_FALSE(fs::exists(dir / "gain_map.csv"));  // no (kp, kd) map with free positions
+  // The warnings list: a force ratio above 1 for a reported design is flagged.
+  const nlohmann::json all = nlohmann::json::parse(ReadFile(rep.results_json));
+  ASSERT_TRUE(all["warnings"].is_array());
+  bool flagged = false;
+  for (const nlohmann::json& w : all["warnings"]) flagged = flagged || w["code"] == "force_capacity";
+  EXPECT_EQ(flagged, r["thesis_design"]["imbalance"]["max_force_ratio"].get<double>() > 1.0 ||
+                         op["imbalance"]["max_force_ratio"].get<double>() > 1.0);
   fs::remove_all(dir);
 }
 
@@ -243,7 +250,7 @@ TEST(PidPlacement, BadPositionsAreRefusedWithTheKeyAndTheAllowedRange) {
   const fs::path dir = fs::temp_directory_path() / ("pid_place_bad_" + std::to_string(getpid()));
   const std::string unknown = ErrorOf(dir, "amb = \"AMB3\"", "amb = \"AMB4\"");
   EXPECT_NE(unknown.find("AMB4"), std::string::npos) << unknown;
-  EXPECT_NE(unknown.find("AMB1, AMB2, AMB3"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("\"AMB1\", \"AMB2\", \"AMB3\""), std::string::npos) << unknown;
   // AMB3 lives on shaft 2 (3.335 .. 6.67 m): with 0.1 m clearance and the 25.4 mm sensor
   // offset its plane may go from 3.435 to 6.5446 m.
   const std::string off = ErrorOf(dir, "range_m = [4.5, 6.4]", "range_m = [4.5, 6.6]");

@@ -119,6 +119,27 @@ TEST_F(DesignOptimizationStudy, IpoptFromTheStudyFileReachesTheSameOptimum) {
   EXPECT_NEAR(mi / mc, 1.0, 1e-3);
 }
 
+// Every results.json carries a warnings list; a run cut short by its budget says so there.
+TEST_F(DesignOptimizationStudy, WarningsListWhatWouldPassUnflagged) {
+  RunOptions o;
+  o.output_dir = (dir_ / "short").string();
+  o.plots.enabled = false;
+  SilentProgress progress;
+  const fs::path file = WithDriver(dir_, "[driver]\nmax_evaluations = 3\n");
+  const RunReport r = RunStudyFile(BuiltinStudies(), file.string(), o, progress);
+  std::ifstream in(r.results_json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j["warnings"].is_array());
+  bool budget = false;
+  for (const nlohmann::json& w : j["warnings"]) budget = budget || w["code"] == "budget";
+  EXPECT_TRUE(budget) << j["warnings"];
+  // A full run of the same file: the list is there and empty (no bound, budget or grid end).
+  std::ifstream full(RunSmoke(dir_ / "full", 1, false).results_json);
+  const nlohmann::json jf = nlohmann::json::parse(full);
+  ASSERT_TRUE(jf["warnings"].is_array());
+  EXPECT_TRUE(jf["warnings"].empty()) << jf["warnings"];
+}
+
 TEST_F(DesignOptimizationStudy, DriverKeysOfAnotherAlgorithmAreRefused) {
   auto error_of = [&](const std::string& driver) -> std::string {
     try {

@@ -26,4 +26,9 @@ RunContext::RunContext(RunOptions options, std::string study_hash, ProgressSink*
       progress_(progress),
       cancel_(cancel) {}
 
+void RunContext::Warn(const std::string& code, const std::string& message) {
+  warnings_.push_back({{"code", code}, {"message", message}});
+  progress_->Note("WARNING: " + message);
+}
+
 }  // namespace design::study

@@ -118,6 +118,7 @@ RunReport RunValidated(ValidatedStudy& study, const RunOptions& options, Progres
               {"finished_utc", UtcNow()},
               {"wall_time_s", report.wall_time_s},
               {"status", report.status.message}};
+  j["warnings"] = context.warnings();
   j["results"] = context.results();
   j["tables"] = context.output().tables();
   j["plots"] = {{"rendered", report.plots.rendered},

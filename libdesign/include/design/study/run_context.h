@@ -47,6 +47,13 @@ class RunContext {
   const std::string& study_hash() const { return study_hash_; }
   /// The study's headline results, written under "results" in results.json.
   nlohmann::json& results() { return results_; }
+  /// Records something a result would otherwise pass unflagged (a design beyond a capacity, a
+  /// peak at the end of its grid, an optimum on a bound): listed under "warnings" in every
+  /// results.json as {code, message}, and printed as a note. `code` is a stable identifier
+  /// ("force_capacity"), `message` one line for the user.
+  void Warn(const std::string& code, const std::string& message);
+  /// The warnings so far (an array, empty if none).
+  const nlohmann::json& warnings() const { return warnings_; }
 
  private:
   RunOptions options_;
@@ -55,6 +62,7 @@ class RunContext {
   ProgressSink* progress_;
   const std::atomic<bool>* cancel_;
   nlohmann::json results_ = nlohmann::json::object();
+  nlohmann::json warnings_ = nlohmann::json::array();
 };
 
 }  // namespace design::study

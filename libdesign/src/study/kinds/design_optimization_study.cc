@@ -187,10 +187,27 @@ class DesignOptimizationStudy final : public PreparedStudy {
         vj["at_bound"] = std::abs(s.best_values[k] - v.lower) < 1e-6 * span   ? "lower"
                          : std::abs(s.best_values[k] - v.upper) < 1e-6 * span ? "upper"
                                                                               : "";
+        if (vj["at_bound"] != "") {
+          context.Warn("variable_at_bound",
+                       "the optimum's " + v.name + " sits on its " +
+                           vj["at_bound"].get<std::string>() +
+                           " bound: the bound, not the design problem, decides it");
+        }
       }
       vars.push_back(vj);
     }
     j["variables"] = vars;
+    if (!s.result.feasible) {
+      context.Warn("infeasible", "no feasible design was found: " + s.result.message);
+    }
+    if (s.result.status == optimize::Status::kMaxEvaluations) {
+      context.Warn("budget", "the driver stopped on its evaluation budget, not on a tolerance");
+    }
+    for (const parametric::NamedValue& v : s.at_best) {
+      if (v.value.message.find("end of the frequency grid") != std::string::npos) {
+        context.Warn("peak_at_grid_end", v.name + " at the optimum: " + v.value.message);
+      }
+    }
     j["baseline"] = ValuesJson(s.at_baseline);
     j["optimum"] = ValuesJson(s.at_best);
     nlohmann::json cons = nlohmann::json::array();

@@ -329,6 +329,16 @@ class PidOptimizationStudy final : public PreparedStudy {
     j["optimised_design"]["constraints"] = cons;
     j["optimised_design"]["status"] = optimize::ToString(best.status);
 
+    WarnAbout(context, "the Table 4.5 start design", mt, thesis_box);
+    WarnAbout(context, "the optimised design", mo, best_box);
+    if (!agreed) {
+      context.Warn("verification_not_agreed",
+                   "the critical set and the full box did not agree within " +
+                       Format(in_.agreement_tolerance_per_s) + " 1/s after " +
+                       std::to_string(robust.rounds.size()) +
+                       " rounds: the reported design is the best verified one, its margin the "
+                       "full box's (raise [active_set] max_rounds or points_added)");
+    }
     const StudyStatus map = RunMap(context, model, final_set, thesis_box, thesis, opt);
     if (map.code != StudyStatus::Code::kComplete) return map;
     const double seconds =
@@ -362,6 +372,36 @@ class PidOptimizationStudy final : public PreparedStudy {
   control::AxisControllerOptions Controller(const PidStudyModel& model,
                                             const std::vector<double>& x) const {
     return model.Controller(x[0], x[1], in_.space.ki_free ? x[2] : -1.0);
+  }
+
+  /// Warnings for what a reported design's numbers would otherwise pass unflagged.
+  void WarnAbout(RunContext& context, const std::string& who, const DesignMetrics& m,
+                 const FullBox& fb) const {
+    const pid_optimization::Criteria& cr = in_.criteria;
+    if (cr.imbalance && m.sweep.stable) {
+      if (m.max_force_ratio > 1.0) {
+        context.Warn("force_capacity",
+                     who + " needs " + Format(m.max_force_ratio) +
+                         " of the AMB peak force capacity at the reference imbalance");
+      }
+      if (m.max_current_ratio > 1.0) {
+        context.Warn("current_limit", who + " needs " + Format(m.max_current_ratio) +
+                                          " of the AMB control-current limit at the reference "
+                                          "imbalance");
+      }
+    }
+    if (cr.placement && m.placement.worst.crossing) {
+      context.Warn("mode_on_order_line",
+                   who + ": a mode at " + Format(m.placement.worst.mode_frequency_hz) +
+                       " Hz (damping ratio " + Format(m.placement.worst.damping_ratio) +
+                       ") crosses the " + std::to_string(m.placement.worst.order) +
+                       "x line inside the operating band");
+    }
+    if (fb.unstable > 0) {
+      context.Warn("not_robust", who + " is unstable at " + std::to_string(fb.unstable) +
+                                     " of the " + std::to_string(fb.box.size()) +
+                                     " points of its full box (S = " + Format(fb.index) + ")");
+    }
   }
 
   /// The free AMB positions of design vector `x`, by AMB name [m].
@@ -871,15 +911,12 @@ class PidOptimizationKind final : public StudyKind {
                    in.space.placement.min_amb_spacing_m);
     const std::vector<robust::AmbSite>& sites = in.driveline.ambs;
     const std::vector<Table> free = s.TableArray("amb_positions", 0, sites.size());
+    std::vector<std::string> amb_names;
+    for (const robust::AmbSite& a : sites) amb_names.push_back(a.name);
     for (const Table& t : free) {
-      const std::string name = t.String("amb");
+      const std::string name = t.Choice("amb", amb_names);
       std::size_t k = 0;
-      while (k < sites.size() && sites[k].name != name) ++k;
-      if (k == sites.size()) {
-        std::string names;
-        for (const robust::AmbSite& a : sites) names += (names.empty() ? "" : ", ") + a.name;
-        t.Fail("amb", "no AMB called \"" + name + "\" in the driveline (it has " + names + ")");
-      }
+      while (sites[k].name != name) ++k;
       for (const pid_optimization::AmbPositionRange& r : in.space.amb_positions) {
         if (r.amb == k) t.Fail("amb", "AMB \"" + name + "\" is freed twice");
       }

@@ -33,7 +33,7 @@ struct Fixture {
   std::unique_ptr<parametric::config1_pid::PidStudyModel> model;
   std::unique_ptr<parametric::config1_pid::PidStudyModel> checked;  // + the nominal checks
   std::unique_ptr<parametric::config1_pid::PidStudyModel> tracked;  // + tracked points
-  std::vector<optimize::DesignPoint> placed_designs;  // gains and three AMB positions
+  std::vector<optimize::DesignPoint> placed_designs;                // gains and three AMB positions
   std::vector<CriticalPoint> points;
   std::vector<optimize::DesignPoint> designs;
 };

@@ -122,8 +122,8 @@ TEST(PidPlacement, TrackedCriticalPointsMoveToTheDesignsOwnCombinationSpeeds) {
   for (double w : ra) {
     const bool is_base =
         std::find(box.speeds_rad_s.begin(), box.speeds_rad_s.end(), w) != box.speeds_rad_s.end();
-    if (!is_base && std::abs(w - 4000 * units::kRpmToRadPerS) <
-                        std::abs(from - 4000 * units::kRpmToRadPerS)) {
+    if (!is_base &&
+        std::abs(w - 4000 * units::kRpmToRadPerS) < std::abs(from - 4000 * units::kRpmToRadPerS)) {
       from = w;
     }
   }
@@ -158,14 +158,14 @@ TEST(PidPlacement, ClearanceIsTheSmallestDistanceToAJointOrAnotherAmbMinusItsLim
   const robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
   // Table 4.2: AMB2 at 3.67 m is 0.335 m from joint B (3.335 m): 0.235 past the limit; AMB1
   // 1.33 m from A; AMB2-AMB3 1.67 m apart.
-  EXPECT_NEAR(parametric::config1_pid::PlacementClearance(spec, {1.33, 3.67, 5.34}, limits),
-              0.235, 1e-12);
+  EXPECT_NEAR(parametric::config1_pid::PlacementClearance(spec, {1.33, 3.67, 5.34}, limits), 0.235,
+              1e-12);
   // AMB3 0.2 m from AMB2: 0.2 - 0.3 = -0.1.
   EXPECT_NEAR(parametric::config1_pid::PlacementClearance(spec, {1.33, 4.0, 4.2}, limits), -0.1,
               1e-12);
   // AMB1 0.05 m from the drive-end support A at 0: 0.05 - 0.1.
-  EXPECT_NEAR(parametric::config1_pid::PlacementClearance(spec, {0.05, 3.67, 5.34}, limits),
-              -0.05, 1e-12);
+  EXPECT_NEAR(parametric::config1_pid::PlacementClearance(spec, {0.05, 3.67, 5.34}, limits), -0.05,
+              1e-12);
 }
 
 fs::path SmokeFile() {
@@ -224,7 +224,8 @@ TEST(PidPlacement, StudyKeepsPositionsInRangeAndReportsEachDesignAtItsOwnPlaceme
   const nlohmann::json all = nlohmann::json::parse(ReadFile(rep.results_json));
   ASSERT_TRUE(all["warnings"].is_array());
   bool flagged = false;
-  for (const nlohmann::json& w : all["warnings"]) flagged = flagged || w["code"] == "force_capacity";
+  for (const nlohmann::json& w : all["warnings"])
+    flagged = flagged || w["code"] == "force_capacity";
   EXPECT_EQ(flagged, r["thesis_design"]["imbalance"]["max_force_ratio"].get<double>() > 1.0 ||
                          op["imbalance"]["max_force_ratio"].get<double>() > 1.0);
   fs::remove_all(dir);

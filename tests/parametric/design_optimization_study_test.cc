@@ -109,8 +109,7 @@ TEST_F(DesignOptimizationStudy, IpoptFromTheStudyFileReachesTheSameOptimum) {
   SilentProgress progress;
   const fs::path file = WithDriver(
       dir_, "[driver]\nalgorithm = \"ipopt\"\nmax_evaluations = 200\ntolerance = 1e-9\n");
-  const nlohmann::json ipopt =
-      Results(RunStudyFile(BuiltinStudies(), file.string(), o, progress));
+  const nlohmann::json ipopt = Results(RunStudyFile(BuiltinStudies(), file.string(), o, progress));
   EXPECT_NE(ipopt["driver"].get<std::string>().find("Ipopt"), std::string::npos);
   ASSERT_TRUE(ipopt["feasible"].get<bool>()) << ipopt["message"];
   const double mc = cobyla["optimum"]["shaft_mass_kg"]["value"];

@@ -77,7 +77,8 @@ TEST(EvaluatorGradients, TorsionFrequencyAgainstPlyAngleCalculus) {
   const double nu21 = nu12 * E2 / E1, den = 1 - nu12 * nu21;
   const double Q11 = E1 / den, Q22 = E2 / den, Q12 = nu12 * E2 / den, Q66 = G12;
   const double s = std::sin(theta), c = std::cos(theta);
-  const double qbar66 = (Q11 + Q22 - 2 * Q12 - 2 * Q66) * s * s * c * c + Q66 * (s * s * s * s + c * c * c * c);
+  const double qbar66 =
+      (Q11 + Q22 - 2 * Q12 - 2 * Q66) * s * s * c * c + Q66 * (s * s * s * s + c * c * c * c);
   const double dqbar66 = 0.5 * std::sin(4 * theta) * (Q11 + Q22 - 2 * Q12 - 4 * Q66);
   // A66 = t_ply (2 Q̄66(θ) + 2 Q66): G* ∝ A66.
   const double dlnG = 2 * dqbar66 / (2 * qbar66 + 2 * Q66);

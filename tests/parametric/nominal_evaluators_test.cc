@@ -30,8 +30,7 @@ using namespace test_designs;
 // massless AMBs at L/4 and 3L/4.
 Design FreeTubeOnTwoAmbs() {
   Design d = AluminiumTube(24);
-  d.driveline.structure.constraints = {
-      {{0, 0.0}, {model::Dof::kAxial, model::Dof::kTorsion}}};
+  d.driveline.structure.constraints = {{{0, 0.0}, {model::Dof::kAxial, model::Dof::kTorsion}}};
   for (double x : {0.25 * kLength, 0.75 * kLength}) {
     robust::AmbSite a = Amb(x);
     a.name = x < 1.5 ? "A" : "B";
@@ -113,8 +112,8 @@ TEST(NominalEvaluators, ImbalanceForceIsQuasiStaticallyHalfTheResultantPerAmb) {
   const double mass = ShaftMass(d.driveline);
   const double resultant = 2 / kPi * mass * 2e-4 * omega * omega;
   const double per_amb = f.value * d.driveline.ambs[0].amb.peak_force_N;
-  std::cout << "[ achieved ] per-AMB force " << per_amb << " N vs " << resultant / 2
-            << " N; " << f.message << "\n";
+  std::cout << "[ achieved ] per-AMB force " << per_amb << " N vs " << resultant / 2 << " N; "
+            << f.message << "\n";
   EXPECT_NEAR(per_amb / (resultant / 2), 1.0, 1e-3);
   const EvaluatorValue i = r.Get("max_amb_current_ratio").evaluate(d, s);
   ASSERT_TRUE(i.ok) << i.message;

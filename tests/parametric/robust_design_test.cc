@@ -37,8 +37,8 @@ class EnclosingBall final : public RobustDesignProblem {
                             const std::vector<double>& start) const override {
     optimize::Problem p;
     for (std::size_t k = 0; k < start.size(); ++k) {
-      p.space.continuous.push_back({"x" + std::to_string(k), "", lo_, hi_,
-                                    optimize::Scaling::kLinear, start[k]});
+      p.space.continuous.push_back(
+          {"x" + std::to_string(k), "", lo_, hi_, optimize::Scaling::kLinear, start[k]});
     }
     p.objectives = {{"worst", "", optimize::Sense::kMinimize, 1.0, 1.0}};
     p.make_evaluator = optimize::MakeEvaluatorFactory(

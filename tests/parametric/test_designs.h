@@ -72,8 +72,8 @@ inline DesignProblem MinimumMassTube() {
   p.baseline = AluminiumTube();
   p.variables = {{"od", VariableKind::kOuterDiameter, "tube", {}, 0.05, 0.2}};
   p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};
-  p.constraints = {{"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual,
-                    kTubeFrequencyBound, 1.0}};
+  p.constraints = {
+      {"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual, kTubeFrequencyBound, 1.0}};
   return p;
 }
 

@@ -70,8 +70,8 @@ ModalReductionResult ModalReduction(const model::RotorModel& model,
         std::ostringstream m;
         m.precision(6);
         m << "ModalReductionOptions.num_modes = " << N << " splits the repeated natural frequency "
-        << last << " rad/s (modes " << first + 1 << "-" << end
-        << "; the two planes of an axisymmetric shaft): the retained part of its eigenspace "
+          << last << " rad/s (modes " << first + 1 << "-" << end
+          << "; the two planes of an axisymmetric shaft): the retained part of its eigenspace "
           << "would be arbitrary. Use " << first << " or " << end << " modes";
         throw InputError(m.str());
       }

@@ -53,8 +53,8 @@ PlacedDriveline PidStudyModel::Build(const robust::NcvAmbDrivelineSpec& spec,
     p.excitation = robust::ReferenceExcitation(p.imbalance_driveline().fe_model(),
                                                criteria_.reference_imbalance);
   }
-  const control::LevitationLimit lev = control::FindLevitationLimit(
-      p.driveline->NominalPlant(0.0).stiffness, p.driveline->ambs());
+  const control::LevitationLimit lev =
+      control::FindLevitationLimit(p.driveline->NominalPlant(0.0).stiffness, p.driveline->ambs());
   p.levitation_kp_A_m = lev.kp_A_m;
   return p;
 }
@@ -138,8 +138,7 @@ DesignMetrics PidStudyModel::Evaluate(const PlacedDriveline& placed,
                         kTwoPi * criteria_.sensitivity_high_hz, criteria_.sensitivity_points);
   m.peak_sensitivity = 0.0;
   for (double speed : criteria_.sensitivity_speeds_rad_s) {
-    const control::ClosedLoop loop =
-        control::AssembleClosedLoop(driveline.NominalPlant(speed), fb);
+    const control::ClosedLoop loop = control::AssembleClosedLoop(driveline.NominalPlant(speed), fb);
     m.peak_sensitivity =
         std::max(m.peak_sensitivity, control::AxisSensitivities(loop, omegas).worst_peak_magnitude);
   }
@@ -205,8 +204,8 @@ class PidEvaluator final : public optimize::Evaluator {
       const std::vector<double> xs(x.continuous.data(), x.continuous.data() + x.continuous.size());
       const std::vector<double> positions =
           space_.Positions(model_.baseline().amb_positions_m(), xs);
-      clearance = PlacementClearance(model_.baseline().driveline->spec(), positions,
-                                     space_.placement);
+      clearance =
+          PlacementClearance(model_.baseline().driveline->spec(), positions, space_.placement);
       if (clearance < 0) {
         // Too close to a joint or another AMB: not a design to build.
         FailedPlacement(clearance, out);

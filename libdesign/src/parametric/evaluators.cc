@@ -7,10 +7,10 @@
 
 #include "design/analysis/modes.h"
 #include "design/analysis/synchronous_excitation.h"
-#include "design/control/frequency_response.h"
 #include "design/control/amb.h"
 #include "design/control/closed_loop.h"
 #include "design/control/closed_loop_modes.h"
+#include "design/control/frequency_response.h"
 #include "design/core/error.h"
 #include "design/core/units.h"
 #include "design/material/lamination.h"
@@ -170,8 +170,8 @@ FeLoop BuildFeLoop(const Design& d, double temperature_deviation_K) {
   DESIGN_THROW_UNLESS(!d.driveline.ambs.empty(), "the driveline has no AMBs");
   model::RotorModel model = model::BuildRotorModel(
       StructureAt(d.driveline, temperature_deviation_K, true), d.driveline.build);
-  control::AmbFeedback fb = control::UniformFeedback(robust::PlaceAmbs(model, d.driveline.ambs),
-                                                     d.driveline.controller);
+  control::AmbFeedback fb =
+      control::UniformFeedback(robust::PlaceAmbs(model, d.driveline.ambs), d.driveline.controller);
   return {std::move(model), std::move(fb)};
 }
 
@@ -187,8 +187,8 @@ control::PlantAtSpeed PlantOf(const model::RotorModel& model) {
 // grid is augmented with the damped frequencies of the closed-loop poles inside it; the maximum
 // of that grid is then refined by golden-section search between its two neighbours.
 EvaluatorValue PeakSensitivity(const Design& d, const EvaluatorSettings& s) {
-  const std::vector<double> speeds =
-      s.sensitivity_speeds_rad_s.empty() ? std::vector<double>{s.speed_rad_s}
+  const std::vector<double> speeds = s.sensitivity_speeds_rad_s.empty()
+                                         ? std::vector<double>{s.speed_rad_s}
                                          : s.sensitivity_speeds_rad_s;
   const std::vector<double> grid =
       control::LogSpace(units::kHzToRadPerS * s.sensitivity_low_Hz,
@@ -278,8 +278,8 @@ EvaluatorValue ImbalanceRatio(const Design& d, const EvaluatorSettings& s, bool 
   const std::string who = d.driveline.ambs[static_cast<std::size_t>(k)].name;
   if (force) {
     return Ok(r.max_force_ratio, who + ": " + Str(p.peak_force_N) + " N of " +
-                                     Str(p.force_limit_N) + " N at " +
-                                     Str(p.force_speed_rad_s) + " rad/s");
+                                     Str(p.force_limit_N) + " N at " + Str(p.force_speed_rad_s) +
+                                     " rad/s");
   }
   return Ok(r.max_current_ratio, who + ": " + Str(p.peak_current_A) + " A of " +
                                      Str(p.current_limit_A) + " A at " +

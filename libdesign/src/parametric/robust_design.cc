@@ -94,8 +94,8 @@ RobustDesignResult SolveRobustDesign(const RobustDesignProblem& problem,
     }
     if (rr.result.best_evaluation.objectives.empty()) {
       r.status = RobustDesignResult::Status::kFailed;
-      r.message = "round " + std::to_string(round) +
-                  ": no design was evaluated successfully (" + rr.result.message + ")";
+      r.message = "round " + std::to_string(round) + ": no design was evaluated successfully (" +
+                  rr.result.message + ")";
       return r;
     }
     const Eigen::VectorXd& best = rr.result.best.continuous;

@@ -74,7 +74,6 @@ struct Criteria {
   double min_frequency_separation{0.0};
 };
 
-
 /// One operating point of the critical set: a speed and a kinematic case of the box (the case
 /// indexes OperatingBoxKinematics::cases).
 using CriticalPoint = GridPoint;
@@ -132,9 +131,7 @@ class PidStudyModel {
   const floquet::FloquetOptions& floquet() const { return floquet_; }
   double levitation_limit_kp_A_m() const { return base_.levitation_kp_A_m; }
   /// The driveline the imbalance sweep uses (driveline() or its static-corrected twin).
-  const robust::NcvAmbDriveline& imbalance_driveline() const {
-    return base_.imbalance_driveline();
-  }
+  const robust::NcvAmbDriveline& imbalance_driveline() const { return base_.imbalance_driveline(); }
   /// The model with AMB k's actuator plane at positions_m[k] (same segments; the FE mesh gets
   /// nodes there, the modal basis, kinematics and levitation limit are recomputed). The basis
   /// keeps the spec's N modes, or N + 1 where N would split a pair of repeated frequencies (the

@@ -64,10 +64,10 @@ class RobustDesignProblem {
 
 /// The active-set loop's settings.
 struct ActiveSetOptions {
-  int initial_points{8};               ///< worst points of the start design that seed C, ≥ 1
-  int points_added{4};                 ///< worst points added per round, ≥ 1
-  double agreement_tolerance{1e-3};    ///< grid worst ≤ set worst + this: agreed, ≥ 0
-  int max_rounds{4};                   ///< optimisation rounds, ≥ 1
+  int initial_points{8};             ///< worst points of the start design that seed C, ≥ 1
+  int points_added{4};               ///< worst points added per round, ≥ 1
+  double agreement_tolerance{1e-3};  ///< grid worst ≤ set worst + this: agreed, ≥ 0
+  int max_rounds{4};                 ///< optimisation rounds, ≥ 1
   std::string start_tag{"full_box_thesis"};  ///< tag of the start design's verification
   std::string round_tag{"full_box_round"};   ///< + round number: tag of a round's verification
 
@@ -118,10 +118,10 @@ struct RobustDesignResult {
   /// the set keeps moving with the design (its grid refined per design), a later round can be
   /// worse over the full grid than an earlier one.
   std::size_t best_round{0};
-  std::vector<double> x{};  ///< the best round's optimum (the start if no round ran)
-  int verifications{0};                ///< full-grid evaluations, the start's included
-  std::size_t evaluations{0};          ///< optimiser evaluations over all rounds
-  std::size_t replayed{0};             ///< of which replayed from journals
+  std::vector<double> x{};     ///< the best round's optimum (the start if no round ran)
+  int verifications{0};        ///< full-grid evaluations, the start's included
+  std::size_t evaluations{0};  ///< optimiser evaluations over all rounds
+  std::size_t replayed{0};     ///< of which replayed from journals
 
   const RobustRound* last() const { return rounds.empty() ? nullptr : &rounds.back(); }
   const RobustRound* best() const { return rounds.empty() ? nullptr : &rounds[best_round]; }

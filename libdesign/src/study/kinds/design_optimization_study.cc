@@ -459,8 +459,8 @@ class DesignOptimizationKind final : public StudyKind {
       if (!(st.sensitivity_high_Hz > st.sensitivity_low_Hz)) {
         s->Fail("sensitivity_high_Hz", "must be above sensitivity_low_Hz");
       }
-      st.sensitivity_points = static_cast<int>(
-          s->Integer("sensitivity_points", 10, 100000, st.sensitivity_points));
+      st.sensitivity_points =
+          static_cast<int>(s->Integer("sensitivity_points", 10, 100000, st.sensitivity_points));
       // max_amb_current_ratio, max_amb_force_ratio: the sweep speeds and the imbalance.
       if (const auto im = s->OptionalSubtable("imbalance")) {
         st.imbalance_sweep.speeds_rad_s =
@@ -490,8 +490,9 @@ class DesignOptimizationKind final : public StudyKind {
     auto needs_sweep = [&](const Table& t, const std::string& name) {
       if ((name == "max_amb_current_ratio" || name == "max_amb_force_ratio") &&
           p.settings.imbalance_sweep.speeds_rad_s.empty()) {
-        t.Fail("evaluator", name + " needs [settings.imbalance] with speed_rpm (the sweep) and "
-                                   "the reference imbalance");
+        t.Fail("evaluator", name +
+                                " needs [settings.imbalance] with speed_rpm (the sweep) and "
+                                "the reference imbalance");
       }
     };
     needs_sweep(obj, p.objective.evaluator);
@@ -527,8 +528,9 @@ class DesignOptimizationKind final : public StudyKind {
       }
       in.difference_step = dr->Number("difference_step", Range::Closed(1e-10, 0.1), 1e-6);
       if (a != "ipopt" && dr->Has("tolerance")) {
-        dr->Fail("tolerance", "applies to algorithm = \"ipopt\" only (the others stop on "
-                              "x_tolerance and f_tolerance)");
+        dr->Fail("tolerance",
+                 "applies to algorithm = \"ipopt\" only (the others stop on "
+                 "x_tolerance and f_tolerance)");
       }
       in.ipopt_tolerance = dr->Number("tolerance", Range::Closed(1e-14, 1), 1e-8);
       in.max_evaluations = static_cast<int>(dr->Integer("max_evaluations", 1, 1000000, 200));

@@ -1,8 +1,9 @@
 #pragma once
 // Study-file readers shared by the Configuration I kinds (`amb_ncv_robust`,
-// `pid_optimization`; the nominal checks also by `design_optimization`): the AMB–NCV driveline (the built-in Configuration I with overrides, or a
-// driveline of the user's from [driveline] + [[ncv.joints]]), the PID controller and the
-// operating box (Eq. 4.26 plus temperature). Private to the study kinds.
+// `pid_optimization`; the nominal checks also by `design_optimization`): the AMB–NCV driveline (the
+// built-in Configuration I with overrides, or a driveline of the user's from [driveline] +
+// [[ncv.joints]]), the PID controller and the operating box (Eq. 4.26 plus temperature). Private to
+// the study kinds.
 
 #include "design/control/frequency_placement.h"
 #include "design/control/synchronous_response.h"

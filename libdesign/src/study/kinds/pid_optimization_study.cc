@@ -197,7 +197,8 @@ class PidOptimizationStudy final : public PreparedStudy {
     if (!in_.criteria.tracked_base_speeds_rad_s.empty()) {
       j["method"]["tracked_critical_points"] =
           "each evaluation moves the critical points to the design's own nearest combination "
-          "speed within " + Format(in_.criteria.track_fraction) + " (relative)";
+          "speed within " +
+          Format(in_.criteria.track_fraction) + " (relative)";
     }
     // The robust driver: round 0 is the Table 4.5 design over the full box.
     std::map<std::string, FullBox> boxes;  // every verification, by tag
@@ -315,8 +316,7 @@ class PidOptimizationStudy final : public PreparedStudy {
         return IncompleteStatus(context, {tag, {}, {}}, fb.sweep);
       }
       const DesignMetrics mb = model.Evaluate(opt, final_set, &ws);
-      j["optimised_gains_at_baseline_positions"] =
-          DesignJson(model, model.baseline(), opt, mb, fb);
+      j["optimised_gains_at_baseline_positions"] = DesignJson(model, model.baseline(), opt, mb, fb);
     }
     nlohmann::json cons = nlohmann::json::array();
     for (const optimize::ConstraintReport& r : best.constraints) {
@@ -528,9 +528,9 @@ class PidOptimizationStudy final : public PreparedStudy {
   /// The design over its full box (DesignBox); a journalled sweep, one line per operating point
   /// (resumable). S and the worst point as robust::SummarizeRobustStability (Eq. 4.29). Returns
   /// false if the sweep did not complete.
-  bool VerifyFullBox(RunContext& context, const PidStudyModel& model,
-                     const PlacedDriveline& placed, const control::AxisControllerOptions& c,
-                     const std::string& name, FullBox* out) const {
+  bool VerifyFullBox(RunContext& context, const PidStudyModel& model, const PlacedDriveline& placed,
+                     const control::AxisControllerOptions& c, const std::string& name,
+                     FullBox* out) const {
     const robust::NcvAmbDriveline& d = *placed.driveline;
     const control::AmbFeedback fb = control::UniformFeedback(d.ambs(), c);
     const robust::OperatingBoxKinematics kin = DesignBox(placed, fb);
@@ -925,8 +925,8 @@ class PidOptimizationKind final : public StudyKind {
       const double lo = seg.start_m + c, hi = seg.start_m + seg.length_m - c;
       const double offset = sites[k].amb.sensor_offset_m;
       const double hi_plane = std::min(hi, hi - offset), lo_plane = std::max(lo, lo - offset);
-      const std::vector<double> range = t.Quantities(
-          "range_m", unit::kMetre, Range::Closed(lo_plane, hi_plane), 2, 2);
+      const std::vector<double> range =
+          t.Quantities("range_m", unit::kMetre, Range::Closed(lo_plane, hi_plane), 2, 2);
       if (!(range[0] < range[1])) t.Fail("range_m", "lower bound must be below the upper");
       const double x0 = sites[k].at.x_m;
       if (!(x0 >= range[0] && x0 <= range[1])) {

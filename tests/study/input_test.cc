@@ -145,6 +145,53 @@ TEST_F(IncludeFiles, IncludedValuesAreOverriddenAndKeepTheirFileInErrors) {
   EXPECT_EQ(in.Files().size(), 2u);
 }
 
+// Arrays of named tables merge by name: moving one AMB of an included driveline takes one
+// entry with its name and the changed key; the others stay; a new name is appended; remove =
+// true deletes an entry. Unnamed arrays are still replaced whole.
+TEST_F(IncludeFiles, NamedArrayEntriesMergeByNameAndUnnamedOnesAreReplaced) {
+  Write("shared/driveline.toml",
+        "[[ambs]]\nname = \"AMB1\"\nx_m = 1.0\nbias_current_A = 1.5\n"
+        "[[ambs]]\nname = \"AMB2\"\nx_m = 2.0\nbias_current_A = 1.5\n"
+        "[[ambs]]\nname = \"AMB3\"\nx_m = 3.0\n"
+        "[[constraints]]\nx_m = 0.0\n[[constraints]]\nx_m = 6.0\n");
+  const std::string study = Write("study.toml",
+                                  "include = [\"shared/driveline.toml\"]\n"
+                                  "[[ambs]]\nname = \"AMB2\"\nx_m = 2.5\n"
+                                  "[[ambs]]\nname = \"AMB3\"\nremove = true\n"
+                                  "[[ambs]]\nname = \"AMB4\"\nx_m = 4.0\n"
+                                  "[[constraints]]\nx_m = 1.0\n");
+  const auto in = StudyInput::Load(study);
+  const std::vector<Table> ambs = in.Root().TableArray("ambs");
+  ASSERT_EQ(ambs.size(), 3u);
+  EXPECT_EQ(ambs[0].String("name"), "AMB1");
+  EXPECT_EQ(ambs[1].String("name"), "AMB2");
+  EXPECT_DOUBLE_EQ(ambs[1].Quantity("x_m", unit::kMetre, Range::Any()), 2.5);
+  // The key the including file did not touch is the included file's.
+  EXPECT_DOUBLE_EQ(ambs[1].Quantity("bias_current_A", unit::kAmpere, Range::Any()), 1.5);
+  EXPECT_EQ(ambs[2].String("name"), "AMB4");
+  const std::vector<Table> cons = in.Root().TableArray("constraints");
+  ASSERT_EQ(cons.size(), 1u);
+  EXPECT_DOUBLE_EQ(cons[0].Quantity("x_m", unit::kMetre, Range::Any()), 1.0);
+  // Removing a name the included file does not have is refused where it is written.
+  const std::string bad = Write("bad.toml",
+                                "include = [\"shared/driveline.toml\"]\n"
+                                "[[ambs]]\nname = \"AMB9\"\nremove = true\n");
+  ExpectRejected([&] { StudyInput::Load(bad); }, {"bad.toml:4", "ambs.remove", "AMB9"});
+}
+
+// The shipped variant that moves one AMB writes only that entry's name and position.
+TEST(ShippedIncludes, MovedAmbVariantKeepsTheOtherAmbsAndKeys) {
+  const auto in = StudyInput::Load(std::string(DESIGN_SOURCE_DIR) +
+                                   "/studies/drivelines/fmc_config2_amb2_at_3p66.toml");
+  const std::vector<Table> ambs = in.Root().Subtable("driveline").TableArray("ambs");
+  ASSERT_EQ(ambs.size(), 3u);
+  EXPECT_DOUBLE_EQ(ambs[0].Quantity("x_m", unit::kMetre, Range::Any()), 1.3334);
+  EXPECT_DOUBLE_EQ(ambs[1].Quantity("x_m", unit::kMetre, Range::Any()), 3.66);
+  EXPECT_DOUBLE_EQ(ambs[2].Quantity("x_m", unit::kMetre, Range::Any()), 5.3336);
+  EXPECT_DOUBLE_EQ(ambs[1].Quantity("bias_current_A", unit::kAmpere, Range::Any()), 1.5);
+  EXPECT_EQ(ambs[1].String("segment"), "FMC shaft");
+}
+
 TEST_F(IncludeFiles, RejectsIncludeCycle) {
   Write("a.toml", "include = \"b.toml\"\nx = 1\n");
   Write("b.toml", "include = \"a.toml\"\ny = 2\n");

@@ -12,6 +12,7 @@
 #include "design/control/closed_loop_modes.h"
 #include "design/control/frequency_response.h"
 #include "design/core/error.h"
+#include "design/core/golden_section.h"
 #include "design/core/units.h"
 #include "design/material/lamination.h"
 
@@ -193,7 +194,7 @@ EvaluatorValue PeakSensitivity(const Design& d, const EvaluatorSettings& s) {
   const std::vector<double> grid =
       control::LogSpace(units::kHzToRadPerS * s.sensitivity_low_Hz,
                         units::kHzToRadPerS * s.sensitivity_high_Hz, s.sensitivity_points);
-  double worst = -1.0, worst_omega = 0.0;
+  double worst = -1.0;
   std::string where;
   for (double dT : s.temperature_deviations_K) {
     const FeLoop fe = BuildFeLoop(d, dT);
@@ -220,41 +221,23 @@ EvaluatorValue PeakSensitivity(const Design& d, const EvaluatorSettings& s) {
                               .axes[static_cast<std::size_t>(axis)]
                               .sensitivity[0]);
         };
-        // Golden-section search for the maximum on [grid[i-1], grid[i+1]] in log ω.
-        const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-        double lo = std::log(omegas[i - 1]), hi = std::log(omegas[i + 1]);
-        double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-        double f1 = magnitude(std::exp(x1)), f2 = magnitude(std::exp(x2));
-        while (hi - lo > 1e-6) {
-          if (f1 < f2) {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + g * (hi - lo);
-            f2 = magnitude(std::exp(x2));
-          } else {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - g * (hi - lo);
-            f1 = magnitude(std::exp(x1));
-          }
-        }
-        if (std::max(f1, f2) > peak) {
-          peak = std::max(f1, f2);
-          omega = std::exp(f1 > f2 ? x1 : x2);
+        // Golden-section search for the maximum on [omegas[i-1], omegas[i+1]] in log ω.
+        const GoldenSectionResult g = GoldenSectionMaximize(
+            [&](double x) { return magnitude(std::exp(x)); }, std::log(omegas[i - 1]),
+            std::log(omegas[i + 1]), 200, [](double lo, double hi) { return hi - lo <= 1e-6; });
+        if (g.value > peak) {
+          peak = g.value;
+          omega = std::exp(g.x);
         }
       }
       if (peak > worst) {
         worst = peak;
-        worst_omega = omega;
         where = "axis " + std::to_string(axis) + " at " + Str(omega / units::kHzToRadPerS) +
                 " Hz, speed " + Str(speed) + " rad/s, dT = " + Str(dT) + " K" +
                 (at_end ? " (at the end of the frequency grid: widen it)" : "");
       }
     }
   }
-  (void)worst_omega;
   const char zone = control::IsoZoneLetter(control::IsoSensitivityZone(worst));
   return Ok(worst, "ISO 14839-3 zone " + std::string(1, zone) + ": " + where);
 }

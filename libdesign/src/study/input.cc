@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -123,12 +124,78 @@ std::string Render(const toml::node& n) {
   return os.str();
 }
 
-// Deep merge: `top` over `base`. Tables merge key by key, everything else is replaced.
+// The `name` of every entry of an array of tables, or nullopt if one has none (or it is not a
+// string).
+std::optional<std::vector<std::string>> EntryNames(const toml::array& a) {
+  std::vector<std::string> names;
+  for (const toml::node& n : a) {
+    const toml::table* t = n.as_table();
+    if (t == nullptr) return std::nullopt;
+    const toml::node* name = t->get("name");
+    if (name == nullptr || !name->is_string()) return std::nullopt;
+    names.push_back(name->as_string()->get());
+  }
+  return names;
+}
+
+void MergeInto(toml::table& base, const toml::table& top);
+
+// `top` over `base`, both arrays of named tables: an entry of `top` merges key by key into the
+// entry of `base` with its name, or is appended when no entry has it; `remove = true` in an
+// entry of `top` deletes the entry of that name.
+void MergeNamedEntries(toml::array& base, const toml::array& top,
+                       const std::vector<std::string>& base_names, const std::string& key) {
+  std::vector<std::string> names = base_names;
+  for (const toml::node& n : top) {
+    const toml::table& entry = *n.as_table();
+    const std::string name = entry.get("name")->as_string()->get();
+    const auto at = std::find(names.begin(), names.end(), name);
+    const toml::node* remove = entry.get("remove");
+    if (remove != nullptr) {
+      const std::optional<bool> yes = remove->value<bool>();
+      if (!yes) {
+        throw StudyFileError(LocationOf(remove->source(), ""), key + ".remove",
+                             "must be true or false, not " + TypeName(*remove));
+      }
+      if (*yes) {
+        if (at == names.end()) {
+          throw StudyFileError(
+              LocationOf(remove->source(), ""), key + ".remove",
+              "no included [[" + key + "]] entry is named \"" + EchoValue(name) + "\"");
+        }
+        base.erase(base.begin() + (at - names.begin()));
+        names.erase(at);
+        continue;
+      }
+    }
+    toml::table merged_entry = entry;
+    merged_entry.erase("remove");
+    if (at == names.end()) {
+      base.push_back(std::move(merged_entry));
+      names.push_back(name);
+    } else {
+      MergeInto(*base[static_cast<std::size_t>(at - names.begin())].as_table(), merged_entry);
+    }
+  }
+}
+
+// Deep merge: `top` over `base`. Tables merge key by key; arrays of tables whose entries all
+// have a `name` (on both sides) merge entry by entry (MergeNamedEntries); everything else is
+// replaced.
 void MergeInto(toml::table& base, const toml::table& top) {
   for (auto&& [key, node] : top) {
+    toml::node* existing = base.get(key);
     if (node.is_table()) {
-      if (auto* existing = base.get(key); existing && existing->is_table()) {
+      if (existing && existing->is_table()) {
         MergeInto(*existing->as_table(), *node.as_table());
+        continue;
+      }
+    }
+    if (existing && existing->is_array_of_tables() && node.is_array_of_tables()) {
+      const auto base_names = EntryNames(*existing->as_array());
+      if (base_names && EntryNames(*node.as_array())) {
+        MergeNamedEntries(*existing->as_array(), *node.as_array(), *base_names,
+                          std::string(key.str()));
         continue;
       }
     }

@@ -403,6 +403,31 @@ TEST(Optimize, IpoptMultistartRunsSequentiallyAndParallelisesItsDifferences) {
   }
 }
 
+// Progress: one call per new evaluation, counting up by one, on 2 threads and 3 starts; a
+// resumed run that replays everything reports nothing.
+TEST(Optimize, ProgressCountsEveryNewEvaluationOnce) {
+  const std::string path = TempPath("progress");
+  std::filesystem::remove(path);
+  std::atomic<int> calls{0};
+  const Problem p = Rosenbrock(&calls);
+  OptimizeOptions o = Nlopt(NloptAlgorithm::kCobyla, 200);
+  o.multistart.num_starts = 3;
+  o.parallelism.num_threads = 2;
+  o.history.path = path;
+  std::vector<std::size_t> seen;  // serialised by the store's lock
+  o.on_evaluation = [&seen](std::size_t n) { seen.push_back(n); };
+  const OptimizeResult r = Optimize(p, o);
+  ASSERT_EQ(seen.size(), r.evaluations);
+  EXPECT_EQ(static_cast<int>(seen.size()), calls.load());
+  for (std::size_t i = 0; i < seen.size(); ++i) ASSERT_EQ(seen[i], i + 1);
+  seen.clear();
+  o.history.resume = true;
+  const OptimizeResult again = Optimize(p, o);
+  EXPECT_EQ(again.evaluations, 0u);
+  EXPECT_TRUE(seen.empty());
+  std::filesystem::remove(path);
+}
+
 // --- History: resume after an interruption -----------------------------------------------------
 
 TEST(Optimize, ResumedRunReachesTheSameResultWithoutReEvaluating) {

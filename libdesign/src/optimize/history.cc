@@ -181,6 +181,8 @@ bool EvaluationStore::Insert(const DesignPoint& point, const Evaluation& evaluat
     history_ << Line(point, evaluation, seconds).dump() << '\n';
     history_.flush();  // the line survives an interruption of the process
   }
+  ++inserted_;
+  if (hook_) hook_(inserted_);
   return true;
 }
 

@@ -246,6 +246,7 @@ OptimizeResult Optimize(const Problem& problem, const OptimizeOptions& options) 
   }
 
   EvaluationStore store(problem, options.history);
+  if (options.on_evaluation) store.SetInsertHook(options.on_evaluation);
   const MultistartOptions& ms = options.multistart;
   const std::size_t combos = problem.space.NumDiscreteCombinations();
   const int begin = ms.first_start;

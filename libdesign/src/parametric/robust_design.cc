@@ -82,6 +82,7 @@ RobustDesignResult SolveRobustDesign(const RobustDesignProblem& problem,
     rr.round = round;
     rr.critical_points = r.final_set.size();
     rr.result = optimize::Optimize(p, oo);
+    if (options.optimised) options.optimised(round, rr.result);
     r.evaluations += rr.result.evaluations;
     r.replayed += rr.result.replayed;
     const bool cancelled = rr.result.status == optimize::Status::kCancelled ||

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -61,6 +62,9 @@ class EvaluationStore {
   std::size_t size() const;
   /// Number of points replayed from the history file at construction.
   std::size_t replayed() const { return replayed_; }
+  /// Called after each successful Insert with the number of points inserted so far (under the
+  /// store's lock, so calls are serialised; from whichever thread inserted). For progress.
+  void SetInsertHook(std::function<void(std::size_t inserted)> hook) { hook_ = std::move(hook); }
 
  private:
   const Problem& problem_;
@@ -68,6 +72,8 @@ class EvaluationStore {
   std::unordered_map<std::string, CachedEvaluation> cache_;
   std::ofstream history_;
   std::size_t replayed_{0};
+  std::size_t inserted_{0};
+  std::function<void(std::size_t)> hook_;
 };
 
 /// Evaluates `point` through the store: a cache hit returns the stored values (sets *cached);

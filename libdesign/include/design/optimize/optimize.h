@@ -27,6 +27,7 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -177,6 +178,10 @@ struct OptimizeOptions {
   double active_tolerance{1e-5};
   /// If given and it becomes true, every start stops at its next evaluation (kCancelled).
   const std::atomic<bool>* cancel{nullptr};
+  /// Progress: called after each new evaluation of this run (not for replayed or cached
+  /// points; finite-difference points count) with the number so far. Calls are serialised but
+  /// may come from any worker thread; keep it short. May be empty.
+  std::function<void(std::size_t evaluated)> on_evaluation{};
 
   /// True if usable; otherwise names the bad field in *error.
   bool IsValid(std::string* error) const;

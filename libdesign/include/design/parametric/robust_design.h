@@ -84,6 +84,8 @@ struct RobustDesignOptions {
   std::function<void(const std::string&)> note{};
   /// Polled after each round's optimisation (e.g. a signal flag); may be empty.
   std::function<bool()> cancelled{};
+  /// Called when round r's optimisation returns (before its verification); may be empty.
+  std::function<void(int round, const optimize::OptimizeResult&)> optimised{};
 };
 
 /// One round.

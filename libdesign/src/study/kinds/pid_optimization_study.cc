@@ -227,8 +227,14 @@ class PidOptimizationStudy final : public PreparedStudy {
           context.options().resume || !std::filesystem::exists(o.history.path),
           o.history.path + " exists: run with --resume to continue it, or choose another --out");
       o.cancel = context.cancel();
+      // Progress of the round: evaluations against the budget (an upper bound: a start may
+      // converge before it).
+      context.progress().Start("round " + std::to_string(round) + " evaluations (at most)",
+                               static_cast<std::size_t>(in_.starts) * in_.max_evaluations, 0);
+      o.on_evaluation = [&context](std::size_t n) { context.progress().Update(n); };
       return o;
     };
+    ro.optimised = [&](int, const optimize::OptimizeResult&) { context.progress().Finish(); };
     ro.note = [&](const std::string& m) { context.progress().Note(m); };
     ro.cancelled = [&] { return context.cancelled(); };
     const parametric::RobustDesignResult robust = parametric::SolveRobustDesign(problem, x, ro);

@@ -298,5 +298,65 @@ TEST(ParametricBuilder, BucklingSafetyFactorIsTheLaminatesOwnAtTheDesignTorque) 
                    2 * r.critical_Nm / 488);
 }
 
+// A segment-length variable on the first of two tubes in series: the second tube, its AMB, its
+// far support and a disk at the joint end move by the change; a disk inside the first tube stays.
+TEST(ParametricBuilder, SegmentLengthMovesWhatLiesBeyondItsEnd) {
+  Design d;
+  Driveline& dl = d.driveline;
+  material::ShaftMaterial al;
+  al.name = "Al";
+  al.density_kg_m3 = 2800;
+  al.youngs_modulus_Pa = 75e9;
+  al.shear_modulus_Pa = 27e9;
+  dl.materials = {al};
+  for (int k = 0; k < 2; ++k) {
+    model::SegmentSpec s;
+    s.name = k == 0 ? "one" : "two";
+    s.start_m = 2.0 * k;
+    s.length_m = 2.0;
+    s.num_elements = 8;
+    dl.structure.segments.push_back(s);
+    dl.walls.push_back({0, 0.1, 2e-3});
+  }
+  dl.structure.couplings.push_back({0, 1});
+  dl.structure.constraints.push_back(
+      {{0, 0.0},
+       {model::Dof::kAxial, model::Dof::kLateralY, model::Dof::kLateralZ, model::Dof::kTorsion}});
+  dl.structure.constraints.push_back({{1, 4.0}, {model::Dof::kLateralY, model::Dof::kLateralZ}});
+  model::DiskSpec inside, at_end;
+  inside.at = {0, 0.7};
+  inside.mass_kg = 1;
+  at_end.at = {0, 2.0};
+  at_end.mass_kg = 1;
+  dl.structure.disks = {inside, at_end};
+  robust::AmbSite a;
+  a.name = "AMB";
+  a.at = {1, 3.0};
+  dl.ambs = {a};
+  const std::vector<DesignVariable> vars = {
+      {"L1", VariableKind::kSegmentLength, "one", {}, 1.0, 3.0}};
+  CheckVariables(d, vars);
+  const Design moved = ApplyDesign(d, vars, {2.5});
+  const model::RotorSpec& s = moved.driveline.structure;
+  EXPECT_EQ(s.segments[0].length_m, 2.5);
+  EXPECT_EQ(s.segments[1].start_m, 2.5);
+  EXPECT_EQ(s.segments[1].length_m, 2.0);
+  EXPECT_EQ(s.disks[0].at.x_m, 0.7);  // inside: stays
+  EXPECT_EQ(s.disks[1].at.x_m, 2.5);  // on the far end: moves with it
+  EXPECT_EQ(s.constraints[0].at.x_m, 0.0);
+  EXPECT_EQ(s.constraints[1].at.x_m, 4.5);
+  EXPECT_EQ(moved.driveline.ambs[0].at.x_m, 3.5);
+  EXPECT_NO_THROW(StructureAt(moved.driveline, 0.0, true));  // a valid model
+  // A lower bound that would leave the inside disk off the segment is refused.
+  const std::vector<DesignVariable> too_short = {
+      {"L1", VariableKind::kSegmentLength, "one", {}, 0.5, 3.0}};
+  EXPECT_THROW(CheckVariables(d, too_short), InputError);
+  // So is a length together with an AMB position.
+  const std::vector<DesignVariable> with_amb = {
+      {"L1", VariableKind::kSegmentLength, "one", {}, 1.0, 3.0},
+      {"x", VariableKind::kAmbPosition, "AMB", {}, 2.8, 3.2}};
+  EXPECT_THROW(CheckVariables(d, with_amb), InputError);
+}
+
 }  // namespace
 }  // namespace design::parametric

@@ -36,6 +36,28 @@ TEST(DesignProblem, TubeDiameterForMinimumMassAtAFrequencyBound) {
   EXPECT_TRUE(s.result.constraints[0].active);
 }
 
+// The longest pinned-pinned tube with f1 >= f* (maximum mass, which is proportional to the
+// length): f1 = (pi / L)^2 sqrt(E I / (rho A)) / (2 pi), so L* = pi (sqrt(E I / (rho A)) /
+// (2 pi f*))^(1/2). The support at the far end moves with the end.
+TEST(DesignProblem, SegmentLengthForTheLongestTubeAtAFrequencyBound) {
+  DesignProblem p;
+  p.baseline = AluminiumTube();
+  const double f_target = 40.0;
+  p.variables = {{"L", VariableKind::kSegmentLength, "tube", {}, 1.0, 6.0}};
+  p.objective = {"shaft_mass_kg", optimize::Sense::kMaximize, 1.0};
+  p.constraints = {{"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual, f_target, 1.0}};
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  ASSERT_TRUE(s.result.feasible) << s.result.message;
+  const double ro = 0.1143 / 2, ri = ro - 1.651e-3;
+  const double c = std::sqrt(75e9 / 2800 * (ro * ro + ri * ri) / 4);  // sqrt(E I / (rho A))
+  const double length = kPi * std::sqrt(c / (2 * kPi * f_target));
+  std::cout << "[ achieved ] L " << s.best_values[0] << " vs closed form " << length << "\n";
+  EXPECT_NEAR(s.best_values[0] / length, 1.0, 2e-4);
+  // The far support moved with the end.
+  const model::ConstraintSpec& far = s.best.driveline.structure.constraints[1];
+  EXPECT_NEAR(far.at.x_m, s.best_values[0], 1e-12);
+}
+
 // G* of [theta, -theta, -90, 90] is largest at 45 degrees (Q-bar66 peaks there), and so is the
 // first torsion frequency.
 TEST(DesignProblem, PlyAngleForMaximumTorsionFrequency) {

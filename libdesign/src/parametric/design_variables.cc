@@ -29,6 +29,7 @@ constexpr KindInfo kKinds[] = {
     {VariableKind::kDerivativeRolloff, "derivative_rolloff", "Hz"},
     {VariableKind::kAvcEffortWeight, "avc_effort_weight", ""},
     {VariableKind::kAvcPerformanceWeight, "avc_performance_weight", ""},
+    {VariableKind::kSegmentLength, "segment_length", "m"},
 };
 
 std::string Str(double x) {
@@ -46,6 +47,55 @@ bool IsTubeKind(VariableKind k) {
 }
 bool IsAmbKind(VariableKind k) {
   return k == VariableKind::kAmbPosition || k == VariableKind::kSensorOffset;
+}
+
+// Segment `s` of `d` made `length` long: the segments that start at or after its far end, and
+// every station on them or on that end, move by the change; stations inside it stay.
+void ResizeSegment(Driveline* d, int s, double length) {
+  model::RotorSpec& spec = d->structure;
+  model::SegmentSpec& seg = spec.segments[static_cast<std::size_t>(s)];
+  const double old_end = seg.start_m + seg.length_m;
+  const double delta = length - seg.length_m;
+  const double tol = 1e-9 * seg.length_m;
+  std::vector<bool> moves(spec.segments.size(), false);
+  for (std::size_t k = 0; k < spec.segments.size(); ++k) {
+    moves[k] = static_cast<int>(k) != s && spec.segments[k].start_m >= old_end - tol;
+  }
+  auto shift = [&](model::Station& at) {
+    if (moves[static_cast<std::size_t>(at.segment)] ||
+        (at.segment == s && std::abs(at.x_m - old_end) <= tol)) {
+      at.x_m += delta;
+    }
+  };
+  for (model::DiskSpec& x : spec.disks) shift(x.at);
+  for (model::LumpedMassSpec& x : spec.lumped_masses) shift(x.at);
+  for (model::BearingSpec& x : spec.bearings) shift(x.at);
+  for (model::DamperSpec& x : spec.dampers) shift(x.at);
+  for (model::ConstraintSpec& x : spec.constraints) shift(x.at);
+  for (model::Station& x : spec.extra_stations) shift(x);
+  for (robust::AmbSite& a : d->ambs) shift(a.at);
+  for (std::size_t k = 0; k < spec.segments.size(); ++k) {
+    if (moves[k]) spec.segments[k].start_m += delta;
+  }
+  seg.length_m = length;
+}
+
+// The largest station position strictly inside segment `s` (not at its ends), or its start.
+double LastInteriorStation(const Driveline& d, int s) {
+  const model::SegmentSpec& seg = d.structure.segments[static_cast<std::size_t>(s)];
+  const double end = seg.start_m + seg.length_m, tol = 1e-9 * seg.length_m;
+  double last = seg.start_m;
+  auto see = [&](const model::Station& at, double extra = 0.0) {
+    if (at.segment == s && at.x_m < end - tol) last = std::max(last, at.x_m + extra);
+  };
+  const model::RotorSpec& spec = d.structure;
+  for (const model::DiskSpec& x : spec.disks) see(x.at);
+  for (const model::BearingSpec& x : spec.bearings) see(x.at);
+  for (const model::DamperSpec& x : spec.dampers) see(x.at);
+  for (const model::ConstraintSpec& x : spec.constraints) see(x.at);
+  for (const model::Station& x : spec.extra_stations) see(x);
+  for (const robust::AmbSite& a : d.ambs) see(a.at, std::max(0.0, a.amb.sensor_offset_m));
+  return last;
 }
 
 [[noreturn]] void Throw(const DesignVariable& v, const std::string& message) {
@@ -138,6 +188,11 @@ static double DrivelineValue(const Driveline& d, const DesignVariable& v) {
     }
     return w.wall_thickness_m;
   }
+  if (v.kind == VariableKind::kSegmentLength) {
+    const int s = d.SegmentIndex(v.target);
+    if (s < 0) Throw(v, "target \"" + v.target + "\" is not a segment of the driveline");
+    return d.structure.segments[static_cast<std::size_t>(s)].length_m;
+  }
   if (IsAmbKind(v.kind)) {
     const int a = d.AmbIndex(v.target);
     if (a < 0) Throw(v, "target \"" + v.target + "\" is not an AMB of the driveline");
@@ -208,6 +263,38 @@ void CheckVariables(const Design& design, const std::vector<DesignVariable>& var
           }
         }
         break;
+      case VariableKind::kSegmentLength: {
+        if (!(v.lower > 0)) {
+          Throw(v, "lower = " + Str(v.lower) + " m: allowed (0, inf) (a length is positive)");
+        }
+        for (const model::SegmentSpec& seg : d.structure.segments) {
+          if (!seg.rotating) {
+            Throw(v, "the driveline has a foundation segment (\"" + seg.name +
+                         "\"): segment lengths are variables only of rotating segments in series");
+          }
+        }
+        for (const DesignVariable& o : variables) {
+          if (o.kind == VariableKind::kAmbPosition) {
+            Throw(v, "cannot be free together with the AMB position \"" + o.name +
+                         "\" (its bounds are absolute positions, which a length change moves)");
+          }
+        }
+        const int s = d.SegmentIndex(v.target);
+        if (s >= 0) {
+          const model::SegmentSpec& seg = d.structure.segments[static_cast<std::size_t>(s)];
+          const double inside = LastInteriorStation(d, s) - seg.start_m;
+          if (v.lower <= inside) {
+            Throw(v, "lower = " + Str(v.lower) +
+                         " m would put a station (a disk, bearing, "
+                         "support or AMB plane " +
+                         Str(inside) +
+                         " m into the segment) off it: "
+                         "allowed lengths above " +
+                         Str(inside) + " m");
+          }
+        }
+        break;
+      }
       case VariableKind::kPlyThickness:
       case VariableKind::kOuterDiameter:
       case VariableKind::kWallThickness:
@@ -314,6 +401,8 @@ Design ApplyDesign(const Design& baseline, const std::vector<DesignVariable>& va
     } else if (IsTubeKind(v.kind)) {
       SegmentWall& w = d.walls[static_cast<std::size_t>(d.SegmentIndex(v.target))];
       (v.kind == VariableKind::kOuterDiameter ? w.outer_diameter_m : w.wall_thickness_m) = x;
+    } else if (v.kind == VariableKind::kSegmentLength) {
+      ResizeSegment(&d, d.SegmentIndex(v.target), x);
     } else if (IsAmbKind(v.kind)) {
       robust::AmbSite& site = d.ambs[static_cast<std::size_t>(d.AmbIndex(v.target))];
       (v.kind == VariableKind::kAmbPosition ? site.at.x_m : site.amb.sensor_offset_m) = x;

@@ -37,6 +37,11 @@ enum class VariableKind {
   kDerivativeRolloff,     ///< derivative roll-off corner of every axis [Hz]
   kAvcEffortWeight,       ///< w_eff of the adaptive vibration control (Eq. 4.22) [-]
   kAvcPerformanceWeight,  ///< w_perf of the adaptive vibration control [-]
+  /// Length of a rotating segment [m]: the segments after it and everything on them (and on
+  /// its far end) move with its far end; stations inside it keep their positions. Only for
+  /// drivelines of rotating segments in series (no foundation beam), and not together with
+  /// AMB-position variables (whose bounds are absolute positions).
+  kSegmentLength,
 };
 
 /// Name of a kind as written in study files ("ply_angle", "amb_position", ...).

@@ -34,6 +34,7 @@ const Unit& FileUnit(VariableKind k) {
       return unit::kMillimetre;
     case VariableKind::kOuterDiameter:
     case VariableKind::kAmbPosition:
+    case VariableKind::kSegmentLength:
       return unit::kMetre;
     case VariableKind::kProportionalGain:
       return unit::kAmpPerMetre;
@@ -133,7 +134,21 @@ class DesignOptimizationStudy final : public PreparedStudy {
     context.progress().Note("optimising " + std::to_string(p.variables.size()) + " variables, " +
                             std::to_string(in_.starts) + " start(s), up to " +
                             std::to_string(in_.max_evaluations) + " evaluations each");
+    // Progress: evaluations against the budget (an upper bound: starts may converge early).
+    // Gradient drivers also evaluate 2 points per continuous variable per gradient.
+    const optimize::DesignSpace space = parametric::MakeDesignSpace(p.baseline, p.variables);
+    const bool gradients =
+        in_.driver == optimize::Driver::kIpopt || in_.algorithm == optimize::NloptAlgorithm::kSlsqp;
+    const std::size_t per_request =
+        gradients ? 1 + 2 * static_cast<std::size_t>(space.num_continuous()) : 1;
+    context.progress().Start("evaluations (at most)",
+                             space.NumDiscreteCombinations() *
+                                 static_cast<std::size_t>(in_.starts) *
+                                 static_cast<std::size_t>(in_.max_evaluations) * per_request,
+                             0);
+    o.on_evaluation = [&context](std::size_t n) { context.progress().Update(n); };
     const parametric::DesignSolution s = parametric::SolveDesignProblem(p, registry_, o);
+    context.progress().Finish();
     if (s.result.status == optimize::Status::kCancelled || context.cancelled()) {
       return {StudyStatus::Code::kPartial, "interrupted; evaluations so far are in " +
                                                o.history.path +
@@ -399,10 +414,12 @@ class DesignOptimizationKind final : public StudyKind {
     return "[driveline] (materials or laminates, segments, ambs, controller; usually included)\n"
            "[[variables]] name, kind (ply_angle | ply_thickness | ply_count | outer_diameter |\n"
            "      wall_thickness | amb_position | sensor_offset | kp | kd | ki |\n"
-           "      derivative_rolloff | avc_effort_weight | avc_performance_weight), target,\n"
+           "      derivative_rolloff | avc_effort_weight | avc_performance_weight |\n"
+           "      segment_length), target,\n"
            "      plies (ply kinds), lower_<unit>, upper_<unit>, initial_<unit>?, scale?\n"
            "      (units: deg for angles, mm for ply/wall thickness and sensor offset, m for\n"
-           "      diameters and positions, A_m / A_s_m / A_m_s for gains, Hz for roll-off)\n"
+           "      diameters, positions and lengths, A_m / A_s_m / A_m_s for gains, Hz for\n"
+           "      roll-off)\n"
            "[objective] evaluator, sense? (minimize), scale?\n"
            "[[constraints]]? evaluator, min or max, scale?\n"
            "[settings]? design_torque_Nm, temperature_deviation_degF (axis), speed_rpm,\n"

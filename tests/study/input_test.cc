@@ -112,6 +112,23 @@ TEST(StudyInput, RejectsIntegerOutOfRange) {
                  {"i.toml:1:1", "modes", "out of range", "[1, 200]"});
 }
 
+// A required key that is missing because it is misspelt names the misspelling.
+TEST(StudyInput, AMissingRequiredKeyNamesItsNearMiss) {
+  const auto in = StudyInput::Parse("[amb]\nbias_curent_A = 2.5\n", "m.toml");
+  ExpectRejected(
+      [&] {
+        in.Root().Subtable("amb").Quantity("bias_current_A", unit::kAmpere, Range::Positive());
+      },
+      {"amb.bias_current_A", "required key is missing", "bias_curent_A", "misspelling"});
+  const auto far = StudyInput::Parse("[amb]\ngap_mm = 0.5\n", "f.toml");
+  try {
+    far.Root().Subtable("amb").Quantity("bias_current_A", unit::kAmpere, Range::Positive());
+    ADD_FAILURE() << "a missing key must be refused";
+  } catch (const StudyFileError& e) {
+    EXPECT_EQ(std::string(e.what()).find("misspelling"), std::string::npos) << e.what();
+  }
+}
+
 class IncludeFiles : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -416,7 +416,24 @@ SourceLocation Table::Location(std::string_view key) const {
 }
 
 void Table::Fail(std::string_view key, const std::string& message) const {
-  throw StudyFileError(Location(key), KeyPath(key), message);
+  std::string m = message;
+  // A required key that is missing is often one that is misspelt: name the nearest key the
+  // table does have (the unknown-key check, which would say so, runs only after reading).
+  if (message.rfind("required ", 0) == 0 && !key.empty()) {
+    std::string best;
+    std::size_t best_d = 1000;
+    for (auto&& [k, v] : *static_cast<const toml::table*>(node_)) {
+      const std::string_view have = k.str();
+      if (have == key) continue;
+      const std::size_t d = EditDistance(have, key);
+      if (d < best_d) best_d = d, best = std::string(have);
+    }
+    if (!best.empty() && best_d <= std::max<std::size_t>(3, key.size() / 3)) {
+      m += "; the table has \"" + EchoValue(best) + "\": a misspelling of \"" + std::string(key) +
+           "\"?";
+    }
+  }
+  throw StudyFileError(Location(key), KeyPath(key), m);
 }
 
 void Table::RecordSI(std::string_view key, nlohmann::json value) const {

@@ -61,6 +61,16 @@ class SweepRun : public ::testing::Test {
     return RunStudyFile(ToyRegistry(hooks), study_, o, quiet, cancel);
   }
   std::string Csv(const std::string& out) { return ReadFile(dir_ / out / "toy.csv"); }
+  // `design merge` of the shard folders `shards` (under dir_) into dir_/merged.
+  RunReport Merge(const std::vector<std::string>& shards) {
+    RunOptions o;
+    o.output_dir = (dir_ / "merged").string();
+    o.plots.enabled = false;
+    std::vector<std::string> dirs;
+    for (const std::string& s : shards) dirs.push_back((dir_ / s).string());
+    SilentProgress quiet;
+    return MergeShards(ToyRegistry(), study_, dirs, o, quiet);
+  }
 
   fs::path dir_;
   std::string study_;
@@ -155,26 +165,15 @@ TEST_F(SweepRun, ShardsMergeToTheWhole) {
     const RunReport r = Run("shard" + std::to_string(s), 1, false, {}, nullptr, s, 3);
     EXPECT_EQ(r.status.code, StudyStatus::Code::kPartial);
   }
-  RunOptions o;
-  o.output_dir = (dir_ / "merged").string();
-  o.plots.enabled = false;
-  SilentProgress quiet;
-  const RunReport merged = MergeShards(
-      ToyRegistry(), study_,
-      {(dir_ / "shard0").string(), (dir_ / "shard1").string(), (dir_ / "shard2").string()}, o,
-      quiet);
+  const RunReport merged = Merge({"shard0", "shard1", "shard2"});
   EXPECT_EQ(merged.status.code, StudyStatus::Code::kComplete);
   EXPECT_EQ(Csv("merged"), Csv("whole"));
 }
 
 TEST_F(SweepRun, MergeWithAMissingShardIsRefused) {
   Run("shard0", 1, false, {}, nullptr, 0, 2);
-  RunOptions o;
-  o.output_dir = (dir_ / "merged").string();
-  o.plots.enabled = false;
-  SilentProgress quiet;
   try {
-    MergeShards(ToyRegistry(), study_, {(dir_ / "shard0").string()}, o, quiet);
+    Merge({"shard0"});
     ADD_FAILURE() << "merge of half the shards must fail";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
@@ -198,14 +197,7 @@ TEST_F(SweepRun, OverlappingShardsWithNanPointsMerge) {
   // between shards" (NaN != NaN).
   Run("whole", 2);
   for (int s = 0; s < 2; ++s) Run("shard" + std::to_string(s), 1, false, {}, nullptr, s, 2);
-  RunOptions o;
-  o.output_dir = (dir_ / "merged").string();
-  o.plots.enabled = false;
-  SilentProgress quiet;
-  const RunReport merged = MergeShards(
-      ToyRegistry(), study_,
-      {(dir_ / "shard0").string(), (dir_ / "shard0").string(), (dir_ / "shard1").string()}, o,
-      quiet);
+  const RunReport merged = Merge({"shard0", "shard0", "shard1"});
   EXPECT_EQ(merged.status.code, StudyStatus::Code::kComplete);
   EXPECT_EQ(Csv("merged"), Csv("whole"));
 }
@@ -221,13 +213,8 @@ TEST_F(SweepRun, DifferingShardsAreStillRefused) {
   const std::size_t first = at + std::string("{\"i\":2,\"v\":[").size();
   text.replace(first, text.find(',', first) - first, "12345");
   std::ofstream(j, std::ios::binary | std::ios::trunc) << text;
-  RunOptions o;
-  o.output_dir = (dir_ / "merged").string();
-  o.plots.enabled = false;
-  SilentProgress quiet;
   try {
-    MergeShards(ToyRegistry(), study_, {(dir_ / "shard0").string(), (dir_ / "other").string()}, o,
-                quiet);
+    Merge({"shard0", "other"});
     ADD_FAILURE() << "differing shards must not merge";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("point 2 differs"), std::string::npos) << e.what();

@@ -111,6 +111,28 @@ EvaluatorValue LevitationMargin(const Design& d) {
   return Ok(worst, who + ": k_i k_p / k_x");
 }
 
+// The FE closed loop of the design at δT and speed Ω: the plant and the AMB feedback.
+struct FeLoop {
+  model::RotorModel model;
+  control::AmbFeedback feedback;
+};
+
+FeLoop BuildFeLoop(const Design& d, double temperature_deviation_K) {
+  DESIGN_THROW_UNLESS(!d.driveline.ambs.empty(), "the driveline has no AMBs");
+  model::RotorModel model = model::BuildRotorModel(
+      StructureAt(d.driveline, temperature_deviation_K, true), d.driveline.build);
+  control::AmbFeedback fb =
+      control::UniformFeedback(robust::PlaceAmbs(model, d.driveline.ambs), d.driveline.controller);
+  return {std::move(model), std::move(fb)};
+}
+
+control::PlantAtSpeed PlantOf(const model::RotorModel& model) {
+  return [&model](double speed_rad_s) {
+    const model::SystemMatrices m = model.MatricesAt(speed_rad_s);
+    return control::SecondOrderPlant{m.mass, m.damping, m.stiffness};
+  };
+}
+
 // Closed-loop eigen-analysis over the temperature axis: the worst lateral damping ratio below
 // the frequency limit and the worst spectral abscissa.
 struct ClosedLoopSummary {
@@ -121,16 +143,12 @@ struct ClosedLoopSummary {
 
 ClosedLoopSummary SummariseClosedLoop(const Design& d, const EvaluatorSettings& s,
                                       bool lateral_damping) {
-  DESIGN_THROW_UNLESS(!d.driveline.ambs.empty(), "the driveline has no AMBs");
   ClosedLoopSummary out;
   for (double dT : s.temperature_deviations_K) {
-    const model::RotorModel model =
-        model::BuildRotorModel(StructureAt(d.driveline, dT, true), d.driveline.build);
-    const model::SystemMatrices m = model.MatricesAt(s.speed_rad_s);
-    const control::ClosedLoop loop = control::AssembleClosedLoop(
-        control::SecondOrderPlant{m.mass, m.damping, m.stiffness},
-        control::UniformFeedback(robust::PlaceAmbs(model, d.driveline.ambs),
-                                 d.driveline.controller));
+    const FeLoop fe = BuildFeLoop(d, dT);
+    const model::RotorModel& model = fe.model;
+    const control::ClosedLoop loop =
+        control::AssembleClosedLoop(PlantOf(model)(s.speed_rad_s), fe.feedback);
     const Eigen::MatrixXd system = loop.E.partialPivLu().solve(loop.A);
     // Eigenvectors only when the modes must be classified (3x the cost of the values alone).
     const Eigen::EigenSolver<Eigen::MatrixXd> eig(system, lateral_damping);
@@ -159,28 +177,6 @@ ClosedLoopSummary SummariseClosedLoop(const Design& d, const EvaluatorSettings& 
     }
   }
   return out;
-}
-
-// The FE closed loop of the design at δT and speed Ω: the plant and the AMB feedback.
-struct FeLoop {
-  model::RotorModel model;
-  control::AmbFeedback feedback;
-};
-
-FeLoop BuildFeLoop(const Design& d, double temperature_deviation_K) {
-  DESIGN_THROW_UNLESS(!d.driveline.ambs.empty(), "the driveline has no AMBs");
-  model::RotorModel model = model::BuildRotorModel(
-      StructureAt(d.driveline, temperature_deviation_K, true), d.driveline.build);
-  control::AmbFeedback fb =
-      control::UniformFeedback(robust::PlaceAmbs(model, d.driveline.ambs), d.driveline.controller);
-  return {std::move(model), std::move(fb)};
-}
-
-control::PlantAtSpeed PlantOf(const model::RotorModel& model) {
-  return [&model](double speed_rad_s) {
-    const model::SystemMatrices m = model.MatricesAt(speed_rad_s);
-    return control::SecondOrderPlant{m.mass, m.damping, m.stiffness};
-  };
 }
 
 // The largest |S| of any AMB axis over the temperature axis and the sensitivity speeds. A

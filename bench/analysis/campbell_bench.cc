@@ -60,11 +60,8 @@ void BM_CampbellPoint(benchmark::State& state) {
   state.counters["dofs"] = model.num_dofs();
 }
 BENCHMARK(BM_CampbellPoint)
-    ->Arg(4)
-    ->Arg(8)
-    ->Arg(16)
-    ->Arg(32)
-    ->Arg(64)
+    ->RangeMultiplier(2)
+    ->Range(4, 64)  // 4, 8, 16, 32, 64 elements
     ->Unit(benchmark::kMillisecond);
 
 // The baseline: a dense eigen-solve with eigenvectors of the same state size (2 x reduced DOFs).
@@ -79,11 +76,8 @@ void BM_StateEigenSolveBaseline(benchmark::State& state) {
   state.counters["states"] = n;
 }
 BENCHMARK(BM_StateEigenSolveBaseline)
-    ->Arg(4)
-    ->Arg(8)
-    ->Arg(16)
-    ->Arg(32)
-    ->Arg(64)
+    ->RangeMultiplier(2)
+    ->Range(4, 64)  // 4, 8, 16, 32, 64 elements
     ->Unit(benchmark::kMillisecond);
 
 // The whole diagram over 32 speeds, elements x threads.

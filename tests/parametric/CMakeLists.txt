@@ -5,3 +5,5 @@ design_test(parametric_design_optimization_study SOURCES design_optimization_stu
 design_test(parametric_robust_design SOURCES robust_design_test.cc DEPS design::parametric)
 design_test(parametric_evaluator_gradients SOURCES evaluator_gradient_test.cc DEPS design::parametric)
 design_test(parametric_nominal_evaluators SOURCES nominal_evaluators_test.cc DEPS design::parametric design::control)
+design_test(parametric_floquet_evaluators SOURCES floquet_evaluators_test.cc DEPS design::parametric design::robust)
+design_test(parametric_config1_floquet_study SOURCES config1_floquet_study_test.cc DEPS design::study design::robust nlohmann_json::nlohmann_json)

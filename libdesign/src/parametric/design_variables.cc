@@ -273,6 +273,12 @@ void CheckVariables(const Design& design, const std::vector<DesignVariable>& var
                          "\"): segment lengths are variables only of rotating segments in series");
           }
         }
+        if (d.ncv) {
+          Throw(v,
+                "the driveline has U-joint couplings: their misalignment influence "
+                "coefficients (Table 4.3) follow from the segment lengths, which a length "
+                "variable would leave stale");
+        }
         for (const DesignVariable& o : variables) {
           if (o.kind == VariableKind::kAmbPosition) {
             Throw(v, "cannot be free together with the AMB position \"" + o.name +

@@ -53,6 +53,29 @@ bool Driveline::IsValid(std::string* error) const {
       return Fail(error, "ambs: " + a.name + " is on a foundation beam, not on a shaft");
     }
   }
+  if (ncv) {
+    const robust::NcvAmbDrivelineSpec& c = ncv->chain;
+    if (!c.rotor.segments.empty() || !c.ambs.empty()) {
+      return Fail(error,
+                  "ncv: the chain must leave rotor and ambs empty (the driveline's own "
+                  "are used)");
+    }
+    if (c.bending_stiffness_per_K != 0 || c.torsion_stiffness_per_K != 0 || c.damping_per_K != 0) {
+      return Fail(error,
+                  "ncv: per-kelvin sensitivities must be 0 (the materials' temperature "
+                  "law applies)");
+    }
+    if (c.joints.empty()) return Fail(error, "ncv: no joints");
+    const int n = static_cast<int>(structure.segments.size());
+    for (const robust::NcvJointSite& j : c.joints) {
+      for (const auto& end : {j.input_end, j.output_end}) {
+        if (end && (end->segment < 0 || end->segment >= n)) {
+          return Fail(error, "ncv: joint " + j.name + " names segment index " +
+                                 std::to_string(end->segment) + " of " + std::to_string(n));
+        }
+      }
+    }
+  }
   return true;
 }
 
@@ -110,6 +133,18 @@ model::RotorSpec StructureAt(const Driveline& driveline, double temperature_devi
                                                SegmentTube(driveline, static_cast<int>(s)));
   }
   if (with_ambs) robust::AddAmbsToSpec(driveline.ambs, &spec);
+  return spec;
+}
+
+robust::NcvAmbDrivelineSpec NcvSpecAt(const Driveline& driveline, double temperature_deviation_K) {
+  DESIGN_THROW_UNLESS(driveline.ncv.has_value(),
+                      "the driveline has no NCV (U-joint) couplings: give its [ncv] joints");
+  robust::NcvAmbDrivelineSpec spec = driveline.ncv->chain;
+  spec.rotor = StructureAt(driveline, temperature_deviation_K, false);
+  spec.build = driveline.build;
+  spec.ambs = driveline.ambs;
+  std::string why;
+  DESIGN_THROW_UNLESS(spec.IsValid(&why), "invalid AMB-NCV driveline: " + why);
   return spec;
 }
 

@@ -265,6 +265,61 @@ EvaluatorValue ImbalanceRatio(const Design& d, const EvaluatorSettings& s, bool 
                                      Str(p.current_speed_rad_s) + " rad/s");
 }
 
+// S and the worst exponent of a design over settings.robust's box at every temperature of the
+// settings' axis: one reduced AMB–NCV model per δT (materials at δT), the box's kinematics for
+// that model, speeds refined at the design's combination speeds, verdicts first and the margin
+// to full accuracy where it can be the worst (robust::EvaluateRobustStability). S integrates
+// over temperature with the trapezoid weights of Eq. 4.29.
+struct BoxStability {
+  double index{0.0};
+  double worst_exponent_per_s{-std::numeric_limits<double>::infinity()};
+  std::string index_where, worst_where;
+};
+
+BoxStability RobustOverBox(const Design& d, const EvaluatorSettings& s) {
+  const RobustStabilitySettings& rs = s.robust;
+  DESIGN_THROW_UNLESS(!rs.box.speeds_rad_s.empty(),
+                      "the Floquet evaluators need the uncertainty box (settings.robust.box)");
+  robust::OperatingBox temperatures;  // weights over the temperature axis alone
+  temperatures.speeds_rad_s = temperatures.torques_N_m = temperatures.misalignments_rad = {0.0};
+  temperatures.temperature_deviations_K = s.temperature_deviations_K;
+  BoxStability out;
+  std::size_t points = 0, unstable = 0;
+  robust::StabilityWorkspace workspace;
+  for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
+    const double dT = s.temperature_deviations_K[t];
+    const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, dT));
+    const control::AmbFeedback feedback =
+        control::UniformFeedback(model.ambs(), d.driveline.controller);
+    robust::OperatingBoxKinematics kinematics =
+        robust::ComputeBoxKinematics(model, rs.box, parallel::Parallelism::None());
+    if (rs.refine_speeds) {
+      kinematics = robust::DesignBoxKinematics(model, feedback, kinematics, rs.box.speeds_rad_s,
+                                               rs.refinement);
+    }
+    robust::RobustStabilityOptions options;
+    options.floquet = rs.floquet;
+    options.decide_verdicts_first = true;
+    const robust::RobustStabilityResult r =
+        robust::EvaluateRobustStability(model, kinematics, feedback, options, &workspace);
+    out.index += temperatures.Weight(t) * r.index;
+    points += r.evaluated;
+    unstable += r.unstable_count;
+    if (r.worst_exponent_per_s > out.worst_exponent_per_s) {
+      out.worst_exponent_per_s = r.worst_exponent_per_s;
+      const robust::DrivelineOperatingPoint p = kinematics.box.Point(r.worst_point);
+      out.worst_where =
+          "worst at " + Str(p.speed_rad_s / units::kRpmToRadPerS) + " rpm, " +
+          Str(p.load_torque_N_m) + " N m, " +
+          Str(std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * 180 / units::kPi) +
+          " deg, dT = " + Str(dT) + " K";
+    }
+  }
+  out.index_where = std::to_string(unstable) + " of " + std::to_string(points) +
+                    " operating points unstable or marginal";
+  return out;
+}
+
 EvaluatorValue FrequencySeparation(const Design& d, const EvaluatorSettings& s) {
   const FeLoop fe = BuildFeLoop(d, 0.0);
   const control::FrequencyPlacementResult r =
@@ -309,6 +364,15 @@ bool EvaluatorSettings::IsValid(std::string* error) const {
   }
   if (sensitivity_points < 10) return fail("sensitivity_points must be >= 10");
   std::string sub;
+  if (!robust.box.speeds_rad_s.empty()) {
+    if (!robust.box.IsValid(&sub)) return fail("robust.box: " + sub);
+    if (robust.box.temperature_deviations_K != std::vector<double>{0.0}) {
+      return fail(
+          "robust.box: its temperature axis must be {0} (temperature_deviations_K is "
+          "the temperature axis)");
+    }
+    if (!robust.refinement.IsValid(&sub)) return fail("robust.refinement: " + sub);
+  }
   if (!frequency_placement.IsValid(&sub)) return fail("frequency_placement." + sub);
   if (!imbalance_sweep.speeds_rad_s.empty() && !imbalance_sweep.IsValid(&sub)) {
     return fail("imbalance_sweep." + sub);
@@ -445,6 +509,20 @@ EvaluatorRegistry BuiltinEvaluators() {
          [](const Design& d, const EvaluatorSettings& s) {
            const ClosedLoopSummary c = SummariseClosedLoop(d, s, false);
            return Ok(c.spectral_abscissa_per_s, c.abscissa_where);
+         }});
+  r.Add({"robust_stability_index", "",
+         "S of Eq. 4.29: weighted stable fraction of the uncertainty box, Floquet multipliers of "
+         "the periodic AMB-NCV closed loop (speeds refined per design)",
+         [](const Design& d, const EvaluatorSettings& s) {
+           const BoxStability b = RobustOverBox(d, s);
+           return Ok(b.index, b.index_where);
+         }});
+  r.Add({"worst_floquet_exponent_per_s", "1/s",
+         "max Re(lambda) of the Floquet exponents over the uncertainty box (< 0: robustly "
+         "stable), same model and box as robust_stability_index",
+         [](const Design& d, const EvaluatorSettings& s) {
+           const BoxStability b = RobustOverBox(d, s);
+           return Ok(b.worst_exponent_per_s, b.worst_where);
          }});
   return r;
 }

@@ -11,6 +11,7 @@
 // its structure through this one path, so that a ply angle or a temperature reaches the model
 // the same way everywhere.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "design/material/shaft_material.h"
 #include "design/model/rotor_model.h"
 #include "design/robust/amb_sites.h"
+#include "design/robust/ncv_amb_driveline.h"
 #include "design/section/tube.h"
 
 namespace design::parametric {
@@ -33,6 +35,16 @@ struct SegmentWall {
   double wall_thickness_m{};
 };
 
+/// The U-joint (NCV) couplings of a driveline whose dynamics are periodic under misalignment
+/// and load torque (Configuration I, thesis Ch. 4): where the joints sit and how the reduced
+/// periodic model is made. It is kept as an robust::NcvAmbDrivelineSpec whose `rotor`, `build`
+/// and `ambs` stay empty (the driveline's own structure at the operating temperature, build
+/// options and AMBs fill them, NcvSpecAt) and whose per-kelvin temperature sensitivities are
+/// zero (the temperature law is the materials', Eq. 5.3).
+struct NcvCouplings {
+  robust::NcvAmbDrivelineSpec chain{};  ///< joints, J_L, torque law, retained modes, damping
+};
+
 /// The baseline driveline.
 struct Driveline {
   /// Segments, couplings, disks, bearings, dampers, constraints, without the AMBs. The sections
@@ -43,6 +55,9 @@ struct Driveline {
   std::vector<SegmentWall> walls{};                  ///< one per structure.segments
   std::vector<robust::AmbSite> ambs{};               ///< actuator planes and bearing data
   control::AxisControllerOptions controller{};       ///< the chain of every AMB axis
+  /// The U-joint chain; absent: a driveline without NCV couplings (no periodic terms, and the
+  /// Floquet evaluators refuse it).
+  std::optional<NcvCouplings> ncv{};
 
   /// Index of the material called `name`; −1 when absent.
   int MaterialIndex(const std::string& name) const;
@@ -51,7 +66,9 @@ struct Driveline {
   /// Index of the AMB called `name`; −1 when absent.
   int AmbIndex(const std::string& name) const;
   /// Sizes agree, every wall's material exists and is valid, the geometry is a tube, the AMBs
-  /// lie on rotating segments. Names the bad entry in `error`.
+  /// lie on rotating segments, the NCV joints (if any) name existing segments and the chain
+  /// leaves rotor, AMBs and temperature sensitivities to the driveline. Names the bad entry in
+  /// `error`.
   bool IsValid(std::string* error) const;
 };
 
@@ -72,6 +89,13 @@ model::BeamSection TubeBeamSection(const material::ShaftMaterialState& state,
 /// InputError naming the bad entry.
 model::RotorSpec StructureAt(const Driveline& driveline, double temperature_deviation_K = 0.0,
                              bool with_ambs = true);
+
+/// The AMB–NCV driveline of `driveline` at a temperature deviation δT [K]: its NCV chain with
+/// the structure at δT (StructureAt without AMBs), its build options and its AMBs (the model
+/// adds their stations and rotors). Throws InputError if the driveline has no NCV couplings or
+/// the result is not a valid robust::NcvAmbDrivelineSpec.
+robust::NcvAmbDrivelineSpec NcvSpecAt(const Driveline& driveline,
+                                      double temperature_deviation_K = 0.0);
 
 /// Mass of the rotating tube segments Σ ρ A L [kg] (the shafting of Table 7.4; AMB rotors,
 /// disks and foundation beams excluded).

@@ -16,14 +16,31 @@
 
 #include "design/control/frequency_placement.h"
 #include "design/control/synchronous_response.h"
+#include "design/floquet/floquet.h"
 #include "design/parametric/design_variables.h"
 #include "design/robust/amb_imbalance.h"
+#include "design/robust/robust_stability.h"
 #include "design/section/torsional_buckling.h"
 
 namespace design::parametric {
 
 /// Frequency separation reported when no mode qualifies (FrequencyPlacementResult: +inf) [-].
 inline constexpr double kNoModeSeparation = 100.0;
+
+/// The uncertainty box of the Floquet evaluators (robust_stability_index,
+/// worst_floquet_exponent_per_s; thesis Eq. 4.26–4.29).
+struct RobustStabilitySettings {
+  /// Speed, load torque and misalignment axes and the misalignment plane. Its temperature axis
+  /// must be {0}: temperature is EvaluatorSettings::temperature_deviations_K, with one reduced
+  /// model per value (the materials at that δT). Empty speeds: the Floquet evaluators refuse.
+  robust::OperatingBox box{};
+  /// Refine each design's speed axis at its own nominal combination speeds
+  /// (robust::DesignBoxKinematics), as the Configuration I studies do: zones are born there
+  /// with zero width, so a uniform grid steps over them at small misalignment.
+  bool refine_speeds{true};
+  robust::SpeedRefinementOptions refinement{};  ///< see refine_speeds
+  floquet::FloquetOptions floquet{};            ///< per operating point
+};
 
 /// Settings the evaluators share. Units SI.
 struct EvaluatorSettings {
@@ -59,6 +76,8 @@ struct EvaluatorSettings {
   control::SynchronousSweepOptions imbalance_sweep{};
   /// min_frequency_separation: the operating band, the orders, the mode cap and damping limit.
   control::FrequencyPlacementOptions frequency_placement{};
+  /// robust_stability_index, worst_floquet_exponent_per_s: the box and the Floquet options.
+  RobustStabilitySettings robust{};
 
   /// Names the bad field in `error`.
   bool IsValid(std::string* error) const;
@@ -109,7 +128,15 @@ class EvaluatorRegistry {
 ///    closed loop's lateral modes below damping_max_frequency_Hz, from the full FE closed loop
 ///    under the design's PID chain at speed_rad_s (control::AssembleClosedLoop) [-];
 ///  - closed_loop_spectral_abscissa_per_s: max over the temperature axis of max Re λ of that
-///    closed loop [1/s] (< 0: stable levitation).
+///    closed loop [1/s] (< 0: stable levitation);
+///  - robust_stability_index: S of Eq. 4.29, the weighted stable fraction of the uncertainty box
+///    (settings.robust, temperature axis included by trapezoid weights), from the Floquet
+///    multipliers of the periodic AMB–NCV closed loop (robust::NcvAmbDriveline of NcvSpecAt at
+///    each δT, under the design's PID chain on every AMB) [-];
+///  - worst_floquet_exponent_per_s: the largest max Re λ over the same box [1/s] (< 0: robustly
+///    stable; the smooth margin of the Configuration I optimisation).
+///  Both need the driveline's NCV couplings; each evaluates the whole box (points in sequence:
+///  a driver's parallelism is over its starts), so a problem using both pays twice.
 EvaluatorRegistry BuiltinEvaluators();
 
 /// The AMBs of `driveline` seen as linear bearings at their actuator planes: the collocated PD

@@ -430,6 +430,13 @@ class DesignOptimizationKind final : public StudyKind {
            "      segment_phases_deg?, uniform_speeds (max_amb_current/force_ratio)\n"
            "[settings.frequency_placement]? operating_speed_rpm, band_percent, band_points,\n"
            "      orders, max_frequency_Hz, max_damping_ratio (min_frequency_separation)\n"
+           "[ncv]? U-joint chain: [[ncv.joints]] name, input_end/output_end {segment, x_m},\n"
+           "      phase_deg, influence_v, influence_w; modes, torsion_damping_ratio,\n"
+           "      load_inertia_kg_m2, load_torque_speed_exponent (robust_stability_index,\n"
+           "      worst_floquet_exponent_per_s)\n"
+           "[uncertainty]? speed_rpm, load_torque_Nm, misalignment_deg (axes),\n"
+           "      misalignment_plane_deg, temperature_deviation_degF, refine_speeds\n"
+           "[floquet]? multiplier_tolerance, method\n"
            "[driver]? algorithm (cobyla | bobyqa | sbplx: derivative-free; slsqp | ipopt:\n"
            "      gradients by central differences, for smooth evaluators), max_evaluations,\n"
            "      starts, seed, initial_step, x_tolerance, f_tolerance, difference_step\n"
@@ -491,6 +498,38 @@ class DesignOptimizationKind final : public StudyKind {
       }
     }
 
+    // The U-joint chain and the uncertainty box of the Floquet evaluators.
+    if (const auto ncv = root.OptionalSubtable("ncv")) {
+      parametric::NcvCouplings couplings;
+      ReadNcvChain(*ncv, d.driveline, false, &couplings.chain);
+      p.baseline.driveline.ncv = couplings;
+      // The checks that need the model (a modal truncation through a repeated frequency, a
+      // joint off the structure) point at the key that set it.
+      try {
+        const robust::NcvAmbDriveline probe(parametric::NcvSpecAt(p.baseline.driveline));
+      } catch (const InputError& e) {
+        const std::string m = e.what();
+        ncv->Fail(
+            m.find("num_modes") != std::string::npos && ncv->Has("modes") ? "modes" : "joints", m);
+      }
+    }
+    if (const auto u = root.OptionalSubtable("uncertainty")) {
+      auto& rs = p.settings.robust;
+      rs.box = ReadOperatingBox(*u, &rs.refine_speeds);
+      if (u->Has("temperature_deviation_degF")) {
+        const auto s = root.OptionalSubtable("settings");
+        if (s && s->Has("temperature_deviation_degF")) {
+          u->Fail("temperature_deviation_degF",
+                  "the temperature axis is given in [settings] already: give it once");
+        }
+        p.settings.temperature_deviations_K = rs.box.temperature_deviations_K;
+        rs.box.temperature_deviations_K = {0.0};
+      }
+    }
+    if (const auto f = root.OptionalSubtable("floquet")) {
+      ReadFloquetOptions(*f, &p.settings.robust.floquet);
+    }
+
     const std::vector<Table> vars = root.TableArray("variables", 1);
     for (const Table& v : vars) {
       p.variables.push_back(ReadVariable(v));
@@ -503,8 +542,19 @@ class DesignOptimizationKind final : public StudyKind {
 
     const Table obj = root.Subtable("objective");
     p.objective.evaluator = obj.Choice("evaluator", registry.Names());
-    // The imbalance evaluators have no default sweep: say where it goes.
+    // The imbalance evaluators have no default sweep, the Floquet ones no default box or
+    // chain: say where they go.
     auto needs_sweep = [&](const Table& t, const std::string& name) {
+      if (name == "robust_stability_index" || name == "worst_floquet_exponent_per_s") {
+        if (!p.baseline.driveline.ncv) {
+          t.Fail("evaluator", name + " needs the driveline's U-joint chain: [ncv] with " +
+                                  "[[ncv.joints]] (see studies/design/config1_floquet_pid.toml)");
+        }
+        if (p.settings.robust.box.speeds_rad_s.empty()) {
+          t.Fail("evaluator", name + " needs the uncertainty box: [uncertainty] speed_rpm, " +
+                                  "load_torque_Nm, misalignment_deg");
+        }
+      }
       if ((name == "max_amb_current_ratio" || name == "max_amb_force_ratio") &&
           p.settings.imbalance_sweep.speeds_rad_s.empty()) {
         t.Fail("evaluator", name +

@@ -10,8 +10,9 @@
 namespace design::study {
 namespace {
 
-// Retained modes, torsion damping, load inertia, torque law and temperature law.
-void ReadModelOptions(const Table& t, robust::NcvAmbDrivelineSpec* spec) {
+// Retained modes, torsion damping, load inertia, torque law and (with `temperature_law`) the
+// linear temperature law.
+void ReadModelOptions(const Table& t, bool temperature_law, robust::NcvAmbDrivelineSpec* spec) {
   if (t.Has("modes")) spec->num_modes = static_cast<int>(t.Integer("modes", 2, 60));
   spec->torsion_damping_ratio =
       t.Number("torsion_damping_ratio", Range::Closed(0, 1), spec->torsion_damping_ratio);
@@ -21,6 +22,7 @@ void ReadModelOptions(const Table& t, robust::NcvAmbDrivelineSpec* spec) {
   }
   spec->load_torque_speed_exponent =
       t.Number("load_torque_speed_exponent", Range::Closed(0, 3), spec->load_torque_speed_exponent);
+  if (!temperature_law) return;
   // Linear temperature law (Eq. 5.3): sensitivities per °F of deviation, SI per kelvin inside.
   const Range r = Range::Closed(-10, 10);
   if (t.Has("bending_stiffness_percent_per_degF")) {
@@ -57,28 +59,13 @@ robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
       site.amb.rotor_polar_inertia_kg_m2 = 0.0;
       site.amb.rotor_transverse_inertia_kg_m2 = 0.0;
     }
-    for (const Table& j : ncv.TableArray("joints")) {
-      robust::NcvJointSite site;
-      site.name = j.String("name", "joint " + std::to_string(spec.joints.size()));
-      if (j.Has("input_end")) site.input_end = ReadStation(j.Subtable("input_end"), a.driveline);
-      if (j.Has("output_end")) {
-        site.output_end = ReadStation(j.Subtable("output_end"), a.driveline);
-      }
-      if (j.Has("phase_deg")) {
-        site.phase_rad = j.Quantity("phase_deg", unit::kDegree, Range::Closed(-360, 360));
-      }
-      site.influence_v = j.Number("influence_v", Range::Closed(-10, 10), 0.0);
-      site.influence_w = j.Number("influence_w", Range::Closed(-10, 10), 0.0);
-      spec.joints.push_back(site);
-    }
-    if (spec.joints.empty()) ncv.Fail("joints", "at least one [[ncv.joints]] is needed");
-    ReadModelOptions(ncv, &spec);
+    ReadNcvChain(ncv, a.driveline, true, &spec);
     if (a.has_controller) {
       *controller = a.controller;
       from_file = true;
     }
   } else if (d) {
-    ReadModelOptions(*d, &spec);
+    ReadModelOptions(*d, true, &spec);
     if (d->Has("sensor_offset_mm")) {
       const double off =
           d->Quantity("sensor_offset_mm", unit::kMillimetre, Range::Closed(-200, 200));
@@ -103,6 +90,24 @@ robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
     root.Fail("driveline", message);
   }
   return spec;
+}
+
+void ReadNcvChain(const Table& ncv, const DrivelineInput& driveline, bool temperature_law,
+                  robust::NcvAmbDrivelineSpec* spec) {
+  for (const Table& j : ncv.TableArray("joints")) {
+    robust::NcvJointSite site;
+    site.name = j.String("name", "joint " + std::to_string(spec->joints.size()));
+    if (j.Has("input_end")) site.input_end = ReadStation(j.Subtable("input_end"), driveline);
+    if (j.Has("output_end")) site.output_end = ReadStation(j.Subtable("output_end"), driveline);
+    if (j.Has("phase_deg")) {
+      site.phase_rad = j.Quantity("phase_deg", unit::kDegree, Range::Closed(-360, 360));
+    }
+    site.influence_v = j.Number("influence_v", Range::Closed(-10, 10), 0.0);
+    site.influence_w = j.Number("influence_w", Range::Closed(-10, 10), 0.0);
+    spec->joints.push_back(site);
+  }
+  if (spec->joints.empty()) ncv.Fail("joints", "at least one [[ncv.joints]] is needed");
+  ReadModelOptions(ncv, temperature_law, spec);
 }
 
 robust::OperatingBox ReadOperatingBox(const Table& b, bool* refine) {

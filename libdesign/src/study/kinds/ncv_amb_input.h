@@ -10,6 +10,7 @@
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/ncv_amb_driveline.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/driveline_input.h"
 #include "design/study/input.h"
 
 namespace design::study {
@@ -29,6 +30,13 @@ namespace design::study {
 robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
                                                 control::AxisControllerOptions* controller);
 
+/// `[ncv]` of a driveline read from a file (`driveline`): the U-joint chain `[[ncv.joints]]`
+/// (name, input_end and output_end {segment, x_m}, phase_deg, influence_v, influence_w; ≥ 1)
+/// and the model options modes, torsion_damping_ratio, load_inertia_kg_m2,
+/// load_torque_speed_exponent — with `temperature_law` also the linear temperature
+/// sensitivities — into `*spec` (other fields untouched).
+void ReadNcvChain(const Table& ncv, const DrivelineInput& driveline, bool temperature_law,
+                  robust::NcvAmbDrivelineSpec* spec);
 /// `[box]` speed_rpm, load_torque_Nm, misalignment_deg, temperature_deviation_degF? (each
 /// {from, to, count} or an array), misalignment_plane_deg?; `*refine` from refine_speeds
 /// (default true). Checked with OperatingBox::IsValid.

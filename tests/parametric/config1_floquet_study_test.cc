@@ -1,0 +1,132 @@
+// The design_optimization kind with the Floquet evaluators on Configuration I read from files
+// (studies/design/config1_floquet_pid.toml: ah64_config1_amb.toml + the [ncv] chain):
+//  - the baseline's worst exponent and S equal the robust library's on the built-in
+//    robust::ConfigurationOneSpec() over the same refined box (a driveline written in TOML and
+//    brought through the parametric builder against the one defined in C++);
+//  - the optimiser improves on the Table 4.5 start;
+//  - a Floquet evaluator without the U-joint chain or the box is refused at its key.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "design/control/closed_loop.h"
+#include "design/core/units.h"
+#include "design/robust/robust_stability.h"
+#include "design/study/kinds.h"
+#include "design/study/runner.h"
+
+namespace design::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Shipped() {
+  return std::string(DESIGN_SOURCE_DIR) + "/studies/design/config1_floquet_pid.toml";
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The shipped file with `from` replaced by `to` (each must occur), written into `dir`, whose
+// include is made absolute.
+fs::path Edited(const fs::path& dir, std::vector<std::pair<std::string, std::string>> edits) {
+  std::string s = ReadText(Shipped());
+  edits.push_back(
+      {"\"../drivelines/", "\"" + std::string(DESIGN_SOURCE_DIR) + "/studies/drivelines/"});
+  for (const auto& [from, to] : edits) {
+    const std::size_t at = s.find(from);
+    if (at == std::string::npos) throw std::runtime_error("not in the shipped file: " + from);
+    s.replace(at, from.size(), to);
+  }
+  fs::create_directories(dir);
+  const fs::path file = dir / "study.toml";
+  std::ofstream(file) << s;
+  return file;
+}
+
+class Config1FloquetStudy : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(testing::TempDir()) / ("config1_floquet_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(Config1FloquetStudy, BaselineEqualsTheBuiltInModelAndTheOptimumImprovesOnIt) {
+  // A short run: one start (Table 4.5), a few evaluations, 9 modes (the fewest that keep the
+  // bending pairs whole) for speed; the built-in model below is cut the same way.
+  const fs::path file = Edited(dir_, {{"modes = 20", "modes = 9"},
+                                      {"starts = 2", "starts = 1"},
+                                      {"max_evaluations = 30", "max_evaluations = 6"}});
+  RunOptions o;
+  o.output_dir = (dir_ / "out").string();
+  o.parallelism.num_threads = 2;
+  o.plots.enabled = false;
+  SilentProgress progress;
+  const RunReport r = RunStudyFile(BuiltinStudies(), file.string(), o, progress);
+  ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
+  const nlohmann::json j = nlohmann::json::parse(ReadText(r.results_json))["results"];
+
+  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  spec.num_modes = 9;
+  const robust::NcvAmbDriveline model(spec);
+  const control::AmbFeedback fb =
+      control::UniformFeedback(model.ambs(), control::AxisControllerOptions{});
+  robust::OperatingBox box;
+  box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 5000 * units::kRpmToRadPerS};
+  box.torques_N_m = {0.0, 2500.0};
+  box.misalignments_rad = {0.0, 8 * units::kPi / 180};
+  const robust::OperatingBoxKinematics kin = robust::DesignBoxKinematics(
+      model, fb, robust::ComputeBoxKinematics(model, box, {2}), box.speeds_rad_s);
+  floquet::FloquetOptions fo;
+  fo.multiplier_tolerance = 1e-6;
+  const robust::RobustStabilityResult ref =
+      robust::EvaluateRobustStabilityParallel(model, kin, fb, fo, {2});
+
+  const double base = j["baseline"]["worst_floquet_exponent_per_s"]["value"].get<double>();
+  std::cout << "[ achieved ] baseline " << base << " 1/s vs built-in " << ref.worst_exponent_per_s
+            << " 1/s over " << kin.box.size() << " points\n";
+  EXPECT_NEAR(base, ref.worst_exponent_per_s, 1e-6 * std::abs(ref.worst_exponent_per_s));
+  const double best = j["optimum"]["worst_floquet_exponent_per_s"]["value"].get<double>();
+  EXPECT_LT(best, base);
+  EXPECT_GE(j["optimum"]["levitation_margin"]["value"].get<double>(), 1.2 - 1e-9);
+}
+
+TEST_F(Config1FloquetStudy, AFloquetEvaluatorWithoutTheChainOrTheBoxIsRefusedAtItsKey) {
+  auto error_of = [&](const fs::path& file) -> std::pair<std::string, std::string> {
+    try {
+      ValidateStudyFile(BuiltinStudies(), file.string());
+    } catch (const StudyFileError& e) {
+      return {e.key_path(), e.what()};
+    }
+    return {"", ""};
+  };
+  const auto no_box = error_of(Edited(dir_ / "a", {{"[uncertainty]", "[unused_box]"}}));
+  EXPECT_EQ(no_box.first, "objective.evaluator") << no_box.second;
+  EXPECT_NE(no_box.second.find("[uncertainty]"), std::string::npos) << no_box.second;
+  const auto no_chain = error_of(Edited(dir_ / "b", {{"[ncv]\n", "[unused]\n"},
+                                                     {"[[ncv.joints]]", "[[unused.j]]"},
+                                                     {"[[ncv.joints]]", "[[unused.j]]"},
+                                                     {"[[ncv.joints]]", "[[unused.j]]"}}));
+  EXPECT_EQ(no_chain.first, "objective.evaluator") << no_chain.second;
+  EXPECT_NE(no_chain.second.find("[ncv]"), std::string::npos) << no_chain.second;
+  // The temperature law of a file-read driveline is its materials': no per-degree keys in [ncv].
+  const auto law = error_of(Edited(
+      dir_ / "c", {{"modes = 20", "modes = 20\nbending_stiffness_percent_per_degF = -0.1"}}));
+  EXPECT_NE(law.second.find("bending_stiffness_percent_per_degF"), std::string::npos) << law.second;
+}
+
+}  // namespace
+}  // namespace design::study

@@ -1,0 +1,155 @@
+// The Floquet evaluators of a parametric design (robust_stability_index,
+// worst_floquet_exponent_per_s) on Configuration I:
+//  - against the robust library called directly on robust::ConfigurationOneSpec() (the reduced
+//    model, the design's refined box and a brute-force evaluation of every point at full
+//    accuracy, not the evaluator's verdicts-first scheme);
+//  - invariants: S integrates over the temperature axis with weights summing to 1 (a driveline
+//    whose sections do not depend on temperature gives the single-temperature values), and
+//    below the levitation limit (kp k_i < k_x, an indefinite static stiffness) no operating
+//    point is stable, so S = 0 and the margin is positive;
+//  - refusals: a driveline without U-joints, a box with its own temperature axis, a segment
+//    length variable on a driveline whose joint influence coefficients it would leave stale.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "design/control/closed_loop.h"
+#include "design/core/error.h"
+#include "design/core/units.h"
+#include "design/parametric/design_problem.h"
+#include "design/parametric/driveline.h"
+#include "design/parametric/evaluators.h"
+#include "design/robust/robust_stability.h"
+
+namespace design::parametric {
+namespace {
+
+// Configuration I with 9 modes (the fewest that keep the bending pairs whole; cheaper than the
+// thesis's 20, and the comparison does not depend on the count).
+robust::NcvAmbDrivelineSpec NineModes() {
+  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  spec.num_modes = 9;
+  return spec;
+}
+
+// Configuration I as a parametric design: the structure's sections as given (no material, so
+// nothing depends on temperature), the Table 4.2 AMBs, the Table 4.5 chain, the NCV chain of
+// Tables 4.1–4.3.
+Design ConfigurationOne() {
+  const robust::NcvAmbDrivelineSpec spec = NineModes();
+  Design d;
+  d.driveline.structure = spec.rotor;
+  d.driveline.build = spec.build;
+  d.driveline.walls.assign(spec.rotor.segments.size(), SegmentWall{});
+  d.driveline.ambs = spec.ambs;
+  NcvCouplings c;
+  c.chain = spec;
+  c.chain.rotor = {};
+  c.chain.ambs = {};
+  d.driveline.ncv = c;
+  return d;
+}
+
+EvaluatorSettings CoarseBox() {
+  EvaluatorSettings s;
+  s.robust.box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 4815 * units::kRpmToRadPerS};
+  s.robust.box.torques_N_m = {0.0, 2500.0};
+  s.robust.box.misalignments_rad = {0.0, 4 * units::kPi / 180};
+  s.robust.refine_speeds = true;
+  s.robust.floquet.multiplier_tolerance = 1e-6;
+  return s;
+}
+
+TEST(FloquetEvaluators, EqualTheRobustLibraryOnTheBuiltInConfigurationOne) {
+  const Design d = ConfigurationOne();
+  const EvaluatorSettings s = CoarseBox();
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  const EvaluatorValue index = registry.Get("robust_stability_index").evaluate(d, s);
+  const EvaluatorValue worst = registry.Get("worst_floquet_exponent_per_s").evaluate(d, s);
+  ASSERT_TRUE(index.ok) << index.message;
+  ASSERT_TRUE(worst.ok) << worst.message;
+
+  const robust::NcvAmbDriveline model(NineModes());
+  const control::AmbFeedback fb =
+      control::UniformFeedback(model.ambs(), control::AxisControllerOptions{});
+  const robust::OperatingBoxKinematics kin = robust::DesignBoxKinematics(
+      model, fb, robust::ComputeBoxKinematics(model, s.robust.box), s.robust.box.speeds_rad_s);
+  ASSERT_GT(kin.box.speeds_rad_s.size(), s.robust.box.speeds_rad_s.size());  // refined
+  const robust::RobustStabilityResult ref =
+      robust::EvaluateRobustStabilityParallel(model, kin, fb, s.robust.floquet, {2});
+  ASSERT_TRUE(ref.complete);
+  EXPECT_DOUBLE_EQ(index.value, ref.index) << index.message;
+  EXPECT_NEAR(worst.value, ref.worst_exponent_per_s, 1e-6 * std::abs(ref.worst_exponent_per_s))
+      << worst.message;
+  EXPECT_NE(worst.message.find("rpm"), std::string::npos) << worst.message;
+  EXPECT_GE(index.value, 0.0);
+  EXPECT_LE(index.value, 1.0);
+}
+
+TEST(FloquetEvaluators, TheIndexIntegratesOverTemperatureWithWeightsSummingToOne) {
+  const Design d = ConfigurationOne();
+  EvaluatorSettings one = CoarseBox();
+  one.robust.refine_speeds = false;  // the invariant does not need it; cheaper
+  one.robust.box.speeds_rad_s = {2500 * units::kRpmToRadPerS, 4815 * units::kRpmToRadPerS};
+  EvaluatorSettings three = one;
+  three.temperature_deviations_K = {-40.0, 0.0, 55.0};
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  for (const char* name : {"robust_stability_index", "worst_floquet_exponent_per_s"}) {
+    const EvaluatorValue a = registry.Get(name).evaluate(d, one);
+    const EvaluatorValue b = registry.Get(name).evaluate(d, three);
+    ASSERT_TRUE(a.ok && b.ok) << a.message << " / " << b.message;
+    EXPECT_NEAR(a.value, b.value, 1e-12 * std::max(1.0, std::abs(a.value))) << name;
+  }
+}
+
+TEST(FloquetEvaluators, BelowTheLevitationLimitNoOperatingPointIsStable) {
+  Design d = ConfigurationOne();
+  d.driveline.controller.pid.kp_A_m = 1000;  // Configuration I levitates above ~4.6e3 A/m
+  EvaluatorSettings s = CoarseBox();
+  s.robust.refine_speeds = false;
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  const EvaluatorValue margin = registry.Get("levitation_margin").evaluate(d, s);
+  ASSERT_TRUE(margin.ok);
+  ASSERT_LT(margin.value, 1.0);
+  const EvaluatorValue index = registry.Get("robust_stability_index").evaluate(d, s);
+  const EvaluatorValue worst = registry.Get("worst_floquet_exponent_per_s").evaluate(d, s);
+  ASSERT_TRUE(index.ok && worst.ok);
+  EXPECT_EQ(index.value, 0.0) << index.message;
+  EXPECT_GT(worst.value, 0.0);
+  EXPECT_NE(index.message.find("12 of 12"), std::string::npos) << index.message;
+}
+
+TEST(FloquetEvaluators, ADrivelineWithoutJointsOrABoxIsRefused) {
+  Design d = ConfigurationOne();
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  EvaluatorSettings no_box;
+  EXPECT_THROW(registry.Get("robust_stability_index").evaluate(d, no_box), InputError);
+  d.driveline.ncv.reset();
+  const std::vector<NamedValue> v =
+      EvaluateAll(d, {"worst_floquet_exponent_per_s"}, registry, CoarseBox());
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_FALSE(v[0].value.ok);
+  EXPECT_NE(v[0].value.message.find("U-joint"), std::string::npos) << v[0].value.message;
+
+  EvaluatorSettings own_temperature = CoarseBox();
+  own_temperature.robust.box.temperature_deviations_K = {-10.0, 10.0};
+  std::string why;
+  EXPECT_FALSE(own_temperature.IsValid(&why));
+  EXPECT_NE(why.find("temperature"), std::string::npos) << why;
+}
+
+TEST(FloquetEvaluators, ASegmentLengthIsNotAVariableOfADrivelineWithJoints) {
+  const Design d = ConfigurationOne();
+  DesignVariable v{
+      "L1", VariableKind::kSegmentLength, d.driveline.structure.segments[0].name, {}, 3.0, 3.6};
+  try {
+    CheckVariables(d, {v});
+    ADD_FAILURE() << "a segment length with U-joints must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("influence coefficients"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace design::parametric

@@ -53,7 +53,7 @@ find_package(Threads REQUIRED)                      # the explicit executor
 find_package(NLopt 2.7 REQUIRED CONFIG)             # derivative-free and global optimisers
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)   # interior-point NLP (Debian: 3.11)
-find_package(SuiteSparse REQUIRED)                  # sparse LU for harmonic balance (not linked yet)
+find_package(SuiteSparse REQUIRED)                  # UMFPACK: sparse LU of the harmonic balance
 
 add_subdirectory(solvers)
 add_subdirectory(libdesign)

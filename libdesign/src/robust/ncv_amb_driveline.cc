@@ -282,6 +282,7 @@ DrivelinePeriodicPlant NcvAmbDriveline::Plant(const DrivelineOperatingPoint& poi
                                                      sc * point.speed_rad_s * krd_ +
                                                      point.load_torque_N_m * kt_) +
                   terms.Stiffness();
+  out.forcing = terms.Forcing();
   return out;
 }
 

@@ -120,6 +120,9 @@ struct NcvDrivelineKinematics {
 struct DrivelinePeriodicPlant {
   DrivelineOperatingPoint point{};
   coupling::PeriodicMatrix mass, damping, stiffness;
+  /// F_Δ + F_Γ in modal coordinates (N × 1): the excitation that misalignment and torque create
+  /// (mean and 2kΩ harmonics). Stability does not see it; the forced response does.
+  coupling::PeriodicMatrix forcing;
 };
 
 /// The reduced driveline model (immutable).

@@ -1,0 +1,124 @@
+#pragma once
+// The forced steady state of the periodic AMB–NCV closed loop by harmonic balance, and the
+// multi-harmonic adaptive vibration control (MHAVC) built on it (thesis Ch. 4.3–4.5, Eq.
+// 4.14–4.35, App. D–E).
+//
+//   E(t) ẋ = A(t) x + B_d (F_Δ + F_Γ)(t) + B_d Re(F_imb e^{iΩt}) + B_u u,   period π/Ω,
+//   y = C_y x (sensor displacements),   i = C_i x + D_iu u (coil control currents),
+//
+// (design::robust::ClosedLoopSystem for E, A; the ports of control::AssembleClosedLoop). The
+// harmonic balance (design/harmonic/harmonic_balance.h, UMFPACK) gives, for the n_h retained
+// harmonics of Ω, the Fourier influence matrices T_yu, T_iu (Eq. 4.17–4.19) and the steady
+// state under the disturbance alone, Y_d = T_yd D and I_d = T_id D, in the thesis's real stacking
+// (Eq. 4.18): Y = [y_0; y_s1; y_c1; …; y_sn_h; y_cn_h], y(t) = y_0 + Σ (y_sk sin kΩt + y_ck cos
+// kΩt), each block one entry per control axis (axis 2k + a of AMB k, as control::AmbFeedback).
+// The map from U to Y is real-linear but not complex-linear (the 2Ω terms couple harmonic k to
+// −k + 2m), which is why the real stacking is used here.
+//
+// The state's own truncation N ≥ n_h is raised until T_yu, T_iu, Y_d and I_d change by less
+// than a tolerance (reported); the thesis truncates the state at n_h = 4 as well.
+//
+// MHAVC (Eq. 4.23–4.32): J = Yᵀ W Y + Uᵀ R U with W = w_perf I, R = w_eff I; the update
+// U_{i+1} = [T̂ᵀWT̂ + R]⁻¹ T̂ᵀW [T̂ U_i − Y_i] with an estimate T̂ of T_yu; Y_i = T_yu U_i + Y_d.
+// It converges iff ρ(Λ) < 1, Λ = [T̂ᵀWT̂ + R]⁻¹ T̂ᵀW [T̂ − T_yu] (Eq. 4.31), to
+// U_c = −[T̂ᵀW T_yu + R]⁻¹ T̂ᵀW Y_d and Y_c = T_yu U_c + Y_d (Eq. 4.32). The thesis's T̂ is T_yu
+// of the nominal loop (no torque, no misalignment) at the same speed (Eq. 4.30 as read here:
+// the text says "Ω0 = 0", which cannot be meant, as harmonics of a zero speed do not exist).
+// w_eff has units of length² per current² (m²/A² here; the thesis writes µm²/A in Ch. 4).
+
+#include <Eigen/Dense>
+#include <string>
+
+#include "design/control/closed_loop.h"
+#include "design/harmonic/harmonic_balance.h"
+#include "design/robust/ncv_amb_driveline.h"
+
+namespace design::robust {
+
+/// Truncation of the forced response.
+struct HarmonicResponseOptions {
+  int num_harmonics{4};  ///< n_h: harmonics 0..n_h of U, Y, I (thesis: 4), ≥ 1
+  /// First state truncation N tried (raised to n_h), and the last, ≥ n_h.
+  int min_balance_harmonics{0};
+  int max_balance_harmonics{24};
+  /// Stop when raising N by 2 changes no retained coefficient of T_yu, T_iu, Y_d, I_d by more
+  /// than this fraction of that matrix's largest entry [-], > 0.
+  double relative_tolerance{1e-6};
+  /// Include the misalignment and torque excitation F_Δ + F_Γ (mean and 2kΩ) in the
+  /// disturbance (the imbalance is the caller's, see ComputeHarmonicResponse).
+  bool misalignment_forcing{true};
+  /// Check first that the loop is stable at the point (EvaluatePointStability with `floquet`):
+  /// the balance of an unstable loop has a solution, but it is not a steady state.
+  bool check_stability{true};
+  floquet::FloquetOptions floquet{};  ///< of that check
+  bool IsValid(std::string* error) const;
+};
+
+/// The forced periodic closed loop at one operating point, in the real stacking of Eq. 4.18.
+struct HarmonicResponse {
+  DrivelineOperatingPoint point{};
+  int num_harmonics{0};       ///< n_h
+  int num_axes{0};            ///< n_a (rows of each harmonic block)
+  int balance_harmonics{0};   ///< the state truncation N used
+  double relative_change{0};  ///< of the last raise of N (see HarmonicResponseOptions)
+  bool converged{false};      ///< relative_change ≤ tolerance before max_balance_harmonics
+  /// ok: a steady state; !ok: none (unstable loop, or a singular balance), matrices empty and
+  /// `message` says why.
+  harmonic::FactorizationStatus status{};
+  PointStability stability{};  ///< the stability check (when asked for)
+  Eigen::MatrixXd T_yu;        ///< (2n_h+1) n_a square [m/A]
+  Eigen::MatrixXd T_iu;        ///< (2n_h+1) n_a square, coil currents per input current [-]
+  Eigen::VectorXd Y_d;         ///< (2n_h+1) n_a: displacements under the disturbance alone [m]
+  Eigen::VectorXd I_d;         ///< (2n_h+1) n_a: control currents under the disturbance alone [A]
+};
+
+/// The harmonic response of `plant` under `feedback` at its speed (> 0) driven by the
+/// imbalance force phasor `imbalance_force` (modal, Re(F e^{iΩt}); empty: none, e.g.
+/// ModalSynchronousForce of ReferenceExcitation) and, if the options say so, by the plant's
+/// F_Δ + F_Γ. Throws InputError for a zero speed or mismatched sizes; a loop without a steady
+/// state (unstable at the point, or a singular balance) is reported in `status`, with empty
+/// matrices.
+HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
+                                         const control::AmbFeedback& feedback,
+                                         const Eigen::VectorXcd& imbalance_force,
+                                         const HarmonicResponseOptions& options = {});
+
+/// The MHAVC weights (Eq. 4.23).
+struct AvcWeights {
+  double performance{1.0};  ///< w_perf [-] (W = w_perf I), > 0
+  double effort{0.0};       ///< w_eff [m²/A²] (R = w_eff I), ≥ 0
+  bool IsValid(std::string* error) const;
+};
+
+/// Convergence and converged state of the MHAVC at one operating point.
+struct AvcSteadyState {
+  double spectral_radius{0.0};  ///< ρ(Λ) of Eq. 4.31 [-]
+  bool converges{false};        ///< ρ(Λ) < 1
+  Eigen::VectorXd U_c;          ///< converged MHAVC input (Eq. 4.32) [A]
+  Eigen::VectorXd Y_c;          ///< converged displacements T_yu U_c + Y_d [m]
+  Eigen::VectorXd I_c;          ///< converged coil currents T_iu U_c + I_d [A]
+};
+
+/// Λ, ρ(Λ) and the converged state for the loop `actual` under the update built on
+/// `estimate`'s T_yu (same n_h and axes). Throws InputError for invalid weights or a singular
+/// [T̂ᵀWT̂ + R] (w_eff = 0 with a rank-deficient T̂) or [T̂ᵀW T_yu + R].
+AvcSteadyState AnalyzeAvc(const HarmonicResponse& actual, const HarmonicResponse& estimate,
+                          const AvcWeights& weights);
+
+/// One MHAVC update (Eq. 4.25): U_{i+1} from U_i and the measured Y_i.
+Eigen::VectorXd AvcUpdate(const Eigen::MatrixXd& estimate_T_yu, const AvcWeights& weights,
+                          const Eigen::VectorXd& input, const Eigen::VectorXd& measured);
+
+/// RMS and peak of a stacked steady state (Eq. 4.34–4.35): per axis the RMS over a period
+/// (Parseval: y_0² + ½ Σ (y_sk² + y_ck²)) and the peak |y(t)| (sampled at 64 n_h points per
+/// period and refined by golden section around the largest), and over all axes the RMS of the
+/// axis RMS values and the largest peak.
+struct SteadyStateLevels {
+  Eigen::VectorXd rms;   ///< per axis
+  Eigen::VectorXd peak;  ///< per axis
+  double overall_rms{0.0};
+  double overall_peak{0.0};
+};
+SteadyStateLevels Levels(const Eigen::VectorXd& stacked, int num_axes, int num_harmonics);
+
+}  // namespace design::robust

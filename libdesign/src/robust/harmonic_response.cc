@@ -1,0 +1,264 @@
+#include "design/robust/harmonic_response.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "design/core/error.h"
+#include "design/core/golden_section.h"
+
+namespace design::robust {
+namespace {
+
+using Complex = std::complex<double>;
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+
+// Real stacking (Eq. 4.18) of one-sided complex coefficients Z_0..Z_nh (columns, n_a rows):
+// z_0 = Re Z_0, z_sk = −2 Im Z_k, z_ck = 2 Re Z_k.
+Eigen::VectorXd Stack(const Eigen::MatrixXcd& z, int nh) {
+  const Eigen::Index na = z.rows();
+  Eigen::VectorXd out(na * (2 * nh + 1));
+  out.head(na) = z.col(0).real();
+  for (int k = 1; k <= nh; ++k) {
+    out.segment((2 * k - 1) * na, na) = -2.0 * z.col(k).imag();
+    out.segment(2 * k * na, na) = 2.0 * z.col(k).real();
+  }
+  return out;
+}
+
+// The complex coefficients (columns 0..nh) of a unit input in stacked coordinate `block` of
+// axis `axis`: block 0 the mean, 2k − 1 sin kΩt (U_k = −i/2), 2k cos kΩt (U_k = 1/2).
+Eigen::MatrixXcd UnitInput(int na, int nh, int block, int axis) {
+  Eigen::MatrixXcd u = Eigen::MatrixXcd::Zero(na, nh + 1);
+  if (block == 0) {
+    u(axis, 0) = 1.0;
+  } else {
+    const int k = (block + 1) / 2;
+    u(axis, k) = block % 2 == 1 ? Complex(0.0, -0.5) : Complex(0.5, 0.0);
+  }
+  return u;
+}
+
+double RelativeChange(const Eigen::MatrixXd& now, const Eigen::MatrixXd& before) {
+  const double scale = now.cwiseAbs().maxCoeff();
+  return scale > 0 ? (now - before).cwiseAbs().maxCoeff() / scale : 0.0;
+}
+
+}  // namespace
+
+bool HarmonicResponseOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (num_harmonics < 1 || num_harmonics > 64) return fail("num_harmonics must be in [1, 64]");
+  if (min_balance_harmonics < 0) return fail("min_balance_harmonics must be >= 0");
+  if (max_balance_harmonics < std::max(num_harmonics, min_balance_harmonics) ||
+      max_balance_harmonics > 400) {
+    return fail("max_balance_harmonics must be >= num_harmonics and min_balance_harmonics, <= 400");
+  }
+  if (!(relative_tolerance > 0)) return fail("relative_tolerance must be > 0");
+  return true;
+}
+
+bool AvcWeights::IsValid(std::string* error) const {
+  if (!(std::isfinite(performance) && performance > 0)) {
+    if (error) *error = "w_perf must be finite and > 0";
+    return false;
+  }
+  if (!(std::isfinite(effort) && effort >= 0)) {
+    if (error) *error = "w_eff must be finite and >= 0";
+    return false;
+  }
+  return true;
+}
+
+HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
+                                         const control::AmbFeedback& feedback,
+                                         const Eigen::VectorXcd& imbalance_force,
+                                         const HarmonicResponseOptions& options) {
+  std::string why;
+  DESIGN_THROW_UNLESS(options.IsValid(&why), "harmonic response options: " + why);
+  const double omega = plant.point.speed_rad_s;
+  DESIGN_THROW_UNLESS(std::isfinite(omega) && omega > 0,
+                      "harmonic response: the speed must be > 0 (harmonics of a standing shaft "
+                      "do not exist)");
+  const int nq = plant.mass.rows();
+  DESIGN_THROW_UNLESS(imbalance_force.size() == 0 || imbalance_force.size() == nq,
+                      "harmonic response: the imbalance force has " +
+                          std::to_string(imbalance_force.size()) + " entries for " +
+                          std::to_string(nq) + " modal coordinates");
+  const int nh = options.num_harmonics;
+
+  // The ports do not depend on the plant's values: modal forces enter the q̇ rows (B_d = [0; I;
+  // 0]), u before each amplifier, y at the sensors, i at the coils.
+  control::ClosedLoopPorts ports;
+  ports.disturbance_forces = Eigen::MatrixXd::Identity(nq, nq);
+  const control::ClosedLoop loop = control::AssembleClosedLoop(
+      {plant.mass.mean(), plant.damping.mean(), plant.stiffness.mean()}, feedback, ports);
+  const floquet::PeriodicSystem system = ClosedLoopSystem(plant, feedback);
+  const int na = loop.layout.num_axes;
+
+  HarmonicResponse out;
+  out.point = plant.point;
+  out.num_harmonics = nh;
+  out.num_axes = na;
+  if (options.check_stability) {
+    StabilityWorkspace workspace;
+    out.stability = EvaluatePointStability(plant, feedback, options.floquet, &workspace);
+    if (out.stability.verdict != floquet::Verdict::kStable) {
+      out.status.ok = false;
+      out.status.message = "the PID loop is not stable at this operating point (max Re lambda = " +
+                           std::to_string(out.stability.max_real_exponent_per_s) +
+                           " 1/s): no steady state exists";
+      return out;
+    }
+  }
+  const int first = std::max(nh, options.min_balance_harmonics);
+  for (int n = first; n <= options.max_balance_harmonics; n += 2) {
+    // The disturbance as complex coefficients (base Ω) up to the truncation: the NCV series in
+    // 2θ = 2Ωt at harmonic 2k, the imbalance at 1.
+    Eigen::MatrixXcd d = Eigen::MatrixXcd::Zero(nq, n + 1);
+    if (options.misalignment_forcing && plant.forcing.rows() == nq) {
+      d.col(0) = plant.forcing.mean().col(0).cast<Complex>();
+      for (int k = 1; k <= plant.forcing.num_harmonics() && 2 * k <= n; ++k) {
+        d.col(2 * k) = 0.5 * (plant.forcing.cos(k).col(0).cast<Complex>() -
+                              Complex(0, 1) * plant.forcing.sin(k).col(0).cast<Complex>());
+      }
+    }
+    if (imbalance_force.size() > 0) d.col(1) += 0.5 * imbalance_force;
+    const Eigen::MatrixXcd f = loop.B_d.cast<Complex>() * d;
+
+    harmonic::HarmonicBalance hb({n, 2});
+    out.status = hb.Factorize(system);
+    if (!out.status.ok) {
+      out.T_yu.resize(0, 0);
+      out.T_iu.resize(0, 0);
+      out.Y_d.resize(0);
+      out.I_d.resize(0);
+      return out;
+    }
+    const int size = (2 * nh + 1) * na;
+    Eigen::MatrixXd t_yu(size, size), t_iu(size, size);
+    for (int block = 0; block <= 2 * nh; ++block) {
+      for (int axis = 0; axis < na; ++axis) {
+        const Eigen::MatrixXcd u = UnitInput(na, nh, block, axis);
+        const Eigen::MatrixXcd x = hb.Solve(loop.B_u.cast<Complex>() * u).leftCols(nh + 1);
+        const int col = block * na + axis;
+        t_yu.col(col) = Stack(loop.C_y.cast<Complex>() * x, nh);
+        t_iu.col(col) = Stack(loop.C_i.cast<Complex>() * x + loop.D_iu.cast<Complex>() * u, nh);
+      }
+    }
+    const Eigen::MatrixXcd xd = hb.Solve(f).leftCols(nh + 1);
+    const Eigen::VectorXd y_d = Stack(loop.C_y.cast<Complex>() * xd, nh);
+    const Eigen::VectorXd i_d = Stack(loop.C_i.cast<Complex>() * xd, nh);
+    if (out.T_yu.size() > 0) {
+      out.relative_change = std::max(
+          {RelativeChange(t_yu, out.T_yu), RelativeChange(t_iu, out.T_iu),
+           y_d.size() && y_d.cwiseAbs().maxCoeff() > 0 ? RelativeChange(y_d, out.Y_d) : 0.0,
+           i_d.size() && i_d.cwiseAbs().maxCoeff() > 0 ? RelativeChange(i_d, out.I_d) : 0.0});
+    }
+    const bool settled = out.T_yu.size() > 0 && out.relative_change <= options.relative_tolerance;
+    out.T_yu = std::move(t_yu);
+    out.T_iu = std::move(t_iu);
+    out.Y_d = y_d;
+    out.I_d = i_d;
+    out.balance_harmonics = n;
+    if (settled) {
+      out.converged = true;
+      return out;
+    }
+  }
+  return out;
+}
+
+Eigen::VectorXd AvcUpdate(const Eigen::MatrixXd& th, const AvcWeights& weights,
+                          const Eigen::VectorXd& input, const Eigen::VectorXd& measured) {
+  std::string why;
+  DESIGN_THROW_UNLESS(weights.IsValid(&why), "AVC weights: " + why);
+  DESIGN_THROW_UNLESS(th.rows() == measured.size() && th.cols() == input.size(),
+                      "AVC update: sizes of T-hat, U and Y disagree");
+  const Eigen::MatrixXd a = weights.performance * th.transpose() * th +
+                            weights.effort * Eigen::MatrixXd::Identity(th.cols(), th.cols());
+  return a.partialPivLu().solve(weights.performance * th.transpose() * (th * input - measured));
+}
+
+AvcSteadyState AnalyzeAvc(const HarmonicResponse& actual, const HarmonicResponse& estimate,
+                          const AvcWeights& weights) {
+  std::string why;
+  DESIGN_THROW_UNLESS(weights.IsValid(&why), "AVC weights: " + why);
+  DESIGN_THROW_UNLESS(actual.status.ok && estimate.status.ok,
+                      "AVC: a loop without a steady state has no MHAVC (the PID loop is not "
+                      "stable there)");
+  DESIGN_THROW_UNLESS(
+      actual.T_yu.rows() == estimate.T_yu.rows() && actual.T_yu.cols() == estimate.T_yu.cols(),
+      "AVC: the actual and estimated loops have different harmonics or axes");
+  const Eigen::MatrixXd& t = actual.T_yu;
+  const Eigen::MatrixXd& th = estimate.T_yu;
+  const Eigen::Index m = t.cols();
+  const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(m, m);
+  const Eigen::MatrixXd thw = weights.performance * th.transpose();
+  const Eigen::FullPivLU<Eigen::MatrixXd> a(thw * th + weights.effort * id);
+  DESIGN_THROW_UNLESS(a.isInvertible(),
+                      "AVC: T-hat' W T-hat + R is singular (w_eff = 0 with a rank-deficient "
+                      "estimate): give w_eff > 0");
+  const Eigen::FullPivLU<Eigen::MatrixXd> b(thw * t + weights.effort * id);
+  DESIGN_THROW_UNLESS(b.isInvertible(),
+                      "AVC: T-hat' W T + R is singular: the MHAVC has no fixed point");
+  const Eigen::MatrixXd lambda = a.solve(thw * (th - t));
+  AvcSteadyState out;
+  out.spectral_radius = lambda.eigenvalues().cwiseAbs().maxCoeff();
+  out.converges = out.spectral_radius < 1.0;
+  out.U_c = -b.solve(thw * actual.Y_d);
+  out.Y_c = t * out.U_c + actual.Y_d;
+  out.I_c = actual.T_iu * out.U_c + actual.I_d;
+  return out;
+}
+
+SteadyStateLevels Levels(const Eigen::VectorXd& y, int na, int nh) {
+  DESIGN_THROW_UNLESS(
+      na >= 1 && nh >= 0 && y.size() == static_cast<Eigen::Index>(na) * (2 * nh + 1),
+      "Levels: the stacked vector must have (2 n_h + 1) n_a entries");
+  SteadyStateLevels out;
+  out.rms.resize(na);
+  out.peak.resize(na);
+  double sum_ms = 0.0;
+  for (int i = 0; i < na; ++i) {
+    const double y0 = y(i);
+    double ms = y0 * y0;
+    for (int k = 1; k <= nh; ++k) {
+      const double s = y((2 * k - 1) * na + i), c = y(2 * k * na + i);
+      ms += 0.5 * (s * s + c * c);
+    }
+    out.rms(i) = std::sqrt(ms);
+    sum_ms += ms;
+    auto value = [&](double phase) {
+      double v = y0;
+      for (int k = 1; k <= nh; ++k) {
+        v +=
+            y((2 * k - 1) * na + i) * std::sin(k * phase) + y(2 * k * na + i) * std::cos(k * phase);
+      }
+      return std::abs(v);
+    };
+    const int samples = 64 * std::max(1, nh);
+    const double h = kTwoPi / samples;
+    int best = 0;
+    double best_value = -1.0;
+    for (int s = 0; s < samples; ++s) {
+      const double v = value(s * h);
+      if (v > best_value) {
+        best_value = v;
+        best = s;
+      }
+    }
+    const GoldenSectionResult g =
+        GoldenSectionMaximize(value, (best - 1) * h, (best + 1) * h, 60,
+                              [&](double lo, double hi) { return hi - lo < 1e-10; });
+    out.peak(i) = std::max(best_value, g.value);
+  }
+  out.overall_rms = std::sqrt(sum_ms / na);
+  out.overall_peak = out.peak.maxCoeff();
+  return out;
+}
+
+}  // namespace design::robust

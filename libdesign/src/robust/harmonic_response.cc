@@ -172,15 +172,46 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
   return out;
 }
 
+std::vector<Eigen::Index> AvcInputs(const Eigen::MatrixXd& th) {
+  const double largest = th.colwise().norm().maxCoeff();
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index j = 0; j < th.cols(); ++j) {
+    if (th.col(j).norm() > kInactiveInput * largest) keep.push_back(j);
+  }
+  return keep;
+}
+
+namespace {
+
+// The columns `keep` of `m`.
+Eigen::MatrixXd Columns(const Eigen::MatrixXd& m, const std::vector<Eigen::Index>& keep) {
+  Eigen::MatrixXd out(m.rows(), static_cast<Eigen::Index>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k)
+    out.col(static_cast<Eigen::Index>(k)) = m.col(keep[k]);
+  return out;
+}
+
+}  // namespace
+
 Eigen::VectorXd AvcUpdate(const Eigen::MatrixXd& th, const AvcWeights& weights,
                           const Eigen::VectorXd& input, const Eigen::VectorXd& measured) {
   std::string why;
   DESIGN_THROW_UNLESS(weights.IsValid(&why), "AVC weights: " + why);
   DESIGN_THROW_UNLESS(th.rows() == measured.size() && th.cols() == input.size(),
                       "AVC update: sizes of T-hat, U and Y disagree");
-  const Eigen::MatrixXd a = weights.performance * th.transpose() * th +
-                            weights.effort * Eigen::MatrixXd::Identity(th.cols(), th.cols());
-  return a.partialPivLu().solve(weights.performance * th.transpose() * (th * input - measured));
+  const std::vector<Eigen::Index> keep = AvcInputs(th);
+  const Eigen::MatrixXd tk = Columns(th, keep);
+  Eigen::VectorXd uk(static_cast<Eigen::Index>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k) uk(static_cast<Eigen::Index>(k)) = input(keep[k]);
+  const Eigen::MatrixXd a = weights.performance * tk.transpose() * tk +
+                            weights.effort * Eigen::MatrixXd::Identity(tk.cols(), tk.cols());
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
+  DESIGN_THROW_UNLESS(lu.isInvertible(), "AVC update: T-hat' W T-hat + R is singular");
+  const Eigen::VectorXd next =
+      lu.solve(weights.performance * tk.transpose() * (tk * uk - measured));
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(input.size());
+  for (std::size_t k = 0; k < keep.size(); ++k) out(keep[k]) = next(static_cast<Eigen::Index>(k));
+  return out;
 }
 
 AvcSteadyState AnalyzeAvc(const HarmonicResponse& actual, const HarmonicResponse& estimate,
@@ -193,24 +224,27 @@ AvcSteadyState AnalyzeAvc(const HarmonicResponse& actual, const HarmonicResponse
   DESIGN_THROW_UNLESS(
       actual.T_yu.rows() == estimate.T_yu.rows() && actual.T_yu.cols() == estimate.T_yu.cols(),
       "AVC: the actual and estimated loops have different harmonics or axes");
-  const Eigen::MatrixXd& t = actual.T_yu;
-  const Eigen::MatrixXd& th = estimate.T_yu;
+  const std::vector<Eigen::Index> keep = AvcInputs(estimate.T_yu);
+  const Eigen::MatrixXd t = Columns(actual.T_yu, keep);
+  const Eigen::MatrixXd th = Columns(estimate.T_yu, keep);
   const Eigen::Index m = t.cols();
   const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(m, m);
   const Eigen::MatrixXd thw = weights.performance * th.transpose();
   const Eigen::FullPivLU<Eigen::MatrixXd> a(thw * th + weights.effort * id);
   DESIGN_THROW_UNLESS(a.isInvertible(),
-                      "AVC: T-hat' W T-hat + R is singular (w_eff = 0 with a rank-deficient "
-                      "estimate): give w_eff > 0");
+                      "AVC: T-hat' W T-hat + R is singular to working precision: the estimate is "
+                      "rank-deficient on the inputs it moves; raise w_eff");
   const Eigen::FullPivLU<Eigen::MatrixXd> b(thw * t + weights.effort * id);
   DESIGN_THROW_UNLESS(b.isInvertible(),
                       "AVC: T-hat' W T + R is singular: the MHAVC has no fixed point");
   const Eigen::MatrixXd lambda = a.solve(thw * (th - t));
   AvcSteadyState out;
-  out.spectral_radius = lambda.eigenvalues().cwiseAbs().maxCoeff();
+  out.spectral_radius = m > 0 ? lambda.eigenvalues().cwiseAbs().maxCoeff() : 0.0;
   out.converges = out.spectral_radius < 1.0;
-  out.U_c = -b.solve(thw * actual.Y_d);
-  out.Y_c = t * out.U_c + actual.Y_d;
+  const Eigen::VectorXd uk = -b.solve(thw * actual.Y_d);
+  out.U_c = Eigen::VectorXd::Zero(actual.T_yu.cols());
+  for (std::size_t k = 0; k < keep.size(); ++k) out.U_c(keep[k]) = uk(static_cast<Eigen::Index>(k));
+  out.Y_c = actual.T_yu * out.U_c + actual.Y_d;
   out.I_c = actual.T_iu * out.U_c + actual.I_d;
   return out;
 }

@@ -13,6 +13,7 @@ StudyRegistry BuiltinStudies() {
   registry.Add(MakeAmbNcvRobustStudyKind());
   registry.Add(MakePidOptimizationStudyKind());
   registry.Add(MakeDesignOptimizationStudyKind());
+  registry.Add(MakeAvcStudyKind());
   return registry;
 }
 

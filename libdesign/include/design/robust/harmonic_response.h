@@ -21,13 +21,14 @@
 // MHAVC (Eq. 4.23–4.32): J = Yᵀ W Y + Uᵀ R U with W = w_perf I, R = w_eff I; the update
 // U_{i+1} = [T̂ᵀWT̂ + R]⁻¹ T̂ᵀW [T̂ U_i − Y_i] with an estimate T̂ of T_yu; Y_i = T_yu U_i + Y_d.
 // It converges iff ρ(Λ) < 1, Λ = [T̂ᵀWT̂ + R]⁻¹ T̂ᵀW [T̂ − T_yu] (Eq. 4.31), to
-// U_c = −[T̂ᵀW T_yu + R]⁻¹ T̂ᵀW Y_d and Y_c = T_yu U_c + Y_d (Eq. 4.32). The thesis's T̂ is T_yu
-// of the nominal loop (no torque, no misalignment) at the same speed (Eq. 4.30 as read here:
-// the text says "Ω0 = 0", which cannot be meant, as harmonics of a zero speed do not exist).
+// U_c = −[T̂ᵀW T_yu + R]⁻¹ T̂ᵀW Y_d and Y_c = T_yu U_c + Y_d (Eq. 4.32). The thesis's T̂ is
+// T_yu of a nominal loop (Eq. 4.30); which one the garbled equation and the text ("[Ω0 = 0,
+// T_L = 0, θ = 0]") mean is ambiguous, so robust::AvcEstimate (avc_box.h) offers both.
 // w_eff has units of length² per current² (m²/A² here; the thesis writes µm²/A in Ch. 4).
 
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "design/control/closed_loop.h"
 #include "design/harmonic/harmonic_balance.h"
@@ -99,13 +100,24 @@ struct AvcSteadyState {
   Eigen::VectorXd I_c;          ///< converged coil currents T_iu U_c + I_d [A]
 };
 
+/// Input coordinates below this fraction of T̂'s largest column norm move nothing in the
+/// estimate and are left out of the MHAVC (held at 0) [-].
+inline constexpr double kInactiveInput = 1e-9;
+
+/// The input coordinates the MHAVC uses: those whose column of the estimate `th` is not
+/// negligible (kInactiveInput). The PID integrator makes the mean block of T̂ vanish (a constant
+/// current command moves no sensor in steady state), so the mean inputs drop out and w_eff = 0
+/// is meaningful; the thesis's Eq. 4.18 keeps u_0, which its loop could act on.
+std::vector<Eigen::Index> AvcInputs(const Eigen::MatrixXd& th);
+
 /// Λ, ρ(Λ) and the converged state for the loop `actual` under the update built on
-/// `estimate`'s T_yu (same n_h and axes). Throws InputError for invalid weights or a singular
-/// [T̂ᵀWT̂ + R] (w_eff = 0 with a rank-deficient T̂) or [T̂ᵀW T_yu + R].
+/// `estimate`'s T_yu (same n_h and axes), over the inputs AvcInputs(estimate.T_yu). Throws
+/// InputError for invalid weights or a singular [T̂ᵀWT̂ + R] or [T̂ᵀW T_yu + R].
 AvcSteadyState AnalyzeAvc(const HarmonicResponse& actual, const HarmonicResponse& estimate,
                           const AvcWeights& weights);
 
-/// One MHAVC update (Eq. 4.25): U_{i+1} from U_i and the measured Y_i.
+/// One MHAVC update (Eq. 4.25): U_{i+1} from U_i and the measured Y_i, over the inputs
+/// AvcInputs(estimate_T_yu) (the others are returned as 0).
 Eigen::VectorXd AvcUpdate(const Eigen::MatrixXd& estimate_T_yu, const AvcWeights& weights,
                           const Eigen::VectorXd& input, const Eigen::VectorXd& measured);
 

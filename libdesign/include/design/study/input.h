@@ -62,6 +62,11 @@ inline constexpr Unit kPercentPerDegF{"percent_per_degF", "per_K", 0.01 * 9.0 / 
 inline constexpr Unit kAmpPerMetre{"A_m", "A_m", 1.0, "amperes per metre"};
 inline constexpr Unit kAmpSecondPerMetre{"A_s_m", "A_s_m", 1.0, "ampere seconds per metre"};
 inline constexpr Unit kAmpPerMetreSecond{"A_m_s", "A_m_s", 1.0, "amperes per metre second"};
+/// MHAVC effort weights w_eff (Eq. 4.23): length² per current² (the thesis writes µm²/A).
+inline constexpr Unit kSquareMetrePerSquareAmpere{"m2_A2", "m2_A2", 1.0,
+                                                  "square metres per square ampere"};
+inline constexpr Unit kSquareMicrometrePerSquareAmpere{"um2_A2", "m2_A2", 1e-12,
+                                                       "square micrometres per square ampere"};
 /// A dimensionless number read through the Quantity interface (no key suffix).
 inline constexpr Unit kDimensionless{"", "", 1.0, "dimensionless"};
 }  // namespace unit

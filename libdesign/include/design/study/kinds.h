@@ -32,5 +32,8 @@ std::unique_ptr<StudyKind> MakePidOptimizationStudyKind();
 /// `kind = "design_optimization"`: named design variables of a parametric driveline (layup,
 /// tube, AMB placement, controller) optimised for a named objective under named constraints.
 std::unique_ptr<StudyKind> MakeDesignOptimizationStudyKind();
+/// `kind = "avc"`: Configuration I under PID + MHAVC: convergence per operating point, robust
+/// convergence and converged levels per effort weight (harmonic balance).
+std::unique_ptr<StudyKind> MakeAvcStudyKind();
 
 }  // namespace design::study

@@ -1,0 +1,104 @@
+#pragma once
+// MHAVC robust convergence and converged performance over a box of operating conditions
+// (thesis Eq. 4.33–4.35, Figs. 4.4–4.8): at every point of the box the forced periodic loop by
+// harmonic balance (robust/harmonic_response.h) under the imbalance and the misalignment/torque
+// forcing; the MHAVC estimate T̂ is the nominal loop (no torque, no misalignment) at the point's
+// speed, computed once per speed; every weight of the options is judged on the same responses
+// (a w_eff sweep costs one harmonic balance per point).
+//
+//   σ(w) = max over the box of ρ(Λ(w))      (Eq. 4.33; σ < 1: robust convergence)
+//
+// and the worst converged RMS and peak vibration and control current over the box (Eq.
+// 4.34–4.35), next to the PID-only levels. A point without a steady state (the PID loop unstable
+// there) makes σ infinite and is counted: the MHAVC has nothing to converge to.
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "design/analysis/synchronous_excitation.h"
+#include "design/parallel/executor.h"
+#include "design/robust/harmonic_response.h"
+#include "design/robust/robust_stability.h"
+
+namespace design::robust {
+
+/// Which loop the MHAVC's estimate T̂ is taken from (Eq. 4.30; the thesis's text and equation
+/// disagree, so both readings are offered).
+enum class AvcEstimate {
+  /// The loop at the point's speed without torque and misalignment (the equation as read).
+  kNominalAtSpeed,
+  /// The plant at standstill (no gyroscopic or rotating-frame damping terms, no torque, no
+  /// misalignment), its harmonics taken at the point's speed: the text's "[Ω0 = 0, T_L = 0,
+  /// θ = 0]" read literally.
+  kStandstillPlant,
+};
+
+/// Name of an estimate as written in study files ("nominal_at_speed", "standstill_plant").
+const char* ToString(AvcEstimate estimate);
+
+/// What EvaluateAvcOverBox computes.
+struct AvcBoxOptions {
+  HarmonicResponseOptions harmonic{};                   ///< n_h, truncation, stability check
+  std::vector<AvcWeights> weights{AvcWeights{}};        ///< judged on the same responses, ≥ 1
+  AvcEstimate estimate{AvcEstimate::kStandstillPlant};  ///< the text's reading by default
+  bool IsValid(std::string* error) const;
+};
+
+/// The harmonic response the MHAVC estimate T̂ is taken from at `speed_rad_s` (> 0) and a
+/// temperature deviation, per `options.estimate`, under the imbalance force at that speed.
+HarmonicResponse EstimateResponse(const NcvAmbDriveline& driveline,
+                                  const control::AmbFeedback& feedback,
+                                  const analysis::SynchronousExcitation& imbalance,
+                                  double speed_rad_s, double temperature_deviation_K,
+                                  const AvcBoxOptions& options);
+
+/// One operating point.
+struct AvcPoint {
+  DrivelineOperatingPoint point{};
+  bool steady{false};        ///< a steady state exists (stable PID loop, nonsingular balance)
+  std::string message;       ///< why not, when !steady
+  int balance_harmonics{0};  ///< the state truncation used
+  bool truncation_converged{false};
+  SteadyStateLevels pid_vibration{};  ///< PID alone (Y_d) [m]
+  SteadyStateLevels pid_current{};    ///< PID alone (I_d) [A]
+  /// Per weight: ρ(Λ), and the converged levels (meaningful where ρ < 1).
+  std::vector<double> spectral_radius{};
+  std::vector<SteadyStateLevels> vibration{}, current{};
+};
+
+/// The box.
+struct AvcBoxResult {
+  std::vector<AvcPoint> points{};  ///< in box order
+  std::size_t unsteady_points{0};  ///< points without a steady state
+  /// Per weight: σ (+inf if a point has no steady state) and the worst overall RMS and peak of
+  /// the converged vibration [m] and current [A] over the steady points.
+  std::vector<double> sigma{};
+  std::vector<double> worst_rms_vibration_m{}, worst_peak_vibration_m{};
+  std::vector<double> worst_rms_current_A{}, worst_peak_current_A{};
+  /// The same for PID alone (no MHAVC).
+  double pid_worst_rms_vibration_m{0.0}, pid_worst_peak_vibration_m{0.0};
+  double pid_worst_rms_current_A{0.0}, pid_worst_peak_current_A{0.0};
+};
+
+/// One point: the loop `actual` under the MHAVC built on `estimate` (its T̂), for every weight
+/// (the levels of AnalyzeAvc's converged state). A point where either has no steady state is
+/// returned with steady = false and the reason. Throws InputError for invalid weights.
+AvcPoint EvaluateAvcPoint(const HarmonicResponse& actual, const HarmonicResponse& estimate,
+                          const std::vector<AvcWeights>& weights);
+
+/// σ and the worst levels over `points` (any order; only each level's overall values are read)
+/// for `num_weights` weights.
+AvcBoxResult SummarizeAvc(std::vector<AvcPoint> points, std::size_t num_weights);
+
+/// Evaluates the box of `kinematics` (speeds > 0) under `feedback`, driven by `imbalance`
+/// (ReferenceExcitation, say) and, per the options, by F_Δ + F_Γ; points in parallel, results
+/// independent of the thread count. Throws InputError for invalid options or a zero speed.
+AvcBoxResult EvaluateAvcOverBox(const NcvAmbDriveline& driveline,
+                                const OperatingBoxKinematics& kinematics,
+                                const control::AmbFeedback& feedback,
+                                const analysis::SynchronousExcitation& imbalance,
+                                const AvcBoxOptions& options,
+                                const parallel::Parallelism& parallelism = {});
+
+}  // namespace design::robust

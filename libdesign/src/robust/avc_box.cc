@@ -1,0 +1,148 @@
+#include "design/robust/avc_box.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "design/core/error.h"
+#include "design/robust/amb_imbalance.h"
+
+namespace design::robust {
+
+bool AvcBoxOptions::IsValid(std::string* error) const {
+  std::string why;
+  if (!harmonic.IsValid(&why)) {
+    if (error) *error = "harmonic." + why;
+    return false;
+  }
+  if (weights.empty()) {
+    if (error) *error = "weights: at least one";
+    return false;
+  }
+  for (const AvcWeights& w : weights) {
+    if (!w.IsValid(&why)) {
+      if (error) *error = "weights: " + why;
+      return false;
+    }
+  }
+  return true;
+}
+
+const char* ToString(AvcEstimate estimate) {
+  return estimate == AvcEstimate::kNominalAtSpeed ? "nominal_at_speed" : "standstill_plant";
+}
+
+HarmonicResponse EstimateResponse(const NcvAmbDriveline& driveline,
+                                  const control::AmbFeedback& feedback,
+                                  const analysis::SynchronousExcitation& imbalance,
+                                  double speed_rad_s, double temperature_deviation_K,
+                                  const AvcBoxOptions& options) {
+  DESIGN_THROW_UNLESS(speed_rad_s > 0, "AVC estimate: the speed must be > 0");
+  DrivelineOperatingPoint p;
+  p.speed_rad_s = options.estimate == AvcEstimate::kNominalAtSpeed ? speed_rad_s : 0.0;
+  p.temperature_deviation_K = temperature_deviation_K;
+  DrivelinePeriodicPlant plant = driveline.Plant(p, driveline.Kinematics(p));
+  plant.point.speed_rad_s = speed_rad_s;  // the harmonics of the running speed
+  return ComputeHarmonicResponse(
+      plant, feedback, ModalSynchronousForce(driveline, imbalance, speed_rad_s), options.harmonic);
+}
+
+AvcBoxResult EvaluateAvcOverBox(const NcvAmbDriveline& driveline,
+                                const OperatingBoxKinematics& kinematics,
+                                const control::AmbFeedback& feedback,
+                                const analysis::SynchronousExcitation& imbalance,
+                                const AvcBoxOptions& options,
+                                const parallel::Parallelism& parallelism) {
+  std::string why;
+  DESIGN_THROW_UNLESS(options.IsValid(&why), "AVC box options: " + why);
+  const OperatingBox& box = kinematics.box;
+  DESIGN_THROW_UNLESS(box.IsValid(&why), "AVC box: " + why);
+  for (double w : box.speeds_rad_s) {
+    DESIGN_THROW_UNLESS(w > 0, "AVC box: every speed must be > 0 (no harmonics at standstill)");
+  }
+  const std::size_t nw = options.weights.size();
+  const int nh = options.harmonic.num_harmonics;
+
+  // The estimate T̂ per speed: the nominal loop (no torque, no misalignment) at that speed, at
+  // each temperature of the box.
+  const std::size_t ns = box.speeds_rad_s.size(), nt = box.temperature_deviations_K.size();
+  std::vector<HarmonicResponse> nominal(ns * nt);
+  parallel::ParallelForIndex(parallelism, nominal.size(), [&](std::size_t k, int) {
+    nominal[k] = EstimateResponse(driveline, feedback, imbalance, box.speeds_rad_s[k % ns],
+                                  box.temperature_deviations_K[k / ns], options);
+  });
+
+  std::vector<AvcPoint> points(box.size());
+  parallel::ParallelForIndex(parallelism, box.size(), [&](std::size_t i, int) {
+    const DrivelineOperatingPoint point = box.Point(i);
+    const std::size_t speed = i % ns;
+    const std::size_t temperature =
+        i / (ns * box.torques_N_m.size() * box.misalignments_rad.size());
+    const DrivelinePeriodicPlant plant = driveline.Plant(point, kinematics.cases[box.CaseOf(i)]);
+    const HarmonicResponse actual = ComputeHarmonicResponse(
+        plant, feedback, ModalSynchronousForce(driveline, imbalance, point.speed_rad_s),
+        options.harmonic);
+    points[i] = EvaluateAvcPoint(actual, nominal[temperature * ns + speed], options.weights);
+  });
+  return SummarizeAvc(std::move(points), nw);
+}
+
+AvcPoint EvaluateAvcPoint(const HarmonicResponse& actual, const HarmonicResponse& estimate,
+                          const std::vector<AvcWeights>& weights) {
+  AvcPoint r;
+  r.point = actual.point;
+  r.balance_harmonics = actual.balance_harmonics;
+  r.truncation_converged = actual.converged;
+  if (!actual.status.ok || !estimate.status.ok) {
+    r.message = !actual.status.ok ? actual.status.message
+                                  : "the nominal loop (the MHAVC estimate) at this speed: " +
+                                        estimate.status.message;
+    return r;
+  }
+  r.steady = true;
+  const int na = actual.num_axes, nh = actual.num_harmonics;
+  r.pid_vibration = Levels(actual.Y_d, na, nh);
+  r.pid_current = Levels(actual.I_d, na, nh);
+  for (const AvcWeights& w : weights) {
+    const AvcSteadyState s = AnalyzeAvc(actual, estimate, w);
+    r.spectral_radius.push_back(s.spectral_radius);
+    r.vibration.push_back(Levels(s.Y_c, na, nh));
+    r.current.push_back(Levels(s.I_c, na, nh));
+  }
+  return r;
+}
+
+AvcBoxResult SummarizeAvc(std::vector<AvcPoint> points, std::size_t nw) {
+  AvcBoxResult out;
+  out.points = std::move(points);
+  out.sigma.assign(nw, 0.0);
+  out.worst_rms_vibration_m.assign(nw, 0.0);
+  out.worst_peak_vibration_m.assign(nw, 0.0);
+  out.worst_rms_current_A.assign(nw, 0.0);
+  out.worst_peak_current_A.assign(nw, 0.0);
+  for (const AvcPoint& r : out.points) {
+    if (!r.steady) {
+      ++out.unsteady_points;
+      std::fill(out.sigma.begin(), out.sigma.end(), std::numeric_limits<double>::infinity());
+      continue;
+    }
+    DESIGN_THROW_UNLESS(
+        r.spectral_radius.size() == nw && r.vibration.size() == nw && r.current.size() == nw,
+        "SummarizeAvc: a point has another number of weights");
+    auto raise = [](double* worst, double v) { *worst = std::max(*worst, v); };
+    raise(&out.pid_worst_rms_vibration_m, r.pid_vibration.overall_rms);
+    raise(&out.pid_worst_peak_vibration_m, r.pid_vibration.overall_peak);
+    raise(&out.pid_worst_rms_current_A, r.pid_current.overall_rms);
+    raise(&out.pid_worst_peak_current_A, r.pid_current.overall_peak);
+    for (std::size_t w = 0; w < nw; ++w) {
+      raise(&out.sigma[w], r.spectral_radius[w]);
+      raise(&out.worst_rms_vibration_m[w], r.vibration[w].overall_rms);
+      raise(&out.worst_peak_vibration_m[w], r.vibration[w].overall_peak);
+      raise(&out.worst_rms_current_A[w], r.current[w].overall_rms);
+      raise(&out.worst_peak_current_A[w], r.current[w].overall_peak);
+    }
+  }
+  return out;
+}
+
+}  // namespace design::robust

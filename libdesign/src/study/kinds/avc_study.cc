@@ -1,0 +1,391 @@
+// The `avc` study: Configuration I under PID + MHAVC (thesis Ch. 4.3–4.5). At every point of the
+// operating box the forced periodic loop by harmonic balance (robust/harmonic_response.h) and
+// the MHAVC built on the nominal loop at that speed (robust/avc_box.h), for a list of effort
+// weights judged on the same responses: the convergence metric ρ(Λ) per point (Fig. 4.4, 4.5),
+// the robust convergence metric σ per weight (Eq. 4.33, Fig. 4.6) and the worst converged RMS
+// and peak vibration and control current against PID alone (Eq. 4.34–4.35, Figs. 4.7–4.8).
+// The point sweep is journalled (resumable, shardable); the study only reads, calls the library
+// and writes.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+
+#include "design/core/units.h"
+#include "design/robust/amb_imbalance.h"
+#include "design/robust/avc_box.h"
+#include "design/study/kinds.h"
+#include "design/study/sweep.h"
+#include "ncv_amb_input.h"
+
+namespace design::study {
+namespace {
+
+using units::kPi;
+constexpr double kRadToDeg = 180.0 / kPi;
+constexpr double kRadSToRpm = 60.0 / (2 * kPi);
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Inputs {
+  robust::NcvAmbDrivelineSpec driveline = robust::ConfigurationOneSpec();
+  control::AxisControllerOptions controller{};
+  robust::OperatingBox box{};
+  bool refine_speeds{false};
+  robust::ReferenceImbalance imbalance{};
+  robust::AvcBoxOptions avc{};
+};
+
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// Per-point outputs: steady flag, truncation, PID levels, then per weight ρ and the levels.
+constexpr int kFixedOutputs = 6;
+constexpr int kPerWeight = 5;
+
+class AvcStudy final : public PreparedStudy {
+ public:
+  explicit AvcStudy(Inputs in) : in_(std::move(in)), driveline_(in_.driveline) {}
+
+  StudyStatus Run(RunContext& context) const override {
+    const control::AmbFeedback fb = control::UniformFeedback(driveline_.ambs(), in_.controller);
+    robust::OperatingBox box = in_.box;
+    if (in_.refine_speeds) {
+      box.speeds_rad_s = robust::RefineSpeedsAtCombinations(driveline_, fb, box.speeds_rad_s);
+    }
+    const std::size_t nw = in_.avc.weights.size();
+    context.progress().Note("operating box: " + std::to_string(box.speeds_rad_s.size()) +
+                            " speeds x " + std::to_string(box.torques_N_m.size()) + " torques x " +
+                            std::to_string(box.misalignments_rad.size()) + " misalignments; " +
+                            std::to_string(nw) + " effort weights");
+    const robust::OperatingBoxKinematics kin =
+        robust::ComputeBoxKinematics(driveline_, box, context.options().parallelism);
+    const analysis::SynchronousExcitation imbalance =
+        robust::ReferenceExcitation(driveline_.fe_model(), in_.imbalance);
+
+    // The MHAVC estimate per (speed, temperature) (robust::EstimateResponse). Cheap next to the
+    // points (its Floquet check is an eigenvalue problem) and not journalled.
+    const std::size_t ns = box.speeds_rad_s.size(), nt = box.temperature_deviations_K.size();
+    std::vector<robust::HarmonicResponse> nominal(ns * nt);
+    parallel::ParallelForIndex(
+        context.options().parallelism, nominal.size(), [&](std::size_t k, int) {
+          nominal[k] = robust::EstimateResponse(driveline_, fb, imbalance, box.speeds_rad_s[k % ns],
+                                                box.temperature_deviations_K[k / ns], in_.avc);
+        });
+
+    std::vector<std::string> outputs = {"steady",
+                                        "balance_harmonics",
+                                        "pid_rms_vibration_m",
+                                        "pid_peak_vibration_m",
+                                        "pid_rms_current_A",
+                                        "pid_peak_current_A"};
+    for (std::size_t w = 0; w < nw; ++w) {
+      const std::string s = "_w" + std::to_string(w);
+      for (const char* c :
+           {"rho", "rms_vibration_m", "peak_vibration_m", "rms_current_A", "peak_current_A"}) {
+        outputs.push_back(c + s);
+      }
+    }
+    SweepSpec spec{"avc_points",
+                   Grid({{"temperature_deviation_K", box.temperature_deviations_K},
+                         {"misalignment_rad", box.misalignments_rad},
+                         {"load_torque_N_m", box.torques_N_m},
+                         {"speed_rad_s", box.speeds_rad_s}}),
+                   outputs};
+    int truncation_open = 0;
+    const SweepResult r = Sweep<int>(
+        context, spec, [] { return 0; },
+        [&](const std::vector<double>&, std::size_t index, int&) {
+          const robust::DrivelineOperatingPoint p = box.Point(index);
+          const std::size_t speed = index % ns;
+          const std::size_t temperature =
+              index / (ns * box.torques_N_m.size() * box.misalignments_rad.size());
+          const robust::HarmonicResponse actual = robust::ComputeHarmonicResponse(
+              driveline_.Plant(p, kin.cases[box.CaseOf(index)]), fb,
+              robust::ModalSynchronousForce(driveline_, imbalance, p.speed_rad_s),
+              in_.avc.harmonic);
+          const robust::AvcPoint a =
+              robust::EvaluateAvcPoint(actual, nominal[temperature * ns + speed], in_.avc.weights);
+          std::vector<double> v(outputs.size(), kNaN);
+          v[0] = a.steady ? 1.0 : 0.0;
+          v[1] = a.truncation_converged ? a.balance_harmonics : -a.balance_harmonics;
+          if (!a.steady) return v;
+          v[2] = a.pid_vibration.overall_rms;
+          v[3] = a.pid_vibration.overall_peak;
+          v[4] = a.pid_current.overall_rms;
+          v[5] = a.pid_current.overall_peak;
+          for (std::size_t w = 0; w < nw; ++w) {
+            double* o = &v[kFixedOutputs + kPerWeight * w];
+            o[0] = a.spectral_radius[w];
+            o[1] = a.vibration[w].overall_rms;
+            o[2] = a.vibration[w].overall_peak;
+            o[3] = a.current[w].overall_rms;
+            o[4] = a.current[w].overall_peak;
+          }
+          return v;
+        });
+    if (!r.complete) return IncompleteStatus(context, spec, r);
+
+    // The summary from the journalled rows (axes first, then the outputs).
+    std::vector<robust::AvcPoint> points;
+    constexpr int kAxes = 4;
+    for (const std::vector<double>& row : r.table.rows) {
+      robust::AvcPoint a;
+      a.steady = row[kAxes] == 1.0;
+      if (row[kAxes + 1] < 0) ++truncation_open;
+      if (a.steady) {
+        a.pid_vibration.overall_rms = row[kAxes + 2];
+        a.pid_vibration.overall_peak = row[kAxes + 3];
+        a.pid_current.overall_rms = row[kAxes + 4];
+        a.pid_current.overall_peak = row[kAxes + 5];
+        for (std::size_t w = 0; w < nw; ++w) {
+          const double* o = &row[kAxes + kFixedOutputs + kPerWeight * w];
+          a.spectral_radius.push_back(o[0]);
+          robust::SteadyStateLevels y, i;
+          y.overall_rms = o[1];
+          y.overall_peak = o[2];
+          i.overall_rms = o[3];
+          i.overall_peak = o[4];
+          a.vibration.push_back(y);
+          a.current.push_back(i);
+        }
+      }
+      points.push_back(std::move(a));
+    }
+    const robust::AvcBoxResult s = robust::SummarizeAvc(std::move(points), nw);
+
+    CsvTable t = r.table;
+    t.comment =
+        "MHAVC per operating point: steady = 1 where the PID loop has a steady state; "
+        "balance_harmonics < 0 where the truncation did not settle; per weight w<i>: rho(Lambda) "
+        "(Eq. 4.31) and the converged RMS/peak vibration [m] and control current [A] (Eq. "
+        "4.34-4.35)";
+    context.output().WriteTable("avc_points.csv", t);
+    WriteRhoPlots(context, box, r.table);
+    WriteWeightTable(context, s);
+
+    nlohmann::json& j = context.results();
+    j["num_harmonics"] = in_.avc.harmonic.num_harmonics;
+    j["estimate"] = robust::ToString(in_.avc.estimate);
+    j["points"] = box.size();
+    j["unsteady_points"] = s.unsteady_points;
+    j["truncation_not_settled_points"] = truncation_open;
+    j["pid_alone"] = {{"worst_rms_vibration_m", s.pid_worst_rms_vibration_m},
+                      {"worst_peak_vibration_m", s.pid_worst_peak_vibration_m},
+                      {"worst_rms_current_A", s.pid_worst_rms_current_A},
+                      {"worst_peak_current_A", s.pid_worst_peak_current_A}};
+    nlohmann::json weights = nlohmann::json::array();
+    double smallest_robust = kNaN;
+    for (std::size_t w = 0; w < nw; ++w) {
+      const robust::AvcWeights& aw = in_.avc.weights[w];
+      const bool robust = s.sigma[w] < 1.0;
+      if (robust && !(smallest_robust <= aw.effort)) smallest_robust = aw.effort;
+      weights.push_back({{"performance_weight", aw.performance},
+                         {"effort_weight_m2_A2", aw.effort},
+                         {"sigma", std::isfinite(s.sigma[w]) ? nlohmann::json(s.sigma[w])
+                                                             : nlohmann::json("inf")},
+                         {"robustly_convergent", robust},
+                         {"worst_rms_vibration_m", s.worst_rms_vibration_m[w]},
+                         {"worst_peak_vibration_m", s.worst_peak_vibration_m[w]},
+                         {"worst_rms_current_A", s.worst_rms_current_A[w]},
+                         {"worst_peak_current_A", s.worst_peak_current_A[w]}});
+    }
+    j["weights"] = weights;
+    j["smallest_robust_effort_weight_m2_A2"] =
+        std::isfinite(smallest_robust) ? nlohmann::json(smallest_robust) : nlohmann::json(nullptr);
+    if (s.unsteady_points > 0) {
+      context.Warn("no_steady_state", std::to_string(s.unsteady_points) +
+                                          " operating points have no steady state (the PID loop "
+                                          "is not stable there): sigma is infinite");
+    }
+    if (truncation_open > 0) {
+      context.Warn("truncation", std::to_string(truncation_open) +
+                                     " points did not settle in the state truncation "
+                                     "(max_balance_harmonics)");
+    }
+    if (!std::isfinite(smallest_robust)) {
+      context.Warn("not_robust", "no effort weight of the study converges over the whole box");
+    }
+    return {StudyStatus::Code::kComplete,
+            std::to_string(box.size()) + " points, " + std::to_string(nw) +
+                " weights; smallest robustly convergent w_eff " +
+                (std::isfinite(smallest_robust) ? Num(smallest_robust) + " m^2/A^2" : "none")};
+  }
+
+ private:
+  // ρ(Λ) vs speed, one plot per (torque, misalignment, temperature) case, one line per weight.
+  void WriteRhoPlots(RunContext& context, const robust::OperatingBox& box,
+                     const CsvTable& table) const {
+    const std::size_t nw = in_.avc.weights.size(), ns = box.speeds_rad_s.size();
+    for (std::size_t c = 0; c < box.num_cases(); ++c) {
+      CsvTable slice;
+      slice.columns = {"speed_rad_s"};
+      for (std::size_t w = 0; w < nw; ++w) slice.columns.push_back("rho_w" + std::to_string(w));
+      for (std::size_t k = 0; k < ns; ++k) {
+        const std::vector<double>& row = table.rows[c * ns + k];
+        std::vector<double> v{row[3]};
+        for (std::size_t w = 0; w < nw; ++w) v.push_back(row[4 + kFixedOutputs + kPerWeight * w]);
+        slice.rows.push_back(v);
+      }
+      const robust::DrivelineOperatingPoint p = box.Point(c * ns);
+      const double deg = std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * kRadToDeg;
+      const std::string tag = "rho_T" + Num(p.load_torque_N_m) + "_deg" + Num(deg) +
+                              (ManyTemperatures(box) ? "_dT" + Num(p.temperature_deviation_K) : "");
+      slice.comment = "MHAVC convergence metric rho(Lambda) (Eq. 4.31) vs speed";
+      context.output().WriteTable(tag + ".csv", slice);
+      PlotSpec plot;
+      plot.file = tag + ".png";
+      plot.csv = tag + ".csv";
+      plot.title =
+          "MHAVC convergence ρ(Λ): T_L = " + Num(p.load_torque_N_m) + " N·m, θ = " + Num(deg) + "°";
+      plot.x = "speed_rad_s";
+      plot.x_scale = kRadSToRpm;
+      plot.xlabel = "shaft speed [RPM]";
+      plot.ylabel = "ρ(Λ) [-] (< 1 converges)";
+      for (std::size_t w = 0; w < nw; ++w) {
+        plot.y.push_back("rho_w" + std::to_string(w));
+        plot.labels.push_back("w_eff = " + Num(in_.avc.weights[w].effort * 1e12) + " µm²/A²");
+      }
+      plot.hlines = nlohmann::json::array({{{"value", 1.0}, {"label", "divergence above"}}});
+      context.output().AddPlot(plot);
+    }
+  }
+
+  static bool ManyTemperatures(const robust::OperatingBox& box) {
+    return box.temperature_deviations_K.size() > 1;
+  }
+
+  // σ and the worst levels per weight (Figs. 4.6–4.8).
+  void WriteWeightTable(RunContext& context, const robust::AvcBoxResult& s) const {
+    CsvTable t;
+    t.columns = {"effort_weight_m2_A2",       "sigma",
+                 "worst_rms_vibration_m",     "worst_peak_vibration_m",
+                 "worst_rms_current_A",       "worst_peak_current_A",
+                 "pid_worst_rms_vibration_m", "pid_worst_rms_current_A"};
+    bool positive = true;
+    for (std::size_t w = 0; w < in_.avc.weights.size(); ++w) {
+      const double e = in_.avc.weights[w].effort;
+      positive = positive && e > 0;
+      t.rows.push_back({e, s.sigma[w], s.worst_rms_vibration_m[w], s.worst_peak_vibration_m[w],
+                        s.worst_rms_current_A[w], s.worst_peak_current_A[w],
+                        s.pid_worst_rms_vibration_m, s.pid_worst_rms_current_A});
+    }
+    t.comment =
+        "MHAVC robust convergence sigma (Eq. 4.33) and worst converged levels over the box "
+        "per effort weight; PID alone for comparison";
+    context.output().WriteTable("avc_weights.csv", t);
+    if (in_.avc.weights.size() < 2) return;
+    PlotSpec sigma;
+    sigma.file = "sigma_vs_effort_weight.png";
+    sigma.csv = "avc_weights.csv";
+    sigma.title = "MHAVC robust convergence σ over the box (Eq. 4.33)";
+    sigma.x = "effort_weight_m2_A2";
+    sigma.x_scale = 1e12;
+    sigma.xlabel = "effort weight w_eff [µm²/A²]";
+    sigma.ylabel = "σ [-] (< 1: robust convergence)";
+    sigma.y = {"sigma"};
+    sigma.logx = positive;
+    sigma.hlines = nlohmann::json::array({{{"value", 1.0}, {"label", "σ = 1"}}});
+    context.output().AddPlot(sigma);
+    PlotSpec levels = sigma;
+    levels.file = "vibration_vs_effort_weight.png";
+    levels.title = "Worst converged RMS and peak vibration over the box (Eq. 4.34-4.35)";
+    levels.ylabel = "vibration [µm]";
+    levels.y = {"worst_rms_vibration_m", "worst_peak_vibration_m", "pid_worst_rms_vibration_m"};
+    levels.y_scales = {1e6, 1e6, 1e6};
+    levels.labels = {"RMS, PID + MHAVC", "peak, PID + MHAVC", "RMS, PID alone"};
+    levels.styles = {"", "", "k--"};
+    levels.hlines = nlohmann::json::array();
+    context.output().AddPlot(levels);
+    PlotSpec current = levels;
+    current.file = "current_vs_effort_weight.png";
+    current.title = "Worst converged RMS and peak control current over the box";
+    current.ylabel = "control current [A]";
+    current.y = {"worst_rms_current_A", "worst_peak_current_A", "pid_worst_rms_current_A"};
+    current.y_scales = {1.0, 1.0, 1.0};
+    context.output().AddPlot(current);
+  }
+
+  Inputs in_;
+  robust::NcvAmbDriveline driveline_;
+};
+
+class AvcKind final : public StudyKind {
+ public:
+  std::string name() const override { return "avc"; }
+  std::string summary() const override {
+    return "Configuration I under PID + MHAVC: harmonic-balance steady state, convergence "
+           "rho(Lambda) per operating point, robust convergence sigma and converged RMS/peak "
+           "vibration and current per effort weight (Figs. 4.4-4.8)";
+  }
+  std::string needs() const override {
+    return "[driveline]?, [controller] as amb_ncv_robust (Configuration I or a driveline file\n"
+           "      with [ncv])\n"
+           "[box] speed_rpm (> 0), load_torque_Nm, misalignment_deg, temperature_deviation_degF?,\n"
+           "      misalignment_plane_deg, refine_speeds (default false)\n"
+           "[avc] effort_weight_um2_A2 or effort_weight_m2_A2 (array, >= 0), performance_weight\n"
+           "      (default 1), num_harmonics (default 4), max_balance_harmonics (default 24),\n"
+           "      estimate (standstill_plant (default) | nominal_at_speed: where T-hat comes "
+           "from),\n"
+           "      truncation_tolerance (default 1e-6)\n"
+           "[imbalance]? midspan_eccentricity_m or grade_mm_s, segment_phases_deg\n"
+           "[floquet]? multiplier_tolerance, method (the stability check of every point)";
+  }
+  std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
+    Inputs in;
+    in.driveline = ReadNcvAmbDriveline(root, &in.controller);
+    const Table b = root.Subtable("box");
+    in.box = ReadOperatingBox(b, &in.refine_speeds);
+    if (!b.Has("refine_speeds")) in.refine_speeds = false;
+    if (!(in.box.speeds_rad_s.front() > 0)) {
+      b.Fail("speed_rpm", "every speed must be > 0: harmonics of a standing shaft do not exist");
+    }
+    const Table a = root.Subtable("avc");
+    const bool um = a.Has("effort_weight_um2_A2"), m = a.Has("effort_weight_m2_A2");
+    if (um == m) {
+      a.Fail("effort_weight_um2_A2",
+             "give the effort weights w_eff once, as effort_weight_um2_A2 (the thesis's Ch. 4 "
+             "unit, micrometre^2 per ampere^2) or effort_weight_m2_A2");
+    }
+    const std::vector<double> efforts =
+        um ? a.Quantities("effort_weight_um2_A2", unit::kSquareMicrometrePerSquareAmpere,
+                          Range::Closed(0, 1e20))
+           : a.Quantities("effort_weight_m2_A2", unit::kSquareMetrePerSquareAmpere,
+                          Range::Closed(0, 1e8));
+    const double perf = a.Number("performance_weight", Range::Positive(), 1.0);
+    in.avc.weights.clear();
+    for (double e : efforts) in.avc.weights.push_back({perf, e});
+    in.avc.estimate = a.Choice("estimate", {"standstill_plant", "nominal_at_speed"},
+                               "standstill_plant") == "nominal_at_speed"
+                          ? robust::AvcEstimate::kNominalAtSpeed
+                          : robust::AvcEstimate::kStandstillPlant;
+    in.avc.harmonic.num_harmonics = static_cast<int>(a.Integer("num_harmonics", 1, 16, 4));
+    in.avc.harmonic.max_balance_harmonics = static_cast<int>(
+        a.Integer("max_balance_harmonics", in.avc.harmonic.num_harmonics, 200, 24));
+    in.avc.harmonic.relative_tolerance =
+        a.Number("truncation_tolerance", Range::Closed(1e-14, 0.1), 1e-6);
+    if (const auto im = root.OptionalSubtable("imbalance")) {
+      if (im->Has("uniform_speeds")) {
+        im->Fail("uniform_speeds", "the avc kind evaluates the imbalance at the box's speeds only");
+      }
+      control::SynchronousSweepOptions unused;
+      ReadReferenceImbalance(*im, in.box.speeds_rad_s.back(), &in.imbalance, &unused, nullptr);
+    }
+    if (const auto f = root.OptionalSubtable("floquet")) {
+      ReadFloquetOptions(*f, &in.avc.harmonic.floquet);
+    }
+    std::string error;
+    if (!in.avc.IsValid(&error)) a.Fail("effort_weight_um2_A2", error);
+    return std::make_unique<AvcStudy>(std::move(in));
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<StudyKind> MakeAvcStudyKind() { return std::make_unique<AvcKind>(); }
+
+}  // namespace design::study

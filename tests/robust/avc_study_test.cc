@@ -1,0 +1,130 @@
+// The avc study kind on studies/avc/smoke.toml: results.json's sigma and worst levels per
+// weight equal robust::EvaluateAvcOverBox on the same built-in model and box (the journalled
+// per-point sweep, its rows read back, against the library's own parallel loop); the same
+// results for 1 and 2 threads; a resumed run recomputes nothing; bad input is refused at its
+// key.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "design/core/units.h"
+#include "design/robust/amb_imbalance.h"
+#include "design/robust/avc_box.h"
+#include "design/study/kinds.h"
+#include "design/study/runner.h"
+
+namespace design::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Smoke() { return std::string(DESIGN_SOURCE_DIR) + "/studies/avc/smoke.toml"; }
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+RunReport RunSmoke(const fs::path& out, int threads, bool resume) {
+  RunOptions o;
+  o.output_dir = out.string();
+  o.parallelism.num_threads = threads;
+  o.plots.enabled = false;
+  o.resume = resume;
+  SilentProgress progress;
+  return RunStudyFile(BuiltinStudies(), Smoke(), o, progress);
+}
+
+class AvcStudy : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(testing::TempDir()) / ("avc_study_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
+  const RunReport a = RunSmoke(dir_ / "a", 1, false);
+  ASSERT_EQ(a.status.code, StudyStatus::Code::kComplete) << a.status.message;
+  const nlohmann::json ja = nlohmann::json::parse(ReadText(a.results_json));
+  const nlohmann::json& r = ja["results"];
+
+  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  spec.num_modes = 9;
+  spec.torsion_damping_ratio = 0.002;
+  const robust::NcvAmbDriveline d(spec);
+  robust::OperatingBox box;
+  for (double rpm : {1500.0, 3000.0, 4815.0})
+    box.speeds_rad_s.push_back(rpm * units::kRpmToRadPerS);
+  box.torques_N_m = {2500.0};
+  box.misalignments_rad = {4 * units::kPi / 180};
+  robust::AvcBoxOptions o;
+  o.harmonic.num_harmonics = 2;
+  o.weights = {{1.0, 0.0}, {1.0, 1000e-12}};
+  const robust::AvcBoxResult lib = robust::EvaluateAvcOverBox(
+      d, robust::ComputeBoxKinematics(d, box),
+      control::UniformFeedback(d.ambs(), control::AxisControllerOptions{}),
+      robust::ReferenceExcitation(d.fe_model(), {}), o, {2});
+  ASSERT_EQ(r["weights"].size(), 2u);
+  for (std::size_t w = 0; w < 2; ++w) {
+    const nlohmann::json& jw = r["weights"][w];
+    EXPECT_DOUBLE_EQ(jw["sigma"].get<double>(), lib.sigma[w]) << w;
+    EXPECT_DOUBLE_EQ(jw["worst_rms_vibration_m"].get<double>(), lib.worst_rms_vibration_m[w]);
+    EXPECT_DOUBLE_EQ(jw["worst_peak_current_A"].get<double>(), lib.worst_peak_current_A[w]);
+  }
+  EXPECT_DOUBLE_EQ(r["pid_alone"]["worst_rms_vibration_m"].get<double>(),
+                   lib.pid_worst_rms_vibration_m);
+  std::cout << "[ achieved ] sigma(w_eff = 0) = " << lib.sigma[0]
+            << ", sigma(1000 um^2/A^2) = " << lib.sigma[1] << "\n";
+  EXPECT_TRUE(ja["warnings"].is_array());
+
+  const RunReport b = RunSmoke(dir_ / "b", 2, false);
+  EXPECT_EQ(nlohmann::json::parse(ReadText(b.results_json))["results"]["weights"], r["weights"]);
+  const RunReport c = RunSmoke(dir_ / "a", 2, true);
+  ASSERT_EQ(c.status.code, StudyStatus::Code::kComplete) << c.status.message;
+  EXPECT_EQ(nlohmann::json::parse(ReadText(c.results_json))["results"]["weights"], r["weights"]);
+  EXPECT_TRUE(fs::exists(dir_ / "a" / "avc_points.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "a" / "avc_weights.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "a" / "rho_T2500_deg4.csv"));
+}
+
+TEST_F(AvcStudy, BadInputIsRefusedAtItsKey) {
+  const std::string text = ReadText(Smoke());
+  auto error_of = [&](const std::string& from, const std::string& to) {
+    std::string s = text;
+    const std::size_t at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    s.replace(at, from.size(), to);
+    fs::create_directories(dir_);
+    const fs::path f = dir_ / "study.toml";
+    std::ofstream(f) << s;
+    try {
+      ValidateStudyFile(BuiltinStudies(), f.string());
+    } catch (const StudyFileError& e) {
+      return std::make_pair(e.key_path(), std::string(e.what()));
+    }
+    return std::make_pair(std::string(), std::string());
+  };
+  const auto zero = error_of("[1500, 3000, 4815]", "[0, 3000]");
+  EXPECT_EQ(zero.first, "box.speed_rpm") << zero.second;
+  const auto both = error_of("effort_weight_um2_A2 = [0, 1000]",
+                             "effort_weight_um2_A2 = [0]\neffort_weight_m2_A2 = [0]");
+  EXPECT_EQ(both.first, "avc.effort_weight_um2_A2") << both.second;
+  const auto negative = error_of("[0, 1000]", "[-1]");
+  EXPECT_NE(negative.second.find("effort_weight_um2_A2"), std::string::npos) << negative.second;
+  const auto harmonics = error_of("num_harmonics = 2", "num_harmonics = 0");
+  EXPECT_EQ(harmonics.first, "avc.num_harmonics") << harmonics.second;
+}
+
+}  // namespace
+}  // namespace design::study

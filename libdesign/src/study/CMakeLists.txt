@@ -1,5 +1,5 @@
 design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
-  SOURCES input.cc output.cc run_context.cc sweep.cc study_kind.cc runner.cc builtin.cc
+  SOURCES input.cc key_recorder.cc output.cc run_context.cc sweep.cc study_kind.cc runner.cc builtin.cc
           kinds/laminate_study.cc kinds/rotordynamics_study.cc kinds/floquet_study.cc
           driveline_input.cc amb_input.cc static_input.cc laminate_input.cc
           kinds/ncv_stability_study.cc kinds/amb_frequency_response_study.cc

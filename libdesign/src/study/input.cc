@@ -18,6 +18,8 @@
 #include <set>
 #include <sstream>
 
+#include "design/study/key_recorder.h"
+
 namespace design::study {
 
 namespace fs = std::filesystem;
@@ -214,6 +216,11 @@ struct InputState {
   // Keys each table was asked for (present or not): the allowed keys, for unknown-key checks.
   std::map<const toml::table*, std::set<std::string, std::less<>>> asked;
   nlohmann::json si = nlohmann::json::object();
+  // Hears what the readers ask for (design keys); nullptr when nobody listens.
+  KeyRecorder* recorder{nullptr};
+  // > 0 while an accessor that has reported calls another accessor for the same key (a
+  // default overload reading through the required one): the inner call is not a request.
+  int quiet{0};
 
   toml::table LoadRecursive(const fs::path& path, std::vector<std::string>& stack,
                             const SourceLocation& included_from);
@@ -379,11 +386,75 @@ StudyFileError::StudyFileError(SourceLocation where, std::string key_path, std::
 namespace {
 const toml::table& AsTable(const void* p) { return *static_cast<const toml::table*>(p); }
 
+// While alive, accessors do not report to the recorder (see InputState::quiet).
+class QuietReads {
+ public:
+  explicit QuietReads(internal::InputState* state) : state_(state) { ++state_->quiet; }
+  QuietReads(const QuietReads&) = delete;
+  QuietReads& operator=(const QuietReads&) = delete;
+  ~QuietReads() { --state_->quiet; }
+
+ private:
+  internal::InputState* state_;
+};
+
+KeyRequest Request(KeyRequest::Type type, std::string unit, std::string allowed,
+                   std::optional<std::string> default_value = std::nullopt) {
+  KeyRequest r;
+  r.type = type;
+  r.unit = std::move(unit);
+  r.allowed = std::move(allowed);
+  r.default_value = std::move(default_value);
+  return r;
+}
+
+std::string Quoted(const std::string& s) { return "\"" + s + "\""; }
+
+// "[lo, hi]" with an unbounded side written as ">= lo" / "<= hi".
+std::string IntegerRange(long long min, long long max) {
+  constexpr long long kUnbounded = 1000000000000LL;
+  if (max >= kUnbounded && min <= -kUnbounded) return "";
+  if (max >= kUnbounded) return ">= " + std::to_string(min);
+  if (min <= -kUnbounded) return "<= " + std::to_string(max);
+  return "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+}
+
+// "2 to 5 entries" for an array whose count is bounded, "" when any non-empty count goes.
+std::string Count(std::size_t min_count, std::size_t max_count) {
+  if (min_count <= 1 && max_count >= 1000000) return "";
+  if (max_count >= 1000000) return ">= " + std::to_string(min_count) + " entries";
+  if (min_count == max_count) return std::to_string(min_count) + " entries";
+  return std::to_string(min_count) + " to " + std::to_string(max_count) + " entries";
+}
+
+std::string Joined(const std::string& a, const std::string& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  return a + "; " + b;
+}
+
 bool EndsWithUnit(std::string_view key, std::string_view suffix) {
   return key.size() > suffix.size() + 1 && key.substr(key.size() - suffix.size()) == suffix &&
          key[key.size() - suffix.size() - 1] == '_';
 }
+
+// The unit of an absolute temperature key, from its suffix (as AbsoluteTemperature reads it).
+std::string AbsoluteTemperatureUnit(std::string_view key) {
+  if (EndsWithUnit(key, "degF")) return "degrees Fahrenheit (absolute)";
+  if (EndsWithUnit(key, "degC")) return "degrees Celsius";
+  return "kelvin";
+}
 }  // namespace
+
+bool Table::Recording() const { return state_->recorder != nullptr && state_->quiet == 0; }
+
+void Table::Report(std::string_view key, const KeyRequest& request) const {
+  KeyRequest r = request;
+  r.table = path_;
+  r.key = std::string(key);
+  r.present = AsTable(node_).get(r.key) != nullptr;
+  state_->recorder->Record(r);
+}
 
 Table::Table(internal::InputState* state, const void* node, std::string path, SourceLocation where)
     : state_(state), node_(node), path_(std::move(path)), where_(std::move(where)) {}
@@ -440,7 +511,10 @@ void Table::RecordSI(std::string_view key, nlohmann::json value) const {
   state_->si[KeyPath(key)] = std::move(value);
 }
 
-bool Table::Has(std::string_view key) const { return Find(key) != nullptr; }
+bool Table::Has(std::string_view key) const {
+  if (Recording()) Report(key, KeyRequest{});
+  return Find(key) != nullptr;
+}
 
 namespace {
 // Reads a number node or fails with a message naming the key, what was there and the range.
@@ -463,6 +537,7 @@ double ReadNumber(const Table& table, std::string_view key, const toml::node& n,
 }  // namespace
 
 double Table::Number(std::string_view key, const Range& range) const {
+  if (Recording()) Report(key, Request(KeyRequest::Type::kNumber, "", range.ToString()));
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) Fail(key, "required key is missing (a number, allowed " + range.ToString() + ")");
   const double x = ReadNumber(*this, key, *n, range, nullptr);
@@ -471,6 +546,11 @@ double Table::Number(std::string_view key, const Range& range) const {
 }
 
 double Table::Number(std::string_view key, const Range& range, double default_value) const {
+  if (Recording()) {
+    Report(key,
+           Request(KeyRequest::Type::kNumber, "", range.ToString(), FormatNumber(default_value)));
+  }
+  const QuietReads quiet(state_);
   if (!Has(key)) {
     RecordSI(key, default_value);
     return default_value;
@@ -480,6 +560,8 @@ double Table::Number(std::string_view key, const Range& range, double default_va
 
 double Table::Quantity(std::string_view key, const Unit& unit, const Range& range) const {
   DESIGN_DEMAND(EndsWithUnit(key, unit.suffix));
+  if (Recording())
+    Report(key, Request(KeyRequest::Type::kQuantity, unit.description, range.ToString()));
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) {
     Fail(key, std::string("required key is missing (a number in ") + unit.description +
@@ -493,6 +575,11 @@ double Table::Quantity(std::string_view key, const Unit& unit, const Range& rang
 
 double Table::Quantity(std::string_view key, const Unit& unit, const Range& range,
                        double default_in_unit) const {
+  if (Recording()) {
+    Report(key, Request(KeyRequest::Type::kQuantity, unit.description, range.ToString(),
+                        FormatNumber(default_in_unit)));
+  }
+  const QuietReads quiet(state_);
   if (!Has(key)) {
     std::string si_key(key.substr(0, key.size() - std::string_view(unit.suffix).size()));
     RecordSI(si_key + unit.si_suffix, unit.scale * default_in_unit);
@@ -515,6 +602,10 @@ std::string KelvinKey(std::string_view key) {
 
 double Table::AbsoluteTemperature(std::string_view key, const Range& range) const {
   DESIGN_DEMAND(EndsWithUnit(key, "degF") || EndsWithUnit(key, "degC") || EndsWithUnit(key, "K"));
+  if (Recording()) {
+    Report(key, Request(KeyRequest::Type::kAbsoluteTemperature, AbsoluteTemperatureUnit(key),
+                        range.ToString()));
+  }
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n)
     Fail(key,
@@ -527,6 +618,11 @@ double Table::AbsoluteTemperature(std::string_view key, const Range& range) cons
 
 double Table::AbsoluteTemperature(std::string_view key, const Range& range,
                                   double default_in_unit) const {
+  if (Recording()) {
+    Report(key, Request(KeyRequest::Type::kAbsoluteTemperature, AbsoluteTemperatureUnit(key),
+                        range.ToString(), FormatNumber(default_in_unit)));
+  }
+  const QuietReads quiet(state_);
   if (!Has(key)) {
     const double k = ToKelvin(key, default_in_unit);
     RecordSI(KelvinKey(key), k);
@@ -537,6 +633,10 @@ double Table::AbsoluteTemperature(std::string_view key, const Range& range,
 
 std::vector<double> Table::Numbers(std::string_view key, const Range& range, std::size_t min_count,
                                    std::size_t max_count) const {
+  if (Recording()) {
+    Report(key, Request(KeyRequest::Type::kNumbers, "",
+                        Joined(range.ToString(), Count(min_count, max_count))));
+  }
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) Fail(key, "required key is missing (an array of numbers)");
   const auto* arr = n->as_array();
@@ -565,6 +665,11 @@ std::vector<double> Table::Numbers(std::string_view key, const Range& range, std
 std::vector<double> Table::Quantities(std::string_view key, const Unit& unit, const Range& range,
                                       std::size_t min_count, std::size_t max_count) const {
   DESIGN_DEMAND(EndsWithUnit(key, unit.suffix));
+  if (Recording()) {
+    Report(key, Request(KeyRequest::Type::kQuantities, unit.description,
+                        Joined(range.ToString(), Count(min_count, max_count))));
+  }
+  const QuietReads quiet(state_);
   std::vector<double> v = Numbers(key, range, min_count, max_count);
   for (double& x : v) x *= unit.scale;
   state_->si.erase(KeyPath(key));
@@ -574,6 +679,7 @@ std::vector<double> Table::Quantities(std::string_view key, const Unit& unit, co
 }
 
 long long Table::Integer(std::string_view key, long long min, long long max) const {
+  if (Recording()) Report(key, Request(KeyRequest::Type::kInteger, "", IntegerRange(min, max)));
   const auto* n = static_cast<const toml::node*>(Find(key));
   const std::string allowed =
       "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
@@ -589,6 +695,11 @@ long long Table::Integer(std::string_view key, long long min, long long max) con
 
 long long Table::Integer(std::string_view key, long long min, long long max,
                          long long default_value) const {
+  if (Recording()) {
+    Report(key, Request(KeyRequest::Type::kInteger, "", IntegerRange(min, max),
+                        std::to_string(default_value)));
+  }
+  const QuietReads quiet(state_);
   if (!Has(key)) {
     RecordSI(key, default_value);
     return default_value;
@@ -597,6 +708,10 @@ long long Table::Integer(std::string_view key, long long min, long long max,
 }
 
 bool Table::Boolean(std::string_view key, bool default_value) const {
+  if (Recording()) {
+    Report(key, Request(KeyRequest::Type::kBoolean, "", "true, false",
+                        default_value ? "true" : "false"));
+  }
   const auto* n = static_cast<const toml::node*>(Find(key));
   bool v = default_value;
   if (n) {
@@ -609,6 +724,7 @@ bool Table::Boolean(std::string_view key, bool default_value) const {
 }
 
 std::string Table::String(std::string_view key) const {
+  if (Recording()) Report(key, Request(KeyRequest::Type::kString, "", ""));
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) Fail(key, "required key is missing (a string)");
   if (!n->is_string()) Fail(key, "expected a string, found " + TypeName(*n) + " " + Render(*n));
@@ -621,6 +737,8 @@ std::string Table::String(std::string_view key) const {
 }
 
 std::string Table::String(std::string_view key, const std::string& default_value) const {
+  if (Recording()) Report(key, Request(KeyRequest::Type::kString, "", "", Quoted(default_value)));
+  const QuietReads quiet(state_);
   if (!Has(key)) {
     RecordSI(key, default_value);
     return default_value;
@@ -638,6 +756,7 @@ std::string JoinQuoted(const std::vector<std::string>& v) {
 }  // namespace
 
 std::string Table::Choice(std::string_view key, const std::vector<std::string>& allowed) const {
+  if (Recording()) Report(key, Request(KeyRequest::Type::kChoice, "", JoinQuoted(allowed)));
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) Fail(key, "required key is missing (one of " + JoinQuoted(allowed) + ")");
   if (!n->is_string())
@@ -652,6 +771,10 @@ std::string Table::Choice(std::string_view key, const std::vector<std::string>& 
 
 std::string Table::Choice(std::string_view key, const std::vector<std::string>& allowed,
                           const std::string& default_value) const {
+  if (Recording()) {
+    Report(key, Request(KeyRequest::Type::kChoice, "", JoinQuoted(allowed), Quoted(default_value)));
+  }
+  const QuietReads quiet(state_);
   if (!Has(key)) {
     RecordSI(key, default_value);
     return default_value;
@@ -661,6 +784,7 @@ std::string Table::Choice(std::string_view key, const std::vector<std::string>& 
 
 std::vector<std::vector<double>> Table::NumberMatrix(std::string_view key,
                                                      const Range& range) const {
+  if (Recording()) Report(key, Request(KeyRequest::Type::kNumberMatrix, "", range.ToString()));
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) Fail(key, "required key is missing (a matrix: an array of rows)");
   const auto* rows = n->as_array();
@@ -697,6 +821,11 @@ std::vector<std::vector<double>> Table::NumberMatrix(std::string_view key,
 std::vector<std::string> Table::Strings(std::string_view key,
                                         const std::vector<std::string>& allowed,
                                         std::size_t min_count, std::size_t max_count) const {
+  if (Recording()) {
+    Report(key, Request(KeyRequest::Type::kStrings, "",
+                        Joined(allowed.empty() ? "" : "each one of " + JoinQuoted(allowed),
+                               Count(min_count, max_count))));
+  }
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) Fail(key, "required key is missing (an array of strings)");
   const auto* arr = n->as_array();
@@ -726,12 +855,19 @@ std::vector<std::string> Table::Strings(std::string_view key,
 }
 
 Table Table::Subtable(std::string_view key) const {
+  if (Recording()) Report(key, Request(KeyRequest::Type::kTable, "", ""));
+  const QuietReads quiet(state_);
   auto t = OptionalSubtable(key);
   if (!t) Fail(key, "required table [" + KeyPath(key) + "] is missing");
   return *t;
 }
 
 std::optional<Table> Table::OptionalSubtable(std::string_view key) const {
+  if (Recording()) {
+    KeyRequest r = Request(KeyRequest::Type::kTable, "", "");
+    r.optional_table = true;
+    Report(key, r);
+  }
   const auto* n = static_cast<const toml::node*>(Find(key));
   if (!n) return std::nullopt;
   if (!n->is_table()) Fail(key, "expected a table, found " + TypeName(*n) + " " + Render(*n));
@@ -740,6 +876,12 @@ std::optional<Table> Table::OptionalSubtable(std::string_view key) const {
 
 std::vector<Table> Table::TableArray(std::string_view key, std::size_t min_count,
                                      std::size_t max_count) const {
+  if (Recording()) {
+    KeyRequest r = Request(KeyRequest::Type::kTableArray, "",
+                           min_count == 0 ? Count(1, max_count) : Count(min_count, max_count));
+    r.optional_table = min_count == 0;
+    Report(key, r);
+  }
   const auto* n = static_cast<const toml::node*>(Find(key));
   std::vector<Table> out;
   if (!n) {
@@ -789,6 +931,8 @@ StudyInput StudyInput::Parse(std::string_view text, const std::string& virtual_p
   state->doc = state->FromText(text, virtual_path, stack);
   return StudyInput(std::move(state));
 }
+
+void StudyInput::AttachRecorder(KeyRecorder* recorder) { state_->recorder = recorder; }
 
 Table StudyInput::Root() const {
   return Table(state_.get(), &state_->doc, "", SourceLocation{state_->main_file, 0, 0});

@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "design/core/version.h"
@@ -20,15 +22,144 @@ namespace design::study {
 
 namespace fs = std::filesystem;
 
-ValidatedStudy ValidateStudyFile(const StudyRegistry& registry, const std::string& path) {
+ValidatedStudy ValidateStudyFile(const StudyRegistry& registry, const std::string& path,
+                                 KeyRecorder* recorder) {
   ValidatedStudy v{StudyInput::Load(path), path, "", "", nullptr};
+  v.input.AttachRecorder(recorder);
   const Table root = v.input.Root();
   v.kind = root.Choice("kind", registry.names());
   v.title = root.String("title", "");
   root.String("description", "");
   v.prepared = registry.Find(v.kind)->Prepare(root);
   v.input.CheckAllKnown();
+  v.input.AttachRecorder(nullptr);  // the recorder need not outlive the study
   return v;
+}
+
+KindKeys ReadKindKeys(const StudyRegistry& registry, const std::string& kind,
+                      const std::string& studies_dir) {
+  if (registry.Find(kind) == nullptr) {
+    std::string kinds;
+    for (const auto& name : registry.names()) kinds += (kinds.empty() ? "" : ", ") + name;
+    throw InputError("unknown study kind \"" + kind + "\"; the kinds are: " + kinds);
+  }
+  std::error_code ec;
+  if (!fs::is_directory(studies_dir, ec)) {
+    throw InputError("cannot find the shipped studies: " + studies_dir + " is not a folder");
+  }
+  std::vector<fs::path> candidates;
+  for (auto it = fs::recursive_directory_iterator(studies_dir, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    // Driveline parameter files (drivelines/, driveline_*.toml) are included by studies, not
+    // studies themselves, even where they state the kind (as ShippedStudies skips them).
+    const fs::path& p = it->path();
+    if (p.extension() != ".toml" || !it->is_regular_file(ec)) continue;
+    if (p.parent_path().filename() == "drivelines") continue;
+    if (p.filename().string().rfind("driveline_", 0) == 0) continue;
+    candidates.push_back(p);
+  }
+  std::sort(candidates.begin(), candidates.end());
+  KindKeys out;
+  out.kind = kind;
+  out.folder = studies_dir;
+  KeyRecorder recorder;
+  for (const fs::path& file : candidates) {
+    // The kind as the merged file states it (an included file may state it); a file that does
+    // not parse, or states no kind (a driveline file), is not a study of this kind.
+    try {
+      const nlohmann::json given = StudyInput::Load(file.string()).AsGiven();
+      const auto k = given.find("kind");
+      if (k == given.end() || !k->is_string() || k->get<std::string>() != kind) continue;
+    } catch (const InputError&) {
+      continue;
+    }
+    recorder.StartFile();
+    try {
+      ValidateStudyFile(registry, file.string(), &recorder);
+      out.files.push_back(fs::relative(file, studies_dir, ec).generic_string());
+    } catch (const InputError& e) {
+      out.failed.push_back(e.what());
+    }
+  }
+  if (out.files.empty() && out.failed.empty()) {
+    throw InputError("no study of kind \"" + kind + "\" under " + studies_dir);
+  }
+  out.keys = recorder.Keys();
+  return out;
+}
+
+namespace {
+
+// "driveline.ambs[]" -> "[[driveline.ambs]]", "grid" -> "[grid]", "" -> "(top level)".
+std::string TableHeading(const std::string& path) {
+  if (path.empty()) return "(top level)";
+  const std::string tail = "[]";
+  if (path.size() > tail.size() &&
+      path.compare(path.size() - tail.size(), tail.size(), tail) == 0) {
+    return "[[" + path.substr(0, path.size() - tail.size()) + "]]";
+  }
+  return "[" + path + "]";
+}
+
+std::string Appended(const std::string& text, const std::string& note) {
+  return text.empty() ? note : text + "; " + note;
+}
+
+std::string Padded(const std::string& s, std::size_t width) {
+  return s.size() >= width ? s + "  " : s + std::string(width - s.size() + 2, ' ');
+}
+
+}  // namespace
+
+std::string KindKeys::Report() const {
+  const int total = static_cast<int>(files.size() + failed.size());
+  std::ostringstream os;
+  os << "Keys of a \"" << kind << "\" study, as its reader reads them in the " << files.size()
+     << " shipped " << (files.size() == 1 ? "study" : "studies") << " of this kind in " << folder
+     << ":\n";
+  for (const auto& f : files) os << "  " << f << "\n";
+  for (const auto& f : failed) os << "  (not read: " << f << ")\n";
+  os << "A key the reader reads only on a path none of them takes (another branch of a choice,\n"
+        "an optional table none of them has) is missing here. A range or a choice that follows\n"
+        "from other values (a segment's length, the names of the segments) is the first study's.\n"
+        "Every study may also start with include = [\"FILE.toml\", ...], merged first. A key's\n"
+        "last _ suffix names its unit (speed_rpm); \"files\" counts the studies that set it.\n\n";
+  // Column widths from the rows (the key column indented under its table's heading).
+  std::size_t w_key = 3, w_type = 4, w_unit = 4, w_default = 7;
+  for (const auto& k : keys) {
+    w_key = std::max(w_key, k.key.size() + 2);
+    w_type = std::max(w_type, k.type.size());
+    w_unit = std::max(w_unit, k.unit.size());
+    w_default = std::max(w_default, std::min<std::size_t>(k.default_value.size(), 24));
+  }
+  os << Padded("key", w_key) << Padded("type", w_type) << Padded("unit", w_unit)
+     << Padded("default", w_default) << Padded("files", 5) << "allowed\n";
+  std::string table = "\x01";  // no path
+  for (const auto& k : keys) {
+    if (k.table != table) {
+      table = k.table;
+      os << TableHeading(table) << "\n";
+    }
+    std::string allowed = k.allowed;
+    const bool is_table = k.type == "table" || k.type == "array of tables";
+    if (is_table && k.files_with_key == 0) {
+      allowed = Appended(allowed, "in none of the studies: its keys are not listed");
+    }
+    if (k.depends_on_file) allowed = Appended(allowed, "depends on the file");
+    os << Padded("  " + k.key, w_key) << Padded(k.type, w_type) << Padded(k.unit, w_unit)
+       << Padded(k.default_value, w_default)
+       << Padded(std::to_string(k.files_with_key) + "/" + std::to_string(total), 5) << allowed
+       << "\n";
+  }
+  std::string out = os.str();
+  // No trailing blanks on a row whose last columns are empty.
+  std::string trimmed;
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);) {
+    line.erase(line.find_last_not_of(' ') + 1);
+    trimmed += line + "\n";
+  }
+  return trimmed;
 }
 
 namespace {

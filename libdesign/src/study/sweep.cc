@@ -49,11 +49,12 @@ GridAxis ReadAxis(const Table& table, std::string_view key, const Unit& unit, co
   GridAxis axis;
   axis.name = si_name;
   if (table.IsTable(key)) {
-    const auto sub = table.OptionalSubtable(key);
-    const double from = sub->Number("from", range);
-    const double to = sub->Number("to", range);
-    const auto count = sub->Integer("count", 1, 1000000);
-    if (count == 1 && from != to) sub->Fail("count", "count = 1 needs from == to");
+    // Subtable, not OptionalSubtable: the axis is required, as a table or as an array.
+    const Table sub = table.Subtable(key);
+    const double from = sub.Number("from", range);
+    const double to = sub.Number("to", range);
+    const auto count = sub.Integer("count", 1, 1000000);
+    if (count == 1 && from != to) sub.Fail("count", "count = 1 needs from == to");
     for (long long i = 0; i < count; ++i) {
       const double t = count == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(count - 1);
       axis.values.push_back(unit.scale * (from + (to - from) * t));

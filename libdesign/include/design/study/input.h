@@ -103,6 +103,9 @@ class StudyFileError : public InputError {
   std::string message_;
 };
 
+class KeyRecorder;
+struct KeyRequest;
+
 namespace internal {
 struct InputState;
 }
@@ -179,6 +182,9 @@ class Table {
   const void* Find(std::string_view key) const;
   std::string KeyPath(std::string_view key) const;
   void RecordSI(std::string_view key, nlohmann::json value) const;
+  // Tells the attached KeyRecorder, if any, what is being read (key_recorder.h).
+  bool Recording() const;
+  void Report(std::string_view key, const KeyRequest& request) const;
 
   internal::InputState* state_;
   const void* node_;  // a toml::table owned by state_
@@ -200,6 +206,9 @@ class StudyInput {
 
   /// The root table.
   Table Root() const;
+  /// From now on every accessor of every Table of this input reports what it reads to
+  /// `recorder` (nullptr: to nobody). The recorder is the caller's and must outlive the reads.
+  void AttachRecorder(KeyRecorder* recorder);
   /// Throws StudyFileError naming the first key no accessor asked for (with a suggestion).
   void CheckAllKnown() const;
   /// The merged document as JSON (as given by the user, units as written).

@@ -4,6 +4,7 @@
 //              [--plot-format svg|pdf]
 //   design validate STUDY.toml
 //   design list
+//   design keys [KIND] [--studies DIR]
 //   design merge STUDY.toml SHARD_DIR... --out DIR
 //
 // Exit codes: 0 done, 1 bad input (the message names file, line, key and what is allowed),
@@ -11,11 +12,13 @@
 // merge), 4 internal or I/O failure.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -99,6 +102,19 @@ const CLI::Validator kDecimal(
 const CLI::Validator kNonEmpty(
     [](std::string& s) -> std::string { return s.empty() ? "must not be empty" : ""; }, "NONEMPTY");
 
+// The shipped studies `design keys` reads: installed beside the program
+// (<prefix>/share/design/studies), else the source tree the program was built from.
+std::string ShippedStudiesFolder() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path() / "../share/design/studies";
+    if (fs::is_directory(installed, ec)) return installed.lexically_normal().string();
+  }
+  return std::string(DESIGN_SOURCE_DIR) + "/studies";
+}
+
 bool ParseShard(const std::string& text, int* index, int* count) {
   const auto slash = text.find('/');
   if (slash == std::string::npos) return false;
@@ -146,6 +162,13 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
 
   app.add_subcommand("list", "list the study kinds and what each needs");
+
+  std::string keys_kind, studies_folder = ShippedStudiesFolder();
+  auto* keys = app.add_subcommand(
+      "keys", "list every key a study kind reads: table, type, unit, default, allowed range");
+  keys->add_option("kind", keys_kind, "study kind (without it: the kinds)");
+  keys->add_option("--studies", studies_folder, "folder of the studies whose reading is listed")
+      ->check(CLI::ExistingDirectory);
 
   auto* merge = app.add_subcommand("merge", "join the output folders of --shard runs");
   merge->add_option("study", study_file, "the study file the shards ran")
@@ -204,6 +227,26 @@ int main(int argc, char** argv) {
             line += c;
           }
         }
+      }
+      return 0;
+    }
+    if (app.got_subcommand("keys")) {
+      if (keys_kind.empty()) {
+        std::cout << "design keys KIND lists the keys of a study kind; the kinds:\n";
+        std::size_t width = 0;
+        for (const auto& name : registry.names()) width = std::max(width, name.size());
+        for (const auto* kind : registry.kinds()) {
+          std::cout << "  " << kind->name() << std::string(width + 2 - kind->name().size(), ' ')
+                    << kind->summary() << "\n";
+        }
+        return 0;
+      }
+      try {
+        std::cout << design::study::ReadKindKeys(registry, keys_kind, studies_folder).Report();
+      } catch (const design::InputError& e) {
+        // An unknown kind or a folder without its studies: a command-line error.
+        std::cerr << "design keys: " << e.what() << "\n";
+        return 2;
       }
       return 0;
     }

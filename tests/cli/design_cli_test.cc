@@ -151,6 +151,37 @@ TEST_F(DesignProgram, RejectsBadCommandLinesWithExitCode2) {
   }
 }
 
+TEST_F(DesignProgram, KeysListsTheKeysOfAKindFromItsShippedStudies) {
+  const Outcome o = RunDesign("keys laminate");
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  for (const char* e : {"laminate/fmc_table_5_1.toml", "is missing here", "[ply]", "density_kg_m3",
+                        "kilograms per cubic metre", "[temperature]", "nominal_temperature_degF",
+                        "degrees Fahrenheit (absolute)"}) {
+    EXPECT_NE(o.output.find(e), std::string::npos) << e << " in\n" << o.output;
+  }
+  // Without a kind: the kinds, every registered one.
+  const Outcome kinds = RunDesign("keys");
+  EXPECT_EQ(kinds.exit_code, 0) << kinds.output;
+  for (const char* e :
+       {"design keys KIND", "laminate", "rotordynamics", "floquet", "ncv_stability",
+        "amb_frequency_response", "amb_ncv_robust", "pid_optimization", "design_optimization"}) {
+    EXPECT_NE(kinds.output.find(e), std::string::npos) << e << " in\n" << kinds.output;
+  }
+  // An unknown kind is a command-line error that names the kinds.
+  const Outcome bad = RunDesign("keys lamnate");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  for (const char* e :
+       {"unknown study kind \"lamnate\"", "the kinds are", "laminate", "amb_frequency_response"}) {
+    EXPECT_NE(bad.output.find(e), std::string::npos) << e << " in\n" << bad.output;
+  }
+  // A folder of studies of one's own.
+  Write("mine.toml", Read(Laminate()));
+  const Outcome mine = RunDesign("keys laminate --studies " + dir_.string());
+  EXPECT_EQ(mine.exit_code, 0) << mine.output;
+  EXPECT_NE(mine.output.find("mine.toml"), std::string::npos) << mine.output;
+  EXPECT_EQ(RunDesign("keys floquet --studies " + dir_.string()).exit_code, 2);
+}
+
 TEST_F(DesignProgram, SigtermStopsAPhaseOutsideASweepWithExitCode3) {
   // The AH-64 rotordynamics study runs no sweep: SIGTERM used to be ignored until it had
   // finished (about 20 s) and exited 0.

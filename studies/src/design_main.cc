@@ -137,6 +137,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version",
                        "design " + design::Version() + " (git " + design::GitRevision() + ")");
   app.require_subcommand(1);
+  // --help shows every option's default (the thread count, the output folder, ...).
+  app.option_defaults()->always_capture_default();
 
   std::string study_file, out_dir = "out", shard = "0/1", plot_format;
   int threads = 1;

@@ -182,6 +182,20 @@ TEST_F(DesignProgram, KeysListsTheKeysOfAKindFromItsShippedStudies) {
   EXPECT_EQ(RunDesign("keys floquet --studies " + dir_.string()).exit_code, 2);
 }
 
+TEST_F(DesignProgram, HelpShowsTheDefaults) {
+  const Outcome o = RunDesign("run --help");
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  // The thread count, the output folder and the shard, each on its line with its default.
+  const auto line_of = [&](const std::string& option) {
+    const auto at = o.output.find(option);
+    if (at == std::string::npos) return std::string();
+    return o.output.substr(at, o.output.find('\n', at) - at);
+  };
+  EXPECT_NE(line_of("--threads").find("=1"), std::string::npos) << o.output;
+  EXPECT_NE(line_of("--out").find("=out"), std::string::npos) << o.output;
+  EXPECT_NE(line_of("--shard").find("=0/1"), std::string::npos) << o.output;
+}
+
 TEST_F(DesignProgram, SigtermStopsAPhaseOutsideASweepWithExitCode3) {
   // The AH-64 rotordynamics study runs no sweep: SIGTERM used to be ignored until it had
   // finished (about 20 s) and exited 0.

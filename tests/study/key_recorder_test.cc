@@ -167,8 +167,8 @@ TEST(DesignKeys, TheLaminateKindListsItsKeysWithTheirUnits) {
   // The report: one heading per table, the caveat, a row per key.
   const std::string report = k.Report();
   for (const char* expected :
-       {"Keys of a \"laminate\" study", "laminate/fmc_table_5_1.toml", "is missing here", "[ply]",
-        "density_kg_m3", "kilograms per cubic metre", "(top level)"}) {
+       {"Keys of a study of kind \"laminate\"", "laminate/fmc_table_5_1.toml", "is missing here",
+        "[ply]", "density_kg_m3", "kilograms per cubic metre", "(top level)"}) {
     EXPECT_NE(report.find(expected), std::string::npos) << expected << "\n" << report;
   }
 }

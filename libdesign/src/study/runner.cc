@@ -115,8 +115,8 @@ std::string KindKeys::Report() const {
   const int total = static_cast<int>(files.size() + failed.size());
   std::ostringstream os;
   os << "Keys of a study of kind \"" << kind << "\", as its reader reads them in the "
-     << files.size() << " shipped " << (files.size() == 1 ? "study" : "studies")
-     << " of this kind in " << folder << ":\n";
+     << files.size() << " " << (files.size() == 1 ? "study" : "studies") << " of this kind in "
+     << folder << ":\n";
   for (const auto& f : files) os << "  " << f << "\n";
   for (const auto& f : failed) os << "  (not read: " << f << ")\n";
   os << "A key the reader reads only on a path none of them takes (another branch of a choice,\n"

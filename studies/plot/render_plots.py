@@ -11,17 +11,25 @@ it (same name, that extension).
 Each entry of plots.json (libdesign/include/design/study/output.h, PlotSpec, is the schema):
   file, title, kind, csv, x, y (list), xlabel, ylabel, x_scale, y_scales, labels, styles,
   markers, vlines, hlines, vbands, logx, logy, and per kind:
-  line | scatter   curves of y over x.
+  line | scatter   curves of y over x; y_csv (per y column, "" = csv): a series from another
+                  table with its own x samples (the same x column), e.g. two designs' sweeps;
+                  symlog_y (a threshold): y linear within ±threshold, logarithmic beyond.
   heatmap         y = [row column, value column] on the (x, row) grid. clabel, cmap, vmin, vmax;
                   nan_label (NaN cells grey, with this legend); categories (a categorical map:
                   [{value, label, color}], a legend instead of a colour bar, every category
                   listed whether present or not); center (a signed quantity: diverging map
                   centred on this value, TwoSlopeNorm). Log axes place cells at their true
-                  positions (edges at geometric midpoints).
+                  positions (edges at geometric midpoints). facet (a column): one panel per
+                  distinct value, stacked, on one colour scale, titled by facet_label (a format
+                  template, e.g. "torque {:g} N m", of the value times facet_scale); a marker
+                  with a "facet" value (the column's own units) is drawn on that panel only.
+                  mark_samples: a dot at every sample, the outer cells ending at the outermost
+                  samples (the map covers the sampled box only).
   campbell        y = branch frequency columns; whirl = forward-index columns (> 0 forward,
                   < 0 backward), damping = damping-ratio columns, overdamped_ratio (points at or
                   above it are left out); orders = [{column, label}] running-speed lines,
-                  labelled where they leave the plot; vbands for the operating range.
+                  labelled where they leave the plot; vbands for the operating range. Without
+                  whirl columns every branch is drawn alike (purple, "whirl not resolved").
   complex_plane   x = real part, y = [imaginary part]; the unit circle drawn, points outside it
                   (|z| >= 1) marked unstable.
   mode_shape      y = shapes in the first plane, y2 = the same modes in the second plane (one
@@ -39,6 +47,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.colors  # noqa: E402
 import matplotlib.patches  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -46,6 +55,7 @@ import numpy as np  # noqa: E402
 FORWARD_COLOR = "#1f77b4"  # forward whirl
 BACKWARD_COLOR = "#d62728"  # backward whirl
 OTHER_WHIRL_COLOR = "#7f7f7f"  # mixed / not lateral
+UNCLASSIFIED_COLOR = "#9467bd"  # modes drawn without whirl columns
 BAND_COLOR = "#2ca02c"  # operating range (drawn translucent)
 STABLE_POINT_COLOR = "#1f77b4"
 UNSTABLE_POINT_COLOR = "#d62728"
@@ -102,70 +112,153 @@ def cell_edges(centres, log):
     return 10.0 ** e if log else e
 
 
-def heatmap(fig, ax, spec, xs, table, scales):
-    yname, vname = spec["y"][0], spec["y"][1]
-    ys = table[yname] * scales[0]
-    vs = table[vname] * (scales[1] if len(scales) > 1 else 1.0)
-    ux, uy = np.unique(xs), np.unique(ys)
-    grid = np.full((len(uy), len(ux)), np.nan)
-    grid[np.searchsorted(uy, ys), np.searchsorted(ux, xs)] = vs
-    ex = cell_edges(ux, spec.get("logx", False))
-    ey = cell_edges(uy, spec.get("logy", False))
-    masked = np.ma.masked_invalid(grid)
+def heatmap_colours(spec, values):
+    """(cmap, norm, colour-bar ticks or None, categories or None) for the map's `values` (all
+    panels of a faceted map: one colour scale for all of them)."""
     nan_label = spec.get("nan_label")
     categories = spec.get("categories")
     if categories:
         # One flat colour per category, bounds half-way between the category values.
         cats = sorted(categories, key=lambda c: c["value"])
-        values = np.array([c["value"] for c in cats], dtype=float)
+        levels = np.array([c["value"] for c in cats], dtype=float)
         cmap = matplotlib.colors.ListedColormap([c["color"] for c in cats])
-        bounds = np.concatenate([[values[0] - 0.5], 0.5 * (values[1:] + values[:-1]),
-                                 [values[-1] + 0.5]])
-        norm = matplotlib.colors.BoundaryNorm(bounds, cmap.N)
+        bounds = np.concatenate([[levels[0] - 0.5], 0.5 * (levels[1:] + levels[:-1]),
+                                 [levels[-1] + 0.5]])
         if nan_label:
             cmap.set_bad("lightgray")
-        ax.pcolormesh(ex, ey, masked, cmap=cmap, norm=norm)
-        for c in cats:
-            ax.add_patch(matplotlib.patches.Rectangle((0, 0), 0, 0, facecolor=c["color"],
-                                                      edgecolor="black", linewidth=0.5,
-                                                      label=c["label"]))
-    else:
-        center = spec.get("center")
-        cmap = matplotlib.colormaps[spec.get("cmap", "RdBu_r" if center is not None
-                                             else "viridis")].copy()
-        if nan_label:
-            cmap.set_bad("lightgray")
-        if center is not None:
-            # A signed quantity: the centre value neutral, each side scaled to its own extreme.
-            finite = grid[np.isfinite(grid)]
-            lo = spec.get("vmin", float(finite.min()) if finite.size else center - 1.0)
-            hi = spec.get("vmax", float(finite.max()) if finite.size else center + 1.0)
-            span = max(abs(lo - center), abs(hi - center), 1e-300)
-            lo = min(lo, center - 1e-6 * span)
-            hi = max(hi, center + 1e-6 * span)
-            norm = matplotlib.colors.TwoSlopeNorm(vcenter=center, vmin=lo, vmax=hi)
-            mesh = ax.pcolormesh(ex, ey, masked, cmap=cmap, norm=norm)
-            # Each half of the bar spans its own range: ticks at the ends, halves and centre
-            # (the default locator leaves the shorter-ranged half bare).
-            bar = fig.colorbar(mesh, ax=ax, label=spec.get("clabel", vname))
-            ticks = [lo, 0.5 * (lo + center), center, 0.5 * (center + hi), hi]
-            bar.set_ticks(ticks, labels=["%.3g" % t for t in ticks])
-        else:
-            mesh = ax.pcolormesh(ex, ey, masked, cmap=cmap, vmin=spec.get("vmin"),
-                                 vmax=spec.get("vmax"))
-            fig.colorbar(mesh, ax=ax, label=spec.get("clabel", vname))
-    if nan_label and np.isnan(grid).any():
+        return cmap, matplotlib.colors.BoundaryNorm(bounds, cmap.N), None, cats
+    center = spec.get("center")
+    cmap = matplotlib.colormaps[spec.get("cmap", "RdBu_r" if center is not None
+                                         else "viridis")].copy()
+    if nan_label:
+        cmap.set_bad("lightgray")
+    finite = values[np.isfinite(values)]
+    if center is not None:
+        # A signed quantity: the centre value neutral, each side scaled to its own extreme.
+        lo = spec.get("vmin", float(finite.min()) if finite.size else center - 1.0)
+        hi = spec.get("vmax", float(finite.max()) if finite.size else center + 1.0)
+        span = max(abs(lo - center), abs(hi - center), 1e-300)
+        lo = min(lo, center - 1e-6 * span)
+        hi = max(hi, center + 1e-6 * span)
+        norm = matplotlib.colors.TwoSlopeNorm(vcenter=center, vmin=lo, vmax=hi)
+        # Each half of the bar spans its own range: ticks at the ends, halves and centre
+        # (the default locator leaves the shorter-ranged half bare).
+        return cmap, norm, [lo, 0.5 * (lo + center), center, 0.5 * (center + hi), hi], None
+    lo = spec.get("vmin", float(finite.min()) if finite.size else None)
+    hi = spec.get("vmax", float(finite.max()) if finite.size else None)
+    return cmap, matplotlib.colors.Normalize(vmin=lo, vmax=hi), None, None
+
+
+def heatmap_cells(ax, spec, xs, ys, vs, cmap, norm):
+    """The (x, row) grid of one panel; returns the mesh and whether a cell is NaN."""
+    ux, uy = np.unique(xs), np.unique(ys)
+    grid = np.full((len(uy), len(ux)), np.nan)
+    grid[np.searchsorted(uy, ys), np.searchsorted(ux, xs)] = vs
+    ex = cell_edges(ux, spec.get("logx", False))
+    ey = cell_edges(uy, spec.get("logy", False))
+    samples = spec.get("mark_samples", False)
+    if samples:
+        # The map covers the sampled box only: the outer cells end at the outermost samples.
+        for e, u in ((ex, ux), (ey, uy)):
+            if len(u) > 1:
+                e[0], e[-1] = u[0], u[-1]
+    mesh = ax.pcolormesh(ex, ey, np.ma.masked_invalid(grid), cmap=cmap, norm=norm)
+    if samples:
+        ax.plot(xs, ys, linestyle="none", marker=".", markersize=2.5, color="black", zorder=4)
+
+    def limits(e, log):
+        if not samples:
+            return e[0], e[-1]
+        # A white margin, so that samples and markers on the box's edges stay visible.
+        a, b = (np.log10(e[0]), np.log10(e[-1])) if log else (e[0], e[-1])
+        a, b = a - 0.02 * (b - a), b + 0.02 * (b - a)
+        return (10.0 ** a, 10.0 ** b) if log else (a, b)
+
+    ax.set_xlim(*limits(ex, spec.get("logx", False)))
+    ax.set_ylim(*limits(ey, spec.get("logy", False)))
+    return mesh, bool(np.isnan(grid).any())
+
+
+def heatmap_legend_patches(ax, spec, cats, any_nan):
+    for c in cats or []:
+        ax.add_patch(matplotlib.patches.Rectangle((0, 0), 0, 0, facecolor=c["color"],
+                                                  edgecolor="black", linewidth=0.5,
+                                                  label=c["label"]))
+    if spec.get("nan_label") and any_nan:
         ax.add_patch(matplotlib.patches.Rectangle((0, 0), 0, 0, facecolor="lightgray",
-                                                  label=nan_label))
-    ax.set_xlim(ex[0], ex[-1])
-    ax.set_ylim(ey[0], ey[-1])
+                                                  label=spec["nan_label"]))
+
+
+def colour_bar(fig, mesh, axes, spec, ticks):
+    bar = fig.colorbar(mesh, ax=axes, label=spec.get("clabel", spec["y"][1]))
+    if ticks is not None:
+        bar.set_ticks(ticks, labels=["%.3g" % t for t in ticks])
+
+
+def heatmap(fig, ax, spec, xs, table, scales):
+    ys = table[spec["y"][0]] * scales[0]
+    vs = table[spec["y"][1]] * (scales[1] if len(scales) > 1 else 1.0)
+    cmap, norm, ticks, cats = heatmap_colours(spec, vs)
+    mesh, any_nan = heatmap_cells(ax, spec, xs, ys, vs, cmap, norm)
+    if not cats:
+        colour_bar(fig, mesh, ax, spec, ticks)
+    heatmap_legend_patches(ax, spec, cats, any_nan)
+
+
+def faceted_heatmap(spec, folder, table, xs, scales, vector_format):
+    """One heatmap panel per distinct value of the `facet` column (stacked, the x axis shared),
+    all on one colour scale with one colour bar. Markers with a "facet" value are drawn on that
+    panel only; lines and bands on every panel."""
+    facet = table[spec["facet"]]
+    levels = np.unique(facet[np.isfinite(facet)])
+    ys = table[spec["y"][0]] * scales[0]
+    vs = table[spec["y"][1]] * (scales[1] if len(scales) > 1 else 1.0)
+    fig, axes = plt.subplots(len(levels), 1, sharex=True, squeeze=False, layout="constrained",
+                             figsize=(7.0, 1.2 + 2.1 * len(levels)), dpi=130)
+    axes = list(axes[:, 0])
+    cmap, norm, ticks, cats = heatmap_colours(spec, vs)
+    any_nan = False
+    template = spec.get("facet_label", spec["facet"] + " = {:g}")
+    for ax, level in zip(axes, levels):
+        sel = facet == level
+        if spec.get("logx"):
+            ax.set_xscale("log")
+        if spec.get("logy"):
+            ax.set_yscale("log")
+        mesh, nan_here = heatmap_cells(ax, spec, xs[sel], ys[sel], vs[sel], cmap, norm)
+        any_nan |= nan_here
+        panel = dict(spec)
+        panel["markers"] = [m for m in spec.get("markers", [])
+                            if "facet" not in m or m["facet"] == level]
+        decorate(ax, panel)
+        ax.set_title(template.format(level * spec.get("facet_scale", 1.0)), fontsize=9)
+        ax.set_ylabel(spec.get("ylabel", ""))
+    axes[-1].set_xlabel(spec.get("xlabel", spec["x"]))
+    if not cats:
+        colour_bar(fig, mesh, axes, spec, ticks)
+    heatmap_legend_patches(axes[0], spec, cats, any_nan)
+    # One legend for all panels, above the top one at the right (inside, it would hide cells
+    # or the very markers it explains).
+    handles, labels = [], []
+    for ax in axes:
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            if label not in labels:
+                handles.append(h)
+                labels.append(label)
+    if handles:
+        axes[0].legend(handles, labels, fontsize=7, loc="lower right", bbox_to_anchor=(1.0, 1.0),
+                       framealpha=0.85, borderaxespad=0.2, ncol=min(len(handles), 3))
+    fig.suptitle(spec.get("title", ""), fontsize=10)
+    save(fig, folder, spec["file"], vector_format)
 
 
 def campbell(ax, spec, xs, table):
     limit = spec.get("overdamped_ratio", math.inf)
+    # Without whirl columns (modes whose whirl was not resolved) every branch is one class.
+    classified = bool(spec.get("whirl"))
     whirls = spec.get("whirl") or [None] * len(spec["y"])
     dampings = spec.get("damping") or [None] * len(spec["y"])
-    drawn = {"forward": False, "backward": False, "other": False}
+    drawn = {"forward": False, "backward": False, "other": False, "unclassified": False}
     omitted = 0
     top = 0.0
     for name, wname, dname in zip(spec["y"], whirls, dampings):
@@ -178,10 +271,12 @@ def campbell(ax, spec, xs, table):
             continue
         top = max(top, float(np.nanmax(f[keep])))
         fi = table[wname] if wname is not None else np.zeros_like(f)
+        classes = ((("forward", fi > 0, FORWARD_COLOR, "-"),
+                    ("backward", fi < 0, BACKWARD_COLOR, "--"),
+                    ("other", fi == 0, OTHER_WHIRL_COLOR, ":")) if classified else
+                   (("unclassified", np.ones_like(f, dtype=bool), UNCLASSIFIED_COLOR, "-"),))
         # Each class drawn where it holds (a segment joins two samples of that class).
-        for cls, sel, color, style in (("forward", fi > 0, FORWARD_COLOR, "-"),
-                                       ("backward", fi < 0, BACKWARD_COLOR, "--"),
-                                       ("other", fi == 0, OTHER_WHIRL_COLOR, ":")):
+        for cls, sel, color, style in classes:
             mask = keep & sel
             if not mask.any():
                 continue
@@ -192,7 +287,9 @@ def campbell(ax, spec, xs, table):
             drawn[cls] = True
     for cls, color, style, label in (("forward", FORWARD_COLOR, "-", "forward whirl"),
                                      ("backward", BACKWARD_COLOR, "--", "backward whirl"),
-                                     ("other", OTHER_WHIRL_COLOR, ":", "mixed / not lateral")):
+                                     ("other", OTHER_WHIRL_COLOR, ":", "mixed / not lateral"),
+                                     ("unclassified", UNCLASSIFIED_COLOR, "-",
+                                      "modes (whirl not resolved)")):
         if drawn[cls]:
             ax.plot([], [], style, color=color, label=label)
     if omitted:
@@ -258,12 +355,32 @@ def mode_shape(fig, spec, xs, table, scales, labels):
     return axes
 
 
+def symlog_axis(ax, threshold):
+    """A y axis linear within ±threshold (three decades' length each side) and logarithmic
+    beyond, with plain ticks in the linear part and one per decade outside it."""
+    ax.set_yscale("symlog", linthresh=threshold, linscale=3.0)
+    lo, hi = ax.get_ylim()
+    ticks = [v for v in matplotlib.ticker.MaxNLocator(5).tick_values(max(lo, -threshold),
+                                                                     min(hi, threshold))
+             if lo <= v <= hi and abs(v) <= threshold]
+    k = math.floor(math.log10(threshold)) + 1
+    while 10.0 ** k <= max(abs(lo), abs(hi)):
+        ticks += [v for v in (-10.0 ** k, 10.0 ** k) if lo <= v <= hi]
+        k += 1
+    ax.set_yticks(sorted(ticks))
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    ax.yaxis.set_minor_locator(matplotlib.ticker.NullLocator())
+
+
 def render(spec, folder, vector_format=None):
     table = read_csv(os.path.join(folder, spec["csv"]))
     kind = spec.get("kind", "line")
     xs = table[spec["x"]] * spec.get("x_scale", 1.0)
     scales = spec.get("y_scales") or [1.0] * len(spec["y"])
     labels = spec.get("labels") or spec["y"]
+    if kind == "heatmap" and spec.get("facet"):
+        faceted_heatmap(spec, folder, table, xs, scales, vector_format)
+        return
     if kind == "mode_shape":
         fig = plt.figure(figsize=(7.0, 6.2), dpi=130)
         mode_shape(fig, spec, xs, table, scales, labels)
@@ -285,15 +402,26 @@ def render(spec, folder, vector_format=None):
     else:
         styles = spec.get("styles") or [""] * len(spec["y"])
         styles = styles + [""] * (len(spec["y"]) - len(styles))
-        for name, scale, label, style in zip(spec["y"], scales, labels, styles):
-            ys = table[name] * scale
+        # A series may come from another table (y_csv: its own x samples, same x column).
+        sources = spec.get("y_csv") or [""] * len(spec["y"])
+        sources = sources + [""] * (len(spec["y"]) - len(sources))
+        tables = {"": table}
+        for source in sources:
+            if source not in tables:
+                tables[source] = read_csv(os.path.join(folder, source))
+        for name, scale, label, style, source in zip(spec["y"], scales, labels, styles, sources):
+            own = tables[source]
+            xo = xs if source == "" else own[spec["x"]] * spec.get("x_scale", 1.0)
+            ys = own[name] * scale
             if kind == "scatter":
-                ax.scatter(xs, ys, s=8, label=label)
+                ax.scatter(xo, ys, s=8, label=label)
             elif style:
-                ax.plot(xs, ys, style, label=label, linewidth=0.8)
+                ax.plot(xo, ys, style, label=label, linewidth=0.8)
             else:
-                ax.plot(xs, ys, label=label, linewidth=1.4)
+                ax.plot(xo, ys, label=label, linewidth=1.4)
     decorate(ax, spec)
+    if spec.get("symlog_y") is not None and kind in ("line", "scatter"):
+        symlog_axis(ax, spec["symlog_y"])
     handles, _ = ax.get_legend_handles_labels()
     if handles and (kind in ("heatmap", "campbell", "complex_plane") or len(spec["y"]) > 1
                     or spec.get("markers") or spec.get("vbands")):

@@ -104,6 +104,17 @@ TEST(PlotSpec, NewFieldsAreWrittenOnlyWhenSet) {
   EXPECT_EQ(set.at("categories").size(), 1u);
   EXPECT_EQ(set.at("overdamped_ratio").get<double>(), 0.7);
   EXPECT_EQ(set.at("y2").size(), 1u);
+  for (const char* key : {"y_csv", "facet", "facet_label", "facet_scale"}) {
+    EXPECT_FALSE(plain.contains(key)) << key;
+  }
+  p.y_csv = {"", "other.csv"};
+  p.facet = "load_torque_N_m";
+  p.facet_label = "T = {:g}";
+  const nlohmann::json faceted = p.ToJson();
+  EXPECT_EQ(faceted.at("y_csv").size(), 2u);
+  EXPECT_EQ(faceted.at("facet").get<std::string>(), "load_torque_N_m");
+  EXPECT_EQ(faceted.at("facet_label").get<std::string>(), "T = {:g}");
+  EXPECT_FALSE(faceted.contains("facet_scale")) << "1 is the default";
 }
 
 TEST(PlotOptions, VectorFormatIsSvgPdfOrNothing) {
@@ -118,12 +129,14 @@ TEST(PlotOptions, VectorFormatIsSvgPdfOrNothing) {
 }
 
 /// What the PNG holds of one colour (within `tolerance` per channel, 0..255): the fraction of
-/// all pixels, the fractions in the top and bottom halves of the image, and the first and last
-/// pixel column that has it, in the whole image and in its bottom half (-1 when none).
+/// all pixels, the fractions in the top and bottom halves of the image, the first and last
+/// pixel column that has it, in the whole image and in its bottom half, and its first and last
+/// pixel row (-1 when none).
 struct ColourStats {
   double fraction{-1}, top{-1}, bottom{-1};
   int first_column{-1}, last_column{-1};
   int bottom_first_column{-1}, bottom_last_column{-1};
+  int first_row{-1}, last_row{-1};
 };
 
 ColourStats Colour(const fs::path& png, int r, int g, int b, int tolerance = 2) {
@@ -133,15 +146,15 @@ ColourStats Colour(const fs::path& png, int r, int g, int b, int tolerance = 2) 
       << "a = (m.imread('" << png.string() << "')[:, :, :3] * 255).round(); "
       << "k = n.all(n.abs(a - n.array([" << r << "," << g << "," << b << "])) <= " << tolerance
       << ", axis=2); h = k.shape[0] // 2; c = n.nonzero(k.any(axis=0))[0]; "
-      << "b = n.nonzero(k[h:].any(axis=0))[0]; "
+      << "b = n.nonzero(k[h:].any(axis=0))[0]; r = n.nonzero(k.any(axis=1))[0]; "
       << "print(k.mean(), k[:h].mean(), k[h:].mean(), c.min() if c.size else -1, "
-      << "c.max() if c.size else -1, b.min() if b.size else -1, b.max() if b.size else -1)\" > "
-      << out.string();
+      << "c.max() if c.size else -1, b.min() if b.size else -1, b.max() if b.size else -1, "
+      << "r.min() if r.size else -1, r.max() if r.size else -1)\" > " << out.string();
   EXPECT_EQ(std::system(cmd.str().c_str()), 0);
   std::ifstream is(out);
   ColourStats s;
   is >> s.fraction >> s.top >> s.bottom >> s.first_column >> s.last_column >>
-      s.bottom_first_column >> s.bottom_last_column;
+      s.bottom_first_column >> s.bottom_last_column >> s.first_row >> s.last_row;
   return s;
 }
 
@@ -367,6 +380,235 @@ TEST(RenderPlots, ModeShapeHasBothPlanesWithStationsMarkedInEach) {
        {Colour(png, 0, 0, 0x80), Colour(png, 0xff, 0, 0xff), Colour(png, 0, 0x80, 0x80)}) {
     EXPECT_GT(s.top, 1e-4);
     EXPECT_GT(s.bottom, 1e-4);
+  }
+  fs::remove_all(dir);
+}
+
+// The full-box maps: one panel per load torque, stacked, on one diverging scale. The top panel
+// (torque 0) holds -2 and -1, the bottom one (torque 2500) -1 and +1: RdBu_r's blue end
+// (5, 48, 97) only on top, its red end (103, 0, 31) only below, and -1 the same colour in both
+// (TwoSlopeNorm over [-2, 1]: 0.25 of the map, (107, 172, 209)), which per-panel scales would
+// not give. A marker bound to the bottom panel (pure green) is drawn there only. The colour bar,
+// spanning both panels, holds each end colour over a few pixels only.
+TEST(RenderPlots, FacetedHeatmapDrawsOnePanelPerValueOnOneColourScale) {
+  const fs::path dir = testing::ScratchDir("design_plot_facets");
+  OutputDirectory out(dir.string());
+  CsvTable t;
+  t.columns = {"misalignment_rad", "load_torque_N_m", "speed_rad_s", "exponent"};
+  for (double torque : {0.0, 2500.0}) {
+    for (int im = 0; im < 3; ++im) {
+      for (int is = 0; is < 8; ++is) {
+        const double v = torque == 0.0 ? (is < 4 ? -2.0 : -1.0) : (is < 4 ? -1.0 : 1.0);
+        t.rows.push_back({0.05 * im, torque, 100.0 * (is + 1), v});
+      }
+    }
+  }
+  out.WriteTable("box.csv", t);
+  PlotSpec p;
+  p.kind = "heatmap";
+  p.file = "facets.png";
+  p.csv = "box.csv";
+  p.x = "speed_rad_s";
+  p.y = {"misalignment_rad", "exponent"};
+  p.y_scales = {180.0 / 3.14159, 1.0};
+  p.center = 0.0;
+  p.facet = "load_torque_N_m";
+  p.facet_label = "load torque {:g} N m";
+  p.markers = nlohmann::json::array(
+      {{{"x", 700.0}, {"y", 5.0}, {"facet", 2500.0}, {"color", "#00ff00"}, {"size", 14}}});
+  out.AddPlot(p);
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  const fs::path png = dir / "facets.png";
+  const ColourStats blue = Colour(png, 5, 48, 97);
+  const ColourStats red = Colour(png, 103, 0, 31);
+  const ColourStats minus_one = Colour(png, 107, 172, 209);
+  const ColourStats marker = Colour(png, 0, 255, 0, 10);
+  EXPECT_GT(blue.top, 0.1);
+  EXPECT_LT(blue.bottom, 0.02) << "no -2 cell in the bottom panel";
+  EXPECT_GT(red.bottom, 0.1);
+  EXPECT_LT(red.top, 0.02) << "no +1 cell in the top panel";
+  EXPECT_GT(minus_one.top, 0.1);
+  EXPECT_GT(minus_one.bottom, 0.1) << "-1 has one colour in both panels";
+  EXPECT_EQ(marker.top, 0.0);
+  EXPECT_GT(marker.bottom, 1e-4);
+  fs::remove_all(dir);
+}
+
+// The full-box maps mark their operating points: with mark_samples the cells of a 3 x 2 box
+// (all +1: RdBu_r's red end, 103, 0, 31) end at the outermost samples, so the corner sample
+// (1000 RPM, 0°; a green marker) sits on the red area's corner; in the plain map the cells are
+// centred on the samples and that sample lies a sixth of the map's width inside it (the first
+// cell spans 0..2000 of 0..6000).
+TEST(RenderPlots, HeatmapWithMarkedSamplesCoversTheSampledBoxOnly) {
+  const fs::path dir = testing::ScratchDir("design_plot_samples");
+  OutputDirectory out(dir.string());
+  CsvTable t;
+  t.columns = {"speed_rpm", "misalignment_deg", "v"};
+  for (double m : {0.0, 8.0}) {
+    for (double w : {1000.0, 3000.0, 5000.0}) t.rows.push_back({w, m, 1.0});
+  }
+  out.WriteTable("box.csv", t);
+  for (bool marked : {true, false}) {
+    PlotSpec p;
+    p.kind = "heatmap";
+    p.file = marked ? "marked.png" : "plain.png";
+    p.csv = "box.csv";
+    p.x = "speed_rpm";
+    p.y = {"misalignment_deg", "v"};
+    p.center = 0.0;
+    p.vmin = -1.0;
+    p.vmax = 1.0;
+    p.mark_samples = marked;
+    p.markers =
+        nlohmann::json::array({{{"x", 1000.0}, {"y", 0.0}, {"marker", "o"}, {"color", "#00ff00"}}});
+    out.AddPlot(p);
+  }
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  for (bool marked : {true, false}) {
+    const fs::path png = dir / (marked ? "marked.png" : "plain.png");
+    const ColourStats red = Colour(png, 103, 0, 31);
+    const ColourStats green = Colour(png, 0, 255, 0, 10);
+    ASSERT_GT(red.fraction, 0.1) << png;
+    ASSERT_GT(green.fraction, 0.0) << png;
+    const double column = 0.5 * (green.first_column + green.last_column);
+    const double row = 0.5 * (green.first_row + green.last_row);
+    const double width = red.last_column - red.first_column;
+    if (marked) {
+      EXPECT_NEAR(column, red.first_column, 3) << "the cells start at the first speed";
+      EXPECT_NEAR(row, red.last_row, 3) << "and at 0°, not below it";
+    } else {
+      EXPECT_NEAR(column - red.first_column, width / 6, 4);
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// The convergence plot's y axis: with symlog_y = 2, markers at -2, 0, 2 (magenta, cyan,
+// yellow) are equally spaced (the linear part) and so are 10, 100, 1000 (red, green, blue: one
+// per decade); with linscale 3 each half of the linear part is 3 / (1 - 1/10) decades long
+// (matplotlib's SymmetricalLogTransform), so the 0 -> 2 spacing is 5/3 of the 10 -> 1000 one. On a
+// linear axis 10 -> 100 is a tenth of 100 -> 1000 instead.
+TEST(RenderPlots, SymlogAxisIsLinearNearZeroAndLogarithmicBeyond) {
+  const fs::path dir = testing::ScratchDir("design_plot_symlog");
+  OutputDirectory out(dir.string());
+  CsvTable t;
+  t.columns = {"evaluation", "F"};
+  for (int k = 0; k <= 6; ++k) t.rows.push_back({1.0 * k, k < 3 ? -2.0 + 2.0 * k : 0.0});
+  t.rows.push_back({7.0, 1000.0});
+  out.WriteTable("history.csv", t);
+  const nlohmann::json markers =
+      nlohmann::json::array({{{"x", 0.0}, {"y", -2.0}, {"color", "#ff00ff"}},
+                             {{"x", 1.0}, {"y", 0.0}, {"color", "#00ffff"}},
+                             {{"x", 2.0}, {"y", 2.0}, {"color", "#ffff00"}},
+                             {{"x", 3.0}, {"y", 10.0}, {"color", "#ff0000"}},
+                             {{"x", 4.0}, {"y", 100.0}, {"color", "#00ff00"}},
+                             {{"x", 5.0}, {"y", 1000.0}, {"color", "#0000ff"}}});
+  for (bool symlog : {true, false}) {
+    PlotSpec p;
+    p.file = symlog ? "symlog.png" : "linear.png";
+    p.csv = "history.csv";
+    p.x = "evaluation";
+    p.y = {"F"};
+    p.styles = {"k."};
+    p.markers = markers;
+    if (symlog) p.symlog_y = 2.0;
+    out.AddPlot(p);
+  }
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  auto row = [&](const std::string& png, int r, int g, int b) {
+    const ColourStats s = Colour(dir / png, r, g, b, 10);
+    EXPECT_GE(s.first_row, 0) << png << " " << r << "," << g << "," << b;
+    return 0.5 * (s.first_row + s.last_row);
+  };
+  const double m2 = row("symlog.png", 255, 0, 255), z = row("symlog.png", 0, 255, 255);
+  const double p2 = row("symlog.png", 255, 255, 0), p10 = row("symlog.png", 255, 0, 0);
+  const double p100 = row("symlog.png", 0, 255, 0), p1000 = row("symlog.png", 0, 0, 255);
+  EXPECT_NEAR((z - p2) / (m2 - z), 1.0, 0.05);
+  EXPECT_NEAR((p10 - p100) / (p100 - p1000), 1.0, 0.05);
+  EXPECT_NEAR((z - p2) / (p10 - p1000), 5.0 / 3.0, 0.1);
+  const double l10 = row("linear.png", 255, 0, 0), l100 = row("linear.png", 0, 255, 0);
+  const double l1000 = row("linear.png", 0, 0, 255);
+  EXPECT_NEAR((l10 - l100) / (l100 - l1000), 0.1, 0.02);
+  fs::remove_all(dir);
+}
+
+// Two designs' sweeps on their own speeds in one line plot: a pure blue series (squares) from
+// the plot's table over x in [0, 1] and a pure red one from a second table (y_csv) over [2, 3].
+// Each spans its own columns, the same width, with a gap between; read from the main table instead,
+// the red series would lie on the blue one. Labels starting with "_" keep the legend (whose samples
+// would have both colours) out.
+TEST(RenderPlots, LineSeriesFromAnotherTableUsesItsOwnSamples) {
+  const fs::path dir = testing::ScratchDir("design_plot_y_csv");
+  OutputDirectory out(dir.string());
+  CsvTable a, b;
+  a.columns = b.columns = {"speed_rpm", "current_A"};
+  a.rows = {{0.0, 1.0}, {0.5, 1.2}, {1.0, 1.0}};
+  b.rows = {{2.0, 2.0}, {2.5, 1.8}, {3.0, 2.0}};
+  out.WriteTable("optimised.csv", a);
+  out.WriteTable("thesis.csv", b);
+  PlotSpec p;
+  p.file = "both.png";
+  p.csv = "optimised.csv";
+  p.x = "speed_rpm";
+  p.y = {"current_A", "current_A"};
+  p.y_csv = {"", "thesis.csv"};
+  p.styles = {"bs-", "rs-"};
+  p.labels = {"_optimised", "_thesis"};
+  out.AddPlot(p);
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  const fs::path png = dir / "both.png";
+  const ColourStats blue = Colour(png, 0, 0, 255, 10);
+  const ColourStats red = Colour(png, 255, 0, 0, 10);
+  ASSERT_GT(blue.fraction, 1e-4);
+  ASSERT_GT(red.fraction, 1e-4);
+  const int blue_width = blue.last_column - blue.first_column;
+  const int red_width = red.last_column - red.first_column;
+  EXPECT_GT(red.first_column, blue.last_column + blue_width / 2) << "red from its own table";
+  EXPECT_NEAR(red_width, blue_width, 6);
+  fs::remove_all(dir);
+}
+
+// Campbell diagram of modes without whirl columns (the pid_optimization closed loop has its
+// eigenvalues, not their eigenvectors): every branch drawn alike in purple (#9467bd), none in
+// the forward blue, backward red or the dotted "mixed" grey (#7f7f7f) it would otherwise claim
+// (a zero forward index); an
+// overdamped branch (ζ = 0.9 ≥ 0.7) is still left out, so only one purple line is drawn.
+TEST(RenderPlots, CampbellWithoutWhirlDrawsEveryBranchAlike) {
+  const fs::path dir = testing::ScratchDir("design_plot_campbell_plain");
+  OutputDirectory out(dir.string());
+  for (double zeta : {0.01, 0.9}) {
+    CsvTable t;
+    t.columns = {"speed_rad_s",         "mode1_frequency_Hz",  "mode2_frequency_Hz",
+                 "mode1_damping_ratio", "mode2_damping_ratio", "1x_Hz"};
+    for (int k = 0; k <= 50; ++k) {
+      const double w = 20.0 * k;
+      t.rows.push_back({w, 50 + 0.02 * w, 90 - 0.02 * w, 0.01, zeta, w / (2 * 3.14159)});
+    }
+    const std::string tag = zeta < 0.5 ? "damped" : "overdamped";
+    out.WriteTable(tag + ".csv", t);
+    PlotSpec p;
+    p.kind = "campbell";
+    p.file = tag + ".png";
+    p.csv = tag + ".csv";
+    p.x = "speed_rad_s";
+    p.y = {"mode1_frequency_Hz", "mode2_frequency_Hz"};
+    p.damping = {"mode1_damping_ratio", "mode2_damping_ratio"};
+    p.overdamped_ratio = 0.7;
+    p.orders = nlohmann::json::array({{{"column", "1x_Hz"}, {"label", "1×"}}});
+    out.AddPlot(p);
+  }
+  if (!Rendered(out)) GTEST_SKIP() << "matplotlib not available to /usr/bin/python3";
+  const fs::path damped = dir / "damped.png", overdamped = dir / "overdamped.png";
+  const double both = Colour(damped, 0x94, 0x67, 0xbd).fraction;
+  const double one = Colour(overdamped, 0x94, 0x67, 0xbd).fraction;
+  EXPECT_GT(both, 1e-3);
+  EXPECT_NEAR(one / both, 0.5, 0.15) << "the overdamped branch left out";
+  for (const fs::path& png : {damped, overdamped}) {
+    EXPECT_EQ(Colour(png, 0x1f, 0x77, 0xb4).fraction, 0.0) << png;
+    EXPECT_EQ(Colour(png, 0xd6, 0x27, 0x28).fraction, 0.0) << png;
+    // Anti-aliased text has a few pixels of this grey (1.5e-4); the two branches drawn as
+    // "mixed" give 1.1e-3.
+    EXPECT_LT(Colour(png, 0x7f, 0x7f, 0x7f).fraction, 4e-4) << png;
   }
   fs::remove_all(dir);
 }

@@ -79,6 +79,14 @@ nlohmann::json PlotSpec::ToJson() const {
   if (!y2.empty()) j["y2"] = y2;
   if (!y2label.empty()) j["y2label"] = y2label;
   if (!stations.empty()) j["stations"] = stations;
+  if (!y_csv.empty()) j["y_csv"] = y_csv;
+  if (mark_samples) j["mark_samples"] = true;
+  if (std::isfinite(symlog_y)) j["symlog_y"] = symlog_y;
+  if (!facet.empty()) {
+    j["facet"] = facet;
+    if (!facet_label.empty()) j["facet_label"] = facet_label;
+    if (facet_scale != 1.0) j["facet_scale"] = facet_scale;
+  }
   return j;
 }
 

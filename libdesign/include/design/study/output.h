@@ -78,6 +78,23 @@ struct PlotSpec {
   /// Mode shape: positions marked on the shaft axis, {"x": .., "kind": "bearing" | "amb" |
   /// "joint", "label": ..} in display units.
   nlohmann::json stations = nlohmann::json::array();
+  /// Line / scatter: the source CSV of each `y` column ("" = `csv`), each table with the `x`
+  /// column: series sampled at their own x (two designs' speed sweeps on one plot).
+  std::vector<std::string> y_csv;
+  /// Heatmap: one panel per distinct value of this column (stacked, one colour scale and bar),
+  /// titled by facet_label, a Python format template of the value × facet_scale (e.g.
+  /// "load torque {:g} N m"). A marker with a "facet" value (in the column's units) is drawn on
+  /// that panel only. Empty: one map of the whole table.
+  std::string facet;
+  std::string facet_label;  ///< see facet
+  double facet_scale{1.0};  ///< see facet
+  /// Heatmap: a dot at every sample and the outer cells ending at the outermost samples (the
+  /// map covers the sampled box, e.g. no negative misalignment beside a 0° row).
+  bool mark_samples{false};
+  /// Line / scatter: a symmetric-log y axis, linear within ±this value (most of the axis, with
+  /// plain ticks) and logarithmic beyond, so that a few huge values (unstable designs in a
+  /// convergence history) leave the rest readable; NaN = the axis as logy says.
+  double symlog_y{std::numeric_limits<double>::quiet_NaN()};
 
   nlohmann::json ToJson() const;
 };

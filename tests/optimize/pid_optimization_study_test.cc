@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -33,6 +34,8 @@
 #include <utility>
 #include <vector>
 
+#include "design/control/closed_loop.h"
+#include "design/control/closed_loop_modes.h"
 #include "design/control/frequency_response.h"
 #include "design/core/units.h"
 #include "design/robust/amb_imbalance.h"
@@ -164,6 +167,70 @@ TEST(PidOptimizationStudy, SmokeRunImprovesTheStartResumesWithoutWorkAndIsThread
     const robust::RobustStabilityResult rr = testing::ReportedFullBox(d, kin, op);
     EXPECT_EQ(rr.index, op["full_box"]["robust_stability_index_S"].get<double>());
     EXPECT_EQ(rr.worst_exponent_per_s, op["full_box"]["worst_exponent_per_s"].get<double>());
+  }
+
+  // convergence.csv is the rounds' journals: one row per evaluation, and the last best feasible
+  // F of each round is the F that round reports for its optimum (the best feasible point any
+  // start evaluated).
+  {
+    const Csv c = ReadCsv(dir / "one" / "convergence.csv");
+    EXPECT_EQ(c.rows.size(), r["evaluations"].get<std::size_t>());
+    for (const nlohmann::json& round : r["rounds"]) {
+      const std::string tag = "round" + std::to_string(round["round"].get<int>());
+      const std::size_t best = c.Column(tag + "_best_feasible_F");
+      double last = std::nan("");
+      for (const std::vector<double>& row : c.rows) {
+        if (!std::isnan(row[best])) last = row[best];
+      }
+      ASSERT_TRUE(round["feasible"].get<bool>()) << tag;
+      EXPECT_EQ(last, round["objective_F"].get<double>()) << tag;
+    }
+  }
+  // campbell_optimised.csv: each row holds exactly the optimum's nominal closed-loop modes
+  // (Im λ > 0) below the frequency cap at that speed, as the library gives them (3 × the top
+  // speed of 4815 RPM = 240.75 Hz without [frequency_placement]; checked below 240 Hz, clear
+  // of a mode that could sit on the cap), and the order lines are k Ω / 2π.
+  {
+    const Csv cb = ReadCsv(dir / "one" / "campbell_optimised.csv");
+    ASSERT_EQ(cb.rows.size(), 101u);
+    control::AxisControllerOptions c;
+    c.pid.kp_A_m = op["kp_A_m"];
+    c.pid.kd_A_s_m = op["kd_A_s_m"];
+    c.pid.ki_A_m_s = op["ki_A_m_s"];
+    const control::AmbFeedback fb = control::UniformFeedback(d.ambs(), c);
+    std::vector<std::size_t> frequency, damping;
+    for (std::size_t k = 0; k < cb.columns.size(); ++k) {
+      const std::string& name = cb.columns[k];
+      if (name.find("_frequency_Hz") != std::string::npos) frequency.push_back(k);
+      if (name.find("_damping_ratio") != std::string::npos) damping.push_back(k);
+    }
+    ASSERT_EQ(frequency.size(), damping.size());
+    ASSERT_GT(frequency.size(), 0u);
+    for (std::size_t s : {std::size_t{0}, std::size_t{37}, std::size_t{100}}) {
+      const std::vector<double>& row = cb.rows[s];
+      const double w = row[cb.Column("speed_rad_s")];
+      EXPECT_DOUBLE_EQ(row[cb.Column("1x_Hz")], w / kTwoPi);
+      EXPECT_DOUBLE_EQ(row[cb.Column("2x_Hz")], 2 * w / kTwoPi);
+      std::vector<std::pair<double, double>> table, library;
+      for (std::size_t k = 0; k < frequency.size(); ++k) {
+        if (!std::isnan(row[frequency[k]]) && row[frequency[k]] < 240.0) {
+          table.emplace_back(row[frequency[k]], row[damping[k]]);
+        }
+      }
+      for (const control::ClosedLoopMode& m :
+           control::ClosedLoopModes(control::AssembleClosedLoop(d.NominalPlant(w), fb))) {
+        if (m.eigenvalue.imag() > 0 && m.frequency_hz < 240.0) {
+          library.emplace_back(m.frequency_hz, m.damping_ratio);
+        }
+      }
+      std::sort(table.begin(), table.end());
+      std::sort(library.begin(), library.end());
+      ASSERT_EQ(table.size(), library.size()) << "speed " << w;
+      for (std::size_t k = 0; k < table.size(); ++k) {
+        EXPECT_NEAR(table[k].first, library[k].first, 1e-12 * library[k].first) << w;
+        EXPECT_NEAR(table[k].second, library[k].second, 1e-12) << w;
+      }
+    }
   }
 
   // Resume: nothing is evaluated again, and the answer is the same.

@@ -34,12 +34,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
+#include "design/control/closed_loop.h"
+#include "design/control/closed_loop_modes.h"
 #include "design/control/frequency_response.h"
 #include "design/control/levitation.h"
 #include "design/core/error.h"
@@ -345,6 +349,12 @@ class PidOptimizationStudy final : public PreparedStudy {
                        " rounds: the reported design is the best verified one, its margin the "
                        "full box's (raise [active_set] max_rounds or points_added)");
     }
+    // Plots of what the study computed above (files added; nothing above changes).
+    WriteConvergence(context, model, robust);
+    AddFullBoxMaps(context, ro.active_set.start_tag, thesis_box,
+                   ro.active_set.round_tag + std::to_string(chosen.round), chosen.round, best_box);
+    if (in_.criteria.imbalance) AddImbalancePlots(context, model, mt.sweep, mo.sweep);
+    WriteCampbell(context, at_opt, opt);
     const StudyStatus map = RunMap(context, model, final_set, thesis_box, thesis, opt);
     if (map.code != StudyStatus::Code::kComplete) return map;
     const double seconds =
@@ -483,6 +493,359 @@ class PidOptimizationStudy final : public PreparedStudy {
       }
     }
     return j;
+  }
+
+  /// convergence.csv and convergence.png: every evaluation of every round from the round's
+  /// journal (history_round<r>.jsonl, completion order), numbered through the run: F (the
+  /// scalar the driver minimised over that round's critical set), the normalised violation and
+  /// the best feasible F so far within the round; those two again per round as own columns (NaN
+  /// outside the round), so that the plot draws one series per round.
+  void WriteConvergence(RunContext& context, const PidStudyModel& model,
+                        const parametric::RobustDesignResult& robust) const {
+    // F and the violation depend on the objectives' scales and the constraints' bounds only,
+    // not on the critical set the problem is built on.
+    const optimize::Problem problem =
+        pid_optimization::MakeProblem(model, in_.space, robust.final_set, robust.x);
+    const double tolerance = optimize::DriverOptions{}.constraint_tolerance;  // the study's
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    CsvTable t;
+    t.comment =
+        "Every evaluation of every active-set round from history_round<r>.jsonl (completion "
+        "order): F = worst exponent / " +
+        Format(in_.criteria.exponent_scale_per_s) + " 1/s + " +
+        Format(in_.criteria.tie_break_weight) +
+        " x peak sensitivity on the round's critical set, the normalised constraint "
+        "violation, the best feasible F so far in the round (violation <= " +
+        Format(tolerance) + "); round<r>_* repeat F and the best for round r only (NaN elsewhere)";
+    t.columns = {"evaluation",  "round",         "worst_exponent_per_s", "peak_sensitivity",
+                 "objective_F", "max_violation", "best_feasible_F"};
+    const std::size_t first_round_column = t.columns.size();
+    for (const parametric::RobustRound& rr : robust.rounds) {
+      t.columns.push_back("round" + std::to_string(rr.round) + "_objective_F");
+      t.columns.push_back("round" + std::to_string(rr.round) + "_best_feasible_F");
+    }
+    auto number = [nan](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : nan; };
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < robust.rounds.size(); ++k) {
+      const int round = robust.rounds[k].round;
+      std::ifstream is(context.output().File(HistoryFile(round)));
+      double best = nan;
+      std::string line;
+      while (std::getline(is, line)) {
+        const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+        if (j.is_discarded() || !j.contains("x")) continue;  // the header, a torn last line
+        optimize::Evaluation e;
+        for (const nlohmann::json& v : j["objectives"]) e.objectives.push_back(number(v));
+        for (const nlohmann::json& v : j["constraints"]) e.constraints.push_back(number(v));
+        if (e.objectives.size() != problem.objectives.size() ||
+            e.constraints.size() != problem.constraints.size()) {
+          continue;
+        }
+        const double f = problem.ScalarObjective(e), violation = problem.MaxViolation(e);
+        if (std::isfinite(f) && violation <= tolerance && (std::isnan(best) || f < best)) best = f;
+        std::vector<double> row = {static_cast<double>(++n),
+                                   static_cast<double>(round),
+                                   e.objectives[0],
+                                   e.objectives[1],
+                                   f,
+                                   violation,
+                                   best};
+        row.resize(t.columns.size(), nan);
+        row[first_round_column + 2 * k] = f;
+        row[first_round_column + 2 * k + 1] = best;
+        t.rows.push_back(row);
+      }
+    }
+    context.output().WriteTable("convergence.csv", t);
+    // Linear around the best values (twice the largest |best F|), logarithmic beyond: an
+    // unstable design's F (exponent of order 1/s over σ = 0.01 1/s) would flatten the rest.
+    double largest_best = 0.0;
+    const std::size_t best_column = t.Column("best_feasible_F");
+    for (const std::vector<double>& row : t.rows) {
+      const double b = row[best_column];
+      if (std::isfinite(b)) largest_best = std::max(largest_best, std::abs(b));
+    }
+    PlotSpec p;
+    p.file = "convergence.png";
+    p.title = "Convergence per active-set round: F of every evaluation, best feasible so far";
+    p.csv = "convergence.csv";
+    p.x = "evaluation";
+    p.xlabel = "evaluation (all rounds, in completion order)";
+    p.ylabel = "F = worst exponent / σ + w × peak sensitivity";
+    p.symlog_y = largest_best > 0 ? 2 * largest_best : 1.0;
+    for (std::size_t k = 0; k < robust.rounds.size(); ++k) {
+      const std::string r = std::to_string(robust.rounds[k].round);
+      const std::string colour = "C" + std::to_string(k % 10);
+      p.y.push_back("round" + r + "_objective_F");
+      p.y.push_back("round" + r + "_best_feasible_F");
+      p.labels.push_back("round " + r + ": evaluated");
+      p.labels.push_back("round " + r + ": best feasible so far");
+      p.styles.push_back(colour + ".");
+      p.styles.push_back(colour + "-");
+    }
+    context.output().AddPlot(p);
+  }
+
+  /// The two full-box verifications the study reports (the start design's and the optimum's)
+  /// as speed × misalignment maps of max Re λ, one panel per load torque, on one diverging
+  /// colour scale centred on 0 (the sign is the verdict) shared by both, each worst point
+  /// starred. From the verifications' own tables (<tag>.csv).
+  void AddFullBoxMaps(RunContext& context, const std::string& thesis_tag, const FullBox& thesis,
+                      const std::string& optimum_tag, int optimum_round,
+                      const FullBox& optimum) const {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const FullBox* fb : {&thesis, &optimum}) {
+      for (double v : fb->exponents) {
+        if (!std::isfinite(v)) continue;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    }
+    // One side empty (every point stable, or every one unstable): the other side mirrored, so
+    // that the bar still reads from stable to unstable around 0.
+    if (hi <= 0.0) hi = -lo;
+    if (lo >= 0.0) lo = -hi;
+    auto add = [&](const std::string& tag, const std::string& who, const FullBox& fb,
+                   const std::string& file) {
+      PlotSpec p;
+      p.kind = "heatmap";
+      p.file = file;
+      p.title = "Full box, " + who + ": max Re λ per operating point (S = " + Format(fb.index) +
+                ", worst " + Format(fb.worst) + " 1/s)";
+      p.csv = tag + ".csv";
+      p.x = "speed_rad_s";
+      p.x_scale = kRadSToRpm;
+      p.y = {"misalignment_rad", "max_real_exponent_per_s"};
+      p.y_scales = {kRadToDeg, 1.0};
+      p.xlabel = "shaft speed [RPM]";
+      p.ylabel = "misalignment [°]";
+      p.clabel = "max Re λ [1/s] (> 0: unstable)";
+      p.center = 0.0;
+      if (std::isfinite(lo)) {
+        p.vmin = lo;
+        p.vmax = hi;
+      }
+      p.mark_samples = true;
+      p.facet = "load_torque_N_m";
+      p.facet_label = "load torque {:g} N·m";
+      // The worst point by its grid values (the table's own numbers, so the panel matches).
+      const robust::OperatingBox& box = fb.box;
+      const std::size_t c = box.CaseOf(fb.worst_point), nt = box.torques_N_m.size();
+      p.markers = nlohmann::json::array(
+          {{{"x", box.speeds_rad_s[fb.worst_point % box.speeds_rad_s.size()] * kRadSToRpm},
+            {"y", box.misalignments_rad[c / nt] * kRadToDeg},
+            {"facet", box.torques_N_m[c % nt]},
+            {"marker", "*"},
+            {"size", 13},
+            {"color", "gold"},
+            {"edge", "black"},
+            {"label", "worst point"}}});
+      context.output().AddPlot(p);
+    };
+    add(thesis_tag, "Table 4.5 design", thesis, "full_box_map_thesis.png");
+    add(optimum_tag, "optimised design (round " + std::to_string(optimum_round) + ")", optimum,
+        "full_box_map_optimised.png");
+  }
+
+  /// The synchronous AMB current and force of both designs vs speed at the reference imbalance
+  /// (imbalance_{optimised,thesis}.csv, each on its own speeds), with the control-current
+  /// limit and the force capacity as horizontal lines. One curve per AMB and design; both axes
+  /// of an AMB only where they differ (an isotropic rotor's orbits are circles: b2 = b3).
+  void AddImbalancePlots(RunContext& context, const PidStudyModel& model,
+                         const control::SynchronousSweepResult& thesis,
+                         const control::SynchronousSweepResult& optimum) const {
+    const std::vector<robust::AmbSite>& sites = model.imbalance_driveline().spec().ambs;
+    for (const bool current : {true, false}) {
+      // Axes 2k, 2k + 1 are AMB k's b2, b3 (AmbFeedback::axes).
+      bool circular = true;
+      for (const control::SynchronousSweepResult* r : {&thesis, &optimum}) {
+        const Eigen::MatrixXd& a = current ? r->current_amplitude_A : r->force_amplitude_N;
+        for (Eigen::Index k = 0; k + 1 < a.cols(); k += 2) {
+          const Eigen::ArrayXd b2 = a.col(k).array(), b3 = a.col(k + 1).array();
+          if (((b2 - b3).abs() > 1e-6 * b2.abs().max(b3.abs())).any()) circular = false;
+        }
+      }
+      PlotSpec p;
+      p.file = current ? "imbalance_current.png" : "imbalance_force.png";
+      p.title = std::string(current ? "AMB control current" : "AMB force") +
+                " at the reference imbalance (nominal loop), both designs";
+      p.csv = "imbalance_optimised.csv";
+      p.x = "speed_rpm";
+      p.xlabel = "shaft speed [RPM]";
+      p.ylabel = std::string(current ? "synchronous control current" : "synchronous force") +
+                 (circular ? ", b2 axis (= b3)" : "") + (current ? " [A]" : " [N]");
+      const std::string q = current ? "_current_A" : "_force_N";
+      for (const bool opt : {true, false}) {
+        for (std::size_t k = 0; k < sites.size(); ++k) {
+          for (const std::string axis : {"b2", "b3"}) {
+            if (circular && axis == "b3") continue;
+            p.y.push_back(sites[k].name + "_" + axis + q);
+            p.y_csv.push_back(opt ? "" : "imbalance_thesis.csv");
+            p.labels.push_back(sites[k].name + (circular ? "" : " " + axis) +
+                               (opt ? ", optimised" : ", Table 4.5"));
+            const bool b3 = axis == "b3";
+            p.styles.push_back("C" + std::to_string(k % 10) +
+                               (opt ? (b3 ? "-." : "-") : (b3 ? ":" : "--")));
+          }
+        }
+      }
+      // One line per distinct limit (the AMBs of a driveline usually share theirs).
+      std::vector<double> limits;
+      for (const control::AmbPeak& a : optimum.ambs) {
+        const double v = current ? a.current_limit_A : a.force_limit_N;
+        if (std::isfinite(v) && std::find(limits.begin(), limits.end(), v) == limits.end()) {
+          limits.push_back(v);
+        }
+      }
+      for (double v : limits) {
+        p.hlines.push_back({{"value", v},
+                            {"label", (current ? "control-current limit " : "force capacity ") +
+                                          Format(v) + (current ? " A" : " N")},
+                            {"color", "black"},
+                            {"style", "--"},
+                            {"width", 1.0}});
+      }
+      context.output().AddPlot(p);
+    }
+  }
+
+  /// campbell_optimised.csv and .png: the damped natural frequencies of the optimum's nominal
+  /// closed loop (zero torque and misalignment: NcvAmbDriveline::NominalPlant under the design's
+  /// feedback, the loop the frequency placement judges) at 101 speeds from 0 to the top of the
+  /// box and of the operating band. Modes are the eigenvalues with Im λ > 0 (ClosedLoopModes),
+  /// followed from speed to speed by the nearest eigenvalue (greedy, relative distance < 0.5);
+  /// branches above the frequency cap at every speed are left out of the table. No whirl
+  /// direction: the modes come without eigenvectors.
+  void WriteCampbell(RunContext& context, const PlacedDriveline& placed,
+                     const control::AxisControllerOptions& c) const {
+    const robust::NcvAmbDriveline& d = *placed.driveline;
+    const control::AmbFeedback fb = control::UniformFeedback(d.ambs(), c);
+    const control::FrequencyPlacementOptions& fp = in_.criteria.placement_options;
+    const double band_lo = fp.operating_speed_rad_s * (1 - fp.band_fraction);
+    const double band_hi = fp.operating_speed_rad_s * (1 + fp.band_fraction);
+    const bool band = in_.criteria.placement;
+    const double top =
+        band ? std::max(in_.box.speeds_rad_s.back(), band_hi) : in_.box.speeds_rad_s.back();
+    const int max_order = *std::max_element(fp.orders.begin(), fp.orders.end());
+    const double cap_hz =
+        fp.max_frequency_hz > 0 ? fp.max_frequency_hz : (max_order + 1) * top / (2 * kPi);
+    constexpr int kSpeeds = 101;
+    constexpr double kOverdampedRatio = 0.7;  // as the rotordynamics Campbell
+    const std::complex<double> none(std::numeric_limits<double>::quiet_NaN(), 0.0);
+    std::vector<double> speeds(kSpeeds);
+    std::vector<std::vector<std::complex<double>>> branches;  // [branch][speed]
+    for (int s = 0; s < kSpeeds; ++s) {
+      speeds[s] = s == kSpeeds - 1 ? top : top * s / (kSpeeds - 1);
+      std::vector<std::complex<double>> now;
+      for (const control::ClosedLoopMode& m :
+           control::ClosedLoopModes(control::AssembleClosedLoop(d.NominalPlant(speeds[s]), fb))) {
+        if (m.eigenvalue.imag() > 0) now.push_back(m.eigenvalue);
+      }
+      // Greedy nearest matching of the live branches to the modes at this speed.
+      struct Pair {
+        double distance;
+        std::size_t branch, mode;
+      };
+      std::vector<Pair> pairs;
+      for (std::size_t b = 0; b < branches.size(); ++b) {
+        const std::complex<double> last = branches[b][s - 1];
+        if (std::isnan(last.real())) continue;
+        for (std::size_t m = 0; m < now.size(); ++m) {
+          const double dist = std::abs(now[m] - last) / std::max(std::abs(last), 1.0);
+          if (dist < 0.5) pairs.push_back({dist, b, m});
+        }
+      }
+      std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+        return a.distance < b.distance ||
+               (a.distance == b.distance &&
+                (a.branch < b.branch || (a.branch == b.branch && a.mode < b.mode)));
+      });
+      std::vector<bool> taken_branch(branches.size(), false), taken_mode(now.size(), false);
+      for (const Pair& q : pairs) {
+        if (taken_branch[q.branch] || taken_mode[q.mode]) continue;
+        taken_branch[q.branch] = taken_mode[q.mode] = true;
+        branches[q.branch].push_back(now[q.mode]);
+      }
+      for (std::size_t b = 0; b < taken_branch.size(); ++b) {
+        if (!taken_branch[b]) branches[b].push_back(none);
+      }
+      for (std::size_t m = 0; m < now.size(); ++m) {
+        if (taken_mode[m]) continue;
+        branches.emplace_back(static_cast<std::size_t>(s), none);
+        branches.back().push_back(now[m]);
+      }
+    }
+    // The branches below the cap somewhere, by their lowest frequency.
+    auto hz = [](std::complex<double> l) { return l.imag() / (2 * kPi); };
+    std::vector<std::pair<double, std::size_t>> kept;
+    for (std::size_t b = 0; b < branches.size(); ++b) {
+      double lowest = std::numeric_limits<double>::infinity();
+      for (std::complex<double> l : branches[b]) {
+        if (!std::isnan(l.real())) lowest = std::min(lowest, hz(l));
+      }
+      if (lowest <= cap_hz) kept.emplace_back(lowest, b);
+    }
+    std::sort(kept.begin(), kept.end());
+    CsvTable t;
+    t.comment =
+        "Campbell diagram of the optimised design's nominal closed loop (zero torque and "
+        "misalignment), kp = " +
+        Format(c.pid.kp_A_m) + " A/m, kd = " + Format(c.pid.kd_A_s_m) +
+        " A s/m: damped natural frequency |Im λ|/2π and damping ratio of every mode (Im λ > 0) "
+        "that comes below " +
+        Format(cap_hz) +
+        " Hz, followed between speeds by the nearest eigenvalue; NaN where a branch does not "
+        "exist (a pair that is real there); whirl direction not resolved";
+    t.columns = {"speed_rad_s"};
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      t.columns.push_back("mode" + std::to_string(k + 1) + "_frequency_Hz");
+    }
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      t.columns.push_back("mode" + std::to_string(k + 1) + "_damping_ratio");
+    }
+    for (int k : fp.orders) t.columns.push_back(std::to_string(k) + "x_Hz");
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (int s = 0; s < kSpeeds; ++s) {
+      std::vector<double> row = {speeds[s]};
+      for (const auto& [lowest, b] : kept) {
+        const std::complex<double> l = branches[b][s];
+        row.push_back(std::isnan(l.real()) ? nan : hz(l));
+      }
+      for (const auto& [lowest, b] : kept) {
+        const std::complex<double> l = branches[b][s];
+        row.push_back(std::isnan(l.real()) ? nan : -l.real() / std::abs(l));
+      }
+      for (int k : fp.orders) row.push_back(k * speeds[s] / (2 * kPi));
+      t.rows.push_back(row);
+    }
+    context.output().WriteTable("campbell_optimised.csv", t);
+    PlotSpec p;
+    p.kind = "campbell";
+    p.file = "campbell_optimised.png";
+    p.title = "Campbell diagram of the optimum, nominal closed loop (ζ ≥ " +
+              Format(kOverdampedRatio) + " left out)";
+    p.csv = "campbell_optimised.csv";
+    p.x = "speed_rad_s";
+    p.x_scale = kRadSToRpm;
+    p.xlabel = "shaft speed [RPM]";
+    p.ylabel = "damped natural frequency [Hz]";
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      p.y.push_back("mode" + std::to_string(k + 1) + "_frequency_Hz");
+      p.damping.push_back("mode" + std::to_string(k + 1) + "_damping_ratio");
+    }
+    p.overdamped_ratio = kOverdampedRatio;
+    for (int k : fp.orders) {
+      p.orders.push_back(
+          {{"column", std::to_string(k) + "x_Hz"}, {"label", std::to_string(k) + "×"}});
+    }
+    const double lo = band ? band_lo : in_.box.speeds_rad_s.front();
+    const double hi = band ? band_hi : in_.box.speeds_rad_s.back();
+    p.vbands.push_back({{"lo", lo * kRadSToRpm},
+                        {"hi", hi * kRadSToRpm},
+                        {"label", std::string(band ? "operating band " : "box speeds ") +
+                                      Format(std::round(lo * kRadSToRpm)) + "–" +
+                                      Format(std::round(hi * kRadSToRpm)) + " RPM"}});
+    context.output().AddPlot(p);
   }
 
   /// The imbalance sweep of a design as a table: per speed, |i| and |F| of every AMB axis.

@@ -557,13 +557,18 @@ class PidOptimizationStudy final : public PreparedStudy {
       }
     }
     context.output().WriteTable("convergence.csv", t);
-    // Linear around the best values (twice the largest |best F|), logarithmic beyond: an
-    // unstable design's F (exponent of order 1/s over σ = 0.01 1/s) would flatten the rest.
+    // Linear around the rounds' final best values (within twice the largest |best F| a round
+    // ends with), logarithmic beyond: an unstable design's F (an exponent of order 1/s over
+    // σ = 0.01 1/s, the start design's too when it is not stable on the set) would flatten the
+    // rest.
     double largest_best = 0.0;
-    const std::size_t best_column = t.Column("best_feasible_F");
-    for (const std::vector<double>& row : t.rows) {
-      const double b = row[best_column];
-      if (std::isfinite(b)) largest_best = std::max(largest_best, std::abs(b));
+    for (std::size_t k = 0; k < robust.rounds.size(); ++k) {
+      double last = nan;
+      for (const std::vector<double>& row : t.rows) {
+        const double b = row[first_round_column + 2 * k + 1];
+        if (!std::isnan(b)) last = b;
+      }
+      if (std::isfinite(last)) largest_best = std::max(largest_best, std::abs(last));
     }
     PlotSpec p;
     p.file = "convergence.png";
@@ -702,6 +707,7 @@ class PidOptimizationStudy final : public PreparedStudy {
                             {"label", (current ? "control-current limit " : "force capacity ") +
                                           Format(v) + (current ? " A" : " N")},
                             {"color", "black"},
+                            {"label_at", "left"},  // the curves peak at the right
                             {"style", "--"},
                             {"width", 1.0}});
       }

@@ -102,6 +102,16 @@ TEST_F(Config1FloquetStudy, BaselineEqualsTheBuiltInModelAndTheOptimumImprovesOn
   const double best = j["optimum"]["worst_floquet_exponent_per_s"]["value"].get<double>();
   EXPECT_LT(best, base);
   EXPECT_GE(j["optimum"]["levitation_margin"]["value"].get<double>(), 1.2 - 1e-9);
+  // The torsion floor is reported, and the objective_at_floor warning fires exactly when the
+  // optimum sits within 5 % of it.
+  ASSERT_TRUE(j.contains("torsion_floor_per_s"));
+  const double floor = j["torsion_floor_per_s"].get<double>();
+  EXPECT_LT(floor, 0.0);
+  const nlohmann::json all = nlohmann::json::parse(ReadText(r.results_json));
+  bool flagged = false;
+  for (const nlohmann::json& w : all["warnings"])
+    flagged = flagged || w["code"] == "objective_at_floor";
+  EXPECT_EQ(flagged, std::abs(best - floor) <= 0.05 * std::abs(floor)) << best << " vs " << floor;
 }
 
 TEST_F(Config1FloquetStudy, AFloquetEvaluatorWithoutTheChainOrTheBoxIsRefusedAtItsKey) {
@@ -126,6 +136,32 @@ TEST_F(Config1FloquetStudy, AFloquetEvaluatorWithoutTheChainOrTheBoxIsRefusedAtI
   const auto law = error_of(Edited(
       dir_ / "c", {{"modes = 20", "modes = 20\nbending_stiffness_percent_per_degF = -0.1"}}));
   EXPECT_NE(law.second.find("bending_stiffness_percent_per_degF"), std::string::npos) << law.second;
+}
+
+// The shipped joint (kp, kd, w_eff) study reads; an AVC evaluator over a box with a standing
+// speed is refused at its key.
+TEST_F(Config1FloquetStudy, TheJointAvcStudyValidatesAndAStandingSpeedIsRefused) {
+  const std::string avc = std::string(DESIGN_SOURCE_DIR) + "/studies/design/config1_avc_pid.toml";
+  EXPECT_NO_THROW(ValidateStudyFile(BuiltinStudies(), avc));
+  std::string text = ReadText(avc);
+  const std::string from = "speed_rpm = [3000, 4000, 4815]";
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "speed_rpm = [0, 4815]");
+  const std::string inc = "include = [\"config1_floquet_pid.toml\"]";
+  text.replace(text.find(inc), inc.size(),
+               "include = [\"" + std::string(DESIGN_SOURCE_DIR) +
+                   "/studies/design/config1_floquet_pid.toml\"]");
+  fs::create_directories(dir_);
+  const fs::path file = dir_ / "avc.toml";
+  std::ofstream(file) << text;
+  try {
+    ValidateStudyFile(BuiltinStudies(), file.string());
+    ADD_FAILURE() << "a standing speed must be refused for the AVC evaluators";
+  } catch (const StudyFileError& e) {
+    EXPECT_EQ(e.key_path(), "objective.evaluator") << e.what();
+    EXPECT_NE(std::string(e.what()).find("speeds > 0"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -20,6 +20,8 @@
 #include "design/parametric/design_problem.h"
 #include "design/parametric/driveline.h"
 #include "design/parametric/evaluators.h"
+#include "design/robust/amb_imbalance.h"
+#include "design/robust/avc_box.h"
 #include "design/robust/robust_stability.h"
 
 namespace design::parametric {
@@ -137,6 +139,40 @@ TEST(FloquetEvaluators, ADrivelineWithoutJointsOrABoxIsRefused) {
   std::string why;
   EXPECT_FALSE(own_temperature.IsValid(&why));
   EXPECT_NE(why.find("temperature"), std::string::npos) << why;
+}
+
+// The AVC evaluators against robust::EvaluateAvcOverBox on the built-in 9-mode model.
+TEST(FloquetEvaluators, AvcEvaluatorsEqualTheRobustLibrary) {
+  Design d = ConfigurationOne();
+  d.avc = {1.0, 1e-9};
+  EvaluatorSettings s = CoarseBox();
+  s.robust.box.speeds_rad_s = {3000 * units::kRpmToRadPerS, 4815 * units::kRpmToRadPerS};
+  s.avc.harmonic.num_harmonics = 2;
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  const std::vector<NamedValue> v =
+      EvaluateAll(d,
+                  {"avc_robust_convergence", "avc_worst_rms_vibration_m", "avc_worst_rms_current_A",
+                   "avc_worst_peak_current_A"},
+                  registry, s);
+  for (const NamedValue& x : v) ASSERT_TRUE(x.value.ok) << x.name << ": " << x.value.message;
+
+  const robust::NcvAmbDriveline model(NineModes());
+  robust::AvcBoxOptions o = s.avc;
+  o.weights = {d.avc};
+  const robust::AvcBoxResult ref = robust::EvaluateAvcOverBox(
+      model, robust::ComputeBoxKinematics(model, s.robust.box),
+      control::UniformFeedback(model.ambs(), control::AxisControllerOptions{}),
+      robust::ReferenceExcitation(model.fe_model(), s.imbalance), o, {2});
+  EXPECT_DOUBLE_EQ(v[0].value.value, ref.sigma[0]);
+  EXPECT_DOUBLE_EQ(v[1].value.value, ref.worst_rms_vibration_m[0]);
+  EXPECT_DOUBLE_EQ(v[2].value.value, ref.worst_rms_current_A[0]);
+  EXPECT_DOUBLE_EQ(v[3].value.value, ref.worst_peak_current_A[0]);
+
+  Design weak = d;
+  weak.driveline.controller.pid.kp_A_m = 1000;
+  const std::vector<NamedValue> u = EvaluateAll(weak, {"avc_robust_convergence"}, registry, s);
+  EXPECT_FALSE(u[0].value.ok);
+  EXPECT_NE(u[0].value.message.find("no steady state"), std::string::npos) << u[0].value.message;
 }
 
 TEST(FloquetEvaluators, ASegmentLengthIsNotAVariableOfADrivelineWithJoints) {

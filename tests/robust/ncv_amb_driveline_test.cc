@@ -10,6 +10,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <limits>
 #include <set>
 
 #include "design/control/closed_loop_modes.h"
@@ -471,6 +472,30 @@ TEST(RobustStability, TracedIntervalEndsAreRobustAndBracketed) {
     EXPECT_EQ(one[r].kd_intervals_A_s_m, rows[r].kd_intervals_A_s_m);
     EXPECT_EQ(one[r].points_evaluated, rows[r].points_evaluated);
   }
+}
+
+// The torsion floor (TorsionDecayFloor of NominalModalSummary) is an eigenvalue of the nominal
+// closed loop assembled here from NominalPlant(0) (an independent eigen-solve of E⁻¹A), and for
+// Configuration I it is −0.0509 1/s, 2 % from the −0.0501 both optima sit on over their boxes.
+TEST(NcvAmbDriveline, TorsionFloorIsAnEigenvalueOfTheNominalLoop) {
+  NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+  spec.torsion_damping_ratio = 0.002;  // as the shipped Configuration I studies
+  const NcvAmbDriveline d(spec);
+  const control::AmbFeedback fb =
+      control::UniformFeedback(d.ambs(), control::AxisControllerOptions{});
+  const double floor = TorsionDecayFloor(NominalModalSummary(d, fb));
+  const control::ClosedLoop loop = control::AssembleClosedLoop(d.NominalPlant(0.0), fb);
+  const Eigen::VectorXcd ev = Eigen::MatrixXd(loop.E.partialPivLu().solve(loop.A)).eigenvalues();
+  double nearest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < ev.size(); ++i) {
+    nearest = std::min(nearest, std::abs(ev(i).real() - floor));
+  }
+  std::cout << "[ achieved ] torsion floor " << floor << " 1/s\n";
+  EXPECT_LT(nearest, 1e-9 * std::abs(floor));
+  EXPECT_NEAR(floor, -0.0509, 5e-4);
+  // The Configuration I optima sit at -0.0501 over their boxes (the mode at 5000 RPM and 8 deg):
+  // within 2 % of the nominal floor.
+  EXPECT_TRUE(std::isinf(TorsionDecayFloor({})));
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ constexpr KindInfo kKinds[] = {
     {VariableKind::kDerivativeGain, "kd", "A s/m"},
     {VariableKind::kIntegralGain, "ki", "A/(m s)"},
     {VariableKind::kDerivativeRolloff, "derivative_rolloff", "Hz"},
-    {VariableKind::kAvcEffortWeight, "avc_effort_weight", ""},
+    {VariableKind::kAvcEffortWeight, "avc_effort_weight", "m2/A2"},
     {VariableKind::kAvcPerformanceWeight, "avc_performance_weight", ""},
     {VariableKind::kSegmentLength, "segment_length", "m"},
 };
@@ -313,8 +313,10 @@ void CheckVariables(const Design& design, const std::vector<DesignVariable>& var
       case VariableKind::kIntegralGain:
       case VariableKind::kDerivativeRolloff:
       case VariableKind::kAvcEffortWeight:
-      case VariableKind::kAvcPerformanceWeight:
         if (v.lower < 0) Throw(v, "lower = " + Str(v.lower) + ": allowed [0, inf)");
+        break;
+      case VariableKind::kAvcPerformanceWeight:
+        if (!(v.lower > 0)) Throw(v, "lower = " + Str(v.lower) + ": allowed (0, inf)");
         break;
       case VariableKind::kAmbPosition:
       case VariableKind::kSensorOffset:

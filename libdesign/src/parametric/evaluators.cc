@@ -320,6 +320,47 @@ BoxStability RobustOverBox(const Design& d, const EvaluatorSettings& s) {
   return out;
 }
 
+// The MHAVC over settings.robust's box at every temperature of the settings' axis (one model
+// per δT), under the design's PID chain and AVC weights; the points of every temperature
+// summarised together.
+robust::AvcBoxResult AvcOverBox(const Design& d, const EvaluatorSettings& s) {
+  DESIGN_THROW_UNLESS(!s.robust.box.speeds_rad_s.empty(),
+                      "the AVC evaluators need the uncertainty box (settings.robust.box)");
+  robust::AvcBoxOptions options = s.avc;
+  options.weights = {d.avc};
+  std::vector<robust::AvcPoint> points;
+  for (double dT : s.temperature_deviations_K) {
+    const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, dT));
+    const robust::AvcBoxResult r = robust::EvaluateAvcOverBox(
+        model, robust::ComputeBoxKinematics(model, s.robust.box, parallel::Parallelism::None()),
+        control::UniformFeedback(model.ambs(), d.driveline.controller),
+        robust::ReferenceExcitation(model.fe_model(), s.imbalance), options,
+        parallel::Parallelism::None());
+    points.insert(points.end(), r.points.begin(), r.points.end());
+  }
+  return robust::SummarizeAvc(std::move(points), 1);
+}
+
+EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, int which) {
+  const robust::AvcBoxResult r = AvcOverBox(d, s);
+  if (r.unsteady_points > 0) {
+    return Failed(std::to_string(r.unsteady_points) + " of " + std::to_string(r.points.size()) +
+                  " operating points have no steady state (the PID loop is not stable there)");
+  }
+  const std::string where =
+      std::to_string(r.points.size()) + " operating points, sigma = " + Str(r.sigma[0]);
+  switch (which) {
+    case 0:
+      return Ok(r.sigma[0], where);
+    case 1:
+      return Ok(r.worst_rms_vibration_m[0], where);
+    case 2:
+      return Ok(r.worst_rms_current_A[0], where);
+    default:
+      return Ok(r.worst_peak_current_A[0], where);
+  }
+}
+
 EvaluatorValue FrequencySeparation(const Design& d, const EvaluatorSettings& s) {
   const FeLoop fe = BuildFeLoop(d, 0.0);
   const control::FrequencyPlacementResult r =
@@ -374,6 +415,7 @@ bool EvaluatorSettings::IsValid(std::string* error) const {
     if (!robust.refinement.IsValid(&sub)) return fail("robust.refinement: " + sub);
   }
   if (!frequency_placement.IsValid(&sub)) return fail("frequency_placement." + sub);
+  if (!avc.harmonic.IsValid(&sub)) return fail("avc.harmonic." + sub);
   if (!imbalance_sweep.speeds_rad_s.empty() && !imbalance_sweep.IsValid(&sub)) {
     return fail("imbalance_sweep." + sub);
   }
@@ -524,6 +566,20 @@ EvaluatorRegistry BuiltinEvaluators() {
            const BoxStability b = RobustOverBox(d, s);
            return Ok(b.worst_exponent_per_s, b.worst_where);
          }});
+  r.Add({"avc_robust_convergence", "",
+         "sigma of Eq. 4.33: largest MHAVC convergence metric rho(Lambda) over the uncertainty "
+         "box under the design's AVC weights (< 1 converges everywhere)",
+         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, 0); }});
+  r.Add({"avc_worst_rms_vibration_m", "m",
+         "worst converged overall RMS shaft vibration at the AMB sensors over the box (PID + "
+         "MHAVC, Eq. 4.34)",
+         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, 1); }});
+  r.Add({"avc_worst_rms_current_A", "A",
+         "worst converged overall RMS AMB control current over the box (Eq. 4.34)",
+         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, 2); }});
+  r.Add({"avc_worst_peak_current_A", "A",
+         "worst converged peak AMB control current over the box (Eq. 4.35)",
+         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, 3); }});
   return r;
 }
 

@@ -576,4 +576,15 @@ std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
   return out;
 }
 
+double TorsionDecayFloor(const std::vector<NominalMode>& modes) {
+  double floor = -std::numeric_limits<double>::infinity();
+  for (const NominalMode& m : modes) {
+    if (m.kind != "torsion") continue;
+    const double z = m.damping_ratio;
+    const double wn = 2 * units::kPi * m.frequency_hz / std::sqrt(std::max(1e-300, 1 - z * z));
+    floor = std::max(floor, -z * wn);
+  }
+  return floor;
+}
+
 }  // namespace design::robust

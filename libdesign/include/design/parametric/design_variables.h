@@ -19,6 +19,7 @@
 
 #include "design/optimize/design_space.h"
 #include "design/parametric/driveline.h"
+#include "design/robust/harmonic_response.h"
 
 namespace design::parametric {
 
@@ -35,7 +36,7 @@ enum class VariableKind {
   kDerivativeGain,        ///< k_d of every axis [A·s/m]
   kIntegralGain,          ///< k_I of every axis [A/(m·s)]
   kDerivativeRolloff,     ///< derivative roll-off corner of every axis [Hz]
-  kAvcEffortWeight,       ///< w_eff of the adaptive vibration control (Eq. 4.22) [-]
+  kAvcEffortWeight,       ///< w_eff of the adaptive vibration control (Eq. 4.23) [m²/A²]
   kAvcPerformanceWeight,  ///< w_perf of the adaptive vibration control [-]
   /// Length of a rotating segment [m]: the segments after it and everything on them (and on
   /// its far end) move with its far end; stations inside it keep their positions. Only for
@@ -79,10 +80,7 @@ struct PlacementLimits {
 };
 
 /// The AVC weights of a design (used by the adaptive-vibration-control evaluators).
-struct AvcWeights {
-  double effort{0.0};       ///< w_eff [-], ≥ 0
-  double performance{1.0};  ///< w_perf [-], ≥ 0
-};
+using AvcWeights = robust::AvcWeights;
 
 /// A resolved design point: the driveline it describes and its AVC weights.
 struct Design {

@@ -19,6 +19,7 @@
 #include "design/floquet/floquet.h"
 #include "design/parametric/design_variables.h"
 #include "design/robust/amb_imbalance.h"
+#include "design/robust/avc_box.h"
 #include "design/robust/robust_stability.h"
 #include "design/section/torsional_buckling.h"
 
@@ -78,6 +79,12 @@ struct EvaluatorSettings {
   control::FrequencyPlacementOptions frequency_placement{};
   /// robust_stability_index, worst_floquet_exponent_per_s: the box and the Floquet options.
   RobustStabilitySettings robust{};
+  /// The AVC evaluators (avc_robust_convergence, avc_worst_rms_vibration_m,
+  /// avc_worst_rms_current_A, avc_worst_peak_current_A): the harmonic truncation, the stability
+  /// check and the estimate; the box is robust.box (speeds > 0, not refined), the disturbance
+  /// `imbalance` plus the NCV forcing, the weights the design's (Design::avc; `weights` here is
+  /// ignored).
+  robust::AvcBoxOptions avc{};
 
   /// Names the bad field in `error`.
   bool IsValid(std::string* error) const;
@@ -136,7 +143,13 @@ class EvaluatorRegistry {
 ///  - worst_floquet_exponent_per_s: the largest max Re λ over the same box [1/s] (< 0: robustly
 ///    stable; the smooth margin of the Configuration I optimisation).
 ///  Both need the driveline's NCV couplings; each evaluates the whole box (points in sequence:
-///  a driver's parallelism is over its starts), so a problem using both pays twice.
+///  a driver's parallelism is over its starts), so a problem using both pays twice;
+///  - avc_robust_convergence: σ of Eq. 4.33, the largest MHAVC convergence metric ρ(Λ) over the
+///    box under the design's AVC weights (robust::EvaluateAvcOverBox; < 1: the MHAVC converges
+///    everywhere; fails where a point has no steady state) [-];
+///  - avc_worst_rms_vibration_m, avc_worst_rms_current_A, avc_worst_peak_current_A: the worst
+///    converged overall RMS vibration, RMS and peak control current over the box (Eq.
+///    4.34–4.35; meaningful where σ < 1) [m], [A], [A]. Each of the four evaluates the box.
 EvaluatorRegistry BuiltinEvaluators();
 
 /// The AMBs of `driveline` seen as linear bearings at their actuator planes: the collocated PD

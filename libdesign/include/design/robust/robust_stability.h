@@ -267,4 +267,11 @@ struct NominalMode {
 std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
                                              const control::AmbFeedback& feedback);
 
+/// The floor a robust margin cannot go below by the AMB feedback: the largest Re λ = −ζω of the
+/// nominal torsion modes of `modes` (NominalModalSummary), which the AMBs do not see without
+/// misalignment (Configuration I: the torsion mode on the load inertia, −0.0501 s⁻¹). A worst
+/// Floquet exponent at this value measures that mode's damping, not the design. −inf if there is
+/// no torsion mode [1/s].
+double TorsionDecayFloor(const std::vector<NominalMode>& modes);
+
 }  // namespace design::robust

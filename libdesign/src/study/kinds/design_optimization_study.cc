@@ -44,6 +44,8 @@ const Unit& FileUnit(VariableKind k) {
       return unit::kAmpPerMetreSecond;
     case VariableKind::kDerivativeRolloff:
       return unit::kHertz;
+    case VariableKind::kAvcEffortWeight:
+      return unit::kSquareMicrometrePerSquareAmpere;  // the thesis's Ch. 4 unit
     default:
       return unit::kDimensionless;
   }
@@ -221,6 +223,25 @@ class DesignOptimizationStudy final : public PreparedStudy {
     for (const parametric::NamedValue& v : s.at_best) {
       if (v.value.message.find("end of the frequency grid") != std::string::npos) {
         context.Warn("peak_at_grid_end", v.name + " at the optimum: " + v.value.message);
+      }
+    }
+    // A worst Floquet exponent at the nominal torsion modes' decay rate measures that mode's
+    // damping (which AMB variables do not move), not the design: report the floor beside it.
+    for (const parametric::NamedValue& v : s.at_best) {
+      if (v.name != "worst_floquet_exponent_per_s" || !v.value.ok || !s.best.driveline.ncv) {
+        continue;
+      }
+      const robust::NcvAmbDriveline model(parametric::NcvSpecAt(s.best.driveline));
+      const double floor = robust::TorsionDecayFloor(robust::NominalModalSummary(
+          model, control::UniformFeedback(model.ambs(), s.best.driveline.controller)));
+      j["torsion_floor_per_s"] = floor;
+      if (std::isfinite(floor) && std::abs(v.value.value - floor) <= 0.05 * std::abs(floor)) {
+        context.Warn("objective_at_floor",
+                     "the optimum's worst Floquet exponent " + std::to_string(v.value.value) +
+                         " 1/s is within 5 % of the decay rate of the nominal torsion mode (" +
+                         std::to_string(floor) +
+                         " 1/s), which the AMB variables do not move: the design is decided by "
+                         "where the optimiser stopped on that floor");
       }
     }
     j["baseline"] = ValuesJson(s.at_baseline);
@@ -419,7 +440,7 @@ class DesignOptimizationKind final : public StudyKind {
            "      plies (ply kinds), lower_<unit>, upper_<unit>, initial_<unit>?, scale?\n"
            "      (units: deg for angles, mm for ply/wall thickness and sensor offset, m for\n"
            "      diameters, positions and lengths, A_m / A_s_m / A_m_s for gains, Hz for\n"
-           "      roll-off)\n"
+           "      roll-off, um2_A2 for the AVC effort weight)\n"
            "[objective] evaluator, sense? (minimize), scale?\n"
            "[[constraints]]? evaluator, min or max, scale?\n"
            "[settings]? design_torque_Nm, temperature_deviation_degF (axis), speed_rpm,\n"
@@ -428,6 +449,9 @@ class DesignOptimizationKind final : public StudyKind {
            "      sensitivity_points (peak_sensitivity)\n"
            "[settings.imbalance]? speed_rpm (axis), midspan_eccentricity_m or grade_mm_s,\n"
            "      segment_phases_deg?, uniform_speeds (max_amb_current/force_ratio)\n"
+           "[settings.avc]? num_harmonics, max_balance_harmonics, truncation_tolerance,\n"
+           "      estimate (standstill_plant | nominal_at_speed) (avc_* evaluators; the\n"
+           "      imbalance from [settings.imbalance], whose speed_rpm they do not need)\n"
            "[settings.frequency_placement]? operating_speed_rpm, band_percent, band_points,\n"
            "      orders, max_frequency_Hz, max_damping_ratio (min_frequency_separation)\n"
            "[ncv]? U-joint chain: [[ncv.joints]] name, input_end/output_end {segment, x_m},\n"
@@ -486,11 +510,32 @@ class DesignOptimizationKind final : public StudyKind {
       st.sensitivity_points =
           static_cast<int>(s->Integer("sensitivity_points", 10, 100000, st.sensitivity_points));
       // max_amb_current_ratio, max_amb_force_ratio: the sweep speeds and the imbalance.
+      // The AVC evaluators use the imbalance at the box's speeds only: then speed_rpm (the
+      // sweep of the two imbalance evaluators) may be left out, and a grade is referred to the
+      // top box speed.
       if (const auto im = s->OptionalSubtable("imbalance")) {
-        st.imbalance_sweep.speeds_rad_s =
-            ReadAxis(*im, "speed_rpm", unit::kRpm, Range::Closed(0, 60000), "speed_rad_s").values;
-        ReadReferenceImbalance(*im, st.imbalance_sweep.speeds_rad_s.back(), &st.imbalance,
-                               &st.imbalance_sweep, nullptr);
+        double top = 0.0;
+        if (im->Has("speed_rpm")) {
+          st.imbalance_sweep.speeds_rad_s =
+              ReadAxis(*im, "speed_rpm", unit::kRpm, Range::Closed(0, 60000), "speed_rad_s").values;
+          top = st.imbalance_sweep.speeds_rad_s.back();
+        } else if (const auto u = root.OptionalSubtable("uncertainty")) {
+          bool unused = false;
+          top = ReadOperatingBox(*u, &unused).speeds_rad_s.back();
+        }
+        ReadReferenceImbalance(*im, top, &st.imbalance, &st.imbalance_sweep, nullptr);
+      }
+      if (const auto a = s->OptionalSubtable("avc")) {
+        auto& h = st.avc.harmonic;
+        h.num_harmonics = static_cast<int>(a->Integer("num_harmonics", 1, 16, h.num_harmonics));
+        h.max_balance_harmonics = static_cast<int>(
+            a->Integer("max_balance_harmonics", h.num_harmonics, 200, h.max_balance_harmonics));
+        h.relative_tolerance =
+            a->Number("truncation_tolerance", Range::Closed(1e-14, 0.1), h.relative_tolerance);
+        st.avc.estimate = a->Choice("estimate", {"standstill_plant", "nominal_at_speed"},
+                                    "standstill_plant") == "nominal_at_speed"
+                              ? robust::AvcEstimate::kNominalAtSpeed
+                              : robust::AvcEstimate::kStandstillPlant;
       }
       // min_frequency_separation
       if (const auto fp = s->OptionalSubtable("frequency_placement")) {
@@ -545,7 +590,14 @@ class DesignOptimizationKind final : public StudyKind {
     // The imbalance evaluators have no default sweep, the Floquet ones no default box or
     // chain: say where they go.
     auto needs_sweep = [&](const Table& t, const std::string& name) {
-      if (name == "robust_stability_index" || name == "worst_floquet_exponent_per_s") {
+      const bool avc = name.rfind("avc_", 0) == 0;
+      if (avc && p.settings.robust.box.speeds_rad_s.size() &&
+          !(p.settings.robust.box.speeds_rad_s.front() > 0)) {
+        t.Fail("evaluator", name +
+                                " needs [uncertainty] speeds > 0 (harmonics of a standing "
+                                "shaft do not exist)");
+      }
+      if (avc || name == "robust_stability_index" || name == "worst_floquet_exponent_per_s") {
         if (!p.baseline.driveline.ncv) {
           t.Fail("evaluator", name + " needs the driveline's U-joint chain: [ncv] with " +
                                   "[[ncv.joints]] (see studies/design/config1_floquet_pid.toml)");

@@ -339,8 +339,9 @@ class PidOptimizationStudy final : public PreparedStudy {
     j["optimised_design"]["constraints"] = cons;
     j["optimised_design"]["status"] = optimize::ToString(best.status);
 
-    WarnAbout(context, "the Table 4.5 start design", mt, thesis_box);
-    WarnAbout(context, "the optimised design", mo, best_box);
+    WarnAbout(context, "the Table 4.5 start design", mt, thesis_box,
+              TorsionFloor(model.baseline(), thesis));
+    WarnAbout(context, "the optimised design", mo, best_box, TorsionFloor(at_opt, opt));
     if (!agreed) {
       context.Warn("verification_not_agreed",
                    "the critical set and the full box did not agree within " +
@@ -391,8 +392,28 @@ class PidOptimizationStudy final : public PreparedStudy {
   }
 
   /// Warnings for what a reported design's numbers would otherwise pass unflagged.
+  /// The decay rate of the nominal torsion modes, which the AMB gains do not move
+  /// (robust::TorsionDecayFloor) [1/s].
+  static double TorsionFloor(const PlacedDriveline& placed,
+                             const control::AxisControllerOptions& c) {
+    const robust::NcvAmbDriveline& d = *placed.driveline;
+    return robust::TorsionDecayFloor(
+        robust::NominalModalSummary(d, control::UniformFeedback(d.ambs(), c)));
+  }
+
   void WarnAbout(RunContext& context, const std::string& who, const DesignMetrics& m,
-                 const FullBox& fb) const {
+                 const FullBox& fb, double torsion_floor) const {
+    // A worst exponent at (within 5 % of) the torsion floor measures that mode's damping, not the
+    // gains (at speed and misalignment the mode moves a little: 2 % for Configuration I).
+    if (fb.unstable == 0 && std::isfinite(torsion_floor) &&
+        std::abs(fb.worst - torsion_floor) <= 0.05 * std::abs(torsion_floor)) {
+      context.Warn("objective_at_floor",
+                   who + ": the worst exponent " + Format(fb.worst) +
+                       " 1/s is within 5 % of the decay rate of the nominal torsion mode (" +
+                       Format(torsion_floor) +
+                       " 1/s), which the AMB gains do not move; the margin says nothing more "
+                       "about the gains than that every other mode decays faster");
+    }
     const pid_optimization::Criteria& cr = in_.criteria;
     if (cr.imbalance && m.sweep.stable) {
       if (m.max_force_ratio > 1.0) {
@@ -437,6 +458,7 @@ class PidOptimizationStudy final : public PreparedStudy {
         {"kp_A_m", c.pid.kp_A_m},
         {"kd_A_s_m", c.pid.kd_A_s_m},
         {"ki_A_m_s", c.pid.ki_A_m_s},
+        {"torsion_floor_per_s", TorsionFloor(placed, c)},
         {"full_box",
          {{"points", fb.box.size()},
           {"unstable_points", fb.unstable},

@@ -191,5 +191,33 @@ TEST(AmbNcvRobustStudy, DrivelineFromFilesReproducesTheBuiltInConfigurationOne) 
   fs::remove_all(dir);
 }
 
+// A kp below the levitation limit is warned about (S = 0 alone does not say why); the Table 4.5
+// kp is not.
+TEST(AmbNcvRobustStudy, AKpBelowTheLevitationLimitIsWarnedAbout) {
+  const fs::path dir = ScratchDir("amb_ncv_levitation");
+  fs::create_directories(dir);
+  auto warned = [&](double kp) {
+    const fs::path file = dir / ("kp" + std::to_string(static_cast<int>(kp)) + ".toml");
+    std::ofstream(file) << "kind = \"amb_ncv_robust\"\n[driveline]\nmodes = 9\n"
+                        << "[controller]\nkp_A_m = " << kp << "\nkd_A_s_m = 175\nki_A_m_s = 1000\n"
+                        << "[box]\nspeed_rpm = [2500]\nload_torque_Nm = [0]\n"
+                        << "misalignment_deg = [0]\nrefine_speeds = false\n";
+    study::RunOptions o;
+    o.output_dir = (dir / ("out" + std::to_string(static_cast<int>(kp)))).string();
+    o.plots.enabled = false;
+    study::SilentProgress progress;
+    const RunReport r = study::RunStudyFile(BuiltinStudies(), file.string(), o, progress);
+    EXPECT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
+    const nlohmann::json all = nlohmann::json::parse(ReadFile(r.results_json));
+    for (const nlohmann::json& w : all["warnings"]) {
+      if (w["code"] == "below_levitation_limit") return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(warned(1000));    // the 9-mode levitation limit is 1843 A/m (20 modes: 4587)
+  EXPECT_FALSE(warned(15000));  // Table 4.5
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace design::study

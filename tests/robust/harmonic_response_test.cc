@@ -212,6 +212,25 @@ TEST(HarmonicResponse, AnExactEstimateCancelsTheVibrationAsTheLtiInfluenceCoeffi
   EXPECT_LT((s.U_c - u).norm(), 1e-8 * u.norm());
 }
 
+// Without misalignment and torque the harmonics decouple and only the imbalance (1Ω) drives
+// the loop: the MHAVC with n_h = 4 gives at 1Ω the input of the single-harmonic SAVC (n_h = 1),
+// and nothing at the other harmonics.
+TEST(HarmonicResponse, WithoutMisalignmentMhavcReducesToSavc) {
+  const double rpm = 4815;
+  const HarmonicResponse r4 =
+      ComputeHarmonicResponse(PlantAt(rpm, 0, 0), Feedback(), Imbalance(rpm), Tight(4));
+  const HarmonicResponse r1 =
+      ComputeHarmonicResponse(PlantAt(rpm, 0, 0), Feedback(), Imbalance(rpm), Tight(1));
+  ASSERT_TRUE(r4.status.ok && r1.status.ok);
+  const AvcWeights w{1.0, 1e-12};
+  const AvcSteadyState m = AnalyzeAvc(r4, r4, w);
+  const AvcSteadyState s = AnalyzeAvc(r1, r1, w);
+  const int na = r4.num_axes;
+  EXPECT_LT((m.U_c.segment(na, 2 * na) - s.U_c.segment(na, 2 * na)).norm(), 1e-9 * s.U_c.norm());
+  EXPECT_LT(m.U_c.segment(3 * na, 6 * na).norm(), 1e-9 * s.U_c.norm());
+  EXPECT_LT(m.U_c.head(na).norm(), 1e-12 * s.U_c.norm());
+}
+
 TEST(HarmonicResponse, LevelsOfSinusoidsMatchClosedForms) {
   // Two axes, n_h = 2: axis 0 y = 3 sin t + 4 cos t, axis 1 y = 1 + cos 2t.
   Eigen::VectorXd y = Eigen::VectorXd::Zero(10);

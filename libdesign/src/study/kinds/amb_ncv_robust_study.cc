@@ -83,6 +83,14 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     const control::LevitationLimit lev =
         control::FindLevitationLimit(driveline_.NominalPlant(0.0).stiffness, driveline_.ambs());
     j["levitation_limit_kp_A_m"] = lev.kp_A_m;
+    if (in_.controller.pid.kp_A_m < lev.kp_A_m) {
+      // Below the limit the static stiffness is indefinite: every point is unstable, and S = 0
+      // says so without saying why.
+      context.Warn("below_levitation_limit",
+                   "kp = " + std::to_string(in_.controller.pid.kp_A_m) +
+                       " A/m is below the levitation limit " + std::to_string(lev.kp_A_m) +
+                       " A/m: the shaft does not levitate, so no operating point can be stable");
+    }
 
     robust::OperatingBox box = in_.box;
     if (in_.refine_speeds) {

@@ -96,6 +96,13 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
   EXPECT_TRUE(fs::exists(dir_ / "a" / "avc_points.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "a" / "avc_weights.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "a" / "rho_T2500_deg4.csv"));
+  // The per-speed levels table holds the PID-alone levels of the points table, per speed.
+  const std::string levels = ReadText(dir_ / "a" / "levels_T2500_deg4.csv");
+  EXPECT_NE(levels.find("pid_rms_vibration_m"), std::string::npos);
+  EXPECT_NE(levels.find("rms_current_A_w1"), std::string::npos);
+  std::size_t lines = 0;
+  for (char ch : levels) lines += ch == '\n';
+  EXPECT_GE(lines, 4u);  // header + 3 speeds (+ comment)
 }
 
 TEST_F(AvcStudy, BadInputIsRefusedAtItsKey) {

@@ -252,6 +252,61 @@ class AvcStudy final : public PreparedStudy {
       }
       plot.hlines = nlohmann::json::array({{{"value", 1.0}, {"label", "divergence above"}}});
       context.output().AddPlot(plot);
+      WriteLevelPlots(context, table, c, ns, p, deg, tag.substr(4));
+    }
+  }
+
+  // Converged RMS vibration and control current vs speed of one case against PID alone (Figs.
+  // 4.9–4.10): `levels_<case>.csv` and two plots. Points without a steady state are NaN (gaps).
+  void WriteLevelPlots(RunContext& context, const CsvTable& table, std::size_t c, std::size_t ns,
+                       const robust::DrivelineOperatingPoint& p, double deg,
+                       const std::string& tag) const {
+    const std::size_t nw = in_.avc.weights.size();
+    constexpr int kAxes = 4;
+    CsvTable t;
+    t.columns = {"speed_rad_s", "pid_rms_vibration_m", "pid_rms_current_A"};
+    for (std::size_t w = 0; w < nw; ++w) {
+      t.columns.push_back("rms_vibration_m_w" + std::to_string(w));
+      t.columns.push_back("rms_current_A_w" + std::to_string(w));
+    }
+    for (std::size_t k = 0; k < ns; ++k) {
+      const std::vector<double>& row = table.rows[c * ns + k];
+      std::vector<double> v{row[3], row[kAxes + 2], row[kAxes + 4]};
+      for (std::size_t w = 0; w < nw; ++w) {
+        const double* o = &row[kAxes + kFixedOutputs + kPerWeight * w];
+        v.push_back(o[1]);
+        v.push_back(o[3]);
+      }
+      t.rows.push_back(v);
+    }
+    t.comment = "converged overall RMS vibration [m] and control current [A] vs speed (Eq. 4.34)";
+    const std::string name = "levels_" + tag;
+    context.output().WriteTable(name + ".csv", t);
+    for (int which = 0; which < 2; ++which) {
+      PlotSpec plot;
+      plot.file = name + (which == 0 ? "_vibration.png" : "_current.png");
+      plot.csv = name + ".csv";
+      plot.title = std::string(which == 0 ? "RMS vibration" : "RMS control current") +
+                   " (Eq. 4.34): T_L = " + Num(p.load_torque_N_m) + " N·m, θ = " + Num(deg) + "°";
+      plot.x = "speed_rad_s";
+      plot.x_scale = kRadSToRpm;
+      plot.xlabel = "shaft speed [RPM]";
+      plot.ylabel = which == 0 ? "RMS vibration [µm]" : "RMS control current [A]";
+      const double scale = which == 0 ? 1e6 : 1.0;
+      plot.y.push_back(which == 0 ? "pid_rms_vibration_m" : "pid_rms_current_A");
+      plot.labels.push_back("PID alone");
+      plot.styles.push_back("k--");
+      plot.y_scales.push_back(scale);
+      for (std::size_t w = 0; w < nw; ++w) {
+        plot.y.push_back((which == 0 ? "rms_vibration_m_w" : "rms_current_A_w") +
+                         std::to_string(w));
+        plot.labels.push_back("PID + MHAVC, w_eff = " + Num(in_.avc.weights[w].effort * 1e12) +
+                              " µm²/A²");
+        plot.styles.push_back("");
+        plot.y_scales.push_back(scale);
+      }
+      plot.logy = true;
+      context.output().AddPlot(plot);
     }
   }
 

@@ -32,7 +32,7 @@ struct Case {
   control::AmbFeedback feedback;
   Eigen::VectorXcd imbalance;
   floquet::PeriodicSystem loop;
-  Eigen::MatrixXcd forcing;  // state forcing, harmonics 0..4 of Ω
+  Eigen::MatrixXcd forcing;  // state forcing, harmonics 0..4 of Ω (MakeForcedLoop)
   Eigen::MatrixXd c_y;
 };
 
@@ -56,21 +56,10 @@ const Case& GetCase() {
     k.feedback = control::UniformFeedback(k.driveline->ambs(), control::AxisControllerOptions{});
     k.imbalance = ModalSynchronousForce(
         *k.driveline, ReferenceExcitation(k.driveline->fe_model(), {}), p.speed_rad_s);
-    k.loop = ClosedLoopSystem(k.plant, k.feedback);
-    const int nq = k.plant.mass.rows();
-    control::ClosedLoopPorts ports;
-    ports.disturbance_forces = Eigen::MatrixXd::Identity(nq, nq);
-    const control::ClosedLoop cl = control::AssembleClosedLoop(
-        {k.plant.mass.mean(), k.plant.damping.mean(), k.plant.stiffness.mean()}, k.feedback, ports);
-    Eigen::MatrixXcd d = Eigen::MatrixXcd::Zero(nq, 5);
-    d.col(0) = f.mean().col(0).cast<Complex>();
-    for (int h = 1; h <= 2; ++h) {
-      d.col(2 * h) =
-          0.5 * (f.cos(h).col(0).cast<Complex>() - Complex(0, 1) * f.sin(h).col(0).cast<Complex>());
-    }
-    d.col(1) += 0.5 * k.imbalance;
-    k.forcing = cl.B_d.cast<Complex>() * d;
-    k.c_y = cl.C_y;
+    const ForcedLoop forced = MakeForcedLoop(k.plant, k.feedback, k.imbalance, true);
+    k.loop = forced.system;
+    k.forcing = forced.forcing;
+    k.c_y = forced.ports.C_y;
     return k;
   }();
   return c;
@@ -86,19 +75,6 @@ const Eigen::VectorXd& Reference() {
         .coefficients;
   }();
   return ref;
-}
-
-// y_0, y_s1, y_c1, y_s2, y_c2 of a harmonic-balance solution.
-Eigen::VectorXd Stack(const Eigen::MatrixXcd& x, const Eigen::MatrixXd& c) {
-  const Eigen::Index r = c.rows();
-  Eigen::VectorXd out(5 * r);
-  out.head(r) = (c * x.col(0).real());
-  for (int k = 1; k <= 2; ++k) {
-    const Eigen::VectorXcd y = c.cast<Complex>() * x.col(k);
-    out.segment((2 * k - 1) * r, r) = -2.0 * y.imag();
-    out.segment(2 * k * r, r) = 2.0 * y.real();
-  }
-  return out;
 }
 
 double Error(const Eigen::VectorXd& v) {
@@ -132,7 +108,7 @@ void BM_HarmonicBalanceSolve(benchmark::State& state) {
     x = hb.Solve(c.forcing);
     benchmark::DoNotOptimize(x.data());
   }
-  state.counters["error"] = Error(Stack(x, c.c_y));
+  state.counters["error"] = Error(harmonic::StackSineCosine(c.c_y.cast<Complex>() * x, 2));
   state.counters["N"] = n;
 }
 BENCHMARK(BM_HarmonicBalanceSolve)->Arg(6)->Arg(10)->Arg(14)->Unit(benchmark::kMillisecond);

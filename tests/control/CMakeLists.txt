@@ -4,3 +4,4 @@ design_test(control_closed_loop SOURCES closed_loop_test.cc DEPS design::control
 design_test(control_frequency_response SOURCES frequency_response_test.cc DEPS design::control)
 design_test(control_levitation SOURCES levitation_test.cc DEPS design::control)
 design_test(control_synchronous_response SOURCES synchronous_response_test.cc DEPS design::control)
+design_test(control_eigenvalue_tracking SOURCES eigenvalue_tracking_test.cc DEPS design::control)

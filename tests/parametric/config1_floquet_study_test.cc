@@ -7,7 +7,6 @@
 //  - a Floquet evaluator without the U-joint chain or the box is refused at its key.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -20,6 +19,7 @@
 #include "design/robust/robust_stability.h"
 #include "design/study/kinds.h"
 #include "design/study/runner.h"
+#include "study_test_support.h"
 
 namespace design::study {
 namespace {
@@ -30,17 +30,13 @@ std::string Shipped() {
   return std::string(DESIGN_SOURCE_DIR) + "/studies/design/config1_floquet_pid.toml";
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::ReadFile;
+using testing::ScratchDir;
 
 // The shipped file with `from` replaced by `to` (each must occur), written into `dir`, whose
 // include is made absolute.
 fs::path Edited(const fs::path& dir, std::vector<std::pair<std::string, std::string>> edits) {
-  std::string s = ReadText(Shipped());
+  std::string s = ReadFile(Shipped());
   edits.push_back(
       {"\"../drivelines/", "\"" + std::string(DESIGN_SOURCE_DIR) + "/studies/drivelines/"});
   for (const auto& [from, to] : edits) {
@@ -54,12 +50,9 @@ fs::path Edited(const fs::path& dir, std::vector<std::pair<std::string, std::str
   return file;
 }
 
-class Config1FloquetStudy : public testing::Test {
+class Config1FloquetStudy : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(testing::TempDir()) / ("config1_floquet_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-  }
+  void SetUp() override { dir_ = ScratchDir("config1_floquet"); }
   void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;
 };
@@ -77,7 +70,7 @@ TEST_F(Config1FloquetStudy, BaselineEqualsTheBuiltInModelAndTheOptimumImprovesOn
   SilentProgress progress;
   const RunReport r = RunStudyFile(BuiltinStudies(), file.string(), o, progress);
   ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
-  const nlohmann::json j = nlohmann::json::parse(ReadText(r.results_json))["results"];
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(r.results_json))["results"];
 
   robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
   spec.num_modes = 9;
@@ -107,7 +100,7 @@ TEST_F(Config1FloquetStudy, BaselineEqualsTheBuiltInModelAndTheOptimumImprovesOn
   ASSERT_TRUE(j.contains("torsion_floor_per_s"));
   const double floor = j["torsion_floor_per_s"].get<double>();
   EXPECT_LT(floor, 0.0);
-  const nlohmann::json all = nlohmann::json::parse(ReadText(r.results_json));
+  const nlohmann::json all = nlohmann::json::parse(ReadFile(r.results_json));
   bool flagged = false;
   for (const nlohmann::json& w : all["warnings"])
     flagged = flagged || w["code"] == "objective_at_floor";
@@ -143,7 +136,7 @@ TEST_F(Config1FloquetStudy, AFloquetEvaluatorWithoutTheChainOrTheBoxIsRefusedAtI
 TEST_F(Config1FloquetStudy, TheJointAvcStudyValidatesAndAStandingSpeedIsRefused) {
   const std::string avc = std::string(DESIGN_SOURCE_DIR) + "/studies/design/config1_avc_pid.toml";
   EXPECT_NO_THROW(ValidateStudyFile(BuiltinStudies(), avc));
-  std::string text = ReadText(avc);
+  std::string text = ReadFile(avc);
   const std::string from = "speed_rpm = [3000, 4000, 4815]";
   const std::size_t at = text.find(from);
   ASSERT_NE(at, std::string::npos);

@@ -106,8 +106,11 @@ TEST(AvcBox, TheTwoEstimatesAgreeAtACrawlAndDifferAtSpeed) {
   at_speed.estimate = AvcEstimate::kNominalAtSpeed;
   auto gap = [&](double rpm) {
     const double w = rpm * units::kRpmToRadPerS;
-    const HarmonicResponse a = EstimateResponse(d, fb, imb, w, 0.0, standstill);
-    const HarmonicResponse b = EstimateResponse(d, fb, imb, w, 0.0, at_speed);
+    OperatingBox one;
+    one.speeds_rad_s = {w};
+    one.torques_N_m = one.misalignments_rad = {0.0};
+    const HarmonicResponse a = EstimateResponses(d, fb, imb, one, standstill)[0];
+    const HarmonicResponse b = EstimateResponses(d, fb, imb, one, at_speed)[0];
     EXPECT_TRUE(a.status.ok && b.status.ok);
     return (a.T_yu - b.T_yu).cwiseAbs().maxCoeff() / b.T_yu.cwiseAbs().maxCoeff();
   };

@@ -5,7 +5,6 @@
 // key.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -18,6 +17,7 @@
 #include "design/robust/avc_box.h"
 #include "design/study/kinds.h"
 #include "design/study/runner.h"
+#include "study_test_support.h"
 
 namespace design::study {
 namespace {
@@ -26,12 +26,8 @@ namespace fs = std::filesystem;
 
 std::string Smoke() { return std::string(DESIGN_SOURCE_DIR) + "/studies/avc/smoke.toml"; }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadFile;
+using testing::ScratchDir;
 
 RunReport RunSmoke(const fs::path& out, int threads, bool resume) {
   RunOptions o;
@@ -43,12 +39,9 @@ RunReport RunSmoke(const fs::path& out, int threads, bool resume) {
   return RunStudyFile(BuiltinStudies(), Smoke(), o, progress);
 }
 
-class AvcStudy : public testing::Test {
+class AvcStudy : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(testing::TempDir()) / ("avc_study_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-  }
+  void SetUp() override { dir_ = ScratchDir("avc_study"); }
   void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;
 };
@@ -56,7 +49,7 @@ class AvcStudy : public testing::Test {
 TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
   const RunReport a = RunSmoke(dir_ / "a", 1, false);
   ASSERT_EQ(a.status.code, StudyStatus::Code::kComplete) << a.status.message;
-  const nlohmann::json ja = nlohmann::json::parse(ReadText(a.results_json));
+  const nlohmann::json ja = nlohmann::json::parse(ReadFile(a.results_json));
   const nlohmann::json& r = ja["results"];
 
   robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
@@ -89,15 +82,15 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
   EXPECT_TRUE(ja["warnings"].is_array());
 
   const RunReport b = RunSmoke(dir_ / "b", 2, false);
-  EXPECT_EQ(nlohmann::json::parse(ReadText(b.results_json))["results"]["weights"], r["weights"]);
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(b.results_json))["results"]["weights"], r["weights"]);
   const RunReport c = RunSmoke(dir_ / "a", 2, true);
   ASSERT_EQ(c.status.code, StudyStatus::Code::kComplete) << c.status.message;
-  EXPECT_EQ(nlohmann::json::parse(ReadText(c.results_json))["results"]["weights"], r["weights"]);
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(c.results_json))["results"]["weights"], r["weights"]);
   EXPECT_TRUE(fs::exists(dir_ / "a" / "avc_points.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "a" / "avc_weights.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "a" / "rho_T2500_deg4.csv"));
   // The per-speed levels table holds the PID-alone levels of the points table, per speed.
-  const std::string levels = ReadText(dir_ / "a" / "levels_T2500_deg4.csv");
+  const std::string levels = ReadFile(dir_ / "a" / "levels_T2500_deg4.csv");
   EXPECT_NE(levels.find("pid_rms_vibration_m"), std::string::npos);
   EXPECT_NE(levels.find("rms_current_A_w1"), std::string::npos);
   std::size_t lines = 0;
@@ -106,7 +99,7 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
 }
 
 TEST_F(AvcStudy, BadInputIsRefusedAtItsKey) {
-  const std::string text = ReadText(Smoke());
+  const std::string text = ReadFile(Smoke());
   auto error_of = [&](const std::string& from, const std::string& to) {
     std::string s = text;
     const std::size_t at = s.find(from);

@@ -118,29 +118,7 @@ TEST(HarmonicResponse, MisalignedAndLoadedLoopEqualsTheTimeIntegration) {
   ASSERT_TRUE(r.converged) << r.relative_change;
   const int nh = 2;  // compared with the integration (fewer accumulator states)
 
-  const floquet::PeriodicSystem loop = ClosedLoopSystem(plant, Feedback());
-  control::ClosedLoopPorts ports;
-  ports.disturbance_forces = Eigen::MatrixXd::Identity(plant.mass.rows(), plant.mass.rows());
-  const control::ClosedLoop cl = control::AssembleClosedLoop(
-      {plant.mass.mean(), plant.damping.mean(), plant.stiffness.mean()}, Feedback(), ports);
-  // The disturbance: the NCV forcing's mean, 2Ω and 4Ω terms and the imbalance at Ω.
-  Eigen::MatrixXcd d = Eigen::MatrixXcd::Zero(plant.mass.rows(), 5);
-  d.col(0) = plant.forcing.mean().col(0).cast<Complex>();
-  for (int k = 1; k <= std::min(2, plant.forcing.num_harmonics()); ++k) {
-    d.col(2 * k) = 0.5 * (plant.forcing.cos(k).col(0).cast<Complex>() -
-                          Complex(0, 1) * plant.forcing.sin(k).col(0).cast<Complex>());
-  }
-  d.col(1) += 0.5 * imb;
-  // The forcing beyond 4Ω is left out of both (the HB run below uses the same truncation).
-  HarmonicResponseOptions o = Tight(nh);
-  floquet::DormandPrinceOptions dopri;
-  dopri.relative_tolerance = 1e-10;
-  dopri.absolute_tolerance = 1e-16;
-  const harmonic::IntegratedOrbit orbit =
-      harmonic::PeriodicOrbitByIntegration(loop, 2, cl.B_d.cast<Complex>() * d, cl.C_y, nh, dopri);
-  ASSERT_TRUE(orbit.ok);
-  const Eigen::VectorXd& ref = orbit.coefficients;
-  // A HB run whose forcing stops at 4Ω too: truncate the plant's series.
+  // The forcing beyond 4Ω is left out of both: truncate the plant's series.
   DrivelinePeriodicPlant cut = plant;
   coupling::PeriodicMatrix f(plant.forcing.rows(), 1, 2);
   f.mutable_cos(0) = plant.forcing.mean();
@@ -149,7 +127,24 @@ TEST(HarmonicResponse, MisalignedAndLoadedLoopEqualsTheTimeIntegration) {
     f.mutable_sin(k) = plant.forcing.sin(k);
   }
   cut.forcing = f;
-  const HarmonicResponse rc = ComputeHarmonicResponse(cut, Feedback(), imb, o);
+  // The integration's disturbance written out here (the NCV mean, 2Ω and 4Ω terms and the
+  // imbalance at Ω), not taken from MakeForcedLoop, so that the forcing assembly is checked too.
+  Eigen::MatrixXcd d = Eigen::MatrixXcd::Zero(plant.mass.rows(), 5);
+  d.col(0) = f.mean().col(0).cast<Complex>();
+  for (int k = 1; k <= 2; ++k) {
+    d.col(2 * k) =
+        0.5 * (f.cos(k).col(0).cast<Complex>() - Complex(0, 1) * f.sin(k).col(0).cast<Complex>());
+  }
+  d.col(1) += 0.5 * imb;
+  const ForcedLoop loop = MakeForcedLoop(cut, Feedback(), imb, true);
+  floquet::DormandPrinceOptions dopri;
+  dopri.relative_tolerance = 1e-10;
+  dopri.absolute_tolerance = 1e-16;
+  const harmonic::IntegratedOrbit orbit = harmonic::PeriodicOrbitByIntegration(
+      loop.system, 2, loop.ports.B_d.cast<Complex>() * d, loop.ports.C_y, nh, dopri);
+  ASSERT_TRUE(orbit.ok);
+  const Eigen::VectorXd& ref = orbit.coefficients;
+  const HarmonicResponse rc = ComputeHarmonicResponse(cut, Feedback(), imb, Tight(nh));
   ASSERT_TRUE(rc.status.ok);
   const double scale = ref.cwiseAbs().maxCoeff();
   const double err = (rc.Y_d - ref).cwiseAbs().maxCoeff() / scale;

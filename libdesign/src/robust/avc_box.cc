@@ -32,19 +32,35 @@ const char* ToString(AvcEstimate estimate) {
   return estimate == AvcEstimate::kNominalAtSpeed ? "nominal_at_speed" : "standstill_plant";
 }
 
-HarmonicResponse EstimateResponse(const NcvAmbDriveline& driveline,
-                                  const control::AmbFeedback& feedback,
-                                  const analysis::SynchronousExcitation& imbalance,
-                                  double speed_rad_s, double temperature_deviation_K,
-                                  const AvcBoxOptions& options) {
-  DESIGN_THROW_UNLESS(speed_rad_s > 0, "AVC estimate: the speed must be > 0");
-  DrivelineOperatingPoint p;
-  p.speed_rad_s = options.estimate == AvcEstimate::kNominalAtSpeed ? speed_rad_s : 0.0;
-  p.temperature_deviation_K = temperature_deviation_K;
-  DrivelinePeriodicPlant plant = driveline.Plant(p, driveline.Kinematics(p));
-  plant.point.speed_rad_s = speed_rad_s;  // the harmonics of the running speed
-  return ComputeHarmonicResponse(
-      plant, feedback, ModalSynchronousForce(driveline, imbalance, speed_rad_s), options.harmonic);
+std::vector<HarmonicResponse> EstimateResponses(const NcvAmbDriveline& driveline,
+                                                const control::AmbFeedback& feedback,
+                                                const analysis::SynchronousExcitation& imbalance,
+                                                const OperatingBox& box,
+                                                const AvcBoxOptions& options,
+                                                const parallel::Parallelism& parallelism) {
+  const std::size_t ns = box.speeds_rad_s.size();
+  for (double w : box.speeds_rad_s) {
+    DESIGN_THROW_UNLESS(w > 0, "AVC estimate: every speed must be > 0");
+  }
+  // No torque, no misalignment: speed-independent kinematics, shared.
+  const NcvDrivelineKinematics aligned = driveline.Kinematics(DrivelineOperatingPoint{});
+  std::vector<HarmonicResponse> out(ns * box.temperature_deviations_K.size());
+  parallel::ParallelForIndex(parallelism, out.size(), [&](std::size_t k, int) {
+    const double speed = box.speeds_rad_s[k % ns];
+    DrivelineOperatingPoint p;
+    p.speed_rad_s = options.estimate == AvcEstimate::kNominalAtSpeed ? speed : 0.0;
+    p.temperature_deviation_K = box.temperature_deviations_K[k / ns];
+    DrivelinePeriodicPlant plant = driveline.Plant(p, aligned);
+    plant.point.speed_rad_s = speed;  // the harmonics of the running speed
+    out[k] = ComputeHarmonicResponse(
+        plant, feedback, ModalSynchronousForce(driveline, imbalance, speed), options.harmonic);
+  });
+  return out;
+}
+
+std::size_t EstimateIndex(const OperatingBox& box, std::size_t index) {
+  const std::size_t ns = box.speeds_rad_s.size();
+  return index / (ns * box.torques_N_m.size() * box.misalignments_rad.size()) * ns + index % ns;
 }
 
 AvcBoxResult EvaluateAvcOverBox(const NcvAmbDriveline& driveline,
@@ -60,31 +76,28 @@ AvcBoxResult EvaluateAvcOverBox(const NcvAmbDriveline& driveline,
   for (double w : box.speeds_rad_s) {
     DESIGN_THROW_UNLESS(w > 0, "AVC box: every speed must be > 0 (no harmonics at standstill)");
   }
-  const std::size_t nw = options.weights.size();
-  const int nh = options.harmonic.num_harmonics;
-
-  // The estimate T̂ per speed: the nominal loop (no torque, no misalignment) at that speed, at
-  // each temperature of the box.
-  const std::size_t ns = box.speeds_rad_s.size(), nt = box.temperature_deviations_K.size();
-  std::vector<HarmonicResponse> nominal(ns * nt);
-  parallel::ParallelForIndex(parallelism, nominal.size(), [&](std::size_t k, int) {
-    nominal[k] = EstimateResponse(driveline, feedback, imbalance, box.speeds_rad_s[k % ns],
-                                  box.temperature_deviations_K[k / ns], options);
-  });
-
+  const std::vector<HarmonicResponse> nominal =
+      EstimateResponses(driveline, feedback, imbalance, box, options, parallelism);
   std::vector<AvcPoint> points(box.size());
   parallel::ParallelForIndex(parallelism, box.size(), [&](std::size_t i, int) {
-    const DrivelineOperatingPoint point = box.Point(i);
-    const std::size_t speed = i % ns;
-    const std::size_t temperature =
-        i / (ns * box.torques_N_m.size() * box.misalignments_rad.size());
-    const DrivelinePeriodicPlant plant = driveline.Plant(point, kinematics.cases[box.CaseOf(i)]);
-    const HarmonicResponse actual = ComputeHarmonicResponse(
-        plant, feedback, ModalSynchronousForce(driveline, imbalance, point.speed_rad_s),
-        options.harmonic);
-    points[i] = EvaluateAvcPoint(actual, nominal[temperature * ns + speed], options.weights);
+    points[i] = EvaluateAvcBoxPoint(driveline, kinematics, i, feedback, imbalance,
+                                    nominal[EstimateIndex(box, i)], options);
   });
-  return SummarizeAvc(std::move(points), nw);
+  return SummarizeAvc(std::move(points), options.weights.size());
+}
+
+AvcPoint EvaluateAvcBoxPoint(const NcvAmbDriveline& driveline,
+                             const OperatingBoxKinematics& kinematics, std::size_t index,
+                             const control::AmbFeedback& feedback,
+                             const analysis::SynchronousExcitation& imbalance,
+                             const HarmonicResponse& estimate, const AvcBoxOptions& options) {
+  const OperatingBox& box = kinematics.box;
+  DESIGN_THROW_UNLESS(index < box.size(), "AVC box point index out of range");
+  const DrivelineOperatingPoint point = box.Point(index);
+  const HarmonicResponse actual = ComputeHarmonicResponse(
+      driveline.Plant(point, kinematics.cases[box.CaseOf(index)]), feedback,
+      ModalSynchronousForce(driveline, imbalance, point.speed_rad_s), options.harmonic);
+  return EvaluateAvcPoint(actual, estimate, options.weights);
 }
 
 AvcPoint EvaluateAvcPoint(const HarmonicResponse& actual, const HarmonicResponse& estimate,

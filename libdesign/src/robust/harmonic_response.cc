@@ -13,19 +13,6 @@ namespace {
 using Complex = std::complex<double>;
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
-// Real stacking (Eq. 4.18) of one-sided complex coefficients Z_0..Z_nh (columns, n_a rows):
-// z_0 = Re Z_0, z_sk = −2 Im Z_k, z_ck = 2 Re Z_k.
-Eigen::VectorXd Stack(const Eigen::MatrixXcd& z, int nh) {
-  const Eigen::Index na = z.rows();
-  Eigen::VectorXd out(na * (2 * nh + 1));
-  out.head(na) = z.col(0).real();
-  for (int k = 1; k <= nh; ++k) {
-    out.segment((2 * k - 1) * na, na) = -2.0 * z.col(k).imag();
-    out.segment(2 * k * na, na) = 2.0 * z.col(k).real();
-  }
-  return out;
-}
-
 // The complex coefficients (columns 0..nh) of a unit input in stacked coordinate `block` of
 // axis `axis`: block 0 the mean, 2k − 1 sin kΩt (U_k = −i/2), 2k cos kΩt (U_k = 1/2).
 Eigen::MatrixXcd UnitInput(int na, int nh, int block, int axis) {
@@ -73,6 +60,36 @@ bool AvcWeights::IsValid(std::string* error) const {
   return true;
 }
 
+ForcedLoop MakeForcedLoop(const DrivelinePeriodicPlant& plant, const control::AmbFeedback& feedback,
+                          const Eigen::VectorXcd& imbalance_force, bool misalignment_forcing) {
+  const int nq = plant.mass.rows();
+  DESIGN_THROW_UNLESS(imbalance_force.size() == 0 || imbalance_force.size() == nq,
+                      "harmonic response: the imbalance force has " +
+                          std::to_string(imbalance_force.size()) + " entries for " +
+                          std::to_string(nq) + " modal coordinates");
+  ForcedLoop out;
+  // The ports do not depend on the plant's values: modal forces enter the q̇ rows (B_d = [0; I;
+  // 0]), u before each amplifier, y at the sensors, i at the coils.
+  control::ClosedLoopPorts ports;
+  ports.disturbance_forces = Eigen::MatrixXd::Identity(nq, nq);
+  out.ports = control::AssembleClosedLoop(
+      {plant.mass.mean(), plant.damping.mean(), plant.stiffness.mean()}, feedback, ports);
+  out.system = ClosedLoopSystem(plant, feedback);
+  const bool ncv = misalignment_forcing && plant.forcing.rows() == nq;
+  const int k_max = ncv ? std::max(1, 2 * plant.forcing.num_harmonics()) : 1;
+  Eigen::MatrixXcd d = Eigen::MatrixXcd::Zero(nq, k_max + 1);
+  if (ncv) {
+    d.col(0) = plant.forcing.mean().col(0).cast<Complex>();
+    for (int k = 1; k <= plant.forcing.num_harmonics(); ++k) {
+      d.col(2 * k) = 0.5 * (plant.forcing.cos(k).col(0).cast<Complex>() -
+                            Complex(0, 1) * plant.forcing.sin(k).col(0).cast<Complex>());
+    }
+  }
+  if (imbalance_force.size() > 0) d.col(1) += 0.5 * imbalance_force;
+  out.forcing = out.ports.B_d.cast<Complex>() * d;
+  return out;
+}
+
 HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
                                          const control::AmbFeedback& feedback,
                                          const Eigen::VectorXcd& imbalance_force,
@@ -83,20 +100,10 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
   DESIGN_THROW_UNLESS(std::isfinite(omega) && omega > 0,
                       "harmonic response: the speed must be > 0 (harmonics of a standing shaft "
                       "do not exist)");
-  const int nq = plant.mass.rows();
-  DESIGN_THROW_UNLESS(imbalance_force.size() == 0 || imbalance_force.size() == nq,
-                      "harmonic response: the imbalance force has " +
-                          std::to_string(imbalance_force.size()) + " entries for " +
-                          std::to_string(nq) + " modal coordinates");
   const int nh = options.num_harmonics;
-
-  // The ports do not depend on the plant's values: modal forces enter the q̇ rows (B_d = [0; I;
-  // 0]), u before each amplifier, y at the sensors, i at the coils.
-  control::ClosedLoopPorts ports;
-  ports.disturbance_forces = Eigen::MatrixXd::Identity(nq, nq);
-  const control::ClosedLoop loop = control::AssembleClosedLoop(
-      {plant.mass.mean(), plant.damping.mean(), plant.stiffness.mean()}, feedback, ports);
-  const floquet::PeriodicSystem system = ClosedLoopSystem(plant, feedback);
+  const ForcedLoop forced =
+      MakeForcedLoop(plant, feedback, imbalance_force, options.misalignment_forcing);
+  const control::ClosedLoop& loop = forced.ports;
   const int na = loop.layout.num_axes;
 
   HarmonicResponse out;
@@ -116,21 +123,11 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
   }
   const int first = std::max(nh, options.min_balance_harmonics);
   for (int n = first; n <= options.max_balance_harmonics; n += 2) {
-    // The disturbance as complex coefficients (base Ω) up to the truncation: the NCV series in
-    // 2θ = 2Ωt at harmonic 2k, the imbalance at 1.
-    Eigen::MatrixXcd d = Eigen::MatrixXcd::Zero(nq, n + 1);
-    if (options.misalignment_forcing && plant.forcing.rows() == nq) {
-      d.col(0) = plant.forcing.mean().col(0).cast<Complex>();
-      for (int k = 1; k <= plant.forcing.num_harmonics() && 2 * k <= n; ++k) {
-        d.col(2 * k) = 0.5 * (plant.forcing.cos(k).col(0).cast<Complex>() -
-                              Complex(0, 1) * plant.forcing.sin(k).col(0).cast<Complex>());
-      }
-    }
-    if (imbalance_force.size() > 0) d.col(1) += 0.5 * imbalance_force;
-    const Eigen::MatrixXcd f = loop.B_d.cast<Complex>() * d;
-
+    // The disturbance up to the truncation.
+    const Eigen::MatrixXcd f =
+        forced.forcing.leftCols(std::min<Eigen::Index>(forced.forcing.cols(), n + 1));
     harmonic::HarmonicBalance hb({n, 2});
-    out.status = hb.Factorize(system);
+    out.status = hb.Factorize(forced.system);
     if (!out.status.ok) {
       out.T_yu.resize(0, 0);
       out.T_iu.resize(0, 0);
@@ -145,18 +142,18 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
         const Eigen::MatrixXcd u = UnitInput(na, nh, block, axis);
         const Eigen::MatrixXcd x = hb.Solve(loop.B_u.cast<Complex>() * u).leftCols(nh + 1);
         const int col = block * na + axis;
-        t_yu.col(col) = Stack(loop.C_y.cast<Complex>() * x, nh);
-        t_iu.col(col) = Stack(loop.C_i.cast<Complex>() * x + loop.D_iu.cast<Complex>() * u, nh);
+        t_yu.col(col) = harmonic::StackSineCosine(loop.C_y.cast<Complex>() * x, nh);
+        t_iu.col(col) = harmonic::StackSineCosine(
+            loop.C_i.cast<Complex>() * x + loop.D_iu.cast<Complex>() * u, nh);
       }
     }
     const Eigen::MatrixXcd xd = hb.Solve(f).leftCols(nh + 1);
-    const Eigen::VectorXd y_d = Stack(loop.C_y.cast<Complex>() * xd, nh);
-    const Eigen::VectorXd i_d = Stack(loop.C_i.cast<Complex>() * xd, nh);
+    const Eigen::VectorXd y_d = harmonic::StackSineCosine(loop.C_y.cast<Complex>() * xd, nh);
+    const Eigen::VectorXd i_d = harmonic::StackSineCosine(loop.C_i.cast<Complex>() * xd, nh);
     if (out.T_yu.size() > 0) {
-      out.relative_change = std::max(
-          {RelativeChange(t_yu, out.T_yu), RelativeChange(t_iu, out.T_iu),
-           y_d.size() && y_d.cwiseAbs().maxCoeff() > 0 ? RelativeChange(y_d, out.Y_d) : 0.0,
-           i_d.size() && i_d.cwiseAbs().maxCoeff() > 0 ? RelativeChange(i_d, out.I_d) : 0.0});
+      out.relative_change =
+          std::max({RelativeChange(t_yu, out.T_yu), RelativeChange(t_iu, out.T_iu),
+                    RelativeChange(y_d, out.Y_d), RelativeChange(i_d, out.I_d)});
     }
     const bool settled = out.T_yu.size() > 0 && out.relative_change <= options.relative_tolerance;
     out.T_yu = std::move(t_yu);

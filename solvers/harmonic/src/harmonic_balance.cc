@@ -231,6 +231,19 @@ void ToSineCosine(const Eigen::MatrixXcd& x, Eigen::VectorXd* mean, Eigen::Matri
   *cosine = 2.0 * x.rightCols(n).real();
 }
 
+Eigen::VectorXd StackSineCosine(const Eigen::MatrixXcd& x, int k_max) {
+  DESIGN_THROW_UNLESS(k_max >= 0 && x.cols() > k_max,
+                      "StackSineCosine: needs the columns X_0..X_" + std::to_string(k_max));
+  const Eigen::Index r = x.rows();
+  Eigen::VectorXd out(r * (2 * k_max + 1));
+  out.head(r) = x.col(0).real();
+  for (int k = 1; k <= k_max; ++k) {
+    out.segment((2 * k - 1) * r, r) = -2.0 * x.col(k).imag();
+    out.segment(2 * k * r, r) = 2.0 * x.col(k).real();
+  }
+  return out;
+}
+
 Eigen::VectorXd EvaluateSeries(const Eigen::MatrixXcd& x, double omega, double t) {
   DESIGN_THROW_UNLESS(x.cols() >= 1, "EvaluateSeries: needs the column X_0");
   Eigen::VectorXd out = x.col(0).real();

@@ -45,13 +45,18 @@ struct AvcBoxOptions {
   bool IsValid(std::string* error) const;
 };
 
-/// The harmonic response the MHAVC estimate T̂ is taken from at `speed_rad_s` (> 0) and a
-/// temperature deviation, per `options.estimate`, under the imbalance force at that speed.
-HarmonicResponse EstimateResponse(const NcvAmbDriveline& driveline,
-                                  const control::AmbFeedback& feedback,
-                                  const analysis::SynchronousExcitation& imbalance,
-                                  double speed_rad_s, double temperature_deviation_K,
-                                  const AvcBoxOptions& options);
+/// The harmonic responses the MHAVC estimate T̂ is taken from, per `options.estimate`, at every
+/// (speed, temperature) of `box` (speeds > 0) under the imbalance force at that speed: index
+/// t · speeds + s (EstimateIndex), in parallel. The aligned kinematics are computed once.
+std::vector<HarmonicResponse> EstimateResponses(const NcvAmbDriveline& driveline,
+                                                const control::AmbFeedback& feedback,
+                                                const analysis::SynchronousExcitation& imbalance,
+                                                const OperatingBox& box,
+                                                const AvcBoxOptions& options,
+                                                const parallel::Parallelism& parallelism = {});
+
+/// The EstimateResponses index of point `index` of `box` (its speed and temperature).
+std::size_t EstimateIndex(const OperatingBox& box, std::size_t index);
 
 /// One operating point.
 struct AvcPoint {
@@ -86,6 +91,14 @@ struct AvcBoxResult {
 /// returned with steady = false and the reason. Throws InputError for invalid weights.
 AvcPoint EvaluateAvcPoint(const HarmonicResponse& actual, const HarmonicResponse& estimate,
                           const std::vector<AvcWeights>& weights);
+
+/// Point `index` of the box of `kinematics`: its loop under `imbalance` (and, per the options,
+/// the NCV forcing) against `estimate` (EstimateResponses at EstimateIndex(box, index)).
+AvcPoint EvaluateAvcBoxPoint(const NcvAmbDriveline& driveline,
+                             const OperatingBoxKinematics& kinematics, std::size_t index,
+                             const control::AmbFeedback& feedback,
+                             const analysis::SynchronousExcitation& imbalance,
+                             const HarmonicResponse& estimate, const AvcBoxOptions& options);
 
 /// σ and the worst levels over `points` (any order; only each level's overall values are read)
 /// for `num_weights` weights.

@@ -55,6 +55,23 @@ struct HarmonicResponseOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// The forced loop of a plant as the harmonic balance takes it.
+struct ForcedLoop {
+  floquet::PeriodicSystem system;  ///< E(t), A(t) (ClosedLoopSystem), period π/Ω
+  /// The constant ports: modal forces enter through B_d (the identity on the modal coordinates),
+  /// B_u, C_y, C_i, D_iu as control::AssembleClosedLoop.
+  control::ClosedLoop ports;
+  /// The disturbance B_d d as complex coefficients F_0..F_K at harmonics of Ω (columns, as
+  /// harmonic::HarmonicBalance::Solve): the NCV series in 2θ at harmonics 2k, the imbalance at 1.
+  Eigen::MatrixXcd forcing;
+};
+
+/// The forced loop of `plant` under `feedback` driven by the imbalance force phasor
+/// `imbalance_force` (modal, Re(F e^{iΩt}); empty: none) and, if `misalignment_forcing`, by the
+/// plant's F_Δ + F_Γ. Throws InputError for mismatched sizes.
+ForcedLoop MakeForcedLoop(const DrivelinePeriodicPlant& plant, const control::AmbFeedback& feedback,
+                          const Eigen::VectorXcd& imbalance_force, bool misalignment_forcing);
+
 /// The forced periodic closed loop at one operating point, in the real stacking of Eq. 4.18.
 struct HarmonicResponse {
   DrivelineOperatingPoint point{};

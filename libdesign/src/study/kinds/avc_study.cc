@@ -43,7 +43,9 @@ std::string Num(double v) {
   return b;
 }
 
-// Per-point outputs: steady flag, truncation, PID levels, then per weight ρ and the levels.
+// Rows of the point sweep: the 4 grid axes (temperature, misalignment, torque, speed), then the
+// outputs: steady flag, truncation, PID levels, then per weight ρ and the levels.
+constexpr int kAxes = 4;
 constexpr int kFixedOutputs = 6;
 constexpr int kPerWeight = 5;
 
@@ -67,15 +69,10 @@ class AvcStudy final : public PreparedStudy {
     const analysis::SynchronousExcitation imbalance =
         robust::ReferenceExcitation(driveline_.fe_model(), in_.imbalance);
 
-    // The MHAVC estimate per (speed, temperature) (robust::EstimateResponse). Cheap next to the
-    // points (its Floquet check is an eigenvalue problem) and not journalled.
-    const std::size_t ns = box.speeds_rad_s.size(), nt = box.temperature_deviations_K.size();
-    std::vector<robust::HarmonicResponse> nominal(ns * nt);
-    parallel::ParallelForIndex(
-        context.options().parallelism, nominal.size(), [&](std::size_t k, int) {
-          nominal[k] = robust::EstimateResponse(driveline_, fb, imbalance, box.speeds_rad_s[k % ns],
-                                                box.temperature_deviations_K[k / ns], in_.avc);
-        });
+    // The MHAVC estimate per (speed, temperature). Cheap next to the points (its Floquet check
+    // is an eigenvalue problem) and not journalled.
+    const std::vector<robust::HarmonicResponse> nominal = robust::EstimateResponses(
+        driveline_, fb, imbalance, box, in_.avc, context.options().parallelism);
 
     std::vector<std::string> outputs = {"steady",
                                         "balance_harmonics",
@@ -96,20 +93,12 @@ class AvcStudy final : public PreparedStudy {
                          {"load_torque_N_m", box.torques_N_m},
                          {"speed_rad_s", box.speeds_rad_s}}),
                    outputs};
-    int truncation_open = 0;
     const SweepResult r = Sweep<int>(
         context, spec, [] { return 0; },
         [&](const std::vector<double>&, std::size_t index, int&) {
-          const robust::DrivelineOperatingPoint p = box.Point(index);
-          const std::size_t speed = index % ns;
-          const std::size_t temperature =
-              index / (ns * box.torques_N_m.size() * box.misalignments_rad.size());
-          const robust::HarmonicResponse actual = robust::ComputeHarmonicResponse(
-              driveline_.Plant(p, kin.cases[box.CaseOf(index)]), fb,
-              robust::ModalSynchronousForce(driveline_, imbalance, p.speed_rad_s),
-              in_.avc.harmonic);
           const robust::AvcPoint a =
-              robust::EvaluateAvcPoint(actual, nominal[temperature * ns + speed], in_.avc.weights);
+              robust::EvaluateAvcBoxPoint(driveline_, kin, index, fb, imbalance,
+                                          nominal[robust::EstimateIndex(box, index)], in_.avc);
           std::vector<double> v(outputs.size(), kNaN);
           v[0] = a.steady ? 1.0 : 0.0;
           v[1] = a.truncation_converged ? a.balance_harmonics : -a.balance_harmonics;
@@ -132,7 +121,7 @@ class AvcStudy final : public PreparedStudy {
 
     // The summary from the journalled rows (axes first, then the outputs).
     std::vector<robust::AvcPoint> points;
-    constexpr int kAxes = 4;
+    int truncation_open = 0;
     for (const std::vector<double>& row : r.table.rows) {
       robust::AvcPoint a;
       a.steady = row[kAxes] == 1.0;
@@ -228,7 +217,8 @@ class AvcStudy final : public PreparedStudy {
       for (std::size_t k = 0; k < ns; ++k) {
         const std::vector<double>& row = table.rows[c * ns + k];
         std::vector<double> v{row[3]};
-        for (std::size_t w = 0; w < nw; ++w) v.push_back(row[4 + kFixedOutputs + kPerWeight * w]);
+        for (std::size_t w = 0; w < nw; ++w)
+          v.push_back(row[kAxes + kFixedOutputs + kPerWeight * w]);
         slice.rows.push_back(v);
       }
       const robust::DrivelineOperatingPoint p = box.Point(c * ns);
@@ -262,7 +252,6 @@ class AvcStudy final : public PreparedStudy {
                        const robust::DrivelineOperatingPoint& p, double deg,
                        const std::string& tag) const {
     const std::size_t nw = in_.avc.weights.size();
-    constexpr int kAxes = 4;
     CsvTable t;
     t.columns = {"speed_rad_s", "pid_rms_vibration_m", "pid_rms_current_A"};
     for (std::size_t w = 0; w < nw; ++w) {

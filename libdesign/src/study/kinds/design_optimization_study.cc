@@ -476,6 +476,38 @@ class DesignOptimizationKind final : public StudyKind {
     p.baseline.driveline = d.driveline.baseline;
     const parametric::EvaluatorRegistry registry = parametric::BuiltinEvaluators();
 
+    // The U-joint chain and the uncertainty box of the Floquet evaluators.
+    if (const auto ncv = root.OptionalSubtable("ncv")) {
+      parametric::NcvCouplings couplings;
+      ReadNcvChain(*ncv, d.driveline, false, &couplings.chain);
+      p.baseline.driveline.ncv = couplings;
+      // The checks that need the model (a modal truncation through a repeated frequency, a
+      // joint off the structure) point at the key that set it.
+      try {
+        const robust::NcvAmbDriveline probe(parametric::NcvSpecAt(p.baseline.driveline));
+      } catch (const InputError& e) {
+        const std::string m = e.what();
+        ncv->Fail(
+            m.find("num_modes") != std::string::npos && ncv->Has("modes") ? "modes" : "joints", m);
+      }
+    }
+    if (const auto u = root.OptionalSubtable("uncertainty")) {
+      auto& rs = p.settings.robust;
+      rs.box = ReadOperatingBox(*u, &rs.refine_speeds);
+      if (u->Has("temperature_deviation_degF")) {
+        const auto s = root.OptionalSubtable("settings");
+        if (s && s->Has("temperature_deviation_degF")) {
+          u->Fail("temperature_deviation_degF",
+                  "the temperature axis is given in [settings] already: give it once");
+        }
+        p.settings.temperature_deviations_K = rs.box.temperature_deviations_K;
+        rs.box.temperature_deviations_K = {0.0};
+      }
+    }
+    if (const auto f = root.OptionalSubtable("floquet")) {
+      ReadFloquetOptions(*f, &p.settings.robust.floquet);
+    }
+
     if (const auto s = root.OptionalSubtable("settings")) {
       auto& st = p.settings;
       st.design_torque_N_m = s->Quantity("design_torque_Nm", unit::kNewtonMetre,
@@ -519,9 +551,8 @@ class DesignOptimizationKind final : public StudyKind {
           st.imbalance_sweep.speeds_rad_s =
               ReadAxis(*im, "speed_rpm", unit::kRpm, Range::Closed(0, 60000), "speed_rad_s").values;
           top = st.imbalance_sweep.speeds_rad_s.back();
-        } else if (const auto u = root.OptionalSubtable("uncertainty")) {
-          bool unused = false;
-          top = ReadOperatingBox(*u, &unused).speeds_rad_s.back();
+        } else if (!st.robust.box.speeds_rad_s.empty()) {
+          top = st.robust.box.speeds_rad_s.back();
         }
         ReadReferenceImbalance(*im, top, &st.imbalance, &st.imbalance_sweep, nullptr);
       }
@@ -541,38 +572,6 @@ class DesignOptimizationKind final : public StudyKind {
       if (const auto fp = s->OptionalSubtable("frequency_placement")) {
         ReadFrequencyPlacement(*fp, &st.frequency_placement);
       }
-    }
-
-    // The U-joint chain and the uncertainty box of the Floquet evaluators.
-    if (const auto ncv = root.OptionalSubtable("ncv")) {
-      parametric::NcvCouplings couplings;
-      ReadNcvChain(*ncv, d.driveline, false, &couplings.chain);
-      p.baseline.driveline.ncv = couplings;
-      // The checks that need the model (a modal truncation through a repeated frequency, a
-      // joint off the structure) point at the key that set it.
-      try {
-        const robust::NcvAmbDriveline probe(parametric::NcvSpecAt(p.baseline.driveline));
-      } catch (const InputError& e) {
-        const std::string m = e.what();
-        ncv->Fail(
-            m.find("num_modes") != std::string::npos && ncv->Has("modes") ? "modes" : "joints", m);
-      }
-    }
-    if (const auto u = root.OptionalSubtable("uncertainty")) {
-      auto& rs = p.settings.robust;
-      rs.box = ReadOperatingBox(*u, &rs.refine_speeds);
-      if (u->Has("temperature_deviation_degF")) {
-        const auto s = root.OptionalSubtable("settings");
-        if (s && s->Has("temperature_deviation_degF")) {
-          u->Fail("temperature_deviation_degF",
-                  "the temperature axis is given in [settings] already: give it once");
-        }
-        p.settings.temperature_deviations_K = rs.box.temperature_deviations_K;
-        rs.box.temperature_deviations_K = {0.0};
-      }
-    }
-    if (const auto f = root.OptionalSubtable("floquet")) {
-      ReadFloquetOptions(*f, &p.settings.robust.floquet);
     }
 
     const std::vector<Table> vars = root.TableArray("variables", 1);

@@ -44,6 +44,7 @@
 
 #include "design/control/closed_loop.h"
 #include "design/control/closed_loop_modes.h"
+#include "design/control/eigenvalue_tracking.h"
 #include "design/control/frequency_response.h"
 #include "design/control/levitation.h"
 #include "design/core/error.h"
@@ -339,9 +340,11 @@ class PidOptimizationStudy final : public PreparedStudy {
     j["optimised_design"]["constraints"] = cons;
     j["optimised_design"]["status"] = optimize::ToString(best.status);
 
+    // The floors as DesignJson computed them.
     WarnAbout(context, "the Table 4.5 start design", mt, thesis_box,
-              TorsionFloor(model.baseline(), thesis));
-    WarnAbout(context, "the optimised design", mo, best_box, TorsionFloor(at_opt, opt));
+              j["thesis_design"]["torsion_floor_per_s"].get<double>());
+    WarnAbout(context, "the optimised design", mo, best_box,
+              j["optimised_design"]["torsion_floor_per_s"].get<double>());
     if (!agreed) {
       context.Warn("verification_not_agreed",
                    "the critical set and the full box did not agree within " +
@@ -759,50 +762,17 @@ class PidOptimizationStudy final : public PreparedStudy {
         fp.max_frequency_hz > 0 ? fp.max_frequency_hz : (max_order + 1) * top / (2 * kPi);
     constexpr int kSpeeds = 101;
     constexpr double kOverdampedRatio = 0.7;  // as the rotordynamics Campbell
-    const std::complex<double> none(std::numeric_limits<double>::quiet_NaN(), 0.0);
     std::vector<double> speeds(kSpeeds);
-    std::vector<std::vector<std::complex<double>>> branches;  // [branch][speed]
+    std::vector<std::vector<std::complex<double>>> samples(kSpeeds);  // Im λ > 0, per speed
     for (int s = 0; s < kSpeeds; ++s) {
       speeds[s] = s == kSpeeds - 1 ? top : top * s / (kSpeeds - 1);
-      std::vector<std::complex<double>> now;
       for (const control::ClosedLoopMode& m :
            control::ClosedLoopModes(control::AssembleClosedLoop(d.NominalPlant(speeds[s]), fb))) {
-        if (m.eigenvalue.imag() > 0) now.push_back(m.eigenvalue);
-      }
-      // Greedy nearest matching of the live branches to the modes at this speed.
-      struct Pair {
-        double distance;
-        std::size_t branch, mode;
-      };
-      std::vector<Pair> pairs;
-      for (std::size_t b = 0; b < branches.size(); ++b) {
-        const std::complex<double> last = branches[b][s - 1];
-        if (std::isnan(last.real())) continue;
-        for (std::size_t m = 0; m < now.size(); ++m) {
-          const double dist = std::abs(now[m] - last) / std::max(std::abs(last), 1.0);
-          if (dist < 0.5) pairs.push_back({dist, b, m});
-        }
-      }
-      std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
-        return a.distance < b.distance ||
-               (a.distance == b.distance &&
-                (a.branch < b.branch || (a.branch == b.branch && a.mode < b.mode)));
-      });
-      std::vector<bool> taken_branch(branches.size(), false), taken_mode(now.size(), false);
-      for (const Pair& q : pairs) {
-        if (taken_branch[q.branch] || taken_mode[q.mode]) continue;
-        taken_branch[q.branch] = taken_mode[q.mode] = true;
-        branches[q.branch].push_back(now[q.mode]);
-      }
-      for (std::size_t b = 0; b < taken_branch.size(); ++b) {
-        if (!taken_branch[b]) branches[b].push_back(none);
-      }
-      for (std::size_t m = 0; m < now.size(); ++m) {
-        if (taken_mode[m]) continue;
-        branches.emplace_back(static_cast<std::size_t>(s), none);
-        branches.back().push_back(now[m]);
+        if (m.eigenvalue.imag() > 0) samples[s].push_back(m.eigenvalue);
       }
     }
+    const std::vector<std::vector<std::complex<double>>> branches =
+        control::TrackEigenvalueBranches(samples);
     // The branches below the cap somewhere, by their lowest frequency.
     auto hz = [](std::complex<double> l) { return l.imag() / (2 * kPi); };
     std::vector<std::pair<double, std::size_t>> kept;

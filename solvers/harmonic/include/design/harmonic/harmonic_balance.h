@@ -107,6 +107,11 @@ Eigen::MatrixXcd ToComplex(const Eigen::VectorXd& mean, const Eigen::MatrixXd& s
 void ToSineCosine(const Eigen::MatrixXcd& coefficients, Eigen::VectorXd* mean,
                   Eigen::MatrixXd* sine, Eigen::MatrixXd* cosine);
 
+/// The real stacking [x_0; x_s1; x_c1; …; x_sK; x_cK] (blocks of the rows of X) of the
+/// one-sided coefficients X_0..X_K (columns; K ≤ X.cols() − 1): x_sk = −2 Im X_k, x_ck = 2 Re X_k.
+/// The order of IntegratedOrbit::coefficients and of the thesis's Eq. 4.18.
+Eigen::VectorXd StackSineCosine(const Eigen::MatrixXcd& coefficients, int num_harmonics);
+
 /// x(t) = Σ_{n=−N..N} X_n e^{inΩt} of one-sided coefficients X_0..X_N (real by construction).
 Eigen::VectorXd EvaluateSeries(const Eigen::MatrixXcd& coefficients, double base_frequency_rad_s,
                                double t_s);

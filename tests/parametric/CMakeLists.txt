@@ -7,3 +7,4 @@ design_test(parametric_evaluator_gradients SOURCES evaluator_gradient_test.cc DE
 design_test(parametric_nominal_evaluators SOURCES nominal_evaluators_test.cc DEPS design::parametric design::control)
 design_test(parametric_floquet_evaluators SOURCES floquet_evaluators_test.cc DEPS design::parametric design::robust)
 design_test(parametric_config1_floquet_study SOURCES config1_floquet_study_test.cc DEPS design::study design::robust nlohmann_json::nlohmann_json)
+design_test(parametric_robust_design_problem SOURCES robust_design_problem_test.cc DEPS design::parametric)

@@ -17,51 +17,21 @@
 #include "design/control/closed_loop.h"
 #include "design/core/error.h"
 #include "design/core/units.h"
+#include "design/parametric/config1_pid.h"
 #include "design/parametric/design_problem.h"
 #include "design/parametric/driveline.h"
 #include "design/parametric/evaluators.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/avc_box.h"
 #include "design/robust/robust_stability.h"
+#include "test_designs.h"
 
 namespace design::parametric {
 namespace {
 
-// Configuration I with 9 modes (the fewest that keep the bending pairs whole; cheaper than the
-// thesis's 20, and the comparison does not depend on the count).
-robust::NcvAmbDrivelineSpec NineModes() {
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
-  spec.num_modes = 9;
-  return spec;
-}
-
-// Configuration I as a parametric design: the structure's sections as given (no material, so
-// nothing depends on temperature), the Table 4.2 AMBs, the Table 4.5 chain, the NCV chain of
-// Tables 4.1–4.3.
-Design ConfigurationOne() {
-  const robust::NcvAmbDrivelineSpec spec = NineModes();
-  Design d;
-  d.driveline.structure = spec.rotor;
-  d.driveline.build = spec.build;
-  d.driveline.walls.assign(spec.rotor.segments.size(), SegmentWall{});
-  d.driveline.ambs = spec.ambs;
-  NcvCouplings c;
-  c.chain = spec;
-  c.chain.rotor = {};
-  c.chain.ambs = {};
-  d.driveline.ncv = c;
-  return d;
-}
-
-EvaluatorSettings CoarseBox() {
-  EvaluatorSettings s;
-  s.robust.box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 4815 * units::kRpmToRadPerS};
-  s.robust.box.torques_N_m = {0.0, 2500.0};
-  s.robust.box.misalignments_rad = {0.0, 4 * units::kPi / 180};
-  s.robust.refine_speeds = true;
-  s.robust.floquet.multiplier_tolerance = 1e-6;
-  return s;
-}
+using test_designs::CoarseBox;
+using test_designs::ConfigurationOne;
+using test_designs::NineModes;
 
 TEST(FloquetEvaluators, EqualTheRobustLibraryOnTheBuiltInConfigurationOne) {
   const Design d = ConfigurationOne();
@@ -185,6 +155,39 @@ TEST(FloquetEvaluators, ASegmentLengthIsNotAVariableOfADrivelineWithJoints) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("influence coefficients"), std::string::npos) << e.what();
   }
+}
+
+// The reduced model's nominal criteria (ncv_levitation_ratio, ncv_min_bending_damping_ratio,
+// ncv_peak_sensitivity) against the Configuration I PID study's own evaluation of the same
+// design (config1_pid::PidStudyModel on robust::ConfigurationOneSpec(), a second code path):
+// equal, and the thread-workspace form equals the plain one.
+TEST(NcvNominalEvaluators, EqualThePidStudysCriteria) {
+  const Design d = ConfigurationOne();
+  EvaluatorSettings s = CoarseBox();
+  s.sensitivity_speeds_rad_s = {0.0, 5000 * units::kRpmToRadPerS};
+  config1_pid::Criteria c;
+  c.sensitivity_speeds_rad_s = s.sensitivity_speeds_rad_s;
+  const config1_pid::PidStudyModel model(NineModes(), s.robust.box,
+                                         control::AxisControllerOptions{}, c, s.robust.floquet,
+                                         parallel::Parallelism::None());
+  robust::StabilityWorkspace sw;
+  const config1_pid::DesignMetrics m = model.Evaluate(control::AxisControllerOptions{}, {}, &sw);
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  GridWorkspace ws;
+  const std::vector<std::pair<std::string, double>> expected = {
+      {"ncv_levitation_ratio", m.kp_over_levitation},
+      {"ncv_min_bending_damping_ratio", m.min_bending_damping_ratio},
+      {"ncv_peak_sensitivity", m.peak_sensitivity}};
+  for (const auto& [name, value] : expected) {
+    const EvaluatorInfo& e = registry.Get(name);
+    const EvaluatorValue plain = e.evaluate(d, s);
+    const EvaluatorValue in = e.Evaluate(d, s, &ws);
+    ASSERT_TRUE(plain.ok && in.ok) << name << ": " << plain.message;
+    EXPECT_NEAR(plain.value, value, 1e-12 * std::abs(value)) << name;
+    EXPECT_EQ(in.value, plain.value) << name;
+  }
+  EXPECT_GT(m.kp_over_levitation, 1.0);  // the Table 4.5 design levitates
+  EXPECT_TRUE(ws.Holds());               // one model built, kept for the next design
 }
 
 }  // namespace

@@ -1,12 +1,16 @@
 #pragma once
 // Designs shared by the design-problem and gradient tests: an aluminium tube (Table 4.1 section,
 // pinned-pinned laterally, torsion and axial held at x = 0), the same tube of the Table 5.1 ply,
-// and a Table 4.2 AMB.
+// a Table 4.2 AMB, and Configuration I (9 modes) with a coarse uncertainty box.
 
 #include <cmath>
 
+#include "design/core/units.h"
 #include "design/parametric/design_problem.h"
 #include "design/parametric/design_variables.h"
+#include "design/parametric/driveline.h"
+#include "design/parametric/evaluators.h"
+#include "design/robust/ncv_amb_driveline.h"
 
 namespace design::parametric::test_designs {
 
@@ -83,6 +87,33 @@ inline double MinimumMassTubeDiameter() {
                      std::pow(2 * kPi * kTubeFrequencyBound * kLength * kLength / (kPi * kPi), 2);
   // 2 ro^2 - 2 t ro + t^2 - rhs = 0
   return 2 * (2 * t + std::sqrt(4 * t * t - 8 * (t * t - rhs))) / 4;
+}
+
+// Configuration I with 9 modes (the fewest that keep the bending pairs whole; cheaper than the
+// thesis's 20, and the comparison does not depend on the count).
+inline robust::NcvAmbDrivelineSpec NineModes() {
+  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  spec.num_modes = 9;
+  return spec;
+}
+
+// Configuration I as a parametric design: the structure's sections as given (no material, so
+// nothing depends on temperature), the Table 4.2 AMBs, the Table 4.5 chain, the NCV chain of
+// Tables 4.1–4.3.
+inline Design ConfigurationOne() {
+  Design d;
+  d.driveline = DrivelineFromNcvSpec(NineModes());
+  return d;
+}
+
+inline EvaluatorSettings CoarseBox() {
+  EvaluatorSettings s;
+  s.robust.box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 4815 * units::kRpmToRadPerS};
+  s.robust.box.torques_N_m = {0.0, 2500.0};
+  s.robust.box.misalignments_rad = {0.0, 4 * units::kPi / 180};
+  s.robust.refine_speeds = true;
+  s.robust.floquet.multiplier_tolerance = 1e-6;
+  return s;
 }
 
 }  // namespace design::parametric::test_designs

@@ -1,25 +1,37 @@
 #include "design/parametric/design_problem.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 
 #include "design/core/error.h"
 
 namespace design::parametric {
-namespace {
 
 std::vector<std::string> EvaluatorNames(const DesignProblem& p) {
   std::vector<std::string> names = {p.objective.evaluator};
+  for (const DesignObjectiveTerm& t : p.objective_terms) names.push_back(t.evaluator);
   for (const DesignConstraint& c : p.constraints) names.push_back(c.evaluator);
   return names;
 }
-
-}  // namespace
 
 void DesignProblem::Check(const EvaluatorRegistry& registry) const {
   if (variables.empty()) throw InputError("a design problem needs at least one variable");
   (void)registry.Get(objective.evaluator);
   if (!(std::isfinite(objective.scale) && objective.scale > 0)) {
     throw InputError("objective " + objective.evaluator + ": scale must be finite and > 0");
+  }
+  for (std::size_t j = 0; j < objective_terms.size(); ++j) {
+    const DesignObjectiveTerm& t = objective_terms[j];
+    (void)registry.Get(t.evaluator);
+    const std::string where = "objective term " + std::to_string(j) + " " + t.evaluator;
+    if (!(std::isfinite(t.scale) && t.scale > 0)) {
+      throw InputError(where + ": scale must be finite and > 0");
+    }
+    if (!(std::isfinite(t.weight) && t.weight >= 0)) {
+      throw InputError(where + ": weight must be finite and >= 0");
+    }
   }
   for (std::size_t j = 0; j < constraints.size(); ++j) {
     const DesignConstraint& c = constraints[j];
@@ -38,42 +50,129 @@ void DesignProblem::Check(const EvaluatorRegistry& registry) const {
   CheckVariables(baseline, variables, settings.placement);
 }
 
-optimize::Problem MakeProblem(const DesignProblem& problem, const EvaluatorRegistry& registry) {
-  problem.Check(registry);
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The values of the structural variables (IsStructural) among `values`: the key under which a
+/// thread's GridWorkspace keeps its models.
+std::vector<double> StructureKey(const std::vector<DesignVariable>& variables,
+                                 const std::vector<double>& values) {
+  std::vector<double> key;
+  for (std::size_t k = 0; k < variables.size(); ++k) {
+    if (IsStructural(variables[k].kind)) key.push_back(values[k]);
+  }
+  return key;
+}
+
+/// One optimiser thread's evaluator: applies the point to the baseline and runs the named
+/// evaluators with the thread's workspace (a structure's models are built once while only
+/// controller variables move). With a critical set, the objective is the max of its grid form
+/// over the set (NaN if any point fails).
+class DesignEvaluator final : public optimize::Evaluator {
+ public:
+  DesignEvaluator(const DesignProblem& problem, std::vector<const EvaluatorInfo*> functions,
+                  std::size_t num_objectives, const std::vector<GridPoint>* critical)
+      : problem_(problem),
+        functions_(std::move(functions)),
+        num_objectives_(num_objectives),
+        critical_(critical) {}
+
+  void Evaluate(const optimize::DesignPoint& point, optimize::Evaluation* out) override {
+    out->objectives.assign(num_objectives_, kNaN);
+    out->constraints.assign(functions_.size() - num_objectives_, kNaN);
+    const std::vector<double> values = VariableValues(problem_.variables, point);
+    Design d;
+    try {
+      d = ApplyDesign(problem_.baseline, problem_.variables, values);
+    } catch (const InputError&) {
+      return;  // not a valid driveline (e.g. a wall thicker than the radius): NaN
+    }
+    workspace_.structure = StructureKey(problem_.variables, values);
+    for (std::size_t k = 0; k < functions_.size(); ++k) {
+      double v = kNaN;
+      try {
+        if (k == 0 && critical_ != nullptr) {
+          v = -std::numeric_limits<double>::infinity();
+          for (double g :
+               functions_[0]->grid.at_points(d, problem_.settings, *critical_, &workspace_)) {
+            if (std::isnan(g)) {
+              v = kNaN;  // a failed point is the worst of all
+              break;
+            }
+            v = std::max(v, g);
+          }
+        } else {
+          const EvaluatorValue r = functions_[k]->Evaluate(d, problem_.settings, &workspace_);
+          if (r.ok) v = r.value;
+        }
+      } catch (const InputError&) {
+        v = kNaN;  // e.g. an AMB that cannot levitate: the design has no value here
+      }
+      (k < num_objectives_ ? out->objectives[k] : out->constraints[k - num_objectives_]) = v;
+    }
+  }
+
+ private:
+  const DesignProblem& problem_;
+  const std::vector<const EvaluatorInfo*> functions_;
+  const std::size_t num_objectives_;
+  const std::vector<GridPoint>* critical_;
+  GridWorkspace workspace_;
+};
+
+optimize::Problem BuildProblem(const DesignProblem& problem, const EvaluatorRegistry& registry,
+                               const std::vector<GridPoint>* critical) {
   optimize::Problem p;
   p.space = MakeDesignSpace(problem.baseline, problem.variables);
   const EvaluatorInfo& obj = registry.Get(problem.objective.evaluator);
   p.objectives.push_back(
       {obj.name, obj.unit, problem.objective.sense, problem.objective.scale, 1.0});
   std::vector<const EvaluatorInfo*> functions = {&obj};
+  // Names are unique in an optimize::Problem: a term is "term_<evaluator>", an evaluator that
+  // bounds a design twice (a min and a max) gets "_2" on its second constraint.
+  std::vector<std::string> used = {obj.name};
+  const auto unique = [&used](std::string name) {
+    const std::string stem = name;
+    for (int k = 2; std::find(used.begin(), used.end(), name) != used.end(); ++k) {
+      name = stem + "_" + std::to_string(k);
+    }
+    used.push_back(name);
+    return name;
+  };
+  for (const DesignObjectiveTerm& t : problem.objective_terms) {
+    const EvaluatorInfo& e = registry.Get(t.evaluator);
+    p.objectives.push_back({unique("term_" + e.name), e.unit, t.sense, t.scale, t.weight});
+    functions.push_back(&e);
+  }
   for (const DesignConstraint& c : problem.constraints) {
     const EvaluatorInfo& e = registry.Get(c.evaluator);
-    p.constraints.push_back({e.name, e.unit, c.type, c.bound, c.scale});
+    p.constraints.push_back({unique(e.name), e.unit, c.type, c.bound, c.scale});
     functions.push_back(&e);
   }
   const DesignProblem* dp = &problem;
-  p.make_evaluator = optimize::MakeEvaluatorFactory(
-      [dp, functions](const optimize::DesignPoint& point, optimize::Evaluation* out) {
-        out->objectives.assign(1, std::numeric_limits<double>::quiet_NaN());
-        out->constraints.assign(functions.size() - 1, std::numeric_limits<double>::quiet_NaN());
-        Design d;
-        try {
-          d = ApplyDesign(dp->baseline, dp->variables, VariableValues(dp->variables, point));
-        } catch (const InputError&) {
-          return;  // not a valid driveline (e.g. a wall thicker than the radius): NaN
-        }
-        for (std::size_t k = 0; k < functions.size(); ++k) {
-          double v = std::numeric_limits<double>::quiet_NaN();
-          try {
-            const EvaluatorValue r = functions[k]->evaluate(d, dp->settings);
-            if (r.ok) v = r.value;
-          } catch (const InputError&) {
-            // e.g. an AMB that cannot levitate: the design has no value here.
-          }
-          (k == 0 ? out->objectives[0] : out->constraints[k - 1]) = v;
-        }
-      });
+  const std::size_t num_objectives = p.objectives.size();
+  p.make_evaluator = [dp, functions, num_objectives,
+                      critical]() -> std::unique_ptr<optimize::Evaluator> {
+    return std::make_unique<DesignEvaluator>(*dp, functions, num_objectives, critical);
+  };
   return p;
+}
+
+}  // namespace
+
+optimize::Problem MakeProblem(const DesignProblem& problem, const EvaluatorRegistry& registry) {
+  problem.Check(registry);
+  return BuildProblem(problem, registry, nullptr);
+}
+
+optimize::Problem MakeCriticalSetProblem(const DesignProblem& problem,
+                                         const EvaluatorRegistry& registry,
+                                         const std::vector<GridPoint>& critical) {
+  problem.Check(registry);
+  DESIGN_THROW_UNLESS(registry.Get(problem.objective.evaluator).grid.available(),
+                      "MakeCriticalSetProblem: the objective has no grid form");
+  return BuildProblem(problem, registry, &critical);
 }
 
 std::vector<NamedValue> EvaluateAll(const Design& design, const std::vector<std::string>& names,
@@ -84,7 +183,7 @@ std::vector<NamedValue> EvaluateAll(const Design& design, const std::vector<std:
     const EvaluatorInfo& e = registry.Get(n);
     NamedValue v{e.name, e.unit, {}};
     try {
-      v.value = e.evaluate(design, settings);
+      v.value = e.Evaluate(design, settings, nullptr);
     } catch (const InputError& ex) {
       v.value.message = ex.what();
     }

@@ -161,6 +161,20 @@ const char* Unit(VariableKind kind) {
   return "";
 }
 
+bool IsStructural(VariableKind kind) {
+  switch (kind) {
+    case VariableKind::kProportionalGain:
+    case VariableKind::kDerivativeGain:
+    case VariableKind::kIntegralGain:
+    case VariableKind::kDerivativeRolloff:
+    case VariableKind::kAvcEffortWeight:
+    case VariableKind::kAvcPerformanceWeight:
+      return false;
+    default:
+      return true;
+  }
+}
+
 static double DrivelineValue(const Driveline& d, const DesignVariable& v) {
   if (IsPlyKind(v.kind)) {
     const material::ShaftMaterial& m = PlyMaterial(d, v);

@@ -148,6 +148,22 @@ robust::NcvAmbDrivelineSpec NcvSpecAt(const Driveline& driveline, double tempera
   return spec;
 }
 
+Driveline DrivelineFromNcvSpec(const robust::NcvAmbDrivelineSpec& spec,
+                               const control::AxisControllerOptions& controller) {
+  Driveline d;
+  d.structure = spec.rotor;
+  d.build = spec.build;
+  d.walls.assign(spec.rotor.segments.size(), SegmentWall{});
+  d.ambs = spec.ambs;
+  d.controller = controller;
+  NcvCouplings c;
+  c.chain = spec;
+  c.chain.rotor = {};
+  c.chain.ambs = {};
+  d.ncv = c;
+  return d;
+}
+
 double ShaftMass(const Driveline& driveline) {
   const model::RotorSpec spec = StructureAt(driveline, 0.0, false);
   double mass = 0;

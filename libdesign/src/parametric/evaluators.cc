@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "design/analysis/modes.h"
 #include "design/analysis/synchronous_excitation.h"
@@ -11,6 +12,7 @@
 #include "design/control/closed_loop.h"
 #include "design/control/closed_loop_modes.h"
 #include "design/control/frequency_response.h"
+#include "design/control/levitation.h"
 #include "design/core/error.h"
 #include "design/core/golden_section.h"
 #include "design/core/units.h"
@@ -320,6 +322,158 @@ BoxStability RobustOverBox(const Design& d, const EvaluatorSettings& s) {
   return out;
 }
 
+// The per-point form of worst_floquet_exponent_per_s (EvaluatorInfo::grid). Its grid is
+// RobustOverBox's: per temperature of the settings' axis one reduced model, the box's speeds
+// refined at the design's combination speeds, every kinematic case.
+//
+// What a thread keeps while only controller variables change: per temperature the reduced model
+// and the kinematic cases (which depend on neither speed nor controller), built on first use.
+struct NcvModelCache final : GridCache {
+  std::vector<std::unique_ptr<robust::NcvAmbDriveline>> models;
+  std::vector<robust::OperatingBoxKinematics> kinematics;  // empty box: not computed yet
+  std::vector<double> levitation_kp_A_m;                   // NaN: not computed yet
+  robust::StabilityWorkspace workspace;
+};
+
+void RequireBox(const EvaluatorSettings& s) {
+  DESIGN_THROW_UNLESS(!s.robust.box.speeds_rad_s.empty(),
+                      "the Floquet evaluators need the uncertainty box (settings.robust.box)");
+}
+
+// The thread's cache of reduced models for the design's structure (a fresh one in `local` when
+// the caller keeps no workspace), rebuilt when the structure changed.
+NcvModelCache& ModelCache(const EvaluatorSettings& s, GridWorkspace* ws, GridWorkspace* local) {
+  if (ws == nullptr) ws = local;
+  if (!ws->Holds() || dynamic_cast<NcvModelCache*>(ws->cache.get()) == nullptr) {
+    auto cache = std::make_unique<NcvModelCache>();
+    const std::size_t n = s.temperature_deviations_K.size();
+    cache->models.resize(n);
+    cache->kinematics.resize(n);
+    cache->levitation_kp_A_m.assign(n, kNaN);
+    ws->cache = std::move(cache);
+    ws->cached_structure = ws->structure;
+  }
+  return static_cast<NcvModelCache&>(*ws->cache);
+}
+
+// The reduced model at temperature index t, built on first use.
+const robust::NcvAmbDriveline& ModelAt(const Design& d, const EvaluatorSettings& s, std::size_t t,
+                                       NcvModelCache* c) {
+  DESIGN_THROW_UNLESS(t < c->models.size(), "grid point: temperature index " + std::to_string(t) +
+                                                " is outside the temperature axis");
+  if (!c->models[t]) {
+    c->models[t] = std::make_unique<robust::NcvAmbDriveline>(
+        NcvSpecAt(d.driveline, s.temperature_deviations_K[t]));
+  }
+  return *c->models[t];
+}
+
+std::vector<double> FloquetAtPoints(const Design& d, const EvaluatorSettings& s,
+                                    const std::vector<GridPoint>& points, GridWorkspace* ws) {
+  RequireBox(s);
+  GridWorkspace local;
+  NcvModelCache& c = ModelCache(s, ws, &local);
+  std::vector<double> out;
+  out.reserve(points.size());
+  for (const GridPoint& p : points) {
+    const std::size_t t = p.temperature_index;
+    const robust::NcvAmbDriveline& model = ModelAt(d, s, t, &c);
+    if (c.kinematics[t].cases.empty()) {
+      c.kinematics[t] =
+          robust::ComputeBoxKinematics(model, s.robust.box, parallel::Parallelism::None());
+    }
+    const robust::OperatingBoxKinematics& kin = c.kinematics[t];
+    DESIGN_THROW_UNLESS(p.case_index < kin.cases.size(),
+                        "grid point: case " + std::to_string(p.case_index) + " is outside the box");
+    robust::OperatingBox one = kin.box;
+    one.speeds_rad_s = {p.speed_rad_s};
+    const robust::DrivelinePeriodicPlant plant =
+        model.Plant(one.Point(p.case_index), kin.cases[p.case_index]);
+    const control::AmbFeedback feedback =
+        control::UniformFeedback(model.ambs(), d.driveline.controller);
+    out.push_back(robust::EvaluatePointStability(plant, feedback, s.robust.floquet, &c.workspace)
+                      .max_real_exponent_per_s);
+  }
+  return out;
+}
+
+GridVerification FloquetOverGrid(const Design& d, const EvaluatorSettings& s,
+                                 const parallel::Parallelism& parallelism) {
+  RequireBox(s);
+  const RobustStabilitySettings& rs = s.robust;
+  GridVerification v;
+  v.worst = -std::numeric_limits<double>::infinity();
+  for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
+    const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, s.temperature_deviations_K[t]));
+    const control::AmbFeedback feedback =
+        control::UniformFeedback(model.ambs(), d.driveline.controller);
+    robust::OperatingBoxKinematics kinematics =
+        robust::ComputeBoxKinematics(model, rs.box, parallelism);
+    if (rs.refine_speeds) {
+      kinematics = robust::DesignBoxKinematics(model, feedback, kinematics, rs.box.speeds_rad_s,
+                                               rs.refinement);
+    }
+    const robust::RobustStabilityResult r = robust::EvaluateRobustStabilityParallel(
+        model, kinematics, feedback, rs.floquet, parallelism);
+    const robust::OperatingBox& box = kinematics.box;
+    for (std::size_t i = 0; i < box.size(); ++i) {
+      v.points.push_back({box.speeds_rad_s[i % box.speeds_rad_s.size()], box.CaseOf(i), t});
+      const double g = r.exponents_per_s[i];
+      v.values.push_back(g);
+      if (!std::isnan(v.worst) && !(g <= v.worst)) v.worst = g;  // NaN is the worst, and stays
+    }
+  }
+  v.complete = true;
+  return v;
+}
+
+// The nominal criteria of the reduced model (ncv_levitation_ratio, ncv_min_bending_damping_ratio,
+// ncv_peak_sensitivity): worst over the temperature axis, the models from the thread's cache.
+enum class NcvCriterion { kLevitation, kBendingDamping, kPeakSensitivity };
+
+EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
+                          NcvCriterion which) {
+  GridWorkspace local;
+  NcvModelCache& c = ModelCache(s, ws, &local);
+  const bool larger_is_worse = which == NcvCriterion::kPeakSensitivity;
+  double worst = larger_is_worse ? -std::numeric_limits<double>::infinity()
+                                 : std::numeric_limits<double>::infinity();
+  std::size_t worst_t = 0;
+  for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
+    const robust::NcvAmbDriveline& model = ModelAt(d, s, t, &c);
+    const control::AmbFeedback fb = control::UniformFeedback(model.ambs(), d.driveline.controller);
+    double v = 0.0;
+    if (which == NcvCriterion::kLevitation) {
+      if (std::isnan(c.levitation_kp_A_m[t])) {
+        c.levitation_kp_A_m[t] =
+            control::FindLevitationLimit(model.NominalPlant(0.0).stiffness, model.ambs()).kp_A_m;
+      }
+      v = d.driveline.controller.pid.kp_A_m / c.levitation_kp_A_m[t];
+    } else if (which == NcvCriterion::kBendingDamping) {
+      v = std::numeric_limits<double>::infinity();
+      for (const robust::NominalMode& mode : robust::NominalModalSummary(model, fb)) {
+        if (mode.kind == "bending") v = std::min(v, mode.damping_ratio);
+      }
+      if (std::isinf(v)) v = 1.0;  // every bending mode overdamped: meets any bound
+    } else {
+      const std::vector<double> omegas =
+          control::LogSpace(2 * units::kPi * s.sensitivity_low_Hz,
+                            2 * units::kPi * s.sensitivity_high_Hz, s.sensitivity_points);
+      std::vector<double> speeds = s.sensitivity_speeds_rad_s;
+      if (speeds.empty()) speeds = {s.speed_rad_s};
+      for (double speed : speeds) {
+        const control::ClosedLoop loop = control::AssembleClosedLoop(model.NominalPlant(speed), fb);
+        v = std::max(v, control::AxisSensitivities(loop, omegas).worst_peak_magnitude);
+      }
+    }
+    if (larger_is_worse ? !(v <= worst) : !(v >= worst)) {
+      worst = v;
+      worst_t = t;
+    }
+  }
+  return Ok(worst, "reduced model, dT = " + Str(s.temperature_deviations_K[worst_t]) + " K");
+}
+
 // The MHAVC over settings.robust's box at every temperature of the settings' axis (one model
 // per δT), under the design's PID chain and AVC weights; the points of every temperature
 // summarised together.
@@ -559,13 +713,34 @@ EvaluatorRegistry BuiltinEvaluators() {
            const BoxStability b = RobustOverBox(d, s);
            return Ok(b.index, b.index_where);
          }});
-  r.Add({"worst_floquet_exponent_per_s", "1/s",
+  r.Add({"worst_floquet_exponent_per_s",
+         "1/s",
          "max Re(lambda) of the Floquet exponents over the uncertainty box (< 0: robustly "
          "stable), same model and box as robust_stability_index",
          [](const Design& d, const EvaluatorSettings& s) {
            const BoxStability b = RobustOverBox(d, s);
            return Ok(b.worst_exponent_per_s, b.worst_where);
+         },
+         {},
+         {FloquetAtPoints, FloquetOverGrid}});
+  for (const auto& [name, which, description] :
+       std::vector<std::tuple<std::string, NcvCriterion, std::string>>{
+           {"ncv_levitation_ratio", NcvCriterion::kLevitation,
+            "k_p over the closed-loop levitation limit of the reduced NCV model (S = 0 below 1)"},
+           {"ncv_min_bending_damping_ratio", NcvCriterion::kBendingDamping,
+            "smallest damping ratio of the reduced model's underdamped bending modes at "
+            "Omega = 0 (Table 4.6)"},
+           {"ncv_peak_sensitivity", NcvCriterion::kPeakSensitivity,
+            "largest ISO 14839-3 sensitivity of any AMB axis of the reduced model at the "
+            "sensitivity speeds (maximum of the log grid)"}}) {
+    const NcvCriterion w = which;
+    r.Add(
+        {name, "", description,
+         [w](const Design& d, const EvaluatorSettings& s) { return NcvNominal(d, s, nullptr, w); },
+         [w](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           return NcvNominal(d, s, ws, w);
          }});
+  }
   r.Add({"avc_robust_convergence", "",
          "sigma of Eq. 4.33: largest MHAVC convergence metric rho(Lambda) over the uncertainty "
          "box under the design's AVC weights (< 1 converges everywhere)",

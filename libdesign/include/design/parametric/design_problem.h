@@ -29,6 +29,15 @@ struct DesignObjective {
   double scale{1.0};  ///< typical magnitude in the evaluator's unit, > 0
 };
 
+/// A further term of the scalar objective, F += weight × value / scale (e.g. a small tie-break
+/// where the main objective has a plateau the variables cannot leave).
+struct DesignObjectiveTerm {
+  std::string evaluator;  ///< a registered name
+  optimize::Sense sense{optimize::Sense::kMinimize};
+  double scale{1.0};   ///< typical magnitude in the evaluator's unit, > 0
+  double weight{0.0};  ///< ≥ 0, finite
+};
+
 /// A constraint: an evaluator on one side of a bound.
 struct DesignConstraint {
   std::string evaluator;  ///< a registered name
@@ -42,6 +51,7 @@ struct DesignProblem {
   Design baseline{};                        ///< everything the variables do not free
   std::vector<DesignVariable> variables{};  ///< at least one
   DesignObjective objective{};
+  std::vector<DesignObjectiveTerm> objective_terms{};  ///< added to the objective's F
   std::vector<DesignConstraint> constraints{};
   EvaluatorSettings settings{};  ///< shared by every evaluator (grid axes, torque, limits)
 
@@ -50,9 +60,19 @@ struct DesignProblem {
   void Check(const EvaluatorRegistry& registry) const;
 };
 
-/// The optimize::Problem of `problem` (objective, then constraints, in order). `problem` and
+/// The evaluators a problem names: the objective, its further terms, then the constraints.
+std::vector<std::string> EvaluatorNames(const DesignProblem& problem);
+
+/// The optimize::Problem of `problem` (objective, its terms, then constraints). `problem` and
 /// `registry` must outlive it. An evaluator that fails gives NaN (the drivers report it).
 optimize::Problem MakeProblem(const DesignProblem& problem, const EvaluatorRegistry& registry);
+
+/// The same with the objective taken as the max of its grid form (EvaluatorInfo::grid) over
+/// `critical`, for the critical-set driver (robust_design_problem.h). `critical` must outlive
+/// the problem. Throws InputError if the objective has no grid form.
+optimize::Problem MakeCriticalSetProblem(const DesignProblem& problem,
+                                         const EvaluatorRegistry& registry,
+                                         const std::vector<GridPoint>& critical);
 
 /// One evaluator's value at a design, for reports.
 struct NamedValue {

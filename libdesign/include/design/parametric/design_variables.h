@@ -53,6 +53,10 @@ std::vector<std::string> VariableKindNames();
 bool VariableKindFromName(const std::string& name, VariableKind* kind);
 /// The SI unit of a kind's values, for reports ("rad", "m", "A/m", ...).
 const char* Unit(VariableKind kind);
+/// False for the kinds that leave the structure (FE model, AMB sites, materials) unchanged:
+/// controller gains, roll-off and the AVC weights. Models built from the structure may be
+/// reused across designs that differ only in those (GridWorkspace).
+bool IsStructural(VariableKind kind);
 
 /// One design variable.
 struct DesignVariable {

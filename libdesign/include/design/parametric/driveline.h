@@ -97,6 +97,13 @@ model::RotorSpec StructureAt(const Driveline& driveline, double temperature_devi
 robust::NcvAmbDrivelineSpec NcvSpecAt(const Driveline& driveline,
                                       double temperature_deviation_K = 0.0);
 
+/// The parametric driveline of a reduced-model specification (e.g. robust::ConfigurationOneSpec):
+/// its structure with the sections as given (no named material, so nothing depends on
+/// temperature), build options, AMBs and U-joint chain; `controller` as the shared chain. The
+/// inverse of NcvSpecAt at δT = 0.
+Driveline DrivelineFromNcvSpec(const robust::NcvAmbDrivelineSpec& spec,
+                               const control::AxisControllerOptions& controller = {});
+
 /// Mass of the rotating tube segments Σ ρ A L [kg] (the shafting of Table 7.4; AMB rotors,
 /// disks and foundation beams excluded).
 double ShaftMass(const Driveline& driveline);

@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "design/control/synchronous_response.h"
 #include "design/floquet/floquet.h"
 #include "design/parametric/design_variables.h"
+#include "design/parametric/robust_design.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/avc_box.h"
 #include "design/robust/robust_stability.h"
@@ -97,12 +99,62 @@ struct EvaluatorValue {
   std::string message;  ///< where the value comes from (e.g. the governing segment or mode)
 };
 
+/// What a grid evaluator may keep between calls, one per thread (the mutable Data beside an
+/// immutable model): e.g. the reduced models at every temperature, which depend on the design's
+/// structure but not on its controller. Evaluators subclass it.
+class GridCache {
+ public:
+  virtual ~GridCache() = default;
+};
+
+/// Per-thread workspace of a grid evaluator. The caller sets `structure` to the values of the
+/// design's structural variables (IsStructural) before each call; an evaluator reuses `cache`
+/// while `structure` equals the `cached_structure` it was built for, and rebuilds it otherwise.
+struct GridWorkspace {
+  std::vector<double> structure{};         ///< set by the caller
+  std::vector<double> cached_structure{};  ///< set by the evaluator with `cache`
+  std::unique_ptr<GridCache> cache{};      ///< the evaluator's; null: nothing cached
+  /// True if `cache` was built for `structure` (and is not null).
+  bool Holds() const { return cache && structure == cached_structure; }
+};
+
+/// The per-point form of an evaluator whose value is the worst (largest) of a function g(x, p)
+/// over the points p of the design's uncertainty grid, for the robust driver (robust_design.h):
+/// it optimises over a critical set of points and verifies over the full grid. Both functions
+/// must agree with the evaluator: max of over_grid's values = the evaluator's value, and
+/// at_points at a grid point = over_grid's value there.
+struct GridEvaluator {
+  /// g at `points` (points of the design's grid, as over_grid returns them), in order; NaN
+  /// where the point fails. `workspace` may be null (nothing reused).
+  std::function<std::vector<double>(const Design&, const EvaluatorSettings&,
+                                    const std::vector<GridPoint>&, GridWorkspace*)>
+      at_points{};
+  /// Every point of the design's grid with its value, and the worst.
+  std::function<GridVerification(const Design&, const EvaluatorSettings&,
+                                 const parallel::Parallelism&)>
+      over_grid{};
+  /// True if both are set.
+  bool available() const { return at_points && over_grid; }
+};
+
 /// A named evaluator.
 struct EvaluatorInfo {
   std::string name;         ///< unique, as written in study files ("shaft_mass_kg")
   std::string unit;         ///< SI unit of the value, for reports
   std::string description;  ///< one line: what it measures and from which model
   std::function<EvaluatorValue(const Design&, const EvaluatorSettings&)> evaluate;
+  /// The same with the calling thread's workspace, for evaluators whose models can be reused
+  /// across designs of one structure (empty: `evaluate` is used). Drivers that keep a
+  /// GridWorkspace per thread call this one; the value must equal `evaluate`'s.
+  std::function<EvaluatorValue(const Design&, const EvaluatorSettings&, GridWorkspace*)>
+      evaluate_in{};
+  /// `evaluate_in` if set, else `evaluate`.
+  EvaluatorValue Evaluate(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) const {
+    return evaluate_in ? evaluate_in(d, s, ws) : evaluate(d, s);
+  }
+  /// The per-point form, for evaluators that are a worst over the uncertainty grid (empty
+  /// otherwise): what the critical-set driver needs of an objective.
+  GridEvaluator grid{};
 };
 
 /// A set of evaluators by name.
@@ -141,7 +193,19 @@ class EvaluatorRegistry {
 ///    multipliers of the periodic AMB–NCV closed loop (robust::NcvAmbDriveline of NcvSpecAt at
 ///    each δT, under the design's PID chain on every AMB) [-];
 ///  - worst_floquet_exponent_per_s: the largest max Re λ over the same box [1/s] (< 0: robustly
-///    stable; the smooth margin of the Configuration I optimisation).
+///    stable; the smooth margin of the Configuration I optimisation). A grid evaluator
+///    (EvaluatorInfo::grid): its points are (refined speed, kinematic case, temperature index),
+///    and its workspace keeps the reduced models of a structure while only controller
+///    variables change;
+///  - ncv_levitation_ratio, ncv_min_bending_damping_ratio, ncv_peak_sensitivity: the nominal
+///    criteria of the thesis's reduced model (the Floquet evaluators' robust::NcvAmbDriveline,
+///    as the Configuration I PID study judges a design): k_p over the closed-loop levitation
+///    limit (control::FindLevitationLimit; S = 0 below it, thesis Ch. 4.4.1), the smallest
+///    damping ratio of the underdamped bending modes at Ω = 0 (robust::NominalModalSummary; 1
+///    when every bending mode is overdamped), and the largest ISO 14839-3 sensitivity of any
+///    axis at the sensitivity speeds, the maximum of the log-spaced grid (not refined: the PID
+///    study's criterion); worst over the temperature axis. They need the NCV chain; their
+///    workspace form (EvaluatorInfo::evaluate_in) shares the Floquet evaluator's models.
 ///  Both need the driveline's NCV couplings; each evaluates the whole box (points in sequence:
 ///  a driver's parallelism is over its starts), so a problem using both pays twice;
 ///  - avc_robust_convergence: σ of Eq. 4.33, the largest MHAVC convergence metric ρ(Λ) over the

@@ -23,6 +23,8 @@
 #include "design/optimize/batch.h"
 #include "design/optimize/starts.h"
 #include "design/parametric/config1_pid.h"
+#include "design/parametric/design_problem.h"
+#include "design/parametric/driveline.h"
 
 namespace {
 
@@ -119,6 +121,52 @@ BENCHMARK(BM_PidStudyEvaluator)
     ->Args({2, 0})
     ->Args({1, 1})
     ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The same evaluations through the design layer (the `design_optimization` kind's critical-set
+// scheme, studies/design/config1_pid.toml): Configuration I as a parametric driveline, the
+// objective worst_floquet_exponent_per_s over the same critical set plus the ncv_peak_sensitivity
+// tie-break, the three ncv_* nominal constraints, each thread's reduced model built on its first
+// evaluation and kept (GridWorkspace). Compare with BM_PidStudyEvaluator/checks:0 at the same
+// thread count: the bound is +10 %.
+void BM_DesignLayerCriticalSetEvaluator(benchmark::State& state) {
+  const Fixture& f = Get();
+  parametric::DesignProblem p;
+  p.baseline.driveline = parametric::DrivelineFromNcvSpec(robust::ConfigurationOneSpec());
+  p.settings.robust.box = f.model->kinematics().box;
+  p.settings.robust.floquet.multiplier_tolerance = 1e-6;
+  p.settings.sensitivity_speeds_rad_s = {0.0, 5000 * units::kRpmToRadPerS};
+  p.variables = {
+      {"kp",
+       parametric::VariableKind::kProportionalGain,
+       "",
+       {},
+       1e3,
+       3.2e6,
+       optimize::Scaling::kLog},
+      {"kd", parametric::VariableKind::kDerivativeGain, "", {}, 1.0, 1e3, optimize::Scaling::kLog}};
+  p.objective = {"worst_floquet_exponent_per_s", optimize::Sense::kMinimize, 0.01};
+  p.objective_terms = {{"ncv_peak_sensitivity", optimize::Sense::kMinimize, 1.0, 0.01}};
+  p.constraints = {{"ncv_levitation_ratio", optimize::Bound::kGreaterEqual, 1.2, 0.1},
+                   {"ncv_min_bending_damping_ratio", optimize::Bound::kGreaterEqual, 0.003, 1e-3},
+                   {"ncv_peak_sensitivity", optimize::Bound::kLessEqual, 3.0, 0.1}};
+  const parametric::EvaluatorRegistry registry = parametric::BuiltinEvaluators();
+  const optimize::Problem problem = parametric::MakeCriticalSetProblem(p, registry, f.points);
+  const parallel::Parallelism par{static_cast<int>(state.range(0))};
+  std::size_t evaluated = 0;
+  for (auto _ : state) {
+    const optimize::BatchResult r = optimize::EvaluateBatch(problem, f.designs, par);
+    evaluated += r.evaluated;
+    benchmark::DoNotOptimize(r.entries.data());
+  }
+  state.counters["evals_per_s"] =
+      benchmark::Counter(static_cast<double>(evaluated), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DesignLayerCriticalSetEvaluator)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -4,7 +4,10 @@
 //    robust::ConfigurationOneSpec() over the same refined box (a driveline written in TOML and
 //    brought through the parametric builder against the one defined in C++);
 //  - the optimiser improves on the Table 4.5 start;
-//  - a Floquet evaluator without the U-joint chain or the box is refused at its key.
+//  - a Floquet evaluator without the U-joint chain or the box is refused at its key;
+//  - the critical-set scheme: its optimum against the robust library's brute force, its journals
+//    and stored verifications, a resume that replays them, and its refusal of a non-grid
+//    objective.
 
 #include <gtest/gtest.h>
 
@@ -154,6 +157,92 @@ TEST_F(Config1FloquetStudy, TheJointAvcStudyValidatesAndAStandingSpeedIsRefused)
   } catch (const StudyFileError& e) {
     EXPECT_EQ(e.key_path(), "objective.evaluator") << e.what();
     EXPECT_NE(std::string(e.what()).find("speeds > 0"), std::string::npos) << e.what();
+  }
+}
+
+// The critical-set scheme of the same problem ([driver] scheme = "critical_set"): the optimum's
+// verified worst equals the robust library's brute force on the built-in model at the optimum's
+// gains over that design's refined box; every round is journalled and every verification
+// stored, and --resume replays both (a stored verification is read, not recomputed: one edited
+// on disk comes back as edited).
+TEST_F(Config1FloquetStudy, TheCriticalSetSchemeVerifiesJournalsAndResumes) {
+  const fs::path file =
+      Edited(dir_, {{"modes = 20", "modes = 9"},
+                    {"starts = 2", "starts = 1"},
+                    {"max_evaluations = 30", "max_evaluations = 8"},
+                    {"x_tolerance = 1e-3",
+                     "x_tolerance = 1e-3\nscheme = \"critical_set\"\n\n[driver.critical_set]\n"
+                     "initial_points = 4\npoints_added = 4\nagreement_tolerance = 1e-4\n"
+                     "max_rounds = 2"}});
+  RunOptions o;
+  o.output_dir = (dir_ / "out").string();
+  o.parallelism.num_threads = 2;
+  o.plots.enabled = false;
+  SilentProgress progress;
+  const RunReport r = RunStudyFile(BuiltinStudies(), file.string(), o, progress);
+  ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(r.results_json))["results"];
+  const nlohmann::json& cs = j["critical_set"];
+  ASSERT_GE(cs["verifications"].get<int>(), 2) << cs;
+  const double kp = j["variables"][0]["optimum"], kd = j["variables"][1]["optimum"];
+
+  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  spec.num_modes = 9;
+  const robust::NcvAmbDriveline model(spec);
+  control::AxisControllerOptions c;
+  c.pid.kp_A_m = kp;
+  c.pid.kd_A_s_m = kd;
+  const control::AmbFeedback fb = control::UniformFeedback(model.ambs(), c);
+  robust::OperatingBox box;
+  box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 5000 * units::kRpmToRadPerS};
+  box.torques_N_m = {0.0, 2500.0};
+  box.misalignments_rad = {0.0, 8 * units::kPi / 180};
+  const robust::OperatingBoxKinematics kin = robust::DesignBoxKinematics(
+      model, fb, robust::ComputeBoxKinematics(model, box, {2}), box.speeds_rad_s);
+  floquet::FloquetOptions fo;
+  fo.multiplier_tolerance = 1e-6;
+  const robust::RobustStabilityResult ref =
+      robust::EvaluateRobustStabilityParallel(model, kin, fb, fo, {2});
+  const double best = j["optimum"]["worst_floquet_exponent_per_s"]["value"].get<double>();
+  std::cout << "[ achieved ] critical-set optimum kp " << kp << ", kd " << kd << ": " << best
+            << " 1/s vs built-in brute force " << ref.worst_exponent_per_s << " 1/s\n";
+  EXPECT_NEAR(best, ref.worst_exponent_per_s, 1e-6 * std::abs(ref.worst_exponent_per_s));
+  EXPECT_LE(best, cs["start_full_grid_worst"].get<double>());
+
+  // Journals and stored verifications; a resume replays them.
+  const fs::path out = dir_ / "out";
+  for (const nlohmann::json& round : cs["rounds"]) {
+    EXPECT_TRUE(fs::exists(out / round["history"].get<std::string>()));
+  }
+  const fs::path start = out / "verification_full_box_thesis.json";
+  ASSERT_TRUE(fs::exists(start));
+  nlohmann::json stored = nlohmann::json::parse(ReadFile(start));
+  const double edited = stored["worst"].get<double>() + 1.0;
+  stored["worst"] = edited;
+  std::ofstream(start) << stored.dump();
+  o.resume = true;
+  const RunReport again = RunStudyFile(BuiltinStudies(), file.string(), o, progress);
+  ASSERT_EQ(again.status.code, StudyStatus::Code::kComplete) << again.status.message;
+  const nlohmann::json k = nlohmann::json::parse(ReadFile(again.results_json))["results"];
+  EXPECT_EQ(k["critical_set"]["start_full_grid_worst"].get<double>(), edited);
+  EXPECT_EQ(k["replayed"], j["evaluations"]);  // every evaluation replayed, none computed
+  EXPECT_EQ(k["evaluations"], 0);
+  EXPECT_EQ(k["variables"][0]["optimum"].get<double>(), kp);
+  EXPECT_EQ(k["variables"][1]["optimum"].get<double>(), kd);
+}
+
+TEST_F(Config1FloquetStudy, TheCriticalSetSchemeNeedsAGridObjective) {
+  const fs::path file =
+      Edited(dir_, {{"evaluator = \"worst_floquet_exponent_per_s\"",
+                     "evaluator = \"levitation_margin\"\nsense = \"maximize\""},
+                    {"x_tolerance = 1e-3", "x_tolerance = 1e-3\nscheme = \"critical_set\""}});
+  try {
+    ValidateStudyFile(BuiltinStudies(), file.string());
+    ADD_FAILURE() << "a critical set needs a grid objective";
+  } catch (const StudyFileError& e) {
+    EXPECT_EQ(e.key_path(), "driver.scheme") << e.what();
+    EXPECT_NE(std::string(e.what()).find("worst over the uncertainty grid"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -4,14 +4,18 @@
 // what it found: the optimum against the baseline, every evaluator at both, the history with a
 // convergence plot, and a map of the objective over two variables around the optimum.
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 
 #include "design/core/error.h"
+#include "design/core/units.h"
 #include "design/parametric/design_problem.h"
+#include "design/parametric/robust_design_problem.h"
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
@@ -21,6 +25,12 @@ namespace design::study {
 namespace {
 
 using parametric::VariableKind;
+
+std::string Format(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
 
 // The study-file unit of each kind's bounds: `lower_<suffix>`, `upper_<suffix>`,
 // `initial_<suffix>`.
@@ -100,6 +110,9 @@ struct Inputs {
   double initial_step{0.1};
   double x_tolerance{1e-6};
   double f_tolerance{1e-8};
+  // [driver] scheme = "critical_set": the robust driver over the objective's grid form.
+  bool critical_set{false};
+  parametric::ActiveSetOptions active_set{};
   // Map of the objective over two variables, the others at the optimum.
   bool map{false};
   std::size_t map_x{0}, map_y{0};
@@ -112,7 +125,40 @@ class DesignOptimizationStudy final : public PreparedStudy {
       : in_(std::move(in)), registry_(parametric::BuiltinEvaluators()) {}
 
   StudyStatus Run(RunContext& context) const override {
+    if (in_.critical_set) return RunCriticalSet(context);
     const parametric::DesignProblem& p = in_.problem;
+    const optimize::OptimizeOptions o = Options(context, "history.jsonl");
+    context.progress().Note("optimising " + std::to_string(p.variables.size()) + " variables, " +
+                            std::to_string(in_.starts) + " start(s), up to " +
+                            std::to_string(in_.max_evaluations) + " evaluations each");
+    StartProgress(context, "evaluations (at most)");
+    const parametric::DesignSolution s = parametric::SolveDesignProblem(p, registry_, o);
+    context.progress().Finish();
+    if (s.result.status == optimize::Status::kCancelled || context.cancelled()) {
+      return {StudyStatus::Code::kPartial, "interrupted; evaluations so far are in " +
+                                               o.history.path +
+                                               "; run again with --resume to finish"};
+    }
+    WriteResults(context, s);
+    WriteHistory(context, {"history.jsonl"});
+    if (in_.map && !s.best_values.empty()) {
+      const StudyStatus m = WriteMap(context, s);
+      if (m.code != StudyStatus::Code::kComplete) return m;
+    }
+    return {StudyStatus::Code::kComplete, s.result.BriefReport()};
+  }
+
+ private:
+  static std::string RoundHistory(int round) {
+    return "history_round" + std::to_string(round) + ".jsonl";
+  }
+  static std::string VerificationFile(const std::string& tag) {
+    return "verification_" + tag + ".json";
+  }
+
+  // The optimiser's options: driver, starts, journal `history` in the output folder, cancel,
+  // progress per evaluation.
+  optimize::OptimizeOptions Options(RunContext& context, const std::string& history) const {
     optimize::OptimizeOptions o;
     o.driver.driver = in_.driver;
     o.driver.ipopt.tolerance = in_.ipopt_tolerance;
@@ -127,45 +173,176 @@ class DesignOptimizationStudy final : public PreparedStudy {
     o.multistart.num_starts = in_.starts;
     o.multistart.seed = in_.seed;
     o.parallelism = context.options().parallelism;
-    o.history.path = context.output().File("history.jsonl");
+    o.history.path = context.output().File(history);
     o.history.resume = context.options().resume;
     DESIGN_THROW_UNLESS(
         context.options().resume || !std::filesystem::exists(o.history.path),
         o.history.path + " exists: run with --resume to continue it, or choose another --out");
     o.cancel = context.cancel();
-    context.progress().Note("optimising " + std::to_string(p.variables.size()) + " variables, " +
-                            std::to_string(in_.starts) + " start(s), up to " +
-                            std::to_string(in_.max_evaluations) + " evaluations each");
-    // Progress: evaluations against the budget (an upper bound: starts may converge early).
-    // Gradient drivers also evaluate 2 points per continuous variable per gradient.
+    o.on_evaluation = [&context](std::size_t n) { context.progress().Update(n); };
+    return o;
+  }
+
+  // Progress: evaluations against the budget (an upper bound: starts may converge early).
+  // Gradient drivers also evaluate 2 points per continuous variable per gradient.
+  void StartProgress(RunContext& context, const std::string& what) const {
+    const parametric::DesignProblem& p = in_.problem;
     const optimize::DesignSpace space = parametric::MakeDesignSpace(p.baseline, p.variables);
     const bool gradients =
         in_.driver == optimize::Driver::kIpopt || in_.algorithm == optimize::NloptAlgorithm::kSlsqp;
     const std::size_t per_request =
         gradients ? 1 + 2 * static_cast<std::size_t>(space.num_continuous()) : 1;
-    context.progress().Start("evaluations (at most)",
+    context.progress().Start(what,
                              space.NumDiscreteCombinations() *
                                  static_cast<std::size_t>(in_.starts) *
                                  static_cast<std::size_t>(in_.max_evaluations) * per_request,
                              0);
-    o.on_evaluation = [&context](std::size_t n) { context.progress().Update(n); };
-    const parametric::DesignSolution s = parametric::SolveDesignProblem(p, registry_, o);
-    context.progress().Finish();
-    if (s.result.status == optimize::Status::kCancelled || context.cancelled()) {
-      return {StudyStatus::Code::kPartial, "interrupted; evaluations so far are in " +
-                                               o.history.path +
-                                               "; run again with --resume to finish"};
+  }
+
+  // [driver] scheme = "critical_set": the active-set loop of the robust driver over the
+  // objective's grid form (parametric::SolveRobustDesignProblem). Each round's evaluations are
+  // journalled (history_round<r>.jsonl), each full-grid verification is stored when complete
+  // (verification_<tag>.json): --resume replays both, so an interrupt loses at most the
+  // verification under way.
+  StudyStatus RunCriticalSet(RunContext& context) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    const parametric::DesignProblem& p = in_.problem;
+    parametric::RobustSolveOptions ro;
+    ro.robust.active_set = in_.active_set;
+    ro.robust.optimize = [&](int round) {
+      const optimize::OptimizeOptions o = Options(context, RoundHistory(round));
+      StartProgress(context, "round " + std::to_string(round) + " evaluations (at most)");
+      return o;
+    };
+    ro.robust.optimised = [&](int round, const optimize::OptimizeResult&) {
+      context.progress().Finish();
+      context.progress().Note("round " + std::to_string(round) +
+                              ": verifying the optimum over the full grid");
+    };
+    ro.robust.note = [&](const std::string& m) { context.progress().Note(m); };
+    ro.robust.cancelled = [&] { return context.cancelled(); };
+    ro.verification_parallelism = context.options().parallelism;
+    ro.load_verification = [&](const std::string& tag, parametric::GridVerification* v) {
+      const std::string path = context.output().File(VerificationFile(tag));
+      if (!context.options().resume || !std::filesystem::exists(path)) return false;
+      std::ifstream in(path);
+      const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+      if (j.is_discarded() || !j.value("complete", false)) return false;
+      v->complete = true;
+      v->worst = j["worst"].is_number() ? j["worst"].get<double>()
+                                        : std::numeric_limits<double>::quiet_NaN();
+      for (const auto& q : j["points"]) {
+        v->points.push_back({q[0].get<double>(), q[1].get<std::size_t>(), q[2].get<std::size_t>()});
+        v->values.push_back(q[3].is_number() ? q[3].get<double>()
+                                             : std::numeric_limits<double>::quiet_NaN());
+      }
+      context.progress().Note("verification " + tag + " replayed from " + VerificationFile(tag));
+      return true;
+    };
+    ro.save_verification = [&](const std::string& tag, const parametric::GridVerification& v) {
+      nlohmann::json j = {{"complete", v.complete}, {"worst", v.worst}};
+      nlohmann::json pts = nlohmann::json::array();
+      for (std::size_t i = 0; i < v.points.size(); ++i) {
+        const parametric::GridPoint& q = v.points[i];
+        pts.push_back({q.speed_rad_s, q.case_index, q.temperature_index, v.values[i]});
+      }
+      j["points"] = pts;
+      const std::string path = context.output().File(VerificationFile(tag));
+      const std::string tmp = path + ".tmp";
+      {
+        std::ofstream out(tmp);
+        out << j.dump() << "\n";
+      }
+      std::filesystem::rename(tmp, path);  // whole or absent, also when killed
+      context.progress().Note("verification " + tag + ": worst " + Format(v.worst) + " over " +
+                              std::to_string(v.points.size()) + " grid points");
+    };
+    for (int round = 1; round <= in_.active_set.max_rounds; ++round) {
+      const std::string path = context.output().File(RoundHistory(round));
+      DESIGN_THROW_UNLESS(
+          context.options().resume || !std::filesystem::exists(path),
+          path + " exists: run with --resume to continue it, or choose another --out");
     }
+    context.progress().Note("optimising " + std::to_string(p.variables.size()) +
+                            " variables over a critical set of the grid, verified over the full "
+                            "grid (up to " +
+                            std::to_string(in_.active_set.max_rounds) + " rounds)");
+    const parametric::RobustDesignSolution rs =
+        parametric::SolveRobustDesignProblem(p, registry_, ro);
+    using Status = parametric::RobustDesignResult::Status;
+    const parametric::RobustDesignResult& r = rs.robust;
+    if (r.status == Status::kCancelled || context.cancelled()) {
+      return {StudyStatus::Code::kPartial,
+              "interrupted in round " + std::to_string(r.interrupted_round) +
+                  "; run again with --resume to finish (journalled rounds and stored "
+                  "verifications are replayed)"};
+    }
+    if (r.status == Status::kIncomplete) {
+      return {StudyStatus::Code::kPartial, r.message + "; run again with --resume to finish"};
+    }
+    if (r.status == Status::kFailed) throw std::runtime_error("design_optimization " + r.message);
+
+    parametric::DesignSolution s;
+    s.result = r.best()->result;
+    s.best_values = rs.best_values;
+    s.best = rs.best;
+    s.at_baseline = rs.at_baseline;
+    s.at_best = rs.at_best;
     WriteResults(context, s);
-    WriteHistory(context);
+    nlohmann::json& j = context.results();
+    j["evaluations"] = r.evaluations;
+    j["replayed"] = r.replayed;
+    // The whole loop: every round's optimisation and every verification.
+    j["wall_seconds"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json rounds = nlohmann::json::array();
+    std::vector<std::string> histories;
+    for (const parametric::RobustRound& rr : r.rounds) {
+      rounds.push_back({{"round", rr.round},
+                        {"critical_points", rr.critical_points},
+                        {"status", optimize::ToString(rr.result.status)},
+                        {"feasible", rr.result.feasible},
+                        {"x", rr.x},
+                        {"critical_set_worst", rr.set_worst},
+                        {"full_grid_worst", rr.verification.worst},
+                        {"full_grid_points", rr.verification.points.size()},
+                        {"evaluations", rr.result.evaluations},
+                        {"replayed", rr.result.replayed},
+                        {"optimise_seconds", rr.result.wall_seconds},
+                        {"history", RoundHistory(rr.round)}});
+      histories.push_back(RoundHistory(rr.round));
+    }
+    nlohmann::json set = nlohmann::json::array();
+    for (const parametric::GridPoint& q : r.final_set) {
+      set.push_back({{"speed_rpm", q.speed_rad_s / units::kRpmToRadPerS},
+                     {"case", q.case_index},
+                     {"temperature_index", q.temperature_index}});
+    }
+    const bool agreed = r.status == Status::kAgreed;
+    j["critical_set"] = {{"status", parametric::ToString(r.status)},
+                         {"message", r.message},
+                         {"agreed", agreed},
+                         {"agreement_tolerance", in_.active_set.agreement_tolerance},
+                         {"verifications", r.verifications},
+                         {"start_full_grid_worst", r.start.worst},
+                         {"best_round", r.best()->round},
+                         {"rounds", rounds},
+                         {"final_set", set}};
+    if (!agreed) {
+      context.Warn("not_agreed",
+                   "the last round's optimum is worse over the full grid than over its critical "
+                   "set by more than the agreement tolerance (" +
+                       r.message +
+                       "): the reported optimum is the best verified design, not "
+                       "a proven min-max optimum");
+    }
+    WriteHistory(context, histories);
     if (in_.map && !s.best_values.empty()) {
       const StudyStatus m = WriteMap(context, s);
       if (m.code != StudyStatus::Code::kComplete) return m;
     }
-    return {StudyStatus::Code::kComplete, s.result.BriefReport()};
+    return {StudyStatus::Code::kComplete, r.message};
   }
-
- private:
   static nlohmann::json ValuesJson(const std::vector<parametric::NamedValue>& values) {
     nlohmann::json j = nlohmann::json::object();
     for (const parametric::NamedValue& v : values) {
@@ -280,16 +457,16 @@ class DesignOptimizationStudy final : public PreparedStudy {
     context.output().WriteTable("evaluators.csv", t);
   }
 
-  // history.csv from the optimiser's history (one line per evaluation, in the order they were
-  // made: with several starts on several threads that order is the completion order).
-  void WriteHistory(RunContext& context) const {
+  // history.csv from the optimiser's journals, one per round (one line per evaluation, in the
+  // order they were made: with several starts on several threads that order is the completion
+  // order). In the critical-set scheme the objective is the worst over the round's set.
+  void WriteHistory(RunContext& context, const std::vector<std::string>& journals) const {
     const optimize::Problem problem = parametric::MakeProblem(in_.problem, registry_);
-    std::ifstream in(context.output().File("history.jsonl"));
     CsvTable t;
     t.comment = "Every evaluation: variables (SI), objective, constraints, scalar F, violation";
-    t.columns = {"evaluation"};
+    t.columns = {"evaluation", "round"};
     for (const auto& v : in_.problem.variables) t.columns.push_back(v.name);
-    t.columns.push_back(problem.objectives[0].name);
+    for (const auto& o : problem.objectives) t.columns.push_back(o.name);
     for (const auto& c : problem.constraints) t.columns.push_back(c.name);
     t.columns.insert(t.columns.end(), {"F", "max_violation", "best_feasible_objective"});
     std::string line;
@@ -298,31 +475,34 @@ class DesignOptimizationStudy final : public PreparedStudy {
     auto num = [](const nlohmann::json& x) {
       return x.is_number() ? x.get<double>() : std::numeric_limits<double>::quiet_NaN();
     };
-    while (std::getline(in, line)) {
-      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-      if (j.is_discarded() || !j.contains("x")) continue;
-      optimize::DesignPoint point;
-      point.continuous.resize(static_cast<Eigen::Index>(j["x"].size()));
-      for (std::size_t k = 0; k < j["x"].size(); ++k) {
-        point.continuous(static_cast<Eigen::Index>(k)) = num(j["x"][k]);
+    for (std::size_t round = 0; round < journals.size(); ++round) {
+      std::ifstream in(context.output().File(journals[round]));
+      while (std::getline(in, line)) {
+        const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+        if (j.is_discarded() || !j.contains("x")) continue;
+        optimize::DesignPoint point;
+        point.continuous.resize(static_cast<Eigen::Index>(j["x"].size()));
+        for (std::size_t k = 0; k < j["x"].size(); ++k) {
+          point.continuous(static_cast<Eigen::Index>(k)) = num(j["x"][k]);
+        }
+        for (const auto& d : j["discrete"]) point.discrete.push_back(num(d));
+        optimize::Evaluation e;
+        for (const auto& v : j["objectives"]) e.objectives.push_back(num(v));
+        for (const auto& v : j["constraints"]) e.constraints.push_back(num(v));
+        std::vector<double> row = {static_cast<double>(++n), static_cast<double>(round + 1)};
+        for (double v : parametric::VariableValues(in_.problem.variables, point)) row.push_back(v);
+        row.insert(row.end(), e.objectives.begin(), e.objectives.end());
+        row.insert(row.end(), e.constraints.begin(), e.constraints.end());
+        const double violation = problem.MaxViolation(e);
+        if (std::isfinite(e.objectives[0]) && violation <= 1e-7 &&
+            (std::isnan(best) || (in_.problem.objective.sense == optimize::Sense::kMinimize
+                                      ? e.objectives[0] < best
+                                      : e.objectives[0] > best))) {
+          best = e.objectives[0];
+        }
+        row.insert(row.end(), {problem.ScalarObjective(e), violation, best});
+        t.rows.push_back(row);
       }
-      for (const auto& d : j["discrete"]) point.discrete.push_back(num(d));
-      optimize::Evaluation e;
-      for (const auto& v : j["objectives"]) e.objectives.push_back(num(v));
-      for (const auto& v : j["constraints"]) e.constraints.push_back(num(v));
-      std::vector<double> row = {static_cast<double>(++n)};
-      for (double v : parametric::VariableValues(in_.problem.variables, point)) row.push_back(v);
-      row.insert(row.end(), e.objectives.begin(), e.objectives.end());
-      row.insert(row.end(), e.constraints.begin(), e.constraints.end());
-      const double violation = problem.MaxViolation(e);
-      if (std::isfinite(e.objectives[0]) && violation <= 1e-7 &&
-          (std::isnan(best) ||
-           (in_.problem.objective.sense == optimize::Sense::kMinimize ? e.objectives[0] < best
-                                                                      : e.objectives[0] > best))) {
-        best = e.objectives[0];
-      }
-      row.insert(row.end(), {problem.ScalarObjective(e), violation, best});
-      t.rows.push_back(row);
     }
     context.output().WriteTable("history.csv", t);
     PlotSpec plot;
@@ -442,6 +622,7 @@ class DesignOptimizationKind final : public StudyKind {
            "      diameters, positions and lengths, A_m / A_s_m / A_m_s for gains, Hz for\n"
            "      roll-off, um2_A2 for the AVC effort weight)\n"
            "[objective] evaluator, sense? (minimize), scale?\n"
+           "[[objective.terms]]? evaluator, weight, scale?, sense? (added to F: a tie-break)\n"
            "[[constraints]]? evaluator, min or max, scale?\n"
            "[settings]? design_torque_Nm, temperature_deviation_degF (axis), speed_rpm,\n"
            "      damping_max_frequency_Hz, min_joint_clearance_m, min_amb_spacing_m,\n"
@@ -464,7 +645,11 @@ class DesignOptimizationKind final : public StudyKind {
            "[driver]? algorithm (cobyla | bobyqa | sbplx: derivative-free; slsqp | ipopt:\n"
            "      gradients by central differences, for smooth evaluators), max_evaluations,\n"
            "      starts, seed, initial_step, x_tolerance, f_tolerance, difference_step\n"
-           "      (slsqp/ipopt, scaled units), tolerance (ipopt)\n"
+           "      (slsqp/ipopt, scaled units), tolerance (ipopt), scheme (direct |\n"
+           "      critical_set: optimise over the grid's worst points, verify over the full\n"
+           "      grid, repeat; for worst_floquet_exponent_per_s)\n"
+           "[driver.critical_set]? initial_points, points_added, agreement_tolerance (in the\n"
+           "      objective's unit), max_rounds\n"
            "[map]? x, y (variable names), count";
   }
 
@@ -606,6 +791,10 @@ class DesignOptimizationKind final : public StudyKind {
                                   "load_torque_Nm, misalignment_deg");
         }
       }
+      if (name.rfind("ncv_", 0) == 0 && !p.baseline.driveline.ncv) {
+        t.Fail("evaluator", name + " judges the reduced model of the driveline's U-joint " +
+                                "chain: [ncv] with [[ncv.joints]]");
+      }
       if ((name == "max_amb_current_ratio" || name == "max_amb_force_ratio") &&
           p.settings.imbalance_sweep.speeds_rad_s.empty()) {
         t.Fail("evaluator", name +
@@ -618,6 +807,18 @@ class DesignOptimizationKind final : public StudyKind {
                             ? optimize::Sense::kMaximize
                             : optimize::Sense::kMinimize;
     p.objective.scale = obj.Number("scale", Range::Positive(), 1.0);
+    // Further terms of the scalar objective (e.g. a small tie-break on a plateau).
+    for (const Table& t : obj.TableArray("terms")) {
+      parametric::DesignObjectiveTerm term;
+      term.evaluator = t.Choice("evaluator", registry.Names());
+      needs_sweep(t, term.evaluator);
+      term.sense = t.Choice("sense", {"minimize", "maximize"}, "minimize") == "maximize"
+                       ? optimize::Sense::kMaximize
+                       : optimize::Sense::kMinimize;
+      term.scale = t.Number("scale", Range::Positive(), 1.0);
+      term.weight = t.Number("weight", Range::Closed(0, 1e6));
+      p.objective_terms.push_back(term);
+    }
     for (const Table& c : root.TableArray("constraints")) {
       parametric::DesignConstraint dc;
       dc.evaluator = c.Choice("evaluator", registry.Names());
@@ -657,6 +858,24 @@ class DesignOptimizationKind final : public StudyKind {
       in.initial_step = dr->Number("initial_step", Range::Closed(1e-6, 1), 0.1);
       in.x_tolerance = dr->Number("x_tolerance", Range::Closed(0, 1), 1e-6);
       in.f_tolerance = dr->Number("f_tolerance", Range::Closed(0, 1), 1e-8);
+      // The robust (min-max) scheme for objectives that are a worst over the grid.
+      in.critical_set =
+          dr->Choice("scheme", {"direct", "critical_set"}, "direct") == "critical_set";
+      if (const auto cs = dr->OptionalSubtable("critical_set")) {
+        if (!in.critical_set) cs->Fail("initial_points", "applies to scheme = \"critical_set\"");
+        parametric::ActiveSetOptions& as = in.active_set;
+        as.initial_points = static_cast<int>(cs->Integer("initial_points", 1, 10000, 8));
+        as.points_added = static_cast<int>(cs->Integer("points_added", 1, 10000, 4));
+        as.agreement_tolerance = cs->Number("agreement_tolerance", Range::Closed(0, 1e6), 1e-3);
+        as.max_rounds = static_cast<int>(cs->Integer("max_rounds", 1, 100, 4));
+      }
+      if (in.critical_set) {
+        try {
+          parametric::CheckRobustDesignProblem(p, registry);
+        } catch (const InputError& e) {
+          dr->Fail("scheme", e.what());
+        }
+      }
     }
     if (const auto m = root.OptionalSubtable("map")) {
       std::vector<std::string> names;

@@ -251,7 +251,8 @@ TEST(ParametricBuilder, BadVariablesAreRefusedBeforeComputing) {
   refused({"g", VariableKind::kAmbPosition, "AMB1", {}, 2.0, 7.0}, "off its segment");
   refused({"h", VariableKind::kAmbPosition, "AMB9", {}, 1.0, 2.0}, "not an AMB");
   refused({"i", VariableKind::kProportionalGain, "", {}, 1e3, 2e4}, "outside the bounds");
-  refused({"j", VariableKind::kProportionalGain, "AMB1", {}, 1e3, 1e5}, "shared");
+  refused({"j", VariableKind::kProportionalGain, "AMB9", {}, 1e3, 1e5}, "not an AMB");
+  refused({"j2", VariableKind::kAvcEffortWeight, "AMB1", {}, 0.0, 1e-9}, "shared");
   refused({"k", VariableKind::kWallThickness, "tube", {}, 1e-3, 5e-3}, "laminated");
   // Values outside the bounds are refused at apply time too: nothing is clipped.
   const std::vector<DesignVariable> ok = {

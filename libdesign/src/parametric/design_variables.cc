@@ -161,6 +161,28 @@ const char* Unit(VariableKind kind) {
   return "";
 }
 
+// The chain parameter a controller kind names (k_p, k_d, k_I, roll-off).
+double& ChainParameter(control::AxisControllerOptions& c, VariableKind kind) {
+  switch (kind) {
+    case VariableKind::kProportionalGain:
+      return c.pid.kp_A_m;
+    case VariableKind::kDerivativeGain:
+      return c.pid.kd_A_s_m;
+    case VariableKind::kIntegralGain:
+      return c.pid.ki_A_m_s;
+    default:
+      return c.pid.derivative_rolloff_hz;
+  }
+}
+double ChainParameter(const control::AxisControllerOptions& c, VariableKind kind) {
+  return ChainParameter(const_cast<control::AxisControllerOptions&>(c), kind);
+}
+
+bool IsChainKind(VariableKind k) {
+  return k == VariableKind::kProportionalGain || k == VariableKind::kDerivativeGain ||
+         k == VariableKind::kIntegralGain || k == VariableKind::kDerivativeRolloff;
+}
+
 bool IsStructural(VariableKind kind) {
   switch (kind) {
     case VariableKind::kProportionalGain:
@@ -213,24 +235,18 @@ static double DrivelineValue(const Driveline& d, const DesignVariable& v) {
     const robust::AmbSite& site = d.ambs[static_cast<std::size_t>(a)];
     return v.kind == VariableKind::kAmbPosition ? site.at.x_m : site.amb.sensor_offset_m;
   }
+  // The chain's parameters: of one AMB (target = its name) or shared (target empty).
+  const control::AxisControllerOptions* chain = &d.controller;
   if (!v.target.empty()) {
-    Throw(v, "target \"" + v.target +
-                 "\": the feedback chain and the AVC weights are shared by every AMB (leave "
-                 "target empty)");
+    const int a = d.AmbIndex(v.target);
+    if (a < 0) {
+      Throw(v, "target \"" + v.target +
+                   "\" is not an AMB of the driveline (name an AMB for a per-AMB gain, or leave "
+                   "target empty for the chain every AMB shares)");
+    }
+    if (!d.amb_controllers.empty()) chain = &d.amb_controllers.at(static_cast<std::size_t>(a));
   }
-  switch (v.kind) {
-    case VariableKind::kProportionalGain:
-      return d.controller.pid.kp_A_m;
-    case VariableKind::kDerivativeGain:
-      return d.controller.pid.kd_A_s_m;
-    case VariableKind::kIntegralGain:
-      return d.controller.pid.ki_A_m_s;
-    case VariableKind::kDerivativeRolloff:
-      return d.controller.pid.derivative_rolloff_hz;
-    default:
-      break;
-  }
-  return std::numeric_limits<double>::quiet_NaN();  // AVC weights: BaselineValue
+  return ChainParameter(*chain, v.kind);
 }
 
 double BaselineValue(const Design& baseline, const DesignVariable& v) {
@@ -249,6 +265,18 @@ void CheckVariables(const Design& design, const std::vector<DesignVariable>& var
   for (const DesignVariable& v : variables) {
     if (v.name.empty()) Throw(v, "name is empty");
     if (!names.insert(v.name).second) Throw(v, "name is used twice");
+    for (const DesignVariable& o : variables) {
+      if (&o == &v) break;
+      if (o.kind != v.kind) continue;
+      if (o.target == v.target && o.plies == v.plies) {
+        Throw(v, "frees the same quantity as \"" + o.name + "\"");
+      }
+      if (IsChainKind(v.kind) && (o.target.empty() != v.target.empty())) {
+        Throw(v, std::string("a per-AMB ") + ToString(v.kind) + " and the shared " +
+                     ToString(v.kind) + " (\"" + o.name +
+                     "\") cannot both be free: free it per AMB for every AMB that moves");
+      }
+    }
     if (!(std::isfinite(v.lower) && std::isfinite(v.upper) && v.lower < v.upper)) {
       Throw(v, "bounds [" + Str(v.lower) + ", " + Str(v.upper) +
                    "] must be finite with lower < upper");
@@ -428,20 +456,18 @@ Design ApplyDesign(const Design& baseline, const std::vector<DesignVariable>& va
     } else if (IsAmbKind(v.kind)) {
       robust::AmbSite& site = d.ambs[static_cast<std::size_t>(d.AmbIndex(v.target))];
       (v.kind == VariableKind::kAmbPosition ? site.at.x_m : site.amb.sensor_offset_m) = x;
+    } else if (IsChainKind(v.kind)) {
+      if (v.target.empty()) {
+        // The shared chain, and every per-AMB chain's copy of the parameter.
+        ChainParameter(d.controller, v.kind) = x;
+        for (control::AxisControllerOptions& c : d.amb_controllers) ChainParameter(c, v.kind) = x;
+      } else {
+        if (d.amb_controllers.empty()) d.amb_controllers.assign(d.ambs.size(), d.controller);
+        ChainParameter(d.amb_controllers.at(static_cast<std::size_t>(d.AmbIndex(v.target))),
+                       v.kind) = x;
+      }
     } else {
       switch (v.kind) {
-        case VariableKind::kProportionalGain:
-          d.controller.pid.kp_A_m = x;
-          break;
-        case VariableKind::kDerivativeGain:
-          d.controller.pid.kd_A_s_m = x;
-          break;
-        case VariableKind::kIntegralGain:
-          d.controller.pid.ki_A_m_s = x;
-          break;
-        case VariableKind::kDerivativeRolloff:
-          d.controller.pid.derivative_rolloff_hz = x;
-          break;
         case VariableKind::kAvcEffortWeight:
           out.avc.effort = x;
           break;

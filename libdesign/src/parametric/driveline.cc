@@ -148,6 +148,35 @@ robust::NcvAmbDrivelineSpec NcvSpecAt(const Driveline& driveline, double tempera
   return spec;
 }
 
+std::vector<control::AxisControllerOptions> AmbControllers(const Driveline& driveline) {
+  if (driveline.amb_controllers.empty()) {
+    return std::vector<control::AxisControllerOptions>(driveline.ambs.size(), driveline.controller);
+  }
+  DESIGN_THROW_UNLESS(driveline.amb_controllers.size() == driveline.ambs.size(),
+                      "Driveline: amb_controllers has " +
+                          std::to_string(driveline.amb_controllers.size()) + " chains for " +
+                          std::to_string(driveline.ambs.size()) + " AMBs");
+  return driveline.amb_controllers;
+}
+
+control::AmbFeedback DrivelineFeedback(const Driveline& driveline,
+                                       const std::vector<control::AmbPlacement>& placements) {
+  if (driveline.amb_controllers.empty()) {
+    return control::UniformFeedback(placements, driveline.controller);
+  }
+  const std::vector<control::AxisControllerOptions> chains = AmbControllers(driveline);
+  DESIGN_THROW_UNLESS(placements.size() == chains.size(),
+                      "DrivelineFeedback: one placement per AMB expected");
+  control::AmbFeedback feedback;
+  feedback.ambs = placements;
+  for (const control::AxisControllerOptions& c : chains) {
+    const control::AxisController axis = control::MakeAxisController(c);
+    feedback.axes.push_back(axis);  // both axes of the AMB
+    feedback.axes.push_back(axis);
+  }
+  return feedback;
+}
+
 Driveline DrivelineFromNcvSpec(const robust::NcvAmbDrivelineSpec& spec,
                                const control::AxisControllerOptions& controller) {
   Driveline d;

@@ -36,7 +36,7 @@ EvaluatorValue Failed(std::string message) { return {kNaN, false, std::move(mess
 model::RotorModel SupportedModel(const Design& d, double temperature_deviation_K) {
   model::RotorSpec spec = StructureAt(d.driveline, temperature_deviation_K, true);
   for (const model::BearingSpec& b :
-       PdEquivalentBearings(d.driveline.ambs, d.driveline.controller)) {
+       PdEquivalentBearings(d.driveline.ambs, AmbControllers(d.driveline))) {
     spec.bearings.push_back(b);
   }
   return model::BuildRotorModel(spec, d.driveline.build);
@@ -101,10 +101,11 @@ EvaluatorValue LevitationMargin(const Design& d) {
   if (d.driveline.ambs.empty()) return Failed("the driveline has no AMBs");
   double worst = std::numeric_limits<double>::infinity();
   std::string who;
-  for (const robust::AmbSite& a : d.driveline.ambs) {
+  const std::vector<control::AxisControllerOptions> chains = AmbControllers(d.driveline);
+  for (std::size_t j = 0; j < d.driveline.ambs.size(); ++j) {
+    const robust::AmbSite& a = d.driveline.ambs[j];
     const control::AmbLinearization g = control::LinearizeAmb(a.amb);
-    const double margin =
-        g.current_gain_N_A * d.driveline.controller.pid.kp_A_m / g.position_stiffness_N_m;
+    const double margin = g.current_gain_N_A * chains[j].pid.kp_A_m / g.position_stiffness_N_m;
     if (margin < worst) {
       worst = margin;
       who = a.name;
@@ -124,7 +125,7 @@ FeLoop BuildFeLoop(const Design& d, double temperature_deviation_K) {
   model::RotorModel model = model::BuildRotorModel(
       StructureAt(d.driveline, temperature_deviation_K, true), d.driveline.build);
   control::AmbFeedback fb =
-      control::UniformFeedback(robust::PlaceAmbs(model, d.driveline.ambs), d.driveline.controller);
+      DrivelineFeedback(d.driveline, robust::PlaceAmbs(model, d.driveline.ambs));
   return {std::move(model), std::move(fb)};
 }
 
@@ -291,8 +292,7 @@ BoxStability RobustOverBox(const Design& d, const EvaluatorSettings& s) {
   for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
     const double dT = s.temperature_deviations_K[t];
     const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, dT));
-    const control::AmbFeedback feedback =
-        control::UniformFeedback(model.ambs(), d.driveline.controller);
+    const control::AmbFeedback feedback = DrivelineFeedback(d.driveline, model.ambs());
     robust::OperatingBoxKinematics kinematics =
         robust::ComputeBoxKinematics(model, rs.box, parallel::Parallelism::None());
     if (rs.refine_speeds) {
@@ -389,8 +389,7 @@ std::vector<double> FloquetAtPoints(const Design& d, const EvaluatorSettings& s,
     one.speeds_rad_s = {p.speed_rad_s};
     const robust::DrivelinePeriodicPlant plant =
         model.Plant(one.Point(p.case_index), kin.cases[p.case_index]);
-    const control::AmbFeedback feedback =
-        control::UniformFeedback(model.ambs(), d.driveline.controller);
+    const control::AmbFeedback feedback = DrivelineFeedback(d.driveline, model.ambs());
     out.push_back(robust::EvaluatePointStability(plant, feedback, s.robust.floquet, &c.workspace)
                       .max_real_exponent_per_s);
   }
@@ -405,8 +404,7 @@ GridVerification FloquetOverGrid(const Design& d, const EvaluatorSettings& s,
   v.worst = -std::numeric_limits<double>::infinity();
   for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
     const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, s.temperature_deviations_K[t]));
-    const control::AmbFeedback feedback =
-        control::UniformFeedback(model.ambs(), d.driveline.controller);
+    const control::AmbFeedback feedback = DrivelineFeedback(d.driveline, model.ambs());
     robust::OperatingBoxKinematics kinematics =
         robust::ComputeBoxKinematics(model, rs.box, parallelism);
     if (rs.refine_speeds) {
@@ -441,14 +439,20 @@ EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorks
   std::size_t worst_t = 0;
   for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
     const robust::NcvAmbDriveline& model = ModelAt(d, s, t, &c);
-    const control::AmbFeedback fb = control::UniformFeedback(model.ambs(), d.driveline.controller);
+    const control::AmbFeedback fb = DrivelineFeedback(d.driveline, model.ambs());
     double v = 0.0;
     if (which == NcvCriterion::kLevitation) {
       if (std::isnan(c.levitation_kp_A_m[t])) {
         c.levitation_kp_A_m[t] =
             control::FindLevitationLimit(model.NominalPlant(0.0).stiffness, model.ambs()).kp_A_m;
       }
-      v = d.driveline.controller.pid.kp_A_m / c.levitation_kp_A_m[t];
+      // The limit is of a uniform k_p; with per-AMB gains the smallest one over it (k_p,j ≥
+      // the limit at every AMB is sufficient for a positive definite static stiffness).
+      double kp = std::numeric_limits<double>::infinity();
+      for (const control::AxisControllerOptions& chain : AmbControllers(d.driveline)) {
+        kp = std::min(kp, chain.pid.kp_A_m);
+      }
+      v = kp / c.levitation_kp_A_m[t];
     } else if (which == NcvCriterion::kBendingDamping) {
       v = std::numeric_limits<double>::infinity();
       for (const robust::NominalMode& mode : robust::NominalModalSummary(model, fb)) {
@@ -487,7 +491,7 @@ robust::AvcBoxResult AvcOverBox(const Design& d, const EvaluatorSettings& s) {
     const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, dT));
     const robust::AvcBoxResult r = robust::EvaluateAvcOverBox(
         model, robust::ComputeBoxKinematics(model, s.robust.box, parallel::Parallelism::None()),
-        control::UniformFeedback(model.ambs(), d.driveline.controller),
+        DrivelineFeedback(d.driveline, model.ambs()),
         robust::ReferenceExcitation(model.fe_model(), s.imbalance), options,
         parallel::Parallelism::None());
     points.insert(points.end(), r.points.begin(), r.points.end());
@@ -610,8 +614,18 @@ std::vector<std::string> EvaluatorRegistry::Names() const {
 
 std::vector<model::BearingSpec> PdEquivalentBearings(const std::vector<robust::AmbSite>& ambs,
                                                      const control::AxisControllerOptions& chain) {
+  return PdEquivalentBearings(ambs,
+                              std::vector<control::AxisControllerOptions>(ambs.size(), chain));
+}
+
+std::vector<model::BearingSpec> PdEquivalentBearings(
+    const std::vector<robust::AmbSite>& ambs,
+    const std::vector<control::AxisControllerOptions>& chains) {
+  DESIGN_THROW_UNLESS(chains.size() == ambs.size(), "PdEquivalentBearings: one chain per AMB");
   std::vector<model::BearingSpec> out;
-  for (const robust::AmbSite& site : ambs) {
+  for (std::size_t j = 0; j < ambs.size(); ++j) {
+    const robust::AmbSite& site = ambs[j];
+    const control::AxisControllerOptions& chain = chains[j];
     const control::AmbLinearization g = control::LinearizeAmb(site.amb);
     const double k = g.current_gain_N_A * chain.pid.kp_A_m - g.position_stiffness_N_m;
     const double c = g.current_gain_N_A * chain.pid.kd_A_s_m;

@@ -32,10 +32,10 @@ enum class VariableKind {
   kWallThickness,  ///< wall of an isotropic tube segment [m]
   kAmbPosition,    ///< actuator plane of an AMB [m]; the sensor plane moves with it
   kSensorOffset,   ///< sensor-plane offset from the actuator plane [m]
-  kProportionalGain,      ///< k_p of every axis [A/m]
-  kDerivativeGain,        ///< k_d of every axis [A·s/m]
-  kIntegralGain,          ///< k_I of every axis [A/(m·s)]
-  kDerivativeRolloff,     ///< derivative roll-off corner of every axis [Hz]
+  kProportionalGain,      ///< k_p of every axis, or of one AMB's two (target) [A/m]
+  kDerivativeGain,        ///< k_d, likewise [A·s/m]
+  kIntegralGain,          ///< k_I, likewise [A/(m·s)]
+  kDerivativeRolloff,     ///< derivative roll-off corner, likewise [Hz]
   kAvcEffortWeight,       ///< w_eff of the adaptive vibration control (Eq. 4.23) [m²/A²]
   kAvcPerformanceWeight,  ///< w_perf of the adaptive vibration control [-]
   /// Length of a rotating segment [m]: the segments after it and everything on them (and on
@@ -63,7 +63,8 @@ struct DesignVariable {
   std::string name;  ///< unique; the key in histories and reports
   VariableKind kind{VariableKind::kProportionalGain};
   /// What it moves: a material name (ply kinds), a segment name (tube kinds), an AMB name (AMB
-  /// kinds); empty for the shared feedback chain and the AVC weights.
+  /// kinds, and the chain kinds k_p, k_d, k_I, roll-off of one AMB); empty for the chain every
+  /// AMB shares and for the AVC weights.
   std::string target;
   std::vector<int> plies;  ///< ply kinds: indices into the material's layup, inner = 0
   double lower{0.0};       ///< lower bound [SI unit of the kind]

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "design/control/axis_controller.h"
+#include "design/control/closed_loop.h"
 #include "design/material/shaft_material.h"
 #include "design/model/rotor_model.h"
 #include "design/robust/amb_sites.h"
@@ -55,6 +56,9 @@ struct Driveline {
   std::vector<SegmentWall> walls{};                  ///< one per structure.segments
   std::vector<robust::AmbSite> ambs{};               ///< actuator planes and bearing data
   control::AxisControllerOptions controller{};       ///< the chain of every AMB axis
+  /// Per-AMB chains, one per entry of `ambs` in order, where the AMBs differ (a per-AMB design
+  /// variable fills it from `controller`); empty: every AMB runs `controller`.
+  std::vector<control::AxisControllerOptions> amb_controllers{};
   /// The U-joint chain; absent: a driveline without NCV couplings (no periodic terms, and the
   /// Floquet evaluators refuse it).
   std::optional<NcvCouplings> ncv{};
@@ -96,6 +100,15 @@ model::RotorSpec StructureAt(const Driveline& driveline, double temperature_devi
 /// the result is not a valid robust::NcvAmbDrivelineSpec.
 robust::NcvAmbDrivelineSpec NcvSpecAt(const Driveline& driveline,
                                       double temperature_deviation_K = 0.0);
+
+/// The chain of every AMB of `driveline`, in the order of its `ambs` (`controller` for each
+/// when `amb_controllers` is empty).
+std::vector<control::AxisControllerOptions> AmbControllers(const Driveline& driveline);
+
+/// The decentralised feedback of `driveline`'s AMBs at `placements` (one per AMB, in order):
+/// AMB k's chain on both of its axes. With one shared chain it is control::UniformFeedback.
+control::AmbFeedback DrivelineFeedback(const Driveline& driveline,
+                                       const std::vector<control::AmbPlacement>& placements);
 
 /// The parametric driveline of a reduced-model specification (e.g. robust::ConfigurationOneSpec):
 /// its structure with the sections as given (no named material, so nothing depends on

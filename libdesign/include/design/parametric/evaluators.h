@@ -222,6 +222,10 @@ EvaluatorRegistry BuiltinEvaluators();
 /// k_i k_p ≤ k_x (no levitation).
 std::vector<model::BearingSpec> PdEquivalentBearings(const std::vector<robust::AmbSite>& ambs,
                                                      const control::AxisControllerOptions& chain);
+/// The same with one chain per AMB (in order).
+std::vector<model::BearingSpec> PdEquivalentBearings(
+    const std::vector<robust::AmbSite>& ambs,
+    const std::vector<control::AxisControllerOptions>& chains);
 
 /// Which DOF kind dominates a mode: fractions of q^H M q carried by the lateral (v, w, θy, θz),
 /// torsional and axial DOFs of `model` for the reduced-coordinate vector `shape`.

@@ -79,11 +79,17 @@ parametric::DesignVariable ReadVariable(const Table& t) {
   parametric::VariableKindFromName(kind, &v.kind);
   const bool ply = v.kind == VariableKind::kPlyAngle || v.kind == VariableKind::kPlyThickness ||
                    v.kind == VariableKind::kPlyCount;
-  const bool shared =
+  const bool chain =
       v.kind == VariableKind::kProportionalGain || v.kind == VariableKind::kDerivativeGain ||
-      v.kind == VariableKind::kIntegralGain || v.kind == VariableKind::kDerivativeRolloff ||
+      v.kind == VariableKind::kIntegralGain || v.kind == VariableKind::kDerivativeRolloff;
+  const bool avc =
       v.kind == VariableKind::kAvcEffortWeight || v.kind == VariableKind::kAvcPerformanceWeight;
-  if (!shared) v.target = t.String("target");
+  // A chain parameter is shared by every AMB unless a target names one AMB.
+  if (chain) {
+    v.target = t.String("target", "");
+  } else if (!avc) {
+    v.target = t.String("target");
+  }
   if (ply) {
     for (double p : t.Numbers("plies", Range::Closed(0, 1000), 1, 1000)) {
       if (p != std::floor(p)) t.Fail("plies", "ply indices are whole numbers (inner ply = 0)");
@@ -410,7 +416,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
       }
       const robust::NcvAmbDriveline model(parametric::NcvSpecAt(s.best.driveline));
       const double floor = robust::TorsionDecayFloor(robust::NominalModalSummary(
-          model, control::UniformFeedback(model.ambs(), s.best.driveline.controller)));
+          model, parametric::DrivelineFeedback(s.best.driveline, model.ambs())));
       j["torsion_floor_per_s"] = floor;
       if (std::isfinite(floor) && std::abs(v.value.value - floor) <= 0.05 * std::abs(floor)) {
         context.Warn("objective_at_floor",
@@ -616,7 +622,8 @@ class DesignOptimizationKind final : public StudyKind {
            "[[variables]] name, kind (ply_angle | ply_thickness | ply_count | outer_diameter |\n"
            "      wall_thickness | amb_position | sensor_offset | kp | kd | ki |\n"
            "      derivative_rolloff | avc_effort_weight | avc_performance_weight |\n"
-           "      segment_length), target,\n"
+           "      segment_length), target (a laminate, segment or AMB; for kp, kd, ki and\n"
+           "      derivative_rolloff an AMB name frees that AMB's own gain, none the shared one),\n"
            "      plies (ply kinds), lower_<unit>, upper_<unit>, initial_<unit>?, scale?\n"
            "      (units: deg for angles, mm for ply/wall thickness and sensor offset, m for\n"
            "      diameters, positions and lengths, A_m / A_s_m / A_m_s for gains, Hz for\n"

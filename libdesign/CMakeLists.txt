@@ -21,3 +21,8 @@ target_link_libraries(design INTERFACE ${design_present_areas} ${DESIGN_SOLVER_T
 # top-level DESIGN_ARCH).
 target_compile_options(design INTERFACE ${DESIGN_ARCH_FLAGS})
 install(TARGETS design EXPORT designTargets)
+
+option(DESIGN_BUILD_PYTHON "Build the design Python module (needs pybind11)" ON)
+if(DESIGN_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

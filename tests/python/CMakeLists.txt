@@ -1,0 +1,16 @@
+# Tests of the design Python module, run by /usr/bin/python3 (or the interpreter the module was
+# built for) with unittest; skipped when the module is (no pybind11).
+if(NOT TARGET design_python)
+  message(STATUS "design: Python tests skipped (no Python module)")
+  return()
+endif()
+
+set(design_python_tests
+  test_study test_model test_floquet test_robust test_design test_ross test_example)
+foreach(name IN LISTS design_python_tests)
+  add_test(NAME Python.${name}
+    COMMAND ${DESIGN_PYTHON_EXECUTABLE} -m unittest -v ${name}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(Python.${name} PROPERTIES LABELS "unit;python"
+    ENVIRONMENT "PYTHONPATH=${DESIGN_PYTHON_PATH};DESIGN_SOURCE_DIR=${PROJECT_SOURCE_DIR};DESIGN_BINARY_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+endforeach()

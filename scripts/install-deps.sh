@@ -15,5 +15,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   nlohmann-json3-dev libtomlplusplus-dev libcli11-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   python3-matplotlib python3-numpy \
+  python3-dev python3-pybind11 pybind11-dev \
   >/dev/null
 echo "install-deps: done"

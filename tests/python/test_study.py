@@ -2,6 +2,9 @@
 and bad input as design.InputError with file:line:column."""
 import os
 import re
+import signal
+import threading
+import time
 import unittest
 
 import numpy as np
@@ -76,6 +79,20 @@ class StudyTest(unittest.TestCase):
             f.write('kind = "floquet"\n[system]\nperiod_s = 1.0\nA_mean = [[-1.0]]\nA_meen = 2\n')
         with self.assertRaisesRegex(design.InputError, r"typo\.toml:5:\d+: .*did you mean"):
             design.validate_study(path)
+
+    def test_ctrl_c_stops_a_run_and_keeps_the_journals(self):
+        # As SIGINT stops `design run`: the sweep stops at its next point, the journal is kept
+        # (finish with resume=True), and Python sees KeyboardInterrupt.
+        out = os.path.join(temp_dir(self), "out")
+        timer = threading.Timer(1.5, os.kill, (os.getpid(), signal.SIGINT))
+        start = time.monotonic()
+        timer.start()
+        with self.assertRaises(KeyboardInterrupt):
+            design.run_study(study("robust", "smoke.toml"), out)
+        timer.join()
+        self.assertLess(time.monotonic() - start, 6.0)
+        self.assertFalse(os.path.exists(os.path.join(out, "results.json")))
+        self.assertTrue(any(n.startswith("journal-") for n in os.listdir(out)))
 
 
 if __name__ == "__main__":

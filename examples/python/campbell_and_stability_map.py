@@ -76,7 +76,8 @@ def stability_map(out, quick):
     norm = matplotlib.colors.TwoSlopeNorm(vcenter=0.0, vmin=min(lo, -1e-6), vmax=max(hi, 1e-6))
     mesh = ax.pcolormesh(np.array(r["speeds_rad_s"]) / RPM, np.degrees(r["misalignments_rad"]),
                          e, cmap="RdBu_r", norm=norm, shading="nearest")
-    fig.colorbar(mesh, ax=ax, label="max Re(Floquet exponent) [1/s]")
+    ticks = [norm.vmin, norm.vmin / 2, 0.0, norm.vmax / 2, norm.vmax]
+    fig.colorbar(mesh, ax=ax, ticks=ticks, format="%.3g", label="max Re(Floquet exponent) [1/s]")
     ax.set_xlabel("shaft speed [RPM]")
     ax.set_ylabel("misalignment [deg]")
     ax.set_title(f"Configuration I, PID of Table 4.5, 2500 N m: S = {r['index']:.3f}")

@@ -19,7 +19,10 @@ endif()
 message(STATUS "design: Python module for ${Python_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
 
 set(DESIGN_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/design)
-pybind11_add_module(design_python module.cc model.cc floquet.cc)
+# NO_EXTRAS: no link-time optimisation. The module relinks whenever the git revision changes
+# (every commit) and LTO recompiled its three binding files each time (~3 min on 2 cores); the
+# numerics are in the static libraries, which are not LTO-compiled anyway.
+pybind11_add_module(design_python NO_EXTRAS module.cc model.cc floquet.cc)
 set_target_properties(design_python PROPERTIES OUTPUT_NAME _design
   LIBRARY_OUTPUT_DIRECTORY ${DESIGN_PYTHON_PACKAGE_DIR})
 # kinds/ncv_amb_input.h: the study edge's Configuration I readers (private to libdesign).

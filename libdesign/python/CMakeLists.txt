@@ -6,7 +6,9 @@
 
 # NumPy and matplotlib come with the Debian interpreter: build for /usr/bin/python3 unless the
 # user names another one (a second python3 earlier on PATH would not see them).
-if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+if(NOT DEFINED Python_EXECUTABLE AND DEFINED Python3_EXECUTABLE)
+  set(Python_EXECUTABLE ${Python3_EXECUTABLE})
+elseif(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
 set(PYBIND11_FINDPYTHON ON)

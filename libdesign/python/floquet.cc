@@ -103,6 +103,15 @@ floquet::FourierMatrix FourierFromSamples(
   return f;
 }
 
+using Harmonics = std::vector<std::tuple<int, Eigen::MatrixXd, Eigen::MatrixXd>>;
+
+floquet::FourierMatrix FourierFrom(const Eigen::MatrixXd& mean, const Harmonics& h) {
+  floquet::FourierMatrix f;
+  f.mean = mean;
+  for (const auto& [order, sine, cosine] : h) f.harmonics.push_back({order, sine, cosine});
+  return f;
+}
+
 /// The Python face of a FloquetResult: the result is kept whole and its monodromy is handed to
 /// NumPy as a view (the array keeps this object alive).
 struct Result {
@@ -202,6 +211,7 @@ py::dict RobustDict(const robust::RobustStabilityResult& r, const robust::Operat
   d["robustly_stable"] = r.robustly_stable;
   d["worst_exponent_per_s"] = r.worst_exponent_per_s;
   d["worst_point"] = PointDict(box.Point(r.worst_point));
+  d["worst_point_index"] = r.worst_point;
   d["unstable_count"] = r.unstable_count;
   d["unconverged"] = r.unconverged;
   // Exponents as a (temperature, misalignment, torque, speed) array: speed varies fastest.
@@ -223,20 +233,24 @@ void RegisterFloquet(py::module_& m) {
       m, "PeriodicSystem",
       "E(t) x' = A(t) x with period T, A (and E) as Fourier series: M(t) = M0 + sum_k S_k "
       "sin(k w t) + C_k cos(k w t), w = 2 pi / T.")
-      .def(py::init([](double period_s, const Eigen::MatrixXd& mean,
-                       const std::vector<std::tuple<int, Eigen::MatrixXd, Eigen::MatrixXd>>& h) {
+      .def(py::init([](double period_s, const Eigen::MatrixXd& mean, const Harmonics& h,
+                       const std::optional<Eigen::MatrixXd>& e_mean, const Harmonics& e_h) {
              floquet::PeriodicSystem s;
              s.period_s = period_s;
-             s.A.mean = mean;
-             for (const auto& [order, sine, cosine] : h)
-               s.A.harmonics.push_back({order, sine, cosine});
+             s.A = FourierFrom(mean, h);
+             if (e_mean) {
+               s.E = FourierFrom(*e_mean, e_h);
+             } else if (!e_h.empty()) {
+               throw InputError("PeriodicSystem: E_harmonics given without E_mean");
+             }
              std::string error;
              if (!s.IsValid(&error)) throw InputError("PeriodicSystem: " + error);
              return s;
            }),
-           py::arg("period_s"), py::arg("mean"),
-           py::arg("harmonics") = std::vector<std::tuple<int, Eigen::MatrixXd, Eigen::MatrixXd>>{},
-           "harmonics: [(k, S_k, C_k), ...] (empty matrices for zero)")
+           py::arg("period_s"), py::arg("mean"), py::arg("harmonics") = Harmonics{},
+           py::arg("E_mean") = py::none(), py::arg("E_harmonics") = Harmonics{},
+           "harmonics: [(k, S_k, C_k), ...] (empty matrices for zero); E_mean, E_harmonics: "
+           "the descriptor E(t) likewise (identity when absent), invertible for all t.")
       .def_static(
           "from_samples",
           [](double period_s,
@@ -521,7 +535,91 @@ void RegisterRobust(py::module_& m) {
           "Robust stability over a grid (thesis Eq. 4.26-4.29): the Floquet verdict at every "
           "point, the index S, the worst exponent and where; exponents_per_s shaped "
           "(temperature, misalignment, torque, speed). Speeds refined at the design's "
-          "combination speeds unless refine_speeds is False. Releases the GIL; Ctrl-C stops.");
+          "combination speeds unless refine_speeds is False. Releases the GIL; Ctrl-C stops.")
+      .def(
+          "gain_map",
+          [](const NcvDriveline& d, const std::vector<double>& kp, const std::vector<double>& kd,
+             const py::object& box_arg, const py::object& ki, bool verdict_only, bool refine_speeds,
+             double tolerance, long long hint, int threads) {
+            DESIGN_THROW_UNLESS(!kp.empty() && !kd.empty(), "kp_A_m, kd_A_s_m: non-empty lists");
+            const robust::OperatingBox box =
+                box_arg.is_none()
+                    ? (d.box ? *d.box
+                             : throw InputError("box: this driveline has no [box]; give one"))
+                    : BoxFrom(box_arg.cast<py::dict>());
+            const control::AxisControllerOptions base = Gains(d, py::none(), py::none(), ki);
+            floquet::FloquetOptions o;
+            o.multiplier_tolerance = tolerance;
+            const parallel::Parallelism parallelism{threads};
+            const std::size_t rows = kp.size(), cols = kd.size();
+            struct Cell {
+              double index, worst, robust, evaluated;
+            };
+            const std::vector<Cell> cells = RunInterruptible([&](const std::atomic<bool>* cancel) {
+              const robust::OperatingBoxKinematics kin =
+                  robust::ComputeBoxKinematics(*d.model, box, parallelism);
+              std::vector<Cell> out(rows * cols);
+              // As the amb_ncv_robust study's map: each design over its own box (speeds refined
+              // at its combination speeds), verdicts first, the same hint for every design.
+              const parallel::ParallelForSummary summary =
+                  parallel::ParallelFor<robust::StabilityWorkspace>(
+                      parallelism, rows * cols, [] { return robust::StabilityWorkspace{}; },
+                      [&](std::size_t k, robust::StabilityWorkspace& ws) {
+                        control::AxisControllerOptions c = base;
+                        c.pid.kp_A_m = kp[k / cols];
+                        c.pid.kd_A_s_m = kd[k % cols];
+                        const control::AmbFeedback fb =
+                            control::UniformFeedback(d.model->ambs(), c);
+                        const robust::OperatingBoxKinematics own = robust::DesignBoxKinematics(
+                            *d.model, fb, kin,
+                            refine_speeds ? box.speeds_rad_s : std::vector<double>{});
+                        robust::RobustStabilityOptions ro;
+                        ro.floquet = o;
+                        ro.decide_verdicts_first = true;
+                        ro.stop_at_first_unstable = verdict_only;
+                        ro.first_point_hint =
+                            hint < 0 ? static_cast<std::size_t>(-1)
+                                     : robust::CorrespondingPoint(
+                                           kin.box, static_cast<std::size_t>(hint), own.box);
+                        const robust::RobustStabilityResult r =
+                            robust::EvaluateRobustStability(*d.model, own, fb, ro, &ws);
+                        const double nan = std::nan("");
+                        out[k] = {r.complete ? r.index : nan,
+                                  r.complete ? r.worst_exponent_per_s : nan,
+                                  r.robustly_stable ? 1.0 : 0.0, static_cast<double>(r.evaluated)};
+                      },
+                      cancel);
+              if (summary.cancelled) throw Cancelled();
+              return out;
+            });
+            const auto r = static_cast<Eigen::Index>(rows), c = static_cast<Eigen::Index>(cols);
+            Eigen::MatrixXd index(r, c), worst(r, c), points(r, c);
+            Eigen::MatrixXi robust_cells(r, c);
+            for (std::size_t k = 0; k < cells.size(); ++k) {
+              const auto i = static_cast<Eigen::Index>(k / cols),
+                         j = static_cast<Eigen::Index>(k % cols);
+              index(i, j) = cells[k].index;
+              worst(i, j) = cells[k].worst;
+              robust_cells(i, j) = static_cast<int>(cells[k].robust);
+              points(i, j) = cells[k].evaluated;
+            }
+            py::dict out;
+            out["kp_A_m"] = kp;
+            out["kd_A_s_m"] = kd;
+            out["index"] = py::cast(std::move(index));
+            out["worst_exponent_per_s"] = py::cast(std::move(worst));
+            out["robust"] = py::cast(std::move(robust_cells));
+            out["points_evaluated"] = py::cast(std::move(points));
+            return out;
+          },
+          py::arg("kp_A_m"), py::arg("kd_A_s_m"), py::arg("box") = py::none(),
+          py::arg("ki_A_m_s") = py::none(), py::arg("verdict_only") = false,
+          py::arg("refine_speeds") = true, py::arg("multiplier_tolerance") = 1e-6,
+          py::arg("first_point_hint") = -1, py::arg("threads") = 1,
+          "Robust stability over (k_p, k_d) (thesis Fig. 4.3): S, the worst exponent and the "
+          "verdict of every design over its own box (rows k_p, columns k_d); verdict_only stops "
+          "each design at its first unstable point (S and the margin then NaN where not "
+          "robust). Designs run in parallel; Ctrl-C stops.");
 }
 
 }  // namespace design::python

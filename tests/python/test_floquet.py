@@ -61,6 +61,18 @@ class FloquetTest(unittest.TestCase):
         np.testing.assert_allclose(sorted(r.exponents_per_s.real), sorted(ev.real), atol=1e-12)
         np.testing.assert_allclose(r.monodromy, _expm(a), atol=1e-12)
 
+    def test_descriptor_scales_the_exponents(self):
+        # E x' = A x with E = 2 I (+ a harmonic that keeps E invertible, acting on a zero state
+        # block): x' = A/2 x, so the exponents halve.
+        r1 = design.floquet(diagonal_system(), multiplier_tolerance=1e-11)
+        s = diagonal_system()
+        s2 = design.PeriodicSystem(T, s.mean, s.harmonics, E_mean=2 * np.eye(2))
+        r2 = design.floquet(s2, multiplier_tolerance=1e-11)
+        np.testing.assert_allclose(np.sort(r2.exponents_per_s.real),
+                                   np.sort(r1.exponents_per_s.real) / 2, atol=1e-10)
+        with self.assertRaisesRegex(design.InputError, "E_harmonics given without E_mean"):
+            design.PeriodicSystem(T, s.mean, E_harmonics=[(1, np.eye(2), np.eye(2))])
+
     def test_mathieu_same_numbers_as_study_and_liouville(self):
         z = np.zeros((0, 0))
         s = design.PeriodicSystem(math.pi, np.array([[0.0, 1.0], [-1.0, -0.2]]),

@@ -38,6 +38,23 @@ class RobustTest(unittest.TestCase):
         self.assertEqual(r["worst_exponent_per_s"], res["worst_exponent_per_s"])
         self.assertEqual(r["exponents_per_s"].shape, (2, 2, 2, 3))
 
+    def test_gain_map_same_numbers_as_study(self):
+        # The study's verdict-only 3 x 3 map, every design tried first at the design point's
+        # worst box point: S, margin, verdict and Floquet analyses spent, per design.
+        d = self.driveline
+        hint = d.robust_stability(refine_speeds=False)["worst_point_index"]
+        kp, kd = [1000.0, 2500.0, 15000.0], [1.0, 10.0, 175.0]
+        m = d.gain_map(kp, kd, verdict_only=True, refine_speeds=False, first_point_hint=hint)
+        out = design.run_study(SMOKE, temp_dir(self))
+        t = out.tables["gain_map"]
+        np.testing.assert_array_equal(np.repeat(kp, 3), t["kp_A_m"])
+        np.testing.assert_array_equal(np.tile(kd, 3), t["kd_A_s_m"])
+        np.testing.assert_array_equal(m["index"].ravel(), t["robust_stability_index_S"])
+        np.testing.assert_array_equal(m["worst_exponent_per_s"].ravel(), t["worst_exponent_per_s"])
+        np.testing.assert_array_equal(m["robust"].ravel(), t["robust"])
+        np.testing.assert_array_equal(m["points_evaluated"].ravel(), t["points_evaluated"])
+        self.assertEqual(int(m["robust"].sum()), out.results["results"]["gain_map"]["robust_designs"])
+
     def test_point_is_the_floquet_analysis_of_the_closed_loop(self):
         point = {"speed_rad_s": 4815 * math.pi / 30, "load_torque_N_m": 2500.0,
                  "misalignment_v_rad": math.radians(4.0)}

@@ -189,8 +189,10 @@ parametric::EvaluatorSettings SettingsFrom(const py::dict& s) {
 /// A design point as a Python objective sees it: the evaluators by name at this design.
 struct DesignView {
   parametric::Design design;
-  const parametric::EvaluatorRegistry* registry{nullptr};
-  const parametric::EvaluatorSettings* settings{nullptr};
+  /// The built-in evaluators and the problem's settings, shared (a DesignPoint the Python code
+  /// keeps after the optimisation still evaluates).
+  std::shared_ptr<const parametric::EvaluatorRegistry> registry;
+  std::shared_ptr<const parametric::EvaluatorSettings> settings;
   std::vector<std::string> variable_names;
   std::vector<double> values;
 };
@@ -212,7 +214,8 @@ parametric::EvaluatorValue CallPython(const py::object& f, const DesignView& vie
     out.value = f(view).cast<double>();
     out.ok = std::isfinite(out.value);
     if (!out.ok) out.message = "the Python function returned a non-finite value";
-  } catch (py::error_already_set& e) {
+  } catch (...) {
+    // A Python exception, or a result that is not a number (pybind11's cast_error).
     {
       std::lock_guard<std::mutex> lock(state->mutex);
       if (!state->first_error) state->first_error = std::current_exception();
@@ -479,9 +482,10 @@ void RegisterDesign(py::module_& m) {
       .def(
           "evaluate",
           [](const DesignView& v, const std::string& name) {
-            const parametric::EvaluatorValue r =
-                v.registry->Get(name).evaluate(v.design, *v.settings);
-            return r.value;
+            const parametric::EvaluatorInfo& info = v.registry->Get(name);
+            // Other starts' Python callbacks may run meanwhile.
+            py::gil_scoped_release release;
+            return info.evaluate(v.design, *v.settings).value;
           },
           py::arg("name"), "The built-in evaluator `name` at this design (NaN if it failed).");
 
@@ -504,24 +508,31 @@ void RegisterDesign(py::module_& m) {
         for (const auto& v : problem->variables) names.push_back(v.name);
         // A Python callable becomes one more named evaluator; the design it sees carries the
         // variable values ApplyDesign used (recovered from the design by BaselineValue).
-        std::vector<py::object> callables;
+        auto builtin =
+            std::make_shared<const parametric::EvaluatorRegistry>(parametric::BuiltinEvaluators());
+        auto shared_settings =
+            std::make_shared<const parametric::EvaluatorSettings>(problem->settings);
+        const std::vector<parametric::DesignVariable> vars = problem->variables;
         auto named = [&](const py::object& f, const std::string& fallback) -> std::string {
           if (py::isinstance<py::str>(f)) return f.cast<std::string>();
           const std::string name = "python:" + fallback;
-          callables.push_back(f);
-          py::object fn = f;
+          // Held through a shared pointer whose deleter takes the GIL: copies of the evaluator
+          // (on any thread) then never touch Python reference counts without it.
+          std::shared_ptr<py::object> fn(new py::object(f), [](py::object* o) {
+            py::gil_scoped_acquire acquire;
+            delete o;
+          });
           parametric::EvaluatorInfo info;
           info.name = name;
           info.unit = "";
           info.description = "a Python function of the design";
-          info.evaluate = [fn, names, problem, registry, state](
+          info.evaluate = [fn, names, vars, builtin, shared_settings, state](
                               const parametric::Design& design,
-                              const parametric::EvaluatorSettings& s) {
-            DesignView view{design, registry.get(), &s, names, {}};
-            for (const auto& var : problem->variables) {
+                              const parametric::EvaluatorSettings&) {
+            DesignView view{design, builtin, shared_settings, names, {}};
+            for (const auto& var : vars)
               view.values.push_back(parametric::BaselineValue(design, var));
-            }
-            return CallPython(fn, view, state.get());
+            return CallPython(*fn, view, state.get());
           };
           registry->Add(std::move(info));
           return name;

@@ -53,6 +53,15 @@ class DesignTest(unittest.TestCase):
         self.assertAlmostEqual(r["best"]["d1"], 0.011, delta=1e-6)
         self.assertAlmostEqual(r["at_best"]["shaft_mass_kg"], mass(r["best"]["d1"]), delta=1e-12)
         self.assertGreater(len(seen), 5)
+        # A design point kept after the optimisation still evaluates.
+        kept = []
+        design.optimize_design(
+            self.rig,
+            variables=[{"name": "d1", "kind": "outer_diameter", "target": "shaft 1",
+                        "lower": D0, "upper": 0.014}],
+            objective=lambda p: kept.append(p) or p.values[0], max_evaluations=5, starts=1)
+        self.assertAlmostEqual(kept[-1].evaluate("shaft_mass_kg"), mass(kept[-1].values[0]),
+                               delta=1e-12)
 
     def test_python_constraint_and_design_point_evaluate(self):
         # Minimise mass with a Python constraint on a built-in evaluator of the design point.
@@ -76,6 +85,12 @@ class DesignTest(unittest.TestCase):
                 variables=[{"name": "d1", "kind": "outer_diameter", "target": "shaft 1",
                             "lower": D0, "upper": 0.014}],
                 objective=broken)
+        with self.assertRaises(RuntimeError):  # pybind11's cast error: not a number
+            design.optimize_design(
+                self.rig,
+                variables=[{"name": "d1", "kind": "outer_diameter", "target": "shaft 1",
+                            "lower": D0, "upper": 0.014}],
+                objective=lambda p: "heavy")
         with self.assertRaisesRegex(design.InputError, "kind"):
             design.optimize_design(self.rig, variables=[{"name": "x", "kind": "diameter"}],
                                    objective="shaft_mass_kg")

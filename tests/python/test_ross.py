@@ -56,6 +56,36 @@ class RossTest(unittest.TestCase):
         modes = d.damped_modes(0.0, max_modes=4)
         self.assertEqual(len(modes), 4)
 
+    def test_rotor_on_ambs_levitates(self):
+        # A ROSS rotor brought onto AMBs: its two bearings replaced by Table 4.2 AMBs under the
+        # Table 4.5 PID. Levitation margin k_i k_p / k_x = k_p h / i_bias (thesis Eq. 2.72 with
+        # k_x = 4 G i^2 / h^3, k_i = 4 G i / h^2) = 15000 * 500e-6 / 2.5 = 3 (closed form).
+        def on_ambs(xi):
+            doc = ross.read_ross(UNIFORM, stiffness_damping_s=xi)
+            dl = doc["driveline"]
+            del dl["bearings"]
+            amb = {"gap_um": 500, "bias_current_A": 2.5, "saturation_current_A": 5.3,
+                   "force_constant_N_m2_A2": 9.1e-6, "peak_force_N": 445, "rms_force_N": 311,
+                   "control_axis_angle_deg": 45, "sensor_offset_mm": 0.0,
+                   "rotor_mass_kg": 0.645, "rotor_length_mm": 37.5, "backup_gap_um": 200}
+            dl["ambs"] = [dict(amb, name="AMB1", segment="ShaftElement 2", x_m=0.1),
+                          dict(amb, name="AMB2", segment="ShaftElement 17", x_m=0.9)]
+            dl["controller"] = {"kp_A_m": 15000, "kd_A_s_m": 175, "ki_A_m_s": 1000}
+            return design.Driveline.from_dict(doc)
+
+        names = ["levitation_margin", "closed_loop_spectral_abscissa_per_s"]
+        # Without material damping (ROSS has none) the loop's phase lag destabilises the
+        # undamped element modes (observed near 57 kHz: spillover); xi = 1e-6 s removes it.
+        undamped = on_ambs(0.0).evaluate(names)["closed_loop_spectral_abscissa_per_s"]
+        self.assertGreater(undamped["value"], 0.0)
+        d = on_ambs(1e-6)
+        self.assertEqual(d.amb_names, ["AMB1", "AMB2"])
+        v = d.evaluate(names)
+        self.assertAlmostEqual(v["levitation_margin"]["value"], 3.0, delta=1e-12)
+        self.assertTrue(v["closed_loop_spectral_abscissa_per_s"]["ok"],
+                        v["closed_loop_spectral_abscissa_per_s"]["message"])
+        self.assertLess(v["closed_loop_spectral_abscissa_per_s"]["value"], 0.0)
+
     def test_refuses_what_it_cannot_carry(self):
         with open(TWO, encoding="utf-8") as f:
             text = f.read()

@@ -68,7 +68,8 @@ def _coefficient(element, tag, key, speed_rad_s, default=0.0):
     return values[-1]
 
 
-def read_ross(path, speed_rad_s=0.0, hold_axial_torsion=True, elements_per_shaft_element=1):
+def read_ross(path, speed_rad_s=0.0, hold_axial_torsion=True, elements_per_shaft_element=1,
+              stiffness_damping_s=0.0):
     """Reads a ROSS rotor file and returns ``{"driveline": {...}}``, the [driveline] table that
     design.Driveline.from_dict builds (SI units, keys as in study files).
 
@@ -76,6 +77,10 @@ def read_ross(path, speed_rad_s=0.0, hold_axial_torsion=True, elements_per_shaft
     hold_axial_torsion: fix the axial and torsional DOFs of the first node (ROSS bearings carry
     no axial or torsional stiffness, so these would be rigid-body modes at zero frequency).
     elements_per_shaft_element: finite elements per ROSS shaft element (1 keeps ROSS's mesh).
+    stiffness_damping_s: material damping xi of C = xi K given to every material [s]. ROSS
+    materials carry none; an undamped FE shaft under AMB feedback can be destabilised in its
+    highest element modes by the loop's phase lag (spillover), which a small xi (1e-6 s: a
+    damping ratio of 3e-4 at 100 Hz) removes.
     """
     with open(path, "rb") as f:
         data = tomllib.load(f)
@@ -135,6 +140,7 @@ def read_ross(path, speed_rad_s=0.0, hold_axial_torsion=True, elements_per_shaft
             "density_kg_m3": float(mat["rho"]),
             "youngs_modulus_GPa": float(mat["E"]) / 1e9,
             "shear_modulus_GPa": float(mat["G_s"]) / 1e9,
+            "stiffness_damping_s": float(stiffness_damping_s),
         }
         if name in materials and materials[name] != entry:
             raise RossFormatError(f"{tag}.material: two materials named {name!r} differ")

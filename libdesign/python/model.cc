@@ -24,6 +24,7 @@
 #include "design/parametric/evaluators.h"
 #include "design/study/amb_input.h"
 #include "design/study/input.h"
+#include "kinds/ncv_amb_input.h"
 
 namespace design::python {
 namespace {
@@ -122,6 +123,10 @@ Driveline ReadDrivelineFrom(const study::StudyInput& in, bool strict, const std:
   d.source = source;
   const study::Table root = in.Root();
   d.input = study::ReadAmbDriveline(root.Subtable("driveline"));
+  // The U-joint chain, when the file has one: the Floquet evaluators need it.
+  if (const auto ncv = root.OptionalSubtable("ncv")) {
+    study::ReadNcvCouplings(*ncv, d.input.driveline, &d.input.driveline.baseline);
+  }
   if (strict) in.CheckAllKnown();
   d.model = std::make_shared<const model::RotorModel>(
       model::BuildRotorModel(d.input.driveline.spec, d.input.driveline.build));
@@ -175,11 +180,31 @@ parametric::EvaluatorSettings SettingsFrom(const py::dict& s) {
       settings.speed_rad_s = item.second.cast<double>();
     } else if (k == "damping_max_frequency_Hz") {
       settings.damping_max_frequency_Hz = item.second.cast<double>();
+    } else if (k == "speeds_rad_s") {  // the uncertainty box of the Floquet evaluators
+      settings.robust.box.speeds_rad_s = item.second.cast<std::vector<double>>();
+    } else if (k == "torques_N_m") {
+      settings.robust.box.torques_N_m = item.second.cast<std::vector<double>>();
+    } else if (k == "misalignments_rad") {
+      settings.robust.box.misalignments_rad = item.second.cast<std::vector<double>>();
+    } else if (k == "misalignment_plane_rad") {
+      settings.robust.box.misalignment_plane_rad = item.second.cast<double>();
+    } else if (k == "refine_speeds") {
+      settings.robust.refine_speeds = item.second.cast<bool>();
+    } else if (k == "multiplier_tolerance") {
+      settings.robust.floquet.multiplier_tolerance = item.second.cast<double>();
     } else {
       throw InputError("settings." + k +
                        ": unknown key; known keys: design_torque_N_m, temperature_deviations_K, "
-                       "speed_rad_s, damping_max_frequency_Hz");
+                       "speed_rad_s, damping_max_frequency_Hz, and for the Floquet evaluators "
+                       "speeds_rad_s, torques_N_m, misalignments_rad, misalignment_plane_rad, "
+                       "refine_speeds, multiplier_tolerance");
     }
+  }
+  // A box given by its speeds alone is at zero torque and misalignment.
+  auto& box = settings.robust.box;
+  if (!box.speeds_rad_s.empty()) {
+    if (box.torques_N_m.empty()) box.torques_N_m = {0.0};
+    if (box.misalignments_rad.empty()) box.misalignments_rad = {0.0};
   }
   std::string error;
   if (!settings.IsValid(&error)) throw InputError("settings: " + error);
@@ -446,18 +471,30 @@ void RegisterModel(py::module_& m) {
             for (const auto& n : names) registry.Get(n);  // unknown names: InputError
             parametric::Design design;
             design.driveline = d.input.driveline.baseline;
-            std::vector<parametric::NamedValue> values;
-            {
-              py::gil_scoped_release release;
-              values = parametric::EvaluateAll(design, names, registry, s);
-            }
+            // One evaluator at a time on a worker thread: Ctrl-C stops after the one under way
+            // (an evaluator has no cancellation point of its own; a Floquet box runs to its end).
+            const std::vector<parametric::NamedValue> values =
+                RunInterruptible([&](const std::atomic<bool>* cancel) {
+                  std::vector<parametric::NamedValue> out;
+                  for (const std::string& n : names) {
+                    if (cancel->load()) throw Cancelled();
+                    const std::vector<parametric::NamedValue> one =
+                        parametric::EvaluateAll(design, {n}, registry, s);
+                    out.insert(out.end(), one.begin(), one.end());
+                  }
+                  return out;
+                });
             py::dict out;
             for (const auto& v : values) out[py::str(v.name)] = ValueDict(v.value, v.unit);
             return out;
           },
           py::arg("names"), py::arg("settings") = py::dict(),
           "Evaluators by name at this driveline (design.evaluator_names()): "
-          "{name: {value, ok, message, unit}}.");
+          "{name: {value, ok, message, unit}}. settings: design_torque_N_m, "
+          "temperature_deviations_K, speed_rad_s, damping_max_frequency_Hz, and the box of the "
+          "Floquet evaluators (speeds_rad_s, torques_N_m, misalignments_rad, "
+          "misalignment_plane_rad, refine_speeds, multiplier_tolerance; needs the file's [ncv] "
+          "U-joint chain). Ctrl-C stops after the evaluator under way.");
 
   m.def(
       "evaluator_names",

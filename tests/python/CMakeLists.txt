@@ -6,7 +6,8 @@ if(NOT TARGET design_python)
 endif()
 
 set(design_python_tests
-  test_study test_model test_floquet test_robust test_design test_ross test_example)
+  test_study test_model test_floquet test_robust test_design test_ross test_example
+  test_evaluators)
 foreach(name IN LISTS design_python_tests)
   add_test(NAME Python.${name}
     COMMAND ${DESIGN_PYTHON_EXECUTABLE} -m unittest -v ${name}

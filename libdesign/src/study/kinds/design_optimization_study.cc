@@ -670,18 +670,7 @@ class DesignOptimizationKind final : public StudyKind {
 
     // The U-joint chain and the uncertainty box of the Floquet evaluators.
     if (const auto ncv = root.OptionalSubtable("ncv")) {
-      parametric::NcvCouplings couplings;
-      ReadNcvChain(*ncv, d.driveline, false, &couplings.chain);
-      p.baseline.driveline.ncv = couplings;
-      // The checks that need the model (a modal truncation through a repeated frequency, a
-      // joint off the structure) point at the key that set it.
-      try {
-        const robust::NcvAmbDriveline probe(parametric::NcvSpecAt(p.baseline.driveline));
-      } catch (const InputError& e) {
-        const std::string m = e.what();
-        ncv->Fail(
-            m.find("num_modes") != std::string::npos && ncv->Has("modes") ? "modes" : "joints", m);
-      }
+      ReadNcvCouplings(*ncv, d.driveline, &p.baseline.driveline);
     }
     if (const auto u = root.OptionalSubtable("uncertainty")) {
       auto& rs = p.settings.robust;

@@ -92,6 +92,19 @@ robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
   return spec;
 }
 
+void ReadNcvCouplings(const Table& ncv, const DrivelineInput& input,
+                      parametric::Driveline* driveline) {
+  parametric::NcvCouplings couplings;
+  ReadNcvChain(ncv, input, false, &couplings.chain);
+  driveline->ncv = couplings;
+  try {
+    const robust::NcvAmbDriveline probe(parametric::NcvSpecAt(*driveline));
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    ncv.Fail(m.find("num_modes") != std::string::npos && ncv.Has("modes") ? "modes" : "joints", m);
+  }
+}
+
 void ReadNcvChain(const Table& ncv, const DrivelineInput& driveline, bool temperature_law,
                   robust::NcvAmbDrivelineSpec* spec) {
   for (const Table& j : ncv.TableArray("joints")) {

@@ -7,6 +7,7 @@
 
 #include "design/control/frequency_placement.h"
 #include "design/control/synchronous_response.h"
+#include "design/parametric/driveline.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/ncv_amb_driveline.h"
 #include "design/robust/robust_stability.h"
@@ -37,6 +38,12 @@ robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
 /// sensitivities — into `*spec` (other fields untouched).
 void ReadNcvChain(const Table& ncv, const DrivelineInput& driveline, bool temperature_law,
                   robust::NcvAmbDrivelineSpec* spec);
+/// `[ncv]` of a file-read parametric driveline (the chain without per-degree keys: the
+/// temperature law is the materials'), set as `driveline->ncv`. The checks that need the model
+/// (a modal truncation through a repeated frequency, a joint off the structure) fail at the key
+/// that set it.
+void ReadNcvCouplings(const Table& ncv, const DrivelineInput& input,
+                      parametric::Driveline* driveline);
 /// `[box]` speed_rpm, load_torque_Nm, misalignment_deg, temperature_deviation_degF? (each
 /// {from, to, count} or an array), misalignment_plane_deg?; `*refine` from refine_speeds
 /// (default true). Checked with OperatingBox::IsValid.

@@ -12,6 +12,7 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libnlopt-dev libnlopt-cxx-dev \
   coinor-libipopt-dev \
   libsuitesparse-dev \
+  libslicot-dev \
   nlohmann-json3-dev libtomlplusplus-dev libcli11-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   python3-matplotlib python3-numpy \

@@ -35,5 +35,8 @@ std::unique_ptr<StudyKind> MakeDesignOptimizationStudyKind();
 /// `kind = "avc"`: Configuration I under PID + MHAVC: convergence per operating point, robust
 /// convergence and converged levels per effort weight (harmonic balance).
 std::unique_ptr<StudyKind> MakeAvcStudyKind();
+/// `kind = "hinf"`: H∞ synthesis of a user's generalised plant (design/hinf/synthesis.h): γ,
+/// the controller, the closed-loop norm checked two ways, the closed loop's singular values.
+std::unique_ptr<StudyKind> MakeHinfStudyKind();
 
 }  // namespace design::study

@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "design/core/error.h"
@@ -119,6 +120,8 @@ TEST(HinfNorm, SlicotAndHamiltonianBisectionAgreeOnRandomSystems) {
     EXPECT_GE(sweep, a.norm * (1 - 1e-2)) << "seed " << seed;
   }
   EXPECT_LT(worst, 1e-8) << "worst relative difference AB13DD vs bisection";
+  RecordProperty("worst_relative_difference", std::to_string(worst));
+  std::printf("worst relative difference AB13DD vs bisection: %.2e\n", worst);
 }
 
 TEST(HinfNorm, UnstableSystemIsReportedNotComputed) {

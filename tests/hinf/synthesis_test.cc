@@ -122,6 +122,7 @@ TEST(HinfSynthesis, PublishedSlicotExampleControllerAtGamma15) {
        (r.controller.C - kc).cwiseAbs().maxCoeff(), (r.controller.D - kd).cwiseAbs().maxCoeff()});
   EXPECT_LE(worst, kPublishedTolerance) << "worst entry against the published controller";
   RecordProperty("worst_entry_error", std::to_string(worst));
+  std::printf("worst entry against the published controller: %.2e\n", worst);
   EXPECT_LT(r.closed_loop_spectral_abscissa, 0.0);
   EXPECT_LT(HinfNorm(r.closed_loop).norm, 15.0);
 }

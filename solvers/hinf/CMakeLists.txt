@@ -11,6 +11,6 @@ endif()
 add_library(design_slicot_lib UNKNOWN IMPORTED)
 set_target_properties(design_slicot_lib PROPERTIES IMPORTED_LOCATION ${DESIGN_SLICOT_LIBRARY})
 design_library(hinf INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include
-  SOURCES src/state_space.cc src/norm.cc src/zeros.cc src/synthesis.cc
+  SOURCES src/state_space.cc src/norm.cc src/zeros.cc src/synthesis.cc src/parameter_margin.cc
   PUBLIC_DEPS design_core Eigen3::Eigen
   PRIVATE_DEPS $<BUILD_INTERFACE:design_slicot_lib> $<INSTALL_INTERFACE:slicot>)

@@ -1,5 +1,6 @@
 if(TARGET design_hinf)
   design_test(hinf_norm SOURCES norm_test.cc DEPS design::hinf)
   design_test(hinf_synthesis SOURCES synthesis_test.cc DEPS design::hinf)
+  design_test(hinf_parameter_margin SOURCES parameter_margin_test.cc DEPS design::hinf)
 endif()
 design_test(hinf_study SOURCES hinf_study_test.cc DEPS design::study design::hinf nlohmann_json::nlohmann_json)

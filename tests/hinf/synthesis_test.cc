@@ -18,6 +18,7 @@
 #include "design/hinf/synthesis.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -163,7 +164,10 @@ bool RunOctave(const std::string& script, std::string* output) {
     *output = "octave-cli not found";
     return false;
   }
-  const std::string path = ::testing::TempDir() + "hinf_octave_reference.m";
+  // One file per test and process: ctest -j runs the Octave tests concurrently.
+  const std::string path = ::testing::TempDir() + "hinf_octave_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                           std::to_string(getpid()) + ".m";
   std::ofstream(path) << script;
   FILE* pipe = popen(("octave-cli -q --no-window-system " + path + " 2>/dev/null").c_str(), "r");
   if (!pipe) return false;

@@ -432,7 +432,9 @@ HinfSynthesisResult SynthesizeHinf(const GeneralizedPlant& plant,
     }
   }
   // Geometric bisection between a proved-infeasible (or bound) lower end and a feasible upper.
-  double work_lower = lower > 0 ? std::min(lower, upper) : upper * 1e-12;
+  // A cheap bound above a feasible gamma can only be rounding: the bracket is then closed.
+  lower = std::min(lower, upper);
+  double work_lower = lower > 0 ? lower : upper * 1e-12;
   while (upper / work_lower - 1.0 > options.relative_tolerance &&
          r.iterations < options.max_iterations) {
     const double gamma = std::sqrt(upper * work_lower);
@@ -453,7 +455,9 @@ HinfSynthesisResult SynthesizeHinf(const GeneralizedPlant& plant,
   r.status = converged ? SynthesisStatus::kOk : SynthesisStatus::kNotConverged;
   r.message = (converged ? "gamma bracketed to " + Num(options.relative_tolerance)
                          : std::string("max_iterations reached")) +
-              ": feasible at " + Num(upper) + ", infeasible at " + Num(work_lower);
+              ": feasible at " + Num(upper) +
+              (lower > 0 ? ", infeasible at " + Num(lower)
+                         : ", feasible down to " + Num(work_lower) + " (no lower bound)");
   if (eps_u > 0 || eps_w > 0) {
     r.message += "; regularised (control_weight " + Num(eps_u) + ", measurement_noise_weight " +
                  Num(eps_w) + ")";

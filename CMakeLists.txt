@@ -38,6 +38,8 @@ message(STATUS "design: instruction set: ${DESIGN_ARCH_FLAGS}")
 option(DESIGN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DESIGN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(DESIGN_BUILD_EXAMPLES "Build the API examples" ON)
+option(DESIGN_PRECOMPILED_HEADERS
+  "Precompile Eigen and the standard headers for the libraries and tests (OFF under ccache)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(DesignHelpers)

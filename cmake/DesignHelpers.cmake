@@ -34,6 +34,37 @@ function(design_warnings target)
   endif()
 endfunction()
 
+# Precompiled headers (DESIGN_PRECOMPILED_HEADERS): Eigen and the standard headers every
+# translation unit parses take about a third of its compile time (10.3 s → 6.8 s for a test);
+# one header is precompiled per kind of target — libraries (-fPIC) and tests (-fPIE, with
+# GoogleTest) — and reused by every target of that kind. ccache does not cache compilations
+# that use a precompiled header (unless told to be sloppy about it): a ccache-backed development
+# tree builds faster with -DDESIGN_PRECOMPILED_HEADERS=OFF.
+set(DESIGN_PCH_HEADERS <Eigen/Dense> <Eigen/Eigenvalues> <algorithm> <cmath> <functional>
+    <limits> <map> <memory> <optional> <string> <vector>)
+function(design_reuse_pch target kind)
+  if(NOT DESIGN_PRECOMPILED_HEADERS)
+    return()
+  endif()
+  set(host design_pch_${kind})
+  if(NOT TARGET ${host})
+    if(kind STREQUAL "library")
+      add_library(${host} OBJECT ${PROJECT_SOURCE_DIR}/cmake/pch_host.cc)
+      target_link_libraries(${host} PRIVATE Eigen3::Eigen)
+      target_precompile_headers(${host} PRIVATE ${DESIGN_PCH_HEADERS})
+    else()
+      add_executable(${host} ${PROJECT_SOURCE_DIR}/cmake/pch_host.cc)
+      target_compile_definitions(${host} PRIVATE DESIGN_PCH_HOST_MAIN)
+      target_link_libraries(${host} PRIVATE Eigen3::Eigen GTest::gtest)
+      target_precompile_headers(${host} PRIVATE ${DESIGN_PCH_HEADERS} <gtest/gtest.h>)
+    endif()
+    # The same flags as the targets that reuse it: -Wpedantic, for one, changes the predefined
+    # macros (GCC then refuses the header: "__cpp_runtime_arrays not defined").
+    design_warnings(${host})
+  endif()
+  target_precompile_headers(${target} REUSE_FROM ${host})
+endfunction()
+
 # design_library(<area> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] INCLUDE_DIR dir)
 # Builds the static library design_<area>, aliased design::<area>, exported with the package.
 function(design_library area)
@@ -51,6 +82,7 @@ function(design_library area)
   target_compile_features(${target} PUBLIC cxx_std_17)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   design_warnings(${target})
+  design_reuse_pch(${target} library)
   install(TARGETS ${target} EXPORT designTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY ${ARG_INCLUDE_DIR}/design DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
@@ -71,6 +103,7 @@ function(design_test name)
   target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   design_warnings(test_${name})
+  design_reuse_pch(test_${name} test)
   # Tests find shipped study files and the built program through these paths.
   target_compile_definitions(test_${name} PRIVATE DESIGN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DESIGN_BINARY_DIR="${PROJECT_BINARY_DIR}")

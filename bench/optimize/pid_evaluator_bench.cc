@@ -97,6 +97,22 @@ const Fixture& Get() {
   return f;
 }
 
+// Evaluates `designs` as one batch per benchmark iteration and records evaluations per second;
+// returns how many were evaluated.
+std::size_t RunBatches(benchmark::State& state, const optimize::Problem& problem,
+                       const std::vector<optimize::DesignPoint>& designs,
+                       const parallel::Parallelism& parallelism) {
+  std::size_t evaluated = 0;
+  for (auto _ : state) {
+    const optimize::BatchResult r = optimize::EvaluateBatch(problem, designs, parallelism);
+    evaluated += r.evaluated;
+    benchmark::DoNotOptimize(r.entries.data());
+  }
+  state.counters["evals_per_s"] =
+      benchmark::Counter(static_cast<double>(evaluated), benchmark::Counter::kIsRate);
+  return evaluated;
+}
+
 // Arguments: threads, nominal checks (0/1).
 void BM_PidStudyEvaluator(benchmark::State& state) {
   const Fixture& f = Get();
@@ -104,14 +120,7 @@ void BM_PidStudyEvaluator(benchmark::State& state) {
   const optimize::Problem problem = parametric::config1_pid::MakeProblem(
       checks ? *f.checked : *f.model, {}, f.points, {15000.0, 175.0});
   const parallel::Parallelism par{static_cast<int>(state.range(0))};
-  std::size_t evaluated = 0;
-  for (auto _ : state) {
-    const optimize::BatchResult r = optimize::EvaluateBatch(problem, f.designs, par);
-    evaluated += r.evaluated;
-    benchmark::DoNotOptimize(r.entries.data());
-  }
-  state.counters["evals_per_s"] =
-      benchmark::Counter(static_cast<double>(evaluated), benchmark::Counter::kIsRate);
+  const std::size_t evaluated = RunBatches(state, problem, f.designs, par);
   state.counters["floquet_points_per_s"] = benchmark::Counter(
       static_cast<double>(evaluated * f.points.size()), benchmark::Counter::kIsRate);
 }
@@ -154,14 +163,7 @@ void BM_DesignLayerCriticalSetEvaluator(benchmark::State& state) {
   const parametric::EvaluatorRegistry registry = parametric::BuiltinEvaluators();
   const optimize::Problem problem = parametric::MakeCriticalSetProblem(p, registry, f.points);
   const parallel::Parallelism par{static_cast<int>(state.range(0))};
-  std::size_t evaluated = 0;
-  for (auto _ : state) {
-    const optimize::BatchResult r = optimize::EvaluateBatch(problem, f.designs, par);
-    evaluated += r.evaluated;
-    benchmark::DoNotOptimize(r.entries.data());
-  }
-  state.counters["evals_per_s"] =
-      benchmark::Counter(static_cast<double>(evaluated), benchmark::Counter::kIsRate);
+  RunBatches(state, problem, f.designs, par);
 }
 BENCHMARK(BM_DesignLayerCriticalSetEvaluator)
     ->ArgName("threads")
@@ -188,14 +190,7 @@ void BM_PidStudyDesignSpace(benchmark::State& state) {
   const optimize::Problem problem = parametric::config1_pid::MakeProblem(
       track ? *f.tracked : *f.checked, space, f.points, initial);
   const std::vector<optimize::DesignPoint>& designs = place ? f.placed_designs : f.designs;
-  std::size_t evaluated = 0;
-  for (auto _ : state) {
-    const optimize::BatchResult r = optimize::EvaluateBatch(problem, designs, {1});
-    evaluated += r.evaluated;
-    benchmark::DoNotOptimize(r.entries.data());
-  }
-  state.counters["evals_per_s"] =
-      benchmark::Counter(static_cast<double>(evaluated), benchmark::Counter::kIsRate);
+  RunBatches(state, problem, designs, {1});
 }
 BENCHMARK(BM_PidStudyDesignSpace)
     ->ArgName("mode")

@@ -53,6 +53,27 @@ fs::path Edited(const fs::path& dir, std::vector<std::pair<std::string, std::str
   return file;
 }
 
+// The robust library's brute force on the built-in Configuration I (9 modes) under `chain`
+// over the shipped file's box, refined at that design's combination speeds, every point at
+// full accuracy: the reference a file-read driveline is checked against.
+robust::RobustStabilityResult BuiltInBruteForce(const control::AxisControllerOptions& chain,
+                                                std::size_t* points = nullptr) {
+  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  spec.num_modes = 9;
+  const robust::NcvAmbDriveline model(spec);
+  const control::AmbFeedback fb = control::UniformFeedback(model.ambs(), chain);
+  robust::OperatingBox box;
+  box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 5000 * units::kRpmToRadPerS};
+  box.torques_N_m = {0.0, 2500.0};
+  box.misalignments_rad = {0.0, 8 * units::kPi / 180};
+  const robust::OperatingBoxKinematics kin = robust::DesignBoxKinematics(
+      model, fb, robust::ComputeBoxKinematics(model, box, {2}), box.speeds_rad_s);
+  if (points != nullptr) *points = kin.box.size();
+  floquet::FloquetOptions fo;
+  fo.multiplier_tolerance = 1e-6;
+  return robust::EvaluateRobustStabilityParallel(model, kin, fb, fo, {2});
+}
+
 class Config1FloquetStudy : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = ScratchDir("config1_floquet"); }
@@ -75,25 +96,13 @@ TEST_F(Config1FloquetStudy, BaselineEqualsTheBuiltInModelAndTheOptimumImprovesOn
   ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(r.results_json))["results"];
 
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
-  spec.num_modes = 9;
-  const robust::NcvAmbDriveline model(spec);
-  const control::AmbFeedback fb =
-      control::UniformFeedback(model.ambs(), control::AxisControllerOptions{});
-  robust::OperatingBox box;
-  box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 5000 * units::kRpmToRadPerS};
-  box.torques_N_m = {0.0, 2500.0};
-  box.misalignments_rad = {0.0, 8 * units::kPi / 180};
-  const robust::OperatingBoxKinematics kin = robust::DesignBoxKinematics(
-      model, fb, robust::ComputeBoxKinematics(model, box, {2}), box.speeds_rad_s);
-  floquet::FloquetOptions fo;
-  fo.multiplier_tolerance = 1e-6;
+  std::size_t points = 0;
   const robust::RobustStabilityResult ref =
-      robust::EvaluateRobustStabilityParallel(model, kin, fb, fo, {2});
+      BuiltInBruteForce(control::AxisControllerOptions{}, &points);
 
   const double base = j["baseline"]["worst_floquet_exponent_per_s"]["value"].get<double>();
   std::cout << "[ achieved ] baseline " << base << " 1/s vs built-in " << ref.worst_exponent_per_s
-            << " 1/s over " << kin.box.size() << " points\n";
+            << " 1/s over " << points << " points\n";
   EXPECT_NEAR(base, ref.worst_exponent_per_s, 1e-6 * std::abs(ref.worst_exponent_per_s));
   const double best = j["optimum"]["worst_floquet_exponent_per_s"]["value"].get<double>();
   EXPECT_LT(best, base);
@@ -186,23 +195,10 @@ TEST_F(Config1FloquetStudy, TheCriticalSetSchemeVerifiesJournalsAndResumes) {
   ASSERT_GE(cs["verifications"].get<int>(), 2) << cs;
   const double kp = j["variables"][0]["optimum"], kd = j["variables"][1]["optimum"];
 
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
-  spec.num_modes = 9;
-  const robust::NcvAmbDriveline model(spec);
   control::AxisControllerOptions c;
   c.pid.kp_A_m = kp;
   c.pid.kd_A_s_m = kd;
-  const control::AmbFeedback fb = control::UniformFeedback(model.ambs(), c);
-  robust::OperatingBox box;
-  box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 5000 * units::kRpmToRadPerS};
-  box.torques_N_m = {0.0, 2500.0};
-  box.misalignments_rad = {0.0, 8 * units::kPi / 180};
-  const robust::OperatingBoxKinematics kin = robust::DesignBoxKinematics(
-      model, fb, robust::ComputeBoxKinematics(model, box, {2}), box.speeds_rad_s);
-  floquet::FloquetOptions fo;
-  fo.multiplier_tolerance = 1e-6;
-  const robust::RobustStabilityResult ref =
-      robust::EvaluateRobustStabilityParallel(model, kin, fb, fo, {2});
+  const robust::RobustStabilityResult ref = BuiltInBruteForce(c);
   const double best = j["optimum"]["worst_floquet_exponent_per_s"]["value"].get<double>();
   std::cout << "[ achieved ] critical-set optimum kp " << kp << ", kd " << kd << ": " << best
             << " 1/s vs built-in brute force " << ref.worst_exponent_per_s << " 1/s\n";

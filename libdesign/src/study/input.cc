@@ -782,6 +782,19 @@ std::string Table::Choice(std::string_view key, const std::vector<std::string>& 
   return Choice(key, allowed);
 }
 
+Eigen::MatrixXd Table::Matrix(std::string_view key, const Range& range) const {
+  const std::vector<std::vector<double>> rows = NumberMatrix(key, range);
+  if (rows.empty()) return Eigen::MatrixXd(0, 0);
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
+                    static_cast<Eigen::Index>(rows.front().size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (std::size_t c = 0; c < rows[r].size(); ++c) {
+      m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows[r][c];
+    }
+  }
+  return m;
+}
+
 std::vector<std::vector<double>> Table::NumberMatrix(std::string_view key,
                                                      const Range& range) const {
   if (Recording()) Report(key, Request(KeyRequest::Type::kNumberMatrix, "", range.ToString()));

@@ -9,6 +9,7 @@
 // relative to the including file) merges the included files first, in order, and the including
 // file on top (tables merge key by key; any other value, arrays included, is replaced whole).
 
+#include <Eigen/Core>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -163,6 +164,8 @@ class Table {
 
   /// A rectangular array of arrays of dimensionless numbers (a matrix, row by row).
   std::vector<std::vector<double>> NumberMatrix(std::string_view key, const Range& range) const;
+  /// NumberMatrix as an Eigen matrix (rows of equal length; 0 × 0 for an empty array).
+  Eigen::MatrixXd Matrix(std::string_view key, const Range& range) const;
 
   /// An array of strings, each one of `allowed` (empty `allowed`: any string).
   std::vector<std::string> Strings(std::string_view key, const std::vector<std::string>& allowed,

@@ -15,26 +15,15 @@ using floquet::FourierMatrix;
 
 using units::kPi;
 
-Eigen::MatrixXd ToMatrix(const std::vector<std::vector<double>>& rows) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
-                    static_cast<Eigen::Index>(rows.front().size()));
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    for (std::size_t c = 0; c < rows[r].size(); ++c) {
-      m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows[r][c];
-    }
-  }
-  return m;
-}
-
 FourierMatrix ReadFourierMatrix(const Table& t, const std::string& name) {
   FourierMatrix f;
-  f.mean = ToMatrix(t.NumberMatrix(name + "_mean", Range::Any()));
+  f.mean = t.Matrix(name + "_mean", Range::Any());
   if (f.mean.rows() != f.mean.cols()) t.Fail(name + "_mean", "must be square");
   for (const Table& h : t.TableArray(name + "_harmonics")) {
     floquet::MatrixHarmonic mh;
     mh.order = static_cast<int>(h.Integer("order", 1, 10000));
-    if (h.Has("sine")) mh.sine = ToMatrix(h.NumberMatrix("sine", Range::Any()));
-    if (h.Has("cosine")) mh.cosine = ToMatrix(h.NumberMatrix("cosine", Range::Any()));
+    if (h.Has("sine")) mh.sine = h.Matrix("sine", Range::Any());
+    if (h.Has("cosine")) mh.cosine = h.Matrix("cosine", Range::Any());
     for (const auto* m : {&mh.sine, &mh.cosine}) {
       if (m->size() && (m->rows() != f.mean.rows() || m->cols() != f.mean.cols())) {
         h.Fail(m == &mh.sine ? "sine" : "cosine", "must have the size of " + name + "_mean (" +

@@ -14,18 +14,6 @@
 namespace design::study {
 namespace {
 
-Eigen::MatrixXd ToMatrix(const std::vector<std::vector<double>>& rows) {
-  if (rows.empty()) return Eigen::MatrixXd(0, 0);
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
-                    static_cast<Eigen::Index>(rows.front().size()));
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    for (std::size_t c = 0; c < rows[r].size(); ++c) {
-      m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows[r][c];
-    }
-  }
-  return m;
-}
-
 nlohmann::json Rows(const Eigen::MatrixXd& m) {
   nlohmann::json j = nlohmann::json::array();
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
@@ -56,7 +44,7 @@ Eigen::MatrixXd ReadBlock(const Table& t, const std::string& key, Eigen::Index r
     if (required) t.Fail(key, "is required (an array of rows)");
     return Eigen::MatrixXd::Zero(rows, cols);
   }
-  const Eigen::MatrixXd m = ToMatrix(t.NumberMatrix(key, Range::Any()));
+  const Eigen::MatrixXd m = t.Matrix(key, Range::Any());
   if ((rows >= 0 && m.rows() != rows) || (cols >= 0 && m.cols() != cols)) {
     t.Fail(key, "must be " + std::to_string(rows) + "x" + std::to_string(cols) + " (is " +
                     std::to_string(m.rows()) + "x" + std::to_string(m.cols()) + ")");

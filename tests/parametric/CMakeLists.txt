@@ -9,3 +9,4 @@ design_test(parametric_floquet_evaluators SOURCES floquet_evaluators_test.cc DEP
 design_test(parametric_config1_floquet_study SOURCES config1_floquet_study_test.cc DEPS design::study design::robust nlohmann_json::nlohmann_json)
 design_test(parametric_robust_design_problem SOURCES robust_design_problem_test.cc DEPS design::parametric)
 design_test(parametric_per_amb_controller SOURCES per_amb_controller_test.cc DEPS design::parametric design::robust design::control)
+design_test(parametric_config2_hinf SOURCES config2_hinf_test.cc DEPS design::parametric design::study design::hinf)

@@ -127,12 +127,21 @@ TEST(Config2Hinf, DesignAtTheDesignSpeedIsCertifiedAndItsMarginsConfirmed) {
   ASSERT_TRUE(d.synthesis.ok()) << d.synthesis.message;
   const Config2Margins& g = d.margins;
   ASSERT_TRUE(g.nominal_stable);
+  // The loop formed here (SI controller) is the loop hinf::LowerLft formed of the scaled plant.
+  const Eigen::MatrixXd acl = Config2ClosedLoopMatrix(d.plant, d.plant.A0, d.controller_si);
+  EXPECT_LT((acl - d.synthesis.closed_loop.A).cwiseAbs().maxCoeff(),
+            1e-9 * acl.cwiseAbs().maxCoeff());
   // Two norm methods.
   EXPECT_NEAR(g.gqp_norm / g.gqp_norm_check, 1, 1e-6);
   // γ of the regularised plant bounds the loop of the plant as given.
   EXPECT_LE(g.gqp_norm, d.synthesis.gamma * (1 + 1e-9));
   // RealParameterMargin's own factorisation and norm give the same bound.
   EXPECT_NEAR(g.lft.small_gain_bound * g.gqp_norm, 1, 1e-6);
+  // Another factorisation, another (still sufficient) bound.
+  std::cout << "[ achieved ] structural-factorisation bound "
+            << g.structural_factorisation_bound_degF << " degF\n";
+  EXPECT_LE(g.structural_factorisation_bound_degF, g.lft.upper_margin);
+  EXPECT_LE(g.structural_factorisation_bound_degF, g.lft.lower_margin);
   // Small gain: the bound is below both exact margins, and inside it the directly perturbed
   // loop is stable.
   EXPECT_LE(g.stability_bound_degF, g.lft.upper_margin);

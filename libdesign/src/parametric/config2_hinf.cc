@@ -132,6 +132,17 @@ Config2Margins EvaluateConfig2Margins(const Config2TemperatureModel& model, doub
   m.gqp_norm_check = check.norm;
   m.stability_bound_degF = 1.0 / norm.norm;
 
+  {
+    const int half = n / 2;
+    hinf::StateSpace structural;
+    structural.A = acl;
+    structural.B = Eigen::MatrixXd::Zero(n + nk, half);
+    structural.B.block(half, 0, half, half).setIdentity();
+    structural.C = Eigen::MatrixXd::Zero(half, n + nk);
+    structural.C.leftCols(n) = plant.A_T.bottomRows(half);
+    structural.D = Eigen::MatrixXd::Zero(half, half);
+    m.structural_factorisation_bound_degF = 1.0 / hinf::HinfNorm(structural).norm;
+  }
   Eigen::MatrixXd atcl = Eigen::MatrixXd::Zero(n + nk, n + nk);
   atcl.topLeftCorner(n, n) = plant.A_T;
   m.lft = hinf::RealParameterMargin(acl, atcl, options.margin);

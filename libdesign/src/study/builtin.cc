@@ -15,6 +15,7 @@ StudyRegistry BuiltinStudies() {
   registry.Add(MakeDesignOptimizationStudyKind());
   registry.Add(MakeAvcStudyKind());
   registry.Add(MakeHinfStudyKind());
+  registry.Add(MakeConfig2HinfStudyKind());
   return registry;
 }
 

@@ -75,6 +75,10 @@ struct Config2Margins {
   double gqp_norm{std::numeric_limits<double>::infinity()};  ///< ‖G_qp‖∞ by AB13DD [1/°F]
   double gqp_norm_check{std::numeric_limits<double>::infinity()};  ///< Hamiltonian bisection
   double stability_bound_degF{0.0};  ///< δT_stab = 1/‖G_qp‖∞ [°F]
+  /// The small-gain bound of the same loop with Eq. 5.6's structural factorisation instead,
+  /// B_p = [0; I], C_q = the lower block row of A_T [°F]: a different bound from the same A_T
+  /// (δT_stab = 1/γ depends on the factorisation; the exact margins do not).
+  double structural_factorisation_bound_degF{0.0};
   /// The LFT loop's exact margins (A_cl + δT A_T,cl): unstable at +upper and −lower [°F].
   hinf::ParameterMarginResult lft{};
   /// The same margins of the directly perturbed loop (FE at δT, no linearisation), by bisection

@@ -38,5 +38,9 @@ std::unique_ptr<StudyKind> MakeAvcStudyKind();
 /// `kind = "hinf"`: H∞ synthesis of a user's generalised plant (design/hinf/synthesis.h): γ,
 /// the controller, the closed-loop norm checked two ways, the closed loop's singular values.
 std::unique_ptr<StudyKind> MakeHinfStudyKind();
+/// `kind = "config2_hinf"`: Configuration II (thesis Ch. 5.4) on a driveline file: the H∞
+/// feedback minimising the temperature channel (design/parametric/config2_hinf.h), γ,
+/// δT_stab = 1/γ, the exact temperature margins, and the controller's margins vs speed.
+std::unique_ptr<StudyKind> MakeConfig2HinfStudyKind();
 
 }  // namespace design::study

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "design/parametric/evaluators.h"
 #include "design/study/amb_input.h"
 
 namespace design::parametric {
@@ -182,6 +183,39 @@ TEST(Config2Hinf, DesignAtTheDesignSpeedIsCertifiedAndItsMarginsConfirmed) {
     EXPECT_GE(g.direct_lower_outside_abscissa, 0);
   }
   EXPECT_TRUE(g.confirmed) << g.message;
+}
+
+}  // namespace
+}  // namespace design::parametric
+
+namespace design::parametric {
+namespace {
+
+// The design-layer evaluators are the library's design at the settings' speed.
+TEST(Config2HinfEvaluators, ReportTheDesignOfTheLibrary) {
+  const Config2TemperatureModel& m = Model();
+  Design d;
+  d.driveline = m.driveline();
+  EvaluatorSettings s;
+  s.speed_rad_s = kDesignSpeed;
+  const EvaluatorRegistry r = BuiltinEvaluators();
+  const EvaluatorValue gamma = r.Get("hinf_gamma_per_degF").evaluate(d, s);
+  const EvaluatorValue bound = r.Get("hinf_temperature_margin_degF").evaluate(d, s);
+  const EvaluatorValue exact = r.Get("hinf_exact_temperature_margin_degF").evaluate(d, s);
+  ASSERT_TRUE(gamma.ok && bound.ok && exact.ok) << gamma.message << bound.message << exact.message;
+  const Config2HinfDesign h = DesignConfig2Hinf(m, kDesignSpeed);
+  EXPECT_EQ(gamma.value, h.synthesis.gamma);
+  EXPECT_EQ(bound.value, h.margins.stability_bound_degF);
+  EXPECT_EQ(exact.value, std::min(h.margins.lft.upper_margin, h.margins.lft.lower_margin));
+  // Small gain.
+  EXPECT_LE(bound.value, exact.value);
+  EXPECT_LE(1.0 / gamma.value, bound.value * (1 + 1e-9));
+  // A driveline without a temperature law has no LFT: refused with the reason.
+  Design cold = d;
+  for (auto& mat : cold.driveline.materials) mat.sensitivity = {};
+  const EvaluatorValue none = r.Get("hinf_temperature_margin_degF").evaluate(cold, s);
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.message.find("temperature law"), std::string::npos) << none.message;
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "design/core/golden_section.h"
 #include "design/core/units.h"
 #include "design/material/lamination.h"
+#include "design/parametric/config2_hinf.h"
 
 namespace design::parametric {
 namespace {
@@ -664,6 +665,35 @@ ModeEnergySplit SplitModeEnergy(const model::RotorModel& model, const Eigen::Vec
   return {lateral / total, torsional / total, axial / total};
 }
 
+// The Configuration II H∞ feedback of the design at the settings' speed (thesis Ch. 5.4,
+// design/parametric/config2_hinf.h, default options): what the three hinf_* evaluators report.
+enum class HinfCriterion { kGamma, kStabilityBound, kExactMargin };
+
+EvaluatorValue Config2HinfCriterion(const Design& d, const EvaluatorSettings& s,
+                                    HinfCriterion which) {
+  if (d.driveline.ambs.empty()) return Failed("the driveline has no AMBs");
+  try {
+    const Config2TemperatureModel model(d.driveline);
+    const Config2HinfDesign h = DesignConfig2Hinf(model, s.speed_rad_s);
+    if (!h.synthesis.ok()) return Failed("H-infinity synthesis: " + h.synthesis.message);
+    const std::string at = " at " + Str(s.speed_rad_s) + " rad/s";
+    switch (which) {
+      case HinfCriterion::kGamma:
+        return Ok(h.synthesis.gamma, "gamma of the regularised plant" + at);
+      case HinfCriterion::kStabilityBound:
+        return Ok(h.margins.stability_bound_degF, "1/||G_qp|| (SVD-balanced)" + at);
+      case HinfCriterion::kExactMargin:
+        if (!h.margins.confirmed) return Failed("margins not confirmed: " + h.margins.message);
+        return h.margins.lft.upper_margin <= h.margins.lft.lower_margin
+                   ? Ok(h.margins.lft.upper_margin, "hot side" + at)
+                   : Ok(h.margins.lft.lower_margin, "cold side" + at);
+    }
+  } catch (const InputError& e) {
+    return Failed(e.what());
+  }
+  return Failed("unknown criterion");
+}
+
 EvaluatorRegistry BuiltinEvaluators() {
   EvaluatorRegistry r;
   r.Add({"shaft_mass_kg", "kg", "mass of the rotating tubes, sum of rho A L",
@@ -719,6 +749,23 @@ EvaluatorRegistry BuiltinEvaluators() {
          [](const Design& d, const EvaluatorSettings& s) {
            const ClosedLoopSummary c = SummariseClosedLoop(d, s, false);
            return Ok(c.spectral_abscissa_per_s, c.abscissa_where);
+         }});
+  r.Add({"hinf_gamma_per_degF", "1/degF",
+         "gamma of the Configuration II H-infinity feedback minimising ||G_qp|| of the "
+         "temperature LFT at the settings' speed (regularised, thesis Ch. 5.4)",
+         [](const Design& d, const EvaluatorSettings& s) {
+           return Config2HinfCriterion(d, s, HinfCriterion::kGamma);
+         }});
+  r.Add({"hinf_temperature_margin_degF", "degF",
+         "dT_stab = 1/||G_qp|| of that loop (small gain, SVD-balanced factorisation)",
+         [](const Design& d, const EvaluatorSettings& s) {
+           return Config2HinfCriterion(d, s, HinfCriterion::kStabilityBound);
+         }});
+  r.Add({"hinf_exact_temperature_margin_degF", "degF",
+         "smaller of that loop's exact margins over dT (eigenvalue sweep of the LFT, each "
+         "confirmed on the directly perturbed loop)",
+         [](const Design& d, const EvaluatorSettings& s) {
+           return Config2HinfCriterion(d, s, HinfCriterion::kExactMargin);
          }});
   r.Add({"robust_stability_index", "",
          "S of Eq. 4.29: weighted stable fraction of the uncertainty box, Floquet multipliers of "

@@ -213,4 +213,26 @@ PlotReport RenderPlots(const OutputDirectory& out, const PlotOptions& options) {
   return report;
 }
 
+CsvTable MatrixTable(const Eigen::MatrixXd& m, const std::string& comment) {
+  CsvTable t;
+  t.comment = comment;
+  for (Eigen::Index c = 0; c < m.cols(); ++c) t.columns.push_back("col_" + std::to_string(c + 1));
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    std::vector<double> row(static_cast<std::size_t>(m.cols()));
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row[static_cast<std::size_t>(c)] = m(r, c);
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+nlohmann::json MatrixRows(const Eigen::MatrixXd& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    j.push_back(row);
+  }
+  return j;
+}
+
 }  // namespace design::study

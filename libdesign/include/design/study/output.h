@@ -2,6 +2,7 @@
 // What a study writes: an output folder with results.json, CSV tables and plot specifications
 // that a small renderer turns into PNG files.
 
+#include <Eigen/Core>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -21,6 +22,11 @@ struct CsvTable {
   /// Index of a column by name; throws std::out_of_range when absent.
   std::size_t Column(const std::string& name) const;
 };
+
+/// A matrix as a table: columns col_1 … col_n, one CSV row per matrix row.
+CsvTable MatrixTable(const Eigen::MatrixXd& m, const std::string& comment);
+/// A matrix as JSON rows ([[m00, m01, …], …]), for results.json.
+nlohmann::json MatrixRows(const Eigen::MatrixXd& m);
 
 /// One plot for the renderer (studies/plot/render_plots.py). Fields mirror the script's schema.
 struct PlotSpec {

@@ -18,28 +18,6 @@ nlohmann::json Num(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-nlohmann::json Rows(const Eigen::MatrixXd& m) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    j.push_back(row);
-  }
-  return j;
-}
-
-CsvTable MatrixTable(const Eigen::MatrixXd& m, const std::string& what) {
-  CsvTable t;
-  t.comment = what;
-  for (Eigen::Index c = 0; c < m.cols(); ++c) t.columns.push_back("col_" + std::to_string(c + 1));
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    std::vector<double> row(static_cast<std::size_t>(m.cols()));
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row[static_cast<std::size_t>(c)] = m(r, c);
-    t.rows.push_back(row);
-  }
-  return t;
-}
-
 nlohmann::json MarginsJson(const parametric::Config2Margins& g) {
   return {{"speed_rpm", g.speed_rad_s / unit::kRpm.scale},
           {"nominal_spectral_abscissa_per_s", g.nominal_spectral_abscissa},
@@ -121,10 +99,10 @@ class Config2HinfStudy final : public PreparedStudy {
     j["design"] = MarginsJson(d.margins);
     const hinf::StateSpace& k = d.controller_si;
     j["controller_si"] = {{"units", "u [A] from y [m] (AMB sensor displacements)"},
-                          {"A", Rows(k.A)},
-                          {"B", Rows(k.B)},
-                          {"C", Rows(k.C)},
-                          {"D", Rows(k.D)}};
+                          {"A", MatrixRows(k.A)},
+                          {"B", MatrixRows(k.B)},
+                          {"C", MatrixRows(k.C)},
+                          {"D", MatrixRows(k.D)}};
     context.output().WriteTable("controller_A.csv", MatrixTable(k.A, "controller Ak [1/s]"));
     context.output().WriteTable("controller_B.csv", MatrixTable(k.B, "controller Bk [1/(s m)]"));
     context.output().WriteTable("controller_C.csv", MatrixTable(k.C, "controller Ck [A]"));

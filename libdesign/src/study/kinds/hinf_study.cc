@@ -14,28 +14,6 @@
 namespace design::study {
 namespace {
 
-nlohmann::json Rows(const Eigen::MatrixXd& m) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    j.push_back(row);
-  }
-  return j;
-}
-
-CsvTable MatrixTable(const Eigen::MatrixXd& m, const std::string& what) {
-  CsvTable t;
-  t.comment = what;
-  for (Eigen::Index c = 0; c < m.cols(); ++c) t.columns.push_back("col_" + std::to_string(c + 1));
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    std::vector<double> row(static_cast<std::size_t>(m.cols()));
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row[static_cast<std::size_t>(c)] = m(r, c);
-    t.rows.push_back(row);
-  }
-  return t;
-}
-
 // Reads matrix `key` of `rows` x `cols` (a negative size: any, and returned through it); an
 // absent optional matrix is zero.
 Eigen::MatrixXd ReadBlock(const Table& t, const std::string& key, Eigen::Index rows,
@@ -92,10 +70,10 @@ class HinfStudy final : public PreparedStudy {
                            {"gamma_at_tenth_weights", std::isfinite(r.gamma_at_tenth_weights)
                                                           ? nlohmann::json(r.gamma_at_tenth_weights)
                                                           : nlohmann::json(nullptr)}};
-    j["controller"] = {{"A", Rows(r.controller.A)},
-                       {"B", Rows(r.controller.B)},
-                       {"C", Rows(r.controller.C)},
-                       {"D", Rows(r.controller.D)}};
+    j["controller"] = {{"A", MatrixRows(r.controller.A)},
+                       {"B", MatrixRows(r.controller.B)},
+                       {"C", MatrixRows(r.controller.C)},
+                       {"D", MatrixRows(r.controller.D)}};
     context.output().WriteTable("controller_A.csv", MatrixTable(r.controller.A, "controller Ak"));
     context.output().WriteTable("controller_B.csv", MatrixTable(r.controller.B, "controller Bk"));
     context.output().WriteTable("controller_C.csv", MatrixTable(r.controller.C, "controller Ck"));

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "design/study/runner.h"
@@ -65,6 +66,27 @@ inline std::filesystem::path ScratchDir(const std::string& tag) {
       std::filesystem::temp_directory_path() / (tag + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   return dir;
+}
+
+// `text` with `from` replaced by `to` (which must occur), written to `dir`/study.toml and
+// validated: the refused key path and the message, or two empty strings when it validates.
+inline std::pair<std::string, std::string> ValidationErrorOfEdit(const std::string& text,
+                                                                 const std::string& from,
+                                                                 const std::string& to,
+                                                                 const std::filesystem::path& dir) {
+  std::string s = text;
+  const std::size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path f = dir / "study.toml";
+  std::ofstream(f) << s;
+  try {
+    study::ValidateStudyFile(study::BuiltinStudies(), f.string());
+  } catch (const study::StudyFileError& e) {
+    return std::make_pair(e.key_path(), std::string(e.what()));
+  }
+  return std::make_pair(std::string(), std::string());
 }
 
 /// Runs the study file at `relative_path` (from the source tree) into `out` on `threads`

@@ -80,18 +80,7 @@ TEST(Config2HinfStudy, BadSettingsAreRefusedAtTheirKey) {
   const fs::path dir = ScratchDir("config2_hinf_bad");
   fs::create_directories(dir);
   auto error_of = [&](const std::string& from, const std::string& to) {
-    std::string s = text;
-    const std::size_t p = s.find(from);
-    EXPECT_NE(p, std::string::npos) << from;
-    s.replace(p, from.size(), to);
-    const fs::path f = dir / "study.toml";
-    std::ofstream(f) << s;
-    try {
-      ValidateStudyFile(BuiltinStudies(), f.string());
-    } catch (const StudyFileError& e) {
-      return std::make_pair(e.key_path(), std::string(e.what()));
-    }
-    return std::make_pair(std::string(), std::string());
+    return design::testing::ValidationErrorOfEdit(text, from, to, dir);
   };
   const auto modes = error_of("num_modes = 10", "num_modes = 0");
   EXPECT_EQ(modes.first, "settings.num_modes") << modes.second;

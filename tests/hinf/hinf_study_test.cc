@@ -77,18 +77,7 @@ TEST(HinfStudy, BadShapesAreRefusedAtTheirKey) {
   const fs::path dir = ScratchDir("hinf_study_bad");
   fs::create_directories(dir);
   auto error_of = [&](const std::string& from, const std::string& to) {
-    std::string s = text;
-    const std::size_t at = s.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    s.replace(at, from.size(), to);
-    const fs::path f = dir / "study.toml";
-    std::ofstream(f) << s;
-    try {
-      ValidateStudyFile(BuiltinStudies(), f.string());
-    } catch (const StudyFileError& e) {
-      return std::make_pair(e.key_path(), std::string(e.what()));
-    }
-    return std::make_pair(std::string(), std::string());
+    return design::testing::ValidationErrorOfEdit(text, from, to, dir);
   };
   const auto b1 = error_of("B1 = [[0.0], [0.0], [0.0], [1.0]]", "B1 = [[0.0], [1.0]]");
   EXPECT_EQ(b1.first, "plant.B1") << b1.second;

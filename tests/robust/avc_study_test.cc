@@ -101,19 +101,7 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
 TEST_F(AvcStudy, BadInputIsRefusedAtItsKey) {
   const std::string text = ReadFile(Smoke());
   auto error_of = [&](const std::string& from, const std::string& to) {
-    std::string s = text;
-    const std::size_t at = s.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    s.replace(at, from.size(), to);
-    fs::create_directories(dir_);
-    const fs::path f = dir_ / "study.toml";
-    std::ofstream(f) << s;
-    try {
-      ValidateStudyFile(BuiltinStudies(), f.string());
-    } catch (const StudyFileError& e) {
-      return std::make_pair(e.key_path(), std::string(e.what()));
-    }
-    return std::make_pair(std::string(), std::string());
+    return design::testing::ValidationErrorOfEdit(text, from, to, dir_);
   };
   const auto zero = error_of("[1500, 3000, 4815]", "[0, 3000]");
   EXPECT_EQ(zero.first, "box.speed_rpm") << zero.second;

@@ -6,11 +6,12 @@
 
 #include "design/core/units.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 
 int main(int argc, char** argv) {
   using namespace design;
   // The library's Configuration I (Tables 4.1–4.3); any field of the spec can be changed here.
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 12;  // a lighter model for the example
   const robust::NcvAmbDriveline driveline(spec);
 

@@ -19,6 +19,7 @@
 #include "design/harmonic/periodic_orbit.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/harmonic_response.h"
+#include "design/study/configuration_one.h"
 
 namespace {
 
@@ -39,7 +40,7 @@ struct Case {
 const Case& GetCase() {
   static const Case c = [] {
     Case k;
-    k.driveline = std::make_unique<NcvAmbDriveline>(ConfigurationOneSpec());
+    k.driveline = std::make_unique<NcvAmbDriveline>(study::ConfigurationOneSpec());
     DrivelineOperatingPoint p;
     p.speed_rad_s = 3000 * units::kRpmToRadPerS;
     p.load_torque_N_m = 2000;

@@ -25,6 +25,7 @@
 #include "design/parametric/config1_pid.h"
 #include "design/parametric/design_problem.h"
 #include "design/parametric/driveline.h"
+#include "design/study/configuration_one.h"
 
 namespace {
 
@@ -52,7 +53,7 @@ const Fixture& Get() {
     floquet::FloquetOptions fo;
     fo.multiplier_tolerance = 1e-6;
     x.model = std::make_unique<parametric::config1_pid::PidStudyModel>(
-        robust::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
+        study::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
         parallel::Parallelism{2});
     // As config1_pid.toml's [imbalance] and [frequency_placement] (reported, not constrained).
     c.imbalance = true;
@@ -67,11 +68,11 @@ const Fixture& Get() {
     c.placement_options.max_frequency_hz = 0.0;
     c.placement_options.max_damping_ratio = 0.2;
     x.checked = std::make_unique<parametric::config1_pid::PidStudyModel>(
-        robust::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
+        study::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
         parallel::Parallelism{2});
     c.tracked_base_speeds_rad_s = box.speeds_rad_s;
     x.tracked = std::make_unique<parametric::config1_pid::PidStudyModel>(
-        robust::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
+        study::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
         parallel::Parallelism{2});
     // config1_placement_pid.toml's ranges.
     const Eigen::MatrixXd v = optimize::LatinHypercube(8, 5, 11);
@@ -142,7 +143,7 @@ BENCHMARK(BM_PidStudyEvaluator)
 void BM_DesignLayerCriticalSetEvaluator(benchmark::State& state) {
   const Fixture& f = Get();
   parametric::DesignProblem p;
-  p.baseline.driveline = parametric::DrivelineFromNcvSpec(robust::ConfigurationOneSpec());
+  p.baseline.driveline = parametric::DrivelineFromNcvSpec(study::ConfigurationOneSpec());
   p.settings.robust.box = f.model->kinematics().box;
   p.settings.robust.floquet.multiplier_tolerance = 1e-6;
   p.settings.sensitivity_speeds_rad_s = {0.0, 5000 * units::kRpmToRadPerS};

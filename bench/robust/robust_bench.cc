@@ -22,6 +22,7 @@
 
 #include "design/core/units.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 
 namespace {
 
@@ -39,7 +40,7 @@ const Case& GetCase(int modes) {
   auto it = cases.find(modes);
   if (it != cases.end()) return it->second;
   Case c;
-  NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+  NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = modes;
   c.driveline = std::make_unique<NcvAmbDriveline>(spec);
   OperatingBox box;

@@ -20,6 +20,7 @@
 #include "design/parallel/executor.h"
 #include "design/robust/ncv_amb_driveline.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 #include "design/study/input.h"
 #include "kinds/ncv_amb_input.h"
 
@@ -376,7 +377,7 @@ void RegisterRobust(py::module_& m) {
       .def_static(
           "configuration_one",
           [](int num_modes) {
-            robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+            robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
             spec.num_modes = num_modes;
             auto d = std::make_shared<NcvDriveline>();
             py::gil_scoped_release release;

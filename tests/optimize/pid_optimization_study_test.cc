@@ -40,6 +40,7 @@
 #include "design/core/units.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 #include "design/study/input.h"
 #include "design/study/runner.h"
 #include "design/study/study_kind.h"
@@ -142,7 +143,7 @@ TEST(PidOptimizationStudy, SmokeRunImprovesTheStartResumesWithoutWorkAndIsThread
   ASSERT_GT(r["evaluations"].get<int>(), 0);
 
   // Independent re-evaluation of the objective of both designs over the final critical set.
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 9;
   const robust::NcvAmbDriveline d(spec);
   const robust::OperatingBoxKinematics kin = robust::ComputeBoxKinematics(d, SmokeBox());
@@ -300,7 +301,7 @@ TEST(PidOptimizationStudy, NominalImbalanceAndFrequencyPlacementAreReportedAndCo
 
   // The library's evaluators on a driveline built here: 9 modes (+ static correction for the
   // imbalance), the smoke box's speeds, G 40 at 5000 RPM on the Eq. 4.5 distribution.
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 9;
   const robust::NcvAmbDriveline d(spec);
   spec.static_correction = true;
@@ -430,7 +431,7 @@ TEST(PidOptimizationStudy, FullBoxMapCellsAreEachDesignsRobustStabilityOverItsOw
   robust::OperatingBox box = SmokeBox();
   box.speeds_rad_s = {3000 * units::kRpmToRadPerS, 4088 * units::kRpmToRadPerS,
                       4815 * units::kRpmToRadPerS};
-  const robust::NcvAmbDriveline d(robust::ConfigurationOneSpec());  // 20 modes
+  const robust::NcvAmbDriveline d(study::ConfigurationOneSpec());  // 20 modes
   const robust::OperatingBoxKinematics base = robust::ComputeBoxKinematics(d, box);
   robust::RobustStabilityOptions ro;
   ro.floquet.multiplier_tolerance = 1e-6;
@@ -500,7 +501,7 @@ TEST(PidOptimizationStudy, VerdictOnlyFullBoxMapEqualsTheLibrarysGainMap) {
   const Csv map = ReadCsv(dir / "out" / "gain_map_full_box.csv");
   ASSERT_EQ(map.rows.size(), 9u);
 
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 9;
   const robust::NcvAmbDriveline d(spec);
   const robust::OperatingBoxKinematics kin = robust::ComputeBoxKinematics(d, SmokeBox());

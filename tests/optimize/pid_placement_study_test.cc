@@ -25,6 +25,7 @@
 #include "design/core/units.h"
 #include "design/parametric/config1_pid.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 #include "design/study/input.h"
 #include "design/study/runner.h"
 #include "design/study/study_kind.h"
@@ -48,7 +49,7 @@ robust::OperatingBox SmallBox() {
 }
 
 robust::NcvAmbDrivelineSpec NineModes() {
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 9;
   return spec;
 }
@@ -155,7 +156,7 @@ TEST(PidPlacement, ClearanceIsTheSmallestDistanceToAJointOrAnotherAmbMinusItsLim
   parametric::PlacementLimits limits;
   limits.min_joint_clearance_m = 0.1;
   limits.min_amb_spacing_m = 0.3;
-  const robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  const robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   // Table 4.2: AMB2 at 3.67 m is 0.335 m from joint B (3.335 m): 0.235 past the limit; AMB1
   // 1.33 m from A; AMB2-AMB3 1.67 m apart.
   EXPECT_NEAR(parametric::config1_pid::PlacementClearance(spec, {1.33, 3.67, 5.34}, limits), 0.235,
@@ -204,7 +205,7 @@ TEST(PidPlacement, StudyKeepsPositionsInRangeAndReportsEachDesignAtItsOwnPlaceme
   EXPECT_EQ(r["optimised_gains_at_baseline_positions"]["kp_A_m"], op["kp_A_m"]);
 
   // The optimum at its own placement, rebuilt here from the spec.
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 9;  // placement_smoke.toml's
   spec.ambs[0].at.x_m = x1;
   spec.ambs[2].at.x_m = x3;

@@ -1,8 +1,9 @@
 // The design_optimization kind with the Floquet evaluators on Configuration I read from files
-// (studies/design/config1_floquet_pid.toml: ah64_config1_amb.toml + the [ncv] chain):
+// (studies/design/config1_floquet_pid.toml: ah64_config1_ncv.toml, the chain and the
+// driveline it includes):
 //  - the baseline's worst exponent and S equal the robust library's on the built-in
-//    robust::ConfigurationOneSpec() over the same refined box (a driveline written in TOML and
-//    brought through the parametric builder against the one defined in C++);
+//    study::ConfigurationOneSpec() over the same refined box (the same files brought through
+//    the design layer's parametric builder against the built-in reduced-model path);
 //  - the optimiser improves on the Table 4.5 start;
 //  - a Floquet evaluator without the U-joint chain or the box is refused at its key;
 //  - the critical-set scheme: its optimum against the robust library's brute force, its journals
@@ -20,6 +21,7 @@
 #include "design/control/closed_loop.h"
 #include "design/core/units.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
 #include "design/study/runner.h"
 #include "study_test_support.h"
@@ -58,7 +60,7 @@ fs::path Edited(const fs::path& dir, std::vector<std::pair<std::string, std::str
 // full accuracy: the reference a file-read driveline is checked against.
 robust::RobustStabilityResult BuiltInBruteForce(const control::AxisControllerOptions& chain,
                                                 std::size_t* points = nullptr) {
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 9;
   const robust::NcvAmbDriveline model(spec);
   const control::AmbFeedback fb = control::UniformFeedback(model.ambs(), chain);
@@ -84,7 +86,7 @@ class Config1FloquetStudy : public ::testing::Test {
 TEST_F(Config1FloquetStudy, BaselineEqualsTheBuiltInModelAndTheOptimumImprovesOnIt) {
   // A short run: one start (Table 4.5), a few evaluations, 9 modes (the fewest that keep the
   // bending pairs whole) for speed; the built-in model below is cut the same way.
-  const fs::path file = Edited(dir_, {{"modes = 20", "modes = 9"},
+  const fs::path file = Edited(dir_, {{"[uncertainty]", "[ncv]\nmodes = 9\n\n[uncertainty]"},
                                       {"starts = 2", "starts = 1"},
                                       {"max_evaluations = 30", "max_evaluations = 6"}});
   RunOptions o;
@@ -131,15 +133,15 @@ TEST_F(Config1FloquetStudy, AFloquetEvaluatorWithoutTheChainOrTheBoxIsRefusedAtI
   const auto no_box = error_of(Edited(dir_ / "a", {{"[uncertainty]", "[unused_box]"}}));
   EXPECT_EQ(no_box.first, "objective.evaluator") << no_box.second;
   EXPECT_NE(no_box.second.find("[uncertainty]"), std::string::npos) << no_box.second;
-  const auto no_chain = error_of(Edited(dir_ / "b", {{"[ncv]\n", "[unused]\n"},
-                                                     {"[[ncv.joints]]", "[[unused.j]]"},
-                                                     {"[[ncv.joints]]", "[[unused.j]]"},
-                                                     {"[[ncv.joints]]", "[[unused.j]]"}}));
+  // The driveline without its U-joint chain: the file the chain file includes.
+  const auto no_chain =
+      error_of(Edited(dir_ / "b", {{"ah64_config1_ncv.toml\"]", "ah64_config1.toml\"]"}}));
   EXPECT_EQ(no_chain.first, "objective.evaluator") << no_chain.second;
   EXPECT_NE(no_chain.second.find("[ncv]"), std::string::npos) << no_chain.second;
   // The temperature law of a file-read driveline is its materials': no per-degree keys in [ncv].
   const auto law = error_of(Edited(
-      dir_ / "c", {{"modes = 20", "modes = 20\nbending_stiffness_percent_per_degF = -0.1"}}));
+      dir_ / "c",
+      {{"[uncertainty]", "[ncv]\nbending_stiffness_percent_per_degF = -0.1\n\n[uncertainty]"}}));
   EXPECT_NE(law.second.find("bending_stiffness_percent_per_degF"), std::string::npos) << law.second;
 }
 
@@ -176,7 +178,7 @@ TEST_F(Config1FloquetStudy, TheJointAvcStudyValidatesAndAStandingSpeedIsRefused)
 // on disk comes back as edited).
 TEST_F(Config1FloquetStudy, TheCriticalSetSchemeVerifiesJournalsAndResumes) {
   const fs::path file =
-      Edited(dir_, {{"modes = 20", "modes = 9"},
+      Edited(dir_, {{"[uncertainty]", "[ncv]\nmodes = 9\n\n[uncertainty]"},
                     {"starts = 2", "starts = 1"},
                     {"max_evaluations = 30", "max_evaluations = 8"},
                     {"x_tolerance = 1e-3",

@@ -1,6 +1,6 @@
 // The Floquet evaluators of a parametric design (robust_stability_index,
 // worst_floquet_exponent_per_s) on Configuration I:
-//  - against the robust library called directly on robust::ConfigurationOneSpec() (the reduced
+//  - against the robust library called directly on study::ConfigurationOneSpec() (the reduced
 //    model, the design's refined box and a brute-force evaluation of every point at full
 //    accuracy, not the evaluator's verdicts-first scheme);
 //  - invariants: S integrates over the temperature axis with weights summing to 1 (a driveline
@@ -24,6 +24,7 @@
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/avc_box.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 #include "test_designs.h"
 
 namespace design::parametric {
@@ -159,7 +160,7 @@ TEST(FloquetEvaluators, ASegmentLengthIsNotAVariableOfADrivelineWithJoints) {
 
 // The reduced model's nominal criteria (ncv_levitation_ratio, ncv_min_bending_damping_ratio,
 // ncv_peak_sensitivity) against the Configuration I PID study's own evaluation of the same
-// design (config1_pid::PidStudyModel on robust::ConfigurationOneSpec(), a second code path):
+// design (config1_pid::PidStudyModel on study::ConfigurationOneSpec(), a second code path):
 // equal, and the thread-workspace form equals the plain one.
 TEST(NcvNominalEvaluators, EqualThePidStudysCriteria) {
   const Design d = ConfigurationOne();

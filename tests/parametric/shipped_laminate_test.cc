@@ -63,7 +63,7 @@ TEST(ShippedLaminates, FmcDrivelineGivesTheModesOfTheCopiedNumbers) {
 TEST(ShippedLaminates, SpecIsTheParametricStructureBitForBit) {
   for (const char* f :
        {"studies/drivelines/fmc_config2.toml", "studies/drivelines/rig_config2.toml",
-        "studies/drivelines/ah64_config1_amb.toml"}) {
+        "studies/drivelines/ah64_config1.toml"}) {
     SCOPED_TRACE(f);
     const StudyInput in = StudyInput::Load(Src(f));
     const AmbDrivelineInput d = ReadAmbDriveline(in.Root().Subtable("driveline"));

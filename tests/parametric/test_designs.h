@@ -11,6 +11,7 @@
 #include "design/parametric/driveline.h"
 #include "design/parametric/evaluators.h"
 #include "design/robust/ncv_amb_driveline.h"
+#include "design/study/configuration_one.h"
 
 namespace design::parametric::test_designs {
 
@@ -92,7 +93,7 @@ inline double MinimumMassTubeDiameter() {
 // Configuration I with 9 modes (the fewest that keep the bending pairs whole; cheaper than the
 // thesis's 20, and the comparison does not depend on the count).
 inline robust::NcvAmbDrivelineSpec NineModes() {
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 9;
   return spec;
 }

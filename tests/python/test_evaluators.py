@@ -34,7 +34,7 @@ class FloquetEvaluatorsTest(unittest.TestCase):
         print(f"[ achieved ] file {worst!r} 1/s vs built-in {ref['worst_exponent_per_s']!r} 1/s")
 
     def test_without_the_chain_or_the_box_the_evaluator_says_why(self):
-        d = design.Driveline.from_toml(study("drivelines", "ah64_config1_amb.toml"))
+        d = design.Driveline.from_toml(study("drivelines", "ah64_config1.toml"))
         v = d.evaluate(["worst_floquet_exponent_per_s"], settings={"speeds_rad_s": [100.0]})
         self.assertFalse(v["worst_floquet_exponent_per_s"]["ok"])
         self.assertIn("U-joint", v["worst_floquet_exponent_per_s"]["message"])

@@ -20,6 +20,7 @@
 
 #include "design/core/units.h"
 #include "design/robust/amb_sites.h"
+#include "design/study/configuration_one.h"
 
 namespace design::robust {
 namespace {
@@ -45,7 +46,7 @@ control::AxisControllerOptions Table45() {
 }
 
 NcvAmbDrivelineSpec Spec(int modes) {
-  NcvAmbDrivelineSpec s = ConfigurationOneSpec();
+  NcvAmbDrivelineSpec s = study::ConfigurationOneSpec();
   s.num_modes = modes;
   s.torsion_damping_ratio = 0.002;
   return s;

@@ -16,6 +16,7 @@
 #include "design/control/levitation.h"
 #include "design/robust/ncv_amb_driveline.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 #include "study_test_support.h"
 
 namespace design::study {
@@ -44,7 +45,7 @@ TEST(AmbNcvRobustStudy, SmokeStudyRunsIsThreadInvariantAndFindsTheLevitationLimi
         << f << " differs between threads";
   }
   const nlohmann::json r = nlohmann::json::parse(ReadFile(one.results_json))["results"];
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 9;  // the smoke file's model (the temperature law does not change K at 0)
   const robust::NcvAmbDriveline d(spec);
   const control::LevitationLimit lev =
@@ -156,15 +157,15 @@ TEST(AmbNcvRobustStudy, ModesThroughARepeatedFrequencyAreRefusedAtTheKey) {
 }
 
 // The driveline described in study files (structure and AMBs from the shipped
-// ah64_config1_amb.toml, the U-joint chain in [ncv]) is the library's built-in Configuration I:
-// same levitation limit, Table 4.6 rows and Floquet exponents over the box.
+// ah64_config1.toml, the U-joint chain of ah64_config1_ncv.toml) is the library's built-in
+// Configuration I: same levitation limit, Table 4.6 rows and Floquet exponents over the box.
 TEST(AmbNcvRobustStudy, DrivelineFromFilesReproducesTheBuiltInConfigurationOne) {
   const fs::path dir = ScratchDir("amb_ncv_file");
   const RunReport rep = RunShippedStudy("studies/robust/config1_from_file.toml", dir, 2);
   ASSERT_EQ(rep.status.code, StudyStatus::Code::kComplete) << rep.status.message;
   const nlohmann::json r = nlohmann::json::parse(ReadFile(rep.results_json))["results"];
 
-  const robust::NcvAmbDriveline d(robust::ConfigurationOneSpec());
+  const robust::NcvAmbDriveline d(study::ConfigurationOneSpec());
   const double lev = control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs()).kp_A_m;
   EXPECT_NEAR(r["levitation_limit_kp_A_m"].get<double>(), lev, 1e-8 * lev);
   const std::vector<robust::NominalMode> modes = robust::NominalModalSummary(

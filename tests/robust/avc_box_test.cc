@@ -14,12 +14,13 @@
 #include "design/core/error.h"
 #include "design/core/units.h"
 #include "design/robust/amb_imbalance.h"
+#include "design/study/configuration_one.h"
 
 namespace design::robust {
 namespace {
 
 NcvAmbDrivelineSpec NineModes() {
-  NcvAmbDrivelineSpec s = ConfigurationOneSpec();
+  NcvAmbDrivelineSpec s = study::ConfigurationOneSpec();
   s.num_modes = 9;
   return s;
 }

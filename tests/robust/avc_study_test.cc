@@ -15,6 +15,7 @@
 #include "design/core/units.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/avc_box.h"
+#include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
 #include "design/study/runner.h"
 #include "study_test_support.h"
@@ -52,7 +53,7 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
   const nlohmann::json ja = nlohmann::json::parse(ReadFile(a.results_json));
   const nlohmann::json& r = ja["results"];
 
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 9;
   spec.torsion_damping_ratio = 0.002;
   const robust::NcvAmbDriveline d(spec);

@@ -9,6 +9,7 @@
 
 #include "design/core/units.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 
 namespace design::robust {
 namespace {
@@ -27,7 +28,7 @@ RobustStabilityResult OverOwnBox(const NcvAmbDriveline& d, double kp, double kd,
 }
 
 TEST(ConfigOneRegionLong, CoarseBoxVerdictsHoldOnTheFullBox) {
-  NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+  NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   const NcvAmbDriveline d(spec);
   OperatingBox coarse = DefaultBox(6, 1, 1);
   coarse.torques_N_m = {0.0, 2500.0};

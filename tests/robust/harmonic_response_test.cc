@@ -21,6 +21,7 @@
 #include "design/core/units.h"
 #include "design/harmonic/periodic_orbit.h"
 #include "design/robust/amb_imbalance.h"
+#include "design/study/configuration_one.h"
 
 namespace design::robust {
 namespace {
@@ -31,7 +32,7 @@ using Complex = std::complex<double>;
 // time integration below stays small.
 const NcvAmbDriveline& Driveline() {
   static const NcvAmbDriveline d([] {
-    NcvAmbDrivelineSpec s = ConfigurationOneSpec();
+    NcvAmbDrivelineSpec s = study::ConfigurationOneSpec();
     s.num_modes = 9;
     return s;
   }());

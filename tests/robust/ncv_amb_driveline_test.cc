@@ -17,6 +17,7 @@
 #include "design/control/levitation.h"
 #include "design/core/units.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 
 namespace design::robust {
 namespace {
@@ -26,7 +27,7 @@ using units::kPi;
 using units::kRpmToRadPerS;
 
 const NcvAmbDriveline& Driveline() {
-  static const NcvAmbDriveline d(ConfigurationOneSpec());
+  static const NcvAmbDriveline d(study::ConfigurationOneSpec());
   return d;
 }
 
@@ -83,14 +84,15 @@ TEST(NcvAmbDriveline, LevitationLimitIsWhereStaticStiffnessTurnsSingular) {
 TEST(NcvAmbDriveline, LevitationLimitConvergesToTheStaticallyCorrectedValue) {
   constexpr double kTol = 2e-3;  // relative; 80 plain modes are measured 7.6e-4 below
   auto limit = [](bool static_correction, int modes, double sensor_offset_m) {
-    NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+    NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
     spec.static_correction = static_correction;
     spec.num_modes = modes;
     for (AmbSite& site : spec.ambs) site.amb.sensor_offset_m = sensor_offset_m;
     const NcvAmbDriveline d(spec);
     return control::FindLevitationLimit(d.NominalPlant(0.0).stiffness, d.ambs()).kp_A_m;
   };
-  const control::AmbLinearization lin = control::LinearizeAmb(ConfigurationOneSpec().ambs[0].amb);
+  const control::AmbLinearization lin =
+      control::LinearizeAmb(study::ConfigurationOneSpec().ambs[0].amb);
   const double rigid = lin.position_stiffness_N_m / lin.current_gain_N_A;
   const double collocated = limit(true, 20, 0.0);
   EXPECT_LE(collocated, rigid * (1 + 1e-9));
@@ -251,7 +253,7 @@ TEST(NcvAmbDriveline, OperatingBoxWeightsIntegrateToOneAndIndexCountsStablePoint
 // Temperature (Eq. 5.3 linear law): the torsion modes are pure torsion at zero misalignment, so
 // their ω² scale exactly by 1 + s_t ΔT, whatever the bending sensitivity does.
 TEST(NcvAmbDriveline, TemperatureScalesTheTorsionStiffnessByItsSensitivity) {
-  NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+  NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = 9;
   spec.bending_stiffness_per_K = -0.0625e-2 * 1.8;  // FMC Table 5.x values, per K
   spec.torsion_stiffness_per_K = -2.0e-5 * 1.8;
@@ -287,7 +289,7 @@ struct SmallCase {
 
 const SmallCase& Small() {
   static const SmallCase c = [] {
-    NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+    NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
     spec.num_modes = 9;
     NcvAmbDriveline d(spec);
     OperatingBox box;
@@ -478,7 +480,7 @@ TEST(RobustStability, TracedIntervalEndsAreRobustAndBracketed) {
 // closed loop assembled here from NominalPlant(0) (an independent eigen-solve of E⁻¹A), and for
 // Configuration I it is −0.0509 1/s, 2 % from the −0.0501 both optima sit on over their boxes.
 TEST(NcvAmbDriveline, TorsionFloorIsAnEigenvalueOfTheNominalLoop) {
-  NcvAmbDrivelineSpec spec = ConfigurationOneSpec();
+  NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.torsion_damping_ratio = 0.002;  // as the shipped Configuration I studies
   const NcvAmbDriveline d(spec);
   const control::AmbFeedback fb =

@@ -12,3 +12,5 @@ design_test(study_fuzz_long SOURCES study_fuzz_long_test.cc DEPS design::study L
 design_test(study_edge SOURCES study_edge_test.cc DEPS design::study)
 design_test(study_sharded_studies SOURCES sharded_studies_test.cc DEPS design::study)
 design_test(study_key_recorder SOURCES key_recorder_test.cc DEPS design::study)
+design_test(study_configuration_one SOURCES configuration_one_test.cc DEPS design::study design::robust)
+design_test(study_output_units SOURCES output_units_test.cc DEPS design::study)

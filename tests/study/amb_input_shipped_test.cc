@@ -25,8 +25,7 @@ struct Shipped {
 };
 
 const Shipped kDrivelines[] = {
-    {"studies/drivelines/ah64_config1.toml", 0, 10.91, true},
-    {"studies/drivelines/ah64_config1_amb.toml", 3, 10.91, true},
+    {"studies/drivelines/ah64_config1.toml", 3, 10.91, true},
     {"studies/drivelines/fmc_config2.toml", 3, 11.88, true},
     {"studies/drivelines/fmc_config2_amb2_at_3p66.toml", 3, 11.88, true},
     {"studies/drivelines/rig_conventional.toml", 0, 1.222, false},

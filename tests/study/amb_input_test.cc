@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "design/control/amb.h"
@@ -190,6 +192,27 @@ TEST(AmbInput, NoAmbsNoController) {
   EXPECT_TRUE(d.ambs.empty());
   EXPECT_FALSE(d.has_controller);
   EXPECT_TRUE(AmbEquivalentBearings(d).empty());
+}
+
+// A study that moves an included AMB so that its sensor plane falls off the segment: the
+// error points at the study's x_m and names where the offset came from (it used to point at
+// the included file's sensor_offset_mm, a line the user did not write).
+TEST(AmbInput, ASensorPlaneMovedOffTheSegmentByAnOverrideNamesBothKeys) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("design_amb_override_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "driveline.toml") << Shaft(
+      "\n[[driveline.ambs]]\nname = \"A\"\nsegment = \"shaft\"\nx_m = 1\n"
+      "sensor_offset_mm = 25.4\n" +
+      kController);
+  std::ofstream(dir / "study.toml")
+      << "include = [\"driveline.toml\"]\n[[driveline.ambs]]\nname = \"A\"\nx_m = 1.99\n";
+  const auto in = StudyInput::Load((dir / "study.toml").string());
+  ExpectRejected([&] { ReadAmbDriveline(in.Root().Subtable("driveline")); },
+                 {"study.toml:4", "driveline.ambs[0].x_m", "outside segment",
+                  "sensor_offset_mm at " + (dir / "driveline.toml").string() + ":20"});
+  std::filesystem::remove_all(dir);
 }
 
 TEST(AmbInput, RejectionsNameFileLineKeyAndAllowedRange) {

@@ -196,6 +196,30 @@ TEST_F(IncludeFiles, NamedArrayEntriesMergeByNameAndUnnamedOnesAreReplaced) {
   ExpectRejected([&] { StudyInput::Load(bad); }, {"bad.toml:4", "ambs.remove", "AMB9"});
 }
 
+// An error in a value that the including file overrides points at the override, where the
+// user wrote it, for a plain table and for a named array entry alike (the merge used to keep the
+// included key, so the message named the included file's line of the value replaced).
+TEST_F(IncludeFiles, AnErrorInAnOverridingValuePointsAtTheOverride) {
+  Write("shared/driveline.toml",
+        "[shaft]\nlength_m = 3.335\n\n[[ambs]]\nname = \"AMB1\"\nx_m = 1.0\n"
+        "bias_current_A = 1.5\n");
+  const std::string study = Write("study.toml",
+                                  "include = [\"shared/driveline.toml\"]\n"
+                                  "[shaft]\nlength_m = -6.667\n"
+                                  "[[ambs]]\nname = \"AMB1\"\nbias_current_A = -2\n");
+  const auto in = StudyInput::Load(study);
+  ExpectRejected(
+      [&] { in.Root().Subtable("shaft").Quantity("length_m", unit::kMetre, Range::Positive()); },
+      {"study.toml:3", "shaft.length_m", "-6.667"});
+  const std::vector<Table> ambs = in.Root().TableArray("ambs");
+  ASSERT_EQ(ambs.size(), 1u);
+  ExpectRejected([&] { ambs[0].Quantity("bias_current_A", unit::kAmpere, Range::Positive()); },
+                 {"study.toml:6", "bias_current_A", "-2"});
+  // A key the study did not touch still points at the included file.
+  EXPECT_EQ(ambs[0].Location("x_m").file.find("driveline.toml") != std::string::npos, true)
+      << ambs[0].Location("x_m").ToString();
+}
+
 // The shipped variant that moves one AMB writes only that entry's name and position.
 TEST(ShippedIncludes, MovedAmbVariantKeepsTheOtherAmbsAndKeys) {
   const auto in = StudyInput::Load(std::string(DESIGN_SOURCE_DIR) +

@@ -7,7 +7,6 @@
 #include "design/control/amb.h"
 #include "design/core/error.h"
 #include "design/core/units.h"
-#include "design/section/tube.h"
 
 namespace design::robust {
 namespace {
@@ -298,76 +297,6 @@ control::SecondOrderPlant NcvAmbDriveline::NominalPlant(double speed_rad_s) cons
   p.damping = c_ + speed_rad_s * g_;
   p.stiffness = k_ + speed_rad_s * krd_;
   return p;
-}
-
-NcvAmbDrivelineSpec ConfigurationOneSpec() {
-  NcvAmbDrivelineSpec spec;
-  spec.build.element.theory = model::BeamTheory::kRayleigh;
-  // Table 4.1: aluminium tube, 0.1143 m x 1.651 mm, 2 x 3.335 m.
-  const section::TubeSection tube{0.1143, 1.651e-3};
-  const section::TubeProperties tp = section::ComputeTubeProperties(tube);
-  model::BeamSection sec;
-  sec.youngs_modulus_Pa = 75e9;
-  sec.shear_modulus_Pa = 27e9;
-  sec.density_kg_m3 = 2800;
-  sec.area_m2 = tp.area_m2;
-  sec.area_moment_m4 = tp.second_moment_m4;
-  sec.polar_moment_m4 = tp.polar_moment_m4;
-  sec.shear_coefficient = section::TimoshenkoShearCoefficient(tube, 75.0 / (2 * 27.0) - 1.0);
-  // Not in the thesis: loss factor 0.002 (Ch. 3's modal damping) as C = ξK at 50 Hz.
-  sec.structural_damping_s = 0.002 / (2 * kPi * 50.0);
-  for (int s = 0; s < 2; ++s) {
-    model::SegmentSpec seg;
-    seg.name = "shaft " + std::to_string(s + 1);
-    seg.start_m = 3.335 * s;
-    seg.length_m = 3.335;
-    seg.section = sec;
-    seg.num_elements = 12;
-    spec.rotor.segments.push_back(seg);
-  }
-  model::CouplingSpec b;  // the middle U-joint: forces and torque, no bending moment
-  b.from_segment = 0;
-  b.to_segment = 1;
-  b.kind = model::CouplingKind::kPinned;
-  spec.rotor.couplings.push_back(b);
-  // A and C: translations held by the gearboxes, bending free; torsion held at the drive.
-  spec.rotor.constraints.push_back(
-      {{0, 0.0},
-       {model::Dof::kAxial, model::Dof::kLateralY, model::Dof::kLateralZ, model::Dof::kTorsion}});
-  spec.rotor.constraints.push_back({{1, 6.67}, {model::Dof::kLateralY, model::Dof::kLateralZ}});
-  // Table 4.2 AMBs; rotor inertias (not given) of a thin ring of the shaft's outer radius.
-  const double xs[3] = {1.33, 3.67, 5.34};
-  for (int k = 0; k < 3; ++k) {
-    AmbSite site;
-    site.name = "AMB" + std::to_string(k + 1);
-    site.at = {k == 0 ? 0 : 1, xs[k]};
-    site.amb.rotor_polar_inertia_kg_m2 = 2.1e-3;
-    site.amb.rotor_transverse_inertia_kg_m2 = 1.1e-3;
-    spec.ambs.push_back(site);
-  }
-  // Joints A, B, C (Table 4.3 influence coefficients); the phases are Ch. 3's 0°, 90°, 0° (the
-  // thesis gives none for Configuration I).
-  NcvJointSite a, jb, c;
-  a.name = "A";
-  a.output_end = model::Station{0, 0.0};
-  a.influence_v = 0.748;
-  a.influence_w = 0.735;
-  jb.name = "B";
-  jb.input_end = model::Station{0, 3.335};
-  jb.output_end = model::Station{1, 3.335};
-  jb.phase_rad = 0.5 * kPi;
-  jb.influence_v = 0.498;
-  jb.influence_w = 0.458;
-  c.name = "C";
-  c.input_end = model::Station{1, 6.67};
-  c.influence_v = 0.249;
-  c.influence_w = 0.231;
-  spec.joints = {a, jb, c};
-  spec.load_inertia_kg_m2 = 12.5;
-  spec.num_modes = 20;
-  // Ch. 3's torsion modal damping (the thesis gives none for Configuration I).
-  spec.torsion_damping_ratio = 0.002;
-  return spec;
 }
 
 floquet::PeriodicSystem ClosedLoopSystem(const DrivelinePeriodicPlant& plant,

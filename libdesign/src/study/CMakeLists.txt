@@ -1,5 +1,22 @@
+# The shipped study files the library has built in (design/study/embedded_files.h).
+set(DESIGN_EMBEDDED_STUDY_FILES
+  studies/drivelines/ah64_config1.toml
+  studies/drivelines/ah64_config1_ncv.toml)
+set(DESIGN_EMBEDDED_STUDY_PATHS "")
+foreach(rel IN LISTS DESIGN_EMBEDDED_STUDY_FILES)
+  list(APPEND DESIGN_EMBEDDED_STUDY_PATHS "${PROJECT_SOURCE_DIR}/${rel}")
+endforeach()
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc
+          "-DFILES=${DESIGN_EMBEDDED_STUDY_FILES}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedStudyFiles.cmake
+  DEPENDS ${DESIGN_EMBEDDED_STUDY_PATHS} ${PROJECT_SOURCE_DIR}/cmake/EmbedStudyFiles.cmake
+  COMMENT "Embedding the built-in study files"
+  VERBATIM)
 design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
-  SOURCES input.cc key_recorder.cc output.cc run_context.cc sweep.cc study_kind.cc runner.cc builtin.cc
+  SOURCES input.cc configuration_one.cc ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc key_recorder.cc output.cc run_context.cc sweep.cc study_kind.cc runner.cc builtin.cc
           kinds/laminate_study.cc kinds/rotordynamics_study.cc kinds/floquet_study.cc
           driveline_input.cc amb_input.cc static_input.cc laminate_input.cc
           kinds/ncv_stability_study.cc kinds/amb_frequency_response_study.cc

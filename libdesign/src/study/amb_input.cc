@@ -70,8 +70,14 @@ robust::AmbSite ReadAmbSite(const Table& t, const DrivelineInput& d, std::size_t
                  def.rotor_transverse_inertia_kg_m2);
   std::string error;
   if (!site.IsValid(d.spec, &error)) {
-    // The field checks above leave only the sensor plane falling off the segment.
-    t.Fail(t.Has("sensor_offset_mm") ? "sensor_offset_mm" : "x_m", error);
+    // The field checks above leave only the sensor plane falling off the segment, which two
+    // keys decide; when an including file overrides one of them the two sit in different
+    // files: name both, and point at the position (the key an override usually moves).
+    if (!t.Has("sensor_offset_mm")) t.Fail("x_m", error);
+    const SourceLocation at = t.Location("x_m"), off = t.Location("sensor_offset_mm");
+    if (at.file == off.file) t.Fail("sensor_offset_mm", error);
+    t.Fail("x_m",
+           error + " (x_m at " + at.ToString() + ", sensor_offset_mm at " + off.ToString() + ")");
   }
   return site;
 }

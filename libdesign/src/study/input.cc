@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 
+#include "design/study/embedded_files.h"
 #include "design/study/key_recorder.h"
 
 namespace design::study {
@@ -201,7 +202,10 @@ void MergeInto(toml::table& base, const toml::table& top) {
         continue;
       }
     }
-    base.insert_or_assign(key, node);
+    // Erase first: insert_or_assign would keep the existing key, and with it the location of
+    // the included file's line, so that an error in the overriding value would point there.
+    if (existing) base.erase(key.str());
+    base.insert(key, node);
   }
 }
 
@@ -221,6 +225,8 @@ struct InputState {
   // > 0 while an accessor that has reported calls another accessor for the same key (a
   // default overload reading through the required one): the inner call is not a request.
   int quiet{0};
+  // Includes resolve among the compiled-in files (LoadEmbedded), not on the file system.
+  bool embedded{false};
 
   toml::table LoadRecursive(const fs::path& path, std::vector<std::string>& stack,
                             const SourceLocation& included_from);
@@ -319,6 +325,15 @@ std::string ReadStudyText(const std::string& name, const SourceLocation& include
   return text;
 }
 
+// A compiled-in study file by its source-tree path.
+std::string EmbeddedStudyText(const std::string& name, const SourceLocation& included_from) {
+  for (const EmbeddedFile& f : EmbeddedStudyFiles()) {
+    if (f.path == name) return std::string(f.text);
+  }
+  throw StudyFileError(included_from, included_from.line ? "include" : "",
+                       "no study file " + EchoPath(name) + " is compiled into the library");
+}
+
 std::string Chain(const std::vector<std::string>& stack, const std::string& last) {
   std::string s;
   for (const auto& f : stack) s += EchoPath(f) + " -> ";
@@ -331,7 +346,7 @@ toml::table InputState::LoadRecursive(const fs::path& path, std::vector<std::str
                                       const SourceLocation& included_from) {
   const std::string name = path.lexically_normal().string();
   std::error_code ec;
-  const std::string canonical = fs::weakly_canonical(path, ec).string();
+  const std::string canonical = embedded ? name : fs::weakly_canonical(path, ec).string();
   if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
     throw StudyFileError(included_from, "include",
                          "includes itself (cycle through " + EchoPath(name) + ")");
@@ -341,7 +356,8 @@ toml::table InputState::LoadRecursive(const fs::path& path, std::vector<std::str
                          "includes are nested more than " + std::to_string(kMaxIncludeDepth) +
                              " deep: " + Chain(stack, name));
   }
-  const std::string text = ReadStudyText(name, included_from);
+  const std::string text =
+      embedded ? EmbeddedStudyText(name, included_from) : ReadStudyText(name, included_from);
   stack.push_back(canonical);
   toml::table result = FromText(text, name, stack);
   stack.pop_back();
@@ -942,6 +958,15 @@ StudyInput StudyInput::Parse(std::string_view text, const std::string& virtual_p
   state->main_file = virtual_path;
   std::vector<std::string> stack{fs::weakly_canonical(virtual_path).string()};
   state->doc = state->FromText(text, virtual_path, stack);
+  return StudyInput(std::move(state));
+}
+
+StudyInput StudyInput::LoadEmbedded(const std::string& path) {
+  auto state = std::make_unique<internal::InputState>();
+  state->main_file = path;
+  state->embedded = true;
+  std::vector<std::string> stack;
+  state->doc = state->LoadRecursive(path, stack, SourceLocation{path, 0, 0});
   return StudyInput(std::move(state));
 }
 

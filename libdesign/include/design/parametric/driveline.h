@@ -110,7 +110,7 @@ std::vector<control::AxisControllerOptions> AmbControllers(const Driveline& driv
 control::AmbFeedback DrivelineFeedback(const Driveline& driveline,
                                        const std::vector<control::AmbPlacement>& placements);
 
-/// The parametric driveline of a reduced-model specification (e.g. robust::ConfigurationOneSpec):
+/// The parametric driveline of a reduced-model specification (e.g. study::ConfigurationOneSpec):
 /// its structure with the sections as given (no named material, so nothing depends on
 /// temperature), build options, AMBs and U-joint chain; `controller` as the shared chain. The
 /// inverse of NcvSpecAt at δT = 0.

@@ -178,11 +178,8 @@ class NcvAmbDriveline {
   std::vector<bool> torsion_modes_;
 };
 
-/// The Configuration I driveline of thesis Ch. 4 (Tables 4.1–4.3): two 3.335 m aluminium tubes
-/// (Rayleigh elements, 12 per segment), U-joints A (x = 0), B (3.335 m, pinned), C (6.67 m) with
-/// ψ = 0°, 90°, 0°… — see the definition for each value and why; three Table 4.2 AMBs at 1.33,
-/// 3.67, 5.34 m with their rotors, J_L = 12.5 kg·m², 20 modes.
-NcvAmbDrivelineSpec ConfigurationOneSpec();
+// The Configuration I driveline of thesis Ch. 4 is the shipped file
+// studies/drivelines/ah64_config1_ncv.toml, compiled in: design/study/configuration_one.h.
 
 /// The periodic closed loop of `plant` under `feedback` as a Floquet system (period π/Ω; at
 /// Ω = 0 the period is π s and only fixes the meaning of the harmonics). Coefficients below

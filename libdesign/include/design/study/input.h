@@ -211,6 +211,10 @@ class StudyInput {
   static StudyInput Load(const std::string& path);
   /// Parses TOML text as if read from `virtual_path` (includes resolve relative to it).
   static StudyInput Parse(std::string_view text, const std::string& virtual_path);
+  /// Parses a study file compiled into the library (design/study/embedded_files.h) by its
+  /// source-tree path, e.g. "studies/drivelines/ah64_config1.toml"; its includes resolve among
+  /// the compiled-in files, and locations name the path. Throws StudyFileError.
+  static StudyInput LoadEmbedded(const std::string& path);
 
   /// The root table.
   Table Root() const;

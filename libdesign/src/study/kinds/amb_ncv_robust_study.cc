@@ -13,6 +13,7 @@
 #include "design/control/levitation.h"
 #include "design/core/units.h"
 #include "design/robust/robust_stability.h"
+#include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
@@ -25,7 +26,7 @@ constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kRadSToRpm = 60.0 / (2 * kPi);
 
 struct Inputs {
-  robust::NcvAmbDrivelineSpec driveline = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec driveline = study::ConfigurationOneSpec();
   control::AxisControllerOptions controller{};
   robust::OperatingBox box{};
   bool refine_speeds{true};

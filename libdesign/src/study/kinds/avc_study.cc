@@ -16,6 +16,7 @@
 #include "design/core/units.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/avc_box.h"
+#include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
@@ -29,7 +30,7 @@ constexpr double kRadSToRpm = 60.0 / (2 * kPi);
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Inputs {
-  robust::NcvAmbDrivelineSpec driveline = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec driveline = study::ConfigurationOneSpec();
   control::AxisControllerOptions controller{};
   robust::OperatingBox box{};
   bool refine_speeds{false};

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "design/study/amb_input.h"
+#include "design/study/configuration_one.h"
 #include "design/study/driveline_input.h"
 #include "design/study/sweep.h"
 
@@ -42,7 +43,7 @@ void ReadModelOptions(const Table& t, bool temperature_law, robust::NcvAmbDrivel
 
 robust::NcvAmbDrivelineSpec ReadNcvAmbDriveline(const Table& root,
                                                 control::AxisControllerOptions* controller) {
-  robust::NcvAmbDrivelineSpec spec = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   bool from_file = false;
   const auto d = root.OptionalSubtable("driveline");
   if (d && d->Has("segments")) {

@@ -17,7 +17,8 @@
 namespace design::study {
 
 /// The driveline of a Configuration I study:
-///  - `[driveline]` without `segments` (or absent): robust::ConfigurationOneSpec() with the
+///  - `[driveline]` without `segments` (or absent): the built-in Configuration I
+///    (ConfigurationOneSpec(), design/study/configuration_one.h) with the
 ///    overrides modes, torsion_damping_ratio, load_inertia_kg_m2, load_torque_speed_exponent,
 ///    sensor_offset_mm and the temperature sensitivities
 ///    bending/torsion_stiffness_percent_per_degF, damping_percent_per_degF;

@@ -95,7 +95,7 @@ TEST_F(SweepRun, ValuesMatchTheFormulaAtEveryPoint) {
   std::istringstream is(Csv("v"));
   std::string line;
   std::getline(is, line);
-  EXPECT_EQ(line, "x_rad,y_rad,f,g,h");
+  EXPECT_EQ(line, "x_rad,y_rad,f,g,h,x_deg,y_deg");  // the angles again in degrees, after
   std::size_t n = 0;
   std::set<std::string> non_finite;
   while (std::getline(is, line)) {
@@ -103,7 +103,9 @@ TEST_F(SweepRun, ValuesMatchTheFormulaAtEveryPoint) {
     ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &x, &y, &f, &g), 4);
     EXPECT_EQ(f, std::sin(x) * std::cos(y) + x * y / 7.0);  // round-trip exact
     EXPECT_EQ(g, std::exp(-x * x) / (1.0 + y * y));
-    const std::string h = line.substr(line.rfind(',') + 1);
+    std::string h;  // the fifth column
+    std::istringstream fields(line);
+    for (int k = 0; k < 5; ++k) std::getline(fields, h, ',');
     if (n % 4 < 3) non_finite.insert(h);
     ++n;
   }

@@ -2,12 +2,15 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "design/core/error.h"
 
@@ -35,6 +38,50 @@ void CsvTable::Write(const std::string& path) const {
     std::fputc('\n', f);
   }
   if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// The user-unit companion of an SI column: its name and the factor from SI, or an empty name.
+std::pair<std::string, double> UserUnitColumn(const std::string& c) {
+  constexpr double kPi = 3.14159265358979323846;
+  const auto stem = [&](std::size_t tail) { return c.substr(0, c.size() - tail); };
+  if (EndsWith(c, "speed_rad_s")) return {stem(6) + "_rpm", 30.0 / kPi};
+  if (EndsWith(c, "_rad") && !EndsWith(c, "_Nm_rad") && !EndsWith(c, "_N_m_rad")) {
+    return {stem(4) + "_deg", 180.0 / kPi};
+  }
+  if (c.rfind("temperature", 0) == 0 && EndsWith(c, "_K")) return {stem(2) + "_degF", 9.0 / 5.0};
+  return {"", 0.0};
+}
+
+}  // namespace
+
+CsvTable WithUserUnits(const CsvTable& table) {
+  std::vector<std::pair<std::size_t, std::pair<std::string, double>>> added;  // of column
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    auto companion = UserUnitColumn(table.columns[c]);
+    if (companion.first.empty()) continue;
+    if (std::find(table.columns.begin(), table.columns.end(), companion.first) !=
+        table.columns.end()) {
+      continue;
+    }
+    added.emplace_back(c, std::move(companion));
+  }
+  if (added.empty()) return table;
+  // Appended after the SI columns: a reader by position sees the SI columns where they were.
+  CsvTable out = table;
+  for (const auto& [c, companion] : added) out.columns.push_back(companion.first);
+  for (std::vector<double>& row : out.rows) {
+    for (const auto& [c, companion] : added) {
+      row.push_back(c < row.size() ? row[c] * companion.second
+                                   : std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  return out;
 }
 
 std::size_t CsvTable::Column(const std::string& name) const {
@@ -105,7 +152,7 @@ std::string OutputDirectory::File(const std::string& name) const {
 bool OutputDirectory::Exists(const std::string& name) const { return fs::exists(File(name)); }
 
 void OutputDirectory::WriteTable(const std::string& name, const CsvTable& table) {
-  table.Write(File(name));
+  WithUserUnits(table).Write(File(name));
   tables_.push_back(name);
 }
 

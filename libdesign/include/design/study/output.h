@@ -23,6 +23,13 @@ struct CsvTable {
   std::size_t Column(const std::string& name) const;
 };
 
+/// `table` with, after its columns, a second set of the SI columns that study files give in
+/// other units, in those units (the units of the study-file keys): a shaft speed
+/// `…speed_rad_s` as `…speed_rpm`, an angle `…_rad` as `…_deg`, a temperature deviation
+/// `temperature…_K` as `temperature…_degF`. Columns already present are not added twice; the SI
+/// columns keep their names, values and positions.
+CsvTable WithUserUnits(const CsvTable& table);
+
 /// A matrix as a table: columns col_1 … col_n, one CSV row per matrix row.
 CsvTable MatrixTable(const Eigen::MatrixXd& m, const std::string& comment);
 /// A matrix as JSON rows ([[m00, m01, …], …]), for results.json.
@@ -116,7 +123,7 @@ class OutputDirectory {
   std::string File(const std::string& name) const;
   bool Exists(const std::string& name) const;
 
-  /// Writes `table` as `name` and records it for results.json.
+  /// Writes WithUserUnits(table) as `name` and records it for results.json.
   void WriteTable(const std::string& name, const CsvTable& table);
   /// Records a plot to render.
   void AddPlot(const PlotSpec& plot);

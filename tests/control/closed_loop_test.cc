@@ -445,3 +445,63 @@ TEST(ControlClosedLoop, SmallEntriesInALargeDescriptorAreNotSingular) {
 
 }  // namespace
 }  // namespace design::control
+
+namespace design::control {
+namespace {
+
+// The shapes of ClosedLoopModeShapes: the same eigenvalues as ClosedLoopModes; each q block
+// solves the closed loop's second-order equation λ² M q = A₂₁ q + λ A₂₂ q (a PD loop: no
+// controller states, so the state is (q, q̇) and the eigenvector is (q, λq)); and the whirl
+// the shape implies follows the gyroscopic splitting of a spinning rigid rotor: of each pair
+// of tilt modes the higher one whirls forward (with the spin), the lower one backward.
+TEST(ControlClosedLoop, ModeShapesSolveTheLoopAndWhirlAsTheGyroscopicSplittingSays) {
+  testing::RigidRotor r;
+  r.polar_inertia_kg_m2 = 0.3;  // strong gyroscopics: a wide split at 500 rad/s
+  r.actuator_x_m[0] = -0.3;     // symmetric: translation and tilt decouple
+  r.actuator_x_m[1] = 0.3;
+  AxisControllerOptions opt;
+  opt.pid = {15000.0, 5.0, 0.0, 0.0};  // light damping: every mode oscillates (ζ ≈ 0.14)
+  const ClosedLoop loop = AssembleClosedLoop(testing::RigidRotorPlant(r),
+                                             UniformFeedback(testing::RigidRotorAmbs(r), opt));
+  ASSERT_EQ(loop.layout.num_controller_states, 0);
+  const std::vector<ClosedLoopModeShape> shapes = ClosedLoopModeShapes(loop);
+  const Eigen::VectorXcd ev = DescriptorEigenvalues(loop.E, loop.A);
+  std::vector<std::complex<double>> upper;
+  for (Eigen::Index k = 0; k < ev.size(); ++k) {
+    if (ev(k).imag() > 0) upper.push_back(ev(k));
+  }
+  ASSERT_EQ(shapes.size(), upper.size());
+  ASSERT_EQ(shapes.size(), 4u);  // two translation and two tilt modes, all oscillating
+  const int n = loop.layout.num_dofs;
+  const Eigen::MatrixXd m = loop.E.block(n, n, n, n);
+  const Eigen::MatrixXd a21 = loop.A.block(n, 0, n, n), a22 = loop.A.block(n, n, n, n);
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    const std::complex<double> l = shapes[k].eigenvalue;
+    EXPECT_EQ(l, upper[k]);  // bit for bit
+    const Eigen::VectorXcd& q = shapes[k].plant_shape;
+    EXPECT_NEAR(q.norm(), 1.0, 1e-12);
+    const Eigen::VectorXcd res = l * l * (m.cast<std::complex<double>>() * q) -
+                                 a21.cast<std::complex<double>>() * q -
+                                 l * (a22.cast<std::complex<double>>() * q);
+    const double scale =
+        std::abs(l) * std::abs(l) * m.norm() + a21.norm() + std::abs(l) * a22.norm();
+    EXPECT_LT(res.norm(), 1e-10 * scale) << "mode " << k;
+  }
+  // Tilt modes: the shape in (θ_y, θ_z) only. Forward amplitude |V + iW| of a point at
+  // a = 1 m (v = θ_z, w = −θ_y) against backward |V − iW|.
+  std::vector<std::pair<double, double>> tilt;  // (frequency, forward index)
+  for (const ClosedLoopModeShape& s : shapes) {
+    const Eigen::VectorXcd& q = s.plant_shape;
+    if (q.tail(2).norm() < 0.99) continue;
+    const std::complex<double> v = q(3), w = -q(2), i(0.0, 1.0);
+    const double rf = std::abs(v + i * w), rb = std::abs(v - i * w);
+    tilt.emplace_back(s.eigenvalue.imag(), (rf - rb) / (rf + rb));
+  }
+  ASSERT_EQ(tilt.size(), 2u);
+  std::sort(tilt.begin(), tilt.end());
+  EXPECT_LT(tilt[0].second, -0.99);  // the lower tilt mode: backward
+  EXPECT_GT(tilt[1].second, 0.99);   // the higher: forward
+}
+
+}  // namespace
+}  // namespace design::control

@@ -11,7 +11,11 @@
 
 namespace design::control {
 
-Eigen::VectorXcd DescriptorEigenvalues(const Eigen::MatrixXd& E, const Eigen::MatrixXd& A) {
+namespace {
+
+// E⁻¹A balanced, D⁻¹ E⁻¹A D; D into `*scaling` when given.
+Eigen::MatrixXd BalancedStateMatrix(const Eigen::MatrixXd& E, const Eigen::MatrixXd& A,
+                                    Eigen::VectorXd* scaling) {
   const Eigen::Index n = A.rows();
   DESIGN_THROW_UNLESS(n > 0 && A.cols() == n && E.rows() == n && E.cols() == n,
                       "DescriptorEigenvalues: E and A must be square and of equal size");
@@ -21,10 +25,39 @@ Eigen::VectorXcd DescriptorEigenvalues(const Eigen::MatrixXd& E, const Eigen::Ma
   DESIGN_THROW_UNLESS((lu.matrixLU().diagonal().array() != 0.0).all(),
                       "DescriptorEigenvalues: E must be nonsingular");
   Eigen::MatrixXd f = lu.solve(A);
-  internal::BalanceInPlace(&f);
+  const Eigen::VectorXd d = internal::BalanceInPlace(&f);
+  if (scaling != nullptr) *scaling = d;
+  return f;
+}
+
+}  // namespace
+
+Eigen::VectorXcd DescriptorEigenvalues(const Eigen::MatrixXd& E, const Eigen::MatrixXd& A) {
+  Eigen::MatrixXd f = BalancedStateMatrix(E, A, nullptr);
   const Eigen::EigenSolver<Eigen::MatrixXd> es(f, false);
   DESIGN_DEMAND(es.info() == Eigen::Success);
   return es.eigenvalues();
+}
+
+std::vector<ClosedLoopModeShape> ClosedLoopModeShapes(const ClosedLoop& loop) {
+  Eigen::VectorXd d;
+  const Eigen::MatrixXd f = BalancedStateMatrix(loop.E, loop.A, &d);
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(f, true);
+  DESIGN_DEMAND(es.info() == Eigen::Success);
+  const Eigen::Index n = loop.layout.num_dofs;
+  std::vector<ClosedLoopModeShape> modes;
+  for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k) {
+    if (!(es.eigenvalues()(k).imag() > 0.0)) continue;
+    ClosedLoopModeShape m;
+    m.eigenvalue = es.eigenvalues()(k);
+    // x = D x_b: the balancing is a similarity, so D maps its eigenvectors back.
+    m.plant_shape =
+        d.head(n).cast<std::complex<double>>().cwiseProduct(es.eigenvectors().col(k).head(n));
+    const double norm = m.plant_shape.norm();
+    if (norm > 0.0) m.plant_shape /= norm;
+    modes.push_back(std::move(m));
+  }
+  return modes;
 }
 
 std::vector<ClosedLoopMode> ClosedLoopModes(const ClosedLoop& loop) {

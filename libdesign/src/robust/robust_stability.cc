@@ -576,6 +576,48 @@ std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
   return out;
 }
 
+bool BendingDampingFloor::AtFloor(double tolerance) const {
+  if (!found) return false;
+  const double tol = tolerance * std::abs(damping_ratio);
+  return std::abs(scaled_min_ratio - damping_ratio) <= tol &&
+         std::abs(scaled_max_ratio - damping_ratio) <= tol;
+}
+
+BendingDampingFloor FindBendingDampingFloor(
+    const std::vector<NominalMode>& modes,
+    const std::function<std::vector<NominalMode>(double scale)>& scaled, double gain_scale) {
+  BendingDampingFloor f;
+  f.gain_scale = gain_scale;
+  for (const NominalMode& m : modes) {
+    if (m.kind == "bending" && (!f.found || m.damping_ratio < f.damping_ratio)) {
+      f.found = true;
+      f.frequency_hz = m.frequency_hz;
+      f.damping_ratio = m.damping_ratio;
+    }
+  }
+  if (!f.found) return f;
+  f.scaled_min_ratio = f.scaled_max_ratio = f.damping_ratio;
+  for (const double s : {1.0 / gain_scale, gain_scale}) {
+    const std::vector<NominalMode> at_scale = scaled(s);
+    const NominalMode* nearest = nullptr;
+    for (const NominalMode& m : at_scale) {
+      if (m.kind != "bending") continue;
+      if (!nearest || std::abs(m.frequency_hz - f.frequency_hz) <
+                          std::abs(nearest->frequency_hz - f.frequency_hz)) {
+        nearest = &m;
+      }
+    }
+    // Vanished (overdamped, or moved by more than a fifth in frequency, so that the nearest
+    // mode is another one) under the scaled gains: the gains move it as far as can be.
+    const bool same = nearest != nullptr &&
+                      std::abs(nearest->frequency_hz - f.frequency_hz) <= 0.2 * f.frequency_hz;
+    const double z = same ? nearest->damping_ratio : 1.0;
+    f.scaled_min_ratio = std::min(f.scaled_min_ratio, z);
+    f.scaled_max_ratio = std::max(f.scaled_max_ratio, z);
+  }
+  return f;
+}
+
 double TorsionDecayFloor(const std::vector<NominalMode>& modes) {
   double floor = -std::numeric_limits<double>::infinity();
   for (const NominalMode& m : modes) {

@@ -28,6 +28,20 @@ struct ClosedLoopMode {
 /// natural frequency.
 std::vector<ClosedLoopMode> ClosedLoopModes(const ClosedLoop& loop);
 
+/// One oscillating closed-loop mode with its shape.
+struct ClosedLoopModeShape {
+  std::complex<double> eigenvalue{};  ///< λ, Im λ > 0 [1/s]
+  /// The q block of the eigenvector (rows [0, n) of the state: the plant's coordinates, modal
+  /// ones for a reduced plant), unit Euclidean norm; its phase is arbitrary.
+  Eigen::VectorXcd plant_shape{};
+};
+
+/// The eigenvalues of `loop` with Im λ > 0 and their eigenvectors' q blocks, from the same
+/// balanced eigenproblem as ClosedLoopModes (the same eigenvalues, bit for bit), in the eigen
+/// solver's order. With a shape, a mode's whirl direction can be told (analysis::ClassifyWhirl
+/// on the physical coordinates).
+std::vector<ClosedLoopModeShape> ClosedLoopModeShapes(const ClosedLoop& loop);
+
 /// max Re λ over the eigenvalues of `loop` [1/s]: < 0 means asymptotically stable.
 double SpectralAbscissa(const ClosedLoop& loop);
 

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -273,5 +274,29 @@ std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
 /// Floquet exponent at this value measures that mode's damping, not the design. −inf if there is
 /// no torsion mode [1/s].
 double TorsionDecayFloor(const std::vector<NominalMode>& modes);
+
+/// The least-damped bending mode of a nominal modal summary and what the feedback does to it.
+struct BendingDampingFloor {
+  bool found{false};          ///< an underdamped bending mode exists
+  double frequency_hz{0.0};   ///< its damped frequency under the design's feedback [Hz]
+  double damping_ratio{0.0};  ///< its damping ratio: the summary's minimum over bending modes
+  /// The same mode's damping ratio (the bending mode nearest in frequency, within 20 %; none
+  /// there counts as 1, overdamped) with every gain of the feedback scaled by 1/gain_scale and
+  /// by gain_scale: the range the gains can move it.
+  double scaled_min_ratio{0.0};
+  double scaled_max_ratio{0.0};
+  double gain_scale{2.0};
+  /// The gains move the mode's damping by less than `tolerance` (relative) over the scaling:
+  /// the minimum is a floor of the structure (material damping of a mode the AMBs hardly
+  /// touch), not a property of the design.
+  bool AtFloor(double tolerance = 0.05) const;
+};
+
+/// BendingDampingFloor of `modes` (the design's summary), with `scaled(s)` the summary of the
+/// same driveline under the feedback with its gains scaled by s (called for 1/gain_scale and
+/// gain_scale).
+BendingDampingFloor FindBendingDampingFloor(
+    const std::vector<NominalMode>& modes,
+    const std::function<std::vector<NominalMode>(double scale)>& scaled, double gain_scale = 2.0);
 
 }  // namespace design::robust

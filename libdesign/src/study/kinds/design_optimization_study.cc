@@ -24,6 +24,13 @@
 namespace design::study {
 namespace {
 
+// Every controller chain of a driveline: the shared one and the per-AMB ones.
+std::vector<control::AxisControllerOptions*> ControllersOf(parametric::Driveline* d) {
+  std::vector<control::AxisControllerOptions*> out{&d->controller};
+  for (control::AxisControllerOptions& c : d->amb_controllers) out.push_back(&c);
+  return out;
+}
+
 using parametric::VariableKind;
 
 std::string Format(double v) {
@@ -425,6 +432,41 @@ class DesignOptimizationStudy final : public PreparedStudy {
                          std::to_string(floor) +
                          " 1/s), which the AMB variables do not move: the design is decided by "
                          "where the optimiser stopped on that floor");
+      }
+    }
+    // A minimum bending damping ratio that the variables do not move (the least-damped bending
+    // mode barely moves the AMB planes): reported with the range the gains move it over.
+    for (const parametric::NamedValue& v : s.at_best) {
+      if (v.name != "ncv_min_bending_damping_ratio" || !v.value.ok || !s.best.driveline.ncv) {
+        continue;
+      }
+      const robust::NcvAmbDriveline model(parametric::NcvSpecAt(s.best.driveline));
+      auto summary = [&](double scale) {
+        parametric::Driveline d = s.best.driveline;
+        for (control::AxisControllerOptions* c : ControllersOf(&d)) {
+          c->pid.kp_A_m *= scale;
+          c->pid.kd_A_s_m *= scale;
+          c->pid.ki_A_m_s *= scale;
+        }
+        return robust::NominalModalSummary(model, parametric::DrivelineFeedback(d, model.ambs()));
+      };
+      const robust::BendingDampingFloor f = robust::FindBendingDampingFloor(summary(1.0), summary);
+      if (!f.found) continue;
+      j["bending_damping_floor"] = {
+          {"frequency_Hz", f.frequency_hz},
+          {"damping_ratio", f.damping_ratio},
+          {"gain_scale", f.gain_scale},
+          {"scaled_gains_damping_ratio_range", {f.scaled_min_ratio, f.scaled_max_ratio}},
+          {"at_floor", f.AtFloor()}};
+      if (f.AtFloor()) {
+        context.Warn("constraint_at_floor",
+                     "ncv_min_bending_damping_ratio " + std::to_string(f.damping_ratio) +
+                         " at the optimum is the damping of the " + std::to_string(f.frequency_hz) +
+                         " Hz bending mode, which the AMB gains do not move (" +
+                         std::to_string(f.scaled_min_ratio) + " to " +
+                         std::to_string(f.scaled_max_ratio) +
+                         " with every gain halved or doubled): it judges the structure's "
+                         "material damping, not the design");
       }
     }
     j["baseline"] = ValuesJson(s.at_baseline);

@@ -42,6 +42,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "design/analysis/modes.h"
 #include "design/control/closed_loop.h"
 #include "design/control/closed_loop_modes.h"
 #include "design/control/eigenvalue_tracking.h"
@@ -51,6 +52,7 @@
 #include "design/core/units.h"
 #include "design/optimize/optimize.h"
 #include "design/parametric/config1_pid.h"
+#include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
@@ -73,7 +75,7 @@ constexpr double kRadSToRpm = 60.0 / (2 * kPi);
 enum class MapDomain { kCriticalSet, kFullBox };
 
 struct Inputs {
-  robust::NcvAmbDrivelineSpec driveline = robust::ConfigurationOneSpec();
+  robust::NcvAmbDrivelineSpec driveline = study::ConfigurationOneSpec();
   control::AxisControllerOptions controller{};  // the reference (Table 4.5) and start design
   robust::OperatingBox box{};
   bool refine_speeds{true};
@@ -342,9 +344,11 @@ class PidOptimizationStudy final : public PreparedStudy {
 
     // The floors as DesignJson computed them.
     WarnAbout(context, "the Table 4.5 start design", mt, thesis_box,
-              j["thesis_design"]["torsion_floor_per_s"].get<double>());
+              j["thesis_design"]["torsion_floor_per_s"].get<double>(),
+              j["thesis_design"]["bending_damping_floor"]);
     WarnAbout(context, "the optimised design", mo, best_box,
-              j["optimised_design"]["torsion_floor_per_s"].get<double>());
+              j["optimised_design"]["torsion_floor_per_s"].get<double>(),
+              j["optimised_design"]["bending_damping_floor"]);
     if (!agreed) {
       context.Warn("verification_not_agreed",
                    "the critical set and the full box did not agree within " +
@@ -404,8 +408,33 @@ class PidOptimizationStudy final : public PreparedStudy {
         robust::NominalModalSummary(d, control::UniformFeedback(d.ambs(), c)));
   }
 
+  /// The least-damped bending mode of the nominal loop and the range the gains move its
+  /// damping over (robust::FindBendingDampingFloor: all gains halved and doubled).
+  static robust::BendingDampingFloor BendingFloor(const PlacedDriveline& placed,
+                                                  const control::AxisControllerOptions& c) {
+    const robust::NcvAmbDriveline& d = *placed.driveline;
+    auto summary = [&](double scale) {
+      control::AxisControllerOptions cs = c;
+      cs.pid.kp_A_m *= scale;
+      cs.pid.kd_A_s_m *= scale;
+      cs.pid.ki_A_m_s *= scale;
+      return robust::NominalModalSummary(d, control::UniformFeedback(d.ambs(), cs));
+    };
+    return robust::FindBendingDampingFloor(summary(1.0), summary);
+  }
+
+  static nlohmann::json BendingFloorJson(const robust::BendingDampingFloor& f) {
+    if (!f.found) return nullptr;
+    return {{"frequency_Hz", f.frequency_hz},
+            {"damping_ratio", f.damping_ratio},
+            {"gain_scale", f.gain_scale},
+            {"scaled_gains_damping_ratio_range", {f.scaled_min_ratio, f.scaled_max_ratio}},
+            {"at_floor", f.AtFloor()}};
+  }
+
   void WarnAbout(RunContext& context, const std::string& who, const DesignMetrics& m,
-                 const FullBox& fb, double torsion_floor) const {
+                 const FullBox& fb, double torsion_floor,
+                 const nlohmann::json& bending_floor) const {
     // A worst exponent at (within 5 % of) the torsion floor measures that mode's damping, not the
     // gains (at speed and misalignment the mode moves a little: 2 % for Configuration I).
     if (fb.unstable == 0 && std::isfinite(torsion_floor) &&
@@ -418,6 +447,21 @@ class PidOptimizationStudy final : public PreparedStudy {
                        "about the gains than that every other mode decays faster");
     }
     const pid_optimization::Criteria& cr = in_.criteria;
+    // A bending-damping constraint that the gains cannot move: it is met or missed whatever the
+    // design (the least-damped bending mode barely moves the AMB planes).
+    if (cr.min_bending_damping_ratio > 0 && bending_floor.is_object() &&
+        bending_floor["at_floor"].get<bool>()) {
+      context.Warn(
+          "constraint_at_floor",
+          who + ": min_bending_damping_ratio " + Format(m.min_bending_damping_ratio) +
+              " is the damping of the " + Format(bending_floor["frequency_Hz"].get<double>()) +
+              " Hz bending mode, which the AMB gains do not move (" +
+              Format(bending_floor["scaled_gains_damping_ratio_range"][0].get<double>()) + " to " +
+              Format(bending_floor["scaled_gains_damping_ratio_range"][1].get<double>()) +
+              " with every gain halved or doubled): the constraint (>= " +
+              Format(cr.min_bending_damping_ratio) +
+              ") judges the structure's material damping, not the design");
+    }
     if (cr.imbalance && m.sweep.stable) {
       if (m.max_force_ratio > 1.0) {
         context.Warn("force_capacity",
@@ -462,6 +506,7 @@ class PidOptimizationStudy final : public PreparedStudy {
         {"kd_A_s_m", c.pid.kd_A_s_m},
         {"ki_A_m_s", c.pid.ki_A_m_s},
         {"torsion_floor_per_s", TorsionFloor(placed, c)},
+        {"bending_damping_floor", BendingFloorJson(BendingFloor(placed, c))},
         {"full_box",
          {{"points", fb.box.size()},
           {"unstable_points", fb.unstable},
@@ -745,8 +790,10 @@ class PidOptimizationStudy final : public PreparedStudy {
   /// feedback, the loop the frequency placement judges) at 101 speeds from 0 to the top of the
   /// box and of the operating band. Modes are the eigenvalues with Im λ > 0 (ClosedLoopModes),
   /// followed from speed to speed by the nearest eigenvalue (greedy, relative distance < 0.5);
-  /// branches above the frequency cap at every speed are left out of the table. No whirl
-  /// direction: the modes come without eigenvectors.
+  /// branches above the frequency cap at every speed are left out of the table. The whirl of
+  /// every mode from its eigenvector mapped to the FE model (basis × modal shape) and classified
+  /// over the rotating nodes as the rotordynamics Campbell is (analysis::ClassifyWhirl): forward
+  /// index +1 forward, −1 backward.
   void WriteCampbell(RunContext& context, const PlacedDriveline& placed,
                      const control::AxisControllerOptions& c) const {
     const robust::NcvAmbDriveline& d = *placed.driveline;
@@ -764,13 +811,29 @@ class PidOptimizationStudy final : public PreparedStudy {
     constexpr double kOverdampedRatio = 0.7;  // as the rotordynamics Campbell
     std::vector<double> speeds(kSpeeds);
     std::vector<std::vector<std::complex<double>>> samples(kSpeeds);  // Im λ > 0, per speed
+    std::vector<std::vector<double>> forward(kSpeeds);  // forward index of samples[s][k]
+    const analysis::DampedModesOptions whirl_options;
     for (int s = 0; s < kSpeeds; ++s) {
       speeds[s] = s == kSpeeds - 1 ? top : top * s / (kSpeeds - 1);
-      for (const control::ClosedLoopMode& m :
-           control::ClosedLoopModes(control::AssembleClosedLoop(d.NominalPlant(speeds[s]), fb))) {
-        if (m.eigenvalue.imag() > 0) samples[s].push_back(m.eigenvalue);
+      std::vector<control::ClosedLoopModeShape> shapes =
+          control::ClosedLoopModeShapes(control::AssembleClosedLoop(d.NominalPlant(speeds[s]), fb));
+      // Ascending natural frequency, as ClosedLoopModes lists them.
+      std::sort(shapes.begin(), shapes.end(), [](const auto& a, const auto& b) {
+        return std::abs(a.eigenvalue) < std::abs(b.eigenvalue);
+      });
+      for (const control::ClosedLoopModeShape& m : shapes) {
+        samples[s].push_back(m.eigenvalue);
+        double index = 0.0;
+        analysis::ClassifyWhirl(d.fe_model(), d.basis() * m.plant_shape, whirl_options, &index);
+        forward[s].push_back(index);
       }
     }
+    // The forward index of branch sample l at speed s (the tracker returns the samples as given).
+    auto forward_of = [&](int s, std::complex<double> l) {
+      const auto at = std::find(samples[s].begin(), samples[s].end(), l);
+      return at == samples[s].end() ? std::numeric_limits<double>::quiet_NaN()
+                                    : forward[s][static_cast<std::size_t>(at - samples[s].begin())];
+    };
     const std::vector<std::vector<std::complex<double>>> branches =
         control::TrackEigenvalueBranches(samples);
     // The branches below the cap somewhere, by their lowest frequency.
@@ -793,13 +856,16 @@ class PidOptimizationStudy final : public PreparedStudy {
         "that comes below " +
         Format(cap_hz) +
         " Hz, followed between speeds by the nearest eigenvalue; NaN where a branch does not "
-        "exist (a pair that is real there); whirl direction not resolved";
+        "exist (a pair that is real there); forward index +1 forward .. -1 backward whirl";
     t.columns = {"speed_rad_s"};
     for (std::size_t k = 0; k < kept.size(); ++k) {
       t.columns.push_back("mode" + std::to_string(k + 1) + "_frequency_Hz");
     }
     for (std::size_t k = 0; k < kept.size(); ++k) {
       t.columns.push_back("mode" + std::to_string(k + 1) + "_damping_ratio");
+    }
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      t.columns.push_back("mode" + std::to_string(k + 1) + "_forward_index");
     }
     for (int k : fp.orders) t.columns.push_back(std::to_string(k) + "x_Hz");
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -812,6 +878,10 @@ class PidOptimizationStudy final : public PreparedStudy {
       for (const auto& [lowest, b] : kept) {
         const std::complex<double> l = branches[b][s];
         row.push_back(std::isnan(l.real()) ? nan : -l.real() / std::abs(l));
+      }
+      for (const auto& [lowest, b] : kept) {
+        const std::complex<double> l = branches[b][s];
+        row.push_back(std::isnan(l.real()) ? nan : forward_of(s, l));
       }
       for (int k : fp.orders) row.push_back(k * speeds[s] / (2 * kPi));
       t.rows.push_back(row);
@@ -830,6 +900,7 @@ class PidOptimizationStudy final : public PreparedStudy {
     for (std::size_t k = 0; k < kept.size(); ++k) {
       p.y.push_back("mode" + std::to_string(k + 1) + "_frequency_Hz");
       p.damping.push_back("mode" + std::to_string(k + 1) + "_damping_ratio");
+      p.whirl.push_back("mode" + std::to_string(k + 1) + "_forward_index");
     }
     p.overdamped_ratio = kOverdampedRatio;
     for (int k : fp.orders) {

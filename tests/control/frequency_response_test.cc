@@ -128,6 +128,39 @@ TEST(ControlFrequencyResponse, CoupledSensitivityAgainstIndependentlyOpenedLoop)
   }
 }
 
+// FindSensitivityPeak on a 25-point grid against the maximum of a dense 200 000-point grid over
+// the same band (a reference that samples every resonance finely); a grid that stops below the
+// peak reports it as a lower bound at the grid end.
+TEST(ControlFrequencyResponse, RefinedSensitivityPeakIsTheDenseGridMaximum) {
+  testing::RigidRotor r;
+  r.sensor_offset_m[0] = -0.0254;
+  r.sensor_offset_m[1] = 0.0254;
+  const SecondOrderPlant plant = testing::RigidRotorPlant(r);
+  AxisControllerOptions opt;
+  opt.pid = {15000.0, 175.0, 1000.0, 0.0};
+  opt.amplifier = FirstOrderLowPassOptions{150.0};  // the lag makes a peak inside the band
+  const ClosedLoop loop =
+      AssembleClosedLoop(plant, UniformFeedback(testing::RigidRotorAmbs(r), opt));
+  const std::vector<double> coarse = LogSpace(kTwoPi * 1.0, kTwoPi * 2e3, 25);
+  const RefinedSensitivityPeak p = FindSensitivityPeak(loop, coarse);
+  const SensitivityResult dense =
+      AxisSensitivities(loop, LogSpace(kTwoPi * 1.0, kTwoPi * 2e3, 200000));
+  EXPECT_FALSE(p.at_grid_end);
+  EXPECT_NEAR(p.magnitude, dense.worst_peak_magnitude, 1e-6 * dense.worst_peak_magnitude);
+  const double coarse_max = AxisSensitivities(loop, coarse).worst_peak_magnitude;
+  EXPECT_GT(p.magnitude - coarse_max, 1e-4 * coarse_max)
+      << "the coarse grid alone misses the peak (else the test proves nothing)";
+  std::printf("[ achieved ] peak %.6f at %.2f Hz; the 25-point grid's maximum %.6f\n", p.magnitude,
+              p.omega_rad_s / kTwoPi, coarse_max);
+  testing::ReportAchieved("refined peak vs 200k-point grid",
+                          std::abs(p.magnitude / dense.worst_peak_magnitude - 1));
+  // A band that ends below the resonance: the maximum is its last point, flagged.
+  const std::vector<double> low = LogSpace(kTwoPi * 1.0, 0.5 * p.omega_rad_s, 40);
+  const RefinedSensitivityPeak q = FindSensitivityPeak(loop, low);
+  EXPECT_TRUE(q.at_grid_end);
+  EXPECT_LT(q.magnitude, p.magnitude);
+}
+
 TEST(ControlFrequencyResponse, IsoZones) {
   EXPECT_EQ(IsoZoneLetter(IsoSensitivityZone(2.9)), 'A');
   EXPECT_EQ(IsoZoneLetter(IsoSensitivityZone(3.0)), 'A');

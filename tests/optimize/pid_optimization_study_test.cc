@@ -163,6 +163,22 @@ TEST(PidOptimizationStudy, SmokeRunImprovesTheStartResumesWithoutWorkAndIsThread
   EXPECT_LE(fo.peak, 3.0);
   for (const nlohmann::json& c : op["constraints"]) EXPECT_FALSE(c["violated"].get<bool>()) << c;
 
+  // The refined sensitivity peak reported beside the criterion: never below the grid's maximum
+  // (it starts from it), the 1 Hz-2 kHz grid's end flagged by a warning for each such design.
+  int grid_end_designs = 0;
+  for (const nlohmann::json* design : {&th, &op}) {
+    const nlohmann::json& refined = (*design)["peak_sensitivity_refined"];
+    ASSERT_TRUE(refined.is_object());
+    EXPECT_GE(refined["value"].get<double>(), (*design)["peak_sensitivity"].get<double>());
+    grid_end_designs += refined["at_grid_end"].get<bool>() ? 1 : 0;
+  }
+  int grid_end_warnings = 0;
+  const nlohmann::json whole = nlohmann::json::parse(ReadFile(one.results_json));
+  for (const nlohmann::json& w : whole["warnings"]) {
+    grid_end_warnings += w["code"] == "peak_at_grid_end" ? 1 : 0;
+  }
+  EXPECT_EQ(grid_end_warnings, grid_end_designs);
+
   // Full box of the optimum: the library's own box loop over the same (unrefined) box.
   {
     const robust::RobustStabilityResult rr = testing::ReportedFullBox(d, kin, op);

@@ -70,7 +70,8 @@ TEST(BendingDampingFloor, ConfigurationOnesLeastDampedBendingModeHasItsMaterialD
   const double xi = 0.002 / (2 * M_PI * 50.0);  // C = ξK (the file's loss factor at 50 Hz)
   const double wd = 2 * M_PI * f.frequency_hz;
   const double wn = wd / std::sqrt(1 - f.damping_ratio * f.damping_ratio);
-  EXPECT_NEAR(f.damping_ratio, xi * wn / 2, 0.02 * xi * wn / 2)
+  // Equal to round-off (3e-14 measured): the AMB loop does not enter this mode at all.
+  EXPECT_NEAR(f.damping_ratio, xi * wn / 2, 1e-9 * xi * wn / 2)
       << "mode at " << f.frequency_hz << " Hz";
   // And the constraint's default bound (0.003) lies below it: met by every design.
   EXPECT_GT(f.damping_ratio, 0.003);

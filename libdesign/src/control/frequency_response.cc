@@ -2,12 +2,15 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "balance.h"
+#include "design/control/closed_loop_modes.h"
 #include "design/core/error.h"
+#include "design/core/golden_section.h"
 #include "design/core/units.h"
 
 namespace design::control {
@@ -151,6 +154,41 @@ SensitivityResult AxisSensitivities(const ClosedLoop& loop,
     }
   }
   return result;
+}
+
+RefinedSensitivityPeak FindSensitivityPeak(const ClosedLoop& loop,
+                                           const std::vector<double>& grid) {
+  DESIGN_THROW_UNLESS(!grid.empty(), "FindSensitivityPeak: the frequency grid is empty");
+  std::vector<double> omegas = grid;
+  for (const ClosedLoopMode& m : ClosedLoopModes(loop)) {
+    const double w = units::kHzToRadPerS * m.frequency_hz;
+    if (w > grid.front() && w < grid.back()) omegas.push_back(w);
+  }
+  std::sort(omegas.begin(), omegas.end());
+  omegas.erase(std::unique(omegas.begin(), omegas.end()), omegas.end());
+  const SensitivityResult r = AxisSensitivities(loop, omegas);
+  RefinedSensitivityPeak out;
+  out.axis = r.worst_axis;
+  const AxisSensitivity& a = r.axes[static_cast<std::size_t>(out.axis)];
+  std::size_t i = 0;
+  while (i + 1 < omegas.size() && omegas[i] != a.peak_omega_rad_s) ++i;
+  out.magnitude = a.peak_magnitude;
+  out.omega_rad_s = a.peak_omega_rad_s;
+  out.at_grid_end = i == 0 || i + 1 == omegas.size();
+  if (!out.at_grid_end) {
+    const auto axis = static_cast<std::size_t>(out.axis);
+    auto magnitude = [&](double w) {
+      return std::abs(AxisSensitivities(loop, {w}).axes[axis].sensitivity[0]);
+    };
+    const GoldenSectionResult g = GoldenSectionMaximize(
+        [&](double x) { return magnitude(std::exp(x)); }, std::log(omegas[i - 1]),
+        std::log(omegas[i + 1]), 200, [](double lo, double hi) { return hi - lo <= 1e-6; });
+    if (g.value > out.magnitude) {
+      out.magnitude = g.value;
+      out.omega_rad_s = std::exp(g.x);
+    }
+  }
+  return out;
 }
 
 std::vector<double> LogSpace(double low, double high, int n) {

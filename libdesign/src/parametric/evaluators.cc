@@ -201,35 +201,10 @@ EvaluatorValue PeakSensitivity(const Design& d, const EvaluatorSettings& s) {
     for (double speed : speeds) {
       const control::ClosedLoop loop =
           control::AssembleClosedLoop(PlantOf(fe.model)(speed), fe.feedback);
-      std::vector<double> omegas = grid;
-      for (const control::ClosedLoopMode& m : control::ClosedLoopModes(loop)) {
-        const double w = units::kHzToRadPerS * m.frequency_hz;
-        if (w > grid.front() && w < grid.back()) omegas.push_back(w);
-      }
-      std::sort(omegas.begin(), omegas.end());
-      omegas.erase(std::unique(omegas.begin(), omegas.end()), omegas.end());
-      const control::SensitivityResult r = control::AxisSensitivities(loop, omegas);
-      const int axis = r.worst_axis;
-      const control::AxisSensitivity& a = r.axes[static_cast<std::size_t>(axis)];
-      std::size_t i = 0;
-      while (i + 1 < omegas.size() && omegas[i] != a.peak_omega_rad_s) ++i;
-      double peak = a.peak_magnitude, omega = a.peak_omega_rad_s;
-      const bool at_end = i == 0 || i + 1 == omegas.size();
-      if (!at_end) {
-        auto magnitude = [&](double w) {
-          return std::abs(control::AxisSensitivities(loop, {w})
-                              .axes[static_cast<std::size_t>(axis)]
-                              .sensitivity[0]);
-        };
-        // Golden-section search for the maximum on [omegas[i-1], omegas[i+1]] in log ω.
-        const GoldenSectionResult g = GoldenSectionMaximize(
-            [&](double x) { return magnitude(std::exp(x)); }, std::log(omegas[i - 1]),
-            std::log(omegas[i + 1]), 200, [](double lo, double hi) { return hi - lo <= 1e-6; });
-        if (g.value > peak) {
-          peak = g.value;
-          omega = std::exp(g.x);
-        }
-      }
+      const control::RefinedSensitivityPeak r = control::FindSensitivityPeak(loop, grid);
+      const double peak = r.magnitude, omega = r.omega_rad_s;
+      const int axis = r.axis;
+      const bool at_end = r.at_grid_end;
       if (peak > worst) {
         worst = peak;
         where = "axis " + std::to_string(axis) + " at " + Str(omega / units::kHzToRadPerS) +

@@ -56,6 +56,22 @@ struct SensitivityResult {
 /// closed-loop state space: S(jω) = C_c (jωE − A)⁻¹ B_u + I, diagonal entries.
 SensitivityResult AxisSensitivities(const ClosedLoop& loop, const std::vector<double>& omega_rad_s);
 
+/// The sensitivity peak of `loop` found by refinement rather than read off a grid.
+struct RefinedSensitivityPeak {
+  double magnitude{};    ///< max |S_j| over the axes [-]
+  double omega_rad_s{};  ///< where [rad/s]
+  int axis{-1};          ///< which axis
+  /// The maximum sits at an end of the grid: the true peak lies outside it (widen the grid),
+  /// and `magnitude` is only a lower bound.
+  bool at_grid_end{false};
+};
+
+/// The largest |S_j| of any axis of `loop` near `grid` (> 0, ascending): a lightly damped
+/// mode's resonance is narrower than any practical log grid (2ζ relative), so the grid is
+/// augmented with the damped frequencies of the loop's poles inside it, and the maximum of that
+/// grid refined by golden-section search in log ω between its two neighbours (to 1e-6 in ln ω).
+RefinedSensitivityPeak FindSensitivityPeak(const ClosedLoop& loop, const std::vector<double>& grid);
+
 /// n log-spaced frequencies from `low` to `high` (both > 0, inclusive) [same unit as given].
 std::vector<double> LogSpace(double low, double high, int n);
 

@@ -343,12 +343,8 @@ class PidOptimizationStudy final : public PreparedStudy {
     j["optimised_design"]["status"] = optimize::ToString(best.status);
 
     // The floors as DesignJson computed them.
-    WarnAbout(context, "the Table 4.5 start design", mt, thesis_box,
-              j["thesis_design"]["torsion_floor_per_s"].get<double>(),
-              j["thesis_design"]["bending_damping_floor"]);
-    WarnAbout(context, "the optimised design", mo, best_box,
-              j["optimised_design"]["torsion_floor_per_s"].get<double>(),
-              j["optimised_design"]["bending_damping_floor"]);
+    WarnAbout(context, "the Table 4.5 start design", mt, thesis_box, j["thesis_design"]);
+    WarnAbout(context, "the optimised design", mo, best_box, j["optimised_design"]);
     if (!agreed) {
       context.Warn("verification_not_agreed",
                    "the critical set and the full box did not agree within " +
@@ -423,6 +419,35 @@ class PidOptimizationStudy final : public PreparedStudy {
     return robust::FindBendingDampingFloor(summary(1.0), summary);
   }
 
+  /// The sensitivity peak of the nominal loop found by refinement
+  /// (control::FindSensitivityPeak over the criterion's grid at each sensitivity speed), beside
+  /// the criterion itself, which is the grid's maximum (what the optimiser ranks designs by).
+  nlohmann::json RefinedPeakJson(const PlacedDriveline& placed,
+                                 const control::AxisControllerOptions& c) const {
+    const pid_optimization::Criteria& cr = in_.criteria;
+    const robust::NcvAmbDriveline& d = *placed.driveline;
+    const std::vector<double> grid = control::LogSpace(
+        2 * kPi * cr.sensitivity_low_hz, 2 * kPi * cr.sensitivity_high_hz, cr.sensitivity_points);
+    nlohmann::json best = nullptr;
+    double worst = -1;
+    for (double speed : cr.sensitivity_speeds_rad_s) {
+      const control::RefinedSensitivityPeak p = control::FindSensitivityPeak(
+          control::AssembleClosedLoop(d.NominalPlant(speed), control::UniformFeedback(d.ambs(), c)),
+          grid);
+      if (p.magnitude > worst) {
+        worst = p.magnitude;
+        best = {{"value", p.magnitude},
+                {"frequency_Hz", p.omega_rad_s / (2 * kPi)},
+                {"speed_rad_s", speed},
+                {"axis", p.axis},
+                {"iso_14839_zone",
+                 std::string(1, control::IsoZoneLetter(control::IsoSensitivityZone(p.magnitude)))},
+                {"at_grid_end", p.at_grid_end}};
+      }
+    }
+    return best;
+  }
+
   static nlohmann::json BendingFloorJson(const robust::BendingDampingFloor& f) {
     if (!f.found) return nullptr;
     return {{"frequency_Hz", f.frequency_hz},
@@ -432,9 +457,23 @@ class PidOptimizationStudy final : public PreparedStudy {
             {"at_floor", f.AtFloor()}};
   }
 
+  /// The warnings about one reported design; `design` is its DesignJson (the floors and the
+  /// refined sensitivity peak as computed there).
   void WarnAbout(RunContext& context, const std::string& who, const DesignMetrics& m,
-                 const FullBox& fb, double torsion_floor,
-                 const nlohmann::json& bending_floor) const {
+                 const FullBox& fb, const nlohmann::json& design) const {
+    const double torsion_floor = design["torsion_floor_per_s"].get<double>();
+    const nlohmann::json& bending_floor = design["bending_damping_floor"];
+    const nlohmann::json& peak = design["peak_sensitivity_refined"];
+    if (peak.is_object() && peak["at_grid_end"].get<bool>()) {
+      context.Warn("peak_at_grid_end",
+                   who + ": the largest sensitivity " + Format(peak["value"].get<double>()) +
+                       " lies at the end of the frequency grid (" +
+                       Format(peak["frequency_Hz"].get<double>()) +
+                       " Hz): the true peak is outside it, and peak_sensitivity (" +
+                       Format(m.peak_sensitivity) + ") is only a lower bound of it (the grid is " +
+                       Format(in_.criteria.sensitivity_low_hz) + " to " +
+                       Format(in_.criteria.sensitivity_high_hz) + " Hz)");
+    }
     // A worst exponent at (within 5 % of) the torsion floor measures that mode's damping, not the
     // gains (at speed and misalignment the mode moves a little: 2 % for Configuration I).
     if (fb.unstable == 0 && std::isfinite(torsion_floor) &&
@@ -516,6 +555,7 @@ class PidOptimizationStudy final : public PreparedStudy {
         {"critical_set",
          {{"worst_exponent_per_s", m.worst_exponent_per_s}, {"objective_F", model.Objective(m)}}},
         {"peak_sensitivity", m.peak_sensitivity},
+        {"peak_sensitivity_refined", RefinedPeakJson(placed, c)},
         {"iso_14839_zone",
          std::string(1, control::IsoZoneLetter(control::IsoSensitivityZone(m.peak_sensitivity)))},
         {"min_bending_damping_ratio", m.min_bending_damping_ratio},

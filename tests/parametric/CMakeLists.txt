@@ -10,3 +10,4 @@ design_test(parametric_config1_floquet_study SOURCES config1_floquet_study_test.
 design_test(parametric_robust_design_problem SOURCES robust_design_problem_test.cc DEPS design::parametric)
 design_test(parametric_per_amb_controller SOURCES per_amb_controller_test.cc DEPS design::parametric design::robust design::control)
 design_test(parametric_config2_hinf SOURCES config2_hinf_test.cc DEPS design::parametric design::study design::hinf)
+design_test(parametric_config2_savc SOURCES config2_savc_test.cc DEPS design::parametric design::study design::hinf design::robust)

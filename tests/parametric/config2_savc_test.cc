@@ -21,6 +21,7 @@
 
 #include "design/hinf/zeros.h"
 #include "design/parametric/config2_hinf.h"
+#include "design/parametric/evaluators.h"
 #include "design/robust/harmonic_response.h"
 #include "design/study/amb_input.h"
 
@@ -169,10 +170,10 @@ TEST(Config2Savc, UpdateIsTheRealStackedMhavcUpdateAndTheRadiusPredictsIteration
         const Eigen::VectorXd e = Eigen::VectorXd::Unit(12, c);
         lambda.col(c) = robust::AvcUpdate(thr, robust::AvcWeights{1.0, w}, e, tr * e);
       }
-      const double ref =
+      const double stacked =
           Eigen::EigenSolver<Eigen::MatrixXd>(lambda).eigenvalues().cwiseAbs().maxCoeff();
       const double rho = AnalyzeSavc(loop.At(dT), th, w).spectral_radius;
-      EXPECT_NEAR(rho, ref, 1e-9 * std::max(ref, 1e-12)) << "w " << w << ", dT " << dT;
+      EXPECT_NEAR(rho, stacked, 1e-9 * std::max(stacked, 1e-12)) << "w " << w << ", dT " << dT;
     }
     // At δT = 0 the estimate is exact: Λ = 0 for every w_eff (one update converges).
     EXPECT_EQ(AnalyzeSavc(loop.nominal, th, w).spectral_radius, 0.0);
@@ -230,8 +231,12 @@ TEST(Config2Savc, EveryConvergenceMarginIsConfirmedInsideAndOutside) {
         EXPECT_LT(in, 1.0);
         EXPECT_GE(out, 1.0);
       }
-      if (std::isfinite(g.direct_hot_degF)) EXPECT_LT(g.direct_hot_abscissa, 0.0);
-      if (std::isfinite(g.direct_cold_degF)) EXPECT_LT(g.direct_cold_abscissa, 0.0);
+      if (std::isfinite(g.direct_hot_degF)) {
+        EXPECT_LT(g.direct_hot_abscissa, 0.0);
+      }
+      if (std::isfinite(g.direct_cold_degF)) {
+        EXPECT_LT(g.direct_cold_abscissa, 0.0);
+      }
       // The direct model's margin differs from the LFT's by the law's δT² term only.
       if (std::isfinite(g.hot_degF) && std::isfinite(g.direct_hot_degF)) {
         EXPECT_NEAR(g.direct_hot_degF, g.hot_degF, 0.05 * g.hot_degF);
@@ -337,6 +342,44 @@ TEST(Config2Savc, ControlPathZerosAreThePlantZerosAndTheControllerPoles) {
                                     conditioning(1.02 * s.speed_rad_s)));
     }
   }
+}
+
+TEST(Config2SavcEvaluators, ReportTheLibraryAtTheSettingsSpeedAndTheDesignsWeight) {
+  // Plumbing: the evaluators equal the library called directly (the numbers are validated
+  // above), w_eff is the design's AVC effort, the band the settings' temperature axis.
+  const Config2TemperatureModel& m = Model();
+  Design d;
+  d.driveline = m.driveline();
+  d.avc.effort = 1e-8;
+  EvaluatorSettings s;
+  s.speed_rad_s = kDesignSpeed;
+  s.temperature_deviations_K = {-50 * kKelvinPerDegF, 0.0, 50 * kKelvinPerDegF};
+  const EvaluatorRegistry r = BuiltinEvaluators();
+  auto value = [&](const char* name) {
+    const EvaluatorValue v = r.Get(name).evaluate(d, s);
+    EXPECT_TRUE(v.ok) << name << ": " << v.message;
+    return v.value;
+  };
+  Config2SavcOptions o;
+  o.effort_weights_m2_A2 = {1e-8};
+  o.performance_bound_degF = 50.0;
+  const Config2SavcPoint pt = EvaluateConfig2Savc(m, kDesignSpeed, Controller(), o);
+  EXPECT_EQ(value("savc_convergence_margin_degF"), pt.margins[0].conv_degF);
+  EXPECT_EQ(value("savc_temperature_margin_degF"), pt.margins[0].max_degF);
+  EXPECT_EQ(value("savc_worst_fb_rms_vibration_m"), pt.worst_fb_rms_vibration_m);
+  EXPECT_EQ(value("savc_worst_fbavc_rms_vibration_m"), pt.worst_fbavc_rms_vibration_m[0]);
+  const auto speeds =
+      TransmissionZeroCriticalSpeeds(m, Controller(), kDesignSpeed, 2 * kDesignSpeed);
+  double nearest = kDesignSpeed;
+  for (const auto& c : speeds) nearest = std::min(nearest, std::abs(c.speed_rad_s - kDesignSpeed));
+  EXPECT_EQ(value("transmission_zero_speed_distance_rad_s"), nearest);
+  std::cout << "[ achieved ] at 4815 RPM, w_eff 1e-8: dT_conv " << pt.margins[0].conv_degF
+            << " degF, nearest zero speed " << nearest / kRpm << " RPM away\n";
+  // No speed: refused with the reason.
+  s.speed_rad_s = 0;
+  const EvaluatorValue none = r.Get("savc_temperature_margin_degF").evaluate(d, s);
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.message.find("speed"), std::string::npos) << none.message;
 }
 
 TEST(Config2Savc, BadOptionsAreRefusedByName) {

@@ -15,7 +15,8 @@ namespace {
 
 using cd = std::complex<double>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+// Smallest margin the directly perturbed model is asked to confirm [°F] (see check_direct).
+constexpr double kDirectResolutionDegF = 1e-6;
 
 bool Fail(std::string* error, const std::string& message) {
   if (error != nullptr) *error = message;
@@ -68,15 +69,16 @@ double SpectralRadius(const Eigen::MatrixXcd& m) {
   return Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(m, false).eigenvalues().cwiseAbs().maxCoeff();
 }
 
-// [T̂*T̂ + R]⁻¹ T̂*: the gain of the update.
+// [T̂*T̂ + R]⁻¹ T̂* = V diag(σ/(σ² + w)) U*: the gain of the update, by the SVD of T̂ so that
+// a nearly singular T̂ (a transmission zero near iΩ) loses no accuracy to squaring.
 Eigen::MatrixXcd UpdateGain(const Eigen::MatrixXcd& th, double w) {
   DESIGN_THROW_UNLESS(w >= 0 && std::isfinite(w), "effort weight must be finite and >= 0");
-  Eigen::MatrixXcd h = th.adjoint() * th;
-  h.diagonal().array() += w;
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(h);
-  DESIGN_THROW_UNLESS(lu.rcond() > 1e-14,
+  const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(th, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  DESIGN_THROW_UNLESS(sv.size() > 0 && sv(0) > 0 && (w > 0 || sv(sv.size() - 1) > 1e-15 * sv(0)),
                       "T̂*T̂ + R is singular: the estimate is rank-deficient and w_eff = 0");
-  return lu.solve(th.adjoint());
+  const Eigen::VectorXd g = sv.array() / (sv.array().square() + w);
+  return svd.matrixV() * g.asDiagonal() * svd.matrixU().adjoint();
 }
 
 // ρ(Λ(δT)) on the LFT loop, and on the directly perturbed model.
@@ -190,13 +192,19 @@ double RmsOverAxes(const Eigen::VectorXcd& v) {
 SavcSteadyState AnalyzeSavc(const Config2SynchronousResponse& actual, const Eigen::MatrixXcd& th,
                             double w) {
   SavcSteadyState s;
-  s.spectral_radius = SpectralRadius(SavcConvergenceMatrix(th, actual.T_yu, w));
+  DESIGN_THROW_UNLESS(th.rows() == actual.T_yu.rows() && th.cols() == actual.T_yu.cols(),
+                      "estimate and actual T_yu differ in shape");
+  const Eigen::MatrixXcd gain = UpdateGain(th, w);
+  const Eigen::MatrixXcd lambda = gain * (th - actual.T_yu);
+  s.spectral_radius = SpectralRadius(lambda);
   s.converges = s.spectral_radius < 1;
-  Eigen::MatrixXcd h = th.adjoint() * actual.T_yu;
-  h.diagonal().array() += w;
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(h);
+  // Eq. 5.20's U_AVC = −[T̂* T_yu + R]⁻¹ T̂* Y_FB, written as the update's fixed point
+  // (I − Λ) U = −G Y_FB (the same matrix times [T̂*T̂ + R]⁻¹), so that T̂ is not squared.
+  Eigen::MatrixXcd i_lambda = -lambda;
+  i_lambda.diagonal().array() += 1.0;
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(i_lambda);
   DESIGN_THROW_UNLESS(lu.rcond() > 1e-14, "T̂* T_yu + R is singular: no converged SAVC input");
-  s.U_c = -lu.solve(th.adjoint() * actual.Y_d);
+  s.U_c = -lu.solve(gain * actual.Y_d);
   s.Y_c = actual.T_yu * s.U_c + actual.Y_d;
   s.I_c = actual.T_iu * s.U_c + actual.I_d;
   s.rms_vibration_m = RmsOverAxes(s.Y_c);
@@ -343,6 +351,17 @@ Config2SavcPoint EvaluateConfig2Savc(const Config2TemperatureModel& model, doubl
   };
   pt.confirmed = true;
   for (double w : options.effort_weights_m2_A2) {
+    if (w == 0 && pt.estimate_conditioning <= 1e-15) {
+      // T̂ singular: the unpenalised update does not exist (no authority at all), margin 0.
+      SavcConvergenceMargin m;
+      m.hot_degF = m.cold_degF = m.conv_degF = m.max_degF = 0.0;
+      m.confirmed = true;
+      pt.margins.push_back(m);
+      pt.savc_rms_vibration_m.push_back(kInf);
+      pt.savc_rms_current_A.push_back(kInf);
+      pt.worst_fbavc_rms_vibration_m.push_back(kInf);
+      continue;
+    }
     const SavcSteadyState nominal = AnalyzeSavc(loop.nominal, th, w);
     pt.savc_rms_vibration_m.push_back(nominal.rms_vibration_m);
     pt.savc_rms_current_A.push_back(nominal.rms_current_A);
@@ -374,6 +393,9 @@ Config2SavcPoint EvaluateConfig2Savc(const Config2TemperatureModel& model, doubl
         if (!std::isfinite(lft)) return;
         const double law_end = sign > 0 ? model.law_upper_degF() : -model.law_lower_degF();
         if (lft * (1 + 0.02) >= law_end) return;  // the direct model ends before the margin
+        // Below this the FE rebuild at δT differs from the nominal one by its rounding, which
+        // the near-singular T̂ that makes such a margin amplifies: the LFT's checks stand alone.
+        if (lft < kDirectResolutionDegF) return;
         *margin = CrossingNear(rho_direct, sign, lft, off);
         if (!std::isfinite(*margin)) {
           ok = false;
@@ -406,6 +428,46 @@ Config2SavcPoint EvaluateConfig2Savc(const Config2TemperatureModel& model, doubl
     pt.worst_fbavc_rms_vibration_m.push_back(worst);
   }
   return pt;
+}
+
+bool SavcConvergesOver(const Config2SynchronousLoop& loop, double w, double bound, double step) {
+  DESIGN_THROW_UNLESS(bound >= 0 && step > 0 && std::isfinite(bound),
+                      "SavcConvergesOver: bound >= 0 and step > 0");
+  const Eigen::MatrixXcd& th = loop.nominal.T_yu;
+  const Eigen::MatrixXcd gain = UpdateGain(th, w);
+  const int n = static_cast<int>(std::ceil(bound / step - 1e-9));
+  for (int j = 1; j <= n; ++j) {
+    const double d = std::min(j * step, bound);
+    for (double sign : {1.0, -1.0}) {
+      if (SpectralRadius(gain * (th - loop.At(sign * d).T_yu)) >= 1) return false;
+    }
+  }
+  return true;
+}
+
+double SmallestConvergentEffortWeight(const std::vector<Config2SynchronousLoop>& loops,
+                                      double bound, double step, double failing, double passing,
+                                      double relative_tolerance) {
+  DESIGN_THROW_UNLESS(failing > 0 && passing > failing && relative_tolerance > 0,
+                      "SmallestConvergentEffortWeight: needs 0 < failing < passing");
+  auto all = [&](double w) {
+    for (const auto& l : loops) {
+      try {
+        if (!SavcConvergesOver(l, w, bound, step)) return false;
+      } catch (const InputError&) {
+        return false;  // T̂ singular and w = 0
+      }
+    }
+    return true;
+  };
+  DESIGN_THROW_UNLESS(!all(failing), "SmallestConvergentEffortWeight: `failing` passes");
+  DESIGN_THROW_UNLESS(all(passing), "SmallestConvergentEffortWeight: `passing` fails");
+  double lo = failing, hi = passing;
+  while (hi / lo > 1 + relative_tolerance) {
+    const double mid = std::sqrt(lo * hi);
+    (all(mid) ? hi : lo) = mid;
+  }
+  return hi;
 }
 
 std::vector<std::complex<double>> Config2ControlPathZeros(const Config2Plant& plant,

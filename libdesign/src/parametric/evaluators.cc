@@ -18,6 +18,7 @@
 #include "design/core/units.h"
 #include "design/material/lamination.h"
 #include "design/parametric/config2_hinf.h"
+#include "design/parametric/config2_savc.h"
 
 namespace design::parametric {
 namespace {
@@ -694,6 +695,80 @@ EvaluatorValue Config2HinfCriterion(const Design& d, const EvaluatorSettings& s,
   return Failed("unknown criterion");
 }
 
+// The SAVC on that loop (thesis Ch. 5.5–5.6, design/parametric/config2_savc.h, default
+// options but w_eff = the design's Design::avc.effort and the band ΔT = the largest |δT| of the
+// settings' temperature axis): what the savc_* and transmission-zero evaluators report.
+enum class SavcCriterion { kConvergence, kMaxMargin, kWorstFb, kWorstFbavc, kZeroDistance };
+
+EvaluatorValue Config2SavcCriterion(const Design& d, const EvaluatorSettings& s,
+                                    SavcCriterion which) {
+  if (d.driveline.ambs.empty()) return Failed("the driveline has no AMBs");
+  if (!(s.speed_rad_s > 0)) return Failed("the SAVC needs a speed > 0 (settings speed_rad_s)");
+  try {
+    const Config2TemperatureModel model(d.driveline);
+    const Config2HinfDesign h = DesignConfig2Hinf(model, s.speed_rad_s);
+    if (!h.synthesis.ok()) return Failed("H-infinity synthesis: " + h.synthesis.message);
+    const std::string at = " at " + Str(s.speed_rad_s) + " rad/s";
+    if (which == SavcCriterion::kZeroDistance) {
+      const auto speeds =
+          TransmissionZeroCriticalSpeeds(model, h.controller_si, s.speed_rad_s, 2 * s.speed_rad_s);
+      double best = s.speed_rad_s;
+      std::string where = "no transmission-zero critical speed below 2 Omega" + at;
+      for (const auto& c : speeds) {
+        if (std::abs(c.speed_rad_s - s.speed_rad_s) < best) {
+          best = std::abs(c.speed_rad_s - s.speed_rad_s);
+          where = "zero speed " + Str(c.speed_rad_s) + " rad/s (damping ratio " +
+                  Str(c.damping_ratio) + ")" + at;
+        }
+      }
+      return Ok(best, where);
+    }
+    Config2SavcOptions o;
+    o.effort_weights_m2_A2 = {d.avc.effort};
+    double band_K = 0.0;
+    for (double t : s.temperature_deviations_K) band_K = std::max(band_K, std::abs(t));
+    o.performance_bound_degF = band_K / kKelvinPerDegF;
+    o.direct_checks = which == SavcCriterion::kConvergence || which == SavcCriterion::kMaxMargin;
+    const Config2SavcPoint pt = EvaluateConfig2Savc(model, s.speed_rad_s, h.controller_si, o);
+    if (!pt.nominal_stable) return Failed("the nominal H-infinity loop is unstable" + at);
+    const SavcConvergenceMargin& m = pt.margins[0];
+    const std::string w = " (w_eff " + Str(d.avc.effort) + " m^2/A^2" + at + ")";
+    switch (which) {
+      case SavcCriterion::kConvergence:
+        if (!m.confirmed) return Failed("SAVC margin not confirmed by the direct checks" + w);
+        if (!std::isfinite(m.conv_degF)) {
+          return Ok(std::min(o.max_deviation_degF, pt.stability_bound_degF),
+                    "converges up to the scan's end min(1000 degF, dT_stab)" + w);
+        }
+        return Ok(m.conv_degF, (m.hot_degF <= m.cold_degF ? "hot side" : "cold side") + w);
+      case SavcCriterion::kMaxMargin:
+        if (!m.confirmed) return Failed("SAVC margin not confirmed by the direct checks" + w);
+        return Ok(m.max_degF,
+                  std::string(m.max_degF < pt.stability_bound_degF ? "dT_conv governs"
+                                                                   : "dT_stab governs") +
+                      w);
+      case SavcCriterion::kWorstFb:
+        if (!std::isfinite(pt.worst_fb_rms_vibration_m)) {
+          return Failed("the band exceeds dT_stab" + w);
+        }
+        return Ok(pt.worst_fb_rms_vibration_m,
+                  "sup over |dT| <= " + Str(o.performance_bound_degF) + " degF" + w);
+      case SavcCriterion::kWorstFbavc:
+        if (!std::isfinite(pt.worst_fbavc_rms_vibration_m[0])) {
+          return Failed("the SAVC does not converge over |dT| <= " + Str(o.performance_bound_degF) +
+                        " degF" + w);
+        }
+        return Ok(pt.worst_fbavc_rms_vibration_m[0],
+                  "sup over |dT| <= " + Str(o.performance_bound_degF) + " degF" + w);
+      case SavcCriterion::kZeroDistance:
+        break;
+    }
+  } catch (const InputError& e) {
+    return Failed(e.what());
+  }
+  return Failed("unknown criterion");
+}
+
 EvaluatorRegistry BuiltinEvaluators() {
   EvaluatorRegistry r;
   r.Add({"shaft_mass_kg", "kg", "mass of the rotating tubes, sum of rho A L",
@@ -767,6 +842,30 @@ EvaluatorRegistry BuiltinEvaluators() {
          [](const Design& d, const EvaluatorSettings& s) {
            return Config2HinfCriterion(d, s, HinfCriterion::kExactMargin);
          }});
+  for (const auto& [name, unit_name, which, description] :
+       std::vector<std::tuple<std::string, std::string, SavcCriterion, std::string>>{
+           {"savc_convergence_margin_degF", "degF", SavcCriterion::kConvergence,
+            "dT_conv: smallest |dT| where the SAVC's rho(Lambda) (Eq. 5.19, nominal estimate, "
+            "w_eff = the design's AVC effort) reaches 1 on the Configuration II H-infinity loop "
+            "at the settings' speed, both sides, confirmed on the directly perturbed model"},
+           {"savc_temperature_margin_degF", "degF", SavcCriterion::kMaxMargin,
+            "dT_max = min(dT_stab, dT_conv) of that loop (Eq. 5.24)"},
+           {"savc_worst_fb_rms_vibration_m", "m", SavcCriterion::kWorstFb,
+            "J_FB (Eq. 5.25): worst RMS 1x vibration over the 6 AMB sensors of the H-infinity "
+            "loop under the Table 5.3 imbalance, sup over |dT| <= the largest |dT| of the "
+            "settings' temperature axis"},
+           {"savc_worst_fbavc_rms_vibration_m", "m", SavcCriterion::kWorstFbavc,
+            "J_FBAVC (Eq. 5.25): the same with the converged SAVC (fails where it does not "
+            "converge over the band)"},
+           {"transmission_zero_speed_distance_rad_s", "rad/s", SavcCriterion::kZeroDistance,
+            "distance of the nearest transmission-zero critical speed of the control path "
+            "(u_SAVC -> y, damping ratio < 0.2) from the settings' speed (searched below 2 "
+            "Omega; Omega itself when there is none)"}}) {
+    const SavcCriterion w = which;
+    r.Add({name, unit_name, description, [w](const Design& d, const EvaluatorSettings& s) {
+             return Config2SavcCriterion(d, s, w);
+           }});
+  }
   r.Add({"robust_stability_index", "",
          "S of Eq. 4.29: weighted stable fraction of the uncertainty box, Floquet multipliers of "
          "the periodic AMB-NCV closed loop (speeds refined per design)",

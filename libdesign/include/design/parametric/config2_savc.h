@@ -147,7 +147,9 @@ struct Config2SavcOptions {
   int performance_points{41};
   /// Confirm every finite margin by the directly perturbed model (FE rebuilt at δT): its own
   /// margin by bisection near the LFT's, ρ and the closed-loop spectral abscissa just inside
-  /// and just outside it.
+  /// and just outside it. Margins below 1e-6 °F (at a transmission zero on the axis, T̂ nearly
+  /// singular) are left to the LFT's checks: there the FE rebuild's rounding, amplified by the
+  /// gain, is larger than the temperature's effect.
   bool direct_checks{true};
   /// Relative offset of the checks, (1 ∓ this)·margin [-], in (0, 0.5).
   double check_offset{1e-3};
@@ -209,6 +211,20 @@ struct Config2SavcPoint {
 Config2SavcPoint EvaluateConfig2Savc(const Config2TemperatureModel& model, double speed_rad_s,
                                      const hinf::StateSpace& controller_si,
                                      const Config2SavcOptions& options = {});
+
+/// Whether the SAVC of weight w_eff [m²/A²] converges (ρ(Λ) < 1 with the nominal estimate) at
+/// every δT of the grid 0, ±step, ±2 step, …, ±bound [°F] on the LFT loop `loop`.
+bool SavcConvergesOver(const Config2SynchronousLoop& loop, double effort_weight, double bound_degF,
+                       double step_degF);
+
+/// The smallest w_eff with which SavcConvergesOver holds at every loop of `loops` (one per
+/// speed of a grid), by bisection in log w_eff between `failing` (> 0, fails at some loop) and
+/// `passing` (passes at all) to `relative_tolerance`; returns the passing end. (Convergence need
+/// not be monotone in w_eff: this is the threshold between the two given weights.) Throws
+/// InputError when the ends do not fail / pass as claimed.
+double SmallestConvergentEffortWeight(const std::vector<Config2SynchronousLoop>& loops,
+                                      double bound_degF, double step_degF, double failing,
+                                      double passing, double relative_tolerance = 1e-2);
 
 /// The transmission zeros of the control path u_SAVC → y of the loop at speed Ω (AB08ND on
 /// (A_cl, B_u,cl, C_y,cl, 0)) [1/s]: the plant's zeros and the controller's poles that its

@@ -1,15 +1,23 @@
 // The `config2_hinf` study: the Configuration II H∞ feedback of thesis Ch. 5.4 on a driveline
 // file (design/parametric/config2_hinf.h): the controller minimising ‖G_qp‖∞ at the design
 // speed, γ and δT_stab = 1/‖G_qp‖∞, the exact temperature margins of that loop (LFT and
-// directly perturbed model), and the same controller's margins over a list of speeds. The study
-// edge reads, calls the library, writes.
+// directly perturbed model), and the same controller's margins over a list of speeds; with a
+// `[savc]` table also the SAVC of Ch. 5.5–5.6 (design/parametric/config2_savc.h) on that loop:
+// δT_conv and δT_max = min(δT_stab, δT_conv) vs speed per w_eff (Fig. 5.6), the smallest listed
+// w_eff with δT_max ≥ the required margin everywhere, RMS vibration and current with and without
+// the converged SAVC (Fig. 5.4), the worst case over |δT| ≤ ΔT (Eq. 5.25, Figs. 5.7–5.8) and the
+// transmission-zero critical speeds. The study edge reads, calls the library, writes.
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "design/parametric/config2_hinf.h"
+#include "design/parametric/config2_savc.h"
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
+#include "design/study/sweep.h"
 
 namespace design::study {
 namespace {
@@ -46,16 +54,298 @@ nlohmann::json MarginsJson(const parametric::Config2Margins& g) {
           {"message", g.message}};
 }
 
+// The `[savc]` table (speeds in rad/s, the rest as the library takes it).
+struct SavcInput {
+  bool enabled{false};
+  parametric::Config2SavcOptions options{};
+  std::vector<double> speeds;      ///< [rad/s], > 0
+  bool add_critical_speeds{true};  ///< insert the transmission-zero critical speeds
+  double max_zero_damping_ratio{0.2};
+  double required_margin_degF{100.0};  ///< the δT_max the smallest w_eff must reach everywhere
+};
+
+std::string WeightLabel(double w) {
+  std::ostringstream s;
+  s << w;
+  return s.str();
+}
+
+// The SAVC part of the study; returns whether every margin was confirmed.
+bool RunSavc(RunContext& context, const parametric::Config2TemperatureModel& model,
+             const hinf::StateSpace& k, double design_speed, const SavcInput& in) {
+  nlohmann::json& j = context.results();
+  const auto& weights = in.options.effort_weights_m2_A2;
+  const double top = *std::max_element(in.speeds.begin(), in.speeds.end());
+  const std::vector<parametric::TransmissionZeroSpeed> critical =
+      parametric::TransmissionZeroCriticalSpeeds(model, k, design_speed, top,
+                                                 in.max_zero_damping_ratio);
+  nlohmann::json cj = nlohmann::json::array();
+  std::vector<double> speeds = in.speeds;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& c : critical) {
+    cj.push_back({{"speed_rpm", c.speed_rad_s / unit::kRpm.scale},
+                  {"zero_real_per_s", c.zero.real()},
+                  {"zero_imag_rad_s", c.zero.imag()},
+                  {"damping_ratio", c.damping_ratio}});
+    nearest = std::min(nearest, std::abs(c.speed_rad_s - design_speed));
+    if (in.add_critical_speeds && c.speed_rad_s > 0) speeds.push_back(c.speed_rad_s);
+  }
+  std::sort(speeds.begin(), speeds.end());
+  speeds.erase(std::unique(speeds.begin(), speeds.end()), speeds.end());
+
+  CsvTable margins;
+  margins.comment =
+      "SAVC temperature margins of the design-speed H-infinity loop vs speed [degF]; "
+      "dT_max = min(dT_stab, dT_conv) (Eq. 5.24), dT_conv = min(hot, cold); inf: converges up "
+      "to dT_stab";
+  margins.columns = {"speed_rpm", "dT_stab_degF", "estimate_conditioning"};
+  CsvTable perf;
+  perf.comment =
+      "RMS over the 6 AMB axes of the 1x amplitude (Eq. 5.25) at dT = 0 and worst over "
+      "|dT| <= dT_band [um, A]";
+  perf.columns = {"speed_rpm", "fb_rms_vibration_um", "fb_rms_current_A", "worst_fb_um"};
+  for (double w : weights) {
+    const std::string l = WeightLabel(w);
+    for (const char* c : {"dT_conv_hot_degF_w", "dT_conv_cold_degF_w", "dT_max_degF_w"}) {
+      margins.columns.push_back(std::string(c) + l);
+    }
+    for (const char* c : {"savc_rms_vibration_um_w", "savc_rms_current_A_w", "worst_fbavc_um_w"}) {
+      perf.columns.push_back(std::string(c) + l);
+    }
+  }
+  margins.columns.push_back("confirmed");
+  std::vector<double> worst_max(weights.size(), std::numeric_limits<double>::infinity());
+  nlohmann::json per_speed = nlohmann::json::array();
+  bool confirmed = true;
+  context.progress().Start("savc speeds", speeds.size(), 0);
+  for (std::size_t s = 0; s < speeds.size(); ++s) {
+    context.progress().Update(s);
+    const parametric::Config2SavcPoint pt =
+        parametric::EvaluateConfig2Savc(model, speeds[s], k, in.options);
+    const double rpm = speeds[s] / unit::kRpm.scale;
+    if (!pt.nominal_stable) {
+      per_speed.push_back({{"speed_rpm", rpm}, {"nominal_stable", false}});
+      confirmed = false;
+      continue;
+    }
+    std::vector<double> mr = {rpm, pt.stability_bound_degF, pt.estimate_conditioning};
+    std::vector<double> pr = {rpm, pt.fb_rms_vibration_m * 1e6, pt.fb_rms_current_A,
+                              pt.worst_fb_rms_vibration_m * 1e6};
+    nlohmann::json mj = nlohmann::json::array();
+    for (std::size_t w = 0; w < weights.size(); ++w) {
+      const parametric::SavcConvergenceMargin& g = pt.margins[w];
+      mr.insert(mr.end(), {g.hot_degF, g.cold_degF, g.max_degF});
+      pr.insert(pr.end(), {pt.savc_rms_vibration_m[w] * 1e6, pt.savc_rms_current_A[w],
+                           pt.worst_fbavc_rms_vibration_m[w] * 1e6});
+      worst_max[w] = std::min(worst_max[w], g.max_degF);
+      mj.push_back({{"effort_weight_m2_A2", weights[w]},
+                    {"dT_conv_hot_degF", Num(g.hot_degF)},
+                    {"dT_conv_cold_degF", Num(g.cold_degF)},
+                    {"dT_max_degF", Num(g.max_degF)},
+                    {"direct_hot_degF", Num(g.direct_hot_degF)},
+                    {"direct_cold_degF", Num(g.direct_cold_degF)},
+                    {"checks",
+                     {{"lft_hot_inside_rho", Num(g.hot_inside_rho)},
+                      {"lft_hot_outside_rho", Num(g.hot_outside_rho)},
+                      {"lft_cold_inside_rho", Num(g.cold_inside_rho)},
+                      {"lft_cold_outside_rho", Num(g.cold_outside_rho)},
+                      {"direct_hot_inside_rho", Num(g.direct_hot_inside_rho)},
+                      {"direct_hot_outside_rho", Num(g.direct_hot_outside_rho)},
+                      {"direct_cold_inside_rho", Num(g.direct_cold_inside_rho)},
+                      {"direct_cold_outside_rho", Num(g.direct_cold_outside_rho)},
+                      {"direct_hot_outside_abscissa_per_s", Num(g.direct_hot_abscissa)},
+                      {"direct_cold_outside_abscissa_per_s", Num(g.direct_cold_abscissa)}}},
+                    {"rms_vibration_um", pt.savc_rms_vibration_m[w] * 1e6},
+                    {"rms_current_A", pt.savc_rms_current_A[w]},
+                    {"worst_fbavc_um", Num(pt.worst_fbavc_rms_vibration_m[w] * 1e6)},
+                    {"confirmed", g.confirmed}});
+    }
+    mr.push_back(pt.confirmed ? 1.0 : 0.0);
+    margins.rows.push_back(mr);
+    perf.rows.push_back(pr);
+    confirmed = confirmed && pt.confirmed;
+    per_speed.push_back({{"speed_rpm", rpm},
+                         {"nominal_stable", true},
+                         {"dT_stab_degF", pt.stability_bound_degF},
+                         {"estimate_conditioning", pt.estimate_conditioning},
+                         {"fb_rms_vibration_um", pt.fb_rms_vibration_m * 1e6},
+                         {"fb_rms_current_A", pt.fb_rms_current_A},
+                         {"worst_fb_um", Num(pt.worst_fb_rms_vibration_m * 1e6)},
+                         {"weights", mj},
+                         {"confirmed", pt.confirmed}});
+  }
+  context.progress().Finish();
+  context.output().WriteTable("savc_margins_vs_speed.csv", margins);
+  context.output().WriteTable("savc_performance_vs_speed.csv", perf);
+
+  nlohmann::json summary = nlohmann::json::array();
+  nlohmann::json smallest = nullptr;
+  for (std::size_t w = 0; w < weights.size(); ++w) {
+    const bool meets = worst_max[w] >= in.required_margin_degF;
+    summary.push_back({{"effort_weight_m2_A2", weights[w]},
+                       {"min_dT_max_degF", Num(worst_max[w])},
+                       {"meets_required_margin", meets}});
+    if (meets && (smallest.is_null() || weights[w] < smallest.get<double>())) {
+      smallest = weights[w];
+    }
+  }
+  // w_eff*: the threshold between the largest listed weight that fails and the smallest that
+  // passes, on the LFT's ρ at every grid speed over |δT| ≤ the required margin.
+  nlohmann::json threshold = nullptr;
+  if (!smallest.is_null()) {
+    const double pass = smallest.get<double>();
+    double fail = 0.0;
+    for (std::size_t w = 0; w < weights.size(); ++w) {
+      if (weights[w] < pass && worst_max[w] < in.required_margin_degF) {
+        fail = std::max(fail, weights[w]);
+      }
+    }
+    std::vector<parametric::Config2SynchronousLoop> loops;
+    for (double w : speeds) {
+      loops.push_back(parametric::Config2SynchronousLoopAt(
+          model.PlantAt(w), k, parametric::Config2ImbalanceForce(model, in.options.imbalance, w)));
+    }
+    auto all = [&](double w) {
+      for (const auto& l : loops) {
+        if (!parametric::SavcConvergesOver(l, w, in.required_margin_degF,
+                                           in.options.scan_step_degF)) {
+          return false;
+        }
+      }
+      return true;
+    };
+    if (fail == 0.0) {  // a positive failing end below the passing weight
+      fail = pass;
+      for (int i = 0; i < 12 && fail > 0; ++i) {
+        fail /= 10;
+        if (!all(fail)) break;
+      }
+    }
+    if (fail > 0 && fail < pass && !all(fail)) {
+      const double star = parametric::SmallestConvergentEffortWeight(
+          loops, in.required_margin_degF, in.options.scan_step_degF, fail, pass, 1e-2);
+      threshold = {{"effort_weight_m2_A2", star},
+                   {"bracket_m2_A2", {fail, pass}},
+                   {"relative_tolerance", 1e-2},
+                   {"method",
+                    "bisection in log w_eff; convergence on the LFT at every grid speed, "
+                    "|dT| <= required margin in steps of scan_step_degF, both sides"}};
+    }
+  }
+  j["savc"] = {
+      {"speeds_rpm_evaluated", speeds.size()},
+      {"imbalance",
+       {{"segment", in.options.imbalance.at.segment},
+        {"x_m", in.options.imbalance.at.x_m},
+        {"magnitude_g_mm", in.options.imbalance.magnitude_kg_m / unit::kGramMillimetre.scale},
+        {"phase_deg", in.options.imbalance.phase_rad / unit::kDegree.scale}}},
+      {"temperature_band_degF", in.options.performance_bound_degF},
+      {"temperature_band_sides", "both: sup over -band <= dT <= +band (Eq. 5.25)"},
+      {"dT_conv_sides", "both: dT_conv = min(hot, cold); each side reported"},
+      {"required_margin_degF", in.required_margin_degF},
+      {"per_weight", summary},
+      {"smallest_listed_weight_meeting_required_margin_m2_A2", smallest},
+      {"smallest_weight_meeting_required_margin", threshold},
+      {"transmission_zero_critical_speeds", cj},
+      {"nearest_critical_speed_distance_from_design_speed_rpm", Num(nearest / unit::kRpm.scale)},
+      {"vs_speed", per_speed},
+      {"all_confirmed", confirmed},
+      {"thesis",
+       {{"fig_5_6",
+         "dT_max of about 100 degF over most speeds at w_eff = 0, dips at the two "
+         "transmission-zero speeds wc1, wc2 (withheld); w_eff* withheld"},
+        {"fig_5_4_weights_m2_A2", {1e-9, 5e-7}},
+        {"fig_5_7_5_8_weights_m2_A2", {6e-8, 2.6e-7}}}}};
+
+  std::vector<std::string> max_cols, max_labels, conv_labels;
+  for (double w : weights) {
+    max_cols.push_back("dT_max_degF_w" + WeightLabel(w));
+    max_labels.push_back("w_eff = " + WeightLabel(w) + " m^2/A^2");
+  }
+  nlohmann::json vl = nlohmann::json::array();
+  vl.push_back({{"value", design_speed / unit::kRpm.scale}, {"label", "design speed"}});
+  for (std::size_t c = 0; c < critical.size(); ++c) {
+    vl.push_back({{"value", critical[c].speed_rad_s / unit::kRpm.scale},
+                  {"label", "transmission-zero speed " + std::to_string(c + 1)}});
+  }
+  PlotSpec p;
+  p.kind = "line";
+  p.file = "savc_dT_max_vs_speed.png";
+  p.title = "Configuration II: dT_max = min(dT_stab, dT_conv) vs speed (Fig. 5.6)";
+  p.csv = "savc_margins_vs_speed.csv";
+  p.x = "speed_rpm";
+  p.y = max_cols;
+  p.labels = max_labels;
+  p.xlabel = "shaft speed [RPM]";
+  p.ylabel = "robustness margin dT_max [degF]";
+  p.logy = true;
+  p.hlines =
+      nlohmann::json::array({{{"value", in.required_margin_degF}, {"label", "required margin"}}});
+  p.vlines = vl;
+  context.output().AddPlot(p);
+
+  for (int which = 0; which < 2; ++which) {
+    PlotSpec q;
+    q.kind = "line";
+    q.csv = "savc_performance_vs_speed.csv";
+    q.x = "speed_rpm";
+    q.xlabel = "shaft speed [RPM]";
+    q.vlines = vl;
+    const std::string fb = which == 0 ? "fb_rms_vibration_um" : "fb_rms_current_A";
+    const std::string sv = which == 0 ? "savc_rms_vibration_um_w" : "savc_rms_current_A_w";
+    q.y = {fb};
+    q.labels = {"H-infinity"};
+    for (double w : weights) {
+      q.y.push_back(sv + WeightLabel(w));
+      q.labels.push_back("H-infinity / SAVC, w_eff = " + WeightLabel(w));
+    }
+    q.logy = true;
+    if (which == 0) {
+      q.file = "savc_rms_vibration_vs_speed.png";
+      q.title = "Configuration II: RMS vibration at dT = 0 (Fig. 5.4)";
+      q.ylabel = "RMS shaft vibration [um]";
+      q.hlines = nlohmann::json::array({{{"value", 200.0}, {"label", "backup-bearing gap"}}});
+    } else {
+      q.file = "savc_rms_current_vs_speed.png";
+      q.title = "Configuration II: RMS control current at dT = 0 (Fig. 5.4)";
+      q.ylabel = "RMS control current [A]";
+      q.hlines = nlohmann::json::array({{{"value", 1.5}, {"label", "bias current"}}});
+    }
+    context.output().AddPlot(q);
+  }
+  PlotSpec r;
+  r.kind = "line";
+  r.file = "savc_worst_case_vs_speed.png";
+  r.title = "Configuration II: worst-case J_FB and J_FBAVC over the temperature band (Eq. 5.25)";
+  r.csv = "savc_performance_vs_speed.csv";
+  r.x = "speed_rpm";
+  r.y = {"fb_rms_vibration_um", "worst_fb_um"};
+  r.labels = {"J_FB, dT = 0", "J_FB, band"};
+  for (double w : weights) {
+    r.y.push_back("savc_rms_vibration_um_w" + WeightLabel(w));
+    r.labels.push_back("J_FBAVC, dT = 0, w_eff = " + WeightLabel(w));
+    r.y.push_back("worst_fbavc_um_w" + WeightLabel(w));
+    r.labels.push_back("J_FBAVC, band, w_eff = " + WeightLabel(w));
+  }
+  r.xlabel = "shaft speed [RPM]";
+  r.ylabel = "vibration index [um]";
+  r.logy = true;
+  r.vlines = vl;
+  context.output().AddPlot(r);
+  return confirmed;
+}
+
 class Config2HinfStudy final : public PreparedStudy {
  public:
   Config2HinfStudy(parametric::Driveline driveline, parametric::Config2PlantOptions plant,
                    parametric::Config2HinfOptions options, double design_speed,
-                   std::vector<double> speeds)
+                   std::vector<double> speeds, SavcInput savc)
       : driveline_(std::move(driveline)),
         plant_(plant),
         options_(options),
         design_speed_(design_speed),
-        speeds_(std::move(speeds)) {}
+        speeds_(std::move(speeds)),
+        savc_(std::move(savc)) {}
 
   StudyStatus Run(RunContext& context) const override {
     nlohmann::json& j = context.results();
@@ -147,11 +437,18 @@ class Config2HinfStudy final : public PreparedStudy {
         {{{"value", design_speed_ / unit::kRpm.scale}, {"label", "design speed"}}});
     context.output().AddPlot(p);
 
+    bool savc_confirmed = true;
+    if (savc_.enabled) savc_confirmed = RunSavc(context, model, k, design_speed_, savc_);
+
     std::ostringstream v;
     v << "gamma = " << r.gamma << " 1/degF, dT_stab = " << d.margins.stability_bound_degF
       << " degF, exact margins +" << d.margins.lft.upper_margin << " / -"
       << d.margins.lft.lower_margin << " degF at " << design_speed_ / unit::kRpm.scale << " RPM"
       << (all_confirmed ? "" : "; some margins NOT confirmed (see vs_speed)");
+    if (savc_.enabled) {
+      v << "; SAVC at " << j["savc"]["speeds_rpm_evaluated"] << " speeds"
+        << (savc_confirmed ? "" : ", some SAVC margins NOT confirmed (see savc.vs_speed)");
+    }
     return {StudyStatus::Code::kComplete, v.str()};
   }
 
@@ -161,6 +458,7 @@ class Config2HinfStudy final : public PreparedStudy {
   parametric::Config2HinfOptions options_;
   double design_speed_;
   std::vector<double> speeds_;
+  SavcInput savc_;
 };
 
 class Config2HinfKind final : public StudyKind {
@@ -174,7 +472,12 @@ class Config2HinfKind final : public StudyKind {
     return "[driveline] with a laminate's temperature law and [[driveline.ambs]]\n"
            "[settings]? design_speed_rpm (4815), speeds_rpm (axis of the margin sweep),\n"
            "      num_modes (10), measurement_unit_mm (0.1)\n"
-           "[synthesis]? relative_tolerance, control_weight, measurement_noise_weight";
+           "[synthesis]? relative_tolerance, control_weight, measurement_noise_weight\n"
+           "[savc]? effort_weights_m2_A2, speeds_rpm (axis, > 0), add_critical_speeds (true),\n"
+           "      max_zero_damping_ratio (0.2), required_margin_degF (100), scan_step_degF (1),\n"
+           "      max_deviation_degF (1000), tolerance_degF (1e-4), temperature_band_degF (100),\n"
+           "      band_points (41), direct_checks (true), check_offset (1e-3)\n"
+           "[savc.imbalance]? segment, x_m (2.0), magnitude_g_mm (593), phase_deg (0)";
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
     const AmbDrivelineInput d = ReadAmbDriveline(root.Subtable("driveline"));
@@ -201,8 +504,40 @@ class Config2HinfKind final : public StudyKind {
     }
     std::string error;
     if (!o.IsValid(&error)) root.Fail("synthesis", error);
+    SavcInput savc;
+    if (const auto t = root.OptionalSubtable("savc")) {
+      savc.enabled = true;
+      parametric::Config2SavcOptions& so = savc.options;
+      so.effort_weights_m2_A2 = t->Numbers("effort_weights_m2_A2", Range::Closed(0, 1), 1, 50);
+      savc.speeds =
+          ReadAxis(*t, "speeds_rpm", unit::kRpm, Range::Closed(1, 60000), "speed_rad_s").values;
+      savc.add_critical_speeds = t->Boolean("add_critical_speeds", savc.add_critical_speeds);
+      savc.max_zero_damping_ratio =
+          t->Number("max_zero_damping_ratio", Range::Closed(1e-6, 1), savc.max_zero_damping_ratio);
+      savc.required_margin_degF =
+          t->Number("required_margin_degF", Range::Closed(0, 1e4), savc.required_margin_degF);
+      so.scan_step_degF = t->Number("scan_step_degF", Range::Closed(1e-3, 100), so.scan_step_degF);
+      so.max_deviation_degF =
+          t->Number("max_deviation_degF", Range::Closed(1, 1e5), so.max_deviation_degF);
+      so.tolerance_degF = t->Number("tolerance_degF", Range::Closed(1e-9, 1), so.tolerance_degF);
+      so.performance_bound_degF =
+          t->Number("temperature_band_degF", Range::Closed(0, 1e4), so.performance_bound_degF);
+      so.performance_points =
+          static_cast<int>(t->Integer("band_points", 2, 10000, so.performance_points));
+      so.direct_checks = t->Boolean("direct_checks", so.direct_checks);
+      so.check_offset = t->Number("check_offset", Range::Closed(1e-6, 0.4), so.check_offset);
+      if (const auto im = t->OptionalSubtable("imbalance")) {
+        if (im->Has("segment") || im->Has("x_m")) so.imbalance.at = ReadStation(*im, d.driveline);
+        so.imbalance.magnitude_kg_m =
+            im->Quantity("magnitude_g_mm", unit::kGramMillimetre, Range::Closed(0, 1e9),
+                         so.imbalance.magnitude_kg_m / unit::kGramMillimetre.scale);
+        so.imbalance.phase_rad =
+            im->Quantity("phase_deg", unit::kDegree, Range::Closed(-360, 360), 0);
+      }
+      if (!so.IsValid(&error)) root.Fail("savc", error);
+    }
     return std::make_unique<Config2HinfStudy>(d.driveline.baseline, plant, o, design_speed,
-                                              std::move(speeds));
+                                              std::move(speeds), std::move(savc));
   }
 };
 

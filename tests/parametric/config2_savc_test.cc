@@ -382,6 +382,40 @@ TEST(Config2SavcEvaluators, ReportTheLibraryAtTheSettingsSpeedAndTheDesignsWeigh
   EXPECT_NE(none.message.find("speed"), std::string::npos) << none.message;
 }
 
+TEST(Config2Savc, AmbPlacementMovesTheTransmissionZeroSpeeds) {
+  // Fig. 5.5: AMB1/AMB3 moved from 0.2/0.8 Ls to 0.3/0.7 Ls, each layout with its own H∞
+  // design. The undamped zero speeds of each are fixed points (checked by recomputing the
+  // zeros there) where the open-loop plant G(iΩ) itself is singular (σ_min/σ_max, no
+  // controller, no AB08ND), and they move by more than 100 RPM.
+  auto undamped = [](const Config2TemperatureModel& m) {
+    const Config2HinfDesign d = DesignConfig2Hinf(m, kDesignSpeed);
+    EXPECT_TRUE(d.synthesis.ok());
+    std::vector<double> out;
+    for (const auto& c :
+         TransmissionZeroCriticalSpeeds(m, d.controller_si, kDesignSpeed, 6000 * kRpm)) {
+      if (std::abs(c.damping_ratio) > 1e-6) continue;
+      const Config2Plant p = m.PlantAt(c.speed_rad_s);
+      Eigen::MatrixXcd s = -p.A0.cast<cd>();
+      s.diagonal().array() += cd(0, c.speed_rad_s);
+      const Eigen::MatrixXcd g = p.C_y.cast<cd>() * s.partialPivLu().solve(p.B_u.cast<cd>());
+      const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXcd>(g).singularValues();
+      EXPECT_LT(sv(sv.size() - 1) / sv(0), 1e-8) << c.speed_rad_s / kRpm << " RPM";
+      out.push_back(c.speed_rad_s / kRpm);
+    }
+    return out;
+  };
+  const std::vector<double> nominal = undamped(Model());
+  const study::StudyInput in =
+      study::StudyInput::Load(Src("studies/drivelines/fmc_config2_ambs_0p3_0p5_0p7.toml"));
+  const study::AmbDrivelineInput d = study::ReadAmbDriveline(in.Root().Subtable("driveline"));
+  const std::vector<double> moved = undamped(Config2TemperatureModel(d.driveline.baseline));
+  ASSERT_EQ(nominal.size(), 2u);
+  ASSERT_EQ(moved.size(), 2u);
+  std::cout << "[ achieved ] undamped zero speeds [RPM]: AMBs at 0.2/0.5/0.8 Ls " << nominal[0]
+            << ", " << nominal[1] << "; at 0.3/0.5/0.7 Ls " << moved[0] << ", " << moved[1] << "\n";
+  for (int k = 0; k < 2; ++k) EXPECT_GT(std::abs(moved[k] - nominal[k]), 100.0);
+}
+
 TEST(Config2Savc, BadOptionsAreRefusedByName) {
   std::string e;
   Config2SavcOptions o;

@@ -416,6 +416,35 @@ TEST(Config2Savc, AmbPlacementMovesTheTransmissionZeroSpeeds) {
   for (int k = 0; k < 2; ++k) EXPECT_GT(std::abs(moved[k] - nominal[k]), 100.0);
 }
 
+TEST(Config2Savc, SmallestEffortWeightHoldsTheMarginByTheMarginSearch) {
+  // At the undamped zero speed near the design speed (w_eff = 0 has no margin there), the
+  // bisection's threshold for 100 degF against EvaluateConfig2Savc's scan-and-bisection per
+  // side (a different path): δT_max ≥ 100 at w_eff*, < 100 at w_eff*/1.02.
+  const Config2TemperatureModel& m = Model();
+  const hinf::StateSpace& k = Controller();
+  const auto speeds = TransmissionZeroCriticalSpeeds(m, k, kDesignSpeed, 6000 * kRpm);
+  double omega = 0;
+  for (const auto& c : speeds) {
+    if (std::abs(c.damping_ratio) < 1e-6 && c.speed_rad_s > omega) omega = c.speed_rad_s;
+  }
+  ASSERT_GT(omega, 0);
+  const auto loops = Config2SynchronousLoops(m, k, {omega}, {});
+  const EffortWeightThreshold t = SmallestConvergentEffortWeight(loops, 100.0, 1.0, 0.0, 1e-6);
+  ASSERT_TRUE(t.found);
+  EXPECT_LE(t.weight / t.failing, 1.01 + 1e-12);
+  Config2SavcOptions o;
+  o.effort_weights_m2_A2 = {t.weight, t.weight / 1.02};
+  o.direct_checks = false;
+  o.max_deviation_degF = 101.0;
+  const Config2SavcPoint pt = EvaluateConfig2Savc(m, omega, k, o);
+  std::cout << "[ achieved ] at " << omega / kRpm << " RPM w_eff* = " << t.weight
+            << " m^2/A^2: dT_max " << pt.margins[0].max_degF << " degF; at w_eff*/1.02 "
+            << pt.margins[1].max_degF << " degF\n";
+  EXPECT_GE(pt.margins[0].max_degF, 100.0);
+  EXPECT_LT(pt.margins[1].max_degF, 100.0);
+  EXPECT_THROW(SmallestConvergentEffortWeight(loops, 100.0, 1.0, 0.0, t.failing), InputError);
+}
+
 TEST(Config2Savc, BadOptionsAreRefusedByName) {
   std::string e;
   Config2SavcOptions o;

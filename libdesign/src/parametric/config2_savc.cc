@@ -445,11 +445,11 @@ bool SavcConvergesOver(const Config2SynchronousLoop& loop, double w, double boun
   return true;
 }
 
-double SmallestConvergentEffortWeight(const std::vector<Config2SynchronousLoop>& loops,
-                                      double bound, double step, double failing, double passing,
-                                      double relative_tolerance) {
-  DESIGN_THROW_UNLESS(failing > 0 && passing > failing && relative_tolerance > 0,
-                      "SmallestConvergentEffortWeight: needs 0 < failing < passing");
+EffortWeightThreshold SmallestConvergentEffortWeight(
+    const std::vector<Config2SynchronousLoop>& loops, double bound, double step, double failing,
+    double passing, double relative_tolerance) {
+  DESIGN_THROW_UNLESS(failing >= 0 && passing > failing && relative_tolerance > 0,
+                      "SmallestConvergentEffortWeight: needs 0 <= failing < passing");
   auto all = [&](double w) {
     for (const auto& l : loops) {
       try {
@@ -460,14 +460,43 @@ double SmallestConvergentEffortWeight(const std::vector<Config2SynchronousLoop>&
     }
     return true;
   };
-  DESIGN_THROW_UNLESS(!all(failing), "SmallestConvergentEffortWeight: `failing` passes");
   DESIGN_THROW_UNLESS(all(passing), "SmallestConvergentEffortWeight: `passing` fails");
-  double lo = failing, hi = passing;
+  EffortWeightThreshold t;
+  double lo = failing;
+  if (lo == 0) {
+    for (double w = passing / 10; w > passing * 1e-12; w /= 10) {
+      if (!all(w)) {
+        lo = w;
+        break;
+      }
+    }
+    if (lo == 0) return t;
+  } else {
+    DESIGN_THROW_UNLESS(!all(lo), "SmallestConvergentEffortWeight: `failing` passes");
+  }
+  t.bracket_lower = lo;
+  double hi = passing;
   while (hi / lo > 1 + relative_tolerance) {
     const double mid = std::sqrt(lo * hi);
     (all(mid) ? hi : lo) = mid;
   }
-  return hi;
+  t.found = true;
+  t.weight = hi;
+  t.failing = lo;
+  return t;
+}
+
+std::vector<Config2SynchronousLoop> Config2SynchronousLoops(const Config2TemperatureModel& model,
+                                                            const hinf::StateSpace& k,
+                                                            const std::vector<double>& speeds,
+                                                            const Config2Imbalance& imbalance) {
+  std::vector<Config2SynchronousLoop> loops;
+  loops.reserve(speeds.size());
+  for (double w : speeds) {
+    loops.push_back(
+        Config2SynchronousLoopAt(model.PlantAt(w), k, Config2ImbalanceForce(model, imbalance, w)));
+  }
+  return loops;
 }
 
 std::vector<std::complex<double>> Config2ControlPathZeros(const Config2Plant& plant,

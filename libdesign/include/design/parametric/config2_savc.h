@@ -217,14 +217,31 @@ Config2SavcPoint EvaluateConfig2Savc(const Config2TemperatureModel& model, doubl
 bool SavcConvergesOver(const Config2SynchronousLoop& loop, double effort_weight, double bound_degF,
                        double step_degF);
 
+/// The threshold weight of SmallestConvergentEffortWeight.
+struct EffortWeightThreshold {
+  bool found{false};          ///< a failing end was found below `passing` (else the fields are 0)
+  double weight{0.0};         ///< the smallest passing weight found [m²/A²]
+  double failing{0.0};        ///< the failing end of the final bracket [m²/A²]
+  double bracket_lower{0.0};  ///< the failing end the bisection started from [m²/A²]
+};
+
 /// The smallest w_eff with which SavcConvergesOver holds at every loop of `loops` (one per
-/// speed of a grid), by bisection in log w_eff between `failing` (> 0, fails at some loop) and
-/// `passing` (passes at all) to `relative_tolerance`; returns the passing end. (Convergence need
-/// not be monotone in w_eff: this is the threshold between the two given weights.) Throws
-/// InputError when the ends do not fail / pass as claimed.
-double SmallestConvergentEffortWeight(const std::vector<Config2SynchronousLoop>& loops,
-                                      double bound_degF, double step_degF, double failing,
-                                      double passing, double relative_tolerance = 1e-2);
+/// speed of a grid), by bisection in log w_eff between `failing` (fails at some loop) and
+/// `passing` (passes at all) to `relative_tolerance`. `failing` = 0 (w_eff = 0 fails, e.g. at
+/// a zero speed where T̂ is singular) is replaced by the first of passing/10, passing/100, …
+/// (12 decades) that fails; `found` is false when none does. (Convergence need not be
+/// monotone in w_eff: this is the threshold between the two ends.) Throws InputError when
+/// `passing` fails or a given positive `failing` passes.
+EffortWeightThreshold SmallestConvergentEffortWeight(
+    const std::vector<Config2SynchronousLoop>& loops, double bound_degF, double step_degF,
+    double failing, double passing, double relative_tolerance = 1e-2);
+
+/// Config2SynchronousLoopAt at each speed [rad/s] of `speeds` on the model's plant under the
+/// imbalance.
+std::vector<Config2SynchronousLoop> Config2SynchronousLoops(const Config2TemperatureModel& model,
+                                                            const hinf::StateSpace& controller_si,
+                                                            const std::vector<double>& speeds_rad_s,
+                                                            const Config2Imbalance& imbalance);
 
 /// The transmission zeros of the control path u_SAVC → y of the loop at speed Ω (AB08ND on
 /// (A_cl, B_u,cl, C_y,cl, 0)) [1/s]: the plant's zeros and the controller's poles that its

@@ -200,32 +200,17 @@ bool RunSavc(RunContext& context, const parametric::Config2TemperatureModel& mod
         fail = std::max(fail, weights[w]);
       }
     }
-    std::vector<parametric::Config2SynchronousLoop> loops;
-    for (double w : speeds) {
-      loops.push_back(parametric::Config2SynchronousLoopAt(
-          model.PlantAt(w), k, parametric::Config2ImbalanceForce(model, in.options.imbalance, w)));
+    parametric::EffortWeightThreshold t;
+    try {
+      t = parametric::SmallestConvergentEffortWeight(
+          parametric::Config2SynchronousLoops(model, k, speeds, in.options.imbalance),
+          in.required_margin_degF, in.options.scan_step_degF, fail, pass, 1e-2);
+    } catch (const InputError& e) {
+      threshold = {{"message", e.what()}};
     }
-    auto all = [&](double w) {
-      for (const auto& l : loops) {
-        if (!parametric::SavcConvergesOver(l, w, in.required_margin_degF,
-                                           in.options.scan_step_degF)) {
-          return false;
-        }
-      }
-      return true;
-    };
-    if (fail == 0.0) {  // a positive failing end below the passing weight
-      fail = pass;
-      for (int i = 0; i < 12 && fail > 0; ++i) {
-        fail /= 10;
-        if (!all(fail)) break;
-      }
-    }
-    if (fail > 0 && fail < pass && !all(fail)) {
-      const double star = parametric::SmallestConvergentEffortWeight(
-          loops, in.required_margin_degF, in.options.scan_step_degF, fail, pass, 1e-2);
-      threshold = {{"effort_weight_m2_A2", star},
-                   {"bracket_m2_A2", {fail, pass}},
+    if (t.found) {
+      threshold = {{"effort_weight_m2_A2", t.weight},
+                   {"bracket_m2_A2", {t.bracket_lower, pass}},
                    {"relative_tolerance", 1e-2},
                    {"method",
                     "bisection in log w_eff; convergence on the LFT at every grid speed, "

@@ -14,3 +14,4 @@ design_test(study_sharded_studies SOURCES sharded_studies_test.cc DEPS design::s
 design_test(study_key_recorder SOURCES key_recorder_test.cc DEPS design::study)
 design_test(study_configuration_one SOURCES configuration_one_test.cc DEPS design::study design::robust)
 design_test(study_output_units SOURCES output_units_test.cc DEPS design::study)
+design_test(study_progress_notes SOURCES progress_notes_test.cc DEPS design::study)

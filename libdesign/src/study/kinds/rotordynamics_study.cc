@@ -113,10 +113,28 @@ class RotordynamicsStudy final : public PreparedStudy {
                                   {"nodes", model.nodes().size()},
                                   {"segments", driveline_.segment_names}};
     if (!amb_note_.empty()) context.results()["model"]["ambs"] = amb_note_;
-    if (modes_.enabled) Modes(context, model);
-    if (campbell_.enabled) Campbell(context, model);
-    if (unbalance_.enabled) Unbalance(context, model);
-    if (statics_.present) Statics(context, model);
+    // Each analysis runs as one library call: its start is announced, so that a long one
+    // (hundreds of speeds on a fine mesh) does not leave the terminal silent.
+    const std::string size = " (" + std::to_string(model.num_dofs()) + " DOFs)";
+    if (modes_.enabled) {
+      context.progress().Note("modes: undamped and damped modes" + size);
+      Modes(context, model);
+    }
+    if (campbell_.enabled) {
+      context.progress().Note(
+          "Campbell diagram: " + std::to_string(campbell_.speeds.size()) + " speeds on " +
+          std::to_string(context.options().parallelism.num_threads) + " threads" + size);
+      Campbell(context, model);
+    }
+    if (unbalance_.enabled) {
+      context.progress().Note("unbalance response: " + std::to_string(unbalance_.speeds.size()) +
+                              " speeds" + size);
+      Unbalance(context, model);
+    }
+    if (statics_.present) {
+      context.progress().Note("static equilibrium and influence coefficients" + size);
+      Statics(context, model);
+    }
     return {StudyStatus::Code::kComplete, "rotordynamic analyses done"};
   }
 

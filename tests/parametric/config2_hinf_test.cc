@@ -18,6 +18,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "config2_model_fixture.h"
 #include "design/parametric/evaluators.h"
 #include "design/study/amb_input.h"
 
@@ -32,17 +33,8 @@ constexpr double kDeltaK = -0.0625e-2, kDeltaC = 0.125e-2;
 constexpr double kDifferenceTolerance = 1e-8;  // relative to ‖A_T‖ (rounding of the FE builds)
 constexpr double kLawTolerance = 1e-8;         // relative to ‖δT A_T‖
 
-std::string Src(const std::string& rel) { return std::string(DESIGN_SOURCE_DIR) + "/" + rel; }
-
-const Config2TemperatureModel& Model() {
-  static const Config2TemperatureModel model = [] {
-    const study::StudyInput in =
-        study::StudyInput::Load(Src("studies/drivelines/fmc_config2.toml"));
-    const study::AmbDrivelineInput d = study::ReadAmbDriveline(in.Root().Subtable("driveline"));
-    return Config2TemperatureModel(d.driveline.baseline);
-  }();
-  return model;
-}
+using testing::Model;
+using testing::Src;
 
 TEST(Config2Plant, TwentyStatesOfTenLateralModesAndSixAmbAxes) {
   const Config2TemperatureModel& m = Model();

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "config2_model_fixture.h"
 #include "design/hinf/zeros.h"
 #include "design/parametric/config2_hinf.h"
 #include "design/parametric/evaluators.h"
@@ -33,17 +34,8 @@ constexpr double kRpm = 2 * M_PI / 60;
 constexpr double kDesignSpeed = 4815 * kRpm;
 constexpr double kSolveTolerance = 1e-9;  // relative, two dense solves of a 40-state loop
 
-std::string Src(const std::string& rel) { return std::string(DESIGN_SOURCE_DIR) + "/" + rel; }
-
-const Config2TemperatureModel& Model() {
-  static const Config2TemperatureModel model = [] {
-    const study::StudyInput in =
-        study::StudyInput::Load(Src("studies/drivelines/fmc_config2.toml"));
-    const study::AmbDrivelineInput d = study::ReadAmbDriveline(in.Root().Subtable("driveline"));
-    return Config2TemperatureModel(d.driveline.baseline);
-  }();
-  return model;
-}
+using testing::Model;
+using testing::Src;
 
 const hinf::StateSpace& Controller() {
   static const hinf::StateSpace k = [] {

@@ -5,6 +5,7 @@
 
 #include "design/core/error.h"
 #include "design/hinf/norm.h"
+#include "margin_search.h"
 
 namespace design::parametric {
 namespace {
@@ -39,29 +40,9 @@ double DirectAbscissaOrNan(const Config2TemperatureModel& model, const Config2Pl
 // (EvaluateShaftMaterial refuses δT that make E, G or ξ non-positive).
 double DirectMargin(const Config2TemperatureModel& model, const Config2Plant& plant,
                     const hinf::StateSpace& k, double sign, double start) {
-  try {
-    double in = 0.0, out = kInf;
-    double d = start;
-    for (int step = 0; step < 200; ++step) {
-      if (DirectAbscissa(model, plant, k, sign * d) < 0) {
-        in = d;
-        if (out < kInf) break;
-        d *= 1.02;
-      } else {
-        out = d;
-        if (in > 0) break;
-        d /= 1.02;
-      }
-    }
-    if (!(in > 0) || out == kInf) return kInf;
-    while ((out - in) > 1e-7 * in) {
-      const double mid = 0.5 * (in + out);
-      (DirectAbscissa(model, plant, k, sign * mid) < 0 ? in : out) = mid;
-    }
-    return out;
-  } catch (const InputError&) {
-    return kInf;
-  }
+  return internal::MarginNear(
+      [&](double d) { return DirectAbscissa(model, plant, k, sign * d) < 0; }, start,
+      internal::MarginSearch{1.02, 200, 1e-7});
 }
 
 }  // namespace

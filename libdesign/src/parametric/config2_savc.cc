@@ -9,6 +9,7 @@
 #include "design/hinf/zeros.h"
 #include "design/model/static_load.h"
 #include "design/parametric/config2_hinf.h"
+#include "margin_search.h"
 
 namespace design::parametric {
 namespace {
@@ -268,28 +269,8 @@ double FirstCrossing(const Rho& rho, double sign, double end, double step, doubl
 // bisected to 0.1 offset; +∞ when not bracketed in 60 steps (or the law refuses δT).
 template <class Rho>
 double CrossingNear(const Rho& rho, double sign, double start, double offset) {
-  try {
-    double in = 0.0, out = kInf, d = start;
-    for (int k = 0; k < 60; ++k) {
-      if (rho(sign * d) < 1) {
-        in = d;
-        if (out < kInf) break;
-        d *= 1.01;
-      } else {
-        out = d;
-        if (in > 0) break;
-        d /= 1.01;
-      }
-    }
-    if (!(in > 0) || out == kInf) return kInf;
-    while (out - in > 0.1 * offset * in) {
-      const double mid = 0.5 * (in + out);
-      (rho(sign * mid) < 1 ? in : out) = mid;
-    }
-    return out;
-  } catch (const InputError&) {
-    return kInf;
-  }
+  return internal::MarginNear([&](double d) { return rho(sign * d) < 1; }, start,
+                              internal::MarginSearch{1.01, 60, 0.1 * offset});
 }
 
 }  // namespace

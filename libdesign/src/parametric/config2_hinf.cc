@@ -70,6 +70,20 @@ hinf::GeneralizedPlant Config2GeneralizedPlant(const Config2Plant& plant,
                                     Eigen::MatrixXd::Zero(ny, nu));
 }
 
+hinf::StateSpace Config2TemperatureChannel(const Config2Plant& plant,
+                                           const Eigen::MatrixXd& closed_loop,
+                                           int controller_states) {
+  const int n = plant.num_states(), r = static_cast<int>(plant.B_p.cols());
+  hinf::StateSpace gqp;
+  gqp.A = closed_loop;
+  gqp.B = Eigen::MatrixXd::Zero(n + controller_states, r);
+  gqp.B.topRows(n) = plant.B_p;
+  gqp.C = Eigen::MatrixXd::Zero(r, n + controller_states);
+  gqp.C.leftCols(n) = plant.C_q;
+  gqp.D = Eigen::MatrixXd::Zero(r, r);
+  return gqp;
+}
+
 Eigen::MatrixXd Config2ClosedLoopMatrix(const Config2Plant& plant, const Eigen::MatrixXd& a,
                                         const hinf::StateSpace& k) {
   const int n = plant.num_states(), nk = k.num_states();
@@ -99,14 +113,8 @@ Config2Margins EvaluateConfig2Margins(const Config2TemperatureModel& model, doub
                 std::to_string(m.nominal_spectral_abscissa) + " 1/s): no margin";
     return m;
   }
-  const int n = plant.num_states(), nk = k.num_states(), r = static_cast<int>(plant.B_p.cols());
-  hinf::StateSpace gqp;
-  gqp.A = acl;
-  gqp.B = Eigen::MatrixXd::Zero(n + nk, r);
-  gqp.B.topRows(n) = plant.B_p;
-  gqp.C = Eigen::MatrixXd::Zero(r, n + nk);
-  gqp.C.leftCols(n) = plant.C_q;
-  gqp.D = Eigen::MatrixXd::Zero(r, r);
+  const int n = plant.num_states(), nk = k.num_states();
+  const hinf::StateSpace gqp = Config2TemperatureChannel(plant, acl, nk);
   const hinf::HinfNormResult norm = hinf::HinfNorm(gqp);
   const hinf::HinfNormResult check = hinf::HinfNormByHamiltonianBisection(gqp);
   m.gqp_norm = norm.norm;

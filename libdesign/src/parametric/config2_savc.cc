@@ -288,17 +288,8 @@ Config2SavcPoint EvaluateConfig2Savc(const Config2TemperatureModel& model, doubl
   pt.nominal_abscissa_per_s = hinf::SpectralAbscissa(acl);
   pt.nominal_stable = pt.nominal_abscissa_per_s < 0;
   if (!pt.nominal_stable) return pt;
-  {
-    const int n = plant.num_states(), nk = k.num_states(), r = static_cast<int>(plant.B_p.cols());
-    hinf::StateSpace gqp;
-    gqp.A = acl;
-    gqp.B = Eigen::MatrixXd::Zero(n + nk, r);
-    gqp.B.topRows(n) = plant.B_p;
-    gqp.C = Eigen::MatrixXd::Zero(r, n + nk);
-    gqp.C.leftCols(n) = plant.C_q;
-    gqp.D = Eigen::MatrixXd::Zero(r, r);
-    pt.stability_bound_degF = 1.0 / hinf::HinfNorm(gqp).norm;
-  }
+  pt.stability_bound_degF =
+      1.0 / hinf::HinfNorm(Config2TemperatureChannel(plant, acl, k.num_states())).norm;
   const Eigen::VectorXcd force = Config2ImbalanceForce(model, options.imbalance, speed_rad_s);
   const Config2SynchronousLoop loop = Config2SynchronousLoopAt(plant, k, force);
   const Eigen::MatrixXcd& th = loop.nominal.T_yu;

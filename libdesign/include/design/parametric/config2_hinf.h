@@ -127,6 +127,13 @@ hinf::GeneralizedPlant Config2GeneralizedPlant(const Config2Plant& plant,
 Eigen::MatrixXd Config2ClosedLoopMatrix(const Config2Plant& plant, const Eigen::MatrixXd& a,
                                         const hinf::StateSpace& controller_si);
 
+/// The closed loop's temperature channel G_qp (p → q: B_p into the plant's states, C_q out of
+/// them) with closed-loop state matrix `closed_loop` (plant states first, then `controller_states`
+/// controller states): the system whose H∞ norm gives δT_stab = 1/‖G_qp‖∞.
+hinf::StateSpace Config2TemperatureChannel(const Config2Plant& plant,
+                                           const Eigen::MatrixXd& closed_loop,
+                                           int controller_states);
+
 /// Synthesises the controller at speed Ω [rad/s] and evaluates its margins. Throws InputError
 /// on invalid options; a failed synthesis is reported in `synthesis`.
 Config2HinfDesign DesignConfig2Hinf(const Config2TemperatureModel& model, double speed_rad_s,

@@ -83,13 +83,32 @@ class StudyTest(unittest.TestCase):
     def test_ctrl_c_stops_a_run_and_keeps_the_journals(self):
         # As SIGINT stops `design run`: the sweep stops at its next point, the journal is kept
         # (finish with resume=True), and Python sees KeyboardInterrupt.
+        # The signal is sent once the first sweep has journalled a point (not after a fixed
+        # delay, which an idle machine used to beat: the study finished first and the late
+        # signal hit the next test).
         out = os.path.join(temp_dir(self), "out")
-        timer = threading.Timer(1.5, os.kill, (os.getpid(), signal.SIGINT))
+        stop = threading.Event()
+
+        def interrupt_once_journalled():
+            while not stop.is_set():
+                try:
+                    names = [n for n in os.listdir(out) if n.startswith("journal-")]
+                    if any(os.path.getsize(os.path.join(out, n)) > 0 for n in names):
+                        os.kill(os.getpid(), signal.SIGINT)
+                        return
+                except OSError:
+                    pass
+                time.sleep(0.005)
+
+        watcher = threading.Thread(target=interrupt_once_journalled)
         start = time.monotonic()
-        timer.start()
-        with self.assertRaises(KeyboardInterrupt):
-            design.run_study(study("robust", "smoke.toml"), out)
-        timer.join()
+        watcher.start()
+        try:
+            with self.assertRaises(KeyboardInterrupt):
+                design.run_study(study("robust", "smoke.toml"), out)
+        finally:
+            stop.set()
+            watcher.join()
         self.assertLess(time.monotonic() - start, 6.0)
         self.assertFalse(os.path.exists(os.path.join(out, "results.json")))
         self.assertTrue(any(n.startswith("journal-") for n in os.listdir(out)))

@@ -7,6 +7,10 @@
 //   design keys [KIND] [--studies DIR]
 //   design merge STUDY.toml SHARD_DIR... --out DIR
 //
+// Under an MPI launcher (`mpirun -n N design run ...`, srun) `design run` finds the launcher
+// in its environment and runs the study on all N processes: every sweep's points are shared
+// out dynamically, rank 0 writes the output folder. No flag: the launcher is the switch.
+//
 // Exit codes: 0 done, 1 bad input (the message names file, line, key and what is allowed),
 // 2 command-line error, 3 interrupted or partial (journals are kept; finish with --resume or
 // merge), 4 internal or I/O failure.
@@ -20,10 +24,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <thread>
 
 #include "design/core/version.h"
+#include "design/parallel/process_group.h"
 #include "design/study/runner.h"
 #include "terminal_progress.h"
 
@@ -212,9 +218,46 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, OnInterrupt);
   WatchForInterrupt();
 
+  // Started by an MPI launcher: `run` joins the job; the other commands run in one process.
+  const int launched = design::parallel::LaunchedProcesses();
+  std::unique_ptr<design::parallel::ProcessGroup> world;
+  if (launched > 1) {
+    if (!app.got_subcommand("run")) {
+      std::cerr << "design: only `design run` runs on several processes; start the other "
+                   "commands without mpirun\n";
+      return 2;
+    }
+    std::string error;
+    world = design::parallel::OpenMpiWorld(&argc, &argv, &error);
+    if (!world) {
+      std::cerr << "design: started by an MPI launcher with " << launched << " processes, but "
+                << error << "\n";
+      return 2;
+    }
+  }
+  const bool root = !world || world->rank() == 0;
+  // The ranks other than 0 compute in silence: rank 0 reports progress and results.
   const design::study::StudyRegistry registry = design::study::BuiltinStudies();
   design::cli::TerminalProgress terminal(stderr);
-  SweepAwareProgress progress(&terminal);
+  design::study::SilentProgress silent;
+  SweepAwareProgress progress(root ? static_cast<design::study::ProgressSink*>(&terminal)
+                                   : &silent);
+  // A failure on one rank must end the whole job: the others would wait for it forever. Rank 0
+  // reports; another rank reports what rank 0 cannot know (anything but an input error, which
+  // every rank meets alike), and waits a moment so that rank 0's message comes out first.
+  auto fail = [&](int code, const std::string& message, bool input_error) {
+    if (root) {
+      std::cerr << message << "\n";
+    } else if (!input_error) {
+      std::cerr << "design (rank " << world->rank() << "): " << message << "\n";
+    }
+    if (world && world->size() > 1) {
+      std::cerr.flush();
+      if (!root) std::this_thread::sleep_for(std::chrono::seconds(1));
+      world->Abort(code);
+    }
+    return code;
+  };
   try {
     if (app.got_subcommand("list")) {
       for (const auto* kind : registry.kinds()) {
@@ -265,6 +308,7 @@ int main(int argc, char** argv) {
     options.resume = resume;
     options.plots.enabled = !no_plots;
     options.plots.vector_format = plot_format;
+    options.processes = world.get();
     if (!ParseShard(shard, &options.shard_index, &options.shard_count)) {
       std::cerr << "design: --shard " << shard << ": expected i/N with 0 <= i < N\n";
       return 2;
@@ -276,17 +320,19 @@ int main(int argc, char** argv) {
       report = design::study::RunStudyFile(registry, study_file, options, progress, &g_interrupted);
     }
     if (report.status.code != design::study::StudyStatus::Code::kComplete) {
-      std::cerr << "design: " << report.status.message << "\n";
+      if (root) std::cerr << "design: " << report.status.message << "\n";
       return 3;
     }
-    std::cerr << "design: " << report.status.message << "; results in " << report.results_json
-              << " (" << report.wall_time_s << " s)\n";
+    if (root) {
+      std::cerr << "design: " << report.status.message << "; results in " << report.results_json
+                << " (" << report.wall_time_s << " s";
+      if (world) std::cerr << ", " << world->size() << " processes";
+      std::cerr << ")\n";
+    }
     return 0;
   } catch (const design::InputError& e) {
-    std::cerr << e.what() << "\n";
-    return 1;
+    return fail(1, e.what(), true);
   } catch (const std::exception& e) {
-    std::cerr << "design: failed: " << e.what() << "\n";
-    return 4;
+    return fail(4, std::string("design: failed: ") + e.what(), false);
   }
 }

@@ -1,1 +1,2 @@
 design_test(parallel_distributed_for SOURCES distributed_for_test.cc DEPS design::parallel)
+design_test(parallel_distributed_sweep SOURCES distributed_sweep_test.cc DEPS design::study)

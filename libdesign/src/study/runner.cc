@@ -1,6 +1,7 @@
 #include "design/study/runner.h"
 
 #include <fcntl.h>
+#include <stdlib.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -17,6 +18,7 @@
 
 #include "design/core/version.h"
 #include "design/study/sweep.h"
+#include "replicated.h"
 
 namespace design::study {
 
@@ -215,16 +217,61 @@ std::unique_ptr<FolderLock> PrepareOutputFolder(const RunOptions& options,
   return lock;
 }
 
+// A private output folder for a rank other than 0: it runs the whole study like rank 0 (so it
+// reaches every sweep with the same input) but what it writes is thrown away. Node-local
+// (TMPDIR), so that ranks on other nodes need no view of the output folder.
+class ScratchFolder {
+ public:
+  explicit ScratchFolder(int rank) {
+    std::string templ =
+        (fs::temp_directory_path() / ("design-rank" + std::to_string(rank) + "-XXXXXX")).string();
+    if (::mkdtemp(templ.data()) == nullptr) {
+      throw std::runtime_error("cannot create a scratch folder " + templ + ": " +
+                               std::strerror(errno));
+    }
+    path_ = templ;
+  }
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  ~ScratchFolder() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 RunReport RunValidated(ValidatedStudy& study, const RunOptions& options, ProgressSink& progress,
                        const std::atomic<bool>* cancel, bool locked = false) {
   std::string error;
   DESIGN_THROW_UNLESS(options.IsValid(&error), error);
+  parallel::ProcessGroup* group =
+      options.processes != nullptr && options.processes->size() > 1 ? options.processes : nullptr;
+  const bool root = group == nullptr || group->rank() == 0;
+  DESIGN_THROW_UNLESS(group == nullptr || !options.no_compute,
+                      "merge runs in one process: start `design merge` without mpirun");
+  // Rank 0 checks and locks the output folder; every rank learns whether it may go on.
   std::unique_ptr<FolderLock> lock;
-  if (!locked) lock = PrepareOutputFolder(options, study.input.Hash());
+  internal::OnRootForAll(group, [&]() -> std::string {
+    if (!locked) lock = PrepareOutputFolder(options, study.input.Hash());
+    return {};
+  });
+  std::unique_ptr<ScratchFolder> scratch;
+  RunOptions used = options;
+  if (!root) {
+    scratch = std::make_unique<ScratchFolder>(group->rank());
+    used.output_dir = scratch->path();
+    used.plots.enabled = false;
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  RunContext context(options, study.input.Hash(), &progress, cancel);
+  RunContext context(used, study.input.Hash(), &progress, cancel);
   RunReport report;
   report.status = study.prepared->Run(context);
+  // Every rank ran the same sweeps, or one of them ends the job saying where they diverged.
+  if (group) internal::AgreeOnStep(*group, "end of study");
+  if (!root) return report;
   if (report.status.code == StudyStatus::Code::kComplete) {
     report.plots = RenderPlots(context.output(), options.plots);
     if (!report.plots.rendered) progress.Note(report.plots.message);
@@ -244,6 +291,8 @@ RunReport RunValidated(ValidatedStudy& study, const RunOptions& options, Progres
                 {"inputs_hash", study.input.Hash()}};
   j["inputs"] = {{"as_given", study.input.AsGiven()}, {"si", study.input.AsSI()}};
   j["run"] = {{"threads", options.parallelism.num_threads},
+              {"processes", group ? group->size() : 1},
+              {"schedule", context.schedule()},
               {"resumed", options.resume},
               {"merged", options.no_compute},
               {"finished_utc", UtcNow()},

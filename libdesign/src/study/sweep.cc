@@ -2,8 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -15,7 +18,9 @@
 #include <stdexcept>
 
 #include "design/core/error.h"
+#include "design/parallel/distributed_for.h"
 #include "design/parallel/executor.h"
+#include "replicated.h"
 
 namespace design::study {
 
@@ -180,46 +185,52 @@ std::string LineOf(std::size_t index, const std::vector<double>& v) {
 
 }  // namespace
 
+namespace {
+
+// Bytes of the finished sweep rank 0 sends to the other ranks: the counts, then (complete
+// only) every point's outputs in index order, doubles bit for bit.
+void PutU64(std::string* s, std::uint64_t v) { s->append(reinterpret_cast<const char*>(&v), 8); }
+void PutF64(std::string* s, double v) { s->append(reinterpret_cast<const char*>(&v), 8); }
+template <typename T>
+T GetPod(const std::string& s, std::size_t* pos) {
+  DESIGN_DEMAND(*pos + sizeof(T) <= s.size());
+  T v;
+  std::memcpy(&v, s.data() + *pos, sizeof(T));
+  *pos += sizeof(T);
+  return v;
+}
+
+}  // namespace
+
 SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
                      const std::function<ErasedWorkspace()>& make_workspace,
                      const PointFunction& point_function) {
   const RunOptions& opt = context.options();
+  parallel::ProcessGroup* group =
+      opt.processes != nullptr && opt.processes->size() > 1 ? opt.processes : nullptr;
+  const bool root = group == nullptr || group->rank() == 0;
   const std::string path = context.output().File("journal-" + spec.name + ".jsonl");
   const std::size_t n = spec.grid.size();
+  const std::size_t num_columns = spec.output_columns.size();
   JournalHeader header{spec.name, context.study_hash(), n, spec.output_columns};
-
-  JournalContents journal = ReadJournal(path);
-  if (journal.exists) {
-    if (!opt.resume) {
-      throw InputError(path + " exists: run with --resume to continue it, or choose another --out");
-    }
-    CheckHeader(journal, header, path);
-    fs::resize_file(path, journal.good_bytes);  // drop a torn last line before appending
-  } else {
-    journal.rows.clear();
+  if (group) {
+    std::string step = "sweep " + spec.name + " of " + std::to_string(n) + " points:";
+    for (const auto& c : spec.output_columns) step += " " + c;
+    internal::AgreeOnStep(*group, step);
   }
 
-  SweepResult result;
-  // Points this run is responsible for and still has to compute.
+  // Rank 0 (or the one process) owns the journal: it reads what is saved, decides what is left
+  // to compute, and appends every result. The other ranks only compute what it hands out.
+  JournalContents journal;
   std::vector<std::size_t> todo;
   std::size_t mine = 0;
-  const std::size_t shard_count =
-      spec.whole_in_every_shard ? 1 : static_cast<std::size_t>(opt.shard_count);
-  const std::size_t shard_index = spec.whole_in_every_shard ? 0 : opt.shard_index;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i % shard_count != shard_index) continue;
-    ++mine;
-    if (!journal.rows.count(i)) todo.push_back(i);
-  }
-  result.recovered = journal.rows.size();
-
-  if (!todo.empty() && opt.no_compute) {
-    throw InputError("sweep " + spec.name + ": " + std::to_string(todo.size()) + " of " +
-                     std::to_string(n) + " points are missing from the merged journals " +
-                     "(is a shard missing?)");
-  }
-
   std::FILE* f = nullptr;
+  struct FileCloser {
+    std::FILE*& f;
+    ~FileCloser() {
+      if (f) std::fclose(f);
+    }
+  } closer{f};
   // Every journal write is checked: a full disk stops the sweep at once (the exception ends the
   // parallel loop and the program exits 4) instead of computing on with nothing saved. What
   // was written stays resumable: a torn last line is dropped on --resume.
@@ -233,52 +244,150 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
                                "with --resume");
     }
   };
-  struct FileCloser {
-    std::FILE*& f;
-    ~FileCloser() {
-      if (f) std::fclose(f);
+  internal::OnRootForAll(group, [&]() -> std::string {
+    journal = ReadJournal(path);
+    if (journal.exists) {
+      if (!opt.resume) {
+        throw InputError(path +
+                         " exists: run with --resume to continue it, or choose another --out");
+      }
+      CheckHeader(journal, header, path);
+      fs::resize_file(path, journal.good_bytes);  // drop a torn last line before appending
+    } else {
+      journal.rows.clear();
     }
-  } closer{f};
-  if (!todo.empty()) {
-    f = std::fopen(path.c_str(), journal.exists ? "ab" : "wb");
-    if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-    if (!journal.exists) write(HeaderJson(header).dump() + "\n");
-  }
+    // Points this run is responsible for and still has to compute.
+    const std::size_t shard_count =
+        spec.whole_in_every_shard ? 1 : static_cast<std::size_t>(opt.shard_count);
+    const std::size_t shard_index = spec.whole_in_every_shard ? 0 : opt.shard_index;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i % shard_count != shard_index) continue;
+      ++mine;
+      if (!journal.rows.count(i)) todo.push_back(i);
+    }
+    if (!todo.empty() && opt.no_compute) {
+      throw InputError("sweep " + spec.name + ": " + std::to_string(todo.size()) + " of " +
+                       std::to_string(n) + " points are missing from the merged journals " +
+                       "(is a shard missing?)");
+    }
+    if (spec.relative_cost) {
+      // Largest cost first, ties (and a NaN cost, read as the least) in index order.
+      std::vector<double> cost(n, -HUGE_VAL);
+      for (std::size_t i : todo) {
+        const double c = spec.relative_cost(spec.grid.Point(i), i);
+        cost[i] = std::isnan(c) ? -HUGE_VAL : c;
+      }
+      std::stable_sort(todo.begin(), todo.end(),
+                       [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    }
+    if (!todo.empty()) {
+      f = std::fopen(path.c_str(), journal.exists ? "ab" : "wb");
+      if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+      if (!journal.exists) write(HeaderJson(header).dump() + "\n");
+    }
+    return {};
+  });
 
+  SweepResult result;
+  result.recovered = journal.rows.size();
   std::mutex mutex;  // guards the journal file, the in-memory rows and progress
   std::size_t done_mine = mine - todo.size();
-  context.progress().Start(spec.name, mine, done_mine);
-  const parallel::ParallelForSummary summary = parallel::ParallelFor<ErasedWorkspace>(
-      opt.parallelism, todo.size(), make_workspace,
-      [&](std::size_t k, ErasedWorkspace& ws) {
-        const std::size_t index = todo[k];
-        std::vector<double> out = point_function(spec.grid.Point(index), index, ws.get());
-        DESIGN_DEMAND(out.size() == spec.output_columns.size());
-        const std::string line = LineOf(index, out);
-        std::lock_guard<std::mutex> lock(mutex);
-        // Written and flushed to the kernel before the point counts as done: a kill -9 after
-        // this loses nothing.
-        write(line);
-        journal.rows.emplace(index, std::move(out));
-        context.progress().Update(++done_mine);
-      },
-      context.cancel());
-  context.progress().Finish();
-  if (f) {
-    const bool synced = ::fsync(fileno(f)) == 0 || errno == EINVAL;  // EINVAL: no fsync (pipe)
-    const int e = errno;
-    const bool closed = std::fclose(f) == 0;
-    f = nullptr;
-    if (!synced || !closed) {
-      throw std::runtime_error("cannot write journal " + path + ": " + std::strerror(e));
+  // A finished point: written and flushed to the kernel before it counts as done (a kill -9
+  // after this loses nothing). Called with `mutex` held, or on rank 0's talking thread.
+  auto record = [&](std::size_t index, std::vector<double>&& out) {
+    DESIGN_DEMAND(out.size() == num_columns);
+    write(LineOf(index, out));
+    journal.rows.emplace(index, std::move(out));
+    context.progress().Update(++done_mine);
+  };
+  const int threads = std::max(1, opt.parallelism.num_threads);
+  std::vector<ErasedWorkspace> workspaces;
+  workspaces.reserve(static_cast<std::size_t>(threads));
+  for (int t = 0; t < threads; ++t) workspaces.emplace_back(nullptr, [](void*) {});
+  auto compute = [&](std::size_t index, int thread) {
+    ErasedWorkspace& ws = workspaces[static_cast<std::size_t>(thread)];
+    if (!ws) ws = make_workspace();
+    return point_function(spec.grid.Point(index), index, ws.get());
+  };
+
+  if (root) context.progress().Start(spec.name, mine, done_mine);
+  const auto t0 = std::chrono::steady_clock::now();
+  nlohmann::json schedule{
+      {"sweep", spec.name}, {"ranks", group ? group->size() : 1}, {"threads_per_rank", threads}};
+  if (group == nullptr) {
+    std::vector<double> busy(static_cast<std::size_t>(threads), 0.0);
+    const parallel::ParallelForSummary summary = parallel::ParallelForIndex(
+        opt.parallelism, todo.size(),
+        [&](std::size_t k, int thread) {
+          const auto start = std::chrono::steady_clock::now();
+          std::vector<double> out = compute(todo[k], thread);
+          busy[static_cast<std::size_t>(thread)] +=
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          std::lock_guard<std::mutex> lock(mutex);
+          record(todo[k], std::move(out));
+        },
+        context.cancel());
+    result.computed = summary.completed;
+    result.cancelled = summary.cancelled;
+    schedule["busy_s_per_thread"] = busy;
+  } else {
+    const parallel::DistributedForSummary summary =
+        parallel::DistributedFor(*group, opt.parallelism, todo, compute, record, context.cancel());
+    result.computed = summary.completed;
+    result.cancelled = summary.cancelled;
+    schedule["busy_s"] = summary.busy_s;
+    schedule["points"] = summary.points;
+    schedule["chunks"] = summary.chunks;
+  }
+  if (root) context.progress().Finish();
+  schedule["computed"] = result.computed;
+  schedule["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // Rank 0 closes the journal and tells every rank how the sweep ended, with the whole table
+  // when it is complete: every rank then goes on with the same input.
+  const std::string outcome = internal::OnRootForAll(group, [&]() -> std::string {
+    if (f) {
+      const bool synced = ::fsync(fileno(f)) == 0 || errno == EINVAL;  // EINVAL: no fsync (pipe)
+      const int e = errno;
+      const bool closed = std::fclose(f) == 0;
+      f = nullptr;
+      if (!synced || !closed) {
+        throw std::runtime_error("cannot write journal " + path + ": " + std::strerror(e));
+      }
+    }
+    bool complete = journal.rows.size() >= n;
+    for (std::size_t i = 0; complete && i < n; ++i) {
+      if (!journal.rows.count(i)) complete = false;
+    }
+    std::string bytes;
+    if (group == nullptr) {
+      result.complete = complete;
+      return bytes;
+    }
+    PutU64(&bytes, complete ? 1 : 0);
+    PutU64(&bytes, result.cancelled ? 1 : 0);
+    PutU64(&bytes, result.computed);
+    PutU64(&bytes, result.recovered);
+    for (std::size_t i = 0; complete && i < n; ++i) {
+      for (double v : journal.rows.at(i)) PutF64(&bytes, v);
+    }
+    return bytes;
+  });
+  if (group) {
+    std::size_t pos = 0;
+    result.complete = GetPod<std::uint64_t>(outcome, &pos) != 0;
+    result.cancelled = GetPod<std::uint64_t>(outcome, &pos) != 0;
+    result.computed = GetPod<std::uint64_t>(outcome, &pos);
+    result.recovered = GetPod<std::uint64_t>(outcome, &pos);
+    if (!root && result.complete) {
+      for (std::size_t i = 0; i < n; ++i) {
+        std::vector<double> v(num_columns);
+        for (double& x : v) x = GetPod<double>(outcome, &pos);
+        journal.rows.emplace(i, std::move(v));
+      }
     }
   }
-  result.computed = summary.completed;
-  result.cancelled = summary.cancelled;
-  result.complete = journal.rows.size() >= n;
-  for (std::size_t i = 0; result.complete && i < n; ++i) {
-    if (!journal.rows.count(i)) result.complete = false;
-  }
+  if (result.computed > 0 && root) context.schedule().push_back(schedule);
   if (!result.complete) return result;
 
   for (const auto& a : spec.grid.axes()) result.table.columns.push_back(a.name);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "design/parallel/executor.h"
+#include "design/parallel/process_group.h"
 #include "design/study/output.h"
 #include "design/study/progress.h"
 
@@ -26,6 +27,11 @@ struct RunOptions {
   /// Compute nothing: every grid point must already be in the journals (used by `merge`).
   bool no_compute{false};
   PlotOptions plots{};
+  /// The processes of an MPI job that run this study together (not owned; opened once by the
+  /// program, design/parallel/process_group.h). Null, or a group of one: this process alone.
+  /// Every rank runs the whole study; its sweeps are shared out point by point (sweep.h) and
+  /// only rank 0 writes the output folder.
+  parallel::ProcessGroup* processes{nullptr};
 
   bool IsValid(std::string* error) const;
 };
@@ -54,6 +60,11 @@ class RunContext {
   void Warn(const std::string& code, const std::string& message);
   /// The warnings so far (an array, empty if none).
   const nlohmann::json& warnings() const { return warnings_; }
+  /// How each sweep's points were shared out: one {sweep, computed, ranks, threads, busy_s[],
+  /// points[], chunks[]} per sweep that computed something, for the "run" part of results.json
+  /// (timings, so never in the result tables).
+  nlohmann::json& schedule() { return schedule_; }
+  const nlohmann::json& schedule() const { return schedule_; }
 
  private:
   RunOptions options_;
@@ -63,6 +74,7 @@ class RunContext {
   const std::atomic<bool>* cancel_;
   nlohmann::json results_ = nlohmann::json::object();
   nlohmann::json warnings_ = nlohmann::json::array();
+  nlohmann::json schedule_ = nlohmann::json::array();
 };
 
 }  // namespace design::study

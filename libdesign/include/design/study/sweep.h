@@ -7,6 +7,12 @@
 //    (the workspace is scratch), and the final table is ordered by grid index;
 //  - an interrupted run (Ctrl-C, kill -9) loses at most the points in flight; `--resume`
 //    recomputes nothing already in the journal (a torn last line is discarded);
+//  - under MPI (RunOptions::processes, a group of N ranks) every rank runs the study and calls
+//    the same sweeps; rank 0 hands out chunks of the points still to compute (largest cost
+//    first where the sweep has a cost model) to whichever rank asks, writes every result to
+//    the one journal as it arrives, and sends the finished table to every rank, so each goes
+//    on with the same input. Results are byte-identical to a one-thread run for any N and
+//    thread count; a killed rank kills the job, and --resume recomputes only missing points;
 //  - `--shard i/N` computes the points with index % N == i of every sweep (all points of a
 //    sweep marked whole_in_every_shard); `design merge` joins the shard journals and finishes
 //    the study exactly as an unsharded run would.
@@ -65,6 +71,11 @@ struct SweepSpec {
   /// `--shard i/N` every shard then computes all of it, so that each shard can go on to its
   /// slice of the later sweep with the same input. Leave false for a sweep nothing else reads.
   bool whole_in_every_shard{false};
+  /// Relative cost of a point (any unit, larger = slower) from a cost model. Given, points are
+  /// computed largest cost first (ties in index order), so that the slowest points do not end
+  /// a run on one thread or rank while the others idle; empty: in index order. It changes the
+  /// order of computation only, never a result.
+  std::function<double(const std::vector<double>& point, std::size_t index)> relative_cost{};
 };
 
 /// Outcome of a sweep.

@@ -1,0 +1,222 @@
+// `mpirun --oversubscribe -n 3 design run` as a user runs it: the shipped multi-sweep smoke
+// studies give every output file of a one-thread run, byte for byte (journals: the same lines,
+// in completion order); a rank killed with SIGKILL fails the job, and `--resume` under mpirun
+// recomputes only the points the journals lack and again gives the one-thread files.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Program() { return std::string(DESIGN_BINARY_DIR) + "/studies/design"; }
+std::string Study(const std::string& name) {
+  return std::string(DESIGN_SOURCE_DIR) + "/studies/" + name;
+}
+// OpenMPI refuses to start as root unless told; containers and CI runners are often root.
+std::string MpiRunPrefix(int ranks) {
+  std::string env =
+      geteuid() == 0 ? "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " : "";
+  return env + DESIGN_MPIEXEC + " --oversubscribe -n " + std::to_string(ranks) + " ";
+}
+
+struct Outcome {
+  int exit_code{-1};
+  std::string output;
+};
+
+Outcome Shell(const std::string& cmd) {
+  Outcome o;
+  std::FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
+  const int status = pclose(p);
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream is(p, std::ios::binary);
+  std::stringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+std::multiset<std::string> LineSet(const fs::path& p) {
+  std::ifstream is(p);
+  std::multiset<std::string> lines;
+  for (std::string line; std::getline(is, line);) lines.insert(line);
+  return lines;
+}
+
+std::set<std::string> Files(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name != ".design.lock") names.insert(name);
+  }
+  return names;
+}
+
+// results.json without its "run" part (wall time, date, processes, schedule) and the output
+// folder's name (the two runs write to different folders).
+nlohmann::json ResultsWithoutRun(const fs::path& dir) {
+  nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "results.json"));
+  j.erase("run");
+  return j;
+}
+
+// Every file of `b` equals `a`'s: byte for byte, journals as the same lines (their order is the
+// order of completion, which no two parallel runs share), results.json but for its run part.
+void ExpectSameOutput(const fs::path& a, const fs::path& b) {
+  const std::set<std::string> files = Files(a);
+  EXPECT_EQ(Files(b), files);
+  for (const std::string& name : files) {
+    if (name.rfind("journal-", 0) == 0) {
+      EXPECT_EQ(LineSet(b / name), LineSet(a / name)) << name;
+    } else if (name == "results.json") {
+      EXPECT_EQ(ResultsWithoutRun(b).dump(1), ResultsWithoutRun(a).dump(1)) << name;
+    } else {
+      EXPECT_EQ(ReadFile(b / name), ReadFile(a / name)) << name;
+    }
+  }
+}
+
+class MpiRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(Program())) << Program();
+    dir_ = fs::temp_directory_path() /
+           ("design_mpi_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  // `study`: a shipped study ("robust/smoke.toml") or a file's full path.
+  std::string Run(const std::string& study, const std::string& out, int threads) const {
+    const std::string file = study[0] == '/' ? study : Study(study);
+    return Program() + " run " + file + " --no-plots --threads " + std::to_string(threads) +
+           " --out " + (dir_ / out).string();
+  }
+  fs::path dir_;
+};
+
+TEST_F(MpiRun, ShippedSmokeStudiesOnThreeRanksGiveTheOneThreadFiles) {
+  for (const char* study : {"robust/smoke.toml", "ncv/smoke.toml"}) {
+    const std::string tag = fs::path(study).parent_path().string();
+    const Outcome one = Shell(Run(study, tag + "_one", 1));
+    ASSERT_EQ(one.exit_code, 0) << one.output;
+    const Outcome ranks = Shell(MpiRunPrefix(3) + Run(study, tag + "_ranks", 2));
+    ASSERT_EQ(ranks.exit_code, 0) << ranks.output;
+    EXPECT_NE(ranks.output.find("3 processes"), std::string::npos) << ranks.output;
+    ExpectSameOutput(dir_ / (tag + "_one"), dir_ / (tag + "_ranks"));
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(dir_ / (tag + "_ranks/results.json")));
+    EXPECT_EQ(j["run"]["processes"], 3) << study;
+    // Work reached the other ranks (the root did not compute everything itself).
+    std::size_t elsewhere = 0;
+    for (const auto& s : j["run"]["schedule"]) {
+      for (std::size_t r = 1; r < s["points"].size(); ++r)
+        elsewhere += s["points"][r].get<std::size_t>();
+    }
+    EXPECT_GT(elsewhere, 0u) << study;
+  }
+}
+
+// The pid of the `design` process that is rank `rank` of the job writing into `out`.
+pid_t FindRank(int rank, const std::string& out) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = ReadFile(e.path() / "cmdline");
+    for (char& c : cmdline) c = c == '\0' ? ' ' : c;
+    if (cmdline.find("run ") == std::string::npos || cmdline.find(out) == std::string::npos ||
+        cmdline.find(" --oversubscribe") != std::string::npos) {
+      continue;
+    }
+    const std::string env = ReadFile(e.path() / "environ");
+    if (env.find("OMPI_COMM_WORLD_RANK=" + std::to_string(rank) + '\0') != std::string::npos) {
+      return static_cast<pid_t>(std::stol(name));
+    }
+  }
+  return -1;
+}
+
+// Points saved in the journals of `dir` whose name starts with `prefix`.
+std::size_t JournalPoints(const fs::path& dir, const std::string& prefix = "journal-") {
+  std::size_t points = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    for (const std::string& line : LineSet(e.path())) points += line.rfind("{\"i\"", 0) == 0;
+  }
+  return points;
+}
+
+TEST_F(MpiRun, AKilledRankFailsTheJobAndTheResumeRecomputesOnlyMissingPoints) {
+  // The shipped smoke study with a 6 x 5 gain map (a few seconds), so that the kill lands
+  // while the map is being computed.
+  const std::string study = (dir_ / "slow.toml").string();
+  std::ofstream(study) << "include = [\"" << Study("robust/smoke.toml") << "\"]\n"
+                       << "[map]\nkp_A_m = [1000, 2000, 4000, 8000, 15000, 30000]\n"
+                       << "kd_A_s_m = [1, 10, 50, 100, 175]\n";
+  const Outcome one = Shell(Run(study, "one", 1));
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const std::size_t total = JournalPoints(dir_ / "one");
+
+  const fs::path out = dir_ / "job";
+  const std::string log = (dir_ / "job.log").string();
+  const pid_t job = fork();
+  ASSERT_GE(job, 0);
+  if (job == 0) {
+    const std::string cmd = MpiRunPrefix(3) + Run(study, "job", 1) + " > " + log + " 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill rank 1 once a few designs of the map are saved.
+  pid_t victim = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (JournalPoints(out, "journal-gain_map") >= 3 && (victim = FindRank(1, out.string())) > 0)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_GT(victim, 0) << "rank 1 not found or no point journalled within 60 s: " << ReadFile(log);
+  ASSERT_EQ(kill(victim, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(job, &status, 0), job);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_NE(WEXITSTATUS(status), 0) << "the job must fail when a rank dies: " << ReadFile(log);
+  const std::size_t saved = JournalPoints(out);
+  ASSERT_GT(saved, 0u);
+  ASSERT_LT(saved, total) << "the job finished before the kill: make the study longer";
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+
+  const Outcome resumed = Shell(MpiRunPrefix(3) + Run(study, "job", 1) + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  ExpectSameOutput(dir_ / "one", out);
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "results.json"));
+  std::size_t computed = 0;
+  for (const auto& s : j["run"]["schedule"]) computed += s["computed"].get<std::size_t>();
+  EXPECT_EQ(computed, total - saved) << "the resume recomputed saved points, or lost some";
+}
+
+}  // namespace

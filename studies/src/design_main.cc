@@ -1,7 +1,7 @@
 // The `design` command: run, validate, list and merge studies.
 //
 //   design run STUDY.toml [--out DIR] [--threads N] [--resume] [--shard i/N] [--no-plots]
-//              [--plot-format svg|pdf]
+//              [--plot-format svg|pdf] [--order cost|index]
 //   design validate STUDY.toml
 //   design list
 //   design keys [KIND] [--studies DIR]
@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
   // --help shows every option's default (the thread count, the output folder, ...).
   app.option_defaults()->always_capture_default();
 
-  std::string study_file, out_dir = "out", shard = "0/1", plot_format;
+  std::string study_file, out_dir = "out", shard = "0/1", plot_format, order = "cost";
   int threads = 1;
   bool resume = false, no_plots = false;
   std::vector<std::string> shard_dirs;
@@ -161,6 +161,10 @@ int main(int argc, char** argv) {
   run->add_flag("--resume", resume, "continue the journals in the output folder");
   run->add_option("--shard", shard, "compute slice i of N (0-based), e.g. 2/8; join with merge");
   run->add_flag("--no-plots", no_plots, "do not render PNG plots");
+  run->add_option("--order", order,
+                  "order of a sweep's points: largest estimated cost first (where the study "
+                  "has a cost model) or grid index; the results are the same")
+      ->check(CLI::IsMember({"cost", "index"}));
   run->add_option("--plot-format", plot_format, "also write each plot as a vector file")
       ->check(CLI::IsMember({"svg", "pdf"}));
 
@@ -309,6 +313,7 @@ int main(int argc, char** argv) {
     options.plots.enabled = !no_plots;
     options.plots.vector_format = plot_format;
     options.processes = world.get();
+    options.cost_order = order == "cost";
     if (!ParseShard(shard, &options.shard_index, &options.shard_count)) {
       std::cerr << "design: --shard " << shard << ": expected i/N with 0 <= i < N\n";
       return 2;

@@ -292,6 +292,7 @@ RunReport RunValidated(ValidatedStudy& study, const RunOptions& options, Progres
   j["inputs"] = {{"as_given", study.input.AsGiven()}, {"si", study.input.AsSI()}};
   j["run"] = {{"threads", options.parallelism.num_threads},
               {"processes", group ? group->size() : 1},
+              {"cost_order", options.cost_order},
               {"schedule", context.schedule()},
               {"resumed", options.resume},
               {"merged", options.no_compute},

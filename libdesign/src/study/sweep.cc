@@ -1,5 +1,6 @@
 #include "design/study/sweep.h"
 
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -191,6 +192,13 @@ namespace {
 // only) every point's outputs in index order, doubles bit for bit.
 void PutU64(std::string* s, std::uint64_t v) { s->append(reinterpret_cast<const char*>(&v), 8); }
 void PutF64(std::string* s, double v) { s->append(reinterpret_cast<const char*>(&v), 8); }
+// CPU seconds of the calling thread (a point's cost whatever the machine's load).
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 template <typename T>
 T GetPod(const std::string& s, std::size_t* pos) {
   DESIGN_DEMAND(*pos + sizeof(T) <= s.size());
@@ -270,7 +278,7 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
                        std::to_string(n) + " points are missing from the merged journals " +
                        "(is a shard missing?)");
     }
-    if (spec.relative_cost) {
+    if (spec.relative_cost && opt.cost_order) {
       // Largest cost first, ties (and a NaN cost, read as the least) in index order.
       std::vector<double> cost(n, -HUGE_VAL);
       for (std::size_t i : todo) {
@@ -316,13 +324,16 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
       {"sweep", spec.name}, {"ranks", group ? group->size() : 1}, {"threads_per_rank", threads}};
   if (group == nullptr) {
     std::vector<double> busy(static_cast<std::size_t>(threads), 0.0);
+    std::vector<double> cpu(static_cast<std::size_t>(threads), 0.0);
     const parallel::ParallelForSummary summary = parallel::ParallelForIndex(
         opt.parallelism, todo.size(),
         [&](std::size_t k, int thread) {
           const auto start = std::chrono::steady_clock::now();
+          const double cpu_start = ThreadCpuSeconds();
           std::vector<double> out = compute(todo[k], thread);
           busy[static_cast<std::size_t>(thread)] +=
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          cpu[static_cast<std::size_t>(thread)] += ThreadCpuSeconds() - cpu_start;
           std::lock_guard<std::mutex> lock(mutex);
           record(todo[k], std::move(out));
         },
@@ -330,12 +341,14 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
     result.computed = summary.completed;
     result.cancelled = summary.cancelled;
     schedule["busy_s_per_thread"] = busy;
+    schedule["cpu_s_per_thread"] = cpu;
   } else {
     const parallel::DistributedForSummary summary =
         parallel::DistributedFor(*group, opt.parallelism, todo, compute, record, context.cancel());
     result.computed = summary.completed;
     result.cancelled = summary.cancelled;
     schedule["busy_s"] = summary.busy_s;
+    schedule["cpu_s"] = summary.cpu_s;
     schedule["points"] = summary.points;
     schedule["chunks"] = summary.chunks;
   }

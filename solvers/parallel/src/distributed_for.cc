@@ -1,5 +1,7 @@
 #include "design/parallel/distributed_for.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -25,7 +27,7 @@ enum Tag : int {
   kResult = 103,   // rank -> 0: [index, values...]
   kFailure = 104,  // rank -> 0: the message of a body that threw
   kCancel = 105,   // rank -> 0: this rank was asked to stop
-  kDone = 106,     // rank -> 0: [busy seconds, points, chunks]; the rank's last message
+  kDone = 106,     // rank -> 0: [busy seconds, CPU seconds, points]; the rank's last message
   kOutcome = 107,  // 0 -> all: "" or the first failure
 };
 
@@ -65,6 +67,13 @@ PointResult DecodeResult(const std::string& s) {
   r.index = static_cast<std::size_t>(Get<std::uint64_t>(s, &pos));
   while (pos < s.size()) r.values.push_back(Get<double>(s, &pos));
   return r;
+}
+
+// CPU seconds of the calling thread.
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 // The computing side of one rank: `threads` workers taking indices from a local queue and
@@ -125,6 +134,10 @@ class LocalPool {
     std::lock_guard<std::mutex> lock(mutex_);
     return busy_s_;
   }
+  double cpu_s() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return cpu_s_;
+  }
   std::size_t points() {
     std::lock_guard<std::mutex> lock(mutex_);
     return points_;
@@ -142,6 +155,7 @@ class LocalPool {
         queue_.pop_front();
       }
       const auto t0 = std::chrono::steady_clock::now();
+      const double cpu0 = ThreadCpuSeconds();
       PointResult r{index, {}};
       std::string failure;
       try {
@@ -153,8 +167,10 @@ class LocalPool {
       }
       const double dt =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu = ThreadCpuSeconds() - cpu0;
       std::lock_guard<std::mutex> lock(mutex_);
       busy_s_ += dt;
+      cpu_s_ += cpu;
       if (!failure.empty()) {
         if (failure_.empty()) failure_ = failure;
         work_cv_.notify_all();
@@ -178,6 +194,7 @@ class LocalPool {
   bool closed_{false};
   int running_;  // workers not yet ended
   double busy_s_{0};
+  double cpu_s_{0};
   std::size_t points_{0};
   std::vector<std::thread> workers_;
 };
@@ -195,6 +212,7 @@ DistributedForSummary RunRoot(ProcessGroup& group, int threads,
   const int ranks = group.size();
   DistributedForSummary summary;
   summary.busy_s.assign(static_cast<std::size_t>(ranks), 0.0);
+  summary.cpu_s.assign(static_cast<std::size_t>(ranks), 0.0);
   summary.points.assign(static_cast<std::size_t>(ranks), 0);
   summary.chunks.assign(static_cast<std::size_t>(ranks), 0);
   std::size_t next = 0;
@@ -284,6 +302,7 @@ DistributedForSummary RunRoot(ProcessGroup& group, int threads,
           break;
         case kDone:
           summary.busy_s[r] = Get<double>(msg, &pos);
+          summary.cpu_s[r] = Get<double>(msg, &pos);
           summary.points[r] = static_cast<std::size_t>(Get<std::uint64_t>(msg, &pos));
           ++done;
           break;
@@ -298,6 +317,7 @@ DistributedForSummary RunRoot(ProcessGroup& group, int threads,
   }
   for (PointResult& r : pool.TakeResults()) deliver(std::move(r));
   summary.busy_s[0] = pool.busy_s();
+  summary.cpu_s[0] = pool.cpu_s();
   summary.points[0] = pool.points();
   ThrowIfFailed(group, failure);
   return summary;
@@ -350,6 +370,7 @@ DistributedForSummary RunWorker(ProcessGroup& group, int threads, const Distribu
   for (const PointResult& r : pool.TakeResults()) group.Send(0, kResult, EncodeResult(r));
   std::string done;
   Put(&done, pool.busy_s());
+  Put(&done, pool.cpu_s());
   Put<std::uint64_t>(&done, pool.points());
   group.Send(0, kDone, done);
   DistributedForSummary summary;

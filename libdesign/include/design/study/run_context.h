@@ -27,6 +27,10 @@ struct RunOptions {
   /// Compute nothing: every grid point must already be in the journals (used by `merge`).
   bool no_compute{false};
   PlotOptions plots{};
+  /// Compute the points of a sweep that has a cost model largest cost first (SweepSpec::
+  /// relative_cost); false: in index order, as a sweep without one. Results are the same
+  /// either way; the order decides how well the last points spread over threads and ranks.
+  bool cost_order{true};
   /// The processes of an MPI job that run this study together (not owned; opened once by the
   /// program, design/parallel/process_group.h). Null, or a group of one: this process alone.
   /// Every rank runs the whole study; its sweeps are shared out point by point (sweep.h) and

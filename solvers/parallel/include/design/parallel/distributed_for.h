@@ -29,6 +29,9 @@ struct DistributedForSummary {
   bool cancelled{false};     ///< a cancel flag (on any rank) stopped the loop early
   /// Seconds the threads of each rank spent inside the body (summed over its threads).
   std::vector<double> busy_s;
+  /// CPU seconds of those threads inside the body (what a point costs, whatever the load of
+  /// the machine; busy_s also counts time the threads waited for a core).
+  std::vector<double> cpu_s;
   /// Points computed by each rank.
   std::vector<std::size_t> points;
   /// Chunks handed to each rank.

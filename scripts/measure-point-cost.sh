@@ -6,7 +6,7 @@
 # designs of that (docs/performance.md, "Sizing a cluster job").
 #
 #   scripts/measure-point-cost.sh BUILD_DIR [OUT_DIR]     (default OUT_DIR: cost-model)
-#   MAP_KP="15000 100000" MAP_KD=175 scripts/measure-point-cost.sh BUILD_DIR   (also whole designs)
+#   FULL_BOX=1 scripts/measure-point-cost.sh BUILD_DIR   (also one design over its full box)
 #
 # Each kind is a study derived from the Fig. 4.3 file ([box] replaced, no [map]); the time per
 # point is the sweep's CPU time from results.json ("run" -> "schedule"), which leaves out the
@@ -55,25 +55,22 @@ PY
   printf '\n'
 done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
-[ -n "${MAP_KP:-}" ] || exit 0
+[ -n "${FULL_BOX:-}" ] || exit 0
 
-# MAP_KP="15000 100000" MAP_KD="175" (A/m, A s/m): the designs of that (kp, kd) grid, each
-# over its full refined box as the Fig. 4.3 study evaluates it (S and margin: every point), one
-# thread; the design point over the same box comes first, point by point. Minutes per design.
-echo "load average before the designs: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
-kps=$(echo "$MAP_KP" | sed 's/  */, /g')
-kds=$(echo "${MAP_KD:-175}" | sed 's/  */, /g')
-study="$OUT/designs.toml"
-python3 - "$FIG43" "$study" "$kps" "$kds" <<'PY'
+# FULL_BOX=1: also the design point over the study's full box, refined at its combination
+# speeds (95 speeds x 5 torques x 9 misalignments = 4275 points), one thread: what one design
+# of the map costs point by point (the map's evaluator decides verdicts first and refines only
+# the worst points, so its designs cost at most this). Several CPU minutes.
+echo "load average before the full box: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+study="$OUT/full_box.toml"
+python3 - "$FIG43" "$study" <<'PY'
 import re, sys
-src, dst, kps, kds = sys.argv[1:]
-text = re.sub(r"^\[map\][^\[]*", "", open(src).read(), flags=re.M)
-text += f"\n[map]\nkp_A_m = [{kps}]\nkd_A_s_m = [{kds}]\nverdict_only = false\n"
-open(dst, "w").write(text)
+src, dst = sys.argv[1:]
+open(dst, "w").write(re.sub(r"^\[map\][^\[]*", "", open(src).read(), flags=re.M))
 PY
-rm -rf "$OUT/run_designs"
-"$DESIGN" run "$study" --threads 1 --no-plots --out "$OUT/run_designs" 2>/dev/null
-python3 - "$OUT/run_designs/results.json" <<'PY'
+rm -rf "$OUT/run_full_box"
+"$DESIGN" run "$study" --threads 1 --no-plots --out "$OUT/run_full_box" 2>"$OUT/full_box.log"
+python3 - "$OUT/run_full_box/results.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
 for s in r["run"]["schedule"]:
@@ -81,4 +78,4 @@ for s in r["run"]["schedule"]:
     print(f"{s['sweep']}: {s['computed']} points, {cpu:.1f} CPU s, "
           f"{cpu / s['computed']:.4g} CPU s per point")
 PY
-echo "load average after the designs: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+echo "load average after the full box: $(cut -d' ' -f1-3 /proc/loadavg)" >&2

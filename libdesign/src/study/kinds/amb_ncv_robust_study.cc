@@ -57,36 +57,6 @@ std::vector<double> Respace(const std::vector<double>& v, bool log) {
   return out;
 }
 
-// What a Floquet point of Configuration I costs, by shaft speed and misalignment: CPU seconds
-// per point of the Fig. 4.3 model (20 modes, multiplier tolerance 1e-6, load torques 0 and
-// 2500 N m averaged), measured with scripts/measure-point-cost.sh (docs/performance.md,
-// "Sizing a cluster job"). A low speed holds many oscillations in a period pi/Omega and a large
-// misalignment makes the loop strongly periodic: such points cost up to ~100x the others. The
-// box sweeps compute the costly points first (SweepSpec::relative_cost), so that they do not end
-// a run on one thread or rank; only the ratios matter. Bilinear, constant beyond the table.
-double PointCost(const robust::DrivelineOperatingPoint& p) {
-  constexpr std::size_t kS = 6, kM = 3;
-  constexpr double kSpeedsRpm[kS] = {0, 102, 510, 1020, 2551, 5000};
-  constexpr double kMisalignmentsDeg[kM] = {0, 4, 8};
-  constexpr double kSeconds[kS][kM] = {{0.0106, 0.0166, 0.017},   {0.019, 0.0798, 0.216},
-                                       {0.00413, 0.056, 0.0901},  {0.00272, 0.0251, 0.0666},
-                                       {0.00183, 0.0129, 0.0151}, {0.00178, 0.00741, 0.0105}};
-  // Position of x in `axis` as (cell, weight of the upper end), clamped to the table.
-  auto locate = [](const double* axis, std::size_t n, double x) {
-    if (x <= axis[0]) return std::pair<std::size_t, double>{0, 0.0};
-    for (std::size_t k = 1; k < n; ++k) {
-      if (x <= axis[k])
-        return std::pair<std::size_t, double>{k - 1, (x - axis[k - 1]) / (axis[k] - axis[k - 1])};
-    }
-    return std::pair<std::size_t, double>{n - 2, 1.0};
-  };
-  const auto [i, u] = locate(kSpeedsRpm, kS, p.speed_rad_s * kRadSToRpm);
-  const auto [j, w] = locate(kMisalignmentsDeg, kM,
-                             std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * kRadToDeg);
-  return (1 - u) * ((1 - w) * kSeconds[i][j] + w * kSeconds[i][j + 1]) +
-         u * ((1 - w) * kSeconds[i + 1][j] + w * kSeconds[i + 1][j + 1]);
-}
-
 // An operating point in the units of the study file.
 nlohmann::json PointJson(const robust::DrivelineOperatingPoint& p) {
   return {{"speed_rpm", p.speed_rad_s * kRadSToRpm},
@@ -142,7 +112,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     // The gain map starts every design at the design point's worst box point.
     spec.whole_in_every_shard = in_.map;
     spec.relative_cost = [&box](const std::vector<double>& p, std::size_t) {
-      return PointCost(box.Point(BoxIndex(box, p[3], p[2], p[1], p[0])));
+      return ConfigurationOnePointCost(box.Point(BoxIndex(box, p[3], p[2], p[1], p[0])));
     };
     const SweepResult r = Sweep<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },
@@ -287,7 +257,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                    Grid({{"variant", vindex}, {"box_point", pindex}}),
                    {"max_real_exponent_per_s", "unstable"}};
     spec.relative_cost = [&box](const std::vector<double>& p, std::size_t) {
-      return PointCost(box.Point(static_cast<std::size_t>(p[1])));
+      return ConfigurationOnePointCost(box.Point(static_cast<std::size_t>(p[1])));
     };
     const SweepResult r = Sweep<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },

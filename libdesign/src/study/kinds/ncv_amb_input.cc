@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <optional>
+#include <utility>
 
+#include "design/core/units.h"
 #include "design/study/amb_input.h"
 #include "design/study/driveline_input.h"
 #include "design/study/sweep.h"
@@ -203,6 +205,33 @@ void ReadFrequencyPlacement(const Table& fp, control::FrequencyPlacementOptions*
   o->max_frequency_hz =
       fp.Quantity("max_frequency_Hz", unit::kHertz, Range::Closed(0, 1e6), o->max_frequency_hz);
   o->max_damping_ratio = fp.Number("max_damping_ratio", Range::Closed(0, 1), o->max_damping_ratio);
+}
+
+// The table (CPU seconds per point of the Fig. 4.3 model, load torques 0 and 2500 N m averaged)
+// was measured with scripts/measure-point-cost.sh on 24 Dec 2026; docs/performance.md ("Sizing a
+// cluster job") has it with the check against a whole 4275-point box (predicted +12 %).
+double ConfigurationOnePointCost(const robust::DrivelineOperatingPoint& p) {
+  constexpr std::size_t kS = 6, kM = 3;
+  constexpr double kSpeedsRpm[kS] = {0, 102, 510, 1020, 2551, 5000};
+  constexpr double kMisalignmentsDeg[kM] = {0, 4, 8};
+  constexpr double kSeconds[kS][kM] = {{0.0106, 0.0166, 0.017},   {0.019, 0.0798, 0.216},
+                                       {0.00413, 0.056, 0.0901},  {0.00272, 0.0251, 0.0666},
+                                       {0.00183, 0.0129, 0.0151}, {0.00178, 0.00741, 0.0105}};
+  // Position of x in `axis` as (cell, weight of the upper end), clamped to the table.
+  auto locate = [](const double* axis, std::size_t n, double x) {
+    if (x <= axis[0]) return std::pair<std::size_t, double>{0, 0.0};
+    for (std::size_t k = 1; k < n; ++k) {
+      if (x <= axis[k])
+        return std::pair<std::size_t, double>{k - 1, (x - axis[k - 1]) / (axis[k] - axis[k - 1])};
+    }
+    return std::pair<std::size_t, double>{n - 2, 1.0};
+  };
+  const auto [i, u] = locate(kSpeedsRpm, kS, p.speed_rad_s * 60.0 / (2 * units::kPi));
+  const auto [j, w] =
+      locate(kMisalignmentsDeg, kM,
+             std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * 180.0 / units::kPi);
+  return (1 - u) * ((1 - w) * kSeconds[i][j] + w * kSeconds[i][j + 1]) +
+         u * ((1 - w) * kSeconds[i + 1][j] + w * kSeconds[i + 1][j + 1]);
 }
 
 }  // namespace design::study

@@ -65,4 +65,11 @@ void ReadReferenceImbalance(const Table& imbalance, double top_speed_rad_s,
 /// max_frequency_Hz (0: automatic), max_damping_ratio into `*options`.
 void ReadFrequencyPlacement(const Table& placement, control::FrequencyPlacementOptions* options);
 
+/// What a Floquet point of Configuration I costs, in CPU seconds, by shaft speed and
+/// misalignment (bilinear in a measured table, constant beyond it): up to ~120x more at low
+/// speed and large misalignment (a period pi/Omega holds many oscillations of the stiff AMB loop;
+/// the coupling terms are strongly periodic) than at high speed without misalignment. The box
+/// sweeps give it as SweepSpec::relative_cost so that they compute the costly points first.
+double ConfigurationOnePointCost(const robust::DrivelineOperatingPoint& p);
+
 }  // namespace design::study

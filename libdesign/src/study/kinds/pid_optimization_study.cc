@@ -910,6 +910,9 @@ class PidOptimizationStudy final : public PreparedStudy {
                    {"max_real_exponent_per_s", "unstable", "floquet_steps"}};
     // Grid order (last axis fastest) equals the box order (speed fastest, then torque, then
     // misalignment): the sweep index is the box index.
+    spec.relative_cost = [&box](const std::vector<double>&, std::size_t index) {
+      return ConfigurationOnePointCost(box.Point(index));
+    };
     out->sweep = Sweep<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },
         [&](const std::vector<double>&, std::size_t index, robust::StabilityWorkspace& ws) {

@@ -1,7 +1,8 @@
 // `mpirun --oversubscribe -n 3 design run` as a user runs it: the shipped multi-sweep smoke
 // studies give every output file of a one-thread run, byte for byte (journals: the same lines,
-// in completion order); a rank killed with SIGKILL fails the job, and `--resume` under mpirun
-// recomputes only the points the journals lack and again gives the one-thread files.
+// in completion order); a rank killed with SIGKILL (a worker, or rank 0, which writes the
+// journals) fails the job, and `--resume` under mpirun recomputes only the points the journals
+// lack and again gives the one-thread files.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -182,41 +183,49 @@ TEST_F(MpiRun, AKilledRankFailsTheJobAndTheResumeRecomputesOnlyMissingPoints) {
   ASSERT_EQ(one.exit_code, 0) << one.output;
   const std::size_t total = JournalPoints(dir_ / "one");
 
-  const fs::path out = dir_ / "job";
-  const std::string log = (dir_ / "job.log").string();
-  const pid_t job = fork();
-  ASSERT_GE(job, 0);
-  if (job == 0) {
-    const std::string cmd = MpiRunPrefix(3) + Run(study, "job", 1) + " > " + log + " 2>&1";
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Kill rank 1 once a few designs of the map are saved.
-  pid_t victim = -1;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (JournalPoints(out, "journal-gain_map") >= 3 && (victim = FindRank(1, out.string())) > 0)
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_GT(victim, 0) << "rank 1 not found or no point journalled within 60 s: " << ReadFile(log);
-  ASSERT_EQ(kill(victim, SIGKILL), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(job, &status, 0), job);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_NE(WEXITSTATUS(status), 0) << "the job must fail when a rank dies: " << ReadFile(log);
-  const std::size_t saved = JournalPoints(out);
-  ASSERT_GT(saved, 0u);
-  ASSERT_LT(saved, total) << "the job finished before the kill: make the study longer";
-  EXPECT_FALSE(fs::exists(out / "results.json"));
+  // Rank 1 (a worker) and rank 0 (the scheduler, which writes the journals) in turn.
+  for (const int rank : {1, 0}) {
+    SCOPED_TRACE("killing rank " + std::to_string(rank));
+    const std::string name = "job" + std::to_string(rank);
+    const fs::path out = dir_ / name;
+    const std::string log = (dir_ / (name + ".log")).string();
+    const pid_t job = fork();
+    ASSERT_GE(job, 0);
+    if (job == 0) {
+      const std::string cmd = MpiRunPrefix(3) + Run(study, name, 1) + " > " + log + " 2>&1";
+      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Kill the rank once a few designs of the map are saved.
+    pid_t victim = -1;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (JournalPoints(out, "journal-gain_map") >= 3 &&
+          (victim = FindRank(rank, out.string())) > 0) {
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_GT(victim, 0) << "the rank was not found or no design journalled within 60 s: "
+                         << ReadFile(log);
+    ASSERT_EQ(kill(victim, SIGKILL), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(job, &status, 0), job);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_NE(WEXITSTATUS(status), 0) << "the job must fail when a rank dies: " << ReadFile(log);
+    const std::size_t saved = JournalPoints(out);
+    ASSERT_GT(saved, 0u);
+    ASSERT_LT(saved, total) << "the job finished before the kill: make the study longer";
+    EXPECT_FALSE(fs::exists(out / "results.json"));
 
-  const Outcome resumed = Shell(MpiRunPrefix(3) + Run(study, "job", 1) + " --resume");
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-  ExpectSameOutput(dir_ / "one", out);
-  const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "results.json"));
-  std::size_t computed = 0;
-  for (const auto& s : j["run"]["schedule"]) computed += s["computed"].get<std::size_t>();
-  EXPECT_EQ(computed, total - saved) << "the resume recomputed saved points, or lost some";
+    const Outcome resumed = Shell(MpiRunPrefix(3) + Run(study, name, 1) + " --resume");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+    ExpectSameOutput(dir_ / "one", out);
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "results.json"));
+    std::size_t computed = 0;
+    for (const auto& s : j["run"]["schedule"]) computed += s["computed"].get<std::size_t>();
+    EXPECT_EQ(computed, total - saved) << "the resume recomputed saved points, or lost some";
+  }
 }
 
 }  // namespace

@@ -30,10 +30,13 @@ std::string Program() { return std::string(DESIGN_BINARY_DIR) + "/studies/design
 std::string Study(const std::string& name) {
   return std::string(DESIGN_SOURCE_DIR) + "/studies/" + name;
 }
-// OpenMPI refuses to start as root unless told; containers and CI runners are often root.
+// OpenMPI refuses to start as root unless told; containers and CI runners are often root. In a
+// container without ptrace rights its shared-memory transport's single-copy mode (CMA) fails
+// on large messages (a sweep's finished table): copy through the shared buffer instead.
 std::string MpiRunPrefix(int ranks) {
   std::string env =
       geteuid() == 0 ? "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " : "";
+  env += "OMPI_MCA_btl_vader_single_copy_mechanism=none ";
   return env + DESIGN_MPIEXEC + " --oversubscribe -n " + std::to_string(ranks) + " ";
 }
 

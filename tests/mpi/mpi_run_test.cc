@@ -33,10 +33,13 @@ std::string Study(const std::string& name) {
 // OpenMPI refuses to start as root unless told; containers and CI runners are often root. In a
 // container without ptrace rights its shared-memory transport's single-copy mode (CMA) fails
 // on large messages (a sweep's finished table): copy through the shared buffer instead.
-std::string MpiRunPrefix(int ranks) {
+// `tmp`: the ranks' TMPDIR, where ranks other than 0 keep their scratch folders (a killed rank
+// cannot remove its own).
+std::string MpiRunPrefix(int ranks, const fs::path& tmp) {
+  fs::create_directories(tmp);
   std::string env =
       geteuid() == 0 ? "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " : "";
-  env += "OMPI_MCA_btl_vader_single_copy_mechanism=none ";
+  env += "OMPI_MCA_btl_vader_single_copy_mechanism=none TMPDIR=" + tmp.string() + " ";
   return env + DESIGN_MPIEXEC + " --oversubscribe -n " + std::to_string(ranks) + " ";
 }
 
@@ -128,10 +131,11 @@ TEST_F(MpiRun, ShippedSmokeStudiesOnThreeRanksGiveTheOneThreadFiles) {
     const std::string tag = fs::path(study).parent_path().string();
     const Outcome one = Shell(Run(study, tag + "_one", 1));
     ASSERT_EQ(one.exit_code, 0) << one.output;
-    const Outcome ranks = Shell(MpiRunPrefix(3) + Run(study, tag + "_ranks", 2));
+    const Outcome ranks = Shell(MpiRunPrefix(3, dir_ / "tmp") + Run(study, tag + "_ranks", 2));
     ASSERT_EQ(ranks.exit_code, 0) << ranks.output;
     EXPECT_NE(ranks.output.find("3 processes"), std::string::npos) << ranks.output;
     ExpectSameOutput(dir_ / (tag + "_one"), dir_ / (tag + "_ranks"));
+    EXPECT_TRUE(fs::is_empty(dir_ / "tmp")) << "a rank left its scratch folder behind";
     const nlohmann::json j = nlohmann::json::parse(ReadFile(dir_ / (tag + "_ranks/results.json")));
     EXPECT_EQ(j["run"]["processes"], 3) << study;
     // Work reached the other ranks (the root did not compute everything itself).
@@ -195,7 +199,8 @@ TEST_F(MpiRun, AKilledRankFailsTheJobAndTheResumeRecomputesOnlyMissingPoints) {
     const pid_t job = fork();
     ASSERT_GE(job, 0);
     if (job == 0) {
-      const std::string cmd = MpiRunPrefix(3) + Run(study, name, 1) + " > " + log + " 2>&1";
+      const std::string cmd =
+          MpiRunPrefix(3, dir_ / "tmp") + Run(study, name, 1) + " > " + log + " 2>&1";
       execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
@@ -221,7 +226,8 @@ TEST_F(MpiRun, AKilledRankFailsTheJobAndTheResumeRecomputesOnlyMissingPoints) {
     ASSERT_LT(saved, total) << "the job finished before the kill: make the study longer";
     EXPECT_FALSE(fs::exists(out / "results.json"));
 
-    const Outcome resumed = Shell(MpiRunPrefix(3) + Run(study, name, 1) + " --resume");
+    const Outcome resumed =
+        Shell(MpiRunPrefix(3, dir_ / "tmp") + Run(study, name, 1) + " --resume");
     ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
     ExpectSameOutput(dir_ / "one", out);
     const nlohmann::json j = nlohmann::json::parse(ReadFile(out / "results.json"));

@@ -112,6 +112,9 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                    {"max_real_exponent_per_s", "unstable", "floquet_steps"}};
     // The gain map starts every design at the design point's worst box point.
     spec.whole_in_every_shard = in_.map;
+    spec.relative_cost = [&box](const std::vector<double>& p, std::size_t) {
+      return ConfigurationOnePointCost(box.Point(BoxIndex(box, p[3], p[2], p[1], p[0])));
+    };
     const SweepResult r = Sweep<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },
         [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws) {
@@ -254,6 +257,9 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     SweepSpec spec{"variants",
                    Grid({{"variant", vindex}, {"box_point", pindex}}),
                    {"max_real_exponent_per_s", "unstable"}};
+    spec.relative_cost = [&box](const std::vector<double>& p, std::size_t) {
+      return ConfigurationOnePointCost(box.Point(static_cast<std::size_t>(p[1])));
+    };
     const SweepResult r = Sweep<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },
         [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws) {

@@ -35,6 +35,24 @@ if(DESIGN_ARCH)
 endif()
 message(STATUS "design: instruction set: ${DESIGN_ARCH_FLAGS}")
 
+# Sanitizers (a build folder of its own): -DDESIGN_SANITIZE=address,undefined instruments every
+# target, the tests and the `design` program the tests start; consumers of the exported package
+# link the runtime through design::design. UBSan reports abort (-fno-sanitize-recover), so a
+# report fails its test; tests/sanitizer_suppressions/ holds the documented suppressions the
+# tests run with (ASAN_OPTIONS, UBSAN_OPTIONS, LSAN_OPTIONS are set by design_test()).
+set(DESIGN_SANITIZE "" CACHE STRING
+  "Comma-separated -fsanitize= list for every target (e.g. address,undefined); empty for none")
+set(DESIGN_SANITIZE_FLAGS "")
+if(DESIGN_SANITIZE)
+  set(DESIGN_SANITIZE_FLAGS -fsanitize=${DESIGN_SANITIZE} -fno-omit-frame-pointer)
+  if(DESIGN_SANITIZE MATCHES "undefined")
+    list(APPEND DESIGN_SANITIZE_FLAGS -fno-sanitize-recover=undefined)
+  endif()
+  add_compile_options(${DESIGN_SANITIZE_FLAGS})
+  add_link_options(-fsanitize=${DESIGN_SANITIZE})
+  message(STATUS "design: sanitizers: ${DESIGN_SANITIZE}")
+endif()
+
 option(DESIGN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DESIGN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(DESIGN_BUILD_EXAMPLES "Build the API examples" ON)

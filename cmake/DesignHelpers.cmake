@@ -86,6 +86,17 @@ function(design_library area)
   install(DIRECTORY ${ARG_INCLUDE_DIR}/design DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
+# Under DESIGN_SANITIZE every test (and the `design` program it starts, which inherits the
+# environment) runs with leak detection on and the project's suppression files.
+set(DESIGN_SANITIZER_TEST_ENVIRONMENT "")
+if(DESIGN_SANITIZE)
+  set(supp ${PROJECT_SOURCE_DIR}/tests/sanitizer_suppressions)
+  set(DESIGN_SANITIZER_TEST_ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=0"
+    "LSAN_OPTIONS=suppressions=${supp}/lsan.supp:print_suppressions=0"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=${supp}/ubsan.supp")
+endif()
+
 # design_test(<name> SOURCES ... DEPS ... [LABELS ...])
 # One GoogleTest executable; every TEST becomes a CTest test carrying the labels
 # (default label "unit"; long validations use "long" and are excluded from CI).
@@ -106,7 +117,8 @@ function(design_test name)
   # Tests find shipped study files and the built program through these paths.
   target_compile_definitions(test_${name} PRIVATE DESIGN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DESIGN_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${ARG_LABELS}")
+  gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${ARG_LABELS}"
+    ENVIRONMENT "${DESIGN_SANITIZER_TEST_ENVIRONMENT}")
 endfunction()
 
 # design_bench(<name> SOURCES ... DEPS ...)

@@ -19,7 +19,10 @@ set_target_properties(design PROPERTIES EXPORT_NAME design)
 target_link_libraries(design INTERFACE ${design_present_areas} ${DESIGN_SOLVER_TARGETS})
 # Consumers compile Eigen code that exchanges objects with ours: same instruction set (see the
 # top-level DESIGN_ARCH).
-target_compile_options(design INTERFACE ${DESIGN_ARCH_FLAGS})
+target_compile_options(design INTERFACE ${DESIGN_ARCH_FLAGS} ${DESIGN_SANITIZE_FLAGS})
+if(DESIGN_SANITIZE)
+  target_link_options(design INTERFACE -fsanitize=${DESIGN_SANITIZE})
+endif()
 install(TARGETS design EXPORT designTargets)
 
 option(DESIGN_BUILD_PYTHON "Build the design Python module (needs pybind11)" ON)

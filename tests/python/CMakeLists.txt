@@ -8,10 +8,19 @@ endif()
 set(design_python_tests
   test_study test_model test_floquet test_robust test_design test_ross test_example
   test_evaluators)
+# Under DESIGN_SANITIZE the interpreter is not instrumented: the ASan runtime is preloaded so the
+# module can load, and leak detection is off (the interpreter keeps its objects at exit).
+set(python_sanitizer_environment "")
+if(DESIGN_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+    OUTPUT_VARIABLE libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(python_sanitizer_environment "LD_PRELOAD=${libasan}" "ASAN_OPTIONS=detect_leaks=0"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizer_suppressions/ubsan.supp")
+endif()
 foreach(name IN LISTS design_python_tests)
   add_test(NAME Python.${name}
     COMMAND ${DESIGN_PYTHON_EXECUTABLE} -m unittest -v ${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(Python.${name} PROPERTIES LABELS "unit;python"
-    ENVIRONMENT "PYTHONPATH=${DESIGN_PYTHON_PATH};DESIGN_SOURCE_DIR=${PROJECT_SOURCE_DIR};DESIGN_BINARY_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+    ENVIRONMENT "PYTHONPATH=${DESIGN_PYTHON_PATH};DESIGN_SOURCE_DIR=${PROJECT_SOURCE_DIR};DESIGN_BINARY_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;${python_sanitizer_environment}")
 endforeach()

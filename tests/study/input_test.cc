@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "design/study/sweep.h"
 #include "study/expect_rejected.h"
 
 namespace design::study {
@@ -119,14 +120,27 @@ TEST(StudyInput, AMissingRequiredKeyNamesItsNearMiss) {
       [&] {
         in.Root().Subtable("amb").Quantity("bias_current_A", unit::kAmpere, Range::Positive());
       },
-      {"amb.bias_current_A", "required key is missing", "bias_curent_A", "misspelling"});
+      {"m.toml:2:1", "amb.bias_current_A", "required key is missing", "bias_curent_A",
+       "misspelling"});
   const auto far = StudyInput::Parse("[amb]\ngap_mm = 0.5\n", "f.toml");
   try {
     far.Root().Subtable("amb").Quantity("bias_current_A", unit::kAmpere, Range::Positive());
     ADD_FAILURE() << "a missing key must be refused";
   } catch (const StudyFileError& e) {
     EXPECT_EQ(std::string(e.what()).find("misspelling"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where().line, 1) << e.what();  // the table's line
   }
+}
+
+// Every refusal names a line (issue 16: 26 named none): a key missing from the top level, which
+// has no header line, names line 1; a misspelt top-level key names the misspelling's line.
+TEST(StudyInput, AMissingTopLevelKeyNamesALine) {
+  const auto in = StudyInput::Parse("# a study\n\ntitle = \"t\"\n", "top.toml");
+  ExpectRejected([&] { in.Root().String("kind"); },
+                 {"top.toml:1:1", "kind", "required key is missing"});
+  const auto near = StudyInput::Parse("# a study\n\nkindd = \"floquet\"\n", "near.toml");
+  ExpectRejected([&] { near.Root().String("kind"); },
+                 {"near.toml:3:1", "kind", "required key is missing", "kindd"});
 }
 
 class IncludeFiles : public ::testing::Test {
@@ -320,6 +334,58 @@ TEST(StudyInput, EchoedValuesAreTruncated) {
       EXPECT_NE(what.find("(1048576 characters)"), std::string::npos) << what.substr(0, 400);
     }
   }
+}
+
+// results.json echoes every value read in SI; arrays of plain numbers and sweep axes written as
+// arrays were missing (the fuzz's silent-change check found that a changed `damper = [...]` left
+// the echo as it was).
+TEST(StudyInput, ArraysOfNumbersAndArrayAxesAreEchoedInSI) {
+  const auto in = StudyInput::Parse(
+      "weights = [0.5, 2]\ndamper = [0, 0.003]\nspeed_rpm = [600, 1200]\n"
+      "box = { load_torque_Nm = { from = 0, to = 10, count = 2 } }\n",
+      "axes.toml");
+  const Table t = in.Root();
+  t.Numbers("weights", Range::Any());
+  ReadAxis(t, "damper", unit::kDimensionless, Range::NonNegative(), "damper_cd");
+  const GridAxis speed = ReadAxis(t, "speed_rpm", unit::kRpm, Range::NonNegative(), "speed_rad_s");
+  ReadAxis(t.Subtable("box"), "load_torque_Nm", unit::kNewtonMetre, Range::NonNegative(),
+           "load_torque_N_m");
+  in.CheckAllKnown();
+  const auto si = in.AsSI();
+  ASSERT_TRUE(si.contains("weights")) << si.dump();
+  EXPECT_EQ(si.at("weights"), nlohmann::json({0.5, 2.0}));
+  ASSERT_TRUE(si.contains("damper")) << si.dump();
+  EXPECT_EQ(si.at("damper"), nlohmann::json({0.0, 0.003}));
+  ASSERT_TRUE(si.contains("speed_rad_s")) << si.dump();
+  ASSERT_EQ(speed.values.size(), 2u);
+  EXPECT_NEAR(si.at("speed_rad_s")[1].get<double>(), 1200 * 2 * M_PI / 60, 1e-12);
+  EXPECT_NEAR(speed.values[1], 1200 * 2 * M_PI / 60, 1e-12);
+  EXPECT_FALSE(si.contains("speed_rpm")) << si.dump();  // the SI key only, as for a Quantity
+  EXPECT_EQ(si.at("box.load_torque_Nm.to").get<double>(), 10.0);
+}
+
+// A key a reader only checks for (Has, IsTable) and never reads passes the unknown-key check;
+// UnreadKeys names it with its line (the `amb_pd = nan` defect: IsTable false, bearing dropped).
+TEST(StudyInput, UnreadKeysNameWhatAReaderOnlyCheckedFor) {
+  const auto in =
+      StudyInput::Parse("a = 1\n[b]\npd = \"off\"\nx_m = 2\n[c]\n[[d]]\nz = 4\n", "unread.toml");
+  const Table root = in.Root();
+  root.Number("a", Range::Any());
+  const Table b = root.Subtable("b");
+  EXPECT_FALSE(b.IsTable("pd"));
+  b.Quantity("x_m", unit::kMetre, Range::Any());
+  EXPECT_TRUE(root.Has("c"));  // checked for, never read (an empty table: nothing else unknown)
+  for (const Table& d : root.TableArray("d")) d.Number("z", Range::Any());
+  in.CheckAllKnown();  // all known: the check that let the defect through
+  const std::vector<std::string> unread = in.UnreadKeys();
+  ASSERT_EQ(unread.size(), 2u);
+  EXPECT_EQ(unread[0], "unread.toml:3:1: b.pd");
+  EXPECT_EQ(unread[1].rfind("unread.toml:5:", 0), 0u) << unread[1];
+  EXPECT_EQ(unread[1].substr(unread[1].size() - 3), ": c") << unread[1];
+  // Read as a table, `c` is read; `pd` read as a string is too.
+  root.Subtable("c");
+  EXPECT_EQ(b.String("pd"), "off");
+  EXPECT_TRUE(in.UnreadKeys().empty());
 }
 
 TEST(StudyInput, HashIsStableAndSensitive) {

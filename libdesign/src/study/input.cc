@@ -215,6 +215,8 @@ struct InputState {
   std::vector<std::string> files;
   // Keys each table was asked for (present or not): the allowed keys, for unknown-key checks.
   std::map<const toml::table*, std::set<std::string, std::less<>>> asked;
+  // Keys a value or a table was read from (not only checked for): StudyInput::UnreadKeys.
+  std::map<const toml::table*, std::set<std::string, std::less<>>> read;
   nlohmann::json si = nlohmann::json::object();
   // Hears what the readers ask for (design keys); nullptr when nobody listens.
   KeyRecorder* recorder{nullptr};
@@ -460,13 +462,14 @@ Table::Table(internal::InputState* state, const void* node, std::string path, So
     : state_(state), node_(node), path_(std::move(path)), where_(std::move(where)) {}
 
 bool Table::IsTable(std::string_view key) const {
-  const auto* n = static_cast<const toml::node*>(Find(key));
+  const auto* n = static_cast<const toml::node*>(Find(key, /*presence_only=*/true));
   return n && n->is_table();
 }
 
-const void* Table::Find(std::string_view key) const {
+const void* Table::Find(std::string_view key, bool presence_only) const {
   const auto& t = AsTable(node_);
   state_->asked[&t].insert(std::string(key));
+  if (!presence_only) state_->read[&t].insert(std::string(key));
   return t.get(key);
 }
 
@@ -502,6 +505,8 @@ void Table::Fail(std::string_view key, const std::string& message) const {
     if (!best.empty() && best_d <= std::max<std::size_t>(3, key.size() / 3)) {
       m += "; the table has \"" + EchoValue(best) + "\": a misspelling of \"" + std::string(key) +
            "\"?";
+      // Point at the near miss: that line is where the fix goes.
+      throw StudyFileError(Location(best), KeyPath(key), m);
     }
   }
   throw StudyFileError(Location(key), KeyPath(key), m);
@@ -513,7 +518,7 @@ void Table::RecordSI(std::string_view key, nlohmann::json value) const {
 
 bool Table::Has(std::string_view key) const {
   if (Recording()) Report(key, KeyRequest{});
-  return Find(key) != nullptr;
+  return Find(key, /*presence_only=*/true) != nullptr;
 }
 
 namespace {
@@ -659,6 +664,7 @@ std::vector<double> Table::Numbers(std::string_view key, const Range& range, std
     }
     out.push_back(x);
   }
+  RecordSI(key, out);
   return out;
 }
 
@@ -948,7 +954,8 @@ StudyInput StudyInput::Parse(std::string_view text, const std::string& virtual_p
 void StudyInput::AttachRecorder(KeyRecorder* recorder) { state_->recorder = recorder; }
 
 Table StudyInput::Root() const {
-  return Table(state_.get(), &state_->doc, "", SourceLocation{state_->main_file, 0, 0});
+  // The top-level table has no header line of its own: a key missing from it names line 1.
+  return Table(state_.get(), &state_->doc, "", SourceLocation{state_->main_file, 1, 1});
 }
 
 namespace {
@@ -990,6 +997,34 @@ void CheckTable(const toml::table& t, const std::string& path, const internal::I
 }  // namespace
 
 void StudyInput::CheckAllKnown() const { CheckTable(state_->doc, "", *state_); }
+
+namespace {
+void CollectUnread(const toml::table& t, const std::string& path, const internal::InputState& st,
+                   std::vector<std::string>& out) {
+  const auto it = st.read.find(&t);
+  for (auto&& [k, v] : t) {
+    const std::string key(k.str());
+    const std::string key_path = path.empty() ? EchoValue(key) : path + "." + EchoValue(key);
+    if (it == st.read.end() || it->second.count(key) == 0) {
+      out.push_back(LocationOf(k.source(), st.main_file).ToString() + ": " + key_path);
+      continue;  // what lies below an unread key is unread too: report the key once
+    }
+    if (auto* sub = v.as_table()) {
+      CollectUnread(*sub, key_path, st, out);
+    } else if (auto* arr = v.as_array(); arr && arr->is_array_of_tables()) {
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        CollectUnread(*arr->get(i)->as_table(), key_path + "[" + std::to_string(i) + "]", st, out);
+      }
+    }
+  }
+}
+}  // namespace
+
+std::vector<std::string> StudyInput::UnreadKeys() const {
+  std::vector<std::string> out;
+  CollectUnread(state_->doc, "", *state_, out);
+  return out;
+}
 
 nlohmann::json StudyInput::AsGiven() const {
   std::ostringstream os;

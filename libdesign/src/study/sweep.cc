@@ -61,9 +61,10 @@ GridAxis ReadAxis(const Table& table, std::string_view key, const Unit& unit, co
     }
     return axis;
   }
-  // An array: reuse the range-checked reader (it also rejects a missing key).
-  axis.values = table.Numbers(key, range, 1);
-  for (double& v : axis.values) v *= unit.scale;
+  // An array: reuse the range-checked readers (they also reject a missing key and echo the
+  // values in SI, as the table form's from/to/count are).
+  axis.values =
+      unit.suffix[0] == '\0' ? table.Numbers(key, range, 1) : table.Quantities(key, unit, range, 1);
   return axis;
 }
 

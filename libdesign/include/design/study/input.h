@@ -187,7 +187,9 @@ class Table {
  private:
   friend class StudyInput;
   Table(internal::InputState* state, const void* node, std::string path, SourceLocation where);
-  const void* Find(std::string_view key) const;
+  // The node of `key` (nullptr if absent); marks the key as known and, unless `presence_only`
+  // (Has, IsTable), as read: a value or a table was taken from it (StudyInput::UnreadKeys).
+  const void* Find(std::string_view key, bool presence_only = false) const;
   std::string KeyPath(std::string_view key) const;
   void RecordSI(std::string_view key, nlohmann::json value) const;
   // Tells the attached KeyRecorder, if any, what is being read (key_recorder.h).
@@ -219,6 +221,11 @@ class StudyInput {
   void AttachRecorder(KeyRecorder* recorder);
   /// Throws StudyFileError naming the first key no accessor asked for (with a suggestion).
   void CheckAllKnown() const;
+  /// Keys of the merged document that a reader only checked for (Has, IsTable) and never read a
+  /// value or a table from, as "file:line:col: key.path". Such a key passes CheckAllKnown yet
+  /// reaches no model: a reader defect (`amb_pd = nan` was read as "no AMB here" and the bearing
+  /// dropped). Empty after a reader that reads what it accepts; the mutation fuzz checks it.
+  std::vector<std::string> UnreadKeys() const;
   /// The merged document as JSON (as given by the user, units as written).
   nlohmann::json AsGiven() const;
   /// Every value read so far, converted to SI, keyed by the SI key (e.g. "speed_rad_s").

@@ -257,6 +257,29 @@ TEST(AmbInput, RejectionsNameFileLineKeyAndAllowedRange) {
       {"kp_A_mm"});
 }
 
+// A controller delay that is no finite time (sample_rate_Hz = 1e-320 gives (n + 1/2) / fs = inf)
+// aborted validate on an invariant (found by the long fuzz); it is refused at its line.
+TEST(AmbInput, AControllerDelayThatIsNoFiniteTimeIsRefusedAtItsLine) {
+  auto read = [](const std::string& delay) {
+    const auto in = StudyInput::Parse(
+        Shaft("\n[[driveline.ambs]]\nsegment = \"shaft\"\nx_m = 1\n" + kController + delay),
+        "delay.toml");
+    ReadAmbDriveline(in.Root().Subtable("driveline"));
+  };
+  // The shaft takes lines 1-14, the AMB 16-18, the controller 20-23: the delay is line 24.
+  for (const char* fs : {"1e-320", "1e-6", "1e300"}) {
+    SCOPED_TRACE(fs);
+    ExpectRejected([&] { read(std::string("delay = { sample_rate_Hz = ") + fs + " }\n"); },
+                   {"delay.toml:24", "driveline.controller.delay.sample_rate_Hz", "out of range"});
+  }
+  ExpectRejected(
+      [&] { read("delay = { sample_rate_Hz = 1e4, computation_samples = 1e308 }\n"); },
+      {"delay.toml:24", "driveline.controller.delay.computation_samples", "out of range"});
+  ExpectRejected([&] { read("delay = { delay_s = 1e300 }\n"); },
+                 {"delay.toml:24", "driveline.controller.delay.delay_s", "out of range"});
+  EXPECT_NO_THROW(read("delay = { sample_rate_Hz = 1e4, computation_samples = 1 }\n"));
+}
+
 TEST(AmbInput, ARotorMassOutsideOneGramToTenTonnesIsRefused) {
   // Each used to validate and then fail the run's modal reduction (0, no rotor, stays allowed:
   // the frequency-response tests use it).

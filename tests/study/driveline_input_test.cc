@@ -86,5 +86,19 @@ TEST(DrivelineInput, LengthsDiametersAndMassesOutsidePhysicalRangesAreRefused) {
   }
 }
 
+// A loss factor's reference frequency so low that xi = eta / (2 pi f) is inf was refused only by
+// the material's own check, with no line (found by the long fuzz); it is refused at its key.
+TEST(DrivelineInput, ALossFrequencyGivingAnInfiniteDampingIsRefusedAtItsLine) {
+  for (const char* f : {"1e-320", "1e-9", "1e300"}) {
+    SCOPED_TRACE(f);
+    std::string s = OneBearing("stiffness_N_m = 1e7");
+    s.replace(s.find("shear_modulus_GPa = 80"), 22,
+              std::string("shear_modulus_GPa = 80\nloss_factor = 0.01\nloss_frequency_Hz = ") + f);
+    const auto in = StudyInput::Parse(s, "loss.toml");
+    ExpectRejected([&] { ReadDriveline(in.Root().Subtable("driveline")); },
+                   {"loss.toml:8", "driveline.materials[0].loss_frequency_Hz", "out of range"});
+  }
+}
+
 }  // namespace
 }  // namespace design::study

@@ -93,11 +93,14 @@ control::AxisControllerOptions ReadAxisController(const Table& t) {
     const bool tau = s->Has("delay_s");
     if (rate == tau) s->Fail("delay_s", "give either sample_rate_Hz or delay_s (exactly one)");
     if (rate) {
-      const double fs = s->Quantity("sample_rate_Hz", unit::kHertz, Range::Positive());
-      const double n = s->Number("computation_samples", Range::NonNegative(), 1.0);
+      // A digital controller samples at 1 Hz to 1 GHz and computes within 1000 samples: the
+      // delay (n + 1/2) / fs stays finite (sample_rate_Hz = 1e-320 made it inf and tripped the
+      // invariant below, aborting validate).
+      const double fs = s->Quantity("sample_rate_Hz", unit::kHertz, Range::Closed(1, 1e9));
+      const double n = s->Number("computation_samples", Range::Closed(0, 1000), 1.0);
       o.delay_s = control::PadeDelayOptions::DigitalControllerDelay(fs, n);
     } else {
-      o.delay_s = s->Quantity("delay_s", unit::kSecond, Range::NonNegative());
+      o.delay_s = s->Quantity("delay_s", unit::kSecond, Range::Closed(0, 1));
     }
     o.order = static_cast<int>(s->Integer("pade_order", 1, 10, o.order));
     c.delay = o;

@@ -39,7 +39,9 @@ material::ShaftMaterial ReadIsotropicMaterial(const Table& t) {
   }
   if (has_eta) {
     const double eta = t.Number("loss_factor", Range::Closed(0, 2));
-    const double f = t.Quantity("loss_frequency_Hz", unit::kHertz, Range::Positive());
+    // [1 mHz, 1 MHz]: xi = eta / (2 pi f) stays finite (1e-320 Hz made it inf, refused only by
+    // the material's own check, with no line).
+    const double f = t.Quantity("loss_frequency_Hz", unit::kHertz, Range::Closed(1e-3, 1e6));
     m.stiffness_damping_s =
         eta / (2 * 3.14159265358979323846 * f);  // C = xi K matches eta at 2 pi f
   }

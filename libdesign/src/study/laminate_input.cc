@@ -45,12 +45,18 @@ TemperatureLaw ReadTemperatureLaw(const Table& t) {
   return law;
 }
 
+// [1 mHz, 1 MHz]: the stiffness damping xi = eta / (2 pi f) of the wall stays finite (1e-320 Hz
+// made it inf, refused only by the material's own check, with no line).
+namespace {
+const Range kDampingReferenceFrequencyHz = Range::Closed(1e-3, 1e6);
+}  // namespace
+
 material::ShaftMaterial ReadLaminateMaterial(const Table& t) {
   material::ShaftMaterial m;
   m.name = t.String("name");
   m.layup = ReadLayup(t, ReadPly(t.Subtable("ply")));
-  m.wall_options.damping_reference_frequency_Hz =
-      t.Quantity("damping_reference_frequency_Hz", unit::kHertz, Range::Positive(), 10.0);
+  m.wall_options.damping_reference_frequency_Hz = t.Quantity(
+      "damping_reference_frequency_Hz", unit::kHertz, kDampingReferenceFrequencyHz, 10.0);
   m.wall_options.deformation =
       t.Choice("deformation", {"membrane", "free_curvature"}, "membrane") == "free_curvature"
           ? material::WallDeformation::kFreeCurvature

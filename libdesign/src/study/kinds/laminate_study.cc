@@ -365,7 +365,7 @@ class LaminateKind final : public StudyKind {
     const auto damping = root.OptionalSubtable("damping");
     if (damping) {
       in.wall_options.damping_reference_frequency_Hz =
-          damping->Quantity("reference_frequency_Hz", unit::kHertz, Range::Positive(), 10.0);
+          damping->Quantity("reference_frequency_Hz", unit::kHertz, Range::Closed(1e-3, 1e6), 10.0);
       in.wall_options.deformation = damping->Choice("deformation", {"membrane", "free_curvature"},
                                                     "membrane") == "free_curvature"
                                         ? material::WallDeformation::kFreeCurvature

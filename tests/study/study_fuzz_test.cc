@@ -10,5 +10,16 @@ TEST(StudyFuzz, ShippedStudyMutantsAreAcceptedOrRefusedWithALocation) {
   testing::FuzzShippedStudies(/*seed=*/16, /*count=*/300, /*max_seconds_per_mutant=*/5.0);
 }
 
+// Every key of the AH-64 Configuration I driveline (an included file), and every entry of its
+// inline tables, given values of the wrong type or out of range: each refused with file:line or
+// accepted with the change reaching the model. `amb_pd = nan` (a bearing silently dropped) was
+// one of these mutants.
+TEST(StudyFuzz, EveryKeyOfTheAh64DrivelineIsRefusedOrReachesTheModel) {
+  const int mutants = testing::EveryValueOfEveryKey(
+      "drivelines/ah64_config1.toml", "rotordynamics/ah64_config1.toml",
+      {"nan", "\"\"", "[]", "{}", "-1"}, /*max_seconds=*/5.0);
+  EXPECT_GT(mutants, 300);
+}
+
 }  // namespace
 }  // namespace design::study

@@ -1,6 +1,7 @@
 // The monodromy step loop must not touch the heap. This executable interposes malloc/calloc/
 // realloc (glibc exports the __libc_* originals) and counts calls while a flag is set; Eigen's
-// aligned allocations and operator new both end in malloc.
+// aligned allocations and operator new both end in malloc. Under AddressSanitizer it counts
+// through the sanitizer's allocation hooks instead.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,16 +10,33 @@
 #include "design/floquet/monodromy.h"
 #include "floquet/driveline_like_system.h"
 
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer (DESIGN_SANITIZE) malloc is the sanitizer's: memory from __libc_malloc
+// would reach its free and crash. Its allocation hooks see every malloc, calloc, realloc and
+// operator new instead.
+// Declared here: GCC's runtime exports it, but only clang ships <sanitizer/allocator_interface.h>.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void CountAllocation(const volatile void*, std::size_t) {
+  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
+}
+void IgnoreFree(const volatile void*) {}
+const int g_hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(CountAllocation, IgnoreFree);
+}  // namespace
+#else
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
 void* __libc_realloc(void*, std::size_t);
 }
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
 
 extern "C" {
 void* malloc(std::size_t n) {
@@ -34,6 +52,7 @@ void* realloc(void* p, std::size_t n) {
   return __libc_realloc(p, n);
 }
 }
+#endif
 
 namespace design::floquet {
 namespace {

@@ -103,7 +103,7 @@ TEST_F(DesignProgram, RejectsBadFilesBeforeComputingWithExitCode1) {
            "[tube]\nouter_diameter_m = 0.1143\nlength_m = 6.667\n",
        {"bad.toml:9:1", "layup.angles_deg", "entry 1 = 120", "[-90, 90]"}},
       {"kind = \"laminate\"\n" + ply + rest + "[damping]\nreference_frequency_Hz = 0\n",
-       {"damping.reference_frequency_Hz", "out of range", "> 0", "hertz"}},
+       {"damping.reference_frequency_Hz", "out of range", "[0.001, 1000000]", "hertz"}},
       {"kind = \"laminate\"\n" + ply +
            "[layup]\nangles_deg = [45]\nply_thickness_mm = 60\n"
            "[tube]\nouter_diameter_m = 0.1143\nlength_m = 6.667\n",

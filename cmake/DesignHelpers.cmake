@@ -92,7 +92,7 @@ set(DESIGN_SANITIZER_TEST_ENVIRONMENT "")
 if(DESIGN_SANITIZE)
   set(supp ${PROJECT_SOURCE_DIR}/tests/sanitizer_suppressions)
   set(DESIGN_SANITIZER_TEST_ENVIRONMENT
-    "ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=0"
+    "ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1:suppressions=${supp}/asan.supp"
     "LSAN_OPTIONS=suppressions=${supp}/lsan.supp:print_suppressions=0"
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=${supp}/ubsan.supp")
 endif()

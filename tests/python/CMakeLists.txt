@@ -14,7 +14,7 @@ set(python_sanitizer_environment "")
 if(DESIGN_SANITIZE)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
     OUTPUT_VARIABLE libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(python_sanitizer_environment "LD_PRELOAD=${libasan}" "ASAN_OPTIONS=detect_leaks=0"
+  set(python_sanitizer_environment "LD_PRELOAD=${libasan}" "ASAN_OPTIONS=detect_leaks=0:suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizer_suppressions/asan.supp"
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizer_suppressions/ubsan.supp")
 endif()
 foreach(name IN LISTS design_python_tests)

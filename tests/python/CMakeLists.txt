@@ -12,9 +12,14 @@ set(design_python_tests
 # module can load, and leak detection is off (the interpreter keeps its objects at exit).
 set(python_sanitizer_environment "")
 if(DESIGN_SANITIZE)
+  # libstdc++ right after it: the interpreter does not load it before the module, and ASan's
+  # __cxa_throw interceptor, resolved at start-up, would find nothing (a CHECK failure on the
+  # first C++ exception).
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
     OUTPUT_VARIABLE libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(python_sanitizer_environment "LD_PRELOAD=${libasan}" "ASAN_OPTIONS=detect_leaks=0:suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizer_suppressions/asan.supp"
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+    OUTPUT_VARIABLE libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(python_sanitizer_environment "LD_PRELOAD=${libasan}:${libstdcxx}" "ASAN_OPTIONS=detect_leaks=0:suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizer_suppressions/asan.supp"
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizer_suppressions/ubsan.supp")
 endif()
 foreach(name IN LISTS design_python_tests)

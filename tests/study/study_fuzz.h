@@ -232,10 +232,6 @@ inline std::string Mutate(const std::string& text, std::mt19937_64& rng) {
   return Join(lines);
 }
 
-}  // namespace fuzz
-
-namespace fuzz {
-
 // What an accepted file makes of the model, cheaply: the keys no reader read, the document as
 // given (numbers as doubles: 0 and 0.0 mean the same), the values read in SI, and for a file with
 // a driveline the AMB reader takes, how many entries each array of [driveline] has and how many

@@ -13,8 +13,17 @@ AH64 = study("drivelines", "ah64_config1.toml")
 
 
 def rig_dict():
+    # The file includes the rig's shafts (rig_shafts.toml): the dict is the two merged, as the
+    # reader merges them (no array of the including file is also in the included one).
     with open(RIG, "rb") as f:
-        return tomllib.load(f)
+        doc = tomllib.load(f)
+    with open(study("drivelines", "rig_shafts.toml"), "rb") as f:
+        shafts = tomllib.load(f)
+    assert doc.pop("include") == ["rig_shafts.toml"]
+    for key, value in doc["driveline"].items():
+        assert key not in shafts["driveline"], key
+        shafts["driveline"][key] = value
+    return shafts
 
 
 class DrivelineTest(unittest.TestCase):

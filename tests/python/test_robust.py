@@ -78,9 +78,11 @@ class RobustTest(unittest.TestCase):
             self.driveline.point_stability({"speed_rpm": 100})
 
     def test_ctrl_c_stops_a_grid(self):
-        box = {"speeds_rad_s": list(np.linspace(50, 500, 200)), "torques_N_m": [0.0, 2500.0],
+        # A grid far longer than the delay (16 000 points; 800 took under 1 s on an idle
+        # machine, so the signal used to arrive after the grid and stop the next test).
+        box = {"speeds_rad_s": list(np.linspace(50, 500, 4000)), "torques_N_m": [0.0, 2500.0],
                "misalignments_rad": [0.0, 0.07]}
-        timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+        timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
         start = time.monotonic()
         timer.start()
         with self.assertRaises(KeyboardInterrupt):

@@ -18,6 +18,8 @@
 #include <sstream>
 #include <string>
 
+#include "scratch_dir.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -53,11 +55,7 @@ class DesignProgram : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(fs::exists(Program())) << Program();
-    dir_ = fs::temp_directory_path() /
-           ("design_cli_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = design::testing::FreshDirForThisTest("design_cli_test");
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {

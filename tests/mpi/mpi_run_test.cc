@@ -22,6 +22,8 @@
 #include <thread>
 #include <vector>
 
+#include "scratch_dir.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -110,11 +112,7 @@ class MpiRun : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(fs::exists(Program())) << Program();
-    dir_ = fs::temp_directory_path() /
-           ("design_mpi_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = design::testing::FreshDirForThisTest("design_mpi_test");
   }
   void TearDown() override { fs::remove_all(dir_); }
   // `study`: a shipped study ("robust/smoke.toml") or a file's full path.

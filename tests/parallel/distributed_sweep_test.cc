@@ -20,6 +20,7 @@
 #include "design/study/runner.h"
 #include "design/study/sweep.h"
 #include "parallel/in_process_group.h"
+#include "scratch_dir.h"
 #include "study/toy_study.h"
 
 namespace design::study {
@@ -50,14 +51,9 @@ constexpr std::size_t kPoints = 23 * 7;
 class DistributedSweep : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("design_distributed_sweep_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = design::testing::FreshDirForThisTest("design_distributed_sweep_test");
     study_ = (dir_ / "toy.toml").string();
-    std::ofstream(study_) << "kind = \"toy\"\n[grid]\nx_deg = { from = -90, to = 90, count = 23 }\n"
-                             "y_deg = [0, 10, 20, 30, 45, 60, 90]\n";
+    std::ofstream(study_) << testing::kToyStudyText;
   }
   void TearDown() override { fs::remove_all(dir_); }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "design/study/runner.h"
+#include "scratch_dir.h"
 #include "study/expect_rejected.h"
 
 namespace design::study {
@@ -20,13 +21,7 @@ using testing::ExpectRejected;
 
 class StudyEdge : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("design_edge_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = design::testing::FreshDirForThisTest("design_edge_test"); }
   void TearDown() override { fs::remove_all(dir_); }
   // The shipped study `rel` (under studies/) with `from` replaced by `to`, written beside a
   // copy of its folder (so that includes resolve).

@@ -18,6 +18,7 @@
 
 #include "design/core/version.h"
 #include "design/study/runner.h"
+#include "scratch_dir.h"
 #include "study/toy_study.h"
 
 namespace design::study {
@@ -37,14 +38,9 @@ std::string ReadFile(const fs::path& p) {
 class SweepRun : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("design_sweep_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = design::testing::FreshDirForThisTest("design_sweep_test");
     study_ = (dir_ / "toy.toml").string();
-    std::ofstream(study_) << "kind = \"toy\"\n[grid]\nx_deg = { from = -90, to = 90, count = 23 }\n"
-                             "y_deg = [0, 10, 20, 30, 45, 60, 90]\n";
+    std::ofstream(study_) << testing::kToyStudyText;
   }
   void TearDown() override { fs::remove_all(dir_); }
 

@@ -14,6 +14,11 @@
 
 namespace design::study::testing {
 
+/// A toy study file: 23 × 7 points (x over −90…90°, y at seven angles).
+inline constexpr const char* kToyStudyText =
+    "kind = \"toy\"\n[grid]\nx_deg = { from = -90, to = 90, count = 23 }\n"
+    "y_deg = [0, 10, 20, 30, 45, 60, 90]\n";
+
 /// Per-thread scratch, to check that workspaces do not leak into results.
 struct ToyWorkspace {
   std::vector<double> scratch = std::vector<double>(16, 0.0);

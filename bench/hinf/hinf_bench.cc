@@ -4,10 +4,14 @@
 // `octave-cli` with the control package is on the PATH, the same plants are handed to Octave's
 // hinfsyn (tolgam 1e-3 x the gamma found here, timed inside Octave with tic/toc, so Octave's
 // start-up is excluded) and the ratio is printed: the external reference, measured outside
-// gbench in the same session (docs/performance.md).
+// gbench in the same session (docs/performance.md). The same for the Configuration II plant
+// (thesis Ch. 5: the Table 5.3 FMC driveline, 10 modes = 20 states, 6 AMB axes, at 4815 RPM,
+// regularised with the Config2SynthesisDefaults weights), whose regularised plant P-hat is the
+// one handed to Octave.
 
 #include <benchmark/benchmark.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +22,9 @@
 
 #include "design/hinf/norm.h"
 #include "design/hinf/synthesis.h"
+#include "design/parametric/config2_hinf.h"
+#include "design/study/amb_input.h"
+#include "design/study/input.h"
 
 namespace design::hinf {
 namespace {
@@ -59,6 +66,32 @@ void BM_SynthesizeHinf(benchmark::State& state) {
 }
 BENCHMARK(BM_SynthesizeHinf)->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond);
 
+// The Configuration II generalised plant at 4815 RPM (its measurement in units of 0.1 mm, as
+// parametric::DesignConfig2Hinf builds it).
+GeneralizedPlant ConfigurationTwoPlant() {
+  const study::StudyInput in = study::StudyInput::Load(std::string(DESIGN_SOURCE_DIR) +
+                                                       "/studies/drivelines/fmc_config2.toml");
+  const study::AmbDrivelineInput d = study::ReadAmbDriveline(in.Root().Subtable("driveline"));
+  const parametric::Config2TemperatureModel model(d.driveline.baseline);
+  const parametric::Config2HinfOptions options;
+  return parametric::Config2GeneralizedPlant(model.PlantAt(4815.0 * 2 * M_PI / 60),
+                                             options.measurement_unit_m);
+}
+
+void BM_SynthesizeConfig2(benchmark::State& state) {
+  const GeneralizedPlant p = ConfigurationTwoPlant();
+  const HinfSynthesisOptions o = parametric::Config2SynthesisDefaults();
+  int calls = 0;
+  for (auto _ : state) {
+    const HinfSynthesisResult r = SynthesizeHinf(p, o);
+    calls = r.iterations;
+    benchmark::DoNotOptimize(r.gamma);
+  }
+  state.counters["sb10fd_calls"] = calls;
+  state.SetLabel("Configuration II, 20 states, 6 axes");
+}
+BENCHMARK(BM_SynthesizeConfig2)->Unit(benchmark::kMillisecond);
+
 void BM_ClosedLoopNorm(benchmark::State& state) {
   const GeneralizedPlant p = RandomPlant(static_cast<int>(state.range(0)), 7);
   const HinfSynthesisResult r = SynthesizeHinf(p);
@@ -88,46 +121,59 @@ std::string OctaveMatrix(const Eigen::MatrixXd& m) {
   return s.str();
 }
 
-// The external reference: Octave's hinfsyn on the same plants, best of 3 (tic/toc in Octave).
+// Octave's hinfsyn on `p` (our γ from `options`), best of 3 for both (tic/toc in Octave); the
+// plant handed to Octave is the one we synthesised (P-hat when regularised).
+void CompareOneWithOctave(const std::string& label, const GeneralizedPlant& p,
+                          const HinfSynthesisOptions& options) {
+  double ours = 1e300;
+  HinfSynthesisResult r;
+  for (int k = 0; k < 3; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r = SynthesizeHinf(p, options);
+    ours = std::min(ours,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const GeneralizedPlant& q = r.synthesized_plant;
+  std::string tag = label;
+  for (char& c : tag) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  const std::string path = "/tmp/design_hinf_bench_" + tag + ".m";
+  std::ofstream(path) << "pkg load control\nP = ss(" << OctaveMatrix(q.system.A) << ", "
+                      << OctaveMatrix(q.system.B) << ", " << OctaveMatrix(q.system.C) << ", "
+                      << OctaveMatrix(q.system.D) << ");\nbest = inf;\nfor k = 1:3\n tic; "
+                      << "[K, N, GAM] = hinfsyn(P, " << q.num_measurements << ", " << q.num_controls
+                      << ", 'tolgam', " << 1e-3 * r.gamma
+                      << "); best = min(best, toc);\nend\nprintf('RESULT %.10g %.6g\\n', GAM, "
+                         "best);\n";
+  FILE* pipe = popen(("octave-cli -q --no-window-system " + path + " 2>/dev/null").c_str(), "r");
+  char buf[4096];
+  std::string out;
+  while (pipe && fgets(buf, sizeof buf, pipe)) out += buf;
+  if (pipe) pclose(pipe);
+  double gamma = 0, seconds = 0;
+  const auto at = out.find("RESULT");
+  if (at == std::string::npos ||
+      std::sscanf(out.c_str() + at, "RESULT %lf %lf", &gamma, &seconds) != 2) {
+    std::printf("%s: Octave gave no result\n", label.c_str());
+    return;
+  }
+  std::printf(
+      "%s: ours %.4f s (gamma %.6g, %d SB10FD calls), Octave hinfsyn %.4f s "
+      "(closed-loop norm %.6g): Octave / ours = %.2f\n",
+      label.c_str(), ours, r.gamma, r.iterations, seconds, gamma, seconds / ours);
+}
+
+// The external reference: Octave's hinfsyn on the same plants.
 void CompareWithOctave() {
   if (std::system("command -v octave-cli >/dev/null 2>&1") != 0) {
     std::printf("octave-cli not found: no external reference\n");
     return;
   }
-  for (const int n : {20, 100}) {
-    const GeneralizedPlant p = RandomPlant(n, 7);
-    double ours = 1e300;
-    HinfSynthesisResult r;
-    for (int k = 0; k < 3; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      r = SynthesizeHinf(p);
-      ours = std::min(ours,
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    const std::string path = "/tmp/design_hinf_bench_" + std::to_string(n) + ".m";
-    std::ofstream(path) << "pkg load control\nP = ss(" << OctaveMatrix(p.system.A) << ", "
-                        << OctaveMatrix(p.system.B) << ", " << OctaveMatrix(p.system.C) << ", "
-                        << OctaveMatrix(p.system.D) << ");\nbest = inf;\nfor k = 1:3\n tic; "
-                        << "[K, N, GAM] = hinfsyn(P, 2, 2, 'tolgam', " << 1e-3 * r.gamma
-                        << "); best = min(best, toc);\nend\nprintf('RESULT %.10g %.6g\\n', GAM, "
-                           "best);\n";
-    FILE* pipe = popen(("octave-cli -q --no-window-system " + path + " 2>/dev/null").c_str(), "r");
-    char buf[4096];
-    std::string out;
-    while (pipe && fgets(buf, sizeof buf, pipe)) out += buf;
-    if (pipe) pclose(pipe);
-    double gamma = 0, seconds = 0;
-    const auto at = out.find("RESULT");
-    if (at == std::string::npos ||
-        std::sscanf(out.c_str() + at, "RESULT %lf %lf", &gamma, &seconds) != 2) {
-      std::printf("n = %d: Octave gave no result\n", n);
-      continue;
-    }
-    std::printf(
-        "n = %3d: ours %.4f s (gamma %.6g, %d SB10FD calls), Octave hinfsyn %.4f s "
-        "(closed-loop norm %.6g): Octave / ours = %.2f\n",
-        n, ours, r.gamma, r.iterations, seconds, gamma, seconds / ours);
-  }
+  for (const int n : {20, 100})
+    CompareOneWithOctave("n = " + std::to_string(n), RandomPlant(n, 7), {});
+  CompareOneWithOctave("Configuration II", ConfigurationTwoPlant(),
+                       parametric::Config2SynthesisDefaults());
 }
 
 }  // namespace

@@ -99,6 +99,73 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
   EXPECT_GE(lines, 4u);  // header + 3 speeds (+ comment)
 }
 
+// Fig. 4.5's convergence regions: on a box of two misalignments and two torques, regions.csv
+// holds at each (θ, Ω0) the worst ρ(Λ) over the torques of the library's own per-point results
+// (robust::EvaluateAvcOverBox, not the study's journalled rows) and the region that implies.
+TEST_F(AvcStudy, ConvergenceRegionsAreTheWorstOverTorqueOfTheLibrarysPoints) {
+  std::string text = ReadFile(Smoke());
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"load_torque_Nm = [2500]", "load_torque_Nm = [0, 2500]"},
+           {"misalignment_deg = [4]", "misalignment_deg = [0, 4]"},
+           {"speed_rpm = [1500, 3000, 4815]", "speed_rpm = [1500, 4025, 4815]"}}) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  fs::create_directories(dir_);
+  const fs::path file = dir_ / "regions.toml";
+  std::ofstream(file) << text;
+  RunOptions ro;
+  ro.output_dir = (dir_ / "out").string();
+  ro.parallelism.num_threads = 2;
+  ro.plots.enabled = false;
+  SilentProgress progress;
+  const RunReport run = RunStudyFile(BuiltinStudies(), file.string(), ro, progress);
+  ASSERT_EQ(run.status.code, StudyStatus::Code::kComplete) << run.status.message;
+
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
+  spec.num_modes = 9;
+  spec.torsion_damping_ratio = 0.002;
+  const robust::NcvAmbDriveline d(spec);
+  robust::OperatingBox box;
+  for (double rpm : {1500.0, 4025.0, 4815.0})
+    box.speeds_rad_s.push_back(rpm * units::kRpmToRadPerS);
+  box.torques_N_m = {0.0, 2500.0};
+  box.misalignments_rad = {0.0, 4 * units::kPi / 180};
+  robust::AvcBoxOptions o;
+  o.harmonic.num_harmonics = 2;
+  o.weights = {{1.0, 0.0}, {1.0, 1000e-12}};
+  const robust::AvcBoxResult lib = robust::EvaluateAvcOverBox(
+      d, robust::ComputeBoxKinematics(d, box),
+      control::UniformFeedback(d.ambs(), control::AxisControllerOptions{}),
+      robust::ReferenceExcitation(d.fe_model(), {}), o, {2});
+  const testing::Csv regions = testing::ReadCsv(dir_ / "out" / "regions.csv");
+  ASSERT_EQ(regions.rows.size(), 2u * 3u);  // misalignment-major, then speed
+  int diverging = 0;
+  for (std::size_t im = 0; im < 2; ++im) {
+    for (std::size_t is = 0; is < 3; ++is) {
+      const std::vector<double>& row = regions.rows[im * 3 + is];
+      EXPECT_EQ(row[regions.Column("misalignment_rad")], box.misalignments_rad[im]);
+      EXPECT_EQ(row[regions.Column("speed_rad_s")], box.speeds_rad_s[is]);
+      for (std::size_t w = 0; w < 2; ++w) {
+        double worst = 0.0;
+        bool steady = true;
+        for (std::size_t it = 0; it < 2; ++it) {
+          const robust::AvcPoint& p = lib.points[(im * 2 + it) * 3 + is];  // box order
+          steady = steady && p.steady;
+          if (p.steady) worst = std::max(worst, p.spectral_radius[w]);
+        }
+        const std::string ws = std::to_string(w);
+        if (steady) EXPECT_EQ(row[regions.Column("worst_rho_w" + ws)], worst) << im << is << w;
+        const double region = !steady ? 0.5 : worst < 1.0 ? 1.0 : 0.0;
+        EXPECT_EQ(row[regions.Column("region_w" + ws)], region) << im << is << w;
+        diverging += region == 0.0;
+      }
+    }
+  }
+  std::cout << "[ achieved ] " << diverging << " of 12 (cell, weight) pairs diverge\n";
+}
+
 TEST_F(AvcStudy, BadInputIsRefusedAtItsKey) {
   const std::string text = ReadFile(Smoke());
   auto error_of = [&](const std::string& from, const std::string& to) {

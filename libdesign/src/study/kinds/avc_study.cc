@@ -156,6 +156,7 @@ class AvcStudy final : public PreparedStudy {
         "4.34-4.35)";
     context.output().WriteTable("avc_points.csv", t);
     WriteRhoPlots(context, box, r.table);
+    WriteConvergenceRegions(context, box, r.table);
     WriteWeightTable(context, s);
 
     nlohmann::json& j = context.results();
@@ -207,6 +208,71 @@ class AvcStudy final : public PreparedStudy {
   }
 
  private:
+  // Convergence regions over misalignment × speed (Fig. 4.5), when the box has at least two of
+  // each: per weight, at each (θ, Ω0) the worst ρ(Λ) over the box's torques and temperatures,
+  // and the region — converges (ρ < 1 at every torque), diverges, or no steady state (the PID
+  // loop is unstable at some torque). `regions.csv` and one categorical map per weight.
+  void WriteConvergenceRegions(RunContext& context, const robust::OperatingBox& box,
+                               const CsvTable& table) const {
+    const std::size_t ns = box.speeds_rad_s.size(), nm = box.misalignments_rad.size(),
+                      nt = box.torques_N_m.size(), nT = box.temperature_deviations_K.size(),
+                      nw = in_.avc.weights.size();
+    if (ns < 2 || nm < 2) return;
+    CsvTable t;
+    t.comment =
+        "MHAVC convergence regions (Fig. 4.5): per (misalignment, speed) the worst rho(Lambda) "
+        "over the box's torques and temperatures per weight w<i>, and region_w<i> = 1 converges "
+        "(rho < 1 at every torque), 0 diverges, 0.5 no steady state (the PID loop is unstable at "
+        "some torque)";
+    t.columns = {"misalignment_rad", "speed_rad_s"};
+    for (std::size_t w = 0; w < nw; ++w) {
+      t.columns.push_back("worst_rho_w" + std::to_string(w));
+      t.columns.push_back("region_w" + std::to_string(w));
+    }
+    for (std::size_t im = 0; im < nm; ++im) {
+      for (std::size_t is = 0; is < ns; ++is) {
+        std::vector<double> row{box.misalignments_rad[im], box.speeds_rad_s[is]};
+        for (std::size_t w = 0; w < nw; ++w) {
+          double worst = 0.0;
+          bool steady = true;
+          for (std::size_t iT = 0; iT < nT; ++iT) {
+            for (std::size_t it = 0; it < nt; ++it) {
+              const std::vector<double>& r = table.rows[((iT * nm + im) * nt + it) * ns + is];
+              steady = steady && r[kAxes] == 1.0;
+              const double rho = r[kAxes + kFixedOutputs + kPerWeight * w];
+              if (!(rho <= worst)) worst = rho;  // NaN (no steady state) propagates
+            }
+          }
+          row.push_back(worst);
+          row.push_back(!steady ? 0.5 : worst < 1.0 ? 1.0 : 0.0);
+        }
+        t.rows.push_back(std::move(row));
+      }
+    }
+    context.output().WriteTable("regions.csv", t);
+    for (std::size_t w = 0; w < nw; ++w) {
+      PlotSpec p;
+      p.kind = "heatmap";
+      p.file = "regions_w" + std::to_string(w) + ".png";
+      p.csv = "regions.csv";
+      p.title = "MHAVC convergence regions, w_eff = " + Num(in_.avc.weights[w].effort * 1e12) +
+                " µm²/A², " + Num(box.torques_N_m.front()) + " ≤ T_L ≤ " +
+                Num(box.torques_N_m.back()) + " N·m";
+      p.x = "speed_rad_s";
+      p.x_scale = kRadSToRpm;
+      p.xlabel = "shaft speed [RPM]";
+      p.y = {"misalignment_rad", "region_w" + std::to_string(w)};
+      p.y_scales = {kRadToDeg, 1.0};
+      p.ylabel = "misalignment θ [deg]";
+      p.clabel = "MHAVC convergence";
+      p.categories = nlohmann::json::array(
+          {{{"value", 0}, {"label", "diverges (ρ ≥ 1)"}, {"color", "#d62728"}},
+           {{"value", 0.5}, {"label", "no steady state"}, {"color", "#7f7f7f"}},
+           {{"value", 1}, {"label", "converges (ρ < 1)"}, {"color", "#2ca02c"}}});
+      context.output().AddPlot(p);
+    }
+  }
+
   // ρ(Λ) vs speed, one plot per (torque, misalignment, temperature) case, one line per weight.
   void WriteRhoPlots(RunContext& context, const robust::OperatingBox& box,
                      const CsvTable& table) const {

@@ -244,6 +244,15 @@ TEST(ParametricBuilder, BadVariablesAreRefusedBeforeComputing) {
   };
   refused({"a", VariableKind::kPlyAngle, "steel", {0}, 0.1, 1.0}, "not a material");
   refused({"b", VariableKind::kPlyAngle, "FMC", {7}, 0.1, 1.0}, "outside the layup");
+  // A target of 3000 characters is echoed cut to 60 bytes and its length (the long fuzz's 5 kB
+  // refusal).
+  try {
+    CheckVariables(base, {{"g", VariableKind::kPlyAngle, std::string(3000, 'z'), {0}, 0.1, 1.0}});
+    ADD_FAILURE() << "accepted a target no material has";
+  } catch (const InputError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 300u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(3000 bytes)"), std::string::npos) << e.what();
+  }
   refused({"c", VariableKind::kPlyAngle, "FMC", {0}, 0.1, 2.0}, "allowed [0, pi/2]");
   refused({"d", VariableKind::kPlyThickness, "FMC", {0}, -1e-3, 1e-3}, "allowed (0, inf)");
   refused({"e", VariableKind::kPlyCount, "FMC", {0, 1}, 0, 3}, "a ply count of 0");

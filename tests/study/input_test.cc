@@ -143,6 +143,21 @@ TEST(StudyInput, AMissingTopLevelKeyNamesALine) {
                  {"near.toml:3:1", "kind", "required key is missing", "kindd"});
 }
 
+// A reader passing on a library message that echoes a huge value (the long fuzz found a 5 kB
+// refusal: a design variable's 3000-character target echoed whole) is bounded at the edge.
+TEST(StudyInput, AFailMessageIsBoundedWhateverItEchoes) {
+  const auto in = StudyInput::Parse("[a]\nx = 1\n", "long.toml");
+  const std::string huge(100000, 'z');
+  try {
+    in.Root().Subtable("a").Fail("x", "target \"" + huge + "\" is not a material");
+    ADD_FAILURE() << "Fail must throw";
+  } catch (const StudyFileError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 1600u);
+    EXPECT_NE(std::string(e.what()).find("more bytes"), std::string::npos);
+    EXPECT_EQ(e.where().line, 2);
+  }
+}
+
 class IncludeFiles : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -98,8 +98,17 @@ double LastInteriorStation(const Driveline& d, int s) {
   return last;
 }
 
+// A name as messages echo it: at most 60 bytes (cut at a character boundary) and the length.
+std::string Echo(const std::string& name) {
+  if (name.size() <= 60) return name;
+  std::size_t cut = 60;
+  while (cut > 0 && (static_cast<unsigned char>(name[cut]) & 0xC0) == 0x80) --cut;
+  return name.substr(0, cut) + "… (" + std::to_string(name.size()) + " bytes)";
+}
+
 [[noreturn]] void Throw(const DesignVariable& v, const std::string& message) {
-  throw InputError("design variable \"" + v.name + "\" (" + ToString(v.kind) + "): " + message);
+  throw InputError("design variable \"" + Echo(v.name) + "\" (" + ToString(v.kind) +
+                   "): " + message);
 }
 
 // Segment ends that are joints or supports: a coupling end, or a constraint at the end.
@@ -123,9 +132,10 @@ std::vector<double> JointPositions(const model::RotorSpec& spec, int segment) {
 
 const material::ShaftMaterial& PlyMaterial(const Driveline& d, const DesignVariable& v) {
   const int m = d.MaterialIndex(v.target);
-  if (m < 0) Throw(v, "target \"" + v.target + "\" is not a material of the driveline");
+  if (m < 0) Throw(v, "target \"" + Echo(v.target) + "\" is not a material of the driveline");
   const material::ShaftMaterial& mat = d.materials[static_cast<std::size_t>(m)];
-  if (!mat.IsLaminate()) Throw(v, "material \"" + v.target + "\" is isotropic: it has no plies");
+  if (!mat.IsLaminate())
+    Throw(v, "material \"" + Echo(v.target) + "\" is isotropic: it has no plies");
   return mat;
 }
 
@@ -214,24 +224,25 @@ static double DrivelineValue(const Driveline& d, const DesignVariable& v) {
   }
   if (IsTubeKind(v.kind)) {
     const int s = d.SegmentIndex(v.target);
-    if (s < 0) Throw(v, "target \"" + v.target + "\" is not a segment of the driveline");
+    if (s < 0) Throw(v, "target \"" + Echo(v.target) + "\" is not a segment of the driveline");
     const SegmentWall& w = d.walls[static_cast<std::size_t>(s)];
-    if (w.material < 0) Throw(v, "segment \"" + v.target + "\" is not a tube of a named material");
+    if (w.material < 0)
+      Throw(v, "segment \"" + Echo(v.target) + "\" is not a tube of a named material");
     if (v.kind == VariableKind::kOuterDiameter) return w.outer_diameter_m;
     if (d.materials[static_cast<std::size_t>(w.material)].IsLaminate()) {
-      Throw(v, "segment \"" + v.target +
+      Throw(v, "segment \"" + Echo(v.target) +
                    "\" is laminated: its wall is the layup (free ply_thickness or ply_count)");
     }
     return w.wall_thickness_m;
   }
   if (v.kind == VariableKind::kSegmentLength) {
     const int s = d.SegmentIndex(v.target);
-    if (s < 0) Throw(v, "target \"" + v.target + "\" is not a segment of the driveline");
+    if (s < 0) Throw(v, "target \"" + Echo(v.target) + "\" is not a segment of the driveline");
     return d.structure.segments[static_cast<std::size_t>(s)].length_m;
   }
   if (IsAmbKind(v.kind)) {
     const int a = d.AmbIndex(v.target);
-    if (a < 0) Throw(v, "target \"" + v.target + "\" is not an AMB of the driveline");
+    if (a < 0) Throw(v, "target \"" + Echo(v.target) + "\" is not an AMB of the driveline");
     const robust::AmbSite& site = d.ambs[static_cast<std::size_t>(a)];
     return v.kind == VariableKind::kAmbPosition ? site.at.x_m : site.amb.sensor_offset_m;
   }
@@ -240,7 +251,7 @@ static double DrivelineValue(const Driveline& d, const DesignVariable& v) {
   if (!v.target.empty()) {
     const int a = d.AmbIndex(v.target);
     if (a < 0) {
-      Throw(v, "target \"" + v.target +
+      Throw(v, "target \"" + Echo(v.target) +
                    "\" is not an AMB of the driveline (name an AMB for a per-AMB gain, or leave "
                    "target empty for the chain every AMB shares)");
     }
@@ -269,7 +280,7 @@ void CheckVariables(const Design& design, const std::vector<DesignVariable>& var
       if (&o == &v) break;
       if (o.kind != v.kind) continue;
       if (o.target == v.target && o.plies == v.plies) {
-        Throw(v, "frees the same quantity as \"" + o.name + "\"");
+        Throw(v, "frees the same quantity as \"" + Echo(o.name) + "\"");
       }
       if (IsChainKind(v.kind) && (o.target.empty() != v.target.empty())) {
         Throw(v, std::string("a per-AMB ") + ToString(v.kind) + " and the shared " +
@@ -427,7 +438,7 @@ Design ApplyDesign(const Design& baseline, const std::vector<DesignVariable>& va
     }
     if (IsPlyKind(v.kind)) {
       const int m = d.MaterialIndex(v.target);
-      if (m < 0) Throw(v, "target \"" + v.target + "\" is not a material of the driveline");
+      if (m < 0) Throw(v, "target \"" + Echo(v.target) + "\" is not a material of the driveline");
       std::vector<material::Ply>& plies = d.materials[static_cast<std::size_t>(m)].layup.plies;
       if (v.kind == VariableKind::kPlyCount) {
         const auto first = plies.begin() + v.plies.front();

@@ -525,6 +525,14 @@ void Table::Fail(std::string_view key, const std::string& message) const {
       throw StudyFileError(Location(best), KeyPath(key), m);
     }
   }
+  // A message from the library may echo a user's value whole (a name of a megabyte): bounded
+  // here, for every reader, at a character boundary.
+  constexpr std::size_t kMaxMessageBytes = 1500;
+  if (m.size() > kMaxMessageBytes) {
+    std::size_t cut = kMaxMessageBytes - 100;
+    while (cut > 0 && (static_cast<unsigned char>(m[cut]) & 0xC0) == 0x80) --cut;
+    m = m.substr(0, cut) + "… (" + std::to_string(m.size() - cut) + " more bytes)";
+  }
   throw StudyFileError(Location(key), KeyPath(key), m);
 }
 

@@ -89,6 +89,13 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
   EXPECT_EQ(nlohmann::json::parse(ReadFile(c.results_json))["results"]["weights"], r["weights"]);
   EXPECT_TRUE(fs::exists(dir_ / "a" / "avc_points.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "a" / "avc_weights.csv"));
+  // The PID-alone peaks beside the MHAVC ones (Figs. 4.7-4.8 draw both).
+  const testing::Csv weights = testing::ReadCsv(dir_ / "a" / "avc_weights.csv");
+  ASSERT_EQ(weights.rows.size(), 2u);
+  EXPECT_EQ(weights.rows[0][weights.Column("pid_worst_peak_vibration_m")],
+            lib.pid_worst_peak_vibration_m);
+  EXPECT_EQ(weights.rows[1][weights.Column("pid_worst_peak_current_A")],
+            lib.pid_worst_peak_current_A);
   EXPECT_TRUE(fs::exists(dir_ / "a" / "rho_T2500_deg4.csv"));
   // The per-speed levels table holds the PID-alone levels of the points table, per speed.
   const std::string levels = ReadFile(dir_ / "a" / "levels_T2500_deg4.csv");

@@ -373,17 +373,19 @@ class AvcStudy final : public PreparedStudy {
   // σ and the worst levels per weight (Figs. 4.6–4.8).
   void WriteWeightTable(RunContext& context, const robust::AvcBoxResult& s) const {
     CsvTable t;
-    t.columns = {"effort_weight_m2_A2",       "sigma",
-                 "worst_rms_vibration_m",     "worst_peak_vibration_m",
-                 "worst_rms_current_A",       "worst_peak_current_A",
-                 "pid_worst_rms_vibration_m", "pid_worst_rms_current_A"};
+    t.columns = {"effort_weight_m2_A2",        "sigma",
+                 "worst_rms_vibration_m",      "worst_peak_vibration_m",
+                 "worst_rms_current_A",        "worst_peak_current_A",
+                 "pid_worst_rms_vibration_m",  "pid_worst_rms_current_A",
+                 "pid_worst_peak_vibration_m", "pid_worst_peak_current_A"};
     bool positive = true;
     for (std::size_t w = 0; w < in_.avc.weights.size(); ++w) {
       const double e = in_.avc.weights[w].effort;
       positive = positive && e > 0;
       t.rows.push_back({e, s.sigma[w], s.worst_rms_vibration_m[w], s.worst_peak_vibration_m[w],
                         s.worst_rms_current_A[w], s.worst_peak_current_A[w],
-                        s.pid_worst_rms_vibration_m, s.pid_worst_rms_current_A});
+                        s.pid_worst_rms_vibration_m, s.pid_worst_rms_current_A,
+                        s.pid_worst_peak_vibration_m, s.pid_worst_peak_current_A});
     }
     t.comment =
         "MHAVC robust convergence sigma (Eq. 4.33) and worst converged levels over the box "
@@ -406,18 +408,29 @@ class AvcStudy final : public PreparedStudy {
     levels.file = "vibration_vs_effort_weight.png";
     levels.title = "Worst converged RMS and peak vibration over the box (Eq. 4.34-4.35)";
     levels.ylabel = "vibration [µm]";
-    levels.y = {"worst_rms_vibration_m", "worst_peak_vibration_m", "pid_worst_rms_vibration_m"};
-    levels.y_scales = {1e6, 1e6, 1e6};
-    levels.labels = {"RMS, PID + MHAVC", "peak, PID + MHAVC", "RMS, PID alone"};
-    levels.styles = {"", "", "k--"};
-    levels.hlines = nlohmann::json::array();
+    levels.y = {"worst_rms_vibration_m", "worst_peak_vibration_m", "pid_worst_rms_vibration_m",
+                "pid_worst_peak_vibration_m"};
+    levels.y_scales = {1e6, 1e6, 1e6, 1e6};
+    levels.labels = {"RMS, PID + MHAVC", "peak, PID + MHAVC", "RMS, PID alone", "peak, PID alone"};
+    levels.styles = {"", "", "k--", "k:"};
+    // The limits the thesis draws (Figs. 4.7-4.8): the smallest backup-bearing gap and bias
+    // current of the AMBs.
+    double gap = std::numeric_limits<double>::infinity(), bias = gap;
+    for (const robust::AmbSite& a : driveline_.spec().ambs) {
+      gap = std::min(gap, a.amb.backup_gap_m);
+      bias = std::min(bias, a.amb.bias_current_A);
+    }
+    levels.hlines =
+        nlohmann::json::array({{{"value", gap * 1e6}, {"label", "backup-bearing gap"}}});
     context.output().AddPlot(levels);
     PlotSpec current = levels;
     current.file = "current_vs_effort_weight.png";
     current.title = "Worst converged RMS and peak control current over the box";
     current.ylabel = "control current [A]";
-    current.y = {"worst_rms_current_A", "worst_peak_current_A", "pid_worst_rms_current_A"};
-    current.y_scales = {1.0, 1.0, 1.0};
+    current.y = {"worst_rms_current_A", "worst_peak_current_A", "pid_worst_rms_current_A",
+                 "pid_worst_peak_current_A"};
+    current.y_scales = {1.0, 1.0, 1.0, 1.0};
+    current.hlines = nlohmann::json::array({{{"value", bias}, {"label", "bias current"}}});
     context.output().AddPlot(current);
   }
 

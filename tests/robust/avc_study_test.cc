@@ -40,6 +40,22 @@ RunReport RunSmoke(const fs::path& out, int threads, bool resume) {
   return RunStudyFile(BuiltinStudies(), Smoke(), o, progress);
 }
 
+// The library's own loop on the smoke study's model (the built-in Configuration I, 9 modes,
+// ζ_φ = 0.002, Table 4.5 PID, n_h = 2, w_eff = 0 and 1000 µm²/A²) over `box`.
+robust::AvcBoxResult SmokeModelOverBox(const robust::OperatingBox& box) {
+  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
+  spec.num_modes = 9;
+  spec.torsion_damping_ratio = 0.002;
+  const robust::NcvAmbDriveline d(spec);
+  robust::AvcBoxOptions o;
+  o.harmonic.num_harmonics = 2;
+  o.weights = {{1.0, 0.0}, {1.0, 1000e-12}};
+  return robust::EvaluateAvcOverBox(
+      d, robust::ComputeBoxKinematics(d, box),
+      control::UniformFeedback(d.ambs(), control::AxisControllerOptions{}),
+      robust::ReferenceExcitation(d.fe_model(), {}), o, {2});
+}
+
 class AvcStudy : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = ScratchDir("avc_study"); }
@@ -53,22 +69,12 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
   const nlohmann::json ja = nlohmann::json::parse(ReadFile(a.results_json));
   const nlohmann::json& r = ja["results"];
 
-  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
-  spec.num_modes = 9;
-  spec.torsion_damping_ratio = 0.002;
-  const robust::NcvAmbDriveline d(spec);
   robust::OperatingBox box;
   for (double rpm : {1500.0, 3000.0, 4815.0})
     box.speeds_rad_s.push_back(rpm * units::kRpmToRadPerS);
   box.torques_N_m = {2500.0};
   box.misalignments_rad = {4 * units::kPi / 180};
-  robust::AvcBoxOptions o;
-  o.harmonic.num_harmonics = 2;
-  o.weights = {{1.0, 0.0}, {1.0, 1000e-12}};
-  const robust::AvcBoxResult lib = robust::EvaluateAvcOverBox(
-      d, robust::ComputeBoxKinematics(d, box),
-      control::UniformFeedback(d.ambs(), control::AxisControllerOptions{}),
-      robust::ReferenceExcitation(d.fe_model(), {}), o, {2});
+  const robust::AvcBoxResult lib = SmokeModelOverBox(box);
   ASSERT_EQ(r["weights"].size(), 2u);
   for (std::size_t w = 0; w < 2; ++w) {
     const nlohmann::json& jw = r["weights"][w];
@@ -130,22 +136,12 @@ TEST_F(AvcStudy, ConvergenceRegionsAreTheWorstOverTorqueOfTheLibrarysPoints) {
   const RunReport run = RunStudyFile(BuiltinStudies(), file.string(), ro, progress);
   ASSERT_EQ(run.status.code, StudyStatus::Code::kComplete) << run.status.message;
 
-  robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
-  spec.num_modes = 9;
-  spec.torsion_damping_ratio = 0.002;
-  const robust::NcvAmbDriveline d(spec);
   robust::OperatingBox box;
   for (double rpm : {1500.0, 4025.0, 4815.0})
     box.speeds_rad_s.push_back(rpm * units::kRpmToRadPerS);
   box.torques_N_m = {0.0, 2500.0};
   box.misalignments_rad = {0.0, 4 * units::kPi / 180};
-  robust::AvcBoxOptions o;
-  o.harmonic.num_harmonics = 2;
-  o.weights = {{1.0, 0.0}, {1.0, 1000e-12}};
-  const robust::AvcBoxResult lib = robust::EvaluateAvcOverBox(
-      d, robust::ComputeBoxKinematics(d, box),
-      control::UniformFeedback(d.ambs(), control::AxisControllerOptions{}),
-      robust::ReferenceExcitation(d.fe_model(), {}), o, {2});
+  const robust::AvcBoxResult lib = SmokeModelOverBox(box);
   const testing::Csv regions = testing::ReadCsv(dir_ / "out" / "regions.csv");
   ASSERT_EQ(regions.rows.size(), 2u * 3u);  // misalignment-major, then speed
   int diverging = 0;

@@ -15,16 +15,9 @@
 
 #include "design/study/runner.h"
 #include "design/study/study_kind.h"
+#include "files_and_commands.h"
 
 namespace design::testing {
-
-/// The whole content of a file ("" if it cannot be read).
-inline std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream is(path);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
 
 /// A CSV table written by a study: `#` comment lines, a header, numbers ("nan", "inf" parse).
 struct Csv {

@@ -18,7 +18,7 @@
 #include <sstream>
 #include <string>
 
-#include "scratch_dir.h"
+#include "files_and_commands.h"
 
 namespace {
 
@@ -27,29 +27,13 @@ namespace fs = std::filesystem;
 std::string Program() { return std::string(DESIGN_BINARY_DIR) + "/studies/design"; }
 std::string SourceDir() { return DESIGN_SOURCE_DIR; }
 
-struct Outcome {
-  int exit_code{-1};
-  std::string output;  // stdout and stderr
-};
+using Outcome = design::testing::CommandOutcome;
 
 Outcome RunDesign(const std::string& args) {
-  const std::string cmd = Program() + " " + args + " 2>&1";
-  Outcome o;
-  std::FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
-  const int status = pclose(p);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
+  return design::testing::RunCommand(Program() + " " + args);
 }
 
-std::string Read(const fs::path& p) {
-  std::ifstream is(p);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+std::string Read(const fs::path& p) { return design::testing::ReadFile(p); }
 
 class DesignProgram : public ::testing::Test {
  protected:

@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "scratch_dir.h"
+#include "files_and_commands.h"
 
 namespace {
 
@@ -45,28 +45,10 @@ std::string MpiRunPrefix(int ranks, const fs::path& tmp) {
   return env + DESIGN_MPIEXEC + " --oversubscribe -n " + std::to_string(ranks) + " ";
 }
 
-struct Outcome {
-  int exit_code{-1};
-  std::string output;
-};
+using Outcome = design::testing::CommandOutcome;
+Outcome Shell(const std::string& cmd) { return design::testing::RunCommand(cmd); }
 
-Outcome Shell(const std::string& cmd) {
-  Outcome o;
-  std::FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
-  const int status = pclose(p);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using design::testing::ReadFile;
 
 std::multiset<std::string> LineSet(const fs::path& p) {
   std::ifstream is(p);

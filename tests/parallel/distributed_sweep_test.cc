@@ -19,8 +19,8 @@
 #include "design/core/error.h"
 #include "design/study/runner.h"
 #include "design/study/sweep.h"
+#include "files_and_commands.h"
 #include "parallel/in_process_group.h"
-#include "scratch_dir.h"
 #include "study/toy_study.h"
 
 namespace design::study {
@@ -32,12 +32,7 @@ using design::testing::InProcessRank;
 using testing::ToyHooks;
 using testing::ToyRegistry;
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using design::testing::ReadFile;
 
 std::vector<std::string> Lines(const fs::path& p) {
   std::ifstream is(p);

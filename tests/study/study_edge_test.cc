@@ -10,7 +10,7 @@
 #include <string>
 
 #include "design/study/runner.h"
-#include "scratch_dir.h"
+#include "files_and_commands.h"
 #include "study/expect_rejected.h"
 
 namespace design::study {

@@ -18,7 +18,7 @@
 
 #include "design/core/version.h"
 #include "design/study/runner.h"
-#include "scratch_dir.h"
+#include "files_and_commands.h"
 #include "study/toy_study.h"
 
 namespace design::study {
@@ -28,12 +28,7 @@ namespace fs = std::filesystem;
 using testing::ToyHooks;
 using testing::ToyRegistry;
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using design::testing::ReadFile;
 
 class SweepRun : public ::testing::Test {
  protected:

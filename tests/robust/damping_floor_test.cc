@@ -54,7 +54,11 @@ TEST(BendingDampingFloor, TheMinimumModeIsFollowedByFrequencyAndJudgedByTheToler
   EXPECT_FALSE(FindBendingDampingFloor(Summary({}), unmoved).AtFloor());
 }
 
-TEST(BendingDampingFloor, ConfigurationOnesLeastDampedBendingModeHasItsMaterialDamping) {
+// Configuration I under Table 4.5: the least-damped bending mode is one the AMBs act on (the
+// gains move its damping), above its material damping ξω/2. Before the modes were classified
+// by energy the "least-damped bending mode" was the first axial (rod) mode at 178 Hz, whose
+// 0.00356 is exactly ξω/2 and which no gain moves (ncv_amb_driveline_test); it is axial now.
+TEST(BendingDampingFloor, ConfigurationOnesLeastDampedBendingModeIsMovedByTheGains) {
   const NcvAmbDriveline d(study::ConfigurationOneSpec());
   const control::AxisControllerOptions table45 = study::ConfigurationOneController();
   auto summary = [&](double s) {
@@ -66,15 +70,15 @@ TEST(BendingDampingFloor, ConfigurationOnesLeastDampedBendingModeHasItsMaterialD
   };
   const BendingDampingFloor f = FindBendingDampingFloor(summary(1.0), summary);
   ASSERT_TRUE(f.found);
-  EXPECT_TRUE(f.AtFloor()) << f.scaled_min_ratio << " .. " << f.scaled_max_ratio;
+  EXPECT_FALSE(f.AtFloor()) << f.scaled_min_ratio << " .. " << f.scaled_max_ratio;
   const double xi = 0.002 / (2 * M_PI * 50.0);  // C = ξK (the file's loss factor at 50 Hz)
   const double wd = 2 * M_PI * f.frequency_hz;
   const double wn = wd / std::sqrt(1 - f.damping_ratio * f.damping_ratio);
-  // Equal to round-off (3e-14 measured): the AMB loop does not enter this mode at all.
-  EXPECT_NEAR(f.damping_ratio, xi * wn / 2, 1e-9 * xi * wn / 2)
-      << "mode at " << f.frequency_hz << " Hz";
-  // And the constraint's default bound (0.003) lies below it: met by every design.
-  EXPECT_GT(f.damping_ratio, 0.003);
+  EXPECT_GT(f.damping_ratio, 1.5 * xi * wn / 2) << "mode at " << f.frequency_hz << " Hz";
+  // The axial mode is not among the bending modes.
+  for (const NominalMode& m : summary(1.0)) {
+    if (m.kind == "axial") EXPECT_GT(std::abs(m.frequency_hz - f.frequency_hz), 1.0);
+  }
 }
 
 }  // namespace

@@ -56,6 +56,68 @@ TEST(NcvAmbDriveline, TorsionModeMatchesTheLoadInertiaClosedForm) {
   EXPECT_NEAR(it->damping_ratio, 0.002, 2e-4);  // ζ_φ plus the small ξK part
 }
 
+// The first axial mode of the driveline: the two tubes in series (the middle coupling carries
+// axial force), axial motion held at the drive end only, with the three 0.645 kg AMB rotors of
+// Table 4.2 on the tube. Independent reference: the transfer matrix of a continuous rod
+// (u, N = EA u') through the uniform pieces and the point masses, fixed-free, whose first root
+// of N(L) = 0 is found by bisection. The mode is classified axial, not bending (the radial AMBs
+// do not see it), and its damping ratio is the structural xi omega / 2 (C = xi K with the
+// loss factor 0.002 matched at 50 Hz).
+TEST(NcvAmbDriveline, FirstAxialModeIsTheRodWithTheAmbRotorsAndIsNotBending) {
+  const NcvAmbDriveline& d = Driveline();
+  const double ro = 0.1143 / 2, ri = ro - 1.651e-3, L = 6.67;
+  const double ea = 75e9 * kPi * (ro * ro - ri * ri), c = std::sqrt(75e9 / 2800.0);
+  const std::vector<std::pair<double, double>> masses = {
+      {1.33, 0.645}, {3.67, 0.645}, {5.34, 0.645}};
+  auto end_force = [&](double w) {
+    const double k = w / c;
+    double u = 0, n = 1, x = 0;
+    auto advance = [&](double to) {
+      const double l = to - x, un = u * std::cos(k * l) + n / (ea * k) * std::sin(k * l);
+      n = -ea * k * u * std::sin(k * l) + n * std::cos(k * l);
+      u = un;
+      x = to;
+    };
+    for (const auto& [at, m] : masses) {
+      advance(at);
+      n -= m * w * w * u;
+    }
+    advance(L);
+    return n;
+  };
+  double lo = 2 * kPi * 100, hi = 2 * kPi * 190;  // one root: f_rod = c / 4L = 194 Hz, masses lower
+  ASSERT_LT(end_force(lo) * end_force(hi), 0);
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (end_force(lo) * end_force(mid) <= 0 ? hi : lo) = mid;
+  }
+  const double f_ref = 0.5 * (lo + hi) / (2 * kPi);
+
+  std::vector<double> axial_hz;
+  for (int i = 0; i < d.num_modes(); ++i) {
+    if (d.basis_mode_kinds()[i] == model::ModeKind::kAxial) {
+      axial_hz.push_back(d.basis_frequencies_rad_s()[i] / (2 * kPi));
+    }
+  }
+  ASSERT_FALSE(axial_hz.empty());
+  // Linear axial elements: relative error ~ (k h)^2 / 24 ~ 2e-4 at this mesh.
+  EXPECT_NEAR(axial_hz.front(), f_ref, 1e-3 * f_ref);
+
+  const std::vector<NominalMode> modes = NominalModalSummary(d, ThesisFeedback(d));
+  bool axial = false;
+  for (const NominalMode& m : modes) {
+    if (std::abs(m.frequency_hz - axial_hz.front()) > 1e-3 * f_ref) continue;
+    EXPECT_EQ(m.kind, "axial");
+    EXPECT_NEAR(m.damping_ratio, 0.002 * m.frequency_hz / (2 * 50.0), 1e-6);
+    axial = true;
+  }
+  EXPECT_TRUE(axial);
+  // The least-damped bending mode is a bending mode, not the rod mode's 0.00356.
+  for (const NominalMode& m : modes) {
+    if (m.kind == "bending") EXPECT_GT(std::abs(m.frequency_hz - f_ref), 0.01 * f_ref);
+  }
+}
+
 // The levitation limit of the Configuration I loop must be where the static stiffness turns
 // singular.
 TEST(NcvAmbDriveline, LevitationLimitIsWhereStaticStiffnessTurnsSingular) {

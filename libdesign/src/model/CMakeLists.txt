@@ -1,3 +1,3 @@
 design_library(model INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
-  SOURCES rotor_model.cc static_load.cc
+  SOURCES mode_energy.cc rotor_model.cc static_load.cc
   PUBLIC_DEPS design::core Eigen3::Eigen)

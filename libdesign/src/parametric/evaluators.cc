@@ -17,6 +17,7 @@
 #include "design/core/golden_section.h"
 #include "design/core/units.h"
 #include "design/material/lamination.h"
+#include "design/model/mode_energy.h"
 #include "design/parametric/config2_hinf.h"
 #include "design/parametric/config2_savc.h"
 
@@ -52,8 +53,8 @@ EvaluatorValue FirstMode(const Design& d, Family family) {
   if (modes.status != analysis::Status::kSuccess) return Failed(modes.message);
   for (Eigen::Index i = 0; i < modes.frequencies_rad_s.size(); ++i) {
     if (modes.frequencies_rad_s(i) < 1e-6) continue;  // a rigid-body mode
-    const ModeEnergySplit e =
-        SplitModeEnergy(model, modes.shapes.col(i).cast<std::complex<double>>());
+    const model::ModeEnergySplit e =
+        model::SplitModeEnergy(model, modes.shapes.col(i).cast<std::complex<double>>());
     const double fraction = family == Family::kLateral ? e.lateral : e.torsional;
     if (fraction > 0.5) {
       return Ok(modes.frequencies_rad_s(i) / units::kHzToRadPerS,
@@ -172,7 +173,8 @@ ClosedLoopSummary SummariseClosedLoop(const Design& d, const EvaluatorSettings& 
                    // are not oscillations
       const double fn = std::abs(lambda) / units::kHzToRadPerS;
       if (fn >= s.damping_max_frequency_Hz) continue;
-      const ModeEnergySplit e = SplitModeEnergy(model, eig.eigenvectors().col(k).head(n));
+      const model::ModeEnergySplit e =
+          model::SplitModeEnergy(model, eig.eigenvectors().col(k).head(n));
       if (e.lateral <= 0.5) continue;
       const double zeta = -lambda.real() / std::abs(lambda);
       if (zeta < out.min_lateral_damping_ratio) {
@@ -617,28 +619,6 @@ std::vector<model::BearingSpec> PdEquivalentBearings(
     out.push_back(b);
   }
   return out;
-}
-
-ModeEnergySplit SplitModeEnergy(const model::RotorModel& model, const Eigen::VectorXcd& shape) {
-  const Eigen::MatrixXd& T = model.constraint_map();
-  const Eigen::VectorXcd Mv = model.mass() * shape;
-  double lateral = 0, torsional = 0, axial = 0;
-  for (Eigen::Index r = 0; r < shape.size(); ++r) {
-    Eigen::Index row = 0;
-    T.col(r).cwiseAbs().maxCoeff(&row);  // a reduced DOF ties full DOFs of one kind
-    const auto dof = static_cast<model::Dof>(row % model::kDofsPerNode);
-    const double e = (std::conj(shape(r)) * Mv(r)).real();
-    if (dof == model::Dof::kTorsion) {
-      torsional += e;
-    } else if (dof == model::Dof::kAxial) {
-      axial += e;
-    } else {
-      lateral += e;
-    }
-  }
-  const double total = lateral + torsional + axial;
-  if (!(total > 0)) return {};
-  return {lateral / total, torsional / total, axial / total};
 }
 
 // The Configuration II H∞ feedback of the design at the settings' speed (thesis Ch. 5.4,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 
 #include "design/control/amb.h"
@@ -165,13 +166,18 @@ NcvAmbDriveline::NcvAmbDriveline(const NcvAmbDrivelineSpec& spec) : spec_(spec) 
   // Torsion-dominated basis modes (kinetic energy in the basis model's mass) get ζ_φ.
   const Eigen::MatrixXd& mb = basis_model.mass();
   torsion_modes_.assign(basis_.cols(), false);
+  basis_kinds_.assign(basis_.cols(), model::ModeKind::kLateral);
   for (int i = 0; i < basis_.cols(); ++i) {
     const Eigen::VectorXd phi = basis_.col(i);
     const Eigen::VectorXd phi_t = torsion_mask.asDiagonal() * phi;
     const double total = phi.dot(mb * phi);
     if (total > 0 && phi_t.dot(mb * phi_t) > 0.5 * total) {
       torsion_modes_[i] = true;
+      basis_kinds_[i] = model::ModeKind::kTorsional;
       c_(i, i) += 2.0 * spec.torsion_damping_ratio * basis_frequencies_[i] * total;
+    } else if (model::DominantKind(model::SplitModeEnergy(
+                   basis_model, mb, phi.cast<std::complex<double>>())) == model::ModeKind::kAxial) {
+      basis_kinds_[i] = model::ModeKind::kAxial;
     }
   }
   const Eigen::MatrixXd k_full = fe.stiffness();

@@ -520,9 +520,14 @@ std::vector<RobustRow> TraceRobustRegion(const NcvAmbDriveline& driveline,
 std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
                                              const control::AmbFeedback& feedback) {
   const control::SecondOrderPlant p = driveline.NominalPlant(0.0);
-  const std::vector<bool>& tors = driveline.torsion_modes();
-  std::vector<int> ti, bi;
-  for (int i = 0; i < driveline.num_modes(); ++i) (tors[i] ? ti : bi).push_back(i);
+  std::vector<int> ti, ai, bi;  // torsion, axial and lateral basis modes
+  for (int i = 0; i < driveline.num_modes(); ++i) {
+    const model::ModeKind kind = driveline.basis_mode_kinds()[i];
+    (kind == model::ModeKind::kTorsional ? ti
+     : kind == model::ModeKind::kAxial   ? ai
+                                         : bi)
+        .push_back(i);
+  }
   auto sub = [](const Eigen::MatrixXd& a, const std::vector<int>& idx) {
     Eigen::MatrixXd s(idx.size(), idx.size());
     for (std::size_t r = 0; r < idx.size(); ++r) {
@@ -531,10 +536,12 @@ std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
     return s;
   };
   std::vector<NominalMode> out;
-  if (!ti.empty()) {
-    // Torsion block: no AMB acts on it at zero misalignment.
-    const Eigen::MatrixXd m = sub(p.mass, ti), c = sub(p.damping, ti), k = sub(p.stiffness, ti);
-    const int nt = static_cast<int>(ti.size());
+  // Torsion and axial blocks: no AMB acts on them at zero misalignment (the radial AMBs see
+  // neither twist nor axial motion), so their modes are the structure's.
+  auto structural_modes = [&](const std::vector<int>& idx, const char* kind) {
+    if (idx.empty()) return;
+    const Eigen::MatrixXd m = sub(p.mass, idx), c = sub(p.damping, idx), k = sub(p.stiffness, idx);
+    const int nt = static_cast<int>(idx.size());
     Eigen::MatrixXd e = Eigen::MatrixXd::Identity(2 * nt, 2 * nt),
                     a = Eigen::MatrixXd::Zero(2 * nt, 2 * nt);
     e.bottomRightCorner(nt, nt) = m;
@@ -542,10 +549,11 @@ std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
     a.bottomLeftCorner(nt, nt) = -k;
     a.bottomRightCorner(nt, nt) = -c;
     for (const std::complex<double>& l : control::DescriptorEigenvalues(e, a)) {
-      if (l.imag() > 0)
-        out.push_back({"torsion", l.imag() / (2 * units::kPi), -l.real() / std::abs(l)});
+      if (l.imag() > 0) out.push_back({kind, l.imag() / (2 * units::kPi), -l.real() / std::abs(l)});
     }
-  }
+  };
+  structural_modes(ti, "torsion");
+  structural_modes(ai, "axial");
   // Bending: the closed loop on the bending basis modes only.
   control::SecondOrderPlant pb{sub(p.mass, bi), sub(p.damping, bi), sub(p.stiffness, bi)};
   control::AmbFeedback fb = feedback;

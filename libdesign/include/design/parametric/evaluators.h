@@ -227,14 +227,4 @@ std::vector<model::BearingSpec> PdEquivalentBearings(
     const std::vector<robust::AmbSite>& ambs,
     const std::vector<control::AxisControllerOptions>& chains);
 
-/// Which DOF kind dominates a mode: fractions of q^H M q carried by the lateral (v, w, θy, θz),
-/// torsional and axial DOFs of `model` for the reduced-coordinate vector `shape`.
-struct ModeEnergySplit {
-  double lateral{};    ///< [-]
-  double torsional{};  ///< [-]
-  double axial{};      ///< [-]
-};
-/// See ModeEnergySplit.
-ModeEnergySplit SplitModeEnergy(const model::RotorModel& model, const Eigen::VectorXcd& shape);
-
 }  // namespace design::parametric

@@ -38,6 +38,7 @@
 #include "design/control/closed_loop.h"
 #include "design/coupling/ncv_periodic_terms.h"
 #include "design/floquet/floquet.h"
+#include "design/model/mode_energy.h"
 #include "design/model/rotor_model.h"
 #include "design/robust/amb_sites.h"
 
@@ -149,6 +150,10 @@ class NcvAmbDriveline {
   const Eigen::MatrixXd& damping() const { return c_; }  ///< structural ξK + torsion ζ_φ
   /// Which basis modes are torsion-dominated (see torsion_damping_ratio).
   const std::vector<bool>& torsion_modes() const { return torsion_modes_; }
+  /// The kind of each basis mode (design/model/mode_energy.h): torsion as torsion_modes(),
+  /// otherwise axial where the axial DOFs carry the largest share of q^T M q (the rod modes
+  /// of the tube and the AMB rotors, which the radial AMBs do not see), else lateral.
+  const std::vector<model::ModeKind>& basis_mode_kinds() const { return basis_kinds_; }
   const Eigen::MatrixXd& gyroscopic() const { return g_; }              ///< per unit speed
   const Eigen::MatrixXd& stiffness() const { return k_; }               ///< elastic K
   const Eigen::MatrixXd& rotating_damping() const { return krd_; }      ///< per unit speed
@@ -176,6 +181,7 @@ class NcvAmbDriveline {
   Eigen::MatrixXd m_, c_, g_, k_, k_bend_, k_tors_, krd_, kt_;
   std::vector<double> k_shaft_;
   std::vector<bool> torsion_modes_;
+  std::vector<model::ModeKind> basis_kinds_;
 };
 
 // The Configuration I driveline of thesis Ch. 4 is the shipped file

@@ -257,14 +257,17 @@ std::vector<RobustRow> TraceRobustRegion(const NcvAmbDriveline& driveline,
 
 /// One row of the nominal modal summary (Table 4.6).
 struct NominalMode {
-  std::string kind;           ///< "bending" (a y–z pair at Ω = 0, listed once) or "torsion"
+  /// "bending" (a y–z pair at Ω = 0, listed once), "torsion" or "axial" (by the basis
+  /// modes' energy fractions, NcvAmbDriveline::basis_mode_kinds)
+  std::string kind;
   double frequency_hz{0.0};   ///< damped frequency |Im λ|/2π
   double damping_ratio{0.0};  ///< −Re λ/|λ|
 };
 
-/// The nominal closed loop (Ω = 0, no torque or misalignment) under `feedback`: torsion modes
-/// (the torsion basis modes, which the AMBs do not see at zero misalignment) and underdamped
-/// bending modes of the closed loop, ascending; overdamped and controller poles are left out.
+/// The nominal closed loop (Ω = 0, no torque or misalignment) under `feedback`: torsion and
+/// axial modes (of the torsion and axial basis modes, which the AMBs do not see at zero
+/// misalignment) and underdamped bending modes of the closed loop on the lateral basis modes,
+/// each kind ascending (axial, bending, torsion); overdamped and controller poles are left out.
 std::vector<NominalMode> NominalModalSummary(const NcvAmbDriveline& driveline,
                                              const control::AmbFeedback& feedback);
 

@@ -219,11 +219,15 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     CsvTable t;
     t.comment =
         "Nominal closed-loop natural frequencies (thesis Table 4.6): Omega = 0, no torque, "
-        "aligned; kind 0 = bending pair, 1 = torsion";
+        "aligned; kind 0 = bending pair, 1 = torsion, 2 = axial (by the basis modes' energy "
+        "fractions)";
     t.columns = {"kind", "frequency_Hz", "damping_ratio"};
     nlohmann::json list = nlohmann::json::array();
     for (const robust::NominalMode& m : robust::NominalModalSummary(driveline_, fb)) {
-      t.rows.push_back({m.kind == "torsion" ? 1.0 : 0.0, m.frequency_hz, m.damping_ratio});
+      t.rows.push_back({m.kind == "torsion" ? 1.0
+                        : m.kind == "axial" ? 2.0
+                                            : 0.0,
+                        m.frequency_hz, m.damping_ratio});
       list.push_back(
           {{"kind", m.kind}, {"frequency_Hz", m.frequency_hz}, {"damping_ratio", m.damping_ratio}});
     }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -41,10 +42,11 @@ RunReport RunSmoke(const fs::path& out, int threads, bool resume) {
 }
 
 // The library's own loop on the smoke study's model (the built-in Configuration I, 9 modes,
-// ζ_φ = 0.002, Table 4.5 PID, n_h = 2, w_eff = 0 and 1000 µm²/A²) over `box`.
-robust::AvcBoxResult SmokeModelOverBox(const robust::OperatingBox& box) {
+// ζ_φ = 0.002, Table 4.5 PID, n_h = 2, w_eff = 0 and 1000 µm²/A²) over `box` (9 modes unless
+// `num_modes` says otherwise).
+robust::AvcBoxResult SmokeModelOverBox(const robust::OperatingBox& box, int num_modes = 9) {
   robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
-  spec.num_modes = 9;
+  spec.num_modes = num_modes;
   spec.torsion_damping_ratio = 0.002;
   const robust::NcvAmbDriveline d(spec);
   robust::AvcBoxOptions o;
@@ -169,6 +171,95 @@ TEST_F(AvcStudy, ConvergenceRegionsAreTheWorstOverTorqueOfTheLibrarysPoints) {
   std::cout << "[ achieved ] " << diverging << " of 12 (cell, weight) pairs diverge\n";
 }
 
+// Figs. 4.11-4.14: on a one-speed box of two misalignments, the harmonic amplitudes at AMB1
+// (the larger of its two axes) and the peaks vs misalignment equal the library's own per-point
+// results (robust::EvaluateAvcOverBox), PID alone always, a weight's values only where its
+// MHAVC converges (NaN where ρ ≥ 1: with 20 modes w_eff = 0 diverges at 4000 RPM, 4°,
+// 2500 N·m, ρ = 1.007, and converges aligned, ρ = 0.856).
+TEST_F(AvcStudy, HarmonicsAtAnAmbAndPeaksVsMisalignmentAreTheLibrarysPoints) {
+  std::string text = ReadFile(Smoke());
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"misalignment_deg = [4]", "misalignment_deg = [0, 4]"},
+           {"speed_rpm = [1500, 3000, 4815]", "speed_rpm = [4000]"},
+           {"modes = 9", "modes = 20"},
+           {"num_harmonics = 2", "num_harmonics = 2\nharmonics_at_amb = \"AMB1\""}}) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  fs::create_directories(dir_);
+  const fs::path file = dir_ / "harmonics.toml";
+  std::ofstream(file) << text;
+  RunOptions ro;
+  ro.output_dir = (dir_ / "out").string();
+  ro.parallelism.num_threads = 2;
+  ro.plots.enabled = false;
+  SilentProgress progress;
+  const RunReport run = RunStudyFile(BuiltinStudies(), file.string(), ro, progress);
+  ASSERT_EQ(run.status.code, StudyStatus::Code::kComplete) << run.status.message;
+
+  robust::OperatingBox box;
+  box.speeds_rad_s = {4000 * units::kRpmToRadPerS};
+  box.torques_N_m = {2500.0};
+  box.misalignments_rad = {0.0, 4 * units::kPi / 180};
+  const robust::AvcBoxResult lib = SmokeModelOverBox(box, 20);
+  ASSERT_EQ(lib.points.size(), 2u);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto amb1 = [](const robust::SteadyStateLevels& l, int k) {
+    return std::max(l.harmonic_amplitude(0, k), l.harmonic_amplitude(1, k));
+  };
+  auto expect_same = [](double got, double want, const std::string& what) {
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got)) << what;
+    } else {
+      EXPECT_EQ(got, want) << what;
+    }
+  };
+  int masked = 0;
+  for (std::size_t im = 0; im < 2; ++im) {
+    const robust::AvcPoint& p = lib.points[im];
+    ASSERT_TRUE(p.steady);
+    const testing::Csv h = testing::ReadCsv(
+        dir_ / "out" / (im == 0 ? "harmonics_T2500_deg0.csv" : "harmonics_T2500_deg4.csv"));
+    ASSERT_EQ(h.rows.size(), 1u);
+    for (int k = 1; k <= 2; ++k) {
+      const std::string hk = "_h" + std::to_string(k) + "_";
+      expect_same(h.rows[0][h.Column("pid" + hk + "vibration_m")], amb1(p.pid_vibration, k), "pid");
+      expect_same(h.rows[0][h.Column("pid" + hk + "current_A")], amb1(p.pid_current, k), "pid i");
+      for (std::size_t w = 0; w < 2; ++w) {
+        const bool converges = p.spectral_radius[w] < 1.0;
+        masked += !converges;
+        const std::string who = "w" + std::to_string(w) + hk;
+        expect_same(h.rows[0][h.Column(who + "vibration_m")],
+                    converges ? amb1(p.vibration[w], k) : nan, who);
+        expect_same(h.rows[0][h.Column(who + "current_A")], converges ? amb1(p.current[w], k) : nan,
+                    who + " i");
+      }
+    }
+  }
+  const testing::Csv peaks = testing::ReadCsv(dir_ / "out" / "peaks_vs_misalignment.csv");
+  ASSERT_EQ(peaks.rows.size(), 2u);
+  for (std::size_t im = 0; im < 2; ++im) {
+    const robust::AvcPoint& p = lib.points[im];
+    const std::vector<double>& row = peaks.rows[im];
+    EXPECT_EQ(row[peaks.Column("misalignment_rad")], box.misalignments_rad[im]);
+    EXPECT_EQ(row[peaks.Column("pid_T0_peak_vibration_m")], p.pid_vibration.overall_peak);
+    EXPECT_EQ(row[peaks.Column("pid_T0_peak_current_A")], p.pid_current.overall_peak);
+    for (std::size_t w = 0; w < 2; ++w) {
+      const bool converges = p.spectral_radius[w] < 1.0;
+      const std::string who = "w" + std::to_string(w) + "_T0_peak_";
+      expect_same(row[peaks.Column(who + "vibration_m")],
+                  converges ? p.vibration[w].overall_peak : nan, who);
+      expect_same(row[peaks.Column(who + "current_A")], converges ? p.current[w].overall_peak : nan,
+                  who + "i");
+    }
+  }
+  EXPECT_EQ(masked / 2, 1);  // w_eff = 0 at 4°: the masking is exercised
+  std::cout << "[ achieved ] " << masked / 2 << " of 4 (point, weight) pairs diverge (masked)\n";
+  // One speed: no per-case plots against speed.
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "rho_T2500_deg4.csv"));
+}
+
 TEST_F(AvcStudy, BadInputIsRefusedAtItsKey) {
   const std::string text = ReadFile(Smoke());
   auto error_of = [&](const std::string& from, const std::string& to) {
@@ -183,6 +274,9 @@ TEST_F(AvcStudy, BadInputIsRefusedAtItsKey) {
   EXPECT_NE(negative.second.find("effort_weight_um2_A2"), std::string::npos) << negative.second;
   const auto harmonics = error_of("num_harmonics = 2", "num_harmonics = 0");
   EXPECT_EQ(harmonics.first, "avc.num_harmonics") << harmonics.second;
+  const auto amb = error_of("num_harmonics = 2", "num_harmonics = 2\nharmonics_at_amb = \"AMB9\"");
+  EXPECT_EQ(amb.first, "avc.harmonics_at_amb") << amb.second;
+  EXPECT_NE(amb.second.find("AMB1, AMB2, AMB3"), std::string::npos) << amb.second;
 }
 
 }  // namespace

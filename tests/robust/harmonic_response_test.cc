@@ -241,6 +241,20 @@ TEST(HarmonicResponse, LevelsOfSinusoidsMatchClosedForms) {
   EXPECT_NEAR(l.peak(1), 2.0, 1e-12);
   EXPECT_NEAR(l.overall_rms, std::sqrt((12.5 + 1.5) / 2), 1e-14);
   EXPECT_NEAR(l.overall_peak, 5.0, 1e-12);
+  // Harmonic amplitudes: axis 0 has 5 at k = 1 only, axis 1 the mean 1 and 1 at k = 2.
+  ASSERT_EQ(l.harmonic_amplitude.rows(), 2);
+  ASSERT_EQ(l.harmonic_amplitude.cols(), 3);
+  EXPECT_NEAR(l.harmonic_amplitude(0, 1), 5.0, 1e-14);
+  EXPECT_EQ(l.harmonic_amplitude(0, 0), 0.0);
+  EXPECT_EQ(l.harmonic_amplitude(0, 2), 0.0);
+  EXPECT_EQ(l.harmonic_amplitude(1, 0), 1.0);
+  EXPECT_EQ(l.harmonic_amplitude(1, 1), 0.0);
+  EXPECT_NEAR(l.harmonic_amplitude(1, 2), 1.0, 1e-14);
+  // Parseval ties them to the RMS: rms^2 = a_0^2 + sum a_k^2 / 2.
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::RowVectorXd a = l.harmonic_amplitude.row(i);
+    EXPECT_NEAR(l.rms(i) * l.rms(i), a(0) * a(0) + 0.5 * a.tail(2).squaredNorm(), 1e-13);
+  }
 }
 
 TEST(HarmonicResponse, NoSteadyStateOrBadInputIsRefused) {

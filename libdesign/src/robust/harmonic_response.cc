@@ -253,13 +253,16 @@ SteadyStateLevels Levels(const Eigen::VectorXd& y, int na, int nh) {
   SteadyStateLevels out;
   out.rms.resize(na);
   out.peak.resize(na);
+  out.harmonic_amplitude.resize(na, nh + 1);
   double sum_ms = 0.0;
   for (int i = 0; i < na; ++i) {
     const double y0 = y(i);
     double ms = y0 * y0;
+    out.harmonic_amplitude(i, 0) = std::abs(y0);
     for (int k = 1; k <= nh; ++k) {
       const double s = y((2 * k - 1) * na + i), c = y(2 * k * na + i);
       ms += 0.5 * (s * s + c * c);
+      out.harmonic_amplitude(i, k) = std::hypot(s, c);
     }
     out.rms(i) = std::sqrt(ms);
     sum_ms += ms;

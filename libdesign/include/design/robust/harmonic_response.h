@@ -140,11 +140,14 @@ Eigen::VectorXd AvcUpdate(const Eigen::MatrixXd& estimate_T_yu, const AvcWeights
 
 /// RMS and peak of a stacked steady state (Eq. 4.34–4.35): per axis the RMS over a period
 /// (Parseval: y_0² + ½ Σ (y_sk² + y_ck²)) and the peak |y(t)| (sampled at 64 n_h points per
-/// period and refined by golden section around the largest), and over all axes the RMS of the
-/// axis RMS values and the largest peak.
+/// period and refined by golden section around the largest), the amplitude of each harmonic,
+/// and over all axes the RMS of the axis RMS values and the largest peak.
 struct SteadyStateLevels {
   Eigen::VectorXd rms;   ///< per axis
   Eigen::VectorXd peak;  ///< per axis
+  /// Per axis (rows) and harmonic k = 0 … n_h (columns): the amplitude |y_0| of the mean and
+  /// sqrt(y_sk² + y_ck²) of the k-th harmonic (the thesis's harmonic amplitudes, Figs. 4.11–4.12).
+  Eigen::MatrixXd harmonic_amplitude;
   double overall_rms{0.0};
   double overall_peak{0.0};
 };

@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "design/core/units.h"
 #include "design/robust/amb_imbalance.h"
@@ -36,6 +37,9 @@ struct Inputs {
   bool refine_speeds{false};
   robust::ReferenceImbalance imbalance{};
   robust::AvcBoxOptions avc{};
+  /// The AMB whose harmonic amplitudes are reported (Figs. 4.11–4.12), index into the
+  /// driveline's AMBs; none: not reported.
+  std::optional<std::size_t> harmonics_amb{};
 };
 
 std::string Num(double v) {
@@ -88,6 +92,20 @@ class AvcStudy final : public PreparedStudy {
         outputs.push_back(c + s);
       }
     }
+    // Harmonic amplitudes at one AMB (the larger of its two axes), k = 1 … n_h: PID alone, then
+    // per weight; vibration then current.
+    const int nh = in_.avc.harmonic.num_harmonics;
+    const std::size_t harmonics_from = outputs.size();
+    if (in_.harmonics_amb) {
+      for (std::size_t w = 0; w <= nw; ++w) {
+        const std::string who = w == 0 ? "pid" : "w" + std::to_string(w - 1);
+        for (const char* q : {"vibration_m", "current_A"}) {
+          for (int k = 1; k <= nh; ++k) {
+            outputs.push_back(who + "_h" + std::to_string(k) + "_" + q);
+          }
+        }
+      }
+    }
     SweepSpec spec{"avc_points",
                    Grid({{"temperature_deviation_K", box.temperature_deviations_K},
                          {"misalignment_rad", box.misalignments_rad},
@@ -115,6 +133,19 @@ class AvcStudy final : public PreparedStudy {
             o[2] = a.vibration[w].overall_peak;
             o[3] = a.current[w].overall_rms;
             o[4] = a.current[w].overall_peak;
+          }
+          if (in_.harmonics_amb) {
+            const Eigen::Index axis = 2 * static_cast<Eigen::Index>(*in_.harmonics_amb);
+            double* o = &v[harmonics_from];
+            for (std::size_t w = 0; w <= nw; ++w) {
+              const robust::SteadyStateLevels& y = w == 0 ? a.pid_vibration : a.vibration[w - 1];
+              const robust::SteadyStateLevels& i = w == 0 ? a.pid_current : a.current[w - 1];
+              for (const robust::SteadyStateLevels* l : {&y, &i}) {
+                for (int k = 1; k <= nh; ++k) {
+                  *o++ = l->harmonic_amplitude.block(axis, k, 2, 1).maxCoeff();
+                }
+              }
+            }
           }
           return v;
         });
@@ -158,6 +189,8 @@ class AvcStudy final : public PreparedStudy {
     WriteRhoPlots(context, box, r.table);
     WriteConvergenceRegions(context, box, r.table);
     WriteWeightTable(context, s);
+    if (in_.harmonics_amb) WriteHarmonicPlots(context, box, r.table, harmonics_from);
+    WritePeaksVsMisalignment(context, box, r.table);
 
     nlohmann::json& j = context.results();
     j["num_harmonics"] = in_.avc.harmonic.num_harmonics;
@@ -277,6 +310,7 @@ class AvcStudy final : public PreparedStudy {
   void WriteRhoPlots(RunContext& context, const robust::OperatingBox& box,
                      const CsvTable& table) const {
     const std::size_t nw = in_.avc.weights.size(), ns = box.speeds_rad_s.size();
+    if (ns < 2) return;  // one speed: nothing to draw against speed (see the peaks instead)
     for (std::size_t c = 0; c < box.num_cases(); ++c) {
       CsvTable slice;
       slice.columns = {"speed_rad_s"};
@@ -366,6 +400,169 @@ class AvcStudy final : public PreparedStudy {
     }
   }
 
+  // Harmonic amplitudes at one AMB vs speed per case, PID alone against PID + MHAVC (Figs.
+  // 4.11–4.12): `harmonics_<case>.csv` and per harmonic a vibration and a current plot.
+  void WriteHarmonicPlots(RunContext& context, const robust::OperatingBox& box,
+                          const CsvTable& table, std::size_t harmonics_from) const {
+    const std::size_t nw = in_.avc.weights.size(), ns = box.speeds_rad_s.size();
+    const int nh = in_.avc.harmonic.num_harmonics;
+    const std::string amb = driveline_.spec().ambs[*in_.harmonics_amb].name;
+    for (std::size_t c = 0; c < box.num_cases(); ++c) {
+      CsvTable t;
+      t.columns = {"speed_rad_s"};
+      const std::size_t first = kAxes + harmonics_from;
+      for (std::size_t j = 0; j < 2 * static_cast<std::size_t>(nh) * (nw + 1); ++j) {
+        t.columns.push_back(table.columns[first + j]);
+      }
+      for (std::size_t k = 0; k < ns; ++k) {
+        const std::vector<double>& row = table.rows[c * ns + k];
+        std::vector<double> v{row[3]};
+        v.insert(v.end(), row.begin() + static_cast<std::ptrdiff_t>(first),
+                 row.begin() + static_cast<std::ptrdiff_t>(first + t.columns.size() - 1));
+        // No converged state where the weight's MHAVC diverges: NaN (a gap in the plots).
+        for (std::size_t w = 0; w < nw; ++w) {
+          if (Converges(row, w)) continue;
+          std::fill_n(v.begin() + 1 + static_cast<std::ptrdiff_t>(2 * nh * (w + 1)), 2 * nh, kNaN);
+        }
+        t.rows.push_back(std::move(v));
+      }
+      const robust::DrivelineOperatingPoint p = box.Point(c * ns);
+      const double deg = std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * kRadToDeg;
+      const std::string tag = "harmonics_T" + Num(p.load_torque_N_m) + "_deg" + Num(deg) +
+                              (ManyTemperatures(box) ? "_dT" + Num(p.temperature_deviation_K) : "");
+      t.comment =
+          "harmonic amplitudes at " + amb +
+          " (the larger of its two axes) vs speed: <who>_h<k>_<quantity> is harmonic k "
+          "of the steady vibration [m] or control current [A] under PID alone (pid) or "
+          "PID + MHAVC with weight w<i> (Figs. 4.11-4.12); NaN where there is no steady state or "
+          "the weight's MHAVC diverges (rho >= 1)";
+      context.output().WriteTable(tag + ".csv", t);
+      // One plot per harmonic and quantity (the figures' four panels).
+      for (const char* q : {"vibration_m", "current_A"}) {
+        const bool vib = std::string(q) == "vibration_m";
+        for (int k = 1; k <= nh; ++k) {
+          const std::string h = std::to_string(k);
+          PlotSpec plot;
+          plot.file = tag + (vib ? "_vibration_h" : "_current_h") + h + ".png";
+          plot.csv = tag + ".csv";
+          plot.title = std::string(vib ? "Vibration" : "Control current") + " harmonic " +
+                       (k == 1 ? std::string("Ω0") : h + "Ω0") + " at " + amb +
+                       ": T_L = " + Num(p.load_torque_N_m) + " N·m, θ = " + Num(deg) + "°";
+          plot.x = "speed_rad_s";
+          plot.x_scale = kRadSToRpm;
+          plot.xlabel = "shaft speed [RPM]";
+          plot.ylabel = vib ? "amplitude [µm]" : "amplitude [A]";
+          for (std::size_t w = 0; w <= nw; ++w) {
+            const std::string who = w == 0 ? "pid" : "w" + std::to_string(w - 1);
+            plot.y.push_back(who + "_h" + h + "_" + q);
+            plot.y_scales.push_back(vib ? 1e6 : 1.0);
+            plot.styles.push_back(w == 0 ? "k--" : "C" + std::to_string(w - 1) + "-");
+            plot.labels.push_back(
+                w == 0 ? std::string("PID alone")
+                       : "PID + MHAVC, w_eff = " + Num(in_.avc.weights[w - 1].effort * 1e12) +
+                             " µm²/A²");
+          }
+          plot.logy = true;
+          context.output().AddPlot(plot);
+        }
+      }
+    }
+  }
+
+  // Peak vibration and control current vs misalignment at one speed, one line per torque, PID
+  // alone against PID + MHAVC (Figs. 4.13–4.14), when the box has one speed and several
+  // misalignments: `peaks_vs_misalignment.csv` and two plots with the backup-bearing gap and the
+  // bias current. The worst over the box's temperatures.
+  void WritePeaksVsMisalignment(RunContext& context, const robust::OperatingBox& box,
+                                const CsvTable& table) const {
+    const std::size_t ns = box.speeds_rad_s.size(), nm = box.misalignments_rad.size(),
+                      nt = box.torques_N_m.size(), nT = box.temperature_deviations_K.size(),
+                      nw = in_.avc.weights.size();
+    if (ns != 1 || nm < 2) return;
+    CsvTable t;
+    t.comment = "peak vibration [m] and control current [A] vs misalignment at " +
+                Num(box.speeds_rad_s.front() * kRadSToRpm) +
+                " rpm per load torque T<j>, PID alone (pid) and PID + MHAVC per weight w<i>, the "
+                "worst over the box's temperatures (Figs. 4.13-4.14); NaN where there is no "
+                "steady state or the weight's MHAVC diverges (rho >= 1)";
+    t.columns = {"misalignment_rad"};
+    // Column c of the point table (after the axes) per (torque, who, quantity).
+    std::vector<std::size_t> source;
+    for (std::size_t it = 0; it < nt; ++it) {
+      for (std::size_t w = 0; w <= nw; ++w) {
+        const std::string who =
+            (w == 0 ? "pid" : "w" + std::to_string(w - 1)) + "_T" + std::to_string(it);
+        t.columns.push_back(who + "_peak_vibration_m");
+        t.columns.push_back(who + "_peak_current_A");
+        source.push_back(w == 0 ? 3 : kFixedOutputs + kPerWeight * (w - 1) + 2);
+        source.push_back(w == 0 ? 5 : kFixedOutputs + kPerWeight * (w - 1) + 4);
+      }
+    }
+    for (std::size_t im = 0; im < nm; ++im) {
+      std::vector<double> v{box.misalignments_rad[im]};
+      std::size_t col = 0;
+      for (std::size_t it = 0; it < nt; ++it) {
+        for (std::size_t j = 0; j < 2 * (nw + 1); ++j, ++col) {
+          double worst = -std::numeric_limits<double>::infinity();
+          for (std::size_t iT = 0; iT < nT; ++iT) {
+            const std::vector<double>& r = table.rows[(iT * nm + im) * nt + it];
+            const std::size_t w = j / 2;  // 0: PID alone, else weight w - 1
+            const double x = w == 0 || Converges(r, w - 1) ? r[kAxes + source[col]] : kNaN;
+            if (!(x <= worst)) worst = x;  // NaN (no steady state) propagates
+          }
+          v.push_back(worst);
+        }
+      }
+      t.rows.push_back(std::move(v));
+    }
+    context.output().WriteTable("peaks_vs_misalignment.csv", t);
+    double gap = std::numeric_limits<double>::infinity(), bias = gap;
+    for (const robust::AmbSite& a : driveline_.spec().ambs) {
+      gap = std::min(gap, a.amb.backup_gap_m);
+      bias = std::min(bias, a.amb.bias_current_A);
+    }
+    for (const char* q : {"vibration_m", "current_A"}) {
+      const bool vib = std::string(q) == "vibration_m";
+      PlotSpec plot;
+      plot.file = vib ? "peak_vibration_vs_misalignment.png" : "peak_current_vs_misalignment.png";
+      plot.csv = "peaks_vs_misalignment.csv";
+      plot.title = std::string(vib ? "Peak vibration" : "Peak control current") + " at " +
+                   Num(box.speeds_rad_s.front() * kRadSToRpm) + " rpm (Eq. 4.35)";
+      plot.x = "misalignment_rad";
+      plot.x_scale = kRadToDeg;
+      plot.xlabel = "misalignment θ [deg]";
+      plot.ylabel = vib ? "peak vibration [µm]" : "peak control current [A]";
+      for (std::size_t it = 0; it < nt; ++it) {
+        for (std::size_t w = 0; w <= nw; ++w) {
+          plot.y.push_back((w == 0 ? "pid" : "w" + std::to_string(w - 1)) + "_T" +
+                           std::to_string(it) + "_peak_" + q);
+          plot.y_scales.push_back(vib ? 1e6 : 1.0);
+          plot.styles.push_back("C" + std::to_string(it) + LineStyle(w));
+          plot.labels.push_back(
+              "T_L = " + Num(box.torques_N_m[it]) + " N·m, " +
+              (w == 0 ? std::string("PID alone")
+                      : "MHAVC w_eff = " + Num(in_.avc.weights[w - 1].effort * 1e12) + " µm²/A²"));
+        }
+      }
+      plot.hlines =
+          nlohmann::json::array({{{"value", vib ? gap * 1e6 : bias},
+                                  {"label", vib ? "backup-bearing gap" : "bias current"}}});
+      context.output().AddPlot(plot);
+    }
+  }
+
+  // Whether weight w's MHAVC converges at the point of journalled row `row` (ρ < 1; false
+  // without a steady state): its converged levels exist only then.
+  static bool Converges(const std::vector<double>& row, std::size_t w) {
+    return row[kAxes + kFixedOutputs + kPerWeight * w] < 1.0;
+  }
+
+  // Line style of PID alone (w = 0: dashed) and of the weights (solid, dotted, dash-dotted, …).
+  static std::string LineStyle(std::size_t w) {
+    static constexpr const char* kStyles[] = {"-", ":", "-."};
+    return w == 0 ? "--" : kStyles[(w - 1) % 3];
+  }
+
   static bool ManyTemperatures(const robust::OperatingBox& box) {
     return box.temperature_deviations_K.size() > 1;
   }
@@ -444,7 +641,8 @@ class AvcKind final : public StudyKind {
   std::string summary() const override {
     return "Configuration I under PID + MHAVC: harmonic-balance steady state, convergence "
            "rho(Lambda) per operating point, robust convergence sigma and converged RMS/peak "
-           "vibration and current per effort weight (Figs. 4.4-4.8)";
+           "vibration and current per effort weight (Figs. 4.4-4.8), RMS levels and harmonics vs "
+           "speed (Figs. 4.9-4.12), peaks vs misalignment at one speed (Figs. 4.13-4.14)";
   }
   std::string needs() const override {
     return "[driveline]?, [controller] as amb_ncv_robust (Configuration I or a driveline file\n"
@@ -455,7 +653,8 @@ class AvcKind final : public StudyKind {
            "      (default 1), num_harmonics (default 4), max_balance_harmonics (default 24),\n"
            "      estimate (standstill_plant (default) | nominal_at_speed: where T-hat comes "
            "from),\n"
-           "      truncation_tolerance (default 1e-6)\n"
+           "      truncation_tolerance (default 1e-6), harmonics_at_amb (an AMB's name: its\n"
+           "      harmonic amplitudes vs speed, Figs. 4.11-4.12)\n"
            "[imbalance]? midspan_eccentricity_m or grade_mm_s, segment_phases_deg\n"
            "[floquet]? multiplier_tolerance, method (the stability check of every point)";
   }
@@ -501,6 +700,18 @@ class AvcKind final : public StudyKind {
     }
     if (const auto f = root.OptionalSubtable("floquet")) {
       ReadFloquetOptions(*f, &in.avc.harmonic.floquet);
+    }
+    if (a.Has("harmonics_at_amb")) {
+      const std::string name = a.String("harmonics_at_amb");
+      std::string names;
+      for (std::size_t i = 0; i < in.driveline.ambs.size(); ++i) {
+        if (in.driveline.ambs[i].name == name) in.harmonics_amb = i;
+        names += (i ? ", " : "") + in.driveline.ambs[i].name;
+      }
+      if (!in.harmonics_amb) {
+        a.Fail("harmonics_at_amb",
+               "no AMB is named \"" + name + "\" (the driveline's: " + names + ")");
+      }
     }
     std::string error;
     if (!in.avc.IsValid(&error)) a.Fail("effort_weight_um2_A2", error);

@@ -159,15 +159,18 @@ TEST(FloquetEvaluators, ASegmentLengthIsNotAVariableOfADrivelineWithJoints) {
 }
 
 // The reduced model's nominal criteria (ncv_levitation_ratio, ncv_min_bending_damping_ratio,
-// ncv_peak_sensitivity) against the Configuration I PID study's own evaluation of the same
-// design (config1_pid::PidStudyModel on study::ConfigurationOneSpec(), a second code path):
-// equal, and the thread-workspace form equals the plain one.
+// ncv_peak_sensitivity, the imbalance current and force ratios, the frequency separation) against
+// the Configuration I PID study's own evaluation of the same design (config1_pid::PidStudyModel on
+// study::ConfigurationOneSpec(), a second code path): equal, and the thread-workspace form equals
+// the plain one.
 TEST(NcvNominalEvaluators, EqualThePidStudysCriteria) {
   const Design d = ConfigurationOne();
   EvaluatorSettings s = CoarseBox();
   s.sensitivity_speeds_rad_s = {0.0, 5000 * units::kRpmToRadPerS};
   config1_pid::Criteria c;
   c.sensitivity_speeds_rad_s = s.sensitivity_speeds_rad_s;
+  c.imbalance = true;  // on the static-corrected twin, swept over the box's speeds
+  c.placement = true;  // default band and orders on both sides
   const config1_pid::PidStudyModel model(NineModes(), s.robust.box,
                                          control::AxisControllerOptions{}, c, s.robust.floquet,
                                          parallel::Parallelism::None());
@@ -178,7 +181,10 @@ TEST(NcvNominalEvaluators, EqualThePidStudysCriteria) {
   const std::vector<std::pair<std::string, double>> expected = {
       {"ncv_levitation_ratio", m.kp_over_levitation},
       {"ncv_min_bending_damping_ratio", m.min_bending_damping_ratio},
-      {"ncv_peak_sensitivity", m.peak_sensitivity}};
+      {"ncv_peak_sensitivity", m.peak_sensitivity},
+      {"ncv_max_amb_current_ratio", m.max_current_ratio},
+      {"ncv_max_amb_force_ratio", m.max_force_ratio},
+      {"ncv_min_frequency_separation", m.min_frequency_separation}};
   for (const auto& [name, value] : expected) {
     const EvaluatorInfo& e = registry.Get(name);
     const EvaluatorValue plain = e.evaluate(d, s);

@@ -309,6 +309,10 @@ BoxStability RobustOverBox(const Design& d, const EvaluatorSettings& s) {
 // and the kinematic cases (which depend on neither speed nor controller), built on first use.
 struct NcvModelCache final : GridCache {
   std::vector<std::unique_ptr<robust::NcvAmbDriveline>> models;
+  /// The static-corrected twins the imbalance evaluators use, with the reference excitation on
+  /// each twin's FE model (built on first use).
+  std::vector<std::unique_ptr<robust::NcvAmbDriveline>> corrected;
+  std::vector<analysis::SynchronousExcitation> excitations;
   std::vector<robust::OperatingBoxKinematics> kinematics;  // empty box: not computed yet
   std::vector<double> levitation_kp_A_m;                   // NaN: not computed yet
   robust::StabilityWorkspace workspace;
@@ -327,6 +331,8 @@ NcvModelCache& ModelCache(const EvaluatorSettings& s, GridWorkspace* ws, GridWor
     auto cache = std::make_unique<NcvModelCache>();
     const std::size_t n = s.temperature_deviations_K.size();
     cache->models.resize(n);
+    cache->corrected.resize(n);
+    cache->excitations.resize(n);
     cache->kinematics.resize(n);
     cache->levitation_kp_A_m.assign(n, kNaN);
     ws->cache = std::move(cache);
@@ -406,13 +412,41 @@ GridVerification FloquetOverGrid(const Design& d, const EvaluatorSettings& s,
 
 // The nominal criteria of the reduced model (ncv_levitation_ratio, ncv_min_bending_damping_ratio,
 // ncv_peak_sensitivity): worst over the temperature axis, the models from the thread's cache.
-enum class NcvCriterion { kLevitation, kBendingDamping, kPeakSensitivity };
+// The static-corrected twin of the reduced model at temperature index t (one static correction
+// mode per AMB axis: the plain basis is ~10 % off at the AMBs against the full FE model, the
+// corrected one 1e-4; tests/robust/amb_imbalance_test.cc) and the reference excitation on it.
+const robust::NcvAmbDriveline& CorrectedModelAt(const Design& d, const EvaluatorSettings& s,
+                                                std::size_t t, NcvModelCache* c) {
+  if (!c->corrected[t]) {
+    robust::NcvAmbDrivelineSpec spec = NcvSpecAt(d.driveline, s.temperature_deviations_K[t]);
+    if (spec.static_correction) {
+      c->corrected[t] = std::make_unique<robust::NcvAmbDriveline>(ModelAt(d, s, t, c).spec());
+    } else {
+      spec.static_correction = true;
+      c->corrected[t] = std::make_unique<robust::NcvAmbDriveline>(spec);
+    }
+    c->excitations[t] = robust::ReferenceExcitation(c->corrected[t]->fe_model(), s.imbalance);
+  }
+  return *c->corrected[t];
+}
+
+enum class NcvCriterion {
+  kLevitation,
+  kBendingDamping,
+  kPeakSensitivity,
+  kCurrentRatio,
+  kForceRatio,
+  kFrequencySeparation
+};
 
 EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
                           NcvCriterion which) {
   GridWorkspace local;
   NcvModelCache& c = ModelCache(s, ws, &local);
-  const bool larger_is_worse = which == NcvCriterion::kPeakSensitivity;
+  const bool larger_is_worse = which == NcvCriterion::kPeakSensitivity ||
+                               which == NcvCriterion::kCurrentRatio ||
+                               which == NcvCriterion::kForceRatio;
+  std::string where;
   double worst = larger_is_worse ? -std::numeric_limits<double>::infinity()
                                  : std::numeric_limits<double>::infinity();
   std::size_t worst_t = 0;
@@ -438,6 +472,42 @@ EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorks
         if (mode.kind == "bending") v = std::min(v, mode.damping_ratio);
       }
       if (std::isinf(v)) v = 1.0;  // every bending mode overdamped: meets any bound
+    } else if (which == NcvCriterion::kCurrentRatio || which == NcvCriterion::kForceRatio) {
+      // The synchronous sweep at the reference imbalance, on the box's speeds unless the
+      // settings give the sweep's own (the PID study's criterion).
+      const robust::NcvAmbDriveline& twin = CorrectedModelAt(d, s, t, &c);
+      control::SynchronousSweepOptions sweep = s.imbalance_sweep;
+      if (sweep.speeds_rad_s.empty()) sweep.speeds_rad_s = s.robust.box.speeds_rad_s;
+      if (sweep.speeds_rad_s.empty()) {
+        return Failed(
+            "no imbalance sweep speeds: give the uncertainty box or "
+            "settings.imbalance_sweep.speeds_rad_s");
+      }
+      const control::SynchronousSweepResult r = robust::EvaluateAmbImbalance(
+          twin, DrivelineFeedback(d.driveline, twin.ambs()), c.excitations[t], sweep);
+      if (!r.stable) return Failed("no steady state: " + r.message);
+      const bool force = which == NcvCriterion::kForceRatio;
+      const int k = force ? r.worst_force_amb : r.worst_current_amb;
+      const control::AmbPeak& pk = r.ambs[static_cast<std::size_t>(k)];
+      v = force ? r.max_force_ratio : r.max_current_ratio;
+      const std::string who = d.driveline.ambs[static_cast<std::size_t>(k)].name;
+      const std::string what =
+          force ? who + ": " + Str(pk.peak_force_N) + " N of " + Str(pk.force_limit_N) + " N at " +
+                      Str(pk.force_speed_rad_s) + " rad/s"
+                : who + ": " + Str(pk.peak_current_A) + " A of " + Str(pk.current_limit_A) +
+                      " A at " + Str(pk.current_speed_rad_s) + " rad/s";
+      if (!(v <= worst)) where = what;
+    } else if (which == NcvCriterion::kFrequencySeparation) {
+      const control::FrequencyPlacementResult r =
+          robust::EvaluateFrequencyPlacement(model, fb, s.frequency_placement);
+      v = std::min(r.min_separation, kNoModeSeparation);
+      const std::string what = std::isinf(r.min_separation)
+                                   ? r.message
+                                   : "mode at " + Str(r.worst.mode_frequency_hz) + " Hz (zeta " +
+                                         Str(r.worst.damping_ratio) + ") vs " +
+                                         std::to_string(r.worst.order) + "x at " +
+                                         Str(r.worst.speed_rad_s) + " rad/s";
+      if (!(v >= worst)) where = what;
     } else {
       const std::vector<double> omegas =
           control::LogSpace(2 * units::kPi * s.sensitivity_low_Hz,
@@ -454,7 +524,8 @@ EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorks
       worst_t = t;
     }
   }
-  return Ok(worst, "reduced model, dT = " + Str(s.temperature_deviations_K[worst_t]) + " K");
+  return Ok(worst, "reduced model, dT = " + Str(s.temperature_deviations_K[worst_t]) + " K" +
+                       (where.empty() ? "" : ": " + where));
 }
 
 // The MHAVC over settings.robust's box at every temperature of the settings' axis (one model
@@ -847,7 +918,17 @@ EvaluatorRegistry BuiltinEvaluators() {
             "Omega = 0 (Table 4.6)"},
            {"ncv_peak_sensitivity", NcvCriterion::kPeakSensitivity,
             "largest ISO 14839-3 sensitivity of any AMB axis of the reduced model at the "
-            "sensitivity speeds (maximum of the log grid)"}}) {
+            "sensitivity speeds (maximum of the log grid)"},
+           {"ncv_max_amb_current_ratio", NcvCriterion::kCurrentRatio,
+            "peak synchronous control current at the reference imbalance / the AMB's limit, max "
+            "over AMBs and the sweep (the box's speeds unless the sweep's own), on the reduced "
+            "model with static correction"},
+           {"ncv_max_amb_force_ratio", NcvCriterion::kForceRatio,
+            "peak synchronous AMB force at the reference imbalance / peak force capacity, as "
+            "ncv_max_amb_current_ratio"},
+           {"ncv_min_frequency_separation", NcvCriterion::kFrequencySeparation,
+            "smallest |f_mode - k f_run| / f_mode of the reduced model's lightly damped nominal "
+            "closed-loop modes from the order lines over the operating band"}}) {
     const NcvCriterion w = which;
     r.Add(
         {name, "", description,

@@ -205,7 +205,16 @@ class EvaluatorRegistry {
 ///    when every bending mode is overdamped), and the largest ISO 14839-3 sensitivity of any
 ///    axis at the sensitivity speeds, the maximum of the log-spaced grid (not refined: the PID
 ///    study's criterion); worst over the temperature axis. They need the NCV chain; their
-///    workspace form (EvaluatorInfo::evaluate_in) shares the Floquet evaluator's models.
+///    workspace form (EvaluatorInfo::evaluate_in) shares the Floquet evaluator's models;
+///  - ncv_max_amb_current_ratio, ncv_max_amb_force_ratio, ncv_min_frequency_separation: the
+///    PID study's other nominal criteria on the same reduced model — the peak synchronous
+///    current and force at the reference imbalance (`imbalance`) over their limits, on the
+///    model's static-corrected twin (one correction mode per AMB axis), swept over
+///    imbalance_sweep's speeds or, when it has none, the box's speeds (robust::
+///    EvaluateAmbImbalance; fails without a steady state), and the smallest separation of the
+///    nominal modes from the running-speed orders (robust::EvaluateFrequencyPlacement with
+///    frequency_placement; kNoModeSeparation when no mode is near a line); worst over the
+///    temperature axis.
 ///  Both need the driveline's NCV couplings; each evaluates the whole box (points in sequence:
 ///  a driver's parallelism is over its starts), so a problem using both pays twice;
 ///  - avc_robust_convergence: σ of Eq. 4.33, the largest MHAVC convergence metric ρ(Λ) over the

@@ -197,5 +197,32 @@ TEST(NcvNominalEvaluators, EqualThePidStudysCriteria) {
   EXPECT_TRUE(ws.Holds());               // one model built, kept for the next design
 }
 
+// The PID study's basis rule in the design layer: with an AMB position free, a reduced model
+// whose N modes would split a pair of repeated frequencies keeps the whole pair (N + 1) instead
+// of refusing the design. Configuration I with 8 modes splits a pair (the study edge refuses
+// it, AmbNcvRobustStudy); the same driveline under an AMB2 position variable builds the
+// 9-mode model, whose basis equals the one asked for with 9 modes.
+TEST(NcvNominalEvaluators, AFreeAmbPositionKeepsARepeatedPairWhole) {
+  robust::NcvAmbDrivelineSpec eight = NineModes();
+  eight.num_modes = 8;
+  Design d;
+  d.driveline = DrivelineFromNcvSpec(eight);
+  EXPECT_THROW(robust::NcvAmbDriveline{NcvSpecAt(d.driveline, 0.0)}, InputError);
+  const double x2 = d.driveline.ambs[1].at.x_m;
+  const Design moved =
+      ApplyDesign(d, {{"x2", VariableKind::kAmbPosition, "AMB2", {}, x2 - 0.5, x2 + 0.5}}, {x2});
+  const robust::NcvAmbDriveline m(NcvSpecAt(moved.driveline, 0.0));
+  const robust::NcvAmbDriveline nine(NineModes());
+  ASSERT_EQ(m.num_modes(), 9);
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_NEAR(m.basis_frequencies_rad_s()[i], nine.basis_frequencies_rad_s()[i],
+                1e-9 * nine.basis_frequencies_rad_s()[i]);
+  }
+  // A gain variable does not change the rule.
+  const Design gains = ApplyDesign(d, {{"kp", VariableKind::kProportionalGain, "", {}, 1e3, 1e5}},
+                                   {d.driveline.controller.pid.kp_A_m});
+  EXPECT_THROW(robust::NcvAmbDriveline{NcvSpecAt(gains.driveline, 0.0)}, InputError);
+}
+
 }  // namespace
 }  // namespace design::parametric

@@ -467,6 +467,12 @@ Design ApplyDesign(const Design& baseline, const std::vector<DesignVariable>& va
     } else if (IsAmbKind(v.kind)) {
       robust::AmbSite& site = d.ambs[static_cast<std::size_t>(d.AmbIndex(v.target))];
       (v.kind == VariableKind::kAmbPosition ? site.at.x_m : site.amb.sensor_offset_m) = x;
+      // Moving an AMB moves the bending pairs past the torsion modes: where the reduced NCV
+      // model's N modes would split a pair of repeated frequencies, it keeps the whole pair
+      // (N + 1) rather than refusing the design (the Configuration I PID study's rule).
+      if (v.kind == VariableKind::kAmbPosition && d.ncv) {
+        d.ncv->chain.complete_repeated_groups = true;
+      }
     } else if (IsChainKind(v.kind)) {
       if (v.target.empty()) {
         // The shared chain, and every per-AMB chain's copy of the parameter.

@@ -11,3 +11,4 @@ design_test(parametric_robust_design_problem SOURCES robust_design_problem_test.
 design_test(parametric_per_amb_controller SOURCES per_amb_controller_test.cc DEPS design::study design::parametric design::robust design::control)
 design_test(parametric_config2_hinf SOURCES config2_hinf_test.cc DEPS design::parametric design::study design::hinf)
 design_test(parametric_config2_savc SOURCES config2_savc_test.cc DEPS design::parametric design::study design::hinf design::robust)
+design_test(parametric_pareto SOURCES pareto_test.cc DEPS design::study design::parametric)

@@ -82,10 +82,12 @@ inline DesignProblem MinimumMassTube() {
   return p;
 }
 
-inline double MinimumMassTubeDiameter() {
+// The outer diameter at which the pinned-pinned tube's first bending frequency (Euler-Bernoulli,
+// f = (pi / L)^2 sqrt(E I / (rho A)) / (2 pi)) equals `frequency_hz`.
+inline double MinimumMassTubeDiameter(double frequency_hz = kTubeFrequencyBound) {
   const double t = kTubeWall;
-  const double rhs = 4 * 2800 / 75e9 *
-                     std::pow(2 * kPi * kTubeFrequencyBound * kLength * kLength / (kPi * kPi), 2);
+  const double rhs =
+      4 * 2800 / 75e9 * std::pow(2 * kPi * frequency_hz * kLength * kLength / (kPi * kPi), 2);
   // 2 ro^2 - 2 t ro + t^2 - rhs = 0
   return 2 * (2 * t + std::sqrt(4 * t * t - 8 * (t * t - rhs))) / 4;
 }

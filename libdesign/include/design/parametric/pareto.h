@@ -1,0 +1,73 @@
+#pragma once
+// Pareto fronts of a design problem by the ε-constraint method: the problem's objective f1 is
+// optimised once per level ε of a second criterion f2, with f2 ≤ ε (f2 minimised) or f2 ≥ ε
+// (maximised) as one more constraint, each level on the problem's driver and multistart. Each
+// level may start from the previous level's best design (warm start), and each keeps its own
+// optimiser history, so a killed front resumes level by level. The front's points are the
+// levels' best designs with both criteria evaluated there; a point another feasible point
+// dominates (a local optimum of its level) is marked, not dropped.
+//
+//   ParetoOptions po;
+//   po.second = {"first_bending_frequency_Hz", optimize::Sense::kMaximize, 10.0};
+//   po.levels = {30, 40, 50};                       // Hz: f1 >= 30, >= 40, >= 50
+//   const ParetoFront f = SolveParetoFront(problem, BuiltinEvaluators(), po, options);
+
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "design/parametric/design_problem.h"
+
+namespace design::parametric {
+
+/// How a front is traced.
+struct ParetoOptions {
+  /// The second criterion: an evaluator, the sense in which it is better, its typical magnitude
+  /// (the scale of its ε constraint).
+  DesignObjective second{};
+  /// The ε levels in the second criterion's unit, solved in this order; at least one, finite.
+  std::vector<double> levels{};
+  /// Level i > 0 starts (start 0) from level i − 1's best design when that is feasible, else
+  /// from the problem's own start.
+  bool warm_start{true};
+  /// The optimiser history of level i (empty function or empty path: none); the options'
+  /// history.resume says whether an existing file is replayed.
+  std::function<std::string(std::size_t level)> history_path{};
+  /// Called after each level (for progress), with the level index.
+  std::function<void(std::size_t level, const DesignSolution&)> on_level{};
+};
+
+/// One level's result.
+struct ParetoPoint {
+  double level{0.0};        ///< ε [unit of the second criterion]
+  DesignSolution solution;  ///< the level's run: status, best design, evaluators at both ends
+  /// Both criteria at the level's best design [their units]; NaN if an evaluator failed there.
+  double objective{std::numeric_limits<double>::quiet_NaN()};
+  double second{std::numeric_limits<double>::quiet_NaN()};
+  bool feasible{false};   ///< every constraint met, the ε constraint included
+  bool dominated{false};  ///< another feasible point is no worse in both and better in one
+};
+
+/// The front.
+struct ParetoFront {
+  std::vector<ParetoPoint> points;  ///< one per level solved, in level order
+  bool complete{false};             ///< every level ran (false: cancelled)
+  std::size_t evaluations{0};       ///< evaluator calls over all levels
+  std::size_t replayed{0};          ///< evaluations recovered from histories
+};
+
+/// Traces the front of `problem`'s objective against `pareto.second` over `pareto.levels`.
+/// Throws InputError for an unknown second evaluator, no levels or a non-finite level (and
+/// whatever DesignProblem::Check throws); never throws on non-convergence (see each point's
+/// solution.result.status). A cancelled level ends the front (complete = false).
+ParetoFront SolveParetoFront(const DesignProblem& problem, const EvaluatorRegistry& registry,
+                             const ParetoOptions& pareto, const optimize::OptimizeOptions& options);
+
+/// Marks the dominated points of `points` (feasible points with finite criteria only; the others
+/// are left unmarked), criteria compared in their senses.
+void MarkDominated(std::vector<ParetoPoint>* points, optimize::Sense objective_sense,
+                   optimize::Sense second_sense);
+
+}  // namespace design::parametric

@@ -63,6 +63,86 @@ TEST_F(DesignOptimizationStudy, SmokeFindsAFeasibleOptimumAndReportsBothDesigns)
   }
 }
 
+// The smoke study without its AMB-position variable and clearance constraint.
+std::string WithoutAmbVariable(std::string text) {
+  auto cut = [&](const std::string& from, const std::string& to) {
+    const std::size_t a = text.find(from);
+    const std::size_t b = text.find(to, a);
+    if (a == std::string::npos || b == std::string::npos) return false;
+    text.erase(a, b - a);
+    return true;
+  };
+  EXPECT_TRUE(cut("[[variables]]\nname = \"x_amb\"", "[objective]"));
+  EXPECT_TRUE(cut("[[constraints]]\nevaluator = \"amb_placement_clearance_m\"", "[driver]"));
+  return text;
+}
+
+RunReport RunText(const fs::path& dir, const std::string& name, const std::string& text,
+                  bool resume = false) {
+  fs::create_directories(dir);
+  const fs::path file = dir / (name + ".toml");
+  std::ofstream(file) << text;
+  RunOptions o;
+  o.output_dir = (dir / name).string();
+  o.parallelism.num_threads = 2;
+  o.plots.enabled = false;
+  o.resume = resume;
+  SilentProgress progress;
+  return RunStudyFile(BuiltinStudies(), file.string(), o, progress);
+}
+
+// [pareto]: the smoke tube's diameter for minimum mass against its first bending frequency at
+// three levels. Each level's design must equal the single constrained optimisation of the same
+// problem at that level (the kind's direct scheme with the frequency bound set to the level),
+// the front must rise with the level, and a resumed run replays every level's history.
+TEST_F(DesignOptimizationStudy, ParetoLevelsEqualTheSingleConstrainedOptimisations) {
+  std::ifstream in(Smoke());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string base = ss.str();
+  const std::size_t map = base.find("[map]");
+  ASSERT_NE(map, std::string::npos);
+  base.erase(map);  // the map applies to one optimisation
+  base = WithoutAmbVariable(base);
+  const std::string bound = "evaluator = \"first_bending_frequency_Hz\"\nmin = 80.0";
+  ASSERT_NE(base.find(bound), std::string::npos);
+  std::string front = base;
+  front.replace(front.find("[[constraints]]\n" + bound), bound.size() + 16, "");
+  front +=
+      "[pareto]\nevaluator = \"first_bending_frequency_Hz\"\nsense = \"maximize\"\n"
+      "scale = 10\nlevels = [60, 80, 100]\n";
+  const RunReport r = RunText(dir_, "front", front);
+  ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
+  const nlohmann::json j = Results(r)["pareto"];
+  ASSERT_EQ(j["levels"].size(), 3u);
+  double previous = 0.0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const nlohmann::json& q = j["levels"][i];
+    const double level = q["level"].get<double>();
+    ASSERT_TRUE(q["feasible"].get<bool>()) << level;
+    EXPECT_FALSE(q["dominated"].get<bool>()) << level;
+    EXPECT_NEAR(q["second"].get<double>(), level, 1e-3 * level);
+    EXPECT_GT(q["objective"].get<double>(), previous);
+    previous = q["objective"].get<double>();
+    std::string single = base;
+    single.replace(single.find(bound), bound.size(),
+                   "evaluator = \"first_bending_frequency_Hz\"\nmin = " + std::to_string(level));
+    const RunReport one = RunText(dir_, "single" + std::to_string(i), single);
+    ASSERT_EQ(one.status.code, StudyStatus::Code::kComplete) << one.status.message;
+    const double od = Results(one)["variables"][0]["optimum"].get<double>();
+    EXPECT_NEAR(q["variables"]["od"].get<double>() / od, 1.0, 1e-6) << level;
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "front" / "pareto.csv"));
+  const RunReport again = RunText(dir_, "front", front, true);
+  ASSERT_EQ(again.status.code, StudyStatus::Code::kComplete) << again.status.message;
+  const nlohmann::json k = Results(again)["pareto"];
+  EXPECT_EQ(k["evaluations"].get<std::size_t>(), 0u);
+  EXPECT_EQ(k["replayed"].get<std::size_t>(), j["evaluations"].get<std::size_t>());
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(k["levels"][i]["variables"], j["levels"][i]["variables"]) << i;
+  }
+}
+
 TEST_F(DesignOptimizationStudy, SameOptimumOnOneAndTwoThreads) {
   const nlohmann::json one = Results(RunSmoke(dir_ / "one", 1, false));
   const nlohmann::json two = Results(RunSmoke(dir_ / "two", 2, false));

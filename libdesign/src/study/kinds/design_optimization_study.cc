@@ -15,6 +15,7 @@
 #include "design/core/error.h"
 #include "design/core/units.h"
 #include "design/parametric/design_problem.h"
+#include "design/parametric/pareto.h"
 #include "design/parametric/robust_design_problem.h"
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
@@ -130,6 +131,9 @@ struct Inputs {
   bool map{false};
   std::size_t map_x{0}, map_y{0};
   int map_count{9};
+  // [pareto]: the objective's front against a second criterion, one ε level per solve.
+  bool pareto{false};
+  parametric::ParetoOptions pareto_options{};
 };
 
 class DesignOptimizationStudy final : public PreparedStudy {
@@ -139,6 +143,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
 
   StudyStatus Run(RunContext& context) const override {
     if (in_.critical_set) return RunCriticalSet(context);
+    if (in_.pareto) return RunPareto(context);
     const parametric::DesignProblem& p = in_.problem;
     const optimize::OptimizeOptions o = Options(context, "history.jsonl");
     context.progress().Note("optimising " + std::to_string(p.variables.size()) + " variables, " +
@@ -164,6 +169,9 @@ class DesignOptimizationStudy final : public PreparedStudy {
  private:
   static std::string RoundHistory(int round) {
     return "history_round" + std::to_string(round) + ".jsonl";
+  }
+  static std::string LevelHistory(std::size_t level) {
+    return "history_level" + std::to_string(level) + ".jsonl";
   }
   static std::string VerificationFile(const std::string& tag) {
     return "verification_" + tag + ".json";
@@ -210,6 +218,149 @@ class DesignOptimizationStudy final : public PreparedStudy {
                                  static_cast<std::size_t>(in_.starts) *
                                  static_cast<std::size_t>(in_.max_evaluations) * per_request,
                              0);
+  }
+
+  // [pareto]: the ε-constraint front (parametric::SolveParetoFront), each level journalled in
+  // history_level<i>.jsonl (--resume replays them), then pareto.csv, pareto.png and the levels
+  // in results.json.
+  StudyStatus RunPareto(RunContext& context) const {
+    const parametric::DesignProblem& p = in_.problem;
+    parametric::ParetoOptions po = in_.pareto_options;
+    const std::size_t n = po.levels.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string path = context.output().File(LevelHistory(i));
+      DESIGN_THROW_UNLESS(
+          context.options().resume || !std::filesystem::exists(path),
+          path + " exists: run with --resume to continue it, or choose another --out");
+    }
+    po.history_path = [&](std::size_t i) { return context.output().File(LevelHistory(i)); };
+    po.on_level = [&](std::size_t i, const parametric::DesignSolution& s) {
+      context.progress().Finish();
+      context.progress().Note("level " + std::to_string(i + 1) + "/" + std::to_string(n) + " (" +
+                              po.second.evaluator + (PositiveSecond() ? " >= " : " <= ") +
+                              Format(po.levels[i]) + "): " + s.result.BriefReport());
+      if (i + 1 < n) {
+        StartProgress(context, "level " + std::to_string(i + 2) + " evaluations (at most)");
+      }
+    };
+    context.progress().Note("tracing the front of " + p.objective.evaluator + " against " +
+                            po.second.evaluator + " over " + std::to_string(n) + " levels");
+    const optimize::OptimizeOptions o = Options(context, LevelHistory(0));
+    StartProgress(context, "level 1 evaluations (at most)");
+    const parametric::ParetoFront f = parametric::SolveParetoFront(p, registry_, po, o);
+    context.progress().Finish();
+    if (!f.complete || context.cancelled()) {
+      return {StudyStatus::Code::kPartial,
+              "interrupted at level " + std::to_string(f.points.size() + 1) + " of " +
+                  std::to_string(n) + "; run again with --resume to finish"};
+    }
+    CsvTable t;
+    t.comment = "Pareto front by epsilon constraint: per level the best design's objective (" +
+                p.objective.evaluator + ") and second criterion (" + po.second.evaluator +
+                "), feasible, dominated (by another feasible level's design), and the variables "
+                "(SI)";
+    t.columns = {"level", "objective", "second", "feasible", "dominated", "evaluations"};
+    for (const auto& v : p.variables) t.columns.push_back(v.name);
+    nlohmann::json levels = nlohmann::json::array();
+    std::size_t dominated = 0, infeasible = 0;
+    for (const parametric::ParetoPoint& q : f.points) {
+      std::vector<double> row = {q.level,
+                                 q.objective,
+                                 q.second,
+                                 q.feasible ? 1.0 : 0.0,
+                                 q.dominated ? 1.0 : 0.0,
+                                 static_cast<double>(q.solution.result.evaluations)};
+      nlohmann::json values = nlohmann::json::object();
+      for (std::size_t k = 0; k < p.variables.size(); ++k) {
+        const double x = k < q.solution.best_values.size()
+                             ? q.solution.best_values[k]
+                             : std::numeric_limits<double>::quiet_NaN();
+        row.push_back(x);
+        values[p.variables[k].name] = x;
+      }
+      t.rows.push_back(row);
+      dominated += q.dominated;
+      infeasible += !q.feasible;
+      levels.push_back({{"level", q.level},
+                        {"objective", q.objective},
+                        {"second", q.second},
+                        {"feasible", q.feasible},
+                        {"dominated", q.dominated},
+                        {"status", optimize::ToString(q.solution.result.status)},
+                        {"evaluations", q.solution.result.evaluations},
+                        {"replayed", q.solution.result.replayed},
+                        {"variables", values}});
+    }
+    context.output().WriteTable("pareto.csv", t);
+    // Where the baseline sits against the front, and variables every level pushes to a bound.
+    const std::vector<parametric::NamedValue>& base = f.points.front().solution.at_baseline;
+    auto value_at_baseline = [&](const std::string& name) {
+      for (const parametric::NamedValue& v : base) {
+        if (v.name == name && v.value.ok) return v.value.value;
+      }
+      return std::numeric_limits<double>::quiet_NaN();
+    };
+    const double base_objective = value_at_baseline(p.objective.evaluator);
+    const double base_second = value_at_baseline(po.second.evaluator);
+    for (std::size_t k = 0; k < p.variables.size(); ++k) {
+      const parametric::DesignVariable& v = p.variables[k];
+      const double span = v.upper - v.lower;
+      bool lower = true, upper = true;
+      for (const parametric::ParetoPoint& q : f.points) {
+        if (k >= q.solution.best_values.size()) continue;
+        lower = lower && std::abs(q.solution.best_values[k] - v.lower) < 1e-6 * span;
+        upper = upper && std::abs(q.solution.best_values[k] - v.upper) < 1e-6 * span;
+      }
+      if (lower || upper) {
+        context.Warn("variable_at_bound",
+                     "every level's design has " + v.name + " on its " +
+                         (lower ? "lower" : "upper") +
+                         " bound: the front is bounded by the design space there, not by the "
+                         "criteria");
+      }
+    }
+    nlohmann::json& j = context.results();
+    j["baseline"] = ValuesJson(base);
+    j["pareto"] = {{"objective", p.objective.evaluator},
+                   {"second", po.second.evaluator},
+                   {"second_sense", PositiveSecond() ? "maximize" : "minimize"},
+                   {"levels", levels},
+                   {"evaluations", f.evaluations},
+                   {"replayed", f.replayed}};
+    if (dominated > 0) {
+      context.Warn("dominated_levels",
+                   std::to_string(dominated) +
+                       " levels' designs are dominated by another level's: their solves ended "
+                       "in local optima (raise [driver] starts)");
+    }
+    if (infeasible > 0) {
+      context.Warn("infeasible_levels", std::to_string(infeasible) +
+                                            " levels found no feasible design (the level may "
+                                            "lie beyond what the variables reach)");
+    }
+    PlotSpec plot;
+    plot.file = "pareto.png";
+    plot.csv = "pareto.csv";
+    plot.title = "Pareto front: " + p.objective.evaluator + " vs " + po.second.evaluator;
+    plot.x = "second";
+    plot.xlabel = po.second.evaluator;
+    plot.y = {"objective"};
+    plot.ylabel = p.objective.evaluator;
+    plot.styles = {"o-"};
+    plot.labels = {"best design per level (epsilon constraint)"};
+    if (std::isfinite(base_objective) && std::isfinite(base_second)) {
+      plot.markers = nlohmann::json::array(
+          {{{"x", base_second}, {"y", base_objective}, {"label", "baseline"}}});
+    }
+    context.output().AddPlot(plot);
+    return {StudyStatus::Code::kComplete, std::to_string(f.points.size()) + " levels, " +
+                                              std::to_string(f.evaluations) + " evaluations; " +
+                                              std::to_string(dominated) + " dominated, " +
+                                              std::to_string(infeasible) + " infeasible"};
+  }
+
+  bool PositiveSecond() const {
+    return in_.pareto_options.second.sense == optimize::Sense::kMaximize;
   }
 
   // [driver] scheme = "critical_set": the active-set loop of the robust driver over the
@@ -699,7 +850,10 @@ class DesignOptimizationKind final : public StudyKind {
            "      grid, repeat; for worst_floquet_exponent_per_s)\n"
            "[driver.critical_set]? initial_points, points_added, agreement_tolerance (in the\n"
            "      objective's unit), max_rounds\n"
-           "[map]? x, y (variable names), count";
+           "[map]? x, y (variable names), count\n"
+           "[pareto]? evaluator (the second criterion), sense (minimize | maximize), scale,\n"
+           "      levels (in the evaluator's unit: one solve per level with the criterion at or\n"
+           "      beyond it), warm_start (default true; direct scheme only)";
   }
 
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
@@ -931,6 +1085,31 @@ class DesignOptimizationKind final : public StudyKind {
       }
       in.map_count = static_cast<int>(m->Integer("count", 2, 200, 9));
       in.map = true;
+    }
+    if (const auto pt = root.OptionalSubtable("pareto")) {
+      parametric::ParetoOptions& po = in.pareto_options;
+      po.second.evaluator = pt->String("evaluator");
+      if (registry.Find(po.second.evaluator) == nullptr) {
+        try {
+          registry.Get(po.second.evaluator);
+        } catch (const InputError& e) {
+          pt->Fail("evaluator", e.what());
+        }
+      }
+      if (po.second.evaluator == p.objective.evaluator) {
+        pt->Fail("evaluator", "the second criterion must differ from the objective's evaluator");
+      }
+      if (in.critical_set) {
+        pt->Fail("evaluator",
+                 "a Pareto front runs the direct scheme: drop [driver] scheme = \"critical_set\"");
+      }
+      po.second.sense = pt->Choice("sense", {"minimize", "maximize"}, "minimize") == "maximize"
+                            ? optimize::Sense::kMaximize
+                            : optimize::Sense::kMinimize;
+      po.second.scale = pt->Number("scale", Range::Positive(), 1.0);
+      po.levels = pt->Numbers("levels", Range::Closed(-1e300, 1e300), 1, 1000);
+      po.warm_start = pt->Boolean("warm_start", true);
+      in.pareto = true;
     }
     try {
       p.Check(registry);

@@ -3,6 +3,6 @@
 # harmonic_response: the forced periodic closed loop by harmonic balance and the MHAVC on it.
 design_library(robust INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
   SOURCES two_segment_driveline.cc amb_sites.cc ncv_amb_driveline.cc robust_stability.cc
-          amb_imbalance.cc harmonic_response.cc avc_box.cc
+          amb_imbalance.cc harmonic_response.cc avc_box.cc static_alignment.cc
   PUBLIC_DEPS design_core design_coupling design_floquet design_harmonic design_model
               design_control design_analysis design_section design_parallel Eigen3::Eigen)

@@ -15,6 +15,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "design/control/amb.h"
 #include "design/control/closed_loop.h"
 #include "design/control/frequency_response.h"
 #include "design/parametric/design_problem.h"
@@ -121,6 +122,41 @@ TEST(NominalEvaluators, ImbalanceForceIsQuasiStaticallyHalfTheResultantPerAmb) {
   // Without a sweep the evaluators say so instead of guessing one.
   s.imbalance_sweep.speeds_rad_s.clear();
   EXPECT_FALSE(r.Get("max_amb_force_ratio").evaluate(d, s).ok);
+}
+
+// The misalignment_* evaluators on the pinned-pinned aluminium tube with one collocated AMB at
+// mid-span and the AMB line tilted by θ about x = 0 (stator offset δ = θ L/2): Euler-Bernoulli
+// closed forms F = 48 E I δ / L³, κ = F L / (4 E I) = 12 δ / L² at mid-span (the largest),
+// surface strain κ r_o, the control current F / k_i over the two 45° axes (F / (√2 k_i) each),
+// no coil-plane offset for a collocated sensor.
+TEST(NominalEvaluators, StaticMisalignmentMatchesThePinnedPinnedClosedForm) {
+  Design d = AluminiumTube(16);
+  robust::AmbSite amb = Amb(kLength / 2);
+  amb.amb.sensor_offset_m = 0.0;
+  amb.amb.rotor_mass_kg = 0.0;
+  d.driveline.ambs = {amb};
+  EvaluatorSettings s;
+  s.static_misalignment_angle_rad = 1e-4;
+  const double delta = 1e-4 * kLength / 2;
+  const double ro = 0.1143 / 2, ri = ro - 1.651e-3;
+  const double ei = 75e9 * kPi * (std::pow(ro, 4) - std::pow(ri, 4)) / 4;
+  const double f = 48 * ei * delta / std::pow(kLength, 3);
+  const double kappa = f * kLength / (4 * ei);
+  const double ki = control::LinearizeAmb(amb.amb).current_gain_N_A;
+  const EvaluatorRegistry r = BuiltinEvaluators();
+  auto value = [&](const char* name) {
+    const EvaluatorValue v = r.Get(name).evaluate(d, s);
+    EXPECT_TRUE(v.ok) << name << ": " << v.message;
+    return v.value;
+  };
+  EXPECT_NEAR(value("misalignment_max_static_current_A"), f / (ki * std::sqrt(2.0)), 1e-8 * f / ki);
+  EXPECT_NEAR(value("misalignment_max_amb_curvature_per_m"), kappa, 1e-8 * kappa);
+  EXPECT_NEAR(value("misalignment_max_surface_strain"), kappa * ro, 1e-8 * kappa * ro);
+  EXPECT_NEAR(value("misalignment_max_coil_plane_offset_m"), 0.0, 1e-12);
+  std::cout << "[ achieved ] 0.1 mrad: " << f << " N, strain " << kappa * ro << "\n";
+  // No misalignment, no static load.
+  s.static_misalignment_angle_rad = 0.0;
+  EXPECT_EQ(value("misalignment_max_static_current_A"), 0.0);
 }
 
 TEST(NominalEvaluators, FrequencySeparationFromAnIndependentEigenSolve) {

@@ -78,7 +78,8 @@ TEST(StaticAlignment, CollocatedAmbMatchesTheClampedClampedClosedForm) {
   const Rig r = Build(0.0);
   const double delta = 100e-6;
   const StaticAlignment a =
-      SolveStaticAlignment(r.model, r.sites, r.placements, {Eigen::Vector2d(delta, 0.0)});
+      SolveStaticAlignment(r.model, r.sites, r.placements,
+                           {StatorPosition{Eigen::Vector2d(delta, 0.0), Eigen::Vector2d::Zero()}});
   const double f = 192 * EI() * delta / std::pow(kL, 3);
   const control::AmbLinearization g = control::LinearizeAmb(r.sites[0].amb);
   ASSERT_EQ(a.ambs.size(), 1u);
@@ -96,8 +97,9 @@ TEST(StaticAlignment, CollocatedAmbMatchesTheClampedClampedClosedForm) {
   EXPECT_NEAR(a.max_curvature_per_m, kappa, 1e-8 * kappa);
   EXPECT_NEAR(a.max_surface_strain, kappa * kRo, 1e-8 * kappa * kRo);
   // Linear in δ.
-  const StaticAlignment b =
-      SolveStaticAlignment(r.model, r.sites, r.placements, {Eigen::Vector2d(2 * delta, 0.0)});
+  const StaticAlignment b = SolveStaticAlignment(
+      r.model, r.sites, r.placements,
+      {StatorPosition{Eigen::Vector2d(2 * delta, 0.0), Eigen::Vector2d::Zero()}});
   EXPECT_NEAR(b.ambs[0].force_N(0), 2 * s.force_N(0), 1e-10 * f);
 }
 
@@ -105,7 +107,8 @@ TEST(StaticAlignment, NonCollocatedSensorLeavesACoilPlaneOffsetItDoesNotSee) {
   const double d_sens = 0.05, delta = 100e-6;
   const Rig r = Build(d_sens);
   const StaticAlignment a =
-      SolveStaticAlignment(r.model, r.sites, r.placements, {Eigen::Vector2d(delta, 0.0)});
+      SolveStaticAlignment(r.model, r.sites, r.placements,
+                           {StatorPosition{Eigen::Vector2d(delta, 0.0), Eigen::Vector2d::Zero()}});
   // The sensor at L/2 + d sits where the symmetric shape has v(L/2 − d).
   const double x = kL / 2 - d_sens;
   const double f = 48 * EI() * delta / (x * x * (3 * kL - 4 * x));
@@ -120,12 +123,31 @@ TEST(StaticAlignment, NonCollocatedSensorLeavesACoilPlaneOffsetItDoesNotSee) {
             << " um for a 100 um stator offset\n";
 }
 
+// A tilted stator: the sensor plane's target moves with the tilt (δ + β d), so a pure tilt β
+// with δ = 0 at the coil plane holds the same shaft as a stator offset β d with no tilt; only
+// the coil-plane offset, measured from the stator, differs (by β d).
+TEST(StaticAlignment, ATiltedStatorMovesTheSensorTarget) {
+  const double d_sens = 0.05, beta = 1e-3;
+  const Rig r = Build(d_sens);
+  const StaticAlignment a =
+      SolveStaticAlignment(r.model, r.sites, r.placements,
+                           {StatorPosition{Eigen::Vector2d::Zero(), Eigen::Vector2d(beta, 0.0)}});
+  EXPECT_NEAR((r.placements[0].sensor_rows * a.displacement)(0), beta * d_sens, 1e-15);
+  const StaticAlignment b = SolveStaticAlignment(
+      r.model, r.sites, r.placements,
+      {StatorPosition{Eigen::Vector2d(beta * d_sens, 0.0), Eigen::Vector2d::Zero()}});
+  EXPECT_NEAR((a.displacement - b.displacement).norm(), 0.0, 1e-12 * b.displacement.norm());
+  EXPECT_NEAR(b.ambs[0].coil_plane_offset_m(0) - a.ambs[0].coil_plane_offset_m(0), -beta * d_sens,
+              1e-15);
+}
+
 TEST(StaticAlignment, OffsetsOfAMisalignedLineAndBadInput) {
   const Rig r = Build(0.0);
-  const std::vector<Eigen::Vector2d> o = MisalignmentStatorOffsets(r.sites, 1e-3, 2e-5);
+  const std::vector<StatorPosition> o = MisalignedStators(r.sites, 1e-3, 2e-5);
   ASSERT_EQ(o.size(), 1u);
-  EXPECT_NEAR(o[0](0), 2e-5 + 1e-3 * kL / 2, 1e-15);
-  EXPECT_EQ(o[0](1), 0.0);
+  EXPECT_NEAR(o[0].offset_m(0), 2e-5 + 1e-3 * kL / 2, 1e-15);
+  EXPECT_EQ(o[0].offset_m(1), 0.0);
+  EXPECT_EQ(o[0].slope(0), 1e-3);
   EXPECT_THROW(SolveStaticAlignment(r.model, r.sites, r.placements, {}), InputError);
   // Free-free in bending with one AMB: a mechanism.
   model::RotorSpec spec;
@@ -140,7 +162,8 @@ TEST(StaticAlignment, OffsetsOfAMisalignedLineAndBadInput) {
   AddAmbsToSpec(sites, &spec);
   const model::RotorModel free = model::BuildRotorModel(spec);
   EXPECT_THROW(
-      SolveStaticAlignment(free, sites, PlaceAmbs(free, sites), {Eigen::Vector2d(1e-4, 0)}),
+      SolveStaticAlignment(free, sites, PlaceAmbs(free, sites),
+                           {StatorPosition{Eigen::Vector2d(1e-4, 0), Eigen::Vector2d::Zero()}}),
       InputError);
 }
 

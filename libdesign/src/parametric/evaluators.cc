@@ -20,6 +20,7 @@
 #include "design/model/mode_energy.h"
 #include "design/parametric/config2_hinf.h"
 #include "design/parametric/config2_savc.h"
+#include "design/robust/static_alignment.h"
 
 namespace design::parametric {
 namespace {
@@ -245,6 +246,35 @@ EvaluatorValue ImbalanceRatio(const Design& d, const EvaluatorSettings& s, bool 
   return Ok(r.max_current_ratio, who + ": " + Str(p.peak_current_A) + " A of " +
                                      Str(p.current_limit_A) + " A at " +
                                      Str(p.current_speed_rad_s) + " rad/s");
+}
+
+// The static alignment of the design's shaft under the settings' static misalignment.
+enum class MisalignmentCriterion { kCurrent, kCoilPlaneOffset, kAmbCurvature, kSurfaceStrain };
+
+EvaluatorValue Misalignment(const Design& d, const EvaluatorSettings& s, MisalignmentCriterion c) {
+  const FeLoop fe = BuildFeLoop(d, 0.0);
+  const std::vector<robust::AmbSite>& sites = d.driveline.ambs;
+  const robust::StaticAlignment a =
+      robust::SolveStaticAlignment(fe.model, sites, fe.feedback.ambs,
+                                   robust::MisalignedStators(sites, s.static_misalignment_angle_rad,
+                                                             s.static_misalignment_offset_m));
+  if (c == MisalignmentCriterion::kSurfaceStrain) {
+    return Ok(a.max_surface_strain, "at x = " + Str(a.max_strain_x_m) + " m");
+  }
+  double worst = 0.0;
+  std::size_t at = 0;
+  for (std::size_t j = 0; j < a.ambs.size(); ++j) {
+    const robust::AmbStaticState& st = a.ambs[j];
+    const double v = c == MisalignmentCriterion::kCurrent
+                         ? st.control_current_A.cwiseAbs().maxCoeff()
+                     : c == MisalignmentCriterion::kCoilPlaneOffset ? st.coil_plane_offset_m.norm()
+                                                                    : st.curvature_per_m;
+    if (v > worst || j == 0) {
+      worst = v;
+      at = j;
+    }
+  }
+  return Ok(worst, sites[at].name);
 }
 
 // S and the worst exponent of a design over settings.robust's box at every temperature of the
@@ -598,6 +628,10 @@ bool EvaluatorSettings::IsValid(std::string* error) const {
   if (!(std::isfinite(speed_rad_s) && speed_rad_s >= 0)) {
     return fail("speed_rad_s must be finite and >= 0");
   }
+  if (!std::isfinite(static_misalignment_angle_rad) ||
+      !std::isfinite(static_misalignment_offset_m)) {
+    return fail("static_misalignment_angle_rad and static_misalignment_offset_m must be finite");
+  }
   if (!(std::isfinite(damping_max_frequency_Hz) && damping_max_frequency_Hz > 0)) {
     return fail("damping_max_frequency_Hz must be finite and > 0");
   }
@@ -845,6 +879,23 @@ EvaluatorRegistry BuiltinEvaluators() {
          "smallest |f_mode - k f_run| / f_mode of the lightly damped FE closed-loop modes from "
          "the order lines over the operating band (API 684/617 style; dT = 0)",
          [](const Design& d, const EvaluatorSettings& s) { return FrequencySeparation(d, s); }});
+  for (const auto& [name, unit, which, description] :
+       std::vector<std::tuple<std::string, std::string, MisalignmentCriterion, std::string>>{
+           {"misalignment_max_static_current_A", "A", MisalignmentCriterion::kCurrent,
+            "largest static control current of any AMB control axis holding the shaft bent by "
+            "the static misalignment (sensor planes at the stators)"},
+           {"misalignment_max_coil_plane_offset_m", "m", MisalignmentCriterion::kCoilPlaneOffset,
+            "largest rotor-stator offset at a coil plane under the static misalignment, which "
+            "the non-collocated sensors do not see (thesis Fig. 8.1)"},
+           {"misalignment_max_amb_curvature_per_m", "1/m", MisalignmentCriterion::kAmbCurvature,
+            "largest shaft curvature at an AMB under the static misalignment"},
+           {"misalignment_max_surface_strain", "", MisalignmentCriterion::kSurfaceStrain,
+            "largest surface bending strain kappa r_o on the rotating shaft under the static "
+            "misalignment"}}) {
+    const MisalignmentCriterion w = which;
+    r.Add({name, unit, description,
+           [w](const Design& d, const EvaluatorSettings& s) { return Misalignment(d, s, w); }});
+  }
   r.Add({"closed_loop_spectral_abscissa_per_s", "1/s",
          "max Re(lambda) of the FE closed loop over the temperature axis (< 0: stable)",
          [](const Design& d, const EvaluatorSettings& s) {

@@ -11,10 +11,13 @@
 
 namespace design::robust {
 
-std::vector<Eigen::Vector2d> MisalignmentStatorOffsets(const std::vector<AmbSite>& sites,
-                                                       double angle_rad, double offset_m) {
-  std::vector<Eigen::Vector2d> out;
-  for (const AmbSite& s : sites) out.emplace_back(offset_m + angle_rad * s.at.x_m, 0.0);
+std::vector<StatorPosition> MisalignedStators(const std::vector<AmbSite>& sites, double angle_rad,
+                                              double offset_m) {
+  std::vector<StatorPosition> out;
+  for (const AmbSite& s : sites) {
+    out.push_back(
+        {Eigen::Vector2d(offset_m + angle_rad * s.at.x_m, 0.0), Eigen::Vector2d(angle_rad, 0.0)});
+  }
   return out;
 }
 
@@ -31,10 +34,10 @@ double OuterRadius(const model::BeamSection& s) {
 StaticAlignment SolveStaticAlignment(const model::RotorModel& model,
                                      const std::vector<AmbSite>& sites,
                                      const std::vector<control::AmbPlacement>& placements,
-                                     const std::vector<Eigen::Vector2d>& stator_offsets_m) {
-  DESIGN_THROW_UNLESS(!sites.empty() && sites.size() == placements.size() &&
-                          sites.size() == stator_offsets_m.size(),
-                      "SolveStaticAlignment: one placement and one stator offset per AMB site");
+                                     const std::vector<StatorPosition>& stators) {
+  DESIGN_THROW_UNLESS(
+      !sites.empty() && sites.size() == placements.size() && sites.size() == stators.size(),
+      "SolveStaticAlignment: one placement and one stator position per AMB site");
   const int n = model.num_dofs(), m = 2 * static_cast<int>(sites.size());
   // [K − Σ k_x AᵀA, −k_i Aᵀ; S, 0] [q; i] = [−Σ k_x Aᵀ δ; δ]
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n + m, n + m);
@@ -50,8 +53,8 @@ StaticAlignment SolveStaticAlignment(const model::RotorModel& model,
         g.position_stiffness_N_m * p.actuator_rows.transpose() * p.actuator_rows;
     a.block(0, r, n, 2) = -g.current_gain_N_A * p.actuator_rows.transpose();
     a.block(r, 0, 2, n) = p.sensor_rows;
-    b.head(n) -= g.position_stiffness_N_m * p.actuator_rows.transpose() * stator_offsets_m[j];
-    b.segment(r, 2) = stator_offsets_m[j];
+    b.head(n) -= g.position_stiffness_N_m * p.actuator_rows.transpose() * stators[j].offset_m;
+    b.segment(r, 2) = stators[j].offset_m + stators[j].slope * p.amb.sensor_offset_m;
   }
   // Stiffnesses (~1e8 N/m), current gains (~1e2 N/A) and unit sensor rows: equilibrate rows,
   // then columns, so that the rank decision compares like with like.
@@ -107,7 +110,7 @@ StaticAlignment SolveStaticAlignment(const model::RotorModel& model,
     AmbStaticState st;
     const Eigen::Vector2d i_model = x.segment(n + 2 * static_cast<int>(j), 2);
     st.control_current_A = control::ControlAxisRotation(p.amb.control_axis_angle_rad) * i_model;
-    st.coil_plane_offset_m = p.actuator_rows * q - stator_offsets_m[j];
+    st.coil_plane_offset_m = p.actuator_rows * q - stators[j].offset_m;
     st.force_N = g.current_gain_N_A * i_model + g.position_stiffness_N_m * st.coil_plane_offset_m;
     st.curvature_per_m = node_curvature[static_cast<std::size_t>(model.FindNode(sites[j].at))];
     out.ambs.push_back(st);

@@ -49,6 +49,11 @@ struct RobustStabilitySettings {
 struct EvaluatorSettings {
   /// Torque the torsional buckling safety factor is taken at [N·m], > 0 (Table 4.1: 488).
   double design_torque_N_m{488.0};
+  /// Static misalignment of the AMB line against the couplings' line for the misalignment_*
+  /// evaluators: the AMB stators' line tilted by the angle about x = 0 and offset, along y
+  /// (robust::MisalignedStators) [rad], [m].
+  double static_misalignment_angle_rad{0.0};
+  double static_misalignment_offset_m{0.0};  ///< see static_misalignment_angle_rad
   /// Edge condition of the shell buckling formulas (the tube between its supports).
   section::ShellEdgeCondition buckling_edges{section::ShellEdgeCondition::kSimplySupported};
   /// Long-tube formula for laminated walls: the lower of both is the safe value (the
@@ -223,6 +228,14 @@ class EvaluatorRegistry {
 ///  - avc_worst_rms_vibration_m, avc_worst_rms_current_A, avc_worst_peak_current_A: the worst
 ///    converged overall RMS vibration, RMS and peak control current over the box (Eq.
 ///    4.34–4.35; meaningful where σ < 1) [m], [A], [A]. Each of the four evaluates the box.
+///  - misalignment_max_static_current_A, misalignment_max_coil_plane_offset_m,
+///    misalignment_max_amb_curvature_per_m, misalignment_max_surface_strain: the static state of
+///    the shaft bent through its AMBs by the settings' static misalignment (thesis Fig. 8.1;
+///    robust::SolveStaticAlignment on the FE model at δT = 0, sensor planes held at the
+///    stators by integral action): the largest static control current of any control axis [A],
+///    the largest rotor–stator offset at a coil plane that the non-collocated sensors do not
+///    see [m], the largest shaft curvature at an AMB [1/m], and the largest surface bending
+///    strain κ r_o anywhere on the rotating shaft [-] (compare with the laminate's allowable).
 EvaluatorRegistry BuiltinEvaluators();
 
 /// The AMBs of `driveline` seen as linear bearings at their actuator planes: the collocated PD

@@ -2,13 +2,15 @@
 // A misaligned driveline held by its AMBs, statically: where a rigidly coupled shaft (the
 // one-piece FMC driveline of thesis Ch. 5) has no flexible couplings to take a misalignment, the
 // shaft bends through the AMBs (thesis Ch. 8, Fig. 8.1). Each AMB stator sits off the couplings'
-// line by a stator offset δ_j; with integral action in the loop the static sensor error is zero,
-// so the sensor plane sits at δ_j, and the AMBs supply whatever static force that takes.
+// line: its coil plane by δ_j, and, tilted by β_j, its sensor plane (d_j beyond) by
+// δ_j + β_j d_j; with integral action in the loop the static sensor error is zero, so the rotor
+// sits on the stator's line at the sensor plane, and the AMBs supply whatever static force that
+// takes.
 //
 // Unknowns q (the FE model's reduced DOFs) and the static control currents i_j (two per AMB):
 //   K q = Σ_j A_jᵀ (k_i i_j + k_x (A_j q − δ_j))      (the AMB force law, Eq. 2.72; i_j in
 //                                                      model axes, rotated to the control axes)
-//   S_j q = δ_j                                        (integral action: no sensor error)
+//   S_j q = δ_j + β_j d_j                              (integral action: no sensor error)
 // with A_j, S_j the actuator- and sensor-plane rows. Reported per AMB: the static force, the
 // control current, the rotor's offset from its stator at the coil plane (non-zero where the
 // shaft is curved between the sensor and coil planes: the internal clearance Fig. 8.1 shows
@@ -28,6 +30,12 @@
 
 namespace design::robust {
 
+/// Where an AMB's stator sits against the couplings' line (y and z components).
+struct StatorPosition {
+  Eigen::Vector2d offset_m{Eigen::Vector2d::Zero()};  ///< of the coil plane [m]
+  Eigen::Vector2d slope{Eigen::Vector2d::Zero()};     ///< of the stator's axis [rad]
+};
+
 /// One AMB's static state (y and z components).
 struct AmbStaticState {
   Eigen::Vector2d force_N{Eigen::Vector2d::Zero()};  ///< on the rotor, coil plane
@@ -46,18 +54,19 @@ struct StaticAlignment {
   double max_strain_x_m{0.0};        ///< where the largest surface strain is [m]
 };
 
-/// Stator offsets for a misalignment of the AMB line against the couplings' line: δ_j =
-/// offset_m + angle_rad · x_j along model y (x_j the AMB's actuator-plane position) [m].
-std::vector<Eigen::Vector2d> MisalignmentStatorOffsets(const std::vector<AmbSite>& sites,
-                                                       double angle_rad, double offset_m);
+/// The stators of an AMB line misaligned against the couplings' line, along model y: tilted by
+/// `angle_rad` about x = 0 and offset by `offset_m` (δ_j = offset + angle · x_j with x_j the
+/// coil plane, slope β_j = angle).
+std::vector<StatorPosition> MisalignedStators(const std::vector<AmbSite>& sites, double angle_rad,
+                                              double offset_m);
 
 /// Solves the static alignment of `model` with the AMBs `sites` at `placements` (FE DOFs, from
-/// PlaceAmbs) holding their sensor planes at `stator_offsets_m` (one per site). Throws InputError
+/// PlaceAmbs) whose stators are at `stators` (one per site). Throws InputError
 /// for mismatched sizes or a singular system (no static equilibrium: e.g. a mechanism the AMBs
 /// do not hold).
 StaticAlignment SolveStaticAlignment(const model::RotorModel& model,
                                      const std::vector<AmbSite>& sites,
                                      const std::vector<control::AmbPlacement>& placements,
-                                     const std::vector<Eigen::Vector2d>& stator_offsets_m);
+                                     const std::vector<StatorPosition>& stators);
 
 }  // namespace design::robust

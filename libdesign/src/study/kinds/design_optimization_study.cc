@@ -825,6 +825,7 @@ class DesignOptimizationKind final : public StudyKind {
            "[[objective.terms]]? evaluator, weight, scale?, sense? (added to F: a tie-break)\n"
            "[[constraints]]? evaluator, min or max, scale?\n"
            "[settings]? design_torque_Nm, temperature_deviation_degF (axis), speed_rpm,\n"
+           "      static_misalignment_deg, static_misalignment_offset_mm (misalignment_*),\n"
            "      damping_max_frequency_Hz, min_joint_clearance_m, min_amb_spacing_m,\n"
            "      sensitivity_speeds_rpm?, sensitivity_low_Hz, sensitivity_high_Hz,\n"
            "      sensitivity_points (peak_sensitivity)\n"
@@ -896,6 +897,10 @@ class DesignOptimizationKind final : public StudyKind {
                 .values;
       }
       st.speed_rad_s = s->Quantity("speed_rpm", unit::kRpm, Range::Closed(0, 60000), 0.0);
+      st.static_misalignment_angle_rad =
+          s->Quantity("static_misalignment_deg", unit::kDegree, Range::Closed(-10, 10), 0.0);
+      st.static_misalignment_offset_m = s->Quantity(
+          "static_misalignment_offset_mm", unit::kMillimetre, Range::Closed(-100, 100), 0.0);
       st.damping_max_frequency_Hz =
           s->Quantity("damping_max_frequency_Hz", unit::kHertz, Range::Closed(1e-3, 1e6),
                       st.damping_max_frequency_Hz);

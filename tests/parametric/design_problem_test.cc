@@ -15,20 +15,11 @@ namespace {
 
 using namespace test_designs;
 
-optimize::OptimizeOptions Options(int threads = 1, int starts = 1) {
-  optimize::OptimizeOptions o;
-  o.driver.max_evaluations = 300;
-  o.driver.x_tolerance = 1e-10;
-  o.driver.f_tolerance = 1e-14;
-  o.multistart.num_starts = starts;
-  o.parallelism = parallel::Parallelism{threads};
-  return o;
-}
-
 // Minimum-mass tube with f1 >= f*: the constraint is active at the closed-form diameter
 // (test_designs.h).
 TEST(DesignProblem, TubeDiameterForMinimumMassAtAFrequencyBound) {
-  const DesignSolution s = SolveDesignProblem(MinimumMassTube(), BuiltinEvaluators(), Options());
+  const DesignSolution s =
+      SolveDesignProblem(MinimumMassTube(), BuiltinEvaluators(), TightOptions());
   ASSERT_TRUE(s.result.feasible) << s.result.message;
   const double od = MinimumMassTubeDiameter();
   std::cout << "[ achieved ] od " << s.best_values[0] << " vs closed form " << od << "\n";
@@ -46,7 +37,7 @@ TEST(DesignProblem, SegmentLengthForTheLongestTubeAtAFrequencyBound) {
   p.variables = {{"L", VariableKind::kSegmentLength, "tube", {}, 1.0, 6.0}};
   p.objective = {"shaft_mass_kg", optimize::Sense::kMaximize, 1.0};
   p.constraints = {{"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual, f_target, 1.0}};
-  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), TightOptions());
   ASSERT_TRUE(s.result.feasible) << s.result.message;
   const double ro = 0.1143 / 2, ri = ro - 1.651e-3;
   const double c = std::sqrt(75e9 / 2800 * (ro * ro + ri * ri) / 4);  // sqrt(E I / (rho A))
@@ -65,7 +56,7 @@ TEST(DesignProblem, PlyAngleForMaximumTorsionFrequency) {
   p.baseline = FmcTube(30 * kDeg, 0.772e-3);
   p.variables = {{"theta", VariableKind::kPlyAngle, "FMC", {0, 1}, 10 * kDeg, 80 * kDeg}};
   p.objective = {"first_torsion_frequency_Hz", optimize::Sense::kMaximize, 100.0};
-  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), TightOptions());
   std::cout << "[ achieved ] theta " << s.best_values[0] / kDeg << " deg\n";
   EXPECT_NEAR(s.best_values[0] / kDeg, 45.0, 0.05);
 }
@@ -81,7 +72,7 @@ TEST(DesignProblem, AmbPositionForMaximumFirstFrequency) {
   p.baseline.driveline.ambs.push_back(a);
   p.variables = {{"x", VariableKind::kAmbPosition, "AMB", {}, 0.5, kLength - 0.5}};
   p.objective = {"first_bending_frequency_Hz", optimize::Sense::kMaximize, 10.0};
-  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), TightOptions());
   std::cout << "[ achieved ] x " << s.best_values[0] << " m vs L/2 = " << kLength / 2 << "\n";
   // The optimum is a kink (mode 1 and 2 cross there): derivative-free COBYLA lands on it to
   // its x tolerance; the node is where the design puts it.
@@ -98,7 +89,7 @@ TEST(DesignProblem, ProportionalGainAtTheLevitationMarginBound) {
       {"kp", VariableKind::kProportionalGain, "", {}, 5e3, 1e5, optimize::Scaling::kLog}};
   p.objective = {"first_bending_frequency_Hz", optimize::Sense::kMinimize, 10.0};
   p.constraints = {{"levitation_margin", optimize::Bound::kGreaterEqual, 1.5, 1.0}};
-  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), TightOptions());
   const control::AmbLinearization g = control::LinearizeAmb(a.amb);
   const double kp = 1.5 * g.position_stiffness_N_m / g.current_gain_N_A;
   std::cout << "[ achieved ] kp " << s.best_values[0] << " vs " << kp << "\n";
@@ -115,7 +106,7 @@ TEST(DesignProblem, PlyCountIsTheLightestFeasibleOne) {
   const double bound = 2.0;
   p.constraints = {
       {"torsional_buckling_safety_factor", optimize::Bound::kGreaterEqual, bound, 1.0}};
-  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), Options());
+  const DesignSolution s = SolveDesignProblem(p, BuiltinEvaluators(), TightOptions());
   ASSERT_TRUE(s.result.feasible) << s.result.message;
   // Independent: enumerate the counts at the smallest diameter directly.
   const EvaluatorRegistry r = BuiltinEvaluators();
@@ -137,8 +128,8 @@ TEST(DesignProblem, ResultsAreIdenticalForAnyThreadCount) {
   p.objective = {"shaft_mass_kg", optimize::Sense::kMinimize, 1.0};
   p.constraints = {{"first_bending_frequency_Hz", optimize::Bound::kGreaterEqual, 40.0, 1.0},
                    {"torsional_buckling_safety_factor", optimize::Bound::kGreaterEqual, 3.0, 1.0}};
-  const DesignSolution one = SolveDesignProblem(p, BuiltinEvaluators(), Options(1, 3));
-  const DesignSolution two = SolveDesignProblem(p, BuiltinEvaluators(), Options(2, 3));
+  const DesignSolution one = SolveDesignProblem(p, BuiltinEvaluators(), TightOptions(1, 3));
+  const DesignSolution two = SolveDesignProblem(p, BuiltinEvaluators(), TightOptions(2, 3));
   ASSERT_EQ(one.best_values.size(), 2u);
   EXPECT_EQ(one.best_values, two.best_values);
   EXPECT_EQ(one.result.best_objective, two.result.best_objective);

@@ -35,19 +35,9 @@ ParetoOptions FrequencyLevels() {
   return po;
 }
 
-optimize::OptimizeOptions Options(int threads, int starts) {
-  optimize::OptimizeOptions o;
-  o.driver.max_evaluations = 300;
-  o.driver.x_tolerance = 1e-10;
-  o.driver.f_tolerance = 1e-14;
-  o.multistart.num_starts = starts;
-  o.parallelism = parallel::Parallelism{threads};
-  return o;
-}
-
 TEST(ParetoFront, MassAgainstFrequencyOfATubeIsTheClosedFormCurve) {
   const ParetoFront f =
-      SolveParetoFront(MassOnly(), BuiltinEvaluators(), FrequencyLevels(), Options(1, 2));
+      SolveParetoFront(MassOnly(), BuiltinEvaluators(), FrequencyLevels(), TightOptions(1, 2));
   ASSERT_TRUE(f.complete);
   ASSERT_EQ(f.points.size(), 3u);
   double previous_mass = 0.0;
@@ -64,7 +54,7 @@ TEST(ParetoFront, MassAgainstFrequencyOfATubeIsTheClosedFormCurve) {
   }
   // Any thread count: the same front.
   const ParetoFront g =
-      SolveParetoFront(MassOnly(), BuiltinEvaluators(), FrequencyLevels(), Options(2, 2));
+      SolveParetoFront(MassOnly(), BuiltinEvaluators(), FrequencyLevels(), TightOptions(2, 2));
   ASSERT_EQ(g.points.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(g.points[i].solution.best_values, f.points[i].solution.best_values) << i;
@@ -82,7 +72,7 @@ TEST(ParetoFront, AResumedFrontReplaysEveryLevelsHistory) {
   };
   std::vector<std::size_t> seen;
   po.on_level = [&](std::size_t i, const DesignSolution&) { seen.push_back(i); };
-  optimize::OptimizeOptions o = Options(1, 1);
+  optimize::OptimizeOptions o = TightOptions(1, 1);
   o.history.resume = false;
   const ParetoFront first = SolveParetoFront(MassOnly(), BuiltinEvaluators(), po, o);
   ASSERT_TRUE(first.complete);
@@ -124,15 +114,19 @@ TEST(ParetoFront, DominatedPointsAreMarkedNotDropped) {
 TEST(ParetoFront, BadInputIsRefused) {
   ParetoOptions po = FrequencyLevels();
   po.second.evaluator = "no_such_evaluator";
-  EXPECT_THROW(SolveParetoFront(MassOnly(), BuiltinEvaluators(), po, Options(1, 1)), InputError);
+  EXPECT_THROW(SolveParetoFront(MassOnly(), BuiltinEvaluators(), po, TightOptions(1, 1)),
+               InputError);
   po = FrequencyLevels();
   po.levels.clear();
-  EXPECT_THROW(SolveParetoFront(MassOnly(), BuiltinEvaluators(), po, Options(1, 1)), InputError);
+  EXPECT_THROW(SolveParetoFront(MassOnly(), BuiltinEvaluators(), po, TightOptions(1, 1)),
+               InputError);
   po.levels = {30.0, std::nan("")};
-  EXPECT_THROW(SolveParetoFront(MassOnly(), BuiltinEvaluators(), po, Options(1, 1)), InputError);
+  EXPECT_THROW(SolveParetoFront(MassOnly(), BuiltinEvaluators(), po, TightOptions(1, 1)),
+               InputError);
   po = FrequencyLevels();
   po.second.scale = 0.0;
-  EXPECT_THROW(SolveParetoFront(MassOnly(), BuiltinEvaluators(), po, Options(1, 1)), InputError);
+  EXPECT_THROW(SolveParetoFront(MassOnly(), BuiltinEvaluators(), po, TightOptions(1, 1)),
+               InputError);
 }
 
 }  // namespace

@@ -19,6 +19,17 @@ inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kDeg = kPi / 180;
 inline constexpr double kLength = 3.0;
 
+// Driver settings of the closed-form tests: tight tolerances, a generous budget.
+inline optimize::OptimizeOptions TightOptions(int threads = 1, int starts = 1) {
+  optimize::OptimizeOptions o;
+  o.driver.max_evaluations = 300;
+  o.driver.x_tolerance = 1e-10;
+  o.driver.f_tolerance = 1e-14;
+  o.multistart.num_starts = starts;
+  o.parallelism = parallel::Parallelism{threads};
+  return o;
+}
+
 // An aluminium tube (Table 4.1), pinned-pinned laterally, torsion and axial held at x = 0.
 inline Design AluminiumTube(int elements = 16) {
   Design d;

@@ -58,6 +58,26 @@ robust::AvcBoxResult SmokeModelOverBox(const robust::OperatingBox& box, int num_
       robust::ReferenceExcitation(d.fe_model(), {}), o, {2});
 }
 
+// The smoke study with each `from` replaced by its `to`, run on 2 threads into `dir`/out.
+RunReport RunEditedSmoke(const fs::path& dir, const std::string& name,
+                         const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string text = ReadFile(Smoke());
+  for (const auto& [from, to] : edits) {
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  fs::create_directories(dir);
+  const fs::path file = dir / (name + ".toml");
+  std::ofstream(file) << text;
+  RunOptions ro;
+  ro.output_dir = (dir / "out").string();
+  ro.parallelism.num_threads = 2;
+  ro.plots.enabled = false;
+  SilentProgress progress;
+  return RunStudyFile(BuiltinStudies(), file.string(), ro, progress);
+}
+
 class AvcStudy : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = ScratchDir("avc_study"); }
@@ -118,24 +138,11 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
 // holds at each (θ, Ω0) the worst ρ(Λ) over the torques of the library's own per-point results
 // (robust::EvaluateAvcOverBox, not the study's journalled rows) and the region that implies.
 TEST_F(AvcStudy, ConvergenceRegionsAreTheWorstOverTorqueOfTheLibrarysPoints) {
-  std::string text = ReadFile(Smoke());
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-           {"load_torque_Nm = [2500]", "load_torque_Nm = [0, 2500]"},
-           {"misalignment_deg = [4]", "misalignment_deg = [0, 4]"},
-           {"speed_rpm = [1500, 3000, 4815]", "speed_rpm = [1500, 4025, 4815]"}}) {
-    const std::size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  }
-  fs::create_directories(dir_);
-  const fs::path file = dir_ / "regions.toml";
-  std::ofstream(file) << text;
-  RunOptions ro;
-  ro.output_dir = (dir_ / "out").string();
-  ro.parallelism.num_threads = 2;
-  ro.plots.enabled = false;
-  SilentProgress progress;
-  const RunReport run = RunStudyFile(BuiltinStudies(), file.string(), ro, progress);
+  const RunReport run =
+      RunEditedSmoke(dir_, "regions",
+                     {{"load_torque_Nm = [2500]", "load_torque_Nm = [0, 2500]"},
+                      {"misalignment_deg = [4]", "misalignment_deg = [0, 4]"},
+                      {"speed_rpm = [1500, 3000, 4815]", "speed_rpm = [1500, 4025, 4815]"}});
   ASSERT_EQ(run.status.code, StudyStatus::Code::kComplete) << run.status.message;
 
   robust::OperatingBox box;
@@ -177,25 +184,12 @@ TEST_F(AvcStudy, ConvergenceRegionsAreTheWorstOverTorqueOfTheLibrarysPoints) {
 // MHAVC converges (NaN where ρ ≥ 1: with 20 modes w_eff = 0 diverges at 4000 RPM, 4°,
 // 2500 N·m, ρ = 1.007, and converges aligned, ρ = 0.856).
 TEST_F(AvcStudy, HarmonicsAtAnAmbAndPeaksVsMisalignmentAreTheLibrarysPoints) {
-  std::string text = ReadFile(Smoke());
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-           {"misalignment_deg = [4]", "misalignment_deg = [0, 4]"},
-           {"speed_rpm = [1500, 3000, 4815]", "speed_rpm = [4000]"},
-           {"modes = 9", "modes = 20"},
-           {"num_harmonics = 2", "num_harmonics = 2\nharmonics_at_amb = \"AMB1\""}}) {
-    const std::size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  }
-  fs::create_directories(dir_);
-  const fs::path file = dir_ / "harmonics.toml";
-  std::ofstream(file) << text;
-  RunOptions ro;
-  ro.output_dir = (dir_ / "out").string();
-  ro.parallelism.num_threads = 2;
-  ro.plots.enabled = false;
-  SilentProgress progress;
-  const RunReport run = RunStudyFile(BuiltinStudies(), file.string(), ro, progress);
+  const RunReport run =
+      RunEditedSmoke(dir_, "harmonics",
+                     {{"misalignment_deg = [4]", "misalignment_deg = [0, 4]"},
+                      {"speed_rpm = [1500, 3000, 4815]", "speed_rpm = [4000]"},
+                      {"modes = 9", "modes = 20"},
+                      {"num_harmonics = 2", "num_harmonics = 2\nharmonics_at_amb = \"AMB1\""}});
   ASSERT_EQ(run.status.code, StudyStatus::Code::kComplete) << run.status.message;
 
   robust::OperatingBox box;

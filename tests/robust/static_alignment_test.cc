@@ -44,16 +44,22 @@ struct Rig {
   std::vector<control::AmbPlacement> placements;
 };
 
-// Clamped at both ends (every DOF but the axial at the far end, so the tube is not axially
-// over-constrained), one AMB at mid-span with the sensor `sensor_offset_m` beyond it.
-Rig Build(double sensor_offset_m) {
+// The uniform tube as one segment of `elements` elements.
+model::RotorSpec TubeSpec(int elements) {
   model::RotorSpec spec;
   model::SegmentSpec seg;
   seg.name = "tube";
   seg.length_m = kL;
   seg.section = Tube();
-  seg.num_elements = 20;
+  seg.num_elements = elements;
   spec.segments.push_back(seg);
+  return spec;
+}
+
+// Clamped at both ends (every DOF but the axial at the far end, so the tube is not axially
+// over-constrained), one AMB at mid-span with the sensor `sensor_offset_m` beyond it.
+Rig Build(double sensor_offset_m) {
+  model::RotorSpec spec = TubeSpec(20);
   using model::Dof;
   spec.constraints.push_back({{0, 0.0}, {model::kAllDofs.begin(), model::kAllDofs.end()}});
   spec.constraints.push_back(
@@ -150,13 +156,7 @@ TEST(StaticAlignment, OffsetsOfAMisalignedLineAndBadInput) {
   EXPECT_EQ(o[0].slope(0), 1e-3);
   EXPECT_THROW(SolveStaticAlignment(r.model, r.sites, r.placements, {}), InputError);
   // Free-free in bending with one AMB: a mechanism.
-  model::RotorSpec spec;
-  model::SegmentSpec seg;
-  seg.name = "tube";
-  seg.length_m = kL;
-  seg.section = Tube();
-  seg.num_elements = 4;
-  spec.segments.push_back(seg);
+  model::RotorSpec spec = TubeSpec(4);
   spec.constraints.push_back({{0, 0.0}, {model::Dof::kAxial, model::Dof::kTorsion}});
   std::vector<AmbSite> sites = r.sites;
   AddAmbsToSpec(sites, &spec);

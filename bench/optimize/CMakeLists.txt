@@ -4,3 +4,6 @@ design_bench(optimize_batch SOURCES batch_bench.cc DEPS design::optimize)
 # the library's design/parametric/config1_pid.h.
 design_bench(optimize_pid_evaluator SOURCES pid_evaluator_bench.cc
   DEPS design::study design::parametric design::optimize design::robust)
+# What the per-design memo of the box evaluators saves on the joint (kp, kd, w_eff) problem.
+design_bench(optimize_design_memo SOURCES design_memo_bench.cc
+  DEPS design::study design::parametric design::optimize)

@@ -197,6 +197,48 @@ TEST(NcvNominalEvaluators, EqualThePidStudysCriteria) {
   EXPECT_TRUE(ws.Holds());               // one model built, kept for the next design
 }
 
+// The per-design memo of the box evaluators (GridWorkspace::design): through the design
+// problem's evaluator, S, the worst exponent and three AVC values of one design come from one
+// Floquet box and one AVC box, and they equal each evaluator called on its own; a second design
+// through the same evaluator gets its own values (the memo follows the design key).
+TEST(NcvNominalEvaluators, OneBoxPerDesignGivesEachEvaluatorsOwnValue) {
+  DesignProblem p;
+  p.baseline = ConfigurationOne();
+  p.baseline.avc = {1.0, 1e-9};
+  p.settings.robust.box.speeds_rad_s = {3000 * units::kRpmToRadPerS};
+  p.settings.robust.box.torques_N_m = {0.0, 2500.0};
+  p.settings.robust.box.misalignments_rad = {0.0, 4 * units::kPi / 180};
+  p.settings.robust.refine_speeds = false;
+  p.settings.robust.floquet.multiplier_tolerance = 1e-6;
+  p.settings.avc.harmonic.num_harmonics = 2;
+  p.variables = {{"kp", VariableKind::kProportionalGain, "", {}, 1e3, 1e5}};
+  p.objective = {"avc_worst_rms_vibration_m", optimize::Sense::kMinimize, 1e-5};
+  p.constraints = {{"worst_floquet_exponent_per_s", optimize::Bound::kLessEqual, 0.0, 0.01},
+                   {"robust_stability_index", optimize::Bound::kGreaterEqual, 1.0, 0.1},
+                   {"avc_robust_convergence", optimize::Bound::kLessEqual, 0.5, 0.1},
+                   {"avc_worst_peak_current_A", optimize::Bound::kLessEqual, 100.0, 1.0}};
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  const optimize::Problem problem = MakeProblem(p, registry);
+  const std::unique_ptr<optimize::Evaluator> e = problem.make_evaluator();
+  const std::vector<std::string> names = EvaluatorNames(p);
+  for (double kp : {15000.0, 20000.0, 15000.0}) {
+    optimize::DesignPoint x;
+    x.continuous = Eigen::VectorXd::Constant(1, kp);
+    optimize::Evaluation out;
+    e->Evaluate(x, &out);
+    Design d = p.baseline;
+    d.driveline.controller.pid.kp_A_m = kp;
+    std::vector<double> got = out.objectives;
+    got.insert(got.end(), out.constraints.begin(), out.constraints.end());
+    ASSERT_EQ(got.size(), names.size());
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const EvaluatorValue alone = registry.Get(names[k]).evaluate(d, p.settings);
+      ASSERT_TRUE(alone.ok) << names[k] << ": " << alone.message;
+      EXPECT_EQ(got[k], alone.value) << names[k] << " at kp " << kp;
+    }
+  }
+}
+
 // The PID study's basis rule in the design layer: with an AMB position free, a reduced model
 // whose N modes would split a pair of repeated frequencies keeps the whole pair (N + 1) instead
 // of refusing the design. Configuration I with 8 modes splits a pair (the study edge refuses

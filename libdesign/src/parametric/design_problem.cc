@@ -89,6 +89,7 @@ class DesignEvaluator final : public optimize::Evaluator {
       return;  // not a valid driveline (e.g. a wall thicker than the radius): NaN
     }
     workspace_.structure = StructureKey(problem_.variables, values);
+    workspace_.design = values;
     for (std::size_t k = 0; k < functions_.size(); ++k) {
       double v = kNaN;
       try {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <tuple>
 
 #include "design/analysis/modes.h"
@@ -339,6 +340,10 @@ BoxStability RobustOverBox(const Design& d, const EvaluatorSettings& s) {
 // and the kinematic cases (which depend on neither speed nor controller), built on first use.
 struct NcvModelCache final : GridCache {
   std::vector<std::unique_ptr<robust::NcvAmbDriveline>> models;
+  /// The last design's box results (GridWorkspace::design as key; empty: none kept).
+  std::vector<double> memo_design;
+  std::optional<BoxStability> box;
+  std::optional<robust::AvcBoxResult> avc;
   /// The static-corrected twins the imbalance evaluators use, with the reference excitation on
   /// each twin's FE model (built on first use).
   std::vector<std::unique_ptr<robust::NcvAmbDriveline>> corrected;
@@ -579,8 +584,34 @@ robust::AvcBoxResult AvcOverBox(const Design& d, const EvaluatorSettings& s) {
   return robust::SummarizeAvc(std::move(points), 1);
 }
 
-EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, int which) {
-  const robust::AvcBoxResult r = AvcOverBox(d, s);
+// The cache's memo for the workspace's design: cleared when the design changed (a structure
+// change already replaced the whole cache). Null when the caller keeps no design key.
+NcvModelCache* DesignMemo(const EvaluatorSettings& s, GridWorkspace* ws) {
+  if (ws == nullptr || ws->design.empty()) return nullptr;
+  GridWorkspace unused;
+  NcvModelCache& c = ModelCache(s, ws, &unused);
+  if (c.memo_design != ws->design) {
+    c.memo_design = ws->design;
+    c.box.reset();
+    c.avc.reset();
+  }
+  return &c;
+}
+
+// RobustOverBox, kept per design in the workspace.
+const BoxStability& RobustOverBoxIn(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
+                                    BoxStability* local) {
+  NcvModelCache* memo = DesignMemo(s, ws);
+  if (memo == nullptr) return *local = RobustOverBox(d, s);
+  if (!memo->box) memo->box = RobustOverBox(d, s);
+  return *memo->box;
+}
+
+EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws, int which) {
+  robust::AvcBoxResult local;
+  NcvModelCache* memo = DesignMemo(s, ws);
+  if (memo != nullptr && !memo->avc) memo->avc = AvcOverBox(d, s);
+  const robust::AvcBoxResult& r = memo != nullptr ? *memo->avc : (local = AvcOverBox(d, s));
   if (r.unsteady_points > 0) {
     return Failed(std::to_string(r.unsteady_points) + " of " + std::to_string(r.points.size()) +
                   " operating points have no steady state (the PID loop is not stable there)");
@@ -949,6 +980,11 @@ EvaluatorRegistry BuiltinEvaluators() {
          [](const Design& d, const EvaluatorSettings& s) {
            const BoxStability b = RobustOverBox(d, s);
            return Ok(b.index, b.index_where);
+         },
+         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           BoxStability local;
+           const BoxStability& b = RobustOverBoxIn(d, s, ws, &local);
+           return Ok(b.index, b.index_where);
          }});
   r.Add({"worst_floquet_exponent_per_s",
          "1/s",
@@ -958,7 +994,11 @@ EvaluatorRegistry BuiltinEvaluators() {
            const BoxStability b = RobustOverBox(d, s);
            return Ok(b.worst_exponent_per_s, b.worst_where);
          },
-         {},
+         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           BoxStability local;
+           const BoxStability& b = RobustOverBoxIn(d, s, ws, &local);
+           return Ok(b.worst_exponent_per_s, b.worst_where);
+         },
          {FloquetAtPoints, FloquetOverGrid}});
   for (const auto& [name, which, description] :
        std::vector<std::tuple<std::string, NcvCriterion, std::string>>{
@@ -991,17 +1031,29 @@ EvaluatorRegistry BuiltinEvaluators() {
   r.Add({"avc_robust_convergence", "",
          "sigma of Eq. 4.33: largest MHAVC convergence metric rho(Lambda) over the uncertainty "
          "box under the design's AVC weights (< 1 converges everywhere)",
-         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, 0); }});
+         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 0); },
+         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           return AvcValue(d, s, ws, 0);
+         }});
   r.Add({"avc_worst_rms_vibration_m", "m",
          "worst converged overall RMS shaft vibration at the AMB sensors over the box (PID + "
          "MHAVC, Eq. 4.34)",
-         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, 1); }});
+         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 1); },
+         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           return AvcValue(d, s, ws, 1);
+         }});
   r.Add({"avc_worst_rms_current_A", "A",
          "worst converged overall RMS AMB control current over the box (Eq. 4.34)",
-         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, 2); }});
+         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 2); },
+         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           return AvcValue(d, s, ws, 2);
+         }});
   r.Add({"avc_worst_peak_current_A", "A",
          "worst converged peak AMB control current over the box (Eq. 4.35)",
-         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, 3); }});
+         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 3); },
+         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           return AvcValue(d, s, ws, 3);
+         }});
   return r;
 }
 

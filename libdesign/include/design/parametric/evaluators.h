@@ -116,7 +116,11 @@ class GridCache {
 /// design's structural variables (IsStructural) before each call; an evaluator reuses `cache`
 /// while `structure` equals the `cached_structure` it was built for, and rebuilds it otherwise.
 struct GridWorkspace {
-  std::vector<double> structure{};         ///< set by the caller
+  std::vector<double> structure{};  ///< set by the caller
+  /// Every variable's value (set by the caller; empty: nothing is kept per design): the key
+  /// under which the box evaluators keep the last design's box results, so that a problem
+  /// naming S and the worst exponent, or several AVC evaluators, evaluates the box once.
+  std::vector<double> design{};
   std::vector<double> cached_structure{};  ///< set by the evaluator with `cache`
   std::unique_ptr<GridCache> cache{};      ///< the evaluator's; null: nothing cached
   /// True if `cache` was built for `structure` (and is not null).
@@ -221,13 +225,15 @@ class EvaluatorRegistry {
 ///    frequency_placement; kNoModeSeparation when no mode is near a line); worst over the
 ///    temperature axis.
 ///  Both need the driveline's NCV couplings; each evaluates the whole box (points in sequence:
-///  a driver's parallelism is over its starts), so a problem using both pays twice;
+///  a driver's parallelism is over its starts); through a design problem's evaluator the box is
+///  evaluated once per design for both (GridWorkspace::design);
 ///  - avc_robust_convergence: σ of Eq. 4.33, the largest MHAVC convergence metric ρ(Λ) over the
 ///    box under the design's AVC weights (robust::EvaluateAvcOverBox; < 1: the MHAVC converges
 ///    everywhere; fails where a point has no steady state) [-];
 ///  - avc_worst_rms_vibration_m, avc_worst_rms_current_A, avc_worst_peak_current_A: the worst
 ///    converged overall RMS vibration, RMS and peak control current over the box (Eq.
-///    4.34–4.35; meaningful where σ < 1) [m], [A], [A]. Each of the four evaluates the box.
+///    4.34–4.35; meaningful where σ < 1) [m], [A], [A]. Each of the four evaluates the box;
+///    through a design problem's evaluator, once per design for all four.
 ///  - misalignment_max_static_current_A, misalignment_max_coil_plane_offset_m,
 ///    misalignment_max_amb_curvature_per_m, misalignment_max_surface_strain: the static state of
 ///    the shaft bent through its AMBs by the settings' static misalignment (thesis Fig. 8.1;

@@ -2,7 +2,8 @@
 // studies give every output file of a one-thread run, byte for byte (journals: the same lines,
 // in completion order); a rank killed with SIGKILL (a worker, or rank 0, which writes the
 // journals) fails the job, and `--resume` under mpirun recomputes only the points the journals
-// lack and again gives the one-thread files.
+// lack and again gives the one-thread files; killed in the middle of a design of a full-box
+// map, the resume computes only the box points the journal lacks.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "files_and_commands.h"
+#include "robust/full_box_map_study.h"
 
 namespace {
 
@@ -66,13 +68,7 @@ std::set<std::string> Files(const fs::path& dir) {
   return names;
 }
 
-// results.json without its "run" part (wall time, date, processes, schedule) and the output
-// folder's name (the two runs write to different folders).
-nlohmann::json ResultsWithoutRun(const fs::path& dir) {
-  nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "results.json"));
-  j.erase("run");
-  return j;
-}
+using design::testing::ResultsWithoutRun;
 
 // Every file of `b` equals `a`'s: byte for byte, journals as the same lines (their order is the
 // order of completion, which no two parallel runs share), results.json but for its run part.
@@ -147,14 +143,13 @@ pid_t FindRank(int rank, const std::string& out) {
   return -1;
 }
 
-// Points saved in the journals of `dir` whose name starts with `prefix`.
+// Points saved in the journals of `dir` whose name starts with `prefix` (not their parts).
 std::size_t JournalPoints(const fs::path& dir, const std::string& prefix = "journal-") {
   std::size_t points = 0;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    for (const std::string& line : LineSet(e.path())) points += line.rfind("{\"i\"", 0) == 0;
+    if (name.rfind(prefix, 0) == 0) points += design::testing::TallyJournal(e.path()).points;
   }
   return points;
 }
@@ -176,24 +171,17 @@ TEST_F(MpiRun, AKilledRankFailsTheJobAndTheResumeRecomputesOnlyMissingPoints) {
     const std::string name = "job" + std::to_string(rank);
     const fs::path out = dir_ / name;
     const std::string log = (dir_ / (name + ".log")).string();
-    const pid_t job = fork();
-    ASSERT_GE(job, 0);
-    if (job == 0) {
-      const std::string cmd =
-          MpiRunPrefix(3, dir_ / "tmp") + Run(study, name, 1) + " > " + log + " 2>&1";
-      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
+    const pid_t job =
+        design::testing::StartCommand(MpiRunPrefix(3, dir_ / "tmp") + Run(study, name, 1), log);
+    ASSERT_GT(job, 0);
     // Kill the rank once a few designs of the map are saved.
     pid_t victim = -1;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (JournalPoints(out, "journal-gain_map") >= 3 &&
-          (victim = FindRank(rank, out.string())) > 0) {
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    design::testing::WaitUntil(
+        [&] {
+          return JournalPoints(out, "journal-gain_map") >= 3 &&
+                 (victim = FindRank(rank, out.string())) > 0;
+        },
+        60);
     ASSERT_GT(victim, 0) << "the rank was not found or no design journalled within 60 s: "
                          << ReadFile(log);
     ASSERT_EQ(kill(victim, SIGKILL), 0);
@@ -215,6 +203,18 @@ TEST_F(MpiRun, AKilledRankFailsTheJobAndTheResumeRecomputesOnlyMissingPoints) {
     for (const auto& s : j["run"]["schedule"]) computed += s["computed"].get<std::size_t>();
     EXPECT_EQ(computed, total - saved) << "the resume recomputed saved points, or lost some";
   }
+}
+
+TEST_F(MpiRun, KilledInTheMiddleOfAFullBoxDesignTheResumeComputesOnlyTheMissingBoxPoints) {
+  const std::string study = (dir_ / "map.toml").string();
+  std::ofstream(study) << design::testing::kFullBoxMapStudyText;
+  const Outcome one = Shell(Run(study, "one", 1));
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  // A worker: its box points reach rank 0's journal as they are computed.
+  const fs::path out = dir_ / "job";
+  design::testing::KillInADesignAndResume(
+      MpiRunPrefix(3, dir_ / "tmp") + Run(study, "job", 1), out,
+      [&](pid_t) { return FindRank(1, out.string()); }, dir_ / "one");
 }
 
 }  // namespace

@@ -167,5 +167,57 @@ TEST(DistributedFor, NothingToDoReturnsOnEveryRank) {
   EXPECT_EQ(hub.Pending(), 0u);
 }
 
+// A point computed in parts: every part of every index reaches rank 0 before the index's
+// result, with its own values; an index whose body gives up (PointAbandoned, as a sweep point
+// does when it is asked to stop between two parts) is left out, its parts kept.
+TEST(DistributedFor, PartsReachRankZeroBeforeTheirPointAndAnAbandonedPointKeepsItsParts) {
+  constexpr std::size_t kIndices = 41, kParts = 4, kAbandoned = 17;
+  for (int ranks : {1, 3}) {
+    InProcessHub hub(ranks);
+    std::map<std::size_t, std::vector<double>> delivered;
+    std::map<std::size_t, std::map<std::uint64_t, std::vector<double>>> parts;
+    std::vector<RankOutcome> outcomes(static_cast<std::size_t>(ranks));
+    std::vector<std::thread> rank_threads;
+    for (int r = 0; r < ranks; ++r) {
+      rank_threads.emplace_back([&, r] {
+        InProcessRank group(&hub, r);
+        const PartedBody body = [](std::size_t i, int, const PartEmitter& emit) {
+          for (std::uint64_t k = 0; k < kParts; ++k) {
+            if (i == kAbandoned && k == 2) throw PointAbandoned();
+            emit(k, {Values(i)[0] + static_cast<double>(k)});
+          }
+          return Values(i);
+        };
+        try {
+          outcomes[static_cast<std::size_t>(r)].summary = DistributedFor(
+              group, Parallelism{2}, r == 0 ? Iota(kIndices) : std::vector<std::size_t>{}, body,
+              [&](std::size_t i, std::vector<double>&& v) {
+                EXPECT_EQ(parts[i].size(), kParts) << "index " << i << " before its parts";
+                EXPECT_TRUE(delivered.emplace(i, std::move(v)).second) << "index " << i;
+              },
+              [&](std::size_t i, std::uint64_t k, std::vector<double>&& v) {
+                EXPECT_TRUE(parts[i].emplace(k, std::move(v)).second) << i << " part " << k;
+              });
+        } catch (const std::exception& e) {
+          outcomes[static_cast<std::size_t>(r)].error = e.what();
+        }
+      });
+    }
+    for (auto& t : rank_threads) t.join();
+    for (const RankOutcome& o : outcomes) EXPECT_EQ(o.error, "");
+    EXPECT_EQ(hub.Pending(), 0u);
+    EXPECT_EQ(delivered.size(), kIndices - 1);
+    EXPECT_EQ(delivered.count(kAbandoned), 0u);
+    EXPECT_EQ(outcomes[0].summary.completed, kIndices - 1);
+    ASSERT_EQ(parts.size(), kIndices);
+    for (const auto& [i, by_key] : parts) {
+      EXPECT_EQ(by_key.size(), i == kAbandoned ? 2u : kParts) << "index " << i;
+      for (const auto& [k, v] : by_key) {
+        EXPECT_EQ(v, std::vector<double>{Values(i)[0] + static_cast<double>(k)});
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace design::parallel

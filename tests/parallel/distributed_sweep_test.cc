@@ -67,8 +67,10 @@ class DistributedSweep : public ::testing::Test {
   };
 
   // The study on `ranks` in-process ranks; `cancel` is rank 0's flag (its Ctrl-C).
+  // `cancel_every_rank`: the flag is every rank's (mpirun passes a Ctrl-C on to every rank).
   std::vector<RankRun> RunOnRanks(const std::string& out, int ranks, int threads, bool resume,
-                                  ToyHooks hooks = {}, const std::atomic<bool>* cancel = nullptr) {
+                                  ToyHooks hooks = {}, const std::atomic<bool>* cancel = nullptr,
+                                  bool cancel_every_rank = false) {
     InProcessHub hub(ranks);
     std::vector<RankRun> runs(static_cast<std::size_t>(ranks));
     std::vector<std::thread> rank_threads;
@@ -79,8 +81,8 @@ class DistributedSweep : public ::testing::Test {
         o.processes = &group;
         SilentProgress quiet;
         try {
-          runs[static_cast<std::size_t>(r)].report =
-              RunStudyFile(ToyRegistry(hooks), study_, o, quiet, r == 0 ? cancel : nullptr);
+          runs[static_cast<std::size_t>(r)].report = RunStudyFile(
+              ToyRegistry(hooks), study_, o, quiet, r == 0 || cancel_every_rank ? cancel : nullptr);
         } catch (const InputError& e) {
           runs[static_cast<std::size_t>(r)].input_error = e.what();
         }
@@ -165,6 +167,46 @@ TEST_F(DistributedSweep, AnInterruptedJobResumesComputingOnlyTheMissingPoints) {
     EXPECT_EQ(r.report.status.code, StudyStatus::Code::kComplete) << r.report.status.message;
   }
   EXPECT_EQ(recomputed.load(), kPoints - saved);
+  EXPECT_EQ(ReadFile(dir_ / "job" / "toy.csv"), ReadFile(dir_ / "one" / "toy.csv"));
+}
+
+// Points computed in parts on 3 ranks x 2 threads: every part computed anywhere before the stop
+// reaches rank 0's journal, the resume (on the ranks again) computes only the parts not saved,
+// and the table is the one-thread run's.
+TEST_F(DistributedSweep, PointsInPartsSaveEveryPartComputedOnAnyRankAndResumeFromThem) {
+  std::ofstream(study_) << testing::kToyPartsStudyText;
+  constexpr std::size_t kParts = 5;
+  ASSERT_EQ(RunAlone("one", 1).status.code, StudyStatus::Code::kComplete);
+  std::atomic<bool> cancel{false};
+  std::atomic<std::size_t> computed{0};
+  ToyHooks stop;
+  stop.cancel_after = 90;
+  stop.cancel = &cancel;
+  stop.parts_computed = &computed;
+  stop.sleep_us = 300;
+  for (const RankRun& r : RunOnRanks("job", 3, 2, false, stop, &cancel, true)) {
+    ASSERT_EQ(r.input_error, "");
+    EXPECT_EQ(r.report.status.code, StudyStatus::Code::kPartial) << r.report.status.message;
+  }
+  const design::testing::JournalTally saved =
+      design::testing::TallyJournal(dir_ / "job" / "journal-toy.jsonl");
+  EXPECT_EQ(saved.parts, computed.load()) << "a part computed on some rank was lost";
+  ASSERT_LT(saved.points, kPoints);
+  // At least the point whose part asked for the stop (on whichever rank) stopped in the middle.
+  EXPECT_GE(saved.Unfinished(), 1u) << "the points in flight must keep their parts";
+
+  std::atomic<std::size_t> recomputed{0};
+  std::atomic<bool> never{false};
+  ToyHooks count;
+  count.parts_computed = &recomputed;
+  count.cancel = &never;
+  count.cancel_after = 1000000;
+  for (const RankRun& r : RunOnRanks("job", 3, 2, true, count)) {
+    ASSERT_EQ(r.input_error, "");
+    EXPECT_EQ(r.report.status.code, StudyStatus::Code::kComplete) << r.report.status.message;
+  }
+  EXPECT_EQ(recomputed.load(), kPoints * kParts - saved.parts);
+  EXPECT_FALSE(design::testing::TallyJournal(dir_ / "job" / "journal-toy.jsonl").AnyPartTwice());
   EXPECT_EQ(ReadFile(dir_ / "job" / "toy.csv"), ReadFile(dir_ / "one" / "toy.csv"));
 }
 

@@ -152,6 +152,62 @@ TEST_F(SweepRun, ResumeAfterKillNineMatches) {
   EXPECT_EQ(Csv("killed"), Csv("whole"));
 }
 
+// Points computed in parts (a full-box map's designs): an interrupt between two parts keeps
+// the parts computed so far, the resume computes only the others, on any thread count, and
+// every point's value is the sum of its parts' as the formula gives it, bit for bit.
+TEST_F(SweepRun, PointsInPartsResumeFromTheirSavedParts) {
+  std::ofstream(study_) << testing::kToyPartsStudyText;
+  constexpr std::size_t kParts = 5, kStopAfter = 103;  // in the middle of point 20
+  std::atomic<bool> cancel{false};
+  std::atomic<std::size_t> computed{0};
+  ToyHooks stop;
+  stop.cancel_after = kStopAfter;
+  stop.cancel = &cancel;
+  stop.parts_computed = &computed;
+  // One thread: the interrupt lands in a known place.
+  const RunReport partial = Run("resumed", 1, false, stop, &cancel);
+  EXPECT_EQ(partial.status.code, StudyStatus::Code::kPartial);
+  EXPECT_NE(partial.status.message.find("--resume"), std::string::npos);
+  const design::testing::JournalTally saved =
+      design::testing::TallyJournal(dir_ / "resumed" / "journal-toy.jsonl");
+  EXPECT_EQ(saved.parts, computed.load()) << "a computed part did not reach the journal";
+  EXPECT_EQ(saved.parts, kStopAfter);
+  EXPECT_EQ(saved.points, kStopAfter / kParts);
+  EXPECT_EQ(saved.Unfinished(), 1u) << "the point in flight must keep its parts";
+
+  std::atomic<bool> never{false};
+  std::atomic<std::size_t> recomputed{0};
+  ToyHooks count;
+  count.cancel_after = 1000000;
+  count.cancel = &never;
+  count.parts_computed = &recomputed;
+  const RunReport rest = Run("resumed", 2, true, count);
+  ASSERT_EQ(rest.status.code, StudyStatus::Code::kComplete) << rest.status.message;
+  EXPECT_EQ(recomputed.load(), kPoints * kParts - kStopAfter);
+  const design::testing::JournalTally all =
+      design::testing::TallyJournal(dir_ / "resumed" / "journal-toy.jsonl");
+  EXPECT_FALSE(all.AnyPartTwice());
+  EXPECT_EQ(all.points, kPoints);
+
+  Run("whole", 1);
+  EXPECT_EQ(Csv("resumed"), Csv("whole"));
+  std::istringstream is(Csv("whole"));
+  std::string line;
+  std::getline(is, line);
+  std::size_t n = 0;
+  while (std::getline(is, line)) {
+    double x, y, f;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &x, &y, &f), 3);
+    double sum = 0.0;
+    for (std::size_t k = 0; k < kParts; ++k) {
+      sum += std::cos(x * static_cast<double>(k + 1)) + y / static_cast<double>(k + 1);
+    }
+    EXPECT_EQ(f, sum) << line;
+    ++n;
+  }
+  EXPECT_EQ(n, kPoints);
+}
+
 TEST_F(SweepRun, ShardsMergeToTheWhole) {
   Run("whole", 2);
   for (int s = 0; s < 3; ++s) {

@@ -264,10 +264,21 @@ RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
                                               const control::AmbFeedback& feedback,
                                               const RobustStabilityOptions& options,
                                               StabilityWorkspace* workspace) {
-  std::string error;
-  DESIGN_THROW_UNLESS(options.IsValid(&error), "RobustStabilityOptions." + error);
   DESIGN_DEMAND(workspace != nullptr);
   const OperatingBox& box = kinematics.box;
+  return EvaluateRobustStability(
+      box, options, [&](std::size_t i, int, const floquet::FloquetOptions& fo) {
+        const DrivelinePeriodicPlant plant =
+            driveline.Plant(box.Point(i), kinematics.cases[box.CaseOf(i)]);
+        return EvaluatePointStability(plant, feedback, fo, workspace);
+      });
+}
+
+RobustStabilityResult EvaluateRobustStability(const OperatingBox& box,
+                                              const RobustStabilityOptions& options,
+                                              const BoxPointEvaluator& evaluate_point) {
+  std::string error;
+  DESIGN_THROW_UNLESS(options.IsValid(&error), "RobustStabilityOptions." + error);
   const std::size_t n = box.size();
   std::vector<double> exponents(n, kNaN);
   std::vector<bool> stable(n, false);
@@ -282,10 +293,8 @@ RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
   if (options.decide_verdicts_first) first.decide_verdict_early = true;
   std::vector<double> errors(n, 0.0);
   std::vector<bool> converged(n, true), early(n, false);
-  auto evaluate = [&](std::size_t i, const floquet::FloquetOptions& fo) {
-    const DrivelinePeriodicPlant plant =
-        driveline.Plant(box.Point(i), kinematics.cases[box.CaseOf(i)]);
-    const PointStability s = EvaluatePointStability(plant, feedback, fo, workspace);
+  auto evaluate = [&](std::size_t i, int pass) {
+    const PointStability s = evaluate_point(i, pass, pass == 0 ? first : options.floquet);
     converged[i] = s.converged;
     early[i] = s.decided_early;
     exponents[i] = s.max_real_exponent_per_s;
@@ -294,7 +303,7 @@ RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
   };
   bool stopped = false;
   for (std::size_t i : order) {
-    evaluate(i, first);
+    evaluate(i, 0);
     if (!stable[i] && options.stop_at_first_unstable) {
       stopped = true;
       break;
@@ -320,7 +329,7 @@ RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
     });
     for (std::size_t i : candidates) {
       if (upper(i) < best_lower) break;
-      evaluate(i, options.floquet);
+      evaluate(i, 1);
       ++recomputed;
       best_lower = std::max(best_lower, exponents[i] - c * errors[i]);
     }

@@ -118,6 +118,8 @@ struct JournalContents {
   bool exists{false};
   JournalHeader header;
   std::map<std::size_t, std::vector<double>> rows;
+  // Parts of points computed in parts (SweepInParts), by point and key.
+  std::map<std::size_t, PointParts::Saved> parts;
   std::uintmax_t good_bytes{0};  // length of the intact prefix (a torn last line is dropped)
 };
 
@@ -147,6 +149,9 @@ JournalContents ReadJournal(const std::string& path) {
       c.header.grid_size = j.at("grid_size").get<std::size_t>();
       c.header.columns = j.at("columns").get<std::vector<std::string>>();
       first = false;
+    } else if (j.contains("p")) {
+      const std::size_t i = j.at("i").get<std::size_t>();
+      c.parts[i].emplace(j.at("p").get<std::uint64_t>(), ValuesOf(j.at("v"), path));
     } else {
       const std::size_t i = j.at("i").get<std::size_t>();
       c.rows.emplace(i, ValuesOf(j.at("v"), path));
@@ -170,7 +175,9 @@ void CheckHeader(const JournalContents& c, const JournalHeader& expected, const 
   }
 }
 
-std::string LineOf(std::size_t index, const std::vector<double>& v) {
+// A journal line {"i":index,"v":[...]}, or {"i":index,"p":part,"v":[...]} for a part.
+std::string LineOf(std::size_t index, const std::vector<double>& v,
+                   const std::uint64_t* part = nullptr) {
   nlohmann::json values = nlohmann::json::array();
   for (double x : v) {
     // JSON has no NaN or infinity (nlohmann writes them as null); a study's NaN ("not
@@ -182,6 +189,7 @@ std::string LineOf(std::size_t index, const std::vector<double>& v) {
     }
   }
   nlohmann::json j{{"i", index}, {"v", values}};
+  if (part) j["p"] = *part;
   return j.dump() + "\n";
 }
 
@@ -211,9 +219,72 @@ T GetPod(const std::string& s, std::size_t* pos) {
 
 }  // namespace
 
+PointParts::PointParts(const Saved* saved,
+                       std::function<void(std::uint64_t key, std::vector<double>&& values)> save,
+                       const std::atomic<bool>* cancel)
+    : saved_(saved), save_(std::move(save)), cancel_(cancel) {}
+
+std::vector<double> PointParts::Get(std::uint64_t key,
+                                    const std::function<std::vector<double>()>& compute) {
+  if (saved_) {
+    if (const auto it = saved_->find(key); it != saved_->end()) {
+      ++recovered_;
+      return it->second;
+    }
+  }
+  if (cancel_ && cancel_->load(std::memory_order_relaxed)) throw parallel::PointAbandoned();
+  std::vector<double> values = compute();
+  save_(key, std::vector<double>(values));
+  return values;
+}
+
 SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
                      const std::function<ErasedWorkspace()>& make_workspace,
                      const PointFunction& point_function) {
+  return RunSweepInParts(
+      context, spec, make_workspace,
+      [&point_function](const std::vector<double>& point, std::size_t index, void* ws,
+                        PointParts&) { return point_function(point, index, ws); });
+}
+
+namespace {
+
+// Bytes of the parts of the points `todo` that the journal holds (rank 0 sends them to the
+// other ranks, which may be handed any of those points).
+std::string EncodeParts(const std::map<std::size_t, PointParts::Saved>& parts,
+                        const std::vector<std::size_t>& todo) {
+  std::string bytes;
+  for (std::size_t i : todo) {
+    const auto it = parts.find(i);
+    if (it == parts.end()) continue;
+    for (const auto& [key, values] : it->second) {
+      PutU64(&bytes, i);
+      PutU64(&bytes, key);
+      PutU64(&bytes, values.size());
+      for (double v : values) PutF64(&bytes, v);
+    }
+  }
+  return bytes;
+}
+
+std::map<std::size_t, PointParts::Saved> DecodeParts(const std::string& bytes) {
+  std::map<std::size_t, PointParts::Saved> parts;
+  std::size_t pos = 0;
+  while (pos < bytes.size()) {
+    const auto i = static_cast<std::size_t>(GetPod<std::uint64_t>(bytes, &pos));
+    const std::uint64_t key = GetPod<std::uint64_t>(bytes, &pos);
+    std::vector<double> values(static_cast<std::size_t>(GetPod<std::uint64_t>(bytes, &pos)));
+    for (double& v : values) v = GetPod<double>(bytes, &pos);
+    parts[i].emplace(key, std::move(values));
+  }
+  return parts;
+}
+
+}  // namespace
+
+SweepResult RunSweepInParts(RunContext& context, const SweepSpec& spec,
+                            const std::function<ErasedWorkspace()>& make_workspace,
+                            const PartedPointFunction& point_function) {
   const RunOptions& opt = context.options();
   parallel::ProcessGroup* group =
       opt.processes != nullptr && opt.processes->size() > 1 ? opt.processes : nullptr;
@@ -253,7 +324,7 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
                                "with --resume");
     }
   };
-  internal::OnRootForAll(group, [&]() -> std::string {
+  const std::string saved_parts = internal::OnRootForAll(group, [&]() -> std::string {
     journal = ReadJournal(path);
     if (journal.exists) {
       if (!opt.resume) {
@@ -294,8 +365,13 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
       if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
       if (!journal.exists) write(HeaderJson(header).dump() + "\n");
     }
-    return {};
+    // The parts of finished points are not needed again.
+    for (auto it = journal.parts.begin(); it != journal.parts.end();) {
+      it = journal.rows.count(it->first) ? journal.parts.erase(it) : std::next(it);
+    }
+    return group ? EncodeParts(journal.parts, todo) : std::string();
   });
+  if (!root) journal.parts = DecodeParts(saved_parts);
 
   SweepResult result;
   result.recovered = journal.rows.size();
@@ -303,20 +379,31 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
   std::size_t done_mine = mine - todo.size();
   // A finished point: written and flushed to the kernel before it counts as done (a kill -9
   // after this loses nothing). Called with `mutex` held, or on rank 0's talking thread.
+  std::size_t recorded = 0;
   auto record = [&](std::size_t index, std::vector<double>&& out) {
     DESIGN_DEMAND(out.size() == num_columns);
     write(LineOf(index, out));
     journal.rows.emplace(index, std::move(out));
+    ++recorded;
     context.progress().Update(++done_mine);
+  };
+  // A part of a point: journalled at once (with `mutex` held, or on rank 0's talking thread).
+  auto record_part = [&](std::size_t index, std::uint64_t key, std::vector<double>&& values) {
+    write(LineOf(index, values, &key));
+    ++result.parts_computed;
   };
   const int threads = std::max(1, opt.parallelism.num_threads);
   std::vector<ErasedWorkspace> workspaces;
   workspaces.reserve(static_cast<std::size_t>(threads));
   for (int t = 0; t < threads; ++t) workspaces.emplace_back(nullptr, [](void*) {});
-  auto compute = [&](std::size_t index, int thread) {
+  // `journal.parts` is only read while the points are computed.
+  auto compute = [&](std::size_t index, int thread, const parallel::PartEmitter& emit) {
     ErasedWorkspace& ws = workspaces[static_cast<std::size_t>(thread)];
     if (!ws) ws = make_workspace();
-    return point_function(spec.grid.Point(index), index, ws.get());
+    const auto saved = journal.parts.find(index);
+    PointParts parts(saved == journal.parts.end() ? nullptr : &saved->second, emit,
+                     context.cancel());
+    return point_function(spec.grid.Point(index), index, ws.get(), parts);
   };
 
   if (root) context.progress().Start(spec.name, mine, done_mine);
@@ -331,21 +418,35 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
         [&](std::size_t k, int thread) {
           const auto start = std::chrono::steady_clock::now();
           const double cpu_start = ThreadCpuSeconds();
-          std::vector<double> out = compute(todo[k], thread);
+          const parallel::PartEmitter emit = [&, k](std::uint64_t key,
+                                                    std::vector<double>&& values) {
+            std::lock_guard<std::mutex> lock(mutex);
+            record_part(todo[k], key, std::move(values));
+          };
+          std::vector<double> out;
+          bool abandoned = false;
+          try {
+            out = compute(todo[k], thread, emit);
+          } catch (const parallel::PointAbandoned&) {
+            abandoned = true;  // stopped between two parts: those saved are kept
+          }
           busy[static_cast<std::size_t>(thread)] +=
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           cpu[static_cast<std::size_t>(thread)] += ThreadCpuSeconds() - cpu_start;
+          if (abandoned) return;
           std::lock_guard<std::mutex> lock(mutex);
           record(todo[k], std::move(out));
         },
         context.cancel());
-    result.computed = summary.completed;
-    result.cancelled = summary.cancelled;
+    result.computed = recorded;
+    // A point abandoned between two parts after every index was claimed also leaves the
+    // sweep interrupted.
+    result.cancelled = summary.cancelled || (context.cancelled() && recorded < todo.size());
     schedule["busy_s_per_thread"] = busy;
     schedule["cpu_s_per_thread"] = cpu;
   } else {
-    const parallel::DistributedForSummary summary =
-        parallel::DistributedFor(*group, opt.parallelism, todo, compute, record, context.cancel());
+    const parallel::DistributedForSummary summary = parallel::DistributedFor(
+        *group, opt.parallelism, todo, compute, record, record_part, context.cancel());
     result.computed = summary.completed;
     result.cancelled = summary.cancelled;
     schedule["busy_s"] = summary.busy_s;
@@ -355,6 +456,7 @@ SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
   }
   if (root) context.progress().Finish();
   schedule["computed"] = result.computed;
+  if (result.parts_computed > 0) schedule["parts_computed"] = result.parts_computed;
   schedule["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // Rank 0 closes the journal and tells every rank how the sweep ended, with the whole table

@@ -29,6 +29,7 @@ enum Tag : int {
   kCancel = 105,   // rank -> 0: this rank was asked to stop
   kDone = 106,     // rank -> 0: [busy seconds, CPU seconds, points]; the rank's last message
   kOutcome = 107,  // 0 -> all: "" or the first failure
+  kPart = 108,     // rank -> 0: [index, key, values...], before the point's kResult
 };
 
 // Plain bytes of trivially copyable values: the ranks run the same program on the same kind of
@@ -49,24 +50,34 @@ T Get(const std::string& s, std::size_t* pos) {
   return value;
 }
 
+// A point's result, or (part) one part of a point computed in parts.
 struct PointResult {
   std::size_t index{0};
   std::vector<double> values;
+  bool part{false};
+  std::uint64_t key{0};  // of a part
 };
 
 std::string EncodeResult(const PointResult& r) {
   std::string s;
   Put<std::uint64_t>(&s, r.index);
+  if (r.part) Put<std::uint64_t>(&s, r.key);
   for (double v : r.values) Put(&s, v);
   return s;
 }
 
-PointResult DecodeResult(const std::string& s) {
+PointResult DecodeResult(const std::string& s, bool part) {
   PointResult r;
   std::size_t pos = 0;
   r.index = static_cast<std::size_t>(Get<std::uint64_t>(s, &pos));
+  r.part = part;
+  if (part) r.key = Get<std::uint64_t>(s, &pos);
   while (pos < s.size()) r.values.push_back(Get<double>(s, &pos));
   return r;
+}
+
+void SendResult(ProcessGroup& group, const PointResult& r) {
+  group.Send(0, r.part ? kPart : kResult, EncodeResult(r));
 }
 
 // CPU seconds of the calling thread.
@@ -80,7 +91,7 @@ double ThreadCpuSeconds() {
 // leaving results for the rank's talking thread (which alone calls MPI).
 class LocalPool {
  public:
-  LocalPool(int threads, const DistributedBody& body) : body_(body), running_(threads) {
+  LocalPool(int threads, const PartedBody& body) : body_(body), running_(threads) {
     for (int t = 0; t < threads; ++t) workers_.emplace_back([this, t] { Work(t); });
   }
   LocalPool(const LocalPool&) = delete;
@@ -158,8 +169,16 @@ class LocalPool {
       const double cpu0 = ThreadCpuSeconds();
       PointResult r{index, {}};
       std::string failure;
+      bool abandoned = false;
+      const PartEmitter emit = [this, index](std::uint64_t key, std::vector<double>&& values) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        results_.push_back({index, std::move(values), true, key});
+        event_cv_.notify_one();
+      };
       try {
-        r.values = body_(index, thread);
+        r.values = body_(index, thread, emit);
+      } catch (const PointAbandoned&) {
+        abandoned = true;
       } catch (const std::exception& e) {
         failure = e.what();
       } catch (...) {
@@ -176,6 +195,7 @@ class LocalPool {
         work_cv_.notify_all();
         break;
       }
+      if (abandoned) continue;
       ++points_;
       results_.push_back(std::move(r));
       event_cv_.notify_one();
@@ -185,7 +205,7 @@ class LocalPool {
     event_cv_.notify_all();
   }
 
-  const DistributedBody& body_;
+  const PartedBody& body_;
   std::mutex mutex_;
   std::condition_variable work_cv_, event_cv_;
   std::deque<std::size_t> queue_;
@@ -207,8 +227,9 @@ void ThrowIfFailed(ProcessGroup& group, std::string outcome) {
 }
 
 DistributedForSummary RunRoot(ProcessGroup& group, int threads,
-                              const std::vector<std::size_t>& order, const DistributedBody& body,
-                              const ResultSink& on_result, const std::atomic<bool>* cancel) {
+                              const std::vector<std::size_t>& order, const PartedBody& body,
+                              const ResultSink& on_result, const PartSink& on_part,
+                              const std::atomic<bool>* cancel) {
   const int ranks = group.size();
   DistributedForSummary summary;
   summary.busy_s.assign(static_cast<std::size_t>(ranks), 0.0);
@@ -236,6 +257,10 @@ DistributedForSummary RunRoot(ProcessGroup& group, int threads,
     // then loses nothing. After the sink itself failed (a full disk) nothing more is taken.
     if (sink_failed) return;
     try {
+      if (r.part) {
+        on_part(r.index, r.key, std::move(r.values));
+        return;
+      }
       on_result(r.index, std::move(r.values));
       ++summary.completed;
     } catch (const std::exception& e) {
@@ -290,7 +315,8 @@ DistributedForSummary RunRoot(ProcessGroup& group, int threads,
           break;
         }
         case kResult:
-          deliver(DecodeResult(msg));
+        case kPart:
+          deliver(DecodeResult(msg, tag == kPart));
           break;
         case kFailure:
           if (failure.empty()) failure = "rank " + std::to_string(from) + ": " + msg;
@@ -323,12 +349,12 @@ DistributedForSummary RunRoot(ProcessGroup& group, int threads,
   return summary;
 }
 
-DistributedForSummary RunWorker(ProcessGroup& group, int threads, const DistributedBody& body,
+DistributedForSummary RunWorker(ProcessGroup& group, int threads, const PartedBody& body,
                                 const std::atomic<bool>* cancel) {
   LocalPool pool(threads, body);
   bool asked = false, closed = false, reported = false;
   for (;;) {
-    for (const PointResult& r : pool.TakeResults()) group.Send(0, kResult, EncodeResult(r));
+    for (const PointResult& r : pool.TakeResults()) SendResult(group, r);
     if (const std::string f = pool.Failure(); !f.empty() && !reported) {
       group.Send(0, kFailure, f);
       reported = true;
@@ -367,7 +393,7 @@ DistributedForSummary RunWorker(ProcessGroup& group, int threads, const Distribu
     if (closed && !asked && pool.Finished()) break;
     pool.Wait(kPoll);
   }
-  for (const PointResult& r : pool.TakeResults()) group.Send(0, kResult, EncodeResult(r));
+  for (const PointResult& r : pool.TakeResults()) SendResult(group, r);
   std::string done;
   Put(&done, pool.busy_s());
   Put(&done, pool.cpu_s());
@@ -382,12 +408,23 @@ DistributedForSummary RunWorker(ProcessGroup& group, int threads, const Distribu
 }  // namespace
 
 DistributedForSummary DistributedFor(ProcessGroup& group, const Parallelism& parallelism,
+                                     const std::vector<std::size_t>& order, const PartedBody& body,
+                                     const ResultSink& on_result, const PartSink& on_part,
+                                     const std::atomic<bool>* cancel) {
+  const int threads = parallelism.num_threads < 1 ? 1 : parallelism.num_threads;
+  if (group.rank() == 0) return RunRoot(group, threads, order, body, on_result, on_part, cancel);
+  return RunWorker(group, threads, body, cancel);
+}
+
+DistributedForSummary DistributedFor(ProcessGroup& group, const Parallelism& parallelism,
                                      const std::vector<std::size_t>& order,
                                      const DistributedBody& body, const ResultSink& on_result,
                                      const std::atomic<bool>* cancel) {
-  const int threads = parallelism.num_threads < 1 ? 1 : parallelism.num_threads;
-  if (group.rank() == 0) return RunRoot(group, threads, order, body, on_result, cancel);
-  return RunWorker(group, threads, body, cancel);
+  const PartedBody whole = [&body](std::size_t index, int thread, const PartEmitter&) {
+    return body(index, thread);
+  };
+  const PartSink no_parts = [](std::size_t, std::uint64_t, std::vector<double>&&) {};
+  return DistributedFor(group, parallelism, order, whole, on_result, no_parts, cancel);
 }
 
 }  // namespace design::parallel

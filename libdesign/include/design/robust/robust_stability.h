@@ -170,6 +170,21 @@ RobustStabilityResult EvaluateRobustStability(const NcvAmbDriveline& driveline,
                                               const RobustStabilityOptions& options,
                                               StabilityWorkspace* workspace);
 
+/// One box point's Floquet evaluation as EvaluateRobustStability asks for it: point `index` of
+/// the box with `options`; `pass` 0 for the first evaluation of the point, 1 when a point
+/// decided early is recomputed to full accuracy as a worst-point candidate
+/// (decide_verdicts_first). A pure function of (index, pass) for the results to be.
+using BoxPointEvaluator = std::function<PointStability(std::size_t index, int pass,
+                                                       const floquet::FloquetOptions& options)>;
+
+/// EvaluateRobustStability with every point evaluation done by `evaluate` (e.g. through a
+/// journal that saves each one, so that an interrupted design resumes where it stopped): the
+/// same points in the same order as the overload above, which is this one with
+/// EvaluatePointStability of the driveline's plant.
+RobustStabilityResult EvaluateRobustStability(const OperatingBox& box,
+                                              const RobustStabilityOptions& options,
+                                              const BoxPointEvaluator& evaluate);
+
 /// The same over the box's points in parallel (complete evaluation; identical for any thread
 /// count).
 RobustStabilityResult EvaluateRobustStabilityParallel(const NcvAmbDriveline& driveline,

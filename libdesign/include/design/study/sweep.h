@@ -13,6 +13,10 @@
 //    the one journal as it arrives, and sends the finished table to every rank, so each goes
 //    on with the same input. Results are byte-identical to a one-thread run for any N and
 //    thread count; a killed rank kills the job, and --resume recomputes only missing points;
+//  - a point computed in parts (SweepInParts: a design of a full-box map, whose parts are its
+//    box points) journals every part the moment it is computed, and a resumed run takes the
+//    saved parts instead of computing them again: an interrupt loses at most the parts in
+//    flight, not whole points, and the point's values are the same bit for bit;
 //  - `--shard i/N` computes the points with index % N == i of every sweep (all points of a
 //    sweep marked whole_in_every_shard); `design merge` joins the shard journals and finishes
 //    the study exactly as an unsharded run would.
@@ -20,9 +24,14 @@
 // Journal format (`journal-<name>.jsonl`): a header line
 //   {"design_journal":1,"sweep":..,"study_hash":..,"grid_size":..,"columns":[..]}
 // then one line per point {"i":index,"v":[outputs]} in completion order; doubles round-trip.
+// A point computed in parts also has a line per part {"i":index,"p":key,"v":[values]}, written
+// before its point's line; once the point's line is there its parts are not read again.
 
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -83,8 +92,9 @@ struct SweepResult {
   /// Every grid point is in the journal; `table` is then the whole grid.
   bool complete{false};
   bool cancelled{false};
-  std::size_t computed{0};   ///< points computed by this run
-  std::size_t recovered{0};  ///< points read back from the journal
+  std::size_t computed{0};        ///< points computed by this run
+  std::size_t recovered{0};       ///< points read back from the journal
+  std::size_t parts_computed{0};  ///< parts computed and journalled by this run (SweepInParts)
   /// Axis columns then output columns, one row per grid point in index order (complete only).
   CsvTable table;
 };
@@ -94,6 +104,37 @@ struct SweepResult {
 using PointFunction = std::function<std::vector<double>(const std::vector<double>& point,
                                                         std::size_t index, void* workspace)>;
 
+/// The journalled parts of the sweep point being computed (SweepInParts). A part is any piece
+/// of the point's work whose values the point's outputs are made of, named by a key that is
+/// the same in every run (a design's box point and pass): Get returns the values an earlier,
+/// interrupted run saved for the key, or computes them and saves them to the journal at once.
+/// The point's outputs must depend only on the parts' values, so a resumed point equals an
+/// uninterrupted one bit for bit. Used on one thread (the one computing the point).
+class PointParts {
+ public:
+  using Saved = std::map<std::uint64_t, std::vector<double>>;
+  /// `saved`: the parts of this point found in the journal (may be null); `save(key, values)`
+  /// journals a computed part; `cancel` (may be null): when it is set, Get stops the point
+  /// (throws parallel::PointAbandoned) rather than compute another part.
+  PointParts(const Saved* saved,
+             std::function<void(std::uint64_t key, std::vector<double>&& values)> save,
+             const std::atomic<bool>* cancel);
+  /// The values of part `key`: the saved ones, or `compute()`'s (then saved).
+  std::vector<double> Get(std::uint64_t key, const std::function<std::vector<double>()>& compute);
+  /// Parts taken from the journal so far.
+  std::size_t recovered() const { return recovered_; }
+
+ private:
+  const Saved* saved_;
+  std::function<void(std::uint64_t, std::vector<double>&&)> save_;
+  const std::atomic<bool>* cancel_;
+  std::size_t recovered_{0};
+};
+
+/// Type-erased point function of a point computed in parts.
+using PartedPointFunction = std::function<std::vector<double>(
+    const std::vector<double>& point, std::size_t index, void* workspace, PointParts& parts)>;
+
 /// A workspace behind a type-erased owner.
 using ErasedWorkspace = std::unique_ptr<void, void (*)(void*)>;
 
@@ -101,6 +142,11 @@ using ErasedWorkspace = std::unique_ptr<void, void (*)(void*)>;
 SweepResult RunSweep(RunContext& context, const SweepSpec& spec,
                      const std::function<ErasedWorkspace()>& make_workspace,
                      const PointFunction& point_function);
+
+/// Type-erased engine of points computed in parts; prefer SweepInParts<Workspace> below.
+SweepResult RunSweepInParts(RunContext& context, const SweepSpec& spec,
+                            const std::function<ErasedWorkspace()>& make_workspace,
+                            const PartedPointFunction& point_function);
 
 /// Runs `spec` with one `Workspace` per thread made by `make_workspace()`;
 /// `fn(point, index, workspace)` returns the point's outputs.
@@ -114,6 +160,22 @@ SweepResult Sweep(RunContext& context, const SweepSpec& spec, MakeWorkspace make
       },
       [fn](const std::vector<double>& point, std::size_t index, void* ws) {
         return fn(point, index, *static_cast<Workspace*>(ws));
+      });
+}
+
+/// As Sweep, for points computed in journalled parts: `fn(point, index, workspace, parts)`
+/// gets every part through `parts.Get` (PointParts).
+template <typename Workspace, typename MakeWorkspace, typename Fn>
+SweepResult SweepInParts(RunContext& context, const SweepSpec& spec, MakeWorkspace make_workspace,
+                         Fn fn) {
+  return RunSweepInParts(
+      context, spec,
+      [make_workspace]() {
+        return ErasedWorkspace(new Workspace(make_workspace()),
+                               [](void* p) { delete static_cast<Workspace*>(p); });
+      },
+      [fn](const std::vector<double>& point, std::size_t index, void* ws, PointParts& parts) {
+        return fn(point, index, *static_cast<Workspace*>(ws), parts);
       });
 }
 

@@ -337,9 +337,11 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     struct Ws {
       robust::StabilityWorkspace stability;
     };
-    const SweepResult r = Sweep<Ws>(
+    // Every box point of a design is a journalled part: an interrupted map resumes in the
+    // middle of its designs.
+    const SweepResult r = SweepInParts<Ws>(
         context, spec, [] { return Ws{}; },
-        [&](const std::vector<double>& p, std::size_t, Ws& ws) {
+        [&](const std::vector<double>& p, std::size_t, Ws& ws, PointParts& parts) {
           control::AxisControllerOptions c = in_.controller;
           c.pid.kp_A_m = p[0];
           c.pid.kd_A_s_m = p[1];
@@ -354,7 +356,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
           ro.stop_at_first_unstable = in_.map_verdict_only;
           ro.first_point_hint = robust::CorrespondingPoint(kin.box, hint, own.box);
           const robust::RobustStabilityResult rr =
-              robust::EvaluateRobustStability(driveline_, own, fb, ro, &ws.stability);
+              JournalledRobustStability(driveline_, own, fb, ro, &ws.stability, &parts);
           const double nan = std::nan("");
           return std::vector<double>{
               rr.complete ? rr.index : nan, rr.complete ? rr.worst_exponent_per_s : nan,

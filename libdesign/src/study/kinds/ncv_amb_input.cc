@@ -2,8 +2,11 @@
 
 #include <cmath>
 #include <optional>
+#include <string>
 #include <utility>
+#include <vector>
 
+#include "design/core/error.h"
 #include "design/core/units.h"
 #include "design/study/amb_input.h"
 #include "design/study/configuration_one.h"
@@ -233,6 +236,34 @@ double ConfigurationOnePointCost(const robust::DrivelineOperatingPoint& p) {
              std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * 180.0 / units::kPi);
   return (1 - u) * ((1 - w) * kSeconds[i][j] + w * kSeconds[i][j + 1]) +
          u * ((1 - w) * kSeconds[i + 1][j] + w * kSeconds[i + 1][j + 1]);
+}
+
+robust::RobustStabilityResult JournalledRobustStability(
+    const robust::NcvAmbDriveline& driveline, const robust::OperatingBoxKinematics& kinematics,
+    const control::AmbFeedback& feedback, const robust::RobustStabilityOptions& options,
+    robust::StabilityWorkspace* workspace, PointParts* parts) {
+  const robust::OperatingBox& box = kinematics.box;
+  return robust::EvaluateRobustStability(
+      box, options, [&](std::size_t i, int pass, const floquet::FloquetOptions& fo) {
+        const std::vector<double> v = parts->Get(2 * i + static_cast<std::size_t>(pass), [&] {
+          const robust::PointStability s = robust::EvaluatePointStability(
+              driveline.Plant(box.Point(i), kinematics.cases[box.CaseOf(i)]), feedback, fo,
+              workspace);
+          return std::vector<double>{s.max_real_exponent_per_s, s.exponent_error_per_s,
+                                     static_cast<double>(s.verdict), s.converged ? 1.0 : 0.0,
+                                     s.decided_early ? 1.0 : 0.0};
+        });
+        DESIGN_THROW_UNLESS(v.size() == 5, "a journalled box point has " +
+                                               std::to_string(v.size()) +
+                                               " values, 5 expected: use a fresh --out folder");
+        robust::PointStability s;
+        s.max_real_exponent_per_s = v[0];
+        s.exponent_error_per_s = v[1];
+        s.verdict = static_cast<floquet::Verdict>(static_cast<int>(v[2]));
+        s.converged = v[3] != 0.0;
+        s.decided_early = v[4] != 0.0;
+        return s;
+      });
 }
 
 }  // namespace design::study

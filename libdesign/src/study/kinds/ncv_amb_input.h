@@ -73,4 +73,17 @@ void ReadFrequencyPlacement(const Table& placement, control::FrequencyPlacementO
 /// sweeps give it as SweepSpec::relative_cost so that they compute the costly points first.
 double ConfigurationOnePointCost(const robust::DrivelineOperatingPoint& p);
 
+class PointParts;
+
+/// robust::EvaluateRobustStability of one design over its box with every box point evaluation
+/// a journalled part of the sweep point being computed (SweepInParts, design/study/sweep.h):
+/// part key 2 × box index + pass, values the exponent, its error estimate, the verdict, whether
+/// it converged and whether it was decided early — all the box loop reads. A design of a
+/// full-box map that was interrupted then resumes at its first unsaved box point, with the same
+/// result bit for bit.
+robust::RobustStabilityResult JournalledRobustStability(
+    const robust::NcvAmbDriveline& driveline, const robust::OperatingBoxKinematics& kinematics,
+    const control::AmbFeedback& feedback, const robust::RobustStabilityOptions& options,
+    robust::StabilityWorkspace* workspace, PointParts* parts);
+
 }  // namespace design::study

@@ -1142,9 +1142,11 @@ class PidOptimizationStudy final : public PreparedStudy {
         thesis_box.box.speeds_rad_s[thesis_box.worst_point % thesis_box.box.speeds_rad_s.size()],
         thesis_box.box.CaseOf(thesis_box.worst_point)};
     const robust::NcvAmbDriveline& d = model.driveline();
-    const SweepResult r = Sweep<robust::StabilityWorkspace>(
+    // A full-box design journals each of its box points (a part of its sweep point).
+    const SweepResult r = SweepInParts<robust::StabilityWorkspace>(
         context, spec, [] { return robust::StabilityWorkspace{}; },
-        [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws) {
+        [&](const std::vector<double>& p, std::size_t, robust::StabilityWorkspace& ws,
+            PointParts& parts) {
           const control::AxisControllerOptions c = model.Controller(p[0], p[1], opt.pid.ki_A_m_s);
           if (!full) {
             const DesignMetrics m = model.Evaluate(c, set, &ws);
@@ -1165,7 +1167,7 @@ class PidOptimizationStudy final : public PreparedStudy {
           ro.first_point_hint =
               robust::NearestPointInCase(kin.box, hint_point.case_index, hint_point.speed_rad_s);
           const robust::RobustStabilityResult rr =
-              robust::EvaluateRobustStability(d, kin, fb, ro, &ws);
+              JournalledRobustStability(d, kin, fb, ro, &ws, &parts);
           const DesignMetrics m = model.Evaluate(c, {}, &ws);  // the nominal metrics only
           const double verdict =
               !rr.robustly_stable ? 0.0 : (MeetsNominalConstraints(cr, m) ? 2.0 : 1.0);

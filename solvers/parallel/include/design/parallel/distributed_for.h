@@ -15,6 +15,8 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <exception>
 #include <functional>
 #include <vector>
 
@@ -43,6 +45,24 @@ using DistributedBody = std::function<std::vector<double>(std::size_t index, int
 /// Called on rank 0's calling thread for every result, in arrival order.
 using ResultSink = std::function<void(std::size_t index, std::vector<double>&& values)>;
 
+/// A point computed in parts (the box points of one design of a full-box map): the body hands
+/// each finished part to `emit(key, values)` on its worker thread, and the part reaches rank 0
+/// at once, before its point's result, so that rank 0 can journal it and a killed job loses at
+/// most the parts in flight.
+using PartEmitter = std::function<void(std::uint64_t key, std::vector<double>&& values)>;
+/// Body of a point computed in parts; returns the point's result values as DistributedBody.
+using PartedBody =
+    std::function<std::vector<double>(std::size_t index, int thread, const PartEmitter& emit)>;
+/// Called on rank 0's calling thread for every part, in arrival order.
+using PartSink =
+    std::function<void(std::size_t index, std::uint64_t key, std::vector<double>&& values)>;
+
+/// A body throws this to give up its point without failing the loop (it was asked to stop in
+/// the middle of a long point): the point is left uncomputed, its emitted parts are kept.
+struct PointAbandoned : std::exception {
+  const char* what() const noexcept override { return "point abandoned"; }
+};
+
 /// Runs `body` for every index of `order` over all ranks of `group`, `parallelism.num_threads`
 /// threads on each. Every rank calls it at the same point; `order` and `on_result` are used on
 /// rank 0 only. A rank stops asking for work when its `cancel` becomes true; rank 0 then stops
@@ -53,6 +73,13 @@ using ResultSink = std::function<void(std::size_t index, std::vector<double>&& v
 DistributedForSummary DistributedFor(ProcessGroup& group, const Parallelism& parallelism,
                                      const std::vector<std::size_t>& order,
                                      const DistributedBody& body, const ResultSink& on_result,
+                                     const std::atomic<bool>* cancel = nullptr);
+
+/// The same for a body that computes its points in parts: `on_part` (rank 0) receives every
+/// part a body emits, on any rank, before that point's result.
+DistributedForSummary DistributedFor(ProcessGroup& group, const Parallelism& parallelism,
+                                     const std::vector<std::size_t>& order, const PartedBody& body,
+                                     const ResultSink& on_result, const PartSink& on_part,
                                      const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace design::parallel

@@ -217,4 +217,65 @@ TEST_F(MpiRun, KilledInTheMiddleOfAFullBoxDesignTheResumeComputesOnlyTheMissingB
       [&](pid_t) { return FindRank(1, out.string()); }, dir_ / "one");
 }
 
+// `j` without the keys that time a run (they differ between any two runs).
+nlohmann::json WithoutTimes(nlohmann::json j) {
+  if (j.is_object()) {
+    for (const char* key : {"run", "wall_seconds", "optimise_seconds"}) j.erase(key);
+    for (auto& [key, value] : j.items()) value = WithoutTimes(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) value = WithoutTimes(value);
+  }
+  return j;
+}
+
+// An optimiser's history as a set of lines without their timings.
+std::multiset<std::string> HistoryWithoutTimes(const fs::path& p) {
+  std::multiset<std::string> lines;
+  for (std::string line : LineSet(p)) {
+    const std::size_t at = line.find(",\"seconds\":");
+    if (at != std::string::npos) line.erase(at, line.find_first_of(",}", at + 1) - at);
+    lines.insert(line);
+  }
+  return lines;
+}
+
+// The optimisers under mpirun: the pid_optimization smoke study (COBYLA multistart rounds,
+// full-box verifications, a map) on 3 ranks x 2 threads and the design_optimization smoke
+// study with Ipopt (3 starts, which run concurrently on the ranks where one process runs them
+// one after another) on 3 ranks: the tables, the results but for timings, the journals and the
+// histories (every evaluation of every rank, in rank 0's file) are the one-thread run's.
+// Not history.csv and convergence.csv: their rows are the evaluations in the order they finished
+// (which differs between thread counts in one process too).
+TEST_F(MpiRun, OptimisationsOnThreeRanksGiveTheOneThreadResults) {
+  const std::string ipopt = (dir_ / "ipopt.toml").string();
+  std::ofstream(ipopt) << "include = [\"" << Study("design/smoke.toml") << "\"]\n"
+                       << "[driver]\nalgorithm = \"ipopt\"\nstarts = 3\n";
+  for (const auto& [study, threads] :
+       std::vector<std::pair<std::string, int>>{{Study("optimize/smoke.toml"), 2}, {ipopt, 1}}) {
+    SCOPED_TRACE(study);
+    const Outcome one = Shell(Run(study, "one", 1));
+    ASSERT_EQ(one.exit_code, 0) << one.output;
+    const Outcome ranks = Shell(MpiRunPrefix(3, dir_ / "tmp") + Run(study, "ranks", threads));
+    ASSERT_EQ(ranks.exit_code, 0) << ranks.output;
+    const std::set<std::string> files = Files(dir_ / "one");
+    EXPECT_EQ(Files(dir_ / "ranks"), files);
+    for (const std::string& name : files) {
+      const fs::path a = dir_ / "one" / name, b = dir_ / "ranks" / name;
+      if (name == "history.csv" || name == "convergence.csv") continue;
+      if (name.rfind("journal-", 0) == 0) {
+        EXPECT_EQ(LineSet(b), LineSet(a)) << name;
+      } else if (name.rfind("history", 0) == 0) {
+        EXPECT_EQ(HistoryWithoutTimes(b), HistoryWithoutTimes(a)) << name;
+      } else if (name == "results.json") {
+        EXPECT_EQ(WithoutTimes(nlohmann::json::parse(ReadFile(b))).dump(1),
+                  WithoutTimes(nlohmann::json::parse(ReadFile(a))).dump(1));
+      } else {
+        EXPECT_EQ(ReadFile(b), ReadFile(a)) << name;
+      }
+    }
+    fs::remove_all(dir_ / "one");
+    fs::remove_all(dir_ / "ranks");
+  }
+}
+
 }  // namespace

@@ -8,7 +8,7 @@
 # name (each carries its own dependencies: MUMPS, LAPACK).
 design_library(optimize INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
   SOURCES design_space.cc problem.cc history.cc batch.cc gradient.cc smooth.cc starts.cc
-          start_evaluator.cc nlopt_driver.cc ipopt_driver.cc optimize.cc
+          start_evaluator.cc nlopt_driver.cc ipopt_driver.cc optimize.cc ranks.cc
   PUBLIC_DEPS design_core design_parallel Eigen3::Eigen
   PRIVATE_DEPS $<BUILD_INTERFACE:NLopt::nlopt> $<BUILD_INTERFACE:PkgConfig::IPOPT>
                $<INSTALL_INTERFACE:nlopt> $<INSTALL_INTERFACE:ipopt>

@@ -191,6 +191,26 @@ std::size_t EvaluationStore::size() const {
   return cache_.size();
 }
 
+std::vector<std::pair<DesignPoint, CachedEvaluation>> EvaluationStore::Entries() const {
+  const std::size_t nc = static_cast<std::size_t>(problem_.space.num_continuous());
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::pair<DesignPoint, CachedEvaluation>> out;
+  out.reserve(cache_.size());
+  for (const auto& [key, cached] : cache_) {
+    // The key's layout (Key above): nc continuous doubles, '|', the discrete doubles.
+    DesignPoint point;
+    point.continuous.resize(static_cast<Eigen::Index>(nc));
+    if (nc > 0) std::memcpy(point.continuous.data(), key.data(), nc * sizeof(double));
+    point.discrete.resize((key.size() - 1) / sizeof(double) - nc);
+    if (!point.discrete.empty()) {
+      std::memcpy(point.discrete.data(), key.data() + nc * sizeof(double) + 1,
+                  point.discrete.size() * sizeof(double));
+    }
+    out.emplace_back(std::move(point), cached);
+  }
+  return out;
+}
+
 Evaluation EvaluateThroughStore(const Problem& problem, Evaluator& evaluator,
                                 EvaluationStore* store, const DesignPoint& point, bool* cached,
                                 double* seconds) {

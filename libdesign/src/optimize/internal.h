@@ -17,6 +17,7 @@
 #include "design/optimize/optimize.h"
 #include "design/optimize/problem.h"
 #include "design/parallel/executor.h"
+#include "design/parallel/process_group.h"
 
 namespace design::optimize::internal {
 
@@ -71,6 +72,11 @@ class EvaluatorPool {
 using PointsEvaluator =
     std::function<std::vector<Evaluation>(const std::vector<DesignPoint>&, int* evaluations)>;
 
+/// Called with every evaluation a start makes (not its cache hits), from the evaluating thread:
+/// how the evaluations of a start on another MPI rank reach rank 0's history. May be empty.
+using NewEvaluation =
+    std::function<void(const DesignPoint& point, const Evaluation& evaluation, double seconds)>;
+
 /// What stopped a start from our side (the solver is then told to stop).
 enum class StopReason { kNone, kEvaluationError, kNan, kCancelled, kBudget };
 
@@ -80,7 +86,8 @@ class StartEvaluator {
  public:
   StartEvaluator(const Problem& problem, const OptimizeOptions& options,
                  std::vector<double> discrete, Evaluator& evaluator, EvaluationStore* store,
-                 PointsEvaluator points_evaluator, std::atomic<bool>* stop_run);
+                 PointsEvaluator points_evaluator, std::atomic<bool>* stop_run,
+                 NewEvaluation on_new = {});
 
   /// F and c at scaled u (n values). False (values unusable) if the evaluation threw, was NaN,
   /// or the start must stop; `stop_reason()` says which.
@@ -116,6 +123,7 @@ class StartEvaluator {
   EvaluationStore* store_;
   PointsEvaluator points_evaluator_;
   std::atomic<bool>* stop_run_;
+  NewEvaluation on_new_;
 
   StopReason stop_reason_{StopReason::kNone};
   std::string stop_message_;
@@ -130,6 +138,25 @@ class StartEvaluator {
   double best_f_{0.0};
   double best_violation_{0.0};
 };
+
+// ---- A multistart over the ranks of an MPI job (OptimizeOptions::processes), ranks.cc.
+
+/// An evaluation with its point and time appended to *out as doubles, bit for bit.
+void AppendEvaluation(const DesignPoint& point, const Evaluation& evaluation, double seconds,
+                      std::vector<double>* out);
+/// Reads back what AppendEvaluation wrote at *pos (advanced past it).
+void ReadEvaluation(const std::vector<double>& in, std::size_t* pos, DesignPoint* point,
+                    Evaluation* evaluation, double* seconds);
+/// A start's result as doubles, bit for bit (its message one character per double).
+std::vector<double> EncodeStart(const StartResult& start);
+StartResult DecodeStart(const std::vector<double>& in);
+/// Rank 0's cached evaluations inserted into every other rank's store (where missing): a
+/// resumed run's history, replayed by rank 0, reaches the starts that run elsewhere.
+void ShareStore(parallel::ProcessGroup& group, EvaluationStore* store);
+/// Rank 0's start results, its count of replayed evaluations and the starts per rank to every
+/// other rank, so that every rank returns the same result.
+void ShareStarts(parallel::ProcessGroup& group, std::vector<StartResult>* starts,
+                 std::size_t* replayed, std::vector<std::size_t>* starts_per_rank);
 
 /// Runs one start with NLopt from scaled u0; fills result->status/message (bookkeeping by the
 /// caller through StartEvaluator::Report). `seed` seeds NLopt's thread-local generator.

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "design/core/error.h"
+#include "design/parallel/distributed_for.h"
 #include "internal.h"
 
 namespace design::optimize {
@@ -23,14 +24,19 @@ bool IsLocal(NloptAlgorithm a) {
 
 // Sequential evaluation of finite-difference points with the start's own evaluator.
 internal::PointsEvaluator Sequential(const Problem& problem, Evaluator& evaluator,
-                                     EvaluationStore* store) {
-  return [&problem, &evaluator, store](const std::vector<DesignPoint>& points, int* calls) {
+                                     EvaluationStore* store,
+                                     const internal::NewEvaluation& on_new) {
+  return [&problem, &evaluator, store, on_new](const std::vector<DesignPoint>& points, int* calls) {
     std::vector<Evaluation> out;
     out.reserve(points.size());
     for (const auto& p : points) {
       bool cached = false;
-      out.push_back(EvaluateThroughStore(problem, evaluator, store, p, &cached));
-      if (!cached) ++*calls;
+      double seconds = 0.0;
+      out.push_back(EvaluateThroughStore(problem, evaluator, store, p, &cached, &seconds));
+      if (!cached) {
+        ++*calls;
+        if (on_new) on_new(p, out.back(), seconds);
+      }
     }
     return out;
   };
@@ -39,20 +45,28 @@ internal::PointsEvaluator Sequential(const Problem& problem, Evaluator& evaluato
 // Parallel evaluation of finite-difference points on the pool (for Ipopt, whose own thread is
 // the only one inside the Ipopt library). Results by index: thread-count invariant.
 internal::PointsEvaluator Parallel(const Problem& problem, internal::EvaluatorPool* pool,
-                                   const parallel::Parallelism& parallelism,
-                                   EvaluationStore* store) {
-  return [&problem, pool, parallelism, store](const std::vector<DesignPoint>& points, int* calls) {
+                                   const parallel::Parallelism& parallelism, EvaluationStore* store,
+                                   const internal::NewEvaluation& on_new) {
+  return [&problem, pool, parallelism, store, on_new](const std::vector<DesignPoint>& points,
+                                                      int* calls) {
     std::vector<Evaluation> out(points.size());
     std::vector<char> missed(points.size(), 0);
     parallel::ParallelForIndex(parallelism, points.size(), [&](std::size_t i, int thread) {
       bool cached = false;
-      out[i] = EvaluateThroughStore(problem, pool->Get(thread), store, points[i], &cached);
+      double seconds = 0.0;
+      out[i] =
+          EvaluateThroughStore(problem, pool->Get(thread), store, points[i], &cached, &seconds);
       missed[i] = cached ? 0 : 1;
-    });  // rethrows the first exception
+      if (!cached && on_new) on_new(points[i], out[i], seconds);  // thread-safe callers only
+    });                                                           // rethrows the first exception
     for (char c : missed) *calls += c;
     return out;
   };
 }
+
+constexpr const char* kIpoptNote =
+    "Ipopt starts ran sequentially (Ipopt 3.11/MUMPS is not thread-safe); threads were used for "
+    "finite-difference points";
 
 bool Better(const StartResult& a, const StartResult& b, double tol) {
   // Is a better than b? NaN objectives (nothing evaluated) are never better.
@@ -280,7 +294,8 @@ OptimizeResult Optimize(const Problem& problem, const OptimizeOptions& options) 
   internal::EvaluatorPool pool(problem, options.parallelism.num_threads);
   std::string run_note;
 
-  auto run_task = [&](std::size_t t, int thread, bool ipopt) {
+  auto run_task = [&](std::size_t t, int thread, bool ipopt,
+                      const internal::NewEvaluation& on_new) {
     StartResult& r = starts[t];
     Evaluator* evaluator = nullptr;
     try {
@@ -290,10 +305,11 @@ OptimizeResult Optimize(const Problem& problem, const OptimizeOptions& options) 
       r.message = std::string("make_evaluator threw: ") + e.what();
       return;
     }
-    internal::PointsEvaluator points = ipopt ? Parallel(problem, &pool, options.parallelism, &store)
-                                             : Sequential(problem, *evaluator, &store);
+    internal::PointsEvaluator points =
+        ipopt ? Parallel(problem, &pool, options.parallelism, &store, on_new)
+              : Sequential(problem, *evaluator, &store, on_new);
     internal::StartEvaluator se(problem, options, r.best.discrete, *evaluator, &store, points,
-                                &stop_run);
+                                &stop_run, on_new);
     const Eigen::VectorXd u0 = problem.space.ToScaled(r.start_point);
     // Per-start seed: a deterministic function of the run seed and the task, not of the thread.
     std::uint64_t state = ms.seed ^ (0x5851f42d4c957f2dULL * (static_cast<std::uint64_t>(r.start) +
@@ -309,19 +325,54 @@ OptimizeResult Optimize(const Problem& problem, const OptimizeOptions& options) 
     se.Report(&r);
   };
 
-  if (d.driver == Driver::kNlopt) {
-    parallel::ParallelForIndex(
-        options.parallelism, tasks, [&](std::size_t t, int thread) { run_task(t, thread, false); },
+  parallel::ProcessGroup* group =
+      options.processes != nullptr && options.processes->size() > 1 ? options.processes : nullptr;
+  std::size_t replayed = store.replayed();
+  std::vector<std::size_t> starts_per_rank;
+  if (group) {
+    // Every rank starts from rank 0's store (a resumed history); each start runs on one rank and
+    // sends every evaluation it makes to rank 0's store and history as it is made (a part of
+    // the start, design/parallel/distributed_for.h), then its result; rank 0 shares them all.
+    internal::ShareStore(*group, &store);
+    const bool ipopt = d.driver == Driver::kIpopt;
+    std::vector<std::size_t> order(tasks);
+    for (std::size_t t = 0; t < tasks; ++t) order[t] = t;
+    const parallel::DistributedForSummary where = parallel::DistributedFor(
+        *group, ipopt ? parallel::Parallelism::None() : options.parallelism, order,
+        [&](std::size_t t, int thread, const parallel::PartEmitter& emit) {
+          run_task(t, thread, ipopt, [&emit](const DesignPoint& p, const Evaluation& e, double s) {
+            std::vector<double> v;
+            internal::AppendEvaluation(p, e, s, &v);
+            emit(0, std::move(v));
+          });
+          return internal::EncodeStart(starts[t]);
+        },
+        [&](std::size_t t, std::vector<double>&& v) { starts[t] = internal::DecodeStart(v); },
+        [&](std::size_t, std::uint64_t, std::vector<double>&& v) {
+          DesignPoint p;
+          Evaluation e;
+          double seconds = 0.0;
+          std::size_t pos = 0;
+          internal::ReadEvaluation(v, &pos, &p, &e, &seconds);
+          store.Insert(p, e, seconds);  // false for rank 0's own: already there
+        },
         &stop_run);
+    starts_per_rank = where.points;
+    internal::ShareStarts(*group, &starts, &replayed, &starts_per_rank);
+    if (ipopt && options.parallelism.num_threads > 1 && tasks > 1) {
+      run_note = kIpoptNote;  // on each rank, as in one process
+    }
+  } else if (d.driver == Driver::kNlopt) {
+    parallel::ParallelForIndex(
+        options.parallelism, tasks,
+        [&](std::size_t t, int thread) { run_task(t, thread, false, {}); }, &stop_run);
   } else {
     // Ipopt 3.11 + MUMPS is not thread-safe: starts one after another on this thread (pool slot
     // 0); the threads evaluate each gradient's finite-difference points instead.
     if (options.parallelism.num_threads > 1 && tasks > 1) {
-      run_note =
-          "Ipopt starts ran sequentially (Ipopt 3.11/MUMPS is not thread-safe); threads "
-          "were used for finite-difference points";
+      run_note = kIpoptNote;
     }
-    for (std::size_t t = 0; t < tasks && !stop_run.load(); ++t) run_task(t, 0, true);
+    for (std::size_t t = 0; t < tasks && !stop_run.load(); ++t) run_task(t, 0, true, {});
   }
 
   OptimizeResult result;
@@ -337,7 +388,8 @@ OptimizeResult Optimize(const Problem& problem, const OptimizeOptions& options) 
       }
     }
   }
-  result.replayed = store.replayed();
+  result.replayed = replayed;
+  result.starts_per_rank = std::move(starts_per_rank);
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

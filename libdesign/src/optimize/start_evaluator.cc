@@ -9,14 +9,15 @@ namespace design::optimize::internal {
 StartEvaluator::StartEvaluator(const Problem& problem, const OptimizeOptions& options,
                                std::vector<double> discrete, Evaluator& evaluator,
                                EvaluationStore* store, PointsEvaluator points_evaluator,
-                               std::atomic<bool>* stop_run)
+                               std::atomic<bool>* stop_run, NewEvaluation on_new)
     : problem_(problem),
       options_(options),
       discrete_(std::move(discrete)),
       evaluator_(evaluator),
       store_(store),
       points_evaluator_(std::move(points_evaluator)),
-      stop_run_(stop_run) {}
+      stop_run_(stop_run),
+      on_new_(std::move(on_new)) {}
 
 void StartEvaluator::RequestStop(StopReason reason, const std::string& message) {
   if (stop_reason_ != StopReason::kNone) return;  // the first reason is the one reported
@@ -49,8 +50,12 @@ bool StartEvaluator::EvaluateAt(const Eigen::VectorXd& u, DesignPoint* point, Ev
   ++requests_;
   try {
     bool cached = false;
-    *e = EvaluateThroughStore(problem_, evaluator_, store_, *point, &cached);
-    if (!cached) ++evaluations_;
+    double seconds = 0.0;
+    *e = EvaluateThroughStore(problem_, evaluator_, store_, *point, &cached, &seconds);
+    if (!cached) {
+      ++evaluations_;
+      if (on_new_) on_new_(*point, *e, seconds);
+    }
   } catch (...) {
     Capture();
     return false;

@@ -19,6 +19,8 @@
 #include <mutex>
 #include <string>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "design/optimize/problem.h"
 
@@ -60,6 +62,9 @@ class EvaluationStore {
 
   /// Number of cached points.
   std::size_t size() const;
+  /// Every cached evaluation with its point, in no particular order (to hand a store's contents
+  /// to the other ranks of an MPI job, OptimizeOptions::processes).
+  std::vector<std::pair<DesignPoint, CachedEvaluation>> Entries() const;
   /// Number of points replayed from the history file at construction.
   std::size_t replayed() const { return replayed_; }
   /// Called after each successful Insert with the number of points inserted so far (under the

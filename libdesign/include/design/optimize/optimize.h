@@ -22,7 +22,14 @@
 // count. Ipopt 3.11 (Debian) with MUMPS is not thread-safe: Ipopt starts always run one after
 // another on the calling thread; options.parallelism then parallelises the finite-difference
 // points inside each gradient evaluation instead. For concurrent Ipopt starts, run separate
-// processes, each with its own history file and a start range (MultistartOptions::first_start).
+// processes, each with its own history file and a start range (MultistartOptions::first_start),
+// or one MPI job (OptimizeOptions::processes).
+//
+// Under MPI (OptimizeOptions::processes, a group of N ranks) every rank calls Optimize with the
+// same problem and options; rank 0 hands the starts out to whichever rank asks (each start on
+// one rank, NLopt starts on `parallelism` threads there, Ipopt starts one at a time per rank
+// with the threads on its finite differences), every evaluation reaches rank 0's history as
+// it is made, and every rank returns rank 0's result: the one-process result, start by start.
 
 #include <Eigen/Dense>
 #include <atomic>
@@ -36,6 +43,7 @@
 #include "design/optimize/problem.h"
 #include "design/optimize/starts.h"
 #include "design/parallel/executor.h"
+#include "design/parallel/process_group.h"
 
 namespace design::optimize {
 
@@ -182,6 +190,12 @@ struct OptimizeOptions {
   /// points; finite-difference points count) with the number so far. Calls are serialised but
   /// may come from any worker thread; keep it short. May be empty.
   std::function<void(std::size_t evaluated)> on_evaluation{};
+  /// The processes of an MPI job that run this optimisation together (not owned; see the
+  /// header comment): every rank must call Optimize with the same problem and options, the
+  /// history only rank 0's (the others' may be empty or a scratch file). Null, or a group of
+  /// one: this process alone. `cancel` on any rank stops the starts of that rank and rank 0
+  /// hands out no more.
+  parallel::ProcessGroup* processes{nullptr};
 
   /// True if usable; otherwise names the bad field in *error.
   bool IsValid(std::string* error) const;
@@ -252,7 +266,9 @@ struct OptimizeResult {
   std::vector<StartResult> starts;            ///< every start, in (combination, start) order
   std::size_t evaluations{0};                 ///< evaluator calls of this run (cache misses)
   std::size_t replayed{0};                    ///< evaluations recovered from the history file
-  double wall_seconds{0.0};                   ///< elapsed time (s)
+  /// Under MPI (OptimizeOptions::processes): the starts each rank ran (empty in one process).
+  std::vector<std::size_t> starts_per_rank;
+  double wall_seconds{0.0};  ///< elapsed time (s)
 
   /// A few lines: status, best F, feasibility, evaluations.
   std::string BriefReport() const;

@@ -186,6 +186,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
     o.multistart.num_starts = in_.starts;
     o.multistart.seed = in_.seed;
     o.parallelism = context.options().parallelism;
+    o.processes = context.options().processes;  // starts shared out under MPI
     o.history.path = context.output().File(history);
     o.history.resume = context.options().resume;
     DESIGN_THROW_UNLESS(

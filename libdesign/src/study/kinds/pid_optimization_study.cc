@@ -228,6 +228,7 @@ class PidOptimizationStudy final : public PreparedStudy {
       o.multistart.num_starts = in_.starts;
       o.multistart.seed = in_.seed;
       o.parallelism = context.options().parallelism;
+      o.processes = context.options().processes;  // starts shared out under MPI
       o.history.path = context.output().File(HistoryFile(round));
       o.history.resume = context.options().resume;
       DESIGN_THROW_UNLESS(

@@ -1,7 +1,8 @@
 #!/bin/sh
-# One study on several nodes as one MPI job: rank 0 hands out the points of every sweep to
-# whichever rank asks (largest cost first where the study has a cost model), writes the one
-# journal per sweep as results arrive, and the output folder at the end.
+# One study on several nodes as one MPI job: rank 0 hands out the points of every sweep (and the
+# starts of every multistart) to whichever rank asks (largest cost first where the study has a
+# cost model), writes the one journal per sweep as results arrive (every box point of a
+# full-box map's designs, every evaluation of an optimiser), and the output folder at the end.
 #
 #   sbatch --nodes=4 --cpus-per-task=32 scripts/slurm-mpi.sh STUDY.toml OUT_DIR
 #
@@ -26,9 +27,11 @@ OUT=${2:?usage: sbatch scripts/slurm-mpi.sh STUDY.toml OUT_DIR}
 DESIGN=${DESIGN:-design}
 THREADS=${SLURM_CPUS_PER_TASK:-1}
 RESUME=""
-if ls "$OUT"/journal-*.jsonl >/dev/null 2>&1; then
-  RESUME="--resume"  # journals are checked against the study's inputs hash before use
-fi
+# Sweep journals, or an optimiser's histories (all an optimisation interrupted before its first
+# sweep leaves), are checked against the study's inputs before use.
+for f in "$OUT"/journal-*.jsonl "$OUT"/history*.jsonl; do
+  if [ -e "$f" ]; then RESUME="--resume"; fi
+done
 # --bind-to none: each rank starts its own threads over the node's cores.
 # shellcheck disable=SC2086
 exec mpirun --map-by ppr:1:node --bind-to none \

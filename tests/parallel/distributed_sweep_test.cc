@@ -179,11 +179,7 @@ TEST_F(DistributedSweep, PointsInPartsSaveEveryPartComputedOnAnyRankAndResumeFro
   ASSERT_EQ(RunAlone("one", 1).status.code, StudyStatus::Code::kComplete);
   std::atomic<bool> cancel{false};
   std::atomic<std::size_t> computed{0};
-  ToyHooks stop;
-  stop.cancel_after = 90;
-  stop.cancel = &cancel;
-  stop.parts_computed = &computed;
-  stop.sleep_us = 300;
+  const ToyHooks stop = ToyHooks::StopAfterParts(90, &cancel, &computed, 300);
   for (const RankRun& r : RunOnRanks("job", 3, 2, false, stop, &cancel, true)) {
     ASSERT_EQ(r.input_error, "");
     EXPECT_EQ(r.report.status.code, StudyStatus::Code::kPartial) << r.report.status.message;
@@ -196,12 +192,7 @@ TEST_F(DistributedSweep, PointsInPartsSaveEveryPartComputedOnAnyRankAndResumeFro
   EXPECT_GE(saved.Unfinished(), 1u) << "the points in flight must keep their parts";
 
   std::atomic<std::size_t> recomputed{0};
-  std::atomic<bool> never{false};
-  ToyHooks count;
-  count.parts_computed = &recomputed;
-  count.cancel = &never;
-  count.cancel_after = 1000000;
-  for (const RankRun& r : RunOnRanks("job", 3, 2, true, count)) {
+  for (const RankRun& r : RunOnRanks("job", 3, 2, true, ToyHooks::CountParts(&recomputed))) {
     ASSERT_EQ(r.input_error, "");
     EXPECT_EQ(r.report.status.code, StudyStatus::Code::kComplete) << r.report.status.message;
   }

@@ -46,9 +46,16 @@ TEST(FloquetGridForm, AgreesWithTheEvaluatorPointByPoint) {
   ASSERT_TRUE(value.ok) << value.message;
   EXPECT_NEAR(v.worst, value.value, 1e-6 * std::abs(value.value));
 
+  // `points` lists the grid over_grid evaluates, without evaluating it.
+  ASSERT_TRUE(e.grid.points);
+  EXPECT_TRUE(e.grid.points(d, s) == v.points);
+
   GridWorkspace ws;
   const std::vector<double> at = e.grid.at_points(d, s, v.points, &ws);
   ASSERT_EQ(at.size(), v.points.size());
+  std::size_t bitwise = 0;
+  for (std::size_t i = 0; i < at.size(); ++i) bitwise += at[i] == v.values[i] ? 1 : 0;
+  EXPECT_EQ(bitwise, at.size()) << "at_points differs from over_grid in the last bits";
   double worst_error = 0.0, worst_repeat = 0.0;
   for (std::size_t i = 0; i < at.size(); ++i) {
     worst_error = std::max(worst_error, std::abs(at[i] - v.values[i]));

@@ -160,12 +160,9 @@ TEST_F(SweepRun, PointsInPartsResumeFromTheirSavedParts) {
   constexpr std::size_t kParts = 5, kStopAfter = 103;  // in the middle of point 20
   std::atomic<bool> cancel{false};
   std::atomic<std::size_t> computed{0};
-  ToyHooks stop;
-  stop.cancel_after = kStopAfter;
-  stop.cancel = &cancel;
-  stop.parts_computed = &computed;
   // One thread: the interrupt lands in a known place.
-  const RunReport partial = Run("resumed", 1, false, stop, &cancel);
+  const RunReport partial =
+      Run("resumed", 1, false, ToyHooks::StopAfterParts(kStopAfter, &cancel, &computed), &cancel);
   EXPECT_EQ(partial.status.code, StudyStatus::Code::kPartial);
   EXPECT_NE(partial.status.message.find("--resume"), std::string::npos);
   const design::testing::JournalTally saved =
@@ -175,13 +172,8 @@ TEST_F(SweepRun, PointsInPartsResumeFromTheirSavedParts) {
   EXPECT_EQ(saved.points, kStopAfter / kParts);
   EXPECT_EQ(saved.Unfinished(), 1u) << "the point in flight must keep its parts";
 
-  std::atomic<bool> never{false};
   std::atomic<std::size_t> recomputed{0};
-  ToyHooks count;
-  count.cancel_after = 1000000;
-  count.cancel = &never;
-  count.parts_computed = &recomputed;
-  const RunReport rest = Run("resumed", 2, true, count);
+  const RunReport rest = Run("resumed", 2, true, ToyHooks::CountParts(&recomputed));
   ASSERT_EQ(rest.status.code, StudyStatus::Code::kComplete) << rest.status.message;
   EXPECT_EQ(recomputed.load(), kPoints * kParts - kStopAfter);
   const design::testing::JournalTally all =

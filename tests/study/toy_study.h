@@ -41,6 +41,24 @@ struct ToyHooks {
   /// Parts computed (parts mode: the cancel flag is then set at the first part from the
   /// `cancel_after`-th on that is not the last of its point).
   std::atomic<std::size_t>* parts_computed{nullptr};
+
+  /// Parts mode: sets *cancel inside a point once `n` parts are computed, counting them in
+  /// *count; each part sleeps `sleep_us`.
+  static ToyHooks StopAfterParts(std::size_t n, std::atomic<bool>* cancel,
+                                 std::atomic<std::size_t>* count, int sleep_us = 0) {
+    ToyHooks h;
+    h.cancel_after = n;
+    h.cancel = cancel;
+    h.parts_computed = count;
+    h.sleep_us = sleep_us;
+    return h;
+  }
+  /// Parts mode: only counts the parts computed in *count.
+  static ToyHooks CountParts(std::atomic<std::size_t>* count) {
+    ToyHooks h;
+    h.parts_computed = count;
+    return h;
+  }
 };
 
 class ToyStudy final : public PreparedStudy {
@@ -95,8 +113,8 @@ class ToyStudy final : public PreparedStudy {
                 std::this_thread::sleep_for(std::chrono::microseconds(hooks_.sleep_us));
               // The stop is asked for inside a point (never at its last part), so that this
               // point is left with saved parts.
-              if (hooks_.parts_computed && hooks_.cancel &&
-                  ++*hooks_.parts_computed >= hooks_.cancel_after && k + 1 < parts_) {
+              const std::size_t n = hooks_.parts_computed ? ++*hooks_.parts_computed : 0;
+              if (hooks_.cancel && n >= hooks_.cancel_after && k + 1 < parts_) {
                 hooks_.cancel->store(true);
               }
               return std::vector<double>{std::cos(p[0] * (k + 1)) + p[1] / (k + 1)};

@@ -373,6 +373,26 @@ std::vector<double> FloquetAtPoints(const Design& d, const EvaluatorSettings& s,
   return out;
 }
 
+// FloquetOverGrid's points in its order (speed fastest, then case, then temperature), from the
+// same refinement of the box's speeds, without the kinematics or any Floquet analysis.
+std::vector<GridPoint> FloquetGridPoints(const Design& d, const EvaluatorSettings& s) {
+  RequireBox(s);
+  const RobustStabilitySettings& rs = s.robust;
+  std::vector<GridPoint> points;
+  for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
+    const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, s.temperature_deviations_K[t]));
+    const control::AmbFeedback feedback = DrivelineFeedback(d.driveline, model.ambs());
+    const std::vector<double> speeds =
+        rs.refine_speeds ? robust::RefineSpeedsAtCombinations(model, feedback, rs.box.speeds_rad_s,
+                                                              rs.refinement)
+                         : rs.box.speeds_rad_s;
+    for (std::size_t c = 0; c < rs.box.num_cases(); ++c) {
+      for (double speed : speeds) points.push_back({speed, c, t});
+    }
+  }
+  return points;
+}
+
 GridVerification FloquetOverGrid(const Design& d, const EvaluatorSettings& s,
                                  const parallel::Parallelism& parallelism) {
   RequireBox(s);
@@ -857,7 +877,7 @@ EvaluatorRegistry BuiltinEvaluators() {
            return Ok(b.worst_exponent_per_s, b.worst_where);
          },
          {},
-         {FloquetAtPoints, FloquetOverGrid}});
+         {FloquetAtPoints, FloquetOverGrid, FloquetGridPoints}});
   for (const auto& [name, which, description] :
        std::vector<std::tuple<std::string, NcvCriterion, std::string>>{
            {"ncv_levitation_ratio", NcvCriterion::kLevitation,

@@ -56,7 +56,21 @@ GridVerification DesignGridProblem::Verify(const std::vector<double>& x,
   GridVerification v;
   if (options_.load_verification && options_.load_verification(tag, &v)) return v;
   const EvaluatorInfo& obj = registry_.Get(problem_.objective.evaluator);
-  v = obj.grid.over_grid(DesignAt(x), problem_.settings, options_.verification_parallelism);
+  const Design design = DesignAt(x);
+  if (options_.evaluate_points && obj.grid.points) {
+    v.points = obj.grid.points(design, problem_.settings);
+    v.values = options_.evaluate_points(tag, v.points, [&](const GridPoint& p, GridWorkspace* ws) {
+      return obj.grid.at_points(design, problem_.settings, {p}, ws).at(0);
+    });
+    v.complete = v.values.size() == v.points.size();
+    // The worst as over_grid takes it: NaN (a failed point) is the worst, and stays.
+    v.worst = -std::numeric_limits<double>::infinity();
+    for (double g : v.values) {
+      if (!std::isnan(v.worst) && !(g <= v.worst)) v.worst = g;
+    }
+  } else {
+    v = obj.grid.over_grid(design, problem_.settings, options_.verification_parallelism);
+  }
   if (v.complete && options_.save_verification) options_.save_verification(tag, v);
   return v;
 }

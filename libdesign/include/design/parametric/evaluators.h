@@ -133,7 +133,11 @@ struct GridEvaluator {
   std::function<GridVerification(const Design&, const EvaluatorSettings&,
                                  const parallel::Parallelism&)>
       over_grid{};
-  /// True if both are set.
+  /// The points of the design's grid, as over_grid returns them, without evaluating g (so that
+  /// a caller can evaluate them with at_points elsewhere: a journalled sweep, other MPI ranks).
+  /// May be empty.
+  std::function<std::vector<GridPoint>(const Design&, const EvaluatorSettings&)> points{};
+  /// True if at_points and over_grid are set.
   bool available() const { return at_points && over_grid; }
 };
 

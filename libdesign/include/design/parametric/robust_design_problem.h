@@ -37,6 +37,16 @@ struct RobustSolveOptions {
   parallel::Parallelism verification_parallelism{};
   /// Resume: a stored verification of `tag` (fills *v and returns true) or false. May be empty.
   std::function<bool(const std::string& tag, GridVerification* v)> load_verification{};
+  /// Evaluates a verification's grid point by point instead of the evaluator's over_grid (when
+  /// the objective's GridEvaluator has `points`): `points` is the design's grid, `at(p, ws)` g
+  /// at one point with the caller's per-thread workspace; returns g at every point in order, or
+  /// an empty vector if interrupted. The verification is then the same as over_grid's, bit for
+  /// bit (at_points equals over_grid at a grid point). E.g. a journalled sweep, which resumes
+  /// point by point and is shared out over MPI ranks (design_optimization). May be empty.
+  std::function<std::vector<double>(
+      const std::string& tag, const std::vector<GridPoint>& points,
+      const std::function<double(const GridPoint& p, GridWorkspace* workspace)>& at)>
+      evaluate_points{};
   /// Called with every complete verification (e.g. to store it for a resume). May be empty.
   std::function<void(const std::string& tag, const GridVerification& v)> save_verification{};
 };

@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "../replicated.h"
 #include "design/core/error.h"
 #include "design/core/units.h"
 #include "design/parametric/design_problem.h"
@@ -236,11 +238,38 @@ class DesignOptimizationStudy final : public PreparedStudy {
     ro.robust.note = [&](const std::string& m) { context.progress().Note(m); };
     ro.robust.cancelled = [&] { return context.cancelled(); };
     ro.verification_parallelism = context.options().parallelism;
+    // Each verification is a journalled sweep over the design's grid points: it resumes point by
+    // point, and under MPI its points are shared out over the ranks.
+    ro.evaluate_points =
+        [&](const std::string& tag, const std::vector<parametric::GridPoint>& points,
+            const std::function<double(const parametric::GridPoint&, parametric::GridWorkspace*)>&
+                at) {
+          std::vector<double> index(points.size());
+          for (std::size_t i = 0; i < index.size(); ++i) index[i] = static_cast<double>(i);
+          SweepSpec spec{"verification_" + tag, Grid({{"grid_point", index}}), {"value"}};
+          spec.whole_in_every_shard = true;  // the next round starts from it
+          const SweepResult r = Sweep<parametric::GridWorkspace>(
+              context, spec, [] { return parametric::GridWorkspace{}; },
+              [&](const std::vector<double>&, std::size_t i, parametric::GridWorkspace& ws) {
+                return std::vector<double>{at(points[i], &ws)};
+              });
+          std::vector<double> values;
+          if (!r.complete) return values;
+          for (const std::vector<double>& row : r.table.rows) values.push_back(row[1]);
+          return values;
+        };
     ro.load_verification = [&](const std::string& tag, parametric::GridVerification* v) {
-      const std::string path = context.output().File(VerificationFile(tag));
-      if (!context.options().resume || !std::filesystem::exists(path)) return false;
-      std::ifstream in(path);
-      const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+      // Rank 0's stored verification reaches every rank of an MPI job (the others' output
+      // folders are scratch), so that every rank goes on alike.
+      const std::string text =
+          internal::OnRootForAll(context.options().processes, [&]() -> std::string {
+            const std::string path = context.output().File(VerificationFile(tag));
+            if (!context.options().resume || !std::filesystem::exists(path)) return {};
+            std::ifstream in(path);
+            return std::string(std::istreambuf_iterator<char>(in), {});
+          });
+      if (text.empty()) return false;
+      const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
       if (j.is_discarded() || !j.value("complete", false)) return false;
       v->complete = true;
       v->worst = j["worst"].is_number() ? j["worst"].get<double>()

@@ -240,18 +240,26 @@ std::multiset<std::string> HistoryWithoutTimes(const fs::path& p) {
 }
 
 // The optimisers under mpirun: the pid_optimization smoke study (COBYLA multistart rounds,
-// full-box verifications, a map) on 3 ranks x 2 threads and the design_optimization smoke
-// study with Ipopt (3 starts, which run concurrently on the ranks where one process runs them
-// one after another) on 3 ranks: the tables, the results but for timings, the journals and the
-// histories (every evaluation of every rank, in rank 0's file) are the one-thread run's.
-// Not history.csv and convergence.csv: their rows are the evaluations in the order they finished
-// (which differs between thread counts in one process too).
+// full-box verifications, a map) on 3 ranks x 2 threads, the design_optimization smoke study
+// with Ipopt (3 starts, which run concurrently on the ranks where one process runs them one
+// after another) on 3 ranks, and a design_optimization critical-set study (its verifications
+// journalled sweeps of the grid's points) on 3 x 2: the tables, the results but for timings, the
+// journals and the histories (every evaluation of every rank, in rank 0's file) are the one-thread
+// run's. Not history.csv and convergence.csv: their rows are the evaluations in the order they
+// finished (which differs between thread counts in one process too).
 TEST_F(MpiRun, OptimisationsOnThreeRanksGiveTheOneThreadResults) {
   const std::string ipopt = (dir_ / "ipopt.toml").string();
   std::ofstream(ipopt) << "include = [\"" << Study("design/smoke.toml") << "\"]\n"
                        << "[driver]\nalgorithm = \"ipopt\"\nstarts = 3\n";
-  for (const auto& [study, threads] :
-       std::vector<std::pair<std::string, int>>{{Study("optimize/smoke.toml"), 2}, {ipopt, 1}}) {
+  // The critical-set scheme of design_optimization (9 modes, 2 starts, rounds of 8 evaluations):
+  // its full-grid verifications are sweeps over the grid's points.
+  const std::string critical_set = (dir_ / "critical_set.toml").string();
+  std::ofstream(critical_set) << "include = [\"" << Study("design/config1_floquet_pid.toml")
+                              << "\"]\n[ncv]\nmodes = 9\n[driver]\nmax_evaluations = 8\n"
+                              << "scheme = \"critical_set\"\n[driver.critical_set]\n"
+                              << "initial_points = 4\npoints_added = 4\nmax_rounds = 2\n";
+  for (const auto& [study, threads] : std::vector<std::pair<std::string, int>>{
+           {Study("optimize/smoke.toml"), 2}, {ipopt, 1}, {critical_set, 2}}) {
     SCOPED_TRACE(study);
     const Outcome one = Shell(Run(study, "one", 1));
     ASSERT_EQ(one.exit_code, 0) << one.output;
@@ -273,6 +281,15 @@ TEST_F(MpiRun, OptimisationsOnThreeRanksGiveTheOneThreadResults) {
         EXPECT_EQ(ReadFile(b), ReadFile(a)) << name;
       }
     }
+    // The sweeps (verifications, maps) reached the other ranks.
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(dir_ / "ranks" / "results.json"));
+    std::size_t elsewhere = 0;
+    for (const auto& sweep : j["run"]["schedule"]) {
+      for (std::size_t r = 1; r < sweep["points"].size(); ++r) {
+        elsewhere += sweep["points"][r].get<std::size_t>();
+      }
+    }
+    EXPECT_GT(elsewhere, 0u);
     fs::remove_all(dir_ / "one");
     fs::remove_all(dir_ / "ranks");
   }

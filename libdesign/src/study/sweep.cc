@@ -624,9 +624,14 @@ StudyStatus IncompleteStatus(const RunContext& context, const SweepSpec& spec,
   const RunOptions& o = context.options();
   const std::string where = context.output().File("journal-" + spec.name + ".jsonl");
   if (result.cancelled) {
-    s.message = "interrupted: " + std::to_string(result.recovered + result.computed) + " of " +
-                std::to_string(spec.grid.size()) + " points of sweep '" + spec.name +
-                "' are saved in " + where + "; run again with --resume to finish";
+    s.message =
+        "interrupted: " + std::to_string(result.recovered + result.computed) + " of " +
+        std::to_string(spec.grid.size()) + " points of sweep '" + spec.name + "' are saved in " +
+        where +
+        (result.parts_computed > 0 ? ", with the " + std::to_string(result.parts_computed) +
+                                         " parts this run computed (a full-box map's box points)"
+                                   : std::string()) +
+        "; run again with --resume to finish";
   } else {
     s.message = "shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) +
                 " done: its slice of every sweep is in the output folder (first: " + where +

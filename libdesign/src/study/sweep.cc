@@ -150,11 +150,16 @@ JournalContents ReadJournal(const std::string& path) {
       c.header.columns = j.at("columns").get<std::vector<std::string>>();
       first = false;
     } else if (j.contains("p")) {
+      // Kept only while the point has no line of its own: a resume needs the parts of the
+      // points in flight, and a full-box map's journal holds millions of finished ones.
       const std::size_t i = j.at("i").get<std::size_t>();
-      c.parts[i].emplace(j.at("p").get<std::uint64_t>(), ValuesOf(j.at("v"), path));
+      if (!c.rows.count(i)) {
+        c.parts[i].emplace(j.at("p").get<std::uint64_t>(), ValuesOf(j.at("v"), path));
+      }
     } else {
       const std::size_t i = j.at("i").get<std::size_t>();
       c.rows.emplace(i, ValuesOf(j.at("v"), path));
+      c.parts.erase(i);
     }
     offset += line.size() + 1;
     c.good_bytes = offset;
@@ -364,10 +369,6 @@ SweepResult RunSweepInParts(RunContext& context, const SweepSpec& spec,
       f = std::fopen(path.c_str(), journal.exists ? "ab" : "wb");
       if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
       if (!journal.exists) write(HeaderJson(header).dump() + "\n");
-    }
-    // The parts of finished points are not needed again.
-    for (auto it = journal.parts.begin(); it != journal.parts.end();) {
-      it = journal.rows.count(it->first) ? journal.parts.erase(it) : std::next(it);
     }
     return group ? EncodeParts(journal.parts, todo) : std::string();
   });

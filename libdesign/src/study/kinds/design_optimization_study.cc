@@ -217,9 +217,10 @@ class DesignOptimizationStudy final : public PreparedStudy {
 
   // [driver] scheme = "critical_set": the active-set loop of the robust driver over the
   // objective's grid form (parametric::SolveRobustDesignProblem). Each round's evaluations are
-  // journalled (history_round<r>.jsonl), each full-grid verification is stored when complete
-  // (verification_<tag>.json): --resume replays both, so an interrupt loses at most the
-  // verification under way.
+  // journalled (history_round<r>.jsonl), each full-grid verification is a journalled sweep of
+  // its grid points (journal-verification_<tag>.jsonl) and is stored when complete
+  // (verification_<tag>.json): --resume replays them, so an interrupt loses at most the
+  // evaluations and grid points in flight.
   StudyStatus RunCriticalSet(RunContext& context) const {
     const auto t0 = std::chrono::steady_clock::now();
     const parametric::DesignProblem& p = in_.problem;

@@ -29,7 +29,9 @@
 // same problem and options; rank 0 hands the starts out to whichever rank asks (each start on
 // one rank, NLopt starts on `parallelism` threads there, Ipopt starts one at a time per rank
 // with the threads on its finite differences), every evaluation reaches rank 0's history as
-// it is made, and every rank returns rank 0's result: the one-process result, start by start.
+// it is made, and every rank returns rank 0's result: the one-process result, start by start
+// (but for StartResult::evaluations, the start's cache misses, which depend on which starts
+// shared a store, as they do between thread counts).
 
 #include <Eigen/Dense>
 #include <atomic>

@@ -2,7 +2,8 @@
 // studies give every output file of a one-thread run, byte for byte (journals: the same lines,
 // in completion order); a rank killed with SIGKILL (a worker, or rank 0, which writes the
 // journals) fails the job, and `--resume` under mpirun recomputes only the points the journals
-// lack and again gives the one-thread files.
+// lack and again gives the one-thread files; killed in the middle of a design of a full-box
+// map, the resume computes only the box points the journal lacks.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "files_and_commands.h"
+#include "robust/full_box_map_study.h"
 
 namespace {
 
@@ -66,13 +68,7 @@ std::set<std::string> Files(const fs::path& dir) {
   return names;
 }
 
-// results.json without its "run" part (wall time, date, processes, schedule) and the output
-// folder's name (the two runs write to different folders).
-nlohmann::json ResultsWithoutRun(const fs::path& dir) {
-  nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "results.json"));
-  j.erase("run");
-  return j;
-}
+using design::testing::ResultsWithoutRun;
 
 // Every file of `b` equals `a`'s: byte for byte, journals as the same lines (their order is the
 // order of completion, which no two parallel runs share), results.json but for its run part.
@@ -147,14 +143,13 @@ pid_t FindRank(int rank, const std::string& out) {
   return -1;
 }
 
-// Points saved in the journals of `dir` whose name starts with `prefix`.
+// Points saved in the journals of `dir` whose name starts with `prefix` (not their parts).
 std::size_t JournalPoints(const fs::path& dir, const std::string& prefix = "journal-") {
   std::size_t points = 0;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    for (const std::string& line : LineSet(e.path())) points += line.rfind("{\"i\"", 0) == 0;
+    if (name.rfind(prefix, 0) == 0) points += design::testing::TallyJournal(e.path()).points;
   }
   return points;
 }
@@ -176,24 +171,17 @@ TEST_F(MpiRun, AKilledRankFailsTheJobAndTheResumeRecomputesOnlyMissingPoints) {
     const std::string name = "job" + std::to_string(rank);
     const fs::path out = dir_ / name;
     const std::string log = (dir_ / (name + ".log")).string();
-    const pid_t job = fork();
-    ASSERT_GE(job, 0);
-    if (job == 0) {
-      const std::string cmd =
-          MpiRunPrefix(3, dir_ / "tmp") + Run(study, name, 1) + " > " + log + " 2>&1";
-      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
+    const pid_t job =
+        design::testing::StartCommand(MpiRunPrefix(3, dir_ / "tmp") + Run(study, name, 1), log);
+    ASSERT_GT(job, 0);
     // Kill the rank once a few designs of the map are saved.
     pid_t victim = -1;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (JournalPoints(out, "journal-gain_map") >= 3 &&
-          (victim = FindRank(rank, out.string())) > 0) {
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    design::testing::WaitUntil(
+        [&] {
+          return JournalPoints(out, "journal-gain_map") >= 3 &&
+                 (victim = FindRank(rank, out.string())) > 0;
+        },
+        60);
     ASSERT_GT(victim, 0) << "the rank was not found or no design journalled within 60 s: "
                          << ReadFile(log);
     ASSERT_EQ(kill(victim, SIGKILL), 0);
@@ -214,6 +202,96 @@ TEST_F(MpiRun, AKilledRankFailsTheJobAndTheResumeRecomputesOnlyMissingPoints) {
     std::size_t computed = 0;
     for (const auto& s : j["run"]["schedule"]) computed += s["computed"].get<std::size_t>();
     EXPECT_EQ(computed, total - saved) << "the resume recomputed saved points, or lost some";
+  }
+}
+
+TEST_F(MpiRun, KilledInTheMiddleOfAFullBoxDesignTheResumeComputesOnlyTheMissingBoxPoints) {
+  const std::string study = (dir_ / "map.toml").string();
+  std::ofstream(study) << design::testing::kFullBoxMapStudyText;
+  const Outcome one = Shell(Run(study, "one", 1));
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  // A worker: its box points reach rank 0's journal as they are computed.
+  const fs::path out = dir_ / "job";
+  design::testing::KillInADesignAndResume(
+      MpiRunPrefix(3, dir_ / "tmp") + Run(study, "job", 1), out,
+      [&](pid_t) { return FindRank(1, out.string()); }, dir_ / "one");
+}
+
+// `j` without the keys that time a run (they differ between any two runs).
+nlohmann::json WithoutTimes(nlohmann::json j) {
+  if (j.is_object()) {
+    for (const char* key : {"run", "wall_seconds", "optimise_seconds"}) j.erase(key);
+    for (auto& [key, value] : j.items()) value = WithoutTimes(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) value = WithoutTimes(value);
+  }
+  return j;
+}
+
+// An optimiser's history as a set of lines without their timings.
+std::multiset<std::string> HistoryWithoutTimes(const fs::path& p) {
+  std::multiset<std::string> lines;
+  for (std::string line : LineSet(p)) {
+    const std::size_t at = line.find(",\"seconds\":");
+    if (at != std::string::npos) line.erase(at, line.find_first_of(",}", at + 1) - at);
+    lines.insert(line);
+  }
+  return lines;
+}
+
+// The optimisers under mpirun: the pid_optimization smoke study (COBYLA multistart rounds,
+// full-box verifications, a map) on 3 ranks x 2 threads, the design_optimization smoke study
+// with Ipopt (3 starts, which run concurrently on the ranks where one process runs them one
+// after another) on 3 ranks, and a design_optimization critical-set study (its verifications
+// journalled sweeps of the grid's points) on 3 x 2: the tables, the results but for timings, the
+// journals and the histories (every evaluation of every rank, in rank 0's file) are the one-thread
+// run's. Not history.csv and convergence.csv: their rows are the evaluations in the order they
+// finished (which differs between thread counts in one process too).
+TEST_F(MpiRun, OptimisationsOnThreeRanksGiveTheOneThreadResults) {
+  const std::string ipopt = (dir_ / "ipopt.toml").string();
+  std::ofstream(ipopt) << "include = [\"" << Study("design/smoke.toml") << "\"]\n"
+                       << "[driver]\nalgorithm = \"ipopt\"\nstarts = 3\n";
+  // The critical-set scheme of design_optimization (9 modes, 2 starts, rounds of 8 evaluations):
+  // its full-grid verifications are sweeps over the grid's points.
+  const std::string critical_set = (dir_ / "critical_set.toml").string();
+  std::ofstream(critical_set) << "include = [\"" << Study("design/config1_floquet_pid.toml")
+                              << "\"]\n[ncv]\nmodes = 9\n[driver]\nmax_evaluations = 8\n"
+                              << "scheme = \"critical_set\"\n[driver.critical_set]\n"
+                              << "initial_points = 4\npoints_added = 4\nmax_rounds = 2\n";
+  for (const auto& [study, threads] : std::vector<std::pair<std::string, int>>{
+           {Study("optimize/smoke.toml"), 2}, {ipopt, 1}, {critical_set, 2}}) {
+    SCOPED_TRACE(study);
+    const Outcome one = Shell(Run(study, "one", 1));
+    ASSERT_EQ(one.exit_code, 0) << one.output;
+    const Outcome ranks = Shell(MpiRunPrefix(3, dir_ / "tmp") + Run(study, "ranks", threads));
+    ASSERT_EQ(ranks.exit_code, 0) << ranks.output;
+    const std::set<std::string> files = Files(dir_ / "one");
+    EXPECT_EQ(Files(dir_ / "ranks"), files);
+    for (const std::string& name : files) {
+      const fs::path a = dir_ / "one" / name, b = dir_ / "ranks" / name;
+      if (name == "history.csv" || name == "convergence.csv") continue;
+      if (name.rfind("journal-", 0) == 0) {
+        EXPECT_EQ(LineSet(b), LineSet(a)) << name;
+      } else if (name.rfind("history", 0) == 0) {
+        EXPECT_EQ(HistoryWithoutTimes(b), HistoryWithoutTimes(a)) << name;
+      } else if (name == "results.json") {
+        EXPECT_EQ(WithoutTimes(nlohmann::json::parse(ReadFile(b))).dump(1),
+                  WithoutTimes(nlohmann::json::parse(ReadFile(a))).dump(1));
+      } else {
+        EXPECT_EQ(ReadFile(b), ReadFile(a)) << name;
+      }
+    }
+    // The sweeps (verifications, maps) reached the other ranks.
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(dir_ / "ranks" / "results.json"));
+    std::size_t elsewhere = 0;
+    for (const auto& sweep : j["run"]["schedule"]) {
+      for (std::size_t r = 1; r < sweep["points"].size(); ++r) {
+        elsewhere += sweep["points"][r].get<std::size_t>();
+      }
+    }
+    EXPECT_GT(elsewhere, 0u);
+    fs::remove_all(dir_ / "one");
+    fs::remove_all(dir_ / "ranks");
   }
 }
 

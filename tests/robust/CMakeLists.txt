@@ -12,3 +12,6 @@ design_test(robust_config1_region_long SOURCES config1_region_long_test.cc DEPS 
 design_test(robust_avc_study SOURCES avc_study_test.cc
   DEPS design::study design::robust nlohmann_json::nlohmann_json)
 design_test(robust_damping_floor SOURCES damping_floor_test.cc DEPS design::study design::robust)
+# The sampled PID + MHAVC loop in the time domain, and its estimator and identification.
+design_test(robust_avc_simulation SOURCES avc_simulation_test.cc DEPS design::study design::robust)
+design_test(robust_harmonic_estimation SOURCES harmonic_estimation_test.cc DEPS design::robust)

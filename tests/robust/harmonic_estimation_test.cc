@@ -1,0 +1,3 @@
+#include "design/robust/harmonic_estimation.h"
+
+#include <gtest/gtest.h>

@@ -241,3 +241,79 @@ TEST(AvcSimulation, SteadyHarmonicsEqualTheHarmonicBalance) {
 
 }  // namespace
 }  // namespace design::robust
+
+namespace design::robust {
+namespace {
+
+// The sampled MHAVC with the estimate T̂ = α T_yu and w_eff = 0: for a continuous input
+// Λ = [T̂ᵀT̂]⁻¹T̂ᵀ(T̂ − T_yu) = (1 − 1/α) I on the inputs it moves, ρ = |1 − 1/α|. The input is
+// held over each sample, so the loop the MHAVC acts on is T_yu Z (ZeroOrderHoldMap): Λ = I −
+// Z/α, whose eigenvalues 1 − sinc(φ_k) e^{−iφ_k}/α (φ_k = kΩT_s/2) AnalyzeAvc of
+// WithZeroOrderHold gives. In simulation the distance to that converged input, e_i = U_i − U_c,
+// must shrink (α = 2) or grow (α = 0.4) by ρ per update. At 10 kHz it does to 0.2%; at the
+// thesis's 1 kHz the hold's image at f_s − 2Ω (839.5 Hz) is sampled back onto 2Ω by the
+// estimator (aliasing; no anti-aliasing filter in the loop), which the harmonic map cannot
+// hold, and the rate is within 10%.
+struct RateRun {
+  double predicted{0}, continuous{0}, measured{0};
+  std::vector<double> errors;
+  double final_vibration{0}, pid_vibration{0};
+};
+
+RateRun RunWithScaledEstimate(double alpha, double sample_rate_Hz) {
+  const Case& c = Thesis();
+  const int nh = 2;
+  const HarmonicResponse actual =
+      ComputeHarmonicResponse(c.plant, Feedback(), c.imbalance, Tight(nh));
+  HarmonicResponse estimate = actual;
+  estimate.T_yu = alpha * actual.T_yu;
+  const AvcWeights w{1.0, 0.0};
+  AvcSimulationOptions o = Quiet(7.5);
+  o.sample_rate_Hz = sample_rate_Hz;
+  o.avc = true;
+  o.avc_start_s = 1.0;
+  o.update_period_s = 1.0;
+  o.weights = w;
+  const AvcSteadyState steady =
+      AnalyzeAvc(WithZeroOrderHold(actual, 1 / o.sample_rate_Hz), estimate, w);
+  AvcSimulation sim(MakeSimulatedLoop(c.forced, Feedback(), c.speed), o, estimate.T_yu, nh);
+  AvcSimulationState s = sim.InitialState();
+  s.x = PeriodicOrbitStart(sim.loop());
+  AdvanceAvcSimulation(sim, &s);
+  RateRun r;
+  r.predicted = steady.spectral_radius;
+  r.continuous = AnalyzeAvc(actual, estimate, w).spectral_radius;
+  for (const AvcUpdateRecord& u : s.updates) r.errors.push_back((u.next - steady.U_c).norm());
+  // The asymptotic rate: over the last three updates (the first ones mix the eigenvalues).
+  const std::size_t n = r.errors.size();
+  r.measured = std::pow(r.errors[n - 1] / r.errors[n - 4], 1.0 / 3);
+  const int na = actual.num_axes;
+  const Eigen::Index tail = actual.Y_d.size() - na;
+  r.final_vibration = s.updates.back().measured.tail(tail).norm();
+  r.pid_vibration = actual.Y_d.tail(tail).norm();
+  return r;
+}
+
+TEST(AvcSimulation, ConvergesAndDivergesAtThePredictedRate) {
+  for (double fs : {10000.0, 1000.0}) {
+    for (double alpha : {2.0, 0.4}) {
+      const RateRun r = RunWithScaledEstimate(alpha, fs);
+      std::cout << "[ achieved ] f_s = " << fs << " Hz, alpha = " << alpha
+                << ": rho(Lambda) with the hold " << r.predicted << " (continuous " << r.continuous
+                << "), simulated rate per update " << r.measured << ", |U_i - U_c|:";
+      for (double e : r.errors) std::cout << " " << e;
+      std::cout << "; |Y| last window / PID " << r.final_vibration / r.pid_vibration << "\n";
+      EXPECT_NEAR(r.continuous, std::abs(1 - 1 / alpha), 1e-9);
+      EXPECT_NEAR(r.measured, r.predicted, (fs > 5000 ? 0.02 : 0.1) * r.predicted);
+      if (alpha > 1) {
+        EXPECT_LT(r.errors.back(), 0.05 * r.errors.front());
+        EXPECT_LT(r.final_vibration, 0.1 * r.pid_vibration);
+      } else {
+        EXPECT_GT(r.errors.back(), 5 * r.errors.front());
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace design::robust

@@ -125,6 +125,40 @@ Eigen::VectorXd PeriodicOrbitStart(const SimulatedLoop& loop, int balance_harmon
   return harmonic::EvaluateSeries(x, loop.reference_speed_rad_s, 0.0);
 }
 
+Eigen::MatrixXd ZeroOrderHoldMap(int num_axes, int num_harmonics, double speed_rad_s,
+                                 double sample_period_s) {
+  DESIGN_THROW_UNLESS(num_axes >= 1 && num_harmonics >= 0 && sample_period_s > 0,
+                      "zero-order hold map: needs axes >= 1, harmonics >= 0, T_s > 0");
+  const int na = num_axes;
+  Eigen::MatrixXd z =
+      Eigen::MatrixXd::Identity((2 * num_harmonics + 1) * na, (2 * num_harmonics + 1) * na);
+  for (int k = 1; k <= num_harmonics; ++k) {
+    const double phi = 0.5 * k * speed_rad_s * sample_period_s;
+    const double droop = std::sin(phi) / phi;
+    // Phasor P = u_c − i u_s times droop·e^{−iφ} = a + ib: u_c' = a u_c + b u_s,
+    // u_s' = a u_s − b u_c.
+    const double a = droop * std::cos(phi), b = -droop * std::sin(phi);
+    const int sr = (2 * k - 1) * na, cr = 2 * k * na;
+    for (int j = 0; j < na; ++j) {
+      z(sr + j, sr + j) = a;
+      z(sr + j, cr + j) = -b;
+      z(cr + j, sr + j) = b;
+      z(cr + j, cr + j) = a;
+    }
+  }
+  return z;
+}
+
+HarmonicResponse WithZeroOrderHold(const HarmonicResponse& response, double sample_period_s) {
+  HarmonicResponse out = response;
+  if (response.T_yu.size() == 0) return out;
+  const Eigen::MatrixXd z = ZeroOrderHoldMap(response.num_axes, response.num_harmonics,
+                                             response.point.speed_rad_s, sample_period_s);
+  out.T_yu = response.T_yu * z;
+  out.T_iu = response.T_iu * z;
+  return out;
+}
+
 namespace {
 
 constexpr double kTwoPi = 2 * kPi;

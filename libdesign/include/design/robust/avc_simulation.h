@@ -134,6 +134,22 @@ SimulatedLoop MakeRunUpLoop(const NcvAmbDriveline& driveline, const control::Amb
 /// the feedback had run long before t = 0. Throws InputError if the balance is singular.
 Eigen::VectorXd PeriodicOrbitStart(const SimulatedLoop& loop, int balance_harmonics = 24);
 
+/// The zero-order hold of the synthesised MHAVC input as a map on stacked harmonics (Eq. 4.18
+/// order, n_a axes, harmonics 0..n_h): a sampled sinusoid of frequency kΩ held over T_s has,
+/// at kΩ, the phasor of the sinusoid times z_k = sinc(φ_k) e^{−iφ_k}, φ_k = kΩT_s/2 (the hold's
+/// half-sample delay and its droop; its images at m f_s ± kΩ are other frequencies). In the
+/// sine/cosine stacking harmonic k's block acting on (u_sk; u_ck) is [a −b; b a] with
+/// a = sinc φ_k cos φ_k, b = −sinc φ_k sin φ_k, and the mean passes unchanged. The
+/// quasi-steady analysis of a sampled MHAVC takes T_yu Z and T_iu Z where it took T_yu, T_iu:
+/// at 1 kHz and 4815 RPM the hold turns the 2Ω input by 29°, which moves the converged input
+/// and the convergence rate (the converged vibration with w_eff = 0 is still cancelled).
+Eigen::MatrixXd ZeroOrderHoldMap(int num_axes, int num_harmonics, double speed_rad_s,
+                                 double sample_period_s);
+
+/// `response` with T_yu, T_iu replaced by T_yu Z, T_iu Z (ZeroOrderHoldMap at its speed and
+/// T_s): the loop as the sampled MHAVC sees it.
+HarmonicResponse WithZeroOrderHold(const HarmonicResponse& response, double sample_period_s);
+
 /// One MHAVC update.
 struct AvcUpdateRecord {
   double time_s{0.0};        ///< when U_{i+1} was applied

@@ -5,6 +5,6 @@
 design_library(robust INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
   SOURCES two_segment_driveline.cc amb_sites.cc ncv_amb_driveline.cc robust_stability.cc
           amb_imbalance.cc harmonic_response.cc avc_box.cc harmonic_estimation.cc
-          avc_simulation.cc
+          avc_simulation.cc avc_simulation_case.cc
   PUBLIC_DEPS design_core design_coupling design_floquet design_harmonic design_model
               design_control design_analysis design_section design_parallel Eigen3::Eigen)

@@ -229,6 +229,11 @@ AvcSimulation::AvcSimulation(SimulatedLoop loop, const AvcSimulationOptions& opt
                           loop_.forcing.rows() == m.n,
                       "simulation: the loop's ports do not match its state");
   const int size = (2 * num_harmonics_ + 1) * m.na;
+  for (const Eigen::VectorXd& u : options_.prescribed_inputs)
+    DESIGN_THROW_UNLESS(u.size() == size, "simulation: a prescribed input must have " +
+                                              std::to_string(size) + " entries");
+  if (!options_.prescribed_inputs.empty() && estimate_.size() == 0)
+    estimate_ = Eigen::MatrixXd::Zero(size, size);
   DESIGN_THROW_UNLESS(!options_.avc || (estimate_.rows() == size && estimate_.cols() == size),
                       "simulation: the estimate T-hat must be " + std::to_string(size) +
                           " square for n_h = " + std::to_string(num_harmonics_));
@@ -573,7 +578,12 @@ bool AdvanceAvcSimulation(const AvcSimulation& sim, AvcSimulationState* state, l
       r.time_s = t;
       r.input = state->U;
       r.measured = estimator.Estimate();
-      r.next = AvcUpdate(sim.estimate_, o.weights, state->U, r.measured);
+      const std::size_t i = static_cast<std::size_t>(state->updates_done);
+      if (o.prescribed_inputs.empty()) {
+        r.next = AvcUpdate(sim.estimate_, o.weights, state->U, r.measured);
+      } else {
+        r.next = o.prescribed_inputs[std::min(i, o.prescribed_inputs.size() - 1)];
+      }
       state->U = r.next;
       state->updates.push_back(std::move(r));
       ++state->updates_done;

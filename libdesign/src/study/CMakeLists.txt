@@ -23,6 +23,7 @@ design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
           kinds/amb_ncv_robust_study.cc
           kinds/pid_optimization_study.cc kinds/ncv_amb_input.cc
           kinds/design_optimization_study.cc kinds/avc_study.cc kinds/hinf_study.cc
+          kinds/avc_simulation_study.cc
           kinds/config2_hinf_study.cc
           ${DESIGN_STUDY_KIND_SOURCES}
   PUBLIC_DEPS design_core design_parallel design_model design_control design_robust design_parametric nlohmann_json::nlohmann_json

@@ -14,6 +14,7 @@ StudyRegistry BuiltinStudies() {
   registry.Add(MakePidOptimizationStudyKind());
   registry.Add(MakeDesignOptimizationStudyKind());
   registry.Add(MakeAvcStudyKind());
+  registry.Add(MakeAvcSimulationStudyKind());
   registry.Add(MakeHinfStudyKind());
   registry.Add(MakeConfig2HinfStudyKind());
   return registry;

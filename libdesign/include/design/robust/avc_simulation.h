@@ -90,6 +90,10 @@ struct AvcSimulationOptions {
   /// revolutions that fit in half the update period (the rest is the decay time of Fig. 7.16).
   int estimator_revolutions{0};
   AvcWeights weights{};  ///< W = w_perf I, R = w_eff I [-, m²/A²]
+  /// Identification experiments (Eq. 7.16): when not empty, update i applies
+  /// prescribed_inputs[i] (stacked as U) instead of the update law, and holds the last one
+  /// after the list; the update records keep each U_i with its estimated Ŷ_i.
+  std::vector<Eigen::VectorXd> prescribed_inputs{};
   // Disturbances and limits.
   double noise_std_m{0.0};         ///< σ_e of the sampled measurement noise [m], ≥ 0
   std::uint64_t seed{1};           ///< of the noise generator (mt19937_64)

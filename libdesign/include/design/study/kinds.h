@@ -35,6 +35,9 @@ std::unique_ptr<StudyKind> MakeDesignOptimizationStudyKind();
 /// `kind = "avc"`: Configuration I under PID + MHAVC: convergence per operating point, robust
 /// convergence and converged levels per effort weight (harmonic balance).
 std::unique_ptr<StudyKind> MakeAvcStudyKind();
+/// `kind = "avc_simulation"`: Configuration I under PID + sampled MHAVC in the time domain
+/// (design/robust/avc_simulation_case.h): histories, orbits, harmonics, against the prediction.
+std::unique_ptr<StudyKind> MakeAvcSimulationStudyKind();
 /// `kind = "hinf"`: H∞ synthesis of a user's generalised plant (design/hinf/synthesis.h): γ,
 /// the controller, the closed-loop norm checked two ways, the closed loop's singular values.
 std::unique_ptr<StudyKind> MakeHinfStudyKind();

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <random>
 #include <cmath>
 
 #include "design/core/error.h"
@@ -313,6 +314,135 @@ TEST(AvcSimulation, ConvergesAndDivergesAtThePredictedRate) {
       }
     }
   }
+}
+
+}  // namespace
+}  // namespace design::robust
+
+namespace design::robust {
+namespace {
+
+// Eq. 7.16 as the rig does it: random harmonic inputs injected into the levitated standstill
+// loop (no gyroscopic terms, harmonics at 4815 RPM), the responses estimated by the sampled
+// estimator, T̂ by batch least squares — against the harmonic balance's T_yu of the same loop
+// (with the zero-order hold, WithZeroOrderHold).
+TEST(AvcSimulation, BatchIdentificationRecoversTheStandstillTransferMatrix) {
+  const double speed = 4815 * units::kRpmToRadPerS;
+  DrivelineOperatingPoint p;
+  DrivelinePeriodicPlant plant = Driveline().Plant(p, Driveline().Kinematics(p));
+  plant.point.speed_rad_s = speed;  // the harmonics of the running speed
+  const int nh = 1;
+  const HarmonicResponse hb = ComputeHarmonicResponse(plant, Feedback(), {}, Tight(nh));
+  ASSERT_TRUE(hb.status.ok);
+  const int na = hb.num_axes, size = (2 * nh + 1) * na;
+  AvcSimulationOptions o = Quiet(16.2);
+  o.avc = true;
+  o.avc_start_s = 0.5;
+  o.update_period_s = 0.5;
+  o.estimator_revolutions = 20;
+  o.sample_rate_Hz = 10000;  // the rig's rate: the hold's image at f_s - Ω is far out
+  std::mt19937_64 engine(11);
+  std::normal_distribution<double> normal(0.0, 0.5);
+  for (int i = 0; i < 40; ++i) {
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(size);
+    for (int k = na; k < size; ++k) u(k) = normal(engine);  // harmonic 1 only: the PID
+    o.prescribed_inputs.push_back(u);                       // integrator zeroes the mean
+  }
+  AvcSimulation sim(MakeSimulatedLoop(MakeForcedLoop(plant, Feedback(), {}, false), Feedback(),
+                                      speed),
+                    o, Eigen::MatrixXd(), nh);
+  AvcSimulationState s = sim.InitialState();
+  AdvanceAvcSimulation(sim, &s);
+  const int p_exp = static_cast<int>(s.updates.size());
+  ASSERT_GE(p_exp, 30);
+  Eigen::MatrixXd uu(2 * na, p_exp), yy(2 * na, p_exp);
+  for (int i = 0; i < p_exp; ++i) {
+    uu.col(i) = s.updates[i].input.tail(2 * na);
+    yy.col(i) = s.updates[i].measured.tail(2 * na);
+  }
+  Eigen::VectorXd offset;
+  const Eigen::MatrixXd th = IdentifyTransferMatrixWithOffset(uu, yy, &offset);
+  const Eigen::MatrixXd ref =
+      WithZeroOrderHold(hb, 1 / o.sample_rate_Hz).T_yu.bottomRightCorner(2 * na, 2 * na);
+  const double err = (th - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
+  const double without_hold =
+      (th - hb.T_yu.bottomRightCorner(2 * na, 2 * na)).cwiseAbs().maxCoeff() /
+      ref.cwiseAbs().maxCoeff();
+  std::cout << "[ achieved ] " << p_exp << " experiments, " << sim.steps_per_sample()
+            << " steps/sample: max |T_hat - T_yu Z| / max = " << err
+            << " (against T_yu without the hold: " << without_hold << ")\n";
+  EXPECT_LT(err, 1e-3);
+}
+
+}  // namespace
+}  // namespace design::robust
+
+namespace design::robust {
+namespace {
+
+TEST(AvcSimulation, ContactForceIsTheOneSidedSpringWithCoulombFriction) {
+  const Case& c = Thesis();
+  AvcSimulationOptions o = Quiet(0.1);
+  o.contact.enabled = true;
+  o.contact.stiffness_N_m = 2e7;
+  o.contact.damping_N_s_m = 100;
+  o.contact.friction_coefficient = 0.2;
+  o.contact.journal_radius_m = 0.05;
+  o.contact.slip_velocity_m_s = 1e-3;
+  AvcSimulation sim(MakeSimulatedLoop(c.forced, Feedback(), c.speed), o, Eigen::MatrixXd(), 1);
+  const double gap = sim.loop().ambs[0].amb.backup_gap_m;
+  // Inside the gap: nothing.
+  EXPECT_EQ(sim.ContactForce(0, {0.5 * gap, 0.0}, {1, 1}, c.speed).norm(), 0.0);
+  // At 30 deg, 10 um deep, moving outwards at 1 mm/s, spinning at Ω: normal k δ + c ṙ inwards,
+  // friction μ F_n against the surface's motion (−t̂ for positive spin, slip Ω R ≫ v_ε).
+  const double a = units::kPi / 6, depth = 10e-6;
+  const Eigen::Vector2d n(std::cos(a), std::sin(a)), t(-std::sin(a), std::cos(a));
+  const Eigen::Vector2d f = sim.ContactForce(0, (gap + depth) * n, 1e-3 * n, c.speed);
+  const double fn = 2e7 * depth + 100 * 1e-3;
+  const Eigen::Vector2d ref = -fn * n - 0.2 * fn * t;
+  EXPECT_LT((f - ref).norm(), 1e-9 * ref.norm()) << f.transpose() << " vs " << ref.transpose();
+}
+
+TEST(AvcSimulation, FourthOrderInTheStep) {
+  const Case& c = Thesis();
+  auto run = [&](int steps) {
+    AvcSimulationOptions o = Quiet(0.02);
+    o.steps_per_sample = steps;
+    AvcSimulation sim(MakeSimulatedLoop(c.forced, Feedback(), c.speed), o, Eigen::MatrixXd(), 1);
+    AvcSimulationState s = sim.InitialState();
+    AdvanceAvcSimulation(sim, &s);
+    return s.x;
+  };
+  const Eigen::VectorXd a = run(4), b = run(8), ref = run(64);
+  const double ea = (a - ref).cwiseAbs().maxCoeff(), eb = (b - ref).cwiseAbs().maxCoeff();
+  std::cout << "[ achieved ] error at 4 and 8 steps per sample: " << ea << ", " << eb
+            << " (ratio " << ea / eb << ", 16 for order 4)\n";
+  EXPECT_GT(ea / eb, 11.0);
+  EXPECT_LT(ea / eb, 22.0);
+}
+
+TEST(AvcSimulation, ACheckpointResumesBitForBit) {
+  const Case& c = Thesis();
+  const HarmonicResponse hb = ComputeHarmonicResponse(c.plant, Feedback(), c.imbalance, Tight(1));
+  AvcSimulationOptions o = Quiet(1.3);
+  o.avc = true;
+  o.avc_start_s = 0.4;
+  o.update_period_s = 0.3;
+  o.weights = {1.0, 1e-11};
+  o.noise_std_m = 1e-7;
+  AvcSimulation sim(MakeSimulatedLoop(c.forced, Feedback(), c.speed), o, hb.T_yu, 1);
+  AvcSimulationState whole = sim.InitialState();
+  AdvanceAvcSimulation(sim, &whole);
+  AvcSimulationState part = sim.InitialState();
+  EXPECT_FALSE(AdvanceAvcSimulation(sim, &part, 777));  // stops mid-window
+  const std::string bytes = SerializeAvcSimulationState(part);
+  AvcSimulationState resumed = DeserializeAvcSimulationState(bytes);
+  EXPECT_TRUE(AdvanceAvcSimulation(sim, &resumed));
+  EXPECT_EQ(resumed.x, whole.x);
+  ASSERT_EQ(resumed.updates.size(), whole.updates.size());
+  EXPECT_EQ(resumed.updates.back().next, whole.updates.back().next);
+  EXPECT_EQ(resumed.history.time_s.size(), whole.history.time_s.size());
+  EXPECT_THROW(DeserializeAvcSimulationState(bytes.substr(0, bytes.size() / 2)), InputError);
 }
 
 }  // namespace

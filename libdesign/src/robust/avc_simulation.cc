@@ -209,11 +209,22 @@ AvcSimulation::AvcSimulation(AvcSimulation&&) noexcept = default;
 
 AvcSimulation::AvcSimulation(SimulatedLoop loop, const AvcSimulationOptions& options,
                              Eigen::MatrixXd estimate_T_yu, int num_harmonics)
+    : AvcSimulation(std::move(loop), options, {0.0}, {std::move(estimate_T_yu)}, num_harmonics) {}
+
+AvcSimulation::AvcSimulation(SimulatedLoop loop, const AvcSimulationOptions& options,
+                             std::vector<double> estimate_speeds_rad_s,
+                             std::vector<Eigen::MatrixXd> estimates, int num_harmonics)
     : loop_(std::move(loop)),
       options_(options),
-      estimate_(std::move(estimate_T_yu)),
+      estimate_speeds_(std::move(estimate_speeds_rad_s)),
+      estimates_(std::move(estimates)),
       num_harmonics_(num_harmonics),
       impl_(std::make_unique<Impl>()) {
+  DESIGN_THROW_UNLESS(!estimates_.empty() && estimates_.size() == estimate_speeds_.size(),
+                      "simulation: one speed per estimate, and at least one estimate");
+  for (std::size_t k = 1; k < estimate_speeds_.size(); ++k)
+    DESIGN_THROW_UNLESS(estimate_speeds_[k] > estimate_speeds_[k - 1],
+                        "simulation: the estimate speeds must increase");
   std::string why;
   DESIGN_THROW_UNLESS(options_.IsValid(&why), "simulation options: " + why);
   DESIGN_THROW_UNLESS(loop_.system.IsValid(&why), "simulation loop: " + why);
@@ -232,11 +243,12 @@ AvcSimulation::AvcSimulation(SimulatedLoop loop, const AvcSimulationOptions& opt
   for (const Eigen::VectorXd& u : options_.prescribed_inputs)
     DESIGN_THROW_UNLESS(u.size() == size, "simulation: a prescribed input must have " +
                                               std::to_string(size) + " entries");
-  if (!options_.prescribed_inputs.empty() && estimate_.size() == 0)
-    estimate_ = Eigen::MatrixXd::Zero(size, size);
-  DESIGN_THROW_UNLESS(!options_.avc || (estimate_.rows() == size && estimate_.cols() == size),
-                      "simulation: the estimate T-hat must be " + std::to_string(size) +
-                          " square for n_h = " + std::to_string(num_harmonics_));
+  for (Eigen::MatrixXd& e : estimates_) {
+    if (!options_.prescribed_inputs.empty() && e.size() == 0) e = Eigen::MatrixXd::Zero(size, size);
+    DESIGN_THROW_UNLESS(!options_.avc || (e.rows() == size && e.cols() == size),
+                        "simulation: the estimate T-hat must be " + std::to_string(size) +
+                            " square for n_h = " + std::to_string(num_harmonics_));
+  }
   const bool schedule = !options_.speed_schedule.empty();
   const bool periodic =
       !loop_.system.A.IsConstant() || (loop_.system.E && !loop_.system.E->IsConstant());
@@ -580,7 +592,12 @@ bool AdvanceAvcSimulation(const AvcSimulation& sim, AvcSimulationState* state, l
       r.measured = estimator.Estimate();
       const std::size_t i = static_cast<std::size_t>(state->updates_done);
       if (o.prescribed_inputs.empty()) {
-        r.next = AvcUpdate(sim.estimate_, o.weights, state->U, r.measured);
+        std::size_t nearest = 0;
+        for (std::size_t e = 1; e < sim.estimate_speeds_.size(); ++e)
+          if (std::abs(sim.estimate_speeds_[e] - speed) <
+              std::abs(sim.estimate_speeds_[nearest] - speed))
+            nearest = e;
+        r.next = AvcUpdate(sim.estimates_[nearest], o.weights, state->U, r.measured);
       } else {
         r.next = o.prescribed_inputs[std::min(i, o.prescribed_inputs.size() - 1)];
       }

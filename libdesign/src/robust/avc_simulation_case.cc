@@ -15,6 +15,7 @@ bool AvcSimulationCase::IsValid(std::string* error) const {
   if (!(std::isfinite(point.speed_rad_s) && point.speed_rad_s > 0))
     return fail("point.speed_rad_s must be > 0");
   if (num_harmonics < 1) return fail("num_harmonics must be >= 1");
+  if (estimate_speeds < 2) return fail("estimate_speeds must be >= 2");
   if (!imbalance.IsValid(error)) return false;
   if (!simulation.IsValid(error)) return false;
   if (!simulation.speed_schedule.empty() &&
@@ -51,12 +52,13 @@ PreparedAvcSimulation PrepareAvcSimulation(const NcvAmbDriveline& driveline,
   one.torques_N_m = {0.0};
   one.misalignments_rad = {0.0};
   one.temperature_deviations_K = {c.point.temperature_deviation_K};
-  out.estimate = EstimateResponses(driveline, feedback, excitation, one, bo).front();
-  DESIGN_THROW_UNLESS(!c.simulation.avc || out.estimate.status.ok,
-                      "AVC simulation: the loop the estimate comes from has no steady state: " +
-                          out.estimate.status.message);
-
   const bool run_up = !c.simulation.speed_schedule.empty();
+  if (!run_up) {
+    out.estimate = EstimateResponses(driveline, feedback, excitation, one, bo).front();
+    DESIGN_THROW_UNLESS(!c.simulation.avc || out.estimate.status.ok,
+                        "AVC simulation: the loop the estimate comes from has no steady state: " +
+                            out.estimate.status.message);
+  }
   SimulatedLoop loop;
   if (run_up) {
     loop = MakeRunUpLoop(driveline, feedback, force, speed);
@@ -74,6 +76,31 @@ PreparedAvcSimulation PrepareAvcSimulation(const NcvAmbDriveline& driveline,
   }
   out.initial_state =
       c.start_on_orbit ? PeriodicOrbitStart(loop) : Eigen::VectorXd::Zero(loop.system.num_states());
+  if (run_up && c.simulation.avc) {
+    // T̂ scheduled over the run-up's speeds, as the avc study takes it at each.
+    double lo = c.simulation.speed_schedule.front().speed_rad_s, hi = lo;
+    for (const SpeedPoint& sp : c.simulation.speed_schedule) {
+      lo = std::min(lo, sp.speed_rad_s);
+      hi = std::max(hi, sp.speed_rad_s);
+    }
+    OperatingBox box = one;
+    box.speeds_rad_s.clear();
+    const int n = hi > lo ? c.estimate_speeds : 1;
+    for (int k = 0; k < n; ++k)
+      box.speeds_rad_s.push_back(n > 1 ? lo + (hi - lo) * k / (n - 1) : lo);
+    const std::vector<HarmonicResponse> r =
+        EstimateResponses(driveline, feedback, excitation, box, bo);
+    std::vector<Eigen::MatrixXd> t;
+    for (const HarmonicResponse& e : r) {
+      DESIGN_THROW_UNLESS(e.status.ok, "AVC simulation: no estimate at " +
+                                           std::to_string(e.point.speed_rad_s) +
+                                           " rad/s: " + e.status.message);
+      t.push_back(e.T_yu);
+    }
+    out.simulation.emplace(std::move(loop), c.simulation, box.speeds_rad_s, std::move(t),
+                           c.num_harmonics);
+    return out;
+  }
   out.simulation.emplace(std::move(loop), c.simulation,
                          c.simulation.avc ? out.estimate.T_yu : Eigen::MatrixXd(), c.num_harmonics);
   return out;

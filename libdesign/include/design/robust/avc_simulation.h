@@ -215,6 +215,11 @@ class AvcSimulation {
   /// periodic terms or no dA/dΩ, or an estimate that is not (2 n_h + 1) n_a square.
   AvcSimulation(SimulatedLoop loop, const AvcSimulationOptions& options,
                 Eigen::MatrixXd estimate_T_yu, int num_harmonics);
+  /// With estimates T̂ scheduled by speed (for a run-up): each update uses the estimate whose
+  /// speed is nearest to Ω at the update (`estimate_speeds_rad_s` ascending, one per estimate).
+  AvcSimulation(SimulatedLoop loop, const AvcSimulationOptions& options,
+                std::vector<double> estimate_speeds_rad_s, std::vector<Eigen::MatrixXd> estimates,
+                int num_harmonics);
   ~AvcSimulation();
   AvcSimulation(AvcSimulation&&) noexcept;
 
@@ -252,7 +257,8 @@ class AvcSimulation {
                                    const std::function<bool(const AvcSimulationState&)>&);
   SimulatedLoop loop_;
   AvcSimulationOptions options_;
-  Eigen::MatrixXd estimate_;
+  std::vector<double> estimate_speeds_;
+  std::vector<Eigen::MatrixXd> estimates_;
   int num_harmonics_{0};
   int steps_{1};
   double rate_{0.0};

@@ -33,6 +33,9 @@ struct AvcSimulationCase {
   /// Start on the periodic orbit of the PID loop (PeriodicOrbitStart) instead of at rest.
   bool start_on_orbit{false};
   HarmonicResponseOptions harmonic{};  ///< of the prediction and of T̂ (n_h overwritten)
+  /// A run-up's T̂ is scheduled: the estimate at this many speeds evenly over the schedule's
+  /// range, the nearest used at each update (≥ 2).
+  int estimate_speeds{16};
   bool IsValid(std::string* error) const;
 };
 

@@ -17,13 +17,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <random>
 #include <cmath>
+#include <random>
 
 #include "design/core/error.h"
 #include "design/core/units.h"
 #include "design/harmonic/harmonic_balance.h"
 #include "design/robust/amb_imbalance.h"
+#include "design/robust/avc_simulation_case.h"
 #include "design/study/configuration_one.h"
 
 namespace design::robust {
@@ -348,9 +349,9 @@ TEST(AvcSimulation, BatchIdentificationRecoversTheStandstillTransferMatrix) {
     for (int k = na; k < size; ++k) u(k) = normal(engine);  // harmonic 1 only: the PID
     o.prescribed_inputs.push_back(u);                       // integrator zeroes the mean
   }
-  AvcSimulation sim(MakeSimulatedLoop(MakeForcedLoop(plant, Feedback(), {}, false), Feedback(),
-                                      speed),
-                    o, Eigen::MatrixXd(), nh);
+  AvcSimulation sim(
+      MakeSimulatedLoop(MakeForcedLoop(plant, Feedback(), {}, false), Feedback(), speed), o,
+      Eigen::MatrixXd(), nh);
   AvcSimulationState s = sim.InitialState();
   AdvanceAvcSimulation(sim, &s);
   const int p_exp = static_cast<int>(s.updates.size());
@@ -415,8 +416,8 @@ TEST(AvcSimulation, FourthOrderInTheStep) {
   };
   const Eigen::VectorXd a = run(4), b = run(8), ref = run(64);
   const double ea = (a - ref).cwiseAbs().maxCoeff(), eb = (b - ref).cwiseAbs().maxCoeff();
-  std::cout << "[ achieved ] error at 4 and 8 steps per sample: " << ea << ", " << eb
-            << " (ratio " << ea / eb << ", 16 for order 4)\n";
+  std::cout << "[ achieved ] error at 4 and 8 steps per sample: " << ea << ", " << eb << " (ratio "
+            << ea / eb << ", 16 for order 4)\n";
   EXPECT_GT(ea / eb, 11.0);
   EXPECT_LT(ea / eb, 22.0);
 }
@@ -443,6 +444,54 @@ TEST(AvcSimulation, ACheckpointResumesBitForBit) {
   EXPECT_EQ(resumed.updates.back().next, whole.updates.back().next);
   EXPECT_EQ(resumed.history.time_s.size(), whole.history.time_s.size());
   EXPECT_THROW(DeserializeAvcSimulationState(bytes.substr(0, bytes.size() / 2)), InputError);
+}
+
+}  // namespace
+}  // namespace design::robust
+
+namespace design::robust {
+namespace {
+
+// The case as the avc_simulation study builds it (PrepareAvcSimulation: T̂ of the standstill
+// plant at the running speed, w_eff = 10 µm²/A², n_h = 2) at the Figs. 4.18-4.21 point: the
+// last window's harmonics equal the harmonic-balance prediction Y_c of Eq. 4.32 with the hold
+// in T_yu, and the last input U_c. The 10 kHz case agrees to the estimator's leakage; at 1 kHz
+// the hold's aliased image (see above) adds a few per cent.
+TEST(AvcSimulation, ConvergedHarmonicsEqualTheHarmonicBalancePrediction) {
+  for (double fs : {10000.0, 1000.0}) {
+    AvcSimulationCase c;
+    c.point = Thesis().plant.point;
+    c.num_harmonics = 2;
+    c.start_on_orbit = true;
+    c.simulation = Quiet(9.5);
+    c.simulation.sample_rate_Hz = fs;
+    c.simulation.avc = true;
+    c.simulation.avc_start_s = 1.0;
+    c.simulation.update_period_s = 1.0;
+    c.simulation.weights = {1.0, 1e-11};
+    const PreparedAvcSimulation p = PrepareAvcSimulation(Driveline(), Feedback(), c);
+    ASSERT_TRUE(p.predicted.has_value());
+    AvcSimulationState s = p.simulation->InitialState();
+    s.x = p.initial_state;
+    AdvanceAvcSimulation(*p.simulation, &s);
+    const int na = p.actual.num_axes;
+    const Eigen::Index tail = p.actual.Y_d.size() - na;
+    const AvcUpdateRecord& last = s.updates.back();
+    const double y_err =
+        (last.measured - p.predicted->Y_c).tail(tail).norm() / p.actual.Y_d.tail(tail).norm();
+    const double u_err = (last.input - p.predicted->U_c).norm() / p.predicted->U_c.norm();
+    const double u_cont =
+        (last.input - p.predicted_continuous->U_c).norm() / p.predicted_continuous->U_c.norm();
+    std::cout << "[ achieved ] f_s = " << fs << " Hz: rho " << p.predicted->spectral_radius
+              << " (continuous " << p.predicted_continuous->spectral_radius
+              << "); |Y_sim - Y_c| / |Y_d| = " << y_err << ", |Y_c| / |Y_d| = "
+              << p.predicted->Y_c.tail(tail).norm() / p.actual.Y_d.tail(tail).norm()
+              << "; |U_sim - U_c| / |U_c| = " << u_err << " (against the continuous U_c: " << u_cont
+              << ")\n";
+    ASSERT_TRUE(p.predicted->converges);
+    EXPECT_LT(y_err, fs > 5000 ? 1e-4 : 5e-3);
+    EXPECT_LT(u_err, fs > 5000 ? 1e-4 : 0.02);
+  }
 }
 
 }  // namespace

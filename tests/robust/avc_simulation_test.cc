@@ -496,3 +496,50 @@ TEST(AvcSimulation, ConvergedHarmonicsEqualTheHarmonicBalancePrediction) {
 
 }  // namespace
 }  // namespace design::robust
+
+namespace design::robust {
+namespace {
+
+// A slow run-up (aligned, untorqued: the loop affine in Ω, the imbalance force ∝ Ω²) passes
+// through the steady synchronous responses: the per-revolution peak displacement at a speed of
+// the ramp equals the harmonic balance's steady peak at that speed (a loop rebuilt there, not
+// the run-up loop's affine extrapolation), to the lag of a ramp of 150 RPM/s.
+TEST(AvcSimulation, SlowRunUpPassesThroughTheSteadyResponses) {
+  const double ref = 3000 * units::kRpmToRadPerS;
+  const Eigen::VectorXcd imb =
+      ModalSynchronousForce(Driveline(), ReferenceExcitation(Driveline().fe_model(), {}), ref);
+  AvcSimulationOptions o = Quiet(3.0);
+  o.speed_schedule = {{0.0, 2800 * units::kRpmToRadPerS},
+                      {0.6, 2800 * units::kRpmToRadPerS},
+                      {2.6, 3100 * units::kRpmToRadPerS}};
+  AvcSimulation sim(MakeRunUpLoop(Driveline(), Feedback(), imb, ref), o, Eigen::MatrixXd(), 1);
+  AvcSimulationState s = sim.InitialState();
+  AdvanceAvcSimulation(sim, &s);
+  for (double rpm : {2800.0, 2950.0, 3100.0}) {
+    const double w = rpm * units::kRpmToRadPerS;
+    DrivelineOperatingPoint p;
+    p.speed_rad_s = w;
+    const HarmonicResponse hb = ComputeHarmonicResponse(
+        Driveline().Plant(p, Driveline().Kinematics(p)), Feedback(),
+        ModalSynchronousForce(Driveline(), ReferenceExcitation(Driveline().fe_model(), {}), w),
+        Tight(1));
+    ASSERT_TRUE(hb.status.ok);
+    const Eigen::VectorXd peak = Levels(hb.Y_d, hb.num_axes, 1).peak;
+    // The revolution that ends nearest this speed (after the start-up transient).
+    const RevolutionSummary* best = nullptr;
+    for (const RevolutionSummary& r : s.revolutions)
+      if (r.end_time_s > 0.5 &&
+          (!best || std::abs(r.speed_rad_s - w) < std::abs(best->speed_rad_s - w)))
+        best = &r;
+    ASSERT_NE(best, nullptr);
+    const double err =
+        (best->peak_displacement_m - peak).cwiseAbs().maxCoeff() / peak.cwiseAbs().maxCoeff();
+    std::cout << "[ achieved ] " << rpm << " RPM (revolution ending at "
+              << best->speed_rad_s / units::kRpmToRadPerS << " RPM): max |peak_sim - peak_HB| / "
+              << "max = " << err << "\n";
+    EXPECT_LT(err, 0.01);  // the peak of 1 kHz samples is short of the true one by ~0.3%
+  }
+}
+
+}  // namespace
+}  // namespace design::robust

@@ -15,3 +15,5 @@ design_test(robust_damping_floor SOURCES damping_floor_test.cc DEPS design::stud
 # The sampled PID + MHAVC loop in the time domain, and its estimator and identification.
 design_test(robust_avc_simulation SOURCES avc_simulation_test.cc DEPS design::study design::robust)
 design_test(robust_harmonic_estimation SOURCES harmonic_estimation_test.cc DEPS design::robust)
+design_test(robust_avc_simulation_study SOURCES avc_simulation_study_test.cc
+  DEPS design::study design::robust nlohmann_json::nlohmann_json)

@@ -450,6 +450,14 @@ void CheckOutputFolder(const std::string& dir, const std::string& study_hash, bo
                          " exists: run with --resume to continue it, or choose another --out");
       }
       ours = true;
+    } else if (e.path().extension() == ".checkpoint") {
+      // A time simulation's checkpoint (design/robust/avc_simulation.h); the kind checks its
+      // study hash when it reads it.
+      if (!resume) {
+        throw InputError(path +
+                         " exists: run with --resume to continue it, or choose another --out");
+      }
+      ours = true;
     } else if (name == "results.json") {
       nlohmann::json j;
       try {

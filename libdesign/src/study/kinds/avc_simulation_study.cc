@@ -316,6 +316,36 @@ class AvcSimulationStudy final : public PreparedStudy {
     rp.hlines = nlohmann::json::array({{{"value", gap * 1e6}, {"label", "backup-bearing gap"}}});
     context.output().AddPlot(rp);
 
+    // Fig. 7.17: the HFC estimation error Δ (Eq. 7.14) vs the window T_conv = T_update −
+    // T_decay for several SNRs, at this study's f_s (closed form; the tests check it against
+    // seeded noise).
+    CsvTable fe;
+    fe.columns = {"window_s", "delta_snr5", "delta_snr10", "delta_snr25", "delta_snr100"};
+    for (int k = 1; k <= 50; ++k) {
+      const double w = 0.1 * k;
+      std::vector<double> row{w};
+      for (double snr : {5.0, 10.0, 25.0, 100.0})
+        row.push_back(robust::RelativeCoefficientError(snr, w, 1 / o.sample_rate_Hz));
+      fe.rows.push_back(std::move(row));
+    }
+    fe.comment =
+        "HFC estimation error (Eq. 7.14) vs the estimator window T_conv for SNR 5, 10, "
+        "25, 100 at f_s = " +
+        Num(o.sample_rate_Hz) + " Hz (Fig. 7.17)";
+    context.output().WriteTable("estimator_error.csv", fe);
+    PlotSpec fp;
+    fp.file = "estimator_error.png";
+    fp.csv = "estimator_error.csv";
+    fp.title = "HFC estimation error vs window (Eq. 7.14), f_s = " + Num(o.sample_rate_Hz) + " Hz";
+    fp.x = "window_s";
+    fp.xlabel = "T_conv = T_update - T_decay [s]";
+    fp.ylabel = "Δ_HFC [-]";
+    fp.y = {"delta_snr5", "delta_snr10", "delta_snr25", "delta_snr100"};
+    fp.labels = {"SNR = 5", "SNR = 10", "SNR = 25", "SNR = 100"};
+    fp.vlines = nlohmann::json::array(
+        {{{"value", sim.estimator_window_s()}, {"label", "this study's window"}}});
+    context.output().AddPlot(fp);
+
     // Per update, and the comparison with the prediction.
     CsvTable up;
     up.columns = {"time_s", "norm_U_A", "norm_Y_m", "norm_next_U_A"};
@@ -472,6 +502,25 @@ class AvcSimulationKind final : public StudyKind {
     if (const auto im = root.OptionalSubtable("imbalance")) {
       control::SynchronousSweepOptions unused;
       ReadReferenceImbalance(*im, c.point.speed_rad_s, &c.imbalance, &unused, nullptr);
+    }
+    if (!s.speed_schedule.empty() &&
+        (c.point.load_torque_N_m != 0 || c.point.misalignment_v_rad != 0 ||
+         c.point.misalignment_w_rad != 0)) {
+      root.Subtable("run_up").Fail(
+          "speed_rpm",
+          "a run-up needs [operating] load_torque_Nm = 0 and misalignment_deg = 0: "
+          "the NCV terms change with speed and are not recomputed along the ramp");
+    }
+    if (!s.speed_schedule.empty() && c.start_on_orbit)
+      sim.Fail("start", "a run-up starts at rest (the periodic orbit needs a constant speed)");
+    if (s.avc && s.estimator_revolutions > 0) {
+      const double start_speed =
+          s.speed_schedule.empty() ? c.point.speed_rad_s : s.speed_schedule.front().speed_rad_s;
+      if (s.estimator_revolutions * 2 * kPi / start_speed > s.update_period_s)
+        a.Fail("estimator_revolutions",
+               std::to_string(s.estimator_revolutions) + " revolutions take " +
+                   Num(s.estimator_revolutions * 2 * kPi / start_speed) +
+                   " s, longer than update_period_s: the window must fit in the update period");
     }
     std::string error;
     if (!c.IsValid(&error)) sim.Fail("duration_s", error);

@@ -17,10 +17,10 @@ out=docs/validation.md
   echo "This page is assembled by \`scripts/assemble-validation.sh\` from the per-area records in"
   echo "\`docs/validation/\`:"
   echo
-  for f in infrastructure material model coupling floquet harmonic hinf control chapter3 config1 optimize design python; do
+  for f in infrastructure material model coupling floquet harmonic avc_simulation hinf control chapter3 config1 optimize design python; do
     [ -f docs/validation/$f.md ] && echo "- [$f](validation/$f.md)"
   done
-  for f in infrastructure material model coupling floquet harmonic hinf control chapter3 config1 optimize design python; do
+  for f in infrastructure material model coupling floquet harmonic avc_simulation hinf control chapter3 config1 optimize design python; do
     [ -f docs/validation/$f.md ] || continue
     echo
     echo "---"

@@ -50,8 +50,8 @@ const Problem& GetProblem() {
         control::UniformFeedback(d.ambs(), study::ConfigurationOneController());
     const Eigen::VectorXcd imb =
         ModalSynchronousForce(d, ReferenceExcitation(d.fe_model(), {}), pt.speed_rad_s);
-    out.loop = MakeSimulatedLoop(MakeForcedLoop(d.Plant(pt, d.Kinematics(pt)), fb, imb, true),
-                                 fb, pt.speed_rad_s);
+    out.loop = MakeSimulatedLoop(MakeForcedLoop(d.Plant(pt, d.Kinematics(pt)), fb, imb, true), fb,
+                                 pt.speed_rad_s);
     out.x0 = PeriodicOrbitStart(out.loop);
     const int na = out.loop.ports.layout.num_axes;
     out.U = Eigen::VectorXd::Zero((2 * out.nh + 1) * na);
@@ -179,8 +179,7 @@ void BM_Rosenbrock4(benchmark::State& state) {
       steps += boost::numeric::odeint::integrate_adaptive(
           boost::numeric::odeint::make_controlled<boost::numeric::odeint::rosenbrock4<double>>(
               rtol * 1e-6, rtol),
-          std::make_pair(Rhs{&sim, &u, &held}, Jacobian{&sim, &u, &held}), x, t, t + ts,
-          ts / 4);
+          std::make_pair(Rhs{&sim, &u, &held}, Jacobian{&sim, &u, &held}), x, t, t + ts, ts / 4);
     }
     xe = Eigen::Map<const Eigen::VectorXd>(&x.data()[0], x.size());
     benchmark::DoNotOptimize(xe.data());

@@ -176,16 +176,14 @@ TEST(AvcSimulation, ExponentialIntegratorMatchesSmallStepRungeKutta) {
               << ", contact samples " << contact << ", max |x - RK4| / max = " << err << " ("
               << wall << " s wall)\n";
     EXPECT_LT(err, 1e-6);
-    if (variant == 1) EXPECT_GT(sat, 10);
-    if (variant == 2) EXPECT_GT(contact, 10);
+    if (variant == 1) {
+      EXPECT_GT(sat, 10);
+    }
+    if (variant == 2) {
+      EXPECT_GT(contact, 10);
+    }
   }
 }
-
-}  // namespace
-}  // namespace design::robust
-
-namespace design::robust {
-namespace {
 
 // The loop started on its periodic orbit (the PID loop long settled) under the sampled
 // estimator, U held at 0: every window's Ŷ equals (a) the same estimator applied to the
@@ -240,12 +238,6 @@ TEST(AvcSimulation, SteadyHarmonicsEqualTheHarmonicBalance) {
     EXPECT_LT(sim_vs_hb, 5e-3);
   }
 }
-
-}  // namespace
-}  // namespace design::robust
-
-namespace design::robust {
-namespace {
 
 // The sampled MHAVC with the estimate T̂ = α T_yu and w_eff = 0: for a continuous input
 // Λ = [T̂ᵀT̂]⁻¹T̂ᵀ(T̂ − T_yu) = (1 − 1/α) I on the inputs it moves, ρ = |1 − 1/α|. The input is
@@ -317,12 +309,6 @@ TEST(AvcSimulation, ConvergesAndDivergesAtThePredictedRate) {
   }
 }
 
-}  // namespace
-}  // namespace design::robust
-
-namespace design::robust {
-namespace {
-
 // Eq. 7.16 as the rig does it: random harmonic inputs injected into the levitated standstill
 // loop (no gyroscopic terms, harmonics at 4815 RPM), the responses estimated by the sampled
 // estimator, T̂ by batch least squares — against the harmonic balance's T_yu of the same loop
@@ -374,12 +360,6 @@ TEST(AvcSimulation, BatchIdentificationRecoversTheStandstillTransferMatrix) {
             << " (against T_yu without the hold: " << without_hold << ")\n";
   EXPECT_LT(err, 1e-3);
 }
-
-}  // namespace
-}  // namespace design::robust
-
-namespace design::robust {
-namespace {
 
 TEST(AvcSimulation, ContactForceIsTheOneSidedSpringWithCoulombFriction) {
   const Case& c = Thesis();
@@ -446,12 +426,6 @@ TEST(AvcSimulation, ACheckpointResumesBitForBit) {
   EXPECT_THROW(DeserializeAvcSimulationState(bytes.substr(0, bytes.size() / 2)), InputError);
 }
 
-}  // namespace
-}  // namespace design::robust
-
-namespace design::robust {
-namespace {
-
 // The case as the avc_simulation study builds it (PrepareAvcSimulation: T̂ of the standstill
 // plant at the running speed, w_eff = 10 µm²/A², n_h = 2) at the Figs. 4.18-4.21 point: the
 // last window's harmonics equal the harmonic-balance prediction Y_c of Eq. 4.32 with the hold
@@ -493,12 +467,6 @@ TEST(AvcSimulation, ConvergedHarmonicsEqualTheHarmonicBalancePrediction) {
     EXPECT_LT(u_err, fs > 5000 ? 1e-4 : 0.02);
   }
 }
-
-}  // namespace
-}  // namespace design::robust
-
-namespace design::robust {
-namespace {
 
 // A slow run-up (aligned, untorqued: the loop affine in Ω, the imbalance force ∝ Ω²) passes
 // through the steady synchronous responses: the per-revolution peak displacement at a speed of

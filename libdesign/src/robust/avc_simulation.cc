@@ -573,6 +573,15 @@ bool AdvanceAvcSimulation(const AvcSimulation& sim, AvcSimulationState* state, l
   Eigen::VectorXd sat_i(na);
   const long end =
       max_samples < 0 ? m.total_samples : std::min(m.total_samples, state->sample + max_samples);
+  // The estimator's sums and the noise generator into the state (a complete checkpoint).
+  auto save = [&] {
+    state->estimator_sums = estimator.sums();
+    state->estimator_samples = estimator.samples();
+    state->estimator_angle_rad = estimator.swept_angle_rad();
+    std::ostringstream os;
+    os << engine << ' ' << normal;
+    state->noise_state = os.str();
+  };
   auto nonlinear = [&](double t, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                        const Eigen::VectorXd& held, Eigen::VectorXd* out) {
     Evaluate(sim, m, t, AngleAt(sim, t), x, u, held, &w, &xdot);
@@ -686,21 +695,11 @@ bool AdvanceAvcSimulation(const AvcSimulation& sim, AvcSimulationState* state, l
       state->finished = true;
     }
     if (progress && state->sample % 1000 == 0) {
-      state->estimator_sums = estimator.sums();
-      state->estimator_samples = estimator.samples();
-      state->estimator_angle_rad = estimator.swept_angle_rad();
-      std::ostringstream os;
-      os << engine << ' ' << normal;
-      state->noise_state = os.str();
+      save();
       if (!progress(*state)) break;
     }
   }
-  state->estimator_sums = estimator.sums();
-  state->estimator_samples = estimator.samples();
-  state->estimator_angle_rad = estimator.swept_angle_rad();
-  std::ostringstream os;
-  os << engine << ' ' << normal;
-  state->noise_state = os.str();
+  save();
   return state->finished;
 }
 

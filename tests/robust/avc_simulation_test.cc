@@ -22,6 +22,7 @@
 
 #include "design/core/error.h"
 #include "design/core/units.h"
+#include "design/floquet/expm.h"
 #include "design/harmonic/harmonic_balance.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/avc_simulation_case.h"
@@ -506,6 +507,73 @@ TEST(AvcSimulation, SlowRunUpPassesThroughTheSteadyResponses) {
               << best->speed_rad_s / units::kRpmToRadPerS << " RPM): max |peak_sim - peak_HB| / "
               << "max = " << err << "\n";
     EXPECT_LT(err, 0.01);  // the peak of 1 kHz samples is short of the true one by ~0.3%
+  }
+}
+
+}  // namespace
+}  // namespace design::robust
+
+namespace design::robust {
+namespace {
+
+// The sampled feedback (the rig's digital loop: the controller's command held over each
+// sample) on the aligned, untorqued loop, which is LTI: per sample x_{k+1} = Φ x_k with
+// Φ = e^{FT} + Γ C_c, F = E⁻¹(A − B_u C_c), Γ = ∫₀ᵀ e^{Fs} ds E⁻¹B_u, from one exponential of the
+// augmented matrix [F, E⁻¹B_u; 0, 0] (floquet::Expm) — the exact zero-order-hold
+// discretisation, independent of the integrator. The simulated state after k samples equals
+// Φᵏ x_0, and ρ(Φ) says at which rates the Table 4.5 PID, designed analog, survives sampling.
+TEST(AvcSimulation, SampledFeedbackIsTheExactHoldDiscretisation) {
+  const Case c = MakeCase(4815, 0, 0);
+  ASSERT_TRUE(c.forced.system.A.IsConstant());
+  const control::ClosedLoop& p = c.forced.ports;
+  const int n = c.forced.system.num_states();
+  const Eigen::MatrixXd e = c.forced.system.E->mean, a = c.forced.system.A.mean;
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(e);
+  for (double fs : {10000.0, 5000.0, 2000.0}) {
+    const double ts = 1 / fs;
+    const int na = p.layout.num_axes;
+    Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(n + na, n + na);
+    aug.topLeftCorner(n, n) = lu.solve(a - p.B_u * p.C_c);
+    aug.topRightCorner(n, na) = lu.solve(p.B_u);
+    Eigen::MatrixXd ex(n + na, n + na);
+    floquet::ExpmWorkspace ws(n + na);
+    floquet::Expm(ts * aug, &ws, ex);
+    const Eigen::MatrixXd phi = ex.topLeftCorner(n, n) + ex.topRightCorner(n, na) * p.C_c;
+    const double rho = phi.eigenvalues().cwiseAbs().maxCoeff();
+    // Unstable rates grow by ρ per sample: compare over fewer samples there.
+    const int samples = rho < 1 ? 300 : 30;
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n);
+    x0.head(p.layout.num_dofs) = 1e-5 * Eigen::VectorXd::Ones(p.layout.num_dofs);
+    Eigen::VectorXd ref = x0;
+    for (int k = 0; k < samples; ++k) ref = phi * ref;
+    auto error = [&](int steps, int* used) {
+      AvcSimulationOptions o = Quiet(samples / fs);
+      o.sample_rate_Hz = fs;
+      o.sampled_feedback = true;
+      o.steps_per_sample = steps;
+      SimulatedLoop loop = MakeSimulatedLoop(c.forced, Feedback(), c.speed);
+      loop.forcing.setZero();  // the free response
+      AvcSimulation sim(std::move(loop), o, Eigen::MatrixXd(), 1);
+      AvcSimulationState s = sim.InitialState();
+      s.x = x0;
+      AdvanceAvcSimulation(sim, &s);
+      *used = sim.steps_per_sample();
+      return (s.x - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
+    };
+    int automatic = 0, finer = 0;
+    const double err = error(0, &automatic);
+    const double err4 = error(4 * automatic, &finer);
+    std::cout << "[ achieved ] f_s = " << fs << " Hz: rho(Phi) = " << rho << " ("
+              << (rho < 1 ? "stable" : "unstable") << " sampled); max |x_sim - Phi^k x0| / max "
+              << "after " << samples << " samples: " << err << " (" << automatic
+              << " steps/sample), " << err4 << " (" << finer << ")\n";
+    // The integrator converges to the exact discretisation at its order (4: ratio 256).
+    EXPECT_LT(err4, err / 50);
+    if (rho < 1) {
+      EXPECT_LT(err, 1e-5);
+    } else {
+      EXPECT_LT(err4, 1e-4);  // ρ^30 ≥ 1e8 amplifies the step error
+    }
   }
 }
 

@@ -15,10 +15,15 @@
 #include "design/robust/avc_simulation.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include "design/core/error.h"
 #include "design/core/units.h"
@@ -575,6 +580,100 @@ TEST(AvcSimulation, SampledFeedbackIsTheExactHoldDiscretisation) {
       EXPECT_LT(err4, 1e-4);  // ρ^30 ≥ 1e8 amplifies the step error
     }
   }
+}
+
+}  // namespace
+}  // namespace design::robust
+
+namespace design::robust {
+namespace {
+
+// A second, external reference integrator: Octave's ode45 (adaptive Dormand–Prince, rtol
+// 1e-10; it takes steps small enough for the stiff AMB poles) on E(θ) ẋ = A(θ) x + f(θ) written
+// out from the Fourier coefficients in an Octave script — sharing nothing with the simulator but
+// the loop's coefficients: the start-up transient from rest over 10 ms. (Octave 7's ode15s, its
+// IDA-based stiff solver, fails its first error test on this problem at any tolerance tried.)
+// Skipped when octave-cli is absent.
+TEST(AvcSimulation, MatchesOctaveOde45) {
+  if (std::system("command -v octave-cli >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "octave-cli not found";
+  }
+  const Case& c = Thesis();
+  const double duration = 0.01;
+  AvcSimulation sim(MakeSimulatedLoop(c.forced, Feedback(), c.speed), Quiet(duration),
+                    Eigen::MatrixXd(), 1);
+  AvcSimulationState s = sim.InitialState();
+  AdvanceAvcSimulation(sim, &s);
+
+  const std::string dir = ::testing::TempDir() + "avc_octave_" + std::to_string(getpid()) + "/";
+  std::filesystem::create_directories(dir);
+  const Eigen::IOFormat full(Eigen::FullPrecision, Eigen::DontAlignCols, " ", "\n");
+  auto write = [&](const std::string& name, const Eigen::MatrixXd& m) {
+    std::ofstream(dir + name) << m.format(full) << "\n";
+  };
+  const floquet::FourierMatrix& e = *c.forced.system.E;
+  const floquet::FourierMatrix& a = c.forced.system.A;
+  const int n = sim.num_states();
+  auto dense = [&](const Eigen::MatrixXd& m) { return m.size() ? m : Eigen::MatrixXd::Zero(n, n); };
+  write("E0.txt", e.mean);
+  write("A0.txt", a.mean);
+  for (const auto* fm : {&e, &a}) {
+    const std::string tag = fm == &e ? "E" : "A";
+    for (std::size_t k = 0; k < fm->harmonics.size(); ++k) {
+      const std::string i = std::to_string(k + 1);
+      write(tag + "s" + i + ".txt", dense(fm->harmonics[k].sine));
+      write(tag + "c" + i + ".txt", dense(fm->harmonics[k].cosine));
+    }
+  }
+  write("Fr.txt", c.forced.forcing.real());
+  write("Fi.txt", c.forced.forcing.imag());
+  std::ostringstream script;
+  script.precision(17);
+  script << "1;\nfunction dx = rhs(t, x, W, E0, A0, F, d)\n ph = 2*W*t;\n E = E0; A = A0;\n"
+         << "%TERMS%\n f = real(F(:,1));\n for k = 2:columns(F)\n"
+         << "  f = f + 2*real(F(:,k)*exp(1i*(k-1)*W*t));\n end\n dx = E \\ (A*x + f);\nend\n";
+  std::string text = script.str();
+  // The harmonic matrices are read once, into a cell passed to rhs.
+  std::ostringstream load, body;
+  int count = 0;
+  for (const auto* fm : {&e, &a}) {
+    const std::string tag = fm == &e ? "E" : "A";
+    for (std::size_t k = 0; k < fm->harmonics.size(); ++k, ++count) {
+      const std::string i = std::to_string(k + 1);
+      load << "d{" << count + 1 << "} = {" << fm->harmonics[k].order << ", dlmread('" << dir << tag
+           << "s" << i << ".txt'), dlmread('" << dir << tag << "c" << i << ".txt'), '" << tag
+           << "'};\n";
+    }
+  }
+  body << " for j = 1:numel(d)\n  h = d{j}; m = sin(h{1}*ph)*h{2} + cos(h{1}*ph)*h{3};\n"
+       << "  if h{4} == 'E', E = E + m; else A = A + m; end\n end";
+  text.replace(text.find("%TERMS%"), 7, body.str());
+  std::ostringstream main;
+  main.precision(17);
+  main << text << "d = {};\n"
+       << load.str() << "E0 = dlmread('" << dir << "E0.txt'); A0 = dlmread('" << dir
+       << "A0.txt');\nF = dlmread('" << dir << "Fr.txt') + 1i*dlmread('" << dir << "Fi.txt');\n"
+       << "W = " << c.speed << ";\nopts = odeset('RelTol', 1e-10, 'AbsTol', 1e-16);\n"
+       << "[t, X] = ode45(@(t, x) rhs(t, x, W, E0, A0, F, d), [0 " << duration << "], zeros(" << n
+       << ", 1), opts);\nprintf('RESULT'); printf(' %.17g', X(end, :)); printf('\\n');\n";
+  const std::string path = dir + "avc_reference.m";  // not run.m: that shadows Octave's run
+  std::ofstream(path) << main.str();
+  FILE* pipe = popen(("octave-cli -q --no-window-system " + path + " 2>&1").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buf[1 << 16];
+  std::string out;
+  while (fgets(buf, sizeof buf, pipe)) out += buf;
+  pclose(pipe);
+  if (!std::getenv("KEEP")) std::filesystem::remove_all(dir);
+  const std::size_t at = out.find("RESULT");
+  ASSERT_NE(at, std::string::npos) << out.substr(0, 2000);
+  std::istringstream is(out.substr(at + 6));
+  Eigen::VectorXd ref(n);
+  for (int k = 0; k < n; ++k) is >> ref(k);
+  const double err = (s.x - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
+  std::cout << "[ achieved ] max |x_ETDRK4 - x_ode45| / max after " << duration
+            << " s from rest = " << err << "\n";
+  EXPECT_LT(err, 1e-6);
 }
 
 }  // namespace

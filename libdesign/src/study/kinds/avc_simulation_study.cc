@@ -424,7 +424,7 @@ class AvcSimulationKind final : public StudyKind {
            "      num_harmonics, estimate, start_s, update_period_s, estimator_revolutions\n"
            "[simulation] duration_s, sample_rate_Hz, sampled_feedback, steps_per_sample,\n"
            "      noise_std_um, seed, saturation, start (rest | periodic_orbit),\n"
-           "      checkpoint_interval_s, harmonic_window_revolutions\n"
+           "      checkpoint_interval_s, harmonic_window_revolutions, record_every_samples\n"
            "[backup_bearing]? contact, stiffness_N_m, damping_N_s_m, friction_coefficient,\n"
            "      journal_radius_m\n"
            "[imbalance]? midspan_eccentricity_m or grade_mm_s, segment_phases_deg";
@@ -487,7 +487,9 @@ class AvcSimulationKind final : public StudyKind {
         sim.Quantity("checkpoint_interval_s", unit::kSecond, Range{0, 1e5, true, false}, 5.0);
     in.harmonic_window_revolutions =
         static_cast<int>(sim.Integer("harmonic_window_revolutions", 0, 100000, 0));
-    s.record_every_samples = 1;
+    // Every sample by default (the harmonic tracks of Figs. 4.20-4.21 read the history); a
+    // long 10 kHz run may keep fewer.
+    s.record_every_samples = static_cast<int>(sim.Integer("record_every_samples", 1, 1000000, 1));
     if (const auto b = root.OptionalSubtable("backup_bearing")) {
       s.contact.enabled = b->Boolean("contact", true);
       s.contact.stiffness_N_m = b->Quantity("stiffness_N_m", unit::kNewtonPerMetre,

@@ -572,6 +572,10 @@ TEST(AvcSimulation, SampledFeedbackIsTheExactHoldDiscretisation) {
               << (rho < 1 ? "stable" : "unstable") << " sampled); max |x_sim - Phi^k x0| / max "
               << "after " << samples << " samples: " << err << " (" << automatic
               << " steps/sample), " << err4 << " (" << finer << ")\n";
+    // The library's ρ(Φ) (SampledFeedbackSpectralRadius, the study's warning) is this Φ's, whose
+    // powers the simulation follows (below).
+    SimulatedLoop l = MakeSimulatedLoop(c.forced, Feedback(), c.speed);
+    EXPECT_NEAR(SampledFeedbackSpectralRadius(l, ts), rho, 1e-9 * rho);
     // The integrator converges to the exact discretisation at its order (4: ratio 256).
     EXPECT_LT(err4, err / 50);
     if (rho < 1) {

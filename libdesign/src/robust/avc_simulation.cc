@@ -125,6 +125,23 @@ Eigen::VectorXd PeriodicOrbitStart(const SimulatedLoop& loop, int balance_harmon
   return harmonic::EvaluateSeries(x, loop.reference_speed_rad_s, 0.0);
 }
 
+double SampledFeedbackSpectralRadius(const SimulatedLoop& loop, double sample_period_s) {
+  DESIGN_THROW_UNLESS(sample_period_s > 0, "sampled feedback: T_s must be > 0");
+  const control::ClosedLoop& p = loop.ports;
+  const int n = loop.system.num_states(), na = p.layout.num_axes;
+  const Eigen::MatrixXd e0 = loop.system.E ? loop.system.E->mean : Eigen::MatrixXd::Identity(n, n);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(e0);
+  // exp of [F, E⁻¹B_u; 0, 0] T_s holds e^{FT_s} and Γ.
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(n + na, n + na);
+  aug.topLeftCorner(n, n) = lu.solve(loop.system.A.mean - p.B_u * p.C_c);
+  aug.topRightCorner(n, na) = lu.solve(p.B_u);
+  Eigen::MatrixXd ex(n + na, n + na);
+  floquet::ExpmWorkspace ws(n + na);
+  floquet::Expm(sample_period_s * aug, &ws, ex);
+  const Eigen::MatrixXd phi = ex.topLeftCorner(n, n) + ex.topRightCorner(n, na) * p.C_c;
+  return phi.eigenvalues().cwiseAbs().maxCoeff();
+}
+
 Eigen::MatrixXd ZeroOrderHoldMap(int num_axes, int num_harmonics, double speed_rad_s,
                                  double sample_period_s) {
   DESIGN_THROW_UNLESS(num_axes >= 1 && num_harmonics >= 0 && sample_period_s > 0,

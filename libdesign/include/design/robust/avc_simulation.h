@@ -36,7 +36,7 @@
 // current feedback — the spectral radius of that feedback's velocity block, plus — with contact
 // — the contact frequency √(k_c λ_max(T M_0⁻¹ Tᵀ)). The tests check the scheme against a
 // small-step classical Runge–Kutta integration of the same equations and against Octave's
-// ode15s (skipped when Octave is absent).
+// ode45 (skipped when Octave is absent).
 //
 // Speed: constant (the loop's own), or a run-up/run-down schedule Ω(t) (piecewise linear) for
 // a loop without periodic terms whose state matrix is affine in Ω (A(Ω) = A(Ω_ref) + (Ω −
@@ -137,6 +137,13 @@ SimulatedLoop MakeRunUpLoop(const NcvAmbDriveline& driveline, const control::Amb
 /// transient, whose lightly damped torsion and 2Ω-modulated parts last tens of seconds, as if
 /// the feedback had run long before t = 0. Throws InputError if the balance is singular.
 Eigen::VectorXd PeriodicOrbitStart(const SimulatedLoop& loop, int balance_harmonics = 24);
+
+/// ρ(Φ) of the feedback sampled and held at T_s on the averaged loop (E_0, A_0; the periodic
+/// terms left out): Φ = e^{FT_s} + Γ C_c, F = E_0⁻¹(A_0 − B_u C_c), Γ = ∫₀^{T_s} e^{Fs} ds
+/// E_0⁻¹B_u, the exact zero-order-hold discretisation of the command c = C_c x held over each
+/// sample. ≥ 1: the feedback, designed analog, does not survive sampling at this rate (a necessary
+/// check; the periodic terms can make it worse).
+double SampledFeedbackSpectralRadius(const SimulatedLoop& loop, double sample_period_s);
 
 /// The zero-order hold of the synthesised MHAVC input as a map on stacked harmonics (Eq. 4.18
 /// order, n_a axes, harmonics 0..n_h): a sampled sinusoid of frequency kΩ held over T_s has,

@@ -38,6 +38,13 @@ std::string Num(double v) {
   return b;
 }
 
+// The highest speed of the kept history [rad/s].
+double Speed(const robust::AvcSimulation&, const robust::AvcTimeHistory& h) {
+  double w = 0;
+  for (double v : h.speed_rad_s) w = std::max(w, v);
+  return w;
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -213,7 +220,9 @@ class AvcSimulationStudy final : public PreparedStudy {
     // Harmonics at AMB 1 vs time (Figs. 4.20–4.21).
     const int window = in_.harmonic_window_revolutions > 0 ? in_.harmonic_window_revolutions
                                                            : sim.estimator_revolutions();
-    if (o.record_every_samples == 1 && !s.history.time_s.empty()) {
+    // The kept samples (every record_every_samples) must resolve n_h Ω.
+    if (s.history.time_s.size() > 1 &&
+        2 * nh * Speed(sim, s.history) < kPi / (s.history.time_s[1] - s.history.time_s[0])) {
       for (int which = 0; which < 2; ++which) {
         const robust::HarmonicTrack t = robust::TrackHarmonics(
             s.history, which == 0 ? s.history.displacement_m : s.history.current_A, {0, 1}, nh,
@@ -390,6 +399,16 @@ class AvcSimulationStudy final : public PreparedStudy {
       if (!p.converges) {
         context.Warn("diverges", "rho(Lambda) = " + Num(p.spectral_radius) +
                                      " >= 1: the MHAVC is predicted to diverge here");
+      }
+    }
+    if (o.sampled_feedback) {
+      const double rho = robust::SampledFeedbackSpectralRadius(sim.loop(), 1 / o.sample_rate_Hz);
+      j["sampled_feedback_spectral_radius"] = rho;
+      if (rho >= 1) {
+        context.Warn("sampled_feedback_unstable",
+                     "the feedback sampled and held at " + Num(o.sample_rate_Hz) +
+                         " Hz is unstable on the averaged loop (spectral radius " + Num(rho) +
+                         "): raise sample_rate_Hz or lower the derivative gain");
       }
     }
     if (contact > 0) {

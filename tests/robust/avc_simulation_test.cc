@@ -32,18 +32,12 @@
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/avc_simulation_case.h"
 #include "design/study/configuration_one.h"
+#include "nine_mode_driveline.h"
 
 namespace design::robust {
 namespace {
 
-const NcvAmbDriveline& Driveline() {
-  static const NcvAmbDriveline d([] {
-    NcvAmbDrivelineSpec s = study::ConfigurationOneSpec();
-    s.num_modes = 9;
-    return s;
-  }());
-  return d;
-}
+const NcvAmbDriveline& Driveline() { return test_support::NineModeConfigurationOne(); }
 
 control::AmbFeedback Feedback() {
   return control::UniformFeedback(Driveline().ambs(), study::ConfigurationOneController());

@@ -22,6 +22,7 @@
 #include "design/harmonic/periodic_orbit.h"
 #include "design/robust/amb_imbalance.h"
 #include "design/study/configuration_one.h"
+#include "nine_mode_driveline.h"
 
 namespace design::robust {
 namespace {
@@ -30,14 +31,7 @@ using Complex = std::complex<double>;
 
 // Configuration I with 9 modes (the smallest count that keeps the bending pairs whole), so the
 // time integration below stays small.
-const NcvAmbDriveline& Driveline() {
-  static const NcvAmbDriveline d([] {
-    NcvAmbDrivelineSpec s = study::ConfigurationOneSpec();
-    s.num_modes = 9;
-    return s;
-  }());
-  return d;
-}
+const NcvAmbDriveline& Driveline() { return test_support::NineModeConfigurationOne(); }
 
 DrivelinePeriodicPlant PlantAt(double rpm, double torque, double deg) {
   DrivelineOperatingPoint p;

@@ -13,3 +13,8 @@ design_test(robust_avc_study SOURCES avc_study_test.cc
   DEPS design::study design::robust nlohmann_json::nlohmann_json)
 design_test(robust_damping_floor SOURCES damping_floor_test.cc DEPS design::study design::robust)
 design_test(robust_static_alignment SOURCES static_alignment_test.cc DEPS design::robust)
+# The sampled PID + MHAVC loop in the time domain, and its estimator and identification.
+design_test(robust_avc_simulation SOURCES avc_simulation_test.cc DEPS design::study design::robust)
+design_test(robust_harmonic_estimation SOURCES harmonic_estimation_test.cc DEPS design::robust)
+design_test(robust_avc_simulation_study SOURCES avc_simulation_study_test.cc
+  DEPS design::study design::robust nlohmann_json::nlohmann_json)

@@ -20,5 +20,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   python3-matplotlib python3-numpy \
   python3-dev python3-pybind11 pybind11-dev \
   libopenmpi-dev openmpi-bin \
+  libboost-dev \
   >/dev/null
 echo "install-deps: done"

@@ -8,4 +8,5 @@ design_library(floquet INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include
     src/periodic_system.cc
     src/monodromy.cc
     src/floquet.cc
+    src/low_rank.cc
   PUBLIC_DEPS design_core Eigen3::Eigen)

@@ -29,6 +29,18 @@ std::complex<double> Power(std::complex<double> z, int g) {
 
 }  // namespace
 
+const char* EigenSolverName(EigenSolver solver) {
+  switch (solver) {
+    case EigenSolver::kDense:
+      return "dense";
+    case EigenSolver::kDominantSubspace:
+      return "dominant_subspace";
+    case EigenSolver::kAutomatic:
+      return "automatic";
+  }
+  return "unknown";
+}
+
 bool FloquetOptions::IsValid(std::string* error) const {
   auto fail = [&](const char* msg) {
     if (error) *error = msg;
@@ -51,6 +63,14 @@ bool FloquetOptions::IsValid(std::string* error) const {
   if (!(rk4_max_step_times_spectral_radius > 0.0))
     return fail("rk4_max_step_times_spectral_radius must be > 0");
   if (!(stability_tolerance_per_s >= 0.0)) return fail("stability_tolerance_per_s must be >= 0");
+  if (!(dominant_radius > 0.0 && dominant_radius < 1.0))
+    return fail("dominant_radius must be in (0, 1)");
+  if (!(dominant_guard_ratio > 0.0 && dominant_guard_ratio < 1.0))
+    return fail("dominant_guard_ratio must be in (0, 1)");
+  if (dominant_min_states < 1) return fail("dominant_min_states must be >= 1");
+  if (dominant_max_iterations < 1) return fail("dominant_max_iterations must be >= 1");
+  if (!(periodic_rank_tolerance >= 0.0 && periodic_rank_tolerance < 1e-3))
+    return fail("periodic_rank_tolerance must be in [0, 1e-3)");
   std::string sub;
   if (!dopri.IsValid(&sub)) {
     if (error) *error = "dopri." + sub;
@@ -110,6 +130,7 @@ struct FloquetWorkspace::Impl {
   bool have_nominal_vectors{false};
   Eigen::VectorXcd nominal_values;
   Eigen::PartialPivLU<Eigen::MatrixXcd> nominal_lu;
+  Eigen::MatrixXcd nominal_vectors;  // kept for the dominant subspace's start
 };
 
 struct FloquetWorkspaceAccess {
@@ -193,7 +214,10 @@ void EnsureNominal(const PreparedSystem& s, bool vectors, Impl& w) {
   if (w.have_nominal && (w.have_nominal_vectors || !vectors)) return;
   Eigen::EigenSolver<Eigen::MatrixXd> es(s.internal_constant_part(), vectors);
   w.nominal_values = es.eigenvalues();
-  if (vectors) w.nominal_lu = Eigen::PartialPivLU<Eigen::MatrixXcd>(es.eigenvectors());
+  if (vectors) {
+    w.nominal_vectors = es.eigenvectors();
+    w.nominal_lu = Eigen::PartialPivLU<Eigen::MatrixXcd>(w.nominal_vectors);
+  }
   w.have_nominal = true;
   w.have_nominal_vectors = vectors;
 }
@@ -296,10 +320,242 @@ bool VerdictSettled(const Eigen::VectorXcd& mu, double cluster_radius, double ma
   return hi < 1.0 - margin || lo > 1.0 + margin;
 }
 
+// Lower bound on the steps per base period for `method` (see the FloquetOptions fields).
+int LowerBoundSteps(const PreparedSystem& s, const FloquetOptions& o, Method method,
+                    const Eigen::VectorXcd& nominal_values) {
+  const double tb = s.base_period_s();
+  int n0 = o.min_steps;
+  const double p_norm = s.periodic_part_norm_bound();
+  const double step_norm = method == Method::kMagnus4 ? o.magnus_max_step_times_periodic_norm
+                                                      : o.max_step_times_periodic_norm;
+  n0 = std::max(n0, static_cast<int>(std::ceil(tb * p_norm / step_norm)));
+  n0 = std::max(
+      n0, static_cast<int>(std::ceil(kTwoPi * s.max_harmonic_order() / o.max_phase_per_step)));
+  if (method == Method::kRungeKutta4) {
+    const double rho_l = nominal_values.cwiseAbs().maxCoeff();
+    n0 = std::max(n0, static_cast<int>(
+                          std::ceil(tb * (rho_l + p_norm) / o.rk4_max_step_times_spectral_radius)));
+  }
+  return n0;
+}
+
+// The smallest dominant subspace: a few vectors even when every nominal multiplier is tiny.
+constexpr int kMinSubspace = 4;
+
+// Nominal modes in the start subspace: indices of the eigenvalues of L by descending
+// |exp(lambda T/g)|, and how many of them have |exp(lambda T)| >= radius x guard (at least
+// kMinSubspace, a conjugate pair never split).
+std::vector<int> NominalOrder(const Eigen::VectorXcd& values, double tb, int g, double guard_radius,
+                              int* count) {
+  std::vector<int> order(values.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto modulus = [&](int i) { return std::exp(values(i).real() * tb); };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return modulus(a) > modulus(b); });
+  const double base_guard = std::pow(guard_radius, 1.0 / g);
+  int c = 0;
+  while (c < static_cast<int>(order.size()) &&
+         (modulus(order[c]) >= base_guard || c < kMinSubspace))
+    ++c;
+  // Keep conjugate partners together (equal moduli sit next to each other).
+  while (c < static_cast<int>(order.size()) && c > 0 && values(order[c]).imag() != 0.0 &&
+         std::abs(values(order[c]) - std::conj(values(order[c - 1]))) <=
+             1e-12 * std::abs(values(order[c])))
+    ++c;
+  *count = c;
+  return order;
+}
+
+// Cost model of the automatic choice (multiply-adds over one level): dense ETDRK4 forms the
+// step propagator (10 n^2 r) and accumulates it (n^3), dense Magnus exponentiates (about
+// 10 n^3 with the accumulation); the dominant subspace needs about 3 block applications per
+// level of 2 n^2 m + 11 n rho m per step, at the ETDRK4 step count.
+bool DominantIsCheaper(const PreparedSystem& s, const FloquetOptions& o, int rank,
+                       const Eigen::VectorXcd& nominal_values) {
+  const double n = s.num_states(), r = s.num_active_rows();
+  int m = 0;
+  NominalOrder(nominal_values, s.base_period_s(), s.period_multiplicity(),
+               o.dominant_radius * o.dominant_guard_ratio, &m);
+  const double dense_step =
+      o.method == Method::kMagnus4 ? 10.0 * n * n * n : 10.0 * n * n * r + n * n * n;
+  const double dominant_step = 3.0 * (2.0 * n * n * m + 11.0 * n * rank * m);
+  const double dense = LowerBoundSteps(s, o, o.method, nominal_values) * dense_step;
+  const double dominant =
+      LowerBoundSteps(s, o, Method::kExponentialRK4, nominal_values) * dominant_step;
+  return dominant < dense;
+}
+
+// What the dominant-subspace analysis hands to the common tail of AnalyzeFloquet.
+struct DominantOutcome {
+  Eigen::VectorXcd mu_b;       // Ritz values over the base period
+  Eigen::MatrixXcd vectors;    // Ritz vectors (internal coordinates), n x m
+  std::vector<double> errors;  // per Ritz value, NaN where not watched
+};
+
+// Appends to the real basis `b` the nominal modes order[from, to) (Re and Im of one of each
+// conjugate pair) and returns the orthonormalised basis.
+Eigen::MatrixXd AddNominalModes(const Eigen::MatrixXd& b, const Eigen::MatrixXcd& vectors,
+                                const Eigen::VectorXcd& values, const std::vector<int>& order,
+                                int from, int to) {
+  std::vector<Eigen::VectorXd> cols;
+  for (int k = from; k < to; ++k) {
+    const int i = order[k];
+    if (values(i).imag() < 0.0) {
+      // Its partner (Im > 0) carries the same real span; take it if it is not in the set.
+      bool partner_in = false;
+      for (int j = from; j < to; ++j)
+        partner_in = partner_in || std::abs(values(order[j]) - std::conj(values(i))) <=
+                                       1e-12 * std::abs(values(i));
+      if (partner_in) continue;
+    }
+    cols.push_back(vectors.col(i).real());
+    if (values(i).imag() != 0.0) cols.push_back(vectors.col(i).imag());
+  }
+  const Eigen::Index n = vectors.rows();
+  Eigen::MatrixXd all(n, b.cols() + static_cast<Eigen::Index>(cols.size()));
+  all.leftCols(b.cols()) = b;
+  for (std::size_t j = 0; j < cols.size(); ++j)
+    all.col(b.cols() + static_cast<Eigen::Index>(j)) = cols[j];
+  const Eigen::Index m = std::min(all.cols(), n);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(all);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(n, m);
+}
+
 Verdict Judge(double margin, double band) {
   if (margin < -band) return Verdict::kStable;
   if (margin > band) return Verdict::kUnstable;
   return Verdict::kMarginal;
+}
+
+// The dominant multipliers by subspace iteration on the monodromy operator, level by level
+// (steps doubled as in the dense analysis, plain estimate chain); see EigenSolver.
+DominantOutcome AnalyzeDominant(const PreparedSystem& s, const FloquetOptions& o,
+                                const internal::LowRankPeriodicPart& low_rank, Impl& w,
+                                FloquetResult* result, std::ostringstream* msg) {
+  const int n = s.num_states(), g = s.period_multiplicity();
+  const double tb = s.base_period_s();
+  EnsureNominal(s, true, w);
+  int count = 0;
+  const std::vector<int> order =
+      NominalOrder(w.nominal_values, tb, g, o.dominant_radius * o.dominant_guard_ratio, &count);
+  Eigen::MatrixXd q =
+      AddNominalModes(Eigen::MatrixXd(n, 0), w.nominal_vectors, w.nominal_values, order, 0, count);
+  const double base_radius = std::pow(o.dominant_radius, 1.0 / g);
+  // Ritz residuals well below the level-to-level differences the tolerance is judged on.
+  const double residual_tolerance = 0.1 * o.multiplier_tolerance;
+  auto stepper = std::make_unique<internal::LowRankBlockStepper>(s, low_rank, q.cols());
+  Eigen::MatrixXd z(n, q.cols());
+  DominantOutcome out;
+  bool subspace_ok = true;
+  bool reused = true;
+
+  // One level: iterate until the Ritz pairs with |theta| >= the radius have residuals within
+  // tolerance and the subspace reaches below the radius. Returns false if it never does.
+  auto level = [&](int steps, Eigen::VectorXcd* theta, Eigen::MatrixXcd* ritz) {
+    stepper->SetFactors(FactorsFor(s, steps, Method::kExponentialRK4, w, &reused));
+    for (int it = 0; it < o.dominant_max_iterations; ++it) {
+      stepper->Apply(q, z);
+      ++result->subspace_iterations;
+      const Eigen::MatrixXd h = q.transpose() * z;
+      const Eigen::MatrixXd residual = z - q * h;
+      Eigen::EigenSolver<Eigen::MatrixXd> es(h, true);
+      *theta = es.eigenvalues();
+      double worst = 0.0, smallest = std::numeric_limits<double>::infinity();
+      for (Eigen::Index i = 0; i < theta->size(); ++i) {
+        const double mod = std::abs((*theta)(i));
+        smallest = std::min(smallest, mod);
+        if (mod < base_radius) continue;
+        const Eigen::VectorXcd y = es.eigenvectors().col(i);
+        const double res =
+            std::sqrt((residual * y.real()).squaredNorm() + (residual * y.imag()).squaredNorm()) /
+            y.norm();
+        worst = std::max(worst, res);
+      }
+      *ritz = q.cast<std::complex<double>>() * es.eigenvectors();
+      // The next iterate: the orthonormalised image (one more power step for free).
+      Eigen::HouseholderQR<Eigen::MatrixXd> qr(z);
+      q = qr.householderQ() * Eigen::MatrixXd::Identity(n, q.cols());
+      if (smallest >= base_radius && q.cols() < n) {
+        // Every Ritz value is above the radius: multipliers above it may lie outside. Grow.
+        const int from = count;
+        count = std::min<int>(n, count + std::max(kMinSubspace, count / 4));
+        q = AddNominalModes(q, w.nominal_vectors, w.nominal_values, order, from, count);
+        stepper = std::make_unique<internal::LowRankBlockStepper>(s, low_rank, q.cols());
+        stepper->SetFactors(FactorsFor(s, steps, Method::kExponentialRK4, w, &reused));
+        z.resize(n, q.cols());
+        continue;
+      }
+      if (worst <= residual_tolerance) return true;
+    }
+    return false;
+  };
+
+  const int n0 = LowerBoundSteps(s, o, Method::kExponentialRK4, w.nominal_values);
+  if (n0 > o.max_steps) {
+    result->status = FloquetStatus::kNotConverged;
+    *msg << "the lower bound on the step count (" << n0 << ") exceeds max_steps";
+    return out;
+  }
+  int steps = n0;
+  Eigen::VectorXcd theta, theta_coarse;
+  Eigen::MatrixXcd ritz;
+  subspace_ok = level(steps, &theta, &ritz);
+  ++result->monodromies_computed;
+  result->status = FloquetStatus::kNotConverged;
+  double previous = kNaN;
+  while (2 * steps <= o.max_steps) {
+    theta_coarse = theta;
+    steps *= 2;
+    subspace_ok = level(steps, &theta, &ritz);
+    ++result->monodromies_computed;
+    if (!theta.allFinite()) {
+      result->status = FloquetStatus::kFailed;
+      *msg << "the block monodromy is not finite";
+      return out;
+    }
+    // Pad the shorter list with zeros (a grown subspace): a watched Ritz value without a
+    // partner then counts its full modulus as error.
+    const Eigen::Index size = std::max(theta.size(), theta_coarse.size());
+    Eigen::VectorXcd fine = Eigen::VectorXcd::Zero(size), coarse = Eigen::VectorXcd::Zero(size);
+    fine.head(theta.size()) = theta;
+    coarse.head(theta_coarse.size()) = theta_coarse;
+    std::vector<double> errors;
+    const double diff = MatchedError(fine, coarse, g, o.dominant_radius, o.cluster_radius, &errors);
+    errors.resize(static_cast<std::size_t>(theta.size()));
+    const bool asymptotic = std::isfinite(previous) && diff > 0 && previous / diff >= 11.0;
+    previous = diff;
+    result->estimated_multiplier_error = asymptotic ? diff / 15.0 : diff;
+    out.errors = errors;
+    if (!subspace_ok) continue;
+    if (result->estimated_multiplier_error <= o.multiplier_tolerance) {
+      result->status = FloquetStatus::kConverged;
+      break;
+    }
+    if (o.decide_verdict_early &&
+        VerdictSettled(theta, o.cluster_radius,
+                       o.verdict_certainty_factor * result->estimated_multiplier_error)) {
+      result->status = FloquetStatus::kVerdictDecided;
+      break;
+    }
+  }
+  result->steps = steps;
+  result->subspace_dimension = static_cast<int>(q.cols());
+  result->periodic_rank = low_rank.rank();
+  result->reused_factors = result->reused_factors && reused;
+  double smallest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < theta.size(); ++i)
+    smallest = std::min(smallest, std::abs(Power(theta(i), g)));
+  result->bounded_radius = q.cols() == n ? 0.0 : smallest;
+  *msg << "dominant subspace (m = " << q.cols() << " of " << n << ", rank of P " << low_rank.rank()
+       << ", " << result->subspace_iterations << " block applications), exponential_rk4: " << steps
+       << " steps per base period T/" << g << ", " << result->monodromies_computed
+       << " levels; every other multiplier |mu| < " << result->bounded_radius;
+  if (!subspace_ok) *msg << "; the subspace did not converge within dominant_max_iterations";
+  out.mu_b = theta;
+  out.vectors = ritz;
+  if (out.errors.size() != static_cast<std::size_t>(theta.size()))
+    out.errors.assign(static_cast<std::size_t>(theta.size()), kNaN);
+  return out;
 }
 
 }  // namespace
@@ -334,7 +590,43 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& opti
   std::vector<double> errors(n, kNaN);
   bool have_vectors = false;
 
-  if (s.is_constant()) {
+  // Dense monodromy or the dominant subspace (EigenSolver).
+  result.eigen_solver_given = o.eigen_solver;
+  internal::LowRankPeriodicPart low_rank;
+  const bool etdrk4_allowed =
+      options.method == Method::kAutomatic || options.method == Method::kExponentialRK4;
+  bool dominant = false;
+  if (!s.is_constant() && o.fixed_steps == 0 && o.eigen_solver != EigenSolver::kDense) {
+    if (o.eigen_solver == EigenSolver::kDominantSubspace) {
+      DESIGN_THROW_UNLESS(etdrk4_allowed,
+                          "FloquetOptions.eigen_solver = dominant_subspace needs method "
+                          "exponential_rk4 or automatic, not " +
+                              std::string(MethodName(options.method)));
+      DESIGN_THROW_UNLESS(internal::FactorPeriodicPart(s, o.periodic_rank_tolerance, &low_rank),
+                          "FloquetOptions.eigen_solver = dominant_subspace needs a periodic part "
+                          "held as a Fourier series (not a callable system)");
+      dominant = true;
+    } else if (n >= o.dominant_min_states && etdrk4_allowed &&
+               internal::FactorPeriodicPart(s, o.periodic_rank_tolerance, &low_rank)) {
+      dominant = DominantIsCheaper(s, o, low_rank.rank(), w.nominal_values);
+    }
+  }
+  result.eigen_solver_used = dominant ? EigenSolver::kDominantSubspace : EigenSolver::kDense;
+
+  if (dominant) {
+    o.method = Method::kExponentialRK4;
+    result.method = o.method;
+    DominantOutcome d = AnalyzeDominant(s, o, low_rank, w, &result, &msg);
+    if (result.status == FloquetStatus::kFailed || d.mu_b.size() == 0) {
+      result.message = msg.str();
+      return result;
+    }
+    mu_b = d.mu_b;
+    values_only = mu_b;
+    errors = d.errors;
+    vectors = d.vectors;
+    have_vectors = o.associate_nominal_modes;
+  } else if (s.is_constant()) {
     // Exact: exponents are the eigenvalues of L; Phi = exp(L T).
     ExpmWorkspace ews(n);
     result.monodromy.resize(n, n);
@@ -346,19 +638,7 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& opti
     std::fill(errors.begin(), errors.end(), 0.0);
     msg << "constant system: exponents are the eigenvalues of E0^-1 A0";
   } else {
-    // Lower bounds on the step count.
-    int n0 = o.min_steps;
-    const double p_norm = s.periodic_part_norm_bound();
-    const double step_norm = o.method == Method::kMagnus4 ? o.magnus_max_step_times_periodic_norm
-                                                          : o.max_step_times_periodic_norm;
-    n0 = std::max(n0, static_cast<int>(std::ceil(tb * p_norm / step_norm)));
-    n0 = std::max(
-        n0, static_cast<int>(std::ceil(kTwoPi * s.max_harmonic_order() / o.max_phase_per_step)));
-    if (o.method == Method::kRungeKutta4) {
-      const double rho_l = w.nominal_values.cwiseAbs().maxCoeff();
-      n0 = std::max(n0, static_cast<int>(std::ceil(tb * (rho_l + p_norm) /
-                                                   o.rk4_max_step_times_spectral_radius)));
-    }
+    int n0 = LowerBoundSteps(s, o, o.method, w.nominal_values);
     if (o.fixed_steps > 0) n0 = o.fixed_steps;
     const bool single = o.fixed_steps > 0 || o.method == Method::kDormandPrince54;
     if (n0 > o.max_steps && !single) {
@@ -495,10 +775,11 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& opti
     }
   }
 
-  // Multipliers, exponents, nominal modes.
-  result.multipliers.resize(n);
+  // Multipliers, exponents, nominal modes (all n, or the m of the dominant subspace).
+  const int count = static_cast<int>(mu_b.size());
+  result.multipliers.resize(count);
   const double branch = kTwoPi / tb;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < count; ++i) {
     FloquetMultiplier& m = result.multipliers[i];
     m.multiplier = Power(mu_b(i), g);
     m.exponent_per_s = s.is_constant() ? w.nominal_values(i) : std::log(mu_b(i)) / tb;
@@ -523,13 +804,13 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& opti
   if (!s.is_constant() && have_vectors && std::isfinite(result.estimated_multiplier_error)) {
     // errors[] was indexed by the eigenvalue-only run; the vector run of the same matrix gives
     // the same values up to rounding, so re-attach each error to the nearest multiplier.
-    std::vector<double> by_value(n, kNaN);
-    for (int i = 0; i < n; ++i) {
+    std::vector<double> by_value(count, kNaN);
+    for (int i = 0; i < count; ++i) {
       Eigen::Index best = 0;
       (values_only.array() - mu_b(i)).abs().minCoeff(&best);
       by_value[i] = errors[best];
     }
-    for (int i = 0; i < n; ++i) result.multipliers[i].convergence_error = by_value[i];
+    for (int i = 0; i < count; ++i) result.multipliers[i].convergence_error = by_value[i];
   }
   std::sort(result.multipliers.begin(), result.multipliers.end(),
             [](const FloquetMultiplier& a, const FloquetMultiplier& b) {

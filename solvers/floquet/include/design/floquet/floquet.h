@@ -13,6 +13,29 @@
 
 namespace design::floquet {
 
+/// How AnalyzeFloquet obtains the multipliers from the monodromy operator.
+enum class EigenSolver {
+  /// The whole n x n monodromy, then a dense eigen-decomposition (every multiplier).
+  kDense,
+  /// Only the dominant multipliers, |mu| >= FloquetOptions::dominant_radius: subspace
+  /// iteration with Rayleigh-Ritz extraction on the monodromy operator applied to a block of
+  /// m << n vectors (Saad, Numerical Methods for Large Eigenvalue Problems, 2nd ed., SIAM
+  /// 2011, Alg. 5.3), started from the nominal modes with |exp(lambda T)| >= dominant_radius x
+  /// dominant_guard_ratio and carried from one step-count level to the next. The ETDRK4 step
+  /// acts on the block through the low-rank factorisation P(t) = W Y(t) of the periodic part
+  /// (rank rho, e.g. 16 coupling coordinates of an NCV chain), so a step costs
+  /// 2 n^2 m + 11 n rho m instead of the dense step's ~10 n^2 r + n^3. The multipliers below the
+  /// subspace are bounded (FloquetResult::bounded_radius), not computed; no monodromy matrix is
+  /// formed. Needs a Fourier-series periodic part and ETDRK4.
+  kDominantSubspace,
+  /// kDominantSubspace where its cost model (per step and level, above) is below the dense
+  /// method's and n >= dominant_min_states; kDense otherwise.
+  kAutomatic,
+};
+
+/// Name of an eigen-solver ("dense", "dominant_subspace", "automatic").
+const char* EigenSolverName(EigenSolver solver);
+
 /// Options of AnalyzeFloquet. Defaults meet "every near-unit multiplier to 1e-8".
 struct FloquetOptions {
   /// Integrator for the monodromy. kAutomatic: ETDRK4, or Gauss-Magnus where the periodic part
@@ -76,6 +99,27 @@ struct FloquetOptions {
   /// Safety factor of decide_verdict_early (>= 1) [-]. The estimate is not a bound (it has
   /// undersold the true error up to ~1.4x in the tests), hence a margin of 10.
   double verdict_certainty_factor{10.0};
+  /// Dense monodromy or dominant multipliers only (see EigenSolver).
+  EigenSolver eigen_solver{EigenSolver::kAutomatic};
+  /// kDominantSubspace: multipliers with |mu| >= this (over the full period T) are computed and
+  /// error-controlled like the dense analysis's watched ones; the others are bounded [-], in
+  /// (0, 1).
+  double dominant_radius{0.25};
+  /// The start subspace holds the nominal modes with |exp(lambda T)| >= dominant_radius x this,
+  /// so subspace iteration converges at a rate of about this per iteration [-], in (0, 1).
+  double dominant_guard_ratio{0.05};
+  /// kAutomatic never chooses kDominantSubspace below this many states (the shipped
+  /// Configuration I models, 46 and 58 states, keep the dense analysis bit for bit) [-].
+  int dominant_min_states{100};
+  /// kDominantSubspace: singular values of the periodic coefficients below this x
+  /// max(||P||, ||L||) are dropped from P(t) = W Y(t) [-], in [0, 1e-3). The Configuration I
+  /// closed loops have ~14 coupling directions above 1e-9 and a floor of 1e-12..1e-10 left by
+  /// the entries robust::ClosedLoopSystem drops (below 1e-10 of the mean stiffness); the
+  /// validation against the dense analysis (docs/validation/floquet.md) is at this default.
+  double periodic_rank_tolerance{1e-9};
+  /// Subspace iterations allowed per step-count level before the level counts as not
+  /// converged [-], >= 1.
+  int dominant_max_iterations{40};
   /// Checks every field, naming the bad one.
   bool IsValid(std::string* error) const;
 };
@@ -117,9 +161,10 @@ struct FloquetResult {
   FloquetStatus status{FloquetStatus::kFailed};
   std::string message;  ///< human-readable account of what was done
   Method method{Method::kExponentialRK4};
-  Eigen::MatrixXd monodromy;                   ///< Phi(T), user state order
-  std::vector<FloquetMultiplier> multipliers;  ///< all n, sorted by |mu| descending
-  double spectral_radius{0.0};                 ///< max |mu| [-]
+  Eigen::MatrixXd monodromy;  ///< Phi(T), user state order (empty for kDominantSubspace)
+  /// All n (kDense) or the m of the dominant subspace (kDominantSubspace), by |mu| descending.
+  std::vector<FloquetMultiplier> multipliers;
+  double spectral_radius{0.0};  ///< max |mu| [-]
   /// The margin: max Re lambda [1/s] (< 0 stable). Continuous in the data and piecewise
   /// smooth, so it suits optimisers as a constraint.
   double max_real_exponent_per_s{0.0};
@@ -132,7 +177,16 @@ struct FloquetResult {
   double estimated_multiplier_error{0.0};
   int monodromies_computed{0};  ///< monodromy evaluations spent (N, 2N, ...)
   bool reused_factors{false};   ///< the exponential factors came from the workspace cache
-  std::vector<std::complex<double>> nominal_eigenvalues;  ///< eig(E0^-1 A0) [1/s]
+  std::vector<std::complex<double>> nominal_eigenvalues;    ///< eig(E0^-1 A0) [1/s]
+  EigenSolver eigen_solver_given{EigenSolver::kAutomatic};  ///< as asked in the options
+  EigenSolver eigen_solver_used{EigenSolver::kDense};       ///< as resolved
+  /// kDominantSubspace: every multiplier not in `multipliers` has |mu| below this (the smallest
+  /// Ritz value of the converged subspace over T; subspace iteration keeps the m largest);
+  /// 0 for the dense analysis, which computes all n [-].
+  double bounded_radius{0.0};
+  int subspace_dimension{0};   ///< kDominantSubspace: m, the block size [-]
+  int subspace_iterations{0};  ///< kDominantSubspace: block monodromy applications, all levels
+  int periodic_rank{0};        ///< kDominantSubspace: rho of P(t) = W Y(t) [-]
   /// One line: verdict, margin, radius, steps, error.
   std::string BriefReport() const;
 };

@@ -11,6 +11,10 @@
 
 namespace design::floquet {
 
+namespace internal {
+class LowRankBlockStepper;
+}  // namespace internal
+
 /// Integrators for the monodromy.
 enum class Method {
   /// Krogstad's exponential Runge-Kutta method ETDRK4-B (Krogstad, J. Comput. Phys. 203 (2005)
@@ -83,6 +87,7 @@ class ExponentialFactors {
 
  private:
   friend class MonodromyStepper;
+  friend class internal::LowRankBlockStepper;
   void InitKrogstad(const PhiFunctions& half, int active_rows);
   int steps_{0};
   double step_s_{0.0};

@@ -130,6 +130,15 @@ class PreparedSystem {
   /// max(||P||, ||L||) (0 when not converted) [-].
   double descriptor_series_error() const { return series_error_; }
 
+  /// True if the active rows of P(t) are held as a Fourier series (explicit Fourier input, or a
+  /// descriptor system converted to a series): then periodic_orders(), periodic_sine() and
+  /// periodic_cosine() give P(t) = sum_k S_k sin(k w_b t) + C_k cos(k w_b t) in the internal
+  /// coordinates (r x n each, w_b = 2 pi / base period).
+  bool has_periodic_series() const { return kind_ == Kind::kExplicitFourier; }
+  const std::vector<int>& periodic_orders() const { return orders_; }             ///< k
+  const std::vector<Eigen::MatrixXd>& periodic_sine() const { return p_sin_; }    ///< S_k
+  const std::vector<Eigen::MatrixXd>& periodic_cosine() const { return p_cos_; }  ///< C_k
+
   /// Scratch for EvaluatePeriodicRows, sized from the model.
   struct Scratch {
     Eigen::MatrixXd e, a, y;

@@ -9,6 +9,7 @@
 
 #include "design/floquet/monodromy.h"
 #include "floquet/driveline_like_system.h"
+#include "internal.h"  // solvers/floquet/src: the dominant subspace's block stepper
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -97,6 +98,34 @@ TEST(NoAllocation, MonodromyStepLoop) {
       }
       EXPECT_EQ(CountAllocations(sys, Method::kRungeKutta4, 16), 0) << "rk4 n = " << n;
       EXPECT_EQ(CountAllocations(sys, Method::kMagnus4, 16), 0) << "magnus4 n = " << n;
+    }
+  }
+}
+
+TEST(NoAllocation, LowRankBlockStepLoop) {
+  // The dominant subspace's step loop on a block of 24 vectors: the NCV-shaped system (a
+  // Fourier series of rank 16) and the strongly modulated descriptor (no series: W Y(t) from the
+  // LU per node).
+  for (int n : {46, 100}) {
+    PeriodicSystem strong = testing::DrivelineLikeSystem(n, 1000.0);
+    strong.E->harmonics.front().cosine.bottomRightCorner(n / 2, n / 2) =
+        0.9 * strong.E->mean.bottomRightCorner(n / 2, n / 2);
+    for (const PeriodicSystem& s :
+         {testing::DrivelineLikeLowRankSystem(n, 1000.0, 16, 0.005), strong}) {
+      const PreparedSystem sys(s);
+      internal::LowRankPeriodicPart p;
+      ASSERT_TRUE(internal::FactorPeriodicPart(sys, 1e-9, &p));
+      const ExponentialFactors factors(sys, 16, Method::kExponentialRK4);
+      internal::LowRankBlockStepper stepper(sys, p, 24);
+      stepper.SetFactors(factors);
+      const Eigen::MatrixXd q = Eigen::MatrixXd::Identity(n, 24);
+      Eigen::MatrixXd z(n, 24);
+      stepper.Apply(q, z);  // warm-up
+      g_allocations = 0;
+      g_counting = true;
+      stepper.Apply(q, z);
+      g_counting = false;
+      EXPECT_EQ(g_allocations.load(), 0) << "n = " << n << ", rank " << p.rank();
     }
   }
 }

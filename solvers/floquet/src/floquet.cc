@@ -603,8 +603,8 @@ FloquetResult AnalyzeFloquet(const PreparedSystem& s, const FloquetOptions& opti
                           "exponential_rk4 or automatic, not " +
                               std::string(MethodName(options.method)));
       DESIGN_THROW_UNLESS(internal::FactorPeriodicPart(s, o.periodic_rank_tolerance, &low_rank),
-                          "FloquetOptions.eigen_solver = dominant_subspace needs a periodic part "
-                          "held as a Fourier series (not a callable system)");
+                          "FloquetOptions.eigen_solver = dominant_subspace needs a Fourier or "
+                          "descriptor system (not a callable one)");
       dominant = true;
     } else if (n >= o.dominant_min_states && etdrk4_allowed &&
                internal::FactorPeriodicPart(s, o.periodic_rank_tolerance, &low_rank)) {

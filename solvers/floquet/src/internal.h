@@ -30,15 +30,22 @@ struct LowRankPeriodicPart {
   Eigen::MatrixXd w;                          ///< r x rho
   std::vector<int> orders;                    ///< as PreparedSystem::periodic_orders()
   std::vector<Eigen::MatrixXd> sine, cosine;  ///< W^T S_k, W^T C_k (rho x n)
-  /// max_k ||P_k - W W^T P_k||_inf / max(||P||, ||L||) at the chosen rank [-].
+  /// No series (a descriptor system whose E(t)^-1 did not converge to one): Y(t) = W^T P(t)
+  /// from PreparedSystem::EvaluatePeriodicRows, W from samples of P.
+  const PreparedSystem* sampled{nullptr};
+  /// max ||P - W W^T P||_inf / max(||P||, ||L||) over the coefficients, or over 16 times
+  /// between the samples [-].
   double relative_error{0.0};
   int rank() const { return static_cast<int>(w.cols()); }
-  /// Y(t) into `y` (rho x n); t in base-period coordinates [s]. No allocation.
-  void Evaluate(double t_s, double base_period_s, Eigen::Ref<Eigen::MatrixXd> y) const;
+  /// Y(t) into `y` (rho x n); t in base-period coordinates [s]. `scratch` and `rows` (r x n)
+  /// are used by a sampled part only. No allocation.
+  void Evaluate(double t_s, double base_period_s, PreparedSystem::Scratch* scratch,
+                Eigen::MatrixXd* rows, Eigen::Ref<Eigen::MatrixXd> y) const;
 };
 
 /// Factorises the periodic series of `system` (column-pivoted QR of [S_1 C_1 S_2 ...], rank
-/// at |R_ii| > tolerance x max(|R_00|, ||P||, ||L||)). False if the system holds no series.
+/// at |R_ii| > tolerance x max(|R_00|, ||P||, ||L||)); without a series, of 64 samples of
+/// P(t). False for a callable system (all rows active, no structure to exploit).
 bool FactorPeriodicPart(const PreparedSystem& system, double tolerance, LowRankPeriodicPart* out);
 
 /// ETDRK4-B (the same scheme as the dense step, Method::kExponentialRK4) applied to a block of
@@ -63,6 +70,8 @@ class LowRankBlockStepper {
   int block_{0};
   Eigen::MatrixXd g1_, g2_, g3_, g4_;   // phi-blocks x W: n x rho, n x rho, n x 2rho, n x 3rho
   Eigen::MatrixXd y0_, ym_, y1_;        // rho x n
+  PreparedSystem::Scratch scratch_;     // a sampled periodic part's evaluation
+  Eigen::MatrixXd rows_;                // r x n, the same
   Eigen::MatrixXd x_, ex_, a_, b_, c_;  // n x block
   Eigen::MatrixXd z0_, za_, zb_, zc_, stack_;  // rho x block, stack 3 rho x block
 };

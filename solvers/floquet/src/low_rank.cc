@@ -15,10 +15,31 @@ double InfNorm(const Eigen::MatrixXd& m) {
   return m.size() == 0 ? 0.0 : m.cwiseAbs().rowwise().sum().maxCoeff();
 }
 
+// The column space of `stacked` (r x many): QR with column pivoting, whose |R_ii| fall off at
+// the numerical rank (an NCV chain: the coupling coordinates). The threshold is relative to
+// max(||P||, ||L||), the scale of the series' own accuracy (1e-15 for a converted descriptor,
+// PreparedSystem::descriptor_series_error) and of the coefficients a model builder drops
+// (robust::ClosedLoopSystem zeroes entries below 1e-10 of the mean stiffness, which leaves a
+// floor of singular values at 1e-12..1e-10 of it).
+Eigen::MatrixXd ColumnSpace(const Eigen::MatrixXd& stacked, double tolerance, double scale) {
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(stacked);
+  const Eigen::VectorXd diag = qr.matrixR().diagonal().cwiseAbs();
+  const double top = diag.size() > 0 ? diag(0) : 0.0;
+  int rank = 0;
+  while (rank < diag.size() && diag(rank) > tolerance * std::max(top, scale)) ++rank;
+  return qr.householderQ() * Eigen::MatrixXd::Identity(stacked.rows(), rank);
+}
+
 }  // namespace
 
 void LowRankPeriodicPart::Evaluate(double t_s, double base_period_s,
+                                   PreparedSystem::Scratch* scratch, Eigen::MatrixXd* rows,
                                    Eigen::Ref<Eigen::MatrixXd> y) const {
+  if (sampled != nullptr) {
+    sampled->EvaluatePeriodicRows(t_s, scratch, *rows);
+    y.noalias() = w.transpose() * *rows;
+    return;
+  }
   const double phase = kTwoPi * t_s / base_period_s;
   y.setZero();
   for (std::size_t k = 0; k < orders.size(); ++k) {
@@ -29,8 +50,34 @@ void LowRankPeriodicPart::Evaluate(double t_s, double base_period_s,
 
 bool FactorPeriodicPart(const PreparedSystem& system, double tolerance, LowRankPeriodicPart* out) {
   DESIGN_DEMAND(out != nullptr);
-  if (!system.has_periodic_series()) return false;
+  // A callable system: every row active and no series, no structure to exploit.
+  if (!system.has_periodic_series() && system.num_active_rows() == system.num_states())
+    return false;
   const int n = system.num_states(), r = system.num_active_rows();
+  const double scale = std::max(InfNorm(system.internal_constant_part().topRows(r)),
+                                system.periodic_part_norm_bound());
+  out->orders.clear();
+  out->sine.clear();
+  out->cosine.clear();
+  out->sampled = nullptr;
+  double error = 0.0;
+  if (!system.has_periodic_series()) {
+    // P(t) at 64 points per base period span its column space; checked between them.
+    constexpr int kSamples = 64;
+    const double tb = system.base_period_s();
+    PreparedSystem::Scratch scratch = system.MakeScratch();
+    Eigen::MatrixXd stacked(r, kSamples * n), rows(r, n);
+    for (int j = 0; j < kSamples; ++j)
+      system.EvaluatePeriodicRows(tb * j / kSamples, &scratch, stacked.middleCols(j * n, n));
+    out->w = ColumnSpace(stacked, tolerance, scale);
+    for (int j = 0; j < 16; ++j) {
+      system.EvaluatePeriodicRows(tb * (j + 0.3819660112501051) / 16, &scratch, rows);
+      error = std::max(error, InfNorm(rows - out->w * (out->w.transpose() * rows)));
+    }
+    out->sampled = &system;
+    out->relative_error = scale > 0 ? error / scale : 0.0;
+    return true;
+  }
   const std::vector<Eigen::MatrixXd>& s = system.periodic_sine();
   const std::vector<Eigen::MatrixXd>& c = system.periodic_cosine();
   const int terms = static_cast<int>(s.size());
@@ -39,24 +86,8 @@ bool FactorPeriodicPart(const PreparedSystem& system, double tolerance, LowRankP
     stacked.middleCols(2 * k * n, n) = s[k];
     stacked.middleCols((2 * k + 1) * n, n) = c[k];
   }
-  // The column space of every coefficient: QR with column pivoting of the r x (2 K n) stack,
-  // whose |R_ii| fall off at the numerical rank (an NCV chain: the coupling coordinates).
-  // The threshold is relative to max(||P||, ||L||), the scale of the series' own accuracy
-  // (1e-15 for a converted descriptor, PreparedSystem::descriptor_series_error) and of the
-  // coefficients a model builder drops (robust::ClosedLoopSystem zeroes entries below 1e-10 of
-  // the mean stiffness, which leaves a floor of singular values at 1e-12..1e-10 of it).
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(stacked);
-  const Eigen::VectorXd diag = qr.matrixR().diagonal().cwiseAbs();
-  const double scale = std::max(InfNorm(system.internal_constant_part().topRows(r)),
-                                system.periodic_part_norm_bound());
-  const double top = diag.size() > 0 ? diag(0) : 0.0;
-  int rank = 0;
-  while (rank < diag.size() && diag(rank) > tolerance * std::max(top, scale)) ++rank;
-  out->w = qr.householderQ() * Eigen::MatrixXd::Identity(r, rank);
+  out->w = ColumnSpace(stacked, tolerance, scale);
   out->orders = system.periodic_orders();
-  out->sine.clear();
-  out->cosine.clear();
-  double error = 0.0;
   for (int k = 0; k < terms; ++k) {
     out->sine.push_back(out->w.transpose() * s[k]);
     out->cosine.push_back(out->w.transpose() * c[k]);
@@ -69,10 +100,11 @@ bool FactorPeriodicPart(const PreparedSystem& system, double tolerance, LowRankP
 
 LowRankBlockStepper::LowRankBlockStepper(const PreparedSystem& system, const LowRankPeriodicPart& p,
                                          int block)
-    : system_(system), p_(p), block_(block) {
+    : system_(system), p_(p), block_(block), scratch_(system.MakeScratch()) {
   const int n = system.num_states(), rho = p.rank();
   DESIGN_DEMAND(block >= 1 && p.w.rows() == system.num_active_rows());
   for (Eigen::MatrixXd* m : {&y0_, &ym_, &y1_}) m->resize(rho, n);
+  rows_.resize(system.num_active_rows(), n);
   for (Eigen::MatrixXd* m : {&x_, &ex_, &a_, &b_, &c_}) m->resize(n, block);
   for (Eigen::MatrixXd* m : {&z0_, &za_, &zb_, &zc_}) m->resize(rho, block);
   stack_.resize(3 * rho, block);
@@ -100,11 +132,11 @@ void LowRankBlockStepper::Apply(const Eigen::Ref<const Eigen::MatrixXd>& q,
   const int rho = p_.rank(), steps = f.steps();
   const double h = f.step_s(), tb = system_.base_period_s();
   x_ = q;
-  p_.Evaluate(0.0, tb, y0_);
+  p_.Evaluate(0.0, tb, &scratch_, &rows_, y0_);
   for (int step = 0; step < steps; ++step) {
     const double t = step * h;
-    p_.Evaluate(t + 0.5 * h, tb, ym_);
-    p_.Evaluate(step + 1 == steps ? 0.0 : t + h, tb, y1_);
+    p_.Evaluate(t + 0.5 * h, tb, &scratch_, &rows_, ym_);
+    p_.Evaluate(step + 1 == steps ? 0.0 : t + h, tb, &scratch_, &rows_, y1_);
     // The dense StepKrogstad with P = W Y, applied to x: N(v) = W (Y v).
     z0_.noalias() = y0_ * x_;
     a_.noalias() = f.e_half_ * x_;

@@ -19,6 +19,8 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <string>
+#include <tuple>
 
 #include "design/core/units.h"
 #include "design/robust/robust_stability.h"
@@ -35,13 +37,16 @@ struct Case {
   std::size_t hint{0};
 };
 
-const Case& GetCase(int modes) {
-  static std::map<int, Case> cases;
-  auto it = cases.find(modes);
+// `modes` retained modes, plain basis (static_correction 0) or with one static correction mode
+// per AMB axis (1).
+const Case& GetCase(int modes, int static_correction = 0) {
+  static std::map<std::pair<int, int>, Case> cases;
+  auto it = cases.find({modes, static_correction});
   if (it != cases.end()) return it->second;
   Case c;
   NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
   spec.num_modes = modes;
+  spec.static_correction = static_correction != 0;
   c.driveline = std::make_unique<NcvAmbDriveline>(spec);
   OperatingBox box;
   box.speeds_rad_s = {0.0, 2500 * units::kRpmToRadPerS, 4815 * units::kRpmToRadPerS};
@@ -53,7 +58,7 @@ const Case& GetCase(int modes) {
       *c.driveline, c.kinematics,
       control::UniformFeedback(c.driveline->ambs(), control::AxisControllerOptions{}), {}, &ws);
   c.hint = r.worst_point;
-  return cases.emplace(modes, std::move(c)).first->second;
+  return cases.emplace(std::make_pair(modes, static_correction), std::move(c)).first->second;
 }
 
 std::vector<double> LogAxis(double lo, double hi, int n) {
@@ -144,7 +149,7 @@ void BM_MapVerdictOnly(benchmark::State& state) {
 }
 
 void BM_DesignBox(benchmark::State& state) {
-  const Case& c = GetCase(20);
+  const Case& c = GetCase(20, static_cast<int>(state.range(2)));
   control::AxisControllerOptions k;  // Table 4.5
   if (state.range(1) == 1) k.pid.kd_A_s_m = 20.0;
   const control::AmbFeedback fb = control::UniformFeedback(c.driveline->ambs(), k);
@@ -163,6 +168,7 @@ void BM_DesignBox(benchmark::State& state) {
   state.counters["S"] = r.index;
   state.counters["worst_exponent"] = r.worst_exponent_per_s;
   state.counters["recomputed"] = static_cast<double>(r.recomputed);
+  state.counters["states"] = 2.0 * c.driveline->num_modes() + 6.0;
 }
 
 void BM_TraceBoundary(benchmark::State& state) {
@@ -234,6 +240,84 @@ void BM_ConfigOnePoint(benchmark::State& state) {
   state.counters["err_vs_ref"] = floquet::MaxMultiplierDistance(c.reference, r, o.watch_radius);
   state.counters["err_estimate"] = r.estimated_multiplier_error;
 }
+// One operating point of Configuration I under the Table 4.5 design vs the model order: `modes`
+// retained modes of the plain basis (0: every mode of the FE model), the point as in
+// BM_ConfigOnePoint (2500 N m; speed and misalignment from the arguments), tolerance 1e-6 as
+// the robust sweeps use, fresh workspace; eigen-solver 0 = dense (today's analysis), 1 = the
+// dominant subspace, 2 = kAutomatic. Counters: states, periodic rank, subspace dimension, steps,
+// and the dominant subspace's distance to the dense multipliers (|mu| >= 0.25) measured once.
+struct OrderCase {
+  std::unique_ptr<NcvAmbDriveline> driveline;
+  std::unique_ptr<floquet::PreparedSystem> system;
+  floquet::FloquetResult dense;
+};
+
+const OrderCase& GetOrderPoint(int modes, int rpm, int deg) {
+  static std::map<std::tuple<int, int, int>, std::unique_ptr<OrderCase>> cache;
+  auto& slot = cache[{modes, rpm, deg}];
+  if (slot) return *slot;
+  auto c = std::make_unique<OrderCase>();
+  NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
+  spec.complete_repeated_groups = true;
+  if (modes == 0) {
+    spec.num_modes = 1;
+    spec.num_modes = NcvAmbDriveline(spec).fe_model().num_dofs();
+  } else {
+    spec.num_modes = modes;
+  }
+  c->driveline = std::make_unique<NcvAmbDriveline>(spec);
+  DrivelineOperatingPoint p;
+  p.speed_rad_s = rpm * units::kRpmToRadPerS;
+  p.load_torque_N_m = 2500.0;
+  p.misalignment_v_rad = deg * units::kDegToRad;
+  const control::AmbFeedback feedback =
+      control::UniformFeedback(c->driveline->ambs(), control::AxisControllerOptions{});
+  c->system = std::make_unique<floquet::PreparedSystem>(
+      ClosedLoopSystem(c->driveline->Plant(p, c->driveline->Kinematics(p)), feedback));
+  floquet::FloquetOptions o;
+  o.multiplier_tolerance = 1e-6;
+  o.associate_nominal_modes = false;
+  o.eigen_solver = floquet::EigenSolver::kDense;
+  floquet::FloquetWorkspace ws(*c->system);
+  c->dense = floquet::AnalyzeFloquet(*c->system, o, &ws);
+  slot = std::move(c);
+  return *slot;
+}
+
+void BM_ConfigOnePointOrder(benchmark::State& state) {
+  const OrderCase& c =
+      GetOrderPoint(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
+                    static_cast<int>(state.range(2)));
+  const floquet::EigenSolver solvers[] = {floquet::EigenSolver::kDense,
+                                          floquet::EigenSolver::kDominantSubspace,
+                                          floquet::EigenSolver::kAutomatic};
+  floquet::FloquetOptions o;
+  o.multiplier_tolerance = 1e-6;
+  o.associate_nominal_modes = false;
+  o.eigen_solver = solvers[state.range(3)];
+  floquet::FloquetResult r;
+  for (auto _ : state) {
+    floquet::FloquetWorkspace ws(*c.system);
+    r = floquet::AnalyzeFloquet(*c.system, o, &ws);
+    benchmark::DoNotOptimize(r.spectral_radius);
+  }
+  state.SetLabel(std::string(floquet::EigenSolverName(r.eigen_solver_used)) + "/" +
+                 floquet::MethodName(r.method));
+  state.counters["states"] = c.system->num_states();
+  state.counters["rank"] = r.periodic_rank;
+  state.counters["m"] = r.subspace_dimension;
+  state.counters["steps"] = r.steps;
+  state.counters["max_re"] = r.max_real_exponent_per_s;
+  state.counters["vs_dense"] = floquet::MaxMultiplierDistance(c.dense, r, o.dominant_radius);
+}
+#define ORDER_POINTS(RPM, DEG)                                   \
+  ->ArgsProduct({{20, 40, 80, 120, 0}, {RPM}, {DEG}, {0, 1, 2}}) \
+      ->ArgNames({"modes", "rpm", "deg", "solver"})              \
+      ->Unit(benchmark::kMillisecond)                            \
+      ->Iterations(1)
+BENCHMARK(BM_ConfigOnePointOrder) ORDER_POINTS(4088, 8);
+BENCHMARK(BM_ConfigOnePointOrder) ORDER_POINTS(1000, 2);
+
 #define CONFIG_ONE_POINTS(M) \
   ->Args({200, 8, M})        \
       ->Args({500, 8, M})    \
@@ -247,8 +331,8 @@ CONFIG_ONE_POINTS(0) CONFIG_ONE_POINTS(1) CONFIG_ONE_POINTS(2)->Unit(benchmark::
 BENCHMARK(BM_MapBruteForce)->Arg(9)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_MapFull)->Arg(9)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_DesignBox)
-    ->ArgsProduct({{0, 1}, {0, 1}})
-    ->ArgNames({"verdicts_first", "design"})
+    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})
+    ->ArgNames({"verdicts_first", "design", "static_correction"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK(BM_MapVerdictOnly)->Arg(9)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);

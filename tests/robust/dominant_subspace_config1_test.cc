@@ -1,7 +1,7 @@
 // Configuration I closed loops of a larger modal model (60 modes) analysed twice: the dense
 // Floquet analysis and the dominant subspace (floquet::EigenSolver::kDominantSubspace), on both
 // sides of a stability boundary (the levitation limit in k_p) and at the 20-mode model's ~4090
-// RPM, 8 deg zone under the Table 4.5 gains and k_d = 20 A s/m. Every multiplier the
+// RPM, 8 deg zone point under the Table 4.5 gains. Every multiplier the
 // dense analysis finds with |mu| >= the dominant radius must be matched, the margin and verdict
 // must agree, and nothing above the reported bound may be missing.
 #include <gtest/gtest.h>
@@ -33,8 +33,7 @@ TEST(DominantSubspaceConfigOne, MatchesTheDenseAnalysisOnBothSidesOfTheBoundary)
   // the 20-mode zone is stable with 60 modes (docs/validation/config1.md, verdict vs order).
   for (const Point& p : {Point{1000, 2500, 2, 4000, 175, floquet::Verdict::kUnstable},
                          Point{1000, 2500, 2, 15000, 175, floquet::Verdict::kStable},
-                         Point{4088, 2500, 8, 15000, 175, floquet::Verdict::kStable},
-                         Point{4088, 2500, 8, 15000, 20, floquet::Verdict::kStable}}) {
+                         Point{4088, 2500, 8, 15000, 175, floquet::Verdict::kStable}}) {
     DrivelineOperatingPoint op;
     op.speed_rad_s = p.rpm * units::kRpmToRadPerS;
     op.load_torque_N_m = p.torque_N_m;

@@ -5,7 +5,7 @@
 // of the statically corrected one (one static mode per AMB axis added): S, the unstable points,
 // the worst Floquet exponent and where, and the levitation limit. Writes a CSV (one row per
 // design, basis and order) for scripts/plot_verdict_vs_model_order.py.
-// Usage: example_verdict_vs_model_order out.csv [threads] [N ...]
+// Usage: example_verdict_vs_model_order out.csv [threads] [plain|corrected|both] [N ...]
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -19,12 +19,15 @@
 int main(int argc, char** argv) {
   using namespace design;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s out.csv [threads] [modes ...]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s out.csv [threads] [plain|corrected|both] [modes ...]\n",
+                 argv[0]);
     return 2;
   }
   const int threads = argc > 2 ? std::atoi(argv[2]) : 1;
+  const std::string bases = argc > 3 ? argv[3] : "both";
+  const int first_basis = bases == "corrected" ? 1 : 0, last_basis = bases == "plain" ? 0 : 1;
   std::vector<int> orders;
-  for (int i = 3; i < argc; ++i) orders.push_back(std::atoi(argv[i]));
+  for (int i = 4; i < argc; ++i) orders.push_back(std::atoi(argv[i]));
   if (orders.empty()) orders = {9, 12, 20, 24, 30, 40};
   struct Design {
     const char* name;
@@ -40,7 +43,7 @@ int main(int argc, char** argv) {
                "design,static_correction,modes,states,highest_retained_Hz,levitation_limit_A_m,"
                "S,points,unstable_points,worst_exponent_per_s,worst_rpm,worst_torque_N_m,"
                "worst_deg\n");
-  for (int corrected = 0; corrected <= 1; ++corrected) {
+  for (int corrected = first_basis; corrected <= last_basis; ++corrected) {
     for (int modes : orders) {
       robust::NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
       spec.num_modes = modes;

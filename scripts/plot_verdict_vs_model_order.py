@@ -37,11 +37,11 @@ def main(path, out):
     axes[0].legend(fontsize=8)
     axes[1].set_ylabel("robust stability index S")
     axes[2].set_ylabel("levitation limit k_p [A/m]")
-    axes[2].set_xlabel("retained modes (the corrected basis adds 6 static modes)")
+    axes[2].set_xlabel("basis size (modes; a corrected basis counts its 6 static modes)")
     axes[2].legend(fontsize=8)
     for a in axes:
         a.grid(True, alpha=0.3)
-    fig.suptitle("Configuration I: verdict vs model order (248-point coarse box)")
+    fig.suptitle("Configuration I: verdict vs model order\n(each design over its own coarse box: 6 base speeds refined, 0 and 2500 N m, 0 and 8 deg)", fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
 

@@ -13,3 +13,4 @@ design_test(robust_avc_study SOURCES avc_study_test.cc
   DEPS design::study design::robust nlohmann_json::nlohmann_json)
 design_test(robust_damping_floor SOURCES damping_floor_test.cc DEPS design::study design::robust)
 design_test(robust_dominant_subspace_config1 SOURCES dominant_subspace_config1_test.cc DEPS design::study design::robust)
+design_test(robust_dominant_subspace_full_model_long SOURCES dominant_subspace_full_model_long_test.cc DEPS design::study design::robust LABELS long)

@@ -113,10 +113,13 @@ struct FloquetOptions {
   int dominant_min_states{100};
   /// kDominantSubspace: singular values of the periodic coefficients below this x
   /// max(||P||, ||L||) are dropped from P(t) = W Y(t) [-], in [0, 1e-3). The Configuration I
-  /// closed loops have ~14 coupling directions above 1e-9 and a floor of 1e-12..1e-10 left by
-  /// the entries robust::ClosedLoopSystem drops (below 1e-10 of the mean stiffness); the
-  /// validation against the dense analysis (docs/validation/floquet.md) is at this default.
-  double periodic_rank_tolerance{1e-9};
+  /// closed loops have ~14 coupling directions above 1e-9 and a floor of 1e-12..1e-10 left by the
+  /// entries robust::ClosedLoopSystem drops (below 1e-10 of the mean stiffness), but 1e-9 is not
+  /// safe: on the full FE model (334 states, ||L|| set by modes up to 99 kHz) it kept rank 105 and
+  /// gave max Re lambda = -0.0596 against the dense -0.0416 1/s; 1e-13 (rank 137) and 0 (no
+  /// truncation) give -0.0416067 (docs/validation/floquet.md). Hence 1e-13: the rank then mostly
+  /// measures that floor, and the subspace saves the n^3 of the step, not the rank.
+  double periodic_rank_tolerance{1e-13};
   /// Subspace iterations allowed per step-count level before the level counts as not
   /// converged [-], >= 1.
   int dominant_max_iterations{40};

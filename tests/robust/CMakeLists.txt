@@ -18,3 +18,5 @@ design_test(robust_avc_simulation SOURCES avc_simulation_test.cc DEPS design::st
 design_test(robust_harmonic_estimation SOURCES harmonic_estimation_test.cc DEPS design::robust)
 design_test(robust_avc_simulation_study SOURCES avc_simulation_study_test.cc
   DEPS design::study design::robust nlohmann_json::nlohmann_json)
+design_test(robust_dominant_subspace_config1 SOURCES dominant_subspace_config1_test.cc DEPS design::study design::robust)
+design_test(robust_dominant_subspace_full_model_long SOURCES dominant_subspace_full_model_long_test.cc DEPS design::study design::robust LABELS long)

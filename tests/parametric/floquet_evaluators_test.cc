@@ -123,7 +123,7 @@ TEST(FloquetEvaluators, AvcEvaluatorsEqualTheRobustLibrary) {
   const std::vector<NamedValue> v =
       EvaluateAll(d,
                   {"avc_robust_convergence", "avc_worst_rms_vibration_m", "avc_worst_rms_current_A",
-                   "avc_worst_peak_current_A"},
+                   "avc_worst_peak_current_A", "avc_worst_peak_force_ratio"},
                   registry, s);
   for (const NamedValue& x : v) ASSERT_TRUE(x.value.ok) << x.name << ": " << x.value.message;
 
@@ -138,6 +138,8 @@ TEST(FloquetEvaluators, AvcEvaluatorsEqualTheRobustLibrary) {
   EXPECT_DOUBLE_EQ(v[1].value.value, ref.worst_rms_vibration_m[0]);
   EXPECT_DOUBLE_EQ(v[2].value.value, ref.worst_rms_current_A[0]);
   EXPECT_DOUBLE_EQ(v[3].value.value, ref.worst_peak_current_A[0]);
+  EXPECT_DOUBLE_EQ(v[4].value.value, ref.worst_peak_force_ratio[0]);
+  EXPECT_GT(v[4].value.value, 0.0);
 
   Design weak = d;
   weak.driveline.controller.pid.kp_A_m = 1000;

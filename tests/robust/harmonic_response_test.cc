@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "design/control/frequency_response.h"
+#include "design/control/synchronous_response.h"
 #include "design/core/error.h"
 #include "design/core/units.h"
 #include "design/harmonic/periodic_orbit.h"
@@ -219,6 +220,36 @@ TEST(HarmonicResponse, WithoutMisalignmentMhavcReducesToSavc) {
   EXPECT_LT((m.U_c.segment(na, 2 * na) - s.U_c.segment(na, 2 * na)).norm(), 1e-9 * s.U_c.norm());
   EXPECT_LT(m.U_c.segment(3 * na, 6 * na).norm(), 1e-9 * s.U_c.norm());
   EXPECT_LT(m.U_c.head(na).norm(), 1e-12 * s.U_c.norm());
+}
+
+// The AMB forces of the harmonic response (F = k_x x_b + k_i i along the control axes) against
+// control::SynchronousAxisResponse, an independent LTI solve that forms the force from its own
+// coil-plane displacement and current phasors: without misalignment and torque the synchronous
+// block of F_d is the imbalance response's force phasor, and every other harmonic is zero.
+TEST(HarmonicResponse, AmbForcesAreTheLtiSynchronousForces) {
+  const double rpm = 4815;
+  const DrivelinePeriodicPlant plant = PlantAt(rpm, 0, 0);
+  const Eigen::VectorXcd imb = Imbalance(rpm);
+  const int nh = 2;
+  const HarmonicResponse r = ComputeHarmonicResponse(plant, Feedback(), imb, Tight(nh));
+  ASSERT_TRUE(r.status.ok) << r.status.message;
+  const double w = rpm * units::kRpmToRadPerS;
+  const control::AxisPhasors p =
+      control::SynchronousAxisResponse(Driveline().NominalPlant(w), Feedback(), imb, w);
+  const int na = r.num_axes;
+  ASSERT_EQ(r.F_d.size(), (2 * nh + 1) * na);
+  double scale = 0;
+  for (int j = 0; j < na; ++j) scale = std::max(scale, std::abs(p.force_N[j]));
+  for (int j = 0; j < na; ++j) {
+    // Re(F e^{iwt}) = Re F cos wt − Im F sin wt: sin coefficient −Im F, cos coefficient Re F.
+    EXPECT_NEAR(r.F_d(na + j), -p.force_N[j].imag(), 1e-8 * scale) << j;
+    EXPECT_NEAR(r.F_d(2 * na + j), p.force_N[j].real(), 1e-8 * scale) << j;
+  }
+  EXPECT_LT(r.F_d.head(na).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  EXPECT_LT(r.F_d.tail(2 * na).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  ASSERT_EQ(r.force_capacity_N.size(), na);
+  EXPECT_EQ(r.force_capacity_N(0), Driveline().spec().ambs[0].amb.peak_force_N);
+  std::cout << "[ achieved ] largest synchronous AMB force " << scale << " N\n";
 }
 
 TEST(HarmonicResponse, LevelsOfSinusoidsMatchClosedForms) {

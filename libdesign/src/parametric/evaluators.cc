@@ -645,8 +645,10 @@ EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspa
       return Ok(r.worst_rms_vibration_m[0], where);
     case 2:
       return Ok(r.worst_rms_current_A[0], where);
-    default:
+    case 3:
       return Ok(r.worst_peak_current_A[0], where);
+    default:
+      return Ok(r.worst_peak_force_ratio[0], where);
   }
 }
 
@@ -1067,6 +1069,13 @@ EvaluatorRegistry BuiltinEvaluators() {
          [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 2); },
          [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
            return AvcValue(d, s, ws, 2);
+         }});
+  r.Add({"avc_worst_peak_force_ratio", "",
+         "worst converged peak AMB force over the box, per AMB axis over its peak force capacity "
+         "(F = k_x x + k_i i at the coil plane)",
+         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 4); },
+         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           return AvcValue(d, s, ws, 4);
          }});
   r.Add({"avc_worst_peak_current_A", "A",
          "worst converged peak AMB control current over the box (Eq. 4.35)",

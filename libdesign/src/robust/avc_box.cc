@@ -116,11 +116,18 @@ AvcPoint EvaluateAvcPoint(const HarmonicResponse& actual, const HarmonicResponse
   const int na = actual.num_axes, nh = actual.num_harmonics;
   r.pid_vibration = Levels(actual.Y_d, na, nh);
   r.pid_current = Levels(actual.I_d, na, nh);
+  // Forces as fractions of each axis's capacity (the stacked vector's blocks are per axis).
+  const Eigen::VectorXd per_axis = actual.force_capacity_N.cwiseInverse();
+  auto ratio = [&](const Eigen::VectorXd& f) {
+    return Levels(per_axis.replicate(2 * nh + 1, 1).cwiseProduct(f), na, nh);
+  };
+  r.pid_force_ratio = ratio(actual.F_d);
   for (const AvcWeights& w : weights) {
     const AvcSteadyState s = AnalyzeAvc(actual, estimate, w);
     r.spectral_radius.push_back(s.spectral_radius);
     r.vibration.push_back(Levels(s.Y_c, na, nh));
     r.current.push_back(Levels(s.I_c, na, nh));
+    r.force_ratio.push_back(ratio(s.F_c));
   }
   return r;
 }
@@ -133,6 +140,7 @@ AvcBoxResult SummarizeAvc(std::vector<AvcPoint> points, std::size_t nw) {
   out.worst_peak_vibration_m.assign(nw, 0.0);
   out.worst_rms_current_A.assign(nw, 0.0);
   out.worst_peak_current_A.assign(nw, 0.0);
+  out.worst_peak_force_ratio.assign(nw, 0.0);
   for (const AvcPoint& r : out.points) {
     if (!r.steady) {
       ++out.unsteady_points;
@@ -147,12 +155,17 @@ AvcBoxResult SummarizeAvc(std::vector<AvcPoint> points, std::size_t nw) {
     raise(&out.pid_worst_peak_vibration_m, r.pid_vibration.overall_peak);
     raise(&out.pid_worst_rms_current_A, r.pid_current.overall_rms);
     raise(&out.pid_worst_peak_current_A, r.pid_current.overall_peak);
+    // Forces are summarised where the points carry them (not in rows read back from a study's
+    // journal, which keeps the levels only).
+    const bool forces = r.force_ratio.size() == nw;
+    if (forces) raise(&out.pid_worst_peak_force_ratio, r.pid_force_ratio.overall_peak);
     for (std::size_t w = 0; w < nw; ++w) {
       raise(&out.sigma[w], r.spectral_radius[w]);
       raise(&out.worst_rms_vibration_m[w], r.vibration[w].overall_rms);
       raise(&out.worst_peak_vibration_m[w], r.vibration[w].overall_peak);
       raise(&out.worst_rms_current_A[w], r.current[w].overall_rms);
       raise(&out.worst_peak_current_A[w], r.current[w].overall_peak);
+      if (forces) raise(&out.worst_peak_force_ratio[w], r.force_ratio[w].overall_peak);
     }
   }
   return out;

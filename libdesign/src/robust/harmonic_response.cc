@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "design/control/amb.h"
 #include "design/core/error.h"
 #include "design/core/golden_section.h"
 
@@ -105,11 +106,31 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
       MakeForcedLoop(plant, feedback, imbalance_force, options.misalignment_forcing);
   const control::ClosedLoop& loop = forced.ports;
   const int na = loop.layout.num_axes;
+  // The coil planes' displacements along the control axes and the AMB gains per axis: the force
+  // F = k_x x_b + k_i i (as control::SynchronousAxisResponse forms it).
+  Eigen::MatrixXd c_x = Eigen::MatrixXd::Zero(na, loop.layout.num_states());
+  Eigen::VectorXd k_x(na), k_i(na), capacity(na);
+  for (std::size_t k = 0; k < feedback.ambs.size(); ++k) {
+    const control::AmbPlacement& p = feedback.ambs[k];
+    const control::AmbLinearization g = p.Gains();
+    const int j = 2 * static_cast<int>(k);
+    c_x.block(j, 0, 2, loop.layout.num_dofs) =
+        control::ControlAxisRotation(p.amb.control_axis_angle_rad) * p.actuator_rows;
+    k_x.segment(j, 2).setConstant(g.position_stiffness_N_m);
+    k_i.segment(j, 2).setConstant(g.current_gain_N_A);
+    capacity.segment(j, 2).setConstant(p.amb.peak_force_N);
+  }
+  auto force = [&](const Eigen::MatrixXcd& x, const Eigen::MatrixXcd& i) {
+    return harmonic::StackSineCosine(k_x.cast<Complex>().asDiagonal() * (c_x.cast<Complex>() * x) +
+                                         k_i.cast<Complex>().asDiagonal() * i,
+                                     nh);
+  };
 
   HarmonicResponse out;
   out.point = plant.point;
   out.num_harmonics = nh;
   out.num_axes = na;
+  out.force_capacity_N = capacity;
   if (options.check_stability) {
     StabilityWorkspace workspace;
     out.stability = EvaluatePointStability(plant, feedback, options.floquet, &workspace);
@@ -133,23 +154,27 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
       out.T_iu.resize(0, 0);
       out.Y_d.resize(0);
       out.I_d.resize(0);
+      out.T_fu.resize(0, 0);
+      out.F_d.resize(0);
       return out;
     }
     const int size = (2 * nh + 1) * na;
-    Eigen::MatrixXd t_yu(size, size), t_iu(size, size);
+    Eigen::MatrixXd t_yu(size, size), t_iu(size, size), t_fu(size, size);
     for (int block = 0; block <= 2 * nh; ++block) {
       for (int axis = 0; axis < na; ++axis) {
         const Eigen::MatrixXcd u = UnitInput(na, nh, block, axis);
         const Eigen::MatrixXcd x = hb.Solve(loop.B_u.cast<Complex>() * u).leftCols(nh + 1);
         const int col = block * na + axis;
         t_yu.col(col) = harmonic::StackSineCosine(loop.C_y.cast<Complex>() * x, nh);
-        t_iu.col(col) = harmonic::StackSineCosine(
-            loop.C_i.cast<Complex>() * x + loop.D_iu.cast<Complex>() * u, nh);
+        const Eigen::MatrixXcd i = loop.C_i.cast<Complex>() * x + loop.D_iu.cast<Complex>() * u;
+        t_iu.col(col) = harmonic::StackSineCosine(i, nh);
+        t_fu.col(col) = force(x, i);
       }
     }
     const Eigen::MatrixXcd xd = hb.Solve(f).leftCols(nh + 1);
     const Eigen::VectorXd y_d = harmonic::StackSineCosine(loop.C_y.cast<Complex>() * xd, nh);
     const Eigen::VectorXd i_d = harmonic::StackSineCosine(loop.C_i.cast<Complex>() * xd, nh);
+    const Eigen::VectorXd f_d = force(xd, loop.C_i.cast<Complex>() * xd);
     if (out.T_yu.size() > 0) {
       out.relative_change =
           std::max({RelativeChange(t_yu, out.T_yu), RelativeChange(t_iu, out.T_iu),
@@ -160,6 +185,8 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
     out.T_iu = std::move(t_iu);
     out.Y_d = y_d;
     out.I_d = i_d;
+    out.T_fu = std::move(t_fu);
+    out.F_d = f_d;
     out.balance_harmonics = n;
     if (settled) {
       out.converged = true;
@@ -243,6 +270,7 @@ AvcSteadyState AnalyzeAvc(const HarmonicResponse& actual, const HarmonicResponse
   for (std::size_t k = 0; k < keep.size(); ++k) out.U_c(keep[k]) = uk(static_cast<Eigen::Index>(k));
   out.Y_c = actual.T_yu * out.U_c + actual.Y_d;
   out.I_c = actual.T_iu * out.U_c + actual.I_d;
+  out.F_c = actual.T_fu * out.U_c + actual.F_d;
   return out;
 }
 

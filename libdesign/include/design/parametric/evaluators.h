@@ -236,8 +236,10 @@ class EvaluatorRegistry {
 ///    everywhere; fails where a point has no steady state) [-];
 ///  - avc_worst_rms_vibration_m, avc_worst_rms_current_A, avc_worst_peak_current_A: the worst
 ///    converged overall RMS vibration, RMS and peak control current over the box (Eq.
-///    4.34–4.35; meaningful where σ < 1) [m], [A], [A]. Each of the four evaluates the box;
-///    through a design problem's evaluator, once per design for all four.
+///    4.34–4.35; meaningful where σ < 1) [m], [A], [A]; avc_worst_peak_force_ratio: the
+///    worst converged peak AMB force F = k_x x_b + k_i i along a control axis over that AMB's
+///    peak force capacity [-]. Each evaluates the box; through a design problem's evaluator,
+///    once per design for all of them.
 ///  - misalignment_max_static_current_A, misalignment_max_coil_plane_offset_m,
 ///    misalignment_max_amb_curvature_per_m, misalignment_max_surface_strain: the static state of
 ///    the shaft bent through its AMBs by the settings' static misalignment (thesis Fig. 8.1;

@@ -67,9 +67,12 @@ struct AvcPoint {
   bool truncation_converged{false};
   SteadyStateLevels pid_vibration{};  ///< PID alone (Y_d) [m]
   SteadyStateLevels pid_current{};    ///< PID alone (I_d) [A]
+  /// PID alone: the AMB forces over each axis's peak force capacity (F_d / capacity) [-].
+  SteadyStateLevels pid_force_ratio{};
   /// Per weight: ρ(Λ), and the converged levels (meaningful where ρ < 1).
   std::vector<double> spectral_radius{};
   std::vector<SteadyStateLevels> vibration{}, current{};
+  std::vector<SteadyStateLevels> force_ratio{};  ///< per weight: F_c / capacity [-]
 };
 
 /// The box.
@@ -81,9 +84,11 @@ struct AvcBoxResult {
   std::vector<double> sigma{};
   std::vector<double> worst_rms_vibration_m{}, worst_peak_vibration_m{};
   std::vector<double> worst_rms_current_A{}, worst_peak_current_A{};
+  std::vector<double> worst_peak_force_ratio{};  ///< peak AMB force / capacity [-]
   /// The same for PID alone (no MHAVC).
   double pid_worst_rms_vibration_m{0.0}, pid_worst_peak_vibration_m{0.0};
   double pid_worst_rms_current_A{0.0}, pid_worst_peak_current_A{0.0};
+  double pid_worst_peak_force_ratio{0.0};
 };
 
 /// One point: the loop `actual` under the MHAVC built on `estimate` (its T̂), for every weight

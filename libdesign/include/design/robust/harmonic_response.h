@@ -88,6 +88,13 @@ struct HarmonicResponse {
   Eigen::MatrixXd T_iu;        ///< (2n_h+1) n_a square, coil currents per input current [-]
   Eigen::VectorXd Y_d;         ///< (2n_h+1) n_a: displacements under the disturbance alone [m]
   Eigen::VectorXd I_d;         ///< (2n_h+1) n_a: control currents under the disturbance alone [A]
+  /// AMB forces on the rotor along the control axes, F = k_x x_b + k_i i with x_b the coil
+  /// plane's displacement (control::AxisPhasors::force_N): per input current [N/A] and under
+  /// the disturbance alone [N], stacked as T_yu and Y_d.
+  Eigen::MatrixXd T_fu;
+  Eigen::VectorXd F_d;
+  /// Each axis's AMB peak force capacity (AmbOptions::peak_force_N) [N].
+  Eigen::VectorXd force_capacity_N;
 };
 
 /// The harmonic response of `plant` under `feedback` at its speed (> 0) driven by the
@@ -115,6 +122,7 @@ struct AvcSteadyState {
   Eigen::VectorXd U_c;          ///< converged MHAVC input (Eq. 4.32) [A]
   Eigen::VectorXd Y_c;          ///< converged displacements T_yu U_c + Y_d [m]
   Eigen::VectorXd I_c;          ///< converged coil currents T_iu U_c + I_d [A]
+  Eigen::VectorXd F_c;          ///< converged AMB forces T_fu U_c + F_d [N]
 };
 
 /// Input coordinates below this fraction of T̂'s largest column norm move nothing in the

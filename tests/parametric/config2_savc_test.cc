@@ -367,6 +367,21 @@ TEST(Config2SavcEvaluators, ReportTheLibraryAtTheSettingsSpeedAndTheDesignsWeigh
   EXPECT_EQ(value("transmission_zero_speed_distance_rad_s"), nearest);
   std::cout << "[ achieved ] at 4815 RPM, w_eff 1e-8: dT_conv " << pt.margins[0].conv_degF
             << " degF, nearest zero speed " << nearest / kRpm << " RPM away\n";
+  // Through a workspace keyed by the design (a design problem's evaluator) the evaluators share
+  // one model and one synthesis per design: the same values; a new design key recomputes.
+  GridWorkspace ws;
+  ws.design = {1.0};
+  for (const char* name :
+       {"hinf_gamma_per_degF", "savc_temperature_margin_degF",
+        "transmission_zero_speed_distance_rad_s", "savc_worst_fbavc_rms_vibration_m"}) {
+    const EvaluatorInfo& e = r.Get(name);
+    EXPECT_EQ(e.Evaluate(d, s, &ws).value, value(name)) << name;
+  }
+  Design other = d;
+  other.driveline.ambs[1].at.x_m += 0.3;
+  ws.design = {2.0};
+  EXPECT_EQ(r.Get("transmission_zero_speed_distance_rad_s").Evaluate(other, s, &ws).value,
+            r.Get("transmission_zero_speed_distance_rad_s").evaluate(other, s).value);
   // No speed: refused with the reason.
   s.speed_rad_s = 0;
   const EvaluatorValue none = r.Get("savc_temperature_margin_degF").evaluate(d, s);

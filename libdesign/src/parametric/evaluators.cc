@@ -344,6 +344,9 @@ struct NcvModelCache final : GridCache {
   std::vector<double> memo_design;
   std::optional<BoxStability> box;
   std::optional<robust::AvcBoxResult> avc;
+  /// Configuration II: the temperature model and H-infinity design (thesis Ch. 5.4).
+  std::shared_ptr<const Config2TemperatureModel> config2_model;
+  std::shared_ptr<const Config2HinfDesign> config2_hinf;
   /// The static-corrected twins the imbalance evaluators use, with the reference excitation on
   /// each twin's FE model (built on first use).
   std::vector<std::unique_ptr<robust::NcvAmbDriveline>> corrected;
@@ -614,6 +617,8 @@ NcvModelCache* DesignMemo(const EvaluatorSettings& s, GridWorkspace* ws) {
     c.memo_design = ws->design;
     c.box.reset();
     c.avc.reset();
+    c.config2_model.reset();
+    c.config2_hinf.reset();
   }
   return &c;
 }
@@ -783,12 +788,32 @@ std::vector<model::BearingSpec> PdEquivalentBearings(
 // design/parametric/config2_hinf.h, default options): what the three hinf_* evaluators report.
 enum class HinfCriterion { kGamma, kStabilityBound, kExactMargin };
 
-EvaluatorValue Config2HinfCriterion(const Design& d, const EvaluatorSettings& s,
+// The Configuration II model and H-infinity design of `d` at the settings' speed, kept per design
+// in the workspace (the hinf_* and savc_* evaluators of one design share one synthesis).
+struct Config2Loop {
+  std::shared_ptr<const Config2TemperatureModel> model;
+  std::shared_ptr<const Config2HinfDesign> hinf;
+};
+
+Config2Loop Config2LoopOf(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+  NcvModelCache* memo = DesignMemo(s, ws);
+  if (memo != nullptr && memo->config2_hinf) return {memo->config2_model, memo->config2_hinf};
+  Config2Loop l;
+  l.model = std::make_shared<const Config2TemperatureModel>(d.driveline);
+  l.hinf = std::make_shared<const Config2HinfDesign>(DesignConfig2Hinf(*l.model, s.speed_rad_s));
+  if (memo != nullptr) {
+    memo->config2_model = l.model;
+    memo->config2_hinf = l.hinf;
+  }
+  return l;
+}
+
+EvaluatorValue Config2HinfCriterion(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
                                     HinfCriterion which) {
   if (d.driveline.ambs.empty()) return Failed("the driveline has no AMBs");
   try {
-    const Config2TemperatureModel model(d.driveline);
-    const Config2HinfDesign h = DesignConfig2Hinf(model, s.speed_rad_s);
+    const Config2Loop loop = Config2LoopOf(d, s, ws);
+    const Config2HinfDesign& h = *loop.hinf;
     if (!h.synthesis.ok()) return Failed("H-infinity synthesis: " + h.synthesis.message);
     const std::string at = " at " + Str(s.speed_rad_s) + " rad/s";
     switch (which) {
@@ -813,13 +838,14 @@ EvaluatorValue Config2HinfCriterion(const Design& d, const EvaluatorSettings& s,
 // settings' temperature axis): what the savc_* and transmission-zero evaluators report.
 enum class SavcCriterion { kConvergence, kMaxMargin, kWorstFb, kWorstFbavc, kZeroDistance };
 
-EvaluatorValue Config2SavcCriterion(const Design& d, const EvaluatorSettings& s,
+EvaluatorValue Config2SavcCriterion(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
                                     SavcCriterion which) {
   if (d.driveline.ambs.empty()) return Failed("the driveline has no AMBs");
   if (!(s.speed_rad_s > 0)) return Failed("the SAVC needs a speed > 0 (settings speed_rad_s)");
   try {
-    const Config2TemperatureModel model(d.driveline);
-    const Config2HinfDesign h = DesignConfig2Hinf(model, s.speed_rad_s);
+    const Config2Loop loop = Config2LoopOf(d, s, ws);
+    const Config2TemperatureModel& model = *loop.model;
+    const Config2HinfDesign& h = *loop.hinf;
     if (!h.synthesis.ok()) return Failed("H-infinity synthesis: " + h.synthesis.message);
     const std::string at = " at " + Str(s.speed_rad_s) + " rad/s";
     if (which == SavcCriterion::kZeroDistance) {
@@ -959,18 +985,27 @@ EvaluatorRegistry BuiltinEvaluators() {
          "gamma of the Configuration II H-infinity feedback minimising ||G_qp|| of the "
          "temperature LFT at the settings' speed (regularised, thesis Ch. 5.4)",
          [](const Design& d, const EvaluatorSettings& s) {
-           return Config2HinfCriterion(d, s, HinfCriterion::kGamma);
+           return Config2HinfCriterion(d, s, nullptr, HinfCriterion::kGamma);
+         },
+         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           return Config2HinfCriterion(d, s, ws, HinfCriterion::kGamma);
          }});
   r.Add({"hinf_temperature_margin_degF", "degF",
          "dT_stab = 1/||G_qp|| of that loop (small gain, SVD-balanced factorisation)",
          [](const Design& d, const EvaluatorSettings& s) {
-           return Config2HinfCriterion(d, s, HinfCriterion::kStabilityBound);
+           return Config2HinfCriterion(d, s, nullptr, HinfCriterion::kStabilityBound);
+         },
+         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           return Config2HinfCriterion(d, s, ws, HinfCriterion::kStabilityBound);
          }});
   r.Add({"hinf_exact_temperature_margin_degF", "degF",
          "smaller of that loop's exact margins over dT (eigenvalue sweep of the LFT, each "
          "confirmed on the directly perturbed loop)",
          [](const Design& d, const EvaluatorSettings& s) {
-           return Config2HinfCriterion(d, s, HinfCriterion::kExactMargin);
+           return Config2HinfCriterion(d, s, nullptr, HinfCriterion::kExactMargin);
+         },
+         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+           return Config2HinfCriterion(d, s, ws, HinfCriterion::kExactMargin);
          }});
   for (const auto& [name, unit_name, which, description] :
        std::vector<std::tuple<std::string, std::string, SavcCriterion, std::string>>{
@@ -992,8 +1027,12 @@ EvaluatorRegistry BuiltinEvaluators() {
             "(u_SAVC -> y, damping ratio < 0.2) from the settings' speed (searched below 2 "
             "Omega; Omega itself when there is none)"}}) {
     const SavcCriterion w = which;
-    r.Add({name, unit_name, description, [w](const Design& d, const EvaluatorSettings& s) {
-             return Config2SavcCriterion(d, s, w);
+    r.Add({name, unit_name, description,
+           [w](const Design& d, const EvaluatorSettings& s) {
+             return Config2SavcCriterion(d, s, nullptr, w);
+           },
+           [w](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+             return Config2SavcCriterion(d, s, ws, w);
            }});
   }
   r.Add({"robust_stability_index", "",

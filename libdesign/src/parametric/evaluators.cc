@@ -222,6 +222,25 @@ EvaluatorValue PeakSensitivity(const Design& d, const EvaluatorSettings& s) {
   return Ok(worst, "ISO 14839-3 zone " + std::string(1, zone) + ": " + where);
 }
 
+// Where an imbalance sweep's worst current (or force) is: the AMB, the peak, its limit, the speed.
+std::string AmbPeakWhere(const Design& d, const control::SynchronousSweepResult& r, bool force) {
+  const int k = force ? r.worst_force_amb : r.worst_current_amb;
+  const control::AmbPeak& p = r.ambs[static_cast<std::size_t>(k)];
+  const std::string who = d.driveline.ambs[static_cast<std::size_t>(k)].name;
+  return force ? who + ": " + Str(p.peak_force_N) + " N of " + Str(p.force_limit_N) + " N at " +
+                     Str(p.force_speed_rad_s) + " rad/s"
+               : who + ": " + Str(p.peak_current_A) + " A of " + Str(p.current_limit_A) + " A at " +
+                     Str(p.current_speed_rad_s) + " rad/s";
+}
+
+// Where a frequency placement's smallest separation is (its message when no mode is near a line).
+std::string PlacementWhere(const control::FrequencyPlacementResult& r) {
+  if (std::isinf(r.min_separation)) return r.message;
+  return "mode at " + Str(r.worst.mode_frequency_hz) + " Hz (zeta " + Str(r.worst.damping_ratio) +
+         ") vs " + std::to_string(r.worst.order) + "x at " + Str(r.worst.speed_rad_s) + " rad/s" +
+         (r.worst.crossing ? ", crossing inside the band" : "");
+}
+
 // The peak AMB control current or force over the imbalance sweep, as a ratio to its limit.
 EvaluatorValue ImbalanceRatio(const Design& d, const EvaluatorSettings& s, bool force) {
   if (s.imbalance_sweep.speeds_rad_s.empty()) {
@@ -236,17 +255,7 @@ EvaluatorValue ImbalanceRatio(const Design& d, const EvaluatorSettings& s, bool 
       [&](double speed) { return analysis::SynchronousForce(model, excitation, speed); },
       s.imbalance_sweep);
   if (!r.stable) return Failed("no steady state: " + r.message);
-  const int k = force ? r.worst_force_amb : r.worst_current_amb;
-  const control::AmbPeak& p = r.ambs[static_cast<std::size_t>(k)];
-  const std::string who = d.driveline.ambs[static_cast<std::size_t>(k)].name;
-  if (force) {
-    return Ok(r.max_force_ratio, who + ": " + Str(p.peak_force_N) + " N of " +
-                                     Str(p.force_limit_N) + " N at " + Str(p.force_speed_rad_s) +
-                                     " rad/s");
-  }
-  return Ok(r.max_current_ratio, who + ": " + Str(p.peak_current_A) + " A of " +
-                                     Str(p.current_limit_A) + " A at " +
-                                     Str(p.current_speed_rad_s) + " rad/s");
+  return Ok(force ? r.max_force_ratio : r.max_current_ratio, AmbPeakWhere(d, r, force));
 }
 
 // The static alignment of the design's shaft under the settings' static misalignment.
@@ -545,27 +554,13 @@ EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorks
           twin, DrivelineFeedback(d.driveline, twin.ambs()), c.excitations[t], sweep);
       if (!r.stable) return Failed("no steady state: " + r.message);
       const bool force = which == NcvCriterion::kForceRatio;
-      const int k = force ? r.worst_force_amb : r.worst_current_amb;
-      const control::AmbPeak& pk = r.ambs[static_cast<std::size_t>(k)];
       v = force ? r.max_force_ratio : r.max_current_ratio;
-      const std::string who = d.driveline.ambs[static_cast<std::size_t>(k)].name;
-      const std::string what =
-          force ? who + ": " + Str(pk.peak_force_N) + " N of " + Str(pk.force_limit_N) + " N at " +
-                      Str(pk.force_speed_rad_s) + " rad/s"
-                : who + ": " + Str(pk.peak_current_A) + " A of " + Str(pk.current_limit_A) +
-                      " A at " + Str(pk.current_speed_rad_s) + " rad/s";
-      if (!(v <= worst)) where = what;
+      if (!(v <= worst)) where = AmbPeakWhere(d, r, force);
     } else if (which == NcvCriterion::kFrequencySeparation) {
       const control::FrequencyPlacementResult r =
           robust::EvaluateFrequencyPlacement(model, fb, s.frequency_placement);
       v = std::min(r.min_separation, kNoModeSeparation);
-      const std::string what = std::isinf(r.min_separation)
-                                   ? r.message
-                                   : "mode at " + Str(r.worst.mode_frequency_hz) + " Hz (zeta " +
-                                         Str(r.worst.damping_ratio) + ") vs " +
-                                         std::to_string(r.worst.order) + "x at " +
-                                         Str(r.worst.speed_rad_s) + " rad/s";
-      if (!(v >= worst)) where = what;
+      if (!(v >= worst)) where = PlacementWhere(r);
     } else {
       const std::vector<double> omegas =
           control::LogSpace(2 * units::kPi * s.sensitivity_low_Hz,
@@ -632,7 +627,11 @@ const BoxStability& RobustOverBoxIn(const Design& d, const EvaluatorSettings& s,
   return *memo->box;
 }
 
-EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws, int which) {
+// What the avc_* evaluators report of the box.
+enum class AvcCriterion { kSigma, kRmsVibration, kRmsCurrent, kPeakCurrent, kPeakForceRatio };
+
+EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
+                        AvcCriterion which) {
   robust::AvcBoxResult local;
   NcvModelCache* memo = DesignMemo(s, ws);
   if (memo != nullptr && !memo->avc) memo->avc = AvcOverBox(d, s);
@@ -644,29 +643,25 @@ EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspa
   const std::string where =
       std::to_string(r.points.size()) + " operating points, sigma = " + Str(r.sigma[0]);
   switch (which) {
-    case 0:
+    case AvcCriterion::kSigma:
       return Ok(r.sigma[0], where);
-    case 1:
+    case AvcCriterion::kRmsVibration:
       return Ok(r.worst_rms_vibration_m[0], where);
-    case 2:
+    case AvcCriterion::kRmsCurrent:
       return Ok(r.worst_rms_current_A[0], where);
-    case 3:
+    case AvcCriterion::kPeakCurrent:
       return Ok(r.worst_peak_current_A[0], where);
-    default:
-      return Ok(r.worst_peak_force_ratio[0], where);
+    case AvcCriterion::kPeakForceRatio:
+      break;
   }
+  return Ok(r.worst_peak_force_ratio[0], where);
 }
 
 EvaluatorValue FrequencySeparation(const Design& d, const EvaluatorSettings& s) {
   const FeLoop fe = BuildFeLoop(d, 0.0);
   const control::FrequencyPlacementResult r =
       control::EvaluateFrequencyPlacement(PlantOf(fe.model), fe.feedback, s.frequency_placement);
-  if (std::isinf(r.min_separation)) return Ok(kNoModeSeparation, r.message);
-  return Ok(r.min_separation, "mode at " + Str(r.worst.mode_frequency_hz) + " Hz (zeta " +
-                                  Str(r.worst.damping_ratio) + ") vs " +
-                                  std::to_string(r.worst.order) + "x at " +
-                                  Str(r.worst.speed_rad_s) + " rad/s" +
-                                  (r.worst.crossing ? ", crossing inside the band" : ""));
+  return Ok(std::min(r.min_separation, kNoModeSeparation), PlacementWhere(r));
 }
 
 }  // namespace
@@ -981,32 +976,25 @@ EvaluatorRegistry BuiltinEvaluators() {
            const ClosedLoopSummary c = SummariseClosedLoop(d, s, false);
            return Ok(c.spectral_abscissa_per_s, c.abscissa_where);
          }});
-  r.Add({"hinf_gamma_per_degF", "1/degF",
-         "gamma of the Configuration II H-infinity feedback minimising ||G_qp|| of the "
-         "temperature LFT at the settings' speed (regularised, thesis Ch. 5.4)",
-         [](const Design& d, const EvaluatorSettings& s) {
-           return Config2HinfCriterion(d, s, nullptr, HinfCriterion::kGamma);
-         },
-         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-           return Config2HinfCriterion(d, s, ws, HinfCriterion::kGamma);
-         }});
-  r.Add({"hinf_temperature_margin_degF", "degF",
-         "dT_stab = 1/||G_qp|| of that loop (small gain, SVD-balanced factorisation)",
-         [](const Design& d, const EvaluatorSettings& s) {
-           return Config2HinfCriterion(d, s, nullptr, HinfCriterion::kStabilityBound);
-         },
-         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-           return Config2HinfCriterion(d, s, ws, HinfCriterion::kStabilityBound);
-         }});
-  r.Add({"hinf_exact_temperature_margin_degF", "degF",
-         "smaller of that loop's exact margins over dT (eigenvalue sweep of the LFT, each "
-         "confirmed on the directly perturbed loop)",
-         [](const Design& d, const EvaluatorSettings& s) {
-           return Config2HinfCriterion(d, s, nullptr, HinfCriterion::kExactMargin);
-         },
-         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-           return Config2HinfCriterion(d, s, ws, HinfCriterion::kExactMargin);
-         }});
+  for (const auto& [name, unit_name, which, description] :
+       std::vector<std::tuple<std::string, std::string, HinfCriterion, std::string>>{
+           {"hinf_gamma_per_degF", "1/degF", HinfCriterion::kGamma,
+            "gamma of the Configuration II H-infinity feedback minimising ||G_qp|| of the "
+            "temperature LFT at the settings' speed (regularised, thesis Ch. 5.4)"},
+           {"hinf_temperature_margin_degF", "degF", HinfCriterion::kStabilityBound,
+            "dT_stab = 1/||G_qp|| of that loop (small gain, SVD-balanced factorisation)"},
+           {"hinf_exact_temperature_margin_degF", "degF", HinfCriterion::kExactMargin,
+            "smaller of that loop's exact margins over dT (eigenvalue sweep of the LFT, each "
+            "confirmed on the directly perturbed loop)"}}) {
+    const HinfCriterion w = which;
+    r.Add({name, unit_name, description,
+           [w](const Design& d, const EvaluatorSettings& s) {
+             return Config2HinfCriterion(d, s, nullptr, w);
+           },
+           [w](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+             return Config2HinfCriterion(d, s, ws, w);
+           }});
+  }
   for (const auto& [name, unit_name, which, description] :
        std::vector<std::tuple<std::string, std::string, SavcCriterion, std::string>>{
            {"savc_convergence_margin_degF", "degF", SavcCriterion::kConvergence,
@@ -1089,39 +1077,28 @@ EvaluatorRegistry BuiltinEvaluators() {
            return NcvNominal(d, s, ws, w);
          }});
   }
-  r.Add({"avc_robust_convergence", "",
-         "sigma of Eq. 4.33: largest MHAVC convergence metric rho(Lambda) over the uncertainty "
-         "box under the design's AVC weights (< 1 converges everywhere)",
-         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 0); },
-         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-           return AvcValue(d, s, ws, 0);
-         }});
-  r.Add({"avc_worst_rms_vibration_m", "m",
-         "worst converged overall RMS shaft vibration at the AMB sensors over the box (PID + "
-         "MHAVC, Eq. 4.34)",
-         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 1); },
-         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-           return AvcValue(d, s, ws, 1);
-         }});
-  r.Add({"avc_worst_rms_current_A", "A",
-         "worst converged overall RMS AMB control current over the box (Eq. 4.34)",
-         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 2); },
-         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-           return AvcValue(d, s, ws, 2);
-         }});
-  r.Add({"avc_worst_peak_force_ratio", "",
-         "worst converged peak AMB force over the box, per AMB axis over its peak force capacity "
-         "(F = k_x x + k_i i at the coil plane)",
-         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 4); },
-         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-           return AvcValue(d, s, ws, 4);
-         }});
-  r.Add({"avc_worst_peak_current_A", "A",
-         "worst converged peak AMB control current over the box (Eq. 4.35)",
-         [](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, 3); },
-         [](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-           return AvcValue(d, s, ws, 3);
-         }});
+  for (const auto& [name, unit_name, which, description] :
+       std::vector<std::tuple<std::string, std::string, AvcCriterion, std::string>>{
+           {"avc_robust_convergence", "", AvcCriterion::kSigma,
+            "sigma of Eq. 4.33: largest MHAVC convergence metric rho(Lambda) over the "
+            "uncertainty box under the design's AVC weights (< 1 converges everywhere)"},
+           {"avc_worst_rms_vibration_m", "m", AvcCriterion::kRmsVibration,
+            "worst converged overall RMS shaft vibration at the AMB sensors over the box (PID + "
+            "MHAVC, Eq. 4.34)"},
+           {"avc_worst_rms_current_A", "A", AvcCriterion::kRmsCurrent,
+            "worst converged overall RMS AMB control current over the box (Eq. 4.34)"},
+           {"avc_worst_peak_force_ratio", "", AvcCriterion::kPeakForceRatio,
+            "worst converged peak AMB force over the box, per AMB axis over its peak force "
+            "capacity (F = k_x x + k_i i at the coil plane)"},
+           {"avc_worst_peak_current_A", "A", AvcCriterion::kPeakCurrent,
+            "worst converged peak AMB control current over the box (Eq. 4.35)"}}) {
+    const AvcCriterion w = which;
+    r.Add({name, unit_name, description,
+           [w](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, w); },
+           [w](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+             return AvcValue(d, s, ws, w);
+           }});
+  }
   return r;
 }
 

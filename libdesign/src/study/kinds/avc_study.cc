@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "design/core/units.h"
 #include "design/robust/amb_imbalance.h"
@@ -516,11 +517,7 @@ class AvcStudy final : public PreparedStudy {
       t.rows.push_back(std::move(v));
     }
     context.output().WriteTable("peaks_vs_misalignment.csv", t);
-    double gap = std::numeric_limits<double>::infinity(), bias = gap;
-    for (const robust::AmbSite& a : driveline_.spec().ambs) {
-      gap = std::min(gap, a.amb.backup_gap_m);
-      bias = std::min(bias, a.amb.bias_current_A);
-    }
+    const auto [gap, bias] = SmallestGapAndBias();
     for (const char* q : {"vibration_m", "current_A"}) {
       const bool vib = std::string(q) == "vibration_m";
       PlotSpec plot;
@@ -561,6 +558,17 @@ class AvcStudy final : public PreparedStudy {
   static std::string LineStyle(std::size_t w) {
     static constexpr const char* kStyles[] = {"-", ":", "-."};
     return w == 0 ? "--" : kStyles[(w - 1) % 3];
+  }
+
+  // The limits the thesis draws (Figs. 4.7-4.8, 4.13-4.14): the smallest backup-bearing gap [m]
+  // and bias current [A] of the AMBs.
+  std::pair<double, double> SmallestGapAndBias() const {
+    double gap = std::numeric_limits<double>::infinity(), bias = gap;
+    for (const robust::AmbSite& a : driveline_.spec().ambs) {
+      gap = std::min(gap, a.amb.backup_gap_m);
+      bias = std::min(bias, a.amb.bias_current_A);
+    }
+    return {gap, bias};
   }
 
   static bool ManyTemperatures(const robust::OperatingBox& box) {
@@ -610,13 +618,7 @@ class AvcStudy final : public PreparedStudy {
     levels.y_scales = {1e6, 1e6, 1e6, 1e6};
     levels.labels = {"RMS, PID + MHAVC", "peak, PID + MHAVC", "RMS, PID alone", "peak, PID alone"};
     levels.styles = {"", "", "k--", "k:"};
-    // The limits the thesis draws (Figs. 4.7-4.8): the smallest backup-bearing gap and bias
-    // current of the AMBs.
-    double gap = std::numeric_limits<double>::infinity(), bias = gap;
-    for (const robust::AmbSite& a : driveline_.spec().ambs) {
-      gap = std::min(gap, a.amb.backup_gap_m);
-      bias = std::min(bias, a.amb.bias_current_A);
-    }
+    const auto [gap, bias] = SmallestGapAndBias();
     levels.hlines =
         nlohmann::json::array({{{"value", gap * 1e6}, {"label", "backup-bearing gap"}}});
     context.output().AddPlot(levels);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <optional>
 #include <tuple>
 
@@ -903,6 +904,30 @@ EvaluatorValue Config2SavcCriterion(const Design& d, const EvaluatorSettings& s,
   return Failed("unknown criterion");
 }
 
+// One member of an evaluator family: name, unit, criterion, description.
+template <typename Criterion>
+struct FamilyMember {
+  const char* name;
+  const char* unit;
+  Criterion which;
+  const char* description;
+};
+
+// Registers a family of evaluators that are one function fn(design, settings, workspace,
+// criterion): each member gets the plain form (no workspace) and the workspace form.
+template <typename Criterion, typename Fn>
+void AddFamily(EvaluatorRegistry* r, std::initializer_list<FamilyMember<Criterion>> members,
+               Fn fn) {
+  for (const FamilyMember<Criterion>& m : members) {
+    const Criterion w = m.which;
+    r->Add({m.name, m.unit, m.description,
+            [fn, w](const Design& d, const EvaluatorSettings& s) { return fn(d, s, nullptr, w); },
+            [fn, w](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
+              return fn(d, s, ws, w);
+            }});
+  }
+}
+
 EvaluatorRegistry BuiltinEvaluators() {
   EvaluatorRegistry r;
   r.Add({"shaft_mass_kg", "kg", "mass of the rotating tubes, sum of rho A L",
@@ -976,53 +1001,37 @@ EvaluatorRegistry BuiltinEvaluators() {
            const ClosedLoopSummary c = SummariseClosedLoop(d, s, false);
            return Ok(c.spectral_abscissa_per_s, c.abscissa_where);
          }});
-  for (const auto& [name, unit_name, which, description] :
-       std::vector<std::tuple<std::string, std::string, HinfCriterion, std::string>>{
-           {"hinf_gamma_per_degF", "1/degF", HinfCriterion::kGamma,
-            "gamma of the Configuration II H-infinity feedback minimising ||G_qp|| of the "
-            "temperature LFT at the settings' speed (regularised, thesis Ch. 5.4)"},
-           {"hinf_temperature_margin_degF", "degF", HinfCriterion::kStabilityBound,
-            "dT_stab = 1/||G_qp|| of that loop (small gain, SVD-balanced factorisation)"},
-           {"hinf_exact_temperature_margin_degF", "degF", HinfCriterion::kExactMargin,
-            "smaller of that loop's exact margins over dT (eigenvalue sweep of the LFT, each "
-            "confirmed on the directly perturbed loop)"}}) {
-    const HinfCriterion w = which;
-    r.Add({name, unit_name, description,
-           [w](const Design& d, const EvaluatorSettings& s) {
-             return Config2HinfCriterion(d, s, nullptr, w);
-           },
-           [w](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-             return Config2HinfCriterion(d, s, ws, w);
-           }});
-  }
-  for (const auto& [name, unit_name, which, description] :
-       std::vector<std::tuple<std::string, std::string, SavcCriterion, std::string>>{
-           {"savc_convergence_margin_degF", "degF", SavcCriterion::kConvergence,
-            "dT_conv: smallest |dT| where the SAVC's rho(Lambda) (Eq. 5.19, nominal estimate, "
-            "w_eff = the design's AVC effort) reaches 1 on the Configuration II H-infinity loop "
-            "at the settings' speed, both sides, confirmed on the directly perturbed model"},
-           {"savc_temperature_margin_degF", "degF", SavcCriterion::kMaxMargin,
-            "dT_max = min(dT_stab, dT_conv) of that loop (Eq. 5.24)"},
-           {"savc_worst_fb_rms_vibration_m", "m", SavcCriterion::kWorstFb,
-            "J_FB (Eq. 5.25): worst RMS 1x vibration over the 6 AMB sensors of the H-infinity "
-            "loop under the Table 5.3 imbalance, sup over |dT| <= the largest |dT| of the "
-            "settings' temperature axis"},
-           {"savc_worst_fbavc_rms_vibration_m", "m", SavcCriterion::kWorstFbavc,
-            "J_FBAVC (Eq. 5.25): the same with the converged SAVC (fails where it does not "
-            "converge over the band)"},
-           {"transmission_zero_speed_distance_rad_s", "rad/s", SavcCriterion::kZeroDistance,
-            "distance of the nearest transmission-zero critical speed of the control path "
-            "(u_SAVC -> y, damping ratio < 0.2) from the settings' speed (searched below 2 "
-            "Omega; Omega itself when there is none)"}}) {
-    const SavcCriterion w = which;
-    r.Add({name, unit_name, description,
-           [w](const Design& d, const EvaluatorSettings& s) {
-             return Config2SavcCriterion(d, s, nullptr, w);
-           },
-           [w](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-             return Config2SavcCriterion(d, s, ws, w);
-           }});
-  }
+  AddFamily<HinfCriterion>(
+      &r,
+      {{"hinf_gamma_per_degF", "1/degF", HinfCriterion::kGamma,
+        "gamma of the Configuration II H-infinity feedback minimising ||G_qp|| of the "
+        "temperature LFT at the settings' speed (regularised, thesis Ch. 5.4)"},
+       {"hinf_temperature_margin_degF", "degF", HinfCriterion::kStabilityBound,
+        "dT_stab = 1/||G_qp|| of that loop (small gain, SVD-balanced factorisation)"},
+       {"hinf_exact_temperature_margin_degF", "degF", HinfCriterion::kExactMargin,
+        "smaller of that loop's exact margins over dT (eigenvalue sweep of the LFT, each "
+        "confirmed on the directly perturbed loop)"}},
+      Config2HinfCriterion);
+  AddFamily<SavcCriterion>(
+      &r,
+      {{"savc_convergence_margin_degF", "degF", SavcCriterion::kConvergence,
+        "dT_conv: smallest |dT| where the SAVC's rho(Lambda) (Eq. 5.19, nominal estimate, "
+        "w_eff = the design's AVC effort) reaches 1 on the Configuration II H-infinity loop "
+        "at the settings' speed, both sides, confirmed on the directly perturbed model"},
+       {"savc_temperature_margin_degF", "degF", SavcCriterion::kMaxMargin,
+        "dT_max = min(dT_stab, dT_conv) of that loop (Eq. 5.24)"},
+       {"savc_worst_fb_rms_vibration_m", "m", SavcCriterion::kWorstFb,
+        "J_FB (Eq. 5.25): worst RMS 1x vibration over the 6 AMB sensors of the H-infinity "
+        "loop under the Table 5.3 imbalance, sup over |dT| <= the largest |dT| of the "
+        "settings' temperature axis"},
+       {"savc_worst_fbavc_rms_vibration_m", "m", SavcCriterion::kWorstFbavc,
+        "J_FBAVC (Eq. 5.25): the same with the converged SAVC (fails where it does not "
+        "converge over the band)"},
+       {"transmission_zero_speed_distance_rad_s", "rad/s", SavcCriterion::kZeroDistance,
+        "distance of the nearest transmission-zero critical speed of the control path "
+        "(u_SAVC -> y, damping ratio < 0.2) from the settings' speed (searched below 2 "
+        "Omega; Omega itself when there is none)"}},
+      Config2SavcCriterion);
   r.Add({"robust_stability_index", "",
          "S of Eq. 4.29: weighted stable fraction of the uncertainty box, Floquet multipliers of "
          "the periodic AMB-NCV closed loop (speeds refined per design)",
@@ -1049,56 +1058,43 @@ EvaluatorRegistry BuiltinEvaluators() {
            return Ok(b.worst_exponent_per_s, b.worst_where);
          },
          {FloquetAtPoints, FloquetOverGrid, FloquetGridPoints}});
-  for (const auto& [name, which, description] :
-       std::vector<std::tuple<std::string, NcvCriterion, std::string>>{
-           {"ncv_levitation_ratio", NcvCriterion::kLevitation,
-            "k_p over the closed-loop levitation limit of the reduced NCV model (S = 0 below 1)"},
-           {"ncv_min_bending_damping_ratio", NcvCriterion::kBendingDamping,
-            "smallest damping ratio of the reduced model's underdamped bending modes at "
-            "Omega = 0 (Table 4.6)"},
-           {"ncv_peak_sensitivity", NcvCriterion::kPeakSensitivity,
-            "largest ISO 14839-3 sensitivity of any AMB axis of the reduced model at the "
-            "sensitivity speeds (maximum of the log grid)"},
-           {"ncv_max_amb_current_ratio", NcvCriterion::kCurrentRatio,
-            "peak synchronous control current at the reference imbalance / the AMB's limit, max "
-            "over AMBs and the sweep (the box's speeds unless the sweep's own), on the reduced "
-            "model with static correction"},
-           {"ncv_max_amb_force_ratio", NcvCriterion::kForceRatio,
-            "peak synchronous AMB force at the reference imbalance / peak force capacity, as "
-            "ncv_max_amb_current_ratio"},
-           {"ncv_min_frequency_separation", NcvCriterion::kFrequencySeparation,
-            "smallest |f_mode - k f_run| / f_mode of the reduced model's lightly damped nominal "
-            "closed-loop modes from the order lines over the operating band"}}) {
-    const NcvCriterion w = which;
-    r.Add(
-        {name, "", description,
-         [w](const Design& d, const EvaluatorSettings& s) { return NcvNominal(d, s, nullptr, w); },
-         [w](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-           return NcvNominal(d, s, ws, w);
-         }});
-  }
-  for (const auto& [name, unit_name, which, description] :
-       std::vector<std::tuple<std::string, std::string, AvcCriterion, std::string>>{
-           {"avc_robust_convergence", "", AvcCriterion::kSigma,
-            "sigma of Eq. 4.33: largest MHAVC convergence metric rho(Lambda) over the "
-            "uncertainty box under the design's AVC weights (< 1 converges everywhere)"},
-           {"avc_worst_rms_vibration_m", "m", AvcCriterion::kRmsVibration,
-            "worst converged overall RMS shaft vibration at the AMB sensors over the box (PID + "
-            "MHAVC, Eq. 4.34)"},
-           {"avc_worst_rms_current_A", "A", AvcCriterion::kRmsCurrent,
-            "worst converged overall RMS AMB control current over the box (Eq. 4.34)"},
-           {"avc_worst_peak_force_ratio", "", AvcCriterion::kPeakForceRatio,
-            "worst converged peak AMB force over the box, per AMB axis over its peak force "
-            "capacity (F = k_x x + k_i i at the coil plane)"},
-           {"avc_worst_peak_current_A", "A", AvcCriterion::kPeakCurrent,
-            "worst converged peak AMB control current over the box (Eq. 4.35)"}}) {
-    const AvcCriterion w = which;
-    r.Add({name, unit_name, description,
-           [w](const Design& d, const EvaluatorSettings& s) { return AvcValue(d, s, nullptr, w); },
-           [w](const Design& d, const EvaluatorSettings& s, GridWorkspace* ws) {
-             return AvcValue(d, s, ws, w);
-           }});
-  }
+  AddFamily<NcvCriterion>(
+      &r,
+      {{"ncv_levitation_ratio", "", NcvCriterion::kLevitation,
+        "k_p over the closed-loop levitation limit of the reduced NCV model (S = 0 below 1)"},
+       {"ncv_min_bending_damping_ratio", "", NcvCriterion::kBendingDamping,
+        "smallest damping ratio of the reduced model's underdamped bending modes at "
+        "Omega = 0 (Table 4.6)"},
+       {"ncv_peak_sensitivity", "", NcvCriterion::kPeakSensitivity,
+        "largest ISO 14839-3 sensitivity of any AMB axis of the reduced model at the "
+        "sensitivity speeds (maximum of the log grid)"},
+       {"ncv_max_amb_current_ratio", "", NcvCriterion::kCurrentRatio,
+        "peak synchronous control current at the reference imbalance / the AMB's limit, max "
+        "over AMBs and the sweep (the box's speeds unless the sweep's own), on the reduced "
+        "model with static correction"},
+       {"ncv_max_amb_force_ratio", "", NcvCriterion::kForceRatio,
+        "peak synchronous AMB force at the reference imbalance / peak force capacity, as "
+        "ncv_max_amb_current_ratio"},
+       {"ncv_min_frequency_separation", "", NcvCriterion::kFrequencySeparation,
+        "smallest |f_mode - k f_run| / f_mode of the reduced model's lightly damped nominal "
+        "closed-loop modes from the order lines over the operating band"}},
+      NcvNominal);
+  AddFamily<AvcCriterion>(
+      &r,
+      {{"avc_robust_convergence", "", AvcCriterion::kSigma,
+        "sigma of Eq. 4.33: largest MHAVC convergence metric rho(Lambda) over the "
+        "uncertainty box under the design's AVC weights (< 1 converges everywhere)"},
+       {"avc_worst_rms_vibration_m", "m", AvcCriterion::kRmsVibration,
+        "worst converged overall RMS shaft vibration at the AMB sensors over the box (PID + "
+        "MHAVC, Eq. 4.34)"},
+       {"avc_worst_rms_current_A", "A", AvcCriterion::kRmsCurrent,
+        "worst converged overall RMS AMB control current over the box (Eq. 4.34)"},
+       {"avc_worst_peak_force_ratio", "", AvcCriterion::kPeakForceRatio,
+        "worst converged peak AMB force over the box, per AMB axis over its peak force "
+        "capacity (F = k_x x + k_i i at the coil plane)"},
+       {"avc_worst_peak_current_A", "A", AvcCriterion::kPeakCurrent,
+        "worst converged peak AMB control current over the box (Eq. 4.35)"}},
+      AvcValue);
   return r;
 }
 

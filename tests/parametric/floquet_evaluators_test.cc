@@ -12,7 +12,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include "design/control/closed_loop.h"
 #include "design/core/error.h"
@@ -58,6 +60,69 @@ TEST(FloquetEvaluators, EqualTheRobustLibraryOnTheBuiltInConfigurationOne) {
   EXPECT_NE(worst.message.find("rpm"), std::string::npos) << worst.message;
   EXPECT_GE(index.value, 0.0);
   EXPECT_LE(index.value, 1.0);
+}
+
+// Tracked critical points (RobustStabilitySettings::track_critical_points): a point refined for
+// design a, evaluated for design b (other gains), moves to design b's own nearest refined speed
+// that is not a base speed; the reference is the robust library called directly there. Base
+// speeds and the points of design b's own grid do not move, so a verification is unchanged.
+TEST(FloquetEvaluators, TrackedCriticalPointsMoveToTheDesignsOwnCombinationSpeeds) {
+  EvaluatorSettings s;
+  for (int k = 0; k <= 5; ++k)
+    s.robust.box.speeds_rad_s.push_back(1000.0 * k * units::kRpmToRadPerS);
+  s.robust.box.torques_N_m = {2500.0};
+  s.robust.box.misalignments_rad = {8.0 * units::kPi / 180};
+  s.robust.refine_speeds = true;
+  s.robust.floquet.multiplier_tolerance = 1e-6;
+  EvaluatorSettings tracked = s;
+  tracked.robust.track_critical_points = true;
+  const std::vector<double>& base = s.robust.box.speeds_rad_s;
+  auto is_base = [&](double w) { return std::find(base.begin(), base.end(), w) != base.end(); };
+
+  const Design a = ConfigurationOne();
+  Design b = a;
+  b.driveline.controller.pid.kp_A_m = 13000;
+  b.driveline.controller.pid.kd_A_s_m = 150;
+  const robust::NcvAmbDriveline model(NineModes());
+  const control::AmbFeedback fa = control::UniformFeedback(model.ambs(), a.driveline.controller);
+  const control::AmbFeedback fb = control::UniformFeedback(model.ambs(), b.driveline.controller);
+  // A refined (not base) speed of design a near 4000 RPM, and design b's nearest one.
+  double from = 0.0, to = -1.0;
+  const double target = 4000 * units::kRpmToRadPerS;
+  for (double w : robust::RefineSpeedsAtCombinations(model, fa, base)) {
+    if (!is_base(w) && std::abs(w - target) < std::abs(from - target)) from = w;
+  }
+  ASSERT_GT(from, 0.0);
+  for (double w : robust::RefineSpeedsAtCombinations(model, fb, base)) {
+    if (!is_base(w) && (to < 0 || std::abs(w - from) < std::abs(to - from))) to = w;
+  }
+  ASSERT_LE(std::abs(to - from), 0.05 * from) << "no speed of design b within 5 %";
+  ASSERT_NE(to, from);  // the zone moved with the gains
+  std::cout << "[ achieved ] point at " << from << " rad/s moved to " << to << " rad/s\n";
+
+  const robust::OperatingBoxKinematics kin = robust::ComputeBoxKinematics(model, s.robust.box);
+  auto direct = [&](double speed) {
+    robust::OperatingBox one = kin.box;
+    one.speeds_rad_s = {speed};
+    robust::StabilityWorkspace ws;
+    return robust::EvaluatePointStability(model.Plant(one.Point(0), kin.cases[0]), fb,
+                                          s.robust.floquet, &ws)
+        .max_real_exponent_per_s;
+  };
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  const GridEvaluator& g = registry.Get("worst_floquet_exponent_per_s").grid;
+  const std::vector<double> moved =
+      g.at_points(b, tracked, {{from, 0, 0}, {base[4], 0, 0}}, nullptr);
+  const std::vector<double> fixed = g.at_points(b, s, {{from, 0, 0}}, nullptr);
+  ASSERT_EQ(moved.size(), 2u);
+  EXPECT_EQ(moved[0], direct(to));
+  EXPECT_EQ(fixed[0], direct(from));
+  EXPECT_NE(moved[0], fixed[0]);
+  EXPECT_EQ(moved[1], direct(base[4]));  // a base speed stays
+
+  // Design b's own grid: the same values with and without tracking (a verification's points).
+  const std::vector<GridPoint> own = g.points(b, s);
+  EXPECT_EQ(g.at_points(b, tracked, own, nullptr), g.at_points(b, s, own, nullptr));
 }
 
 TEST(FloquetEvaluators, TheIndexIntegratesOverTemperatureWithWeightsSummingToOne) {

@@ -401,28 +401,55 @@ const robust::NcvAmbDriveline& ModelAt(const Design& d, const EvaluatorSettings&
   return *c->models[t];
 }
 
+// The speed a critical point is evaluated at under RobustStabilitySettings::track_critical_points:
+// a point off the base speeds moves to the nearest of `own` (the design's refined speeds that are
+// not base speeds) when that is within `fraction` of it; otherwise it stays.
+double TrackedSpeed(double speed, const std::vector<double>& base, const std::vector<double>& own,
+                    double fraction) {
+  if (own.empty() || std::find(base.begin(), base.end(), speed) != base.end()) return speed;
+  double nearest = own.front();
+  for (double w : own) {
+    if (std::abs(w - speed) < std::abs(nearest - speed)) nearest = w;
+  }
+  return std::abs(nearest - speed) <= fraction * speed ? nearest : speed;
+}
+
 std::vector<double> FloquetAtPoints(const Design& d, const EvaluatorSettings& s,
                                     const std::vector<GridPoint>& points, GridWorkspace* ws) {
   RequireBox(s);
   GridWorkspace local;
   NcvModelCache& c = ModelCache(s, ws, &local);
+  const RobustStabilitySettings& rs = s.robust;
+  const bool track = rs.track_critical_points && rs.refine_speeds;
+  // Per temperature: the design's refined speeds that are not base speeds (tracking only).
+  std::vector<std::optional<std::vector<double>>> own(s.temperature_deviations_K.size());
   std::vector<double> out;
   out.reserve(points.size());
   for (const GridPoint& p : points) {
     const std::size_t t = p.temperature_index;
     const robust::NcvAmbDriveline& model = ModelAt(d, s, t, &c);
     if (c.kinematics[t].cases.empty()) {
-      c.kinematics[t] =
-          robust::ComputeBoxKinematics(model, s.robust.box, parallel::Parallelism::None());
+      c.kinematics[t] = robust::ComputeBoxKinematics(model, rs.box, parallel::Parallelism::None());
     }
     const robust::OperatingBoxKinematics& kin = c.kinematics[t];
     DESIGN_THROW_UNLESS(p.case_index < kin.cases.size(),
                         "grid point: case " + std::to_string(p.case_index) + " is outside the box");
+    const control::AmbFeedback feedback = DrivelineFeedback(d.driveline, model.ambs());
+    double speed = p.speed_rad_s;
+    if (track) {
+      const std::vector<double>& base = rs.box.speeds_rad_s;
+      if (!own[t]) {
+        own[t].emplace();
+        for (double w : robust::RefineSpeedsAtCombinations(model, feedback, base, rs.refinement)) {
+          if (std::find(base.begin(), base.end(), w) == base.end()) own[t]->push_back(w);
+        }
+      }
+      speed = TrackedSpeed(speed, base, *own[t], rs.track_fraction);
+    }
     robust::OperatingBox one = kin.box;
-    one.speeds_rad_s = {p.speed_rad_s};
+    one.speeds_rad_s = {speed};
     const robust::DrivelinePeriodicPlant plant =
         model.Plant(one.Point(p.case_index), kin.cases[p.case_index]);
-    const control::AmbFeedback feedback = DrivelineFeedback(d.driveline, model.ambs());
     out.push_back(robust::EvaluatePointStability(plant, feedback, s.robust.floquet, &c.workspace)
                       .max_real_exponent_per_s);
   }

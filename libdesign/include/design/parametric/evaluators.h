@@ -43,6 +43,15 @@ struct RobustStabilitySettings {
   bool refine_speeds{true};
   robust::SpeedRefinementOptions refinement{};  ///< see refine_speeds
   floquet::FloquetOptions floquet{};            ///< per operating point
+  /// Critical points that follow the design (with refine_speeds): the per-point form of the
+  /// Floquet evaluators (GridEvaluator::at_points) moves every point whose speed is not a base
+  /// speed of the box to the design's own nearest refined speed that is not a base speed
+  /// either, when that is within track_fraction of it (relative). A zone is born at a design's
+  /// combination speed and is ~0.2 % wide, so a point refined for another design (other gains,
+  /// other AMB positions) can miss it. Points of the design's own grid do not move, so a
+  /// verification is the same with or without tracking.
+  bool track_critical_points{false};
+  double track_fraction{0.05};  ///< largest relative move of a tracked point [-], in (0, 0.5]
 };
 
 /// Settings the evaluators share. Units SI.

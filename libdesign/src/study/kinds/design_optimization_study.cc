@@ -523,6 +523,12 @@ class DesignOptimizationStudy final : public PreparedStudy {
                          {"best_round", r.best()->round},
                          {"rounds", rounds},
                          {"final_set", set}};
+    if (p.settings.robust.track_critical_points) {
+      j["critical_set"]["tracked_critical_points"] =
+          "each evaluation moves the critical points off the base speeds to the design's own "
+          "nearest combination speed within " +
+          Format(p.settings.robust.track_fraction) + " (relative)";
+    }
     if (!agreed) {
       context.Warn("not_agreed",
                    "the last round's optimum is worse over the full grid than over its critical "
@@ -881,7 +887,8 @@ class DesignOptimizationKind final : public StudyKind {
            "      critical_set: optimise over the grid's worst points, verify over the full\n"
            "      grid, repeat; for worst_floquet_exponent_per_s)\n"
            "[driver.critical_set]? initial_points, points_added, agreement_tolerance (in the\n"
-           "      objective's unit), max_rounds\n"
+           "      objective's unit), max_rounds, track_refined_speeds (points follow each\n"
+           "      design's combination speeds), track_fraction\n"
            "[map]? x, y (variable names), count\n"
            "[pareto]? evaluator (the second criterion), sense (minimize | maximize), scale,\n"
            "      levels (in the evaluator's unit: one solve per level with the criterion at or\n"
@@ -1096,6 +1103,21 @@ class DesignOptimizationKind final : public StudyKind {
         as.points_added = static_cast<int>(cs->Integer("points_added", 1, 10000, 4));
         as.agreement_tolerance = cs->Number("agreement_tolerance", Range::Closed(0, 1e6), 1e-3);
         as.max_rounds = static_cast<int>(cs->Integer("max_rounds", 1, 100, 4));
+        // Critical points that follow each design's own combination speeds (the zones move with
+        // the gains and the AMB positions; RobustStabilitySettings::track_critical_points).
+        parametric::RobustStabilitySettings& rs = p.settings.robust;
+        if (cs->Boolean("track_refined_speeds", false)) {
+          if (!rs.refine_speeds || rs.box.speeds_rad_s.empty()) {
+            cs->Fail("track_refined_speeds",
+                     "needs [uncertainty] with refine_speeds = true (the points follow the "
+                     "refined speeds)");
+          }
+          rs.track_critical_points = true;
+          rs.track_fraction =
+              cs->Number("track_fraction", Range::Closed(1e-6, 0.5), rs.track_fraction);
+        } else if (cs->Has("track_fraction")) {
+          cs->Fail("track_fraction", "applies with track_refined_speeds = true");
+        }
       }
       if (in.critical_set) {
         try {

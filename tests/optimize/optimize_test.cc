@@ -389,6 +389,41 @@ TEST(Optimize, MultistartIsBitIdenticalOnOneAndTwoThreads) {
   }
 }
 
+// Per start: its wall time and its constraints at its own best point. On the disk (x + y
+// minimised on x^2 + y^2 <= 1) every converged start ends on the circle: the constraint is
+// active there, its value is x^2 + y^2 at that start's point, and the run's report is its best
+// start's. A budget too small to reach the circle from an interior start leaves it inactive.
+TEST(Optimize, EveryStartReportsItsTimeAndItsActiveConstraints) {
+  const Problem p = Disk();
+  OptimizeOptions o = Nlopt(NloptAlgorithm::kCobyla, 2000);
+  o.multistart.num_starts = 3;
+  o.parallelism.num_threads = 2;
+  const OptimizeResult r = Optimize(p, o);
+  ASSERT_EQ(r.starts.size(), 3u);
+  double sum = 0.0;
+  for (const StartResult& s : r.starts) {
+    ASSERT_EQ(s.constraints.size(), 1u) << r.FullReport(p);
+    const double x = s.best.continuous[0], y = s.best.continuous[1];
+    EXPECT_EQ(s.constraints[0].value, x * x + y * y);
+    EXPECT_EQ(s.constraints[0].name, "disk");
+    EXPECT_TRUE(s.constraints[0].active) << r.FullReport(p);
+    EXPECT_FALSE(s.constraints[0].violated) << r.FullReport(p);
+    EXPECT_GT(s.wall_seconds, 0.0);
+    sum += s.wall_seconds;
+  }
+  EXPECT_LE(sum, 2 * r.wall_seconds + 1e-3);  // two threads at most
+  const StartResult& best = r.starts[static_cast<std::size_t>(r.best_start)];
+  ASSERT_EQ(r.constraints.size(), 1u);
+  EXPECT_EQ(r.constraints[0].value, best.constraints[0].value);
+  EXPECT_NE(r.FullReport(p).find("active: disk"), std::string::npos) << r.FullReport(p);
+
+  OptimizeOptions few = Nlopt(NloptAlgorithm::kCobyla, 2);  // the start (0.5, 0.3) and one step
+  const OptimizeResult short_run = Optimize(p, few);
+  ASSERT_EQ(short_run.starts.size(), 1u);
+  ASSERT_EQ(short_run.starts[0].constraints.size(), 1u);
+  EXPECT_FALSE(short_run.starts[0].constraints[0].active) << short_run.FullReport(p);
+}
+
 TEST(Optimize, IpoptMultistartRunsSequentiallyAndParallelisesItsDifferences) {
   const Problem p = Rosenbrock();
   OptimizeOptions o = Ipopt();

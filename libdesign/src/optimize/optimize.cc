@@ -205,6 +205,19 @@ std::string OptimizeResult::BriefReport() const {
   return s.str();
 }
 
+namespace {
+// ", active: a, b" (and the violated ones) of a start's constraint reports; empty if none.
+std::string ActiveList(const std::vector<ConstraintReport>& constraints) {
+  std::string active, violated;
+  for (const ConstraintReport& c : constraints) {
+    if (c.active) active += (active.empty() ? "" : ", ") + c.name;
+    if (c.violated) violated += (violated.empty() ? "" : ", ") + c.name;
+  }
+  return (active.empty() ? "" : ", active: " + active) +
+         (violated.empty() ? "" : ", violated: " + violated);
+}
+}  // namespace
+
 std::string OptimizeResult::FullReport(const Problem& problem) const {
   std::ostringstream s;
   s << BriefReport();
@@ -236,8 +249,9 @@ std::string OptimizeResult::FullReport(const Problem& problem) const {
     const auto& r = starts[i];
     s << "  [" << i << "] combination " << r.combination << " start " << r.start << ": "
       << ToString(r.status) << ", F = " << FormatNumber(r.best_objective, 10)
-      << (r.feasible ? "" : " infeasible") << ", " << r.evaluations << " evaluations — "
-      << r.message << "\n";
+      << (r.feasible ? "" : " infeasible") << ", " << r.evaluations << " evaluations, "
+      << FormatNumber(r.wall_seconds, 4) << " s" << ActiveList(r.constraints) << " — " << r.message
+      << "\n";
   }
   return s.str();
 }
@@ -297,6 +311,15 @@ OptimizeResult Optimize(const Problem& problem, const OptimizeOptions& options) 
   auto run_task = [&](std::size_t t, int thread, bool ipopt,
                       const internal::NewEvaluation& on_new) {
     StartResult& r = starts[t];
+    const auto started = std::chrono::steady_clock::now();
+    struct StopWatch {  // the start's wall time, on every way out
+      StartResult& r;
+      std::chrono::steady_clock::time_point started;
+      ~StopWatch() {
+        r.wall_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      }
+    } watch{r, started};
     Evaluator* evaluator = nullptr;
     try {
       evaluator = &pool.Get(thread);
@@ -378,6 +401,24 @@ OptimizeResult Optimize(const Problem& problem, const OptimizeOptions& options) 
   OptimizeResult result;
   result.starts = std::move(starts);
   const double tol = d.constraint_tolerance;
+  // Every start's constraints at its best point (the run's are the best start's).
+  for (StartResult& r : result.starts) {
+    r.constraints.clear();
+    if (r.best_evaluation.constraints.size() != problem.constraints.size() ||
+        problem.constraints.empty()) {
+      continue;
+    }
+    const Eigen::VectorXd c = problem.NormalisedConstraints(r.best_evaluation);
+    for (std::size_t j = 0; j < problem.constraints.size(); ++j) {
+      ConstraintReport cr;
+      cr.name = problem.constraints[j].name;
+      cr.value = r.best_evaluation.constraints[j];
+      cr.normalised = c[static_cast<Eigen::Index>(j)];
+      cr.active = std::abs(cr.normalised) <= options.active_tolerance;
+      cr.violated = cr.normalised > tol;
+      r.constraints.push_back(cr);
+    }
+  }
   for (std::size_t t = 0; t < result.starts.size(); ++t) {
     const StartResult& r = result.starts[t];
     result.evaluations += static_cast<std::size_t>(r.evaluations);
@@ -406,18 +447,7 @@ OptimizeResult Optimize(const Problem& problem, const OptimizeOptions& options) 
     result.best_objective = b.best_objective;
     result.feasible = b.feasible;
     result.status = cancelled ? Status::kCancelled : b.status;
-    if (!b.best_evaluation.constraints.empty()) {
-      const Eigen::VectorXd c = problem.NormalisedConstraints(b.best_evaluation);
-      for (std::size_t j = 0; j < problem.constraints.size(); ++j) {
-        ConstraintReport cr;
-        cr.name = problem.constraints[j].name;
-        cr.value = b.best_evaluation.constraints[j];
-        cr.normalised = c[static_cast<Eigen::Index>(j)];
-        cr.active = std::abs(cr.normalised) <= options.active_tolerance;
-        cr.violated = cr.normalised > tol;
-        result.constraints.push_back(cr);
-      }
-    }
+    result.constraints = b.constraints;
   }
   std::ostringstream msg;
   msg << converged << " of " << result.starts.size() << " starts converged";

@@ -100,11 +100,11 @@ void ReadEvaluation(const std::vector<double>& in, std::size_t* pos, DesignPoint
 
 std::vector<double> EncodeStart(const StartResult& r) {
   std::vector<double> out;
-  for (const double v :
-       {static_cast<double>(r.start), static_cast<double>(r.combination),
-        static_cast<double>(static_cast<int>(r.status)), r.best_objective, r.best_violation,
-        r.feasible ? 1.0 : 0.0, static_cast<double>(r.requests), static_cast<double>(r.evaluations),
-        static_cast<double>(r.nan_evaluations), static_cast<double>(r.iterations)}) {
+  for (const double v : {static_cast<double>(r.start), static_cast<double>(r.combination),
+                         static_cast<double>(static_cast<int>(r.status)), r.best_objective,
+                         r.best_violation, r.feasible ? 1.0 : 0.0, static_cast<double>(r.requests),
+                         static_cast<double>(r.evaluations), static_cast<double>(r.nan_evaluations),
+                         static_cast<double>(r.iterations), r.wall_seconds}) {
     out.push_back(v);
   }
   PutCount(r.message.size(), &out);
@@ -121,7 +121,7 @@ std::vector<double> EncodeStart(const StartResult& r) {
 
 StartResult DecodeStart(const std::vector<double>& in) {
   StartResult r;
-  DESIGN_DEMAND(in.size() >= 10);
+  DESIGN_DEMAND(in.size() >= 11);
   std::size_t pos = 0;
   r.start = static_cast<int>(in[pos++]);
   r.combination = static_cast<std::size_t>(in[pos++]);
@@ -133,6 +133,7 @@ StartResult DecodeStart(const std::vector<double>& in) {
   r.evaluations = static_cast<int>(in[pos++]);
   r.nan_evaluations = static_cast<int>(in[pos++]);
   r.iterations = static_cast<int>(in[pos++]);
+  r.wall_seconds = in[pos++];
   const std::size_t length = GetCount(in, &pos);
   DESIGN_DEMAND(pos + length <= in.size());
   for (std::size_t k = 0; k < length; ++k) r.message.push_back(static_cast<char>(in[pos++]));

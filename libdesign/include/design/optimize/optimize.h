@@ -223,6 +223,15 @@ const char* ToString(Status status);
 /// Name of an algorithm, e.g. "COBYLA".
 const char* ToString(NloptAlgorithm algorithm);
 
+/// A constraint's state at a start's or the run's best point.
+struct ConstraintReport {
+  std::string name;        ///< Constraint::name
+  double value{0.0};       ///< g (physical)
+  double normalised{0.0};  ///< c = ±(g − b)/σ
+  bool active{false};      ///< |c| ≤ active_tolerance
+  bool violated{false};    ///< c > constraint_tolerance
+};
+
 /// One start.
 struct StartResult {
   int start{0};                    ///< index s within its discrete combination
@@ -241,15 +250,9 @@ struct StartResult {
   int iterations{0};               ///< Ipopt iterations (0 for NLopt)
   /// Ipopt's final multipliers [λ; z_L; z_U] for a warm start (empty for NLopt).
   IpoptWarmStart ipopt_multipliers;
-};
-
-/// A constraint's state at the best point.
-struct ConstraintReport {
-  std::string name;        ///< Constraint::name
-  double value{0.0};       ///< g (physical)
-  double normalised{0.0};  ///< c = ±(g − b)/σ
-  bool active{false};      ///< |c| ≤ active_tolerance
-  bool violated{false};    ///< c > constraint_tolerance
+  double wall_seconds{0.0};  ///< wall time the start ran (replayed evaluations cost ~0) [s]
+  /// Every constraint at this start's best point (empty without constraints or evaluations).
+  std::vector<ConstraintReport> constraints;
 };
 
 /// Outcome of a run. The best point is the best *feasible* point evaluated by any start (lowest

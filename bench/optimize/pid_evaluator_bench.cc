@@ -1,16 +1,20 @@
 // Evaluations per second of the `pid_optimization` study's evaluator (Configuration I, 20 modes)
-// through design::optimize::EvaluateBatch on 1 and 2 threads. One evaluation is one PID design
-// over a critical set of 8 operating points (Floquet stability of the 46-state periodic closed
-// loop at each) plus the nominal constraints (Table 4.6 modes, sensitivity peaks at 0 and
-// 5000 RPM). The critical set is fixed here — 500, 2000, 4090 and 5000 RPM at 2500 N·m, each at
-// 0° and 8° — so the cost is representative of the study's rounds (which pick their own points).
-// The designs are 8 Latin-hypercube points in log kp ∈ [5e3, 1e5], log kd ∈ [10, 500]. No cache.
+// through design::optimize::EvaluateBatch on 1 and 2 threads. The study solves the design-layer
+// problem config1_pid::MakeDesignProblem (the one `design_optimization` solves from
+// studies/design/config1_pid.toml), so one evaluation is one PID design over a critical set of 8
+// operating points (Floquet stability of the 46-state periodic closed loop at each) plus the
+// nominal constraints (ncv_levitation_ratio, ncv_min_bending_damping_ratio,
+// ncv_peak_sensitivity at 0 and 5000 RPM), each thread's reduced model built on its first
+// evaluation and kept. The critical set is fixed here — 500, 2000, 4090 and 5000 RPM at
+// 2500 N·m, each at 0° and 8° — so the cost is representative of the study's rounds (which pick
+// their own points). The designs are 8 Latin-hypercube points in log kp ∈ [5e3, 1e5],
+// log kd ∈ [10, 500].
 //
-// Second argument 1: the evaluator also runs the nominal checks as config1_pid.toml reports
-// them — the AMB current/force sweep at the Eq. 4.5 reference imbalance (e_cc = 2e-4 m, the
-// box's 6 speeds + 40 uniform + critical speeds, peaks refined, static-corrected basis) and the
-// frequency placement against 1x and 2x over 4815 RPM ± 5 % — so the difference of the two
-// rows is what those checks cost per evaluation.
+// Second argument 1: the evaluator also constrains what config1_placement_pid.toml constrains —
+// the AMB current and force at the Eq. 4.5 reference imbalance (e_cc = 2e-4 m, the box's 6
+// speeds + 40 uniform + critical speeds, peaks refined, static-corrected basis) — and the
+// frequency placement against 1x and 2x over 4815 RPM ± 5 %, so the difference of the two rows
+// is what those checks cost per evaluation.
 // Results in docs/performance.md, section "The Configuration I PID study's evaluator".
 //
 //   ./build/bench/optimize/bench_optimize_pid_evaluator --benchmark_min_time=1
@@ -25,6 +29,7 @@
 #include "design/parametric/config1_pid.h"
 #include "design/parametric/design_problem.h"
 #include "design/parametric/driveline.h"
+#include "design/parametric/evaluators.h"
 #include "design/study/configuration_one.h"
 
 namespace {
@@ -55,8 +60,12 @@ const Fixture& Get() {
     x.model = std::make_unique<parametric::config1_pid::PidStudyModel>(
         study::ConfigurationOneSpec(), box, control::AxisControllerOptions{}, c, fo,
         parallel::Parallelism{2});
-    // As config1_pid.toml's [imbalance] and [frequency_placement] (reported, not constrained).
+    // The imbalance and the frequency placement as constraints (config1_placement_pid.toml's
+    // bounds; the separation bound is loose, so that it costs without binding).
     c.imbalance = true;
+    c.max_current_ratio = 1.0;
+    c.max_force_ratio = 1.0;
+    c.min_frequency_separation = 1e-6;
     c.reference_imbalance.midspan_eccentricity_m = 2e-4;
     c.imbalance_sweep.uniform_points = 40;
     c.imbalance_static_correction = true;
@@ -114,14 +123,25 @@ std::size_t RunBatches(benchmark::State& state, const optimize::Problem& problem
   return evaluated;
 }
 
+// The study's critical-set problem of `model` over `space`, from the design layer.
+struct LayerProblem {
+  parametric::DesignProblem design;
+  parametric::EvaluatorRegistry registry = parametric::BuiltinEvaluators();
+  optimize::Problem problem;
+  LayerProblem(const parametric::config1_pid::PidStudyModel& model,
+               const parametric::config1_pid::GainSpace& space, const std::vector<double>& initial,
+               const std::vector<CriticalPoint>& points)
+      : design(parametric::config1_pid::MakeDesignProblem(model, space, initial, true)),
+        problem(parametric::MakeCriticalSetProblem(design, registry, points)) {}
+};
+
 // Arguments: threads, nominal checks (0/1).
 void BM_PidStudyEvaluator(benchmark::State& state) {
   const Fixture& f = Get();
   const bool checks = state.range(1) != 0;
-  const optimize::Problem problem = parametric::config1_pid::MakeProblem(
-      checks ? *f.checked : *f.model, {}, f.points, {15000.0, 175.0});
+  const LayerProblem p(checks ? *f.checked : *f.model, {}, {15000.0, 175.0}, f.points);
   const parallel::Parallelism par{static_cast<int>(state.range(0))};
-  const std::size_t evaluated = RunBatches(state, problem, f.designs, par);
+  const std::size_t evaluated = RunBatches(state, p.problem, f.designs, par);
   state.counters["floquet_points_per_s"] = benchmark::Counter(
       static_cast<double>(evaluated * f.points.size()), benchmark::Counter::kIsRate);
 }
@@ -131,45 +151,6 @@ BENCHMARK(BM_PidStudyEvaluator)
     ->Args({2, 0})
     ->Args({1, 1})
     ->Args({2, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-
-// The same evaluations through the design layer (the `design_optimization` kind's critical-set
-// scheme, studies/design/config1_pid.toml): Configuration I as a parametric driveline, the
-// objective worst_floquet_exponent_per_s over the same critical set plus the ncv_peak_sensitivity
-// tie-break, the three ncv_* nominal constraints, each thread's reduced model built on its first
-// evaluation and kept (GridWorkspace). Compare with BM_PidStudyEvaluator/checks:0 at the same
-// thread count: the bound is +10 %.
-void BM_DesignLayerCriticalSetEvaluator(benchmark::State& state) {
-  const Fixture& f = Get();
-  parametric::DesignProblem p;
-  p.baseline.driveline = parametric::DrivelineFromNcvSpec(study::ConfigurationOneSpec());
-  p.settings.robust.box = f.model->kinematics().box;
-  p.settings.robust.floquet.multiplier_tolerance = 1e-6;
-  p.settings.sensitivity_speeds_rad_s = {0.0, 5000 * units::kRpmToRadPerS};
-  p.variables = {
-      {"kp",
-       parametric::VariableKind::kProportionalGain,
-       "",
-       {},
-       1e3,
-       3.2e6,
-       optimize::Scaling::kLog},
-      {"kd", parametric::VariableKind::kDerivativeGain, "", {}, 1.0, 1e3, optimize::Scaling::kLog}};
-  p.objective = {"worst_floquet_exponent_per_s", optimize::Sense::kMinimize, 0.01};
-  p.objective_terms = {{"ncv_peak_sensitivity", optimize::Sense::kMinimize, 1.0, 0.01}};
-  p.constraints = {{"ncv_levitation_ratio", optimize::Bound::kGreaterEqual, 1.2, 0.1},
-                   {"ncv_min_bending_damping_ratio", optimize::Bound::kGreaterEqual, 0.003, 1e-3},
-                   {"ncv_peak_sensitivity", optimize::Bound::kLessEqual, 3.0, 0.1}};
-  const parametric::EvaluatorRegistry registry = parametric::BuiltinEvaluators();
-  const optimize::Problem problem = parametric::MakeCriticalSetProblem(p, registry, f.points);
-  const parallel::Parallelism par{static_cast<int>(state.range(0))};
-  RunBatches(state, problem, f.designs, par);
-}
-BENCHMARK(BM_DesignLayerCriticalSetEvaluator)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -188,10 +169,9 @@ void BM_PidStudyDesignSpace(benchmark::State& state) {
     space.amb_positions = {{0, 0.3, 3.0}, {1, 3.45, 5.0}, {2, 4.6, 6.5}};
     initial.insert(initial.end(), {1.33, 3.67, 5.34});
   }
-  const optimize::Problem problem = parametric::config1_pid::MakeProblem(
-      track ? *f.tracked : *f.checked, space, f.points, initial);
+  const LayerProblem p(track ? *f.tracked : *f.checked, space, initial, f.points);
   const std::vector<optimize::DesignPoint>& designs = place ? f.placed_designs : f.designs;
-  RunBatches(state, problem, designs, {1});
+  RunBatches(state, p.problem, designs, {1});
 }
 BENCHMARK(BM_PidStudyDesignSpace)
     ->ArgName("mode")

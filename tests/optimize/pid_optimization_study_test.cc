@@ -355,16 +355,18 @@ TEST(PidOptimizationStudy, NominalImbalanceAndFrequencyPlacementAreReportedAndCo
     std::printf("[ achieved ] %s: current ratio %.4f, force ratio %.4f, separation %.4f\n", name,
                 sw.max_current_ratio, sw.max_force_ratio, fp.min_separation);
   }
-  // The optimiser saw the three constraints with the reported values.
+  // The optimiser saw the three constraints (the design layer's evaluators, by name) with the
+  // values the study reports from its own model.
   const nlohmann::json& op = r["optimised_design"];
   std::map<std::string, double> reported;
   for (const nlohmann::json& c : op["constraints"]) reported[c["name"]] = c["value"];
-  ASSERT_EQ(reported.count("max_current_ratio"), 1u);
-  ASSERT_EQ(reported.count("max_force_ratio"), 1u);
-  ASSERT_EQ(reported.count("min_frequency_separation"), 1u);
-  EXPECT_EQ(reported["max_current_ratio"], op["imbalance"]["max_current_ratio"].get<double>());
-  EXPECT_EQ(reported["max_force_ratio"], op["imbalance"]["max_force_ratio"].get<double>());
-  EXPECT_EQ(reported["min_frequency_separation"],
+  ASSERT_EQ(reported.count("ncv_max_amb_current_ratio"), 1u);
+  ASSERT_EQ(reported.count("ncv_max_amb_force_ratio"), 1u);
+  ASSERT_EQ(reported.count("ncv_min_frequency_separation"), 1u);
+  EXPECT_EQ(reported["ncv_max_amb_current_ratio"],
+            op["imbalance"]["max_current_ratio"].get<double>());
+  EXPECT_EQ(reported["ncv_max_amb_force_ratio"], op["imbalance"]["max_force_ratio"].get<double>());
+  EXPECT_EQ(reported["ncv_min_frequency_separation"],
             op["frequency_placement"]["min_separation"].get<double>());
   EXPECT_TRUE(fs::exists(dir / "out" / "imbalance_thesis.csv"));
   EXPECT_TRUE(fs::exists(dir / "out" / "imbalance_optimised.csv"));

@@ -24,6 +24,8 @@
 #include "design/control/levitation.h"
 #include "design/core/units.h"
 #include "design/parametric/config1_pid.h"
+#include "design/parametric/design_problem.h"
+#include "design/control/closed_loop.h"
 #include "design/robust/robust_stability.h"
 #include "design/study/configuration_one.h"
 #include "design/study/input.h"
@@ -150,6 +152,97 @@ TEST(PidPlacement, TrackedCriticalPointsMoveToTheDesignsOwnCombinationSpeeds) {
   const parametric::config1_pid::DesignMetrics mb =
       model.Evaluate(b, {{box.speeds_rad_s[3], 0}}, &ws);
   EXPECT_EQ(mb.speeds_rad_s[0], box.speeds_rad_s[3]);
+}
+
+// The study's problem as the design layer states it (config1_pid::MakeDesignProblem, which the
+// study's optimiser runs) evaluates a design exactly as the study's own model reports it
+// (PidStudyModel::Place + Evaluate, the numbers in results.json): the worst exponent over the
+// critical set with tracked points, the peak sensitivity, and every constraint — levitation,
+// bending damping, sensitivity, the AMB current and force at the reference imbalance, the
+// frequency separation and the placement clearance — bit for bit, at moved AMBs. A placement
+// closer to a joint than the limit is not built: NaN everywhere but the clearance.
+TEST(PidPlacement, TheDesignLayerProblemEvaluatesADesignAsTheStudysModelReportsIt) {
+  robust::OperatingBox box;
+  for (int k = 0; k <= 5; ++k) box.speeds_rad_s.push_back(1000.0 * k * units::kRpmToRadPerS);
+  box.torques_N_m = {2500.0};
+  box.misalignments_rad = {0.0, 8.0 * units::kDegToRad};
+  parametric::config1_pid::Criteria c;
+  c.sensitivity_speeds_rad_s = {0.0, 5000 * units::kRpmToRadPerS};
+  c.imbalance = true;
+  c.reference_imbalance.midspan_eccentricity_m = 2e-4;
+  c.imbalance_sweep.uniform_points = 10;
+  c.max_current_ratio = 1.0;
+  c.max_force_ratio = 1.0;
+  c.placement = true;
+  c.placement_options.operating_speed_rad_s = 4815 * units::kRpmToRadPerS;
+  c.placement_options.orders = {1, 2};
+  c.min_frequency_separation = 0.01;
+  c.tracked_base_speeds_rad_s = box.speeds_rad_s;
+  floquet::FloquetOptions fo;
+  fo.multiplier_tolerance = 1e-6;
+  const PidStudyModel model(NineModes(), box, {}, c, fo, parallel::Parallelism{1});
+  parametric::config1_pid::GainSpace space;
+  space.amb_positions = {{0, 0.5, 2.8}, {2, 4.5, 6.4}};
+  space.placement.min_joint_clearance_m = 0.1;
+  space.placement.min_amb_spacing_m = 0.3;
+  const parametric::DesignProblem dp =
+      parametric::config1_pid::MakeDesignProblem(model, space, {15000.0, 175.0, 1.33, 5.34}, true);
+  const parametric::EvaluatorRegistry registry = parametric::BuiltinEvaluators();
+  // A point off the base speeds — a combination speed of the Table 4.5 design near 4000 RPM,
+  // which the design below tracks to its own — and a base speed.
+  double zone = 0.0;
+  const double target = 4000 * units::kRpmToRadPerS;
+  for (double w : robust::RefineSpeedsAtCombinations(
+           model.driveline(),
+           control::UniformFeedback(model.driveline().ambs(), model.base_controller()),
+           box.speeds_rad_s)) {
+    const bool base =
+        std::find(box.speeds_rad_s.begin(), box.speeds_rad_s.end(), w) != box.speeds_rad_s.end();
+    if (!base && std::abs(w - target) < std::abs(zone - target)) zone = w;
+  }
+  ASSERT_GT(zone, 0.0);
+  const std::vector<parametric::GridPoint> critical = {{zone, 1, 0}, {box.speeds_rad_s[3], 0, 0}};
+  const optimize::Problem problem = parametric::MakeCriticalSetProblem(dp, registry, critical);
+  ASSERT_EQ(problem.objectives.size(), 2u);
+  ASSERT_EQ(problem.constraints.size(), 7u);
+  const std::unique_ptr<optimize::Evaluator> evaluator = problem.make_evaluator();
+
+  const double kp = 13000, kd = 150, x1 = 1.25, x3 = 5.3;
+  optimize::DesignPoint x;
+  x.continuous.resize(4);
+  x.continuous << kp, kd, x1, x3;
+  optimize::Evaluation e;
+  evaluator->Evaluate(x, &e);
+  const std::unique_ptr<PlacedDriveline> placed = model.Place({x1, 3.67, x3});
+  robust::StabilityWorkspace ws;
+  const parametric::config1_pid::DesignMetrics m =
+      model.Evaluate(*placed, model.Controller(kp, kd), critical, &ws);
+  ASSERT_TRUE(std::isfinite(m.worst_exponent_per_s));
+  EXPECT_EQ(e.objectives[0], m.worst_exponent_per_s);
+  EXPECT_EQ(e.objectives[1], m.peak_sensitivity);
+  const std::vector<double> expected = {
+      m.kp_over_levitation,
+      m.min_bending_damping_ratio,
+      m.peak_sensitivity,
+      m.max_current_ratio,
+      m.max_force_ratio,
+      m.min_frequency_separation,
+      parametric::config1_pid::PlacementClearance(model.driveline().spec(), {x1, 3.67, x3},
+                                                  space.placement)};
+  ASSERT_EQ(e.constraints.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(e.constraints[k], expected[k]) << problem.constraints[k].name;
+  }
+  EXPECT_NE(m.speeds_rad_s[0], critical[0].speed_rad_s);  // the zone point was tracked
+
+  // AMB1 0.05 m from the support at x = 0: not built.
+  x.continuous << kp, kd, 0.05, x3;  // Evaluate does not clip to the range
+  optimize::Evaluation f;
+  evaluator->Evaluate(x, &f);
+  EXPECT_TRUE(std::isnan(f.objectives[0]) && std::isnan(f.objectives[1]));
+  for (std::size_t k = 0; k + 1 < f.constraints.size(); ++k)
+    EXPECT_TRUE(std::isnan(f.constraints[k]));
+  EXPECT_DOUBLE_EQ(f.constraints.back(), -0.05);
 }
 
 TEST(PidPlacement, ClearanceIsTheSmallestDistanceToAJointOrAnotherAmbMinusItsLimit) {

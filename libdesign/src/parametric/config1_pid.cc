@@ -187,128 +187,92 @@ double PlacementClearance(const robust::NcvAmbDrivelineSpec& spec,
   return AmbPlacementClearance(spec.rotor, ambs, limits);
 }
 
-namespace {
-
-class PidEvaluator final : public optimize::Evaluator {
- public:
-  PidEvaluator(const PidStudyModel& model, GainSpace space,
-               const std::vector<CriticalPoint>& points)
-      : model_(model), space_(std::move(space)), points_(points) {}
-  void Evaluate(const optimize::DesignPoint& x, optimize::Evaluation* out) override {
-    const bool ki_free = space_.ki_free;
-    const control::AxisControllerOptions c =
-        model_.Controller(x.continuous[0], x.continuous[1], ki_free ? x.continuous[2] : -1.0);
-    const PlacedDriveline* placed = &model_.baseline();
-    double clearance = 0.0;
-    if (!space_.amb_positions.empty()) {
-      const std::vector<double> xs(x.continuous.data(), x.continuous.data() + x.continuous.size());
-      const std::vector<double> positions =
-          space_.Positions(model_.baseline().amb_positions_m(), xs);
-      clearance =
-          PlacementClearance(model_.baseline().driveline->spec(), positions, space_.placement);
-      if (clearance < 0) {
-        // Too close to a joint or another AMB: not a design to build.
-        FailedPlacement(clearance, out);
-        return;
-      }
-      if (!placed_ || positions != positions_) {
-        placed_.reset();
-        try {
-          placed_ = model_.Place(positions);
-        } catch (const InputError&) {
-          // A placement the model refuses (e.g. its basis would split a pair of repeated
-          // frequencies): not a design, as above.
-          FailedPlacement(clearance, out);
-          return;
-        }
-        positions_ = positions;
-      }
-      placed = placed_.get();
-    }
-    const DesignMetrics m = model_.Evaluate(*placed, c, points_, &workspace_);
-    out->objectives = {m.worst_exponent_per_s, m.peak_sensitivity};
-    out->constraints = {m.kp_over_levitation, m.min_bending_damping_ratio, m.peak_sensitivity};
-    const Criteria& cr = model_.criteria();
-    if (cr.max_current_ratio > 0) out->constraints.push_back(m.max_current_ratio);
-    if (cr.max_force_ratio > 0) out->constraints.push_back(m.max_force_ratio);
-    if (cr.min_frequency_separation > 0) out->constraints.push_back(m.min_frequency_separation);
-    if (!space_.amb_positions.empty()) out->constraints.push_back(clearance);
-  }
-
- private:
-  /// Everything NaN but the clearance, which tells the driver the way back (NaN policy).
-  void FailedPlacement(double clearance, optimize::Evaluation* out) const {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    out->objectives = {nan, nan};
-    out->constraints.assign(NumConstraints(), nan);
-    out->constraints.back() = clearance;
-  }
-
-  std::size_t NumConstraints() const {
-    const Criteria& cr = model_.criteria();
-    return 3 + (cr.max_current_ratio > 0) + (cr.max_force_ratio > 0) +
-           (cr.min_frequency_separation > 0) + !space_.amb_positions.empty();
-  }
-
-  const PidStudyModel& model_;
-  const GainSpace space_;
-  const std::vector<CriticalPoint>& points_;
-  robust::StabilityWorkspace workspace_;
-  std::unique_ptr<PlacedDriveline> placed_;  // the last placement built, reused while it holds
-  std::vector<double> positions_;
-};
-
-}  // namespace
-
-optimize::Problem MakeProblem(const PidStudyModel& model, const GainSpace& space,
-                              const std::vector<CriticalPoint>& points,
-                              const std::vector<double>& initial) {
+DesignProblem MakeDesignProblem(const PidStudyModel& model, const GainSpace& space,
+                                const std::vector<double>& initial, bool refine_speeds) {
+  using optimize::Bound;
   using optimize::Scaling;
-  optimize::Problem p;
-  p.space.continuous = {
-      {"kp", "A/m", space.kp_lower_A_m, space.kp_upper_A_m, Scaling::kLog, initial.at(0)},
-      {"kd", "A*s/m", space.kd_lower_A_s_m, space.kd_upper_A_s_m, Scaling::kLog, initial.at(1)}};
+  DesignProblem p;
+  p.baseline.driveline = DrivelineFromNcvSpec(model.driveline().spec(), model.base_controller());
+  p.variables = {{"kp",
+                  VariableKind::kProportionalGain,
+                  "",
+                  {},
+                  space.kp_lower_A_m,
+                  space.kp_upper_A_m,
+                  Scaling::kLog,
+                  initial.at(0)},
+                 {"kd",
+                  VariableKind::kDerivativeGain,
+                  "",
+                  {},
+                  space.kd_lower_A_s_m,
+                  space.kd_upper_A_s_m,
+                  Scaling::kLog,
+                  initial.at(1)}};
   if (space.ki_free) {
-    p.space.continuous.push_back({"ki", "A/(m*s)", space.ki_lower_A_m_s, space.ki_upper_A_m_s,
-                                  Scaling::kLog, initial.at(2)});
+    p.variables.push_back({"ki",
+                           VariableKind::kIntegralGain,
+                           "",
+                           {},
+                           space.ki_lower_A_m_s,
+                           space.ki_upper_A_m_s,
+                           Scaling::kLog,
+                           initial.at(2)});
   }
   const std::vector<robust::AmbSite>& sites = model.driveline().spec().ambs;
   for (std::size_t k = 0; k < space.amb_positions.size(); ++k) {
     const AmbPositionRange& r = space.amb_positions[k];
     DESIGN_THROW_UNLESS(r.amb < sites.size(), "GainSpace.amb_positions[" + std::to_string(k) +
                                                   "]: no AMB " + std::to_string(r.amb));
-    p.space.continuous.push_back({sites[r.amb].name + "_position", "m", r.lower_m, r.upper_m,
-                                  Scaling::kLinear, initial.at(space.num_gains() + k)});
+    const std::string& name = sites[r.amb].name;
+    p.variables.push_back({name + "_position",
+                           VariableKind::kAmbPosition,
+                           name,
+                           {},
+                           r.lower_m,
+                           r.upper_m,
+                           Scaling::kLinear,
+                           initial.at(space.num_gains() + k)});
   }
   const Criteria& c = model.criteria();
-  p.objectives = {
-      {"worst_exponent", "1/s", optimize::Sense::kMinimize, c.exponent_scale_per_s, 1.0},
-      {"tie_break_peak_sensitivity", "", optimize::Sense::kMinimize, 1.0, c.tie_break_weight}};
+  p.objective = {"worst_floquet_exponent_per_s", optimize::Sense::kMinimize,
+                 c.exponent_scale_per_s};
+  p.objective_terms = {
+      {"ncv_peak_sensitivity", optimize::Sense::kMinimize, 1.0, c.tie_break_weight}};
   p.constraints = {
-      {"kp_over_levitation_limit", "", optimize::Bound::kGreaterEqual, c.levitation_factor, 0.1},
-      {"min_bending_damping_ratio", "", optimize::Bound::kGreaterEqual, c.min_bending_damping_ratio,
-       1e-3},
-      {"peak_sensitivity", "", optimize::Bound::kLessEqual, c.max_peak_sensitivity, 0.1}};
-  // Same order as PidEvaluator pushes them.
+      {"ncv_levitation_ratio", Bound::kGreaterEqual, c.levitation_factor, 0.1},
+      {"ncv_min_bending_damping_ratio", Bound::kGreaterEqual, c.min_bending_damping_ratio, 1e-3},
+      {"ncv_peak_sensitivity", Bound::kLessEqual, c.max_peak_sensitivity, 0.1}};
   if (c.max_current_ratio > 0) {
     p.constraints.push_back(
-        {"max_current_ratio", "", optimize::Bound::kLessEqual, c.max_current_ratio, 0.1});
+        {"ncv_max_amb_current_ratio", Bound::kLessEqual, c.max_current_ratio, 0.1});
   }
   if (c.max_force_ratio > 0) {
-    p.constraints.push_back(
-        {"max_force_ratio", "", optimize::Bound::kLessEqual, c.max_force_ratio, 0.1});
+    p.constraints.push_back({"ncv_max_amb_force_ratio", Bound::kLessEqual, c.max_force_ratio, 0.1});
   }
   if (c.min_frequency_separation > 0) {
-    p.constraints.push_back({"min_frequency_separation", "", optimize::Bound::kGreaterEqual,
-                             c.min_frequency_separation, 0.01});
+    p.constraints.push_back(
+        {"ncv_min_frequency_separation", Bound::kGreaterEqual, c.min_frequency_separation, 0.01});
   }
   if (!space.amb_positions.empty()) {
-    p.constraints.push_back(
-        {"amb_placement_clearance_m", "m", optimize::Bound::kGreaterEqual, 0.0, 0.05});
+    p.constraints.push_back({"amb_placement_clearance_m", Bound::kGreaterEqual, 0.0, 0.05});
+    p.refuse_misplaced_ambs = true;
   }
-  p.make_evaluator = [&model, space, &points]() -> std::unique_ptr<optimize::Evaluator> {
-    return std::make_unique<PidEvaluator>(model, space, points);
-  };
+  EvaluatorSettings& s = p.settings;
+  s.robust.box = model.box();
+  s.robust.refine_speeds = refine_speeds;
+  s.robust.floquet = model.floquet();
+  s.robust.track_critical_points = !c.tracked_base_speeds_rad_s.empty();
+  s.robust.track_fraction = c.track_fraction;
+  s.placement = space.placement;
+  s.sensitivity_speeds_rad_s = c.sensitivity_speeds_rad_s;
+  s.sensitivity_low_Hz = c.sensitivity_low_hz;
+  s.sensitivity_high_Hz = c.sensitivity_high_hz;
+  s.sensitivity_points = c.sensitivity_points;
+  s.imbalance = c.reference_imbalance;
+  s.imbalance_sweep = c.imbalance_sweep;  // its speeds are the box's (PidStudyModel)
+  s.imbalance_static_correction = c.imbalance_static_correction;
+  s.frequency_placement = c.placement_options;
   return p;
 }
 

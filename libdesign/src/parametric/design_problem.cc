@@ -76,17 +76,39 @@ class DesignEvaluator final : public optimize::Evaluator {
       : problem_(problem),
         functions_(std::move(functions)),
         num_objectives_(num_objectives),
-        critical_(critical) {}
+        critical_(critical),
+        refuse_placement_(problem.refuse_misplaced_ambs &&
+                          std::any_of(problem.variables.begin(), problem.variables.end(),
+                                      [](const DesignVariable& v) {
+                                        return v.kind == VariableKind::kAmbPosition;
+                                      })) {}
 
   void Evaluate(const optimize::DesignPoint& point, optimize::Evaluation* out) override {
     out->objectives.assign(num_objectives_, kNaN);
     out->constraints.assign(functions_.size() - num_objectives_, kNaN);
     const std::vector<double> values = VariableValues(problem_.variables, point);
+    // refuse_misplaced_ambs: the clearance of the point's AMB positions on the baseline's
+    // structure, known before any model is built.
+    const double clearance = refuse_placement_ ? ClearanceOf(values) : 0.0;
+    const auto only_clearance = [&] {
+      for (std::size_t k = 0; k < functions_.size(); ++k) {
+        if (functions_[k]->name != "amb_placement_clearance_m") continue;
+        (k < num_objectives_ ? out->objectives[k] : out->constraints[k - num_objectives_]) =
+            clearance;
+      }
+    };
+    if (refuse_placement_ && clearance < 0) {
+      only_clearance();  // too close to a joint or another AMB: not a design to build
+      return;
+    }
     Design d;
     try {
       d = ApplyDesign(problem_.baseline, problem_.variables, values);
     } catch (const InputError&) {
-      return;  // not a valid driveline (e.g. a wall thicker than the radius): NaN
+      // Not a valid driveline (e.g. a wall thicker than the radius, an AMB off its segment):
+      // NaN, but with refuse_misplaced_ambs the clearance that tells the driver the way back.
+      if (refuse_placement_) only_clearance();
+      return;
     }
     workspace_.structure = StructureKey(problem_.variables, values);
     workspace_.design = values;
@@ -115,10 +137,24 @@ class DesignEvaluator final : public optimize::Evaluator {
   }
 
  private:
+  // AmbPlacementClearance of the baseline's AMBs with the AMB-position variables at `values`.
+  double ClearanceOf(const std::vector<double>& values) const {
+    const Driveline& base = problem_.baseline.driveline;
+    std::vector<robust::AmbSite> ambs = base.ambs;
+    for (std::size_t k = 0; k < problem_.variables.size(); ++k) {
+      const DesignVariable& v = problem_.variables[k];
+      if (v.kind != VariableKind::kAmbPosition) continue;
+      const int a = base.AmbIndex(v.target);
+      if (a >= 0) ambs[static_cast<std::size_t>(a)].at.x_m = values[k];
+    }
+    return AmbPlacementClearance(base.structure, ambs, problem_.settings.placement);
+  }
+
   const DesignProblem& problem_;
   const std::vector<const EvaluatorInfo*> functions_;
   const std::size_t num_objectives_;
   const std::vector<GridPoint>* critical_;
+  const bool refuse_placement_;  // refuse_misplaced_ambs with AMB-position variables
   GridWorkspace workspace_;
 };
 

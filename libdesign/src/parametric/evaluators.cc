@@ -361,6 +361,9 @@ struct NcvModelCache final : GridCache {
   /// each twin's FE model (built on first use).
   std::vector<std::unique_ptr<robust::NcvAmbDriveline>> corrected;
   std::vector<analysis::SynchronousExcitation> excitations;
+  /// The same excitation on the reduced model itself (EvaluatorSettings::
+  /// imbalance_static_correction false; built on first use).
+  std::vector<std::optional<analysis::SynchronousExcitation>> plain_excitations;
   std::vector<robust::OperatingBoxKinematics> kinematics;  // empty box: not computed yet
   std::vector<double> levitation_kp_A_m;                   // NaN: not computed yet
   robust::StabilityWorkspace workspace;
@@ -381,6 +384,7 @@ NcvModelCache& ModelCache(const EvaluatorSettings& s, GridWorkspace* ws, GridWor
     cache->models.resize(n);
     cache->corrected.resize(n);
     cache->excitations.resize(n);
+    cache->plain_excitations.resize(n);
     cache->kinematics.resize(n);
     cache->levitation_kp_A_m.assign(n, kNaN);
     ws->cache = std::move(cache);
@@ -525,6 +529,17 @@ const robust::NcvAmbDriveline& CorrectedModelAt(const Design& d, const Evaluator
   return *c->corrected[t];
 }
 
+// The reduced model at temperature index t as the imbalance's model (settings without static
+// correction), with the reference excitation on its FE model (built on first use).
+const robust::NcvAmbDriveline& PlainImbalanceModelAt(const Design& d, const EvaluatorSettings& s,
+                                                     std::size_t t, NcvModelCache* c) {
+  const robust::NcvAmbDriveline& model = ModelAt(d, s, t, c);
+  if (!c->plain_excitations[t]) {
+    c->plain_excitations[t] = robust::ReferenceExcitation(model.fe_model(), s.imbalance);
+  }
+  return model;
+}
+
 enum class NcvCriterion {
   kLevitation,
   kBendingDamping,
@@ -570,7 +585,11 @@ EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorks
     } else if (which == NcvCriterion::kCurrentRatio || which == NcvCriterion::kForceRatio) {
       // The synchronous sweep at the reference imbalance, on the box's speeds unless the
       // settings give the sweep's own (the PID study's criterion).
-      const robust::NcvAmbDriveline& twin = CorrectedModelAt(d, s, t, &c);
+      const bool corrected = s.imbalance_static_correction;
+      const robust::NcvAmbDriveline& twin =
+          corrected ? CorrectedModelAt(d, s, t, &c) : PlainImbalanceModelAt(d, s, t, &c);
+      const analysis::SynchronousExcitation& excitation =
+          corrected ? c.excitations[t] : *c.plain_excitations[t];
       control::SynchronousSweepOptions sweep = s.imbalance_sweep;
       if (sweep.speeds_rad_s.empty()) sweep.speeds_rad_s = s.robust.box.speeds_rad_s;
       if (sweep.speeds_rad_s.empty()) {
@@ -579,7 +598,7 @@ EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorks
             "settings.imbalance_sweep.speeds_rad_s");
       }
       const control::SynchronousSweepResult r = robust::EvaluateAmbImbalance(
-          twin, DrivelineFeedback(d.driveline, twin.ambs()), c.excitations[t], sweep);
+          twin, DrivelineFeedback(d.driveline, twin.ambs()), excitation, sweep);
       if (!r.stable) return Failed("no steady state: " + r.message);
       const bool force = which == NcvCriterion::kForceRatio;
       v = force ? r.max_force_ratio : r.max_current_ratio;

@@ -16,7 +16,7 @@ add_custom_command(
   COMMENT "Embedding the built-in study files"
   VERBATIM)
 design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
-  SOURCES input.cc configuration_one.cc ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc key_recorder.cc output.cc run_context.cc sweep.cc study_kind.cc runner.cc builtin.cc
+  SOURCES input.cc configuration_one.cc ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cc key_recorder.cc output.cc result_json.cc run_context.cc sweep.cc study_kind.cc runner.cc builtin.cc
           kinds/laminate_study.cc kinds/rotordynamics_study.cc kinds/floquet_study.cc
           driveline_input.cc amb_input.cc static_input.cc laminate_input.cc
           kinds/ncv_stability_study.cc kinds/amb_frequency_response_study.cc

@@ -2,10 +2,11 @@
 // The Configuration I PID design problem (thesis Ch. 4.4): the per-design evaluation — the worst
 // Floquet exponent over a set of critical operating points of the AMB-NCV driveline, and the
 // nominal constraints (levitation, bending damping, ISO 14839-3 sensitivity, AMB current and
-// force at a reference imbalance, frequency placement) — and the optimisation problem built on
-// it. The `pid_optimization` study kind reads its input into these and runs the robust driver
-// (robust_design.h: optimise over the critical set, verify over the full box, grow the set) on
-// top of them.
+// force at a reference imbalance, frequency placement), which the study reports — and the
+// problem as the design layer states it (MakeDesignProblem: named variables, evaluators and
+// settings). The `pid_optimization` study kind reads its input into these and runs the robust
+// driver (robust_design.h: optimise over the critical set, verify over the full box, grow the
+// set) on the design-layer problem, as `design_optimization` does.
 
 #include <cstddef>
 #include <memory>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "design/optimize/problem.h"
+#include "design/parametric/design_problem.h"
 #include "design/parametric/design_variables.h"
 #include "design/parametric/evaluators.h"
 #include "design/parametric/robust_design.h"
@@ -126,6 +128,9 @@ class PidStudyModel {
   /// The baseline placement (the spec's AMB positions).
   const PlacedDriveline& baseline() const { return base_; }
   const robust::NcvAmbDriveline& driveline() const { return *base_.driveline; }
+  const robust::OperatingBox& box() const { return box_; }  ///< the base box (not refined)
+  /// The chain of every AMB; the design's gains replace its k_p, k_d (and k_I).
+  const control::AxisControllerOptions& base_controller() const { return base_controller_; }
   const robust::OperatingBoxKinematics& kinematics() const { return base_.kinematics; }
   const Criteria& criteria() const { return criteria_; }
   const floquet::FloquetOptions& floquet() const { return floquet_; }
@@ -155,7 +160,7 @@ class PidStudyModel {
                          robust::StabilityWorkspace* workspace) const;
 
   /// The scalar F the driver minimises, from the metrics (the same as Problem::ScalarObjective of
-  /// MakeProblem's evaluations): worst/σ + w × peak sensitivity.
+  /// MakeDesignProblem's critical-set evaluations): worst/σ + w × peak sensitivity.
   double Objective(const DesignMetrics& m) const;
 
  private:
@@ -201,18 +206,23 @@ struct GainSpace {
 double PlacementClearance(const robust::NcvAmbDrivelineSpec& spec,
                           const std::vector<double>& positions_m, const PlacementLimits& limits);
 
-/// The optimisation problem over `space` on the critical set `points` (objectives: worst exponent
-/// [1/s], peak sensitivity [-]; constraints: k_p / levitation limit ≥ factor, bending damping ≥
-/// bound, peak sensitivity ≤ bound, and when asked for: current ratio ≤ bound, force ratio ≤
-/// bound, frequency separation ≥ bound, and with free AMB positions the placement clearance ≥ 0).
-/// `model`, `space` and `points` must outlive the problem. `initial` holds the start-0 values
-/// (k_p, k_d[, k_I][, positions]). With free positions every evaluation builds its placement
-/// (PidStudyModel::Place; the evaluator reuses it while the positions do not change); a placement
-/// with negative clearance, or one the model refuses (a modal basis that would split a pair of
-/// repeated frequencies), is not built: its metrics are NaN but the clearance, which the drivers
-/// then move away from (NanPolicy).
-optimize::Problem MakeProblem(const PidStudyModel& model, const GainSpace& space,
-                              const std::vector<CriticalPoint>& points,
-                              const std::vector<double>& initial);
+/// The study's problem in the design layer (design_problem.h), the one `design_optimization`
+/// solves from studies/design/config1_pid.toml: the baseline is the model's driveline
+/// (DrivelineFromNcvSpec of its spec) under its base controller; the variables k_p, k_d (and k_I
+/// when free), log-scaled, then the free AMB positions, linear ("kp", "kd", "ki",
+/// "<AMB>_position"), with `initial` as their start-0 values; the objective
+/// worst_floquet_exponent_per_s (scale Criteria::exponent_scale_per_s) plus
+/// tie_break_weight × ncv_peak_sensitivity; the constraints ncv_levitation_ratio ≥ factor,
+/// ncv_min_bending_damping_ratio ≥ bound, ncv_peak_sensitivity ≤ bound and, when asked for,
+/// ncv_max_amb_current_ratio ≤, ncv_max_amb_force_ratio ≤, ncv_min_frequency_separation ≥ their
+/// bounds and, with free positions, amb_placement_clearance_m ≥ 0 (a placement that violates it
+/// is not built: DesignProblem::refuse_misplaced_ambs); the settings carry the box (refined per
+/// design when `refine_speeds`), the Floquet options, the tracked critical points, the
+/// sensitivity grid, the imbalance and the frequency placement. Its critical-set evaluations
+/// (MakeCriticalSetProblem) equal the study's own model (PidStudyModel::Evaluate) bit for bit:
+/// the shipped studies' optimiser histories are identical to those of the study's former
+/// problem, evaluation for evaluation (docs/validation/design.md).
+DesignProblem MakeDesignProblem(const PidStudyModel& model, const GainSpace& space,
+                                const std::vector<double>& initial, bool refine_speeds);
 
 }  // namespace design::parametric::config1_pid

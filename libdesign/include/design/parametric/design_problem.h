@@ -54,6 +54,12 @@ struct DesignProblem {
   std::vector<DesignObjectiveTerm> objective_terms{};  ///< added to the objective's F
   std::vector<DesignConstraint> constraints{};
   EvaluatorSettings settings{};  ///< shared by every evaluator (grid axes, torque, limits)
+  /// With AMB-position variables: a design whose AMB placement clearance (AmbPlacementClearance
+  /// under settings.placement) is negative is not built — every evaluator but
+  /// amb_placement_clearance_m gives NaN there, which the drivers' NaN policy moves away from
+  /// (the rule of the PID study, whose placements too close to a joint are not designs). False:
+  /// every evaluator judges it.
+  bool refuse_misplaced_ambs{false};
 
   /// Checks names against `registry`, scales, settings and the variables (CheckVariables).
   /// Throws design::InputError naming the bad entry.

@@ -91,6 +91,11 @@ struct EvaluatorSettings {
   /// evaluators; the sweep adds critical speeds and refines peaks).
   robust::ReferenceImbalance imbalance{};
   control::SynchronousSweepOptions imbalance_sweep{};
+  /// ncv_max_amb_current_ratio, ncv_max_amb_force_ratio: take the sweep on the reduced model's
+  /// static-corrected twin (one static correction mode per AMB axis: the plain 20-mode basis of
+  /// Configuration I is ~10 % off at the AMBs, the corrected one 1e-4) or, false, on the reduced
+  /// model itself.
+  bool imbalance_static_correction{true};
   /// min_frequency_separation: the operating band, the orders, the mode cap and damping limit.
   control::FrequencyPlacementOptions frequency_placement{};
   /// robust_stability_index, worst_floquet_exponent_per_s: the box and the Floquet options.

@@ -15,6 +15,7 @@
 #include "design/robust/robust_stability.h"
 #include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
+#include "design/study/result_json.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
 
@@ -56,14 +57,6 @@ std::vector<double> Respace(const std::vector<double>& v, bool log) {
     out[i] = std::exp(a + (b - a) * static_cast<double>(i) / static_cast<double>(v.size() - 1));
   }
   return out;
-}
-
-// An operating point in the units of the study file.
-nlohmann::json PointJson(const robust::DrivelineOperatingPoint& p) {
-  return {{"speed_rpm", p.speed_rad_s * kRadSToRpm},
-          {"load_torque_N_m", p.load_torque_N_m},
-          {"misalignment_deg", std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * kRadToDeg},
-          {"temperature_deviation_degF", p.temperature_deviation_K * 9.0 / 5.0}};
 }
 
 class AmbNcvRobustStudy final : public PreparedStudy {
@@ -147,7 +140,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                          {"unstable_points", summary.unstable_count},
                          {"robust_stability_index_S", index_s},
                          {"worst_exponent_per_s", worst},
-                         {"worst_point", PointJson(wp)}};
+                         {"worst_point", ToJson(wp)}};
     CsvTable t = r.table;
     t.comment =
         "Floquet stability of the design point over the operating box (Eq. 4.28); "
@@ -323,7 +316,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                       {"robust_stability_index_S", s_index},
                       {"unstable_points", unstable},
                       {"worst_exponent_per_s", worst},
-                      {"worst_point", PointJson(wp)}});
+                      {"worst_point", ToJson(wp)}});
     }
     context.output().WriteTable("variants.csv", t);
     context.results()["variants"] = list;

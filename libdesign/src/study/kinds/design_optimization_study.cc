@@ -21,6 +21,7 @@
 #include "design/parametric/robust_design_problem.h"
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
+#include "design/study/result_json.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
 
@@ -323,7 +324,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
       }
     }
     nlohmann::json& j = context.results();
-    j["baseline"] = ValuesJson(base);
+    j["baseline"] = ToJson(base);
     j["pareto"] = {{"objective", p.objective.evaluator},
                    {"second", po.second.evaluator},
                    {"second_sense", PositiveSecond() ? "maximize" : "minimize"},
@@ -504,15 +505,12 @@ class DesignOptimizationStudy final : public PreparedStudy {
                         {"evaluations", rr.result.evaluations},
                         {"replayed", rr.result.replayed},
                         {"optimise_seconds", rr.result.wall_seconds},
+                        {"starts", StartsJson(rr.result)},
                         {"history", RoundHistory(rr.round)}});
       histories.push_back(RoundHistory(rr.round));
     }
     nlohmann::json set = nlohmann::json::array();
-    for (const parametric::GridPoint& q : r.final_set) {
-      set.push_back({{"speed_rpm", q.speed_rad_s / units::kRpmToRadPerS},
-                     {"case", q.case_index},
-                     {"temperature_index", q.temperature_index}});
-    }
+    for (const parametric::GridPoint& q : r.final_set) set.push_back(ToJson(q));
     const bool agreed = r.status == Status::kAgreed;
     j["critical_set"] = {{"status", parametric::ToString(r.status)},
                          {"message", r.message},
@@ -544,17 +542,6 @@ class DesignOptimizationStudy final : public PreparedStudy {
     }
     return {StudyStatus::Code::kComplete, r.message};
   }
-  static nlohmann::json ValuesJson(const std::vector<parametric::NamedValue>& values) {
-    nlohmann::json j = nlohmann::json::object();
-    for (const parametric::NamedValue& v : values) {
-      j[v.name] = {{"value", v.value.ok ? nlohmann::json(v.value.value) : nlohmann::json(nullptr)},
-                   {"unit", v.unit},
-                   {"ok", v.value.ok},
-                   {"where", v.value.message}};
-    }
-    return j;
-  }
-
   void WriteResults(RunContext& context, const parametric::DesignSolution& s) const {
     const parametric::DesignProblem& p = in_.problem;
     nlohmann::json& j = context.results();
@@ -657,29 +644,10 @@ class DesignOptimizationStudy final : public PreparedStudy {
                          "material damping, not the design");
       }
     }
-    j["baseline"] = ValuesJson(s.at_baseline);
-    j["optimum"] = ValuesJson(s.at_best);
-    nlohmann::json cons = nlohmann::json::array();
-    for (const optimize::ConstraintReport& c : s.result.constraints) {
-      cons.push_back({{"name", c.name},
-                      {"value", c.value},
-                      {"normalised", c.normalised},
-                      {"active", c.active},
-                      {"violated", c.violated}});
-    }
-    j["constraints"] = cons;
-    nlohmann::json starts = nlohmann::json::array();
-    for (const optimize::StartResult& st : s.result.starts) {
-      starts.push_back({{"start", st.start},
-                        {"combination", st.combination},
-                        {"status", optimize::ToString(st.status)},
-                        {"message", st.message},
-                        {"objective_F", st.best_objective},
-                        {"feasible", st.feasible},
-                        {"evaluations", st.evaluations},
-                        {"requests", st.requests}});
-    }
-    j["starts"] = starts;
+    j["baseline"] = ToJson(s.at_baseline);
+    j["optimum"] = ToJson(s.at_best);
+    j["constraints"] = ToJson(s.result.constraints);
+    j["starts"] = StartsJson(s.result);
     j["wall_seconds"] = s.result.wall_seconds;
 
     // The optimum against the baseline, one row per evaluator.

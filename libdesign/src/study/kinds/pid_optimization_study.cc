@@ -52,8 +52,10 @@
 #include "design/core/units.h"
 #include "design/optimize/optimize.h"
 #include "design/parametric/config1_pid.h"
+#include "design/parametric/robust_design_problem.h"
 #include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
+#include "design/study/result_json.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
 
@@ -121,23 +123,24 @@ std::string Format(double v) {
   return os.str();
 }
 
-nlohmann::json PointJson(const robust::DrivelineOperatingPoint& p) {
-  return {{"speed_rpm", p.speed_rad_s * kRadSToRpm},
-          {"load_torque_N_m", p.load_torque_N_m},
-          {"misalignment_deg", std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * kRadToDeg}};
-}
-
 class PidOptimizationStudy final : public PreparedStudy {
-  /// The study's robust problem for parametric::SolveRobustDesign: the critical-set problem of
-  /// config1_pid and the journalled full-box verification, each kept in `boxes` by tag.
+  /// The study's robust problem for parametric::SolveRobustDesign: over the critical set, the
+  /// design layer's problem (config1_pid::MakeDesignProblem: the one design_optimization solves,
+  /// evaluated by the named evaluators), and the journalled full-box verification, each kept in
+  /// `boxes` by tag.
   class PidRobustProblem final : public parametric::RobustDesignProblem {
    public:
     PidRobustProblem(const PidOptimizationStudy& study, RunContext& context,
-                     const PidStudyModel& model, std::map<std::string, FullBox>* boxes)
-        : study_(study), context_(context), model_(model), boxes_(boxes) {}
+                     const PidStudyModel& model, const parametric::DesignProblem& design,
+                     std::map<std::string, FullBox>* boxes)
+        : study_(study),
+          context_(context),
+          model_(model),
+          grid_(design, registry_, options_),
+          boxes_(boxes) {}
     optimize::Problem Problem(const std::vector<CriticalPoint>& critical,
                               const std::vector<double>& start) const override {
-      return pid_optimization::MakeProblem(model_, study_.in_.space, critical, start);
+      return grid_.Problem(critical, start);
     }
     parametric::GridVerification Verify(const std::vector<double>& x,
                                         const std::string& tag) const override {
@@ -160,6 +163,9 @@ class PidOptimizationStudy final : public PreparedStudy {
     const PidOptimizationStudy& study_;
     RunContext& context_;
     const PidStudyModel& model_;
+    const parametric::EvaluatorRegistry registry_ = parametric::BuiltinEvaluators();
+    const parametric::RobustSolveOptions options_{};  // the grid problem's verification is unused
+    const parametric::DesignGridProblem grid_;
     std::map<std::string, FullBox>* boxes_;
   };
 
@@ -209,7 +215,9 @@ class PidOptimizationStudy final : public PreparedStudy {
     }
     // The robust driver: round 0 is the Table 4.5 design over the full box.
     std::map<std::string, FullBox> boxes;  // every verification, by tag
-    const PidRobustProblem problem(*this, context, model, &boxes);
+    const parametric::DesignProblem design =
+        pid_optimization::MakeDesignProblem(model, in_.space, x, in_.refine_speeds);
+    const PidRobustProblem problem(*this, context, model, design, &boxes);
     parametric::RobustDesignOptions ro;
     ro.active_set.initial_points = in_.initial_points;
     ro.active_set.points_added = in_.points_added;
@@ -279,6 +287,7 @@ class PidOptimizationStudy final : public PreparedStudy {
                            {"evaluations", rr.result.evaluations},
                            {"replayed", rr.result.replayed},
                            {"optimise_seconds", rr.result.wall_seconds},
+                           {"starts", StartsJson(rr.result)},
                            {"history", HistoryFile(rr.round)}};
       if (in_.space.ki_free) rj["ki_A_m_s"] = rr.x[2];
       if (!in_.space.amb_positions.empty()) rj["amb_positions_m"] = PositionsJson(model, rr.x);
@@ -301,7 +310,7 @@ class PidOptimizationStudy final : public PreparedStudy {
     j["replayed"] = replayed;
     nlohmann::json set = nlohmann::json::array();
     for (const CriticalPoint& p : final_set) {
-      nlohmann::json pj = PointJson(model.Point(p));
+      nlohmann::json pj = ToJson(model.Point(p));
       pj["speed_rad_s"] = p.speed_rad_s;
       pj["case"] = p.case_index;
       set.push_back(pj);
@@ -332,15 +341,7 @@ class PidOptimizationStudy final : public PreparedStudy {
       const DesignMetrics mb = model.Evaluate(opt, final_set, &ws);
       j["optimised_gains_at_baseline_positions"] = DesignJson(model, model.baseline(), opt, mb, fb);
     }
-    nlohmann::json cons = nlohmann::json::array();
-    for (const optimize::ConstraintReport& r : best.constraints) {
-      cons.push_back({{"name", r.name},
-                      {"value", r.value},
-                      {"normalised", r.normalised},
-                      {"active", r.active},
-                      {"violated", r.violated}});
-    }
-    j["optimised_design"]["constraints"] = cons;
+    j["optimised_design"]["constraints"] = ToJson(best.constraints);
     j["optimised_design"]["status"] = optimize::ToString(best.status);
 
     // The floors as DesignJson computed them.
@@ -355,7 +356,7 @@ class PidOptimizationStudy final : public PreparedStudy {
                        "full box's (raise [active_set] max_rounds or points_added)");
     }
     // Plots of what the study computed above (files added; nothing above changes).
-    WriteConvergence(context, model, robust);
+    WriteConvergence(context, design, robust);
     AddFullBoxMaps(context, ro.active_set.start_tag, thesis_box,
                    ro.active_set.round_tag + std::to_string(chosen.round), chosen.round, best_box);
     if (in_.criteria.imbalance) AddImbalancePlots(context, model, mt.sweep, mo.sweep);
@@ -552,7 +553,7 @@ class PidOptimizationStudy final : public PreparedStudy {
           {"unstable_points", fb.unstable},
           {"robust_stability_index_S", fb.index},
           {"worst_exponent_per_s", fb.worst},
-          {"worst_point", PointJson(fb.box.Point(fb.worst_point))}}},
+          {"worst_point", ToJson(fb.box.Point(fb.worst_point))}}},
         {"critical_set",
          {{"worst_exponent_per_s", m.worst_exponent_per_s}, {"objective_F", model.Objective(m)}}},
         {"peak_sensitivity", m.peak_sensitivity},
@@ -611,12 +612,13 @@ class PidOptimizationStudy final : public PreparedStudy {
   /// scalar the driver minimised over that round's critical set), the normalised violation and
   /// the best feasible F so far within the round; those two again per round as own columns (NaN
   /// outside the round), so that the plot draws one series per round.
-  void WriteConvergence(RunContext& context, const PidStudyModel& model,
+  void WriteConvergence(RunContext& context, const parametric::DesignProblem& design,
                         const parametric::RobustDesignResult& robust) const {
     // F and the violation depend on the objectives' scales and the constraints' bounds only,
     // not on the critical set the problem is built on.
+    const parametric::EvaluatorRegistry registry = parametric::BuiltinEvaluators();
     const optimize::Problem problem =
-        pid_optimization::MakeProblem(model, in_.space, robust.final_set, robust.x);
+        parametric::MakeCriticalSetProblem(design, registry, robust.final_set);
     const double tolerance = optimize::DriverOptions{}.constraint_tolerance;  // the study's
     const double nan = std::numeric_limits<double>::quiet_NaN();
     CsvTable t;

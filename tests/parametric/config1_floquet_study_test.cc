@@ -244,5 +244,40 @@ TEST_F(Config1FloquetStudy, TheCriticalSetSchemeNeedsAGridObjective) {
   }
 }
 
+// [[uncertainty.perturbations]]: an axis of relative perturbations is read into the settings
+// (percent to fractions) and a bad one is refused at its key with what is allowed, before
+// anything is computed.
+TEST_F(Config1FloquetStudy, PerturbationAxesAreReadAndBadOnesRefusedAtTheirKey) {
+  const std::string anchor = "refine_speeds = true";
+  auto with = [&](const std::string& axis) {
+    return Edited(dir_, {{anchor, anchor + "\n\n[[uncertainty.perturbations]]\n" + axis}});
+  };
+  EXPECT_NO_THROW(ValidateStudyFile(
+      BuiltinStudies(), with("parameter = \"amb_gap\"\nrelative_percent = [-5, 0, 5]").string()));
+  auto error_of = [&](const std::string& axis, std::string* key) -> std::string {
+    try {
+      ValidateStudyFile(BuiltinStudies(), with(axis).string());
+    } catch (const StudyFileError& e) {
+      *key = e.key_path();
+      return e.what();
+    }
+    return "";
+  };
+  std::string key;
+  std::string e = error_of("parameter = \"amb_wear\"\nrelative_percent = [0]", &key);
+  EXPECT_EQ(key, "uncertainty.perturbations[0].parameter") << e;
+  EXPECT_NE(e.find("amb_bias_current"), std::string::npos) << e;  // the allowed names
+  e = error_of("parameter = \"load_inertia\"\nrelative_percent = [10, 0]", &key);
+  EXPECT_EQ(key, "uncertainty.perturbations[0].relative_percent") << e;
+  EXPECT_NE(e.find("ascending"), std::string::npos) << e;
+  e = error_of("parameter = \"amb_bias_current\"\nrelative_percent = [-100, 0]", &key);
+  EXPECT_EQ(key, "uncertainty.perturbations[0].relative_percent") << e;
+  e = error_of(
+      "parameter = \"amb_gap\"\nrelative_percent = [0]\n\n"
+      "[[uncertainty.perturbations]]\nparameter = \"amb_gap\"\nrelative_percent = [5]",
+      &key);
+  EXPECT_EQ(key, "uncertainty.perturbations[1].parameter") << e;
+}
+
 }  // namespace
 }  // namespace design::study

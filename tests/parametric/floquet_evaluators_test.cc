@@ -158,6 +158,88 @@ TEST(FloquetEvaluators, BelowTheLevitationLimitNoOperatingPointIsStable) {
   EXPECT_NE(index.message.find("12 of 12"), std::string::npos) << index.message;
 }
 
+// Relative parameter perturbations as grid axes (EvaluatorSettings::perturbations): the models
+// are every temperature × value combination with the product of trapezoid weights (worked out
+// by hand), and the evaluators over a gap axis equal the same evaluators on designs whose AMB
+// gaps were edited by hand: S the weighted sum of theirs, the worst exponent and the levitation
+// ratio the worst of theirs. 20 modes (the 9-mode basis is too coarse for the levitation limit
+// to follow the gap: 515 A/m at 0.9 g against 1843 at g) and kp = 4800 A/m, just above the
+// 20-mode limit (4587 A/m), so a 10 % smaller gap (k_x ∝ 1/g³ grows faster than k_i ∝ 1/g²;
+// limit 5144 A/m) drops below it.
+TEST(FloquetEvaluators, ParameterPerturbationsAreModelsOfTheGridWeightedLikeItsAxes) {
+  EvaluatorSettings s = CoarseBox();
+  s.robust.refine_speeds = false;
+  s.temperature_deviations_K = {0.0, 10.0, 30.0};
+  s.perturbations = {{PerturbedParameter::kAmbGap, {-0.1, 0.0, 0.1}}};
+  std::string why;
+  ASSERT_TRUE(s.IsValid(&why)) << why;
+  ASSERT_EQ(s.NumModels(), 9u);
+  const double wt[] = {1.0 / 6, 1.0 / 2, 1.0 / 3}, wg[] = {0.25, 0.5, 0.25};
+  double sum = 0.0;
+  for (std::size_t m = 0; m < 9; ++m) {
+    EXPECT_NEAR(s.ModelWeight(m), wt[m % 3] * wg[m / 3], 1e-15) << m;
+    EXPECT_EQ(s.ModelTemperature(m), s.temperature_deviations_K[m % 3]);
+    EXPECT_EQ(s.ModelPerturbations(m), std::vector<double>{s.perturbations[0].relative[m / 3]});
+    sum += s.ModelWeight(m);
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-15);
+  EXPECT_EQ(s.ModelLabel(7), "dT = 10 K, amb_gap +10 %");
+
+  // The evaluators, on a driveline whose sections do not depend on temperature: one temperature.
+  s.temperature_deviations_K = {0.0};
+  Design d = ConfigurationOne();
+  d.driveline.ncv->chain.num_modes = 20;
+  d.driveline.controller.pid.kp_A_m = 4800;
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  EvaluatorSettings plain = s;
+  plain.perturbations.clear();
+  double index = 0.0, worst = -1e300, ratio = 1e300;
+  std::vector<double> each;
+  for (std::size_t k = 0; k < 3; ++k) {
+    Design edited = d;
+    edited.driveline.ncv->chain.complete_repeated_groups = true;  // as every perturbed model
+    for (robust::AmbSite& site : edited.driveline.ambs) {
+      site.amb.gap_m *= 1.0 + s.perturbations[0].relative[k];
+    }
+    const EvaluatorValue i = registry.Get("robust_stability_index").evaluate(edited, plain);
+    const EvaluatorValue w = registry.Get("worst_floquet_exponent_per_s").evaluate(edited, plain);
+    const EvaluatorValue l = registry.Get("ncv_levitation_ratio").evaluate(edited, plain);
+    ASSERT_TRUE(i.ok && w.ok && l.ok) << i.message << w.message << l.message;
+    index += wg[k] * i.value;
+    worst = std::max(worst, w.value);
+    ratio = std::min(ratio, l.value);
+    each.push_back(i.value);
+  }
+  ASSERT_NE(each[0], each[2]) << "the gap must matter here";
+  const EvaluatorValue i = registry.Get("robust_stability_index").evaluate(d, s);
+  const EvaluatorValue w = registry.Get("worst_floquet_exponent_per_s").evaluate(d, s);
+  const EvaluatorValue l = registry.Get("ncv_levitation_ratio").evaluate(d, s);
+  ASSERT_TRUE(i.ok && w.ok && l.ok) << i.message << w.message << l.message;
+  std::cout << "[ achieved ] S over the gap axis " << i.value << " (models " << each[0] << ", "
+            << each[1] << ", " << each[2] << "), worst " << w.value << " 1/s, levitation ratio "
+            << l.value << "\n";
+  EXPECT_NEAR(i.value, index, 1e-12);
+  EXPECT_EQ(w.value, worst);
+  EXPECT_EQ(l.value, ratio);
+  EXPECT_NE(l.message.find("amb_gap -10 %"), std::string::npos) << l.message;
+  // The grid's points carry the model index: 12 per model.
+  const std::vector<GridPoint> points =
+      registry.Get("worst_floquet_exponent_per_s").grid.points(d, s);
+  ASSERT_EQ(points.size(), 36u);
+  EXPECT_EQ(points[35].model_index, 2u);
+
+  // Refused: a value at -100 %, values out of order, a parameter twice.
+  EvaluatorSettings bad = s;
+  bad.perturbations = {{PerturbedParameter::kAmbGap, {-1.0, 0.0}}};
+  EXPECT_FALSE(bad.IsValid(&why));
+  bad.perturbations = {{PerturbedParameter::kAmbGap, {0.1, 0.0}}};
+  EXPECT_FALSE(bad.IsValid(&why));
+  bad.perturbations = {{PerturbedParameter::kLoadInertia, {0.0}},
+                       {PerturbedParameter::kLoadInertia, {0.1}}};
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("twice"), std::string::npos) << why;
+}
+
 TEST(FloquetEvaluators, ADrivelineWithoutJointsOrABoxIsRefused) {
   Design d = ConfigurationOne();
   const EvaluatorRegistry registry = BuiltinEvaluators();

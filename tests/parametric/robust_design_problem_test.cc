@@ -60,8 +60,8 @@ TEST(FloquetGridForm, AgreesWithTheEvaluatorPointByPoint) {
   for (std::size_t i = 0; i < at.size(); ++i) {
     worst_error = std::max(worst_error, std::abs(at[i] - v.values[i]));
     if (i < half) {
-      EXPECT_EQ(v.points[i].temperature_index, 0u);
-      EXPECT_EQ(v.points[i + half].temperature_index, 1u);
+      EXPECT_EQ(v.points[i].model_index, 0u);
+      EXPECT_EQ(v.points[i + half].model_index, 1u);
       worst_repeat = std::max(worst_repeat, std::abs(v.values[i] - v.values[i + half]));
     }
   }

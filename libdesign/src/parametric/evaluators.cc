@@ -38,6 +38,16 @@ std::string Str(double x) {
 EvaluatorValue Ok(double value, std::string message) { return {value, true, std::move(message)}; }
 EvaluatorValue Failed(std::string message) { return {kNaN, false, std::move(message)}; }
 
+// The design of the grid's model m (EvaluatorSettings::NumModels): `d` itself when nothing is
+// perturbed, else a copy in `storage` with the perturbations applied.
+const Design& DesignOfModel(const Design& d, const EvaluatorSettings& s, std::size_t m,
+                            Design* storage) {
+  if (s.perturbations.empty()) return d;
+  *storage = d;
+  storage->driveline = PerturbedDriveline(d.driveline, s, m);
+  return *storage;
+}
+
 // The structure at δT with the AMBs as PD bearings: what the structural modes are taken of.
 model::RotorModel SupportedModel(const Design& d, double temperature_deviation_K) {
   model::RotorSpec spec = StructureAt(d.driveline, temperature_deviation_K, true);
@@ -153,8 +163,9 @@ struct ClosedLoopSummary {
 ClosedLoopSummary SummariseClosedLoop(const Design& d, const EvaluatorSettings& s,
                                       bool lateral_damping) {
   ClosedLoopSummary out;
-  for (double dT : s.temperature_deviations_K) {
-    const FeLoop fe = BuildFeLoop(d, dT);
+  for (std::size_t m = 0; m < s.NumModels(); ++m) {
+    Design storage;
+    const FeLoop fe = BuildFeLoop(DesignOfModel(d, s, m, &storage), s.ModelTemperature(m));
     const model::RotorModel& model = fe.model;
     const control::ClosedLoop loop =
         control::AssembleClosedLoop(PlantOf(model)(s.speed_rad_s), fe.feedback);
@@ -163,7 +174,7 @@ ClosedLoopSummary SummariseClosedLoop(const Design& d, const EvaluatorSettings& 
     const Eigen::EigenSolver<Eigen::MatrixXd> eig(system, lateral_damping);
     DESIGN_THROW_UNLESS(eig.info() == Eigen::Success, "closed-loop eigen-solve failed");
     const int n = model.num_dofs();
-    const std::string at = "dT = " + Str(dT) + " K";
+    const std::string at = s.ModelLabel(m);
     for (Eigen::Index k = 0; k < eig.eigenvalues().size(); ++k) {
       const std::complex<double> lambda = eig.eigenvalues()(k);
       if (lambda.real() > out.spectral_abscissa_per_s) {
@@ -202,8 +213,9 @@ EvaluatorValue PeakSensitivity(const Design& d, const EvaluatorSettings& s) {
                         units::kHzToRadPerS * s.sensitivity_high_Hz, s.sensitivity_points);
   double worst = -1.0;
   std::string where;
-  for (double dT : s.temperature_deviations_K) {
-    const FeLoop fe = BuildFeLoop(d, dT);
+  for (std::size_t m = 0; m < s.NumModels(); ++m) {
+    Design storage;
+    const FeLoop fe = BuildFeLoop(DesignOfModel(d, s, m, &storage), s.ModelTemperature(m));
     for (double speed : speeds) {
       const control::ClosedLoop loop =
           control::AssembleClosedLoop(PlantOf(fe.model)(speed), fe.feedback);
@@ -214,7 +226,7 @@ EvaluatorValue PeakSensitivity(const Design& d, const EvaluatorSettings& s) {
       if (peak > worst) {
         worst = peak;
         where = "axis " + std::to_string(axis) + " at " + Str(omega / units::kHzToRadPerS) +
-                " Hz, speed " + Str(speed) + " rad/s, dT = " + Str(dT) + " K" +
+                " Hz, speed " + Str(speed) + " rad/s, " + s.ModelLabel(m) +
                 (at_end ? " (at the end of the frequency grid: widen it)" : "");
       }
     }
@@ -303,16 +315,14 @@ BoxStability RobustOverBox(const Design& d, const EvaluatorSettings& s) {
   const RobustStabilitySettings& rs = s.robust;
   DESIGN_THROW_UNLESS(!rs.box.speeds_rad_s.empty(),
                       "the Floquet evaluators need the uncertainty box (settings.robust.box)");
-  robust::OperatingBox temperatures;  // weights over the temperature axis alone
-  temperatures.speeds_rad_s = temperatures.torques_N_m = temperatures.misalignments_rad = {0.0};
-  temperatures.temperature_deviations_K = s.temperature_deviations_K;
   BoxStability out;
   std::size_t points = 0, unstable = 0;
   robust::StabilityWorkspace workspace;
-  for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
-    const double dT = s.temperature_deviations_K[t];
-    const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, dT));
-    const control::AmbFeedback feedback = DrivelineFeedback(d.driveline, model.ambs());
+  for (std::size_t t = 0; t < s.NumModels(); ++t) {
+    Design storage;
+    const Design& dm = DesignOfModel(d, s, t, &storage);
+    const robust::NcvAmbDriveline model(NcvSpecAt(dm.driveline, s.ModelTemperature(t)));
+    const control::AmbFeedback feedback = DrivelineFeedback(dm.driveline, model.ambs());
     robust::OperatingBoxKinematics kinematics =
         robust::ComputeBoxKinematics(model, rs.box, parallel::Parallelism::None());
     if (rs.refine_speeds) {
@@ -324,7 +334,7 @@ BoxStability RobustOverBox(const Design& d, const EvaluatorSettings& s) {
     options.decide_verdicts_first = true;
     const robust::RobustStabilityResult r =
         robust::EvaluateRobustStability(model, kinematics, feedback, options, &workspace);
-    out.index += temperatures.Weight(t) * r.index;
+    out.index += s.ModelWeight(t) * r.index;
     points += r.evaluated;
     unstable += r.unstable_count;
     if (r.worst_exponent_per_s > out.worst_exponent_per_s) {
@@ -334,7 +344,7 @@ BoxStability RobustOverBox(const Design& d, const EvaluatorSettings& s) {
           "worst at " + Str(p.speed_rad_s / units::kRpmToRadPerS) + " rpm, " +
           Str(p.load_torque_N_m) + " N m, " +
           Str(std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * 180 / units::kPi) +
-          " deg, dT = " + Str(dT) + " K";
+          " deg, " + s.ModelLabel(t);
     }
   }
   out.index_where = std::to_string(unstable) + " of " + std::to_string(points) +
@@ -380,7 +390,7 @@ NcvModelCache& ModelCache(const EvaluatorSettings& s, GridWorkspace* ws, GridWor
   if (ws == nullptr) ws = local;
   if (!ws->Holds() || dynamic_cast<NcvModelCache*>(ws->cache.get()) == nullptr) {
     auto cache = std::make_unique<NcvModelCache>();
-    const std::size_t n = s.temperature_deviations_K.size();
+    const std::size_t n = s.NumModels();
     cache->models.resize(n);
     cache->corrected.resize(n);
     cache->excitations.resize(n);
@@ -393,15 +403,18 @@ NcvModelCache& ModelCache(const EvaluatorSettings& s, GridWorkspace* ws, GridWor
   return static_cast<NcvModelCache&>(*ws->cache);
 }
 
-// The reduced model at temperature index t, built on first use.
+// The reduced AMB-NCV specification of the grid's model m (temperature and perturbations).
+robust::NcvAmbDrivelineSpec ModelSpec(const Design& d, const EvaluatorSettings& s, std::size_t m) {
+  if (s.perturbations.empty()) return NcvSpecAt(d.driveline, s.ModelTemperature(m));
+  return NcvSpecAt(PerturbedDriveline(d.driveline, s, m), s.ModelTemperature(m));
+}
+
+// The reduced model of the grid's model m, built on first use.
 const robust::NcvAmbDriveline& ModelAt(const Design& d, const EvaluatorSettings& s, std::size_t t,
                                        NcvModelCache* c) {
-  DESIGN_THROW_UNLESS(t < c->models.size(), "grid point: temperature index " + std::to_string(t) +
-                                                " is outside the temperature axis");
-  if (!c->models[t]) {
-    c->models[t] = std::make_unique<robust::NcvAmbDriveline>(
-        NcvSpecAt(d.driveline, s.temperature_deviations_K[t]));
-  }
+  DESIGN_THROW_UNLESS(t < c->models.size(), "grid point: model index " + std::to_string(t) +
+                                                " is outside the grid's models");
+  if (!c->models[t]) c->models[t] = std::make_unique<robust::NcvAmbDriveline>(ModelSpec(d, s, t));
   return *c->models[t];
 }
 
@@ -426,11 +439,11 @@ std::vector<double> FloquetAtPoints(const Design& d, const EvaluatorSettings& s,
   const RobustStabilitySettings& rs = s.robust;
   const bool track = rs.track_critical_points && rs.refine_speeds;
   // Per temperature: the design's refined speeds that are not base speeds (tracking only).
-  std::vector<std::optional<std::vector<double>>> own(s.temperature_deviations_K.size());
+  std::vector<std::optional<std::vector<double>>> own(s.NumModels());
   std::vector<double> out;
   out.reserve(points.size());
   for (const GridPoint& p : points) {
-    const std::size_t t = p.temperature_index;
+    const std::size_t t = p.model_index;
     const robust::NcvAmbDriveline& model = ModelAt(d, s, t, &c);
     if (c.kinematics[t].cases.empty()) {
       c.kinematics[t] = robust::ComputeBoxKinematics(model, rs.box, parallel::Parallelism::None());
@@ -466,8 +479,8 @@ std::vector<GridPoint> FloquetGridPoints(const Design& d, const EvaluatorSetting
   RequireBox(s);
   const RobustStabilitySettings& rs = s.robust;
   std::vector<GridPoint> points;
-  for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
-    const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, s.temperature_deviations_K[t]));
+  for (std::size_t t = 0; t < s.NumModels(); ++t) {
+    const robust::NcvAmbDriveline model(ModelSpec(d, s, t));
     const control::AmbFeedback feedback = DrivelineFeedback(d.driveline, model.ambs());
     const std::vector<double> speeds =
         rs.refine_speeds ? robust::RefineSpeedsAtCombinations(model, feedback, rs.box.speeds_rad_s,
@@ -486,8 +499,8 @@ GridVerification FloquetOverGrid(const Design& d, const EvaluatorSettings& s,
   const RobustStabilitySettings& rs = s.robust;
   GridVerification v;
   v.worst = -std::numeric_limits<double>::infinity();
-  for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
-    const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, s.temperature_deviations_K[t]));
+  for (std::size_t t = 0; t < s.NumModels(); ++t) {
+    const robust::NcvAmbDriveline model(ModelSpec(d, s, t));
     const control::AmbFeedback feedback = DrivelineFeedback(d.driveline, model.ambs());
     robust::OperatingBoxKinematics kinematics =
         robust::ComputeBoxKinematics(model, rs.box, parallelism);
@@ -517,7 +530,7 @@ GridVerification FloquetOverGrid(const Design& d, const EvaluatorSettings& s,
 const robust::NcvAmbDriveline& CorrectedModelAt(const Design& d, const EvaluatorSettings& s,
                                                 std::size_t t, NcvModelCache* c) {
   if (!c->corrected[t]) {
-    robust::NcvAmbDrivelineSpec spec = NcvSpecAt(d.driveline, s.temperature_deviations_K[t]);
+    robust::NcvAmbDrivelineSpec spec = ModelSpec(d, s, t);
     if (spec.static_correction) {
       c->corrected[t] = std::make_unique<robust::NcvAmbDriveline>(ModelAt(d, s, t, c).spec());
     } else {
@@ -560,7 +573,7 @@ EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorks
   double worst = larger_is_worse ? -std::numeric_limits<double>::infinity()
                                  : std::numeric_limits<double>::infinity();
   std::size_t worst_t = 0;
-  for (std::size_t t = 0; t < s.temperature_deviations_K.size(); ++t) {
+  for (std::size_t t = 0; t < s.NumModels(); ++t) {
     const robust::NcvAmbDriveline& model = ModelAt(d, s, t, &c);
     const control::AmbFeedback fb = DrivelineFeedback(d.driveline, model.ambs());
     double v = 0.0;
@@ -624,8 +637,7 @@ EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorks
       worst_t = t;
     }
   }
-  return Ok(worst, "reduced model, dT = " + Str(s.temperature_deviations_K[worst_t]) + " K" +
-                       (where.empty() ? "" : ": " + where));
+  return Ok(worst, "reduced model, " + s.ModelLabel(worst_t) + (where.empty() ? "" : ": " + where));
 }
 
 // The MHAVC over settings.robust's box at every temperature of the settings' axis (one model
@@ -637,8 +649,8 @@ robust::AvcBoxResult AvcOverBox(const Design& d, const EvaluatorSettings& s) {
   robust::AvcBoxOptions options = s.avc;
   options.weights = {d.avc};
   std::vector<robust::AvcPoint> points;
-  for (double dT : s.temperature_deviations_K) {
-    const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, dT));
+  for (std::size_t m = 0; m < s.NumModels(); ++m) {
+    const robust::NcvAmbDriveline model(ModelSpec(d, s, m));
     const robust::AvcBoxResult r = robust::EvaluateAvcOverBox(
         model, robust::ComputeBoxKinematics(model, s.robust.box, parallel::Parallelism::None()),
         DrivelineFeedback(d.driveline, model.ambs()),
@@ -713,6 +725,148 @@ EvaluatorValue FrequencySeparation(const Design& d, const EvaluatorSettings& s) 
 
 }  // namespace
 
+const char* ToString(PerturbedParameter parameter) {
+  switch (parameter) {
+    case PerturbedParameter::kAmbForceConstant:
+      return "amb_force_constant";
+    case PerturbedParameter::kAmbBiasCurrent:
+      return "amb_bias_current";
+    case PerturbedParameter::kAmbGap:
+      return "amb_gap";
+    case PerturbedParameter::kAmbRotorMass:
+      return "amb_rotor_mass";
+    case PerturbedParameter::kLoadInertia:
+      return "load_inertia";
+    case PerturbedParameter::kTorsionDampingRatio:
+      return "torsion_damping_ratio";
+  }
+  return "?";
+}
+
+std::vector<std::string> PerturbedParameterNames() {
+  std::vector<std::string> names;
+  for (int k = 0; k <= static_cast<int>(PerturbedParameter::kTorsionDampingRatio); ++k) {
+    names.push_back(ToString(static_cast<PerturbedParameter>(k)));
+  }
+  return names;
+}
+
+bool PerturbedParameterFromName(const std::string& name, PerturbedParameter* parameter) {
+  for (int k = 0; k <= static_cast<int>(PerturbedParameter::kTorsionDampingRatio); ++k) {
+    if (name == ToString(static_cast<PerturbedParameter>(k))) {
+      *parameter = static_cast<PerturbedParameter>(k);
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+// Trapezoid weights of an ascending axis (Eq. 4.29), through the operating box's own rule.
+double AxisWeight(const std::vector<double>& axis, std::size_t i) {
+  robust::OperatingBox one;
+  one.speeds_rad_s = one.torques_N_m = one.misalignments_rad = {0.0};
+  one.temperature_deviations_K = axis;
+  return one.Weight(i);
+}
+
+// Model m's index on each axis: temperature first, then the perturbation axes in order.
+std::vector<std::size_t> ModelIndices(const EvaluatorSettings& s, std::size_t m) {
+  std::vector<std::size_t> at;
+  at.push_back(m % s.temperature_deviations_K.size());
+  m /= s.temperature_deviations_K.size();
+  for (const ParameterAxis& a : s.perturbations) {
+    at.push_back(m % a.relative.size());
+    m /= a.relative.size();
+  }
+  return at;
+}
+}  // namespace
+
+std::size_t EvaluatorSettings::NumModels() const {
+  std::size_t n = temperature_deviations_K.size();
+  for (const ParameterAxis& a : perturbations) n *= a.relative.size();
+  return n;
+}
+
+double EvaluatorSettings::ModelTemperature(std::size_t m) const {
+  return temperature_deviations_K[m % temperature_deviations_K.size()];
+}
+
+std::vector<double> EvaluatorSettings::ModelPerturbations(std::size_t m) const {
+  const std::vector<std::size_t> at = ModelIndices(*this, m);
+  std::vector<double> out;
+  for (std::size_t k = 0; k < perturbations.size(); ++k) {
+    out.push_back(perturbations[k].relative[at[k + 1]]);
+  }
+  return out;
+}
+
+double EvaluatorSettings::ModelWeight(std::size_t m) const {
+  const std::vector<std::size_t> at = ModelIndices(*this, m);
+  double w = AxisWeight(temperature_deviations_K, at[0]);
+  for (std::size_t k = 0; k < perturbations.size(); ++k) {
+    w *= AxisWeight(perturbations[k].relative, at[k + 1]);
+  }
+  return w;
+}
+
+std::string EvaluatorSettings::ModelLabel(std::size_t m) const {
+  std::string label = "dT = " + Str(ModelTemperature(m)) + " K";
+  const std::vector<double> d = ModelPerturbations(m);
+  for (std::size_t k = 0; k < perturbations.size(); ++k) {
+    label += std::string(", ") + ToString(perturbations[k].parameter) + " " +
+             (d[k] >= 0 ? "+" : "") + Str(100 * d[k]) + " %";
+  }
+  return label;
+}
+
+Driveline PerturbedDriveline(const Driveline& driveline, const EvaluatorSettings& settings,
+                             std::size_t m) {
+  Driveline d = driveline;
+  // A perturbed AMB stiffness or mass moves the modes past each other: where the reduced model's
+  // N modes would split a pair of repeated frequencies it keeps the pair (N + 1), as for a moved
+  // AMB, rather than refusing the model (every model of the grid alike).
+  if (d.ncv && !settings.perturbations.empty()) d.ncv->chain.complete_repeated_groups = true;
+  const std::vector<double> delta = settings.ModelPerturbations(m);
+  for (std::size_t k = 0; k < settings.perturbations.size(); ++k) {
+    const double f = 1.0 + delta[k];
+    const PerturbedParameter p = settings.perturbations[k].parameter;
+    if (p == PerturbedParameter::kLoadInertia || p == PerturbedParameter::kTorsionDampingRatio) {
+      if (!d.ncv) {
+        throw InputError(std::string("perturbation of ") + ToString(p) +
+                         ": the driveline has no U-joint chain");
+      }
+      robust::NcvAmbDrivelineSpec& chain = d.ncv->chain;
+      (p == PerturbedParameter::kLoadInertia ? chain.load_inertia_kg_m2
+                                             : chain.torsion_damping_ratio) *= f;
+      continue;
+    }
+    for (robust::AmbSite& site : d.ambs) {
+      control::AmbOptions& a = site.amb;
+      switch (p) {
+        case PerturbedParameter::kAmbForceConstant:
+          a.force_constant_N_m2_A2 *= f;
+          break;
+        case PerturbedParameter::kAmbBiasCurrent:
+          a.bias_current_A *= f;
+          break;
+        case PerturbedParameter::kAmbGap:
+          a.gap_m *= f;
+          break;
+        case PerturbedParameter::kAmbRotorMass:
+          a.rotor_mass_kg *= f;
+          a.rotor_polar_inertia_kg_m2 *= f;
+          a.rotor_transverse_inertia_kg_m2 *= f;
+          break;
+        default:
+          break;
+      }
+    }
+  }
+  return d;
+}
+
 bool EvaluatorSettings::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error != nullptr) *error = m;
@@ -727,6 +881,23 @@ bool EvaluatorSettings::IsValid(std::string* error) const {
   }
   if (!(std::isfinite(speed_rad_s) && speed_rad_s >= 0)) {
     return fail("speed_rad_s must be finite and >= 0");
+  }
+  for (std::size_t k = 0; k < perturbations.size(); ++k) {
+    const ParameterAxis& a = perturbations[k];
+    const std::string name =
+        std::string("perturbations[") + std::to_string(k) + "] (" + ToString(a.parameter) + ")";
+    if (a.relative.empty()) return fail(name + ": no values");
+    for (std::size_t i = 0; i < a.relative.size(); ++i) {
+      if (!(std::isfinite(a.relative[i]) && a.relative[i] > -1.0)) {
+        return fail(name + ": every relative value must be finite and > -1");
+      }
+      if (i > 0 && !(a.relative[i] > a.relative[i - 1])) {
+        return fail(name + ": the values must be ascending");
+      }
+    }
+    for (std::size_t j = 0; j < k; ++j) {
+      if (perturbations[j].parameter == a.parameter) return fail(name + ": given twice");
+    }
   }
   if (!std::isfinite(static_misalignment_angle_rad) ||
       !std::isfinite(static_misalignment_offset_m)) {

@@ -71,7 +71,7 @@ nlohmann::json ToJson(const robust::DrivelineOperatingPoint& p) {
 nlohmann::json ToJson(const parametric::GridPoint& p) {
   return {{"speed_rpm", p.speed_rad_s * kRadSToRpm},
           {"case", p.case_index},
-          {"temperature_index", p.temperature_index}};
+          {"model_index", p.model_index}};
 }
 
 }  // namespace design::study

@@ -30,6 +30,28 @@ namespace design::parametric {
 /// Frequency separation reported when no mode qualifies (FrequencyPlacementResult: +inf) [-].
 inline constexpr double kNoModeSeparation = 100.0;
 
+/// A model parameter the uncertainty grid can perturb, relative to the design's value
+/// (p = p₀ (1 + δ)), on every AMB or on the U-joint chain.
+enum class PerturbedParameter {
+  kAmbForceConstant,     ///< the AMBs' force constant k (k_i ∝ k, k_x ∝ k)
+  kAmbBiasCurrent,       ///< the AMBs' bias current (k_i ∝ i_b, k_x ∝ i_b²)
+  kAmbGap,               ///< the AMBs' nominal air gap (k_i ∝ 1/g², k_x ∝ 1/g³)
+  kAmbRotorMass,         ///< the AMB rotors' mass and inertias (the disks on the shaft)
+  kLoadInertia,          ///< J_L of the U-joint chain (the load inertia)
+  kTorsionDampingRatio,  ///< ζ_φ of the U-joint chain's torsion modes
+};
+const char* ToString(PerturbedParameter parameter);
+/// The study-file names ("amb_force_constant", ...), in enum order.
+std::vector<std::string> PerturbedParameterNames();
+bool PerturbedParameterFromName(const std::string& name, PerturbedParameter* parameter);
+
+/// One axis of relative perturbations of a parameter: the values δ (ascending, finite, > −1;
+/// 0 is the design itself), weighted like the other axes (trapezoid, Eq. 4.29).
+struct ParameterAxis {
+  PerturbedParameter parameter{PerturbedParameter::kAmbForceConstant};
+  std::vector<double> relative{0.0};
+};
+
 /// The uncertainty box of the Floquet evaluators (robust_stability_index,
 /// worst_floquet_exponent_per_s; thesis Eq. 4.26–4.29).
 struct RobustStabilitySettings {
@@ -73,6 +95,12 @@ struct EvaluatorSettings {
   /// The temperature axis of the uncertainty grid [K of deviation]: evaluators that depend on
   /// temperature take their worst value over it. Non-empty.
   std::vector<double> temperature_deviations_K{0.0};
+  /// Relative parameter perturbations as further axes of the grid, each parameter at most
+  /// once. The grid's models are every combination of a temperature and one value per axis
+  /// (model m: the temperature index fastest, then the axes in order, NumModels() in all);
+  /// evaluators that take the worst over temperature take it over these models, and S
+  /// integrates over them with the product of each axis's trapezoid weights.
+  std::vector<ParameterAxis> perturbations{};
   /// Shaft speed of the closed-loop evaluators [rad/s], ≥ 0.
   double speed_rad_s{0.0};
   /// Closed-loop lateral modes with a natural frequency below this are constrained [Hz], > 0.
@@ -109,7 +137,26 @@ struct EvaluatorSettings {
 
   /// Names the bad field in `error`.
   bool IsValid(std::string* error) const;
+
+  /// The number of models of the grid: temperatures × the values of every perturbation axis.
+  std::size_t NumModels() const;
+  /// Model m's temperature deviation [K].
+  double ModelTemperature(std::size_t m) const;
+  /// Model m's relative perturbation of each axis, in axis order.
+  std::vector<double> ModelPerturbations(std::size_t m) const;
+  /// Model m's weight in S: the product of the trapezoid weights of its temperature and of its
+  /// value on each axis (the weights of all models sum to 1).
+  double ModelWeight(std::size_t m) const;
+  /// "dT = 10 K" and, with perturbations, ", amb_gap -5 %" per axis: for messages.
+  std::string ModelLabel(std::size_t m) const;
 };
+
+/// `driveline` with model m's parameter perturbations applied (EvaluatorSettings::perturbations;
+/// the temperature is applied where the model is built); with perturbations, the reduced NCV
+/// model keeps whole pairs of repeated frequencies (N + 1 modes where N would split one, as for
+/// a moved AMB). Throws InputError for a chain parameter of a driveline without U-joints.
+Driveline PerturbedDriveline(const Driveline& driveline, const EvaluatorSettings& settings,
+                             std::size_t m);
 
 /// One evaluator's answer.
 struct EvaluatorValue {

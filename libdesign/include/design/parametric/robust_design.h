@@ -32,15 +32,16 @@ namespace design::parametric {
 
 /// One point of an uncertainty grid: a speed and a kinematic case (an index into the grid's
 /// (torque, misalignment, temperature, …) combinations, robust::OperatingBox::CaseOf), and for
-/// grids whose temperature axis is a set of models (the design layer's Floquet evaluators: one
-/// reduced model per δT of EvaluatorSettings::temperature_deviations_K) the index into it.
+/// grids whose temperature and parameter axes are a set of models (the design layer's Floquet
+/// evaluators: one reduced model per combination of a δT and the parameter perturbations,
+/// EvaluatorSettings::NumModels) the index into it.
 struct GridPoint {
   double speed_rad_s{0.0};
   std::size_t case_index{0};
-  std::size_t temperature_index{0};
+  std::size_t model_index{0};
   bool operator==(const GridPoint& o) const {
     return speed_rad_s == o.speed_rad_s && case_index == o.case_index &&
-           temperature_index == o.temperature_index;
+           model_index == o.model_index;
   }
 };
 

@@ -68,6 +68,8 @@ inline constexpr Unit kSquareMetrePerSquareAmpere{"m2_A2", "m2_A2", 1.0,
                                                   "square metres per square ampere"};
 inline constexpr Unit kSquareMicrometrePerSquareAmpere{"um2_A2", "m2_A2", 1e-12,
                                                        "square micrometres per square ampere"};
+/// A relative change in percent: the fraction is x/100.
+inline constexpr Unit kPercent{"percent", "", 0.01, "percent"};
 /// A dimensionless number read through the Quantity interface (no key suffix).
 inline constexpr Unit kDimensionless{"", "", 1.0, "dimensionless"};
 }  // namespace unit

@@ -27,7 +27,7 @@ nlohmann::json StartsJson(const optimize::OptimizeResult& r);
 nlohmann::json ToJson(const std::vector<parametric::NamedValue>& values);
 /// {speed_rpm, load_torque_N_m, misalignment_deg, temperature_deviation_degF}.
 nlohmann::json ToJson(const robust::DrivelineOperatingPoint& p);
-/// {speed_rpm, case, temperature_index}: a point of a design's uncertainty grid.
+/// {speed_rpm, case, model_index}: a point of a design's uncertainty grid.
 nlohmann::json ToJson(const parametric::GridPoint& p);
 
 }  // namespace design::study

@@ -440,7 +440,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
       nlohmann::json pts = nlohmann::json::array();
       for (std::size_t i = 0; i < v.points.size(); ++i) {
         const parametric::GridPoint& q = v.points[i];
-        pts.push_back({q.speed_rad_s, q.case_index, q.temperature_index, v.values[i]});
+        pts.push_back({q.speed_rad_s, q.case_index, q.model_index, v.values[i]});
       }
       j["points"] = pts;
       const std::string path = context.output().File(VerificationFile(tag));
@@ -846,7 +846,11 @@ class DesignOptimizationKind final : public StudyKind {
            "      load_inertia_kg_m2, load_torque_speed_exponent (robust_stability_index,\n"
            "      worst_floquet_exponent_per_s)\n"
            "[uncertainty]? speed_rpm, load_torque_Nm, misalignment_deg (axes),\n"
-           "      misalignment_plane_deg, temperature_deviation_degF, refine_speeds\n"
+           "      misalignment_plane_deg, temperature_deviation_degF, refine_speeds;\n"
+           "      [[uncertainty.perturbations]] parameter (amb_force_constant | amb_bias_current "
+           "|\n"
+           "      amb_gap | amb_rotor_mass | load_inertia | torsion_damping_ratio),\n"
+           "      relative_percent (axis: every model of the grid at each value)\n"
            "[floquet]? multiplier_tolerance, method\n"
            "[driver]? algorithm (cobyla | bobyqa | sbplx: derivative-free; slsqp | ipopt:\n"
            "      gradients by central differences, for smooth evaluators), max_evaluations,\n"
@@ -886,6 +890,28 @@ class DesignOptimizationKind final : public StudyKind {
         }
         p.settings.temperature_deviations_K = rs.box.temperature_deviations_K;
         rs.box.temperature_deviations_K = {0.0};
+      }
+      // Relative parameter perturbations: further model axes of the grid.
+      for (const Table& t : u->TableArray("perturbations")) {
+        parametric::ParameterAxis a;
+        const std::vector<std::string> names = parametric::PerturbedParameterNames();
+        parametric::PerturbedParameterFromName(t.Choice("parameter", names), &a.parameter);
+        for (const parametric::ParameterAxis& b : p.settings.perturbations) {
+          if (b.parameter == a.parameter) t.Fail("parameter", "this parameter is perturbed twice");
+        }
+        a.relative =
+            t.Quantities("relative_percent", unit::kPercent, Range{-100.0, 1e6, true, false});
+        for (std::size_t i = 1; i < a.relative.size(); ++i) {
+          if (!(a.relative[i] > a.relative[i - 1])) {
+            t.Fail("relative_percent", "the values must be ascending");
+          }
+        }
+        if ((a.parameter == parametric::PerturbedParameter::kLoadInertia ||
+             a.parameter == parametric::PerturbedParameter::kTorsionDampingRatio) &&
+            !p.baseline.driveline.ncv) {
+          t.Fail("parameter", "perturbs the U-joint chain, which needs [ncv]");
+        }
+        p.settings.perturbations.push_back(a);
       }
     }
     if (const auto f = root.OptionalSubtable("floquet")) {

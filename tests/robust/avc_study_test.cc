@@ -168,7 +168,9 @@ TEST_F(AvcStudy, ConvergenceRegionsAreTheWorstOverTorqueOfTheLibrarysPoints) {
           if (p.steady) worst = std::max(worst, p.spectral_radius[w]);
         }
         const std::string ws = std::to_string(w);
-        if (steady) EXPECT_EQ(row[regions.Column("worst_rho_w" + ws)], worst) << im << is << w;
+        if (steady) {
+          EXPECT_EQ(row[regions.Column("worst_rho_w" + ws)], worst) << im << is << w;
+        }
         const double region = !steady ? 0.5 : worst < 1.0 ? 1.0 : 0.0;
         EXPECT_EQ(row[regions.Column("region_w" + ws)], region) << im << is << w;
         diverging += region == 0.0;

@@ -4,15 +4,10 @@
 #include <cmath>
 
 #include "design/core/error.h"
+#include "design/core/validation.h"
 
 namespace design::control {
 namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
-bool NonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
 void ThrowUnlessValid(const AmbOptions& amb) {
   std::string error;

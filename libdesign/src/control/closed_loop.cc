@@ -1,13 +1,10 @@
 #include "design/control/closed_loop.h"
 
 #include "design/core/error.h"
+#include "design/core/validation.h"
 
 namespace design::control {
 namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 
 // Adds `m` (an n×n matrix or empty = zero) scaled by `scale` into `target`.
 void AddIfPresent(const Eigen::MatrixXd& m, double scale, Eigen::Ref<Eigen::MatrixXd> target) {

@@ -7,14 +7,10 @@
 
 #include "design/core/error.h"
 #include "design/core/units.h"
+#include "design/core/validation.h"
 
 namespace design::control {
 namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 template <typename Options>
 void ThrowUnlessValid(const Options& options, const char* what) {

@@ -5,10 +5,11 @@
 #include <sstream>
 
 #include "design/core/error.h"
+#include "design/core/units.h"
 
 namespace design::control {
 namespace {
-constexpr double kTwoPi = 6.28318530717958647692;
+constexpr double kTwoPi = 2 * units::kPi;
 }  // namespace
 
 bool FrequencyPlacementOptions::IsValid(std::string* error) const {

@@ -4,13 +4,10 @@
 #include <cmath>
 
 #include "design/core/error.h"
+#include "design/core/validation.h"
 
 namespace design::control {
 namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 void ThrowUnlessValid(const SisoBlock& block, const char* where) {
   std::string error;
   DESIGN_THROW_UNLESS(block.IsValid(&error), std::string(where) + ": SisoBlock: " + error);

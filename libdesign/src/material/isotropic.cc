@@ -2,14 +2,9 @@
 
 #include <cmath>
 
-namespace design::material {
-namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-}  // namespace
+#include "design/core/validation.h"
 
+namespace design::material {
 double IsotropicMaterial::DerivedPoissonRatio() const {
   return youngs_modulus_Pa / (2.0 * shear_modulus_Pa) - 1.0;
 }

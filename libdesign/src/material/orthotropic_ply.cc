@@ -2,16 +2,9 @@
 
 #include <cmath>
 
-namespace design::material {
-namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
-bool NonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
-}  // namespace
+#include "design/core/validation.h"
 
+namespace design::material {
 double OrthotropicPly::MinorPoissonRatio() const {
   return major_poisson_ratio * transverse_modulus_Pa / longitudinal_modulus_Pa;
 }

@@ -6,13 +6,10 @@
 
 #include "design/core/error.h"
 #include "design/core/units.h"
+#include "design/core/validation.h"
 
 namespace design::material {
 namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 
 // Narrows [lo, hi] to where 1 + delta·dT > 0.
 void Restrict(double delta, double* lo, double* hi) {

@@ -15,7 +15,7 @@
 namespace design::parametric::config1_pid {
 
 namespace {
-constexpr double kTwoPi = 6.28318530717958647692;
+constexpr double kTwoPi = 2 * units::kPi;
 }  // namespace
 
 std::vector<double> PlacedDriveline::amb_positions_m() const {

@@ -4,16 +4,12 @@
 #include <sstream>
 
 #include "design/core/error.h"
+#include "design/core/validation.h"
 #include "design/hinf/norm.h"
 #include "margin_search.h"
 
 namespace design::parametric {
 namespace {
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

@@ -7,15 +7,11 @@
 
 #include "design/analysis/modal_reduction.h"
 #include "design/core/error.h"
+#include "design/core/validation.h"
 #include "design/robust/amb_sites.h"
 
 namespace design::parametric {
 namespace {
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 
 // Fraction of a mode's kinetic energy in the lateral DOFs (v, w, θ_y, θ_z).
 double LateralEnergyFraction(const model::RotorModel& model, const Eigen::VectorXd& mode) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "design/core/error.h"
+#include "design/core/validation.h"
 #include "design/hinf/norm.h"
 #include "design/hinf/zeros.h"
 #include "design/model/static_load.h"
@@ -18,11 +19,6 @@ using cd = std::complex<double>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Smallest margin the directly perturbed model is asked to confirm [°F] (see check_direct).
 constexpr double kDirectResolutionDegF = 1e-6;
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 
 // The ports of the closed loop of `plant`'s shape under k: states [x; x_K].
 struct Ports {

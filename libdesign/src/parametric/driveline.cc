@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "design/core/error.h"
+#include "design/core/validation.h"
 
 namespace design::parametric {
 namespace {
@@ -13,10 +14,6 @@ int IndexByName(const std::vector<T>& items, const std::string& name) {
     if (items[i].name == name) return static_cast<int>(i);
   }
   return -1;
-}
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
 }
 }  // namespace
 

@@ -7,12 +7,13 @@
 #include "design/control/amb.h"
 #include "design/core/error.h"
 #include "design/core/golden_section.h"
+#include "design/core/units.h"
 
 namespace design::robust {
 namespace {
 
 using Complex = std::complex<double>;
-constexpr double kTwoPi = 6.283185307179586476925286766559;
+constexpr double kTwoPi = 2 * units::kPi;
 
 // The complex coefficients (columns 0..nh) of a unit input in stacked coordinate `block` of
 // axis `axis`: block 0 the mean, 2k − 1 sin kΩt (U_k = −i/2), 2k cos kΩt (U_k = 1/2).

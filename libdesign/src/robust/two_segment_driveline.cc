@@ -7,17 +7,13 @@
 
 #include "design/core/error.h"
 #include "design/core/units.h"
+#include "design/core/validation.h"
 #include "design/coupling/dual.h"
 
 namespace design::robust {
 namespace {
 
 using units::kPi;
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
 
 // Mode shape sin(nπx̄) and its slope nπ cos(nπx̄) at the shaft ends x̄ = 0, 1.
 double SlopeAtStart(int n) { return n * kPi; }

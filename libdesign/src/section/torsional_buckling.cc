@@ -7,6 +7,7 @@
 
 #include "design/core/error.h"
 #include "design/core/units.h"
+#include "design/core/validation.h"
 
 namespace design::section {
 namespace {
@@ -25,12 +26,6 @@ constexpr double kThicknessMatchTolerance = 1e-2;
 double BatdorfCoefficient(ShellEdgeCondition edges) {
   return edges == ShellEdgeCondition::kClamped ? 0.93 : 0.85;
 }
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "design/core/units.h"
 #include "design/section/tube.h"
 #include "design/study/laminate_input.h"
 
@@ -42,8 +43,7 @@ material::ShaftMaterial ReadIsotropicMaterial(const Table& t) {
     // [1 mHz, 1 MHz]: xi = eta / (2 pi f) stays finite (1e-320 Hz made it inf, refused only by
     // the material's own check, with no line).
     const double f = t.Quantity("loss_frequency_Hz", unit::kHertz, Range::Closed(1e-3, 1e6));
-    m.stiffness_damping_s =
-        eta / (2 * 3.14159265358979323846 * f);  // C = xi K matches eta at 2 pi f
+    m.stiffness_damping_s = eta / (2 * units::kPi * f);  // C = xi K matches eta at 2 pi f
   }
   return m;
 }

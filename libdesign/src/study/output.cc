@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "design/core/error.h"
+#include "design/core/units.h"
 
 namespace design::study {
 
@@ -48,7 +49,7 @@ bool EndsWith(const std::string& s, const std::string& tail) {
 
 // The user-unit companion of an SI column: its name and the factor from SI, or an empty name.
 std::pair<std::string, double> UserUnitColumn(const std::string& c) {
-  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kPi = units::kPi;
   const auto stem = [&](std::size_t tail) { return c.substr(0, c.size() - tail); };
   if (EndsWith(c, "speed_rad_s")) return {stem(6) + "_rpm", 30.0 / kPi};
   if (EndsWith(c, "_rad") && !EndsWith(c, "_Nm_rad") && !EndsWith(c, "_N_m_rad")) {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "design/core/error.h"
+#include "design/core/units.h"
 
 namespace design::study {
 
@@ -39,9 +40,8 @@ inline constexpr Unit kDensity{"kg_m3", "kg_m3", 1.0, "kilograms per cubic metre
 inline constexpr Unit kPascal{"Pa", "Pa", 1.0, "pascals"};
 inline constexpr Unit kGigapascal{"GPa", "Pa", 1e9, "gigapascals"};
 inline constexpr Unit kRadian{"rad", "rad", 1.0, "radians"};
-inline constexpr Unit kDegree{"deg", "rad", 3.14159265358979323846 / 180.0, "degrees"};
-inline constexpr Unit kRpm{"rpm", "rad_s", 2.0 * 3.14159265358979323846 / 60.0,
-                           "revolutions per minute"};
+inline constexpr Unit kDegree{"deg", "rad", units::kPi / 180.0, "degrees"};
+inline constexpr Unit kRpm{"rpm", "rad_s", 2.0 * units::kPi / 60.0, "revolutions per minute"};
 inline constexpr Unit kRadPerSecond{"rad_s", "rad_s", 1.0, "radians per second"};
 inline constexpr Unit kHertz{"Hz", "Hz", 1.0, "hertz"};
 inline constexpr Unit kSecond{"s", "s", 1.0, "seconds"};

@@ -562,5 +562,88 @@ TEST(NcvAmbDriveline, TorsionFloorIsAnEigenvalueOfTheNominalLoop) {
   EXPECT_TRUE(std::isinf(TorsionDecayFloor({})));
 }
 
+// The ~4085 RPM, 2500 N m, 8 deg zone of the Table 4.5 design (20 modes, zeta_phi = 0.002) is
+// the principal parametric resonance of one bending mode by the 4 Omega harmonic (order 2 of the
+// fundamental 2 Omega) of the NCV terms, not the sum combination of the 132.7 Hz bending and the
+// 3.9 Hz torsion mode with 2 Omega. Independent references: the first instability tongue of a
+// Mathieu-type equation is centred where twice the natural frequency equals the excitation
+// frequency, with the multiplier locked at +1 (real) — so with only the orders >= 2 kept the peak
+// of max Re lambda must sit at 2 f = 4 Omega, f the mode of the mean loop E0^-1 A0 (an eigen-solve
+// independent of the Floquet code) nearest 2 Omega; a sum combination would lock Im lambda at
+// the bending frequency (arg mu = -0.16 rad at 4083 RPM), and it cannot exist without the
+// torsion mode, whereas holding torsion at every node leaves the point unstable.
+TEST(NcvAmbDriveline, ConfigOneZoneIsAPrincipalResonanceOfTheFourOmegaHarmonic) {
+  NcvAmbDrivelineSpec spec = study::ConfigurationOneSpec();
+  spec.torsion_damping_ratio = 0.002;  // as config1_pid.toml
+  DrivelineOperatingPoint p;
+  p.load_torque_N_m = 2500;
+  p.misalignment_v_rad = 8 * kDegToRad;
+  enum Keep { kAll, kFirstOnly, kSecondAndUp };
+  auto system = [&p](const NcvAmbDriveline& d, double rpm, Keep keep) {
+    p.speed_rad_s = rpm * kRpmToRadPerS;
+    floquet::PeriodicSystem s =
+        ClosedLoopSystem(d.Plant(p, d.Kinematics(p)),
+                         control::UniformFeedback(d.ambs(), study::ConfigurationOneController()));
+    for (floquet::FourierMatrix* f : {&s.A, &*s.E}) {
+      auto& h = f->harmonics;
+      h.erase(std::remove_if(h.begin(), h.end(),
+                             [keep](const floquet::MatrixHarmonic& x) {
+                               return (keep == kFirstOnly && x.order > 1) ||
+                                      (keep == kSecondAndUp && x.order == 1);
+                             }),
+              h.end());
+    }
+    return s;
+  };
+  auto analyze = [&](const NcvAmbDriveline& d, double rpm, Keep keep) {
+    floquet::FloquetOptions o;
+    o.multiplier_tolerance = 1e-6;
+    o.associate_nominal_modes = false;
+    return floquet::AnalyzeFloquet(system(d, rpm, keep), o);
+  };
+  const NcvAmbDriveline d(spec);
+  double peak_rpm = 0, peak = -1e300;
+  for (double rpm = 3990; rpm <= 4080; rpm += 3) {
+    const double x = analyze(d, rpm, kSecondAndUp).max_real_exponent_per_s;
+    if (x > peak) peak = x, peak_rpm = rpm;
+  }
+  const floquet::PeriodicSystem mean_loop = system(d, peak_rpm, kAll);
+  const Eigen::VectorXcd ev =
+      Eigen::MatrixXd(mean_loop.E->mean.partialPivLu().solve(mean_loop.A.mean)).eigenvalues();
+  const double two_omega_hz = peak_rpm / 30;
+  double f = 0;
+  for (Eigen::Index i = 0; i < ev.size(); ++i) {
+    const double fi = ev(i).imag() / (2 * kPi);
+    if (std::abs(fi - two_omega_hz) < std::abs(f - two_omega_hz)) f = fi;
+  }
+  std::cout << "[ achieved ] 4 Omega harmonic only: peak " << peak << " 1/s at " << peak_rpm
+            << " RPM (2 Omega " << two_omega_hz << " Hz), mean-loop mode " << f << " Hz\n";
+  EXPECT_GT(peak, 1.0);
+  EXPECT_NEAR(two_omega_hz, f, 0.003 * f);  // 3 RPM grid: 0.07 %; a tongue is not symmetric
+  const std::complex<double> mu = analyze(d, peak_rpm, kSecondAndUp).multipliers.front().multiplier;
+  EXPECT_GT(mu.real(), 1.0);
+  EXPECT_LT(std::abs(mu.imag()), 1e-9);
+  // The 2 Omega harmonic alone does not destabilise the point.
+  EXPECT_LT(analyze(d, peak_rpm, kFirstOnly).max_real_exponent_per_s, 0.0);
+  // The whole system at the zone: real multiplier > 1 (a sum combination would be complex).
+  const std::complex<double> mu_all = analyze(d, 4083, kAll).multipliers.front().multiplier;
+  EXPECT_GT(mu_all.real(), 1.0);
+  EXPECT_LT(std::abs(mu_all.imag()), 1e-9);
+  // Torsion held at every node: no torsion mode in the basis, the zone stays.
+  NcvAmbDrivelineSpec held = spec;
+  for (int g = 0; g < static_cast<int>(held.rotor.segments.size()); ++g) {
+    const model::SegmentSpec& seg = held.rotor.segments[g];
+    for (int k = (g == 0 ? 1 : 0); k <= seg.num_elements; ++k)
+      held.rotor.constraints.push_back(
+          {{g, seg.start_m + seg.length_m * k / seg.num_elements}, {model::Dof::kTorsion}});
+  }
+  for (const AmbSite& a : spec.ambs)
+    for (const model::Station& st : {a.at, a.SensorStation()})
+      held.rotor.constraints.push_back({st, {model::Dof::kTorsion}});
+  const NcvAmbDriveline h(held);
+  EXPECT_EQ(std::count(h.torsion_modes().begin(), h.torsion_modes().end(), true), 0);
+  EXPECT_GT(analyze(h, 4012, kAll).max_real_exponent_per_s, 1.0);
+}
+
 }  // namespace
 }  // namespace design::robust

@@ -16,6 +16,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -23,6 +24,8 @@
 #include <tuple>
 
 #include "design/core/units.h"
+#include "design/model/rotor_model.h"
+#include "design/robust/amb_sites.h"
 #include "design/robust/robust_stability.h"
 #include "design/study/configuration_one.h"
 
@@ -327,6 +330,91 @@ BENCHMARK(BM_ConfigOnePointOrder) ORDER_POINTS(1000, 2);
       ->Args({5000, 2, M})
 BENCHMARK(BM_ConfigOnePoint)
 CONFIG_ONE_POINTS(0) CONFIG_ONE_POINTS(1) CONFIG_ONE_POINTS(2)->Unit(benchmark::kMillisecond);
+
+// Where the time of one full-FE-model Floquet point goes (issue 23: would sparse FE matrices
+// pay?), each stage timed alone on the full FE model (every mode retained, 334 states) at
+// 4088 RPM, 2500 N m, 8 deg under the Table 4.5 gains: 0 = FE assembly (BuildRotorModel), 1 = a
+// dense generalised eigen-solve of the FE (K + M, M) pair (the size of the basis problem),
+// 2 = the whole reduced-model build (NcvAmbDriveline: assembly, basis, projections), 3 = the
+// periodic plant (Kinematics + Plant), 4 = the closed loop as a prepared Floquet system, 5 = the
+// Floquet analysis itself (tolerance 1e-6, dense, as BM_ConfigOnePointOrder), the baseline.
+struct FullModelCase {
+  NcvAmbDrivelineSpec spec;
+  model::RotorSpec rotor;
+  std::unique_ptr<NcvAmbDriveline> driveline;
+  DrivelineOperatingPoint point;
+  control::AmbFeedback feedback;
+};
+
+const FullModelCase& GetFullModel() {
+  static const std::unique_ptr<FullModelCase> c = [] {
+    auto x = std::make_unique<FullModelCase>();
+    x->spec = study::ConfigurationOneSpec();
+    x->spec.complete_repeated_groups = true;
+    x->spec.num_modes = 1;
+    x->spec.num_modes = NcvAmbDriveline(x->spec).fe_model().num_dofs();
+    x->rotor = x->spec.rotor;
+    AddAmbsToSpec(x->spec.ambs, &x->rotor);
+    x->driveline = std::make_unique<NcvAmbDriveline>(x->spec);
+    x->point.speed_rad_s = 4088 * units::kRpmToRadPerS;
+    x->point.load_torque_N_m = 2500;
+    x->point.misalignment_v_rad = 8 * units::kDegToRad;
+    x->feedback =
+        control::UniformFeedback(x->driveline->ambs(), study::ConfigurationOneController());
+    return x;
+  }();
+  return *c;
+}
+
+void BM_FullModelStages(benchmark::State& state) {
+  const FullModelCase& c = GetFullModel();
+  const NcvAmbDriveline& d = *c.driveline;
+  const int stage = static_cast<int>(state.range(0));
+  const Eigen::MatrixXd m = d.fe_model().mass(), k = d.fe_model().stiffness();
+  const DrivelinePeriodicPlant plant = d.Plant(c.point, d.Kinematics(c.point));
+  const floquet::PreparedSystem system(ClosedLoopSystem(plant, c.feedback));
+  floquet::FloquetOptions o;
+  o.multiplier_tolerance = 1e-6;
+  o.associate_nominal_modes = false;
+  o.eigen_solver = floquet::EigenSolver::kDense;
+  for (auto _ : state) {
+    switch (stage) {
+      case 0:
+        benchmark::DoNotOptimize(model::BuildRotorModel(c.rotor, c.spec.build).num_dofs());
+        break;
+      case 1: {
+        const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(k + m, m);
+        benchmark::DoNotOptimize(es.eigenvalues()(0));
+        break;
+      }
+      case 2:
+        benchmark::DoNotOptimize(NcvAmbDriveline(c.spec).num_modes());
+        break;
+      case 3:
+        benchmark::DoNotOptimize(d.Plant(c.point, d.Kinematics(c.point)).mass.rows());
+        break;
+      case 4:
+        benchmark::DoNotOptimize(
+            floquet::PreparedSystem(ClosedLoopSystem(plant, c.feedback)).num_states());
+        break;
+      default: {
+        floquet::FloquetWorkspace ws(system);
+        benchmark::DoNotOptimize(floquet::AnalyzeFloquet(system, o, &ws).spectral_radius);
+      }
+    }
+  }
+  state.counters["fe_dofs"] = d.fe_model().num_dofs();
+  state.counters["states"] = system.num_states();
+}
+BENCHMARK(BM_FullModelStages)
+    ->DenseRange(0, 4)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+BENCHMARK(BM_FullModelStages)
+    ->Arg(5)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime();
 
 BENCHMARK(BM_MapBruteForce)->Arg(9)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_MapFull)->Arg(9)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);

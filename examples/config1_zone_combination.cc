@@ -4,19 +4,23 @@
 //   combination: at the baseline's worst point, the dominant multiplier, the modes of the mean
 //     (time-averaged) periodic loop near 2 Omega and the Floquet eigenvector's kinetic energy
 //     over the basis modes; then the zone (worst max Re lambda over 3700-4500 RPM) with the load
-//     inertia removed, halved and doubled (moves the 3.9 Hz torsion mode), with torsion held at
-//     every node (no torsion mode), and with only the 2 Omega or only the 4 Omega and higher
-//     harmonics.
-//   choices: the zone with the material loss factor (and the frequency it is matched at), the
-//     sensor side, the bias current and the sign of the load torque changed.
+//     inertia removed, halved and doubled (moves the 3.9 Hz torsion mode), at zero load torque,
+//     with torsion held at every node (no torsion mode), and with only the 2 Omega or only the
+//     4 Omega and higher harmonics.
+//   choices: the zone with the material loss factor (and the frequency it is matched at; a
+//     bisection for where the zone closes), the sensor side, the bias current and the sign of
+//     the load torque changed.
+//   orders [N ...]: the zone on N plain modes (default 9, 12, 41, 60) with the loss factors
+//     0.002 and 0.01, and the 20-mode zone at 0.01 in 1 RPM steps.
 //   box: the Table 4.5 design over config1_pid.toml's box and a uniform 10 RPM box for loss
 //     factors 0.002 (default) to 0.01.
-// Usage: example_config1_zone_combination [combination|choices|box]
+// Usage: example_config1_zone_combination [combination|choices|orders [N ...]|box]
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -254,20 +258,6 @@ int main(int argc, char** argv) {
            ? unstable
            : stable) = eta;
     }
-    for (int modes : {41, 60}) {  // the converged models of docs/validation/config1.md
-      for (double eta : {0.002, 0.01}) {
-        robust::NcvAmbDrivelineSpec s = base;
-        s.num_modes = modes;
-        s.complete_repeated_groups = true;
-        for (model::SegmentSpec& seg : s.rotor.segments)
-          seg.section.structural_damping_s *= eta / 0.002;
-        Case v(s);
-        Zone((std::to_string(modes) + " plain modes, loss factor " +
-              std::to_string(eta).substr(0, 5))
-                 .c_str(),
-             &v);
-      }
-    }
     for (double offset_mm : {0.0, -25.4}) {
       robust::NcvAmbDrivelineSpec s = base;
       for (robust::AmbSite& a : s.ambs) a.amb.sensor_offset_m = offset_mm * 1e-3;
@@ -282,6 +272,34 @@ int main(int argc, char** argv) {
     }
     Case reversed(base, -2500);
     Zone("load torque -2500 N m", &reversed);
+  } else if (group == "orders") {
+    std::vector<int> orders;  // default: the orders of docs/validation/config1.md
+    for (int i = 2; i < argc; ++i) orders.push_back(std::atoi(argv[i]));
+    if (orders.empty()) orders = {9, 12, 41, 60};
+    for (int modes : orders) {
+      for (double eta : {0.002, 0.01}) {
+        robust::NcvAmbDrivelineSpec s = base;
+        s.num_modes = modes;
+        s.complete_repeated_groups = true;
+        for (model::SegmentSpec& seg : s.rotor.segments)
+          seg.section.structural_damping_s *= eta / 0.002;
+        Case v(s);
+        Zone((std::to_string(modes) + " plain modes, loss factor " +
+              std::to_string(eta).substr(0, 5))
+                 .c_str(),
+             &v);
+      }
+    }
+    robust::NcvAmbDrivelineSpec s = base;  // loss factor 0.01: the zone's speeds at 1 RPM
+    for (model::SegmentSpec& seg : s.rotor.segments) seg.section.structural_damping_s *= 5;
+    Case v(s);
+    double worst = -1e300, at = 0;
+    for (double rpm = 4040; rpm <= 4110; rpm += 1) {
+      const double x = v.Analyze(rpm, Harmonics::kAll, false).max_real_exponent_per_s;
+      if (x > worst) worst = x, at = rpm;
+    }
+    std::printf("loss factor 0.01, 4040-4110 RPM in 1 RPM steps: worst %+.4f 1/s at %.0f RPM\n",
+                worst, at);
   } else if (group == "box") {
     for (double eta : {0.002, 0.006, 0.008, 0.01}) {
       robust::NcvAmbDrivelineSpec s = base;

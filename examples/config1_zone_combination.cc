@@ -12,9 +12,9 @@
 //     the load torque changed.
 //   orders [N ...]: the zone on N plain modes (default 9, 12, 41, 60) with the loss factors
 //     0.002 and 0.01, and the 20-mode zone at 0.01 in 1 RPM steps.
-//   box: the Table 4.5 design over config1_pid.toml's box and a uniform 10 RPM box for loss
-//     factors 0.002 (default) to 0.01.
-// Usage: example_config1_zone_combination [combination|choices|orders [N ...]|box]
+//   box [N]: the Table 4.5 design over config1_pid.toml's box and a uniform 10 RPM box for loss
+//     factors 0.002 (default) to 0.01 on N plain modes (default 20; other N: 0.002 and 0.01).
+// Usage: example_config1_zone_combination [combination|choices|orders [N ...]|box [N]]
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -200,11 +200,11 @@ void BoxVerdict(double eta, const robust::NcvAmbDrivelineSpec& spec) {
         d, robust::ComputeBoxKinematics(d, box), fb, o, parallel::Parallelism{1});
     const robust::DrivelineOperatingPoint w = box.Point(r.worst_point);
     std::printf(
-        "loss factor %.3f, %s box (%zu points): S %.4f, %zu unstable, worst %+.4f 1/s at %.0f "
-        "RPM, %.0f N m, %.0f deg\n",
-        eta, uniform ? "uniform 10 RPM" : "config1_pid", box.size(), r.index, r.unstable_count,
-        r.worst_exponent_per_s, w.speed_rad_s / units::kRpmToRadPerS, w.load_torque_N_m,
-        w.misalignment_v_rad / units::kDegToRad);
+        "%d modes, loss factor %.3f, %s box (%zu points): S %.4f, %zu unstable, worst %+.4f 1/s "
+        "at %.0f RPM, %.0f N m, %.0f deg\n",
+        d.num_modes(), eta, uniform ? "uniform 10 RPM" : "config1_pid", box.size(), r.index,
+        r.unstable_count, r.worst_exponent_per_s, w.speed_rad_s / units::kRpmToRadPerS,
+        w.load_torque_N_m, w.misalignment_v_rad / units::kDegToRad);
     std::fflush(stdout);
   }
 }
@@ -301,8 +301,13 @@ int main(int argc, char** argv) {
     std::printf("loss factor 0.01, 4040-4110 RPM in 1 RPM steps: worst %+.4f 1/s at %.0f RPM\n",
                 worst, at);
   } else if (group == "box") {
-    for (double eta : {0.002, 0.006, 0.008, 0.01}) {
+    const int modes = argc > 2 ? std::atoi(argv[2]) : 20;
+    const std::vector<double> etas = modes == 20 ? std::vector<double>{0.002, 0.006, 0.008, 0.01}
+                                                 : std::vector<double>{0.002, 0.01};
+    for (double eta : etas) {
       robust::NcvAmbDrivelineSpec s = base;
+      s.num_modes = modes;
+      s.complete_repeated_groups = true;
       for (model::SegmentSpec& seg : s.rotor.segments)
         seg.section.structural_damping_s *= eta / 0.002;
       BoxVerdict(eta, s);

@@ -13,7 +13,8 @@
 //   orders [N ...]: the zone on N plain modes (default 9, 12, 41, 60) with the loss factors
 //     0.002 and 0.01, and the 20-mode zone at 0.01 in 1 RPM steps.
 //   box [N]: the Table 4.5 design over config1_pid.toml's box and a uniform 10 RPM box for loss
-//     factors 0.002 (default) to 0.01 on N plain modes (default 20; other N: 0.002 and 0.01).
+//     factors 0.002 (default) to 0.01 on N plain modes (default 20; other N: 0.002 and 0.01 on
+//     the config1_pid box only).
 // Usage: example_config1_zone_combination [combination|choices|orders [N ...]|box [N]]
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -21,7 +22,6 @@
 #include <complex>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -53,6 +53,7 @@ floquet::PeriodicSystem Keep(floquet::PeriodicSystem s, Harmonics keep) {
   return s;
 }
 
+// One driveline at 8 deg and `torque_N_m` under the Table 4.5 gains; Analyze at a speed.
 struct Case {
   explicit Case(const robust::NcvAmbDrivelineSpec& spec, double torque_N_m = 2500)
       : d(spec), fb(control::UniformFeedback(d.ambs(), study::ConfigurationOneController())) {
@@ -76,6 +77,13 @@ struct Case {
   robust::DrivelineOperatingPoint p;
   robust::NcvDrivelineKinematics kin;
 };
+
+// `spec` with the material loss factor eta in place of the default 0.002 (both as xi K at 50 Hz).
+robust::NcvAmbDrivelineSpec WithLossFactor(robust::NcvAmbDrivelineSpec spec, double eta) {
+  for (model::SegmentSpec& seg : spec.rotor.segments)
+    seg.section.structural_damping_s *= eta / 0.002;
+  return spec;
+}
 
 double BasisTorsionHz(const robust::NcvAmbDriveline& d) {
   for (int i = 0; i < d.num_modes(); ++i)
@@ -186,14 +194,15 @@ robust::NcvAmbDrivelineSpec HoldTorsionEverywhere(robust::NcvAmbDrivelineSpec s)
 }
 
 // The Table 4.5 design over config1_pid.toml's box (6 base speeds refined at the combination
-// speeds, 0 and 2500 N m, 0 and 8 deg) and over a uniform 10 RPM axis 0-5000 RPM (2004 points).
+// speeds, 0 and 2500 N m, 0 and 8 deg) and, on 20 modes, over a uniform 10 RPM axis 0-5000 RPM
+// (2004 points; on 41 modes it had not finished after 8 CPU minutes).
 void BoxVerdict(double eta, const robust::NcvAmbDrivelineSpec& spec) {
   const robust::NcvAmbDriveline d(spec);
   const control::AmbFeedback fb =
       control::UniformFeedback(d.ambs(), study::ConfigurationOneController());
   floquet::FloquetOptions o;
   o.multiplier_tolerance = 1e-6;
-  for (int uniform = 0; uniform <= 1; ++uniform) {
+  for (int uniform = 0; uniform <= (d.num_modes() == 20 ? 1 : 0); ++uniform) {
     robust::OperatingBox box = robust::DefaultBox(uniform ? 501 : 6, 2, 2);
     if (!uniform) box.speeds_rad_s = robust::RefineSpeedsAtCombinations(d, fb, box.speeds_rad_s);
     const robust::RobustStabilityResult r = robust::EvaluateRobustStabilityParallel(
@@ -234,26 +243,17 @@ int main(int argc, char** argv) {
     Zone("4 Omega and higher harmonics only", &c, Harmonics::kSecondAndUp);
   } else if (group == "choices") {
     for (double eta : {0.001, 0.004, 0.01}) {
-      robust::NcvAmbDrivelineSpec s = base;
-      for (model::SegmentSpec& seg : s.rotor.segments)
-        seg.section.structural_damping_s *= eta / 0.002;
-      Case v(s);
+      Case v(WithLossFactor(base, eta));
       Zone(("loss factor " + std::to_string(eta).substr(0, 5)).c_str(), &v);
     }
     {  // the same loss factor matched at the zone's 134 Hz instead of 50 Hz
-      robust::NcvAmbDrivelineSpec s = base;
-      for (model::SegmentSpec& seg : s.rotor.segments)
-        seg.section.structural_damping_s *= 50.0 / 134;
-      Case v(s);
+      Case v(WithLossFactor(base, 0.002 * 50 / 134));
       Zone("loss factor 0.002 matched at 134 Hz", &v);
     }
     double stable = 0.01, unstable = 0.004;  // the loss factor where the zone closes
     while (stable - unstable > 2.5e-4) {
       const double eta = 0.5 * (stable + unstable);
-      robust::NcvAmbDrivelineSpec s = base;
-      for (model::SegmentSpec& seg : s.rotor.segments)
-        seg.section.structural_damping_s *= eta / 0.002;
-      Case v(s);
+      Case v(WithLossFactor(base, eta));
       (Zone(("loss factor " + std::to_string(eta).substr(0, 6)).c_str(), &v).exponent_per_s > 0
            ? unstable
            : stable) = eta;
@@ -281,8 +281,7 @@ int main(int argc, char** argv) {
         robust::NcvAmbDrivelineSpec s = base;
         s.num_modes = modes;
         s.complete_repeated_groups = true;
-        for (model::SegmentSpec& seg : s.rotor.segments)
-          seg.section.structural_damping_s *= eta / 0.002;
+        s = WithLossFactor(s, eta);
         Case v(s);
         Zone((std::to_string(modes) + " plain modes, loss factor " +
               std::to_string(eta).substr(0, 5))
@@ -290,9 +289,7 @@ int main(int argc, char** argv) {
              &v);
       }
     }
-    robust::NcvAmbDrivelineSpec s = base;  // loss factor 0.01: the zone's speeds at 1 RPM
-    for (model::SegmentSpec& seg : s.rotor.segments) seg.section.structural_damping_s *= 5;
-    Case v(s);
+    Case v(WithLossFactor(base, 0.01));  // the 20-mode zone's speeds at 1 RPM
     double worst = -1e300, at = 0;
     for (double rpm = 4040; rpm <= 4110; rpm += 1) {
       const double x = v.Analyze(rpm, Harmonics::kAll, false).max_real_exponent_per_s;
@@ -308,8 +305,7 @@ int main(int argc, char** argv) {
       robust::NcvAmbDrivelineSpec s = base;
       s.num_modes = modes;
       s.complete_repeated_groups = true;
-      for (model::SegmentSpec& seg : s.rotor.segments)
-        seg.section.structural_damping_s *= eta / 0.002;
+      s = WithLossFactor(s, eta);
       BoxVerdict(eta, s);
     }
   }

@@ -12,3 +12,4 @@ design_test(parametric_per_amb_controller SOURCES per_amb_controller_test.cc DEP
 design_test(parametric_config2_hinf SOURCES config2_hinf_test.cc DEPS design::parametric design::study design::hinf)
 design_test(parametric_config2_savc SOURCES config2_savc_test.cc DEPS design::parametric design::study design::hinf design::robust)
 design_test(parametric_pareto SOURCES pareto_test.cc DEPS design::study design::parametric)
+design_test(parametric_sensitivity SOURCES sensitivity_test.cc DEPS design::study design::parametric)

@@ -28,6 +28,13 @@ DesignProblem MassOnly() {
   return p;
 }
 
+double ValueOfForTest(const std::vector<NamedValue>& values, const std::string& name) {
+  for (const NamedValue& v : values) {
+    if (v.name == name) return v.value.ok ? v.value.value : std::nan("");
+  }
+  return std::nan("");
+}
+
 ParetoOptions FrequencyLevels() {
   ParetoOptions po;
   po.second = {"first_bending_frequency_Hz", optimize::Sense::kMaximize, 1.0};
@@ -127,6 +134,81 @@ TEST(ParetoFront, BadInputIsRefused) {
   po.second.scale = 0.0;
   EXPECT_THROW(SolveParetoFront(MassOnly(), BuiltinEvaluators(), po, TightOptions(1, 1)),
                InputError);
+}
+
+// The verification of every point and the reference designs, on the same tube front with the
+// torsional buckling safety factor as a constraint of the problem. A verification under a
+// design torque k times the problem's must give the factor / k at every point (the factor is
+// the governing buckling torque over the design torque), and it must be met exactly where
+// factor / k still clears the problem's bound; the ε constraint's evaluator, verified under the
+// same settings, must equal the front's value and meet its level. The reference (the 0.1143 m
+// tube) must carry the tube-formula mass.
+TEST(ParetoFront, EveryPointIsVerifiedAndAViolationUnderTheVerificationSettingsIsFound) {
+  DesignProblem p = MassOnly();
+  p.constraints = {{"torsional_buckling_safety_factor", optimize::Bound::kGreaterEqual, 1.0, 1.0}};
+  // The factors on the front without verification, to put the verification torque between them.
+  const ParetoFront plain =
+      SolveParetoFront(p, BuiltinEvaluators(), FrequencyLevels(), TightOptions(1, 1));
+  ASSERT_TRUE(plain.complete);
+  std::vector<double> factors;
+  for (const ParetoPoint& q : plain.points) {
+    ASSERT_TRUE(q.feasible);
+    factors.push_back(ValueOfForTest(q.solution.at_best, "torsional_buckling_safety_factor"));
+    EXPECT_TRUE(q.verification.empty());
+    EXPECT_FALSE(q.verified);
+  }
+  ASSERT_LT(factors.front(), factors.back());  // a stiffer (wider) tube buckles later
+  // k between the first and the last point's factor (bound 1): the first fails, the last holds.
+  const double k = std::sqrt(factors.front() * factors.back());
+  ParetoOptions po = FrequencyLevels();
+  ParetoVerification v;
+  v.evaluators = {"torsional_buckling_safety_factor", "first_bending_frequency_Hz"};
+  v.settings = p.settings;
+  v.settings.design_torque_N_m = k * p.settings.design_torque_N_m;
+  po.verify = v;
+  po.references = {{"Table 4.1 tube", {0.1143}}};
+  for (int threads : {1, 2}) {
+    const ParetoFront f = SolveParetoFront(p, BuiltinEvaluators(), po, TightOptions(threads, 1));
+    ASSERT_TRUE(f.complete);
+    ASSERT_EQ(f.points.size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const ParetoPoint& q = f.points[i];
+      ASSERT_EQ(q.verification.size(), 2u);
+      const VerifiedValue& b = q.verification[0];
+      EXPECT_TRUE(b.bounded);
+      EXPECT_EQ(b.bound, 1.0);
+      EXPECT_EQ(b.front, factors[i]);
+      EXPECT_NEAR(b.value.value.value * k / factors[i], 1.0, 1e-12) << i;
+      EXPECT_EQ(b.met, factors[i] / k >= 1.0) << i;
+      const VerifiedValue& w = q.verification[1];
+      EXPECT_TRUE(w.bounded);
+      EXPECT_EQ(w.bound, q.level);  // the ε constraint of this level
+      EXPECT_EQ(w.value.value.value, q.second);
+      EXPECT_TRUE(w.met);
+      EXPECT_EQ(q.verified, b.met && w.met);
+    }
+    EXPECT_FALSE(f.points.front().verified);
+    EXPECT_TRUE(f.points.back().verified);
+    ASSERT_EQ(f.references.size(), 1u);
+    const ParetoReferencePoint& r = f.references[0];
+    const double ro = 0.1143 / 2, ri = ro - kTubeWall;
+    EXPECT_NEAR(r.objective / (2800 * kPi * (ro * ro - ri * ri) * kLength), 1.0, 1e-12);
+    EXPECT_GT(r.second, 0.0);
+    EXPECT_EQ(r.verification.size(), 2u);
+  }
+  // Bad verification and reference input.
+  ParetoOptions bad = po;
+  bad.verify->evaluators = {"no_such_evaluator"};
+  EXPECT_THROW(SolveParetoFront(p, BuiltinEvaluators(), bad, TightOptions(1, 1)), InputError);
+  bad = po;
+  bad.verify->evaluators.clear();
+  EXPECT_THROW(SolveParetoFront(p, BuiltinEvaluators(), bad, TightOptions(1, 1)), InputError);
+  bad = po;
+  bad.references = {{"two values", {0.1, 0.1}}};
+  EXPECT_THROW(SolveParetoFront(p, BuiltinEvaluators(), bad, TightOptions(1, 1)), InputError);
+  bad = po;
+  bad.references = {{"outside the bounds", {0.5}}};
+  EXPECT_THROW(SolveParetoFront(p, BuiltinEvaluators(), bad, TightOptions(1, 1)), InputError);
 }
 
 }  // namespace

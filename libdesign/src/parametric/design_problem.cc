@@ -180,11 +180,15 @@ std::vector<NamedValue> EvaluateAll(const Design& design, const std::vector<std:
                                     const EvaluatorRegistry& registry,
                                     const EvaluatorSettings& settings) {
   std::vector<NamedValue> out;
+  // One design: evaluators sharing a box (S and the worst exponent, the avc_* family) or a
+  // synthesis (hinf_*, savc_*) compute it once, as inside the optimiser.
+  GridWorkspace workspace;
+  workspace.design = {0.0};
   for (const std::string& n : names) {
     const EvaluatorInfo& e = registry.Get(n);
     NamedValue v{e.name, e.unit, {}};
     try {
-      v.value = e.Evaluate(design, settings, nullptr);
+      v.value = e.Evaluate(design, settings, &workspace);
     } catch (const InputError& ex) {
       v.value.message = ex.what();
     }

@@ -4,6 +4,7 @@
 // what it found: the optimum against the baseline, every evaluator at both, the history with a
 // convergence plot, and a map of the objective over two variables around the optimum.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "../replicated.h"
 #include "design/core/error.h"
@@ -19,6 +21,7 @@
 #include "design/parametric/design_problem.h"
 #include "design/parametric/pareto.h"
 #include "design/parametric/robust_design_problem.h"
+#include "design/parametric/sensitivity.h"
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
 #include "design/study/sweep.h"
@@ -136,6 +139,13 @@ struct Inputs {
   // [pareto]: the objective's front against a second criterion, one ε level per solve.
   bool pareto{false};
   parametric::ParetoOptions pareto_options{};
+  bool pareto_logx{false}, pareto_logy{false};  // pareto.png's axes
+  // [sensitivity]: every evaluator with each model parameter perturbed, at the optimum or, with
+  // [sensitivity.at], at a given design (then nothing is optimised).
+  bool sensitivity{false};
+  std::vector<std::string> sensitivity_parameters{};
+  parametric::SensitivityOptions sensitivity_options{};
+  std::optional<std::vector<double>> sensitivity_at{};
 };
 
 class DesignOptimizationStudy final : public PreparedStudy {
@@ -144,6 +154,18 @@ class DesignOptimizationStudy final : public PreparedStudy {
       : in_(std::move(in)), registry_(parametric::BuiltinEvaluators()) {}
 
   StudyStatus Run(RunContext& context) const override {
+    if (in_.sensitivity_at) {
+      const parametric::DesignProblem& p = in_.problem;
+      const parametric::Design d =
+          parametric::ApplyDesign(p.baseline, p.variables, *in_.sensitivity_at);
+      nlohmann::json& j = context.results();
+      nlohmann::json at = nlohmann::json::object();
+      for (std::size_t k = 0; k < p.variables.size(); ++k) {
+        at[p.variables[k].name] = (*in_.sensitivity_at)[k];
+      }
+      j["sensitivity_design"] = at;
+      return RunSensitivity(context, d, "the given design ([sensitivity.at])");
+    }
     if (in_.critical_set) return RunCriticalSet(context);
     if (in_.pareto) return RunPareto(context);
     const parametric::DesignProblem& p = in_.problem;
@@ -165,7 +187,139 @@ class DesignOptimizationStudy final : public PreparedStudy {
       const StudyStatus m = WriteMap(context, s);
       if (m.code != StudyStatus::Code::kComplete) return m;
     }
+    if (in_.sensitivity) {
+      const StudyStatus m = RunSensitivity(context, s.best, "the optimum");
+      if (m.code != StudyStatus::Code::kComplete) return m;
+    }
     return {StudyStatus::Code::kComplete, s.result.BriefReport()};
+  }
+
+  // [sensitivity]: the problem's evaluators at `design` with each model parameter perturbed
+  // (parametric::EvaluateSensitivity): sensitivity.csv, sensitivity.png (the objective's
+  // elasticity per parameter), results.json "sensitivity".
+  StudyStatus RunSensitivity(RunContext& context, const parametric::Design& design,
+                             const std::string& where) const {
+    const parametric::DesignProblem& p = in_.problem;
+    std::vector<parametric::ModelParameter> ps;
+    for (const std::string& n : in_.sensitivity_parameters) {
+      ps.push_back(parametric::FindModelParameter(design, n));
+    }
+    parametric::SensitivityOptions so = in_.sensitivity_options;
+    so.parallelism = context.options().parallelism;
+    context.progress().Note("sensitivity of " + where + " to " + std::to_string(ps.size()) +
+                            " model parameters (" + std::to_string(1 + 4 * ps.size()) +
+                            " designs)");
+    const parametric::SensitivityResult r =
+        parametric::EvaluateSensitivity(design, p, ps, registry_, so, context.cancel());
+    if (!r.complete || context.cancelled()) {
+      return {StudyStatus::Code::kPartial,
+              "interrupted in the sensitivity (it is not journalled: "
+              "run again to redo it)"};
+    }
+    const std::vector<std::string> names = parametric::EvaluatorNames(p);
+    CsvTable t;
+    t.comment = "Sensitivity of " + where +
+                " to model parameters: per parameter (index into results.json "
+                "sensitivity.parameters) and evaluator (index into sensitivity.evaluators) the "
+                "value at p, p -/+ h and p -/+ h/2, the central differences of steps h and h/2 "
+                "and their relative difference, the elasticity (p/f df/dp), and for constraints "
+                "whether they are met at p, p - h, p + h (SI)";
+    t.columns = {"parameter_index",
+                 "evaluator_index",
+                 "parameter_nominal",
+                 "step",
+                 "nominal",
+                 "minus",
+                 "plus",
+                 "minus_half",
+                 "plus_half",
+                 "derivative",
+                 "derivative_half",
+                 "step_agreement",
+                 "elasticity",
+                 "constrained",
+                 "met_nominal",
+                 "met_minus",
+                 "met_plus"};
+    CsvTable e;  // the objective's elasticity per parameter, for the plot
+    e.comment = "Elasticity p/f df/dp of the objective (" + p.objective.evaluator +
+                ") per model parameter (index into results.json sensitivity.parameters)";
+    e.columns = {"parameter_index", "elasticity"};
+    nlohmann::json params = nlohmann::json::array();
+    std::size_t violated = 0;
+    for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+      const parametric::ParameterSensitivity& q = r.parameters[i];
+      nlohmann::json values = nlohmann::json::object();
+      for (const parametric::SensitivityValue& v : q.values) {
+        const auto k = static_cast<std::size_t>(std::find(names.begin(), names.end(), v.evaluator) -
+                                                names.begin());
+        t.rows.push_back({static_cast<double>(i), static_cast<double>(k), q.parameter.nominal,
+                          q.step, v.nominal, v.minus, v.plus, v.minus_half, v.plus_half,
+                          v.derivative, v.derivative_half, v.step_agreement, v.elasticity,
+                          v.constrained ? 1.0 : 0.0, v.met_nominal ? 1.0 : 0.0,
+                          v.met_minus ? 1.0 : 0.0, v.met_plus ? 1.0 : 0.0});
+        auto num = [](double x) {
+          return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+        };
+        values[v.evaluator] = {{"nominal", num(v.nominal)},
+                               {"minus", num(v.minus)},
+                               {"plus", num(v.plus)},
+                               {"derivative", num(v.derivative)},
+                               {"derivative_half_step", num(v.derivative_half)},
+                               {"step_agreement", num(v.step_agreement)},
+                               {"elasticity", num(v.elasticity)}};
+        if (v.constrained) {
+          values[v.evaluator]["met"] = {
+              {"nominal", v.met_nominal}, {"minus", v.met_minus}, {"plus", v.met_plus}};
+          violated += !(v.met_minus && v.met_plus);
+        }
+        if (v.evaluator == p.objective.evaluator) {
+          e.rows.push_back({static_cast<double>(i), v.elasticity});
+        }
+      }
+      params.push_back({{"name", q.parameter.name},
+                        {"unit", q.parameter.unit},
+                        {"nominal", q.parameter.nominal},
+                        {"step", q.step},
+                        {"relative", q.parameter.relative},
+                        {"values", values}});
+    }
+    context.output().WriteTable("sensitivity.csv", t);
+    context.output().WriteTable("sensitivity_objective.csv", e);
+    nlohmann::json& j = context.results();
+    j["sensitivity"] = {{"at", where},
+                        {"evaluators", names},
+                        {"nominal", ValuesJson(r.nominal)},
+                        {"parameters", params},
+                        {"relative_step", so.relative_step},
+                        {"absolute_step", so.absolute_step},
+                        {"designs_evaluated", r.evaluations}};
+    if (violated > 0) {
+      context.Warn("sensitivity_constraints",
+                   std::to_string(violated) +
+                       " (parameter, constraint) pairs are violated at a perturbed value "
+                       "(results.json sensitivity.parameters[].values[].met)");
+    }
+    PlotSpec plot;
+    plot.kind = "scatter";
+    plot.file = "sensitivity.png";
+    plot.csv = "sensitivity_objective.csv";
+    plot.title = "Elasticity of " + p.objective.evaluator + " per model parameter";
+    plot.x = "parameter_index";
+    std::string xl;
+    for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+      xl += (i ? ", " : "") + std::to_string(i) + " " + r.parameters[i].parameter.name;
+    }
+    plot.xlabel = xl;
+    plot.y = {"elasticity"};
+    plot.ylabel = "p/f df/dp";
+    plot.labels = {"central difference, step h/2"};
+    plot.hlines = nlohmann::json::array({{{"value", 0.0}, {"label", ""}}});
+    context.output().AddPlot(plot);
+    return {StudyStatus::Code::kComplete,
+            std::to_string(r.parameters.size()) + " model parameters, " +
+                std::to_string(r.evaluations) + " designs; " + std::to_string(violated) +
+                " constraints violated at a perturbed value"};
   }
 
  private:
@@ -244,6 +398,10 @@ class DesignOptimizationStudy final : public PreparedStudy {
                               Format(po.levels[i]) + "): " + s.result.BriefReport());
       if (i + 1 < n) {
         StartProgress(context, "level " + std::to_string(i + 2) + " evaluations (at most)");
+      } else if (po.verify || !po.references.empty()) {
+        context.progress().Note(
+            "evaluating " + std::to_string(po.references.size()) + " reference design(s)" +
+            (po.verify ? " and verifying " + std::to_string(n) + " front points" : std::string()));
       }
     };
     context.progress().Note("tracing the front of " + p.objective.evaluator + " against " +
@@ -264,8 +422,16 @@ class DesignOptimizationStudy final : public PreparedStudy {
                 "(SI)";
     t.columns = {"level", "objective", "second", "feasible", "dominated", "evaluations"};
     for (const auto& v : p.variables) t.columns.push_back(v.name);
+    // With [pareto.verify]: whether every verification value is met, then each value.
+    if (po.verify) {
+      t.comment +=
+          "; verified (every [pareto.verify] evaluator, under its own settings, meets "
+          "the level's bounds on it) and the verification values (SI)";
+      t.columns.push_back("verified");
+      for (const std::string& e : po.verify->evaluators) t.columns.push_back("verify_" + e);
+    }
     nlohmann::json levels = nlohmann::json::array();
-    std::size_t dominated = 0, infeasible = 0;
+    std::size_t dominated = 0, infeasible = 0, unverified = 0;
     for (const parametric::ParetoPoint& q : f.points) {
       std::vector<double> row = {q.level,
                                  q.objective,
@@ -281,9 +447,17 @@ class DesignOptimizationStudy final : public PreparedStudy {
         row.push_back(x);
         values[p.variables[k].name] = x;
       }
+      if (po.verify) {
+        row.push_back(q.verified ? 1.0 : 0.0);
+        for (const parametric::VerifiedValue& v : q.verification) {
+          row.push_back(v.value.value.ok ? v.value.value.value
+                                         : std::numeric_limits<double>::quiet_NaN());
+        }
+      }
       t.rows.push_back(row);
       dominated += q.dominated;
       infeasible += !q.feasible;
+      unverified += po.verify && !q.verified;
       levels.push_back({{"level", q.level},
                         {"objective", q.objective},
                         {"second", q.second},
@@ -293,6 +467,10 @@ class DesignOptimizationStudy final : public PreparedStudy {
                         {"evaluations", q.solution.result.evaluations},
                         {"replayed", q.solution.result.replayed},
                         {"variables", values}});
+      if (po.verify) {
+        levels.back()["verified"] = q.verified;
+        levels.back()["verification"] = VerificationJson(q.verification);
+      }
     }
     context.output().WriteTable("pareto.csv", t);
     // Where the baseline sits against the front, and variables every level pushes to a bound.
@@ -330,6 +508,42 @@ class DesignOptimizationStudy final : public PreparedStudy {
                    {"levels", levels},
                    {"evaluations", f.evaluations},
                    {"replayed", f.replayed}};
+    if (po.verify) {
+      j["pareto"]["verify"] = {{"evaluators", po.verify->evaluators},
+                               {"unverified_levels", unverified}};
+    }
+    nlohmann::json markers = nlohmann::json::array();
+    if (!f.references.empty()) {
+      nlohmann::json refs = nlohmann::json::array();
+      for (const parametric::ParetoReferencePoint& r : f.references) {
+        nlohmann::json values = nlohmann::json::object();
+        for (std::size_t k = 0; k < p.variables.size(); ++k) {
+          values[p.variables[k].name] = r.reference.values[k];
+        }
+        nlohmann::json e = {{"label", r.reference.label},
+                            {"variables", values},
+                            {"objective", r.objective},
+                            {"second", r.second},
+                            {"values", ValuesJson(r.values)}};
+        if (po.verify) {
+          e["verified"] = r.verified;
+          e["verification"] = VerificationJson(r.verification);
+        }
+        refs.push_back(e);
+        if (std::isfinite(r.objective) && std::isfinite(r.second)) {
+          markers.push_back({{"x", r.second}, {"y", r.objective}, {"label", r.reference.label}});
+        }
+      }
+      j["pareto"]["references"] = refs;
+    }
+    if (unverified > 0) {
+      context.Warn(
+          "unverified_levels",
+          std::to_string(unverified) +
+              " levels' designs fail their verification ([pareto.verify]): a bound the "
+              "front's evaluation meets is not met under the verification's settings, "
+              "or a verification evaluator failed (results.json pareto.levels[].verification)");
+    }
     if (dominated > 0) {
       context.Warn("dominated_levels",
                    std::to_string(dominated) +
@@ -351,10 +565,16 @@ class DesignOptimizationStudy final : public PreparedStudy {
     plot.ylabel = p.objective.evaluator;
     plot.styles = {"o-"};
     plot.labels = {"best design per level (epsilon constraint)"};
-    if (std::isfinite(base_objective) && std::isfinite(base_second)) {
-      plot.markers = nlohmann::json::array(
-          {{{"x", base_second}, {"y", base_objective}, {"label", "baseline"}}});
+    // The baseline's marker unless references are given (they are the comparison, and a
+    // baseline may sit where a criterion means nothing, e.g. AVC levels of a loop with σ > 1).
+    if (f.references.empty() && std::isfinite(base_objective) && std::isfinite(base_second)) {
+      markers.insert(
+          markers.begin(),
+          nlohmann::json{{"x", base_second}, {"y", base_objective}, {"label", "baseline"}});
     }
+    plot.markers = markers;
+    plot.logx = in_.pareto_logx;
+    plot.logy = in_.pareto_logy;
     context.output().AddPlot(plot);
     return {StudyStatus::Code::kComplete, std::to_string(f.points.size()) + " levels, " +
                                               std::to_string(f.evaluations) + " evaluations; " +
@@ -537,6 +757,23 @@ class DesignOptimizationStudy final : public PreparedStudy {
       if (m.code != StudyStatus::Code::kComplete) return m;
     }
     return {StudyStatus::Code::kComplete, r.message};
+  }
+  static nlohmann::json VerificationJson(const std::vector<parametric::VerifiedValue>& values) {
+    nlohmann::json j = nlohmann::json::object();
+    auto number = [](double x) {
+      return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+    };
+    for (const parametric::VerifiedValue& v : values) {
+      const parametric::EvaluatorValue& e = v.value.value;
+      j[v.value.name] = {{"value", e.ok ? number(e.value) : nlohmann::json(nullptr)},
+                         {"unit", v.value.unit},
+                         {"ok", e.ok},
+                         {"where", e.message},
+                         {"front_value", number(v.front)},
+                         {"bound", v.bounded ? number(v.bound) : nlohmann::json(nullptr)},
+                         {"met", v.met}};
+    }
+    return j;
   }
   static nlohmann::json ValuesJson(const std::vector<parametric::NamedValue>& values) {
     nlohmann::json j = nlohmann::json::object();
@@ -885,7 +1122,22 @@ class DesignOptimizationKind final : public StudyKind {
            "[map]? x, y (variable names), count\n"
            "[pareto]? evaluator (the second criterion), sense (minimize | maximize), scale,\n"
            "      levels (in the evaluator's unit: one solve per level with the criterion at or\n"
-           "      beyond it), warm_start (default true; direct scheme only)";
+           "      beyond it), warm_start (default true; direct scheme only), log_x, log_y\n"
+           "      (pareto.png's axes)\n"
+           "[pareto.verify]? evaluators (each front point's design evaluated again; a bound\n"
+           "      of the level's problem on one must hold there too), [pareto.verify.uncertainty]\n"
+           "      (a finer box, keys as [uncertainty]), [pareto.verify.floquet] (method,\n"
+           "      multiplier_tolerance), [pareto.verify.avc] (max_balance_harmonics,\n"
+           "      truncation_tolerance)\n"
+           "[pareto.reference]? label, <variable name>_<unit> per variable (a design placed\n"
+           "      against the front, e.g. the sequential one; verified as the points)\n"
+           "[sensitivity]? parameters (torsion_damping_ratio, material_damping:<material>,\n"
+           "      material_density:<material>, amb_rotor_mass, amb_rotor_polar_inertia,\n"
+           "      amb_rotor_transverse_inertia, amb_sensor_offset, joint_phase:<joint>),\n"
+           "      relative_step (0.1), phase_step_deg (5): every evaluator at the optimum with\n"
+           "      each parameter at p -/+ h and p -/+ h/2\n"
+           "[sensitivity.at]? <variable name>_<unit> per variable: the design to take it at\n"
+           "      (nothing is optimised)";
   }
 
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
@@ -1145,7 +1397,102 @@ class DesignOptimizationKind final : public StudyKind {
       po.second.scale = pt->Number("scale", Range::Positive(), 1.0);
       po.levels = pt->Numbers("levels", Range::Closed(-1e300, 1e300), 1, 1000);
       po.warm_start = pt->Boolean("warm_start", true);
+      in.pareto_logx = pt->Boolean("log_x", false);
+      in.pareto_logy = pt->Boolean("log_y", false);
+      // [pareto.verify]: evaluators again at every point's design under their own settings (the
+      // problem's, with a finer box, another Floquet integrator, a tighter truncation).
+      if (const auto vt = pt->OptionalSubtable("verify")) {
+        parametric::ParetoVerification v;
+        v.evaluators = vt->Strings("evaluators", registry.Names(), 1, 100);
+        v.settings = p.settings;
+        if (const auto u = vt->OptionalSubtable("uncertainty")) {
+          if (p.settings.robust.box.speeds_rad_s.empty()) {
+            u->Fail("speed_rpm", "the problem has no [uncertainty] box to verify on a finer one");
+          }
+          if (u->Has("temperature_deviation_degF")) {
+            u->Fail("temperature_deviation_degF",
+                    "the verification keeps the problem's temperature axis");
+          }
+          v.settings.robust.box = ReadOperatingBox(*u, &v.settings.robust.refine_speeds);
+        }
+        if (const auto f = vt->OptionalSubtable("floquet")) {
+          ReadFloquetOptions(*f, &v.settings.robust.floquet);
+        }
+        if (const auto a = vt->OptionalSubtable("avc")) {
+          auto& h = v.settings.avc.harmonic;
+          h.max_balance_harmonics = static_cast<int>(
+              a->Integer("max_balance_harmonics", h.num_harmonics, 200, h.max_balance_harmonics));
+          h.relative_tolerance =
+              a->Number("truncation_tolerance", Range::Closed(1e-14, 0.1), h.relative_tolerance);
+        }
+        for (const std::string& name : v.evaluators) {
+          if ((name.rfind("avc_", 0) == 0 || name == "robust_stability_index" ||
+               name == "worst_floquet_exponent_per_s") &&
+              v.settings.robust.box.speeds_rad_s.empty()) {
+            vt->Fail("evaluators", name + " needs the uncertainty box: [uncertainty] speed_rpm, " +
+                                       "load_torque_Nm, misalignment_deg");
+          }
+        }
+        po.verify = v;
+      }
+      // [pareto.reference]: a design placed against the front (e.g. the sequential design),
+      // every variable's value in its file unit (<name>_<unit>, as the variable's bounds).
+      if (const auto rt = pt->OptionalSubtable("reference")) {
+        parametric::ParetoReference r;
+        r.label = rt->String("label", "reference");
+        for (const parametric::DesignVariable& v : p.variables) {
+          const std::string key = Key(v.name.c_str(), v.kind);
+          const double x = ReadBound(*rt, v.name.c_str(), v.kind);
+          if (!(x >= v.lower && x <= v.upper)) {
+            const Unit& u = FileUnit(v.kind);
+            rt->Fail(key, "outside the variable's bounds [" + Format(v.lower / u.scale) + ", " +
+                              Format(v.upper / u.scale) + "]" +
+                              (u.suffix[0] != '\0' ? std::string(" ") + u.suffix : ""));
+          }
+          r.values.push_back(x);
+        }
+        po.references.push_back(r);
+      }
       in.pareto = true;
+    }
+    if (const auto st = root.OptionalSubtable("sensitivity")) {
+      in.sensitivity = true;
+      in.sensitivity_parameters = st->Strings("parameters", {}, 1, 100);
+      auto& so = in.sensitivity_options;
+      so.relative_step = st->Number("relative_step", Range::Closed(1e-6, 0.9), so.relative_step);
+      so.absolute_step =
+          st->Quantity("phase_step_deg", unit::kDegree, Range::Closed(1e-6, 90), 5.0);
+      if (const auto at = st->OptionalSubtable("at")) {
+        if (in.pareto || in.critical_set || in.map) {
+          at->Fail("name",
+                   "[sensitivity.at] evaluates one given design: drop [pareto], [map] and "
+                   "scheme = \"critical_set\"");
+        }
+        std::vector<double> x;
+        for (const parametric::DesignVariable& v : p.variables) {
+          const std::string key = Key(v.name.c_str(), v.kind);
+          const double value = ReadBound(*at, v.name.c_str(), v.kind);
+          if (!(value >= v.lower && value <= v.upper)) {
+            const Unit& u = FileUnit(v.kind);
+            at->Fail(key, "outside the variable's bounds [" + Format(v.lower / u.scale) + ", " +
+                              Format(v.upper / u.scale) + "]" +
+                              (u.suffix[0] != '\0' ? std::string(" ") + u.suffix : ""));
+          }
+          x.push_back(value);
+        }
+        in.sensitivity_at = x;
+      } else if (in.pareto || in.critical_set) {
+        st->Fail("parameters",
+                 "the sensitivity is taken at the direct scheme's optimum or at [sensitivity.at]");
+      }
+      // Every parameter must exist on the baseline (the variables do not add or remove any).
+      for (const std::string& n : in.sensitivity_parameters) {
+        try {
+          parametric::FindModelParameter(p.baseline, n);
+        } catch (const InputError& e) {
+          st->Fail("parameters", e.what());
+        }
+      }
     }
     try {
       p.Check(registry);

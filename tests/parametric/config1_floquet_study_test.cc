@@ -176,6 +176,48 @@ TEST_F(Config1FloquetStudy, TheJointAvcStudyValidatesAndAStandingSpeedIsRefused)
 // gains over that design's refined box; every round is journalled and every verification
 // stored, and --resume replays both (a stored verification is read, not recomputed: one edited
 // on disk comes back as edited).
+// The vibration-against-current front (studies/design/config1_avc_pareto_smoke.toml, the smoke
+// size of config1_avc_pareto.toml): every level meets its current level and the problem's
+// constraints, and its verification - the same box, the Floquet multipliers integrated by
+// Dormand-Prince 5(4) instead of the front's exponential RK4 / Magnus - gives the worst exponent
+// to 1e-6 relative and meets every bound; the sequential reference (Table 4.5 gains, w_eff =
+// 1000) is placed and verified, and its converged peak current exceeds the 2.5 A bias current.
+TEST_F(Config1FloquetStudy, TheControlFrontIsVerifiedByAnotherFloquetIntegrator) {
+  const std::string file =
+      std::string(DESIGN_SOURCE_DIR) + "/studies/design/config1_avc_pareto_smoke.toml";
+  RunOptions o;
+  o.output_dir = (dir_ / "front").string();
+  o.parallelism.num_threads = 2;
+  o.plots.enabled = false;
+  SilentProgress progress;
+  const RunReport r = RunStudyFile(BuiltinStudies(), file, o, progress);
+  ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(r.results_json))["results"]["pareto"];
+  ASSERT_EQ(j["levels"].size(), 2u);
+  auto check = [](const nlohmann::json& q, const std::string& what) {
+    const nlohmann::json& v = q["verification"];
+    const double front = v["worst_floquet_exponent_per_s"]["front_value"].get<double>();
+    const double again = v["worst_floquet_exponent_per_s"]["value"].get<double>();
+    std::cout << "[ achieved ] " << what << ": worst exponent " << front << " 1/s, by DOPRI54 "
+              << again << " (rel. " << std::abs(again / front - 1) << ")\n";
+    EXPECT_NEAR(again / front, 1.0, 1e-6) << what;
+    EXPECT_LE(again, -0.01) << what;
+    EXPECT_TRUE(q["verified"].get<bool>()) << what;
+    for (const char* e : {"avc_robust_convergence", "avc_worst_rms_vibration_m"}) {
+      EXPECT_EQ(v[e]["value"], v[e]["front_value"]) << what << " " << e;  // same box, method
+    }
+  };
+  for (const nlohmann::json& q : j["levels"]) {
+    ASSERT_TRUE(q["feasible"].get<bool>()) << q["level"];
+    EXPECT_LE(q["second"].get<double>(), q["level"].get<double>() * (1 + 1e-6));
+    check(q, "level " + q["level"].dump());
+  }
+  ASSERT_EQ(j["references"].size(), 1u);
+  const nlohmann::json& ref = j["references"][0];
+  check(ref, "sequential design");
+  EXPECT_GT(ref["verification"]["avc_worst_peak_current_A"]["value"].get<double>(), 2.5);
+}
+
 TEST_F(Config1FloquetStudy, TheCriticalSetSchemeVerifiesJournalsAndResumes) {
   const fs::path file =
       Edited(dir_, {{"[uncertainty]", "[ncv]\nmodes = 9\n\n[uncertainty]"},

@@ -143,6 +143,100 @@ TEST_F(DesignOptimizationStudy, ParetoLevelsEqualTheSingleConstrainedOptimisatio
   }
 }
 
+// [pareto.verify] and [pareto.reference] from the study file: the smoke tube's front against its
+// first bending frequency with the frequency verified (the same evaluator, so the recorded value
+// must equal the front's and meet the level) and the baseline tube (0.1143 m) as the reference,
+// whose mass must be the tube formula's; pareto.csv carries the verification columns.
+TEST_F(DesignOptimizationStudy, ParetoVerificationAndReferenceAreRecorded) {
+  std::ifstream in(Smoke());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string base = ss.str();
+  base.erase(base.find("[map]"));
+  base = WithoutAmbVariable(base);
+  const std::string bound =
+      "[[constraints]]\nevaluator = \"first_bending_frequency_Hz\"\nmin = 80.0";
+  ASSERT_NE(base.find(bound), std::string::npos);
+  base.replace(base.find(bound), bound.size(), "");
+  const std::string front =
+      base +
+      "[pareto]\nevaluator = \"first_bending_frequency_Hz\"\nsense = \"maximize\"\n"
+      "scale = 10\nlevels = [60, 100]\n"
+      "[pareto.verify]\nevaluators = [\"first_bending_frequency_Hz\", \"shaft_mass_kg\"]\n"
+      "[pareto.reference]\nlabel = \"the file's tube\"\nod_m = 0.1143\n";
+  const RunReport r = RunText(dir_, "verified", front);
+  ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
+  const nlohmann::json j = Results(r)["pareto"];
+  ASSERT_EQ(j["levels"].size(), 2u);
+  for (const nlohmann::json& q : j["levels"]) {
+    EXPECT_TRUE(q["verified"].get<bool>());
+    const nlohmann::json& f = q["verification"]["first_bending_frequency_Hz"];
+    EXPECT_EQ(f["value"].get<double>(), q["second"].get<double>());
+    EXPECT_EQ(f["bound"].get<double>(), q["level"].get<double>());
+    EXPECT_TRUE(f["met"].get<bool>());
+    EXPECT_TRUE(q["verification"]["shaft_mass_kg"]["bound"].is_null());
+  }
+  ASSERT_EQ(j["references"].size(), 1u);
+  const double ro = 0.1143 / 2, ri = ro - 1.651e-3;
+  EXPECT_NEAR(j["references"][0]["objective"].get<double>() /
+                  (2800 * 3.14159265358979323846 * (ro * ro - ri * ri) * 3.0),
+              1.0, 1e-12);
+  std::ifstream csv(dir_ / "verified" / "pareto.csv");
+  std::string header, line;
+  while (std::getline(csv, line)) {
+    if (!line.empty() && line[0] != '#') {
+      header = line;
+      break;
+    }
+  }
+  EXPECT_NE(header.find("verified,verify_first_bending_frequency_Hz,verify_shaft_mass_kg"),
+            std::string::npos)
+      << header;
+}
+
+// [sensitivity] with [sensitivity.at]: the smoke tube at a given diameter, the density of its
+// material perturbed: the mass's elasticity is 1 and the frequency's -1/2 (closed forms; the
+// library test checks the derivatives), sensitivity.csv is written; and bad input names its key.
+TEST_F(DesignOptimizationStudy, SensitivityAtAGivenDesignAndItsBadInput) {
+  std::ifstream in(Smoke());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string base = ss.str();
+  base.erase(base.find("[map]"));
+  base = WithoutAmbVariable(base);
+  const std::string text = base +
+                           "[sensitivity]\nparameters = [\"material_density:aluminium\"]\n"
+                           "relative_step = 0.01\n[sensitivity.at]\nod_m = 0.1\n";
+  const RunReport r = RunText(dir_, "sens", text);
+  ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
+  const nlohmann::json j = Results(r)["sensitivity"];
+  ASSERT_EQ(j["parameters"].size(), 1u);
+  const nlohmann::json& v = j["parameters"][0]["values"];
+  EXPECT_NEAR(v["shaft_mass_kg"]["elasticity"].get<double>(), 1.0, 1e-10);
+  EXPECT_NEAR(v["first_bending_frequency_Hz"]["elasticity"].get<double>(), -0.5, 1e-4);
+  EXPECT_TRUE(fs::exists(dir_ / "sens" / "sensitivity.csv"));
+  // Bad input: the message names the key and the allowed range or the known names.
+  auto refused = [&](const std::string& name, const std::string& t, const std::string& what) {
+    try {
+      RunText(dir_, name, t);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const std::exception& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(what), std::string::npos) << m;
+      EXPECT_NE(m.find(name + ".toml"), std::string::npos) << m;  // the file
+    }
+  };
+  std::string outside = text;
+  outside.replace(outside.find("od_m = 0.1\n"), 11, "od_m = 0.3\n");
+  refused("outside", outside, "[0.05, 0.2] m");
+  std::string unknown = text;
+  unknown.replace(unknown.find("material_density:aluminium"), 26, "material_density:steel");
+  refused("unknown", unknown, "no material called 'steel'");
+  refused("with_pareto",
+          text + "[pareto]\nevaluator = \"first_bending_frequency_Hz\"\nlevels = [60]\n",
+          "[sensitivity.at] evaluates one given design");
+}
+
 TEST_F(DesignOptimizationStudy, SameOptimumOnOneAndTwoThreads) {
   const nlohmann::json one = Results(RunSmoke(dir_ / "one", 1, false));
   const nlohmann::json two = Results(RunSmoke(dir_ / "two", 2, false));

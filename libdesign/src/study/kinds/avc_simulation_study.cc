@@ -395,7 +395,13 @@ class AvcSimulationStudy final : public PreparedStudy {
           {"converged_rms_current_A", robust::Levels(p.I_c, na, nh).overall_rms},
           {"last_window_rms_vibration_m", robust::Levels(last.measured, na, nh).overall_rms},
           {"last_window_vs_prediction_relative_to_pid", err},
-          {"last_input_vs_prediction_relative", (last.input - p.U_c).norm() / p.U_c.norm()}};
+          {"last_input_vs_prediction_relative", (last.input - p.U_c).norm() / p.U_c.norm()},
+          // The continuous input's converged levels (what the avc kind and the avc_*
+          // evaluators compute), next to the hold's above.
+          {"converged_rms_vibration_continuous_m",
+           robust::Levels(prepared.predicted_continuous->Y_c, na, nh).overall_rms},
+          {"converged_rms_current_continuous_A",
+           robust::Levels(prepared.predicted_continuous->I_c, na, nh).overall_rms}};
       if (!p.converges) {
         context.Warn("diverges", "rho(Lambda) = " + Num(p.spectral_radius) +
                                      " >= 1: the MHAVC is predicted to diverge here");

@@ -167,8 +167,15 @@ TEST(ParetoFront, EveryPointIsVerifiedAndAViolationUnderTheVerificationSettingsI
   v.settings.design_torque_N_m = k * p.settings.design_torque_N_m;
   po.verify = v;
   po.references = {{"Table 4.1 tube", {0.1143}}};
+  std::vector<double> first_run;  // every verification value of the 1-thread run
   for (int threads : {1, 2}) {
     const ParetoFront f = SolveParetoFront(p, BuiltinEvaluators(), po, TightOptions(threads, 1));
+    std::vector<double> values;
+    for (const ParetoPoint& q : f.points) {
+      for (const VerifiedValue& v : q.verification) values.push_back(v.value.value.value);
+    }
+    if (threads == 1) first_run = values;
+    EXPECT_EQ(values, first_run);  // any thread count: the same verification
     ASSERT_TRUE(f.complete);
     ASSERT_EQ(f.points.size(), 3u);
     for (std::size_t i = 0; i < 3; ++i) {

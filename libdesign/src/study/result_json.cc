@@ -61,6 +61,24 @@ nlohmann::json ToJson(const std::vector<parametric::NamedValue>& values) {
   return j;
 }
 
+nlohmann::json ToJson(const std::vector<parametric::VerifiedValue>& values) {
+  nlohmann::json j = nlohmann::json::object();
+  auto number = [](double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+  };
+  for (const parametric::VerifiedValue& v : values) {
+    const parametric::EvaluatorValue& e = v.value.value;
+    j[v.value.name] = {{"value", e.ok ? number(e.value) : nlohmann::json(nullptr)},
+                       {"unit", v.value.unit},
+                       {"ok", e.ok},
+                       {"where", e.message},
+                       {"front_value", number(v.front)},
+                       {"bound", v.bounded ? number(v.bound) : nlohmann::json(nullptr)},
+                       {"met", v.met}};
+  }
+  return j;
+}
+
 nlohmann::json ToJson(const robust::DrivelineOperatingPoint& p) {
   return {{"speed_rpm", p.speed_rad_s * kRadSToRpm},
           {"load_torque_N_m", p.load_torque_N_m},

@@ -9,6 +9,7 @@
 
 #include "design/optimize/optimize.h"
 #include "design/parametric/design_problem.h"
+#include "design/parametric/pareto.h"
 #include "design/robust/ncv_amb_driveline.h"
 
 namespace design::study {
@@ -25,6 +26,9 @@ nlohmann::json ToJson(const optimize::StartResult& s);
 nlohmann::json StartsJson(const optimize::OptimizeResult& r);
 /// Named evaluator values by name: {value (null when it failed), unit, ok, where}.
 nlohmann::json ToJson(const std::vector<parametric::NamedValue>& values);
+/// A front point's verification by evaluator name: {value (null when it failed), unit, ok,
+/// where, front_value, bound (null when unbounded), met}.
+nlohmann::json ToJson(const std::vector<parametric::VerifiedValue>& values);
 /// {speed_rpm, load_torque_N_m, misalignment_deg, temperature_deviation_degF}.
 nlohmann::json ToJson(const robust::DrivelineOperatingPoint& p);
 /// {speed_rpm, case, model_index}: a point of a design's uncertainty grid.

@@ -172,7 +172,7 @@ TEST(ParetoFront, EveryPointIsVerifiedAndAViolationUnderTheVerificationSettingsI
     const ParetoFront f = SolveParetoFront(p, BuiltinEvaluators(), po, TightOptions(threads, 1));
     std::vector<double> values;
     for (const ParetoPoint& q : f.points) {
-      for (const VerifiedValue& v : q.verification) values.push_back(v.value.value.value);
+      for (const VerifiedValue& w : q.verification) values.push_back(w.value.value.value);
     }
     if (threads == 1) first_run = values;
     EXPECT_EQ(values, first_run);  // any thread count: the same verification

@@ -114,7 +114,9 @@ TEST(NcvAmbDriveline, FirstAxialModeIsTheRodWithTheAmbRotorsAndIsNotBending) {
   EXPECT_TRUE(axial);
   // The least-damped bending mode is a bending mode, not the rod mode's 0.00356.
   for (const NominalMode& m : modes) {
-    if (m.kind == "bending") EXPECT_GT(std::abs(m.frequency_hz - f_ref), 0.01 * f_ref);
+    if (m.kind == "bending") {
+      EXPECT_GT(std::abs(m.frequency_hz - f_ref), 0.01 * f_ref);
+    }
   }
 }
 

@@ -170,7 +170,7 @@ TEST(FloquetEvaluators, ParameterPerturbationsAreModelsOfTheGridWeightedLikeItsA
   EvaluatorSettings s = CoarseBox();
   s.robust.refine_speeds = false;
   s.temperature_deviations_K = {0.0, 10.0, 30.0};
-  s.perturbations = {{PerturbedParameter::kAmbGap, {-0.1, 0.0, 0.1}}};
+  s.perturbations = {{"amb_gap", {-0.1, 0.0, 0.1}}};
   std::string why;
   ASSERT_TRUE(s.IsValid(&why)) << why;
   ASSERT_EQ(s.NumModels(), 9u);
@@ -230,12 +230,11 @@ TEST(FloquetEvaluators, ParameterPerturbationsAreModelsOfTheGridWeightedLikeItsA
 
   // Refused: a value at -100 %, values out of order, a parameter twice.
   EvaluatorSettings bad = s;
-  bad.perturbations = {{PerturbedParameter::kAmbGap, {-1.0, 0.0}}};
+  bad.perturbations = {{"amb_gap", {-1.0, 0.0}}};
   EXPECT_FALSE(bad.IsValid(&why));
-  bad.perturbations = {{PerturbedParameter::kAmbGap, {0.1, 0.0}}};
+  bad.perturbations = {{"amb_gap", {0.1, 0.0}}};
   EXPECT_FALSE(bad.IsValid(&why));
-  bad.perturbations = {{PerturbedParameter::kLoadInertia, {0.0}},
-                       {PerturbedParameter::kLoadInertia, {0.1}}};
+  bad.perturbations = {{"load_inertia", {0.0}}, {"load_inertia", {0.1}}};
   EXPECT_FALSE(bad.IsValid(&why));
   EXPECT_NE(why.find("twice"), std::string::npos) << why;
 }

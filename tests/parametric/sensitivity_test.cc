@@ -100,6 +100,34 @@ TEST(Sensitivity, DensityAndDampingOfATubeGiveTheClosedFormDerivatives) {
   }
 }
 
+// The AMB and chain parameters the uncertainty grid also perturbs: each reads and sets its own
+// field, on every AMB by the same factor.
+TEST(ModelParameters, AmbAndChainParametersSetTheirFieldsOnEveryAmb) {
+  const Design d = ConfigurationOne();
+  struct Case {
+    const char* name;
+    double control::AmbOptions::*field;
+  };
+  for (const Case& c : {Case{"amb_force_constant", &control::AmbOptions::force_constant_N_m2_A2},
+                        Case{"amb_bias_current", &control::AmbOptions::bias_current_A},
+                        Case{"amb_gap", &control::AmbOptions::gap_m}}) {
+    const ModelParameter p = FindModelParameter(d, c.name);
+    EXPECT_TRUE(p.relative) << c.name;
+    EXPECT_EQ(p.nominal, d.driveline.ambs.front().amb.*c.field) << c.name;
+    Design x = d;
+    p.set(&x, 1.5 * p.nominal);
+    for (std::size_t k = 0; k < d.driveline.ambs.size(); ++k) {
+      EXPECT_EQ(x.driveline.ambs[k].amb.*c.field, 1.5 * (d.driveline.ambs[k].amb.*c.field))
+          << c.name << " AMB " << k;
+    }
+  }
+  const ModelParameter j = FindModelParameter(d, "load_inertia");
+  EXPECT_EQ(j.nominal, 12.5);  // Table 4.1
+  Design x = d;
+  j.set(&x, 25.0);
+  EXPECT_EQ(x.driveline.ncv->chain.load_inertia_kg_m2, 25.0);
+}
+
 TEST(Sensitivity, UnknownOrAbsentParametersAreRefused) {
   const Design tube = AluminiumTube();
   EXPECT_THROW(FindModelParameter(tube, "no_such_parameter"), InputError);

@@ -22,6 +22,7 @@
 #include "design/model/mode_energy.h"
 #include "design/parametric/config2_hinf.h"
 #include "design/parametric/config2_savc.h"
+#include "design/parametric/model_parameters.h"
 #include "design/robust/static_alignment.h"
 
 namespace design::parametric {
@@ -43,8 +44,7 @@ EvaluatorValue Failed(std::string message) { return {kNaN, false, std::move(mess
 const Design& DesignOfModel(const Design& d, const EvaluatorSettings& s, std::size_t m,
                             Design* storage) {
   if (s.perturbations.empty()) return d;
-  *storage = d;
-  storage->driveline = PerturbedDriveline(d.driveline, s, m);
+  *storage = PerturbedDesign(d, s, m);
   return *storage;
 }
 
@@ -406,7 +406,7 @@ NcvModelCache& ModelCache(const EvaluatorSettings& s, GridWorkspace* ws, GridWor
 // The reduced AMB-NCV specification of the grid's model m (temperature and perturbations).
 robust::NcvAmbDrivelineSpec ModelSpec(const Design& d, const EvaluatorSettings& s, std::size_t m) {
   if (s.perturbations.empty()) return NcvSpecAt(d.driveline, s.ModelTemperature(m));
-  return NcvSpecAt(PerturbedDriveline(d.driveline, s, m), s.ModelTemperature(m));
+  return NcvSpecAt(PerturbedDesign(d, s, m).driveline, s.ModelTemperature(m));
 }
 
 // The reduced model of the grid's model m, built on first use.
@@ -725,42 +725,6 @@ EvaluatorValue FrequencySeparation(const Design& d, const EvaluatorSettings& s) 
 
 }  // namespace
 
-const char* ToString(PerturbedParameter parameter) {
-  switch (parameter) {
-    case PerturbedParameter::kAmbForceConstant:
-      return "amb_force_constant";
-    case PerturbedParameter::kAmbBiasCurrent:
-      return "amb_bias_current";
-    case PerturbedParameter::kAmbGap:
-      return "amb_gap";
-    case PerturbedParameter::kAmbRotorMass:
-      return "amb_rotor_mass";
-    case PerturbedParameter::kLoadInertia:
-      return "load_inertia";
-    case PerturbedParameter::kTorsionDampingRatio:
-      return "torsion_damping_ratio";
-  }
-  return "?";
-}
-
-std::vector<std::string> PerturbedParameterNames() {
-  std::vector<std::string> names;
-  for (int k = 0; k <= static_cast<int>(PerturbedParameter::kTorsionDampingRatio); ++k) {
-    names.push_back(ToString(static_cast<PerturbedParameter>(k)));
-  }
-  return names;
-}
-
-bool PerturbedParameterFromName(const std::string& name, PerturbedParameter* parameter) {
-  for (int k = 0; k <= static_cast<int>(PerturbedParameter::kTorsionDampingRatio); ++k) {
-    if (name == ToString(static_cast<PerturbedParameter>(k))) {
-      *parameter = static_cast<PerturbedParameter>(k);
-      return true;
-    }
-  }
-  return false;
-}
-
 namespace {
 // Trapezoid weights of an ascending axis (Eq. 4.29), through the operating box's own rule.
 double AxisWeight(const std::vector<double>& axis, std::size_t i) {
@@ -815,56 +779,28 @@ std::string EvaluatorSettings::ModelLabel(std::size_t m) const {
   std::string label = "dT = " + Str(ModelTemperature(m)) + " K";
   const std::vector<double> d = ModelPerturbations(m);
   for (std::size_t k = 0; k < perturbations.size(); ++k) {
-    label += std::string(", ") + ToString(perturbations[k].parameter) + " " +
-             (d[k] >= 0 ? "+" : "") + Str(100 * d[k]) + " %";
+    label +=
+        ", " + perturbations[k].parameter + " " + (d[k] >= 0 ? "+" : "") + Str(100 * d[k]) + " %";
   }
   return label;
 }
 
-Driveline PerturbedDriveline(const Driveline& driveline, const EvaluatorSettings& settings,
-                             std::size_t m) {
-  Driveline d = driveline;
+Design PerturbedDesign(const Design& design, const EvaluatorSettings& settings, std::size_t m) {
+  Design out = design;
   // A perturbed AMB stiffness or mass moves the modes past each other: where the reduced model's
   // N modes would split a pair of repeated frequencies it keeps the pair (N + 1), as for a moved
   // AMB, rather than refusing the model (every model of the grid alike).
-  if (d.ncv && !settings.perturbations.empty()) d.ncv->chain.complete_repeated_groups = true;
+  if (out.driveline.ncv && !settings.perturbations.empty()) {
+    out.driveline.ncv->chain.complete_repeated_groups = true;
+  }
   const std::vector<double> delta = settings.ModelPerturbations(m);
   for (std::size_t k = 0; k < settings.perturbations.size(); ++k) {
-    const double f = 1.0 + delta[k];
-    const PerturbedParameter p = settings.perturbations[k].parameter;
-    if (p == PerturbedParameter::kLoadInertia || p == PerturbedParameter::kTorsionDampingRatio) {
-      if (!d.ncv) {
-        throw InputError(std::string("perturbation of ") + ToString(p) +
-                         ": the driveline has no U-joint chain");
-      }
-      robust::NcvAmbDrivelineSpec& chain = d.ncv->chain;
-      (p == PerturbedParameter::kLoadInertia ? chain.load_inertia_kg_m2
-                                             : chain.torsion_damping_ratio) *= f;
-      continue;
-    }
-    for (robust::AmbSite& site : d.ambs) {
-      control::AmbOptions& a = site.amb;
-      switch (p) {
-        case PerturbedParameter::kAmbForceConstant:
-          a.force_constant_N_m2_A2 *= f;
-          break;
-        case PerturbedParameter::kAmbBiasCurrent:
-          a.bias_current_A *= f;
-          break;
-        case PerturbedParameter::kAmbGap:
-          a.gap_m *= f;
-          break;
-        case PerturbedParameter::kAmbRotorMass:
-          a.rotor_mass_kg *= f;
-          a.rotor_polar_inertia_kg_m2 *= f;
-          a.rotor_transverse_inertia_kg_m2 *= f;
-          break;
-        default:
-          break;
-      }
-    }
+    const ModelParameter p = FindModelParameter(design, settings.perturbations[k].parameter);
+    DESIGN_THROW_UNLESS(p.relative, "perturbation of " + p.name +
+                                        ": an absolute parameter is not a relative grid axis");
+    p.set(&out, p.nominal * (1.0 + delta[k]));
   }
-  return d;
+  return out;
 }
 
 bool EvaluatorSettings::IsValid(std::string* error) const {
@@ -885,7 +821,8 @@ bool EvaluatorSettings::IsValid(std::string* error) const {
   for (std::size_t k = 0; k < perturbations.size(); ++k) {
     const ParameterAxis& a = perturbations[k];
     const std::string name =
-        std::string("perturbations[") + std::to_string(k) + "] (" + ToString(a.parameter) + ")";
+        std::string("perturbations[") + std::to_string(k) + "] (" + a.parameter + ")";
+    if (a.parameter.empty()) return fail(name + ": no parameter named");
     if (a.relative.empty()) return fail(name + ": no values");
     for (std::size_t i = 0; i < a.relative.size(); ++i) {
       if (!(std::isfinite(a.relative[i]) && a.relative[i] > -1.0)) {

@@ -30,25 +30,11 @@ namespace design::parametric {
 /// Frequency separation reported when no mode qualifies (FrequencyPlacementResult: +inf) [-].
 inline constexpr double kNoModeSeparation = 100.0;
 
-/// A model parameter the uncertainty grid can perturb, relative to the design's value
-/// (p = p₀ (1 + δ)), on every AMB or on the U-joint chain.
-enum class PerturbedParameter {
-  kAmbForceConstant,     ///< the AMBs' force constant k (k_i ∝ k, k_x ∝ k)
-  kAmbBiasCurrent,       ///< the AMBs' bias current (k_i ∝ i_b, k_x ∝ i_b²)
-  kAmbGap,               ///< the AMBs' nominal air gap (k_i ∝ 1/g², k_x ∝ 1/g³)
-  kAmbRotorMass,         ///< the AMB rotors' mass and inertias (the disks on the shaft)
-  kLoadInertia,          ///< J_L of the U-joint chain (the load inertia)
-  kTorsionDampingRatio,  ///< ζ_φ of the U-joint chain's torsion modes
-};
-const char* ToString(PerturbedParameter parameter);
-/// The study-file names ("amb_force_constant", ...), in enum order.
-std::vector<std::string> PerturbedParameterNames();
-bool PerturbedParameterFromName(const std::string& name, PerturbedParameter* parameter);
-
-/// One axis of relative perturbations of a parameter: the values δ (ascending, finite, > −1;
-/// 0 is the design itself), weighted like the other axes (trapezoid, Eq. 4.29).
+/// One axis of relative perturbations of a model parameter: a name of model_parameters.h (a
+/// relative one: "amb_gap", "load_inertia", ...) and the values δ of p = p₀ (1 + δ) (ascending,
+/// finite, > −1; 0 is the design itself), weighted like the other axes (trapezoid, Eq. 4.29).
 struct ParameterAxis {
-  PerturbedParameter parameter{PerturbedParameter::kAmbForceConstant};
+  std::string parameter;
   std::vector<double> relative{0.0};
 };
 
@@ -151,12 +137,12 @@ struct EvaluatorSettings {
   std::string ModelLabel(std::size_t m) const;
 };
 
-/// `driveline` with model m's parameter perturbations applied (EvaluatorSettings::perturbations;
+/// `design` with model m's parameter perturbations applied (EvaluatorSettings::perturbations;
 /// the temperature is applied where the model is built); with perturbations, the reduced NCV
 /// model keeps whole pairs of repeated frequencies (N + 1 modes where N would split one, as for
-/// a moved AMB). Throws InputError for a chain parameter of a driveline without U-joints.
-Driveline PerturbedDriveline(const Driveline& driveline, const EvaluatorSettings& settings,
-                             std::size_t m);
+/// a moved AMB). Throws InputError for a parameter the design does not have
+/// (FindModelParameter) or one perturbed absolutely (a U-joint phase).
+Design PerturbedDesign(const Design& design, const EvaluatorSettings& settings, std::size_t m);
 
 /// One evaluator's answer.
 struct EvaluatorValue {

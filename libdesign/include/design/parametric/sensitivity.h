@@ -9,15 +9,7 @@
 //   const std::vector<ModelParameter> ps = {FindModelParameter(d, "torsion_damping_ratio")};
 //   const SensitivityResult r = EvaluateSensitivity(d, problem, ps, BuiltinEvaluators(), {});
 //
-// Parameters are named in study files as
-//   torsion_damping_ratio           ζ_φ of the U-joint chain's torsion modes [-]
-//   material_damping:<material>     ξ of C = ξK of an isotropic material [s] (∝ loss factor)
-//   material_density:<material>     ρ of an isotropic material [kg/m³]
-//   amb_rotor_mass                  every AMB's rotor mass [kg] (scaled together)
-//   amb_rotor_polar_inertia         every AMB's rotor polar inertia [kg·m²]
-//   amb_rotor_transverse_inertia    every AMB's rotor transverse inertia [kg·m²]
-//   amb_sensor_offset               every AMB's sensor offset from the coil plane [m]
-//   joint_phase:<joint>             ψ of a U-joint [rad] (absolute step)
+// The parameters are named as design/parametric/model_parameters.h lists them.
 
 #include <atomic>
 #include <functional>
@@ -27,27 +19,9 @@
 
 #include "design/parallel/executor.h"
 #include "design/parametric/design_problem.h"
+#include "design/parametric/model_parameters.h"
 
 namespace design::parametric {
-
-/// One model parameter of a design.
-struct ModelParameter {
-  std::string name;  ///< as written in study files (see the file comment)
-  std::string unit;  ///< SI unit of the value
-  double nominal{0.0};
-  /// Perturbed relatively (value = nominal (1 ± h)) or absolutely (nominal ± h).
-  bool relative{true};
-  /// Sets the value in a design (the nominal design's copy).
-  std::function<void(Design*, double)> set{};
-};
-
-/// The names FindModelParameter understands (with ":<name>" where a material or joint is named).
-std::vector<std::string> ModelParameterNames();
-
-/// The parameter `name` of `design`. Throws InputError for an unknown name, a material or joint
-/// that does not exist (or a laminate: its damping comes from the layup), a parameter the design
-/// does not have (no U-joint chain, no AMBs) or a relative parameter whose value is 0.
-ModelParameter FindModelParameter(const Design& design, const std::string& name);
 
 /// How the perturbations are taken.
 struct SensitivityOptions {

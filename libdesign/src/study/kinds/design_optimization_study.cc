@@ -19,6 +19,7 @@
 #include "design/core/error.h"
 #include "design/core/units.h"
 #include "design/parametric/design_problem.h"
+#include "design/parametric/model_parameters.h"
 #include "design/parametric/pareto.h"
 #include "design/parametric/robust_design_problem.h"
 #include "design/parametric/sensitivity.h"
@@ -1067,10 +1068,10 @@ class DesignOptimizationKind final : public StudyKind {
            "      worst_floquet_exponent_per_s)\n"
            "[uncertainty]? speed_rpm, load_torque_Nm, misalignment_deg (axes),\n"
            "      misalignment_plane_deg, temperature_deviation_degF, refine_speeds;\n"
-           "      [[uncertainty.perturbations]] parameter (amb_force_constant | amb_bias_current "
-           "|\n"
-           "      amb_gap | amb_rotor_mass | load_inertia | torsion_damping_ratio),\n"
-           "      relative_percent (axis: every model of the grid at each value)\n"
+           "      [[uncertainty.perturbations]] parameter (a relative model parameter:\n"
+           "      amb_force_constant, amb_bias_current, amb_gap, amb_rotor_mass, load_inertia,\n"
+           "      torsion_damping_ratio, material_damping:<material>, ...), relative_percent\n"
+           "      (axis: every model of the grid at each value)\n"
            "[floquet]? multiplier_tolerance, method\n"
            "[driver]? algorithm (cobyla | bobyqa | sbplx: derivative-free; slsqp | ipopt:\n"
            "      gradients by central differences, for smooth evaluators), max_evaluations,\n"
@@ -1129,8 +1130,17 @@ class DesignOptimizationKind final : public StudyKind {
       // Relative parameter perturbations: further model axes of the grid.
       for (const Table& t : u->TableArray("perturbations")) {
         parametric::ParameterAxis a;
-        const std::vector<std::string> names = parametric::PerturbedParameterNames();
-        parametric::PerturbedParameterFromName(t.Choice("parameter", names), &a.parameter);
+        a.parameter = t.String("parameter");
+        bool relative = true;
+        try {
+          relative = parametric::FindModelParameter(p.baseline, a.parameter).relative;
+        } catch (const InputError& e) {
+          t.Fail("parameter", e.what());
+        }
+        if (!relative) {
+          t.Fail("parameter",
+                 "is perturbed absolutely; a grid axis is relative (relative_percent)");
+        }
         for (const parametric::ParameterAxis& b : p.settings.perturbations) {
           if (b.parameter == a.parameter) t.Fail("parameter", "this parameter is perturbed twice");
         }
@@ -1140,11 +1150,6 @@ class DesignOptimizationKind final : public StudyKind {
           if (!(a.relative[i] > a.relative[i - 1])) {
             t.Fail("relative_percent", "the values must be ascending");
           }
-        }
-        if ((a.parameter == parametric::PerturbedParameter::kLoadInertia ||
-             a.parameter == parametric::PerturbedParameter::kTorsionDampingRatio) &&
-            !p.baseline.driveline.ncv) {
-          t.Fail("parameter", "perturbs the U-joint chain, which needs [ncv]");
         }
         p.settings.perturbations.push_back(a);
       }

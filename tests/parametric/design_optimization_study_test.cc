@@ -77,6 +77,16 @@ std::string WithoutAmbVariable(std::string text) {
   return text;
 }
 
+// The smoke study without its map (which applies to one optimisation) and its AMB variable.
+std::string SmokeWithoutMapOrAmbVariable() {
+  std::ifstream in(Smoke());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string base = ss.str();
+  base.erase(base.find("[map]"));
+  return WithoutAmbVariable(base);
+}
+
 RunReport RunText(const fs::path& dir, const std::string& name, const std::string& text,
                   bool resume = false) {
   fs::create_directories(dir);
@@ -148,12 +158,7 @@ TEST_F(DesignOptimizationStudy, ParetoLevelsEqualTheSingleConstrainedOptimisatio
 // must equal the front's and meet the level) and the baseline tube (0.1143 m) as the reference,
 // whose mass must be the tube formula's; pareto.csv carries the verification columns.
 TEST_F(DesignOptimizationStudy, ParetoVerificationAndReferenceAreRecorded) {
-  std::ifstream in(Smoke());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string base = ss.str();
-  base.erase(base.find("[map]"));
-  base = WithoutAmbVariable(base);
+  std::string base = SmokeWithoutMapOrAmbVariable();
   const std::string bound =
       "[[constraints]]\nevaluator = \"first_bending_frequency_Hz\"\nmin = 80.0";
   ASSERT_NE(base.find(bound), std::string::npos);
@@ -198,12 +203,7 @@ TEST_F(DesignOptimizationStudy, ParetoVerificationAndReferenceAreRecorded) {
 // material perturbed: the mass's elasticity is 1 and the frequency's -1/2 (closed forms; the
 // library test checks the derivatives), sensitivity.csv is written; and bad input names its key.
 TEST_F(DesignOptimizationStudy, SensitivityAtAGivenDesignAndItsBadInput) {
-  std::ifstream in(Smoke());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string base = ss.str();
-  base.erase(base.find("[map]"));
-  base = WithoutAmbVariable(base);
+  std::string base = SmokeWithoutMapOrAmbVariable();
   const std::string text = base +
                            "[sensitivity]\nparameters = [\"material_density:aluminium\"]\n"
                            "relative_step = 0.01\n[sensitivity.at]\nod_m = 0.1\n";

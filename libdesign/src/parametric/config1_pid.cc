@@ -104,24 +104,13 @@ DesignMetrics PidStudyModel::Evaluate(const PlacedDriveline& placed,
   m.kp_over_levitation = controller.pid.kp_A_m / placed.levitation_kp_A_m;
   m.worst_exponent_per_s = -std::numeric_limits<double>::infinity();
   const std::vector<double>& base = criteria_.tracked_base_speeds_rad_s;
-  // The design's own refined speeds that are not base speeds (the zone points).
-  std::vector<double> own;
-  if (!base.empty()) {
-    for (double w : robust::RefineSpeedsAtCombinations(driveline, fb, base)) {
-      if (std::find(base.begin(), base.end(), w) == base.end()) own.push_back(w);
-    }
-  }
+  // The design's own zone points (tracking only).
+  const std::vector<double> zones =
+      base.empty() ? std::vector<double>{}
+                   : ZoneSpeeds(robust::RefineSpeedsAtCombinations(driveline, fb, base), base);
   for (std::size_t i = 0; i < points.size(); ++i) {
     CriticalPoint p = points[i];
-    if (!own.empty() && std::find(base.begin(), base.end(), p.speed_rad_s) == base.end()) {
-      double nearest = own.front();
-      for (double w : own) {
-        if (std::abs(w - p.speed_rad_s) < std::abs(nearest - p.speed_rad_s)) nearest = w;
-      }
-      if (std::abs(nearest - p.speed_rad_s) <= criteria_.track_fraction * p.speed_rad_s) {
-        p.speed_rad_s = nearest;
-      }
-    }
+    p.speed_rad_s = TrackedSpeed(p.speed_rad_s, base, zones, criteria_.track_fraction);
     m.speeds_rad_s.push_back(p.speed_rad_s);
     const robust::DrivelinePeriodicPlant plant =
         driveline.Plant(Point(p), placed.kinematics.cases[p.case_index]);

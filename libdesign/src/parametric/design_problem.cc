@@ -212,6 +212,18 @@ optimize::Problem MakeCriticalSetProblem(const DesignProblem& problem,
   return BuildProblem(problem, registry, &critical);
 }
 
+double ValueOf(const std::vector<NamedValue>& values, const std::string& name) {
+  for (const NamedValue& v : values) {
+    if (v.name == name) return v.value.ok ? v.value.value : kNaN;
+  }
+  return kNaN;
+}
+
+double NormalisedViolation(const DesignConstraint& c, double value) {
+  return c.type == optimize::Bound::kLessEqual ? (value - c.bound) / c.scale
+                                               : (c.bound - value) / c.scale;
+}
+
 std::vector<NamedValue> EvaluateAll(const Design& design, const std::vector<std::string>& names,
                                     const EvaluatorRegistry& registry,
                                     const EvaluatorSettings& settings) {

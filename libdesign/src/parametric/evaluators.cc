@@ -367,13 +367,11 @@ struct NcvModelCache final : GridCache {
   /// Configuration II: the temperature model and H-infinity design (thesis Ch. 5.4).
   std::shared_ptr<const Config2TemperatureModel> config2_model;
   std::shared_ptr<const Config2HinfDesign> config2_hinf;
-  /// The static-corrected twins the imbalance evaluators use, with the reference excitation on
-  /// each twin's FE model (built on first use).
+  /// The static-corrected twins the imbalance evaluators use, and the reference excitation on
+  /// the FE model of the imbalance's model (the twin, or the model itself without static
+  /// correction; both built on first use).
   std::vector<std::unique_ptr<robust::NcvAmbDriveline>> corrected;
-  std::vector<analysis::SynchronousExcitation> excitations;
-  /// The same excitation on the reduced model itself (EvaluatorSettings::
-  /// imbalance_static_correction false; built on first use).
-  std::vector<std::optional<analysis::SynchronousExcitation>> plain_excitations;
+  std::vector<std::optional<analysis::SynchronousExcitation>> excitations;
   std::vector<robust::OperatingBoxKinematics> kinematics;  // empty box: not computed yet
   std::vector<double> levitation_kp_A_m;                   // NaN: not computed yet
   robust::StabilityWorkspace workspace;
@@ -394,7 +392,6 @@ NcvModelCache& ModelCache(const EvaluatorSettings& s, GridWorkspace* ws, GridWor
     cache->models.resize(n);
     cache->corrected.resize(n);
     cache->excitations.resize(n);
-    cache->plain_excitations.resize(n);
     cache->kinematics.resize(n);
     cache->levitation_kp_A_m.assign(n, kNaN);
     ws->cache = std::move(cache);
@@ -416,19 +413,6 @@ const robust::NcvAmbDriveline& ModelAt(const Design& d, const EvaluatorSettings&
                                                 " is outside the grid's models");
   if (!c->models[t]) c->models[t] = std::make_unique<robust::NcvAmbDriveline>(ModelSpec(d, s, t));
   return *c->models[t];
-}
-
-// The speed a critical point is evaluated at under RobustStabilitySettings::track_critical_points:
-// a point off the base speeds moves to the nearest of `own` (the design's refined speeds that are
-// not base speeds) when that is within `fraction` of it; otherwise it stays.
-double TrackedSpeed(double speed, const std::vector<double>& base, const std::vector<double>& own,
-                    double fraction) {
-  if (own.empty() || std::find(base.begin(), base.end(), speed) != base.end()) return speed;
-  double nearest = own.front();
-  for (double w : own) {
-    if (std::abs(w - speed) < std::abs(nearest - speed)) nearest = w;
-  }
-  return std::abs(nearest - speed) <= fraction * speed ? nearest : speed;
 }
 
 std::vector<double> FloquetAtPoints(const Design& d, const EvaluatorSettings& s,
@@ -456,10 +440,8 @@ std::vector<double> FloquetAtPoints(const Design& d, const EvaluatorSettings& s,
     if (track) {
       const std::vector<double>& base = rs.box.speeds_rad_s;
       if (!own[t]) {
-        own[t].emplace();
-        for (double w : robust::RefineSpeedsAtCombinations(model, feedback, base, rs.refinement)) {
-          if (std::find(base.begin(), base.end(), w) == base.end()) own[t]->push_back(w);
-        }
+        own[t] = ZoneSpeeds(
+            robust::RefineSpeedsAtCombinations(model, feedback, base, rs.refinement), base);
       }
       speed = TrackedSpeed(speed, base, *own[t], rs.track_fraction);
     }
@@ -522,35 +504,32 @@ GridVerification FloquetOverGrid(const Design& d, const EvaluatorSettings& s,
   return v;
 }
 
-// The nominal criteria of the reduced model (ncv_levitation_ratio, ncv_min_bending_damping_ratio,
-// ncv_peak_sensitivity): worst over the temperature axis, the models from the thread's cache.
-// The static-corrected twin of the reduced model at temperature index t (one static correction
-// mode per AMB axis: the plain basis is ~10 % off at the AMBs against the full FE model, the
-// corrected one 1e-4; tests/robust/amb_imbalance_test.cc) and the reference excitation on it.
-const robust::NcvAmbDriveline& CorrectedModelAt(const Design& d, const EvaluatorSettings& s,
+// The model the imbalance sweep of the grid's model t runs on: its static-corrected twin (one
+// static correction mode per AMB axis: the plain basis is ~10 % off at the AMBs against the full
+// FE model, the corrected one 1e-4; tests/robust/amb_imbalance_test.cc) or, without
+// EvaluatorSettings::imbalance_static_correction, the model itself; the reference excitation on
+// its FE model is c->excitations[t].
+const robust::NcvAmbDriveline& ImbalanceModelAt(const Design& d, const EvaluatorSettings& s,
                                                 std::size_t t, NcvModelCache* c) {
-  if (!c->corrected[t]) {
-    robust::NcvAmbDrivelineSpec spec = ModelSpec(d, s, t);
-    if (spec.static_correction) {
-      c->corrected[t] = std::make_unique<robust::NcvAmbDriveline>(ModelAt(d, s, t, c).spec());
-    } else {
-      spec.static_correction = true;
-      c->corrected[t] = std::make_unique<robust::NcvAmbDriveline>(spec);
+  const robust::NcvAmbDriveline* model = nullptr;
+  if (!s.imbalance_static_correction) {
+    model = &ModelAt(d, s, t, c);
+  } else {
+    if (!c->corrected[t]) {
+      robust::NcvAmbDrivelineSpec spec = ModelSpec(d, s, t);
+      if (spec.static_correction) {
+        c->corrected[t] = std::make_unique<robust::NcvAmbDriveline>(ModelAt(d, s, t, c).spec());
+      } else {
+        spec.static_correction = true;
+        c->corrected[t] = std::make_unique<robust::NcvAmbDriveline>(spec);
+      }
     }
-    c->excitations[t] = robust::ReferenceExcitation(c->corrected[t]->fe_model(), s.imbalance);
+    model = c->corrected[t].get();
   }
-  return *c->corrected[t];
-}
-
-// The reduced model at temperature index t as the imbalance's model (settings without static
-// correction), with the reference excitation on its FE model (built on first use).
-const robust::NcvAmbDriveline& PlainImbalanceModelAt(const Design& d, const EvaluatorSettings& s,
-                                                     std::size_t t, NcvModelCache* c) {
-  const robust::NcvAmbDriveline& model = ModelAt(d, s, t, c);
-  if (!c->plain_excitations[t]) {
-    c->plain_excitations[t] = robust::ReferenceExcitation(model.fe_model(), s.imbalance);
+  if (!c->excitations[t]) {
+    c->excitations[t] = robust::ReferenceExcitation(model->fe_model(), s.imbalance);
   }
-  return model;
+  return *model;
 }
 
 enum class NcvCriterion {
@@ -562,6 +541,8 @@ enum class NcvCriterion {
   kFrequencySeparation
 };
 
+// The nominal criteria of the reduced model (the ncv_* evaluators): worst over the grid's models
+// (temperatures and perturbations), the models from the thread's cache.
 EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
                           NcvCriterion which) {
   GridWorkspace local;
@@ -598,11 +579,8 @@ EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorks
     } else if (which == NcvCriterion::kCurrentRatio || which == NcvCriterion::kForceRatio) {
       // The synchronous sweep at the reference imbalance, on the box's speeds unless the
       // settings give the sweep's own (the PID study's criterion).
-      const bool corrected = s.imbalance_static_correction;
-      const robust::NcvAmbDriveline& twin =
-          corrected ? CorrectedModelAt(d, s, t, &c) : PlainImbalanceModelAt(d, s, t, &c);
-      const analysis::SynchronousExcitation& excitation =
-          corrected ? c.excitations[t] : *c.plain_excitations[t];
+      const robust::NcvAmbDriveline& twin = ImbalanceModelAt(d, s, t, &c);
+      const analysis::SynchronousExcitation& excitation = *c.excitations[t];
       control::SynchronousSweepOptions sweep = s.imbalance_sweep;
       if (sweep.speeds_rad_s.empty()) sweep.speeds_rad_s = s.robust.box.speeds_rad_s;
       if (sweep.speeds_rad_s.empty()) {
@@ -783,6 +761,25 @@ std::string EvaluatorSettings::ModelLabel(std::size_t m) const {
         ", " + perturbations[k].parameter + " " + (d[k] >= 0 ? "+" : "") + Str(100 * d[k]) + " %";
   }
   return label;
+}
+
+std::vector<double> ZoneSpeeds(const std::vector<double>& refined,
+                               const std::vector<double>& base) {
+  std::vector<double> zones;
+  for (double w : refined) {
+    if (std::find(base.begin(), base.end(), w) == base.end()) zones.push_back(w);
+  }
+  return zones;
+}
+
+double TrackedSpeed(double speed, const std::vector<double>& base, const std::vector<double>& zones,
+                    double fraction) {
+  if (zones.empty() || std::find(base.begin(), base.end(), speed) != base.end()) return speed;
+  double nearest = zones.front();
+  for (double w : zones) {
+    if (std::abs(w - speed) < std::abs(nearest - speed)) nearest = w;
+  }
+  return std::abs(nearest - speed) <= fraction * speed ? nearest : speed;
 }
 
 Design PerturbedDesign(const Design& design, const EvaluatorSettings& settings, std::size_t m) {

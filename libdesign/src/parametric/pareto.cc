@@ -10,16 +10,6 @@ namespace design::parametric {
 
 namespace {
 
-// The value of evaluator `name` among `values` (NaN if it is not there or failed).
-double ValueOf(const std::vector<NamedValue>& values, const std::string& name) {
-  for (const NamedValue& v : values) {
-    if (v.name == name) {
-      return v.value.ok ? v.value.value : std::numeric_limits<double>::quiet_NaN();
-    }
-  }
-  return std::numeric_limits<double>::quiet_NaN();
-}
-
 // a is no worse than b in the sense `s`.
 bool NoWorse(double a, double b, optimize::Sense s) {
   return s == optimize::Sense::kMinimize ? a <= b : a >= b;
@@ -55,9 +45,7 @@ std::vector<VerifiedValue> VerifyDesign(const Design& design, const DesignProble
     for (const DesignConstraint& c : problem.constraints) {
       if (c.evaluator != v.name) continue;
       // The tightest bound of this evaluator's side (a problem may bound it twice).
-      const double violation = c.type == optimize::Bound::kLessEqual
-                                   ? (v.value.value - c.bound) / c.scale
-                                   : (c.bound - v.value.value) / c.scale;
+      const double violation = NormalisedViolation(c, v.value.value);
       if (!r.bounded || violation > 0) r.bound = c.bound;
       r.bounded = true;
       r.met = r.met && violation <= tolerance;

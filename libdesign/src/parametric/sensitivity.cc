@@ -4,19 +4,13 @@
 #include <cmath>
 
 #include "design/core/error.h"
+#include "design/core/validation.h"
 
 namespace design::parametric {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double ValueOf(const std::vector<NamedValue>& values, const std::string& name) {
-  for (const NamedValue& v : values) {
-    if (v.name == name) return v.value.ok ? v.value.value : kNaN;
-  }
-  return kNaN;
-}
 
 // Whether every constraint of `problem` on `name` holds at `value`.
 bool Met(const DesignProblem& problem, const std::string& name, double value, double tolerance,
@@ -25,9 +19,7 @@ bool Met(const DesignProblem& problem, const std::string& name, double value, do
   for (const DesignConstraint& c : problem.constraints) {
     if (c.evaluator != name) continue;
     *constrained = true;
-    const double violation = c.type == optimize::Bound::kLessEqual ? (value - c.bound) / c.scale
-                                                                   : (c.bound - value) / c.scale;
-    met = met && std::isfinite(value) && violation <= tolerance;
+    met = met && std::isfinite(value) && NormalisedViolation(c, value) <= tolerance;
   }
   return met;
 }
@@ -35,10 +27,7 @@ bool Met(const DesignProblem& problem, const std::string& name, double value, do
 }  // namespace
 
 bool SensitivityOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
+  const auto fail = [error](const std::string& m) { return Fail(error, m); };
   if (!(relative_step > 0 && relative_step <= 0.9))
     return fail("relative_step must be in (0, 0.9]");
   if (!(absolute_step > 0 && std::isfinite(absolute_step))) {

@@ -87,6 +87,13 @@ struct NamedValue {
   EvaluatorValue value;
 };
 
+/// The value of evaluator `name` in `values`; NaN where it failed or is absent.
+double ValueOf(const std::vector<NamedValue>& values, const std::string& name);
+
+/// How far `value` violates constraint `c`, normalised as the drivers see it: (g − b)/σ for
+/// g ≤ b, (b − g)/σ for g ≥ b (> 0: violated; NaN for a NaN value).
+double NormalisedViolation(const DesignConstraint& c, double value);
+
 /// Every evaluator of `names` at `design` (failures are kept with their message; an exception
 /// of an evaluator becomes a failed value).
 std::vector<NamedValue> EvaluateAll(const Design& design, const std::vector<std::string>& names,

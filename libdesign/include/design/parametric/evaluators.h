@@ -137,6 +137,17 @@ struct EvaluatorSettings {
   std::string ModelLabel(std::size_t m) const;
 };
 
+/// The speeds of `refined` (a design's speed axis refined at its combination speeds) that are not
+/// among `base`: the zone points the refinement added.
+std::vector<double> ZoneSpeeds(const std::vector<double>& refined, const std::vector<double>& base);
+
+/// Where a critical point at `speed` is evaluated when critical points follow the design
+/// (RobustStabilitySettings::track_critical_points): a speed off `base` moves to the nearest of
+/// `zones` (ZoneSpeeds of the design) when that is within `fraction` of it, relative; otherwise,
+/// and for a base speed, it stays.
+double TrackedSpeed(double speed, const std::vector<double>& base, const std::vector<double>& zones,
+                    double fraction);
+
 /// `design` with model m's parameter perturbations applied (EvaluatorSettings::perturbations;
 /// the temperature is applied where the model is built); with perturbations, the reduced NCV
 /// model keeps whole pairs of repeated frequencies (N + 1 modes where N would split one, as for

@@ -356,7 +356,7 @@ class PidOptimizationStudy final : public PreparedStudy {
                        "full box's (raise [active_set] max_rounds or points_added)");
     }
     // Plots of what the study computed above (files added; nothing above changes).
-    WriteConvergence(context, design, robust);
+    WriteConvergence(context, problem, robust);
     AddFullBoxMaps(context, ro.active_set.start_tag, thesis_box,
                    ro.active_set.round_tag + std::to_string(chosen.round), chosen.round, best_box);
     if (in_.criteria.imbalance) AddImbalancePlots(context, model, mt.sweep, mo.sweep);
@@ -612,13 +612,11 @@ class PidOptimizationStudy final : public PreparedStudy {
   /// scalar the driver minimised over that round's critical set), the normalised violation and
   /// the best feasible F so far within the round; those two again per round as own columns (NaN
   /// outside the round), so that the plot draws one series per round.
-  void WriteConvergence(RunContext& context, const parametric::DesignProblem& design,
+  void WriteConvergence(RunContext& context, const PidRobustProblem& robust_problem,
                         const parametric::RobustDesignResult& robust) const {
     // F and the violation depend on the objectives' scales and the constraints' bounds only,
     // not on the critical set the problem is built on.
-    const parametric::EvaluatorRegistry registry = parametric::BuiltinEvaluators();
-    const optimize::Problem problem =
-        parametric::MakeCriticalSetProblem(design, registry, robust.final_set);
+    const optimize::Problem problem = robust_problem.Problem(robust.final_set, robust.x);
     const double tolerance = optimize::DriverOptions{}.constraint_tolerance;  // the study's
     const double nan = std::numeric_limits<double>::quiet_NaN();
     CsvTable t;

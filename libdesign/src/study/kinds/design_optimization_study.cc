@@ -87,6 +87,33 @@ double ReadBound(const Table& t, const char* stem, VariableKind k) {
                              : t.Number(Key(stem, k), Range::Any());
 }
 
+// A design point given in a table as <variable name>_<file unit> per variable, each inside its
+// variable's bounds ([pareto.reference], [sensitivity.at]); SI, in variable order.
+std::vector<double> ReadDesignPoint(const Table& t,
+                                    const std::vector<parametric::DesignVariable>& variables) {
+  std::vector<double> x;
+  for (const parametric::DesignVariable& v : variables) {
+    const double value = ReadBound(t, v.name.c_str(), v.kind);
+    if (!(value >= v.lower && value <= v.upper)) {
+      const Unit& u = FileUnit(v.kind);
+      t.Fail(Key(v.name.c_str(), v.kind),
+             "outside the variable's bounds [" + Format(v.lower / u.scale) + ", " +
+                 Format(v.upper / u.scale) + "]" +
+                 (u.suffix[0] != '\0' ? std::string(" ") + u.suffix : ""));
+    }
+    x.push_back(value);
+  }
+  return x;
+}
+
+// The harmonic truncation of the AVC evaluators ([settings.avc], [pareto.verify.avc]).
+void ReadAvcTruncation(const Table& a, robust::HarmonicResponseOptions* h) {
+  h->max_balance_harmonics = static_cast<int>(
+      a.Integer("max_balance_harmonics", h->num_harmonics, 200, h->max_balance_harmonics));
+  h->relative_tolerance =
+      a.Number("truncation_tolerance", Range::Closed(1e-14, 0.1), h->relative_tolerance);
+}
+
 parametric::DesignVariable ReadVariable(const Table& t) {
   parametric::DesignVariable v;
   v.name = t.String("name");
@@ -1213,10 +1240,7 @@ class DesignOptimizationKind final : public StudyKind {
       if (const auto a = s->OptionalSubtable("avc")) {
         auto& h = st.avc.harmonic;
         h.num_harmonics = static_cast<int>(a->Integer("num_harmonics", 1, 16, h.num_harmonics));
-        h.max_balance_harmonics = static_cast<int>(
-            a->Integer("max_balance_harmonics", h.num_harmonics, 200, h.max_balance_harmonics));
-        h.relative_tolerance =
-            a->Number("truncation_tolerance", Range::Closed(1e-14, 0.1), h.relative_tolerance);
+        ReadAvcTruncation(*a, &h);
         st.avc.estimate = a->Choice("estimate", {"standstill_plant", "nominal_at_speed"},
                                     "standstill_plant") == "nominal_at_speed"
                               ? robust::AvcEstimate::kNominalAtSpeed
@@ -1423,11 +1447,7 @@ class DesignOptimizationKind final : public StudyKind {
           ReadFloquetOptions(*f, &v.settings.robust.floquet);
         }
         if (const auto a = vt->OptionalSubtable("avc")) {
-          auto& h = v.settings.avc.harmonic;
-          h.max_balance_harmonics = static_cast<int>(
-              a->Integer("max_balance_harmonics", h.num_harmonics, 200, h.max_balance_harmonics));
-          h.relative_tolerance =
-              a->Number("truncation_tolerance", Range::Closed(1e-14, 0.1), h.relative_tolerance);
+          ReadAvcTruncation(*a, &v.settings.avc.harmonic);
         }
         for (const std::string& name : v.evaluators) {
           if ((name.rfind("avc_", 0) == 0 || name == "robust_stability_index" ||
@@ -1444,17 +1464,7 @@ class DesignOptimizationKind final : public StudyKind {
       if (const auto rt = pt->OptionalSubtable("reference")) {
         parametric::ParetoReference r;
         r.label = rt->String("label", "reference");
-        for (const parametric::DesignVariable& v : p.variables) {
-          const std::string key = Key(v.name.c_str(), v.kind);
-          const double x = ReadBound(*rt, v.name.c_str(), v.kind);
-          if (!(x >= v.lower && x <= v.upper)) {
-            const Unit& u = FileUnit(v.kind);
-            rt->Fail(key, "outside the variable's bounds [" + Format(v.lower / u.scale) + ", " +
-                              Format(v.upper / u.scale) + "]" +
-                              (u.suffix[0] != '\0' ? std::string(" ") + u.suffix : ""));
-          }
-          r.values.push_back(x);
-        }
+        r.values = ReadDesignPoint(*rt, p.variables);
         po.references.push_back(r);
       }
       in.pareto = true;
@@ -1472,19 +1482,7 @@ class DesignOptimizationKind final : public StudyKind {
                    "[sensitivity.at] evaluates one given design: drop [pareto], [map] and "
                    "scheme = \"critical_set\"");
         }
-        std::vector<double> x;
-        for (const parametric::DesignVariable& v : p.variables) {
-          const std::string key = Key(v.name.c_str(), v.kind);
-          const double value = ReadBound(*at, v.name.c_str(), v.kind);
-          if (!(value >= v.lower && value <= v.upper)) {
-            const Unit& u = FileUnit(v.kind);
-            at->Fail(key, "outside the variable's bounds [" + Format(v.lower / u.scale) + ", " +
-                              Format(v.upper / u.scale) + "]" +
-                              (u.suffix[0] != '\0' ? std::string(" ") + u.suffix : ""));
-          }
-          x.push_back(value);
-        }
-        in.sensitivity_at = x;
+        in.sensitivity_at = ReadDesignPoint(*at, p.variables);
       } else if (in.pareto || in.critical_set) {
         st->Fail("parameters",
                  "the sensitivity is taken at the direct scheme's optimum or at [sensitivity.at]");

@@ -142,11 +142,12 @@ lead_lag = { zero_Hz = 100, pole_Hz = 200 }
 amplifier = { bandwidth_Hz = 550 }
 )";
 
-void CheckSensitivityAgainstClosedForm(const HandLoop& hand, const StudyRun& r, double tolerance) {
+void CheckSensitivityAgainstClosedForm(const HandLoop& hand, const StudyRun& r, double tolerance,
+                                       const std::string& amb = "AMB") {
   const Csv s = ReadCsv(r.dir / "sensitivity.csv");
   ASSERT_GT(s.rows.size(), 10u);
   double worst = 0, worst_f = 0;
-  for (const char* axis : {"AMB_b2", "AMB_b3"}) {
+  for (const std::string axis : {amb + "_b2", amb + "_b3"}) {
     const std::size_t cm = s.Column(std::string(axis) + "_magnitude");
     const std::size_t cp = s.Column(std::string(axis) + "_phase_deg");
     for (const auto& row : s.rows) {
@@ -282,6 +283,43 @@ TEST(AmbFrequencyResponse, ShippedAh64StudyRunsStableWithModalConvergence) {
     const double last = rows[rows.size() - 2]["worst_relative_eigenvalue_error"].get<double>();
     EXPECT_LT(last, 0.02) << rows.dump(2);
   }
+}
+
+// A chain per AMB end to end: two separate rigid rotors, each on one AMB; AMB "plain" takes the
+// shared PID chain, AMB "filtered" its own table, which adds the four filter blocks. Each AMB's
+// sensitivity must be its own chain's closed form (the loops do not couple).
+TEST(AmbFrequencyResponse, EachAmbsOwnChainGivesItsOwnClosedFormSensitivity) {
+  std::string text = RotorStudy("", "range_Hz = [1, 2000]\npoints = 120");
+  const std::string amb = "[[driveline.ambs]]\nname = \"AMB\"";
+  ASSERT_NE(text.find(amb), std::string::npos);
+  text.replace(text.find(amb), amb.size(), "[[driveline.ambs]]\nname = \"plain\"");
+  text += R"(
+[[driveline.segments]]
+name = "second rotor"
+start_m = 1.0
+length_m = 0.05
+outer_diameter_m = 0.1
+material = "rigid"
+elements = 1
+[[driveline.constraints]]
+segment = "second rotor"
+x_m = 1.0
+dofs = ["axial", "torsion", "rotation_y", "rotation_z"]
+[[driveline.constraints]]
+segment = "second rotor"
+x_m = 1.05
+dofs = ["axial", "torsion", "rotation_y", "rotation_z"]
+[[driveline.ambs]]
+name = "filtered"
+segment = "second rotor"
+x_m = 1.0
+sensor_offset_mm = 0
+rotor_mass_kg = 0
+[driveline.ambs.controller]
+)" + kFilters;
+  const StudyRun r = RunStudy(text, "per_amb");
+  CheckSensitivityAgainstClosedForm(HandLoop{}, r, 1e-5, "plain");
+  CheckSensitivityAgainstClosedForm(HandLoop{true, 1.5e-4}, r, 1e-5, "filtered");
 }
 
 }  // namespace

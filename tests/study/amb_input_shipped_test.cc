@@ -74,9 +74,29 @@ TEST(ShippedDrivelines, StudyFilesValidate) {
         "studies/rotordynamics/rig_conventional.toml", "studies/rotordynamics/rig_config1.toml",
         "studies/rotordynamics/rig_config2.toml", "studies/rotordynamics/ah64_config1.toml",
         "studies/frequency_response/ah64_config1_sensitivity.toml",
-        "studies/frequency_response/ah64_config1_sensitivity_amplifier.toml"}) {
+        "studies/frequency_response/ah64_config1_sensitivity_amplifier.toml",
+        "studies/frequency_response/ah64_config1_sensitivity_per_amb.toml"}) {
     SCOPED_TRACE(f);
     EXPECT_NO_THROW(ValidateStudyFile(registry, Src(f)));
+  }
+}
+
+// The per-AMB study reaches the model through two includes: AMB2 and AMB3 carry their own
+// lead-lag over the included Table 4.5 chain and its amplifier, AMB1 the shared chain alone.
+TEST(ShippedDrivelines, PerAmbChainsOfTheSensitivityStudyReachEachAmb) {
+  const StudyInput in =
+      StudyInput::Load(Src("studies/frequency_response/ah64_config1_sensitivity_per_amb.toml"));
+  const AmbDrivelineInput d = ReadAmbDriveline(in.Root().Subtable("driveline"), AmbChains::kPerAmb);
+  ASSERT_EQ(d.amb_controllers.size(), 3u);
+  EXPECT_FALSE(d.amb_controllers[0].lead_lag.has_value());
+  for (std::size_t k : {1u, 2u}) {
+    const control::AxisControllerOptions& c = d.amb_controllers[k];
+    ASSERT_TRUE(c.lead_lag && c.amplifier);
+    EXPECT_EQ(c.lead_lag->zero_hz, 1500);
+    EXPECT_EQ(c.lead_lag->pole_hz, 4000);
+    EXPECT_EQ(c.amplifier->bandwidth_hz, 550);
+    EXPECT_EQ(c.pid.kp_A_m, d.controller.pid.kp_A_m);
+    EXPECT_EQ(c.pid.kd_A_s_m, d.controller.pid.kd_A_s_m);
   }
 }
 

@@ -185,6 +185,115 @@ x_m = 1.0
   EXPECT_DOUBLE_EQ(b[0].at.x_m, 1.0);
 }
 
+// A chain per AMB: AMB2's own table changes kp and adds a delay over the shared chain, AMB1 and
+// AMB3 take the shared chain; the merged values reach the baseline driveline of the design
+// layer, and the PD-equivalent bearing of each AMB follows its own kp, kd (Eq. 2.72 by hand).
+TEST(AmbInput, AnAmbsOwnChainOverridesTheSharedOne) {
+  const auto in = StudyInput::Parse(Shaft(R"(
+[[driveline.ambs]]
+segment = "shaft"
+x_m = 0.5
+[[driveline.ambs]]
+segment = "shaft"
+x_m = 1.0
+[driveline.ambs.controller]
+kp_A_m = 12000
+kd_A_s_m = 90
+delay = { delay_s = 2e-4 }
+[[driveline.ambs]]
+segment = "shaft"
+x_m = 1.5
+[driveline.controller]
+kp_A_m = 15000
+kd_A_s_m = 175
+ki_A_m_s = 1000
+low_pass = { corner_Hz = 800, damping_ratio = 0.5 }
+)"),
+                                    "per_amb.toml");
+  const AmbDrivelineInput d = ReadAmbDriveline(in.Root().Subtable("driveline"), AmbChains::kPerAmb);
+  in.CheckAllKnown();
+  ASSERT_EQ(d.amb_controllers.size(), 3u);
+  const control::AxisControllerOptions& own = d.amb_controllers[1];
+  EXPECT_EQ(own.pid.kp_A_m, 12000);
+  EXPECT_EQ(own.pid.kd_A_s_m, 90);
+  EXPECT_EQ(own.pid.ki_A_m_s, 1000);  // not given: the shared chain's
+  ASSERT_TRUE(own.delay && own.low_pass);
+  EXPECT_EQ(own.delay->delay_s, 2e-4);
+  EXPECT_EQ(own.low_pass->damping_ratio, 0.5);  // the shared chain's filter block
+  for (std::size_t k : {0u, 2u}) {
+    EXPECT_EQ(d.amb_controllers[k].pid.kp_A_m, 15000);
+    EXPECT_EQ(d.amb_controllers[k].pid.kd_A_s_m, 175);
+    EXPECT_FALSE(d.amb_controllers[k].delay.has_value());
+    ASSERT_TRUE(d.amb_controllers[k].low_pass.has_value());
+  }
+  ASSERT_EQ(d.driveline.baseline.amb_controllers.size(), 3u);
+  EXPECT_EQ(d.driveline.baseline.amb_controllers[1].pid.kp_A_m, 12000);
+  const auto b = AmbEquivalentBearings(d);
+  ASSERT_EQ(b.size(), 3u);
+  // k_i = 364 N/A, k_x = 1.82e6 N/m (the test above): AMB2 k = 364 * 12000 - 1.82e6,
+  // c = 364 * 90; the others 3.64e6 N/m and 63700 N s/m.
+  constexpr double kRel = 1e-12;
+  EXPECT_NEAR(b[1].stiffness_N_m(0, 0), 2.548e6, kRel * 2.548e6);
+  EXPECT_NEAR(b[1].damping_N_s_m(1, 1), 32760, kRel * 32760);
+  EXPECT_NEAR(b[0].stiffness_N_m(0, 0), 3.64e6, kRel * 3.64e6);
+  EXPECT_NEAR(b[2].damping_N_s_m(0, 0), 63700, kRel * 63700);
+}
+
+TEST(AmbInput, EveryAmbMayGiveItsOwnCompleteChainWithoutASharedOne) {
+  const std::string two = R"(
+[[driveline.ambs]]
+segment = "shaft"
+x_m = 0.5
+[driveline.ambs.controller]
+kp_A_m = 15000
+kd_A_s_m = 175
+ki_A_m_s = 0
+[[driveline.ambs]]
+segment = "shaft"
+x_m = 1.5
+)";
+  // The second AMB has no chain at all: refused at its entry.
+  const auto missing = StudyInput::Parse(Shaft(two), "missing.toml");
+  ExpectRejected(
+      [&] { ReadAmbDriveline(missing.Root().Subtable("driveline"), AmbChains::kPerAmb); },
+      {"missing.toml:", "driveline.ambs", "AMB2", "has no chain"});
+  const auto both = StudyInput::Parse(Shaft(two + R"([driveline.ambs.controller]
+kp_A_m = 9000
+kd_A_s_m = 100
+ki_A_m_s = 0
+)"),
+                                      "both.toml");
+  const AmbDrivelineInput d =
+      ReadAmbDriveline(both.Root().Subtable("driveline"), AmbChains::kPerAmb);
+  EXPECT_FALSE(d.has_controller);
+  ASSERT_EQ(d.amb_controllers.size(), 2u);
+  EXPECT_EQ(d.amb_controllers[0].pid.kp_A_m, 15000);
+  EXPECT_EQ(d.amb_controllers[1].pid.kp_A_m, 9000);
+  // Without a shared chain an AMB's own table is complete: kd_A_s_m is required.
+  const auto partial = StudyInput::Parse(Shaft(two + R"([driveline.ambs.controller]
+kp_A_m = 9000
+ki_A_m_s = 0
+)"),
+                                         "partial.toml");
+  ExpectRejected(
+      [&] { ReadAmbDriveline(partial.Root().Subtable("driveline"), AmbChains::kPerAmb); },
+      {"partial.toml:", "kd_A_s_m"});
+}
+
+TEST(AmbInput, AKindWithOneChainRefusesAnAmbsOwnWithItsLine) {
+  const auto in = StudyInput::Parse(Shaft(R"(
+[[driveline.ambs]]
+segment = "shaft"
+x_m = 0.5
+[driveline.ambs.controller]
+kp_A_m = 12000
+)" + kController),
+                                    "shared.toml");
+  ExpectRejected([&] { ReadAmbDriveline(in.Root().Subtable("driveline")); },
+                 {"shared.toml:", "driveline.ambs", "controller", "one feedback chain to every AMB",
+                  "[driveline.controller]"});
+}
+
 TEST(AmbInput, NoAmbsNoController) {
   const auto in = StudyInput::Parse(Shaft(""), "plain.toml");
   const AmbDrivelineInput d = ReadAmbDriveline(in.Root().Subtable("driveline"));

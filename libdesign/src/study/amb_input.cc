@@ -84,15 +84,24 @@ robust::AmbSite ReadAmbSite(const Table& t, const DrivelineInput& d, std::size_t
 
 }  // namespace
 
-control::AxisControllerOptions ReadAxisController(const Table& t) {
-  control::AxisControllerOptions c;
+control::AxisControllerOptions ReadAxisController(const Table& t,
+                                                  const control::AxisControllerOptions* base) {
   // One reader for every study kind that takes a feedback chain (the Floquet studies and the
-  // frequency-response study alike).
-  c.pid.kp_A_m = t.Number("kp_A_m", Range::Positive());
-  c.pid.kd_A_s_m = t.Number("kd_A_s_m", Range::Closed(0, 1e6));
-  c.pid.ki_A_m_s = t.Number("ki_A_m_s", Range::Closed(0, 1e9));
-  c.pid.derivative_rolloff_hz =
-      t.Quantity("derivative_rolloff_Hz", unit::kHertz, Range::NonNegative(), 0);
+  // frequency-response study alike), and for an AMB's own chain over the shared one (`base`).
+  control::AxisControllerOptions c = base ? *base : control::AxisControllerOptions{};
+  const Range kp_range = Range::Positive(), kd_range = Range::Closed(0, 1e6),
+              ki_range = Range::Closed(0, 1e9);
+  if (base) {
+    c.pid.kp_A_m = t.Number("kp_A_m", kp_range, base->pid.kp_A_m);
+    c.pid.kd_A_s_m = t.Number("kd_A_s_m", kd_range, base->pid.kd_A_s_m);
+    c.pid.ki_A_m_s = t.Number("ki_A_m_s", ki_range, base->pid.ki_A_m_s);
+  } else {
+    c.pid.kp_A_m = t.Number("kp_A_m", kp_range);
+    c.pid.kd_A_s_m = t.Number("kd_A_s_m", kd_range);
+    c.pid.ki_A_m_s = t.Number("ki_A_m_s", ki_range);
+  }
+  c.pid.derivative_rolloff_hz = t.Quantity("derivative_rolloff_Hz", unit::kHertz,
+                                           Range::NonNegative(), c.pid.derivative_rolloff_hz);
   if (const auto s = t.OptionalSubtable("delay")) {
     control::PadeDelayOptions o;
     const bool rate = s->Has("sample_rate_Hz");
@@ -133,21 +142,47 @@ control::AxisControllerOptions ReadAxisController(const Table& t) {
   return c;
 }
 
-AmbDrivelineInput ReadAmbDriveline(const Table& t) {
+AmbDrivelineInput ReadAmbDriveline(const Table& t, AmbChains chains) {
   AmbDrivelineInput in;
   in.driveline = ReadDriveline(t);
   const std::vector<Table> ambs = t.TableArray("ambs");
+  bool own_chains = false;
   for (std::size_t k = 0; k < ambs.size(); ++k) {
     robust::AmbSite site = ReadAmbSite(ambs[k], in.driveline, k);
     for (const robust::AmbSite& other : in.ambs) {
       if (other.name == site.name) ambs[k].Fail("name", "AMB \"" + site.name + "\" given twice");
     }
     in.ambs.push_back(std::move(site));
+    if (ambs[k].Has("controller")) {
+      if (chains == AmbChains::kShared) {
+        ambs[k].Fail("controller",
+                     "this study kind applies one feedback chain to every AMB: give it in "
+                     "[driveline.controller] (a chain per AMB is read by design_optimization, "
+                     "rotordynamics and amb_frequency_response)");
+      }
+      own_chains = true;
+    }
   }
   if (const auto c = t.OptionalSubtable("controller")) {
     in.controller = ReadAxisController(*c);
     in.has_controller = true;
-  } else if (!in.ambs.empty()) {
+  }
+  if (own_chains) {
+    // Each AMB's chain: its own table over the shared chain (keys it gives replace the shared
+    // chain's, a filter block replaces the shared block), or the shared chain itself.
+    for (std::size_t k = 0; k < ambs.size(); ++k) {
+      const auto own = ambs[k].OptionalSubtable("controller");
+      if (!own && !in.has_controller) {
+        ambs[k].Fail("controller",
+                     "AMB \"" + in.ambs[k].name +
+                         "\" has no chain: give [driveline.ambs.controller] here or a "
+                         "shared [driveline.controller]");
+      }
+      in.amb_controllers.push_back(
+          own ? ReadAxisController(*own, in.has_controller ? &in.controller : nullptr)
+              : in.controller);
+    }
+  } else if (!in.ambs.empty() && !in.has_controller) {
     t.Fail("controller",
            "[driveline.controller] is required with [[driveline.ambs]] (kp_A_m, kd_A_s_m, "
            "ki_A_m_s, optional delay, low_pass, lead_lag, amplifier)");
@@ -155,11 +190,19 @@ AmbDrivelineInput ReadAmbDriveline(const Table& t) {
   robust::AddAmbsToSpec(in.ambs, &in.driveline.spec);  // sites validated above: cannot throw
   in.driveline.baseline.ambs = in.ambs;
   in.driveline.baseline.controller = in.controller;
+  in.driveline.baseline.amb_controllers = in.amb_controllers;
   return in;
 }
 
+std::vector<control::AxisControllerOptions> AmbControllers(const AmbDrivelineInput& input) {
+  // From the input's own fields, not from driveline.baseline: a kind may have moved the
+  // structure out (rotordynamics keeps the AMBs and chains and takes the driveline).
+  if (!input.amb_controllers.empty()) return input.amb_controllers;
+  return std::vector<control::AxisControllerOptions>(input.ambs.size(), input.controller);
+}
+
 std::vector<model::BearingSpec> AmbEquivalentBearings(const AmbDrivelineInput& input) {
-  return parametric::PdEquivalentBearings(input.ambs, input.controller);
+  return parametric::PdEquivalentBearings(input.ambs, AmbControllers(input));
 }
 
 }  // namespace design::study

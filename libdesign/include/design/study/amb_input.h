@@ -33,6 +33,15 @@
 //   lead_lag = { zero_Hz = 100, pole_Hz = 200 }
 //   amplifier = { bandwidth_Hz = 550 }
 //
+//   [driveline.ambs.controller]          # optional, inside an AMB's entry: that AMB's chain;
+//   kp_A_m = 12000                       # keys given replace the shared chain's (a filter
+//                                        # block replaces the shared block); with no shared
+//                                        # chain every AMB gives a complete one
+//
+// A chain per AMB is read only where the study kind asks for it (AmbChains::kPerAmb: the kinds
+// whose models take one, design_optimization, rotordynamics and amb_frequency_response); the
+// others apply one chain to every AMB and refuse an AMB's own with the line it is on.
+//
 // The AMB rotors and the sensor-plane nodes are added to `spec` (robust::AddAmbsToSpec); the
 // AMBs' forces are not: they come from the closed loop (control::AssembleClosedLoop), or, for
 // the analyses of a structural model, from AmbEquivalentBearings. The `amb_pd` bearing shortcut
@@ -55,22 +64,40 @@ struct AmbDrivelineInput {
   DrivelineInput driveline;
   /// The bearings, in file order (axis 2k, 2k+1 of the closed loop belong to ambs[k]).
   std::vector<robust::AmbSite> ambs;
-  /// The chain of every control axis (only meaningful when `ambs` is non-empty).
-  control::AxisControllerOptions controller;
+  /// The shared chain of every control axis (only meaningful when `ambs` is non-empty).
+  control::AxisControllerOptions controller{};
   /// False when the file has no `[driveline.controller]` (then `controller` is the default).
   bool has_controller{false};
+  /// One chain per AMB, in the order of `ambs`, when any AMB gives its own
+  /// (`[driveline.ambs.controller]`); empty when every AMB takes `controller`. Also in
+  /// `driveline.baseline.amb_controllers`.
+  std::vector<control::AxisControllerOptions> amb_controllers{};
+};
+
+/// Whether a study kind takes a feedback chain per AMB.
+enum class AmbChains {
+  kShared,  ///< one chain on every AMB: an AMB's own `controller` table is refused
+  kPerAmb,  ///< an AMB may give its own chain (AmbDrivelineInput::amb_controllers)
 };
 
 /// Reads `[driveline]` (the table passed in) with ReadDriveline, then `[[driveline.ambs]]` and
-/// `[driveline.controller]` (required when there are AMBs), and adds the AMBs to the spec.
-/// Throws StudyFileError naming file, line, key and the allowed range.
-AmbDrivelineInput ReadAmbDriveline(const Table& driveline);
+/// `[driveline.controller]` (required when there are AMBs, unless each gives its own chain and
+/// `chains` allows that), and adds the AMBs to the spec. Throws StudyFileError naming file,
+/// line, key and the allowed range.
+AmbDrivelineInput ReadAmbDriveline(const Table& driveline, AmbChains chains = AmbChains::kShared);
 
-/// Reads a controller table (the keys of `[driveline.controller]` above).
-control::AxisControllerOptions ReadAxisController(const Table& controller);
+/// Reads a controller table (the keys of `[driveline.controller]` above). With `base`, every
+/// key is optional and a missing one keeps `base`'s value (an AMB's own chain over the shared
+/// one).
+control::AxisControllerOptions ReadAxisController(
+    const Table& controller, const control::AxisControllerOptions* base = nullptr);
+
+/// The chain of every AMB of `input`, in order: its own, or the shared `controller`.
+std::vector<control::AxisControllerOptions> AmbControllers(const AmbDrivelineInput& input);
 
 /// The AMBs of `input` seen as linear bearings at their actuator planes, for the analyses of a
-/// structural model (modes, Campbell, unbalance): the collocated PD equivalent of the chain,
+/// structural model (modes, Campbell, unbalance): the collocated PD equivalent of each AMB's
+/// chain (AmbControllers),
 ///   k = k_i k_p − k_x,   c = k_i k_d   (isotropic, thesis Eq. 2.72–2.73 with u = −k_p y − k_d ẏ),
 /// which leaves out the integrator (it only acts far below the first mode), the filters, the
 /// amplifier, the delay and the sensor offset. Throws InputError naming the AMB if

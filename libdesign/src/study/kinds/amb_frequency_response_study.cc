@@ -18,6 +18,7 @@
 #include "design/control/closed_loop_modes.h"
 #include "design/control/frequency_response.h"
 #include "design/core/units.h"
+#include "design/parametric/driveline.h"
 #include "design/robust/amb_sites.h"
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
@@ -140,7 +141,7 @@ Loop BuildLoop(const StudyInputs& in, const model::RotorModel& model, bool modal
     if (!o.is_sensor) ports.performance_rows.row(r++) = project_row(o.at, o.dof);
   }
   out.loop = control::AssembleClosedLoop(
-      plant, control::UniformFeedback(placements, in.amb.controller), ports);
+      plant, parametric::DrivelineFeedback(in.amb.driveline.baseline, placements), ports);
   return out;
 }
 
@@ -516,7 +517,7 @@ class AmbFrequencyResponseKind final : public StudyKind {
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
     StudyInputs in;
     const Table driveline = root.Subtable("driveline");
-    in.amb = ReadAmbDriveline(driveline);
+    in.amb = ReadAmbDriveline(driveline, AmbChains::kPerAmb);
     if (in.amb.ambs.empty()) {
       driveline.Fail("ambs", "an AMB closed loop needs [[driveline.ambs]]");
     }

@@ -1134,7 +1134,7 @@ class DesignOptimizationKind final : public StudyKind {
     Inputs in;
     parametric::DesignProblem& p = in.problem;
     const Table dt = root.Subtable("driveline");
-    const AmbDrivelineInput d = ReadAmbDriveline(dt);
+    const AmbDrivelineInput d = ReadAmbDriveline(dt, AmbChains::kPerAmb);
     p.baseline.driveline = d.driveline.baseline;
     const parametric::EvaluatorRegistry registry = parametric::BuiltinEvaluators();
 

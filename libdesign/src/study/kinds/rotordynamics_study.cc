@@ -507,7 +507,7 @@ class RotordynamicsKind final : public StudyKind {
   }
   std::unique_ptr<PreparedStudy> Prepare(const Table& root) const override {
     const Table driveline = root.Subtable("driveline");
-    AmbDrivelineInput amb = ReadAmbDriveline(driveline);
+    AmbDrivelineInput amb = ReadAmbDriveline(driveline, AmbChains::kPerAmb);
     DrivelineInput d = std::move(amb.driveline);
     // A structural analysis sees real AMBs ([[driveline.ambs]]) as their collocated PD
     // equivalents; the full loop (sensor offset, filters, integrator) is the business of the

@@ -389,6 +389,89 @@ TEST(Config2SavcEvaluators, ReportTheLibraryAtTheSettingsSpeedAndTheDesignsWeigh
   EXPECT_NE(none.message.find("speed"), std::string::npos) << none.message;
 }
 
+TEST(Config2SavcEvaluators, TheHinfWeightsAreDesignVariablesOfTheSynthesis) {
+  // The design layer's default weights are the synthesis defaults (the shipped results), a
+  // variable moves the design's weight, the evaluators synthesise with it (the library called
+  // directly with those options), and γ follows the theorem: for every controller the norm of
+  // [q; ε_u u] does not fall as ε_u grows, so neither does its infimum (to the bisection's
+  // relative tolerance).
+  const hinf::HinfSynthesisOptions defaults = Config2SynthesisDefaults();
+  EXPECT_EQ(HinfWeights{}.control, defaults.control_weight);
+  EXPECT_EQ(HinfWeights{}.measurement_noise, defaults.measurement_noise_weight);
+  const Config2TemperatureModel& m = Model();
+  Design base;
+  base.driveline = m.driveline();
+  const std::vector<DesignVariable> vars = {
+      {"eps_u", VariableKind::kHinfControlWeight, "", {}, 1e-5, 1.0, optimize::Scaling::kLog},
+      {"eps_w", VariableKind::kHinfNoiseWeight, "", {}, 1e-5, 1.0, optimize::Scaling::kLog}};
+  CheckVariables(base, vars);
+  EvaluatorSettings s;
+  s.speed_rad_s = kDesignSpeed;
+  const EvaluatorRegistry r = BuiltinEvaluators();
+  double previous = 0;
+  for (double eps_u : {1e-4, 1e-2, 1e-1}) {
+    const Design d = ApplyDesign(base, vars, {eps_u, 1e-4});
+    EXPECT_EQ(d.hinf.control, eps_u);
+    EXPECT_EQ(d.hinf.measurement_noise, 1e-4);
+    Config2HinfOptions o;
+    o.synthesis.control_weight = eps_u;
+    const Config2HinfDesign direct = DesignConfig2Hinf(m, kDesignSpeed, o);
+    ASSERT_TRUE(direct.synthesis.ok()) << direct.synthesis.message;
+    const EvaluatorValue gamma = r.Get("hinf_gamma_per_degF").evaluate(d, s);
+    ASSERT_TRUE(gamma.ok) << gamma.message;
+    EXPECT_EQ(gamma.value, direct.synthesis.gamma);
+    EXPECT_EQ(r.Get("hinf_temperature_margin_degF").evaluate(d, s).value,
+              direct.margins.stability_bound_degF);
+    EXPECT_GE(gamma.value, previous * (1 - 2 * defaults.relative_tolerance)) << eps_u;
+    std::cout << "[ achieved ] eps_u " << eps_u << ": gamma " << gamma.value << " 1/degF, dT_stab "
+              << direct.margins.stability_bound_degF << " degF\n";
+    previous = gamma.value;
+  }
+  // A weight belongs to the whole design: a target, or a bound that is not positive, is refused.
+  std::vector<DesignVariable> bad = vars;
+  bad[0].target = "AMB1";
+  EXPECT_THROW(CheckVariables(base, bad), InputError);
+  bad = vars;
+  bad[1].lower = 0;
+  EXPECT_THROW(CheckVariables(base, bad), InputError);
+}
+
+TEST(Config2SavcEvaluators, TheMarginOverARunUpEnvelopeIsTheSmallestPerSpeed) {
+  // savc_min_temperature_margin_degF: the design speed's controller at every speed of the
+  // settings' envelope. At the design speed alone it is savc_temperature_margin_degF (which
+  // also runs the direct checks); over three speeds the smallest of the library's per-speed
+  // δT_max; without speeds it fails with the reason.
+  const Config2TemperatureModel& m = Model();
+  Design d;
+  d.driveline = m.driveline();
+  d.avc.effort = 6e-8;
+  EvaluatorSettings s;
+  s.speed_rad_s = kDesignSpeed;
+  const EvaluatorRegistry r = BuiltinEvaluators();
+  const EvaluatorInfo& e = r.Get("savc_min_temperature_margin_degF");
+  const EvaluatorValue none = e.evaluate(d, s);
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.message.find("savc_speeds_rad_s"), std::string::npos) << none.message;
+  s.savc_speeds_rad_s = {kDesignSpeed};
+  const EvaluatorValue at_design = e.evaluate(d, s);
+  ASSERT_TRUE(at_design.ok) << at_design.message;
+  EXPECT_EQ(at_design.value, r.Get("savc_temperature_margin_degF").evaluate(d, s).value);
+  s.savc_speeds_rad_s = {2000 * kRpm, kDesignSpeed, 5500 * kRpm};
+  Config2SavcOptions o;
+  o.effort_weights_m2_A2 = {6e-8};
+  o.direct_checks = false;
+  double smallest = 1e300;
+  for (double w : s.savc_speeds_rad_s) {
+    smallest = std::min(smallest, EvaluateConfig2Savc(m, w, Controller(), o).margins[0].max_degF);
+  }
+  const EvaluatorValue envelope = e.evaluate(d, s);
+  ASSERT_TRUE(envelope.ok) << envelope.message;
+  EXPECT_EQ(envelope.value, smallest);
+  EXPECT_LE(envelope.value, at_design.value);
+  std::cout << "[ achieved ] w_eff 6e-8: dT_max " << at_design.value << " degF at 4815 RPM, "
+            << envelope.value << " degF over 2000/4815/5500 RPM (" << envelope.message << ")\n";
+}
+
 TEST(Config2Savc, AmbPlacementMovesTheTransmissionZeroSpeeds) {
   // Fig. 5.5: AMB1/AMB3 moved from 0.2/0.8 Ls to 0.3/0.7 Ls, each layout with its own H∞
   // design. The undamped zero speeds of each are fixed points (checked by recomputing the

@@ -30,6 +30,8 @@ constexpr KindInfo kKinds[] = {
     {VariableKind::kAvcEffortWeight, "avc_effort_weight", "m2/A2"},
     {VariableKind::kAvcPerformanceWeight, "avc_performance_weight", ""},
     {VariableKind::kSegmentLength, "segment_length", "m"},
+    {VariableKind::kHinfControlWeight, "hinf_control_weight", ""},
+    {VariableKind::kHinfNoiseWeight, "hinf_noise_weight", ""},
 };
 
 std::string Str(double x) {
@@ -201,6 +203,8 @@ bool IsStructural(VariableKind kind) {
     case VariableKind::kDerivativeRolloff:
     case VariableKind::kAvcEffortWeight:
     case VariableKind::kAvcPerformanceWeight:
+    case VariableKind::kHinfControlWeight:
+    case VariableKind::kHinfNoiseWeight:
       return false;
     default:
       return true;
@@ -265,6 +269,11 @@ double BaselineValue(const Design& baseline, const DesignVariable& v) {
     if (!v.target.empty()) Throw(v, "target must be empty: the AVC weights are shared");
     return v.kind == VariableKind::kAvcEffortWeight ? baseline.avc.effort
                                                     : baseline.avc.performance;
+  }
+  if (v.kind == VariableKind::kHinfControlWeight || v.kind == VariableKind::kHinfNoiseWeight) {
+    if (!v.target.empty()) Throw(v, "target must be empty: the H-infinity weights are shared");
+    return v.kind == VariableKind::kHinfControlWeight ? baseline.hinf.control
+                                                      : baseline.hinf.measurement_noise;
   }
   return DrivelineValue(baseline.driveline, v);
 }
@@ -369,6 +378,8 @@ void CheckVariables(const Design& design, const std::vector<DesignVariable>& var
         if (v.lower < 0) Throw(v, "lower = " + Str(v.lower) + ": allowed [0, inf)");
         break;
       case VariableKind::kAvcPerformanceWeight:
+      case VariableKind::kHinfControlWeight:
+      case VariableKind::kHinfNoiseWeight:
         if (!(v.lower > 0)) Throw(v, "lower = " + Str(v.lower) + ": allowed (0, inf)");
         break;
       case VariableKind::kAmbPosition:
@@ -490,6 +501,12 @@ Design ApplyDesign(const Design& baseline, const std::vector<DesignVariable>& va
           break;
         case VariableKind::kAvcPerformanceWeight:
           out.avc.performance = x;
+          break;
+        case VariableKind::kHinfControlWeight:
+          out.hinf.control = x;
+          break;
+        case VariableKind::kHinfNoiseWeight:
+          out.hinf.measurement_noise = x;
           break;
         default:
           break;

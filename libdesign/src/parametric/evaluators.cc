@@ -932,7 +932,8 @@ std::vector<model::BearingSpec> PdEquivalentBearings(
 }
 
 // The Configuration II H∞ feedback of the design at the settings' speed (thesis Ch. 5.4,
-// design/parametric/config2_hinf.h, default options): what the three hinf_* evaluators report.
+// design/parametric/config2_hinf.h, default options but the design's regularising weights,
+// Design::hinf): what the three hinf_* evaluators report.
 enum class HinfCriterion { kGamma, kStabilityBound, kExactMargin };
 
 // The Configuration II model and H-infinity design of `d` at the settings' speed, kept per design
@@ -947,7 +948,11 @@ Config2Loop Config2LoopOf(const Design& d, const EvaluatorSettings& s, GridWorks
   if (memo != nullptr && memo->config2_hinf) return {memo->config2_model, memo->config2_hinf};
   Config2Loop l;
   l.model = std::make_shared<const Config2TemperatureModel>(d.driveline);
-  l.hinf = std::make_shared<const Config2HinfDesign>(DesignConfig2Hinf(*l.model, s.speed_rad_s));
+  Config2HinfOptions options;
+  options.synthesis.control_weight = d.hinf.control;
+  options.synthesis.measurement_noise_weight = d.hinf.measurement_noise;
+  l.hinf = std::make_shared<const Config2HinfDesign>(
+      DesignConfig2Hinf(*l.model, s.speed_rad_s, options));
   if (memo != nullptr) {
     memo->config2_model = l.model;
     memo->config2_hinf = l.hinf;
@@ -983,7 +988,14 @@ EvaluatorValue Config2HinfCriterion(const Design& d, const EvaluatorSettings& s,
 // The SAVC on that loop (thesis Ch. 5.5–5.6, design/parametric/config2_savc.h, default
 // options but w_eff = the design's Design::avc.effort and the band ΔT = the largest |δT| of the
 // settings' temperature axis): what the savc_* and transmission-zero evaluators report.
-enum class SavcCriterion { kConvergence, kMaxMargin, kWorstFb, kWorstFbavc, kZeroDistance };
+enum class SavcCriterion {
+  kConvergence,
+  kMaxMargin,
+  kWorstFb,
+  kWorstFbavc,
+  kZeroDistance,
+  kMinMarginOverSpeeds
+};
 
 EvaluatorValue Config2SavcCriterion(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
                                     SavcCriterion which) {
@@ -1008,6 +1020,36 @@ EvaluatorValue Config2SavcCriterion(const Design& d, const EvaluatorSettings& s,
         }
       }
       return Ok(best, where);
+    }
+    if (which == SavcCriterion::kMinMarginOverSpeeds) {
+      // The design speed's controller at every speed of the envelope: δT_max on the LFT loop
+      // (the direct checks, one FE rebuild per margin, are savc_temperature_margin_degF's).
+      if (s.savc_speeds_rad_s.empty()) {
+        return Failed("no speeds: settings savc_speeds_rad_s (the run-up envelope)");
+      }
+      Config2SavcOptions o;
+      o.effort_weights_m2_A2 = {d.avc.effort};
+      o.performance_bound_degF = 0.0;  // the band's indices are not asked for
+      o.performance_points = 2;
+      o.direct_checks = false;
+      double worst = std::numeric_limits<double>::infinity();
+      std::string where;
+      for (double w : s.savc_speeds_rad_s) {
+        if (!(w > 0)) return Failed("savc_speeds_rad_s: every speed must be > 0");
+        const Config2SavcPoint pt = EvaluateConfig2Savc(model, w, h.controller_si, o);
+        if (!pt.nominal_stable) {
+          return Failed("the H-infinity loop designed at " + Str(s.speed_rad_s) +
+                        " rad/s is unstable at " + Str(w) + " rad/s");
+        }
+        if (pt.margins[0].max_degF < worst) {
+          worst = pt.margins[0].max_degF;
+          where = "at " + Str(w) + " rad/s (" +
+                  (pt.margins[0].max_degF < pt.stability_bound_degF ? "dT_conv" : "dT_stab") +
+                  " governs; w_eff " + Str(d.avc.effort) + " m^2/A^2, controller of " +
+                  Str(s.speed_rad_s) + " rad/s)";
+        }
+      }
+      return Ok(worst, where);
     }
     Config2SavcOptions o;
     o.effort_weights_m2_A2 = {d.avc.effort};
@@ -1047,6 +1089,7 @@ EvaluatorValue Config2SavcCriterion(const Design& d, const EvaluatorSettings& s,
         return Ok(pt.worst_fbavc_rms_vibration_m[0],
                   "sup over |dT| <= " + Str(o.performance_bound_degF) + " degF" + w);
       case SavcCriterion::kZeroDistance:
+      case SavcCriterion::kMinMarginOverSpeeds:
         break;
     }
   } catch (const InputError& e) {
@@ -1181,7 +1224,11 @@ EvaluatorRegistry BuiltinEvaluators() {
        {"transmission_zero_speed_distance_rad_s", "rad/s", SavcCriterion::kZeroDistance,
         "distance of the nearest transmission-zero critical speed of the control path "
         "(u_SAVC -> y, damping ratio < 0.2) from the settings' speed (searched below 2 "
-        "Omega; Omega itself when there is none)"}},
+        "Omega; Omega itself when there is none)"},
+       {"savc_min_temperature_margin_degF", "degF", SavcCriterion::kMinMarginOverSpeeds,
+        "smallest dT_max = min(dT_stab, dT_conv) over the settings' savc_speeds_rad_s of the "
+        "H-infinity controller synthesised at the settings' speed (a run-up envelope, Fig. "
+        "5.6; on the LFT loop, without the direct checks)"}},
       Config2SavcCriterion);
   r.Add({"robust_stability_index", "",
          "S of Eq. 4.29: weighted stable fraction of the uncertainty box, Floquet multipliers of "

@@ -43,6 +43,10 @@ enum class VariableKind {
   /// drivelines of rotating segments in series (no foundation beam), and not together with
   /// AMB-position variables (whose bounds are absolute positions).
   kSegmentLength,
+  /// The regularising weights of the Configuration II H∞ synthesis (HinfWeights): ε_u on the
+  /// control current and ε_w on the measurement noise [-], > 0. Shared (no target).
+  kHinfControlWeight,
+  kHinfNoiseWeight,
 };
 
 /// Name of a kind as written in study files ("ply_angle", "amb_position", ...).
@@ -87,10 +91,21 @@ struct PlacementLimits {
 /// The AVC weights of a design (used by the adaptive-vibration-control evaluators).
 using AvcWeights = robust::AvcWeights;
 
-/// A resolved design point: the driveline it describes and its AVC weights.
+/// The regularising weights of the Configuration II H∞ problem (thesis Ch. 5.4; the defaults
+/// are Config2SynthesisDefaults's, design/parametric/config2_hinf.h): the design-layer hinf_*
+/// and savc_* evaluators synthesise each design's controller with these. ε_u prices control
+/// current against the temperature channel, ε_w is the sensor noise (in measurement units).
+struct HinfWeights {
+  double control{1e-4};            ///< ε_u [-], > 0
+  double measurement_noise{1e-4};  ///< ε_w [-], > 0
+};
+
+/// A resolved design point: the driveline it describes, its AVC weights and the weights of
+/// its H∞ synthesis (Configuration II).
 struct Design {
   Driveline driveline{};
   AvcWeights avc{};
+  HinfWeights hinf{};
 };
 
 /// The baseline's value of `variable` (for ply kinds: of the first listed ply; count: 1).

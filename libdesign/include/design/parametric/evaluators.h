@@ -89,6 +89,10 @@ struct EvaluatorSettings {
   std::vector<ParameterAxis> perturbations{};
   /// Shaft speed of the closed-loop evaluators [rad/s], ≥ 0.
   double speed_rad_s{0.0};
+  /// savc_min_temperature_margin_degF: the speeds [rad/s] (each > 0; at least one) over which
+  /// δT_max of the controller synthesised at speed_rad_s is taken at its smallest (a run-up
+  /// envelope, thesis Fig. 5.6: 0–6000 RPM).
+  std::vector<double> savc_speeds_rad_s{};
   /// Closed-loop lateral modes with a natural frequency below this are constrained [Hz], > 0.
   double damping_max_frequency_Hz{200.0};
   /// Limits of the AMB placement clearance.

@@ -124,12 +124,14 @@ parametric::DesignVariable ReadVariable(const Table& t) {
   const bool chain =
       v.kind == VariableKind::kProportionalGain || v.kind == VariableKind::kDerivativeGain ||
       v.kind == VariableKind::kIntegralGain || v.kind == VariableKind::kDerivativeRolloff;
-  const bool avc =
-      v.kind == VariableKind::kAvcEffortWeight || v.kind == VariableKind::kAvcPerformanceWeight;
+  // The AVC and H-infinity weights belong to the design as a whole: no target.
+  const bool shared =
+      v.kind == VariableKind::kAvcEffortWeight || v.kind == VariableKind::kAvcPerformanceWeight ||
+      v.kind == VariableKind::kHinfControlWeight || v.kind == VariableKind::kHinfNoiseWeight;
   // A chain parameter is shared by every AMB unless a target names one AMB.
   if (chain) {
     v.target = t.String("target", "");
-  } else if (!avc) {
+  } else if (!shared) {
     v.target = t.String("target");
   }
   if (ply) {
@@ -1081,7 +1083,8 @@ class DesignOptimizationKind final : public StudyKind {
            "      static_misalignment_deg, static_misalignment_offset_mm (misalignment_*),\n"
            "      damping_max_frequency_Hz, min_joint_clearance_m, min_amb_spacing_m,\n"
            "      sensitivity_speeds_rpm?, sensitivity_low_Hz, sensitivity_high_Hz,\n"
-           "      sensitivity_points (peak_sensitivity)\n"
+           "      sensitivity_points (peak_sensitivity), savc_speeds_rpm (axis:\n"
+           "      savc_min_temperature_margin_degF)\n"
            "[settings.imbalance]? speed_rpm (axis), midspan_eccentricity_m or grade_mm_s,\n"
            "      segment_phases_deg?, uniform_speeds (max_amb_current/force_ratio)\n"
            "[settings.avc]? num_harmonics, max_balance_harmonics, truncation_tolerance,\n"
@@ -1208,6 +1211,12 @@ class DesignOptimizationKind final : public StudyKind {
                       st.placement.min_joint_clearance_m);
       st.placement.min_amb_spacing_m = s->Quantity(
           "min_amb_spacing_m", unit::kMetre, Range::Closed(0, 100), st.placement.min_amb_spacing_m);
+      // savc_min_temperature_margin_degF: the run-up envelope (a list or from/to/points).
+      if (s->Has("savc_speeds_rpm")) {
+        st.savc_speeds_rad_s = ReadAxis(*s, "savc_speeds_rpm", unit::kRpm, Range::Closed(1, 60000),
+                                        "savc_speeds_rad_s")
+                                   .values;
+      }
       // peak_sensitivity
       if (s->Has("sensitivity_speeds_rpm")) {
         st.sensitivity_speeds_rad_s =

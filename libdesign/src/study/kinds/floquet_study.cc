@@ -7,6 +7,7 @@
 #include "design/core/units.h"
 #include "design/floquet/floquet.h"
 #include "design/study/kinds.h"
+#include "design/study/results/floquet.h"
 
 namespace design::study {
 namespace {
@@ -37,66 +38,34 @@ FourierMatrix ReadFourierMatrix(const Table& t, const std::string& name) {
   return f;
 }
 
-std::string VerdictName(floquet::Verdict v) {
-  switch (v) {
-    case floquet::Verdict::kStable:
-      return "stable";
-    case floquet::Verdict::kUnstable:
-      return "unstable";
-    default:
-      return "marginal";
-  }
-}
-
 class FloquetStudy final : public PreparedStudy {
  public:
   FloquetStudy(floquet::PeriodicSystem system, floquet::FloquetOptions options, bool frozen)
       : system_(std::move(system)), options_(options), frozen_(frozen) {}
 
   StudyStatus Run(RunContext& context) const override {
-    nlohmann::json& j = context.results();
-    j["states"] = system_.num_states();
-    j["period_s"] = system_.period_s;
+    FloquetStudyResults results;
+    results.states = system_.num_states();
+    results.period_s = system_.period_s;
     if (frozen_) {
       const floquet::PreparedSystem prepared(system_);
-      const auto r = floquet::AnalyzeFrozenPhase(prepared);
-      j["frozen_phase"] = {{"message", r.message},
-                           {"worst_phase_rad", r.worst_phase_rad},
-                           {"max_real_exponent_per_s", r.max_real_exponent_per_s},
-                           {"verdict", VerdictName(r.verdict)}};
-      return {StudyStatus::Code::kComplete, "frozen-phase verdict: " + VerdictName(r.verdict)};
+      results.frozen_phase = floquet::AnalyzeFrozenPhase(prepared);
+      context.results() = ToJson(results);
+      return {StudyStatus::Code::kComplete,
+              "frozen-phase verdict: " + FloquetVerdictName(results.frozen_phase->verdict)};
     }
-    const floquet::FloquetResult r = floquet::AnalyzeFloquet(system_, options_);
-    j["status"] = r.status == floquet::FloquetStatus::kConverged        ? "converged"
-                  : r.status == floquet::FloquetStatus::kVerdictDecided ? "verdict_decided"
-                  : r.status == floquet::FloquetStatus::kNotConverged   ? "not_converged"
-                                                                        : "failed";
-    j["message"] = r.message;
-    j["summary"] = r.BriefReport();
-    j["verdict"] = VerdictName(r.verdict);
-    j["max_real_exponent_per_s"] = r.max_real_exponent_per_s;
-    j["spectral_radius"] = r.spectral_radius;
-    j["steps_per_base_period"] = r.steps;
-    j["period_multiplicity"] = r.period_multiplicity;
-    j["estimated_multiplier_error"] = r.estimated_multiplier_error;
-    nlohmann::json list = nlohmann::json::array();
+    const floquet::FloquetResult& r =
+        results.floquet.emplace(floquet::AnalyzeFloquet(system_, options_));
+    context.results() = ToJson(results);
     CsvTable t;
     t.comment = "Floquet multipliers mu (eigenvalues of the monodromy) and exponents ln(mu)/T";
     t.columns = {"multiplier_re",     "multiplier_im",   "multiplier_abs", "exponent_re_per_s",
                  "exponent_im_rad_s", "frequency_rad_s", "nominal_mode",   "participation"};
     for (const auto& m : r.multipliers) {
-      list.push_back({{"multiplier", {m.multiplier.real(), m.multiplier.imag()}},
-                      {"abs", std::abs(m.multiplier)},
-                      {"exponent_per_s", {m.exponent_per_s.real(), m.exponent_per_s.imag()}},
-                      {"frequency_rad_s", m.frequency_rad_s},
-                      {"nominal_mode", m.nominal_mode},
-                      {"participation", m.participation},
-                      {"convergence_error", m.convergence_error}});
       t.rows.push_back({m.multiplier.real(), m.multiplier.imag(), std::abs(m.multiplier),
                         m.exponent_per_s.real(), m.exponent_per_s.imag(), m.frequency_rad_s,
                         static_cast<double>(m.nominal_mode), m.participation});
     }
-    j["multipliers"] = list;
     context.output().WriteTable("multipliers.csv", t);
     PlotSpec p;
     p.kind = "complex_plane";
@@ -109,7 +78,7 @@ class FloquetStudy final : public PreparedStudy {
     p.ylabel = "Im μ";
     context.output().AddPlot(p);
     return {StudyStatus::Code::kComplete,
-            "Floquet verdict: " + VerdictName(r.verdict) + " (" + r.BriefReport() + ")"};
+            "Floquet verdict: " + FloquetVerdictName(r.verdict) + " (" + r.BriefReport() + ")"};
   }
 
  private:

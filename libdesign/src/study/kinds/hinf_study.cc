@@ -10,6 +10,7 @@
 #include "design/hinf/synthesis.h"
 #include "design/hinf/zeros.h"
 #include "design/study/kinds.h"
+#include "design/study/results/hinf.h"
 
 namespace design::study {
 namespace {
@@ -37,63 +38,39 @@ class HinfStudy final : public PreparedStudy {
       : plant_(std::move(plant)), options_(options), w_min_(w_min), w_max_(w_max), num_w_(num_w) {}
 
   StudyStatus Run(RunContext& context) const override {
-    nlohmann::json& j = context.results();
-    j["states"] = plant_.system.num_states();
-    j["disturbances"] = plant_.num_disturbances();
-    j["controls"] = plant_.num_controls;
-    j["performance_outputs"] = plant_.num_performance();
-    j["measurements"] = plant_.num_measurements;
-    const hinf::HinfSynthesisResult r = hinf::SynthesizeHinf(plant_, options_);
-    j["status"] = hinf::StatusName(r.status);
-    j["message"] = r.message;
-    j["summary"] = r.BriefReport();
+    HinfStudyResults results;
+    results.states = plant_.system.num_states();
+    results.disturbances = plant_.num_disturbances();
+    results.controls = plant_.num_controls;
+    results.performance_outputs = plant_.num_performance();
+    results.measurements = plant_.num_measurements;
+    results.synthesis = hinf::SynthesizeHinf(plant_, options_);
+    results.relative_tolerance = options_.relative_tolerance;
+    const hinf::HinfSynthesisResult& r = results.synthesis;
     // Transmission zeros of the control path u -> y (G22): what feedback cannot move.
     const hinf::StateSpace g22{plant_.system.A, plant_.B2(), plant_.C2(), plant_.D22()};
-    const hinf::ZerosResult z = hinf::TransmissionZeros(g22);
-    nlohmann::json zeros = nlohmann::json::array();
-    for (const auto& s : z.zeros) zeros.push_back({s.real(), s.imag()});
-    j["control_path_zeros_per_s"] = zeros;
-    if (r.status != hinf::SynthesisStatus::kOk &&
-        r.status != hinf::SynthesisStatus::kNotConverged) {
+    results.control_path_zeros = hinf::TransmissionZeros(g22);
+    if (!HasController(r)) {
+      context.results() = ToJson(results);
       return {StudyStatus::Code::kComplete, "H-infinity synthesis failed: " + r.message};
     }
-    j["gamma"] = r.gamma;
-    j["gamma_lower"] = r.gamma_lower;
-    j["cheap_lower_bound"] = r.cheap_lower_bound;
-    j["initial_gamma_given"] = r.initial_gamma_given;
-    j["initial_gamma_used"] = r.initial_gamma_used;
-    j["sb10fd_calls"] = r.iterations;
-    j["relative_tolerance"] = options_.relative_tolerance;
-    j["rcond"] = {r.rcond[0], r.rcond[1], r.rcond[2], r.rcond[3]};
-    j["regularization"] = {{"control_weight_used", r.control_weight_used},
-                           {"measurement_noise_weight_used", r.measurement_noise_weight_used},
-                           {"gamma_at_tenth_weights", std::isfinite(r.gamma_at_tenth_weights)
-                                                          ? nlohmann::json(r.gamma_at_tenth_weights)
-                                                          : nlohmann::json(nullptr)}};
-    j["controller"] = {{"A", MatrixRows(r.controller.A)},
-                       {"B", MatrixRows(r.controller.B)},
-                       {"C", MatrixRows(r.controller.C)},
-                       {"D", MatrixRows(r.controller.D)}};
     context.output().WriteTable("controller_A.csv", MatrixTable(r.controller.A, "controller Ak"));
     context.output().WriteTable("controller_B.csv", MatrixTable(r.controller.B, "controller Bk"));
     context.output().WriteTable("controller_C.csv", MatrixTable(r.controller.C, "controller Ck"));
     context.output().WriteTable("controller_D.csv", MatrixTable(r.controller.D, "controller Dk"));
-    j["closed_loop_spectral_abscissa_per_s"] = r.closed_loop_spectral_abscissa;
 
     // The check: the loop as synthesised (with any regularising channels) by AB13DD and by the
     // Eigen Hamiltonian bisection; both must lie in [gamma_lower, gamma].
     const hinf::StateSpace loop = hinf::LowerLft(r.synthesized_plant, r.controller);
-    const hinf::HinfNormResult slicot = hinf::HinfNorm(loop);
-    const hinf::HinfNormResult bisection = hinf::HinfNormByHamiltonianBisection(loop);
-    const hinf::HinfNormResult given = hinf::HinfNorm(r.closed_loop);
-    j["closed_loop_norm"] = {
-        {"ab13dd", slicot.norm},
-        {"hamiltonian_bisection", bisection.norm},
-        {"relative_difference", std::abs(slicot.norm - bisection.norm) / slicot.norm},
-        {"peak_frequency_rad_s", slicot.peak_frequency_rad_s},
-        {"plant_as_given_ab13dd", given.norm},
-        {"within_gamma_bracket",
-         slicot.norm <= r.gamma * (1 + 1e-9) && slicot.norm >= r.gamma_lower * (1 - 1e-9)}};
+    HinfClosedLoopNormCheck& check = results.closed_loop_norm.emplace();
+    check.ab13dd = hinf::HinfNorm(loop);
+    check.hamiltonian_bisection = hinf::HinfNormByHamiltonianBisection(loop);
+    check.plant_as_given = hinf::HinfNorm(r.closed_loop);
+    const double slicot = check.ab13dd.norm;
+    check.relative_difference = std::abs(slicot - check.hamiltonian_bisection.norm) / slicot;
+    check.within_gamma_bracket =
+        slicot <= r.gamma * (1 + 1e-9) && slicot >= r.gamma_lower * (1 - 1e-9);
+    context.results() = ToJson(results);
 
     // Singular values of the closed loop over frequency, with gamma as a reference line.
     std::vector<double> w(static_cast<std::size_t>(num_w_));
@@ -130,7 +107,7 @@ class HinfStudy final : public PreparedStudy {
     p.hlines = nlohmann::json::array({{{"value", r.gamma}, {"label", "gamma"}}});
     context.output().AddPlot(p);
     const std::string verdict = "gamma = " + std::to_string(r.gamma) + " (" + r.BriefReport() +
-                                "); closed-loop norm " + std::to_string(slicot.norm);
+                                "); closed-loop norm " + std::to_string(check.ab13dd.norm);
     return {StudyStatus::Code::kComplete, verdict};
   }
 

@@ -18,3 +18,4 @@ design_test(study_progress_notes SOURCES progress_notes_test.cc DEPS design::stu
 # Typed results per study kind: ToJson(<Kind>StudyResults) against a value built by hand.
 design_test(study_floquet_results SOURCES floquet_results_test.cc DEPS design::study)
 design_test(study_hinf_results SOURCES hinf_results_test.cc DEPS design::study)
+design_test(study_laminate_results SOURCES laminate_results_test.cc DEPS design::study)

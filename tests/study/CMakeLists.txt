@@ -19,3 +19,4 @@ design_test(study_progress_notes SOURCES progress_notes_test.cc DEPS design::stu
 design_test(study_floquet_results SOURCES floquet_results_test.cc DEPS design::study)
 design_test(study_hinf_results SOURCES hinf_results_test.cc DEPS design::study)
 design_test(study_laminate_results SOURCES laminate_results_test.cc DEPS design::study)
+design_test(study_ncv_stability_results SOURCES ncv_stability_results_test.cc DEPS design::study)

@@ -6,13 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <utility>
 
 #include "design/core/units.h"
 #include "design/robust/two_segment_driveline.h"
 #include "design/study/kinds.h"
+#include "design/study/results/ncv_stability.h"
 #include "design/study/sweep.h"
 
 namespace design::study {
@@ -46,11 +46,7 @@ struct NcvInputs {
 };
 
 // Shortest "%g" text of a number (names files and labels).
-std::string G(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
+std::string G(double x) { return ShortestG(x); }
 
 // "(f1_fw + f_phi)/2" → "(f1 + f_phi)/2": the thesis labels the zones by the non-rotating
 // frequencies (Eq. 3.32–3.33).
@@ -65,9 +61,9 @@ std::string ThesisLabel(std::string label) {
 
 // Unstable intervals of one line of the map (speed ascending): [first, last] unstable speeds
 // and the edges half-way to the neighbouring stable points.
-nlohmann::json UnstableIntervals(const std::vector<double>& speeds,
-                                 const std::vector<double>& unstable) {
-  nlohmann::json zones = nlohmann::json::array();
+std::vector<NcvUnstableInterval> UnstableIntervals(const std::vector<double>& speeds,
+                                                   const std::vector<double>& unstable) {
+  std::vector<NcvUnstableInterval> zones;
   const std::size_t n = speeds.size();
   std::size_t i = 0;
   while (i < n) {
@@ -79,11 +75,7 @@ nlohmann::json UnstableIntervals(const std::vector<double>& speeds,
     while (j + 1 < n && unstable[j + 1] > 0.75) ++j;
     const double lo = i == 0 ? speeds[0] : 0.5 * (speeds[i - 1] + speeds[i]);
     const double hi = j + 1 == n ? speeds[n - 1] : 0.5 * (speeds[j] + speeds[j + 1]);
-    zones.push_back({{"first_unstable", speeds[i]},
-                     {"last_unstable", speeds[j]},
-                     {"lower_edge", lo},
-                     {"upper_edge", hi},
-                     {"points", j - i + 1}});
+    zones.push_back({speeds[i], speeds[j], lo, hi, j - i + 1});
     i = j + 1;
   }
   return zones;
@@ -94,22 +86,25 @@ class NcvStabilityStudy final : public PreparedStudy {
   explicit NcvStabilityStudy(NcvInputs in) : in_(std::move(in)) {}
 
   StudyStatus Run(RunContext& context) const override {
-    const robust::TwoSegmentModalModel reference = robust::BuildTwoSegmentModalModel(in_.driveline);
-    WriteModel(context, reference);
+    NcvStabilityStudyResults results;
+    results.model = robust::BuildTwoSegmentModalModel(in_.driveline);
+    results.static_windup_at_max_torque_rad =
+        results.model.max_torque / results.model.torsion_stiffness;
     std::string done;
     // The whirl sweep and the maps are independent: a shard does its slice of each in one go.
     StudyStatus pending;
     if (in_.whirl.enabled) {
-      const StudyStatus s = RunWhirl(context);
+      const StudyStatus s = RunWhirl(context, &results);
       if (!ContinueAfter(context, s, &pending)) return pending;
       done += "nominal whirl speeds";
     }
     for (const MapInputs& map : in_.maps) {
-      const StudyStatus s = RunMap(context, map);
+      const StudyStatus s = RunMap(context, map, &results);
       if (!ContinueAfter(context, s, &pending)) return pending;
       done += (done.empty() ? "" : ", ") + std::string("map ") + map.name;
     }
     if (pending.code != StudyStatus::Code::kComplete) return pending;
+    context.results() = ToJson(results);
     return {StudyStatus::Code::kComplete, done.empty() ? "model written" : done};
   }
 
@@ -120,24 +115,8 @@ class NcvStabilityStudy final : public PreparedStudy {
     return robust::BuildTwoSegmentModalModel(p);
   }
 
-  void WriteModel(RunContext& context, const robust::TwoSegmentModalModel& m) const {
-    nlohmann::json& j = context.results()["model"];
-    j["bending_frequency_1"] = m.bending_frequency_1;
-    j["bending_frequency_2"] = m.bending_frequency_2;
-    j["torsion_frequency"] = m.torsion_frequency;
-    j["torsion_stiffness"] = m.torsion_stiffness;
-    j["max_torque"] = m.max_torque;
-    j["static_windup_at_max_torque_rad"] = m.max_torque / m.torsion_stiffness;
-    j["num_modes"] = m.num_modes;
-    j["coordinates"] = m.coordinate_names;
-    j["note"] =
-        "Non-dimensional (Eq. 3.22-3.25): speeds and frequencies in units of the first "
-        "pinned-pinned bending frequency Omega_ND, exponents per unit non-dimensional time. "
-        "c_d = 2 C_d/(m_s L Omega_ND), so that the first-mode whirl speed is f1(1 + c_d/(2 zeta)) "
-        "(Eq. 3.27).";
-  }
-
-  StudyStatus RunWhirl(RunContext& context) const {
+  // The whirl sweep and each map, once complete, add their part to `results`.
+  StudyStatus RunWhirl(RunContext& context, NcvStabilityStudyResults* results) const {
     const double zeta = in_.driveline.bending_damping_ratio;
     SweepSpec spec{
         "whirl",
@@ -190,17 +169,17 @@ class NcvStabilityStudy final : public PreparedStudy {
     p.hlines.push_back({{"value", m0.bending_frequency_2}, {"label", "f2"}});
     context.output().AddPlot(p);
     // Headline numbers: onset without damper and at c_d = 0.003 (Fig. 3.3c: f_w = 1.75).
-    nlohmann::json& j = context.results()["whirl"];
     for (double cd : {0.0, 0.003}) {
       const robust::TwoSegmentModalModel m = ModelWithDamper(cd);
-      j["cd_" + G(cd)] = {{"whirl_speed_mode1", robust::NominalWhirlSpeed(m, 1, max_speed)},
-                          {"closed_form_mode1", robust::ClosedFormWhirlSpeed(m, 1)},
-                          {"thesis_eq3_27", m.bending_frequency_1 * (1.0 + cd / (2 * zeta))}};
+      results->whirl.push_back({cd, robust::NominalWhirlSpeed(m, 1, max_speed),
+                                robust::ClosedFormWhirlSpeed(m, 1),
+                                m.bending_frequency_1 * (1.0 + cd / (2 * zeta))});
     }
     return {StudyStatus::Code::kComplete, "whirl"};
   }
 
-  StudyStatus RunMap(RunContext& context, const MapInputs& map) const {
+  StudyStatus RunMap(RunContext& context, const MapInputs& map,
+                     NcvStabilityStudyResults* results) const {
     std::vector<robust::TwoSegmentModalModel> models;
     for (double cd : map.dampers) models.push_back(ModelWithDamper(cd));
     std::vector<robust::CombinationSpeed> centres;
@@ -251,29 +230,29 @@ class NcvStabilityStudy final : public PreparedStudy {
                                      static_cast<double>(static_cast<int>(f.status))};
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
-    WriteMap(context, map, speeds, centres, r.table);
+    results->maps[map.name] = WriteMap(context, map, speeds, centres, r.table);
     return {StudyStatus::Code::kComplete, map.name};
   }
 
-  void WriteMap(RunContext& context, const MapInputs& map, const std::vector<double>& speeds,
-                const std::vector<robust::CombinationSpeed>& centres, const CsvTable& all) const {
-    nlohmann::json& j = context.results()["maps"][map.name];
-    j["title"] = map.title;
-    j["speed_points"] = speeds.size();
-    nlohmann::json cj = nlohmann::json::array();
+  // Writes the map's tables and plots and returns what results.json reports of it.
+  NcvMapResults WriteMap(RunContext& context, const MapInputs& map,
+                         const std::vector<double>& speeds,
+                         const std::vector<robust::CombinationSpeed>& centres,
+                         const CsvTable& all) const {
+    NcvMapResults result;
+    result.title = map.title;
+    result.speed_points = speeds.size();
+    result.combination_speeds = centres;
     // One labelled line per distinct thesis label (the backward/forward splits are ~1e-4).
     nlohmann::json vlines = nlohmann::json::array();
     std::map<std::string, double> first_of_label;
     for (const auto& c : centres) {
-      cj.push_back(
-          {{"speed", c.speed}, {"harmonic", c.harmonic}, {"sum", c.sum}, {"label", c.label}});
       const std::string label = ThesisLabel(c.label);
       if (c.sum && c.speed >= map.speed.min_speed && c.speed <= map.speed.max_speed &&
           first_of_label.emplace(label, c.speed).second) {
         vlines.push_back({{"value", c.speed}, {"label", label}});
       }
     }
-    j["combination_speeds"] = cj;
     CsvTable whole = all;
     whole.comment = "Floquet stability map " + map.name + ": " + map.title;
     context.output().WriteTable(map.name + ".csv", whole);
@@ -288,7 +267,6 @@ class NcvStabilityStudy final : public PreparedStudy {
     auto row_of = [&](std::size_t d, std::size_t t, std::size_t m, std::size_t s) {
       return ((d * n_tau + t) * n_mis + m) * n_speed + s;
     };
-    nlohmann::json slices = nlohmann::json::array();
     // One slice per (damper, torque) with misalignment as y, or per damper with torque as y.
     const std::size_t outer = misalignment_is_y ? n_tau : n_mis;
     for (std::size_t d = 0; d < map.dampers.size(); ++d) {
@@ -301,7 +279,14 @@ class NcvStabilityStudy final : public PreparedStudy {
         CsvTable t;
         t.columns = all.columns;
         const std::size_t n_y = misalignment_is_y ? n_mis : n_tau;
-        nlohmann::json lines = nlohmann::json::array();
+        NcvMapSlice slice;
+        slice.csv = tag + ".csv";
+        slice.damper_cd = cd;
+        if (misalignment_is_y) {
+          slice.torque_fraction = tau;
+        } else {
+          slice.misalignment_deg = mis * kRadToDeg;
+        }
         for (std::size_t y = 0; y < n_y; ++y) {
           std::vector<double> unstable;
           for (std::size_t s = 0; s < n_speed; ++s) {
@@ -310,19 +295,19 @@ class NcvStabilityStudy final : public PreparedStudy {
             unstable.push_back(all.rows[row][col_unstable]);
           }
           const double yv = misalignment_is_y ? map.misalignments_rad[y] : map.torque_fractions[y];
-          lines.push_back({{misalignment_is_y ? "misalignment_deg" : "torque_fraction",
-                            misalignment_is_y ? yv * kRadToDeg : yv},
-                           {"unstable_intervals", UnstableIntervals(speeds, unstable)}});
+          NcvMapLine& line = slice.lines.emplace_back();
+          if (misalignment_is_y) {
+            line.misalignment_deg = yv * kRadToDeg;
+          } else {
+            line.torque_fraction = yv;
+          }
+          line.unstable_intervals = UnstableIntervals(speeds, unstable);
         }
         t.comment = "Slice of map " + map.name + " at c_d = " + G(cd) +
                     (misalignment_is_y ? ", tau/tau_max = " + G(tau)
                                        : ", misalignment = " + G(mis * kRadToDeg) + " deg");
         context.output().WriteTable(tag + ".csv", t);
-        slices.push_back({{"csv", tag + ".csv"},
-                          {"damper_cd", cd},
-                          {misalignment_is_y ? "torque_fraction" : "misalignment_deg",
-                           misalignment_is_y ? tau : mis * kRadToDeg},
-                          {"lines", lines}});
+        result.slices.push_back(std::move(slice));
         PlotSpec p;
         p.kind = "heatmap";
         p.file = tag + ".png";
@@ -358,7 +343,6 @@ class NcvStabilityStudy final : public PreparedStudy {
         context.output().AddPlot(e);
       }
     }
-    j["slices"] = slices;
     (void)col_exp;
 
     // Threshold lines (the thesis overlays the boundaries of several c_d): the lowest y at which
@@ -407,6 +391,7 @@ class NcvStabilityStudy final : public PreparedStudy {
       p.vlines = vlines;
       context.output().AddPlot(p);
     }
+    return result;
   }
 
   NcvInputs in_;

@@ -20,3 +20,4 @@ design_test(study_floquet_results SOURCES floquet_results_test.cc DEPS design::s
 design_test(study_hinf_results SOURCES hinf_results_test.cc DEPS design::study)
 design_test(study_laminate_results SOURCES laminate_results_test.cc DEPS design::study)
 design_test(study_ncv_stability_results SOURCES ncv_stability_results_test.cc DEPS design::study)
+design_test(study_config2_hinf_results SOURCES config2_hinf_results_test.cc DEPS design::study)

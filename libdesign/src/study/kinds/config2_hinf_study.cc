@@ -17,42 +17,12 @@
 #include "design/parametric/config2_savc.h"
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
+#include "design/study/results/config2_hinf.h"
+#include "design/study/results/hinf.h"
 #include "design/study/sweep.h"
 
 namespace design::study {
 namespace {
-
-nlohmann::json Num(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-nlohmann::json MarginsJson(const parametric::Config2Margins& g) {
-  return {{"speed_rpm", g.speed_rad_s / unit::kRpm.scale},
-          {"nominal_spectral_abscissa_per_s", g.nominal_spectral_abscissa},
-          {"gqp_norm_per_degF", Num(g.gqp_norm)},
-          {"gqp_norm_hamiltonian_bisection_per_degF", Num(g.gqp_norm_check)},
-          {"dT_stab_degF", Num(g.stability_bound_degF)},
-          {"dT_stab_structural_factorisation_degF", Num(g.structural_factorisation_bound_degF)},
-          {"exact_margin_lft_hot_degF", Num(g.lft.upper_margin)},
-          {"exact_margin_lft_cold_degF", Num(g.lft.lower_margin)},
-          {"exact_margin_direct_hot_degF", Num(g.direct_upper_margin_degF)},
-          {"exact_margin_direct_cold_degF", Num(g.direct_lower_margin_degF)},
-          {"checks",
-           {{"lft_hot_inside", Num(g.lft.upper_inside_abscissa)},
-            {"lft_hot_outside", Num(g.lft.upper_outside_abscissa)},
-            {"lft_cold_inside", Num(g.lft.lower_inside_abscissa)},
-            {"lft_cold_outside", Num(g.lft.lower_outside_abscissa)},
-            {"direct_hot_inside", Num(g.direct_upper_inside_abscissa)},
-            {"direct_hot_outside", Num(g.direct_upper_outside_abscissa)},
-            {"direct_cold_inside", Num(g.direct_lower_inside_abscissa)},
-            {"direct_cold_outside", Num(g.direct_lower_outside_abscissa)},
-            {"bound_inside_lft_hot", Num(g.bound_inside_lft_abscissa_hot)},
-            {"bound_inside_lft_cold", Num(g.bound_inside_lft_abscissa_cold)},
-            {"bound_inside_direct_hot", Num(g.bound_inside_abscissa_hot)},
-            {"bound_inside_direct_cold", Num(g.bound_inside_abscissa_cold)}}},
-          {"confirmed", g.confirmed},
-          {"message", g.message}};
-}
 
 // The `[savc]` table (speeds in rad/s, the rest as the library takes it).
 struct SavcInput {
@@ -70,23 +40,22 @@ std::string WeightLabel(double w) {
   return s.str();
 }
 
-// The SAVC part of the study; returns whether every margin was confirmed.
-bool RunSavc(RunContext& context, const parametric::Config2TemperatureModel& model,
-             const hinf::StateSpace& k, double design_speed, const SavcInput& in) {
-  nlohmann::json& j = context.results();
+// The SAVC part of the study: its tables and plots, and what results.json reports of it.
+Config2SavcStudyResults RunSavc(RunContext& context,
+                                const parametric::Config2TemperatureModel& model,
+                                const hinf::StateSpace& k, double design_speed,
+                                const SavcInput& in) {
+  Config2SavcStudyResults out;
+  out.options = in.options;
+  out.required_margin_degF = in.required_margin_degF;
   const auto& weights = in.options.effort_weights_m2_A2;
   const double top = *std::max_element(in.speeds.begin(), in.speeds.end());
-  const std::vector<parametric::TransmissionZeroSpeed> critical =
-      parametric::TransmissionZeroCriticalSpeeds(model, k, design_speed, top,
-                                                 in.max_zero_damping_ratio);
-  nlohmann::json cj = nlohmann::json::array();
+  out.critical_speeds = parametric::TransmissionZeroCriticalSpeeds(model, k, design_speed, top,
+                                                                   in.max_zero_damping_ratio);
+  const std::vector<parametric::TransmissionZeroSpeed>& critical = out.critical_speeds;
   std::vector<double> speeds = in.speeds;
   double nearest = std::numeric_limits<double>::infinity();
   for (const auto& c : critical) {
-    cj.push_back({{"speed_rpm", c.speed_rad_s / unit::kRpm.scale},
-                  {"zero_real_per_s", c.zero.real()},
-                  {"zero_imag_rad_s", c.zero.imag()},
-                  {"damping_ratio", c.damping_ratio}});
     nearest = std::min(nearest, std::abs(c.speed_rad_s - design_speed));
     if (in.add_critical_speeds && c.speed_rad_s > 0) speeds.push_back(c.speed_rad_s);
   }
@@ -114,134 +83,66 @@ bool RunSavc(RunContext& context, const parametric::Config2TemperatureModel& mod
     }
   }
   margins.columns.push_back("confirmed");
+  out.nearest_critical_speed_distance_rad_s = nearest;
+  out.speeds_rad_s = speeds;
   std::vector<double> worst_max(weights.size(), std::numeric_limits<double>::infinity());
-  nlohmann::json per_speed = nlohmann::json::array();
   bool confirmed = true;
   context.progress().Start("savc speeds", speeds.size(), 0);
   for (std::size_t s = 0; s < speeds.size(); ++s) {
     context.progress().Update(s);
-    const parametric::Config2SavcPoint pt =
-        parametric::EvaluateConfig2Savc(model, speeds[s], k, in.options);
+    const parametric::Config2SavcPoint& pt =
+        out.points.emplace_back(parametric::EvaluateConfig2Savc(model, speeds[s], k, in.options));
     const double rpm = speeds[s] / unit::kRpm.scale;
     if (!pt.nominal_stable) {
-      per_speed.push_back({{"speed_rpm", rpm}, {"nominal_stable", false}});
       confirmed = false;
       continue;
     }
     std::vector<double> mr = {rpm, pt.stability_bound_degF, pt.estimate_conditioning};
     std::vector<double> pr = {rpm, pt.fb_rms_vibration_m * 1e6, pt.fb_rms_current_A,
                               pt.worst_fb_rms_vibration_m * 1e6};
-    nlohmann::json mj = nlohmann::json::array();
     for (std::size_t w = 0; w < weights.size(); ++w) {
       const parametric::SavcConvergenceMargin& g = pt.margins[w];
       mr.insert(mr.end(), {g.hot_degF, g.cold_degF, g.max_degF});
       pr.insert(pr.end(), {pt.savc_rms_vibration_m[w] * 1e6, pt.savc_rms_current_A[w],
                            pt.worst_fbavc_rms_vibration_m[w] * 1e6});
       worst_max[w] = std::min(worst_max[w], g.max_degF);
-      mj.push_back({{"effort_weight_m2_A2", weights[w]},
-                    {"dT_conv_hot_degF", Num(g.hot_degF)},
-                    {"dT_conv_cold_degF", Num(g.cold_degF)},
-                    {"dT_max_degF", Num(g.max_degF)},
-                    {"direct_hot_degF", Num(g.direct_hot_degF)},
-                    {"direct_cold_degF", Num(g.direct_cold_degF)},
-                    {"checks",
-                     {{"lft_hot_inside_rho", Num(g.hot_inside_rho)},
-                      {"lft_hot_outside_rho", Num(g.hot_outside_rho)},
-                      {"lft_cold_inside_rho", Num(g.cold_inside_rho)},
-                      {"lft_cold_outside_rho", Num(g.cold_outside_rho)},
-                      {"direct_hot_inside_rho", Num(g.direct_hot_inside_rho)},
-                      {"direct_hot_outside_rho", Num(g.direct_hot_outside_rho)},
-                      {"direct_cold_inside_rho", Num(g.direct_cold_inside_rho)},
-                      {"direct_cold_outside_rho", Num(g.direct_cold_outside_rho)},
-                      {"direct_hot_outside_abscissa_per_s", Num(g.direct_hot_abscissa)},
-                      {"direct_cold_outside_abscissa_per_s", Num(g.direct_cold_abscissa)}}},
-                    {"rms_vibration_um", pt.savc_rms_vibration_m[w] * 1e6},
-                    {"rms_current_A", pt.savc_rms_current_A[w]},
-                    {"worst_fbavc_um", Num(pt.worst_fbavc_rms_vibration_m[w] * 1e6)},
-                    {"confirmed", g.confirmed}});
     }
     mr.push_back(pt.confirmed ? 1.0 : 0.0);
     margins.rows.push_back(mr);
     perf.rows.push_back(pr);
     confirmed = confirmed && pt.confirmed;
-    per_speed.push_back({{"speed_rpm", rpm},
-                         {"nominal_stable", true},
-                         {"dT_stab_degF", pt.stability_bound_degF},
-                         {"estimate_conditioning", pt.estimate_conditioning},
-                         {"fb_rms_vibration_um", pt.fb_rms_vibration_m * 1e6},
-                         {"fb_rms_current_A", pt.fb_rms_current_A},
-                         {"worst_fb_um", Num(pt.worst_fb_rms_vibration_m * 1e6)},
-                         {"weights", mj},
-                         {"confirmed", pt.confirmed}});
   }
   context.progress().Finish();
   context.output().WriteTable("savc_margins_vs_speed.csv", margins);
   context.output().WriteTable("savc_performance_vs_speed.csv", perf);
 
-  nlohmann::json summary = nlohmann::json::array();
-  nlohmann::json smallest = nullptr;
+  out.all_confirmed = confirmed;
+  std::optional<double>& smallest = out.smallest_listed_weight_m2_A2;
   for (std::size_t w = 0; w < weights.size(); ++w) {
     const bool meets = worst_max[w] >= in.required_margin_degF;
-    summary.push_back({{"effort_weight_m2_A2", weights[w]},
-                       {"min_dT_max_degF", Num(worst_max[w])},
-                       {"meets_required_margin", meets}});
-    if (meets && (smallest.is_null() || weights[w] < smallest.get<double>())) {
-      smallest = weights[w];
-    }
+    out.per_weight.push_back({weights[w], worst_max[w], meets});
+    if (meets && (!smallest || weights[w] < *smallest)) smallest = weights[w];
   }
   // w_eff*: the threshold between the largest listed weight that fails and the smallest that
   // passes, on the LFT's ρ at every grid speed over |δT| ≤ the required margin.
-  nlohmann::json threshold = nullptr;
-  if (!smallest.is_null()) {
-    const double pass = smallest.get<double>();
+  if (smallest) {
+    const double pass = *smallest;
     double fail = 0.0;
     for (std::size_t w = 0; w < weights.size(); ++w) {
       if (weights[w] < pass && worst_max[w] < in.required_margin_degF) {
         fail = std::max(fail, weights[w]);
       }
     }
-    parametric::EffortWeightThreshold t;
+    out.threshold_relative_tolerance = 1e-2;
     try {
-      t = parametric::SmallestConvergentEffortWeight(
+      out.threshold = parametric::SmallestConvergentEffortWeight(
           parametric::Config2SynchronousLoops(model, k, speeds, in.options.imbalance),
-          in.required_margin_degF, in.options.scan_step_degF, fail, pass, 1e-2);
+          in.required_margin_degF, in.options.scan_step_degF, fail, pass,
+          out.threshold_relative_tolerance);
     } catch (const InputError& e) {
-      threshold = {{"message", e.what()}};
-    }
-    if (t.found) {
-      threshold = {{"effort_weight_m2_A2", t.weight},
-                   {"bracket_m2_A2", {t.bracket_lower, pass}},
-                   {"relative_tolerance", 1e-2},
-                   {"method",
-                    "bisection in log w_eff; convergence on the LFT at every grid speed, "
-                    "|dT| <= required margin in steps of scan_step_degF, both sides"}};
+      out.threshold_error = e.what();
     }
   }
-  j["savc"] = {
-      {"speeds_rpm_evaluated", speeds.size()},
-      {"imbalance",
-       {{"segment", in.options.imbalance.at.segment},
-        {"x_m", in.options.imbalance.at.x_m},
-        {"magnitude_g_mm", in.options.imbalance.magnitude_kg_m / unit::kGramMillimetre.scale},
-        {"phase_deg", in.options.imbalance.phase_rad / unit::kDegree.scale}}},
-      {"temperature_band_degF", in.options.performance_bound_degF},
-      {"temperature_band_sides", "both: sup over -band <= dT <= +band (Eq. 5.25)"},
-      {"dT_conv_sides", "both: dT_conv = min(hot, cold); each side reported"},
-      {"required_margin_degF", in.required_margin_degF},
-      {"per_weight", summary},
-      {"smallest_listed_weight_meeting_required_margin_m2_A2", smallest},
-      {"smallest_weight_meeting_required_margin", threshold},
-      {"transmission_zero_critical_speeds", cj},
-      {"nearest_critical_speed_distance_from_design_speed_rpm", Num(nearest / unit::kRpm.scale)},
-      {"vs_speed", per_speed},
-      {"all_confirmed", confirmed},
-      {"thesis",
-       {{"fig_5_6",
-         "dT_max of about 100 degF over most speeds at w_eff = 0, dips at the two "
-         "transmission-zero speeds wc1, wc2 (withheld); w_eff* withheld"},
-        {"fig_5_4_weights_m2_A2", {1e-9, 5e-7}},
-        {"fig_5_7_5_8_weights_m2_A2", {6e-8, 2.6e-7}}}}};
-
   std::vector<std::string> max_cols, max_labels, conv_labels;
   for (double w : weights) {
     max_cols.push_back("dT_max_degF_w" + WeightLabel(w));
@@ -317,7 +218,7 @@ bool RunSavc(RunContext& context, const parametric::Config2TemperatureModel& mod
   r.logy = true;
   r.vlines = vl;
   context.output().AddPlot(r);
-  return confirmed;
+  return out;
 }
 
 class Config2HinfStudy final : public PreparedStudy {
@@ -333,51 +234,22 @@ class Config2HinfStudy final : public PreparedStudy {
         savc_(std::move(savc)) {}
 
   StudyStatus Run(RunContext& context) const override {
-    nlohmann::json& j = context.results();
+    Config2HinfStudyResults results;
     const parametric::Config2TemperatureModel model(driveline_, plant_);
-    nlohmann::json f = nlohmann::json::array();
-    for (Eigen::Index k = 0; k < model.modal_frequencies_rad_s().size(); ++k) {
-      f.push_back(model.modal_frequencies_rad_s()(k) / (2 * M_PI));
-    }
-    j["model"] = {{"lateral_modes", model.num_modes()},
-                  {"states", 2 * model.num_modes()},
-                  {"modal_frequencies_Hz", f},
-                  {"temperature_law_range_degF", {model.law_lower_degF(), model.law_upper_degF()}},
-                  {"factorisation", "SVD-balanced: B_p = U_r S_r^(1/2), C_q = S_r^(1/2) V_r^T"}};
-    const parametric::Config2HinfDesign d =
-        parametric::DesignConfig2Hinf(model, design_speed_, options_);
+    results.lateral_modes = model.num_modes();
+    results.modal_frequencies_rad_s = model.modal_frequencies_rad_s();
+    results.law_lower_degF = model.law_lower_degF();
+    results.law_upper_degF = model.law_upper_degF();
+    results.design_speed_rad_s = design_speed_;
+    results.measurement_unit_m = options_.measurement_unit_m;
+    results.design = parametric::DesignConfig2Hinf(model, design_speed_, options_);
+    const parametric::Config2HinfDesign& d = results.design;
     const hinf::HinfSynthesisResult& r = d.synthesis;
-    j["design_speed_rpm"] = design_speed_ / unit::kRpm.scale;
-    j["synthesis"] = {{"status", hinf::StatusName(r.status)},
-                      {"message", r.message},
-                      {"gamma_per_degF", Num(r.gamma)},
-                      {"gamma_lower_per_degF", r.gamma_lower},
-                      {"gamma_at_tenth_weights_per_degF", Num(r.gamma_at_tenth_weights)},
-                      {"control_weight_used", r.control_weight_used},
-                      {"measurement_noise_weight_used", r.measurement_noise_weight_used},
-                      {"measurement_unit_m", options_.measurement_unit_m},
-                      {"temperature_channels", d.plant.B_p.cols()},
-                      {"sb10fd_calls", r.iterations}};
-    j["thesis"] = {{"gamma", "withheld (Ch. 5.4)"},
-                   {"dT_stab_degF",
-                    "withheld (Ch. 5.4: 'well above the expected shaft temperature "
-                    "deviations'); Fig. 5.6 shows dT_max = min(dT_stab, dT_conv) of about "
-                    "100 degF over most speeds with w_eff = 0, which bounds dT_conv, not "
-                    "dT_stab"},
-                   {"damping_law",
-                    "Eq. 5.4 scales C and K_rd by (1 + dc dT); this model by "
-                    "(1 + dc dT)(1 + dk dT), since C = xi(T) K(T): A_T carries dc + dk there"}};
-    if (r.status != hinf::SynthesisStatus::kOk &&
-        r.status != hinf::SynthesisStatus::kNotConverged) {
+    if (!HasController(r)) {
+      context.results() = ToJson(results);
       return {StudyStatus::Code::kComplete, "H-infinity synthesis failed: " + r.message};
     }
-    j["design"] = MarginsJson(d.margins);
     const hinf::StateSpace& k = d.controller_si;
-    j["controller_si"] = {{"units", "u [A] from y [m] (AMB sensor displacements)"},
-                          {"A", MatrixRows(k.A)},
-                          {"B", MatrixRows(k.B)},
-                          {"C", MatrixRows(k.C)},
-                          {"D", MatrixRows(k.D)}};
     context.output().WriteTable("controller_A.csv", MatrixTable(k.A, "controller Ak [1/s]"));
     context.output().WriteTable("controller_B.csv", MatrixTable(k.B, "controller Bk [1/(s m)]"));
     context.output().WriteTable("controller_C.csv", MatrixTable(k.C, "controller Ck [A]"));
@@ -388,14 +260,13 @@ class Config2HinfStudy final : public PreparedStudy {
     t.columns = {"speed_rpm",          "dT_stab_degF",           "dT_stab_structural_degF",
                  "exact_lft_hot_degF", "exact_lft_cold_degF",    "exact_direct_hot_degF",
                  "gqp_norm_per_degF",  "nominal_abscissa_per_s", "confirmed"};
-    nlohmann::json per_speed = nlohmann::json::array();
-    bool all_confirmed = d.margins.confirmed;
+    bool& all_confirmed = results.all_confirmed;
+    all_confirmed = d.margins.confirmed;
     context.progress().Start("speeds", speeds_.size(), 0);
     for (double w : speeds_) {
       context.progress().Update(t.rows.size());
-      const parametric::Config2Margins g =
-          parametric::EvaluateConfig2Margins(model, w, k, options_);
-      per_speed.push_back(MarginsJson(g));
+      const parametric::Config2Margins& g =
+          results.vs_speed.emplace_back(parametric::EvaluateConfig2Margins(model, w, k, options_));
       all_confirmed = all_confirmed && g.confirmed;
       t.rows.push_back({w / unit::kRpm.scale, g.stability_bound_degF,
                         g.structural_factorisation_bound_degF, g.lft.upper_margin,
@@ -403,8 +274,6 @@ class Config2HinfStudy final : public PreparedStudy {
                         g.nominal_spectral_abscissa, g.confirmed ? 1.0 : 0.0});
     }
     context.progress().Finish();
-    j["vs_speed"] = per_speed;
-    j["all_confirmed"] = all_confirmed;
     context.output().WriteTable("margins_vs_speed.csv", t);
     PlotSpec p;
     p.kind = "line";
@@ -422,8 +291,8 @@ class Config2HinfStudy final : public PreparedStudy {
         {{{"value", design_speed_ / unit::kRpm.scale}, {"label", "design speed"}}});
     context.output().AddPlot(p);
 
-    bool savc_confirmed = true;
-    if (savc_.enabled) savc_confirmed = RunSavc(context, model, k, design_speed_, savc_);
+    if (savc_.enabled) results.savc = RunSavc(context, model, k, design_speed_, savc_);
+    context.results() = ToJson(results);
 
     std::ostringstream v;
     v << "gamma = " << r.gamma << " 1/degF, dT_stab = " << d.margins.stability_bound_degF
@@ -431,8 +300,9 @@ class Config2HinfStudy final : public PreparedStudy {
       << d.margins.lft.lower_margin << " degF at " << design_speed_ / unit::kRpm.scale << " RPM"
       << (all_confirmed ? "" : "; some margins NOT confirmed (see vs_speed)");
     if (savc_.enabled) {
-      v << "; SAVC at " << j["savc"]["speeds_rpm_evaluated"] << " speeds"
-        << (savc_confirmed ? "" : ", some SAVC margins NOT confirmed (see savc.vs_speed)");
+      v << "; SAVC at " << results.savc->speeds_rad_s.size() << " speeds"
+        << (results.savc->all_confirmed ? ""
+                                        : ", some SAVC margins NOT confirmed (see savc.vs_speed)");
     }
     return {StudyStatus::Code::kComplete, v.str()};
   }

@@ -16,6 +16,7 @@
 #include "design/robust/avc_simulation_case.h"
 #include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
+#include "design/study/results/avc_simulation.h"
 #include "ncv_amb_input.h"
 
 namespace design::study {
@@ -367,20 +368,20 @@ class AvcSimulationStudy final : public PreparedStudy {
         "(harmonics 1..n_h), |U_i+1| [A]";
     context.output().WriteTable("updates.csv", up);
 
-    nlohmann::json& j = context.results();
-    j["states"] = sim.num_states();
-    j["steps_per_sample"] = sim.steps_per_sample();
-    j["step_s"] = sim.step_s();
-    j["explicit_rate_bound_per_s"] = sim.explicit_rate_bound_per_s();
-    j["estimator_window_s"] = sim.estimator_window_s();
-    j["estimator_revolutions"] = sim.estimator_revolutions();
-    j["updates"] = s.updates.size();
-    j["saturated_samples"] = saturated;
-    j["contact_samples"] = contact;
-    j["peak_radius_m"] = peak_radius;
-    j["peak_control_current_A"] = peak_current;
+    AvcSimulationStudyResults results;
+    results.states = sim.num_states();
+    results.steps_per_sample = sim.steps_per_sample();
+    results.step_s = sim.step_s();
+    results.explicit_rate_bound_per_s = sim.explicit_rate_bound_per_s();
+    results.estimator_window_s = sim.estimator_window_s();
+    results.estimator_revolutions = sim.estimator_revolutions();
+    results.updates = s.updates.size();
+    results.saturated_samples = saturated;
+    results.contact_samples = contact;
+    results.peak_radius_m = peak_radius;
+    results.peak_control_current_A = peak_current;
     if (prepared.actual.status.ok) {
-      j["pid_alone_rms_vibration_m"] = robust::Levels(prepared.actual.Y_d, na, nh).overall_rms;
+      results.pid_alone_rms_vibration_m = robust::Levels(prepared.actual.Y_d, na, nh).overall_rms;
     }
     if (prepared.predicted && !s.updates.empty()) {
       const robust::AvcSteadyState& p = *prepared.predicted;
@@ -388,20 +389,20 @@ class AvcSimulationStudy final : public PreparedStudy {
       const Eigen::Index tail = last.measured.size() - na;
       const double err =
           (last.measured - p.Y_c).tail(tail).norm() / prepared.actual.Y_d.tail(tail).norm();
-      j["prediction"] = {
-          {"spectral_radius_with_hold", p.spectral_radius},
-          {"spectral_radius_continuous", prepared.predicted_continuous->spectral_radius},
-          {"converged_rms_vibration_m", robust::Levels(p.Y_c, na, nh).overall_rms},
-          {"converged_rms_current_A", robust::Levels(p.I_c, na, nh).overall_rms},
-          {"last_window_rms_vibration_m", robust::Levels(last.measured, na, nh).overall_rms},
-          {"last_window_vs_prediction_relative_to_pid", err},
-          {"last_input_vs_prediction_relative", (last.input - p.U_c).norm() / p.U_c.norm()},
-          // The continuous input's converged levels (what the avc kind and the avc_*
-          // evaluators compute), next to the hold's above.
-          {"converged_rms_vibration_continuous_m",
-           robust::Levels(prepared.predicted_continuous->Y_c, na, nh).overall_rms},
-          {"converged_rms_current_continuous_A",
-           robust::Levels(prepared.predicted_continuous->I_c, na, nh).overall_rms}};
+      AvcSimulationPrediction& q = results.prediction.emplace();
+      q.spectral_radius_with_hold = p.spectral_radius;
+      q.spectral_radius_continuous = prepared.predicted_continuous->spectral_radius;
+      q.converged_rms_vibration_m = robust::Levels(p.Y_c, na, nh).overall_rms;
+      q.converged_rms_current_A = robust::Levels(p.I_c, na, nh).overall_rms;
+      q.last_window_rms_vibration_m = robust::Levels(last.measured, na, nh).overall_rms;
+      q.last_window_vs_prediction_relative_to_pid = err;
+      q.last_input_vs_prediction_relative = (last.input - p.U_c).norm() / p.U_c.norm();
+      // The continuous input's converged levels (what the avc kind and the avc_* evaluators
+      // compute), next to the hold's above.
+      q.converged_rms_vibration_continuous_m =
+          robust::Levels(prepared.predicted_continuous->Y_c, na, nh).overall_rms;
+      q.converged_rms_current_continuous_A =
+          robust::Levels(prepared.predicted_continuous->I_c, na, nh).overall_rms;
       if (!p.converges) {
         context.Warn("diverges", "rho(Lambda) = " + Num(p.spectral_radius) +
                                      " >= 1: the MHAVC is predicted to diverge here");
@@ -409,7 +410,7 @@ class AvcSimulationStudy final : public PreparedStudy {
     }
     if (o.sampled_feedback) {
       const double rho = robust::SampledFeedbackSpectralRadius(sim.loop(), 1 / o.sample_rate_Hz);
-      j["sampled_feedback_spectral_radius"] = rho;
+      results.sampled_feedback_spectral_radius = rho;
       if (rho >= 1) {
         context.Warn("sampled_feedback_unstable",
                      "the feedback sampled and held at " + Num(o.sample_rate_Hz) +
@@ -425,6 +426,7 @@ class AvcSimulationStudy final : public PreparedStudy {
       context.Warn("current_saturation",
                    std::to_string(saturated) + " samples with an axis at its current limit");
     }
+    context.results() = ToJson(results);
   }
 
   Inputs in_;

@@ -27,6 +27,7 @@ design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
           results/ncv_stability.cc
           results/config2_hinf.cc
           results/avc_simulation.cc
+          results/amb_ncv_robust.cc
           kinds/pid_optimization_study.cc kinds/ncv_amb_input.cc
           kinds/design_optimization_study.cc kinds/avc_study.cc kinds/hinf_study.cc
           kinds/avc_simulation_study.cc

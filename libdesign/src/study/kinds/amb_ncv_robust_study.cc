@@ -15,7 +15,7 @@
 #include "design/robust/robust_stability.h"
 #include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
-#include "design/study/result_json.h"
+#include "design/study/results/amb_ncv_robust.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
 
@@ -64,19 +64,17 @@ class AmbNcvRobustStudy final : public PreparedStudy {
   explicit AmbNcvRobustStudy(Inputs in) : in_(std::move(in)), driveline_(in_.driveline) {}
 
   StudyStatus Run(RunContext& context) const override {
-    nlohmann::json& j = context.results();
+    AmbNcvRobustStudyResults results;
     const control::AmbFeedback fb = control::UniformFeedback(driveline_.ambs(), in_.controller);
-    j["model"] = {
-        {"fe_dofs", driveline_.fe_model().num_dofs()},
-        {"modes", driveline_.num_modes()},
-        {"highest_retained_frequency_Hz",
-         driveline_.basis_frequencies_rad_s().maxCoeff() / (2 * kPi)},
-        {"first_truncated_frequency_Hz", driveline_.first_truncated_frequency_rad_s() / (2 * kPi)},
-        {"closed_loop_states", 2 * driveline_.num_modes() + 6}};
-    WriteModalSummary(context, fb);
+    results.fe_dofs = driveline_.fe_model().num_dofs();
+    results.modes = driveline_.num_modes();
+    results.highest_retained_frequency_rad_s = driveline_.basis_frequencies_rad_s().maxCoeff();
+    results.first_truncated_frequency_rad_s = driveline_.first_truncated_frequency_rad_s();
+    results.closed_loop_states = 2 * driveline_.num_modes() + 6;
+    results.table_4_6 = WriteModalSummary(context, fb);
     const control::LevitationLimit lev =
         control::FindLevitationLimit(driveline_.NominalPlant(0.0).stiffness, driveline_.ambs());
-    j["levitation_limit_kp_A_m"] = lev.kp_A_m;
+    results.levitation_limit_kp_A_m = lev.kp_A_m;
     if (in_.controller.pid.kp_A_m < lev.kp_A_m) {
       // Below the limit the static stiffness is indefinite: every point is unstable, and S = 0
       // says so without saying why.
@@ -128,19 +126,13 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       exponents[index] = v[4];
       stable[index] = v[5] == 0.0;
     }
-    const robust::RobustStabilityResult summary =
-        robust::SummarizeRobustStability(box, std::move(exponents), stable);
-    const robust::DrivelineOperatingPoint wp = box.Point(summary.worst_point);
+    results.design_stability = robust::SummarizeRobustStability(box, std::move(exponents), stable);
+    const robust::RobustStabilityResult& summary = results.design_stability;
+    results.design_worst_point = box.Point(summary.worst_point);
+    results.design_pid = in_.controller.pid;
+    results.design_points = r.table.rows.size();
     const double worst = summary.worst_exponent_per_s;
     const double index_s = summary.index;
-    j["design_point"] = {{"kp_A_m", in_.controller.pid.kp_A_m},
-                         {"kd_A_s_m", in_.controller.pid.kd_A_s_m},
-                         {"ki_A_m_s", in_.controller.pid.ki_A_m_s},
-                         {"points", r.table.rows.size()},
-                         {"unstable_points", summary.unstable_count},
-                         {"robust_stability_index_S", index_s},
-                         {"worst_exponent_per_s", worst},
-                         {"worst_point", ToJson(wp)}};
     CsvTable t = r.table;
     t.comment =
         "Floquet stability of the design point over the operating box (Eq. 4.28); "
@@ -181,14 +173,15 @@ class AmbNcvRobustStudy final : public PreparedStudy {
     // in one go.
     StudyStatus pending;
     if (!in_.variant_modes.empty() || !in_.variant_sensor_offsets_m.empty()) {
-      const StudyStatus s = RunVariants(context, kin);
+      const StudyStatus s = RunVariants(context, kin, &results);
       if (!ContinueAfter(context, s, &pending)) return pending;
     }
     if (in_.map) {
-      const StudyStatus s = RunMap(context, kin, lev.kp_A_m, summary.worst_point);
+      const StudyStatus s = RunMap(context, kin, lev.kp_A_m, summary.worst_point, &results);
       if (!ContinueAfter(context, s, &pending)) return pending;
     }
     if (pending.code != StudyStatus::Code::kComplete) return pending;
+    context.results() = ToJson(results);
     return {StudyStatus::Code::kComplete,
             "S = " + std::to_string(index_s) + ", worst exponent " + std::to_string(worst) +
                 " 1/s over " + std::to_string(r.table.rows.size()) + " operating points"};
@@ -208,29 +201,30 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                        nm * Find(box.temperature_deviations_K, temperature)));
   }
 
-  void WriteModalSummary(RunContext& context, const control::AmbFeedback& fb) const {
+  // Writes table_4_6.csv and returns the modes it lists.
+  std::vector<robust::NominalMode> WriteModalSummary(RunContext& context,
+                                                     const control::AmbFeedback& fb) const {
     CsvTable t;
     t.comment =
         "Nominal closed-loop natural frequencies (thesis Table 4.6): Omega = 0, no torque, "
         "aligned; kind 0 = bending pair, 1 = torsion, 2 = axial (by the basis modes' energy "
         "fractions)";
     t.columns = {"kind", "frequency_Hz", "damping_ratio"};
-    nlohmann::json list = nlohmann::json::array();
-    for (const robust::NominalMode& m : robust::NominalModalSummary(driveline_, fb)) {
+    std::vector<robust::NominalMode> modes = robust::NominalModalSummary(driveline_, fb);
+    for (const robust::NominalMode& m : modes) {
       t.rows.push_back({m.kind == "torsion" ? 1.0
                         : m.kind == "axial" ? 2.0
                                             : 0.0,
                         m.frequency_hz, m.damping_ratio});
-      list.push_back(
-          {{"kind", m.kind}, {"frequency_Hz", m.frequency_hz}, {"damping_ratio", m.damping_ratio}});
     }
-    context.results()["table_4_6"] = list;
     context.output().WriteTable("table_4_6.csv", t);
+    return modes;
   }
 
   // The design point's verdict, S and worst exponent over the same box for model variants:
   // how the verdict depends on the retained modes and on the sensor (non-collocation) offset.
-  StudyStatus RunVariants(RunContext& context, const robust::OperatingBoxKinematics& kin) const {
+  StudyStatus RunVariants(RunContext& context, const robust::OperatingBoxKinematics& kin,
+                          AmbNcvRobustStudyResults* results) const {
     std::vector<Variant> variants;
     const double base_offset = in_.driveline.ambs.front().amb.sensor_offset_m;
     for (int m : in_.variant_modes) {
@@ -285,7 +279,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                  "worst_speed_rad_s",
                  "worst_load_torque_N_m",
                  "worst_misalignment_rad"};
-    nlohmann::json list = nlohmann::json::array();
+    std::vector<AmbNcvVariantResult>& list = results->variants.emplace();
     for (std::size_t v = 0; v < variants.size(); ++v) {
       std::vector<double> exponents(box.size(), std::nan(""));
       std::vector<bool> stable(box.size(), false);
@@ -295,8 +289,9 @@ class AmbNcvRobustStudy final : public PreparedStudy {
         exponents[i] = row[2];
         stable[i] = row[3] == 0.0;
       }
-      const robust::RobustStabilityResult summary =
-          robust::SummarizeRobustStability(box, std::move(exponents), stable);
+      AmbNcvVariantResult& out = list.emplace_back();
+      out.stability = robust::SummarizeRobustStability(box, std::move(exponents), stable);
+      const robust::RobustStabilityResult& summary = out.stability;
       const double s_index = summary.index, worst = summary.worst_exponent_per_s;
       const std::size_t unstable = summary.unstable_count;
       const robust::NcvAmbDriveline& d = *models[v];
@@ -308,25 +303,22 @@ class AmbNcvRobustStudy final : public PreparedStudy {
                         variants[v].sensor_offset_m, f_hi, lev, s_index,
                         static_cast<double>(unstable), worst, wp.speed_rad_s, wp.load_torque_N_m,
                         std::hypot(wp.misalignment_v_rad, wp.misalignment_w_rad)});
-      list.push_back({{"variant", variants[v].label},
-                      {"modes", variants[v].modes},
-                      {"sensor_offset_mm", variants[v].sensor_offset_m * 1e3},
-                      {"highest_retained_frequency_Hz", f_hi},
-                      {"levitation_limit_kp_A_m", lev},
-                      {"robust_stability_index_S", s_index},
-                      {"unstable_points", unstable},
-                      {"worst_exponent_per_s", worst},
-                      {"worst_point", ToJson(wp)}});
+      out.label = variants[v].label;
+      out.modes = variants[v].modes;
+      out.sensor_offset_m = variants[v].sensor_offset_m;
+      out.highest_retained_frequency_Hz = f_hi;
+      out.levitation_limit_kp_A_m = lev;
+      out.worst_point = wp;
     }
     context.output().WriteTable("variants.csv", t);
-    context.results()["variants"] = list;
     return {StudyStatus::Code::kComplete, ""};
   }
 
   // `hint`: the design point's worst box point, tried first by every design (the same for all,
   // so the map and its cost column do not depend on the thread count).
   StudyStatus RunMap(RunContext& context, const robust::OperatingBoxKinematics& kin,
-                     double levitation_kp, std::size_t hint) const {
+                     double levitation_kp, std::size_t hint,
+                     AmbNcvRobustStudyResults* results) const {
     SweepSpec spec{
         "gain_map",
         Grid({{"kp_A_m", in_.map_kp}, {"kd_A_s_m", in_.map_kd}}),
@@ -365,7 +357,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       return pending;
     }
     if (in_.map_trace_boundary) {
-      const StudyStatus s = TraceBoundary(context, kin, levitation_kp);
+      const StudyStatus s = TraceBoundary(context, kin, levitation_kp, results);
       if (!ContinueAfter(context, s, &pending)) return pending;
     }
     if (!r.complete) return pending;
@@ -386,12 +378,8 @@ class AmbNcvRobustStudy final : public PreparedStudy {
       kd_lo = std::min(kd_lo, v[1]);
       kd_hi = std::max(kd_hi, v[1]);
     }
-    nlohmann::json region = {{"designs", r.table.rows.size()}, {"robust_designs", robust_count}};
-    if (robust_count > 0) {
-      region["kp_A_m"] = {kp_lo, kp_hi};
-      region["kd_A_s_m"] = {kd_lo, kd_hi};
-    }
-    context.results()["gain_map"] = region;
+    results->gain_map =
+        AmbNcvGainMapRegion{r.table.rows.size(), robust_count, {kp_lo, kp_hi}, {kd_lo, kd_hi}};
     for (const char* col : {"robust_stability_index_S", "worst_exponent_per_s"}) {
       PlotSpec p;
       p.kind = "heatmap";
@@ -428,7 +416,7 @@ class AmbNcvRobustStudy final : public PreparedStudy {
   // The robust region's k_d boundary per k_p row of the map (probes at the map's k_d values,
   // log-spaced between its ends, then bisection), one journaled sweep point per row.
   StudyStatus TraceBoundary(RunContext& context, const robust::OperatingBoxKinematics& kin,
-                            double levitation_kp) const {
+                            double levitation_kp, AmbNcvRobustStudyResults* results) const {
     constexpr int kMaxIntervals = 2;
     SweepSpec spec{"robust_region",
                    Grid({{"kp_A_m", in_.map_kp}}),
@@ -466,15 +454,14 @@ class AmbNcvRobustStudy final : public PreparedStudy {
         "Robust region boundary along kd per kp (S = 1 intervals; ends bracketed to the "
         "relative tolerance; at most two intervals listed, `intervals` counts all)";
     context.output().WriteTable("robust_region.csv", t);
-    nlohmann::json rows = nlohmann::json::array();
+    std::vector<AmbNcvRobustRow>& rows = results->robust_region.emplace();
     for (const std::vector<double>& v : r.table.rows) {
-      nlohmann::json iv = nlohmann::json::array();
+      AmbNcvRobustRow& row = rows.emplace_back();
+      row.kp_A_m = v[0];
       for (int k = 0; k < kMaxIntervals && k < static_cast<int>(v[1]); ++k) {
-        iv.push_back({v[2 + 2 * k], v[3 + 2 * k]});
+        row.kd_intervals_A_s_m.emplace_back(v[2 + 2 * k], v[3 + 2 * k]);
       }
-      rows.push_back({{"kp_A_m", v[0]}, {"kd_intervals_A_s_m", iv}});
     }
-    context.results()["robust_region"] = rows;
     // The region as a closed outline in the (kd, kp) plane: the first interval's lower ends up
     // the rows, its upper ends back down.
     CsvTable outline;

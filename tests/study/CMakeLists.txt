@@ -23,3 +23,4 @@ design_test(study_ncv_stability_results SOURCES ncv_stability_results_test.cc DE
 design_test(study_config2_hinf_results SOURCES config2_hinf_results_test.cc DEPS design::study)
 design_test(study_avc_simulation_results SOURCES avc_simulation_results_test.cc DEPS design::study)
 design_test(study_amb_ncv_robust_results SOURCES amb_ncv_robust_results_test.cc DEPS design::study)
+design_test(study_avc_results SOURCES avc_results_test.cc DEPS design::study)

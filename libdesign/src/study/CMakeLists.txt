@@ -21,13 +21,10 @@ design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
           driveline_input.cc amb_input.cc static_input.cc laminate_input.cc
           kinds/ncv_stability_study.cc kinds/amb_frequency_response_study.cc
           kinds/amb_ncv_robust_study.cc
-          results/floquet.cc
-          results/hinf.cc
-          results/laminate.cc
-          results/ncv_stability.cc
-          results/config2_hinf.cc
-          results/avc_simulation.cc
-          results/amb_ncv_robust.cc
+          results/floquet.cc results/hinf.cc results/laminate.cc
+          results/ncv_stability.cc results/config2_hinf.cc
+          results/avc_simulation.cc results/amb_ncv_robust.cc
+          results/avc.cc
           kinds/pid_optimization_study.cc kinds/ncv_amb_input.cc
           kinds/design_optimization_study.cc kinds/avc_study.cc kinds/hinf_study.cc
           kinds/avc_simulation_study.cc

@@ -20,6 +20,7 @@
 #include "design/robust/avc_box.h"
 #include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
+#include "design/study/results/avc.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
 
@@ -178,7 +179,9 @@ class AvcStudy final : public PreparedStudy {
       }
       points.push_back(std::move(a));
     }
-    const robust::AvcBoxResult s = robust::SummarizeAvc(std::move(points), nw);
+    AvcStudyResults results;
+    results.summary = robust::SummarizeAvc(std::move(points), nw);
+    const robust::AvcBoxResult& s = results.summary;
 
     CsvTable t = r.table;
     t.comment =
@@ -193,35 +196,18 @@ class AvcStudy final : public PreparedStudy {
     if (in_.harmonics_amb) WriteHarmonicPlots(context, box, r.table, harmonics_from);
     WritePeaksVsMisalignment(context, box, r.table);
 
-    nlohmann::json& j = context.results();
-    j["num_harmonics"] = in_.avc.harmonic.num_harmonics;
-    j["estimate"] = robust::ToString(in_.avc.estimate);
-    j["points"] = box.size();
-    j["unsteady_points"] = s.unsteady_points;
-    j["truncation_not_settled_points"] = truncation_open;
-    j["pid_alone"] = {{"worst_rms_vibration_m", s.pid_worst_rms_vibration_m},
-                      {"worst_peak_vibration_m", s.pid_worst_peak_vibration_m},
-                      {"worst_rms_current_A", s.pid_worst_rms_current_A},
-                      {"worst_peak_current_A", s.pid_worst_peak_current_A}};
-    nlohmann::json weights = nlohmann::json::array();
-    double smallest_robust = kNaN;
+    results.num_harmonics = in_.avc.harmonic.num_harmonics;
+    results.estimate = in_.avc.estimate;
+    results.points = box.size();
+    results.truncation_not_settled_points = truncation_open;
+    results.weights = in_.avc.weights;
+    double& smallest_robust = results.smallest_robust_effort_weight_m2_A2;
     for (std::size_t w = 0; w < nw; ++w) {
       const robust::AvcWeights& aw = in_.avc.weights[w];
       const bool robust = s.sigma[w] < 1.0;
       if (robust && !(smallest_robust <= aw.effort)) smallest_robust = aw.effort;
-      weights.push_back({{"performance_weight", aw.performance},
-                         {"effort_weight_m2_A2", aw.effort},
-                         {"sigma", std::isfinite(s.sigma[w]) ? nlohmann::json(s.sigma[w])
-                                                             : nlohmann::json("inf")},
-                         {"robustly_convergent", robust},
-                         {"worst_rms_vibration_m", s.worst_rms_vibration_m[w]},
-                         {"worst_peak_vibration_m", s.worst_peak_vibration_m[w]},
-                         {"worst_rms_current_A", s.worst_rms_current_A[w]},
-                         {"worst_peak_current_A", s.worst_peak_current_A[w]}});
     }
-    j["weights"] = weights;
-    j["smallest_robust_effort_weight_m2_A2"] =
-        std::isfinite(smallest_robust) ? nlohmann::json(smallest_robust) : nlohmann::json(nullptr);
+    context.results() = ToJson(results);
     if (s.unsteady_points > 0) {
       context.Warn("no_steady_state", std::to_string(s.unsteady_points) +
                                           " operating points have no steady state (the PID loop "

@@ -15,3 +15,9 @@ design_test(study_key_recorder SOURCES key_recorder_test.cc DEPS design::study)
 design_test(study_configuration_one SOURCES configuration_one_test.cc DEPS design::study design::robust)
 design_test(study_output_units SOURCES output_units_test.cc DEPS design::study)
 design_test(study_progress_notes SOURCES progress_notes_test.cc DEPS design::study)
+# The results.json form of the typed results of amb_frequency_response, rotordynamics,
+# design_optimization and pid_optimization.
+design_test(study_results_amb_frequency_response SOURCES results_amb_frequency_response_test.cc DEPS design::study)
+design_test(study_results_rotordynamics SOURCES results_rotordynamics_test.cc DEPS design::study)
+design_test(study_results_design_optimization SOURCES results_design_optimization_test.cc DEPS design::study)
+design_test(study_results_pid_optimization SOURCES results_pid_optimization_test.cc DEPS design::study)

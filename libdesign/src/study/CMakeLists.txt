@@ -30,3 +30,8 @@ design_library(study INCLUDE_DIR ${DESIGN_INCLUDE_DIR}
   PRIVATE_DEPS tomlplusplus::tomlplusplus design_material design_section design_analysis design_floquet design_optimize design_hinf
                ${DESIGN_STUDY_KIND_DEPS})
 target_compile_definitions(design_study PRIVATE DESIGN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Typed results of the amb_frequency_response, rotordynamics, design_optimization and
+# pid_optimization kinds (design/study/results/<kind>.h), serialised once each.
+target_sources(design_study PRIVATE
+  results/amb_frequency_response.cc results/rotordynamics.cc results/pid_optimization.cc
+  results/design_optimization.cc)

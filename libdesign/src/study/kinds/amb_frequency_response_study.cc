@@ -21,6 +21,7 @@
 #include "design/robust/amb_sites.h"
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
+#include "design/study/results/amb_frequency_response.h"
 
 namespace design::study {
 namespace {
@@ -221,47 +222,48 @@ class AmbFrequencyResponseStudy final : public PreparedStudy {
     const model::RotorModel model =
         model::BuildRotorModel(in_.amb.driveline.spec, in_.amb.driveline.build);
     const Loop loop = BuildLoop(in_, model, in_.modal, in_.modal_options.num_modes);
-    nlohmann::json& res = context.results();
-    res["model"] = {{"dofs", model.num_dofs()},
-                    {"closed_loop_states", loop.loop.layout.num_states()},
-                    {"description", loop.model_description},
-                    {"speed_rpm", in_.speed_rad_s * 60 / kTwoPi}};
-    if (in_.modal) {
-      res["model"]["highest_retained_frequency_Hz"] = loop.highest_retained_Hz;
-      res["model"]["first_truncated_frequency_Hz"] = loop.first_truncated_Hz;
-    }
+    AmbFrequencyResponseStudyResults r;
+    r.model.dofs = model.num_dofs();
+    r.model.closed_loop_states = loop.loop.layout.num_states();
+    r.model.description = loop.model_description;
+    r.model.speed_rad_s = in_.speed_rad_s;
+    r.model.modal = in_.modal;
+    r.model.highest_retained_frequency_Hz = loop.highest_retained_Hz;
+    r.model.first_truncated_frequency_Hz = loop.first_truncated_Hz;
     const auto modes = control::ClosedLoopModes(loop.loop);
     const double abscissa = control::SpectralAbscissa(loop.loop);
-    res["stability"] = {{"spectral_abscissa_1_s", abscissa}, {"stable", abscissa < 0}};
-    WriteModes(context, modes);
+    r.spectral_abscissa_1_s = abscissa;
+    WriteModes(context, modes, &r);
 
     std::vector<double> omega =
         control::LogSpace(kTwoPi * in_.f_low_Hz, kTwoPi * in_.f_high_Hz, in_.points);
     WriteFrfs(context, loop.loop, omega);
-    WriteSensitivity(context, loop.loop, omega, modes, abscissa < 0);
-    if (!in_.convergence_modes.empty()) Convergence(context, model, loop.loop);
+    WriteSensitivity(context, loop.loop, omega, modes, abscissa < 0, &r.sensitivity);
+    if (!in_.convergence_modes.empty()) {
+      r.modal_convergence = Convergence(context, model, loop.loop);
+    }
+    context.results() = ToJson(r);
     return {StudyStatus::Code::kComplete, abscissa < 0 ? "closed loop stable; responses written"
                                                        : "closed loop UNSTABLE at this speed"};
   }
 
  private:
-  void WriteModes(RunContext& context, const std::vector<control::ClosedLoopMode>& modes) const {
+  void WriteModes(RunContext& context, const std::vector<control::ClosedLoopMode>& modes,
+                  AmbFrequencyResponseStudyResults* r) const {
     CsvTable t;
     t.comment =
         "Closed-loop modes at the study speed (Im >= 0, sorted by natural frequency; damping 1 "
         "for a real pole). " +
-        context.results()["model"]["description"].get<std::string>();
+        r->model.description;
     t.columns = {"mode", "frequency_Hz", "natural_frequency_Hz", "damping_ratio", "real_1_s"};
-    nlohmann::json list = nlohmann::json::array();
     const std::size_t count = std::min<std::size_t>(modes.size(), in_.mode_count);
     for (std::size_t i = 0; i < count; ++i) {
       const auto& m = modes[i];
       t.rows.push_back({static_cast<double>(i + 1), m.frequency_hz, m.natural_frequency_hz,
                         m.damping_ratio, m.eigenvalue.real()});
-      list.push_back({{"frequency_Hz", m.frequency_hz}, {"damping_ratio", m.damping_ratio}});
+      r->closed_loop_modes.push_back(m);
     }
     context.output().WriteTable("closed_loop_modes.csv", t);
-    context.results()["closed_loop_modes"] = list;
   }
 
   void WriteFrfs(RunContext& context, const control::ClosedLoop& loop,
@@ -331,7 +333,8 @@ class AmbFrequencyResponseStudy final : public PreparedStudy {
 
   void WriteSensitivity(RunContext& context, const control::ClosedLoop& loop,
                         const std::vector<double>& omega,
-                        const std::vector<control::ClosedLoopMode>& modes, bool stable) const {
+                        const std::vector<control::ClosedLoopMode>& modes, bool stable,
+                        AmbFrequencyResponseStudyResults::Sensitivity* sensitivity) const {
     const auto s = control::AxisSensitivities(loop, omega);
     CsvTable t;
     t.comment =
@@ -361,27 +364,17 @@ class AmbFrequencyResponseStudy final : public PreparedStudy {
     }
     std::sort(grid.begin(), grid.end());
     const std::vector<RefinedPeak> peaks = RefinePeaks(loop, grid);
-    nlohmann::json axes = nlohmann::json::array();
     int worst = 0;
     for (int j = 0; j < na; ++j) {
       const auto& p = peaks[static_cast<std::size_t>(j)];
       if (p.magnitude > peaks[static_cast<std::size_t>(worst)].magnitude) worst = j;
-      const auto zone = control::IsoSensitivityZone(p.magnitude);
-      axes.push_back(
-          {{"axis", AxisName(in_, j)},
-           {"peak_magnitude", p.magnitude},
-           {"peak_frequency_Hz", p.omega_rad_s / kTwoPi},
-           {"coarse_grid_peak_magnitude", s.axes[static_cast<std::size_t>(j)].peak_magnitude},
-           {"iso_14839_zone", std::string(1, control::IsoZoneLetter(zone))}});
+      sensitivity->axes.push_back({AxisName(in_, j), p.magnitude, p.omega_rad_s,
+                                   s.axes[static_cast<std::size_t>(j)].peak_magnitude,
+                                   control::IsoSensitivityZone(p.magnitude)});
     }
-    nlohmann::json& j = context.results()["sensitivity"];
-    j["axes"] = axes;
-    j["worst_axis"] = AxisName(in_, worst);
-    j["worst_peak_magnitude"] = peaks[static_cast<std::size_t>(worst)].magnitude;
-    j["worst_zone"] = std::string(1, control::IsoZoneLetter(control::IsoSensitivityZone(
-                                         peaks[static_cast<std::size_t>(worst)].magnitude)));
-    j["note"] = stable ? "ISO 14839-3 zones: A <= 3, B <= 4, C <= 5, D above"
-                       : "the closed loop is unstable: S does not describe it";
+    sensitivity->worst_axis = static_cast<std::size_t>(worst);
+    sensitivity->note = stable ? "ISO 14839-3 zones: A <= 3, B <= 4, C <= 5, D above"
+                               : "the closed loop is unstable: S does not describe it";
 
     PlotSpec p;
     p.file = "sensitivity.png";
@@ -411,8 +404,9 @@ class AmbFrequencyResponseStudy final : public PreparedStudy {
   }
 
   /// Closed-loop modes of modal reductions of increasing size against the FE closed loop.
-  void Convergence(RunContext& context, const model::RotorModel& model,
-                   const control::ClosedLoop& reference_loop) const {
+  AmbFrequencyResponseStudyResults::ModalConvergence Convergence(
+      RunContext& context, const model::RotorModel& model,
+      const control::ClosedLoop& reference_loop) const {
     // The reference: the FE closed loop (the study's own loop when it is FE).
     const control::ClosedLoop fe =
         in_.modal ? BuildLoop(in_, model, false, 0).loop : reference_loop;
@@ -431,7 +425,7 @@ class AmbFrequencyResponseStudy final : public PreparedStudy {
       t.columns.push_back("mode" + std::to_string(k + 1) + "_frequency_Hz");
       t.columns.push_back("mode" + std::to_string(k + 1) + "_damping_ratio");
     }
-    nlohmann::json rows = nlohmann::json::array();
+    AmbFrequencyResponseStudyResults::ModalConvergence convergence;
     auto add_row = [&](int n, double highest, const control::ClosedLoop& loop) {
       const double abscissa = control::SpectralAbscissa(loop);
       const Eigen::VectorXcd ev = control::DescriptorEigenvalues(loop.E, loop.A);
@@ -450,10 +444,7 @@ class AmbFrequencyResponseStudy final : public PreparedStudy {
         worst_rel = std::max(worst_rel, dist / std::abs(m.eigenvalue));
       }
       t.rows.push_back(row);
-      rows.push_back({{"num_modes", n},
-                      {"highest_retained_frequency_Hz", highest},
-                      {"stable", abscissa < 0},
-                      {"worst_relative_eigenvalue_error", worst_rel}});
+      convergence.rows.push_back({n, highest, abscissa < 0, worst_rel});
     };
     for (int n : in_.convergence_modes) {
       const Loop l = BuildLoop(in_, model, true, n);
@@ -461,12 +452,7 @@ class AmbFrequencyResponseStudy final : public PreparedStudy {
     }
     add_row(0, 0.0, fe);
     context.output().WriteTable("modal_convergence.csv", t);
-    context.results()["modal_convergence"] = {
-        {"rows", rows},
-        {"tracked_fe_modes", static_cast<int>(ref.size())},
-        {"note",
-         "worst_relative_eigenvalue_error: max over the tracked FE closed-loop modes of "
-         "|lambda_reduced - lambda_FE| / |lambda_FE|"}};
+    convergence.tracked_fe_modes = static_cast<int>(ref.size());
     PlotSpec p;
     p.file = "modal_convergence.png";
     p.title = "Closed-loop mode frequencies vs number of retained modes";
@@ -480,6 +466,7 @@ class AmbFrequencyResponseStudy final : public PreparedStudy {
       p.labels.push_back("mode " + std::to_string(k + 1));
     }
     context.output().AddPlot(p);
+    return convergence;
   }
 
   StudyInputs in_;

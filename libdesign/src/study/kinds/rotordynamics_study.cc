@@ -14,6 +14,7 @@
 #include "design/study/amb_input.h"
 #include "design/study/driveline_input.h"
 #include "design/study/kinds.h"
+#include "design/study/results/rotordynamics.h"
 #include "design/study/static_input.h"
 #include "design/study/sweep.h"
 
@@ -109,48 +110,49 @@ class RotordynamicsStudy final : public PreparedStudy {
 
   StudyStatus Run(RunContext& context) const override {
     const model::RotorModel model = model::BuildRotorModel(driveline_.spec, driveline_.build);
-    context.results()["model"] = {{"dofs", model.num_dofs()},
-                                  {"nodes", model.nodes().size()},
-                                  {"segments", driveline_.segment_names}};
-    if (!amb_note_.empty()) context.results()["model"]["ambs"] = amb_note_;
+    RotordynamicsStudyResults r;
+    r.model = {model.num_dofs(), model.nodes().size(), driveline_.segment_names, amb_note_};
     // Each analysis runs as one library call: its start is announced, so that a long one
     // (hundreds of speeds on a fine mesh) does not leave the terminal silent.
     const std::string size = " (" + std::to_string(model.num_dofs()) + " DOFs)";
     if (modes_.enabled) {
       context.progress().Note("modes: undamped and damped modes" + size);
-      Modes(context, model);
+      r.modes = Modes(context, model);
     }
     if (campbell_.enabled) {
       context.progress().Note(
           "Campbell diagram: " + std::to_string(campbell_.speeds.size()) + " speeds on " +
           std::to_string(context.options().parallelism.num_threads) + " threads" + size);
-      Campbell(context, model);
+      r.campbell = Campbell(context, model);
     }
     if (unbalance_.enabled) {
       context.progress().Note("unbalance response: " + std::to_string(unbalance_.speeds.size()) +
                               " speeds" + size);
-      Unbalance(context, model);
+      r.unbalance = Unbalance(context, model);
     }
     if (statics_.present) {
       context.progress().Note("static equilibrium and influence coefficients" + size);
-      Statics(context, model);
+      r.statics = Statics(context, model);
     }
+    context.results() = ToJson(r);
     return {StudyStatus::Code::kComplete, "rotordynamic analyses done"};
   }
 
  private:
-  void Modes(RunContext& context, const model::RotorModel& model) const {
+  RotordynamicsStudyResults::Modes Modes(RunContext& context,
+                                         const model::RotorModel& model) const {
     analysis::UndampedModesOptions o;
     o.max_modes = modes_.count;
     const auto undamped = analysis::UndampedModes(model, o);
-    nlohmann::json& j = context.results()["modes"];
-    j["undamped_message"] = undamped.message;
-    if (undamped.status != analysis::Status::kSuccess) return;
+    RotordynamicsStudyResults::Modes j;
+    j.undamped_message = undamped.message;
+    if (undamped.status != analysis::Status::kSuccess) return j;
+    j.undamped_success = true;
     std::vector<double> f;
     for (int i = 0; i < undamped.frequencies_rad_s.size(); ++i) {
       f.push_back(undamped.frequencies_rad_s[i] * kRadPerSToHz);
+      j.undamped_frequencies_rad_s.push_back(undamped.frequencies_rad_s[i]);
     }
-    j["undamped_frequencies_Hz"] = f;
 
     // Mode shapes along the rotor: lateral v and torsion at every node, per mode.
     CsvTable shapes;
@@ -196,8 +198,8 @@ class RotordynamicsStudy final : public PreparedStudy {
     analysis::DampedModesOptions dopt;
     dopt.max_modes = modes_.count;
     const auto damped = analysis::DampedModes(model, modes_.speed_rad_s, dopt);
-    j["damped_speed_rpm"] = modes_.speed_rad_s * kRadPerSToRpm;
-    j["damped_message"] = damped.message;
+    j.damped_speed_rad_s = modes_.speed_rad_s;
+    j.damped_message = damped.message;
     CsvTable t;
     t.comment =
         "Damped complex modes at the study speed; whirl +1 forward, -1 backward, 0.5 "
@@ -210,6 +212,7 @@ class RotordynamicsStudy final : public PreparedStudy {
                         m.damping_ratio, m.log_decrement, WhirlCode(m.whirl), m.forward_index});
     }
     context.output().WriteTable("damped_modes.csv", t);
+    return j;
   }
 
   /// Where the mode-shape plot marks the shaft's supports and joints: bearings, the AMBs' PD
@@ -231,13 +234,15 @@ class RotordynamicsStudy final : public PreparedStudy {
     return s;
   }
 
-  void Campbell(RunContext& context, const model::RotorModel& model) const {
+  RotordynamicsStudyResults::Campbell Campbell(RunContext& context,
+                                               const model::RotorModel& model) const {
     // The speeds' eigen-solves on --threads threads; tracked afterwards (identical results).
     const auto r = analysis::CampbellDiagram(model, campbell_.speeds, campbell_.options,
                                              context.options().parallelism);
-    nlohmann::json& j = context.results()["campbell"];
-    j["message"] = r.message;
-    if (r.status != analysis::Status::kSuccess) return;
+    RotordynamicsStudyResults::Campbell j;
+    j.message = r.message;
+    if (r.status != analysis::Status::kSuccess) return j;
+    j.success = true;
     CsvTable t;
     t.comment =
         "Campbell diagram: damped natural frequency of each tracked branch (MAC tracking); "
@@ -264,7 +269,6 @@ class RotordynamicsStudy final : public PreparedStudy {
     }
     context.output().WriteTable("campbell.csv", t);
 
-    nlohmann::json crit = nlohmann::json::array();
     PlotSpec p = SpeedPlot("campbell.png",
                            "Campbell diagram, critical speeds circled (points with ζ ≥ " +
                                Fixed(kOverdampedRatio) + " left out)",
@@ -285,13 +289,7 @@ class RotordynamicsStudy final : public PreparedStudy {
               ? analysis::SeparationMarginPercent(c.speed_rad_s, campbell_.min_operating,
                                                   campbell_.max_operating)
               : std::nan("");
-      crit.push_back({{"branch", c.branch + 1},
-                      {"order", c.order},
-                      {"speed_rpm", c.speed_rad_s * kRadPerSToRpm},
-                      {"frequency_Hz", c.frequency_rad_s * kRadPerSToHz},
-                      {"whirl", analysis::ToString(c.whirl)},
-                      {"damping_ratio", c.damping_ratio},
-                      {"separation_margin_percent", margin}});
+      j.critical_speeds.push_back({c, margin});
       p.markers.push_back({{"x", c.speed_rad_s * kRadPerSToRpm},
                            {"y", c.frequency_rad_s * kRadPerSToHz},
                            {"marker", "o"},
@@ -299,8 +297,7 @@ class RotordynamicsStudy final : public PreparedStudy {
                            {"color", "black"},
                            {"face", "none"}});
     }
-    j["critical_speeds"] = crit;
-    j["crossings_of_overdamped_branches_omitted"] = overdamped;
+    j.crossings_of_overdamped_branches_omitted = overdamped;
     for (std::size_t b = 0; b < r.branches.size(); ++b) {
       const std::string branch = "branch" + std::to_string(b + 1);
       p.y.push_back(branch + "_frequency_Hz");
@@ -313,14 +310,17 @@ class RotordynamicsStudy final : public PreparedStudy {
           {{"column", std::to_string(k) + "x_Hz"}, {"label", std::to_string(k) + "×"}});
     }
     context.output().AddPlot(p);
+    return j;
   }
 
-  void Unbalance(RunContext& context, const model::RotorModel& model) const {
+  RotordynamicsStudyResults::Unbalance Unbalance(RunContext& context,
+                                                 const model::RotorModel& model) const {
     const auto r = analysis::UnbalanceResponse(model, unbalance_.masses, unbalance_.outputs,
                                                unbalance_.speeds);
-    nlohmann::json& j = context.results()["unbalance"];
-    j["message"] = r.message;
-    if (r.status != analysis::Status::kSuccess) return;
+    RotordynamicsStudyResults::Unbalance j;
+    j.message = r.message;
+    if (r.status != analysis::Status::kSuccess) return j;
+    j.success = true;
     CsvTable t;
     t.comment = "Steady unbalance response: amplitude and phase of each output";
     t.columns = {"speed_rad_s"};
@@ -338,28 +338,23 @@ class RotordynamicsStudy final : public PreparedStudy {
     }
     context.output().WriteTable("unbalance.csv", t);
 
-    nlohmann::json peaks = nlohmann::json::object();
     for (int o = 0; o < r.amplitude.rows(); ++o) {
       const Eigen::VectorXd mag = r.amplitude.row(o).cwiseAbs().transpose();
-      nlohmann::json list = nlohmann::json::array();
+      std::vector<RotordynamicsStudyResults::Peak> list;
       for (const auto& pk : analysis::FindResponsePeaks(r.speeds_rad_s, mag)) {
-        nlohmann::json e{{"speed_rpm", pk.speed_rad_s * kRadPerSToRpm},
-                         {"amplitude_m", pk.amplitude},
-                         {"amplification_factor", pk.amplification_factor},
-                         {"half_power_points_complete", pk.complete}};
+        RotordynamicsStudyResults::Peak e;
+        e.peak = pk;
         if (unbalance_.max_operating > 0) {
-          const double sm = analysis::SeparationMarginPercent(
+          e.has_margin = true;
+          e.separation_margin_percent = analysis::SeparationMarginPercent(
               pk.speed_rad_s, unbalance_.min_operating, unbalance_.max_operating);
-          const double req = RequiredSeparationMarginPercent(pk.amplification_factor);
-          e["separation_margin_percent"] = sm;
-          e["api_617_required_margin_percent"] = req;
-          e["meets_api_617"] = sm >= req;
+          e.api_617_required_margin_percent =
+              RequiredSeparationMarginPercent(pk.amplification_factor);
         }
         list.push_back(e);
       }
-      peaks[unbalance_.output_names[static_cast<std::size_t>(o)]] = list;
+      j.peaks.emplace_back(unbalance_.output_names[static_cast<std::size_t>(o)], list);
     }
-    j["peaks"] = peaks;
 
     PlotSpec bode = SpeedPlot("unbalance_bode_amplitude.png", "Unbalance response amplitude (Bode)",
                               "unbalance.csv", "amplitude [µm]", unbalance_.min_operating,
@@ -383,24 +378,28 @@ class RotordynamicsStudy final : public PreparedStudy {
       phase.y_scales.push_back(1.0);
     }
     context.output().AddPlot(phase);
+    return j;
   }
 
   /// Static equilibrium of every load case (Eq. 2.63) along the rotating segments, and the
   /// coupling-misalignment influence coefficients (Eq. 2.64, or given as in Table 4.3).
-  void Statics(RunContext& context, const model::RotorModel& model) const {
-    nlohmann::json& j = context.results()["static"];
-    j["speed_rpm"] = statics_.speed_rad_s * kRadPerSToRpm;
+  RotordynamicsStudyResults::Static Statics(RunContext& context,
+                                            const model::RotorModel& model) const {
+    RotordynamicsStudyResults::Static j;
+    j.speed_rad_s = statics_.speed_rad_s;
     analysis::StaticOptions o;
     o.speed_rad_s = statics_.speed_rad_s;
     CsvTable t;
     t.comment = "Static equilibrium (thesis Eq. 2.63) of each load case along the rotating shaft";
     t.columns = {"x_m"};
     std::vector<Eigen::VectorXd> q;
-    nlohmann::json cases = nlohmann::json::array();
     for (const auto& c : statics_.load_cases) {
       const auto r = analysis::StaticEquilibrium(model, c, o);
-      nlohmann::json e{{"name", c.name}, {"message", r.message}};
+      RotordynamicsStudyResults::LoadCase e;
+      e.name = c.name;
+      e.message = r.message;
       if (r.status == analysis::Status::kSuccess) {
+        e.success = true;
         double vmax = 0, wmax = 0;
         for (std::size_t n = 0; n < model.nodes().size(); ++n) {
           if (!model.nodes()[n].rotating) continue;
@@ -410,16 +409,15 @@ class RotordynamicsStudy final : public PreparedStudy {
           wmax = std::max(wmax,
                           std::abs(model.DofRow(node, model::Dof::kLateralZ).dot(r.displacement)));
         }
-        e["max_abs_v_m"] = vmax;
-        e["max_abs_w_m"] = wmax;
-        e["relative_residual"] = r.relative_residual;
+        e.max_abs_v_m = vmax;
+        e.max_abs_w_m = wmax;
+        e.relative_residual = r.relative_residual;
         t.columns.push_back(c.name + "_v_m");
         t.columns.push_back(c.name + "_w_m");
         q.push_back(r.displacement);
       }
-      cases.push_back(e);
+      j.load_cases.push_back(e);
     }
-    j["load_cases"] = cases;
     if (!q.empty()) {
       for (std::size_t n = 0; n < model.nodes().size(); ++n) {
         if (!model.nodes()[n].rotating) continue;
@@ -447,18 +445,15 @@ class RotordynamicsStudy final : public PreparedStudy {
       context.output().AddPlot(p);
     }
     if (statics_.influence.present) {
-      nlohmann::json& f = j["influence_coefficients"];
+      RotordynamicsStudyResults::Influence& f = j.influence_coefficients.emplace();
       try {
-        const analysis::MisalignmentInfluence c = ResolveInfluence(model, statics_);
-        f = {{"joints", c.joints},
-             {"c_v", c.c_v},
-             {"c_w", c.c_w},
-             {"source", c.source},
-             {"computed", !statics_.influence.given}};
+        f.coefficients = ResolveInfluence(model, statics_);
+        f.computed = !statics_.influence.given;
       } catch (const InputError& e) {
-        f = {{"error", e.what()}};
+        f.error = e.what();
       }
     }
+    return j;
   }
 
   DrivelineInput driveline_;

@@ -39,6 +39,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -56,6 +57,7 @@
 #include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
 #include "design/study/result_json.h"
+#include "design/study/results/pid_optimization.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
 
@@ -179,26 +181,17 @@ class PidOptimizationStudy final : public PreparedStudy {
     const auto t0 = std::chrono::steady_clock::now();
     const PidStudyModel model(in_.driveline, in_.box, in_.controller, in_.criteria, in_.floquet,
                               context.options().parallelism);
-    nlohmann::json& j = context.results();
+    PidOptimizationStudyResults report;
     const robust::NcvAmbDriveline& d = model.driveline();
-    j["model"] = {{"modes", d.num_modes()}, {"closed_loop_states", 2 * d.num_modes() + 6}};
-    j["levitation_limit_kp_A_m"] = model.levitation_limit_kp_A_m();
-    j["method"] = {
-        {"driver", std::string("NLopt ") + optimize::ToString(in_.algorithm)},
-        {"why",
-         "the worst exponent over operating points is a max (kinked where the worst point "
-         "changes) and the sensitivity peak and mode set change discretely: a derivative-free "
-         "driver with native inequality constraints (COBYLA), from several Latin-hypercube "
-         "starts for globality, takes the true max"},
-        {"objective", "F = worst_exponent / " + std::to_string(in_.criteria.exponent_scale_per_s) +
-                          " 1/s + " + std::to_string(in_.criteria.tie_break_weight) +
-                          " * peak_sensitivity (the tie-break on the torsion plateau)"},
-        {"scheme",
-         "active set: optimise over the critical set, verify over the full box, add the "
-         "full box's worst points, until they agree within the agreement tolerance"},
-        {"starts", in_.starts},
-        {"max_evaluations_per_start", in_.max_evaluations},
-        {"agreement_tolerance_per_s", in_.agreement_tolerance_per_s}};
+    report.modes = d.num_modes();
+    report.closed_loop_states = 2 * d.num_modes() + 6;
+    report.levitation_limit_kp_A_m = model.levitation_limit_kp_A_m();
+    report.method.algorithm = in_.algorithm;
+    report.method.exponent_scale_per_s = in_.criteria.exponent_scale_per_s;
+    report.method.tie_break_weight = in_.criteria.tie_break_weight;
+    report.method.starts = in_.starts;
+    report.method.max_evaluations_per_start = in_.max_evaluations;
+    report.method.agreement_tolerance_per_s = in_.agreement_tolerance_per_s;
 
     const control::AxisControllerOptions thesis = in_.controller;
     std::vector<double> x = {thesis.pid.kp_A_m, thesis.pid.kd_A_s_m};
@@ -208,10 +201,7 @@ class PidOptimizationStudy final : public PreparedStudy {
     }
 
     if (!in_.criteria.tracked_base_speeds_rad_s.empty()) {
-      j["method"]["tracked_critical_points"] =
-          "each evaluation moves the critical points to the design's own nearest combination "
-          "speed within " +
-          Format(in_.criteria.track_fraction) + " (relative)";
+      report.method.track_fraction = in_.criteria.track_fraction;
     }
     // The robust driver: round 0 is the Table 4.5 design over the full box.
     std::map<std::string, FullBox> boxes;  // every verification, by tag
@@ -270,52 +260,28 @@ class PidOptimizationStudy final : public PreparedStudy {
       throw std::runtime_error("pid_optimization " + robust.message);
     }
     const FullBox& thesis_box = boxes.at(ro.active_set.start_tag);
-    nlohmann::json rounds = nlohmann::json::array();
     for (const parametric::RobustRound& rr : robust.rounds) {
       const FullBox& fb = boxes.at(ro.active_set.round_tag + std::to_string(rr.round));
-      nlohmann::json rj = {{"round", rr.round},
-                           {"critical_points", rr.critical_points},
-                           {"status", optimize::ToString(rr.result.status)},
-                           {"message", rr.result.message},
-                           {"kp_A_m", rr.x[0]},
-                           {"kd_A_s_m", rr.x[1]},
-                           {"objective_F", rr.result.best_objective},
-                           {"feasible", rr.result.feasible},
-                           {"critical_set_worst_exponent_per_s", rr.set_worst},
-                           {"full_box_worst_exponent_per_s", fb.worst},
-                           {"full_box_S", fb.index},
-                           {"evaluations", rr.result.evaluations},
-                           {"replayed", rr.result.replayed},
-                           {"optimise_seconds", rr.result.wall_seconds},
-                           {"starts", StartsJson(rr.result)},
-                           {"history", HistoryFile(rr.round)}};
-      if (in_.space.ki_free) rj["ki_A_m_s"] = rr.x[2];
-      if (!in_.space.amb_positions.empty()) rj["amb_positions_m"] = PositionsJson(model, rr.x);
-      rounds.push_back(rj);
+      report.rounds.push_back({rr, in_.space.ki_free, fb.worst, fb.index, HistoryFile(rr.round),
+                               Positions(model, rr.x)});
     }
     // The best verified round's optimum (the last round's unless a later one verified worse).
     const parametric::RobustRound& chosen = *robust.best();
     const optimize::OptimizeResult& best = chosen.result;
     const FullBox& best_box = boxes.at(ro.active_set.round_tag + std::to_string(chosen.round));
-    j["optimised_round"] = chosen.round;
+    report.optimised_round = chosen.round;
     x = robust.x;
     const bool agreed = robust.status == RobustStatus::kAgreed;
     const int verifications = robust.verifications;
     const std::size_t evaluations = robust.evaluations, replayed = robust.replayed;
     const std::vector<CriticalPoint>& final_set = robust.final_set;
-    j["rounds"] = rounds;
-    j["full_box_verifications"] = verifications;
-    j["verification_agreed"] = agreed;
-    j["evaluations"] = evaluations;
-    j["replayed"] = replayed;
-    nlohmann::json set = nlohmann::json::array();
+    report.full_box_verifications = verifications;
+    report.verification_agreed = agreed;
+    report.evaluations = evaluations;
+    report.replayed = replayed;
     for (const CriticalPoint& p : final_set) {
-      nlohmann::json pj = ToJson(model.Point(p));
-      pj["speed_rad_s"] = p.speed_rad_s;
-      pj["case"] = p.case_index;
-      set.push_back(pj);
+      report.critical_set.push_back({model.Point(p), p.speed_rad_s, p.case_index});
     }
-    j["critical_set"] = set;
 
     // Both designs on the final critical set and over their full boxes.
     robust::StabilityWorkspace ws;
@@ -324,8 +290,8 @@ class PidOptimizationStudy final : public PreparedStudy {
     const PlacedDriveline& at_opt = placed_opt ? *placed_opt : model.baseline();
     const DesignMetrics mt = model.Evaluate(thesis, final_set, &ws);
     const DesignMetrics mo = model.Evaluate(at_opt, opt, final_set, &ws);
-    j["thesis_design"] = DesignJson(model, model.baseline(), thesis, mt, thesis_box);
-    j["optimised_design"] = DesignJson(model, at_opt, opt, mo, best_box);
+    report.thesis_design = Report(model, model.baseline(), thesis, mt, thesis_box);
+    report.optimised_design = Report(model, at_opt, opt, mo, best_box);
     if (in_.criteria.imbalance) {
       WriteImbalanceTable(context, model, thesis, mt, "imbalance_thesis.csv");
       WriteImbalanceTable(context, model, opt, mo, "imbalance_optimised.csv");
@@ -339,14 +305,13 @@ class PidOptimizationStudy final : public PreparedStudy {
         return IncompleteStatus(context, {tag, {}, {}}, fb.sweep);
       }
       const DesignMetrics mb = model.Evaluate(opt, final_set, &ws);
-      j["optimised_gains_at_baseline_positions"] = DesignJson(model, model.baseline(), opt, mb, fb);
+      report.optimised_gains_at_baseline_positions = Report(model, model.baseline(), opt, mb, fb);
     }
-    j["optimised_design"]["constraints"] = ToJson(best.constraints);
-    j["optimised_design"]["status"] = optimize::ToString(best.status);
+    report.optimised_design.optimum = {best.constraints, best.status};
 
-    // The floors as DesignJson computed them.
-    WarnAbout(context, "the Table 4.5 start design", mt, thesis_box, j["thesis_design"]);
-    WarnAbout(context, "the optimised design", mo, best_box, j["optimised_design"]);
+    // The floors as Report computed them.
+    WarnAbout(context, "the Table 4.5 start design", mt, thesis_box, report.thesis_design);
+    WarnAbout(context, "the optimised design", mo, best_box, report.optimised_design);
     if (!agreed) {
       context.Warn("verification_not_agreed",
                    "the critical set and the full box did not agree within " +
@@ -361,11 +326,13 @@ class PidOptimizationStudy final : public PreparedStudy {
                    ro.active_set.round_tag + std::to_string(chosen.round), chosen.round, best_box);
     if (in_.criteria.imbalance) AddImbalancePlots(context, model, mt.sweep, mo.sweep);
     WriteCampbell(context, at_opt, opt);
-    const StudyStatus map = RunMap(context, model, final_set, thesis_box, thesis, opt);
+    const StudyStatus map =
+        RunMap(context, model, final_set, thesis_box, thesis, opt, &report.gain_map);
     if (map.code != StudyStatus::Code::kComplete) return map;
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    j["wall_seconds"] = seconds;
+    report.wall_seconds = seconds;
+    context.results() = ToJson(report);
     std::ostringstream msg;
     msg << "optimised kp = " << x[0] << " A/m, kd = " << x[1]
         << " A s/m: full-box S = " << best_box.index << ", worst exponent " << best_box.worst
@@ -424,13 +391,13 @@ class PidOptimizationStudy final : public PreparedStudy {
   /// The sensitivity peak of the nominal loop found by refinement
   /// (control::FindSensitivityPeak over the criterion's grid at each sensitivity speed), beside
   /// the criterion itself, which is the grid's maximum (what the optimiser ranks designs by).
-  nlohmann::json RefinedPeakJson(const PlacedDriveline& placed,
-                                 const control::AxisControllerOptions& c) const {
+  std::optional<PidOptimizationStudyResults::RefinedPeak> FindRefinedPeak(
+      const PlacedDriveline& placed, const control::AxisControllerOptions& c) const {
     const pid_optimization::Criteria& cr = in_.criteria;
     const robust::NcvAmbDriveline& d = *placed.driveline;
     const std::vector<double> grid = control::LogSpace(
         2 * kPi * cr.sensitivity_low_hz, 2 * kPi * cr.sensitivity_high_hz, cr.sensitivity_points);
-    nlohmann::json best = nullptr;
+    std::optional<PidOptimizationStudyResults::RefinedPeak> best;
     double worst = -1;
     for (double speed : cr.sensitivity_speeds_rad_s) {
       const control::RefinedSensitivityPeak p = control::FindSensitivityPeak(
@@ -438,39 +405,25 @@ class PidOptimizationStudy final : public PreparedStudy {
           grid);
       if (p.magnitude > worst) {
         worst = p.magnitude;
-        best = {{"value", p.magnitude},
-                {"frequency_Hz", p.omega_rad_s / (2 * kPi)},
-                {"speed_rad_s", speed},
-                {"axis", p.axis},
-                {"iso_14839_zone",
-                 std::string(1, control::IsoZoneLetter(control::IsoSensitivityZone(p.magnitude)))},
-                {"at_grid_end", p.at_grid_end}};
+        best = PidOptimizationStudyResults::RefinedPeak{p, speed};
       }
     }
     return best;
   }
 
-  static nlohmann::json BendingFloorJson(const robust::BendingDampingFloor& f) {
-    if (!f.found) return nullptr;
-    return {{"frequency_Hz", f.frequency_hz},
-            {"damping_ratio", f.damping_ratio},
-            {"gain_scale", f.gain_scale},
-            {"scaled_gains_damping_ratio_range", {f.scaled_min_ratio, f.scaled_max_ratio}},
-            {"at_floor", f.AtFloor()}};
-  }
-
-  /// The warnings about one reported design; `design` is its DesignJson (the floors and the
+  /// The warnings about one reported design; `design` is its Report (the floors and the
   /// refined sensitivity peak as computed there).
   void WarnAbout(RunContext& context, const std::string& who, const DesignMetrics& m,
-                 const FullBox& fb, const nlohmann::json& design) const {
-    const double torsion_floor = design["torsion_floor_per_s"].get<double>();
-    const nlohmann::json& bending_floor = design["bending_damping_floor"];
-    const nlohmann::json& peak = design["peak_sensitivity_refined"];
-    if (peak.is_object() && peak["at_grid_end"].get<bool>()) {
+                 const FullBox& fb, const PidOptimizationStudyResults::Design& design) const {
+    const double torsion_floor = design.torsion_floor_per_s;
+    const robust::BendingDampingFloor& bending_floor = design.bending_damping_floor;
+    const std::optional<PidOptimizationStudyResults::RefinedPeak>& peak =
+        design.peak_sensitivity_refined;
+    if (peak && peak->peak.at_grid_end) {
       context.Warn("peak_at_grid_end",
-                   who + ": the largest sensitivity " + Format(peak["value"].get<double>()) +
+                   who + ": the largest sensitivity " + Format(peak->peak.magnitude) +
                        " lies at the end of the frequency grid (" +
-                       Format(peak["frequency_Hz"].get<double>()) +
+                       Format(peak->peak.omega_rad_s / (2 * kPi)) +
                        " Hz): the true peak is outside it, and peak_sensitivity (" +
                        Format(m.peak_sensitivity) + ") is only a lower bound of it (the grid is " +
                        Format(in_.criteria.sensitivity_low_hz) + " to " +
@@ -490,18 +443,16 @@ class PidOptimizationStudy final : public PreparedStudy {
     const pid_optimization::Criteria& cr = in_.criteria;
     // A bending-damping constraint that the gains cannot move: it is met or missed whatever the
     // design (the least-damped bending mode barely moves the AMB planes).
-    if (cr.min_bending_damping_ratio > 0 && bending_floor.is_object() &&
-        bending_floor["at_floor"].get<bool>()) {
-      context.Warn(
-          "constraint_at_floor",
-          who + ": min_bending_damping_ratio " + Format(m.min_bending_damping_ratio) +
-              " is the damping of the " + Format(bending_floor["frequency_Hz"].get<double>()) +
-              " Hz bending mode, which the AMB gains do not move (" +
-              Format(bending_floor["scaled_gains_damping_ratio_range"][0].get<double>()) + " to " +
-              Format(bending_floor["scaled_gains_damping_ratio_range"][1].get<double>()) +
-              " with every gain halved or doubled): the constraint (>= " +
-              Format(cr.min_bending_damping_ratio) +
-              ") judges the structure's material damping, not the design");
+    if (cr.min_bending_damping_ratio > 0 && bending_floor.found && bending_floor.AtFloor()) {
+      context.Warn("constraint_at_floor",
+                   who + ": min_bending_damping_ratio " + Format(m.min_bending_damping_ratio) +
+                       " is the damping of the " + Format(bending_floor.frequency_hz) +
+                       " Hz bending mode, which the AMB gains do not move (" +
+                       Format(bending_floor.scaled_min_ratio) + " to " +
+                       Format(bending_floor.scaled_max_ratio) +
+                       " with every gain halved or doubled): the constraint (>= " +
+                       Format(cr.min_bending_damping_ratio) +
+                       ") judges the structure's material damping, not the design");
     }
     if (cr.imbalance && m.sweep.stable) {
       if (m.max_force_ratio > 1.0) {
@@ -529,82 +480,57 @@ class PidOptimizationStudy final : public PreparedStudy {
     }
   }
 
-  /// The free AMB positions of design vector `x`, by AMB name [m].
-  nlohmann::json PositionsJson(const PidStudyModel& model, const std::vector<double>& x) const {
-    nlohmann::json j = nlohmann::json::object();
+  /// The free AMB positions of design vector `x`, by AMB name [m] (empty: none free).
+  std::vector<std::pair<std::string, double>> Positions(const PidStudyModel& model,
+                                                        const std::vector<double>& x) const {
+    std::vector<std::pair<std::string, double>> at;
     const std::vector<robust::AmbSite>& sites = model.driveline().spec().ambs;
     for (std::size_t k = 0; k < in_.space.amb_positions.size(); ++k) {
-      j[sites[in_.space.amb_positions[k].amb].name] = x[in_.space.num_gains() + k];
+      at.emplace_back(sites[in_.space.amb_positions[k].amb].name, x[in_.space.num_gains() + k]);
     }
-    return j;
+    return at;
   }
 
-  nlohmann::json DesignJson(const PidStudyModel& model, const PlacedDriveline& placed,
-                            const control::AxisControllerOptions& c, const DesignMetrics& m,
-                            const FullBox& fb) const {
-    nlohmann::json j = {
-        {"kp_A_m", c.pid.kp_A_m},
-        {"kd_A_s_m", c.pid.kd_A_s_m},
-        {"ki_A_m_s", c.pid.ki_A_m_s},
-        {"torsion_floor_per_s", TorsionFloor(placed, c)},
-        {"bending_damping_floor", BendingFloorJson(BendingFloor(placed, c))},
-        {"full_box",
-         {{"points", fb.box.size()},
-          {"unstable_points", fb.unstable},
-          {"robust_stability_index_S", fb.index},
-          {"worst_exponent_per_s", fb.worst},
-          {"worst_point", ToJson(fb.box.Point(fb.worst_point))}}},
-        {"critical_set",
-         {{"worst_exponent_per_s", m.worst_exponent_per_s}, {"objective_F", model.Objective(m)}}},
-        {"peak_sensitivity", m.peak_sensitivity},
-        {"peak_sensitivity_refined", RefinedPeakJson(placed, c)},
-        {"iso_14839_zone",
-         std::string(1, control::IsoZoneLetter(control::IsoSensitivityZone(m.peak_sensitivity)))},
-        {"min_bending_damping_ratio", m.min_bending_damping_ratio},
-        {"kp_over_levitation_limit", m.kp_over_levitation}};
+  /// One reported design: its gains, floors and refined sensitivity peak, its full box and
+  /// what the optional criteria measured.
+  PidOptimizationStudyResults::Design Report(const PidStudyModel& model,
+                                             const PlacedDriveline& placed,
+                                             const control::AxisControllerOptions& c,
+                                             const DesignMetrics& m, const FullBox& fb) const {
+    PidOptimizationStudyResults::Design d;
+    d.kp_A_m = c.pid.kp_A_m;
+    d.kd_A_s_m = c.pid.kd_A_s_m;
+    d.ki_A_m_s = c.pid.ki_A_m_s;
+    d.torsion_floor_per_s = TorsionFloor(placed, c);
+    d.bending_damping_floor = BendingFloor(placed, c);
+    d.full_box = {fb.box.size(), fb.unstable, fb.index, fb.worst, fb.box.Point(fb.worst_point)};
+    d.critical_set_worst_exponent_per_s = m.worst_exponent_per_s;
+    d.objective_F = model.Objective(m);
+    d.peak_sensitivity = m.peak_sensitivity;
+    d.peak_sensitivity_refined = FindRefinedPeak(placed, c);
+    d.min_bending_damping_ratio = m.min_bending_damping_ratio;
+    d.kp_over_levitation_limit = m.kp_over_levitation;
     if (!in_.space.amb_positions.empty()) {
-      nlohmann::json at = nlohmann::json::object();
-      for (const robust::AmbSite& site : placed.driveline->spec().ambs) at[site.name] = site.at.x_m;
-      j["amb_positions_m"] = at;
-      j["levitation_limit_kp_A_m"] = placed.levitation_kp_A_m;
+      PidOptimizationStudyResults::Placement& at = d.placement.emplace();
+      for (const robust::AmbSite& site : placed.driveline->spec().ambs) {
+        at.amb_positions_m.emplace_back(site.name, site.at.x_m);
+      }
+      at.levitation_limit_kp_A_m = placed.levitation_kp_A_m;
     }
     const pid_optimization::Criteria& cr = model.criteria();
     if (cr.imbalance) {
-      nlohmann::json ambs = nlohmann::json::array();
+      PidOptimizationStudyResults::Imbalance& im = d.imbalance.emplace();
       const std::vector<robust::AmbSite>& sites = model.imbalance_driveline().spec().ambs;
       for (std::size_t k = 0; k < m.sweep.ambs.size(); ++k) {
-        const control::AmbPeak& p = m.sweep.ambs[k];
-        ambs.push_back({{"name", sites[k].name},
-                        {"peak_current_A", p.peak_current_A},
-                        {"peak_current_speed_rpm", p.current_speed_rad_s * kRadSToRpm},
-                        {"current_limit_A", p.current_limit_A},
-                        {"current_ratio", p.current_ratio},
-                        {"peak_force_N", p.peak_force_N},
-                        {"peak_force_speed_rpm", p.force_speed_rad_s * kRadSToRpm},
-                        {"force_limit_N", p.force_limit_N},
-                        {"force_ratio", p.force_ratio}});
+        im.ambs.push_back({sites[k].name, m.sweep.ambs[k]});
       }
-      j["imbalance"] = {{"nominal_loop_stable", m.sweep.stable},
-                        {"max_current_ratio", m.sweep.max_current_ratio},
-                        {"max_force_ratio", m.sweep.max_force_ratio},
-                        {"speeds", m.sweep.speeds_rad_s.size()},
-                        {"ambs", ambs}};
+      im.nominal_loop_stable = m.sweep.stable;
+      im.max_current_ratio = m.sweep.max_current_ratio;
+      im.max_force_ratio = m.sweep.max_force_ratio;
+      im.speeds = m.sweep.speeds_rad_s.size();
     }
-    if (cr.placement) {
-      const control::FrequencyPlacementResult& f = m.placement;
-      j["frequency_placement"] = {{"min_separation", m.min_frequency_separation},
-                                  {"modes_considered", f.modes_considered},
-                                  {"max_frequency_Hz", f.max_frequency_hz},
-                                  {"message", f.message}};
-      if (!std::isinf(f.min_separation)) {
-        j["frequency_placement"]["mode_frequency_Hz"] = f.worst.mode_frequency_hz;
-        j["frequency_placement"]["mode_damping_ratio"] = f.worst.damping_ratio;
-        j["frequency_placement"]["order"] = f.worst.order;
-        j["frequency_placement"]["speed_rpm"] = f.worst.speed_rad_s * kRadSToRpm;
-        j["frequency_placement"]["crossing_in_band"] = f.worst.crossing;
-      }
-    }
-    return j;
+    if (cr.placement) d.frequency_placement = {m.min_frequency_separation, m.placement};
+    return d;
   }
 
   /// convergence.csv and convergence.png: every evaluation of every round from the round's
@@ -1090,7 +1016,8 @@ class PidOptimizationStudy final : public PreparedStudy {
   StudyStatus RunMap(RunContext& context, const PidStudyModel& model,
                      const std::vector<CriticalPoint>& set, const FullBox& thesis_box,
                      const control::AxisControllerOptions& thesis,
-                     const control::AxisControllerOptions& opt) const {
+                     const control::AxisControllerOptions& opt,
+                     std::optional<PidOptimizationStudyResults::GainMap>* gain_map) const {
     if (in_.map_count < 2) return {StudyStatus::Code::kComplete, ""};
     auto axis = [&](double lo, double hi) {
       std::vector<double> v(in_.map_count);
@@ -1223,12 +1150,8 @@ class PidOptimizationStudy final : public PreparedStudy {
       if (row[verdict_col] >= 1.0) ++robust_designs;
       if (row[verdict_col] == 2.0) ++feasible_designs;
     }
-    context.results()["gain_map"] = {{"over", full ? "full_box" : "critical_set"},
-                                     {"verdict_only", full && in_.map_verdict_only},
-                                     {"designs", t.rows.size()},
-                                     {"stable_designs", robust_designs},
-                                     {"stable_feasible_designs", feasible_designs},
-                                     {"table", csv}};
+    *gain_map = PidOptimizationStudyResults::GainMap{
+        full, full && in_.map_verdict_only, t.rows.size(), robust_designs, feasible_designs, csv};
     // At their true positions on log axes (the cell under a marker is the design's own
     // verdict only as far as the map's resolution goes); black edges keep them visible on
     // every category colour.

@@ -26,6 +26,7 @@
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
 #include "design/study/result_json.h"
+#include "design/study/results/design_optimization.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"
 
@@ -183,20 +184,26 @@ class DesignOptimizationStudy final : public PreparedStudy {
       : in_(std::move(in)), registry_(parametric::BuiltinEvaluators()) {}
 
   StudyStatus Run(RunContext& context) const override {
+    DesignOptimizationStudyResults r;
+    const StudyStatus status = Solve(context, &r);
+    context.results() = ToJson(r);
+    return status;
+  }
+
+  // The study's work: what Run reports is collected in `r`.
+  StudyStatus Solve(RunContext& context, DesignOptimizationStudyResults* r) const {
     if (in_.sensitivity_at) {
       const parametric::DesignProblem& p = in_.problem;
       const parametric::Design d =
           parametric::ApplyDesign(p.baseline, p.variables, *in_.sensitivity_at);
-      nlohmann::json& j = context.results();
-      nlohmann::json at = nlohmann::json::object();
+      std::vector<std::pair<std::string, double>>& at = r->sensitivity_design.emplace();
       for (std::size_t k = 0; k < p.variables.size(); ++k) {
-        at[p.variables[k].name] = (*in_.sensitivity_at)[k];
+        at.emplace_back(p.variables[k].name, (*in_.sensitivity_at)[k]);
       }
-      j["sensitivity_design"] = at;
-      return RunSensitivity(context, d, "the given design ([sensitivity.at])");
+      return RunSensitivity(context, d, "the given design ([sensitivity.at])", r);
     }
-    if (in_.critical_set) return RunCriticalSet(context);
-    if (in_.pareto) return RunPareto(context);
+    if (in_.critical_set) return RunCriticalSet(context, r);
+    if (in_.pareto) return RunPareto(context, r);
     const parametric::DesignProblem& p = in_.problem;
     const optimize::OptimizeOptions o = Options(context, "history.jsonl");
     context.progress().Note("optimising " + std::to_string(p.variables.size()) + " variables, " +
@@ -210,14 +217,14 @@ class DesignOptimizationStudy final : public PreparedStudy {
                                                o.history.path +
                                                "; run again with --resume to finish"};
     }
-    WriteResults(context, s);
+    r->optimisation = WriteResults(context, s);
     WriteHistory(context, {"history.jsonl"});
     if (in_.map && !s.best_values.empty()) {
       const StudyStatus m = WriteMap(context, s);
       if (m.code != StudyStatus::Code::kComplete) return m;
     }
     if (in_.sensitivity) {
-      const StudyStatus m = RunSensitivity(context, s.best, "the optimum");
+      const StudyStatus m = RunSensitivity(context, s.best, "the optimum", r);
       if (m.code != StudyStatus::Code::kComplete) return m;
     }
     return {StudyStatus::Code::kComplete, s.result.BriefReport()};
@@ -227,7 +234,8 @@ class DesignOptimizationStudy final : public PreparedStudy {
   // (parametric::EvaluateSensitivity): sensitivity.csv, sensitivity.png (the objective's
   // elasticity per parameter), results.json "sensitivity".
   StudyStatus RunSensitivity(RunContext& context, const parametric::Design& design,
-                             const std::string& where) const {
+                             const std::string& where,
+                             DesignOptimizationStudyResults* report) const {
     const parametric::DesignProblem& p = in_.problem;
     std::vector<parametric::ModelParameter> ps;
     for (const std::string& n : in_.sensitivity_parameters) {
@@ -274,11 +282,9 @@ class DesignOptimizationStudy final : public PreparedStudy {
     e.comment = "Elasticity p/f df/dp of the objective (" + p.objective.evaluator +
                 ") per model parameter (index into results.json sensitivity.parameters)";
     e.columns = {"parameter_index", "elasticity"};
-    nlohmann::json params = nlohmann::json::array();
     std::size_t violated = 0;
     for (std::size_t i = 0; i < r.parameters.size(); ++i) {
       const parametric::ParameterSensitivity& q = r.parameters[i];
-      nlohmann::json values = nlohmann::json::object();
       for (const parametric::SensitivityValue& v : q.values) {
         const auto k = static_cast<std::size_t>(std::find(names.begin(), names.end(), v.evaluator) -
                                                 names.begin());
@@ -287,42 +293,15 @@ class DesignOptimizationStudy final : public PreparedStudy {
                           v.derivative, v.derivative_half, v.step_agreement, v.elasticity,
                           v.constrained ? 1.0 : 0.0, v.met_nominal ? 1.0 : 0.0,
                           v.met_minus ? 1.0 : 0.0, v.met_plus ? 1.0 : 0.0});
-        auto num = [](double x) {
-          return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-        };
-        values[v.evaluator] = {{"nominal", num(v.nominal)},
-                               {"minus", num(v.minus)},
-                               {"plus", num(v.plus)},
-                               {"derivative", num(v.derivative)},
-                               {"derivative_half_step", num(v.derivative_half)},
-                               {"step_agreement", num(v.step_agreement)},
-                               {"elasticity", num(v.elasticity)}};
-        if (v.constrained) {
-          values[v.evaluator]["met"] = {
-              {"nominal", v.met_nominal}, {"minus", v.met_minus}, {"plus", v.met_plus}};
-          violated += !(v.met_minus && v.met_plus);
-        }
+        if (v.constrained) violated += !(v.met_minus && v.met_plus);
         if (v.evaluator == p.objective.evaluator) {
           e.rows.push_back({static_cast<double>(i), v.elasticity});
         }
       }
-      params.push_back({{"name", q.parameter.name},
-                        {"unit", q.parameter.unit},
-                        {"nominal", q.parameter.nominal},
-                        {"step", q.step},
-                        {"relative", q.parameter.relative},
-                        {"values", values}});
     }
     context.output().WriteTable("sensitivity.csv", t);
     context.output().WriteTable("sensitivity_objective.csv", e);
-    nlohmann::json& j = context.results();
-    j["sensitivity"] = {{"at", where},
-                        {"evaluators", names},
-                        {"nominal", ToJson(r.nominal)},
-                        {"parameters", params},
-                        {"relative_step", so.relative_step},
-                        {"absolute_step", so.absolute_step},
-                        {"designs_evaluated", r.evaluations}};
+    report->sensitivity = {where, names, r, so.relative_step, so.absolute_step};
     if (violated > 0) {
       context.Warn("sensitivity_constraints",
                    std::to_string(violated) +
@@ -409,7 +388,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
   // [pareto]: the ε-constraint front (parametric::SolveParetoFront), each level journalled in
   // history_level<i>.jsonl (--resume replays them), then pareto.csv, pareto.png and the levels
   // in results.json.
-  StudyStatus RunPareto(RunContext& context) const {
+  StudyStatus RunPareto(RunContext& context, DesignOptimizationStudyResults* report) const {
     const parametric::DesignProblem& p = in_.problem;
     parametric::ParetoOptions po = in_.pareto_options;
     const std::size_t n = po.levels.size();
@@ -459,7 +438,6 @@ class DesignOptimizationStudy final : public PreparedStudy {
       t.columns.push_back("verified");
       for (const std::string& e : po.verify->evaluators) t.columns.push_back("verify_" + e);
     }
-    nlohmann::json levels = nlohmann::json::array();
     std::size_t dominated = 0, infeasible = 0, unverified = 0;
     for (const parametric::ParetoPoint& q : f.points) {
       std::vector<double> row = {q.level,
@@ -468,13 +446,11 @@ class DesignOptimizationStudy final : public PreparedStudy {
                                  q.feasible ? 1.0 : 0.0,
                                  q.dominated ? 1.0 : 0.0,
                                  static_cast<double>(q.solution.result.evaluations)};
-      nlohmann::json values = nlohmann::json::object();
       for (std::size_t k = 0; k < p.variables.size(); ++k) {
         const double x = k < q.solution.best_values.size()
                              ? q.solution.best_values[k]
                              : std::numeric_limits<double>::quiet_NaN();
         row.push_back(x);
-        values[p.variables[k].name] = x;
       }
       if (po.verify) {
         row.push_back(q.verified ? 1.0 : 0.0);
@@ -487,19 +463,6 @@ class DesignOptimizationStudy final : public PreparedStudy {
       dominated += q.dominated;
       infeasible += !q.feasible;
       unverified += po.verify && !q.verified;
-      levels.push_back({{"level", q.level},
-                        {"objective", q.objective},
-                        {"second", q.second},
-                        {"feasible", q.feasible},
-                        {"dominated", q.dominated},
-                        {"status", optimize::ToString(q.solution.result.status)},
-                        {"evaluations", q.solution.result.evaluations},
-                        {"replayed", q.solution.result.replayed},
-                        {"variables", values}});
-      if (po.verify) {
-        levels.back()["verified"] = q.verified;
-        levels.back()["verification"] = ToJson(q.verification);
-      }
     }
     context.output().WriteTable("pareto.csv", t);
     // Where the baseline sits against the front, and variables every level pushes to a bound.
@@ -529,41 +492,20 @@ class DesignOptimizationStudy final : public PreparedStudy {
                          "criteria");
       }
     }
-    nlohmann::json& j = context.results();
-    j["baseline"] = ToJson(base);
-    j["pareto"] = {{"objective", p.objective.evaluator},
-                   {"second", po.second.evaluator},
-                   {"second_sense", PositiveSecond() ? "maximize" : "minimize"},
-                   {"levels", levels},
-                   {"evaluations", f.evaluations},
-                   {"replayed", f.replayed}};
-    if (po.verify) {
-      j["pareto"]["verify"] = {{"evaluators", po.verify->evaluators},
-                               {"unverified_levels", unverified}};
-    }
+    DesignOptimizationStudyResults::Pareto& pareto = report->pareto.emplace();
+    pareto.objective = p.objective.evaluator;
+    pareto.second = po.second.evaluator;
+    pareto.second_maximized = PositiveSecond();
+    pareto.front = f;
+    for (const parametric::DesignVariable& v : p.variables) pareto.variables.push_back(v.name);
+    if (po.verify) pareto.verify_evaluators = po.verify->evaluators;
+    pareto.unverified_levels = unverified;
+    pareto.baseline = base;
     nlohmann::json markers = nlohmann::json::array();
-    if (!f.references.empty()) {
-      nlohmann::json refs = nlohmann::json::array();
-      for (const parametric::ParetoReferencePoint& r : f.references) {
-        nlohmann::json values = nlohmann::json::object();
-        for (std::size_t k = 0; k < p.variables.size(); ++k) {
-          values[p.variables[k].name] = r.reference.values[k];
-        }
-        nlohmann::json e = {{"label", r.reference.label},
-                            {"variables", values},
-                            {"objective", r.objective},
-                            {"second", r.second},
-                            {"values", ToJson(r.values)}};
-        if (po.verify) {
-          e["verified"] = r.verified;
-          e["verification"] = ToJson(r.verification);
-        }
-        refs.push_back(e);
-        if (std::isfinite(r.objective) && std::isfinite(r.second)) {
-          markers.push_back({{"x", r.second}, {"y", r.objective}, {"label", r.reference.label}});
-        }
+    for (const parametric::ParetoReferencePoint& r : f.references) {
+      if (std::isfinite(r.objective) && std::isfinite(r.second)) {
+        markers.push_back({{"x", r.second}, {"y", r.objective}, {"label", r.reference.label}});
       }
-      j["pareto"]["references"] = refs;
     }
     if (unverified > 0) {
       context.Warn(
@@ -621,7 +563,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
   // its grid points (journal-verification_<tag>.jsonl) and is stored when complete
   // (verification_<tag>.json): --resume replays them, so an interrupt loses at most the
   // evaluations and grid points in flight.
-  StudyStatus RunCriticalSet(RunContext& context) const {
+  StudyStatus RunCriticalSet(RunContext& context, DesignOptimizationStudyResults* report) const {
     const auto t0 = std::chrono::steady_clock::now();
     const parametric::DesignProblem& p = in_.problem;
     parametric::RobustSolveOptions ro;
@@ -732,48 +674,21 @@ class DesignOptimizationStudy final : public PreparedStudy {
     s.best = rs.best;
     s.at_baseline = rs.at_baseline;
     s.at_best = rs.at_best;
-    WriteResults(context, s);
-    nlohmann::json& j = context.results();
-    j["evaluations"] = r.evaluations;
-    j["replayed"] = r.replayed;
+    DesignOptimizationStudyResults::Optimisation& o =
+        report->optimisation.emplace(WriteResults(context, s));
+    o.evaluations = r.evaluations;
+    o.replayed = r.replayed;
     // The whole loop: every round's optimisation and every verification.
-    j["wall_seconds"] =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    nlohmann::json rounds = nlohmann::json::array();
+    o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<std::string> histories;
-    for (const parametric::RobustRound& rr : r.rounds) {
-      rounds.push_back({{"round", rr.round},
-                        {"critical_points", rr.critical_points},
-                        {"status", optimize::ToString(rr.result.status)},
-                        {"feasible", rr.result.feasible},
-                        {"x", rr.x},
-                        {"critical_set_worst", rr.set_worst},
-                        {"full_grid_worst", rr.verification.worst},
-                        {"full_grid_points", rr.verification.points.size()},
-                        {"evaluations", rr.result.evaluations},
-                        {"replayed", rr.result.replayed},
-                        {"optimise_seconds", rr.result.wall_seconds},
-                        {"starts", StartsJson(rr.result)},
-                        {"history", RoundHistory(rr.round)}});
-      histories.push_back(RoundHistory(rr.round));
-    }
-    nlohmann::json set = nlohmann::json::array();
-    for (const parametric::GridPoint& q : r.final_set) set.push_back(ToJson(q));
+    for (const parametric::RobustRound& rr : r.rounds) histories.push_back(RoundHistory(rr.round));
     const bool agreed = r.status == Status::kAgreed;
-    j["critical_set"] = {{"status", parametric::ToString(r.status)},
-                         {"message", r.message},
-                         {"agreed", agreed},
-                         {"agreement_tolerance", in_.active_set.agreement_tolerance},
-                         {"verifications", r.verifications},
-                         {"start_full_grid_worst", r.start.worst},
-                         {"best_round", r.best()->round},
-                         {"rounds", rounds},
-                         {"final_set", set}};
+    DesignOptimizationStudyResults::CriticalSet& c = report->critical_set.emplace();
+    c.result = r;
+    c.round_histories = histories;
+    c.agreement_tolerance = in_.active_set.agreement_tolerance;
     if (p.settings.robust.track_critical_points) {
-      j["critical_set"]["tracked_critical_points"] =
-          "each evaluation moves the critical points off the base speeds to the design's own "
-          "nearest combination speed within " +
-          Format(p.settings.robust.track_fraction) + " (relative)";
+      c.track_fraction = p.settings.robust.track_fraction;
     }
     if (!agreed) {
       context.Warn("not_agreed",
@@ -790,43 +705,34 @@ class DesignOptimizationStudy final : public PreparedStudy {
     }
     return {StudyStatus::Code::kComplete, r.message};
   }
-  void WriteResults(RunContext& context, const parametric::DesignSolution& s) const {
+  // The optimisation's report (the caller replaces the totals of a multi-round run).
+  DesignOptimizationStudyResults::Optimisation WriteResults(
+      RunContext& context, const parametric::DesignSolution& s) const {
     const parametric::DesignProblem& p = in_.problem;
-    nlohmann::json& j = context.results();
-    j["driver"] = in_.driver == optimize::Driver::kIpopt
-                      ? std::string("Ipopt (central differences, step ") +
-                            std::to_string(in_.difference_step) + " scaled)"
-                      : std::string("NLopt ") + optimize::ToString(in_.algorithm);
-    j["status"] = optimize::ToString(s.result.status);
-    j["message"] = s.result.message;
-    j["feasible"] = s.result.feasible;
-    j["evaluations"] = s.result.evaluations;
-    j["replayed"] = s.result.replayed;
-    nlohmann::json vars = nlohmann::json::array();
+    DesignOptimizationStudyResults::Optimisation j;
+    j.driver = in_.driver;
+    j.algorithm = in_.algorithm;
+    j.difference_step = in_.difference_step;
+    j.result = s.result;
+    j.evaluations = s.result.evaluations;
+    j.replayed = s.result.replayed;
     for (std::size_t k = 0; k < p.variables.size(); ++k) {
       const parametric::DesignVariable& v = p.variables[k];
-      nlohmann::json vj = {{"name", v.name},
-                           {"kind", parametric::ToString(v.kind)},
-                           {"unit", parametric::Unit(v.kind)},
-                           {"lower", v.lower},
-                           {"upper", v.upper},
-                           {"baseline", parametric::BaselineValue(p.baseline, v)}};
+      DesignOptimizationStudyResults::Variable vj{v, parametric::BaselineValue(p.baseline, v)};
       if (!s.best_values.empty()) {
-        vj["optimum"] = s.best_values[k];
+        vj.optimum = s.best_values[k];
         const double span = v.upper - v.lower;
-        vj["at_bound"] = std::abs(s.best_values[k] - v.lower) < 1e-6 * span   ? "lower"
-                         : std::abs(s.best_values[k] - v.upper) < 1e-6 * span ? "upper"
-                                                                              : "";
-        if (vj["at_bound"] != "") {
+        vj.at_bound = std::abs(s.best_values[k] - v.lower) < 1e-6 * span   ? "lower"
+                      : std::abs(s.best_values[k] - v.upper) < 1e-6 * span ? "upper"
+                                                                           : "";
+        if (vj.at_bound != "") {
           context.Warn("variable_at_bound",
-                       "the optimum's " + v.name + " sits on its " +
-                           vj["at_bound"].get<std::string>() +
+                       "the optimum's " + v.name + " sits on its " + vj.at_bound +
                            " bound: the bound, not the design problem, decides it");
         }
       }
-      vars.push_back(vj);
+      j.variables.push_back(vj);
     }
-    j["variables"] = vars;
     if (!s.result.feasible) {
       context.Warn("infeasible", "no feasible design was found: " + s.result.message);
     }
@@ -847,7 +753,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
       const robust::NcvAmbDriveline model(parametric::NcvSpecAt(s.best.driveline));
       const double floor = robust::TorsionDecayFloor(robust::NominalModalSummary(
           model, parametric::DrivelineFeedback(s.best.driveline, model.ambs())));
-      j["torsion_floor_per_s"] = floor;
+      j.torsion_floor_per_s = floor;
       if (std::isfinite(floor) && std::abs(v.value.value - floor) <= 0.05 * std::abs(floor)) {
         context.Warn("objective_at_floor",
                      "the optimum's worst Floquet exponent " + std::to_string(v.value.value) +
@@ -875,12 +781,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
       };
       const robust::BendingDampingFloor f = robust::FindBendingDampingFloor(summary(1.0), summary);
       if (!f.found) continue;
-      j["bending_damping_floor"] = {
-          {"frequency_Hz", f.frequency_hz},
-          {"damping_ratio", f.damping_ratio},
-          {"gain_scale", f.gain_scale},
-          {"scaled_gains_damping_ratio_range", {f.scaled_min_ratio, f.scaled_max_ratio}},
-          {"at_floor", f.AtFloor()}};
+      j.bending_damping_floor = f;
       if (f.AtFloor()) {
         context.Warn("constraint_at_floor",
                      "ncv_min_bending_damping_ratio " + std::to_string(f.damping_ratio) +
@@ -892,11 +793,9 @@ class DesignOptimizationStudy final : public PreparedStudy {
                          "material damping, not the design");
       }
     }
-    j["baseline"] = ToJson(s.at_baseline);
-    j["optimum"] = ToJson(s.at_best);
-    j["constraints"] = ToJson(s.result.constraints);
-    j["starts"] = StartsJson(s.result);
-    j["wall_seconds"] = s.result.wall_seconds;
+    j.baseline = s.at_baseline;
+    j.optimum = s.at_best;
+    j.wall_seconds = s.result.wall_seconds;
 
     // The optimum against the baseline, one row per evaluator.
     CsvTable t;
@@ -907,6 +806,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
           {static_cast<double>(k), s.at_baseline[k].value.value, s.at_best[k].value.value});
     }
     context.output().WriteTable("evaluators.csv", t);
+    return j;
   }
 
   // history.csv from the optimiser's journals, one per round (one line per evaluation, in the

@@ -25,7 +25,6 @@
 #include "design/parametric/sensitivity.h"
 #include "design/study/amb_input.h"
 #include "design/study/kinds.h"
-#include "design/study/result_json.h"
 #include "design/study/results/design_optimization.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"

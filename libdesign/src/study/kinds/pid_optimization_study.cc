@@ -56,7 +56,6 @@
 #include "design/parametric/robust_design_problem.h"
 #include "design/study/configuration_one.h"
 #include "design/study/kinds.h"
-#include "design/study/result_json.h"
 #include "design/study/results/pid_optimization.h"
 #include "design/study/sweep.h"
 #include "ncv_amb_input.h"

@@ -708,13 +708,13 @@ class DesignOptimizationStudy final : public PreparedStudy {
   DesignOptimizationStudyResults::Optimisation WriteResults(
       RunContext& context, const parametric::DesignSolution& s) const {
     const parametric::DesignProblem& p = in_.problem;
-    DesignOptimizationStudyResults::Optimisation j;
-    j.driver = in_.driver;
-    j.algorithm = in_.algorithm;
-    j.difference_step = in_.difference_step;
-    j.result = s.result;
-    j.evaluations = s.result.evaluations;
-    j.replayed = s.result.replayed;
+    DesignOptimizationStudyResults::Optimisation out;
+    out.driver = in_.driver;
+    out.algorithm = in_.algorithm;
+    out.difference_step = in_.difference_step;
+    out.result = s.result;
+    out.evaluations = s.result.evaluations;
+    out.replayed = s.result.replayed;
     for (std::size_t k = 0; k < p.variables.size(); ++k) {
       const parametric::DesignVariable& v = p.variables[k];
       DesignOptimizationStudyResults::Variable vj{v, parametric::BaselineValue(p.baseline, v)};
@@ -730,7 +730,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
                            " bound: the bound, not the design problem, decides it");
         }
       }
-      j.variables.push_back(vj);
+      out.variables.push_back(vj);
     }
     if (!s.result.feasible) {
       context.Warn("infeasible", "no feasible design was found: " + s.result.message);
@@ -752,7 +752,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
       const robust::NcvAmbDriveline model(parametric::NcvSpecAt(s.best.driveline));
       const double floor = robust::TorsionDecayFloor(robust::NominalModalSummary(
           model, parametric::DrivelineFeedback(s.best.driveline, model.ambs())));
-      j.torsion_floor_per_s = floor;
+      out.torsion_floor_per_s = floor;
       if (std::isfinite(floor) && std::abs(v.value.value - floor) <= 0.05 * std::abs(floor)) {
         context.Warn("objective_at_floor",
                      "the optimum's worst Floquet exponent " + std::to_string(v.value.value) +
@@ -780,7 +780,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
       };
       const robust::BendingDampingFloor f = robust::FindBendingDampingFloor(summary(1.0), summary);
       if (!f.found) continue;
-      j.bending_damping_floor = f;
+      out.bending_damping_floor = f;
       if (f.AtFloor()) {
         context.Warn("constraint_at_floor",
                      "ncv_min_bending_damping_ratio " + std::to_string(f.damping_ratio) +
@@ -792,9 +792,9 @@ class DesignOptimizationStudy final : public PreparedStudy {
                          "material damping, not the design");
       }
     }
-    j.baseline = s.at_baseline;
-    j.optimum = s.at_best;
-    j.wall_seconds = s.result.wall_seconds;
+    out.baseline = s.at_baseline;
+    out.optimum = s.at_best;
+    out.wall_seconds = s.result.wall_seconds;
 
     // The optimum against the baseline, one row per evaluator.
     CsvTable t;
@@ -805,7 +805,7 @@ class DesignOptimizationStudy final : public PreparedStudy {
           {static_cast<double>(k), s.at_baseline[k].value.value, s.at_best[k].value.value});
     }
     context.output().WriteTable("evaluators.csv", t);
-    return j;
+    return out;
   }
 
   // history.csv from the optimiser's journals, one per round (one line per evaluation, in the

@@ -144,14 +144,14 @@ class RotordynamicsStudy final : public PreparedStudy {
     analysis::UndampedModesOptions o;
     o.max_modes = modes_.count;
     const auto undamped = analysis::UndampedModes(model, o);
-    RotordynamicsStudyResults::Modes j;
-    j.undamped_message = undamped.message;
-    if (undamped.status != analysis::Status::kSuccess) return j;
-    j.undamped_success = true;
+    RotordynamicsStudyResults::Modes report;
+    report.undamped_message = undamped.message;
+    if (undamped.status != analysis::Status::kSuccess) return report;
+    report.undamped_success = true;
     std::vector<double> f;
     for (int i = 0; i < undamped.frequencies_rad_s.size(); ++i) {
       f.push_back(undamped.frequencies_rad_s[i] * kRadPerSToHz);
-      j.undamped_frequencies_rad_s.push_back(undamped.frequencies_rad_s[i]);
+      report.undamped_frequencies_rad_s.push_back(undamped.frequencies_rad_s[i]);
     }
 
     // Mode shapes along the rotor: lateral v and torsion at every node, per mode.
@@ -198,8 +198,8 @@ class RotordynamicsStudy final : public PreparedStudy {
     analysis::DampedModesOptions dopt;
     dopt.max_modes = modes_.count;
     const auto damped = analysis::DampedModes(model, modes_.speed_rad_s, dopt);
-    j.damped_speed_rad_s = modes_.speed_rad_s;
-    j.damped_message = damped.message;
+    report.damped_speed_rad_s = modes_.speed_rad_s;
+    report.damped_message = damped.message;
     CsvTable t;
     t.comment =
         "Damped complex modes at the study speed; whirl +1 forward, -1 backward, 0.5 "
@@ -212,7 +212,7 @@ class RotordynamicsStudy final : public PreparedStudy {
                         m.damping_ratio, m.log_decrement, WhirlCode(m.whirl), m.forward_index});
     }
     context.output().WriteTable("damped_modes.csv", t);
-    return j;
+    return report;
   }
 
   /// Where the mode-shape plot marks the shaft's supports and joints: bearings, the AMBs' PD
@@ -239,10 +239,10 @@ class RotordynamicsStudy final : public PreparedStudy {
     // The speeds' eigen-solves on --threads threads; tracked afterwards (identical results).
     const auto r = analysis::CampbellDiagram(model, campbell_.speeds, campbell_.options,
                                              context.options().parallelism);
-    RotordynamicsStudyResults::Campbell j;
-    j.message = r.message;
-    if (r.status != analysis::Status::kSuccess) return j;
-    j.success = true;
+    RotordynamicsStudyResults::Campbell report;
+    report.message = r.message;
+    if (r.status != analysis::Status::kSuccess) return report;
+    report.success = true;
     CsvTable t;
     t.comment =
         "Campbell diagram: damped natural frequency of each tracked branch (MAC tracking); "
@@ -289,7 +289,7 @@ class RotordynamicsStudy final : public PreparedStudy {
               ? analysis::SeparationMarginPercent(c.speed_rad_s, campbell_.min_operating,
                                                   campbell_.max_operating)
               : std::nan("");
-      j.critical_speeds.push_back({c, margin});
+      report.critical_speeds.push_back({c, margin});
       p.markers.push_back({{"x", c.speed_rad_s * kRadPerSToRpm},
                            {"y", c.frequency_rad_s * kRadPerSToHz},
                            {"marker", "o"},
@@ -297,7 +297,7 @@ class RotordynamicsStudy final : public PreparedStudy {
                            {"color", "black"},
                            {"face", "none"}});
     }
-    j.crossings_of_overdamped_branches_omitted = overdamped;
+    report.crossings_of_overdamped_branches_omitted = overdamped;
     for (std::size_t b = 0; b < r.branches.size(); ++b) {
       const std::string branch = "branch" + std::to_string(b + 1);
       p.y.push_back(branch + "_frequency_Hz");
@@ -310,17 +310,17 @@ class RotordynamicsStudy final : public PreparedStudy {
           {{"column", std::to_string(k) + "x_Hz"}, {"label", std::to_string(k) + "×"}});
     }
     context.output().AddPlot(p);
-    return j;
+    return report;
   }
 
   RotordynamicsStudyResults::Unbalance Unbalance(RunContext& context,
                                                  const model::RotorModel& model) const {
     const auto r = analysis::UnbalanceResponse(model, unbalance_.masses, unbalance_.outputs,
                                                unbalance_.speeds);
-    RotordynamicsStudyResults::Unbalance j;
-    j.message = r.message;
-    if (r.status != analysis::Status::kSuccess) return j;
-    j.success = true;
+    RotordynamicsStudyResults::Unbalance report;
+    report.message = r.message;
+    if (r.status != analysis::Status::kSuccess) return report;
+    report.success = true;
     CsvTable t;
     t.comment = "Steady unbalance response: amplitude and phase of each output";
     t.columns = {"speed_rad_s"};
@@ -353,7 +353,7 @@ class RotordynamicsStudy final : public PreparedStudy {
         }
         list.push_back(e);
       }
-      j.peaks.emplace_back(unbalance_.output_names[static_cast<std::size_t>(o)], list);
+      report.peaks.emplace_back(unbalance_.output_names[static_cast<std::size_t>(o)], list);
     }
 
     PlotSpec bode = SpeedPlot("unbalance_bode_amplitude.png", "Unbalance response amplitude (Bode)",
@@ -378,15 +378,15 @@ class RotordynamicsStudy final : public PreparedStudy {
       phase.y_scales.push_back(1.0);
     }
     context.output().AddPlot(phase);
-    return j;
+    return report;
   }
 
   /// Static equilibrium of every load case (Eq. 2.63) along the rotating segments, and the
   /// coupling-misalignment influence coefficients (Eq. 2.64, or given as in Table 4.3).
   RotordynamicsStudyResults::Static Statics(RunContext& context,
                                             const model::RotorModel& model) const {
-    RotordynamicsStudyResults::Static j;
-    j.speed_rad_s = statics_.speed_rad_s;
+    RotordynamicsStudyResults::Static report;
+    report.speed_rad_s = statics_.speed_rad_s;
     analysis::StaticOptions o;
     o.speed_rad_s = statics_.speed_rad_s;
     CsvTable t;
@@ -416,7 +416,7 @@ class RotordynamicsStudy final : public PreparedStudy {
         t.columns.push_back(c.name + "_w_m");
         q.push_back(r.displacement);
       }
-      j.load_cases.push_back(e);
+      report.load_cases.push_back(e);
     }
     if (!q.empty()) {
       for (std::size_t n = 0; n < model.nodes().size(); ++n) {
@@ -445,7 +445,7 @@ class RotordynamicsStudy final : public PreparedStudy {
       context.output().AddPlot(p);
     }
     if (statics_.influence.present) {
-      RotordynamicsStudyResults::Influence& f = j.influence_coefficients.emplace();
+      RotordynamicsStudyResults::Influence& f = report.influence_coefficients.emplace();
       try {
         f.coefficients = ResolveInfluence(model, statics_);
         f.computed = !statics_.influence.given;
@@ -453,7 +453,7 @@ class RotordynamicsStudy final : public PreparedStudy {
         f.error = e.what();
       }
     }
-    return j;
+    return report;
   }
 
   DrivelineInput driveline_;

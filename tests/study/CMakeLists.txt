@@ -24,3 +24,9 @@ design_test(study_config2_hinf_results SOURCES config2_hinf_results_test.cc DEPS
 design_test(study_avc_simulation_results SOURCES avc_simulation_results_test.cc DEPS design::study)
 design_test(study_amb_ncv_robust_results SOURCES amb_ncv_robust_results_test.cc DEPS design::study)
 design_test(study_avc_results SOURCES avc_results_test.cc DEPS design::study)
+# The results.json form of the typed results of amb_frequency_response, rotordynamics,
+# design_optimization and pid_optimization.
+design_test(study_results_amb_frequency_response SOURCES results_amb_frequency_response_test.cc DEPS design::study)
+design_test(study_results_rotordynamics SOURCES results_rotordynamics_test.cc DEPS design::study)
+design_test(study_results_design_optimization SOURCES results_design_optimization_test.cc DEPS design::study)
+design_test(study_results_pid_optimization SOURCES results_pid_optimization_test.cc DEPS design::study)

@@ -438,9 +438,12 @@ TEST(Config2SavcEvaluators, TheHinfWeightsAreDesignVariablesOfTheSynthesis) {
 
 TEST(Config2SavcEvaluators, TheMarginOverARunUpEnvelopeIsTheSmallestPerSpeed) {
   // savc_min_temperature_margin_degF: the design speed's controller at every speed of the
-  // settings' envelope. At the design speed alone it is savc_temperature_margin_degF (which
-  // also runs the direct checks); over three speeds the smallest of the library's per-speed
-  // δT_max; without speeds it fails with the reason.
+  // settings' envelope and at the transmission-zero critical speeds inside it. At the design
+  // speed alone it is savc_temperature_margin_degF (which also runs the direct checks); over
+  // 5000/5500 RPM (no zero speed between) the smaller of the library's per-speed δT_max; over
+  // 2000–5500 RPM, which holds the Table 5.1 design's zero speeds (the undamped 3212 and 4797
+  // RPM among them), the smallest over the grid and those speeds, no more than over the grid
+  // alone; without speeds it fails with the reason.
   const Config2TemperatureModel& m = Model();
   Design d;
   d.driveline = m.driveline();
@@ -456,20 +459,34 @@ TEST(Config2SavcEvaluators, TheMarginOverARunUpEnvelopeIsTheSmallestPerSpeed) {
   const EvaluatorValue at_design = e.evaluate(d, s);
   ASSERT_TRUE(at_design.ok) << at_design.message;
   EXPECT_EQ(at_design.value, r.Get("savc_temperature_margin_degF").evaluate(d, s).value);
-  s.savc_speeds_rad_s = {2000 * kRpm, kDesignSpeed, 5500 * kRpm};
   Config2SavcOptions o;
   o.effort_weights_m2_A2 = {6e-8};
   o.direct_checks = false;
-  double smallest = 1e300;
-  for (double w : s.savc_speeds_rad_s) {
-    smallest = std::min(smallest, EvaluateConfig2Savc(m, w, Controller(), o).margins[0].max_degF);
+  auto margin = [&](double w) {
+    return EvaluateConfig2Savc(m, w, Controller(), o).margins[0].max_degF;
+  };
+  s.savc_speeds_rad_s = {5000 * kRpm, 5500 * kRpm};
+  const EvaluatorValue high = e.evaluate(d, s);
+  ASSERT_TRUE(high.ok) << high.message;
+  EXPECT_EQ(high.value, std::min(margin(5000 * kRpm), margin(5500 * kRpm)));
+  s.savc_speeds_rad_s = {2000 * kRpm, kDesignSpeed, 5500 * kRpm};
+  const auto zeros = TransmissionZeroCriticalSpeeds(m, Controller(), kDesignSpeed, 5500 * kRpm);
+  double smallest = std::min({margin(2000 * kRpm), margin(kDesignSpeed), margin(5500 * kRpm)});
+  const double grid_only = smallest;
+  int undamped = 0;
+  for (const auto& z : zeros) {
+    if (z.speed_rad_s < 2000 * kRpm) continue;
+    smallest = std::min(smallest, margin(z.speed_rad_s));
+    for (double rpm : {3212.0, 4797.0}) undamped += std::abs(z.speed_rad_s / kRpm - rpm) < 1.0;
   }
+  EXPECT_EQ(undamped, 2);
   const EvaluatorValue envelope = e.evaluate(d, s);
   ASSERT_TRUE(envelope.ok) << envelope.message;
   EXPECT_EQ(envelope.value, smallest);
-  EXPECT_LE(envelope.value, at_design.value);
+  EXPECT_LE(envelope.value, grid_only);
   std::cout << "[ achieved ] w_eff 6e-8: dT_max " << at_design.value << " degF at 4815 RPM, "
-            << envelope.value << " degF over 2000/4815/5500 RPM (" << envelope.message << ")\n";
+            << high.value << " degF over 5000/5500 RPM, " << envelope.value
+            << " degF over 2000-5500 RPM with its zero speeds (" << envelope.message << ")\n";
 }
 
 TEST(Config2Savc, AmbPlacementMovesTheTransmissionZeroSpeeds) {

@@ -1032,10 +1032,22 @@ EvaluatorValue Config2SavcCriterion(const Design& d, const EvaluatorSettings& s,
       o.performance_bound_degF = 0.0;  // the band's indices are not asked for
       o.performance_points = 2;
       o.direct_checks = false;
+      // The grid, plus every transmission-zero critical speed inside its range (as the
+      // config2_hinf kind's SAVC sweep): there T̂ is singular and δT_conv falls to 0, which a
+      // grid between them would step over.
+      std::vector<double> speeds = s.savc_speeds_rad_s;
+      for (double w : speeds) {
+        if (!(w > 0)) return Failed("savc_speeds_rad_s: every speed must be > 0");
+      }
+      const auto [lo, hi] = std::minmax_element(speeds.begin(), speeds.end());
+      const double low = *lo, high = *hi;
+      for (const TransmissionZeroSpeed& c :
+           TransmissionZeroCriticalSpeeds(model, h.controller_si, s.speed_rad_s, high)) {
+        if (c.speed_rad_s >= low && c.speed_rad_s <= high) speeds.push_back(c.speed_rad_s);
+      }
       double worst = std::numeric_limits<double>::infinity();
       std::string where;
-      for (double w : s.savc_speeds_rad_s) {
-        if (!(w > 0)) return Failed("savc_speeds_rad_s: every speed must be > 0");
+      for (double w : speeds) {
         const Config2SavcPoint pt = EvaluateConfig2Savc(model, w, h.controller_si, o);
         if (!pt.nominal_stable) {
           return Failed("the H-infinity loop designed at " + Str(s.speed_rad_s) +
@@ -1226,9 +1238,10 @@ EvaluatorRegistry BuiltinEvaluators() {
         "(u_SAVC -> y, damping ratio < 0.2) from the settings' speed (searched below 2 "
         "Omega; Omega itself when there is none)"},
        {"savc_min_temperature_margin_degF", "degF", SavcCriterion::kMinMarginOverSpeeds,
-        "smallest dT_max = min(dT_stab, dT_conv) over the settings' savc_speeds_rad_s of the "
-        "H-infinity controller synthesised at the settings' speed (a run-up envelope, Fig. "
-        "5.6; on the LFT loop, without the direct checks)"}},
+        "smallest dT_max = min(dT_stab, dT_conv) over the settings' savc_speeds_rad_s and the "
+        "transmission-zero critical speeds between them, of the H-infinity controller "
+        "synthesised at the settings' speed (a run-up envelope, Fig. 5.6; on the LFT loop, "
+        "without the direct checks)"}},
       Config2SavcCriterion);
   r.Add({"robust_stability_index", "",
          "S of Eq. 4.29: weighted stable fraction of the uncertainty box, Floquet multipliers of "

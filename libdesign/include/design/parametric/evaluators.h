@@ -91,7 +91,8 @@ struct EvaluatorSettings {
   double speed_rad_s{0.0};
   /// savc_min_temperature_margin_degF: the speeds [rad/s] (each > 0; at least one) over which
   /// δT_max of the controller synthesised at speed_rad_s is taken at its smallest (a run-up
-  /// envelope, thesis Fig. 5.6: 0–6000 RPM).
+  /// envelope, thesis Fig. 5.6: 0–6000 RPM), with the transmission-zero critical speeds
+  /// between the smallest and the largest added.
   std::vector<double> savc_speeds_rad_s{};
   /// Closed-loop lateral modes with a natural frequency below this are constrained [Hz], > 0.
   double damping_max_frequency_Hz{200.0};

@@ -44,6 +44,10 @@ Case ConfigurationTwo() {
   s.temperature_deviations_K = {-100 / 1.8, 0.0, 100 / 1.8};
   s.imbalance_sweep.speeds_rad_s = {s.speed_rad_s};
   s.static_misalignment_angle_rad = 0.05 * units::kDegToRad;
+  // The run-up envelope of studies/design/fmc_codesign_envelope.toml: 24 speeds, 500-6000 RPM.
+  for (int k = 0; k < 24; ++k) {
+    s.savc_speeds_rad_s.push_back((500 + k * 5500.0 / 23) * units::kRpmToRadPerS);
+  }
   return c;
 }
 

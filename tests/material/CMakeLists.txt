@@ -4,3 +4,4 @@ design_test(material_temperature SOURCES temperature_test.cc DEPS design::materi
 design_test(material_validity SOURCES validity_test.cc DEPS design::material)
 design_test(material_fmc_table51 SOURCES fmc_table51_test.cc DEPS design::material)
 design_test(material_published_example SOURCES published_example_test.cc DEPS design::material)
+design_test(material_ply_strain SOURCES ply_strain_test.cc DEPS design::material)

@@ -269,7 +269,9 @@ TEST(FloquetEvaluators, AvcEvaluatorsEqualTheRobustLibrary) {
   const std::vector<NamedValue> v =
       EvaluateAll(d,
                   {"avc_robust_convergence", "avc_worst_rms_vibration_m", "avc_worst_rms_current_A",
-                   "avc_worst_peak_current_A", "avc_worst_peak_force_ratio"},
+                   "avc_worst_peak_current_A", "avc_worst_peak_force_ratio",
+                   "avc_worst_peak_coil_voltage_V", "avc_worst_peak_slew_rate_A_per_s",
+                   "avc_worst_peak_coil_power_W", "avc_worst_amplifier_limit_ratio"},
                   registry, s);
   for (const NamedValue& x : v) ASSERT_TRUE(x.value.ok) << x.name << ": " << x.value.message;
 
@@ -286,6 +288,21 @@ TEST(FloquetEvaluators, AvcEvaluatorsEqualTheRobustLibrary) {
   EXPECT_DOUBLE_EQ(v[3].value.value, ref.worst_peak_current_A[0]);
   EXPECT_DOUBLE_EQ(v[4].value.value, ref.worst_peak_force_ratio[0]);
   EXPECT_GT(v[4].value.value, 0.0);
+  EXPECT_DOUBLE_EQ(v[5].value.value, ref.worst_peak_coil_voltage_V[0]);
+  EXPECT_DOUBLE_EQ(v[6].value.value, ref.worst_peak_slew_rate_A_s[0]);
+  EXPECT_DOUBLE_EQ(v[7].value.value, ref.worst_peak_coil_power_W[0]);
+  // Every AMB has the same limits, so the worst ratio is the largest worst level over its limit
+  // (max over points and axes commutes with the max of the three).
+  const control::AmbCoilOptions limits = model.ambs()[0].amb.coil;
+  EXPECT_DOUBLE_EQ(v[8].value.value, std::max({v[5].value.value / limits.supply_voltage_V,
+                                               v[6].value.value / limits.slew_rate_limit_A_s,
+                                               v[7].value.value / limits.control_power_limit_W}));
+  // The coil voltage is at least the bias drop R i_bias plus L times the peak slew rate minus
+  // R times the peak current (|R i + L di/dt| >= L |di/dt| - R |i|).
+  const control::AmbOptions& amb = model.ambs()[0].amb;
+  EXPECT_GE(v[5].value.value, amb.coil.resistance_ohm * amb.bias_current_A +
+                                  control::CoilInductance(amb) * v[6].value.value -
+                                  amb.coil.resistance_ohm * v[3].value.value);
 
   Design weak = d;
   weak.driveline.controller.pid.kp_A_m = 1000;

@@ -18,6 +18,7 @@
 #include "design/control/amb.h"
 #include "design/control/closed_loop.h"
 #include "design/control/frequency_response.h"
+#include "design/material/ply_strain.h"
 #include "design/parametric/design_problem.h"
 #include "design/parametric/driveline.h"
 #include "test_designs.h"
@@ -157,6 +158,36 @@ TEST(NominalEvaluators, StaticMisalignmentMatchesThePinnedPinnedClosedForm) {
   // No misalignment, no static load.
   s.static_misalignment_angle_rad = 0.0;
   EXPECT_EQ(value("misalignment_max_static_current_A"), 0.0);
+}
+
+// misalignment_max_ply_strain_ratio on the same tube made of the Table 5.1 ply: the mid-span
+// curvature of the closed form, 12 δ / L², does not depend on the wall's stiffness, so the
+// evaluator must equal material::WorstPlyStrain (checked against hand CLT in
+// tests/material/ply_strain_test.cc) of the layup at that curvature and the tube's outer radius.
+TEST(NominalEvaluators, PlyStrainRatioIsTheLayupsAtTheClosedFormCurvature) {
+  Design d = FmcTube(45 * kDeg, 0.772e-3);
+  robust::AmbSite amb = Amb(kLength / 2);
+  amb.amb.sensor_offset_m = 0.0;
+  amb.amb.rotor_mass_kg = 0.0;
+  d.driveline.ambs = {amb};
+  EvaluatorSettings s;
+  s.static_misalignment_angle_rad = 1e-3;
+  const double kappa = 12 * (1e-3 * kLength / 2) / (kLength * kLength);
+  const material::PlyStrainResult hand =
+      material::WorstPlyStrain(d.driveline.materials[0].layup, 0.1143 / 2, kappa);
+  const EvaluatorRegistry r = BuiltinEvaluators();
+  const EvaluatorValue v = r.Get("misalignment_max_ply_strain_ratio").evaluate(d, s);
+  ASSERT_TRUE(v.ok) << v.message;
+  std::cout << "[ achieved ] 1 mrad on the [45/-45/-90/90] tube: ply strain ratio " << v.value
+            << " (" << v.message << ") vs " << hand.ratio << " at kappa = " << kappa << " 1/m\n";
+  EXPECT_NEAR(v.value, hand.ratio, 1e-8 * hand.ratio);
+  EXPECT_NE(v.message.find(hand.governing), std::string::npos) << v.message;
+  // An aluminium tube has no plies: the evaluator says so.
+  Design al = AluminiumTube(16);
+  al.driveline.ambs = d.driveline.ambs;
+  const EvaluatorValue none = r.Get("misalignment_max_ply_strain_ratio").evaluate(al, s);
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.message.find("laminated"), std::string::npos) << none.message;
 }
 
 TEST(NominalEvaluators, FrequencySeparationFromAnIndependentEigenSolve) {

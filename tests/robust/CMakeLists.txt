@@ -8,6 +8,7 @@ design_test(robust_amb_ncv_robust_study SOURCES amb_ncv_robust_study_test.cc
 design_test(robust_amb_imbalance SOURCES amb_imbalance_test.cc DEPS design::study design::robust)
 design_test(robust_harmonic_response SOURCES harmonic_response_test.cc DEPS design::study design::robust)
 design_test(robust_avc_box SOURCES avc_box_test.cc DEPS design::study design::robust)
+design_test(robust_coil_drive SOURCES coil_drive_test.cc DEPS design::study design::robust)
 design_test(robust_config1_region_long SOURCES config1_region_long_test.cc DEPS design::study design::robust LABELS long)
 design_test(robust_avc_study SOURCES avc_study_test.cc
   DEPS design::study design::robust nlohmann_json::nlohmann_json)

@@ -64,6 +64,11 @@ rotor_mass_kg = 0.281
 rotor_length_mm = 41.22
 rotor_polar_inertia_kg_m2 = 4.3e-5
 rotor_transverse_inertia_kg_m2 = 6.5e-5
+coil_inductance_mH = 12.5
+coil_resistance_ohm = 0.8
+supply_voltage_V = 48
+slew_rate_limit_A_per_ms = 2.5
+control_power_limit_W = 120
 [driveline.controller]
 kp_A_m = 5000
 kd_A_s_m = 4.0
@@ -96,6 +101,12 @@ amplifier = { bandwidth_Hz = 550 }
   EXPECT_NEAR(s.amb.rotor_length_m, 41.22e-3, kTight);
   EXPECT_DOUBLE_EQ(s.amb.rotor_polar_inertia_kg_m2, 4.3e-5);
   EXPECT_DOUBLE_EQ(s.amb.rotor_transverse_inertia_kg_m2, 6.5e-5);
+  EXPECT_NEAR(s.amb.coil.inductance_H, 12.5e-3, kTight);
+  EXPECT_DOUBLE_EQ(control::CoilInductance(s.amb), s.amb.coil.inductance_H);
+  EXPECT_DOUBLE_EQ(s.amb.coil.resistance_ohm, 0.8);
+  EXPECT_DOUBLE_EQ(s.amb.coil.supply_voltage_V, 48);
+  EXPECT_NEAR(s.amb.coil.slew_rate_limit_A_s, 2500, 1e-12);
+  EXPECT_DOUBLE_EQ(s.amb.coil.control_power_limit_W, 120);
 
   const control::AxisControllerOptions& c = d.controller;
   EXPECT_TRUE(d.has_controller);
@@ -157,6 +168,14 @@ delay = { delay_s = 2e-4 }
   EXPECT_NEAR(a.sensor_offset_m, 25.4e-3, 1e-15);
   EXPECT_DOUBLE_EQ(a.rotor_mass_kg, 0.645);
   EXPECT_NEAR(a.rotor_length_m, 37.5e-3, 1e-15);
+  // The coil and amplifier data are stated assumptions (control::AmbCoilOptions): the
+  // inductance follows the force law, 2 G_b / h_gap = 36.4 mH.
+  EXPECT_EQ(a.coil.inductance_H, 0.0);
+  EXPECT_NEAR(control::CoilInductance(a), 36.4e-3, 1e-12);
+  EXPECT_DOUBLE_EQ(a.coil.resistance_ohm, 1.0);
+  EXPECT_DOUBLE_EQ(a.coil.supply_voltage_V, 150);
+  EXPECT_DOUBLE_EQ(a.coil.slew_rate_limit_A_s, 4000);
+  EXPECT_DOUBLE_EQ(a.coil.control_power_limit_W, 500);
   EXPECT_EQ(d.ambs[1].at.x_m, 1.5);
   ASSERT_TRUE(d.controller.delay.has_value());
   EXPECT_DOUBLE_EQ(d.controller.delay->delay_s, 2e-4);
@@ -247,6 +266,24 @@ TEST(AmbInput, RejectionsNameFileLineKeyAndAllowedRange) {
       {"bad.toml:19", "sensor_offset_mm", "outside segment"});
   ExpectRejected([&] { read("\n[[driveline.ambs]]\nsegment = \"shaft\"\nx_m = 1\n"); },
                  {"driveline.controller", "required"});
+  ExpectRejected(
+      [&] {
+        read("\n[[driveline.ambs]]\nsegment = \"shaft\"\nx_m = 1\nsupply_voltage_V = 0\n" +
+             kController);
+      },
+      {"bad.toml:19", "driveline.ambs[0].supply_voltage_V", "[0.001, 100000]"});
+  ExpectRejected(
+      [&] {
+        read("\n[[driveline.ambs]]\nsegment = \"shaft\"\nx_m = 1\nslew_rate_limit_A_per_ms = -1\n" +
+             kController);
+      },
+      {"bad.toml:19", "slew_rate_limit_A_per_ms"});
+  ExpectRejected(
+      [&] {
+        read("\n[[driveline.ambs]]\nsegment = \"shaft\"\nx_m = 1\ncoil_inductance_mH = 0\n" +
+             kController);
+      },
+      {"bad.toml:19", "coil_inductance_mH"});
   ExpectRejected(
       [&] {
         read("\n[[driveline.ambs]]\nsegment = \"shaft\"\nx_m = 1\n" + kController +

@@ -41,7 +41,26 @@ bool AmbOptions::IsValid(std::string* error) const {
   if (!NonNegative(rotor_polar_inertia_kg_m2)) {
     return Fail(error, "rotor_polar_inertia_kg_m2 must be non-negative");
   }
+  std::string why;
+  if (!coil.IsValid(&why)) return Fail(error, "coil." + why);
   return true;
+}
+
+bool AmbCoilOptions::IsValid(std::string* error) const {
+  if (!NonNegative(inductance_H)) return Fail(error, "inductance_H must be non-negative");
+  if (!NonNegative(resistance_ohm)) return Fail(error, "resistance_ohm must be non-negative");
+  if (!Positive(supply_voltage_V)) return Fail(error, "supply_voltage_V must be positive");
+  if (!Positive(slew_rate_limit_A_s)) return Fail(error, "slew_rate_limit_A_s must be positive");
+  if (!Positive(control_power_limit_W)) {
+    return Fail(error, "control_power_limit_W must be positive");
+  }
+  return true;
+}
+
+double CoilInductance(const AmbOptions& amb) {
+  ThrowUnlessValid(amb);
+  if (amb.coil.inductance_H > 0) return amb.coil.inductance_H;
+  return 2.0 * amb.force_constant_N_m2_A2 / amb.gap_m;
 }
 
 double AmbForce(const AmbOptions& amb, double displacement_m, double control_current_A) {

@@ -17,6 +17,9 @@ bool ShaftMaterial::IsValid(std::string* error) const {
   if (IsLaminate()) {
     if (!layup.IsValid(&why)) return Fail(error, name, "layup: " + why);
     if (!wall_options.IsValid(&why)) return Fail(error, name, "wall_options: " + why);
+    if (!ply_strain_allowables.IsValid(&why)) {
+      return Fail(error, name, "ply_strain_allowables: " + why);
+    }
   } else {
     if (!(std::isfinite(density_kg_m3) && density_kg_m3 >= 0)) {
       return Fail(error, name, "density_kg_m3 must be finite and >= 0");

@@ -19,6 +19,7 @@
 #include "design/core/golden_section.h"
 #include "design/core/units.h"
 #include "design/material/lamination.h"
+#include "design/material/ply_strain.h"
 #include "design/model/mode_energy.h"
 #include "design/parametric/config2_hinf.h"
 #include "design/parametric/config2_savc.h"
@@ -272,7 +273,13 @@ EvaluatorValue ImbalanceRatio(const Design& d, const EvaluatorSettings& s, bool 
 }
 
 // The static alignment of the design's shaft under the settings' static misalignment.
-enum class MisalignmentCriterion { kCurrent, kCoilPlaneOffset, kAmbCurvature, kSurfaceStrain };
+enum class MisalignmentCriterion {
+  kCurrent,
+  kCoilPlaneOffset,
+  kAmbCurvature,
+  kSurfaceStrain,
+  kPlyStrainRatio,
+};
 
 EvaluatorValue Misalignment(const Design& d, const EvaluatorSettings& s, MisalignmentCriterion c) {
   const FeLoop fe = BuildFeLoop(d, 0.0);
@@ -283,6 +290,30 @@ EvaluatorValue Misalignment(const Design& d, const EvaluatorSettings& s, Misalig
                                                              s.static_misalignment_offset_m));
   if (c == MisalignmentCriterion::kSurfaceStrain) {
     return Ok(a.max_surface_strain, "at x = " + Str(a.max_strain_x_m) + " m");
+  }
+  if (c == MisalignmentCriterion::kPlyStrainRatio) {
+    // Every laminated rotating tube at its largest curvature (material/ply_strain.h).
+    const Driveline& dl = d.driveline;
+    material::PlyStrainResult worst;
+    int worst_segment = -1;
+    for (std::size_t seg = 0; seg < dl.walls.size(); ++seg) {
+      const int m = dl.walls[seg].material;
+      if (m < 0 || !dl.structure.segments[seg].rotating) continue;
+      const material::ShaftMaterial& mat = dl.materials[static_cast<std::size_t>(m)];
+      if (!mat.IsLaminate()) continue;
+      const section::TubeSection tube = SegmentTube(dl, static_cast<int>(seg));
+      const material::PlyStrainResult r =
+          material::WorstPlyStrain(mat.layup, 0.5 * tube.outer_diameter_m,
+                                   a.segment_max_curvature_per_m[seg], mat.ply_strain_allowables);
+      if (worst_segment < 0 || r.ratio > worst.ratio) {
+        worst = r;
+        worst_segment = static_cast<int>(seg);
+      }
+    }
+    if (worst_segment < 0) return Failed("the driveline has no laminated rotating tube");
+    return Ok(worst.ratio, dl.structure.segments[static_cast<std::size_t>(worst_segment)].name +
+                               ", ply " + std::to_string(worst.ply + 1) + " (" + worst.governing +
+                               ")");
   }
   double worst = 0.0;
   std::size_t at = 0;
@@ -665,7 +696,17 @@ const BoxStability& RobustOverBoxIn(const Design& d, const EvaluatorSettings& s,
 }
 
 // What the avc_* evaluators report of the box.
-enum class AvcCriterion { kSigma, kRmsVibration, kRmsCurrent, kPeakCurrent, kPeakForceRatio };
+enum class AvcCriterion {
+  kSigma,
+  kRmsVibration,
+  kRmsCurrent,
+  kPeakCurrent,
+  kPeakForceRatio,
+  kCoilVoltage,
+  kSlewRate,
+  kCoilPower,
+  kAmplifierRatio,
+};
 
 EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
                         AvcCriterion which) {
@@ -688,6 +729,14 @@ EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspa
       return Ok(r.worst_rms_current_A[0], where);
     case AvcCriterion::kPeakCurrent:
       return Ok(r.worst_peak_current_A[0], where);
+    case AvcCriterion::kCoilVoltage:
+      return Ok(r.worst_peak_coil_voltage_V[0], where);
+    case AvcCriterion::kSlewRate:
+      return Ok(r.worst_peak_slew_rate_A_s[0], where);
+    case AvcCriterion::kCoilPower:
+      return Ok(r.worst_peak_coil_power_W[0], where);
+    case AvcCriterion::kAmplifierRatio:
+      return Ok(r.worst_amplifier_limit_ratio[0], where);
     case AvcCriterion::kPeakForceRatio:
       break;
   }
@@ -1141,7 +1190,11 @@ EvaluatorRegistry BuiltinEvaluators() {
             "largest shaft curvature at an AMB under the static misalignment"},
            {"misalignment_max_surface_strain", "", MisalignmentCriterion::kSurfaceStrain,
             "largest surface bending strain kappa r_o on the rotating shaft under the static "
-            "misalignment"}}) {
+            "misalignment"},
+           {"misalignment_max_ply_strain_ratio", "", MisalignmentCriterion::kPlyStrainRatio,
+            "largest ply strain ratio (max-strain criterion: |eps1|, |eps2|, |gamma12| in ply "
+            "axes over the stated allowables) of the laminated tubes at their largest static "
+            "misalignment curvature (<= 1: within the allowables)"}}) {
     const MisalignmentCriterion w = which;
     r.Add({name, unit, description,
            [w](const Design& d, const EvaluatorSettings& s) { return Misalignment(d, s, w); }});
@@ -1244,7 +1297,19 @@ EvaluatorRegistry BuiltinEvaluators() {
         "worst converged peak AMB force over the box, per AMB axis over its peak force "
         "capacity (F = k_x x + k_i i at the coil plane)"},
        {"avc_worst_peak_current_A", "A", AvcCriterion::kPeakCurrent,
-        "worst converged peak AMB control current over the box (Eq. 4.35)"}},
+        "worst converged peak AMB control current over the box (Eq. 4.35)"},
+       {"avc_worst_peak_coil_voltage_V", "V", AvcCriterion::kCoilVoltage,
+        "worst converged peak coil voltage R (i_bias +- i) +- L di/dt over the box, one period "
+        "sampled and refined (the AMBs' stated coil data)"},
+       {"avc_worst_peak_slew_rate_A_per_s", "A/s", AvcCriterion::kSlewRate,
+        "worst converged peak |di/dt| of the AMB control current over the box"},
+       {"avc_worst_peak_coil_power_W", "W", AvcCriterion::kCoilPower,
+        "worst converged peak instantaneous power |v i| an amplifier delivers to one coil "
+        "(bias included) over the box"},
+       {"avc_worst_amplifier_limit_ratio", "", AvcCriterion::kAmplifierRatio,
+        "worst over the box and the AMB axes of the largest of coil voltage / supply voltage, "
+        "slew rate / slew-rate limit and coil power / control-power limit (<= 1: within the "
+        "amplifier's stated limits)"}},
       AvcValue);
   return r;
 }

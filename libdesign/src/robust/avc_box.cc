@@ -122,12 +122,17 @@ AvcPoint EvaluateAvcPoint(const HarmonicResponse& actual, const HarmonicResponse
     return Levels(per_axis.replicate(2 * nh + 1, 1).cwiseProduct(f), na, nh);
   };
   r.pid_force_ratio = ratio(actual.F_d);
+  auto drive = [&](const Eigen::VectorXd& i) {
+    return CoilDrive(i, na, nh, actual.point.speed_rad_s, actual.axis_ambs);
+  };
+  r.pid_coil_drive = drive(actual.I_d);
   for (const AvcWeights& w : weights) {
     const AvcSteadyState s = AnalyzeAvc(actual, estimate, w);
     r.spectral_radius.push_back(s.spectral_radius);
     r.vibration.push_back(Levels(s.Y_c, na, nh));
     r.current.push_back(Levels(s.I_c, na, nh));
     r.force_ratio.push_back(ratio(s.F_c));
+    r.coil_drive.push_back(drive(s.I_c));
   }
   return r;
 }
@@ -141,6 +146,10 @@ AvcBoxResult SummarizeAvc(std::vector<AvcPoint> points, std::size_t nw) {
   out.worst_rms_current_A.assign(nw, 0.0);
   out.worst_peak_current_A.assign(nw, 0.0);
   out.worst_peak_force_ratio.assign(nw, 0.0);
+  out.worst_peak_slew_rate_A_s.assign(nw, 0.0);
+  out.worst_peak_coil_voltage_V.assign(nw, 0.0);
+  out.worst_peak_coil_power_W.assign(nw, 0.0);
+  out.worst_amplifier_limit_ratio.assign(nw, 0.0);
   for (const AvcPoint& r : out.points) {
     if (!r.steady) {
       ++out.unsteady_points;
@@ -159,6 +168,20 @@ AvcBoxResult SummarizeAvc(std::vector<AvcPoint> points, std::size_t nw) {
     // journal, which keeps the levels only).
     const bool forces = r.force_ratio.size() == nw;
     if (forces) raise(&out.pid_worst_peak_force_ratio, r.pid_force_ratio.overall_peak);
+    // Likewise the coil drive.
+    const bool coils = r.coil_drive.size() == nw;
+    auto raise_drive = [&](const CoilDriveLevels& c, double* slew, double* voltage, double* power,
+                           double* ratio) {
+      raise(slew, c.overall_peak_slew_rate_A_s);
+      raise(voltage, c.overall_peak_voltage_V);
+      raise(power, c.overall_peak_power_W);
+      raise(ratio, c.overall_limit_ratio);
+    };
+    if (coils) {
+      raise_drive(r.pid_coil_drive, &out.pid_worst_peak_slew_rate_A_s,
+                  &out.pid_worst_peak_coil_voltage_V, &out.pid_worst_peak_coil_power_W,
+                  &out.pid_worst_amplifier_limit_ratio);
+    }
     for (std::size_t w = 0; w < nw; ++w) {
       raise(&out.sigma[w], r.spectral_radius[w]);
       raise(&out.worst_rms_vibration_m[w], r.vibration[w].overall_rms);
@@ -166,6 +189,11 @@ AvcBoxResult SummarizeAvc(std::vector<AvcPoint> points, std::size_t nw) {
       raise(&out.worst_rms_current_A[w], r.current[w].overall_rms);
       raise(&out.worst_peak_current_A[w], r.current[w].overall_peak);
       if (forces) raise(&out.worst_peak_force_ratio[w], r.force_ratio[w].overall_peak);
+      if (coils) {
+        raise_drive(r.coil_drive[w], &out.worst_peak_slew_rate_A_s[w],
+                    &out.worst_peak_coil_voltage_V[w], &out.worst_peak_coil_power_W[w],
+                    &out.worst_amplifier_limit_ratio[w]);
+      }
     }
   }
   return out;

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "design/control/amb.h"
 #include "design/core/error.h"
@@ -111,6 +112,7 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
   // F = k_x x_b + k_i i (as control::SynchronousAxisResponse forms it).
   Eigen::MatrixXd c_x = Eigen::MatrixXd::Zero(na, loop.layout.num_states());
   Eigen::VectorXd k_x(na), k_i(na), capacity(na);
+  std::vector<control::AmbOptions> axis_ambs(static_cast<std::size_t>(na));
   for (std::size_t k = 0; k < feedback.ambs.size(); ++k) {
     const control::AmbPlacement& p = feedback.ambs[k];
     const control::AmbLinearization g = p.Gains();
@@ -120,6 +122,7 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
     k_x.segment(j, 2).setConstant(g.position_stiffness_N_m);
     k_i.segment(j, 2).setConstant(g.current_gain_N_A);
     capacity.segment(j, 2).setConstant(p.amb.peak_force_N);
+    axis_ambs[static_cast<std::size_t>(j)] = axis_ambs[static_cast<std::size_t>(j) + 1] = p.amb;
   }
   auto force = [&](const Eigen::MatrixXcd& x, const Eigen::MatrixXcd& i) {
     return harmonic::StackSineCosine(k_x.cast<Complex>().asDiagonal() * (c_x.cast<Complex>() * x) +
@@ -132,6 +135,7 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
   out.num_harmonics = nh;
   out.num_axes = na;
   out.force_capacity_N = capacity;
+  out.axis_ambs = std::move(axis_ambs);
   if (options.check_stability) {
     StabilityWorkspace workspace;
     out.stability = EvaluatePointStability(plant, feedback, options.floquet, &workspace);
@@ -275,6 +279,23 @@ AvcSteadyState AnalyzeAvc(const HarmonicResponse& actual, const HarmonicResponse
   return out;
 }
 
+double PeriodPeak(const std::function<double(double)>& f, int samples) {
+  DESIGN_THROW_UNLESS(samples >= 3, "PeriodPeak: at least 3 samples per period");
+  const double h = kTwoPi / samples;
+  int best = 0;
+  double best_value = -std::numeric_limits<double>::infinity();
+  for (int s = 0; s < samples; ++s) {
+    const double v = f(s * h);
+    if (v > best_value) {
+      best_value = v;
+      best = s;
+    }
+  }
+  const GoldenSectionResult g = GoldenSectionMaximize(
+      f, (best - 1) * h, (best + 1) * h, 60, [&](double lo, double hi) { return hi - lo < 1e-10; });
+  return std::max(best_value, g.value);
+}
+
 SteadyStateLevels Levels(const Eigen::VectorXd& y, int na, int nh) {
   DESIGN_THROW_UNLESS(
       na >= 1 && nh >= 0 && y.size() == static_cast<Eigen::Index>(na) * (2 * nh + 1),
@@ -303,21 +324,7 @@ SteadyStateLevels Levels(const Eigen::VectorXd& y, int na, int nh) {
       }
       return std::abs(v);
     };
-    const int samples = 64 * std::max(1, nh);
-    const double h = kTwoPi / samples;
-    int best = 0;
-    double best_value = -1.0;
-    for (int s = 0; s < samples; ++s) {
-      const double v = value(s * h);
-      if (v > best_value) {
-        best_value = v;
-        best = s;
-      }
-    }
-    const GoldenSectionResult g =
-        GoldenSectionMaximize(value, (best - 1) * h, (best + 1) * h, 60,
-                              [&](double lo, double hi) { return hi - lo < 1e-10; });
-    out.peak(i) = std::max(best_value, g.value);
+    out.peak(i) = PeriodPeak(value, 64 * std::max(1, nh));
   }
   out.overall_rms = std::sqrt(sum_ms / na);
   out.overall_peak = out.peak.maxCoeff();

@@ -76,6 +76,7 @@ StaticAlignment SolveStaticAlignment(const model::RotorModel& model,
   // curvature M / EI per plane.
   const Eigen::VectorXd full = model.constraint_map() * q;
   std::vector<double> node_curvature(model.nodes().size(), 0.0);
+  out.segment_max_curvature_per_m.assign(model.segments().size(), 0.0);
   for (int e = 0; e < static_cast<int>(model.elements().size()); ++e) {
     const model::ElementInfo& info = model.elements()[e];
     const model::SegmentSpec& seg = model.segments()[info.segment];
@@ -98,6 +99,8 @@ StaticAlignment SolveStaticAlignment(const model::RotorModel& model,
       node_curvature[static_cast<std::size_t>(node)] =
           std::max(node_curvature[static_cast<std::size_t>(node)], k);
       if (k > out.max_curvature_per_m) out.max_curvature_per_m = k;
+      double& in_segment = out.segment_max_curvature_per_m[static_cast<std::size_t>(info.segment)];
+      in_segment = std::max(in_segment, k);
       if (k * r_o > out.max_surface_strain) {
         out.max_surface_strain = k * r_o;
         out.max_strain_x_m = model.nodes()[static_cast<std::size_t>(node)].x_m;

@@ -68,6 +68,21 @@ robust::AmbSite ReadAmbSite(const Table& t, const DrivelineInput& d, std::size_t
   a.rotor_transverse_inertia_kg_m2 =
       t.Quantity("rotor_transverse_inertia_kg_m2", unit::kKilogramSquareMetre, Range::NonNegative(),
                  def.rotor_transverse_inertia_kg_m2);
+  // The coils and amplifier of each axis (not in Table 4.2: the defaults are stated
+  // assumptions, control::AmbCoilOptions). Without coil_inductance_mH the inductance follows
+  // the force law, 2 G_b / h_gap, and moves with the gap and force constant given here.
+  control::AmbCoilOptions& c = a.coil;
+  c.inductance_H = t.Has("coil_inductance_mH") ? t.Quantity("coil_inductance_mH", unit::kMillihenry,
+                                                            Range::Closed(1e-3, 1e4))
+                                               : 0.0;
+  c.resistance_ohm =
+      t.Quantity("coil_resistance_ohm", unit::kOhm, Range::Closed(0, 1e3), def.coil.resistance_ohm);
+  c.supply_voltage_V = t.Quantity("supply_voltage_V", unit::kVolt, Range::Closed(1e-3, 1e5),
+                                  def.coil.supply_voltage_V);
+  c.slew_rate_limit_A_s = t.Quantity("slew_rate_limit_A_per_ms", unit::kAmpPerMillisecond,
+                                     Range::Closed(1e-6, 1e6), def.coil.slew_rate_limit_A_s * 1e-3);
+  c.control_power_limit_W = t.Quantity("control_power_limit_W", unit::kWatt,
+                                       Range::Closed(1e-3, 1e7), def.coil.control_power_limit_W);
   std::string error;
   if (!site.IsValid(d.spec, &error)) {
     // The field checks above leave only the sensor plane falling off the segment, which two

@@ -54,7 +54,23 @@ const Range kDampingReferenceFrequencyHz = Range::Closed(1e-3, 1e6);
 material::ShaftMaterial ReadLaminateMaterial(const Table& t) {
   material::ShaftMaterial m;
   m.name = t.String("name");
-  m.layup = ReadLayup(t, ReadPly(t.Subtable("ply")));
+  const Table ply = t.Subtable("ply");
+  m.layup = ReadLayup(t, ReadPly(ply));
+  // The plies' strain allowables (the thesis gives none: the defaults are stated assumptions,
+  // material::PlyStrainAllowables).
+  const material::PlyStrainAllowables def;
+  material::PlyStrainAllowables& a = m.ply_strain_allowables;
+  const Range strain = Range::Closed(1e-4, 100);  // percent
+  a.fibre_tension = ply.Quantity("fibre_tension_strain_allowable_percent", unit::kPercent, strain,
+                                 def.fibre_tension * 100);
+  a.fibre_compression = ply.Quantity("fibre_compression_strain_allowable_percent", unit::kPercent,
+                                     strain, def.fibre_compression * 100);
+  a.transverse_tension = ply.Quantity("transverse_tension_strain_allowable_percent", unit::kPercent,
+                                      strain, def.transverse_tension * 100);
+  a.transverse_compression = ply.Quantity("transverse_compression_strain_allowable_percent",
+                                          unit::kPercent, strain, def.transverse_compression * 100);
+  a.in_plane_shear = ply.Quantity("shear_strain_allowable_percent", unit::kPercent, strain,
+                                  def.in_plane_shear * 100);
   m.wall_options.damping_reference_frequency_Hz = t.Quantity(
       "damping_reference_frequency_Hz", unit::kHertz, kDampingReferenceFrequencyHz, 10.0);
   m.wall_options.deformation =

@@ -16,6 +16,30 @@
 
 namespace design::control {
 
+/// The coils of one control axis and the amplifier that drives them (one amplifier per coil:
+/// coil "+" carries i_bias + i_b, coil "−" i_bias − i_b). Table 4.2 gives none of these; the
+/// thesis names voltage, slew rate and control power at 4Ω (321 Hz) as the amplifier's limits
+/// in Ch. 8 without numbers. The defaults are stated assumptions, representative of the
+/// thesis's AMB (bias 2.5 A, G_b = 9.1e-6 N·m²/A², gap 500 µm), not the thesis's data.
+struct AmbCoilOptions {
+  /// Inductance of one coil at the nominal gap [H], ≥ 0; 0: the inductance the force law of
+  /// Eq. 2.69 implies, CoilInductance = 2 G_b / h_gap (36.4 mH with Table 4.2's data; see
+  /// CoilInductance for the derivation).
+  double inductance_H{0.0};
+  /// Resistance of one coil [Ω], ≥ 0 (assumed: 1 Ω).
+  double resistance_ohm{1.0};
+  /// Largest coil voltage the amplifier can apply, its supply voltage [V], > 0 (assumed: 150 V).
+  double supply_voltage_V{150.0};
+  /// Largest rate of change of a coil current [A/s], > 0 (assumed: 4 A/ms, about the supply
+  /// voltage over the derived inductance, 150 V / 36.4 mH = 4.1 A/ms).
+  double slew_rate_limit_A_s{4.0e3};
+  /// Largest instantaneous power the amplifier delivers to one coil, |v i| [W], > 0 (assumed:
+  /// 500 W, below the 150 V × 5.3 A = 795 W of supply voltage times saturation current).
+  double control_power_limit_W{500.0};
+  /// Checks finiteness and signs; names the bad field.
+  bool IsValid(std::string* error) const;
+};
+
 /// Data of one radial AMB. The defaults are the AH-64 Configuration I bearing of thesis Table 4.2
 /// (PARAMETERS.md); the AMB rotor inertias are not given there and default to zero.
 struct AmbOptions {
@@ -54,6 +78,8 @@ struct AmbOptions {
   double rotor_transverse_inertia_kg_m2{0.0};
   /// Polar mass moment of inertia of the AMB rotor [kg·m²], ≥ 0 (not in Table 4.2; 0 by default).
   double rotor_polar_inertia_kg_m2{0.0};
+  /// The coils and amplifier of each control axis (stated assumptions, see AmbCoilOptions).
+  AmbCoilOptions coil{};
 
   /// Checks finiteness, signs and the orderings backup gap ≤ gap and bias < saturation; writes a
   /// message naming the bad field to `error` (if non-null).
@@ -90,6 +116,17 @@ double MaxForceAtBias(const AmbOptions& amb);
 /// Largest control current with both coils of a pair below saturation [A]:
 /// min(i_bias, i_sat − i_bias) (the "−" coil cannot go below zero current).
 double MaxControlCurrent(const AmbOptions& amb);
+
+/// Inductance of one coil at the nominal gap [H]: amb.coil.inductance_H when given (> 0), else
+/// the one the force law implies. One electromagnet's force G_b i² / h² (Eq. 2.69, h its gap)
+/// is the derivative of its magnetic co-energy ½ L(h) i² against the rotor's approach,
+/// F = −½ i² dL/dh, which holds for every h only with L(h) = 2 G_b / h (plus a leakage
+/// inductance that carries no force and is neglected here). For a C-core with pole area A_g
+/// and N turns the same follows from the magnetic circuit: G_b = µ0 N² A_g / 4 and
+/// L = µ0 N² A_g / (2 h), so L = 2 G_b / h without N or A_g (the pole inclination of Eq. 2.70
+/// sits in G_b and cancels alike). Table 4.2's G_b = 9.1e-6 N·m²/A² and h_gap = 500 µm give
+/// 36.4 mH — a derived value, not one the thesis states.
+double CoilInductance(const AmbOptions& amb);
 
 /// The 2×2 matrix R(θ_b) whose rows are the control axes (b2, b3) in model (y, z) coordinates:
 /// control-axis displacements x_b = R (v, w)ᵀ, model forces (F_y, F_z)ᵀ = Rᵀ F_b.

@@ -10,6 +10,7 @@
 
 #include "design/material/equivalent_wall.h"
 #include "design/material/layup.h"
+#include "design/material/ply_strain.h"
 #include "design/material/temperature.h"
 
 namespace design::material {
@@ -27,6 +28,8 @@ struct ShaftMaterial {
   /// tube made of it has the layup's thickness as its wall.
   Layup layup{};
   EquivalentWallOptions wall_options{};  ///< how E*, G* and ξn follow from the layup
+  /// Strain allowables of the layup's plies (stated assumptions by default; ply_strain.h).
+  PlyStrainAllowables ply_strain_allowables{};
   /// δk, δτ, δc of Eq. 5.3 [1/K]; zero: temperature independent.
   TemperatureSensitivity sensitivity{};
   /// Tn [K], the temperature the constants belong to; > 0 (informative: deviations are what

@@ -296,8 +296,13 @@ class EvaluatorRegistry {
 ///    converged overall RMS vibration, RMS and peak control current over the box (Eq.
 ///    4.34–4.35; meaningful where σ < 1) [m], [A], [A]; avc_worst_peak_force_ratio: the
 ///    worst converged peak AMB force F = k_x x_b + k_i i along a control axis over that AMB's
-///    peak force capacity [-]. Each evaluates the box; through a design problem's evaluator,
-///    once per design for all of them.
+///    peak force capacity [-]; avc_worst_peak_coil_voltage_V, avc_worst_peak_slew_rate_A_per_s,
+///    avc_worst_peak_coil_power_W: the worst converged coil voltage, control-current slew rate
+///    and instantaneous coil power over the box (robust::CoilDrive with each AMB's stated coil
+///    and amplifier data, control::AmbCoilOptions) [V], [A/s], [W], and
+///    avc_worst_amplifier_limit_ratio the largest of the three over its AMB's limit [-] (≤ 1:
+///    within the amplifier's limits). Each evaluates the box; through a design problem's
+///    evaluator, once per design for all of them.
 ///  - misalignment_max_static_current_A, misalignment_max_coil_plane_offset_m,
 ///    misalignment_max_amb_curvature_per_m, misalignment_max_surface_strain: the static state of
 ///    the shaft bent through its AMBs by the settings' static misalignment (thesis Fig. 8.1;
@@ -305,7 +310,11 @@ class EvaluatorRegistry {
 ///    stators by integral action): the largest static control current of any control axis [A],
 ///    the largest rotor–stator offset at a coil plane that the non-collocated sensors do not
 ///    see [m], the largest shaft curvature at an AMB [1/m], and the largest surface bending
-///    strain κ r_o anywhere on the rotating shaft [-] (compare with the laminate's allowable).
+///    strain κ r_o anywhere on the rotating shaft [-] (compare with the laminate's allowable);
+///    misalignment_max_ply_strain_ratio: over the laminated rotating tubes, the worst ply strain
+///    ratio at the tube's largest curvature (material::WorstPlyStrain with the material's
+///    ply_strain_allowables: ply-axis strains over the maximum-strain allowables) [-] (≤ 1:
+///    within them; fails for a driveline without a laminated tube).
 EvaluatorRegistry BuiltinEvaluators();
 
 /// The AMBs of `driveline` seen as linear bearings at their actuator planes: the collocated PD

@@ -18,6 +18,7 @@
 
 #include "design/analysis/synchronous_excitation.h"
 #include "design/parallel/executor.h"
+#include "design/robust/coil_drive.h"
 #include "design/robust/harmonic_response.h"
 #include "design/robust/robust_stability.h"
 
@@ -73,6 +74,10 @@ struct AvcPoint {
   std::vector<double> spectral_radius{};
   std::vector<SteadyStateLevels> vibration{}, current{};
   std::vector<SteadyStateLevels> force_ratio{};  ///< per weight: F_c / capacity [-]
+  /// What the control current asks of the coils and amplifiers (robust/coil_drive.h): PID
+  /// alone, and per weight the converged MHAVC.
+  CoilDriveLevels pid_coil_drive{};
+  std::vector<CoilDriveLevels> coil_drive{};
 };
 
 /// The box.
@@ -85,10 +90,16 @@ struct AvcBoxResult {
   std::vector<double> worst_rms_vibration_m{}, worst_peak_vibration_m{};
   std::vector<double> worst_rms_current_A{}, worst_peak_current_A{};
   std::vector<double> worst_peak_force_ratio{};  ///< peak AMB force / capacity [-]
+  /// Per weight: the worst coil drive over the steady points (CoilDriveLevels' overall values):
+  /// slew rate [A/s], coil voltage [V], coil power [W] and the largest ratio to the limits [-].
+  std::vector<double> worst_peak_slew_rate_A_s{}, worst_peak_coil_voltage_V{};
+  std::vector<double> worst_peak_coil_power_W{}, worst_amplifier_limit_ratio{};
   /// The same for PID alone (no MHAVC).
   double pid_worst_rms_vibration_m{0.0}, pid_worst_peak_vibration_m{0.0};
   double pid_worst_rms_current_A{0.0}, pid_worst_peak_current_A{0.0};
   double pid_worst_peak_force_ratio{0.0};
+  double pid_worst_peak_slew_rate_A_s{0.0}, pid_worst_peak_coil_voltage_V{0.0};
+  double pid_worst_peak_coil_power_W{0.0}, pid_worst_amplifier_limit_ratio{0.0};
 };
 
 /// One point: the loop `actual` under the MHAVC built on `estimate` (its T̂), for every weight

@@ -27,6 +27,7 @@
 // w_eff has units of length² per current² (m²/A² here; the thesis writes µm²/A in Ch. 4).
 
 #include <Eigen/Dense>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,8 @@ struct HarmonicResponse {
   Eigen::VectorXd F_d;
   /// Each axis's AMB peak force capacity (AmbOptions::peak_force_N) [N].
   Eigen::VectorXd force_capacity_N;
+  /// Each axis's AMB data (its coils and amplifier for CoilDrive, robust/coil_drive.h).
+  std::vector<control::AmbOptions> axis_ambs;
 };
 
 /// The harmonic response of `plant` under `feedback` at its speed (> 0) driven by the
@@ -145,6 +148,12 @@ AvcSteadyState AnalyzeAvc(const HarmonicResponse& actual, const HarmonicResponse
 /// AvcInputs(estimate_T_yu) (the others are returned as 0).
 Eigen::VectorXd AvcUpdate(const Eigen::MatrixXd& estimate_T_yu, const AvcWeights& weights,
                           const Eigen::VectorXd& input, const Eigen::VectorXd& measured);
+
+/// The largest value of a 2π-periodic function f of the phase over one period: f sampled at
+/// `samples` (≥ 3) equidistant phases and refined by golden section on the two sample
+/// intervals around the largest sample (to 1e-10 rad). The true maximum unless another peak of
+/// nearly equal height hides between samples. Throws InputError for samples < 3.
+double PeriodPeak(const std::function<double(double)>& f, int samples);
 
 /// RMS and peak of a stacked steady state (Eq. 4.34–4.35): per axis the RMS over a period
 /// (Parseval: y_0² + ½ Σ (y_sk² + y_ck²)) and the peak |y(t)| (sampled at 64 n_h points per

@@ -52,6 +52,9 @@ struct StaticAlignment {
   double max_curvature_per_m{0.0};   ///< over every element end of the rotating shaft
   double max_surface_strain{0.0};    ///< κ r_o there [-]
   double max_strain_x_m{0.0};        ///< where the largest surface strain is [m]
+  /// Per segment of the model: the largest curvature over its element ends [1/m] (0 for a
+  /// segment that does not rotate).
+  std::vector<double> segment_max_curvature_per_m;
 };
 
 /// The stators of an AMB line misaligned against the couplings' line, along model y: tilted by

@@ -218,6 +218,47 @@ TEST_F(Config1FloquetStudy, TheControlFrontIsVerifiedByAnotherFloquetIntegrator)
   EXPECT_GT(ref["verification"]["avc_worst_peak_current_A"]["value"].get<double>(), 2.5);
 }
 
+// The same front with the amplifier's stated limits as a constraint
+// (studies/design/config1_avc_pareto_amplifier_smoke.toml): every level meets them in its
+// verification, whose limit ratio is the largest of coil voltage, slew rate and coil power over
+// the file's 150 V, 4 A/ms and 500 W (an invariant of the four evaluators); the sequential
+// reference exceeds them and is reported unverified.
+TEST_F(Config1FloquetStudy, TheAmplifierLimitedFrontMeetsTheStatedLimits) {
+  const std::string file =
+      std::string(DESIGN_SOURCE_DIR) + "/studies/design/config1_avc_pareto_amplifier_smoke.toml";
+  RunOptions o;
+  o.output_dir = (dir_ / "amplifier").string();
+  o.parallelism.num_threads = 2;
+  o.plots.enabled = false;
+  SilentProgress progress;
+  const RunReport r = RunStudyFile(BuiltinStudies(), file, o, progress);
+  ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(r.results_json))["results"]["pareto"];
+  auto ratio = [](const nlohmann::json& q, const std::string& what) {
+    const nlohmann::json& v = q["verification"];
+    auto value = [&](const char* e) { return v[e]["value"].get<double>(); };
+    const double expected = std::max({value("avc_worst_peak_coil_voltage_V") / 150.0,
+                                      value("avc_worst_peak_slew_rate_A_per_s") / 4000.0,
+                                      value("avc_worst_peak_coil_power_W") / 500.0});
+    const double got = value("avc_worst_amplifier_limit_ratio");
+    std::cout << "[ achieved ] " << what << ": amplifier limit ratio " << got << " ("
+              << value("avc_worst_peak_coil_voltage_V") << " V, "
+              << value("avc_worst_peak_slew_rate_A_per_s") << " A/s, "
+              << value("avc_worst_peak_coil_power_W") << " W)\n";
+    EXPECT_NEAR(got, expected, 1e-12 * expected) << what;
+    return got;
+  };
+  ASSERT_EQ(j["levels"].size(), 2u);
+  for (const nlohmann::json& q : j["levels"]) {
+    ASSERT_TRUE(q["feasible"].get<bool>()) << q["level"];
+    EXPECT_TRUE(q["verified"].get<bool>()) << q["level"];
+    EXPECT_LE(ratio(q, "level " + q["level"].dump()), 1.0 + 1e-6);
+  }
+  ASSERT_EQ(j["references"].size(), 1u);
+  EXPECT_GT(ratio(j["references"][0], "sequential design"), 1.0);
+  EXPECT_FALSE(j["references"][0]["verified"].get<bool>());
+}
+
 TEST_F(Config1FloquetStudy, TheCriticalSetSchemeVerifiesJournalsAndResumes) {
   const fs::path file =
       Edited(dir_, {{"[uncertainty]", "[ncv]\nmodes = 9\n\n[uncertainty]"},

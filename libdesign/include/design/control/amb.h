@@ -123,9 +123,12 @@ double MaxControlCurrent(const AmbOptions& amb);
 /// F = −½ i² dL/dh, which holds for every h only with L(h) = 2 G_b / h (plus a leakage
 /// inductance that carries no force and is neglected here). For a C-core with pole area A_g
 /// and N turns the same follows from the magnetic circuit: G_b = µ0 N² A_g / 4 and
-/// L = µ0 N² A_g / (2 h), so L = 2 G_b / h without N or A_g (the pole inclination of Eq. 2.70
-/// sits in G_b and cancels alike). Table 4.2's G_b = 9.1e-6 N·m²/A² and h_gap = 500 µm give
-/// 36.4 mH — a derived value, not one the thesis states.
+/// L = µ0 N² A_g / (2 h), so L = 2 G_b / h without N or A_g. (Poles inclined at α = π/8 to the
+/// control axis, as Eq. 2.70's cos factor has them, with h the gap normal to the pole faces,
+/// give G_b = µ0 N² A_g cos α / 4 and L = 2 G_b / (h cos α), 8 % more; the value here is the
+/// one consistent with Eq. 2.69 as written, which takes the gap as h − x along the axis.)
+/// Table 4.2's G_b = 9.1e-6 N·m²/A² and h_gap = 500 µm give 36.4 mH — a derived value, not
+/// one the thesis states.
 double CoilInductance(const AmbOptions& amb);
 
 /// The 2×2 matrix R(θ_b) whose rows are the control axes (b2, b3) in model (y, z) coordinates:

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "design/study/results/amb_ncv_robust.h"
-#include "typed_results_support.h"
+#include "result_keys.h"
 
 namespace design::study {
 namespace {

@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "design/study/results/avc.h"
-#include "typed_results_support.h"
+#include "result_keys.h"
 
 namespace design::study {
 namespace {

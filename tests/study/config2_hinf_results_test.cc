@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "design/study/results/config2_hinf.h"
-#include "typed_results_support.h"
+#include "result_keys.h"
 
 namespace design::study {
 namespace {

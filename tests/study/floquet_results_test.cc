@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "design/study/results/floquet.h"
-#include "typed_results_support.h"
+#include "result_keys.h"
 
 namespace design::study {
 namespace {

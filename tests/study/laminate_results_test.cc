@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "design/study/results/laminate.h"
-#include "typed_results_support.h"
+#include "result_keys.h"
 
 namespace design::study {
 namespace {

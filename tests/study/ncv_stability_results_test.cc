@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "design/study/results/ncv_stability.h"
-#include "typed_results_support.h"
+#include "result_keys.h"
 
 namespace design::study {
 namespace {

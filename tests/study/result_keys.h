@@ -1,7 +1,8 @@
 #pragma once
-// Helpers of the typed-results serialisation tests: the keys of a JSON object (so that a test
-// can say which keys a serialised value has, and no others) and a value after a round trip
-// through text (where NaN and infinity become null, as in results.json).
+// Helpers of the typed-results serialisation tests (every study kind's ToJson): the keys of a
+// JSON object (so that a test can say which keys a serialised value has, and no others) and a
+// value after a round trip through text (where NaN and infinity become null, as in
+// results.json).
 
 #include <nlohmann/json.hpp>
 #include <set>

@@ -55,6 +55,23 @@ fs::path Edited(const fs::path& dir, std::vector<std::pair<std::string, std::str
   return file;
 }
 
+// Runs the study file `file` into `out` on 2 threads, without plots (the caller asserts that it
+// completed); `resume` continues the journals already there.
+RunReport RunFile(const std::string& file, const fs::path& out, bool resume = false) {
+  RunOptions o;
+  o.output_dir = out.string();
+  o.parallelism.num_threads = 2;
+  o.plots.enabled = false;
+  o.resume = resume;
+  SilentProgress progress;
+  return RunStudyFile(BuiltinStudies(), file, o, progress);
+}
+
+// The "results" part of a run's results.json.
+nlohmann::json Results(const RunReport& r) {
+  return nlohmann::json::parse(ReadFile(r.results_json))["results"];
+}
+
 // The robust library's brute force on the built-in Configuration I (9 modes) under `chain`
 // over the shipped file's box, refined at that design's combination speeds, every point at
 // full accuracy: the reference a file-read driveline is checked against.
@@ -89,14 +106,9 @@ TEST_F(Config1FloquetStudy, BaselineEqualsTheBuiltInModelAndTheOptimumImprovesOn
   const fs::path file = Edited(dir_, {{"[uncertainty]", "[ncv]\nmodes = 9\n\n[uncertainty]"},
                                       {"starts = 2", "starts = 1"},
                                       {"max_evaluations = 30", "max_evaluations = 6"}});
-  RunOptions o;
-  o.output_dir = (dir_ / "out").string();
-  o.parallelism.num_threads = 2;
-  o.plots.enabled = false;
-  SilentProgress progress;
-  const RunReport r = RunStudyFile(BuiltinStudies(), file.string(), o, progress);
+  const RunReport r = RunFile(file.string(), dir_ / "out");
   ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
-  const nlohmann::json j = nlohmann::json::parse(ReadFile(r.results_json))["results"];
+  const nlohmann::json j = Results(r);
 
   std::size_t points = 0;
   const robust::RobustStabilityResult ref =
@@ -185,14 +197,9 @@ TEST_F(Config1FloquetStudy, TheJointAvcStudyValidatesAndAStandingSpeedIsRefused)
 TEST_F(Config1FloquetStudy, TheControlFrontIsVerifiedByAnotherFloquetIntegrator) {
   const std::string file =
       std::string(DESIGN_SOURCE_DIR) + "/studies/design/config1_avc_pareto_smoke.toml";
-  RunOptions o;
-  o.output_dir = (dir_ / "front").string();
-  o.parallelism.num_threads = 2;
-  o.plots.enabled = false;
-  SilentProgress progress;
-  const RunReport r = RunStudyFile(BuiltinStudies(), file, o, progress);
+  const RunReport r = RunFile(file, dir_ / "front");
   ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
-  const nlohmann::json j = nlohmann::json::parse(ReadFile(r.results_json))["results"]["pareto"];
+  const nlohmann::json j = Results(r)["pareto"];
   ASSERT_EQ(j["levels"].size(), 2u);
   auto check = [](const nlohmann::json& q, const std::string& what) {
     const nlohmann::json& v = q["verification"];
@@ -226,14 +233,9 @@ TEST_F(Config1FloquetStudy, TheControlFrontIsVerifiedByAnotherFloquetIntegrator)
 TEST_F(Config1FloquetStudy, TheAmplifierLimitedFrontMeetsTheStatedLimits) {
   const std::string file =
       std::string(DESIGN_SOURCE_DIR) + "/studies/design/config1_avc_pareto_amplifier_smoke.toml";
-  RunOptions o;
-  o.output_dir = (dir_ / "amplifier").string();
-  o.parallelism.num_threads = 2;
-  o.plots.enabled = false;
-  SilentProgress progress;
-  const RunReport r = RunStudyFile(BuiltinStudies(), file, o, progress);
+  const RunReport r = RunFile(file, dir_ / "amplifier");
   ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
-  const nlohmann::json j = nlohmann::json::parse(ReadFile(r.results_json))["results"]["pareto"];
+  const nlohmann::json j = Results(r)["pareto"];
   auto ratio = [](const nlohmann::json& q, const std::string& what) {
     const nlohmann::json& v = q["verification"];
     auto value = [&](const char* e) { return v[e]["value"].get<double>(); };
@@ -268,14 +270,9 @@ TEST_F(Config1FloquetStudy, TheCriticalSetSchemeVerifiesJournalsAndResumes) {
                      "x_tolerance = 1e-3\nscheme = \"critical_set\"\n\n[driver.critical_set]\n"
                      "initial_points = 4\npoints_added = 4\nagreement_tolerance = 1e-4\n"
                      "max_rounds = 2"}});
-  RunOptions o;
-  o.output_dir = (dir_ / "out").string();
-  o.parallelism.num_threads = 2;
-  o.plots.enabled = false;
-  SilentProgress progress;
-  const RunReport r = RunStudyFile(BuiltinStudies(), file.string(), o, progress);
+  const RunReport r = RunFile(file.string(), dir_ / "out");
   ASSERT_EQ(r.status.code, StudyStatus::Code::kComplete) << r.status.message;
-  const nlohmann::json j = nlohmann::json::parse(ReadFile(r.results_json))["results"];
+  const nlohmann::json j = Results(r);
   const nlohmann::json& cs = j["critical_set"];
   ASSERT_GE(cs["verifications"].get<int>(), 2) << cs;
   const double kp = j["variables"][0]["optimum"], kd = j["variables"][1]["optimum"];
@@ -301,10 +298,9 @@ TEST_F(Config1FloquetStudy, TheCriticalSetSchemeVerifiesJournalsAndResumes) {
   const double edited = stored["worst"].get<double>() + 1.0;
   stored["worst"] = edited;
   std::ofstream(start) << stored.dump();
-  o.resume = true;
-  const RunReport again = RunStudyFile(BuiltinStudies(), file.string(), o, progress);
+  const RunReport again = RunFile(file.string(), dir_ / "out", /*resume=*/true);
   ASSERT_EQ(again.status.code, StudyStatus::Code::kComplete) << again.status.message;
-  const nlohmann::json k = nlohmann::json::parse(ReadFile(again.results_json))["results"];
+  const nlohmann::json k = Results(again);
   EXPECT_EQ(k["critical_set"]["start_full_grid_worst"].get<double>(), edited);
   EXPECT_EQ(k["replayed"], j["evaluations"]);  // every evaluation replayed, none computed
   EXPECT_EQ(k["evaluations"], 0);

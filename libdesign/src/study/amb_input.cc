@@ -104,17 +104,13 @@ control::AxisControllerOptions ReadAxisController(const Table& t,
   // One reader for every study kind that takes a feedback chain (the Floquet studies and the
   // frequency-response study alike), and for an AMB's own chain over the shared one (`base`).
   control::AxisControllerOptions c = base ? *base : control::AxisControllerOptions{};
-  const Range kp_range = Range::Positive(), kd_range = Range::Closed(0, 1e6),
-              ki_range = Range::Closed(0, 1e9);
-  if (base) {
-    c.pid.kp_A_m = t.Number("kp_A_m", kp_range, base->pid.kp_A_m);
-    c.pid.kd_A_s_m = t.Number("kd_A_s_m", kd_range, base->pid.kd_A_s_m);
-    c.pid.ki_A_m_s = t.Number("ki_A_m_s", ki_range, base->pid.ki_A_m_s);
-  } else {
-    c.pid.kp_A_m = t.Number("kp_A_m", kp_range);
-    c.pid.kd_A_s_m = t.Number("kd_A_s_m", kd_range);
-    c.pid.ki_A_m_s = t.Number("ki_A_m_s", ki_range);
-  }
+  // The gains are required unless a base chain gives them.
+  auto gain = [&](const char* key, const Range& range, double* value) {
+    *value = base ? t.Number(key, range, *value) : t.Number(key, range);
+  };
+  gain("kp_A_m", Range::Positive(), &c.pid.kp_A_m);
+  gain("kd_A_s_m", Range::Closed(0, 1e6), &c.pid.kd_A_s_m);
+  gain("ki_A_m_s", Range::Closed(0, 1e9), &c.pid.ki_A_m_s);
   c.pid.derivative_rolloff_hz = t.Quantity("derivative_rolloff_Hz", unit::kHertz,
                                            Range::NonNegative(), c.pid.derivative_rolloff_hz);
   if (const auto s = t.OptionalSubtable("delay")) {
@@ -209,15 +205,13 @@ AmbDrivelineInput ReadAmbDriveline(const Table& t, AmbChains chains) {
   return in;
 }
 
-std::vector<control::AxisControllerOptions> AmbControllers(const AmbDrivelineInput& input) {
+std::vector<model::BearingSpec> AmbEquivalentBearings(const AmbDrivelineInput& input) {
   // From the input's own fields, not from driveline.baseline: a kind may have moved the
   // structure out (rotordynamics keeps the AMBs and chains and takes the driveline).
-  if (!input.amb_controllers.empty()) return input.amb_controllers;
-  return std::vector<control::AxisControllerOptions>(input.ambs.size(), input.controller);
-}
-
-std::vector<model::BearingSpec> AmbEquivalentBearings(const AmbDrivelineInput& input) {
-  return parametric::PdEquivalentBearings(input.ambs, AmbControllers(input));
+  if (input.amb_controllers.empty()) {
+    return parametric::PdEquivalentBearings(input.ambs, input.controller);
+  }
+  return parametric::PdEquivalentBearings(input.ambs, input.amb_controllers);
 }
 
 }  // namespace design::study

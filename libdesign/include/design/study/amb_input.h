@@ -92,12 +92,9 @@ AmbDrivelineInput ReadAmbDriveline(const Table& driveline, AmbChains chains = Am
 control::AxisControllerOptions ReadAxisController(
     const Table& controller, const control::AxisControllerOptions* base = nullptr);
 
-/// The chain of every AMB of `input`, in order: its own, or the shared `controller`.
-std::vector<control::AxisControllerOptions> AmbControllers(const AmbDrivelineInput& input);
-
 /// The AMBs of `input` seen as linear bearings at their actuator planes, for the analyses of a
 /// structural model (modes, Campbell, unbalance): the collocated PD equivalent of each AMB's
-/// chain (AmbControllers),
+/// chain (its own, or the shared `controller`),
 ///   k = k_i k_p − k_x,   c = k_i k_d   (isotropic, thesis Eq. 2.72–2.73 with u = −k_p y − k_d ẏ),
 /// which leaves out the integrator (it only acts far below the first mode), the filters, the
 /// amplifier, the delay and the sensor offset. Throws InputError naming the AMB if

@@ -1082,8 +1082,8 @@ EvaluatorValue Config2SavcCriterion(const Design& d, const EvaluatorSettings& s,
       o.performance_points = 2;
       o.direct_checks = false;
       // The grid, plus every transmission-zero critical speed inside its range (as the
-      // config2_hinf kind's SAVC sweep): there T̂ is singular and δT_conv falls to 0, which a
-      // grid between them would step over.
+      // config2_hinf kind's SAVC sweep): there T̂ is nearly singular and δT_conv dips (to ~0
+      // with w_eff = 0), which a grid between them would step over.
       std::vector<double> speeds = s.savc_speeds_rad_s;
       for (double w : speeds) {
         if (!(w > 0)) return Failed("savc_speeds_rad_s: every speed must be > 0");

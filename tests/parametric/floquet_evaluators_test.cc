@@ -15,8 +15,10 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include "design/control/closed_loop.h"
+#include "design/control/closed_loop_modes.h"
 #include "design/core/error.h"
 #include "design/core/units.h"
 #include "design/parametric/config1_pid.h"
@@ -309,6 +311,62 @@ TEST(FloquetEvaluators, AvcEvaluatorsEqualTheRobustLibrary) {
   const std::vector<NamedValue> u = EvaluateAll(weak, {"avc_robust_convergence"}, registry, s);
   EXPECT_FALSE(u[0].value.ok);
   EXPECT_NE(u[0].value.message.find("no steady state"), std::string::npos) << u[0].value.message;
+}
+
+// The AVC evaluators' speeds refined at the design's forced resonances (avc_refine_speeds):
+// every inserted speed is one where a harmonic kΩ of the running speed meets a closed-loop
+// natural frequency (the eigenvalues solved again there), and the refined box's worst peak current
+// is a dense uniform speed grid's (61 speeds: the reference), which the two base speeds miss.
+TEST(FloquetEvaluators, AvcSpeedsRefinedAtForcedResonancesCatchTheResonancePeak) {
+  Design d = ConfigurationOne();
+  d.avc = {1.0, 1e-9};
+  EvaluatorSettings s = CoarseBox();
+  // The 98 Hz bending pair (damping ratio 0.045) meets 2Ω near 2950 RPM.
+  const std::vector<double> base = {1500 * units::kRpmToRadPerS, 4815 * units::kRpmToRadPerS};
+  s.robust.box.speeds_rad_s = base;
+  s.avc.harmonic.num_harmonics = 2;
+
+  const robust::NcvAmbDriveline model(NineModes());
+  const control::AmbFeedback fb =
+      control::UniformFeedback(model.ambs(), control::AxisControllerOptions{});
+  const robust::SpeedRefinementOptions& ro = s.robust.refinement;
+  const std::vector<double> refined = robust::RefineSpeedsAtResonances(model, fb, base, 2, ro);
+  ASSERT_GT(refined.size(), base.size());
+  for (double w : refined) {
+    if (w == base.front() || w == base.back()) continue;
+    double closest = std::numeric_limits<double>::infinity();
+    const control::ClosedLoop loop = control::AssembleClosedLoop(model.NominalPlant(w), fb);
+    for (const control::ClosedLoopMode& m : control::ClosedLoopModes(loop)) {
+      if (!(m.frequency_hz > 0) || m.damping_ratio > ro.max_damping_ratio) continue;
+      for (int k = 1; k <= 2; ++k) {
+        closest = std::min(closest, std::abs(2 * units::kPi * m.frequency_hz / (k * w) - 1));
+      }
+    }
+    // Within the inserted offset plus the linear interpolation of ω(Ω) between the base speeds.
+    EXPECT_LT(closest, ro.relative_offset + 0.01) << w / units::kRpmToRadPerS << " rpm";
+  }
+
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  const auto peak = [&](const EvaluatorSettings& x) {
+    const NamedValue v = EvaluateAll(d, {"avc_worst_peak_current_A"}, registry, x).at(0);
+    EXPECT_TRUE(v.value.ok) << v.value.message;
+    return v.value.value;
+  };
+  const double plain = peak(s);
+  EvaluatorSettings r = s;
+  r.avc_refine_speeds = true;
+  const double at_resonances = peak(r);
+  EvaluatorSettings dense = s;
+  dense.robust.box.speeds_rad_s.clear();
+  for (int i = 0; i <= 60; ++i) {
+    dense.robust.box.speeds_rad_s.push_back(base.front() + (base.back() - base.front()) * i / 60);
+  }
+  const double reference = peak(dense);
+  std::cout << "peak current: base speeds " << plain << " A, refined " << at_resonances
+            << " A, 61 speeds " << reference << " A\n";
+  EXPECT_GE(at_resonances, plain);  // a superset of the points
+  EXPECT_NEAR(at_resonances, reference, 0.05 * reference);
+  EXPECT_LT(plain, 0.8 * reference);  // the base speeds alone step over the resonance
 }
 
 TEST(FloquetEvaluators, ASegmentLengthIsNotAVariableOfADrivelineWithJoints) {

@@ -649,9 +649,9 @@ EvaluatorValue NcvNominal(const Design& d, const EvaluatorSettings& s, GridWorks
   return Ok(worst, "reduced model, " + s.ModelLabel(worst_t) + (where.empty() ? "" : ": " + where));
 }
 
-// The MHAVC over settings.robust's box at every temperature of the settings' axis (one model
-// per δT), under the design's PID chain and AVC weights; the points of every temperature
-// summarised together.
+// The MHAVC over settings.robust's box (its speeds refined at the design's forced resonances
+// with avc_refine_speeds) at every temperature of the settings' axis (one model per δT), under
+// the design's PID chain and AVC weights; the points of every temperature summarised together.
 robust::AvcBoxResult AvcOverBox(const Design& d, const EvaluatorSettings& s) {
   DESIGN_THROW_UNLESS(!s.robust.box.speeds_rad_s.empty(),
                       "the AVC evaluators need the uncertainty box (settings.robust.box)");
@@ -660,11 +660,17 @@ robust::AvcBoxResult AvcOverBox(const Design& d, const EvaluatorSettings& s) {
   std::vector<robust::AvcPoint> points;
   for (std::size_t m = 0; m < s.NumModels(); ++m) {
     const robust::NcvAmbDriveline model(ModelSpec(d, s, m));
+    const control::AmbFeedback feedback = DrivelineFeedback(d.driveline, model.ambs());
+    robust::OperatingBoxKinematics kinematics =
+        robust::ComputeBoxKinematics(model, s.robust.box, parallel::Parallelism::None());
+    if (s.avc_refine_speeds) {
+      kinematics.box.speeds_rad_s =
+          robust::RefineSpeedsAtResonances(model, feedback, s.robust.box.speeds_rad_s,
+                                           s.avc.harmonic.num_harmonics, s.robust.refinement);
+    }
     const robust::AvcBoxResult r = robust::EvaluateAvcOverBox(
-        model, robust::ComputeBoxKinematics(model, s.robust.box, parallel::Parallelism::None()),
-        DrivelineFeedback(d.driveline, model.ambs()),
-        robust::ReferenceExcitation(model.fe_model(), s.imbalance), options,
-        parallel::Parallelism::None());
+        model, kinematics, feedback, robust::ReferenceExcitation(model.fe_model(), s.imbalance),
+        options, parallel::Parallelism::None());
     points.insert(points.end(), r.points.begin(), r.points.end());
   }
   return robust::SummarizeAvc(std::move(points), 1);

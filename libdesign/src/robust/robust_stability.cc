@@ -54,6 +54,20 @@ std::vector<double> NominalFrequencies(const NcvAmbDriveline& d, const control::
   return out;
 }
 
+// `speeds` sorted, points closer than `merge_fraction` (relative) to the previous one dropped,
+// only those within the range of `base` kept.
+std::vector<double> MergedWithin(std::vector<double> speeds, const std::vector<double>& base,
+                                 double merge_fraction) {
+  std::sort(speeds.begin(), speeds.end());
+  std::vector<double> merged;
+  for (double v : speeds) {
+    if (v < base.front() || v > base.back()) continue;
+    if (!merged.empty() && v - merged.back() <= merge_fraction * std::max(v, 1e-12)) continue;
+    merged.push_back(v);
+  }
+  return merged;
+}
+
 }  // namespace
 
 DrivelineOperatingPoint OperatingBox::Point(std::size_t index) const {
@@ -162,17 +176,40 @@ std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
       }
     }
   }
-  std::sort(out.begin(), out.end());
-  // Merge points closer than a quarter of the offset (relative), keep the range of `base`.
-  std::vector<double> merged;
-  for (double v : out) {
-    if (v < base.front() || v > base.back()) continue;
-    if (!merged.empty() && v - merged.back() <= options.merge_fraction * std::max(v, 1e-12)) {
-      continue;
-    }
-    merged.push_back(v);
+  return MergedWithin(std::move(out), base, options.merge_fraction);
+}
+
+std::vector<double> RefineSpeedsAtResonances(const NcvAmbDriveline& driveline,
+                                             const control::AmbFeedback& feedback,
+                                             const std::vector<double>& base, int num_harmonics,
+                                             const SpeedRefinementOptions& options) {
+  std::string error;
+  DESIGN_THROW_UNLESS(options.IsValid(&error), "SpeedRefinementOptions." + error);
+  DESIGN_THROW_UNLESS(num_harmonics >= 1, "RefineSpeedsAtResonances: num_harmonics must be >= 1");
+  DESIGN_THROW_UNLESS(AxisOk(base, true),
+                      "RefineSpeedsAtResonances: base speeds must be "
+                      "non-empty, finite, ascending, >= 0");
+  std::vector<std::vector<double>> freq(base.size());
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    freq[i] = NominalFrequencies(driveline, feedback, base[i], options.max_damping_ratio);
   }
-  return merged;
+  std::vector<double> out = base;
+  for (std::size_t i = 0; i + 1 < base.size(); ++i) {
+    const std::size_t nf = std::min(freq[i].size(), freq[i + 1].size());
+    for (std::size_t a = 0; a < nf; ++a) {
+      for (int k = 1; k <= num_harmonics; ++k) {
+        const double g0 = k * base[i] - freq[i][a];
+        const double g1 = k * base[i + 1] - freq[i + 1][a];
+        if (g0 == 0 || g1 == 0 || (g0 < 0) == (g1 < 0)) continue;
+        const double s = base[i] + (base[i + 1] - base[i]) * g0 / (g0 - g1);
+        if (s < options.min_speed_fraction * base.back()) continue;
+        for (double f : {1.0 - options.relative_offset, 1.0, 1.0 + options.relative_offset}) {
+          out.push_back(s * f);
+        }
+      }
+    }
+  }
+  return MergedWithin(std::move(out), base, options.merge_fraction);
 }
 
 OperatingBoxKinematics ComputeBoxKinematics(const NcvAmbDriveline& driveline,

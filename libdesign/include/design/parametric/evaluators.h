@@ -121,10 +121,15 @@ struct EvaluatorSettings {
   RobustStabilitySettings robust{};
   /// The AVC evaluators (avc_robust_convergence, avc_worst_rms_vibration_m,
   /// avc_worst_rms_current_A, avc_worst_peak_current_A): the harmonic truncation, the stability
-  /// check and the estimate; the box is robust.box (speeds > 0, not refined), the disturbance
-  /// `imbalance` plus the NCV forcing, the weights the design's (Design::avc; `weights` here is
-  /// ignored).
+  /// check and the estimate; the box is robust.box (speeds > 0; refined per avc_refine_speeds),
+  /// the disturbance `imbalance` plus the NCV forcing, the weights the design's (Design::avc;
+  /// `weights` here is ignored).
   robust::AvcBoxOptions avc{};
+  /// Refine the AVC evaluators' speed axis at each design's own forced resonances kΩ = ω_i,
+  /// k = 1..n_h, of its nominal closed loop (robust::RefineSpeedsAtResonances with
+  /// robust.refinement's damping limit, offset and merging): a lightly damped resonance between
+  /// two box speeds is stepped over otherwise, and it moves with the gains and AMB positions.
+  bool avc_refine_speeds{false};
 
   /// Names the bad field in `error`.
   bool IsValid(std::string* error) const;

@@ -81,6 +81,19 @@ std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
                                                const std::vector<double>& base,
                                                const SpeedRefinementOptions& options = {});
 
+/// The speed grid `base` refined at the forced resonances of the nominal closed loop (zero
+/// torque and misalignment) under `feedback`: wherever kΩ − ω_i(Ω) changes sign between grid
+/// speeds, k = 1..num_harmonics (the orders of the imbalance and NCV forcing the MHAVC acts on,
+/// ω_i from the closed-loop eigenvalues at each base speed, modes up to
+/// options.max_damping_ratio), the crossing (linear interpolation) and two points ± options.
+/// relative_offset around it are added, merged and kept within the range of `base` as
+/// RefineSpeedsAtCombinations does. A lightly damped resonance is narrower than a practical grid
+/// (2ζ relative), so the steady forced levels of a box (the AVC evaluators') can step over it.
+std::vector<double> RefineSpeedsAtResonances(const NcvAmbDriveline& driveline,
+                                             const control::AmbFeedback& feedback,
+                                             const std::vector<double>& base, int num_harmonics,
+                                             const SpeedRefinementOptions& options = {});
+
 /// The kinematic series of every case of a box (design- and speed-independent).
 struct OperatingBoxKinematics {
   OperatingBox box{};

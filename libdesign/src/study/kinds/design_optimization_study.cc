@@ -989,8 +989,10 @@ class DesignOptimizationKind final : public StudyKind {
            "[settings.imbalance]? speed_rpm (axis), midspan_eccentricity_m or grade_mm_s,\n"
            "      segment_phases_deg?, uniform_speeds (max_amb_current/force_ratio)\n"
            "[settings.avc]? num_harmonics, max_balance_harmonics, truncation_tolerance,\n"
-           "      estimate (standstill_plant | nominal_at_speed) (avc_* evaluators; the\n"
-           "      imbalance from [settings.imbalance], whose speed_rpm they do not need)\n"
+           "      estimate (standstill_plant | nominal_at_speed), refine_speeds (default\n"
+           "      false: the box's speeds refined at each design's forced resonances) (avc_*\n"
+           "      evaluators; the imbalance from [settings.imbalance], whose speed_rpm they do\n"
+           "      not need)\n"
            "[settings.frequency_placement]? operating_speed_rpm, band_percent, band_points,\n"
            "      orders, max_frequency_Hz, max_damping_ratio (min_frequency_separation)\n"
            "[ncv]? U-joint chain: [[ncv.joints]] name, input_end/output_end {segment, x_m},\n"
@@ -1019,10 +1021,11 @@ class DesignOptimizationKind final : public StudyKind {
            "      beyond it), warm_start (default true; direct scheme only), log_x, log_y\n"
            "      (pareto.png's axes)\n"
            "[pareto.verify]? evaluators (each front point's design evaluated again; a bound\n"
-           "      of the level's problem on one must hold there too), [pareto.verify.uncertainty]\n"
+           "      of the level's problem on one must hold there too), savc_speeds_rpm (a finer\n"
+           "      run-up envelope, as [settings]), [pareto.verify.uncertainty]\n"
            "      (a finer box, keys as [uncertainty]), [pareto.verify.floquet] (method,\n"
            "      multiplier_tolerance), [pareto.verify.avc] (max_balance_harmonics,\n"
-           "      truncation_tolerance)\n"
+           "      truncation_tolerance, refine_speeds)\n"
            "[pareto.reference]? label, <variable name>_<unit> per variable (a design placed\n"
            "      against the front, e.g. the sequential one; verified as the points)\n"
            "[sensitivity]? parameters (torsion_damping_ratio, material_damping:<material>,\n"
@@ -1155,6 +1158,8 @@ class DesignOptimizationKind final : public StudyKind {
                                     "standstill_plant") == "nominal_at_speed"
                               ? robust::AvcEstimate::kNominalAtSpeed
                               : robust::AvcEstimate::kStandstillPlant;
+        // The box's speeds refined at each design's forced resonances kΩ = ω_i.
+        st.avc_refine_speeds = a->Boolean("refine_speeds", false);
       }
       // min_frequency_separation
       if (const auto fp = s->OptionalSubtable("frequency_placement")) {
@@ -1358,6 +1363,13 @@ class DesignOptimizationKind final : public StudyKind {
         }
         if (const auto a = vt->OptionalSubtable("avc")) {
           ReadAvcTruncation(*a, &v.settings.avc.harmonic);
+          v.settings.avc_refine_speeds = a->Boolean("refine_speeds", v.settings.avc_refine_speeds);
+        }
+        // A finer or wider run-up envelope for savc_min_temperature_margin_degF.
+        if (vt->Has("savc_speeds_rpm")) {
+          v.settings.savc_speeds_rad_s = ReadAxis(*vt, "savc_speeds_rpm", unit::kRpm,
+                                                  Range::Closed(1, 60000), "savc_speeds_rad_s")
+                                             .values;
         }
         for (const std::string& name : v.evaluators) {
           if ((name.rfind("avc_", 0) == 0 || name == "robust_stability_index" ||

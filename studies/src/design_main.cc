@@ -304,6 +304,7 @@ int main(int argc, char** argv) {
       std::cout << study_file << ": valid " << v.kind << " study";
       if (!v.title.empty()) std::cout << " (" << v.title << ")";
       std::cout << ", inputs hash " << v.input.Hash() << "\n";
+      for (const std::string& n : v.input.IncludeNotes()) std::cout << "note: " << n << "\n";
       return 0;
     }
     RunOptions options;

@@ -218,6 +218,14 @@ TEST_F(IncludeFiles, NamedArrayEntriesMergeByNameAndUnnamedOnesAreReplaced) {
   const std::vector<Table> cons = in.Root().TableArray("constraints");
   ASSERT_EQ(cons.size(), 1u);
   EXPECT_DOUBLE_EQ(cons[0].Quantity("x_m", unit::kMetre, Range::Any()), 1.0);
+  // The replacement is said, where the including file writes it; the named merge is not.
+  const std::vector<std::string> notes = in.IncludeNotes();
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("study.toml:11"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("[[constraints]] replaces the 2 included entries"), std::string::npos)
+      << notes[0];
+  EXPECT_TRUE(
+      StudyInput::Load(Write("alone.toml", "[[constraints]]\nx_m = 1.0\n")).IncludeNotes().empty());
   // Removing a name the included file does not have is refused where it is written.
   const std::string bad = Write("bad.toml",
                                 "include = [\"shared/driveline.toml\"]\n"

@@ -141,7 +141,7 @@ std::optional<std::vector<std::string>> EntryNames(const toml::array& a) {
   return names;
 }
 
-void MergeInto(toml::table& base, const toml::table& top);
+void MergeInto(toml::table& base, const toml::table& top, std::vector<std::string>* notes);
 
 // `top` over `base`, both arrays of named tables: an entry of `top` merges key by key into the
 // entry of `base` with its name, or is appended when no entry has it; `remove = true` in an
@@ -177,20 +177,22 @@ void MergeNamedEntries(toml::array& base, const toml::array& top,
       base.push_back(std::move(merged_entry));
       names.push_back(name);
     } else {
-      MergeInto(*base[static_cast<std::size_t>(at - names.begin())].as_table(), merged_entry);
+      MergeInto(*base[static_cast<std::size_t>(at - names.begin())].as_table(), merged_entry,
+                nullptr);
     }
   }
 }
 
 // Deep merge: `top` over `base`. Tables merge key by key; arrays of tables whose entries all
 // have a `name` (on both sides) merge entry by entry (MergeNamedEntries); everything else is
-// replaced.
-void MergeInto(toml::table& base, const toml::table& top) {
+// replaced. An array of tables replacing a non-empty one (a file's [[constraints]] over an
+// included file's) is easily mistaken for an addition: it is said in `notes` (if not null).
+void MergeInto(toml::table& base, const toml::table& top, std::vector<std::string>* notes) {
   for (auto&& [key, node] : top) {
     toml::node* existing = base.get(key);
     if (node.is_table()) {
       if (existing && existing->is_table()) {
-        MergeInto(*existing->as_table(), *node.as_table());
+        MergeInto(*existing->as_table(), *node.as_table(), notes);
         continue;
       }
     }
@@ -200,6 +202,13 @@ void MergeInto(toml::table& base, const toml::table& top) {
         MergeNamedEntries(*existing->as_array(), *node.as_array(), *base_names,
                           std::string(key.str()));
         continue;
+      }
+      const std::size_t replaced = existing->as_array()->size();
+      if (notes != nullptr && replaced > 0) {
+        notes->push_back(LocationOf(node.source(), "").ToString() + ": [[" +
+                         std::string(key.str()) + "]] replaces the " + std::to_string(replaced) +
+                         " included entr" + (replaced == 1 ? "y" : "ies") +
+                         " (arrays of tables without names are replaced whole, not extended)");
       }
     }
     // Erase first: insert_or_assign would keep the existing key, and with it the location of
@@ -217,6 +226,8 @@ struct InputState {
   toml::table doc;
   std::string main_file;
   std::vector<std::string> files;
+  // Where an including file replaced an included array of tables whole (MergeInto).
+  std::vector<std::string> include_notes;
   // Keys each table was asked for (present or not): the allowed keys, for unknown-key checks.
   std::map<const toml::table*, std::set<std::string, std::less<>>> asked;
   // Keys a value or a table was read from (not only checked for): StudyInput::UnreadKeys.
@@ -272,11 +283,11 @@ toml::table InputState::FromText(std::string_view text, const std::string& path,
     const fs::path dir = fs::path(path).parent_path();
     for (const auto& [name, where] : includes) {
       toml::table sub = LoadRecursive(dir / name, stack, where);
-      MergeInto(merged, sub);
+      MergeInto(merged, sub, &include_notes);
     }
     own.erase("include");
   }
-  MergeInto(merged, own);
+  MergeInto(merged, own, &include_notes);
   return merged;
 }
 
@@ -1068,6 +1079,8 @@ nlohmann::json StudyInput::AsGiven() const {
 nlohmann::json StudyInput::AsSI() const { return state_->si; }
 
 std::vector<std::string> StudyInput::Files() const { return state_->files; }
+
+std::vector<std::string> StudyInput::IncludeNotes() const { return state_->include_notes; }
 
 std::string StudyInput::Hash() const {
   const std::string text = AsGiven().dump();

@@ -266,6 +266,9 @@ RunReport RunValidated(ValidatedStudy& study, const RunOptions& options, Progres
     used.plots.enabled = false;
   }
   const auto t0 = std::chrono::steady_clock::now();
+  if (root) {
+    for (const std::string& n : study.input.IncludeNotes()) progress.Note("note: " + n);
+  }
   RunContext context(used, study.input.Hash(), &progress, cancel);
   RunReport report;
   report.status = study.prepared->Run(context);

@@ -243,6 +243,10 @@ class StudyInput {
   nlohmann::json AsSI() const;
   /// Files read, the study first, then includes in order.
   std::vector<std::string> Files() const;
+  /// One line per array of tables an including file replaced whole (e.g. its [[constraints]]
+  /// over the included file's non-empty list), "file:line:column: [[key]] replaces the N
+  /// included entries (...)": what a user adding one entry may not have meant.
+  std::vector<std::string> IncludeNotes() const;
   /// A stable 64-bit hash (hex) of the merged document: equal inputs, equal hash.
   std::string Hash() const;
 

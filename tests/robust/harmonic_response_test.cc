@@ -247,9 +247,34 @@ TEST(HarmonicResponse, AmbForcesAreTheLtiSynchronousForces) {
   }
   EXPECT_LT(r.F_d.head(na).cwiseAbs().maxCoeff(), 1e-10 * scale);
   EXPECT_LT(r.F_d.tail(2 * na).cwiseAbs().maxCoeff(), 1e-10 * scale);
+  // Likewise the coil-plane displacement X_d against the LTI solve's actuator-plane phasor
+  // (the sensor-plane Y_d differs from it: the sensors are 25.4 mm off the coils).
+  ASSERT_EQ(r.X_d.size(), (2 * nh + 1) * na);
+  double x_scale = 0, sensor_gap = 0;
+  for (int j = 0; j < na; ++j) x_scale = std::max(x_scale, std::abs(p.actuator_displacement_m[j]));
+  for (int j = 0; j < na; ++j) {
+    EXPECT_NEAR(r.X_d(na + j), -p.actuator_displacement_m[j].imag(), 1e-8 * x_scale) << j;
+    EXPECT_NEAR(r.X_d(2 * na + j), p.actuator_displacement_m[j].real(), 1e-8 * x_scale) << j;
+    sensor_gap = std::max(sensor_gap, std::abs(r.Y_d(2 * na + j) - r.X_d(2 * na + j)));
+  }
+  EXPECT_LT(r.X_d.head(na).cwiseAbs().maxCoeff(), 1e-10 * x_scale);
+  EXPECT_GT(sensor_gap, 1e-3 * x_scale);
+  // T_xu carries the same plane: the force per input current is k_x T_xu + k_i T_iu.
+  ASSERT_EQ(r.T_xu.rows(), r.T_fu.rows());
+  Eigen::VectorXd k_x(na), k_i(na);
+  for (int j = 0; j < na; ++j) {
+    const control::AmbLinearization g = Driveline().ambs()[static_cast<std::size_t>(j / 2)].Gains();
+    k_x(j) = g.position_stiffness_N_m;
+    k_i(j) = g.current_gain_N_A;
+  }
+  const Eigen::MatrixXd f = k_x.replicate(2 * nh + 1, 1).asDiagonal() * r.T_xu +
+                            k_i.replicate(2 * nh + 1, 1).asDiagonal() * r.T_iu;
+  EXPECT_LT((f - r.T_fu).cwiseAbs().maxCoeff(), 1e-10 * r.T_fu.cwiseAbs().maxCoeff());
   ASSERT_EQ(r.force_capacity_N.size(), na);
   EXPECT_EQ(r.force_capacity_N(0), Driveline().spec().ambs[0].amb.peak_force_N);
-  std::cout << "[ achieved ] largest synchronous AMB force " << scale << " N\n";
+  std::cout << "[ achieved ] largest synchronous AMB force " << scale
+            << " N, coil-plane displacement " << x_scale << " m (sensor plane differs by up to "
+            << sensor_gap << " m)\n";
 }
 
 TEST(HarmonicResponse, LevelsOfSinusoidsMatchClosedForms) {

@@ -122,17 +122,17 @@ AvcPoint EvaluateAvcPoint(const HarmonicResponse& actual, const HarmonicResponse
     return Levels(per_axis.replicate(2 * nh + 1, 1).cwiseProduct(f), na, nh);
   };
   r.pid_force_ratio = ratio(actual.F_d);
-  auto drive = [&](const Eigen::VectorXd& i) {
-    return CoilDrive(i, na, nh, actual.point.speed_rad_s, actual.axis_ambs);
+  auto drive = [&](const Eigen::VectorXd& i, const Eigen::VectorXd& x) {
+    return CoilDrive(i, x, na, nh, actual.point.speed_rad_s, actual.axis_ambs);
   };
-  r.pid_coil_drive = drive(actual.I_d);
+  r.pid_coil_drive = drive(actual.I_d, actual.X_d);
   for (const AvcWeights& w : weights) {
     const AvcSteadyState s = AnalyzeAvc(actual, estimate, w);
     r.spectral_radius.push_back(s.spectral_radius);
     r.vibration.push_back(Levels(s.Y_c, na, nh));
     r.current.push_back(Levels(s.I_c, na, nh));
     r.force_ratio.push_back(ratio(s.F_c));
-    r.coil_drive.push_back(drive(s.I_c));
+    r.coil_drive.push_back(drive(s.I_c, s.X_c));
   }
   return r;
 }

@@ -173,6 +173,8 @@ HarmonicResponse WithZeroOrderHold(const HarmonicResponse& response, double samp
                                              response.point.speed_rad_s, sample_period_s);
   out.T_yu = response.T_yu * z;
   out.T_iu = response.T_iu * z;
+  out.T_fu = response.T_fu * z;
+  out.T_xu = response.T_xu * z;
   return out;
 }
 

@@ -161,10 +161,12 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
       out.I_d.resize(0);
       out.T_fu.resize(0, 0);
       out.F_d.resize(0);
+      out.T_xu.resize(0, 0);
+      out.X_d.resize(0);
       return out;
     }
     const int size = (2 * nh + 1) * na;
-    Eigen::MatrixXd t_yu(size, size), t_iu(size, size), t_fu(size, size);
+    Eigen::MatrixXd t_yu(size, size), t_iu(size, size), t_fu(size, size), t_xu(size, size);
     for (int block = 0; block <= 2 * nh; ++block) {
       for (int axis = 0; axis < na; ++axis) {
         const Eigen::MatrixXcd u = UnitInput(na, nh, block, axis);
@@ -174,12 +176,14 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
         const Eigen::MatrixXcd i = loop.C_i.cast<Complex>() * x + loop.D_iu.cast<Complex>() * u;
         t_iu.col(col) = harmonic::StackSineCosine(i, nh);
         t_fu.col(col) = force(x, i);
+        t_xu.col(col) = harmonic::StackSineCosine(c_x.cast<Complex>() * x, nh);
       }
     }
     const Eigen::MatrixXcd xd = hb.Solve(f).leftCols(nh + 1);
     const Eigen::VectorXd y_d = harmonic::StackSineCosine(loop.C_y.cast<Complex>() * xd, nh);
     const Eigen::VectorXd i_d = harmonic::StackSineCosine(loop.C_i.cast<Complex>() * xd, nh);
     const Eigen::VectorXd f_d = force(xd, loop.C_i.cast<Complex>() * xd);
+    const Eigen::VectorXd x_d = harmonic::StackSineCosine(c_x.cast<Complex>() * xd, nh);
     if (out.T_yu.size() > 0) {
       out.relative_change =
           std::max({RelativeChange(t_yu, out.T_yu), RelativeChange(t_iu, out.T_iu),
@@ -192,6 +196,8 @@ HarmonicResponse ComputeHarmonicResponse(const DrivelinePeriodicPlant& plant,
     out.I_d = i_d;
     out.T_fu = std::move(t_fu);
     out.F_d = f_d;
+    out.T_xu = std::move(t_xu);
+    out.X_d = x_d;
     out.balance_harmonics = n;
     if (settled) {
       out.converged = true;
@@ -276,6 +282,7 @@ AvcSteadyState AnalyzeAvc(const HarmonicResponse& actual, const HarmonicResponse
   out.Y_c = actual.T_yu * out.U_c + actual.Y_d;
   out.I_c = actual.T_iu * out.U_c + actual.I_d;
   out.F_c = actual.T_fu * out.U_c + actual.F_d;
+  out.X_c = actual.T_xu * out.U_c + actual.X_d;
   return out;
 }
 

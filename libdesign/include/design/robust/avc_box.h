@@ -74,8 +74,9 @@ struct AvcPoint {
   std::vector<double> spectral_radius{};
   std::vector<SteadyStateLevels> vibration{}, current{};
   std::vector<SteadyStateLevels> force_ratio{};  ///< per weight: F_c / capacity [-]
-  /// What the control current asks of the coils and amplifiers (robust/coil_drive.h): PID
-  /// alone, and per weight the converged MHAVC.
+  /// What the control current and the rotor's motion at the coil planes ask of the coils and
+  /// amplifiers (robust/coil_drive.h, the motional voltage included): PID alone, and per weight
+  /// the converged MHAVC.
   CoilDriveLevels pid_coil_drive{};
   std::vector<CoilDriveLevels> coil_drive{};
 };

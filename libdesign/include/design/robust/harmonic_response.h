@@ -94,6 +94,12 @@ struct HarmonicResponse {
   /// the disturbance alone [N], stacked as T_yu and Y_d.
   Eigen::MatrixXd T_fu;
   Eigen::VectorXd F_d;
+  /// The rotor's displacement along each control axis at the AMB's coil (actuator) plane, x_b
+  /// (the sensor sits elsewhere: the loop is non-collocated): per input current [m/A] and under
+  /// the disturbance alone [m], stacked as T_yu and Y_d. What the coils' motional voltage
+  /// follows (CoilDrive, robust/coil_drive.h).
+  Eigen::MatrixXd T_xu;
+  Eigen::VectorXd X_d;
   /// Each axis's AMB peak force capacity (AmbOptions::peak_force_N) [N].
   Eigen::VectorXd force_capacity_N;
   /// Each axis's AMB data (its coils and amplifier for CoilDrive, robust/coil_drive.h).
@@ -126,6 +132,7 @@ struct AvcSteadyState {
   Eigen::VectorXd Y_c;          ///< converged displacements T_yu U_c + Y_d [m]
   Eigen::VectorXd I_c;          ///< converged coil currents T_iu U_c + I_d [A]
   Eigen::VectorXd F_c;          ///< converged AMB forces T_fu U_c + F_d [N]
+  Eigen::VectorXd X_c;          ///< converged coil-plane displacements T_xu U_c + X_d [m]
 };
 
 /// Input coordinates below this fraction of T̂'s largest column norm move nothing in the

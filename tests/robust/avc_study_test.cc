@@ -1,11 +1,12 @@
 // The avc study kind on studies/avc/smoke.toml: results.json's sigma and worst levels per
-// weight equal robust::EvaluateAvcOverBox on the same built-in model and box (the journalled
-// per-point sweep, its rows read back, against the library's own parallel loop); the same
-// results for 1 and 2 threads; a resumed run recomputes nothing; bad input is refused at its
-// key.
+// weight (the coil drive's included) equal robust::EvaluateAvcOverBox on the same built-in model
+// and box (the journalled per-point sweep, its rows read back, against the library's own parallel
+// loop); the same results for 1 and 2 threads; a resumed run recomputes nothing; bad input is
+// refused at its key.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -103,9 +104,39 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
     EXPECT_DOUBLE_EQ(jw["sigma"].get<double>(), lib.sigma[w]) << w;
     EXPECT_DOUBLE_EQ(jw["worst_rms_vibration_m"].get<double>(), lib.worst_rms_vibration_m[w]);
     EXPECT_DOUBLE_EQ(jw["worst_peak_current_A"].get<double>(), lib.worst_peak_current_A[w]);
+    EXPECT_DOUBLE_EQ(jw["worst_peak_coil_voltage_V"].get<double>(),
+                     lib.worst_peak_coil_voltage_V[w]);
+    EXPECT_DOUBLE_EQ(jw["worst_peak_slew_rate_A_per_s"].get<double>(),
+                     lib.worst_peak_slew_rate_A_s[w]);
+    EXPECT_DOUBLE_EQ(jw["worst_peak_coil_power_W"].get<double>(), lib.worst_peak_coil_power_W[w]);
+    EXPECT_DOUBLE_EQ(jw["worst_amplifier_limit_ratio"].get<double>(),
+                     lib.worst_amplifier_limit_ratio[w]);
   }
   EXPECT_DOUBLE_EQ(r["pid_alone"]["worst_rms_vibration_m"].get<double>(),
                    lib.pid_worst_rms_vibration_m);
+  // The coil levels of PID alone: the library's, and (every AMB with the default 150 V, 4 A/ms,
+  // 500 W) the ratio is the largest worst level over its limit — max over points commutes with
+  // max over the three.
+  const nlohmann::json& pid = r["pid_alone"];
+  EXPECT_DOUBLE_EQ(pid["worst_peak_coil_voltage_V"].get<double>(),
+                   lib.pid_worst_peak_coil_voltage_V);
+  EXPECT_DOUBLE_EQ(pid["worst_peak_slew_rate_A_per_s"].get<double>(),
+                   lib.pid_worst_peak_slew_rate_A_s);
+  EXPECT_DOUBLE_EQ(pid["worst_peak_coil_power_W"].get<double>(), lib.pid_worst_peak_coil_power_W);
+  EXPECT_DOUBLE_EQ(pid["worst_amplifier_limit_ratio"].get<double>(),
+                   lib.pid_worst_amplifier_limit_ratio);
+  for (const nlohmann::json* q : {&pid, &r["weights"][0], &r["weights"][1]}) {
+    auto value = [&](const char* k) { return (*q)[k].get<double>(); };
+    const double expected = std::max({value("worst_peak_coil_voltage_V") / 150.0,
+                                      value("worst_peak_slew_rate_A_per_s") / 4000.0,
+                                      value("worst_peak_coil_power_W") / 500.0});
+    EXPECT_NEAR(value("worst_amplifier_limit_ratio"), expected, 1e-12 * expected);
+    EXPECT_GT(value("worst_peak_coil_voltage_V"), 0.0);
+  }
+  std::cout << "[ achieved ] smoke: worst coil voltage " << lib.pid_worst_peak_coil_voltage_V
+            << " V (PID alone), " << lib.worst_peak_coil_voltage_V[1]
+            << " V (1000 um^2/A^2); limit ratio " << lib.pid_worst_amplifier_limit_ratio << ", "
+            << lib.worst_amplifier_limit_ratio[1] << "\n";
   std::cout << "[ achieved ] sigma(w_eff = 0) = " << lib.sigma[0]
             << ", sigma(1000 um^2/A^2) = " << lib.sigma[1] << "\n";
   EXPECT_TRUE(ja["warnings"].is_array());
@@ -124,6 +155,10 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
             lib.pid_worst_peak_vibration_m);
   EXPECT_EQ(weights.rows[1][weights.Column("pid_worst_peak_current_A")],
             lib.pid_worst_peak_current_A);
+  EXPECT_EQ(weights.rows[1][weights.Column("worst_peak_coil_power_W")],
+            lib.worst_peak_coil_power_W[1]);
+  EXPECT_EQ(weights.rows[0][weights.Column("pid_worst_amplifier_limit_ratio")],
+            lib.pid_worst_amplifier_limit_ratio);
   EXPECT_TRUE(fs::exists(dir_ / "a" / "rho_T2500_deg4.csv"));
   // The per-speed levels table holds the PID-alone levels of the points table, per speed.
   const std::string levels = ReadFile(dir_ / "a" / "levels_T2500_deg4.csv");

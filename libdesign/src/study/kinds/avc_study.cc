@@ -3,7 +3,9 @@
 // the MHAVC built on the nominal loop at that speed (robust/avc_box.h), for a list of effort
 // weights judged on the same responses: the convergence metric ρ(Λ) per point (Fig. 4.4, 4.5),
 // the robust convergence metric σ per weight (Eq. 4.33, Fig. 4.6) and the worst converged RMS
-// and peak vibration and control current against PID alone (Eq. 4.34–4.35, Figs. 4.7–4.8).
+// and peak vibration and control current against PID alone (Eq. 4.34–4.35, Figs. 4.7–4.8), and
+// what the control current asks of the coils and amplifiers (robust/coil_drive.h: coil voltage
+// with the motional term, slew rate, coil power and the ratio to the stated limits).
 // The point sweep is journalled (resumable, shardable); the study only reads, calls the library
 // and writes.
 
@@ -51,10 +53,31 @@ std::string Num(double v) {
 }
 
 // Rows of the point sweep: the 4 grid axes (temperature, misalignment, torque, speed), then the
-// outputs: steady flag, truncation, PID levels, then per weight ρ and the levels.
+// outputs: steady flag, truncation, PID levels, then per weight ρ and the levels, then (when
+// asked for) the harmonic amplitudes at one AMB, then the coil drive: PID alone, then per
+// weight (kCoilOutputs each, in the order of kCoilNames).
 constexpr int kAxes = 4;
 constexpr int kFixedOutputs = 6;
 constexpr int kPerWeight = 5;
+constexpr int kCoilOutputs = 4;
+constexpr const char* kCoilNames[kCoilOutputs] = {"peak_coil_voltage_V", "peak_slew_rate_A_per_s",
+                                                  "peak_coil_power_W", "amplifier_limit_ratio"};
+
+// The overall coil-drive levels in the order of kCoilNames.
+void WriteCoilDrive(const robust::CoilDriveLevels& c, double* o) {
+  o[0] = c.overall_peak_voltage_V;
+  o[1] = c.overall_peak_slew_rate_A_s;
+  o[2] = c.overall_peak_power_W;
+  o[3] = c.overall_limit_ratio;
+}
+robust::CoilDriveLevels ReadCoilDrive(const double* o) {
+  robust::CoilDriveLevels c;
+  c.overall_peak_voltage_V = o[0];
+  c.overall_peak_slew_rate_A_s = o[1];
+  c.overall_peak_power_W = o[2];
+  c.overall_limit_ratio = o[3];
+  return c;
+}
 
 class AvcStudy final : public PreparedStudy {
  public:
@@ -108,6 +131,13 @@ class AvcStudy final : public PreparedStudy {
         }
       }
     }
+    // The coil drive: PID alone, then per weight.
+    const std::size_t coils_from = outputs.size();
+    for (std::size_t w = 0; w <= nw; ++w) {
+      for (const char* c : kCoilNames) {
+        outputs.push_back(w == 0 ? std::string("pid_") + c : c + ("_w" + std::to_string(w - 1)));
+      }
+    }
     SweepSpec spec{"avc_points",
                    Grid({{"temperature_deviation_K", box.temperature_deviations_K},
                          {"misalignment_rad", box.misalignments_rad},
@@ -149,6 +179,10 @@ class AvcStudy final : public PreparedStudy {
               }
             }
           }
+          WriteCoilDrive(a.pid_coil_drive, &v[coils_from]);
+          for (std::size_t w = 0; w < nw; ++w) {
+            WriteCoilDrive(a.coil_drive[w], &v[coils_from + kCoilOutputs * (w + 1)]);
+          }
           return v;
         });
     if (!r.complete) return IncompleteStatus(context, spec, r);
@@ -176,6 +210,10 @@ class AvcStudy final : public PreparedStudy {
           a.vibration.push_back(y);
           a.current.push_back(i);
         }
+        a.pid_coil_drive = ReadCoilDrive(&row[kAxes + coils_from]);
+        for (std::size_t w = 0; w < nw; ++w) {
+          a.coil_drive.push_back(ReadCoilDrive(&row[kAxes + coils_from + kCoilOutputs * (w + 1)]));
+        }
       }
       points.push_back(std::move(a));
     }
@@ -188,7 +226,9 @@ class AvcStudy final : public PreparedStudy {
         "MHAVC per operating point: steady = 1 where the PID loop has a steady state; "
         "balance_harmonics < 0 where the truncation did not settle; per weight w<i>: rho(Lambda) "
         "(Eq. 4.31) and the converged RMS/peak vibration [m] and control current [A] (Eq. "
-        "4.34-4.35)";
+        "4.34-4.35); the coil drive of PID alone (pid_) and per weight: peak coil voltage with "
+        "the motional term [V], slew rate [A/s], coil power [W] and the largest ratio to the "
+        "amplifier's stated limits [-]";
     context.output().WriteTable("avc_points.csv", t);
     WriteRhoPlots(context, box, r.table);
     WriteConvergenceRegions(context, box, r.table);
@@ -564,11 +604,15 @@ class AvcStudy final : public PreparedStudy {
   // σ and the worst levels per weight (Figs. 4.6–4.8).
   void WriteWeightTable(RunContext& context, const robust::AvcBoxResult& s) const {
     CsvTable t;
-    t.columns = {"effort_weight_m2_A2",        "sigma",
-                 "worst_rms_vibration_m",      "worst_peak_vibration_m",
-                 "worst_rms_current_A",        "worst_peak_current_A",
-                 "pid_worst_rms_vibration_m",  "pid_worst_rms_current_A",
-                 "pid_worst_peak_vibration_m", "pid_worst_peak_current_A"};
+    t.columns = {"effort_weight_m2_A2",           "sigma",
+                 "worst_rms_vibration_m",         "worst_peak_vibration_m",
+                 "worst_rms_current_A",           "worst_peak_current_A",
+                 "pid_worst_rms_vibration_m",     "pid_worst_rms_current_A",
+                 "pid_worst_peak_vibration_m",    "pid_worst_peak_current_A",
+                 "worst_peak_coil_voltage_V",     "worst_peak_slew_rate_A_per_s",
+                 "worst_peak_coil_power_W",       "worst_amplifier_limit_ratio",
+                 "pid_worst_peak_coil_voltage_V", "pid_worst_peak_slew_rate_A_per_s",
+                 "pid_worst_peak_coil_power_W",   "pid_worst_amplifier_limit_ratio"};
     bool positive = true;
     for (std::size_t w = 0; w < in_.avc.weights.size(); ++w) {
       const double e = in_.avc.weights[w].effort;
@@ -576,11 +620,17 @@ class AvcStudy final : public PreparedStudy {
       t.rows.push_back({e, s.sigma[w], s.worst_rms_vibration_m[w], s.worst_peak_vibration_m[w],
                         s.worst_rms_current_A[w], s.worst_peak_current_A[w],
                         s.pid_worst_rms_vibration_m, s.pid_worst_rms_current_A,
-                        s.pid_worst_peak_vibration_m, s.pid_worst_peak_current_A});
+                        s.pid_worst_peak_vibration_m, s.pid_worst_peak_current_A,
+                        s.worst_peak_coil_voltage_V[w], s.worst_peak_slew_rate_A_s[w],
+                        s.worst_peak_coil_power_W[w], s.worst_amplifier_limit_ratio[w],
+                        s.pid_worst_peak_coil_voltage_V, s.pid_worst_peak_slew_rate_A_s,
+                        s.pid_worst_peak_coil_power_W, s.pid_worst_amplifier_limit_ratio});
     }
     t.comment =
         "MHAVC robust convergence sigma (Eq. 4.33) and worst converged levels over the box "
-        "per effort weight; PID alone for comparison";
+        "per effort weight, the coil drive's included (coil voltage with the motional term [V], "
+        "slew rate [A/s], coil power [W], ratio to the amplifier's stated limits [-]); PID alone "
+        "for comparison";
     context.output().WriteTable("avc_weights.csv", t);
     if (in_.avc.weights.size() < 2) return;
     PlotSpec sigma;

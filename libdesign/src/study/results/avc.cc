@@ -15,7 +15,11 @@ nlohmann::json ToJson(const AvcStudyResults& r) {
   j["pid_alone"] = {{"worst_rms_vibration_m", s.pid_worst_rms_vibration_m},
                     {"worst_peak_vibration_m", s.pid_worst_peak_vibration_m},
                     {"worst_rms_current_A", s.pid_worst_rms_current_A},
-                    {"worst_peak_current_A", s.pid_worst_peak_current_A}};
+                    {"worst_peak_current_A", s.pid_worst_peak_current_A},
+                    {"worst_peak_coil_voltage_V", s.pid_worst_peak_coil_voltage_V},
+                    {"worst_peak_slew_rate_A_per_s", s.pid_worst_peak_slew_rate_A_s},
+                    {"worst_peak_coil_power_W", s.pid_worst_peak_coil_power_W},
+                    {"worst_amplifier_limit_ratio", s.pid_worst_amplifier_limit_ratio}};
   nlohmann::json weights = nlohmann::json::array();
   for (std::size_t w = 0; w < r.weights.size(); ++w) {
     const robust::AvcWeights& aw = r.weights[w];
@@ -27,7 +31,11 @@ nlohmann::json ToJson(const AvcStudyResults& r) {
          {"worst_rms_vibration_m", s.worst_rms_vibration_m[w]},
          {"worst_peak_vibration_m", s.worst_peak_vibration_m[w]},
          {"worst_rms_current_A", s.worst_rms_current_A[w]},
-         {"worst_peak_current_A", s.worst_peak_current_A[w]}});
+         {"worst_peak_current_A", s.worst_peak_current_A[w]},
+         {"worst_peak_coil_voltage_V", s.worst_peak_coil_voltage_V[w]},
+         {"worst_peak_slew_rate_A_per_s", s.worst_peak_slew_rate_A_s[w]},
+         {"worst_peak_coil_power_W", s.worst_peak_coil_power_W[w]},
+         {"worst_amplifier_limit_ratio", s.worst_amplifier_limit_ratio[w]}});
   }
   j["weights"] = weights;
   j["smallest_robust_effort_weight_m2_A2"] =

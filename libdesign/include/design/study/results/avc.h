@@ -1,7 +1,8 @@
 #pragma once
 // The typed result of an `avc` study (Configuration I under PID + MHAVC over the operating box,
-// thesis Ch. 4.3: ρ(Λ) per point and weight, σ per weight and the converged levels) and its
-// results.json form, written once. The per-point table goes to avc_points.csv, not here.
+// thesis Ch. 4.3: ρ(Λ) per point and weight, σ per weight, the converged levels and the coil
+// drive they ask for) and its results.json form, written once. The per-point table goes to
+// avc_points.csv, not here.
 
 #include <cstddef>
 #include <limits>
@@ -29,11 +30,15 @@ struct AvcStudyResults {
 };
 
 /// {num_harmonics, estimate, points, unsteady_points, truncation_not_settled_points, pid_alone
-/// {worst_rms_vibration_m, worst_peak_vibration_m, worst_rms_current_A, worst_peak_current_A},
-/// weights [{performance_weight, effort_weight_m2_A2, sigma ("inf" when infinite),
-/// robustly_convergent (σ < 1), worst_rms_vibration_m, worst_peak_vibration_m,
-/// worst_rms_current_A, worst_peak_current_A}], smallest_robust_effort_weight_m2_A2 (null when
-/// none)}.
+/// {worst_rms_vibration_m, worst_peak_vibration_m, worst_rms_current_A, worst_peak_current_A,
+/// worst_peak_coil_voltage_V, worst_peak_slew_rate_A_per_s, worst_peak_coil_power_W,
+/// worst_amplifier_limit_ratio}, weights [{performance_weight, effort_weight_m2_A2, sigma ("inf"
+/// when infinite), robustly_convergent (σ < 1), worst_rms_vibration_m, worst_peak_vibration_m,
+/// worst_rms_current_A, worst_peak_current_A, worst_peak_coil_voltage_V,
+/// worst_peak_slew_rate_A_per_s, worst_peak_coil_power_W, worst_amplifier_limit_ratio}],
+/// smallest_robust_effort_weight_m2_A2 (null when none)}. The coil levels are the summary's
+/// worst coil drive (robust/coil_drive.h: coil voltage with the motional term [V], slew rate
+/// [A/s], coil power [W], the largest ratio to the AMBs' stated amplifier limits [-]).
 nlohmann::json ToJson(const AvcStudyResults& r);
 
 }  // namespace design::study

@@ -298,11 +298,19 @@ TEST(FloquetEvaluators, AvcEvaluatorsEqualTheRobustLibrary) {
                                                v[6].value.value / limits.slew_rate_limit_A_s,
                                                v[7].value.value / limits.control_power_limit_W}));
   // The coil voltage is at least the bias drop R i_bias plus L times the peak slew rate minus
-  // R times the peak current (|R i + L di/dt| >= L |di/dt| - R |i|).
+  // R times the peak current and the peak motional voltage M (|R i + L di/dt + c dx/dt| >=
+  // L |di/dt| - R |i| - |c dx/dt| at the instant of the peak slew rate), and at most the bias
+  // drop plus all three.
   const control::AmbOptions& amb = model.ambs()[0].amb;
-  EXPECT_GE(v[5].value.value, amb.coil.resistance_ohm * amb.bias_current_A +
-                                  control::CoilInductance(amb) * v[6].value.value -
-                                  amb.coil.resistance_ohm * v[3].value.value);
+  const double R = amb.coil.resistance_ohm, L = control::CoilInductance(amb);
+  const double motional = ref.worst_peak_motional_voltage_V[0];
+  EXPECT_GT(motional, 0.0);
+  EXPECT_GE(v[5].value.value,
+            R * amb.bias_current_A + L * v[6].value.value - R * v[3].value.value - motional);
+  EXPECT_LE(v[5].value.value,
+            R * amb.bias_current_A + L * v[6].value.value + R * v[3].value.value + motional);
+  std::cout << "[ achieved ] worst coil voltage " << v[5].value.value << " V, of which motional "
+            << "at most " << motional << " V\n";
 
   Design weak = d;
   weak.driveline.controller.pid.kp_A_m = 1000;

@@ -111,6 +111,8 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
     EXPECT_DOUBLE_EQ(jw["worst_peak_coil_power_W"].get<double>(), lib.worst_peak_coil_power_W[w]);
     EXPECT_DOUBLE_EQ(jw["worst_amplifier_limit_ratio"].get<double>(),
                      lib.worst_amplifier_limit_ratio[w]);
+    EXPECT_DOUBLE_EQ(jw["worst_peak_motional_voltage_V"].get<double>(),
+                     lib.worst_peak_motional_voltage_V[w]);
   }
   EXPECT_DOUBLE_EQ(r["pid_alone"]["worst_rms_vibration_m"].get<double>(),
                    lib.pid_worst_rms_vibration_m);
@@ -125,6 +127,8 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
   EXPECT_DOUBLE_EQ(pid["worst_peak_coil_power_W"].get<double>(), lib.pid_worst_peak_coil_power_W);
   EXPECT_DOUBLE_EQ(pid["worst_amplifier_limit_ratio"].get<double>(),
                    lib.pid_worst_amplifier_limit_ratio);
+  EXPECT_DOUBLE_EQ(pid["worst_peak_motional_voltage_V"].get<double>(),
+                   lib.pid_worst_peak_motional_voltage_V);
   for (const nlohmann::json* q : {&pid, &r["weights"][0], &r["weights"][1]}) {
     auto value = [&](const char* k) { return (*q)[k].get<double>(); };
     const double expected = std::max({value("worst_peak_coil_voltage_V") / 150.0,
@@ -132,6 +136,7 @@ TEST_F(AvcStudy, SmokeEqualsTheLibraryAndIsThreadInvariantAndResumable) {
                                       value("worst_peak_coil_power_W") / 500.0});
     EXPECT_NEAR(value("worst_amplifier_limit_ratio"), expected, 1e-12 * expected);
     EXPECT_GT(value("worst_peak_coil_voltage_V"), 0.0);
+    EXPECT_GT(value("worst_peak_motional_voltage_V"), 0.0);
   }
   std::cout << "[ achieved ] smoke: worst coil voltage " << lib.pid_worst_peak_coil_voltage_V
             << " V (PID alone), " << lib.worst_peak_coil_voltage_V[1]

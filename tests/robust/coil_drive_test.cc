@@ -152,6 +152,9 @@ TEST(CoilDrive, OneHarmonicWithTheRotorMovingInClosedForm) {
       const double v = R * bias + std::abs(R * mean) + std::abs(R * I + jw * (L * I + c * X));
       EXPECT_NEAR(d.peak_voltage_V(a) / v, 1.0, kClosedForm) << k << " " << a;
       EXPECT_EQ(d.peak_slew_rate_A_s(a), still.peak_slew_rate_A_s(a)) << k << " " << a;
+      EXPECT_NEAR(d.peak_motional_voltage_V(a) / (c * w * std::abs(X)), 1.0, kClosedForm)
+          << k << " " << a;
+      EXPECT_EQ(still.peak_motional_voltage_V(a), 0.0);
       EXPECT_GT(std::abs(d.peak_voltage_V(a) - still.peak_voltage_V(a)), 1e-3 * v) << k << " " << a;
     }
   }
@@ -342,6 +345,8 @@ TEST(CoilDrive, EqualsTheTimeDomainSimulationAtTheConvergedState) {
   EXPECT_LT(slew_err, 0.02);
   EXPECT_LT(voltage_err, 0.02);
   EXPECT_LT(motional_err, 0.02);
+  // CoilDrive's own motional peak (sampled and refined) against the 3600-phase sum above.
+  EXPECT_NEAR(predicted.overall_peak_motional_voltage_V / motional_coil.maxCoeff(), 1.0, 1e-4);
 }
 
 }  // namespace

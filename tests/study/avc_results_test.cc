@@ -42,6 +42,8 @@ AvcStudyResults TwoWeights() {
   s.worst_peak_slew_rate_A_s = {1500.0, 1600.0};
   s.worst_peak_coil_power_W = {120.25, 130.25};
   s.worst_amplifier_limit_ratio = {0.375, 0.4375};
+  s.worst_peak_motional_voltage_V = {1.125, 1.25};
+  s.pid_worst_peak_motional_voltage_V = 2.125;
   s.pid_worst_peak_coil_voltage_V = 60.5;
   s.pid_worst_peak_slew_rate_A_s = 2500.0;
   s.pid_worst_peak_coil_power_W = 210.75;
@@ -61,10 +63,10 @@ TEST(AvcResults, EveryFieldUnderItsKey) {
   EXPECT_EQ(j["points"], 40);
   EXPECT_EQ(j["unsteady_points"], 1);
   EXPECT_EQ(j["truncation_not_settled_points"], 2);
-  const Strings levels{"worst_rms_vibration_m",     "worst_peak_vibration_m",
-                       "worst_rms_current_A",       "worst_peak_current_A",
-                       "worst_peak_coil_voltage_V", "worst_peak_slew_rate_A_per_s",
-                       "worst_peak_coil_power_W",   "worst_amplifier_limit_ratio"};
+  const Strings levels{
+      "worst_rms_vibration_m",   "worst_peak_vibration_m",      "worst_rms_current_A",
+      "worst_peak_current_A",    "worst_peak_coil_voltage_V",   "worst_peak_slew_rate_A_per_s",
+      "worst_peak_coil_power_W", "worst_amplifier_limit_ratio", "worst_peak_motional_voltage_V"};
   EXPECT_EQ(Keys(j["pid_alone"]), levels);
   Strings per_weight = levels;
   per_weight.insert({"performance_weight", "effort_weight_m2_A2", "sigma", "robustly_convergent"});
@@ -74,20 +76,20 @@ TEST(AvcResults, EveryFieldUnderItsKey) {
       "worst_peak_vibration_m": 6e-5, "worst_rms_current_A": 0.625,
       "worst_peak_current_A": 0.75, "worst_peak_coil_voltage_V": 60.5,
       "worst_peak_slew_rate_A_per_s": 2500.0, "worst_peak_coil_power_W": 210.75,
-      "worst_amplifier_limit_ratio": 0.625})"));
+      "worst_amplifier_limit_ratio": 0.625, "worst_peak_motional_voltage_V": 2.125})"));
   EXPECT_EQ(j["weights"], nlohmann::json::parse(R"([
       {"performance_weight": 1.0, "effort_weight_m2_A2": 1e-8, "sigma": "inf",
        "robustly_convergent": false, "worst_rms_vibration_m": 1e-5,
        "worst_peak_vibration_m": 3e-5, "worst_rms_current_A": 0.125,
        "worst_peak_current_A": 0.375, "worst_peak_coil_voltage_V": 40.5,
        "worst_peak_slew_rate_A_per_s": 1500.0, "worst_peak_coil_power_W": 120.25,
-       "worst_amplifier_limit_ratio": 0.375},
+       "worst_amplifier_limit_ratio": 0.375, "worst_peak_motional_voltage_V": 1.125},
       {"performance_weight": 2.0, "effort_weight_m2_A2": 1e-6, "sigma": 0.5,
        "robustly_convergent": true, "worst_rms_vibration_m": 2e-5,
        "worst_peak_vibration_m": 4e-5, "worst_rms_current_A": 0.25,
        "worst_peak_current_A": 0.5, "worst_peak_coil_voltage_V": 41.5,
        "worst_peak_slew_rate_A_per_s": 1600.0, "worst_peak_coil_power_W": 130.25,
-       "worst_amplifier_limit_ratio": 0.4375}])"));
+       "worst_amplifier_limit_ratio": 0.4375, "worst_peak_motional_voltage_V": 1.25}])"));
   EXPECT_EQ(j["smallest_robust_effort_weight_m2_A2"], 1e-6);
 }
 

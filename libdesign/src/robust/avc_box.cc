@@ -150,6 +150,7 @@ AvcBoxResult SummarizeAvc(std::vector<AvcPoint> points, std::size_t nw) {
   out.worst_peak_coil_voltage_V.assign(nw, 0.0);
   out.worst_peak_coil_power_W.assign(nw, 0.0);
   out.worst_amplifier_limit_ratio.assign(nw, 0.0);
+  out.worst_peak_motional_voltage_V.assign(nw, 0.0);
   for (const AvcPoint& r : out.points) {
     if (!r.steady) {
       ++out.unsteady_points;
@@ -171,16 +172,17 @@ AvcBoxResult SummarizeAvc(std::vector<AvcPoint> points, std::size_t nw) {
     // Likewise the coil drive.
     const bool coils = r.coil_drive.size() == nw;
     auto raise_drive = [&](const CoilDriveLevels& c, double* slew, double* voltage, double* power,
-                           double* ratio) {
+                           double* ratio, double* motional) {
       raise(slew, c.overall_peak_slew_rate_A_s);
       raise(voltage, c.overall_peak_voltage_V);
       raise(power, c.overall_peak_power_W);
       raise(ratio, c.overall_limit_ratio);
+      raise(motional, c.overall_peak_motional_voltage_V);
     };
     if (coils) {
       raise_drive(r.pid_coil_drive, &out.pid_worst_peak_slew_rate_A_s,
                   &out.pid_worst_peak_coil_voltage_V, &out.pid_worst_peak_coil_power_W,
-                  &out.pid_worst_amplifier_limit_ratio);
+                  &out.pid_worst_amplifier_limit_ratio, &out.pid_worst_peak_motional_voltage_V);
     }
     for (std::size_t w = 0; w < nw; ++w) {
       raise(&out.sigma[w], r.spectral_radius[w]);
@@ -192,7 +194,7 @@ AvcBoxResult SummarizeAvc(std::vector<AvcPoint> points, std::size_t nw) {
       if (coils) {
         raise_drive(r.coil_drive[w], &out.worst_peak_slew_rate_A_s[w],
                     &out.worst_peak_coil_voltage_V[w], &out.worst_peak_coil_power_W[w],
-                    &out.worst_amplifier_limit_ratio[w]);
+                    &out.worst_amplifier_limit_ratio[w], &out.worst_peak_motional_voltage_V[w]);
       }
     }
   }

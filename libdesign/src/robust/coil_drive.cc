@@ -85,6 +85,7 @@ CoilDriveLevels CoilDrive(const Eigen::VectorXd& current, const Eigen::VectorXd&
   out.peak_voltage_V.resize(na);
   out.peak_power_W.resize(na);
   out.limit_ratio.resize(na);
+  out.peak_motional_voltage_V.resize(na);
   const int samples = 64 * std::max(1, nh);
   for (int a = 0; a < na; ++a) {
     const control::AmbOptions& amb = axis_ambs[static_cast<std::size_t>(a)];
@@ -112,6 +113,11 @@ CoilDriveLevels CoilDrive(const Eigen::VectorXd& current, const Eigen::VectorXd&
                           std::abs(s.voltage_minus_V * s.current_minus_A));
         },
         samples);
+    out.peak_motional_voltage_V(a) = PeriodPeak(
+        [&](double p) {
+          return std::abs(coil.c * At(displacement, na, nh, speed_rad_s, a, p).rate);
+        },
+        samples);
     out.limit_ratio(a) = std::max({out.peak_voltage_V(a) / amb.coil.supply_voltage_V,
                                    out.peak_slew_rate_A_s(a) / amb.coil.slew_rate_limit_A_s,
                                    out.peak_power_W(a) / amb.coil.control_power_limit_W});
@@ -120,6 +126,7 @@ CoilDriveLevels CoilDrive(const Eigen::VectorXd& current, const Eigen::VectorXd&
   out.overall_peak_voltage_V = out.peak_voltage_V.maxCoeff();
   out.overall_peak_power_W = out.peak_power_W.maxCoeff();
   out.overall_limit_ratio = out.limit_ratio.maxCoeff();
+  out.overall_peak_motional_voltage_V = out.peak_motional_voltage_V.maxCoeff();
   return out;
 }
 

@@ -95,12 +95,15 @@ struct AvcBoxResult {
   /// slew rate [A/s], coil voltage [V], coil power [W] and the largest ratio to the limits [-].
   std::vector<double> worst_peak_slew_rate_A_s{}, worst_peak_coil_voltage_V{};
   std::vector<double> worst_peak_coil_power_W{}, worst_amplifier_limit_ratio{};
+  /// Per weight: the worst motional share of the coil voltage, max |c dx/dt| [V].
+  std::vector<double> worst_peak_motional_voltage_V{};
   /// The same for PID alone (no MHAVC).
   double pid_worst_rms_vibration_m{0.0}, pid_worst_peak_vibration_m{0.0};
   double pid_worst_rms_current_A{0.0}, pid_worst_peak_current_A{0.0};
   double pid_worst_peak_force_ratio{0.0};
   double pid_worst_peak_slew_rate_A_s{0.0}, pid_worst_peak_coil_voltage_V{0.0};
   double pid_worst_peak_coil_power_W{0.0}, pid_worst_amplifier_limit_ratio{0.0};
+  double pid_worst_peak_motional_voltage_V{0.0};
 };
 
 /// One point: the loop `actual` under the MHAVC built on `estimate` (its T̂), for every weight

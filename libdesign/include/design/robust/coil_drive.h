@@ -47,13 +47,17 @@ struct CoilDriveLevels {
   Eigen::VectorXd peak_slew_rate_A_s;  ///< per axis: max |di/dt| [A/s]
   Eigen::VectorXd peak_voltage_V;      ///< per axis: the larger coil's max |v| [V]
   Eigen::VectorXd peak_power_W;        ///< per axis: the larger coil's max |v i| [W]
+  /// Per axis: the motional voltage's max |c dx/dt| [V], part of peak_voltage_V (reported to
+  /// show its share; |R i + L di/dt| and it may add or cancel).
+  Eigen::VectorXd peak_motional_voltage_V;
   /// Per axis: the largest of the three over its limit (supply voltage, slew-rate limit,
   /// control-power limit of the axis's AmbCoilOptions) [-]; ≤ 1 within every limit.
   Eigen::VectorXd limit_ratio;
-  double overall_peak_slew_rate_A_s{0.0};  ///< max over axes
-  double overall_peak_voltage_V{0.0};      ///< max over axes
-  double overall_peak_power_W{0.0};        ///< max over axes
-  double overall_limit_ratio{0.0};         ///< max over axes
+  double overall_peak_slew_rate_A_s{0.0};       ///< max over axes
+  double overall_peak_voltage_V{0.0};           ///< max over axes
+  double overall_peak_power_W{0.0};             ///< max over axes
+  double overall_limit_ratio{0.0};              ///< max over axes
+  double overall_peak_motional_voltage_V{0.0};  ///< max over axes
 };
 
 /// The motional-voltage coefficient c of one coil, 2 G_b i_bias / h_gap² = k_i / 2 of the

@@ -59,9 +59,10 @@ std::string Num(double v) {
 constexpr int kAxes = 4;
 constexpr int kFixedOutputs = 6;
 constexpr int kPerWeight = 5;
-constexpr int kCoilOutputs = 4;
+constexpr int kCoilOutputs = 5;
 constexpr const char* kCoilNames[kCoilOutputs] = {"peak_coil_voltage_V", "peak_slew_rate_A_per_s",
-                                                  "peak_coil_power_W", "amplifier_limit_ratio"};
+                                                  "peak_coil_power_W", "amplifier_limit_ratio",
+                                                  "peak_motional_voltage_V"};
 
 // The overall coil-drive levels in the order of kCoilNames.
 void WriteCoilDrive(const robust::CoilDriveLevels& c, double* o) {
@@ -69,6 +70,7 @@ void WriteCoilDrive(const robust::CoilDriveLevels& c, double* o) {
   o[1] = c.overall_peak_slew_rate_A_s;
   o[2] = c.overall_peak_power_W;
   o[3] = c.overall_limit_ratio;
+  o[4] = c.overall_peak_motional_voltage_V;
 }
 robust::CoilDriveLevels ReadCoilDrive(const double* o) {
   robust::CoilDriveLevels c;
@@ -76,6 +78,7 @@ robust::CoilDriveLevels ReadCoilDrive(const double* o) {
   c.overall_peak_slew_rate_A_s = o[1];
   c.overall_peak_power_W = o[2];
   c.overall_limit_ratio = o[3];
+  c.overall_peak_motional_voltage_V = o[4];
   return c;
 }
 
@@ -227,8 +230,8 @@ class AvcStudy final : public PreparedStudy {
         "balance_harmonics < 0 where the truncation did not settle; per weight w<i>: rho(Lambda) "
         "(Eq. 4.31) and the converged RMS/peak vibration [m] and control current [A] (Eq. "
         "4.34-4.35); the coil drive of PID alone (pid_) and per weight: peak coil voltage with "
-        "the motional term [V], slew rate [A/s], coil power [W] and the largest ratio to the "
-        "amplifier's stated limits [-]";
+        "the motional term [V], slew rate [A/s], coil power [W], the largest ratio to the "
+        "amplifier's stated limits [-] and the motional voltage's own peak [V]";
     context.output().WriteTable("avc_points.csv", t);
     WriteRhoPlots(context, box, r.table);
     WriteConvergenceRegions(context, box, r.table);
@@ -604,33 +607,56 @@ class AvcStudy final : public PreparedStudy {
   // σ and the worst levels per weight (Figs. 4.6–4.8).
   void WriteWeightTable(RunContext& context, const robust::AvcBoxResult& s) const {
     CsvTable t;
-    t.columns = {"effort_weight_m2_A2",           "sigma",
-                 "worst_rms_vibration_m",         "worst_peak_vibration_m",
-                 "worst_rms_current_A",           "worst_peak_current_A",
-                 "pid_worst_rms_vibration_m",     "pid_worst_rms_current_A",
-                 "pid_worst_peak_vibration_m",    "pid_worst_peak_current_A",
-                 "worst_peak_coil_voltage_V",     "worst_peak_slew_rate_A_per_s",
-                 "worst_peak_coil_power_W",       "worst_amplifier_limit_ratio",
-                 "pid_worst_peak_coil_voltage_V", "pid_worst_peak_slew_rate_A_per_s",
-                 "pid_worst_peak_coil_power_W",   "pid_worst_amplifier_limit_ratio"};
+    t.columns = {"effort_weight_m2_A2",
+                 "sigma",
+                 "worst_rms_vibration_m",
+                 "worst_peak_vibration_m",
+                 "worst_rms_current_A",
+                 "worst_peak_current_A",
+                 "pid_worst_rms_vibration_m",
+                 "pid_worst_rms_current_A",
+                 "pid_worst_peak_vibration_m",
+                 "pid_worst_peak_current_A",
+                 "worst_peak_coil_voltage_V",
+                 "worst_peak_slew_rate_A_per_s",
+                 "worst_peak_coil_power_W",
+                 "worst_amplifier_limit_ratio",
+                 "worst_peak_motional_voltage_V",
+                 "pid_worst_peak_coil_voltage_V",
+                 "pid_worst_peak_slew_rate_A_per_s",
+                 "pid_worst_peak_coil_power_W",
+                 "pid_worst_amplifier_limit_ratio",
+                 "pid_worst_peak_motional_voltage_V"};
     bool positive = true;
     for (std::size_t w = 0; w < in_.avc.weights.size(); ++w) {
       const double e = in_.avc.weights[w].effort;
       positive = positive && e > 0;
-      t.rows.push_back({e, s.sigma[w], s.worst_rms_vibration_m[w], s.worst_peak_vibration_m[w],
-                        s.worst_rms_current_A[w], s.worst_peak_current_A[w],
-                        s.pid_worst_rms_vibration_m, s.pid_worst_rms_current_A,
-                        s.pid_worst_peak_vibration_m, s.pid_worst_peak_current_A,
-                        s.worst_peak_coil_voltage_V[w], s.worst_peak_slew_rate_A_s[w],
-                        s.worst_peak_coil_power_W[w], s.worst_amplifier_limit_ratio[w],
-                        s.pid_worst_peak_coil_voltage_V, s.pid_worst_peak_slew_rate_A_s,
-                        s.pid_worst_peak_coil_power_W, s.pid_worst_amplifier_limit_ratio});
+      t.rows.push_back({e,
+                        s.sigma[w],
+                        s.worst_rms_vibration_m[w],
+                        s.worst_peak_vibration_m[w],
+                        s.worst_rms_current_A[w],
+                        s.worst_peak_current_A[w],
+                        s.pid_worst_rms_vibration_m,
+                        s.pid_worst_rms_current_A,
+                        s.pid_worst_peak_vibration_m,
+                        s.pid_worst_peak_current_A,
+                        s.worst_peak_coil_voltage_V[w],
+                        s.worst_peak_slew_rate_A_s[w],
+                        s.worst_peak_coil_power_W[w],
+                        s.worst_amplifier_limit_ratio[w],
+                        s.worst_peak_motional_voltage_V[w],
+                        s.pid_worst_peak_coil_voltage_V,
+                        s.pid_worst_peak_slew_rate_A_s,
+                        s.pid_worst_peak_coil_power_W,
+                        s.pid_worst_amplifier_limit_ratio,
+                        s.pid_worst_peak_motional_voltage_V});
     }
     t.comment =
         "MHAVC robust convergence sigma (Eq. 4.33) and worst converged levels over the box "
         "per effort weight, the coil drive's included (coil voltage with the motional term [V], "
-        "slew rate [A/s], coil power [W], ratio to the amplifier's stated limits [-]); PID alone "
-        "for comparison";
+        "slew rate [A/s], coil power [W], ratio to the amplifier's stated limits [-], the "
+        "motional voltage's own peak [V]); PID alone for comparison";
     context.output().WriteTable("avc_weights.csv", t);
     if (in_.avc.weights.size() < 2) return;
     PlotSpec sigma;

@@ -19,7 +19,8 @@ nlohmann::json ToJson(const AvcStudyResults& r) {
                     {"worst_peak_coil_voltage_V", s.pid_worst_peak_coil_voltage_V},
                     {"worst_peak_slew_rate_A_per_s", s.pid_worst_peak_slew_rate_A_s},
                     {"worst_peak_coil_power_W", s.pid_worst_peak_coil_power_W},
-                    {"worst_amplifier_limit_ratio", s.pid_worst_amplifier_limit_ratio}};
+                    {"worst_amplifier_limit_ratio", s.pid_worst_amplifier_limit_ratio},
+                    {"worst_peak_motional_voltage_V", s.pid_worst_peak_motional_voltage_V}};
   nlohmann::json weights = nlohmann::json::array();
   for (std::size_t w = 0; w < r.weights.size(); ++w) {
     const robust::AvcWeights& aw = r.weights[w];
@@ -35,7 +36,8 @@ nlohmann::json ToJson(const AvcStudyResults& r) {
          {"worst_peak_coil_voltage_V", s.worst_peak_coil_voltage_V[w]},
          {"worst_peak_slew_rate_A_per_s", s.worst_peak_slew_rate_A_s[w]},
          {"worst_peak_coil_power_W", s.worst_peak_coil_power_W[w]},
-         {"worst_amplifier_limit_ratio", s.worst_amplifier_limit_ratio[w]}});
+         {"worst_amplifier_limit_ratio", s.worst_amplifier_limit_ratio[w]},
+         {"worst_peak_motional_voltage_V", s.worst_peak_motional_voltage_V[w]}});
   }
   j["weights"] = weights;
   j["smallest_robust_effort_weight_m2_A2"] =

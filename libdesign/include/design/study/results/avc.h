@@ -32,13 +32,13 @@ struct AvcStudyResults {
 /// {num_harmonics, estimate, points, unsteady_points, truncation_not_settled_points, pid_alone
 /// {worst_rms_vibration_m, worst_peak_vibration_m, worst_rms_current_A, worst_peak_current_A,
 /// worst_peak_coil_voltage_V, worst_peak_slew_rate_A_per_s, worst_peak_coil_power_W,
-/// worst_amplifier_limit_ratio}, weights [{performance_weight, effort_weight_m2_A2, sigma ("inf"
-/// when infinite), robustly_convergent (σ < 1), worst_rms_vibration_m, worst_peak_vibration_m,
-/// worst_rms_current_A, worst_peak_current_A, worst_peak_coil_voltage_V,
-/// worst_peak_slew_rate_A_per_s, worst_peak_coil_power_W, worst_amplifier_limit_ratio}],
-/// smallest_robust_effort_weight_m2_A2 (null when none)}. The coil levels are the summary's
-/// worst coil drive (robust/coil_drive.h: coil voltage with the motional term [V], slew rate
-/// [A/s], coil power [W], the largest ratio to the AMBs' stated amplifier limits [-]).
+/// worst_amplifier_limit_ratio, worst_peak_motional_voltage_V}, weights [{performance_weight,
+/// effort_weight_m2_A2, sigma ("inf" when infinite), robustly_convergent (σ < 1), and the same
+/// nine worst levels}], smallest_robust_effort_weight_m2_A2 (null when none)}. The coil levels
+/// are the summary's worst coil drive (robust/coil_drive.h: coil voltage with the motional
+/// term [V], slew rate [A/s], coil power [W], the largest ratio to the AMBs' stated amplifier
+/// limits [-], and the motional voltage's own peak max |c dx/dt| [V]: how much of the coil
+/// voltage the rotor's motion at the coil planes accounts for).
 nlohmann::json ToJson(const AvcStudyResults& r);
 
 }  // namespace design::study

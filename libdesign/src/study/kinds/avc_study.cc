@@ -705,8 +705,10 @@ class AvcKind final : public StudyKind {
   std::string summary() const override {
     return "Configuration I under PID + MHAVC: harmonic-balance steady state, convergence "
            "rho(Lambda) per operating point, robust convergence sigma and converged RMS/peak "
-           "vibration and current per effort weight (Figs. 4.4-4.8), RMS levels and harmonics vs "
-           "speed (Figs. 4.9-4.12), peaks vs misalignment at one speed (Figs. 4.13-4.14)";
+           "vibration and current per effort weight (Figs. 4.4-4.8) and the coil drive they ask "
+           "for (coil voltage with the motional term, slew rate, coil power vs the amplifier's "
+           "stated limits), RMS levels and harmonics vs speed (Figs. 4.9-4.12), peaks vs "
+           "misalignment at one speed (Figs. 4.13-4.14)";
   }
   std::string needs() const override {
     return "[driveline]?, [controller] as amb_ncv_robust (Configuration I or a driveline file\n"

@@ -468,6 +468,96 @@ TEST(AvcSimulation, ConvergedHarmonicsEqualTheHarmonicBalancePrediction) {
   }
 }
 
+// SimulateConvergedAvc (the avc_* evaluators' time-domain check) at the Figs. 4.18-4.21 point,
+// 8 updates: the final window's levels (n_h-harmonic projections of the simulated displacement,
+// current and AMB force) against the harmonic balance of the same loop with the hold. At 10 kHz
+// the hold's effect (against the continuous balance) is ~1e-3 and the simulation sits on the
+// hold's prediction; at 1 kHz the vibration's hold effect is 2.7 % and the simulation follows
+// the hold, not the continuous loop (the currents there carry a few per cent of aliased images).
+// The stacked harmonics too: the force formed here from the actuator-plane orbit and the current
+// against the balance's F_c = T_fu Z U_c + F_d; the current's part held over each sample integrated
+// as a staircase (sampled at the steps' starts it would be 5 % off at 2Ω: the half-sample delay).
+// What remains is the aliasing of the staircase's images through the PID's derivative path. The
+// same case stopped after 2 updates is reported unconverged, with the reason; one update is
+// refused.
+TEST(AvcSimulation, SimulatedConvergedLevelsAreTheHarmonicBalanceWithTheHold) {
+  struct Level {
+    const char* name;
+    double (*of)(const AvcLevelSet&);
+  };
+  const Level levels[] = {
+      {"rms vibration", [](const AvcLevelSet& l) { return l.vibration.overall_rms; }},
+      {"rms current", [](const AvcLevelSet& l) { return l.current.overall_rms; }},
+      {"peak current", [](const AvcLevelSet& l) { return l.current.overall_peak; }},
+      {"peak force ratio", [](const AvcLevelSet& l) { return l.force_ratio.overall_peak; }},
+      {"coil voltage", [](const AvcLevelSet& l) { return l.coil_drive.overall_peak_voltage_V; }},
+  };
+  auto rel = [](double a, double b) { return std::abs(a - b) / std::abs(b); };
+  AvcSimulationCase c;
+  c.point = Thesis().plant.point;
+  c.num_harmonics = 2;
+  c.start_on_orbit = true;
+  c.simulation = Quiet(9.0);
+  c.simulation.avc = true;
+  c.simulation.avc_start_s = 1.0;
+  c.simulation.update_period_s = 1.0;
+  c.simulation.weights = {1.0, 1e-11};
+  {
+    c.simulation.sample_rate_Hz = 10000;
+    // Relative: levels (the estimator's leakage and the aliased images of the staircase), the
+    // stacked harmonics (each entry's share of those).
+    constexpr double kWithHold = 1e-3, kStacks = 5e-3;
+    const SimulatedAvcState r = SimulateConvergedAvc(Driveline(), Feedback(), c, 1e-3);
+    ASSERT_TRUE(r.converged) << r.message;
+    EXPECT_EQ(r.updates, 8);
+    for (const Level& l : levels) {
+      const double sim = l.of(r.simulated), hold = l.of(r.predicted),
+                   cont = l.of(r.predicted_continuous);
+      std::cout << "[ achieved ] 10 kHz, " << l.name << ": simulated " << sim << ", with the hold "
+                << hold << " (" << rel(sim, hold) << "), continuous " << cont << " ("
+                << rel(sim, cont) << "; the hold's effect " << rel(hold, cont) << ")\n";
+      EXPECT_LT(rel(sim, hold), kWithHold) << l.name;
+      // Hence against the continuous loop (the evaluators' values): within the hold's effect.
+      EXPECT_LT(rel(sim, cont), rel(hold, cont) + kWithHold) << l.name;
+    }
+    std::cout << "[ achieved ] rho " << r.spectral_radius << " (continuous "
+              << r.spectral_radius_continuous << "); " << r.message << "; raw sampled peak current "
+              << r.peak_sampled_current_A << " A\n";
+    const PreparedAvcSimulation p = PrepareAvcSimulation(Driveline(), Feedback(), c);
+    const int na = p.actual.num_axes;
+    const Eigen::Index tail = r.Y.size() - na;  // the sensor mean is the integrator's, 0
+    EXPECT_LT((r.Y - p.predicted->Y_c).tail(tail).norm() / p.predicted->Y_c.norm(), kStacks);
+    EXPECT_LT((r.I - p.predicted->I_c).norm() / p.predicted->I_c.norm(), kStacks);
+    EXPECT_LT((r.F - p.predicted->F_c).norm() / p.predicted->F_c.norm(), kStacks);
+  }
+  {
+    // 1 kHz: the hold moves the converged vibration by 2.7 %; the simulation follows the hold.
+    c.simulation.sample_rate_Hz = 1000;
+    const SimulatedAvcState r = SimulateConvergedAvc(Driveline(), Feedback(), c, 1e-3);
+    ASSERT_TRUE(r.converged) << r.message;
+    const double sim = r.simulated.vibration.overall_rms, hold = r.predicted.vibration.overall_rms,
+                 cont = r.predicted_continuous.vibration.overall_rms;
+    std::cout << "[ achieved ] 1 kHz, rms vibration: simulated " << sim << ", with the hold "
+              << hold << " (" << rel(sim, hold) << "), continuous " << cont << " ("
+              << rel(sim, cont) << ")\n";
+    EXPECT_LT(rel(sim, hold), 1e-2);
+    EXPECT_GT(rel(hold, cont), 2e-2);
+    EXPECT_LT(rel(sim, hold), 0.25 * rel(sim, cont));
+  }
+
+  c.simulation.sample_rate_Hz = 10000;
+  AvcSimulationCase early = c;
+  early.simulation.duration_s = 3.0;  // updates at 1 s and 2 s
+  const SimulatedAvcState u = SimulateConvergedAvc(Driveline(), Feedback(), early, 1e-3);
+  EXPECT_FALSE(u.converged);
+  EXPECT_EQ(u.updates, 2);
+  EXPECT_GT(u.input_change, 1e-3);
+  EXPECT_NE(u.message.find("has not converged"), std::string::npos) << u.message;
+  AvcSimulationCase one = c;
+  one.simulation.duration_s = 2.0;
+  EXPECT_THROW(SimulateConvergedAvc(Driveline(), Feedback(), one, 1e-3), InputError);
+}
+
 // A slow run-up (aligned, untorqued: the loop affine in Ω, the imbalance force ∝ Ω²) passes
 // through the steady synchronous responses: the per-revolution peak displacement at a speed of
 // the ramp equals the harmonic balance's steady peak at that speed (a loop rebuilt there, not

@@ -173,6 +173,8 @@ HarmonicResponse WithZeroOrderHold(const HarmonicResponse& response, double samp
                                              response.point.speed_rad_s, sample_period_s);
   out.T_yu = response.T_yu * z;
   out.T_iu = response.T_iu * z;
+  // The AMB force is k_x x_b + k_i i of the same held input.
+  if (response.T_fu.size() > 0) out.T_fu = response.T_fu * z;
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "design/robust/avc_simulation_case.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "design/core/error.h"
@@ -103,6 +104,137 @@ PreparedAvcSimulation PrepareAvcSimulation(const NcvAmbDriveline& driveline,
   }
   out.simulation.emplace(std::move(loop), c.simulation,
                          c.simulation.avc ? out.estimate.T_yu : Eigen::MatrixXd(), c.num_harmonics);
+  return out;
+}
+
+AvcLevelSet ConvergedLevels(const HarmonicResponse& actual, const Eigen::VectorXd& Y,
+                            const Eigen::VectorXd& I, const Eigen::VectorXd& F) {
+  const int na = actual.num_axes, nh = actual.num_harmonics;
+  AvcLevelSet out;
+  out.vibration = Levels(Y, na, nh);
+  out.current = Levels(I, na, nh);
+  const Eigen::VectorXd per_axis = actual.force_capacity_N.cwiseInverse();
+  out.force_ratio = Levels(per_axis.replicate(2 * nh + 1, 1).cwiseProduct(F), na, nh);
+  out.coil_drive = CoilDrive(I, na, nh, actual.point.speed_rad_s, actual.axis_ambs);
+  return out;
+}
+
+SimulatedAvcState SimulateConvergedAvc(const NcvAmbDriveline& driveline,
+                                       const control::AmbFeedback& feedback,
+                                       const AvcSimulationCase& c, double tolerance) {
+  DESIGN_THROW_UNLESS(c.simulation.avc && c.simulation.speed_schedule.empty(),
+                      "converged AVC simulation: needs the MHAVC on at a constant speed");
+  DESIGN_THROW_UNLESS(std::isfinite(tolerance) && tolerance > 0,
+                      "converged AVC simulation: the convergence tolerance must be > 0");
+  AvcSimulationCase run = c;
+  run.simulation.record_every_samples = 1;  // kept for the final window only (below)
+  const PreparedAvcSimulation p = PrepareAvcSimulation(driveline, feedback, run);
+  const AvcSimulation& sim = *p.simulation;
+  const AvcSimulationOptions& o = sim.options();
+  const double fs = o.sample_rate_Hz, ts = 1 / fs;
+  const long total = std::lround(o.duration_s * fs);
+  const long window = std::lround(sim.estimator_window_s() * fs);
+  const long start = std::lround(o.avc_start_s * fs);
+  const long period = std::max(1L, std::lround(o.update_period_s * fs));
+  // The updates happen at samples start + j period < total (AdvanceAvcSimulation).
+  const long updates = total > start ? (total - 1 - start) / period + 1 : 0;
+  DESIGN_THROW_UNLESS(updates >= 2,
+                      "converged AVC simulation: the run holds " + std::to_string(updates) +
+                          " MHAVC updates; at least 2 are needed to judge convergence");
+  DESIGN_THROW_UNLESS(start + (updates - 1) * period <= total - window,
+                      "converged AVC simulation: the last update must precede the final "
+                      "estimator window (duration = start + N update periods)");
+
+  AvcSimulationState s = sim.InitialState();
+  s.x = p.initial_state;
+  const long first = total - window;
+  while (s.sample < first) {
+    AdvanceAvcSimulation(sim, &s, std::min(first - s.sample, 20000L));
+    s.history = AvcTimeHistory{};
+  }
+  AdvanceAvcSimulation(sim, &s);
+
+  const int na = sim.num_axes(), nh = sim.num_harmonics();
+  const double omega = sim.loop().reference_speed_rad_s;
+  // Per AMB: the coil-plane displacement along the control axes and the linearised gains.
+  std::vector<Eigen::Matrix2d> rotation;
+  std::vector<control::AmbLinearization> gains;
+  for (const control::AmbPlacement& a : sim.loop().ambs) {
+    rotation.push_back(control::ControlAxisRotation(a.amb.control_axis_angle_rad));
+    gains.push_back(a.Gains());
+  }
+  // The current is C_i x, sampled (x is continuous), plus D_iu u, held over each sample (a
+  // staircase): sampling the staircase at the start of each step would miss the hold's half-sample
+  // delay, so its coefficients are integrated exactly over each step. y and x_b are sampled.
+  const Eigen::MatrixXd& d_iu = sim.loop().ports.D_iu;
+  Eigen::VectorXd k_i(na);
+  for (std::size_t b = 0; b < gains.size(); ++b)
+    k_i.segment<2>(2 * static_cast<int>(b)).setConstant(gains[b].current_gain_N_A);
+  HarmonicCoefficientEstimator estimator(3 * na, nh);
+  Eigen::MatrixXd held = Eigen::MatrixXd::Zero(na, 2 * nh + 1);  // as the estimator's sums
+  Eigen::VectorXd sample(3 * na), staircase(na);
+  SimulatedAvcState out;
+  const AvcTimeHistory& h = s.history;
+  const double step = omega * ts;
+  double swept = 0;
+  for (std::size_t k = 0; k < h.time_s.size(); ++k) {
+    staircase.noalias() = d_iu * h.avc_input_A[k];
+    const Eigen::VectorXd continuous = h.current_A[k] - staircase;
+    sample.head(na) = h.displacement_m[k];
+    sample.segment(na, na) = continuous;
+    for (std::size_t b = 0; b < rotation.size(); ++b) {
+      const int j = 2 * static_cast<int>(b);
+      const Eigen::Vector2d x_b = rotation[b] * h.orbit_m[k].segment<2>(j);
+      sample.segment<2>(2 * na + j) = gains[b].position_stiffness_N_m * x_b +
+                                      gains[b].current_gain_N_A * continuous.segment<2>(j);
+    }
+    // The angle as the simulation's own (Ω_ref t at a constant speed).
+    const double angle = omega * h.time_s[k];
+    estimator.Add(sample, angle, step);
+    held.col(0) += staircase * step;
+    for (int m = 1; m <= nh; ++m) {  // ∫ sin mθ, ∫ cos mθ over [θ_k, θ_k + Δθ]
+      held.col(2 * m - 1) += staircase * (std::cos(m * angle) - std::cos(m * (angle + step))) / m;
+      held.col(2 * m) += staircase * (std::sin(m * (angle + step)) - std::sin(m * angle)) / m;
+    }
+    swept += step;
+    out.peak_sampled_current_A =
+        std::max(out.peak_sampled_current_A, h.current_A[k].cwiseAbs().maxCoeff());
+  }
+  const Eigen::VectorXd e = estimator.Estimate();
+  const int blocks = 2 * nh + 1;
+  out.Y.resize(blocks * na);
+  out.I.resize(blocks * na);
+  out.F.resize(blocks * na);
+  for (int b = 0; b < blocks; ++b) {  // Eq. 7.7 stacking: block b holds every channel
+    const Eigen::VectorXd h_b = held.col(b) * ((b == 0 ? 1.0 : 2.0) / swept);
+    out.Y.segment(b * na, na) = e.segment(b * 3 * na, na);
+    out.I.segment(b * na, na) = e.segment(b * 3 * na + na, na) + h_b;
+    out.F.segment(b * na, na) = e.segment(b * 3 * na + 2 * na, na) + k_i.cwiseProduct(h_b);
+  }
+  out.final_window_s = window * ts;
+  out.updates = static_cast<int>(s.updates.size());
+  out.simulated = ConvergedLevels(p.actual, out.Y, out.I, out.F);
+  out.predicted = ConvergedLevels(p.actual, p.predicted->Y_c, p.predicted->I_c, p.predicted->F_c);
+  out.predicted_continuous =
+      ConvergedLevels(p.actual, p.predicted_continuous->Y_c, p.predicted_continuous->I_c,
+                      p.predicted_continuous->F_c);
+  out.spectral_radius = p.predicted->spectral_radius;
+  out.spectral_radius_continuous = p.predicted_continuous->spectral_radius;
+
+  const AvcUpdateRecord& last = s.updates.back();
+  const double tiny = std::numeric_limits<double>::min();
+  out.input_change = (last.next - last.input).norm() / std::max(last.next.norm(), tiny);
+  const Eigen::Index tail = out.Y.size() - na;
+  out.window_change = (out.Y - last.measured).tail(tail).norm() /
+                      std::max(s.updates.front().measured.tail(tail).norm(), tiny);
+  out.converged = out.input_change <= tolerance && out.window_change <= tolerance;
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "%d MHAVC updates: last input step %.3g, last window change %.3g (tolerance "
+                "%.3g)",
+                out.updates, out.input_change, out.window_change, tolerance);
+  out.message = b;
+  if (!out.converged) out.message = "the simulated MHAVC has not converged: " + out.message;
   return out;
 }
 

@@ -157,8 +157,8 @@ double SampledFeedbackSpectralRadius(const SimulatedLoop& loop, double sample_pe
 Eigen::MatrixXd ZeroOrderHoldMap(int num_axes, int num_harmonics, double speed_rad_s,
                                  double sample_period_s);
 
-/// `response` with T_yu, T_iu replaced by T_yu Z, T_iu Z (ZeroOrderHoldMap at its speed and
-/// T_s): the loop as the sampled MHAVC sees it.
+/// `response` with T_yu, T_iu, T_fu replaced by T_yu Z, T_iu Z, T_fu Z (ZeroOrderHoldMap at its
+/// speed and T_s): the loop as the sampled MHAVC sees it.
 HarmonicResponse WithZeroOrderHold(const HarmonicResponse& response, double sample_period_s);
 
 /// One MHAVC update.

@@ -8,9 +8,12 @@
 //   simulation ──▶ AvcSimulation (avc_simulation.h), started at rest or on the PID orbit
 //
 // and the post-processing of a finished run: the harmonics of y and i at one AMB over a
-// moving window (Figs. 4.20–4.21: magnitude and phase per harmonic against time).
+// moving window (Figs. 4.20–4.21: magnitude and phase per harmonic against time); and the
+// converged MHAVC state measured in the time domain (SimulateConvergedAvc: the time-domain check
+// of the avc_* evaluators, parametric/evaluators.h).
 
 #include <Eigen/Dense>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +21,7 @@
 #include "design/robust/amb_imbalance.h"
 #include "design/robust/avc_box.h"
 #include "design/robust/avc_simulation.h"
+#include "design/robust/coil_drive.h"
 
 namespace design::robust {
 
@@ -57,6 +61,72 @@ struct PreparedAvcSimulation {
 PreparedAvcSimulation PrepareAvcSimulation(const NcvAmbDriveline& driveline,
                                            const control::AmbFeedback& feedback,
                                            const AvcSimulationCase& c);
+
+/// The levels the avc_* evaluators report of one converged state (AvcPoint's, per weight): of
+/// stacked harmonics Y [m], I [A], F [N] (Eq. 4.18 order, n_h harmonics).
+struct AvcLevelSet {
+  SteadyStateLevels vibration{};    ///< of Y [m]
+  SteadyStateLevels current{};      ///< of I [A]
+  SteadyStateLevels force_ratio{};  ///< of F over each axis's peak force capacity [-]
+  CoilDriveLevels coil_drive{};     ///< of I (robust/coil_drive.h)
+};
+
+/// The levels of Y, I, F on the axes of `actual` (its n_h, capacities, AMB coil data, speed),
+/// as EvaluateAvcPoint forms them.
+AvcLevelSet ConvergedLevels(const HarmonicResponse& actual, const Eigen::VectorXd& Y,
+                            const Eigen::VectorXd& I, const Eigen::VectorXd& F);
+
+/// The converged MHAVC state of a constant-speed case measured in its time-domain simulation.
+///
+/// The run: PrepareAvcSimulation's, from its initial state (on the PID orbit with
+/// start_on_orbit), to the end of c.simulation.duration_s. The final window is the last
+/// estimator window of the run (AvcSimulation::estimator_window_s, the N_p whole revolutions
+/// before the end, where the MHAVC's estimator would take its next Ŷ); the last update must lie
+/// before it, so the window sees one held input U_N. Over it the sine/cosine coefficients of the
+/// sensor displacement y, the applied coil control current i and the AMB force F = k_x x_b +
+/// k_i i along each control axis (x_b from the actuator-plane orbit) are taken by
+/// HarmonicCoefficientEstimator (harmonics 0..n_h, noise-free y) — the held part of the current,
+/// D_iu u (a staircase), integrated exactly over each sample instead, since its samples at the
+/// start of each step would miss the hold's half-sample delay (with saturation the clipped
+/// current is split the same way, an approximation): `simulated` holds their levels. These are the
+/// n_h-harmonic projections of the sampled loop's periodic response, the quantities the harmonic
+/// balance computes; `peak_sampled_current_A` is the raw max |i| over the window's samples (every
+/// harmonic, the hold's steps).
+///
+/// Converged: the last update's input step |U_N − U_{N−1}| / |U_N| and the change of the
+/// displacement harmonics from the last update's window (under U_{N−1}) to the final one,
+/// relative to the PID-alone window's (the first update's Ŷ_0), |Ŷ_final − Ŷ_{N−1}| / |Ŷ_0|
+/// (harmonics 1..n_h), are both ≤ `tolerance`. The MHAVC converges
+/// geometrically at ρ(Λ) per update, so the step is ~(1 − ρ) × the remaining error.
+///
+/// The prediction beside it: the harmonic balance of the same loop with the MHAVC input held
+/// over each sample (WithZeroOrderHold: what the sampled loop should converge to) and the
+/// continuous one (what robust::EvaluateAvcOverBox and the avc_* evaluators compute). They
+/// differ by the hold's half-sample delay and droop at kΩ (ZeroOrderHoldMap).
+struct SimulatedAvcState {
+  bool converged{false};
+  std::string message;  ///< why not converged, or the summary
+  int updates{0};       ///< MHAVC updates done
+  double input_change{std::numeric_limits<double>::quiet_NaN()};   ///< see above [-]
+  double window_change{std::numeric_limits<double>::quiet_NaN()};  ///< see above [-]
+  double final_window_s{0.0};                                      ///< its length [s]
+  Eigen::VectorXd Y, I, F;  ///< the final window's stacked harmonics [m], [A], [N]
+  AvcLevelSet simulated{};  ///< of Y, I, F
+  double peak_sampled_current_A{0.0};
+  AvcLevelSet predicted{};                 ///< harmonic balance with the hold
+  AvcLevelSet predicted_continuous{};      ///< harmonic balance of the continuous input
+  double spectral_radius{0.0};             ///< ρ(Λ) with the hold
+  double spectral_radius_continuous{0.0};  ///< ρ(Λ) without
+};
+
+/// Runs case `c` (constant speed, c.simulation.avc, at least 2 updates, the last before the
+/// final window) and measures its converged state (SimulatedAvcState). Memory: the history is
+/// kept for the final window only. Throws InputError for such a case's absence of conditions,
+/// or whatever PrepareAvcSimulation / AdvanceAvcSimulation throw; an unconverged run is
+/// returned with converged = false and the reason.
+SimulatedAvcState SimulateConvergedAvc(const NcvAmbDriveline& driveline,
+                                       const control::AmbFeedback& feedback,
+                                       const AvcSimulationCase& c, double tolerance);
 
 /// Harmonic magnitude and phase of channels over a moving window of the kept history.
 struct HarmonicTrack {

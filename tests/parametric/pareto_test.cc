@@ -12,8 +12,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
+#include <optional>
 
 #include "design/core/error.h"
+#include "design/core/units.h"
+#include "design/robust/amb_imbalance.h"
+#include "design/robust/avc_box.h"
+#include "design/robust/avc_simulation_case.h"
 #include "test_designs.h"
 
 namespace design::parametric {
@@ -216,6 +222,131 @@ TEST(ParetoFront, EveryPointIsVerifiedAndAViolationUnderTheVerificationSettingsI
   bad = po;
   bad.references = {{"outside the bounds", {0.5}}};
   EXPECT_THROW(SolveParetoFront(p, BuiltinEvaluators(), bad, TightOptions(1, 1)), InputError);
+}
+
+// The AVC evaluators verified in the time domain (EvaluatorSettings::avc_time_domain) through
+// VerifyDesign, with no new evaluator names: Configuration I (9 modes, n_h = 2, w_eff = 10
+// µm²/A²) on a 2-point box (4815 RPM, 488 N m, 0 and 6 deg). Each verification value is the
+// simulation of the box's worst point by harmonic balance: equal to SimulateConvergedAvc called
+// here on the worst point found by robust::EvaluateAvcOverBox (the selection and the case), and
+// within the hold's effect of `front`, the continuous harmonic balance under the problem's
+// settings (the numbers). The bounds are checked (a peak-current bound below the simulated value
+// fails), σ is refused as not simulated, and a run too short to converge fails with its reason.
+TEST(ParetoVerification, TheAvcEvaluatorsAreVerifiedInTheTimeDomainAtTheBoxsWorstPoint) {
+  DesignProblem p;
+  p.baseline = ConfigurationOne();
+  p.baseline.avc = {1.0, 1e-11};
+  EvaluatorSettings& s = p.settings;
+  s.robust.box.speeds_rad_s = {4815 * units::kRpmToRadPerS};
+  s.robust.box.torques_N_m = {488.0};
+  s.robust.box.misalignments_rad = {0.0, 6 * units::kDegToRad};
+  s.robust.refine_speeds = false;
+  s.avc.harmonic.num_harmonics = 2;
+  const std::vector<std::string> names = {"avc_worst_rms_vibration_m", "avc_worst_peak_current_A",
+                                          "avc_worst_peak_force_ratio", "avc_worst_rms_current_A"};
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  const std::vector<NamedValue> at_design = EvaluateAll(p.baseline, names, registry, s);
+  for (const NamedValue& v : at_design) ASSERT_TRUE(v.value.ok) << v.name << v.value.message;
+  p.constraints = {{"avc_worst_rms_vibration_m", optimize::Bound::kLessEqual, 1e-4, 1e-6},
+                   {"avc_worst_peak_current_A", optimize::Bound::kLessEqual,
+                    0.5 * at_design[1].value.value, 0.1},
+                   {"avc_worst_peak_force_ratio", optimize::Bound::kLessEqual, 2.0, 0.1}};
+  ParetoVerification verify;
+  verify.evaluators = names;
+  verify.evaluators.push_back("avc_robust_convergence");
+  verify.settings = s;
+  AvcTimeDomainSettings& td = verify.settings.avc_time_domain;
+  td.enabled = true;
+  td.sample_rate_Hz = 10000;
+  td.start_s = 1.0;
+  td.update_period_s = 1.0;
+  td.updates = 8;
+  bool all_met = true;
+  const std::vector<VerifiedValue> v =
+      VerifyDesign(p.baseline, p, at_design, verify, registry, 1e-6, &all_met);
+  ASSERT_EQ(v.size(), 5u);
+
+  // The worst points by harmonic balance, directly, and their simulation.
+  const robust::NcvAmbDriveline model(NineModes());
+  const control::AmbFeedback fb =
+      control::UniformFeedback(model.ambs(), control::AxisControllerOptions{});
+  robust::AvcBoxOptions o = s.avc;
+  o.weights = {p.baseline.avc};
+  const robust::AvcBoxResult box =
+      robust::EvaluateAvcOverBox(model, robust::ComputeBoxKinematics(model, s.robust.box), fb,
+                                 robust::ReferenceExcitation(model.fe_model(), s.imbalance), o);
+  ASSERT_EQ(box.points.size(), 2u);
+  auto simulate = [&](const robust::AvcPoint& q) {
+    robust::AvcSimulationCase c;
+    c.point = q.point;
+    c.num_harmonics = 2;
+    c.harmonic = o.harmonic;
+    c.start_on_orbit = true;
+    c.simulation.duration_s = 9.0;
+    c.simulation.sample_rate_Hz = 10000;
+    c.simulation.avc_start_s = 1.0;
+    c.simulation.update_period_s = 1.0;
+    c.simulation.weights = p.baseline.avc;
+    c.simulation.saturation = false;
+    c.simulation.contact.enabled = false;
+    return robust::SimulateConvergedAvc(model, fb, c, 1e-3);
+  };
+  using Of = double (*)(const robust::AvcLevelSet&);
+  const Of of[] = {
+      [](const robust::AvcLevelSet& l) { return l.vibration.overall_rms; },
+      [](const robust::AvcLevelSet& l) { return l.current.overall_peak; },
+      [](const robust::AvcLevelSet& l) { return l.force_ratio.overall_peak; },
+      [](const robust::AvcLevelSet& l) { return l.current.overall_rms; },
+  };
+  std::vector<std::optional<robust::SimulatedAvcState>> direct_runs(box.points.size());
+  for (std::size_t e = 0; e < names.size(); ++e) {
+    const VerifiedValue& w = v[e];
+    ASSERT_TRUE(w.value.value.ok) << names[e] << ": " << w.value.value.message;
+    EXPECT_EQ(w.front, at_design[e].value.value) << names[e];
+    std::size_t worst = 0;
+    for (std::size_t i = 1; i < box.points.size(); ++i) {
+      const robust::AvcPoint& q = box.points[i];
+      const robust::AvcLevelSet l{q.vibration[0], q.current[0], q.force_ratio[0], q.coil_drive[0]};
+      const robust::AvcPoint& b = box.points[worst];
+      if (of[e](l) > of[e]({b.vibration[0], b.current[0], b.force_ratio[0], b.coil_drive[0]}))
+        worst = i;
+    }
+    if (!direct_runs[worst]) direct_runs[worst] = simulate(box.points[worst]);
+    const robust::SimulatedAvcState& direct = *direct_runs[worst];
+    ASSERT_TRUE(direct.converged) << direct.message;
+    EXPECT_EQ(w.value.value.value, of[e](direct.simulated)) << names[e];
+    // The continuous worst (front) against the sampled loop: the hold's effect at 10 kHz.
+    const double hold = of[e](direct.predicted), cont = of[e](direct.predicted_continuous);
+    EXPECT_DOUBLE_EQ(cont, w.front) << names[e];  // the box's worst is that point
+    const double rel = std::abs(w.value.value.value - w.front) / w.front;
+    std::cout << "[ achieved ] " << names[e] << ": time domain " << w.value.value.value
+              << ", front (continuous) " << w.front << " (" << rel << "; the hold's effect "
+              << std::abs(hold - cont) / cont << ")\n  " << w.value.value.message << "\n";
+    EXPECT_LT(rel, std::abs(hold - cont) / cont + 1e-3) << names[e];
+  }
+  EXPECT_TRUE(v[0].bounded && v[0].met);
+  EXPECT_TRUE(v[1].bounded);
+  EXPECT_FALSE(v[1].met);  // the bound is half the front's value
+  EXPECT_TRUE(v[2].bounded && v[2].met);
+  EXPECT_FALSE(v[3].bounded);
+  EXPECT_TRUE(v[3].met);
+  EXPECT_FALSE(v[4].value.value.ok);  // σ is not a simulated level
+  EXPECT_NE(v[4].value.value.message.find("not a simulated level"), std::string::npos);
+  EXPECT_FALSE(v[4].met);
+  EXPECT_FALSE(all_met);
+
+  // Two updates do not converge: the value fails with the reason and its bound is not met.
+  ParetoVerification short_run = verify;
+  short_run.evaluators = {"avc_worst_rms_vibration_m"};
+  short_run.settings.avc_time_domain.updates = 2;
+  const std::vector<VerifiedValue> u =
+      VerifyDesign(p.baseline, p, at_design, short_run, registry, 1e-6, &all_met);
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_FALSE(u[0].value.value.ok);
+  EXPECT_NE(u[0].value.value.message.find("has not converged"), std::string::npos)
+      << u[0].value.value.message;
+  EXPECT_FALSE(u[0].met);
+  EXPECT_FALSE(all_met);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
+#include <map>
 #include <optional>
 #include <tuple>
 
@@ -24,6 +25,7 @@
 #include "design/parametric/config2_hinf.h"
 #include "design/parametric/config2_savc.h"
 #include "design/parametric/model_parameters.h"
+#include "design/robust/avc_simulation_case.h"
 #include "design/robust/static_alignment.h"
 
 namespace design::parametric {
@@ -395,6 +397,8 @@ struct NcvModelCache final : GridCache {
   std::vector<double> memo_design;
   std::optional<BoxStability> box;
   std::optional<robust::AvcBoxResult> avc;
+  /// The time-domain runs of the box's points (by index in `avc`'s points) of that design.
+  std::map<std::size_t, robust::SimulatedAvcState> avc_simulated;
   /// Configuration II: the temperature model and H-infinity design (thesis Ch. 5.4).
   std::shared_ptr<const Config2TemperatureModel> config2_model;
   std::shared_ptr<const Config2HinfDesign> config2_hinf;
@@ -680,6 +684,7 @@ NcvModelCache* DesignMemo(const EvaluatorSettings& s, GridWorkspace* ws) {
     c.memo_design = ws->design;
     c.box.reset();
     c.avc.reset();
+    c.avc_simulated.clear();
     c.config2_model.reset();
     c.config2_hinf.reset();
   }
@@ -708,6 +713,103 @@ enum class AvcCriterion {
   kAmplifierRatio,
 };
 
+// A criterion's level of one converged state (weight 0 of a box point, or a simulated state).
+double LevelOf(const robust::AvcLevelSet& l, AvcCriterion which) {
+  switch (which) {
+    case AvcCriterion::kRmsVibration:
+      return l.vibration.overall_rms;
+    case AvcCriterion::kRmsCurrent:
+      return l.current.overall_rms;
+    case AvcCriterion::kPeakCurrent:
+      return l.current.overall_peak;
+    case AvcCriterion::kPeakForceRatio:
+      return l.force_ratio.overall_peak;
+    case AvcCriterion::kCoilVoltage:
+      return l.coil_drive.overall_peak_voltage_V;
+    case AvcCriterion::kSlewRate:
+      return l.coil_drive.overall_peak_slew_rate_A_s;
+    case AvcCriterion::kCoilPower:
+      return l.coil_drive.overall_peak_power_W;
+    case AvcCriterion::kAmplifierRatio:
+      return l.coil_drive.overall_limit_ratio;
+    case AvcCriterion::kSigma:
+      break;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+std::string PointLabel(const robust::DrivelineOperatingPoint& p) {
+  char b[160];
+  std::snprintf(b, sizeof b, "%.6g RPM, %.6g N m, %.6g deg", p.speed_rad_s / units::kRpmToRadPerS,
+                p.load_torque_N_m,
+                std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) / units::kDegToRad);
+  return b;
+}
+
+// The time-domain form (AvcTimeDomainSettings): the box's worst points by the harmonic balance
+// (`r`, every model's points in model order), each simulated once per design (`runs`).
+EvaluatorValue AvcTimeDomainValue(const Design& d, const EvaluatorSettings& s,
+                                  const robust::AvcBoxResult& r, AvcCriterion which,
+                                  std::map<std::size_t, robust::SimulatedAvcState>* runs) {
+  if (which == AvcCriterion::kSigma) {
+    return Failed(
+        "avc_robust_convergence is a property of the update map, not a simulated level: "
+        "evaluate it without avc_time_domain");
+  }
+  const AvcTimeDomainSettings& td = s.avc_time_domain;
+  auto box_levels = [&](const robust::AvcPoint& p) {
+    return robust::AvcLevelSet{p.vibration[0], p.current[0], p.force_ratio[0], p.coil_drive[0]};
+  };
+  std::vector<std::size_t> order(r.points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return LevelOf(box_levels(r.points[a]), which) > LevelOf(box_levels(r.points[b]), which);
+  });
+  order.resize(std::min(order.size(), static_cast<std::size_t>(td.worst_points)));
+  const std::size_t per_model = r.points.size() / s.NumModels();
+  double worst = -std::numeric_limits<double>::infinity();
+  std::string where;
+  for (std::size_t i : order) {
+    const robust::AvcPoint& p = r.points[i];
+    auto run = runs->find(i);
+    if (run == runs->end()) {
+      const std::size_t m = i / per_model;
+      const robust::NcvAmbDriveline model(ModelSpec(d, s, m));
+      robust::AvcSimulationCase c;
+      c.point = p.point;
+      c.imbalance = s.imbalance;
+      c.num_harmonics = s.avc.harmonic.num_harmonics;
+      c.estimate = s.avc.estimate;
+      c.harmonic = s.avc.harmonic;
+      c.start_on_orbit = true;
+      robust::AvcSimulationOptions& o = c.simulation;
+      o.duration_s = td.start_s + td.updates * td.update_period_s;
+      o.sample_rate_Hz = td.sample_rate_Hz;
+      o.avc_start_s = td.start_s;
+      o.update_period_s = td.update_period_s;
+      o.weights = d.avc;
+      o.saturation = td.saturation;
+      o.contact.enabled = td.contact;
+      run = runs->emplace(i, robust::SimulateConvergedAvc(
+                                 model, DrivelineFeedback(d.driveline, model.ambs()), c,
+                                 td.convergence_tolerance))
+                .first;
+    }
+    const robust::SimulatedAvcState& sim = run->second;
+    const std::string label = PointLabel(p.point) + ", " + s.ModelLabel(i / per_model);
+    if (!sim.converged) return Failed(label + ": " + sim.message);
+    const double v = LevelOf(sim.simulated, which);
+    if (!(v <= worst)) {
+      worst = v;
+      where = "time domain at " + label + " (" + std::to_string(order.size()) +
+              " worst of the box by harmonic balance): simulated " + Str(v) +
+              ", harmonic balance with the hold " + Str(LevelOf(sim.predicted, which)) +
+              ", continuous " + Str(LevelOf(sim.predicted_continuous, which)) + "; " + sim.message;
+    }
+  }
+  return Ok(worst, where);
+}
+
 EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
                         AvcCriterion which) {
   robust::AvcBoxResult local;
@@ -717,6 +819,10 @@ EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspa
   if (r.unsteady_points > 0) {
     return Failed(std::to_string(r.unsteady_points) + " of " + std::to_string(r.points.size()) +
                   " operating points have no steady state (the PID loop is not stable there)");
+  }
+  if (s.avc_time_domain.enabled) {
+    std::map<std::size_t, robust::SimulatedAvcState> runs;
+    return AvcTimeDomainValue(d, s, r, which, memo != nullptr ? &memo->avc_simulated : &runs);
   }
   const std::string where =
       std::to_string(r.points.size()) + " operating points, sigma = " + Str(r.sigma[0]);
@@ -912,9 +1018,29 @@ bool EvaluatorSettings::IsValid(std::string* error) const {
   }
   if (!frequency_placement.IsValid(&sub)) return fail("frequency_placement." + sub);
   if (!avc.harmonic.IsValid(&sub)) return fail("avc.harmonic." + sub);
+  if (avc_time_domain.enabled && !avc_time_domain.IsValid(&sub)) {
+    return fail("avc_time_domain." + sub);
+  }
   if (!imbalance_sweep.speeds_rad_s.empty() && !imbalance_sweep.IsValid(&sub)) {
     return fail("imbalance_sweep." + sub);
   }
+  return true;
+}
+
+bool AvcTimeDomainSettings::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (worst_points < 1) return fail("worst_points must be >= 1");
+  if (!(std::isfinite(sample_rate_Hz) && sample_rate_Hz > 0))
+    return fail("sample_rate_Hz must be > 0");
+  if (!(std::isfinite(start_s) && start_s >= 0)) return fail("start_s must be >= 0");
+  if (!(std::isfinite(update_period_s) && update_period_s > 0))
+    return fail("update_period_s must be > 0");
+  if (updates < 2) return fail("updates must be >= 2 (convergence is judged on the last step)");
+  if (!(std::isfinite(convergence_tolerance) && convergence_tolerance > 0))
+    return fail("convergence_tolerance must be > 0");
   return true;
 }
 

@@ -62,6 +62,48 @@ struct RobustStabilitySettings {
   double track_fraction{0.05};  ///< largest relative move of a tracked point [-], in (0, 0.5]
 };
 
+/// The time-domain check of the AVC evaluators (EvaluatorSettings::avc_time_domain): instead of
+/// the harmonic balance's worst over the box, the avc_* evaluators simulate the box's worst
+/// points in the time domain and report the simulated level there.
+///
+/// Which points: per evaluator, the `worst_points` points of the box (every model of the grid)
+/// whose continuous harmonic-balance value of that criterion is largest (ties by box order).
+/// Each is simulated (robust::SimulateConvergedAvc): the model and operating point of that box
+/// point under the design's PID chain (analog feedback), started on the PID orbit, the MHAVC
+/// sampled at sample_rate_Hz with a zero-order hold and updated every update_period_s from
+/// start_s, `updates` updates, no measurement noise; T̂, n_h and the truncation as the box
+/// evaluators' (settings.avc). The value is the largest simulated level over those points,
+/// measured over the final estimator window (the N_p whole revolutions after the last update,
+/// N_p = the most that fit in half an update period): the n_h-harmonic levels of the simulated
+/// sensor displacement, coil control current and AMB force — the same definitions as the box's
+/// (AvcPoint), so avc_worst_rms_vibration_m, avc_worst_rms_current_A, avc_worst_peak_current_A,
+/// avc_worst_peak_force_ratio and the coil-drive evaluators compare one to one. A run whose last
+/// input step or last window change exceeds convergence_tolerance fails the value with the
+/// reason. avc_robust_convergence (σ, a property of the update map, not a level) is not
+/// simulated: it fails under these settings.
+///
+/// The expected difference: the box evaluators take the continuous MHAVC input; the simulated
+/// loop holds it over each sample, which delays harmonic k by half a sample and droops it by
+/// sinc(kΩT_s/2) (robust::ZeroOrderHoldMap). The simulation agrees with the harmonic balance
+/// WITH the hold to the estimator's leakage (tests: 1e-4 at 10 kHz) and differs from the
+/// continuous one by the hold's effect (0.4 % at 10 kHz for the Configuration I front's 9.2 A
+/// design; at 1 kHz tens of per cent). The message gives both predictions beside the simulated
+/// value.
+struct AvcTimeDomainSettings {
+  bool enabled{false};             ///< simulate (true) or take the harmonic balance (false)
+  int worst_points{1};             ///< simulated points per evaluator, ≥ 1
+  double sample_rate_Hz{10000.0};  ///< f_s of the sampled MHAVC [Hz], > 0
+  double start_s{2.0};             ///< first update [s], ≥ 0 (the run starts on the PID orbit)
+  double update_period_s{1.0};     ///< T_update [s], > 0
+  int updates{14};                 ///< MHAVC updates simulated, ≥ 2 (the run: start + N T_u)
+  /// Largest relative last input step and last window change of a converged run [-], > 0.
+  double convergence_tolerance{1e-3};
+  bool saturation{false};  ///< clip coil currents (then the run is not the linear loop's)
+  bool contact{false};     ///< backup-bearing contact (idem)
+  /// Names the bad field in `error`.
+  bool IsValid(std::string* error) const;
+};
+
 /// Settings the evaluators share. Units SI.
 struct EvaluatorSettings {
   /// Torque the torsional buckling safety factor is taken at [N·m], > 0 (Table 4.1: 488).
@@ -125,6 +167,9 @@ struct EvaluatorSettings {
   /// `imbalance` plus the NCV forcing, the weights the design's (Design::avc; `weights` here is
   /// ignored).
   robust::AvcBoxOptions avc{};
+  /// The AVC evaluators in the time domain at the box's worst points (off by default; a
+  /// verification's settings, [pareto.verify.avc_time_domain]).
+  AvcTimeDomainSettings avc_time_domain{};
 
   /// Names the bad field in `error`.
   bool IsValid(std::string* error) const;
@@ -307,7 +352,9 @@ class EvaluatorRegistry {
 ///    and amplifier data, control::AmbCoilOptions) [V], [A/s], [W], and
 ///    avc_worst_amplifier_limit_ratio the largest of the three over its AMB's limit [-] (≤ 1:
 ///    within the amplifier's limits). Each evaluates the box; through a design problem's
-///    evaluator, once per design for all of them.
+///    evaluator, once per design for all of them. With settings.avc_time_domain enabled, each
+///    (but σ) is the simulated level at the box's worst point(s) instead
+///    (AvcTimeDomainSettings), a simulated point shared by the evaluators of one design.
 ///  - misalignment_max_static_current_A, misalignment_max_coil_plane_offset_m,
 ///    misalignment_max_amb_curvature_per_m, misalignment_max_surface_strain: the static state of
 ///    the shaft bent through its AMBs by the settings' static misalignment (thesis Fig. 8.1;

@@ -476,7 +476,7 @@ TEST(AvcSimulation, ConvergedHarmonicsEqualTheHarmonicBalancePrediction) {
 // the hold, not the continuous loop (the currents there carry a few per cent of aliased images).
 // The stacked harmonics too: the force formed here from the actuator-plane orbit and the current
 // against the balance's F_c = T_fu Z U_c + F_d; the current's part held over each sample integrated
-// as a staircase (sampled at the steps' starts it would be 5 % off at 2Ω: the half-sample delay).
+// as a staircase (sampled at the steps' starts the stacks are 2.7 % off: the half-sample delay).
 // What remains is the aliasing of the staircase's images through the PID's derivative path. The
 // same case stopped after 2 updates is reported unconverged, with the reason; one update is
 // refused.

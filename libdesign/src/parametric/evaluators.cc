@@ -804,7 +804,8 @@ EvaluatorValue AvcTimeDomainValue(const Design& d, const EvaluatorSettings& s,
       where = "time domain at " + label + " (" + std::to_string(order.size()) +
               " worst of the box by harmonic balance): simulated " + Str(v) +
               ", harmonic balance with the hold " + Str(LevelOf(sim.predicted, which)) +
-              ", continuous " + Str(LevelOf(sim.predicted_continuous, which)) + "; " + sim.message;
+              ", continuous " + Str(LevelOf(sim.predicted_continuous, which)) + " (PID alone " +
+              Str(LevelOf(sim.pid_alone, which)) + "); " + sim.message;
     }
   }
   return Ok(worst, where);

@@ -214,6 +214,7 @@ SimulatedAvcState SimulateConvergedAvc(const NcvAmbDriveline& driveline,
   out.final_window_s = window * ts;
   out.updates = static_cast<int>(s.updates.size());
   out.simulated = ConvergedLevels(p.actual, out.Y, out.I, out.F);
+  out.pid_alone = ConvergedLevels(p.actual, p.actual.Y_d, p.actual.I_d, p.actual.F_d);
   out.predicted = ConvergedLevels(p.actual, p.predicted->Y_c, p.predicted->I_c, p.predicted->F_c);
   out.predicted_continuous =
       ConvergedLevels(p.actual, p.predicted_continuous->Y_c, p.predicted_continuous->I_c,

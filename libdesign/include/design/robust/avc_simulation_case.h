@@ -113,6 +113,9 @@ struct SimulatedAvcState {
   Eigen::VectorXd Y, I, F;  ///< the final window's stacked harmonics [m], [A], [N]
   AvcLevelSet simulated{};  ///< of Y, I, F
   double peak_sampled_current_A{0.0};
+  /// PID alone (Y_d, I_d, F_d of the same balance): the scale of what the MHAVC removes, against
+  /// which a nearly cancelled level's sampling error is small.
+  AvcLevelSet pid_alone{};
   AvcLevelSet predicted{};                 ///< harmonic balance with the hold
   AvcLevelSet predicted_continuous{};      ///< harmonic balance of the continuous input
   double spectral_radius{0.0};             ///< ρ(Λ) with the hold

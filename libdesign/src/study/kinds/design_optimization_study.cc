@@ -1022,7 +1022,10 @@ class DesignOptimizationKind final : public StudyKind {
            "      of the level's problem on one must hold there too), [pareto.verify.uncertainty]\n"
            "      (a finer box, keys as [uncertainty]), [pareto.verify.floquet] (method,\n"
            "      multiplier_tolerance), [pareto.verify.avc] (max_balance_harmonics,\n"
-           "      truncation_tolerance)\n"
+           "      truncation_tolerance), [pareto.verify.avc_time_domain] (the avc_* values\n"
+           "      simulated in the time domain at the box's worst points: worst_points,\n"
+           "      sample_rate_Hz, start_s, update_period_s, updates, convergence_tolerance,\n"
+           "      saturation, contact; not avc_robust_convergence)\n"
            "[pareto.reference]? label, <variable name>_<unit> per variable (a design placed\n"
            "      against the front, e.g. the sequential one; verified as the points)\n"
            "[sensitivity]? parameters (torsion_damping_ratio, material_damping:<material>,\n"
@@ -1358,6 +1361,34 @@ class DesignOptimizationKind final : public StudyKind {
         }
         if (const auto a = vt->OptionalSubtable("avc")) {
           ReadAvcTruncation(*a, &v.settings.avc.harmonic);
+        }
+        // The avc_* evaluators in the time domain at the box's worst points (the sampled MHAVC
+        // simulated from the PID orbit; parametric::AvcTimeDomainSettings).
+        if (const auto a = vt->OptionalSubtable("avc_time_domain")) {
+          parametric::AvcTimeDomainSettings& td = v.settings.avc_time_domain;
+          td.enabled = true;
+          td.worst_points = static_cast<int>(a->Integer("worst_points", 1, 1000, td.worst_points));
+          td.sample_rate_Hz = a->Quantity("sample_rate_Hz", unit::kHertz,
+                                          Range{0, 1e6, true, false}, td.sample_rate_Hz);
+          td.start_s = a->Quantity("start_s", unit::kSecond, Range::Closed(0, 1e4), td.start_s);
+          td.update_period_s = a->Quantity("update_period_s", unit::kSecond,
+                                           Range{0, 1e4, true, false}, td.update_period_s);
+          td.updates = static_cast<int>(a->Integer("updates", 2, 100000, td.updates));
+          td.convergence_tolerance = a->Number("convergence_tolerance", Range{0, 1, true, false},
+                                               td.convergence_tolerance);
+          td.saturation = a->Boolean("saturation", td.saturation);
+          td.contact = a->Boolean("contact", td.contact);
+          if (td.update_period_s * td.sample_rate_Hz < 2) {
+            a->Fail("update_period_s", "an update period must hold at least 2 samples");
+          }
+          for (const std::string& name : v.evaluators) {
+            if (name == "avc_robust_convergence") {
+              vt->Fail("evaluators",
+                       "avc_robust_convergence is not simulated under [pareto.verify."
+                       "avc_time_domain] (sigma is a property of the update map): verify it "
+                       "in another study, or drop it here");
+            }
+          }
         }
         for (const std::string& name : v.evaluators) {
           if ((name.rfind("avc_", 0) == 0 || name == "robust_stability_index" ||

@@ -237,6 +237,36 @@ TEST_F(DesignOptimizationStudy, SensitivityAtAGivenDesignAndItsBadInput) {
           "[sensitivity.at] evaluates one given design");
 }
 
+// [pareto.verify.avc_time_domain] (the avc_* levels simulated in the time domain): σ, which is
+// not simulated, is refused there, and a key outside its range names the key, the range and the
+// file (the run itself: ParetoVerification.TheAvcEvaluatorsAreVerifiedInTheTimeDomainAt...).
+TEST_F(DesignOptimizationStudy, TimeDomainVerificationRefusesSigmaAndBadKeys) {
+  std::string base = SmokeWithoutMapOrAmbVariable();
+  const std::string front = base +
+                            "[pareto]\nevaluator = \"first_bending_frequency_Hz\"\n"
+                            "sense = \"maximize\"\nlevels = [60]\n";
+  auto refused = [&](const std::string& name, const std::string& t, const std::string& what) {
+    try {
+      RunText(dir_, name, t);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const std::exception& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(what), std::string::npos) << m;
+      EXPECT_NE(m.find(name + ".toml"), std::string::npos) << m;  // the file
+    }
+  };
+  refused("sigma",
+          front +
+              "[pareto.verify]\nevaluators = [\"avc_robust_convergence\"]\n"
+              "[pareto.verify.avc_time_domain]\n",
+          "avc_robust_convergence is not simulated");
+  refused("updates",
+          front +
+              "[pareto.verify]\nevaluators = [\"avc_worst_rms_vibration_m\"]\n"
+              "[pareto.verify.avc_time_domain]\nupdates = 1\n",
+          "updates");
+}
+
 TEST_F(DesignOptimizationStudy, SameOptimumOnOneAndTwoThreads) {
   const nlohmann::json one = Results(RunSmoke(dir_ / "one", 1, false));
   const nlohmann::json two = Results(RunSmoke(dir_ / "two", 2, false));

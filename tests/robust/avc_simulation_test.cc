@@ -549,6 +549,7 @@ TEST(AvcSimulation, SimulatedConvergedLevelsAreTheHarmonicBalanceWithTheHold) {
   AvcSimulationCase early = c;
   early.simulation.duration_s = 3.0;  // updates at 1 s and 2 s
   const SimulatedAvcState u = SimulateConvergedAvc(Driveline(), Feedback(), early, 1e-3);
+  std::cout << "[ achieved ] 2 updates: " << u.message << "\n";
   EXPECT_FALSE(u.converged);
   EXPECT_EQ(u.updates, 2);
   EXPECT_GT(u.input_change, 1e-3);

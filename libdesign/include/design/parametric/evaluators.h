@@ -85,10 +85,12 @@ struct RobustStabilitySettings {
 /// The expected difference: the box evaluators take the continuous MHAVC input; the simulated
 /// loop holds it over each sample, which delays harmonic k by half a sample and droops it by
 /// sinc(kΩT_s/2) (robust::ZeroOrderHoldMap). The simulation agrees with the harmonic balance
-/// WITH the hold to the estimator's leakage (tests: 1e-4 at 10 kHz) and differs from the
-/// continuous one by the hold's effect (0.4 % at 10 kHz for the Configuration I front's 9.2 A
-/// design; at 1 kHz tens of per cent). The message gives both predictions beside the simulated
-/// value.
+/// WITH the hold to the sampled estimator's leakage (its window is a whole number of samples,
+/// not exactly N_p revolutions): ~1e-4 of the PID-alone level, so a level the MHAVC cancels
+/// 1000-fold is ~10 % off while the currents and forces agree to ~1e-4; it differs from the
+/// continuous balance by the hold's effect (≤ 0.4 % at 10 kHz on the Configuration I fronts; at
+/// 1 kHz the hold moves ρ of the 9.2 A front design from 0.05 to 0.43, docs/validation/
+/// design.md). The message gives both predictions and the PID-alone level beside the value.
 struct AvcTimeDomainSettings {
   bool enabled{false};             ///< simulate (true) or take the harmonic balance (false)
   int worst_points{1};             ///< simulated points per evaluator, ≥ 1

@@ -231,7 +231,8 @@ TEST(ParetoFront, EveryPointIsVerifiedAndAViolationUnderTheVerificationSettingsI
 // here on the worst point found by robust::EvaluateAvcOverBox (the selection and the case), and
 // within the hold's effect of `front`, the continuous harmonic balance under the problem's
 // settings (the numbers). The bounds are checked (a peak-current bound below the simulated value
-// fails), σ is refused as not simulated, and a run too short to converge fails with its reason.
+// fails), σ is refused as not simulated, two worst points give the larger simulated level, and a
+// run too short to converge fails with its reason.
 TEST(ParetoVerification, TheAvcEvaluatorsAreVerifiedInTheTimeDomainAtTheBoxsWorstPoint) {
   DesignProblem p;
   p.baseline = ConfigurationOne();
@@ -334,6 +335,19 @@ TEST(ParetoVerification, TheAvcEvaluatorsAreVerifiedInTheTimeDomainAtTheBoxsWors
   EXPECT_NE(v[4].value.value.message.find("not a simulated level"), std::string::npos);
   EXPECT_FALSE(v[4].met);
   EXPECT_FALSE(all_met);
+
+  // worst_points = 2 on the 2-point box: the largest simulated level of both points.
+  ParetoVerification both = verify;
+  both.evaluators = {"avc_worst_rms_vibration_m"};
+  both.settings.avc_time_domain.worst_points = 2;
+  const std::vector<VerifiedValue> b2 =
+      VerifyDesign(p.baseline, p, at_design, both, registry, 1e-6, nullptr);
+  ASSERT_TRUE(b2[0].value.value.ok) << b2[0].value.value.message;
+  for (std::size_t i = 0; i < box.points.size(); ++i) {
+    if (!direct_runs[i]) direct_runs[i] = simulate(box.points[i]);
+  }
+  EXPECT_EQ(b2[0].value.value.value,
+            std::max(of[0](direct_runs[0]->simulated), of[0](direct_runs[1]->simulated)));
 
   // Two updates do not converge: the value fails with the reason and its bound is not met.
   ParetoVerification short_run = verify;

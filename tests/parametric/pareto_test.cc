@@ -346,6 +346,8 @@ TEST(ParetoVerification, TheAvcEvaluatorsAreVerifiedInTheTimeDomainAtTheBoxsWors
   for (std::size_t i = 0; i < box.points.size(); ++i) {
     if (!direct_runs[i]) direct_runs[i] = simulate(box.points[i]);
   }
+  EXPECT_NE(b2[0].value.value.message.find("(2 worst of the box"), std::string::npos)
+      << b2[0].value.value.message;
   EXPECT_EQ(b2[0].value.value.value,
             std::max(of[0](direct_runs[0]->simulated), of[0](direct_runs[1]->simulated)));
 

@@ -88,9 +88,10 @@ struct RobustStabilitySettings {
 /// WITH the hold to the sampled estimator's leakage (its window is a whole number of samples,
 /// not exactly N_p revolutions): ~1e-4 of the PID-alone level, so a level the MHAVC cancels
 /// 1000-fold is ~10 % off while the currents and forces agree to ~1e-4; it differs from the
-/// continuous balance by the hold's effect (≤ 0.4 % at 10 kHz on the Configuration I fronts; at
-/// 1 kHz the hold moves ρ of the 9.2 A front design from 0.05 to 0.43, docs/validation/
-/// design.md). The message gives both predictions and the PID-alone level beside the value.
+/// continuous balance by the hold's effect (0.4–2.3 % at 10 kHz on the Configuration I control
+/// front, enough to put its RMS-current levels 0.6–1.9 % over their bounds; at 1 kHz the hold
+/// moves ρ of the 9.2 A design from 0.05 to 0.43; docs/validation/design.md). The message gives
+/// both predictions and the PID-alone level beside the value.
 struct AvcTimeDomainSettings {
   bool enabled{false};             ///< simulate (true) or take the harmonic balance (false)
   int worst_points{1};             ///< simulated points per evaluator, ≥ 1

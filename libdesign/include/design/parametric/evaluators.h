@@ -73,8 +73,9 @@ struct RobustStabilitySettings {
 /// sampled at sample_rate_Hz with a zero-order hold and updated every update_period_s from
 /// start_s, `updates` updates, no measurement noise; T̂, n_h and the truncation as the box
 /// evaluators' (settings.avc). The value is the largest simulated level over those points,
-/// measured over the final estimator window (the N_p whole revolutions after the last update,
-/// N_p = the most that fit in half an update period): the n_h-harmonic levels of the simulated
+/// measured over the final estimator window (the last N_p revolutions of the run, which ends one
+/// update period after the last update, so the window sees that update's input; N_p = the most
+/// whole revolutions that fit in half an update period): the n_h-harmonic levels of the simulated
 /// sensor displacement, coil control current and AMB force — the same definitions as the box's
 /// (AvcPoint), so avc_worst_rms_vibration_m, avc_worst_rms_current_A, avc_worst_peak_current_A,
 /// avc_worst_peak_force_ratio and the coil-drive evaluators compare one to one. A run whose last

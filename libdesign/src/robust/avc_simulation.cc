@@ -173,8 +173,9 @@ HarmonicResponse WithZeroOrderHold(const HarmonicResponse& response, double samp
                                              response.point.speed_rad_s, sample_period_s);
   out.T_yu = response.T_yu * z;
   out.T_iu = response.T_iu * z;
-  out.T_fu = response.T_fu * z;
-  out.T_xu = response.T_xu * z;
+  // The AMB force k_x x_b + k_i i and the coil-plane displacement follow the same held input.
+  if (response.T_fu.size() > 0) out.T_fu = response.T_fu * z;
+  if (response.T_xu.size() > 0) out.T_xu = response.T_xu * z;
   return out;
 }
 

@@ -377,6 +377,62 @@ TEST(FloquetEvaluators, AvcSpeedsRefinedAtForcedResonancesCatchTheResonancePeak)
   EXPECT_LT(plain, 0.8 * reference);  // the base speeds alone step over the resonance
 }
 
+// Issue 21: the placement design of config1_avc_pid_placement.toml (20 modes, AMBs at 1.509 /
+// 3.788 / 5.218 m, kp 6457 A/m, kd 1.06 A s/m) on 121 uniform speeds over 3000-4815 RPM x {0,
+// 2500} N m x {0, 4} deg. The AVC evaluators' stability check found 4 points unstable (4421.75
+// and 4542.75 RPM at 4 deg, both torques) where the Floquet evaluator called every point stable
+// (-0.0262 1/s): its speed refinement had thinned the 121 base speeds to 49 and dropped both.
+// Reference: the adaptive Dormand-Prince monodromy (another integrator than the evaluator's
+// ETDRK4) at those four points, every one of which is a speed of the box, so the worst exponent
+// over the box must be at least their largest and S below 1.
+TEST(FloquetEvaluators, TheRefinedBoxKeepsTheBaseSpeedsInsideInstabilityZones) {
+  Design base;
+  base.driveline =
+      DrivelineFromNcvSpec(study::ConfigurationOneSpec(), study::ConfigurationOneController());
+  const Design d = ApplyDesign(base,
+                               {{"kp", VariableKind::kProportionalGain, "", {}, 1000, 3e6},
+                                {"kd", VariableKind::kDerivativeGain, "", {}, 1, 1000},
+                                {"x1", VariableKind::kAmbPosition, "AMB1", {}, 0.3, 3.0},
+                                {"x2", VariableKind::kAmbPosition, "AMB2", {}, 3.45, 5.0},
+                                {"x3", VariableKind::kAmbPosition, "AMB3", {}, 4.6, 6.5}},
+                               {6457, 1.06, 1.509, 3.788, 5.218});
+  EvaluatorSettings s;
+  for (int i = 0; i < 121; ++i) {
+    s.robust.box.speeds_rad_s.push_back((3000.0 + 1815.0 * i / 120) * units::kRpmToRadPerS);
+  }
+  s.robust.box.torques_N_m = {0, 2500};
+  s.robust.box.misalignments_rad = {0, 4 * units::kPi / 180};
+  s.robust.floquet.multiplier_tolerance = 1e-6;  // the study's [floquet]
+
+  const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, 0.0));
+  const control::AmbFeedback fb = DrivelineFeedback(d.driveline, model.ambs());
+  robust::OperatingBox zone = s.robust.box;
+  zone.speeds_rad_s = {s.robust.box.speeds_rad_s[94], s.robust.box.speeds_rad_s[102]};
+  zone.misalignments_rad = {s.robust.box.misalignments_rad[1]};
+  const robust::OperatingBoxKinematics kin = robust::ComputeBoxKinematics(model, zone);
+  floquet::FloquetOptions reference;
+  reference.method = floquet::Method::kDormandPrince54;
+  robust::StabilityWorkspace ws;
+  double worst_reference = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < zone.size(); ++i) {
+    const robust::PointStability p = robust::EvaluatePointStability(
+        model.Plant(zone.Point(i), kin.cases[zone.CaseOf(i)]), fb, reference, &ws);
+    EXPECT_EQ(p.verdict, floquet::Verdict::kUnstable)
+        << zone.Point(i).speed_rad_s / units::kRpmToRadPerS << " rpm";
+    worst_reference = std::max(worst_reference, p.max_real_exponent_per_s);
+  }
+  EXPECT_GT(worst_reference, 0.5);  // 0.897 1/s at 4421.75 RPM, 2500 N m
+
+  const EvaluatorRegistry registry = BuiltinEvaluators();
+  const EvaluatorValue worst = registry.Get("worst_floquet_exponent_per_s").evaluate(d, s);
+  const EvaluatorValue index = registry.Get("robust_stability_index").evaluate(d, s);
+  ASSERT_TRUE(worst.ok && index.ok) << worst.message << "; " << index.message;
+  std::cout << "worst " << worst.value << " 1/s (" << worst.message << "), S " << index.value
+            << " (" << index.message << "); Dormand-Prince " << worst_reference << " 1/s\n";
+  EXPECT_GE(worst.value, worst_reference - 1e-6 * worst_reference);
+  EXPECT_LT(index.value, 1.0);
+}
+
 TEST(FloquetEvaluators, ASegmentLengthIsNotAVariableOfADrivelineWithJoints) {
   const Design d = ConfigurationOne();
   DesignVariable v{

@@ -420,6 +420,35 @@ TEST(RobustStability, DecidingVerdictsFirstGivesTheBruteForceIndexAndMargin) {
   EXPECT_GT(recomputed_somewhere, 0);
 }
 
+// The refined speed grids keep every base speed (issue 21): the merge of nearby speeds used to
+// drop a base speed lying within merge_fraction (0.5 %) above the previous kept one, which thinned
+// a dense grid (121 speeds over 3000-4815 RPM kept 49 of them and stepped over two instability
+// zones) and dropped 2500 RPM of the shipped {0, 2500, 5000} under the Table 4.5 PID. Both
+// refinements must still add points (the check is not vacuous) and stay within the base range.
+TEST(RobustStability, RefinedSpeedGridsKeepEveryBaseSpeed) {
+  const NcvAmbDriveline& d = Driveline();
+  const control::AmbFeedback fb = ThesisFeedback(d);
+  for (int n : {3, 51}) {
+    SCOPED_TRACE(::testing::Message() << n << " base speeds over 0-5000 RPM");
+    std::vector<double> base;
+    for (int i = 0; i < n; ++i) base.push_back(5000.0 * i / (n - 1) * kRpmToRadPerS);
+    const std::vector<double> combinations = RefineSpeedsAtCombinations(d, fb, base);
+    // The forced resonances need speeds > 0 only for their harmonics; the grid is the same kind.
+    const std::vector<double> resonances = RefineSpeedsAtResonances(d, fb, base, 4);
+    for (const std::vector<double>* refined : {&combinations, &resonances}) {
+      EXPECT_GT(refined->size(), base.size());
+      EXPECT_TRUE(std::is_sorted(refined->begin(), refined->end()));
+      EXPECT_EQ(std::adjacent_find(refined->begin(), refined->end()), refined->end());
+      EXPECT_GE(refined->front(), base.front());
+      EXPECT_LE(refined->back(), base.back());
+      for (double w : base) {
+        EXPECT_TRUE(std::binary_search(refined->begin(), refined->end(), w))
+            << w / kRpmToRadPerS << " RPM dropped";
+      }
+    }
+  }
+}
+
 // With refine_base_speeds_rad_s every design is judged over its own box, refined at its own
 // combination speeds: the boxes differ between designs, and every map cell (full and verdict
 // only) is the brute-force evaluation of that design over its own box.

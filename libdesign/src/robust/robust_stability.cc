@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <iterator>
 #include <limits>
 
 #include "design/control/closed_loop_modes.h"
@@ -54,8 +55,14 @@ std::vector<double> NominalFrequencies(const NcvAmbDriveline& d, const control::
   return out;
 }
 
-// `speeds` sorted, points closer than `merge_fraction` (relative) to the previous one dropped,
-// only those within the range of `base` kept.
+// `speeds` (the base speeds and the inserted ones) sorted, points closer than `merge_fraction`
+// (relative) to the previous one dropped, only those within the range of `base` kept, and then
+// every base speed that the merge dropped put back. The base speeds are the box the caller asked
+// for: the merge alone thinned a base grid denser than merge_fraction (121 speeds over
+// 3000-4815 RPM lost 72, two of them inside instability zones; issue 21) and dropped a base speed
+// lying just above an inserted one (2500 RPM of {0, 2500, 5000} under the Table 4.5 PID). Putting
+// them back instead of merging against them keeps every inserted point the merge kept, so a grid
+// that lost no base speed is unchanged.
 std::vector<double> MergedWithin(std::vector<double> speeds, const std::vector<double>& base,
                                  double merge_fraction) {
   std::sort(speeds.begin(), speeds.end());
@@ -65,7 +72,11 @@ std::vector<double> MergedWithin(std::vector<double> speeds, const std::vector<d
     if (!merged.empty() && v - merged.back() <= merge_fraction * std::max(v, 1e-12)) continue;
     merged.push_back(v);
   }
-  return merged;
+  std::vector<double> out;
+  out.reserve(merged.size() + base.size());
+  std::merge(merged.begin(), merged.end(), base.begin(), base.end(), std::back_inserter(out));
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 }  // namespace

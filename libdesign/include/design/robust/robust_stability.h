@@ -66,7 +66,9 @@ struct SpeedRefinementOptions {
   /// Crossings below this fraction of the top speed are not refined (at Ω → 0 the period
   /// grows without bound and the zero-speed point is the frozen-angle case anyway) [-].
   double min_speed_fraction{0.02};
-  /// Inserted points closer than this fraction of their speed to a neighbour are merged [-].
+  /// Inserted points closer than this fraction of their speed to the point below them are
+  /// merged; every base speed is kept, however close (the grid the caller gave is never thinned)
+  /// [-].
   double merge_fraction{0.005};
   bool IsValid(std::string* error) const;
 };
@@ -74,8 +76,9 @@ struct SpeedRefinementOptions {
 /// The speed grid `base` refined around the combination speeds of the nominal closed loop
 /// (zero torque and misalignment) under `feedback`: wherever 2kΩ − (ω_i ± ω_j)(Ω) changes sign
 /// between grid speeds (ω from the closed-loop eigenvalues at each base speed), the crossing
-/// (linear interpolation) and two points around it are added. Zones are born at these speeds
-/// with zero width, so a uniform grid misses them at small misalignment.
+/// (linear interpolation) and two points around it are added (merged per options.merge_fraction;
+/// every speed of `base` is kept). Zones are born at these speeds with zero width, so a uniform
+/// grid misses them at small misalignment.
 std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
                                                const control::AmbFeedback& feedback,
                                                const std::vector<double>& base,

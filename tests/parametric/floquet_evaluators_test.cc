@@ -377,6 +377,35 @@ TEST(FloquetEvaluators, AvcSpeedsRefinedAtForcedResonancesCatchTheResonancePeak)
   EXPECT_LT(plain, 0.8 * reference);  // the base speeds alone step over the resonance
 }
 
+// The placement design of config1_avc_pid_placement.toml (issue 21) on the built-in
+// Configuration I (20 modes).
+Design PlacementDesign() {
+  Design base;
+  base.driveline =
+      DrivelineFromNcvSpec(study::ConfigurationOneSpec(), study::ConfigurationOneController());
+  base.avc = {1.0, 830e-12};  // w_eff 830 um^2/A^2
+  return ApplyDesign(base,
+                     {{"kp", VariableKind::kProportionalGain, "", {}, 1000, 3e6},
+                      {"kd", VariableKind::kDerivativeGain, "", {}, 1, 1000},
+                      {"x1", VariableKind::kAmbPosition, "AMB1", {}, 0.3, 3.0},
+                      {"x2", VariableKind::kAmbPosition, "AMB2", {}, 3.45, 5.0},
+                      {"x3", VariableKind::kAmbPosition, "AMB3", {}, 4.6, 6.5}},
+                     {6457, 1.06, 1.509, 3.788, 5.218});
+}
+
+// Its box: 121 uniform speeds over 3000-4815 RPM x {0, 2500} N m x {0, 4} deg.
+EvaluatorSettings PlacementBox() {
+  EvaluatorSettings s;
+  for (int i = 0; i < 121; ++i) {
+    s.robust.box.speeds_rad_s.push_back((3000.0 + 1815.0 * i / 120) * units::kRpmToRadPerS);
+  }
+  s.robust.box.torques_N_m = {0, 2500};
+  s.robust.box.misalignments_rad = {0, 4 * units::kPi / 180};
+  s.robust.floquet.multiplier_tolerance = 1e-6;  // the study's [floquet]
+  s.avc.harmonic.num_harmonics = 4;
+  return s;
+}
+
 // Issue 21: the placement design of config1_avc_pid_placement.toml (20 modes, AMBs at 1.509 /
 // 3.788 / 5.218 m, kp 6457 A/m, kd 1.06 A s/m) on 121 uniform speeds over 3000-4815 RPM x {0,
 // 2500} N m x {0, 4} deg. The AVC evaluators' stability check found 4 points unstable (4421.75
@@ -386,23 +415,8 @@ TEST(FloquetEvaluators, AvcSpeedsRefinedAtForcedResonancesCatchTheResonancePeak)
 // ETDRK4) at those four points, every one of which is a speed of the box, so the worst exponent
 // over the box must be at least their largest and S below 1.
 TEST(FloquetEvaluators, TheRefinedBoxKeepsTheBaseSpeedsInsideInstabilityZones) {
-  Design base;
-  base.driveline =
-      DrivelineFromNcvSpec(study::ConfigurationOneSpec(), study::ConfigurationOneController());
-  const Design d = ApplyDesign(base,
-                               {{"kp", VariableKind::kProportionalGain, "", {}, 1000, 3e6},
-                                {"kd", VariableKind::kDerivativeGain, "", {}, 1, 1000},
-                                {"x1", VariableKind::kAmbPosition, "AMB1", {}, 0.3, 3.0},
-                                {"x2", VariableKind::kAmbPosition, "AMB2", {}, 3.45, 5.0},
-                                {"x3", VariableKind::kAmbPosition, "AMB3", {}, 4.6, 6.5}},
-                               {6457, 1.06, 1.509, 3.788, 5.218});
-  EvaluatorSettings s;
-  for (int i = 0; i < 121; ++i) {
-    s.robust.box.speeds_rad_s.push_back((3000.0 + 1815.0 * i / 120) * units::kRpmToRadPerS);
-  }
-  s.robust.box.torques_N_m = {0, 2500};
-  s.robust.box.misalignments_rad = {0, 4 * units::kPi / 180};
-  s.robust.floquet.multiplier_tolerance = 1e-6;  // the study's [floquet]
+  const Design d = PlacementDesign();
+  const EvaluatorSettings s = PlacementBox();
 
   const robust::NcvAmbDriveline model(NcvSpecAt(d.driveline, 0.0));
   const control::AmbFeedback fb = DrivelineFeedback(d.driveline, model.ambs());
@@ -431,6 +445,23 @@ TEST(FloquetEvaluators, TheRefinedBoxKeepsTheBaseSpeedsInsideInstabilityZones) {
             << " (" << index.message << "); Dormand-Prince " << worst_reference << " 1/s\n";
   EXPECT_GE(worst.value, worst_reference - 1e-6 * worst_reference);
   EXPECT_LT(index.value, 1.0);
+}
+
+// The AVC evaluators name the first point without a steady state and which loop failed there:
+// on the 4 points {4406.625, 4421.75} RPM x {0, 4} deg at no torque, the one at 4421.75 RPM and
+// 4 deg, whose own loop is unstable (Dormand-Prince above: +0.83 1/s).
+TEST(FloquetEvaluators, TheAvcEvaluatorsNameTheUnsteadyPointAndItsLoop) {
+  const Design d = PlacementDesign();
+  EvaluatorSettings s = PlacementBox();
+  s.robust.box.speeds_rad_s = {4406.625 * units::kRpmToRadPerS, 4421.75 * units::kRpmToRadPerS};
+  s.robust.box.torques_N_m = {0};
+  const EvaluatorValue v = BuiltinEvaluators().Get("avc_robust_convergence").evaluate(d, s);
+  ASSERT_FALSE(v.ok);
+  std::cout << v.message << "\n";
+  for (const char* part : {"1 of 4 operating points have no steady state", "first at 4421.75 rpm",
+                           "0 N m, 4 deg", "the actual loop", "max Re lambda = 0.83"}) {
+    EXPECT_NE(v.message.find(part), std::string::npos) << part << " not in: " << v.message;
+  }
 }
 
 TEST(FloquetEvaluators, ASegmentLengthIsNotAVariableOfADrivelineWithJoints) {

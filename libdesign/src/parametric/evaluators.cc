@@ -671,7 +671,10 @@ robust::AvcBoxResult AvcOverBox(const Design& d, const EvaluatorSettings& s) {
     const robust::AvcBoxResult r = robust::EvaluateAvcOverBox(
         model, kinematics, feedback, robust::ReferenceExcitation(model.fe_model(), s.imbalance),
         options, parallel::Parallelism::None());
-    points.insert(points.end(), r.points.begin(), r.points.end());
+    for (robust::AvcPoint p : r.points) {
+      if (!p.steady && s.NumModels() > 1) p.message = s.ModelLabel(m) + ", " + p.message;
+      points.push_back(std::move(p));
+    }
   }
   return robust::SummarizeAvc(std::move(points), 1);
 }
@@ -721,8 +724,17 @@ EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspa
   if (memo != nullptr && !memo->avc) memo->avc = AvcOverBox(d, s);
   const robust::AvcBoxResult& r = memo != nullptr ? *memo->avc : (local = AvcOverBox(d, s));
   if (r.unsteady_points > 0) {
+    // Name the first such point and which loop failed there (the point's own or the estimate's),
+    // so that a disagreement with the Floquet evaluators can be followed to one point.
+    const robust::AvcPoint& first =
+        *std::find_if(r.points.begin(), r.points.end(), [](const auto& p) { return !p.steady; });
+    const robust::DrivelineOperatingPoint& p = first.point;
     return Failed(std::to_string(r.unsteady_points) + " of " + std::to_string(r.points.size()) +
-                  " operating points have no steady state (the PID loop is not stable there)");
+                  " operating points have no steady state; the first at " +
+                  Str(p.speed_rad_s / units::kRpmToRadPerS) + " rpm, " + Str(p.load_torque_N_m) +
+                  " N m, " +
+                  Str(std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * 180 / units::kPi) +
+                  " deg: " + first.message);
   }
   const std::string where =
       std::to_string(r.points.size()) + " operating points, sigma = " + Str(r.sigma[0]);

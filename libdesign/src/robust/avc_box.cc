@@ -107,8 +107,10 @@ AvcPoint EvaluateAvcPoint(const HarmonicResponse& actual, const HarmonicResponse
   r.balance_harmonics = actual.balance_harmonics;
   r.truncation_converged = actual.converged;
   if (!actual.status.ok || !estimate.status.ok) {
-    r.message = !actual.status.ok ? actual.status.message
-                                  : "the nominal loop (the MHAVC estimate) at this speed: " +
+    // Which loop: the point's own, or the one the MHAVC's estimate T-hat is taken from (the
+    // standstill plant by default, which the Floquet evaluators do not judge).
+    r.message = !actual.status.ok ? "the actual loop: " + actual.status.message
+                                  : "the estimate's loop (the MHAVC's T-hat) at this speed: " +
                                         estimate.status.message;
     return r;
   }

@@ -79,6 +79,31 @@ std::vector<double> MergedWithin(std::vector<double> speeds, const std::vector<d
   return out;
 }
 
+// The closed-loop natural frequencies (NominalFrequencies) at every base speed.
+std::vector<std::vector<double>> FrequenciesAt(const NcvAmbDriveline& driveline,
+                                               const control::AmbFeedback& feedback,
+                                               const std::vector<double>& base,
+                                               const SpeedRefinementOptions& options) {
+  std::vector<std::vector<double>> freq(base.size());
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    freq[i] = NominalFrequencies(driveline, feedback, base[i], options.max_damping_ratio);
+  }
+  return freq;
+}
+
+// Where g (g0 at base[i], g1 at base[i + 1]) changes sign: the crossing by linear interpolation
+// and two points ± options.relative_offset around it, appended to `out` (none below
+// options.min_speed_fraction of the top speed).
+void AddCrossing(double g0, double g1, const std::vector<double>& base, std::size_t i,
+                 const SpeedRefinementOptions& options, std::vector<double>* out) {
+  if (g0 == 0 || g1 == 0 || (g0 < 0) == (g1 < 0)) return;
+  const double s = base[i] + (base[i + 1] - base[i]) * g0 / (g0 - g1);
+  if (s < options.min_speed_fraction * base.back()) return;
+  for (double f : {1.0 - options.relative_offset, 1.0, 1.0 + options.relative_offset}) {
+    out->push_back(s * f);
+  }
+}
+
 }  // namespace
 
 DrivelineOperatingPoint OperatingBox::Point(std::size_t index) const {
@@ -157,10 +182,7 @@ std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
   DESIGN_THROW_UNLESS(AxisOk(base, true),
                       "RefineSpeedsAtCombinations: base speeds must be "
                       "non-empty, finite, ascending, >= 0");
-  std::vector<std::vector<double>> freq(base.size());
-  for (std::size_t i = 0; i < base.size(); ++i) {
-    freq[i] = NominalFrequencies(driveline, feedback, base[i], options.max_damping_ratio);
-  }
+  const std::vector<std::vector<double>> freq = FrequenciesAt(driveline, feedback, base, options);
   std::vector<double> out = base;
   for (std::size_t i = 0; i + 1 < base.size(); ++i) {
     const std::size_t nf = std::min(freq[i].size(), freq[i + 1].size());
@@ -174,14 +196,8 @@ std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
           // frequencies that are not zones of the periodic system: skip them.
           if (sign < 0 && std::abs(w0) < 0.05 * std::min(freq[i][a], freq[i][b])) continue;
           for (int k = 1; k <= options.max_order; ++k) {
-            const double g0 = 2 * k * base[i] - std::abs(w0);
-            const double g1 = 2 * k * base[i + 1] - std::abs(w1);
-            if (g0 == 0 || g1 == 0 || (g0 < 0) == (g1 < 0)) continue;
-            const double s = base[i] + (base[i + 1] - base[i]) * g0 / (g0 - g1);
-            if (s < options.min_speed_fraction * base.back()) continue;
-            for (double f : {1.0 - options.relative_offset, 1.0, 1.0 + options.relative_offset}) {
-              out.push_back(s * f);
-            }
+            AddCrossing(2 * k * base[i] - std::abs(w0), 2 * k * base[i + 1] - std::abs(w1), base, i,
+                        options, &out);
           }
         }
       }
@@ -200,23 +216,14 @@ std::vector<double> RefineSpeedsAtResonances(const NcvAmbDriveline& driveline,
   DESIGN_THROW_UNLESS(AxisOk(base, true),
                       "RefineSpeedsAtResonances: base speeds must be "
                       "non-empty, finite, ascending, >= 0");
-  std::vector<std::vector<double>> freq(base.size());
-  for (std::size_t i = 0; i < base.size(); ++i) {
-    freq[i] = NominalFrequencies(driveline, feedback, base[i], options.max_damping_ratio);
-  }
+  const std::vector<std::vector<double>> freq = FrequenciesAt(driveline, feedback, base, options);
   std::vector<double> out = base;
   for (std::size_t i = 0; i + 1 < base.size(); ++i) {
     const std::size_t nf = std::min(freq[i].size(), freq[i + 1].size());
     for (std::size_t a = 0; a < nf; ++a) {
       for (int k = 1; k <= num_harmonics; ++k) {
-        const double g0 = k * base[i] - freq[i][a];
-        const double g1 = k * base[i + 1] - freq[i + 1][a];
-        if (g0 == 0 || g1 == 0 || (g0 < 0) == (g1 < 0)) continue;
-        const double s = base[i] + (base[i + 1] - base[i]) * g0 / (g0 - g1);
-        if (s < options.min_speed_fraction * base.back()) continue;
-        for (double f : {1.0 - options.relative_offset, 1.0, 1.0 + options.relative_offset}) {
-          out.push_back(s * f);
-        }
+        AddCrossing(k * base[i] - freq[i][a], k * base[i + 1] - freq[i + 1][a], base, i, options,
+                    &out);
       }
     }
   }

@@ -101,6 +101,20 @@ RunReport RunText(const fs::path& dir, const std::string& name, const std::strin
   return RunStudyFile(BuiltinStudies(), file.string(), o, progress);
 }
 
+// Study `text`, written as `name`.toml in `dir`, is refused with a message naming `what` and the
+// file.
+void ExpectRefused(const fs::path& dir, const std::string& name, const std::string& text,
+                   const std::string& what) {
+  try {
+    RunText(dir, name, text);
+    ADD_FAILURE() << name << " was accepted";
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(what), std::string::npos) << m;
+    EXPECT_NE(m.find(name + ".toml"), std::string::npos) << m;  // the file
+  }
+}
+
 // [pareto]: the smoke tube's diameter for minimum mass against its first bending frequency at
 // three levels. Each level's design must equal the single constrained optimisation of the same
 // problem at that level (the kind's direct scheme with the frequency bound set to the level),
@@ -216,25 +230,15 @@ TEST_F(DesignOptimizationStudy, SensitivityAtAGivenDesignAndItsBadInput) {
   EXPECT_NEAR(v["first_bending_frequency_Hz"]["elasticity"].get<double>(), -0.5, 1e-4);
   EXPECT_TRUE(fs::exists(dir_ / "sens" / "sensitivity.csv"));
   // Bad input: the message names the key and the allowed range or the known names.
-  auto refused = [&](const std::string& name, const std::string& t, const std::string& what) {
-    try {
-      RunText(dir_, name, t);
-      ADD_FAILURE() << name << " was accepted";
-    } catch (const std::exception& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find(what), std::string::npos) << m;
-      EXPECT_NE(m.find(name + ".toml"), std::string::npos) << m;  // the file
-    }
-  };
   std::string outside = text;
   outside.replace(outside.find("od_m = 0.1\n"), 11, "od_m = 0.3\n");
-  refused("outside", outside, "[0.05, 0.2] m");
+  ExpectRefused(dir_, "outside", outside, "[0.05, 0.2] m");
   std::string unknown = text;
   unknown.replace(unknown.find("material_density:aluminium"), 26, "material_density:steel");
-  refused("unknown", unknown, "no material called 'steel'");
-  refused("with_pareto",
-          text + "[pareto]\nevaluator = \"first_bending_frequency_Hz\"\nlevels = [60]\n",
-          "[sensitivity.at] evaluates one given design");
+  ExpectRefused(dir_, "unknown", unknown, "no material called 'steel'");
+  ExpectRefused(dir_, "with_pareto",
+                text + "[pareto]\nevaluator = \"first_bending_frequency_Hz\"\nlevels = [60]\n",
+                "[sensitivity.at] evaluates one given design");
 }
 
 // [pareto.verify.avc_time_domain] (the avc_* levels simulated in the time domain): σ, which is
@@ -245,26 +249,16 @@ TEST_F(DesignOptimizationStudy, TimeDomainVerificationRefusesSigmaAndBadKeys) {
   const std::string front = base +
                             "[pareto]\nevaluator = \"first_bending_frequency_Hz\"\n"
                             "sense = \"maximize\"\nlevels = [60]\n";
-  auto refused = [&](const std::string& name, const std::string& t, const std::string& what) {
-    try {
-      RunText(dir_, name, t);
-      ADD_FAILURE() << name << " was accepted";
-    } catch (const std::exception& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find(what), std::string::npos) << m;
-      EXPECT_NE(m.find(name + ".toml"), std::string::npos) << m;  // the file
-    }
-  };
-  refused("sigma",
-          front +
-              "[pareto.verify]\nevaluators = [\"avc_robust_convergence\"]\n"
-              "[pareto.verify.avc_time_domain]\n",
-          "avc_robust_convergence is not simulated");
-  refused("updates",
-          front +
-              "[pareto.verify]\nevaluators = [\"avc_worst_rms_vibration_m\"]\n"
-              "[pareto.verify.avc_time_domain]\nupdates = 1\n",
-          "updates");
+  ExpectRefused(dir_, "sigma",
+                front +
+                    "[pareto.verify]\nevaluators = [\"avc_robust_convergence\"]\n"
+                    "[pareto.verify.avc_time_domain]\n",
+                "avc_robust_convergence is not simulated");
+  ExpectRefused(dir_, "updates",
+                front +
+                    "[pareto.verify]\nevaluators = [\"avc_worst_rms_vibration_m\"]\n"
+                    "[pareto.verify.avc_time_domain]\nupdates = 1\n",
+                "updates");
 }
 
 TEST_F(DesignOptimizationStudy, SameOptimumOnOneAndTwoThreads) {

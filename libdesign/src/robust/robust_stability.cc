@@ -79,11 +79,17 @@ std::vector<double> MergedWithin(std::vector<double> speeds, const std::vector<d
   return out;
 }
 
-// The closed-loop natural frequencies (NominalFrequencies) at every base speed.
+// The closed-loop natural frequencies (NominalFrequencies) at every base speed, after checking
+// the options and the base speeds for refinement `who`.
 std::vector<std::vector<double>> FrequenciesAt(const NcvAmbDriveline& driveline,
                                                const control::AmbFeedback& feedback,
                                                const std::vector<double>& base,
-                                               const SpeedRefinementOptions& options) {
+                                               const SpeedRefinementOptions& options,
+                                               const std::string& who) {
+  std::string error;
+  DESIGN_THROW_UNLESS(options.IsValid(&error), "SpeedRefinementOptions." + error);
+  DESIGN_THROW_UNLESS(AxisOk(base, true),
+                      who + ": base speeds must be non-empty, finite, ascending, >= 0");
   std::vector<std::vector<double>> freq(base.size());
   for (std::size_t i = 0; i < base.size(); ++i) {
     freq[i] = NominalFrequencies(driveline, feedback, base[i], options.max_damping_ratio);
@@ -177,12 +183,8 @@ std::vector<double> RefineSpeedsAtCombinations(const NcvAmbDriveline& driveline,
                                                const control::AmbFeedback& feedback,
                                                const std::vector<double>& base,
                                                const SpeedRefinementOptions& options) {
-  std::string error;
-  DESIGN_THROW_UNLESS(options.IsValid(&error), "SpeedRefinementOptions." + error);
-  DESIGN_THROW_UNLESS(AxisOk(base, true),
-                      "RefineSpeedsAtCombinations: base speeds must be "
-                      "non-empty, finite, ascending, >= 0");
-  const std::vector<std::vector<double>> freq = FrequenciesAt(driveline, feedback, base, options);
+  const std::vector<std::vector<double>> freq =
+      FrequenciesAt(driveline, feedback, base, options, "RefineSpeedsAtCombinations");
   std::vector<double> out = base;
   for (std::size_t i = 0; i + 1 < base.size(); ++i) {
     const std::size_t nf = std::min(freq[i].size(), freq[i + 1].size());
@@ -210,13 +212,9 @@ std::vector<double> RefineSpeedsAtResonances(const NcvAmbDriveline& driveline,
                                              const control::AmbFeedback& feedback,
                                              const std::vector<double>& base, int num_harmonics,
                                              const SpeedRefinementOptions& options) {
-  std::string error;
-  DESIGN_THROW_UNLESS(options.IsValid(&error), "SpeedRefinementOptions." + error);
   DESIGN_THROW_UNLESS(num_harmonics >= 1, "RefineSpeedsAtResonances: num_harmonics must be >= 1");
-  DESIGN_THROW_UNLESS(AxisOk(base, true),
-                      "RefineSpeedsAtResonances: base speeds must be "
-                      "non-empty, finite, ascending, >= 0");
-  const std::vector<std::vector<double>> freq = FrequenciesAt(driveline, feedback, base, options);
+  const std::vector<std::vector<double>> freq =
+      FrequenciesAt(driveline, feedback, base, options, "RefineSpeedsAtResonances");
   std::vector<double> out = base;
   for (std::size_t i = 0; i + 1 < base.size(); ++i) {
     const std::size_t nf = std::min(freq[i].size(), freq[i + 1].size());

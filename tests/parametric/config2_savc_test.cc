@@ -360,6 +360,26 @@ TEST(Config2SavcEvaluators, ReportTheLibraryAtTheSettingsSpeedAndTheDesignsWeigh
   EXPECT_EQ(value("savc_temperature_margin_degF"), pt.margins[0].max_degF);
   EXPECT_EQ(value("savc_worst_fb_rms_vibration_m"), pt.worst_fb_rms_vibration_m);
   EXPECT_EQ(value("savc_worst_fbavc_rms_vibration_m"), pt.worst_fbavc_rms_vibration_m[0]);
+  // The peak current: the library's, and (an invariant) at least the RMS over the 6 axes at
+  // δT = 0, which the band includes, and at most √6 times the largest RMS over the band's
+  // responses it was taken from.
+  const double peak = value("savc_worst_fbavc_peak_current_A");
+  EXPECT_EQ(peak, pt.worst_fbavc_peak_current_A[0]);
+  EXPECT_GE(peak, pt.savc_rms_current_A[0]);
+  EXPECT_GT(peak, 0.0);
+  {
+    const Config2Plant p = m.PlantAt(kDesignSpeed);
+    const Config2SynchronousLoop loop =
+        Config2SynchronousLoopAt(p, Controller(), Config2ImbalanceForce(m, {}, p.speed_rad_s));
+    double worst_rms = 0.0;
+    for (int j = -40; j <= 40; ++j) {  // the band's 41 points a side (the options' default)
+      worst_rms = std::max(
+          worst_rms, AnalyzeSavc(loop.At(50.0 * j / 40), loop.nominal.T_yu, 1e-8).rms_current_A);
+    }
+    EXPECT_LE(peak, std::sqrt(6.0) * worst_rms * (1 + 1e-12));
+    std::cout << "[ achieved ] peak SAVC current " << peak << " A (RMS over axes at dT = 0 "
+              << pt.savc_rms_current_A[0] << " A, worst over the band " << worst_rms << " A)\n";
+  }
   const auto speeds =
       TransmissionZeroCriticalSpeeds(m, Controller(), kDesignSpeed, 2 * kDesignSpeed);
   double nearest = kDesignSpeed;

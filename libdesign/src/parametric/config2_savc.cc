@@ -328,6 +328,7 @@ Config2SavcPoint EvaluateConfig2Savc(const Config2TemperatureModel& model, doubl
       pt.savc_rms_vibration_m.push_back(kInf);
       pt.savc_rms_current_A.push_back(kInf);
       pt.worst_fbavc_rms_vibration_m.push_back(kInf);
+      pt.worst_fbavc_peak_current_A.push_back(kInf);
       continue;
     }
     const SavcSteadyState nominal = AnalyzeSavc(loop.nominal, th, w);
@@ -384,16 +385,18 @@ Config2SavcPoint EvaluateConfig2Savc(const Config2TemperatureModel& model, doubl
     pt.confirmed = pt.confirmed && ok;
     pt.margins.push_back(m);
 
-    double worst = 0.0;
+    double worst = 0.0, worst_current = 0.0;
     if (!band_certified || m.conv_degF <= band) {
-      worst = kInf;
+      worst = worst_current = kInf;
     } else {
       for (const auto& r : band_responses) {
         const SavcSteadyState s = AnalyzeSavc(r, th, w);
         worst = s.converges ? std::max(worst, s.rms_vibration_m) : kInf;
+        worst_current = s.converges ? std::max(worst_current, s.I_c.cwiseAbs().maxCoeff()) : kInf;
       }
     }
     pt.worst_fbavc_rms_vibration_m.push_back(worst);
+    pt.worst_fbavc_peak_current_A.push_back(worst_current);
   }
   return pt;
 }

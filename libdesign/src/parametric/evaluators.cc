@@ -1187,6 +1187,7 @@ enum class SavcCriterion {
   kMaxMargin,
   kWorstFb,
   kWorstFbavc,
+  kWorstFbavcCurrent,
   kZeroDistance,
   kMinMarginOverSpeeds
 };
@@ -1294,6 +1295,13 @@ EvaluatorValue Config2SavcCriterion(const Design& d, const EvaluatorSettings& s,
         }
         return Ok(pt.worst_fbavc_rms_vibration_m[0],
                   "sup over |dT| <= " + Str(o.performance_bound_degF) + " degF" + w);
+      case SavcCriterion::kWorstFbavcCurrent:
+        if (!std::isfinite(pt.worst_fbavc_peak_current_A[0])) {
+          return Failed("the SAVC does not converge over |dT| <= " + Str(o.performance_bound_degF) +
+                        " degF" + w);
+        }
+        return Ok(pt.worst_fbavc_peak_current_A[0],
+                  "largest axis, sup over |dT| <= " + Str(o.performance_bound_degF) + " degF" + w);
       case SavcCriterion::kZeroDistance:
       case SavcCriterion::kMinMarginOverSpeeds:
         break;
@@ -1431,6 +1439,10 @@ EvaluatorRegistry BuiltinEvaluators() {
        {"savc_worst_fbavc_rms_vibration_m", "m", SavcCriterion::kWorstFbavc,
         "J_FBAVC (Eq. 5.25): the same with the converged SAVC (fails where it does not "
         "converge over the band)"},
+       {"savc_worst_fbavc_peak_current_A", "A", SavcCriterion::kWorstFbavcCurrent,
+        "largest 1x amplitude of the total control current over the 6 AMB axes with the "
+        "converged SAVC under the Table 5.3 imbalance, sup over the same band (the swing about "
+        "the bias; the static misalignment current adds to it)"},
        {"transmission_zero_speed_distance_rad_s", "rad/s", SavcCriterion::kZeroDistance,
         "distance of the nearest transmission-zero critical speed of the control path "
         "(u_SAVC -> y, damping ratio < 0.2) from the settings' speed (searched below 2 "

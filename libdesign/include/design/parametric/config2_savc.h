@@ -203,6 +203,10 @@ struct Config2SavcPoint {
   double worst_fb_rms_vibration_m{0.0};  ///< J_FB
   /// J_FBAVC per w_eff; +∞ where the SAVC does not converge somewhere in the band.
   std::vector<double> worst_fbavc_rms_vibration_m;
+  /// Per w_eff: the largest 1× amplitude |I_c| of the total control current over the 6 AMB axes
+  /// with the converged SAVC, sup over the same band [A] (what the coils swing about their bias
+  /// under the imbalance; the static misalignment current adds to it); +∞ as J_FBAVC.
+  std::vector<double> worst_fbavc_peak_current_A;
   bool confirmed{false};  ///< all margins confirmed
 };
 

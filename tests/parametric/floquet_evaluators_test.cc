@@ -375,6 +375,16 @@ TEST(FloquetEvaluators, AvcSpeedsRefinedAtForcedResonancesCatchTheResonancePeak)
   EXPECT_GE(at_resonances, plain);  // a superset of the points
   EXPECT_NEAR(at_resonances, reference, 0.05 * reference);
   EXPECT_LT(plain, 0.8 * reference);  // the base speeds alone step over the resonance
+
+  // The time-domain form finds a point's model by its index, which a per-model refinement
+  // would shift: with several models the combination is refused, with the reason.
+  EvaluatorSettings both = r;
+  both.avc_time_domain.enabled = true;
+  both.temperature_deviations_K = {-10.0, 10.0};
+  const NamedValue refused = EvaluateAll(d, {"avc_worst_peak_current_A"}, registry, both).at(0);
+  EXPECT_FALSE(refused.value.ok);
+  EXPECT_NE(refused.value.message.find("refine_speeds"), std::string::npos)
+      << refused.value.message;
 }
 
 // The placement design of config1_avc_pid_placement.toml (issue 21) on the built-in

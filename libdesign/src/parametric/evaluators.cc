@@ -822,6 +822,13 @@ EvaluatorValue AvcTimeDomainValue(const Design& d, const EvaluatorSettings& s,
 
 EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspace* ws,
                         AvcCriterion which) {
+  // The time-domain form finds a point's model from its index: every model must have the same
+  // points, which per-design resonance refinement does not promise with several models.
+  if (s.avc_time_domain.enabled && s.avc_refine_speeds && s.NumModels() > 1) {
+    return Failed(
+        "avc_time_domain with refine_speeds over several models (temperatures or perturbations) "
+        "is not supported: verify with refine_speeds = false or one model");
+  }
   robust::AvcBoxResult local;
   NcvModelCache* memo = DesignMemo(s, ws);
   if (memo != nullptr && !memo->avc) memo->avc = AvcOverBox(d, s);

@@ -314,6 +314,17 @@ TEST(FloquetEvaluators, AvcEvaluatorsEqualTheRobustLibrary) {
   std::cout << "[ achieved ] worst coil voltage " << v[5].value.value << " V, of which motional "
             << "at most " << motional << " V\n";
 
+  // Each point's stability check follows the problem's Floquet options (as the Floquet
+  // evaluators' own): an analysis held to 8 steps cannot reach a 1e-14 tolerance, so no point is
+  // certified stable and the box has no steady state.
+  EvaluatorSettings unconverged = s;
+  unconverged.robust.floquet.multiplier_tolerance = 1e-14;
+  unconverged.robust.floquet.max_steps = 8;
+  const NamedValue none =
+      EvaluateAll(d, {"avc_worst_rms_vibration_m"}, registry, unconverged).at(0);
+  EXPECT_FALSE(none.value.ok);
+  EXPECT_NE(none.value.message.find("no steady state"), std::string::npos) << none.value.message;
+
   Design weak = d;
   weak.driveline.controller.pid.kp_A_m = 1000;
   const std::vector<NamedValue> u = EvaluateAll(weak, {"avc_robust_convergence"}, registry, s);

@@ -661,6 +661,9 @@ robust::AvcBoxResult AvcOverBox(const Design& d, const EvaluatorSettings& s) {
                       "the AVC evaluators need the uncertainty box (settings.robust.box)");
   robust::AvcBoxOptions options = s.avc;
   options.weights = {d.avc};
+  // Each point's stability check (no steady state without it) under the problem's Floquet
+  // options, as the Floquet evaluators judge the same points.
+  options.harmonic.floquet = s.robust.floquet;
   std::vector<robust::AvcPoint> points;
   for (std::size_t m = 0; m < s.NumModels(); ++m) {
     const robust::NcvAmbDriveline model(ModelSpec(d, s, m));
@@ -790,6 +793,7 @@ EvaluatorValue AvcTimeDomainValue(const Design& d, const EvaluatorSettings& s,
       c.num_harmonics = s.avc.harmonic.num_harmonics;
       c.estimate = s.avc.estimate;
       c.harmonic = s.avc.harmonic;
+      c.harmonic.floquet = s.robust.floquet;
       c.start_on_orbit = true;
       robust::AvcSimulationOptions& o = c.simulation;
       o.duration_s = td.start_s + td.updates * td.update_period_s;

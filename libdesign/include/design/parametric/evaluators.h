@@ -167,7 +167,8 @@ struct EvaluatorSettings {
   RobustStabilitySettings robust{};
   /// The AVC evaluators (avc_robust_convergence, avc_worst_rms_vibration_m,
   /// avc_worst_rms_current_A, avc_worst_peak_current_A): the harmonic truncation, the stability
-  /// check and the estimate; the box is robust.box (speeds > 0; refined per avc_refine_speeds),
+  /// check (under robust.floquet, as the Floquet evaluators: avc.harmonic.floquet is replaced)
+  /// and the estimate; the box is robust.box (speeds > 0; refined per avc_refine_speeds),
   /// the disturbance `imbalance` plus the NCV forcing, the weights the design's (Design::avc;
   /// `weights` here is ignored).
   robust::AvcBoxOptions avc{};

@@ -130,11 +130,17 @@ TEST(NominalEvaluators, ImbalanceForceIsQuasiStaticallyHalfTheResultantPerAmb) {
 // closed forms F = 48 E I δ / L³, κ = F L / (4 E I) = 12 δ / L² at mid-span (the largest),
 // surface strain κ r_o, the control current F / k_i over the two 45° axes (F / (√2 k_i) each),
 // no coil-plane offset for a collocated sensor.
-TEST(NominalEvaluators, StaticMisalignmentMatchesThePinnedPinnedClosedForm) {
-  Design d = AluminiumTube(16);
+// One AMB at mid-span, its sensor collocated and its rotor massless (the closed forms' load).
+robust::AmbSite MidspanCollocatedAmb() {
   robust::AmbSite amb = Amb(kLength / 2);
   amb.amb.sensor_offset_m = 0.0;
   amb.amb.rotor_mass_kg = 0.0;
+  return amb;
+}
+
+TEST(NominalEvaluators, StaticMisalignmentMatchesThePinnedPinnedClosedForm) {
+  Design d = AluminiumTube(16);
+  const robust::AmbSite amb = MidspanCollocatedAmb();
   d.driveline.ambs = {amb};
   EvaluatorSettings s;
   s.static_misalignment_angle_rad = 1e-4;
@@ -166,10 +172,7 @@ TEST(NominalEvaluators, StaticMisalignmentMatchesThePinnedPinnedClosedForm) {
 // tests/material/ply_strain_test.cc) of the layup at that curvature and the tube's outer radius.
 TEST(NominalEvaluators, PlyStrainRatioIsTheLayupsAtTheClosedFormCurvature) {
   Design d = FmcTube(45 * kDeg, 0.772e-3);
-  robust::AmbSite amb = Amb(kLength / 2);
-  amb.amb.sensor_offset_m = 0.0;
-  amb.amb.rotor_mass_kg = 0.0;
-  d.driveline.ambs = {amb};
+  d.driveline.ambs = {MidspanCollocatedAmb()};
   EvaluatorSettings s;
   s.static_misalignment_angle_rad = 1e-3;
   const double kappa = 12 * (1e-3 * kLength / 2) / (kLength * kLength);

@@ -39,6 +39,12 @@ std::string Str(double x) {
   return buf;
 }
 
+// "<speed> rpm, <torque> N m, <misalignment> deg": where a box evaluator's value comes from.
+std::string PointLabel(const robust::DrivelineOperatingPoint& p) {
+  return Str(p.speed_rad_s / units::kRpmToRadPerS) + " rpm, " + Str(p.load_torque_N_m) + " N m, " +
+         Str(std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * 180 / units::kPi) + " deg";
+}
+
 EvaluatorValue Ok(double value, std::string message) { return {value, true, std::move(message)}; }
 EvaluatorValue Failed(std::string message) { return {kNaN, false, std::move(message)}; }
 
@@ -373,11 +379,7 @@ BoxStability RobustOverBox(const Design& d, const EvaluatorSettings& s) {
     if (r.worst_exponent_per_s > out.worst_exponent_per_s) {
       out.worst_exponent_per_s = r.worst_exponent_per_s;
       const robust::DrivelineOperatingPoint p = kinematics.box.Point(r.worst_point);
-      out.worst_where =
-          "worst at " + Str(p.speed_rad_s / units::kRpmToRadPerS) + " rpm, " +
-          Str(p.load_torque_N_m) + " N m, " +
-          Str(std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * 180 / units::kPi) +
-          " deg, " + s.ModelLabel(t);
+      out.worst_where = "worst at " + PointLabel(p) + ", " + s.ModelLabel(t);
     }
   }
   out.index_where = std::to_string(unstable) + " of " + std::to_string(points) +
@@ -750,14 +752,6 @@ double LevelOf(const robust::AvcLevelSet& l, AvcCriterion which) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-std::string PointLabel(const robust::DrivelineOperatingPoint& p) {
-  char b[160];
-  std::snprintf(b, sizeof b, "%.6g RPM, %.6g N m, %.6g deg", p.speed_rad_s / units::kRpmToRadPerS,
-                p.load_torque_N_m,
-                std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) / units::kDegToRad);
-  return b;
-}
-
 // The time-domain form (AvcTimeDomainSettings): the box's worst points by the harmonic balance
 // (`r`, every model's points in model order), each simulated once per design (`runs`).
 EvaluatorValue AvcTimeDomainValue(const Design& d, const EvaluatorSettings& s,
@@ -842,13 +836,9 @@ EvaluatorValue AvcValue(const Design& d, const EvaluatorSettings& s, GridWorkspa
     // so that a disagreement with the Floquet evaluators can be followed to one point.
     const robust::AvcPoint& first =
         *std::find_if(r.points.begin(), r.points.end(), [](const auto& p) { return !p.steady; });
-    const robust::DrivelineOperatingPoint& p = first.point;
     return Failed(std::to_string(r.unsteady_points) + " of " + std::to_string(r.points.size()) +
                   " operating points have no steady state; the first at " +
-                  Str(p.speed_rad_s / units::kRpmToRadPerS) + " rpm, " + Str(p.load_torque_N_m) +
-                  " N m, " +
-                  Str(std::hypot(p.misalignment_v_rad, p.misalignment_w_rad) * 180 / units::kPi) +
-                  " deg: " + first.message);
+                  PointLabel(first.point) + ": " + first.message);
   }
   if (s.avc_time_domain.enabled) {
     std::map<std::size_t, robust::SimulatedAvcState> runs;

@@ -114,6 +114,15 @@ void ReadAvcTruncation(const Table& a, robust::HarmonicResponseOptions* h) {
       a.Number("truncation_tolerance", Range::Closed(1e-14, 0.1), h->relative_tolerance);
 }
 
+// The run-up envelope of savc_min_temperature_margin_degF ([settings], [pareto.verify]), a list
+// or from/to/count, if the table gives one.
+void ReadSavcSpeeds(const Table& t, std::vector<double>* speeds_rad_s) {
+  if (!t.Has("savc_speeds_rpm")) return;
+  *speeds_rad_s =
+      ReadAxis(t, "savc_speeds_rpm", unit::kRpm, Range::Closed(1, 60000), "savc_speeds_rad_s")
+          .values;
+}
+
 parametric::DesignVariable ReadVariable(const Table& t) {
   parametric::DesignVariable v;
   v.name = t.String("name");
@@ -1118,12 +1127,7 @@ class DesignOptimizationKind final : public StudyKind {
                       st.placement.min_joint_clearance_m);
       st.placement.min_amb_spacing_m = s->Quantity(
           "min_amb_spacing_m", unit::kMetre, Range::Closed(0, 100), st.placement.min_amb_spacing_m);
-      // savc_min_temperature_margin_degF: the run-up envelope (a list or from/to/points).
-      if (s->Has("savc_speeds_rpm")) {
-        st.savc_speeds_rad_s = ReadAxis(*s, "savc_speeds_rpm", unit::kRpm, Range::Closed(1, 60000),
-                                        "savc_speeds_rad_s")
-                                   .values;
-      }
+      ReadSavcSpeeds(*s, &st.savc_speeds_rad_s);
       // peak_sensitivity
       if (s->Has("sensitivity_speeds_rpm")) {
         st.sensitivity_speeds_rad_s =
@@ -1368,12 +1372,7 @@ class DesignOptimizationKind final : public StudyKind {
           ReadAvcTruncation(*a, &v.settings.avc.harmonic);
           v.settings.avc_refine_speeds = a->Boolean("refine_speeds", v.settings.avc_refine_speeds);
         }
-        // A finer or wider run-up envelope for savc_min_temperature_margin_degF.
-        if (vt->Has("savc_speeds_rpm")) {
-          v.settings.savc_speeds_rad_s = ReadAxis(*vt, "savc_speeds_rpm", unit::kRpm,
-                                                  Range::Closed(1, 60000), "savc_speeds_rad_s")
-                                             .values;
-        }
+        ReadSavcSpeeds(*vt, &v.settings.savc_speeds_rad_s);  // a finer or wider envelope
         // The avc_* evaluators in the time domain at the box's worst points (the sampled MHAVC
         // simulated from the PID orbit; parametric::AvcTimeDomainSettings).
         if (const auto a = vt->OptionalSubtable("avc_time_domain")) {

@@ -100,6 +100,20 @@ AvcPoint EvaluateAvcBoxPoint(const NcvAmbDriveline& driveline,
   return EvaluateAvcPoint(actual, estimate, options.weights);
 }
 
+AvcLevelSet ConvergedLevels(const HarmonicResponse& actual, const Eigen::VectorXd& Y,
+                            const Eigen::VectorXd& I, const Eigen::VectorXd& F,
+                            const Eigen::VectorXd& X) {
+  const int na = actual.num_axes, nh = actual.num_harmonics;
+  AvcLevelSet out;
+  out.vibration = Levels(Y, na, nh);
+  out.current = Levels(I, na, nh);
+  // Forces as fractions of each axis's capacity (the stacked vector's blocks are per axis).
+  const Eigen::VectorXd per_axis = actual.force_capacity_N.cwiseInverse();
+  out.force_ratio = Levels(per_axis.replicate(2 * nh + 1, 1).cwiseProduct(F), na, nh);
+  out.coil_drive = CoilDrive(I, X, na, nh, actual.point.speed_rad_s, actual.axis_ambs);
+  return out;
+}
+
 AvcPoint EvaluateAvcPoint(const HarmonicResponse& actual, const HarmonicResponse& estimate,
                           const std::vector<AvcWeights>& weights) {
   AvcPoint r;
@@ -115,26 +129,19 @@ AvcPoint EvaluateAvcPoint(const HarmonicResponse& actual, const HarmonicResponse
     return r;
   }
   r.steady = true;
-  const int na = actual.num_axes, nh = actual.num_harmonics;
-  r.pid_vibration = Levels(actual.Y_d, na, nh);
-  r.pid_current = Levels(actual.I_d, na, nh);
-  // Forces as fractions of each axis's capacity (the stacked vector's blocks are per axis).
-  const Eigen::VectorXd per_axis = actual.force_capacity_N.cwiseInverse();
-  auto ratio = [&](const Eigen::VectorXd& f) {
-    return Levels(per_axis.replicate(2 * nh + 1, 1).cwiseProduct(f), na, nh);
-  };
-  r.pid_force_ratio = ratio(actual.F_d);
-  auto drive = [&](const Eigen::VectorXd& i, const Eigen::VectorXd& x) {
-    return CoilDrive(i, x, na, nh, actual.point.speed_rad_s, actual.axis_ambs);
-  };
-  r.pid_coil_drive = drive(actual.I_d, actual.X_d);
+  const AvcLevelSet pid = ConvergedLevels(actual, actual.Y_d, actual.I_d, actual.F_d, actual.X_d);
+  r.pid_vibration = pid.vibration;
+  r.pid_current = pid.current;
+  r.pid_force_ratio = pid.force_ratio;
+  r.pid_coil_drive = pid.coil_drive;
   for (const AvcWeights& w : weights) {
     const AvcSteadyState s = AnalyzeAvc(actual, estimate, w);
+    const AvcLevelSet l = ConvergedLevels(actual, s.Y_c, s.I_c, s.F_c, s.X_c);
     r.spectral_radius.push_back(s.spectral_radius);
-    r.vibration.push_back(Levels(s.Y_c, na, nh));
-    r.current.push_back(Levels(s.I_c, na, nh));
-    r.force_ratio.push_back(ratio(s.F_c));
-    r.coil_drive.push_back(drive(s.I_c, s.X_c));
+    r.vibration.push_back(l.vibration);
+    r.current.push_back(l.current);
+    r.force_ratio.push_back(l.force_ratio);
+    r.coil_drive.push_back(l.coil_drive);
   }
   return r;
 }

@@ -107,19 +107,6 @@ PreparedAvcSimulation PrepareAvcSimulation(const NcvAmbDriveline& driveline,
   return out;
 }
 
-AvcLevelSet ConvergedLevels(const HarmonicResponse& actual, const Eigen::VectorXd& Y,
-                            const Eigen::VectorXd& I, const Eigen::VectorXd& F,
-                            const Eigen::VectorXd& X) {
-  const int na = actual.num_axes, nh = actual.num_harmonics;
-  AvcLevelSet out;
-  out.vibration = Levels(Y, na, nh);
-  out.current = Levels(I, na, nh);
-  const Eigen::VectorXd per_axis = actual.force_capacity_N.cwiseInverse();
-  out.force_ratio = Levels(per_axis.replicate(2 * nh + 1, 1).cwiseProduct(F), na, nh);
-  out.coil_drive = CoilDrive(I, X, na, nh, actual.point.speed_rad_s, actual.axis_ambs);
-  return out;
-}
-
 SimulatedAvcState SimulateConvergedAvc(const NcvAmbDriveline& driveline,
                                        const control::AmbFeedback& feedback,
                                        const AvcSimulationCase& c, double tolerance) {

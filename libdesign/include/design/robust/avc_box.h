@@ -59,6 +59,22 @@ std::vector<HarmonicResponse> EstimateResponses(const NcvAmbDriveline& driveline
 /// The EstimateResponses index of point `index` of `box` (its speed and temperature).
 std::size_t EstimateIndex(const OperatingBox& box, std::size_t index);
 
+/// The levels the avc_* evaluators report of one converged state (AvcPoint's, per weight): of
+/// stacked harmonics Y [m], I [A], F [N] and the coil-plane displacement X [m] (Eq. 4.18 order,
+/// n_h harmonics).
+struct AvcLevelSet {
+  SteadyStateLevels vibration{};    ///< of Y [m]
+  SteadyStateLevels current{};      ///< of I [A]
+  SteadyStateLevels force_ratio{};  ///< of F over each axis's peak force capacity [-]
+  CoilDriveLevels coil_drive{};     ///< of I and X (robust/coil_drive.h)
+};
+
+/// The levels of Y, I, F, X on the axes of `actual` (its n_h, capacities, AMB coil data, speed),
+/// as EvaluateAvcPoint forms them (and the time-domain runs, avc_simulation_case.h).
+AvcLevelSet ConvergedLevels(const HarmonicResponse& actual, const Eigen::VectorXd& Y,
+                            const Eigen::VectorXd& I, const Eigen::VectorXd& F,
+                            const Eigen::VectorXd& X);
+
 /// One operating point.
 struct AvcPoint {
   DrivelineOperatingPoint point{};

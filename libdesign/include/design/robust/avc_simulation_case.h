@@ -62,22 +62,6 @@ PreparedAvcSimulation PrepareAvcSimulation(const NcvAmbDriveline& driveline,
                                            const control::AmbFeedback& feedback,
                                            const AvcSimulationCase& c);
 
-/// The levels the avc_* evaluators report of one converged state (AvcPoint's, per weight): of
-/// stacked harmonics Y [m], I [A], F [N] and the coil-plane displacement X [m] (Eq. 4.18 order,
-/// n_h harmonics).
-struct AvcLevelSet {
-  SteadyStateLevels vibration{};    ///< of Y [m]
-  SteadyStateLevels current{};      ///< of I [A]
-  SteadyStateLevels force_ratio{};  ///< of F over each axis's peak force capacity [-]
-  CoilDriveLevels coil_drive{};     ///< of I and X (robust/coil_drive.h)
-};
-
-/// The levels of Y, I, F, X on the axes of `actual` (its n_h, capacities, AMB coil data, speed),
-/// as EvaluateAvcPoint forms them.
-AvcLevelSet ConvergedLevels(const HarmonicResponse& actual, const Eigen::VectorXd& Y,
-                            const Eigen::VectorXd& I, const Eigen::VectorXd& F,
-                            const Eigen::VectorXd& X);
-
 /// The converged MHAVC state of a constant-speed case measured in its time-domain simulation.
 ///
 /// The run: PrepareAvcSimulation's, from its initial state (on the PID orbit with
